@@ -1,0 +1,155 @@
+/// <reference types="node" />
+import { readFileSync } from 'node:fs';
+import { describe, expect, it } from 'vitest';
+import { loadDocument, parseDocument } from './loadDocument.ts';
+import { checkMigrationChain, MIGRATIONS } from './migrations.ts';
+import { CURRENT_VERSION } from './schema.ts';
+import { serializeDocument } from './serializeDocument.ts';
+import { newDocument } from './newDocument.ts';
+
+const fixture = (name: string) => readFileSync(new URL(`./fixtures/${name}`, import.meta.url), 'utf8');
+
+function mustLoad(text: string) {
+  const r = parseDocument(text);
+  if (!r.ok) throw new Error(r.error.message);
+  return r;
+}
+function mustFail(input: string | unknown) {
+  const r = typeof input === 'string' ? parseDocument(input) : loadDocument(input);
+  if (r.ok) throw new Error('expected the document to be refused');
+  return r.error;
+}
+
+describe('migrations', () => {
+  it('form one unbroken chain from version 1 to the current version', () => {
+    expect(() => checkMigrationChain(MIGRATIONS)).not.toThrow();
+    expect(MIGRATIONS.length).toBe(CURRENT_VERSION - 1);
+  });
+
+  it('refuse a chain with a gap or one that stops short', () => {
+    expect(() => checkMigrationChain([{ ...MIGRATIONS[0], from: 2 }], 2)).toThrow(/starts at version 2, expected 1/);
+    expect(() => checkMigrationChain([], 2)).toThrow(/current version is 2/);
+  });
+
+  it('cel-layers-and-scene turns a version 1 file into exactly this version 2 document', () => {
+    const r = mustLoad(fixture('v1.flipbook3d'));
+    expect(r.migrated).toEqual(['cel-layers-and-scene']);
+    expect(r.document).toEqual({
+      format: 'flipbook3d',
+      version: 2,
+      name: 'Two frames, version 1',
+      scene: {
+        fps: 12,
+        camera: { projection: 'perspective', position: [0, 1, 6], target: [0, 1, 0], up: [0, 1, 0], fovY: 35, width: 640, height: 480 },
+      },
+      layerSettings: { rough: { visible: true, locked: false }, clean: { visible: true, locked: false } },
+      reference: null,
+      frames: [
+        {
+          id: 'f0',
+          hold: 1,
+          layers: {
+            rough: { strokes: [{ id: 'f0s0', color: '#202020', size: 4, points: [[10, 20, 0.5, 0], [30, 40, 0.75, 16]] }] },
+            clean: { strokes: [] },
+          },
+        },
+        { id: 'f1', hold: 1, layers: { rough: { strokes: [] }, clean: { strokes: [] } } },
+      ],
+    });
+  });
+});
+
+describe('loading a file of every version', () => {
+  it('reads the version 2 fixture without migrating and keeps every field', () => {
+    const r = mustLoad(fixture('v2.flipbook3d'));
+    expect(r.migrated).toEqual([]);
+    expect(r.document.frames.map((f) => f.hold)).toEqual([2, 1]);
+    expect(r.document.layerSettings.clean).toEqual({ visible: false, locked: true });
+    expect(r.document.reference).toEqual({ kind: 'video', name: 'jump.webm', offset: 2, opacity: 0.5, visible: true });
+    expect(r.document.frames[0].layers.clean.strokes[0].points).toEqual([[12, 22, 1, 0]]);
+  });
+
+  it('writes what it reads: serialize then parse gives the same document', () => {
+    const doc = mustLoad(fixture('v2.flipbook3d')).document;
+    expect(mustLoad(serializeDocument(doc)).document).toEqual(doc);
+    const blank = newDocument('only');
+    expect(mustLoad(serializeDocument(blank)).document).toEqual(blank);
+  });
+
+  it('keeps stroke points on one line each so files stay small', () => {
+    const text = serializeDocument(mustLoad(fixture('v2.flipbook3d')).document);
+    expect(text).toContain('[10,20,0.5,0]');
+    expect(text).toContain('"position": [0,1,6]');
+  });
+});
+
+describe('refusing bad files', () => {
+  const good = () => JSON.parse(fixture('v2.flipbook3d'));
+
+  it('refuses a truncated file as not valid JSON', () => {
+    const text = fixture('v2.flipbook3d');
+    const e = mustFail(text.slice(0, Math.floor(text.length / 2)));
+    expect(e.kind).toBe('not-json');
+    expect(e.message).toMatch(/corrupt or truncated/);
+  });
+
+  it('refuses binary garbage as not valid JSON', () => {
+    expect(mustFail('\u0089PNG\r\n\u001a\n\u0000\u0000').kind).toBe('not-json');
+  });
+
+  it('refuses JSON that is not a project', () => {
+    for (const v of [null, 42, [], { format: 'gltf' }, { frames: [] }]) {
+      const e = mustFail(v);
+      expect(e.kind).toBe('not-a-project');
+      expect(e.message).toBe('This is not a Flipbook3D project: it has no "format": "flipbook3d" field.');
+    }
+  });
+
+  it('refuses a file from a newer version and says which', () => {
+    const e = mustFail({ ...good(), version: CURRENT_VERSION + 5 });
+    expect(e.kind).toBe('newer-version');
+    expect(e.message).toContain(`document version ${CURRENT_VERSION + 5}`);
+    expect(e.message).toContain(`up to ${CURRENT_VERSION}`);
+  });
+
+  it('refuses a version that is not a whole number', () => {
+    const e = mustFail({ ...good(), version: '2' });
+    expect(e).toMatchObject({ kind: 'invalid', path: 'version' });
+  });
+
+  it('names the path of a bad stroke point', () => {
+    const doc = good();
+    doc.frames[1].layers.rough.strokes = [{ id: 'x', color: '#000000', size: 3, points: [[1, 2, 0.5, 0], [1, null, 0.5, 4]] }];
+    const e = mustFail(doc);
+    expect(e.kind).toBe('invalid');
+    expect(e.path).toBe('frames.1.layers.rough.strokes.0.points.1.1');
+    expect(e.message).toMatch(/^The project is damaged: frames\.1\.layers\.rough\.strokes\.0\.points\.1\.1: /);
+  });
+
+  it('names the path of an out-of-range pressure, an empty stroke and a bad colour', () => {
+    const doc = good();
+    doc.frames[0].layers.clean.strokes[0].points[0][2] = 1.5;
+    expect(mustFail(doc).message).toContain('frames.0.layers.clean.strokes.0.points.0.2: expected a pressure between 0 and 1');
+    const empty = good();
+    empty.frames[0].layers.rough.strokes[0].points = [];
+    expect(mustFail(empty).path).toBe('frames.0.layers.rough.strokes.0.points');
+    const colour = good();
+    colour.frames[0].layers.rough.strokes[0].color = 'red';
+    expect(mustFail(colour).message).toContain('frames.0.layers.rough.strokes.0.color: expected a colour like #1a2b3c');
+  });
+
+  it('refuses duplicate frame ids and a project without frames', () => {
+    const dup = good();
+    dup.frames[1].id = 'a';
+    expect(mustFail(dup).message).toContain('frames.1.id: duplicate frame id "a" (also frame 0)');
+    expect(mustFail({ ...good(), frames: [] }).path).toBe('frames');
+  });
+
+  it('names paths in the old file when a version 1 file is damaged', () => {
+    const v1 = JSON.parse(fixture('v1.flipbook3d'));
+    v1.frames[0].strokes[0].size = -1;
+    const e = mustFail(v1);
+    expect(e.path).toBe('frames.0.strokes.0.size');
+    expect(e.message).toContain('[version 1 file]');
+  });
+});

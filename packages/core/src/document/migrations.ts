@@ -1,0 +1,98 @@
+import { z } from 'zod';
+import { CURRENT_VERSION } from './schema.ts';
+
+/**
+ * One named step from document version `from` to `from + 1`. `migrate` receives a document
+ * already validated against `schema` (the frozen shape of version `from`) and returns the plain
+ * JSON of the next version. Migrations are frozen once released: they never import the
+ * current schema's helpers, so later changes cannot alter what an old file becomes.
+ */
+export interface Migration {
+  name: string;
+  from: number;
+  /** The frozen schema of version `from`, so errors in old files name their own paths. */
+  schema: z.ZodType;
+  migrate: (doc: never) => unknown;
+}
+
+const finite = z.number().refine(Number.isFinite, { message: 'expected a finite number' });
+
+/** Version 1: the single-layer draft format — each frame is one list of strokes. */
+const v1Schema = z.object({
+  format: z.literal('flipbook3d'),
+  version: z.literal(1),
+  name: z.string(),
+  fps: finite.refine((f) => f >= 1 && f <= 120, { message: 'expected a frame rate from 1 to 120' }),
+  width: z.number().int().positive(),
+  height: z.number().int().positive(),
+  frames: z
+    .array(
+      z.object({
+        strokes: z.array(
+          z.object({
+            color: z.string().regex(/^#[0-9a-f]{6}$/i, { message: 'expected a colour like #1a2b3c' }),
+            size: finite.refine((s) => s > 0, { message: 'expected a positive number' }),
+            points: z
+              .array(z.tuple([finite, finite, finite.refine((p) => p >= 0 && p <= 1), finite.refine((t) => t >= 0)]))
+              .min(1),
+          }),
+        ),
+      }),
+    )
+    .min(1),
+});
+type V1 = z.infer<typeof v1Schema>;
+
+/**
+ * Version 1 -> 2: cel layers (v1 strokes become the rough layer, the clean layer starts empty),
+ * stable ids for frames and strokes, exposure (`hold`), the reference-layer slot, and a `scene`
+ * section holding the frame rate and a drawing camera whose image is the old sheet size.
+ */
+const celLayersAndScene: Migration = {
+  name: 'cel-layers-and-scene',
+  from: 1,
+  schema: v1Schema,
+  migrate: (doc: V1) => ({
+    format: 'flipbook3d',
+    version: 2,
+    name: doc.name,
+    scene: {
+      fps: doc.fps,
+      camera: {
+        projection: 'perspective',
+        position: [0, 1, 6],
+        target: [0, 1, 0],
+        up: [0, 1, 0],
+        fovY: 35,
+        width: doc.width,
+        height: doc.height,
+      },
+    },
+    layerSettings: { rough: { visible: true, locked: false }, clean: { visible: true, locked: false } },
+    reference: null,
+    frames: doc.frames.map((f, i) => ({
+      id: `f${i}`,
+      hold: 1,
+      layers: {
+        rough: { strokes: f.strokes.map((s, j) => ({ id: `f${i}s${j}`, ...s })) },
+        clean: { strokes: [] },
+      },
+    })),
+  }),
+};
+
+/** Every migration, oldest first: `MIGRATIONS[i]` upgrades version `i + 1`. */
+export const MIGRATIONS: readonly Migration[] = [celLayersAndScene];
+
+/**
+ * Checks that migrations form one unbroken chain from version 1 up to `current`. A broken chain
+ * is a programmer error, so it throws; {@link loadDocument} runs it on every load.
+ */
+export function checkMigrationChain(migrations: readonly Migration[], current: number = CURRENT_VERSION): void {
+  migrations.forEach((m, i) => {
+    if (m.from !== i + 1) throw new Error(`checkMigrationChain: migration "${m.name}" starts at version ${m.from}, expected ${i + 1}`);
+  });
+  if (migrations.length !== current - 1) {
+    throw new Error(`checkMigrationChain: ${migrations.length} migrations reach version ${migrations.length + 1}, but the current version is ${current}`);
+  }
+}
