@@ -4,3 +4,8 @@ export * from './skeleton/skeleton.ts';
 export * from './skeleton/pose.ts';
 export * from './solve/problem.ts';
 export * from './document/index.ts';
+export * from './solve/convertLine.ts';
+export * from './solve/frameDiagnostics.ts';
+export * from './solve/greedyFrame.ts';
+export * from './solve/refineFrame.ts';
+export * from './solve/solveSequence.ts';

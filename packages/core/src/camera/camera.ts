@@ -130,3 +130,13 @@ export function pixelRay(frame: CameraFrame, pixel: PixelPoint): Ray {
     direction: normalize([r[0] * x + u[0] * y + f[0], r[1] * x + u[1] * y + f[1], r[2] * x + u[2] * y + f[2]]),
   };
 }
+
+/**
+ * The unit viewing direction at a world point: the direction from the eye through it
+ * (perspective) or the forward axis (orthographic). Depth along it grows away from the viewer.
+ */
+export function viewDirectionAt(frame: CameraFrame, p: WorldPoint): Vec3 {
+  if (frame.camera.projection === 'orthographic') return frame.forward;
+  const d = normalize(sub(p, frame.camera.position));
+  return d[0] === 0 && d[1] === 0 && d[2] === 0 ? frame.forward : d;
+}

@@ -1,0 +1,124 @@
+import { z } from 'zod';
+
+/**
+ * Zod schemas for the lift interchange format (shared/spec/lift-format.md): `flipbook3d.lift/1`
+ * in, `flipbook3d.pose3d/1` out. They check shape only; what JSON shape cannot express (joint
+ * names that must exist, cameras that must not be degenerate) is checked by {@link parseLift}.
+ *
+ * Objects are strict: a misspelt optional field (`"pin"` for `"pins"`) would otherwise be
+ * silently ignored and change the result.
+ */
+
+/** The `format` string of a lift input file. */
+export const LIFT_FORMAT = 'flipbook3d.lift/1';
+/** The `format` string of a lift output file. */
+export const POSE3D_FORMAT = 'flipbook3d.pose3d/1';
+
+/** How `lift` solves each frame: the thesis' algorithm, plus a global solve, or the best available. */
+export type LiftMode = 'greedy' | 'refine' | 'auto';
+/** Every {@link LiftMode}, in the order the CLI lists them. */
+export const LIFT_MODES: readonly LiftMode[] = ['greedy', 'refine', 'auto'];
+
+// zod v4's number() refuses ±Infinity, which is what JSON.parse makes of an overflowing
+// literal such as 1e999, so one schema covers "a number" and "finite".
+const finite = z.number();
+const shaped = (shape: string) => ({ error: (issue: { input?: unknown }) => `expected ${shape}, got ${describeValue(issue.input)}` });
+const pixel = z.tuple([finite, finite], shaped('[u, v]'));
+const vec3 = z.tuple([finite, finite, finite], shaped('[x, y, z]'));
+const flip = z.enum(['toward', 'away']);
+
+const cameraBase = {
+  position: vec3,
+  target: vec3,
+  up: vec3,
+  width: finite,
+  height: finite,
+};
+
+/** `camera`: a look-at perspective or orthographic camera. */
+export const liftCameraSchema = z.discriminatedUnion(
+  'projection',
+  [
+    z.strictObject({ projection: z.literal('perspective'), ...cameraBase, fovY: finite }),
+    z.strictObject({ projection: z.literal('orthographic'), ...cameraBase, viewHeight: finite }),
+  ],
+  {
+    error: (issue) =>
+      isPlainObject(issue.input)
+        ? `expected "perspective" or "orthographic", got ${describeValue(issue.input.projection)}`
+        : `expected an object, got ${describeValue(issue.input)}`,
+  },
+);
+
+/** `skeleton`: named joints with rest positions and optional plane-locks, and segments by name. */
+export const liftSkeletonSchema = z.strictObject({
+  joints: z.array(
+    z.strictObject({
+      name: z.string().min(1),
+      rest: vec3,
+      lock: z.strictObject({ point: vec3, normal: vec3 }).optional(),
+    }),
+  ),
+  segments: z.array(z.tuple([z.string(), z.string()], shaped('["a", "b"] (two joint names)'))),
+});
+
+/** One entry of `frames`: drawn points, optional 3D pins and optional flips. */
+export const liftFrameSchema = z.strictObject({
+  points: z.record(z.string(), pixel),
+  pins: z.record(z.string(), vec3).optional(),
+  flips: z.record(z.string(), flip).optional(),
+});
+
+/** A whole `flipbook3d.lift/1` document (shape only). */
+export const liftSchema = z.strictObject({
+  format: z.literal(LIFT_FORMAT),
+  camera: liftCameraSchema,
+  skeleton: liftSkeletonSchema,
+  frames: z.array(liftFrameSchema),
+  options: z.strictObject({ mode: z.enum(LIFT_MODES as [LiftMode, ...LiftMode[]]).optional() }).optional(),
+});
+
+/** A `flipbook3d.lift/1` document as it appears in JSON. */
+export type LiftFile = z.infer<typeof liftSchema>;
+
+/** One frame of a `flipbook3d.pose3d/1` document. */
+export const pose3dFrameSchema = z.strictObject({
+  joints: z.record(z.string(), vec3),
+  flips: z.record(z.string(), flip),
+  residualPx: finite.min(0),
+  strained: z.array(z.strictObject({ segment: z.string(), length: finite.min(0) })),
+});
+
+/** A whole `flipbook3d.pose3d/1` document (shape only). */
+export const pose3dSchema = z.strictObject({
+  format: z.literal(POSE3D_FORMAT),
+  frames: z.array(pose3dFrameSchema),
+});
+
+/** A `flipbook3d.pose3d/1` document as it appears in JSON. */
+export type Pose3dFile = z.infer<typeof pose3dSchema>;
+
+/**
+ * A short description of a JSON value for error messages: `a string ("abc")`, `an array of 3`,
+ * `Infinity`, `null`.
+ */
+export function describeValue(value: unknown): string {
+  if (value === undefined) return 'nothing';
+  if (value === null) return 'null';
+  if (Array.isArray(value)) return `an array of ${value.length}`;
+  switch (typeof value) {
+    case 'string':
+      return `a string (${JSON.stringify(value.length > 24 ? `${value.slice(0, 24)}…` : value)})`;
+    case 'number':
+    case 'boolean':
+      return String(value);
+    case 'object':
+      return 'an object';
+    default:
+      return typeof value;
+  }
+}
+
+function isPlainObject(value: unknown): value is Record<string, unknown> {
+  return value !== null && typeof value === 'object' && !Array.isArray(value);
+}

@@ -1,0 +1,489 @@
+import type { WorldPoint } from '../math/vec3.ts';
+import { residualPx, strainedSegments, STRAIN_TOLERANCE } from './frameDiagnostics.ts';
+import { flipOf } from './convertLine.ts';
+import { flipTolerance, sceneScale } from './greedyFrame.ts';
+import type { FrameInput, FrameSolution, SolveProblem } from './problem.ts';
+
+/** Iteration caps: explicit, so a pathological frame costs a bounded time. */
+const MAX_ITERATIONS = 30;
+const MAX_PROJECTIONS = 20;
+const MAX_HALVINGS = 8;
+
+/**
+ * One frame's global solve (beyond the thesis): minimises the weighted squared pixel distance between
+ * drawn points and projected joints, subject to every segment length, plane lock and pin, starting
+ * from `start` (normally the greedy result). Handles what the greedy pass cannot: cycles, segments
+ * with both ends locked, undrawn points, over-long limbs whose neighbours should give way.
+ *
+ * Method: sequential quadratic programming with a Gauss–Newton model. Each pixel residual touches
+ * one joint, so the Hessian is block-diagonal (3x3 per joint) and the KKT system reduces to the
+ * small Schur complement S = J H^-1 J^T over the constraints. A tiny proximal term towards `start`
+ * fixes the directions the camera cannot see (depth of an unanchored orthographic figure, undrawn
+ * joints). A final Newton projection puts every length back to rounding error.
+ *
+ * Never returns a larger residual than an unstrained `start`: if it cannot improve, `start` comes back.
+ */
+export function refineFrame(problem: SolveProblem, frame: FrameInput, start: FrameSolution): FrameSolution {
+  const sys = buildSystem(problem, frame, start.pose.positions);
+  let x = sys.x;
+  let rows = constraintRows(sys, x);
+  let f = objective(sys, x);
+  for (let it = 0; it < MAX_ITERATIONS; it++) {
+    const step = sqpStep(sys, x, rows, true);
+    if (!step) break;
+    const rho = 2 * step.maxLambda + 1e-9;
+    const merit0 = f + rho * rows.absSum;
+    let alpha = 1;
+    let accepted = false;
+    for (let h = 0; h < MAX_HALVINGS; h++, alpha /= 2) {
+      const xt = axpy(x, step.dx, alpha);
+      const rt = constraintRows(sys, xt);
+      const ft = objective(sys, xt);
+      if (ft + rho * rt.absSum <= merit0) {
+        x = xt;
+        rows = rt;
+        f = ft;
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted || step.maxStep * alpha < 1e-13 * sys.scale) break;
+  }
+  x = projectOntoConstraints(sys, x);
+
+  const positions = sys.toPositions(x);
+  if (!positions.every((p) => p.every(Number.isFinite))) return start;
+  const strained = strainedSegments(problem.skeleton, positions);
+  const res = residualPx(problem.camera, positions, frame.targets);
+  const startUnstrained = start.strained.length === 0;
+  if (startUnstrained && (strained.length > 0 || res > start.residualPx)) return start;
+  const tol = flipTolerance(problem);
+  const flips = problem.skeleton.segments.map(
+    (seg, s) => flipOf(problem.camera, positions[seg.a], positions[seg.b], tol) ?? start.pose.flips[s],
+  );
+  return { pose: { positions, flips }, residualPx: res, strained, depthKeptAt: start.depthKeptAt };
+}
+
+/** The fixed data of one frame's solve: which joints are free, their targets, weights and prox term. */
+interface System {
+  problem: SolveProblem;
+  /** Free-variable index per joint, -1 for a pinned joint. */
+  varOf: Int32Array;
+  /** Joint id per free variable. */
+  jointOf: Int32Array;
+  /** Starting (and proximal anchor) coordinates, 3 per free variable. */
+  x: Float64Array;
+  x0: Float64Array;
+  /** Fixed coordinates of pinned joints (3 per joint, only pinned entries used). */
+  fixed: Float64Array;
+  targets: Float64Array;
+  hasTarget: Uint8Array;
+  weight: Float64Array;
+  mu: number;
+  scale: number;
+  toPositions(x: Float64Array): WorldPoint[];
+}
+
+function buildSystem(problem: SolveProblem, frame: FrameInput, start: WorldPoint[]): System {
+  const n = problem.skeleton.joints.length;
+  const varOf = new Int32Array(n).fill(-1);
+  const jointList: number[] = [];
+  const fixed = new Float64Array(3 * n);
+  for (let j = 0; j < n; j++) {
+    const pin = frame.pins?.[j];
+    if (pin) {
+      fixed.set(pin, 3 * j);
+    } else {
+      varOf[j] = jointList.length;
+      jointList.push(j);
+    }
+  }
+  const k = jointList.length;
+  const x = new Float64Array(3 * k);
+  const targets = new Float64Array(2 * k);
+  const hasTarget = new Uint8Array(k);
+  const weight = new Float64Array(k);
+  jointList.forEach((j, v) => {
+    x.set(start[j], 3 * v);
+    const t = frame.targets[j];
+    if (t) {
+      targets[2 * v] = t[0];
+      targets[2 * v + 1] = t[1];
+      hasTarget[v] = 1;
+      weight[v] = frame.weights?.[j] ?? 1;
+    }
+  });
+  const cam = problem.camera;
+  const scale = sceneScale(problem);
+  // Pixels per scene unit at the target distance, squared: the curvature of the pixel term.
+  const pxPerUnit = cam.camera.projection === 'perspective' ? cam.pixelScale / scale : cam.pixelScale;
+  const mu = 1e-6 * pxPerUnit * pxPerUnit;
+  return {
+    problem,
+    varOf,
+    jointOf: Int32Array.from(jointList),
+    x,
+    x0: Float64Array.from(x),
+    fixed,
+    targets,
+    hasTarget,
+    weight,
+    mu,
+    scale,
+    toPositions(xs) {
+      const out: WorldPoint[] = new Array(n);
+      for (let j = 0; j < n; j++) {
+        const v = varOf[j];
+        out[j] = v < 0 ? [fixed[3 * j], fixed[3 * j + 1], fixed[3 * j + 2]] : [xs[3 * v], xs[3 * v + 1], xs[3 * v + 2]];
+      }
+      return out;
+    },
+  };
+}
+
+/**
+ * Linearised constraints at x. Each row touches at most two free variables: `va`/`vb` (-1 for none)
+ * with gradient blocks `ga`/`gb` (3 each). Lengths are scaled as (|d|^2 - L^2) / 2L so a row's value
+ * is close to the length error itself; zero-length segments become three linear rows.
+ */
+interface Rows {
+  count: number;
+  va: Int32Array;
+  vb: Int32Array;
+  ga: Float64Array;
+  gb: Float64Array;
+  value: Float64Array;
+  /** Per row, the length scale its value is measured against (for the relative stopping test). */
+  ref: Float64Array;
+  absSum: number;
+}
+
+function constraintRows(sys: System, x: Float64Array): Rows {
+  const { skeleton } = sys.problem;
+  const cap = skeleton.segments.length * 3 + skeleton.joints.length;
+  const rows: Rows = {
+    count: 0,
+    va: new Int32Array(cap),
+    vb: new Int32Array(cap),
+    ga: new Float64Array(3 * cap),
+    gb: new Float64Array(3 * cap),
+    value: new Float64Array(cap),
+    ref: new Float64Array(cap),
+    absSum: 0,
+  };
+  const pa = [0, 0, 0];
+  const pb = [0, 0, 0];
+  const coord = (j: number, out: number[]) => {
+    const v = sys.varOf[j];
+    const src = v < 0 ? sys.fixed : x;
+    const o = v < 0 ? 3 * j : 3 * v;
+    out[0] = src[o];
+    out[1] = src[o + 1];
+    out[2] = src[o + 2];
+  };
+  const push = (va: number, vb: number, g: number[], value: number, ref: number) => {
+    if (va < 0 && vb < 0) return;
+    const r = rows.count++;
+    rows.va[r] = va;
+    rows.vb[r] = vb;
+    for (let i = 0; i < 3; i++) {
+      rows.ga[3 * r + i] = va < 0 ? 0 : g[i];
+      rows.gb[3 * r + i] = vb < 0 ? 0 : -g[i];
+    }
+    rows.value[r] = value;
+    rows.ref[r] = ref;
+    rows.absSum += Math.abs(value);
+  };
+  const tinyLength = 1e-12 * sys.scale;
+  for (const seg of skeleton.segments) {
+    coord(seg.a, pa);
+    coord(seg.b, pb);
+    const va = sys.varOf[seg.a];
+    const vb = sys.varOf[seg.b];
+    const d = [pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]];
+    if (seg.length <= tinyLength) {
+      for (let i = 0; i < 3; i++) {
+        const e = [0, 0, 0];
+        e[i] = 1;
+        push(va, vb, e, d[i], sys.scale);
+      }
+      continue;
+    }
+    const L = seg.length;
+    push(va, vb, [d[0] / L, d[1] / L, d[2] / L], (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - L * L) / (2 * L), L);
+  }
+  skeleton.joints.forEach((joint, j) => {
+    const v = sys.varOf[j];
+    if (!joint.lock || v < 0) return;
+    const nrm = joint.lock.normal;
+    const nl = Math.hypot(nrm[0], nrm[1], nrm[2]);
+    if (!(nl > 0)) return;
+    const u = [nrm[0] / nl, nrm[1] / nl, nrm[2] / nl];
+    coord(j, pa);
+    const p = joint.lock.point;
+    push(v, -1, u, u[0] * (pa[0] - p[0]) + u[1] * (pa[1] - p[1]) + u[2] * (pa[2] - p[2]), sys.scale);
+  });
+  return rows;
+}
+
+/** Weighted squared pixel error plus the proximal term: what the line search compares. */
+function objective(sys: System, x: Float64Array): number {
+  const cam = sys.problem.camera;
+  const diag2 = cam.camera.width ** 2 + cam.camera.height ** 2;
+  let f = 0;
+  for (let v = 0; v < sys.jointOf.length; v++) {
+    const o = 3 * v;
+    const dx = x[o] - sys.x0[o];
+    const dy = x[o + 1] - sys.x0[o + 1];
+    const dz = x[o + 2] - sys.x0[o + 2];
+    f += sys.mu * (dx * dx + dy * dy + dz * dz);
+    if (!sys.hasTarget[v]) continue;
+    const q = projectXYZ(sys, x[o], x[o + 1], x[o + 2]);
+    if (!q) {
+      f += sys.weight[v] * diag2;
+      continue;
+    }
+    const eu = q[0] - sys.targets[2 * v];
+    const ev = q[1] - sys.targets[2 * v + 1];
+    f += sys.weight[v] * (eu * eu + ev * ev);
+  }
+  return f;
+}
+
+const jac = new Float64Array(6);
+
+/** Pixel position of a point; with `wantJacobian`, also fills `jac` (2x3, row-major). Null behind the eye. */
+function projectXYZ(sys: System, px: number, py: number, pz: number, wantJacobian = false): [number, number] | null {
+  const fr = sys.problem.camera;
+  const c = fr.camera;
+  const dx = px - c.position[0];
+  const dy = py - c.position[1];
+  const dz = pz - c.position[2];
+  const r = fr.right;
+  const u = fr.up;
+  const f = fr.forward;
+  const X = dx * r[0] + dy * r[1] + dz * r[2];
+  const Y = dx * u[0] + dy * u[1] + dz * u[2];
+  const s = fr.pixelScale;
+  if (c.projection === 'orthographic') {
+    if (wantJacobian) {
+      for (let i = 0; i < 3; i++) {
+        jac[i] = s * r[i];
+        jac[3 + i] = -s * u[i];
+      }
+    }
+    return [c.width / 2 + s * X, c.height / 2 - s * Y];
+  }
+  const Z = dx * f[0] + dy * f[1] + dz * f[2];
+  if (!(Z > 1e-9 * sys.scale)) return null;
+  if (wantJacobian) {
+    const iz = 1 / Z;
+    for (let i = 0; i < 3; i++) {
+      jac[i] = s * (r[i] - (X * iz) * f[i]) * iz;
+      jac[3 + i] = -s * (u[i] - (Y * iz) * f[i]) * iz;
+    }
+  }
+  return [c.width / 2 + (s * X) / Z, c.height / 2 - (s * Y) / Z];
+}
+
+interface Step {
+  dx: Float64Array;
+  maxLambda: number;
+  maxStep: number;
+}
+
+/**
+ * Solves the SQP subproblem min ½ dxᵀH dx + gᵀdx s.t. J dx = -c through the Schur complement
+ * S λ = c - J H⁻¹ g, dx = -H⁻¹ (g + Jᵀ λ). With `withObjective` false it is a pure (H-weighted)
+ * projection step onto the linearised constraints.
+ */
+function sqpStep(sys: System, x: Float64Array, rows: Rows, withObjective: boolean): Step | null {
+  const k = sys.jointOf.length;
+  const hinv = new Float64Array(9 * k);
+  const g = new Float64Array(3 * k);
+  for (let v = 0; v < k; v++) {
+    const o = 3 * v;
+    let h00 = sys.mu, h01 = 0, h02 = 0, h11 = sys.mu, h12 = 0, h22 = sys.mu;
+    if (withObjective) {
+      g[o] = sys.mu * (x[o] - sys.x0[o]);
+      g[o + 1] = sys.mu * (x[o + 1] - sys.x0[o + 1]);
+      g[o + 2] = sys.mu * (x[o + 2] - sys.x0[o + 2]);
+    }
+    if (sys.hasTarget[v]) {
+      const q = projectXYZ(sys, x[o], x[o + 1], x[o + 2], true);
+      if (q) {
+        const w = sys.weight[v];
+        const eu = q[0] - sys.targets[2 * v];
+        const ev = q[1] - sys.targets[2 * v + 1];
+        const a0 = jac[0], a1 = jac[1], a2 = jac[2], b0 = jac[3], b1 = jac[4], b2 = jac[5];
+        h00 += w * (a0 * a0 + b0 * b0);
+        h01 += w * (a0 * a1 + b0 * b1);
+        h02 += w * (a0 * a2 + b0 * b2);
+        h11 += w * (a1 * a1 + b1 * b1);
+        h12 += w * (a1 * a2 + b1 * b2);
+        h22 += w * (a2 * a2 + b2 * b2);
+        if (withObjective) {
+          g[o] += w * (a0 * eu + b0 * ev);
+          g[o + 1] += w * (a1 * eu + b1 * ev);
+          g[o + 2] += w * (a2 * eu + b2 * ev);
+        }
+      }
+    }
+    invertSymmetric3(h00, h01, h02, h11, h12, h22, hinv, 9 * v);
+  }
+
+  const m = rows.count;
+  // Per row and side, H⁻¹ times the gradient block.
+  const ya = new Float64Array(3 * m);
+  const yb = new Float64Array(3 * m);
+  const rhs = new Float64Array(m);
+  const hg = new Float64Array(3 * k);
+  for (let v = 0; v < k; v++) mulSym(hinv, 9 * v, g, 3 * v, hg, 3 * v);
+  for (let r = 0; r < m; r++) {
+    let acc = rows.value[r];
+    const va = rows.va[r];
+    const vb = rows.vb[r];
+    if (va >= 0) {
+      mulSym(hinv, 9 * va, rows.ga, 3 * r, ya, 3 * r);
+      acc -= dot3(rows.ga, 3 * r, hg, 3 * va);
+    }
+    if (vb >= 0) {
+      mulSym(hinv, 9 * vb, rows.gb, 3 * r, yb, 3 * r);
+      acc -= dot3(rows.gb, 3 * r, hg, 3 * vb);
+    }
+    rhs[r] = acc;
+  }
+  // S is sparse (rows meet only at shared joints) but small; a dense m x m fill is cheapest here.
+  const S = new Float64Array(m * m);
+  for (let r = 0; r < m; r++) {
+    for (let q = r; q < m; q++) {
+      let s = 0;
+      const ra = rows.va[r], rb = rows.vb[r], qa = rows.va[q], qb = rows.vb[q];
+      if (ra >= 0 && ra === qa) s += dot3(rows.ga, 3 * q, ya, 3 * r);
+      if (ra >= 0 && ra === qb) s += dot3(rows.gb, 3 * q, ya, 3 * r);
+      if (rb >= 0 && rb === qa) s += dot3(rows.ga, 3 * q, yb, 3 * r);
+      if (rb >= 0 && rb === qb) s += dot3(rows.gb, 3 * q, yb, 3 * r);
+      S[r * m + q] = s;
+      S[q * m + r] = s;
+    }
+  }
+  const lambda = solveSpdSkippingDependent(S, rhs, m);
+  const dx = new Float64Array(3 * k);
+  for (let i = 0; i < 3 * k; i++) dx[i] = -hg[i];
+  let maxLambda = 0;
+  for (let r = 0; r < m; r++) {
+    const l = lambda[r];
+    maxLambda = Math.max(maxLambda, Math.abs(l));
+    if (l === 0) continue;
+    const va = rows.va[r];
+    const vb = rows.vb[r];
+    for (let i = 0; i < 3; i++) {
+      if (va >= 0) dx[3 * va + i] -= l * ya[3 * r + i];
+      if (vb >= 0) dx[3 * vb + i] -= l * yb[3 * r + i];
+    }
+  }
+  let maxStep = 0;
+  for (let i = 0; i < dx.length; i++) {
+    if (!Number.isFinite(dx[i])) return null;
+    maxStep = Math.max(maxStep, Math.abs(dx[i]));
+  }
+  return { dx, maxLambda, maxStep };
+}
+
+/** Newton projection onto the constraints, until every row is exact to rounding (or the cap). */
+function projectOntoConstraints(sys: System, x: Float64Array): Float64Array {
+  let xs = x;
+  for (let it = 0; it < MAX_PROJECTIONS; it++) {
+    const rows = constraintRows(sys, xs);
+    let worst = 0;
+    for (let r = 0; r < rows.count; r++) worst = Math.max(worst, Math.abs(rows.value[r]) / rows.ref[r]);
+    if (worst < STRAIN_TOLERANCE * 1e-4) break;
+    const step = sqpStep(sys, xs, rows, false);
+    if (!step) break;
+    xs = axpy(xs, step.dx, 1);
+  }
+  return xs;
+}
+
+function axpy(x: Float64Array, d: Float64Array, a: number): Float64Array {
+  const out = new Float64Array(x.length);
+  for (let i = 0; i < x.length; i++) out[i] = x[i] + a * d[i];
+  return out;
+}
+
+function dot3(a: Float64Array, ao: number, b: Float64Array, bo: number): number {
+  return a[ao] * b[bo] + a[ao + 1] * b[bo + 1] + a[ao + 2] * b[bo + 2];
+}
+
+/** out = M v for a symmetric 3x3 M stored row-major at m[mo]. */
+function mulSym(m: Float64Array, mo: number, v: Float64Array, vo: number, out: Float64Array, oo: number): void {
+  const x = v[vo], y = v[vo + 1], z = v[vo + 2];
+  out[oo] = m[mo] * x + m[mo + 1] * y + m[mo + 2] * z;
+  out[oo + 1] = m[mo + 3] * x + m[mo + 4] * y + m[mo + 5] * z;
+  out[oo + 2] = m[mo + 6] * x + m[mo + 7] * y + m[mo + 8] * z;
+}
+
+/** Inverse of a symmetric positive-definite 3x3 matrix by cofactors, written row-major at out[o]. */
+function invertSymmetric3(a: number, b: number, c: number, d: number, e: number, f: number, out: Float64Array, o: number): void {
+  // | a b c |
+  // | b d e |
+  // | c e f |
+  const A = d * f - e * e;
+  const B = c * e - b * f;
+  const C = b * e - c * d;
+  const det = a * A + b * B + c * C;
+  const id = 1 / det;
+  const D = (a * f - c * c) * id;
+  const E = (b * c - a * e) * id;
+  const F = (a * d - b * b) * id;
+  out[o] = A * id;
+  out[o + 1] = B * id;
+  out[o + 2] = C * id;
+  out[o + 3] = B * id;
+  out[o + 4] = D;
+  out[o + 5] = E;
+  out[o + 6] = C * id;
+  out[o + 7] = E;
+  out[o + 8] = F;
+}
+
+/**
+ * Solves S λ = b for symmetric positive semi-definite S by Cholesky, treating rows whose pivot
+ * collapses (redundant constraints: a rigid loop, a segment between two locked joints moving in
+ * the lock plane) as absent, so they get λ = 0 instead of a blow-up. S is overwritten.
+ */
+function solveSpdSkippingDependent(S: Float64Array, b: Float64Array, m: number): Float64Array {
+  let maxDiag = 0;
+  for (let i = 0; i < m; i++) maxDiag = Math.max(maxDiag, S[i * m + i]);
+  const eps = 1e-12 * maxDiag;
+  const skip = new Uint8Array(m);
+  for (let j = 0; j < m; j++) {
+    let d = S[j * m + j];
+    for (let k = 0; k < j; k++) if (!skip[k]) d -= S[j * m + k] * S[j * m + k];
+    if (!(d > eps)) {
+      skip[j] = 1;
+      continue;
+    }
+    const l = Math.sqrt(d);
+    S[j * m + j] = l;
+    for (let i = j + 1; i < m; i++) {
+      let s = S[i * m + j];
+      for (let k = 0; k < j; k++) if (!skip[k]) s -= S[i * m + k] * S[j * m + k];
+      S[i * m + j] = s / l;
+    }
+  }
+  const y = new Float64Array(m);
+  for (let i = 0; i < m; i++) {
+    if (skip[i]) continue;
+    let s = b[i];
+    for (let k = 0; k < i; k++) if (!skip[k]) s -= S[i * m + k] * y[k];
+    y[i] = s / S[i * m + i];
+  }
+  for (let i = m - 1; i >= 0; i--) {
+    if (skip[i]) continue;
+    let s = y[i];
+    for (let k = i + 1; k < m; k++) if (!skip[k]) s -= S[k * m + i] * y[k];
+    y[i] = s / S[i * m + i];
+  }
+  return y;
+}

@@ -1,0 +1,73 @@
+import { projectPoint } from '../camera/camera.ts';
+import type { PixelPoint } from '../math/vec3.ts';
+import type { Flip } from '../skeleton/pose.ts';
+import { restPositions } from '../skeleton/skeleton.ts';
+import { flipOf } from './convertLine.ts';
+import { flipTolerance, greedyFrame } from './greedyFrame.ts';
+import type { FrameInput, FrameSolution, PreviousFrame, SolveProblem } from './problem.ts';
+import { refineFrame } from './refineFrame.ts';
+
+/** `greedy`: the thesis exactly. `refine`: plus a global solve per frame. */
+export type FrameMode = 'greedy' | 'refine';
+/** The lift modes: `auto` is the sequence-level solve (automatic flips, stabilising). */
+export type LiftMode = FrameMode | 'auto';
+
+/**
+ * The state before frame 0: the skeleton as built, the projection of its rest pose as the
+ * "previous drawing", and each segment's toward/away state read off the rest pose (`toward` for
+ * a segment lying in the screen plane).
+ */
+export function restFrame(problem: SolveProblem): PreviousFrame {
+  const positions = restPositions(problem.skeleton);
+  const tol = flipTolerance(problem);
+  const flips: Flip[] = problem.skeleton.segments.map(
+    (seg) => flipOf(problem.camera, positions[seg.a], positions[seg.b], tol) ?? 'toward',
+  );
+  const targets = positions.map((p) => projectPoint(problem.camera, p) ?? undefined) as (PixelPoint | undefined)[];
+  return { pose: { positions, flips }, targets };
+}
+
+/** Solves one frame from the previous one in the given mode. */
+export function solveFrame(problem: SolveProblem, previous: PreviousFrame, frame: FrameInput, mode: FrameMode): FrameSolution {
+  const greedy = greedyFrame(problem, previous, frame);
+  return mode === 'greedy' ? greedy : refineFrame(problem, frame, greedy);
+}
+
+/**
+ * Frame-by-frame conversion of a drawn sequence, each frame inheriting the previous frame's pose
+ * and flips (the thesis' workflow). `onFrame` receives each solution as it is made, so callers can
+ * stream output and report progress without holding every frame.
+ */
+export function solveFrames(
+  problem: SolveProblem,
+  frames: Iterable<FrameInput>,
+  mode: FrameMode,
+  onFrame: (solution: FrameSolution, index: number) => void,
+  start: PreviousFrame = restFrame(problem),
+): void {
+  let previous = start;
+  let i = 0;
+  for (const frame of frames) {
+    const solution = solveFrame(problem, previous, frame, mode);
+    onFrame(solution, i++);
+    previous = { pose: solution.pose, targets: frame.targets };
+  }
+}
+
+export interface SolveSequenceOptions {
+  mode: LiftMode;
+  /** Called now and then with the number of frames done, for progress reports. */
+  onProgress?: (done: number, total: number) => void;
+}
+
+/** Solves a whole drawn sequence in the given mode; one solution per input frame, in order. */
+export function solveSequence(problem: SolveProblem, frames: FrameInput[], options: SolveSequenceOptions): FrameSolution[] {
+  const out: FrameSolution[] = [];
+  // Until the sequence solver lands, `auto` is the per-frame refine (as the foundation issue allows).
+  const mode: FrameMode = options.mode === 'greedy' ? 'greedy' : 'refine';
+  solveFrames(problem, frames, mode, (s, i) => {
+    out.push(s);
+    if (options.onProgress && (i % 256 === 255 || i === frames.length - 1)) options.onProgress(i + 1, frames.length);
+  });
+  return out;
+}
