@@ -265,10 +265,11 @@ class BvhReader {
 
   private integer(context: string): number {
     this.tok.skipWhitespace();
-    const line = this.tok.line;
+    const start = this.tok.pos;
     const v = this.tok.number();
     if (v === undefined || !Number.isInteger(v) || v < 0) {
-      this.fail(`expected a whole number ${context}, got ${this.found(v === undefined ? this.tok.rawWord() : String(v))}`, line);
+      if (v === undefined) this.tok.rawWord();
+      this.fail(`expected a whole number ${context}, got ${this.found(this.tok.text.slice(start, this.tok.pos))}`);
     }
     return v;
   }
