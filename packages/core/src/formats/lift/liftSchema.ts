@@ -1,4 +1,5 @@
 import { z } from 'zod';
+import type { LiftMode } from '../../solve/solveSequence.ts';
 
 /**
  * Zod schemas for the lift interchange format (shared/spec/lift-format.md): `flipbook3d.lift/1`
@@ -14,9 +15,7 @@ export const LIFT_FORMAT = 'flipbook3d.lift/1';
 /** The `format` string of a lift output file. */
 export const POSE3D_FORMAT = 'flipbook3d.pose3d/1';
 
-/** How `lift` solves each frame: the thesis' algorithm, plus a global solve, or the best available. */
-export type LiftMode = 'greedy' | 'refine' | 'auto';
-/** Every {@link LiftMode}, in the order the CLI lists them. */
+/** Every `options.mode` a lift file may ask for, in the order the CLI lists them. */
 export const LIFT_MODES: readonly LiftMode[] = ['greedy', 'refine', 'auto'];
 
 // zod v4's number() refuses ±Infinity, which is what JSON.parse makes of an overflowing

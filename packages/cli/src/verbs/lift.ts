@@ -1,0 +1,60 @@
+import { LIFT_MODES, liftToPose3d, type DepthKeptNotice, type LiftMode } from '@flipbook3d/core';
+import { progressReporter } from '../progress.ts';
+import { readInput } from '../readInput.ts';
+import { CliError, type Verb } from '../verb.ts';
+import { writeFileAtomic, writeStdout } from '../writeOutput.ts';
+
+const HELP = `Usage: flipbook3d lift IN.json [-o OUT.json] [--mode greedy|refine|auto]
+
+Reads a flipbook3d.lift/1 file (a skeleton, a camera and the 2D drawing of every frame) and
+writes the 3D pose of every frame as flipbook3d.pose3d/1 (see shared/spec/lift-format.md).
+IN.json may be - for standard input.
+
+Options:
+  -o, --output OUT.json  write the poses to OUT.json (atomically: it is complete or untouched)
+                         instead of standard output
+  --mode MODE            overrides the file's options.mode (default auto):
+                           greedy  the thesis' InstantConversion exactly, flips inherited
+                           refine  greedy plus a global solve of each frame
+                           auto    the best the solver can do over the whole sequence
+  -h, --help             show this help
+
+Warnings and progress go to standard error.
+Exit status: 0 done; 2 bad input or usage, with a message naming the field (no output is
+written); 1 the output could not be written, or an internal error.
+`;
+
+/** `flipbook3d lift`: parse arguments, call {@link liftToPose3d}, write the chunks. */
+export const liftVerb: Verb = {
+  name: 'lift',
+  summary: 'solve a flipbook3d.lift/1 file (2D drawings) into flipbook3d.pose3d/1 (3D poses)',
+  help: HELP,
+  options: {
+    output: { type: 'string', short: 'o' },
+    mode: { type: 'string' },
+  },
+  async run({ positionals, values }) {
+    if (positionals.length !== 1) {
+      throw new CliError(`expected one input file, got ${positionals.length} (see flipbook3d lift --help)`);
+    }
+    const [input] = positionals;
+    const mode = values.mode as string | undefined;
+    if (mode !== undefined && !LIFT_MODES.includes(mode as LiftMode)) {
+      throw new CliError(`--mode: expected ${LIFT_MODES.join(', ')}, got ${JSON.stringify(mode)}`);
+    }
+    const output = values.output as string | undefined;
+    if (output === '') throw new CliError('--output: expected a file name');
+
+    const text = await readInput(input);
+    const result = liftToPose3d(text, { mode: mode as LiftMode | undefined, onProgress: progressReporter('lift') });
+    if (!result.ok) throw new CliError(`${input === '-' ? 'standard input' : input}: ${result.error}`);
+    for (const notice of result.value.depthKept) process.stderr.write(`${depthKeptWarning(notice)}\n`);
+    await (output === undefined ? writeStdout(result.value.chunks) : writeFileAtomic(output, result.value.chunks));
+  },
+};
+
+/** One summarised line per joint whose part had no anchor, however many frames it affected. */
+export function depthKeptWarning(n: DepthKeptNotice): string {
+  const frames = n.frames === 1 ? `frames[${n.firstFrame}]` : `${n.frames} frames (first frames[${n.firstFrame}])`;
+  return `warning: no anchor for the part containing ${JSON.stringify(n.joint)} in ${frames}; kept its depth from the previous frame`;
+}

@@ -1,0 +1,60 @@
+import { makeProblem } from '../../solve/problem.ts';
+import { solveSequence, type LiftMode } from '../../solve/solveSequence.ts';
+import { parseLift } from './parseLift.ts';
+import type { ParseResult } from './parseJson.ts';
+import { pose3dChunks } from './pose3dChunks.ts';
+
+/** Options for {@link liftToPose3d}; every field is optional. */
+export interface LiftOptions {
+  /** Overrides the file's `options.mode`. */
+  mode?: LiftMode;
+  /** Called now and then while solving with the number of frames done. */
+  onProgress?: (done: number, total: number) => void;
+}
+
+/**
+ * A part of the skeleton that had no anchor in some frames (no lock, pin or unmoved point), so
+ * the solver kept the depth of `joint` from the previous frame there.
+ */
+export interface DepthKeptNotice {
+  joint: string;
+  /** How many frames this happened in. */
+  frames: number;
+  /** Index of the first such frame. */
+  firstFrame: number;
+}
+
+/** A solved lift, ready to write. */
+export interface LiftOutput {
+  /** The mode actually used. */
+  mode: LiftMode;
+  frameCount: number;
+  /** One notice per joint whose depth was kept, in skeleton order. */
+  depthKept: DepthKeptNotice[];
+  /** The `flipbook3d.pose3d/1` text, in chunks; see {@link pose3dChunks}. */
+  chunks: Iterable<string>;
+}
+
+/**
+ * `flipbook3d lift` as one function: reads a `flipbook3d.lift/1` text, solves every frame and
+ * returns the `flipbook3d.pose3d/1` output as lazy chunks plus what the solver has to say. Bad
+ * input comes back as `{ ok: false, error }` naming the field (see {@link parseLift}).
+ */
+export function liftToPose3d(text: string, options: LiftOptions = {}): ParseResult<LiftOutput> {
+  const parsed = parseLift(text);
+  if (!parsed.ok) return parsed;
+  const { skeleton, camera, frames } = parsed.value;
+  const mode = options.mode ?? parsed.value.mode;
+  const solutions = solveSequence(makeProblem(skeleton, camera), frames, { mode, onProgress: options.onProgress });
+
+  const kept = new Map<number, DepthKeptNotice>();
+  solutions.forEach((s, i) => {
+    for (const j of s.depthKeptAt) {
+      const notice = kept.get(j);
+      if (notice) notice.frames++;
+      else kept.set(j, { joint: skeleton.joints[j].name, frames: 1, firstFrame: i });
+    }
+  });
+  const depthKept = [...kept.entries()].sort((a, b) => a[0] - b[0]).map(([, n]) => n);
+  return { ok: true, value: { mode, frameCount: frames.length, depthKept, chunks: pose3dChunks(skeleton, solutions) } };
+}
