@@ -6,6 +6,13 @@ import type { Flip } from '../skeleton/pose.ts';
 /** How a free end was placed: on one of two roots, on the single tangent root, or as close as the length allows. */
 export type ConvertKind = 'two-roots' | 'tangent' | 'too-long';
 
+/**
+ * Root offsets below this fraction of the length count as the tangent case. A limb drawn exactly in
+ * the screen plane gets an offset of about sqrt(2 * rounding) ≈ 1e-8 of its length from rounding
+ * alone: the depth of an in-plane limb is ill-conditioned by nature, not by the formula.
+ */
+export const TANGENT_RELATIVE = 1e-6;
+
 export interface ConvertedEnd {
   point: WorldPoint;
   kind: ConvertKind;
@@ -37,13 +44,15 @@ export function convertLine(fixed: WorldPoint, ray: Ray, length: number, flip: F
   const h = Math.sqrt(cx * cx + cy * cy + cz * cz);
   if (h > length) {
     const k = length / h;
-    return { point: [fixed[0] + cx * k, fixed[1] + cy * k, fixed[2] + cz * k], kind: 'too-long', rootGap: 0 };
+    // A drawn length over by rounding alone is the tangent case, not a limb that stops following.
+    const kind = h - length > TANGENT_RELATIVE * TANGENT_RELATIVE * length ? 'too-long' : 'tangent';
+    return { point: [fixed[0] + cx * k, fixed[1] + cy * k, fixed[2] + cz * k], kind, rootGap: 0 };
   }
   const half = Math.sqrt((length - h) * (length + h));
   const t = flip === 'toward' ? tc - half : tc + half;
   return {
     point: [o[0] + d[0] * t, o[1] + d[1] * t, o[2] + d[2] * t],
-    kind: half > 0 ? 'two-roots' : 'tangent',
+    kind: half > TANGENT_RELATIVE * length ? 'two-roots' : 'tangent',
     rootGap: 2 * half,
   };
 }

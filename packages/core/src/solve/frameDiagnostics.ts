@@ -30,12 +30,25 @@ export function residualPx(camera: CameraFrame, positions: WorldPoint[], targets
   return count ? Math.sqrt(sum / count) : 0;
 }
 
-/** Segments whose current length differs from the rest length by more than {@link STRAIN_TOLERANCE}. */
-export function strainedSegments(skeleton: Skeleton, positions: WorldPoint[]): StrainedSegment[] {
+/**
+ * How far a segment's length may drift before it counts as strained: {@link STRAIN_TOLERANCE} of
+ * its length, but never below what doubles can resolve at its ends' coordinates (a 0.3 µm limb
+ * 10 km from the origin cannot be exact to 1e-9 of itself) nor below `floor`, the scene's
+ * smallest meaningful length.
+ */
+export function lengthTolerance(length: number, a: WorldPoint, b: WorldPoint, floor: number): number {
+  const magnitude = Math.max(Math.abs(a[0]), Math.abs(a[1]), Math.abs(a[2]), Math.abs(b[0]), Math.abs(b[1]), Math.abs(b[2]));
+  return Math.max(STRAIN_TOLERANCE * length, 1e-13 * magnitude, floor);
+}
+
+/** Segments whose current length differs from the rest length by more than {@link lengthTolerance}. */
+export function strainedSegments(skeleton: Skeleton, positions: WorldPoint[], floor: number): StrainedSegment[] {
   const out: StrainedSegment[] = [];
   skeleton.segments.forEach((seg, s) => {
-    const l = distance(positions[seg.a], positions[seg.b]);
-    if (Math.abs(l - seg.length) > STRAIN_TOLERANCE * Math.max(seg.length, 1e-12)) out.push({ segment: s, length: l });
+    const a = positions[seg.a];
+    const b = positions[seg.b];
+    const l = distance(a, b);
+    if (Math.abs(l - seg.length) > lengthTolerance(seg.length, a, b, floor)) out.push({ segment: s, length: l });
   });
   return out;
 }

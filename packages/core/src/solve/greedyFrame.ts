@@ -92,7 +92,7 @@ export function greedyFrame(problem: SolveProblem, previous: PreviousFrame, fram
   return {
     pose: { positions, flips },
     residualPx: residualPx(camera, positions, frame.targets),
-    strained: strainedSegments(skeleton, positions),
+    strained: strainedSegments(skeleton, positions, lengthFloor(problem)),
     depthKeptAt,
     placedBy,
     rootGap,
@@ -146,6 +146,11 @@ function pointAtDepth(problem: SolveProblem, ray: Ray, reference: WorldPoint): W
 export function sceneScale(problem: SolveProblem): number {
   const c = problem.camera.camera;
   return Math.max(Math.hypot(c.target[0] - c.position[0], c.target[1] - c.position[1], c.target[2] - c.position[2]), 1e-9);
+}
+
+/** Lengths (scene units) below this are zero for the solver: far below any drawable limb. */
+export function lengthFloor(problem: SolveProblem): number {
+  return 1e-12 * sceneScale(problem);
 }
 
 /** Depth (scene units) below which a segment counts as lying in the screen plane, its flip unchanged. */

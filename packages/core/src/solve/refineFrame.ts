@@ -1,13 +1,12 @@
 import type { WorldPoint } from '../math/vec3.ts';
 import { residualPx, strainedSegments, STRAIN_TOLERANCE } from './frameDiagnostics.ts';
 import { flipOf } from './convertLine.ts';
-import { flipTolerance, sceneScale } from './greedyFrame.ts';
+import { flipTolerance, lengthFloor, sceneScale } from './greedyFrame.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from './problem.ts';
 
 /** Iteration caps: explicit, so a pathological frame costs a bounded time. */
 const MAX_ITERATIONS = 30;
 const MAX_PROJECTIONS = 20;
-const MAX_HALVINGS = 8;
 
 /**
  * One frame's global solve (beyond the thesis): minimises the weighted squared pixel distance between
@@ -28,32 +27,33 @@ export function refineFrame(problem: SolveProblem, frame: FrameInput, start: Fra
   let x = sys.x;
   let rows = constraintRows(sys, x);
   let f = objective(sys, x);
+  // Levenberg–Marquardt damping on the Gauss–Newton model: large while far from a solution or when
+  // the drawing contradicts the lengths, small near convergence.
+  let damping = 1e-3 * sys.curvature;
+  let rho = 0;
   for (let it = 0; it < MAX_ITERATIONS; it++) {
-    const step = sqpStep(sys, x, rows, true);
+    const step = sqpStep(sys, x, rows, { objective: true, damping });
     if (!step) break;
-    const rho = 2 * step.maxLambda + 1e-9;
-    const merit0 = f + rho * rows.absSum;
-    let alpha = 1;
-    let accepted = false;
-    for (let h = 0; h < MAX_HALVINGS; h++, alpha /= 2) {
-      const xt = axpy(x, step.dx, alpha);
-      const rt = constraintRows(sys, xt);
-      const ft = objective(sys, xt);
-      if (ft + rho * rt.absSum <= merit0) {
-        x = xt;
-        rows = rt;
-        f = ft;
-        accepted = true;
-        break;
-      }
+    rho = Math.max(rho, 2 * step.maxLambda + 1e-9 * sys.curvature);
+    const xt = axpy(x, step.dx, 1);
+    const rt = constraintRows(sys, xt);
+    const ft = objective(sys, xt);
+    if (ft + rho * rt.absSum <= f + rho * rows.absSum) {
+      x = xt;
+      rows = rt;
+      f = ft;
+      damping = Math.max(damping * 0.3, 1e-12 * sys.curvature);
+      if (step.maxStep < 1e-12 * sys.scale) break;
+    } else {
+      damping *= 10;
+      if (damping > 1e12 * sys.curvature) break;
     }
-    if (!accepted || step.maxStep * alpha < 1e-13 * sys.scale) break;
   }
   x = projectOntoConstraints(sys, x);
 
   const positions = sys.toPositions(x);
   if (!positions.every((p) => p.every(Number.isFinite))) return start;
-  const strained = strainedSegments(problem.skeleton, positions);
+  const strained = strainedSegments(problem.skeleton, positions, lengthFloor(problem));
   const res = residualPx(problem.camera, positions, frame.targets);
   const startUnstrained = start.strained.length === 0;
   if (startUnstrained && (strained.length > 0 || res > start.residualPx)) return start;
@@ -80,6 +80,8 @@ interface System {
   hasTarget: Uint8Array;
   weight: Float64Array;
   mu: number;
+  /** Pixel-term curvature (px² per scene unit²): the unit for damping and the proximal weight. */
+  curvature: number;
   scale: number;
   toPositions(x: Float64Array): WorldPoint[];
 }
@@ -117,7 +119,8 @@ function buildSystem(problem: SolveProblem, frame: FrameInput, start: WorldPoint
   const scale = sceneScale(problem);
   // Pixels per scene unit at the target distance, squared: the curvature of the pixel term.
   const pxPerUnit = cam.camera.projection === 'perspective' ? cam.pixelScale / scale : cam.pixelScale;
-  const mu = 1e-6 * pxPerUnit * pxPerUnit;
+  const curvature = pxPerUnit * pxPerUnit;
+  const mu = 1e-6 * curvature;
   return {
     problem,
     varOf,
@@ -129,6 +132,7 @@ function buildSystem(problem: SolveProblem, frame: FrameInput, start: WorldPoint
     hasTarget,
     weight,
     mu,
+    curvature,
     scale,
     toPositions(xs) {
       const out: WorldPoint[] = new Array(n);
@@ -194,7 +198,7 @@ function constraintRows(sys: System, x: Float64Array): Rows {
     rows.ref[r] = ref;
     rows.absSum += Math.abs(value);
   };
-  const tinyLength = 1e-12 * sys.scale;
+  const tinyLength = lengthFloor(sys.problem);
   for (const seg of skeleton.segments) {
     coord(seg.a, pa);
     coord(seg.b, pb);
@@ -294,22 +298,24 @@ interface Step {
 
 /**
  * Solves the SQP subproblem min ½ dxᵀH dx + gᵀdx s.t. J dx = -c through the Schur complement
- * S λ = c - J H⁻¹ g, dx = -H⁻¹ (g + Jᵀ λ). With `withObjective` false it is a pure (H-weighted)
- * projection step onto the linearised constraints.
+ * S λ = c - J H⁻¹ g, dx = -H⁻¹ (g + Jᵀ λ), with H the Gauss–Newton model plus `damping` · I.
+ * Without `objective` it is the minimum-norm Newton step onto the linearised constraints (H = I).
  */
-function sqpStep(sys: System, x: Float64Array, rows: Rows, withObjective: boolean): Step | null {
+function sqpStep(sys: System, x: Float64Array, rows: Rows, mode: { objective: boolean; damping: number }): Step | null {
+  const withObjective = mode.objective;
   const k = sys.jointOf.length;
   const hinv = new Float64Array(9 * k);
   const g = new Float64Array(3 * k);
   for (let v = 0; v < k; v++) {
     const o = 3 * v;
-    let h00 = sys.mu, h01 = 0, h02 = 0, h11 = sys.mu, h12 = 0, h22 = sys.mu;
+    const d0 = withObjective ? sys.mu + mode.damping : 1;
+    let h00 = d0, h01 = 0, h02 = 0, h11 = d0, h12 = 0, h22 = d0;
     if (withObjective) {
       g[o] = sys.mu * (x[o] - sys.x0[o]);
       g[o + 1] = sys.mu * (x[o + 1] - sys.x0[o + 1]);
       g[o + 2] = sys.mu * (x[o + 2] - sys.x0[o + 2]);
     }
-    if (sys.hasTarget[v]) {
+    if (withObjective && sys.hasTarget[v]) {
       const q = projectXYZ(sys, x[o], x[o + 1], x[o + 2], true);
       if (q) {
         const w = sys.weight[v];
@@ -322,11 +328,9 @@ function sqpStep(sys: System, x: Float64Array, rows: Rows, withObjective: boolea
         h11 += w * (a1 * a1 + b1 * b1);
         h12 += w * (a1 * a2 + b1 * b2);
         h22 += w * (a2 * a2 + b2 * b2);
-        if (withObjective) {
-          g[o] += w * (a0 * eu + b0 * ev);
-          g[o + 1] += w * (a1 * eu + b1 * ev);
-          g[o + 2] += w * (a2 * eu + b2 * ev);
-        }
+        g[o] += w * (a0 * eu + b0 * ev);
+        g[o + 1] += w * (a1 * eu + b1 * ev);
+        g[o + 2] += w * (a2 * eu + b2 * ev);
       }
     }
     invertSymmetric3(h00, h01, h02, h11, h12, h22, hinv, 9 * v);
@@ -390,7 +394,10 @@ function sqpStep(sys: System, x: Float64Array, rows: Rows, withObjective: boolea
   return { dx, maxLambda, maxStep };
 }
 
-/** Newton projection onto the constraints, until every row is exact to rounding (or the cap). */
+/**
+ * Minimum-norm Newton projection onto the constraints, until every row is exact to rounding (or the
+ * cap). It starts next to the constraint surface, where Newton converges quadratically.
+ */
 function projectOntoConstraints(sys: System, x: Float64Array): Float64Array {
   let xs = x;
   for (let it = 0; it < MAX_PROJECTIONS; it++) {
@@ -398,7 +405,7 @@ function projectOntoConstraints(sys: System, x: Float64Array): Float64Array {
     let worst = 0;
     for (let r = 0; r < rows.count; r++) worst = Math.max(worst, Math.abs(rows.value[r]) / rows.ref[r]);
     if (worst < STRAIN_TOLERANCE * 1e-4) break;
-    const step = sqpStep(sys, xs, rows, false);
+    const step = sqpStep(sys, xs, rows, { objective: false, damping: 0 });
     if (!step) break;
     xs = axpy(xs, step.dx, 1);
   }
