@@ -1,0 +1,149 @@
+import {
+  quatFromBasis,
+  quatFromTo,
+  quatIdentity,
+  quatMultiply,
+  quatNearest,
+  quatRotate,
+  quatConjugate,
+  type Quat,
+} from '../math/quat.ts';
+import { anyPerpendicular, cross, dot, length, normalize, scale, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import type { JointId, Skeleton } from './skeleton.ts';
+import type { SpanningTree } from './spanningTree.ts';
+
+/**
+ * Below this cosine between the transported rest direction and the current direction (about
+ * 177.4°), the minimal rotation's axis is ill-conditioned, so the bone's own previous frame is
+ * transported instead (see {@link segmentFrames}).
+ */
+const NEAR_OPPOSITE_COS = -0.999;
+/** Below this sine between the root's two reference directions they count as collinear. */
+const COLLINEAR_SIN = 1e-3;
+
+/**
+ * Per frame, per joint: the world rotation taking the joint's rest bone frame to its current one.
+ *
+ * A point skeleton has no twist, so one is chosen that keeps bones from spinning:
+ * - A non-root joint's bone is the tree segment from its parent to it. Its rotation is the
+ *   parent's rotation followed by the minimal (swing-only) rotation taking the parent-carried rest
+ *   direction onto the current direction — parallel transport down the tree, so a forearm's
+ *   twist follows the upper arm's. When that swing nears 180° (the bone folded back on its
+ *   parent, where the swing axis is undetermined), the bone's own previous-frame rotation is
+ *   carried forward instead, so the choice stays continuous in time.
+ * - A root's bone frame comes from its first child's direction and the child direction most
+ *   spread from it (Gram–Schmidt), which fixes facing as well as lean — a hips root turns when
+ *   the legs turn. With one usable child (or collinear children) it is the world-relative swing
+ *   of that child's direction, with the same near-180° rule; with none it is the identity.
+ *
+ * Guarantees: at the rest pose every rotation is the identity; for every non-root joint `j` with a
+ * non-zero segment, `rotate(q[j], rest[j] - rest[parent]) ∥ pos[j] - pos[parent]` exactly (up to
+ * rounding), whatever the twist; consecutive frames' quaternions share a hemisphere, so linear
+ * or spherical interpolation takes the short way. Zero-length segments inherit the parent's
+ * rotation. Throws if a frame does not hold one position per joint.
+ *
+ * @returns `rotations[frame][joint]`, `[x, y, z, w]` unit quaternions.
+ */
+export function segmentFrames(skeleton: Skeleton, tree: SpanningTree, frames: WorldPoint[][]): Quat[][] {
+  const n = skeleton.joints.length;
+  const rest = skeleton.joints.map((j) => j.rest);
+  const tiny = 1e-9 * restSize(rest);
+  const restDir = rest.map((p, j) => (tree.parent[j] >= 0 ? unitOrNull(sub(p, rest[tree.parent[j]]), tiny) : null));
+  const rootRefs = tree.roots.map((r) => rootReference(r, tree, rest, tiny));
+
+  const out: Quat[][] = [];
+  let prev: Quat[] | null = null;
+  frames.forEach((pos, f) => {
+    if (pos.length !== n) {
+      throw new Error(`segmentFrames: frame ${f} has ${pos.length} positions for ${n} joints`);
+    }
+    const q: Quat[] = new Array<Quat>(n);
+    tree.roots.forEach((r, i) => {
+      q[r] = rootFrame(rootRefs[i], pos, r, prev?.[r] ?? null, tiny);
+    });
+    for (const j of tree.order) {
+      const p = tree.parent[j];
+      if (p < 0) continue;
+      const d = restDir[j];
+      const cur = sub(pos[j], pos[p]);
+      q[j] = d && length(cur) > tiny ? swing(q[p], d, normalize(cur), prev?.[j] ?? null) : q[p];
+    }
+    if (prev) for (let j = 0; j < n; j++) q[j] = quatNearest(q[j], prev[j]);
+    out.push(q);
+    prev = q;
+  });
+  return out;
+}
+
+/** The rotation `ref` followed by the swing carrying `ref`'s image of `restDir` onto `cur`. */
+function swing(ref: Quat, restDir: Vec3, cur: Vec3, prev: Quat | null): Quat {
+  const d = quatRotate(ref, restDir);
+  if (dot(d, cur) > NEAR_OPPOSITE_COS || !prev) return quatMultiply(quatFromTo(d, cur, anyPerpendicular(d)), ref);
+  const dPrev = quatRotate(prev, restDir);
+  return quatMultiply(quatFromTo(dPrev, cur, anyPerpendicular(dPrev)), prev);
+}
+
+/** Which children define a root's frame, with their rest directions. */
+interface RootReference {
+  primary: { joint: JointId; rest: Vec3 } | null;
+  secondary: { joint: JointId; rest: Vec3; basis: Quat } | null;
+}
+
+function rootReference(root: JointId, tree: SpanningTree, rest: WorldPoint[], tiny: number): RootReference {
+  const usable = tree.children[root]
+    .map((c) => ({ joint: c, rest: unitOrNull(sub(rest[c], rest[root]), tiny) }))
+    .filter((c): c is { joint: JointId; rest: Vec3 } => c.rest !== null);
+  if (usable.length === 0) return { primary: null, secondary: null };
+  const primary = usable[0];
+  let best: { joint: JointId; rest: Vec3 } | null = null;
+  let bestSin = COLLINEAR_SIN;
+  for (const c of usable.slice(1)) {
+    const s = length(cross(primary.rest, c.rest));
+    if (s > bestSin) {
+      bestSin = s;
+      best = c;
+    }
+  }
+  const basis = best && gramSchmidt(primary.rest, best.rest);
+  return { primary, secondary: best && basis ? { ...best, basis } : null };
+}
+
+function rootFrame(ref: RootReference, pos: WorldPoint[], root: JointId, prev: Quat | null, tiny: number): Quat {
+  if (!ref.primary) return quatIdentity();
+  const a = sub(pos[ref.primary.joint], pos[root]);
+  if (length(a) <= tiny) return prev ?? quatIdentity();
+  if (ref.secondary) {
+    const b = sub(pos[ref.secondary.joint], pos[root]);
+    const basis = gramSchmidt(a, b);
+    if (basis) return quatMultiply(basis, quatConjugate(ref.secondary.basis));
+  }
+  return swing(quatIdentity(), ref.primary.rest, normalize(a), prev);
+}
+
+/** The rotation whose x axis is along `a` and whose xy plane holds `b`; null if they are collinear. */
+function gramSchmidt(a: Vec3, b: Vec3): Quat | null {
+  const e1 = normalize(a);
+  const bu = normalize(b);
+  const perp = sub(bu, scale(e1, dot(bu, e1)));
+  if (length(perp) < COLLINEAR_SIN) return null;
+  const e2 = normalize(perp);
+  return quatFromBasis(e1, e2, cross(e1, e2));
+}
+
+function unitOrNull(v: Vec3, tiny: number): Vec3 | null {
+  return length(v) > tiny ? normalize(v) : null;
+}
+
+/** The rest pose's bounding-box diagonal, the scale for "too short to have a direction". */
+function restSize(rest: WorldPoint[]): number {
+  if (rest.length === 0) return 0;
+  const lo = [...rest[0]];
+  const hi = [...rest[0]];
+  for (const p of rest) {
+    for (let k = 0; k < 3; k++) {
+      lo[k] = Math.min(lo[k], p[k]);
+      hi[k] = Math.max(hi[k], p[k]);
+    }
+  }
+  return Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+}
