@@ -36,7 +36,7 @@ export function bvhPosePositions(
   clip: BvhClip,
   values: ArrayLike<number>,
   start = 0,
-  out = new Float64Array(clip.joints.length * 3),
+  out: Float64Array = new Float64Array(clip.joints.length * 3),
 ): Float64Array {
   const joints = clip.joints;
   const rot = new Float64Array(joints.length * 9);

@@ -1,0 +1,289 @@
+import { distance, length, type WorldPoint } from '../../math/vec3.ts';
+import { makeSkeleton, type JointId, type Skeleton } from '../../skeleton/skeleton.ts';
+import { BIPED_JOINTS, BIPED_SEGMENTS, type BipedJoint } from './bipedJoints.ts';
+import { BVH_BIPED_PRESETS } from './bvhBipedPresets.ts';
+import { bvhFramePositions, bvhOffsetPositions, bvhPosePositions } from './bvhForwardKinematics.ts';
+import type { BvhClip } from './parseBvh.ts';
+
+/** Options for {@link bvhToSkeleton}; every field has a default in {@link BVH_SKELETON_DEFAULTS}. */
+export interface BvhSkeletonOptions {
+  /** Keep only the 19 canonical biped points ({@link BIPED_JOINTS}) joined by {@link BIPED_SEGMENTS}. */
+  majorLimbs: boolean;
+  /** Keep End Sites as points (when not `majorLimbs`). */
+  endSites: boolean;
+  /** Metres per file unit, or `'guess'`: scale so the figure is {@link targetHeight} tall. */
+  metresPerUnit: number | 'guess';
+  /** Standing height, metres, that a `'guess'` scales the figure to. */
+  targetHeight: number;
+  /** Frame whose pose becomes the skeleton's rest pose (and segment lengths), or the OFFSET-only pose. */
+  restFrame: number | 'offsets';
+  /**
+   * A link shorter than this fraction of the figure's size (longest root-to-leaf chain of
+   * OFFSETs) is zero-length: its child is merged into the parent's point.
+   */
+  zeroLength: number;
+  /** Name skeleton points by their BVH joint (`'bvh'`) or, where they have one, by their biped name. */
+  names: 'bvh' | 'biped';
+}
+
+/** Defaults for {@link BvhSkeletonOptions}. */
+export const BVH_SKELETON_DEFAULTS: BvhSkeletonOptions = {
+  majorLimbs: false,
+  endSites: true,
+  metresPerUnit: 'guess',
+  targetHeight: 1.7,
+  restFrame: 0,
+  zeroLength: 1e-3,
+  names: 'bvh',
+};
+
+/** How a skeleton made by {@link bvhToSkeleton} relates to its clip. */
+export interface BvhSkeletonMapping {
+  /** For each skeleton joint, the BVH joint (index in `clip.joints`) whose position it takes. */
+  sourceJoint: number[];
+  /**
+   * For each BVH joint, the skeleton joint it was merged into: itself if kept, else its nearest
+   * kept ancestor; -1 if it has none (e.g. an iClone `RL_BoneRoot` above the biped's hips).
+   */
+  jointOf: JointId[];
+  /** Canonical name of each skeleton joint that plays one. */
+  biped: (BipedJoint | undefined)[];
+  /** Skeleton joint of each canonical biped joint, when a naming preset matched. */
+  bipedJoint: Partial<Record<BipedJoint, JointId>>;
+  /** The naming preset that matched (`BVH_BIPED_PRESETS[].family`), if any. */
+  family: string | undefined;
+  /** Scale applied to every position. */
+  metresPerUnit: number;
+  /** Estimated standing height in metres after scaling (see {@link bvhFigureHeight}). */
+  figureHeight: number;
+  /**
+   * Shortest and longest length (metres) of each segment over all frames. A segment that skips
+   * a rotating joint (a collar bone between chest and shoulder) is not rigid in the capture.
+   */
+  segmentLengthRange: [number, number][];
+}
+
+/** `{ ok: true, skeleton, mapping }`, or `{ ok: false, error }` when `majorLimbs` finds no naming preset. */
+export type BvhSkeletonResult =
+  | { ok: true; skeleton: Skeleton; mapping: BvhSkeletonMapping }
+  | { ok: false; error: string };
+
+/**
+ * Turns a clip into a Flipbook3D point skeleton: BVH joints (and End Sites) become points,
+ * parent-child links become segments, zero-length links are merged away, and everything is
+ * scaled to metres. The rest pose is `restFrame`'s pose, so segment lengths are that frame's.
+ *
+ * @example
+ * const parsed = parseBvh(text);
+ * if (parsed.ok) {
+ *   const made = bvhToSkeleton(parsed.clip, { majorLimbs: true });
+ *   if (made.ok) drawPoints(bvhSkeletonPositions(parsed.clip, made.mapping, 10));
+ * }
+ */
+export function bvhToSkeleton(clip: BvhClip, options: Partial<BvhSkeletonOptions> = {}): BvhSkeletonResult {
+  const o = { ...BVH_SKELETON_DEFAULTS, ...options };
+  if (o.restFrame !== 'offsets' && clip.frameCount > 0 && (!Number.isInteger(o.restFrame) || o.restFrame < 0 || o.restFrame >= clip.frameCount)) {
+    throw new Error(`bvhToSkeleton: restFrame ${o.restFrame} is outside 0..${clip.frameCount - 1}`);
+  }
+  if (o.metresPerUnit !== 'guess' && !(o.metresPerUnit > 0 && Number.isFinite(o.metresPerUnit))) {
+    throw new Error(`bvhToSkeleton: metresPerUnit must be a positive number or 'guess', got ${o.metresPerUnit}`);
+  }
+  const joints = clip.joints;
+  const representative = zeroLengthRepresentatives(clip, o.zeroLength);
+  const match = matchBipedPreset(clip, representative);
+  if (o.majorLimbs && !match) {
+    return { ok: false, error: `no biped naming preset matches this rig (tried ${BVH_BIPED_PRESETS.map((p) => p.family).join(', ')})` };
+  }
+
+  // Which BVH joints become points, in file order (so parents precede children).
+  const kept: number[] = [];
+  if (o.majorLimbs && match) {
+    const wanted = new Set(BIPED_JOINTS.map((b) => match.joints[b]));
+    joints.forEach((_, i) => wanted.has(i) && kept.push(i));
+  } else {
+    joints.forEach((j, i) => representative[i] === i && (o.endSites || !j.endSite) && kept.push(i));
+  }
+  const pointOf = new Map(kept.map((b, k) => [b, k]));
+  const jointOf = joints.map(() => -1);
+  joints.forEach((j, i) => {
+    const own = pointOf.get(i) ?? pointOf.get(representative[i]);
+    jointOf[i] = own ?? (j.parent >= 0 ? jointOf[j.parent] : -1);
+  });
+
+  const biped: (BipedJoint | undefined)[] = kept.map(() => undefined);
+  const bipedJoint: Partial<Record<BipedJoint, JointId>> = {};
+  if (match) {
+    for (const b of BIPED_JOINTS) {
+      const k = pointOf.get(match.joints[b]);
+      if (k !== undefined) {
+        biped[k] = b;
+        bipedJoint[b] = k;
+      }
+    }
+  }
+
+  const unitHeight = bvhFigureHeight(clip, match?.joints);
+  const metresPerUnit = o.metresPerUnit === 'guess' ? o.targetHeight / unitHeight : o.metresPerUnit;
+  const rest = o.restFrame === 'offsets' || clip.frameCount === 0 ? bvhOffsetPositions(clip) : bvhFramePositions(clip, o.restFrame);
+  const names = pointNames(clip, kept, biped, o.names);
+
+  let segments: [string, string][];
+  if (o.majorLimbs && match) {
+    segments = BIPED_SEGMENTS.map(([a, b]) => [names[bipedJoint[a]!], names[bipedJoint[b]!]]);
+  } else {
+    segments = [];
+    kept.forEach((b, k) => {
+      const parent = joints[b].parent;
+      const a = parent >= 0 ? jointOf[parent] : -1;
+      if (a >= 0) segments.push([names[a], names[k]]);
+    });
+  }
+  const skeleton = makeSkeleton({
+    joints: kept.map((b, k) => ({ name: names[k], rest: point(rest, b, metresPerUnit) })),
+    segments,
+  });
+  const mapping: BvhSkeletonMapping = {
+    sourceJoint: kept,
+    jointOf,
+    biped,
+    bipedJoint,
+    family: match?.family,
+    metresPerUnit,
+    figureHeight: unitHeight * metresPerUnit,
+    segmentLengthRange: [],
+  };
+  mapping.segmentLengthRange = segmentLengthRanges(clip, skeleton, mapping);
+  return { ok: true, skeleton, mapping };
+}
+
+/** Positions (metres) of every skeleton joint in frame `frame`, by skeleton joint id. */
+export function bvhSkeletonPositions(clip: BvhClip, mapping: BvhSkeletonMapping, frame: number): WorldPoint[] {
+  const all = bvhFramePositions(clip, frame);
+  return mapping.sourceJoint.map((b) => point(all, b, mapping.metresPerUnit));
+}
+
+/**
+ * Estimated standing height in file units, pose-independent: the hip-to-ankle leg (mean of
+ * both sides) plus the hips-to-head trunk chain, divided by 0.82 — the share of stature those
+ * links span once ankle height, the pelvis-to-hip drop and the skull above the head joint are
+ * added (calibrated on the shared CMU clips: 0.79–0.86). Without a biped match, the largest
+ * extent of the OFFSET pose (a T-pose's arm span is about the height).
+ */
+export function bvhFigureHeight(clip: BvhClip, biped?: Record<BipedJoint, number>): number {
+  const offsets = bvhOffsetPositions(clip);
+  if (biped) {
+    // Lengths along the chains, not positions, so the guess does not depend on the pose.
+    const chain = (names: BipedJoint[]): number => {
+      let sum = 0;
+      for (let i = 1; i < names.length; i++) sum += chainLength(clip, biped[names[i - 1]], biped[names[i]], offsets);
+      return sum;
+    };
+    const leg = (chain(['leftHip', 'leftKnee', 'leftAnkle']) + chain(['rightHip', 'rightKnee', 'rightAnkle'])) / 2;
+    const trunk = chain(['hips', 'spine', 'chest', 'neck', 'head']);
+    if (leg + trunk > 0) return (leg + trunk) / STATURE_SHARE;
+  }
+  let extent = 0;
+  for (let axis = 0; axis < 3; axis++) {
+    let lo = Infinity;
+    let hi = -Infinity;
+    for (let i = axis; i < offsets.length; i += 3) {
+      lo = Math.min(lo, offsets[i]);
+      hi = Math.max(hi, offsets[i]);
+    }
+    extent = Math.max(extent, hi - lo);
+  }
+  return extent > 0 ? extent : 1;
+}
+
+/** Share of standing height spanned by the leg and trunk chains; see {@link bvhFigureHeight}. */
+const STATURE_SHARE = 0.82;
+
+/**
+ * Length from ancestor `a` to descendant `b` along the bones in between, with the joints in
+ * between straightened (sum of OFFSET lengths); falls back to the straight OFFSET-pose distance
+ * when `b` does not descend from `a`.
+ */
+function chainLength(clip: BvhClip, a: number, b: number, offsets: Float64Array): number {
+  let sum = 0;
+  for (let j = b; j >= 0; j = clip.joints[j].parent) {
+    if (j === a) return sum;
+    sum += length(clip.joints[j].offset);
+  }
+  return distance(point(offsets, a, 1), point(offsets, b, 1));
+}
+
+/**
+ * For each BVH joint, the joint whose point it shares: its own index, or (for a child at zero
+ * distance from its parent, without position channels that could move it) the parent's.
+ */
+function zeroLengthRepresentatives(clip: BvhClip, zeroLength: number): number[] {
+  const joints = clip.joints;
+  // Longest root-to-leaf chain of OFFSETs: a size for the tolerance that ignores the pose.
+  const reach = new Float64Array(joints.length);
+  let size = 0;
+  joints.forEach((j, i) => {
+    reach[i] = (j.parent >= 0 ? reach[j.parent] : 0) + length(j.offset);
+    size = Math.max(size, reach[i]);
+  });
+  const eps = zeroLength * size;
+  const rep: number[] = [];
+  joints.forEach((j, i) => {
+    const moves = j.channels.some((c) => c.endsWith('position'));
+    rep.push(j.parent >= 0 && !moves && length(j.offset) <= eps ? rep[j.parent] : i);
+  });
+  return rep;
+}
+
+/** The first preset whose 19 names all exist and land on 19 distinct points; joints are representatives. */
+function matchBipedPreset(clip: BvhClip, representative: number[]): { family: string; joints: Record<BipedJoint, number> } | undefined {
+  const byName = new Map<string, number>();
+  clip.joints.forEach((j, i) => byName.set(normalizeName(j.name), i));
+  for (const preset of BVH_BIPED_PRESETS) {
+    const found: Partial<Record<BipedJoint, number>> = {};
+    const used = new Set<number>();
+    const ok = BIPED_JOINTS.every((b) => {
+      const i = byName.get(normalizeName(preset.names[b]));
+      if (i === undefined || used.has(representative[i])) return false;
+      used.add(representative[i]);
+      found[b] = representative[i];
+      return true;
+    });
+    if (ok) return { family: preset.family, joints: found as Record<BipedJoint, number> };
+  }
+  return undefined;
+}
+
+/** Case-insensitive, without a namespace prefix such as Mixamo's `mixamorig:`. */
+function normalizeName(name: string): string {
+  return name.slice(name.lastIndexOf(':') + 1).toLowerCase();
+}
+
+function pointNames(clip: BvhClip, kept: number[], biped: (BipedJoint | undefined)[], mode: 'bvh' | 'biped'): string[] {
+  if (mode === 'bvh') return kept.map((b) => clip.joints[b].name);
+  const canonical = new Set<string>(BIPED_JOINTS);
+  return kept.map((b, k) => {
+    const own = biped[k];
+    if (own) return own;
+    // A non-biped joint whose BVH name happens to be a biped name must not collide with it.
+    const name = clip.joints[b].name;
+    return canonical.has(name) ? `${name}_bvh` : name;
+  });
+}
+
+function point(positions: Float64Array, joint: number, s: number): WorldPoint {
+  return [positions[joint * 3] * s, positions[joint * 3 + 1] * s, positions[joint * 3 + 2] * s];
+}
+
+function segmentLengthRanges(clip: BvhClip, skeleton: Skeleton, mapping: BvhSkeletonMapping): [number, number][] {
+  const ranges = skeleton.segments.map((s): [number, number] => [s.length, s.length]);
+  const out = new Float64Array(clip.joints.length * 3);
+  for (let f = 0; f < clip.frameCount; f++) {
+    bvhPosePositions(clip, clip.values, f * clip.channelCount, out);
+    skeleton.segments.forEach((s, i) => {
+      const d = distance(point(out, mapping.sourceJoint[s.a], 1), point(out, mapping.sourceJoint[s.b], 1)) * mapping.metresPerUnit;
+      if (d < ranges[i][0]) ranges[i][0] = d;
+      if (d > ranges[i][1]) ranges[i][1] = d;
+    });
+  }
+  return ranges;
+}
