@@ -67,11 +67,14 @@ export function quatFromAxisAngle(axis: Vec3, angle: number): Quat {
  * Assumes both inputs are unit length.
  */
 export function quatFromTo(from: Vec3, to: Vec3, fallbackAxis: Vec3): Quat {
-  const c = dot(from, to);
-  if (c < -1 + 1e-12) return [fallbackAxis[0], fallbackAxis[1], fallbackAxis[2], 0];
-  // Half-angle form: q = (from × to, 1 + from·to), normalised; stable away from c = -1.
-  const a = cross(from, to);
-  return quatNormalize([a[0], a[1], a[2], 1 + c]);
+  // Half-angle form q ∝ (from × to, 1 + from·to), evaluated through s = from + to: for unit inputs
+  // from × s = from × to and |s|²/2 = 1 + from·to, and neither cancels when the vectors are
+  // nearly opposite (1 + from·to would lose every digit there).
+  const s: Vec3 = [from[0] + to[0], from[1] + to[1], from[2] + to[2]];
+  const a = cross(from, s);
+  const w = dot(s, s) / 2;
+  if (dot(a, a) + w * w < 1e-300) return [fallbackAxis[0], fallbackAxis[1], fallbackAxis[2], 0];
+  return quatNormalize([a[0], a[1], a[2], w]);
 }
 
 /**

@@ -6,6 +6,8 @@ import {
   quatNearest,
   quatRotate,
   quatConjugate,
+  quatFromAxisAngle,
+  quatNormalize,
   type Quat,
 } from '../math/quat.ts';
 import { anyPerpendicular, cross, dot, length, normalize, scale, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
@@ -13,11 +15,11 @@ import type { JointId, Skeleton } from './skeleton.ts';
 import type { SpanningTree } from './spanningTree.ts';
 
 /**
- * Below this cosine between the transported rest direction and the current direction (about
- * 177.4°), the minimal rotation's axis is ill-conditioned, so the bone's own previous frame is
- * transported instead (see {@link segmentFrames}).
+ * Cosines between the parent-carried rest direction and the current direction (about 177.4° and
+ * 154°) between which the parent-relative swing hands over to carrying the previous frame.
  */
 const NEAR_OPPOSITE_COS = -0.999;
+const WELL_CONDITIONED_COS = -0.9;
 /** Below this sine between the root's two reference directions they count as collinear. */
 const COLLINEAR_SIN = 1e-3;
 
@@ -30,7 +32,8 @@ const COLLINEAR_SIN = 1e-3;
  *   direction onto the current direction — parallel transport down the tree, so a forearm's
  *   twist follows the upper arm's. When that swing nears 180° (the bone folded back on its
  *   parent, where the swing axis is undetermined), the bone's own previous-frame rotation is
- *   carried forward instead, so the choice stays continuous in time.
+ *   carried forward instead and eased back to the parent-relative twist as the fold opens, so the
+ *   twist stays continuous in time.
  * - A root's bone frame comes from its first child's direction and the child direction most
  *   spread from it (Gram–Schmidt), which fixes facing as well as lean — a hips root turns when
  *   the legs turn. With one usable child (or collinear children) it is the world-relative swing
@@ -75,12 +78,26 @@ export function segmentFrames(skeleton: Skeleton, tree: SpanningTree, frames: Wo
   return out;
 }
 
-/** The rotation `ref` followed by the swing carrying `ref`'s image of `restDir` onto `cur`. */
+/**
+ * The rotation `ref` followed by the swing carrying `ref`'s image of `restDir` onto `cur` — unless
+ * that swing nears a half turn, where its axis (and so the bone's twist) becomes ill-conditioned.
+ * There the previous frame's rotation, swung onto `cur`, is kept, and blended back towards the
+ * parent-relative twist as the swing leaves the danger zone: the twist gap shrinks by a factor
+ * (1 − w) per frame, w rising smoothly from 0 at ~177° to 1 at ~154°.
+ */
 function swing(ref: Quat, restDir: Vec3, cur: Vec3, prev: Quat | null): Quat {
   const d = quatRotate(ref, restDir);
-  if (dot(d, cur) > NEAR_OPPOSITE_COS || !prev) return quatMultiply(quatFromTo(d, cur, anyPerpendicular(d)), ref);
+  const c = dot(d, cur);
+  const relative = quatMultiply(quatFromTo(d, cur, anyPerpendicular(d)), ref);
+  if (c >= WELL_CONDITIONED_COS || !prev) return relative;
   const dPrev = quatRotate(prev, restDir);
-  return quatMultiply(quatFromTo(dPrev, cur, anyPerpendicular(dPrev)), prev);
+  const carried = quatMultiply(quatFromTo(dPrev, cur, anyPerpendicular(dPrev)), prev);
+  // Both map restDir onto cur, so they differ by a twist about cur: relative = twist(gap) · carried.
+  const diff = quatMultiply(relative, quatConjugate(carried));
+  const gap = 2 * Math.atan2(dot([diff[0], diff[1], diff[2]], cur), diff[3]);
+  const t = Math.min(1, Math.max(0, (c - NEAR_OPPOSITE_COS) / (WELL_CONDITIONED_COS - NEAR_OPPOSITE_COS)));
+  const w = t * t * (3 - 2 * t);
+  return quatNormalize(quatMultiply(quatFromAxisAngle(cur, w * gap), carried));
 }
 
 /** Which children define a root's frame, with their rest directions. */
