@@ -197,6 +197,7 @@ class BvhReader {
   private readMotion(): BvhClip {
     const tok = this.tok;
     this.expectKeyword('FRAMES:', '"Frames:" after MOTION');
+    const framesLine = this.tok.line;
     const frameCount = this.integer('after Frames:');
     this.expectKeyword('FRAME', '"Frame Time:" after the frame count');
     this.expectKeyword('TIME:', '"Frame Time:" after the frame count');
@@ -208,12 +209,12 @@ class BvhReader {
     const width = this.channelCount;
     const total = frameCount * width;
     if (total > this.limits.maxValues) {
-      this.fail(`${frameCount} frames of ${width} values is more than the limit of ${this.limits.maxValues} values`);
+      this.fail(`${frameCount} frames of ${width} values is more than the limit of ${this.limits.maxValues} values`, framesLine);
     }
     // Each value takes at least two characters (a digit and a separator): refuse before allocating.
     const remaining = tok.text.length - tok.pos;
     if (total * 2 > remaining + 1) {
-      this.fail(`the header promises ${frameCount} frames of ${width} values, but only ${remaining} characters follow (truncated file?)`);
+      this.fail(`the header promises ${frameCount} frames of ${width} values, but only ${remaining} characters follow (truncated file?)`, framesLine);
     }
     const values = new Float64Array(total);
     let k = 0;

@@ -1,0 +1,55 @@
+import fc from 'fast-check';
+import { describe, expect, it } from 'vitest';
+import { BvhTokenizer } from './bvhTokenizer.ts';
+
+const readNumber = (text: string): number | undefined => new BvhTokenizer(text).number();
+
+describe('BvhTokenizer.number', () => {
+  it('reads the forms BVH writers use', () => {
+    expect(readNumber('0.000000')).toBe(0);
+    expect(Object.is(readNumber('-0.000000'), -0)).toBe(true);
+    expect(readNumber('105.214226')).toBe(105.214226);
+    expect(readNumber('-2.1e-05')).toBe(-2.1e-5);
+    expect(readNumber('+5')).toBe(5);
+    expect(readNumber('.5')).toBe(0.5);
+    expect(readNumber('5.')).toBe(5);
+    expect(readNumber('1E3 ')).toBe(1000);
+  });
+
+  it('refuses words that are not one finite number, leaving the cursor where it was', () => {
+    for (const bad of ['NaN', 'Infinity', '-inf', '1e400', '-1e400', 'abc', '1.2.3', '12abc', '0x10', '-', '.', '1e', '1e+', '']) {
+      const tok = new BvhTokenizer(bad);
+      expect(tok.number(), bad).toBeUndefined();
+      expect(tok.pos).toBe(0);
+    }
+  });
+
+  it('gives exactly what Number() gives for any decimal text', () => {
+    const digits = fc.stringMatching(/^[0-9]{1,20}$/);
+    const decimal = fc
+      .tuple(fc.constantFrom('', '-', '+'), digits, fc.option(fc.stringMatching(/^[0-9]{0,20}$/)), fc.option(fc.integer({ min: -330, max: 330 })))
+      .map(([sign, int, frac, exp]) => `${sign}${int}${frac === null ? '' : `.${frac}`}${exp === null ? '' : `e${exp}`}`);
+    fc.assert(
+      fc.property(decimal, (text) => {
+        const expected = Number(text);
+        expect(readNumber(text)).toBe(Number.isFinite(expected) ? expected : undefined);
+      }),
+      { seed: 20261213, numRuns: 3000 },
+    );
+  });
+
+  it('gives exactly what Number() gives for any double printed by JavaScript', () => {
+    fc.assert(
+      fc.property(fc.double({ noNaN: true, noDefaultInfinity: true }), (x) => {
+        expect(readNumber(String(x))).toBe(Number(String(x)));
+      }),
+      { seed: 7, numRuns: 3000 },
+    );
+  });
+
+  it('counts CRLF, LF and a lone CR as one line each', () => {
+    const tok = new BvhTokenizer('a\r\nb\nc\rd');
+    expect([tok.word(), tok.word(), tok.word(), tok.word()]).toEqual(['a', 'b', 'c', 'd']);
+    expect(tok.line).toBe(4);
+  });
+});
