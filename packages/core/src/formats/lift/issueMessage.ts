@@ -1,5 +1,5 @@
 import type { z } from 'zod';
-import { describeValue } from './liftSchema.ts';
+import { describeValue, expectation } from './liftSchema.ts';
 
 /**
  * Formats a path into a JSON document the way a reader would write it in code:
@@ -37,13 +37,10 @@ export function issueMessage(issue: z.core.$ZodIssue): string {
   switch (issue.code) {
     case 'invalid_type': {
       if (!/^Invalid input/.test(issue.message)) return `${at}: ${issue.message}`;
-      const expected = EXPECTED[issue.expected] ?? issue.expected;
-      return issue.input === undefined
-        ? `${at}: missing, expected ${expected}`
-        : `${at}: expected ${expected}, got ${describeValue(issue.input)}`;
+      return `${at}: ${expectation(EXPECTED[issue.expected] ?? issue.expected, issue.input)}`;
     }
     case 'invalid_value':
-      return `${at}: expected ${issue.values.map((v) => JSON.stringify(v)).join(' or ')}, got ${describeValue(issue.input)}`;
+      return `${at}: ${expectation(oneOf(issue.values.map((v) => JSON.stringify(v))), issue.input)}`;
     case 'unrecognized_keys':
       return `${formatPath([...issue.path, issue.keys[0]])}: unknown field`;
     case 'too_small':
@@ -53,4 +50,9 @@ export function issueMessage(issue: z.core.$ZodIssue): string {
     default:
       return `${at}: ${issue.message}`;
   }
+}
+
+/** `"a"`, `"a" or "b"`, `"a", "b" or "c"`. */
+function oneOf(options: string[]): string {
+  return options.length <= 2 ? options.join(' or ') : `${options.slice(0, -1).join(', ')} or ${options[options.length - 1]}`;
 }

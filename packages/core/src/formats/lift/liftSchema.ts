@@ -21,7 +21,7 @@ export const LIFT_MODES: readonly LiftMode[] = ['greedy', 'refine', 'auto'];
 // zod v4's number() refuses ±Infinity, which is what JSON.parse makes of an overflowing
 // literal such as 1e999, so one schema covers "a number" and "finite".
 const finite = z.number();
-const shaped = (shape: string) => ({ error: (issue: { input?: unknown }) => `expected ${shape}, got ${describeValue(issue.input)}` });
+const shaped = (shape: string) => ({ error: (issue: { input?: unknown }) => expectation(shape, issue.input) });
 const pixel = z.tuple([finite, finite], shaped('[u, v]'));
 const vec3 = z.tuple([finite, finite, finite], shaped('[x, y, z]'));
 const flip = z.enum(['toward', 'away']);
@@ -44,8 +44,8 @@ export const liftCameraSchema = z.discriminatedUnion(
   {
     error: (issue) =>
       isPlainObject(issue.input)
-        ? `expected "perspective" or "orthographic", got ${describeValue(issue.input.projection)}`
-        : `expected an object, got ${describeValue(issue.input)}`,
+        ? expectation('"perspective" or "orthographic"', issue.input.projection)
+        : expectation('an object', issue.input),
   },
 );
 
@@ -98,6 +98,14 @@ export const pose3dSchema = z.strictObject({
 export type Pose3dFile = z.infer<typeof pose3dSchema>;
 
 /**
+ * What was expected and what was found, for error messages: `expected [u, v], got an array of
+ * 1`, or `missing, expected a finite number` when the field is absent.
+ */
+export function expectation(expected: string, input: unknown): string {
+  return input === undefined ? `missing, expected ${expected}` : `expected ${expected}, got ${describeValue(input)}`;
+}
+
+/**
  * A short description of a JSON value for error messages: `a string ("abc")`, `an array of 3`,
  * `Infinity`, `null`.
  */
@@ -109,6 +117,8 @@ export function describeValue(value: unknown): string {
     case 'string':
       return `a string (${JSON.stringify(value.length > 24 ? `${value.slice(0, 24)}…` : value)})`;
     case 'number':
+      // JSON has no infinities; JSON.parse makes them of literals too large for a double (1e999).
+      return Number.isFinite(value) ? String(value) : `${value} (a number too large for a double)`;
     case 'boolean':
       return String(value);
     case 'object':

@@ -37,7 +37,7 @@ export function lineColumn(text: string, offset: number): { line: number; column
 export function jsonSyntaxError(text: string): { offset: number; message: string } | null {
   const stack: ('{' | '[')[] = [];
   let i = 0;
-  const fail = (message: string) => ({ offset: i, message: i >= text.length ? `unexpected end of text (${message})` : message });
+  const fail = (message: string, at = i) => ({ offset: at, message: at >= text.length ? `unexpected end of text (${message})` : message });
   const skipSpace = () => {
     while (i < text.length && (text[i] === ' ' || text[i] === '\t' || text[i] === '\n' || text[i] === '\r')) i++;
   };
@@ -90,9 +90,9 @@ export function jsonSyntaxError(text: string): { offset: number; message: string
     } else if (c === '-' || (c >= '0' && c <= '9')) {
       number.lastIndex = i;
       const m = number.exec(text);
-      if (!m || m[0] === '-') return fail('malformed number');
+      // Report a malformed number at its start, where the reader will look for it.
+      if (!m || (i + m[0].length < text.length && /[.eE0-9]/.test(text[i + m[0].length]))) return fail('malformed number', i);
       i += m[0].length;
-      if (i < text.length && /[.eE0-9]/.test(text[i])) return fail('malformed number');
     } else if (text.startsWith('true', i)) i += 4;
     else if (text.startsWith('false', i)) i += 5;
     else if (text.startsWith('null', i)) i += 4;
