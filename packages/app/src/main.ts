@@ -1,1 +1,50 @@
-export {};
+import { newDocument, parseDocument, type ProjectDocument } from '@flipbook3d/core';
+import demoUrl from '../../../examples/jump.flipbook3d?url';
+import { App } from './App.ts';
+import { restoreAutosave } from './persist/Autosave.ts';
+import { openDatabase } from './persist/idb.ts';
+import { newId } from './state/newId.ts';
+import './styles.css';
+
+/** What the tests (and curious users in the console) can reach: the running app. */
+declare global {
+  interface Window {
+    __flipbook3d?: { app: App; restored: boolean };
+  }
+}
+
+/**
+ * Starts the app: the autosaved project if there is one, otherwise the built-in demo scene
+ * (examples/jump.flipbook3d), otherwise a blank project.
+ */
+async function start(): Promise<void> {
+  const db = await openDatabase();
+  const problems: string[] = [];
+  let doc: ProjectDocument | null = null;
+  let restored = false;
+  try {
+    const saved = await restoreAutosave(db);
+    if (saved?.ok) {
+      doc = saved.document;
+      restored = true;
+    } else if (saved) problems.push(`The autosaved project could not be restored: ${saved.error.message}`);
+  } catch (e) {
+    problems.push(`The browser's storage could not be read (${e instanceof Error ? e.message : String(e)}).`);
+  }
+  if (!doc) {
+    try {
+      const demo = parseDocument(await (await fetch(demoUrl)).text());
+      if (demo.ok) doc = demo.document;
+      else problems.push(`The demo scene could not be loaded: ${demo.error.message}`);
+    } catch (e) {
+      problems.push(`The demo scene could not be fetched (${e instanceof Error ? e.message : String(e)}).`);
+    }
+  }
+  const app = new App(doc ?? newDocument(newId()), db);
+  if (restored) app.autosave.markSaved(app.store.document);
+  app.mount(document.body);
+  for (const p of problems) app.toast.show(p, 'error');
+  window.__flipbook3d = { app, restored };
+}
+
+void start();

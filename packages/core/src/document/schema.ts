@@ -34,7 +34,7 @@ export const strokeSchema = z.object({
   id: z.string().min(1),
   /** CSS hex colour `#rrggbb`. */
   color: z.string().regex(/^#[0-9a-f]{6}$/i, { message: 'expected a colour like #1a2b3c' }),
-  /** Nominal line width in sheet pixels at full pressure. */
+  /** Line width in sheet pixels at half pressure (what a mouse reports); pressure thins or thickens it. */
   size: positive,
   points: z.array(strokePointSchema).min(1, { message: 'a stroke needs at least one point' }),
 });

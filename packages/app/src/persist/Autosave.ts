@@ -1,0 +1,111 @@
+import { loadDocument, type Frame, type LoadResult, type ProjectDocument } from '@flipbook3d/core';
+import type { DocumentStore } from '../state/DocumentStore.ts';
+import { requestResult, transactionDone } from './idb.ts';
+
+/** The autosaved project minus its frames, which are stored one record each. */
+interface Head {
+  document: Omit<ProjectDocument, 'frames'>;
+  frameIds: string[];
+  savedAt: number;
+}
+
+const HEAD_KEY = 'current';
+
+/**
+ * Saves the project to IndexedDB shortly after every change (debounced), writing only the frames
+ * whose objects changed since the last save — structural sharing makes "changed" an identity
+ * check — so a drawing edit in a 1,000-frame project writes one frame record, not the project.
+ * Head and frames go in one transaction, so a crash leaves either the old save or the new one.
+ */
+export class Autosave {
+  private saved = new Map<string, Frame>();
+  private timer: ReturnType<typeof setTimeout> | null = null;
+  private running: Promise<void> = Promise.resolve();
+  /** `Date.now()` of the last committed save, 0 before the first. */
+  lastSavedAt = 0;
+  /** Frame records written by the last save, for the status bar and tests. */
+  lastWrites = 0;
+
+  constructor(
+    private db: IDBDatabase,
+    private store: DocumentStore,
+    private onError: (message: string) => void,
+    private delayMs = 300,
+  ) {
+    store.subscribe((change) => {
+      // Live gesture previews are saved when the gesture commits.
+      if (change.cause !== 'gesture') this.schedule();
+    });
+    // A tab being hidden may be the last chance before it is discarded or killed.
+    window.addEventListener('pagehide', () => void this.flush());
+    document.addEventListener('visibilitychange', () => {
+      if (document.visibilityState === 'hidden') void this.flush();
+    });
+  }
+
+  /** Records that `doc` (just restored) is what the database holds, so nothing is rewritten. */
+  markSaved(doc: ProjectDocument): void {
+    this.saved = new Map(doc.frames.map((f) => [f.id, f]));
+  }
+
+  /** Whether a save is pending or running. */
+  get pending(): boolean {
+    return this.timer !== null;
+  }
+
+  schedule(): void {
+    if (this.timer) clearTimeout(this.timer);
+    this.timer = setTimeout(() => void this.flush(), this.delayMs);
+  }
+
+  /** Saves now (after any save already running); resolves when the data is committed. */
+  flush(): Promise<void> {
+    if (this.timer) clearTimeout(this.timer);
+    this.timer = null;
+    this.running = this.running.then(() => this.save(this.store.document)).catch((e: unknown) => {
+      this.onError(`Autosave failed: ${e instanceof Error ? e.message : String(e)}. Save the project to a file to be safe.`);
+    });
+    return this.running;
+  }
+
+  private async save(doc: ProjectDocument): Promise<void> {
+    const tx = this.db.transaction(['meta', 'frames'], 'readwrite');
+    const frames = tx.objectStore('frames');
+    const { frames: list, ...rest } = doc;
+    const head: Head = { document: rest, frameIds: list.map((f) => f.id), savedAt: Date.now() };
+    tx.objectStore('meta').put(head, HEAD_KEY);
+    let writes = 0;
+    const keep = new Set(head.frameIds);
+    for (const f of list) {
+      if (this.saved.get(f.id) !== f) {
+        frames.put(f, f.id);
+        writes++;
+      }
+    }
+    for (const id of this.saved.keys()) if (!keep.has(id)) frames.delete(id);
+    await transactionDone(tx);
+    this.saved = new Map(list.map((f) => [f.id, f]));
+    this.lastSavedAt = head.savedAt;
+    this.lastWrites = writes;
+  }
+}
+
+/**
+ * Reads the autosaved project back, validated and migrated like a file. Null when nothing was
+ * saved yet.
+ */
+export async function restoreAutosave(db: IDBDatabase): Promise<LoadResult | null> {
+  const tx = db.transaction(['meta', 'frames'], 'readonly');
+  const head = (await requestResult(tx.objectStore('meta').get(HEAD_KEY))) as Head | undefined;
+  if (!head) return null;
+  const frames = tx.objectStore('frames');
+  const list = await Promise.all(head.frameIds.map((id) => requestResult(frames.get(id)) as Promise<Frame | undefined>));
+  const missing = head.frameIds.filter((_, i) => !list[i]);
+  if (missing.length) {
+    return {
+      ok: false,
+      error: { kind: 'invalid', message: `The autosaved project is incomplete: ${missing.length} frame(s) are missing from the browser's storage.` },
+    };
+  }
+  return loadDocument({ ...head.document, frames: list });
+}

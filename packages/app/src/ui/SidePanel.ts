@@ -1,0 +1,143 @@
+import { setFps, setHold, setLayerSettings, setReference, type CelLayerId } from '@flipbook3d/core';
+import type { DocumentStore } from '../state/DocumentStore.ts';
+import type { Session } from '../state/Session.ts';
+import { h, icon, ICONS } from './dom.ts';
+
+/** Toggle button with an icon whose pressed state mirrors a boolean. */
+function toggle(label: string, d: string, onclick: () => void): HTMLButtonElement {
+  return h('button', { class: 'icon-toggle', title: label, 'aria-label': label, onclick }, icon(d));
+}
+
+function section(title: string, ...children: Node[]): HTMLElement {
+  return h('section', { class: 'panel' }, h('h2', {}, title), ...children);
+}
+
+function numberField(label: string, attrs: Record<string, unknown>, onchange: (v: number) => void): { row: HTMLElement; input: HTMLInputElement } {
+  const input = h('input', { type: 'number', ...attrs, onchange: () => onchange(Number(input.value)) });
+  return { row: h('label', { class: 'field' }, h('span', {}, label), input), input };
+}
+
+/**
+ * The right-hand panel: layers (cels, reference, 3D scene), onion-skin settings, and the current
+ * frame's timing. Built once; {@link update} copies state into the controls.
+ */
+export class SidePanel {
+  readonly element: HTMLElement;
+  private update: () => void;
+
+  constructor(
+    store: DocumentStore,
+    session: Session,
+    actions: { importReference: () => void; notify: (m: string) => void },
+  ) {
+    const layerRow = (id: CelLayerId, title: string) => {
+      const eye = toggle(`Show ${title}`, ICONS.eye, () =>
+        store.apply(`Toggle ${title} visibility`, (d) => setLayerSettings(d, id, { visible: !d.layerSettings[id].visible })),
+      );
+      const lock = toggle(`Lock ${title}`, ICONS.lock, () =>
+        store.apply(`Toggle ${title} lock`, (d) => setLayerSettings(d, id, { locked: !d.layerSettings[id].locked })),
+      );
+      const name = h('button', { class: 'layer-name', onclick: () => session.set({ layer: id }) }, title);
+      const row = h('div', { class: 'layer-row', dataset: { layer: id } }, eye, lock, name);
+      return { row, eye, lock };
+    };
+    const clean = layerRow('clean', 'Clean');
+    const rough = layerRow('rough', 'Rough');
+
+    const refEye = toggle('Show reference', ICONS.eye, () =>
+      store.apply('Toggle reference visibility', (d) => (d.reference ? setReference(d, { ...d.reference, visible: !d.reference.visible }) : d)),
+    );
+    const refName = h('span', { class: 'layer-name muted' }, 'Reference');
+    const refImport = h('button', { class: 'small', title: 'Import an image sequence or a video', onclick: actions.importReference }, icon(ICONS.image), 'Import…');
+    const refOpacity = h('input', {
+      type: 'range', min: '0', max: '1', step: '0.05', title: 'Reference opacity',
+      oninput: () => store.apply('Reference opacity', (d) => (d.reference ? setReference(d, { ...d.reference, opacity: Number(refOpacity.value) }) : d), 'ref-opacity'),
+    });
+    const refOffset = numberField('Offset', { step: '1', title: 'Footage frame shown on frame 1' }, (v) =>
+      store.apply('Reference offset', (d) => (d.reference && Number.isInteger(v) ? setReference(d, { ...d.reference, offset: v }) : d)),
+    );
+    const refClear = h('button', { class: 'small', onclick: () => store.apply('Remove reference', (d) => setReference(d, null)) }, 'Remove');
+    const refControls = h('div', { class: 'ref-controls' }, h('label', { class: 'field' }, h('span', {}, 'Opacity'), refOpacity), refOffset.row, refClear);
+    const refRow = h('div', { class: 'layer-row' }, refEye, h('span', { class: 'icon-spacer' }), refName, refImport);
+
+    const sceneEye = toggle('Show 3D scene', ICONS.eye, () => session.set({ showScene: !session.state.showScene }));
+    const sceneRow = h('div', { class: 'layer-row' }, sceneEye, h('span', { class: 'icon-spacer' }), h('span', { class: 'layer-name muted' }, '3D scene (grid)'));
+
+    const onionOn = h('input', { type: 'checkbox', onchange: () => session.set({ onion: { ...session.state.onion, enabled: onionOn.checked } }) });
+    const onionField = (key: 'before' | 'after', label: string) =>
+      numberField(label, { min: '0', max: '8', step: '1' }, (v) => {
+        if (Number.isInteger(v) && v >= 0 && v <= 8) session.set({ onion: { ...session.state.onion, [key]: v } });
+      });
+    const before = onionField('before', 'Before');
+    const after = onionField('after', 'After');
+    const opacity = h('input', {
+      type: 'range', min: '0.05', max: '0.9', step: '0.05',
+      oninput: () => session.set({ onion: { ...session.state.onion, opacity: Number(opacity.value) } }),
+    });
+    const colour = (key: 'beforeColor' | 'afterColor') => {
+      const input = h('input', { type: 'color', oninput: () => session.set({ onion: { ...session.state.onion, [key]: input.value } }) });
+      return input;
+    };
+    const beforeColor = colour('beforeColor');
+    const afterColor = colour('afterColor');
+
+    const hold = numberField('Exposure', { min: '1', max: '99', step: '1', title: 'Frames of screen time this drawing is held' }, (v) => {
+      if (Number.isInteger(v) && v >= 1) store.apply('Set exposure', (d) => setHold(d, session.state.frame, v));
+      else actions.notify('Exposure is a whole number of frames, at least 1.');
+    });
+    const fps = numberField('Frame rate', { min: '1', max: '120', step: '1' }, (v) => {
+      if (v >= 1 && v <= 120) store.apply('Set frame rate', (d) => setFps(d, v));
+      else actions.notify('The frame rate must be from 1 to 120 fps.');
+    });
+    const loop = h('input', { type: 'checkbox', onchange: () => session.set({ loop: loop.checked }) });
+
+    this.element = h(
+      'aside',
+      { class: 'side-panel' },
+      section('Layers', clean.row, rough.row, refRow, refControls, sceneRow),
+      section(
+        'Onion skin',
+        h('label', { class: 'field' }, h('span', {}, 'Show (O)'), onionOn),
+        before.row,
+        after.row,
+        h('label', { class: 'field' }, h('span', {}, 'Opacity'), opacity),
+        h('div', { class: 'field' }, h('span', {}, 'Colours'), beforeColor, afterColor),
+      ),
+      section('Timing', hold.row, fps.row, h('label', { class: 'field' }, h('span', {}, 'Loop'), loop)),
+    );
+
+    const setValue = (input: HTMLInputElement, v: string) => {
+      if (document.activeElement !== input && input.value !== v) input.value = v;
+    };
+    this.update = () => {
+      const d = store.document;
+      const s = session.state;
+      for (const [id, l] of [['clean', clean], ['rough', rough]] as const) {
+        l.eye.classList.toggle('off', !d.layerSettings[id].visible);
+        l.lock.classList.toggle('on', d.layerSettings[id].locked);
+        l.row.classList.toggle('active', s.layer === id);
+      }
+      refEye.disabled = !d.reference;
+      refEye.classList.toggle('off', !d.reference?.visible);
+      refName.textContent = d.reference ? `Reference: ${d.reference.name}` : 'Reference';
+      refControls.hidden = !d.reference;
+      if (d.reference) {
+        setValue(refOpacity, String(d.reference.opacity));
+        setValue(refOffset.input, String(d.reference.offset));
+      }
+      sceneEye.classList.toggle('off', !s.showScene);
+      onionOn.checked = s.onion.enabled;
+      setValue(before.input, String(s.onion.before));
+      setValue(after.input, String(s.onion.after));
+      setValue(opacity, String(s.onion.opacity));
+      setValue(beforeColor, s.onion.beforeColor);
+      setValue(afterColor, s.onion.afterColor);
+      setValue(hold.input, String(d.frames[s.frame]?.hold ?? 1));
+      setValue(fps.input, String(d.scene.fps));
+      loop.checked = s.loop;
+    };
+    store.subscribe(() => this.update());
+    session.subscribe(() => this.update());
+    this.update();
+  }
+}

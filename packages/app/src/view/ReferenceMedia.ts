@@ -1,0 +1,136 @@
+import { drawingStart, type ProjectDocument, type Reference } from '@flipbook3d/core';
+import { requestResult, transactionDone } from '../persist/idb.ts';
+
+/** What is kept in the database for the reference layer. */
+interface StoredMedia {
+  kind: Reference['kind'];
+  name: string;
+  files: Blob[];
+}
+
+const MEDIA_KEY = 'reference';
+
+/**
+ * The reference (rotoscope) footage: an image sequence or a video, shown one footage frame per
+ * screen frame. The document only names the footage; the files live in the browser database
+ * beside the autosave, so project files stay small.
+ */
+export class ReferenceMedia {
+  private name: string | null = null;
+  private images: ImageBitmap[] = [];
+  private video: HTMLVideoElement | null = null;
+  private videoCanvas = document.createElement('canvas');
+  private shownTime = -1;
+  private wantedTime = -1;
+  private seeking = false;
+
+  constructor(
+    private db: IDBDatabase,
+    private onUpdate: () => void,
+  ) {}
+
+  /** Whether footage matching the document's reference is loaded. */
+  has(reference: Reference | null): boolean {
+    return !!reference && reference.name === this.name;
+  }
+
+  /**
+   * Loads footage from files: one video, or images sorted by name as a sequence. Returns the
+   * reference record to put in the document.
+   */
+  async importFiles(files: File[]): Promise<Reference> {
+    const videos = files.filter((f) => f.type.startsWith('video/'));
+    const images = files.filter((f) => f.type.startsWith('image/')).sort((a, b) => a.name.localeCompare(b.name, undefined, { numeric: true }));
+    let media: StoredMedia;
+    if (videos.length) media = { kind: 'video', name: videos[0].name, files: [videos[0]] };
+    else if (images.length) media = { kind: 'images', name: images.length > 1 ? `${images[0].name} (+${images.length - 1})` : images[0].name, files: images };
+    else throw new Error('Choose a video file or one or more image files for the reference layer.');
+    await this.load(media);
+    const tx = this.db.transaction('media', 'readwrite');
+    tx.objectStore('media').put(media, MEDIA_KEY);
+    await transactionDone(tx);
+    return { kind: media.kind, name: media.name, offset: 0, opacity: 0.5, visible: true };
+  }
+
+  /** Loads the stored footage if it is the one the document names. */
+  async restore(reference: Reference | null): Promise<boolean> {
+    if (!reference) return false;
+    const tx = this.db.transaction('media', 'readonly');
+    const media = (await requestResult(tx.objectStore('media').get(MEDIA_KEY))) as StoredMedia | undefined;
+    if (!media || media.name !== reference.name) return false;
+    await this.load(media);
+    return true;
+  }
+
+  private async load(media: StoredMedia): Promise<void> {
+    this.clear();
+    if (media.kind === 'images') {
+      this.images = await Promise.all(media.files.map((f) => createImageBitmap(f)));
+    } else {
+      const v = document.createElement('video');
+      v.muted = true;
+      v.preload = 'auto';
+      v.src = URL.createObjectURL(media.files[0]);
+      await new Promise<void>((resolve, reject) => {
+        v.onloadeddata = () => resolve();
+        v.onerror = () => reject(new Error(`This browser cannot play the video "${media.name}".`));
+      });
+      v.addEventListener('seeked', () => this.onSeeked());
+      this.video = v;
+      this.videoCanvas.width = v.videoWidth;
+      this.videoCanvas.height = v.videoHeight;
+    }
+    this.name = media.name;
+    this.onUpdate();
+  }
+
+  private clear(): void {
+    this.images.forEach((b) => b.close());
+    this.images = [];
+    if (this.video) URL.revokeObjectURL(this.video.src);
+    this.video = null;
+    this.shownTime = this.wantedTime = -1;
+    this.name = null;
+  }
+
+  /** Number of footage frames (images, or video seconds times the scene frame rate). */
+  frameCount(fps: number): number {
+    if (this.video) return Math.max(1, Math.floor(this.video.duration * fps));
+    return this.images.length;
+  }
+
+  /**
+   * The footage for drawing `frame`: footage frame = the drawing's screen start + the offset.
+   * Outside the footage there is nothing to show. A video answers with its last decoded frame
+   * and calls `onUpdate` when the seek lands.
+   */
+  image(doc: ProjectDocument, frame: number): CanvasImageSource | null {
+    const ref = doc.reference;
+    if (!ref || ref.name !== this.name) return null;
+    const index = drawingStart(doc, frame) + ref.offset;
+    if (index < 0 || index >= this.frameCount(doc.scene.fps)) return null;
+    if (ref.kind === 'images') return this.images[index] ?? null;
+    const time = (index + 0.5) / doc.scene.fps;
+    if (time !== this.shownTime) this.seek(time);
+    return this.shownTime >= 0 ? this.videoCanvas : null;
+  }
+
+  private seek(time: number): void {
+    this.wantedTime = time;
+    if (this.seeking || !this.video) return;
+    this.seeking = true;
+    this.video.currentTime = time;
+  }
+
+  private onSeeked(): void {
+    const v = this.video;
+    if (!v) return;
+    this.seeking = false;
+    this.videoCanvas.getContext('2d')!.drawImage(v, 0, 0);
+    this.shownTime = v.currentTime;
+    // Scrubbing asks for new frames faster than seeks land; catch up to the latest request.
+    if (Math.abs(this.wantedTime - v.currentTime) > 1e-3) this.seek(this.wantedTime);
+    else this.shownTime = this.wantedTime;
+    this.onUpdate();
+  }
+}

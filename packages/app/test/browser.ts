@@ -1,0 +1,168 @@
+/// <reference types="node" />
+import { mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium, type BrowserContext, type CDPSession, type Page } from 'playwright-core';
+import { createServer, type ViteDevServer } from 'vite';
+
+/** Debian's Chromium, as installed by .ci/run; playwright's own browsers are never downloaded. */
+export const CHROMIUM = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
+
+/** A running app: a Vite dev server on a free localhost port and a headless Chromium. */
+export interface AppHarness {
+  url: string;
+  context: BrowserContext;
+  page: Page;
+  cdp: CDPSession;
+  close(): Promise<void>;
+}
+
+/**
+ * Starts Vite for packages/app programmatically and opens it in a fresh headless Chromium
+ * profile. WebGL runs on SwiftShader (no GPU in CI); networking extras are off so the browser
+ * only talks to the local server.
+ */
+export async function startApp(): Promise<AppHarness> {
+  const root = fileURLToPath(new URL('..', import.meta.url));
+  const cacheDir = mkdtempSync(join(tmpdir(), 'flipbook3d-vite-'));
+  const profile = mkdtempSync(join(tmpdir(), 'flipbook3d-chromium-'));
+  const server: ViteDevServer = await createServer({
+    root,
+    configFile: join(root, 'vite.config.ts'),
+    cacheDir,
+    logLevel: 'error',
+    clearScreen: false,
+    server: { host: '127.0.0.1', port: 0, strictPort: false, hmr: false, watch: null },
+  });
+  await server.listen();
+  const address = server.httpServer?.address();
+  if (!address || typeof address === 'string') throw new Error('startApp: the Vite server has no port');
+  const url = `http://127.0.0.1:${address.port}/`;
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: CHROMIUM,
+    headless: true,
+    viewport: { width: 1280, height: 800 },
+    deviceScaleFactor: 1,
+    args: [
+      '--no-sandbox',
+      '--enable-unsafe-swiftshader',
+      '--use-angle=swiftshader',
+      '--disable-background-networking',
+      '--disable-component-update',
+      '--disable-sync',
+      '--no-first-run',
+      '--disable-quic',
+    ],
+  });
+  const page = context.pages()[0] ?? (await context.newPage());
+  const cdp = await context.newCDPSession(page);
+  return {
+    url,
+    context,
+    page,
+    cdp,
+    async close() {
+      await context.close();
+      await server.close();
+      rmSync(profile, { recursive: true, force: true });
+      rmSync(cacheDir, { recursive: true, force: true });
+    },
+  };
+}
+
+/** Opens the app and waits until it has mounted and exposed its test hook. */
+export async function openApp(h: AppHarness): Promise<void> {
+  await h.page.goto(h.url);
+  await h.page.waitForFunction(() => !!window.__flipbook3d, null, { timeout: 30_000 });
+  await settle(h.page);
+}
+
+/** Waits two animation frames, so pending canvas renders have happened. */
+export function settle(page: Page): Promise<void> {
+  return page.evaluate(() => new Promise<void>((r) => requestAnimationFrame(() => requestAnimationFrame(() => r()))));
+}
+
+/** One sample of a pen stroke in page CSS pixels with its pressure (0..1). */
+export interface PenSample {
+  x: number;
+  y: number;
+  pressure: number;
+}
+
+/**
+ * Draws with a real pen through CDP (`Input.dispatchMouseEvent` with `pointerType: 'pen'`):
+ * press at the first sample, move through the rest holding the tip down (`buttons: 1`, without
+ * which Chromium reports pressure 0), release at the last.
+ */
+export async function penStroke(cdp: CDPSession, samples: PenSample[], options: { eraser?: boolean } = {}): Promise<void> {
+  const button = options.eraser ? 'right' : 'left';
+  const buttons = 1;
+  const [first, ...rest] = samples;
+  const base = { pointerType: 'pen' as const, tiltX: 0, tiltY: 0 };
+  await cdp.send('Input.dispatchMouseEvent', { type: 'mouseMoved', x: first.x, y: first.y, ...base, force: 0, buttons: 0 });
+  await cdp.send('Input.dispatchMouseEvent', { type: 'mousePressed', x: first.x, y: first.y, button, buttons, clickCount: 1, force: first.pressure, ...base });
+  for (const s of rest) {
+    await cdp.send('Input.dispatchMouseEvent', { type: 'mouseMoved', x: s.x, y: s.y, button, buttons, force: s.pressure, ...base });
+  }
+  const last = samples[samples.length - 1];
+  await cdp.send('Input.dispatchMouseEvent', { type: 'mouseReleased', x: last.x, y: last.y, button, buttons: 0, clickCount: 1, force: 0, ...base });
+}
+
+/** A straight pen line from (x0, y0) to (x1, y1) in `n` samples with pressure `pressure(u)`, u in 0..1. */
+export function line(x0: number, y0: number, x1: number, y1: number, n: number, pressure: (u: number) => number): PenSample[] {
+  return Array.from({ length: n + 1 }, (_, i) => {
+    const u = i / n;
+    return { x: x0 + (x1 - x0) * u, y: y0 + (y1 - y0) * u, pressure: pressure(u) };
+  });
+}
+
+/** RGBA pixels of a PNG screenshot, decoded in the page (no image library needed in Node). */
+export interface Pixels {
+  width: number;
+  height: number;
+  data: Uint8ClampedArray;
+}
+
+/** Takes a screenshot and decodes it to pixels. */
+export async function screenshotPixels(page: Page, path?: string): Promise<Pixels> {
+  const png = await page.screenshot({ path });
+  const { width, height, data } = await page.evaluate(async (b64) => {
+    const blob = await (await fetch(`data:image/png;base64,${b64}`)).blob();
+    const bmp = await createImageBitmap(blob);
+    const c = new OffscreenCanvas(bmp.width, bmp.height);
+    const ctx = c.getContext('2d')!;
+    ctx.drawImage(bmp, 0, 0);
+    return { width: bmp.width, height: bmp.height, data: Array.from(ctx.getImageData(0, 0, bmp.width, bmp.height).data) };
+  }, png.toString('base64'));
+  return { width, height, data: Uint8ClampedArray.from(data) };
+}
+
+/** Luminance (0..255) of a pixel. */
+export function luminance(p: Pixels, x: number, y: number): number {
+  const i = (Math.round(y) * p.width + Math.round(x)) * 4;
+  return 0.2126 * p.data[i] + 0.7152 * p.data[i + 1] + 0.0722 * p.data[i + 2];
+}
+
+/** Mean colour [r, g, b] over a square of side 2r+1 around (x, y). */
+export function meanColour(p: Pixels, x: number, y: number, r: number): [number, number, number] {
+  const sum = [0, 0, 0];
+  let n = 0;
+  for (let yy = Math.round(y) - r; yy <= Math.round(y) + r; yy++) {
+    for (let xx = Math.round(x) - r; xx <= Math.round(x) + r; xx++) {
+      const i = (yy * p.width + xx) * 4;
+      sum[0] += p.data[i];
+      sum[1] += p.data[i + 1];
+      sum[2] += p.data[i + 2];
+      n++;
+    }
+  }
+  return [sum[0] / n, sum[1] / n, sum[2] / n];
+}
+
+/** How many pixels along a vertical run through (x, y0..y1) are darker than `threshold`. */
+export function darkRun(p: Pixels, x: number, y0: number, y1: number, threshold = 128): number {
+  let n = 0;
+  for (let y = y0; y <= y1; y++) if (luminance(p, x, y) < threshold) n++;
+  return n;
+}
