@@ -68,6 +68,11 @@ describe('parseBvh on a small clip', () => {
     expect(clip.channelCount).toBe(12);
   });
 
+  it('names End Sites after their parent without taking a real joint’s name', () => {
+    const text = TINY.replace('    }\n  }\n}', '    }\n  }\n  JOINT Chest_End { OFFSET 1 0 0 CHANNELS 0 }\n}');
+    expect(ok(parseBvh(text)).joints.map((j) => j.name)).toEqual(['Hips', 'Chest', 'Chest_End2', 'Chest_End']);
+  });
+
   it('accepts a clip with zero frames', () => {
     const clip = ok(parseBvh(TINY.replace('Frames: 2', 'Frames: 0').replace(/\n1 2 3.*\n-1 .*\n/, '\n')));
     expect(clip.frameCount).toBe(0);
@@ -114,6 +119,15 @@ describe('parseBvh limits', () => {
     expect(error(parseBvh(TINY.replace('Frames: 2', 'Frames: 99999999999')))).toBe(
       'line 17: 99999999999 frames of 9 values is more than the limit of 10000000 values',
     );
+  });
+
+  it('refuses a frame count above maxValues even when there are no channels', () => {
+    const text = 'HIERARCHY\nROOT r { OFFSET 0 0 0 CHANNELS 0 }\nMOTION\nFrames: 1e300\nFrame Time: 1\n';
+    expect(error(parseBvh(text))).toBe('line 4: 1e+300 frames of 0 values is more than the limit of 10000000 values');
+  });
+
+  it('refuses more frames × joints than maxJointFrames', () => {
+    expect(error(parseBvh(TINY, { maxJointFrames: 5 }))).toBe('line 17: 2 frames of 3 joints is more than the limit of 5 joint positions');
   });
 
   it('refuses nesting deeper than maxDepth without overflowing the stack', () => {

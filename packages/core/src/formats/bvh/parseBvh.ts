@@ -47,6 +47,11 @@ export interface BvhParseOptions {
   maxJoints: number;
   /** Deepest nesting of joints. */
   maxDepth: number;
+  /**
+   * Most frames × joints accepted: the work (and, for `bvhClipPositions`, 24 bytes each of
+   * memory) that forward kinematics over the whole clip costs.
+   */
+  maxJointFrames: number;
 }
 
 /** Defaults for {@link BvhParseOptions}: far above any real clip (a 165-joint rig, 10k frames). */
@@ -55,6 +60,7 @@ export const BVH_PARSE_DEFAULTS: BvhParseOptions = {
   maxValues: 10_000_000,
   maxJoints: 10_000,
   maxDepth: 256,
+  maxJointFrames: 20_000_000,
 };
 
 const CHANNELS: Record<string, BvhChannel> = {
@@ -91,8 +97,11 @@ class BvhReader {
   private readonly tok: BvhTokenizer;
   private readonly limits: BvhParseOptions;
   private readonly joints: BvhJoint[] = [];
-  private readonly names = new Set<string>();
+  /** Every name given so far, to the index of its joint. */
+  private readonly names = new Map<string, number>();
   private channelCount = 0;
+  /** The last word {@link keyword} read, as written, for error messages. */
+  private lastWord = '';
 
   constructor(text: string, limits: BvhParseOptions) {
     this.tok = new BvhTokenizer(text);
@@ -120,8 +129,8 @@ class BvhReader {
       const parent = stack.length ? stack[stack.length - 1].joint : -1;
       if (stack.length >= this.limits.maxDepth) this.fail(`joints nest deeper than the limit of ${this.limits.maxDepth}`);
       if (this.joints.length >= this.limits.maxJoints) this.fail(`more joints than the limit of ${this.limits.maxJoints}`);
-      const name = endSite ? this.endSiteName(this.joints[parent].name) : this.jointName(line);
-      this.names.add(name);
+      const name = endSite ? this.freeEndSiteName(this.joints[parent].name) : this.jointName(line);
+      this.names.set(name, this.joints.length);
       if (this.keyword() !== '{') this.fail(`expected "{" after ${endSite ? 'End Site' : `joint "${name}"`}, got ${this.found(this.lastWord)}`);
       const joint: BvhJoint = { name, parent, offset: [0, 0, 0], channels: [], channelStart: this.channelCount, endSite, line };
       stack.push({ joint: this.joints.length, hasOffset: false, hasChannels: false });
@@ -170,11 +179,18 @@ class BvhReader {
   private jointName(line: number): string {
     const name = this.tok.word();
     if (name === '' || name === '{') this.fail('expected a joint name', line);
-    if (this.names.has(name)) this.fail(`duplicate joint name "${name}"`);
+    const taken = this.names.get(name);
+    if (taken !== undefined) {
+      const other = this.joints[taken];
+      if (!other.endSite) this.fail(`duplicate joint name "${name}"`);
+      // A joint named like an earlier End Site's made-up name keeps it; the End Site moves aside.
+      other.name = this.freeEndSiteName(this.joints[other.parent].name);
+      this.names.set(other.name, taken);
+    }
     return name;
   }
 
-  private endSiteName(parent: string): string {
+  private freeEndSiteName(parent: string): string {
     let name = `${parent}_End`;
     for (let k = 2; this.names.has(name); k++) name = `${parent}_End${k}`;
     return name;
@@ -208,8 +224,11 @@ class BvhReader {
 
     const width = this.channelCount;
     const total = frameCount * width;
-    if (total > this.limits.maxValues) {
+    if (total > this.limits.maxValues || frameCount > this.limits.maxValues) {
       this.fail(`${frameCount} frames of ${width} values is more than the limit of ${this.limits.maxValues} values`, framesLine);
+    }
+    if (frameCount * this.joints.length > this.limits.maxJointFrames) {
+      this.fail(`${frameCount} frames of ${this.joints.length} joints is more than the limit of ${this.limits.maxJointFrames} joint positions`, framesLine);
     }
     // Each value takes at least two characters (a digit and a separator): refuse before allocating.
     const remaining = tok.text.length - tok.pos;
@@ -244,8 +263,6 @@ class BvhReader {
     const joint = this.joints.find((j) => c >= j.channelStart && c < j.channelStart + j.channels.length);
     return joint ? `channel ${c + 1} (${joint.name} ${joint.channels[c - joint.channelStart]})` : `channel ${c + 1}`;
   }
-
-  private lastWord = '';
 
   /** Next word, upper-cased for keyword comparison (the raw word is kept for messages). */
   private keyword(): string {
