@@ -100,9 +100,10 @@ describe('parseBvh errors name the line and the problem', () => {
     ['a duplicate joint name', TINY.replace('JOINT Chest', 'JOINT Hips'), 'line 6: duplicate joint name "Hips"'],
     ['a missing brace', TINY.replace('  JOINT Chest\n  {', '  JOINT Chest'), 'line 7: expected "{" after joint "Chest", got "OFFSET"'],
     ['a missing HIERARCHY', TINY.replace('HIERARCHY', 'HEIRARCHY'), 'line 1: expected the file to start with HIERARCHY, got "HEIRARCHY"'],
-    ['a missing MOTION', TINY.replace('MOTION', 'MOTON'), 'line 16: expected ROOT or MOTION after the hierarchy, got "MOTON"'],
+    ['a missing MOTION', TINY.replace('MOTION', 'Motion_'), 'line 16: expected ROOT or MOTION after the hierarchy, got "Motion_"'],
     ['a negative frame count', TINY.replace('Frames: 2', 'Frames: -2'), 'line 17: expected a whole number after Frames:, got "-2"'],
     ['a zero frame time', TINY.replace('Frame Time: 0.5', 'Frame Time: 0'), 'line 18: Frame Time must be positive, got 0'],
+    ['a stray word in a joint', TINY.replace('    End Site', '    Endsite'), 'line 10: expected OFFSET, CHANNELS, JOINT, End Site or "}" in joint "Chest", got "Endsite"'],
     ['an empty text', '', 'line 1: expected the file to start with HIERARCHY, got the end of the file'],
   ];
   for (const [what, text, message] of cases) {

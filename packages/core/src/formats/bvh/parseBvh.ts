@@ -78,7 +78,7 @@ class BvhSyntaxError extends Error {}
 /**
  * Parses BVH text. Keywords are case-insensitive and whitespace-insensitive in the hierarchy;
  * the motion section must hold one frame per line. Never throws: bad, truncated or oversized
- * input gives `{ ok: false, error: 'line 37: expected a number after OFFSET, got "abc"' }`.
+ * input gives `{ ok: false, error: 'line 37: expected a finite number after OFFSET, got "abc"' }`.
  */
 export function parseBvh(text: string, options: Partial<BvhParseOptions> = {}): BvhParseResult {
   const limits = { ...BVH_PARSE_DEFAULTS, ...options };
@@ -113,12 +113,12 @@ class BvhReader {
     if (this.tok.text.charCodeAt(0) === 0xfeff) this.tok.pos = 1;
     this.expectKeyword('HIERARCHY', 'the file to start with HIERARCHY');
     let keyword = this.keyword();
-    if (keyword !== 'ROOT') this.fail(`expected ROOT after HIERARCHY, got ${this.found(keyword)}`);
+    if (keyword !== 'ROOT') this.fail(`expected ROOT after HIERARCHY, got ${this.found(this.lastWord)}`);
     while (keyword === 'ROOT') {
       this.readJointTree();
       keyword = this.keyword();
     }
-    if (keyword !== 'MOTION') this.fail(`expected ROOT or MOTION after the hierarchy, got ${this.found(keyword)}`);
+    if (keyword !== 'MOTION') this.fail(`expected ROOT or MOTION after the hierarchy, got ${this.found(this.lastWord)}`);
     return this.readMotion();
   }
 
@@ -171,7 +171,7 @@ class BvhReader {
           stack.pop();
           break;
         default:
-          this.fail(`expected OFFSET, CHANNELS, JOINT, End Site or "}" in ${describe(joint)}, got ${this.found(keyword)}`);
+          this.fail(`expected OFFSET, CHANNELS, JOINT, End Site or "}" in ${describe(joint)}, got ${this.found(this.lastWord)}`);
       }
     }
   }
