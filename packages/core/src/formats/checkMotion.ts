@@ -5,7 +5,7 @@ import type { Skeleton } from '../skeleton/skeleton.ts';
  * A skeleton's motion as exporters take it: per frame, every joint's world position (indexed by
  * joint id, scene units, +Y up) and the playback rate.
  */
-export interface Motion {
+export interface JointMotion {
   frames: WorldPoint[][];
   /** Frames per second, > 0. */
   fps: number;
@@ -16,7 +16,7 @@ export interface Motion {
  * rate, a frame with the wrong number of positions, or a non-finite coordinate (rest or frame).
  * Exporters take data the app or a reader already validated, so a problem here is a bug.
  */
-export function checkMotion(who: string, skeleton: Skeleton, motion: Motion): void {
+export function checkMotion(who: string, skeleton: Skeleton, motion: JointMotion): void {
   if (!(Number.isFinite(motion.fps) && motion.fps > 0)) throw new Error(`${who}: fps must be a positive number, got ${motion.fps}`);
   const n = skeleton.joints.length;
   skeleton.joints.forEach((j) => {

@@ -3,7 +3,7 @@ import { length, scale, sub, type Vec3, type WorldPoint } from '../../math/vec3.
 import { segmentFrames } from '../../skeleton/segmentFrames.ts';
 import type { JointId, Skeleton } from '../../skeleton/skeleton.ts';
 import { spanningTree } from '../../skeleton/spanningTree.ts';
-import { checkMotion, figureHeight, type Motion } from '../checkMotion.ts';
+import { checkMotion, figureHeight, type JointMotion } from '../checkMotion.ts';
 import { exportJointNames, uniqueToken, type JointNaming } from '../jointNames.ts';
 
 /** Options for {@link writeBvh}; every field has a default in {@link BVH_WRITE_DEFAULTS}. */
@@ -80,7 +80,7 @@ interface BvhNode {
  * @example
  * const { text, brokenSegments } = writeBvh(skeleton, { frames, fps: 24 }, { naming: 'mixamo', unitScale: 100 });
  */
-export function writeBvh(skeleton: Skeleton, motion: Motion, options: Partial<BvhWriteOptions> = {}): BvhWriteResult {
+export function writeBvh(skeleton: Skeleton, motion: JointMotion, options: Partial<BvhWriteOptions> = {}): BvhWriteResult {
   const opts = { ...BVH_WRITE_DEFAULTS, ...options };
   checkMotion('writeBvh', skeleton, motion);
   if (skeleton.joints.length === 0) throw new Error('writeBvh: the skeleton has no joints');

@@ -1,0 +1,167 @@
+import validator from 'gltf-validator';
+import { AnimationMixer, LoopOnce, Object3D, Vector3 } from 'three';
+import { GLTFLoader, type GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { describe, expect, it } from 'vitest';
+import { listMocapClips, readMocapClip } from '../../../test-support/mocapClips.ts';
+import type { WorldPoint } from '../../math/vec3.ts';
+import { makeSkeleton, type Skeleton } from '../../skeleton/skeleton.ts';
+import { bvhClipPositions, bvhPositionAt } from '../bvh/bvhForwardKinematics.ts';
+import { parseBvh } from '../bvh/parseBvh.ts';
+import { figureHeight } from '../checkMotion.ts';
+import { writeGlb, writeGltf } from './writeGltf.ts';
+
+/** Runs the Khronos validator and expects no errors, warnings, infos or hints. */
+async function expectValid(data: Uint8Array | string): Promise<void> {
+  const report = typeof data === 'string' ? await validator.validateString(data) : await validator.validateBytes(data);
+  const issues = report.issues;
+  const serious = issues.messages.filter((m) => m.severity <= 3);
+  expect(serious.map((m) => `${m.code} ${m.pointer ?? ''}: ${m.message}`)).toEqual([]);
+}
+
+// three's FileLoader (which fetches the .gltf's data: URI) reports progress with ProgressEvent,
+// a browser class Node lacks; a minimal stand-in is enough.
+const g = globalThis as { ProgressEvent?: unknown };
+g.ProgressEvent ??= class extends Event {
+  readonly lengthComputable: boolean;
+  readonly loaded: number;
+  readonly total: number;
+  constructor(type: string, init: { lengthComputable?: boolean; loaded?: number; total?: number } = {}) {
+    super(type);
+    this.lengthComputable = init.lengthComputable ?? false;
+    this.loaded = init.loaded ?? 0;
+    this.total = init.total ?? 0;
+  }
+};
+
+/** Loads with three.js's GLTFLoader, as a browser would (an ArrayBuffer, or the JSON text). */
+function loadWithThree(data: Uint8Array | string): Promise<GLTF> {
+  const input = typeof data === 'string' ? data : data.slice().buffer;
+  return new Promise((resolve, reject) => new GLTFLoader().parse(input, '', resolve, reject));
+}
+
+/** World position of every joint node (by node index = joint id) at each key time of the animation. */
+function threeJointPositions(gltf: GLTF, jointCount: number): WorldPoint[][] {
+  const byIndex = new Map<number, Object3D>();
+  gltf.scene.traverse((o) => {
+    const nodes = gltf.parser.associations.get(o)?.nodes;
+    if (nodes !== undefined && nodes < jointCount) byIndex.set(nodes, o);
+  });
+  const clip = gltf.animations[0];
+  const mixer = new AnimationMixer(gltf.scene);
+  const action = mixer.clipAction(clip);
+  action.setLoop(LoopOnce, 1);
+  action.clampWhenFinished = true;
+  action.play();
+  const times = clip.tracks[0].times;
+  const v = new Vector3();
+  return Array.from(times, (t) => {
+    mixer.setTime(t);
+    gltf.scene.updateMatrixWorld(true);
+    return Array.from({ length: jointCount }, (_, j) => {
+      byIndex.get(j)!.getWorldPosition(v);
+      return [v.x, v.y, v.z] as WorldPoint;
+    });
+  });
+}
+
+function worstError(a: WorldPoint[][], b: WorldPoint[][]): number {
+  expect(a.length).toBe(b.length);
+  let worst = 0;
+  a.forEach((frame, f) =>
+    frame.forEach((p, j) => {
+      worst = Math.max(worst, Math.hypot(p[0] - b[f][j][0], p[1] - b[f][j][1], p[2] - b[f][j][2]));
+    }),
+  );
+  return worst;
+}
+
+const quad = (): Skeleton =>
+  makeSkeleton({
+    joints: ['a', 'b', 'c', 'd'].map((name, i) => ({ name, rest: [i % 3 === 0 ? 0 : 1, i < 2 ? 0 : 1, 0] as WorldPoint })),
+    segments: [
+      ['a', 'b'],
+      ['b', 'c'],
+      ['c', 'd'],
+      ['d', 'a'],
+    ],
+  });
+
+/** A real clip as points (every joint and End Site), subsampled. */
+function clipMotion(file: string, step: number): { skeleton: Skeleton; frames: WorldPoint[][]; fps: number } {
+  const info = listMocapClips().find((c) => c.file === file)!;
+  const r = parseBvh(readMocapClip(info));
+  if (!r.ok) throw new Error(r.error);
+  const clip = r.clip;
+  const pos = bvhClipPositions(clip);
+  const skeleton = makeSkeleton({
+    joints: clip.joints.map((j, i) => ({ name: j.name, rest: bvhPositionAt(pos, 0, i) })),
+    segments: clip.joints.filter((j) => j.parent >= 0).map((j) => [clip.joints[j.parent].name, j.name]),
+  });
+  const frames: WorldPoint[][] = [];
+  for (let f = 0; f < clip.frameCount; f += step) frames.push(clip.joints.map((_, j) => bvhPositionAt(pos, f, j)));
+  return { skeleton, frames, fps: info.trueFps / step };
+}
+
+describe('writeGlb / writeGltf', () => {
+  it('writes a GLB the Khronos validator passes with no errors, warnings, infos or hints', async () => {
+    const s = quad();
+    const frames = [s.joints.map((j) => j.rest), s.joints.map((j): WorldPoint => [j.rest[0] + 1, j.rest[1], j.rest[2]])];
+    const out = writeGlb(s, { frames, fps: 24 });
+    expect(out.brokenSegments).toEqual(['c>d']);
+    await expectValid(out.bytes);
+  });
+
+  it('writes a .gltf with an embedded buffer that validates and loads to the same joints', async () => {
+    const s = quad();
+    const frames = [s.joints.map((j) => j.rest), s.joints.map((j): WorldPoint => [j.rest[1], -j.rest[0], j.rest[2] + 0.5])];
+    const out = writeGltf(s, { frames, fps: 10 });
+    expect(out.text).toContain('"uri":"data:application/octet-stream;base64,');
+    await expectValid(out.text);
+    expect(worstError(threeJointPositions(await loadWithThree(out.text), 4), frames)).toBeLessThan(1e-6);
+  });
+
+  it('hangs disconnected parts under flipbook_root, still valid and exact', async () => {
+    const s = makeSkeleton({
+      joints: [
+        { name: 'a', rest: [0, 0, 0] },
+        { name: 'b', rest: [0, 1, 0] },
+        { name: 'lone', rest: [2, 0, 0] },
+      ],
+      segments: [['a', 'b']],
+    });
+    const frames: WorldPoint[][] = [
+      [[0, 0, 0], [0, 1, 0], [2, 0, 0]],
+      [[1, 0, 0], [1, 0, 1], [3, 1, 0]],
+    ];
+    const out = writeGlb(s, { frames, fps: 12 }, { naming: 'mixamo' });
+    await expectValid(out.bytes);
+    const gltf = await loadWithThree(out.bytes);
+    expect(gltf.parser.json.nodes[3].name).toBe('flipbook_root');
+    expect(worstError(threeJointPositions(gltf, 3), frames)).toBeLessThan(1e-6);
+  });
+
+  it('binds extra meshes rigidly to their joint, and refuses a mesh with an out-of-range index', async () => {
+    const s = quad();
+    const rest = s.joints.map((j) => j.rest);
+    const tri = { name: 'flag', joint: 1, positions: [1, 0, 0, 1.2, 0, 0, 1, 0.2, 0], indices: [0, 1, 2], color: [1, 0, 0, 1] as [number, number, number, number] };
+    const out = writeGlb(s, { frames: [rest], fps: 24 }, { meshes: [tri], stickFigure: false });
+    await expectValid(out.bytes);
+    expect(() => writeGlb(s, { frames: [rest], fps: 24 }, { meshes: [{ ...tri, indices: [0, 1, 3] }] })).toThrow(
+      'writeGltf: meshes[0] ("flag"): indices must be triangles of vertex indices below 3',
+    );
+  });
+
+  it.each([
+    ['yuki-koyama__bvh11/cmu_131_01_start_walk_stop.bvh', 10],
+    ['DragonForgedTheArtist__IClone-CMU-Mocap/cmu_05_02_dance_pirouette_cc.bvh', 6],
+  ])('puts every joint of %s where three.js GLTFLoader finds it, to 1e-6 of the figure height', async (file, step) => {
+    const { skeleton, frames, fps } = clipMotion(file, step);
+    // Centimetre-ish files: export in metres, compare in metres.
+    const unitScale = 0.01;
+    const out = writeGlb(skeleton, { frames, fps }, { unitScale });
+    await expectValid(out.bytes);
+    const got = threeJointPositions(await loadWithThree(out.bytes), skeleton.joints.length);
+    const want = frames.map((fr) => fr.map((p): WorldPoint => [p[0] * unitScale, p[1] * unitScale, p[2] * unitScale]));
+    expect(worstError(got, want)).toBeLessThan(1e-6 * figureHeight(skeleton) * unitScale);
+  });
+});

@@ -1,0 +1,294 @@
+import { quatConjugate, quatIdentity, quatMultiply, quatNearest, quatRotate, type Quat } from '../../math/quat.ts';
+import { scale, sub, type Vec3, type WorldPoint } from '../../math/vec3.ts';
+import { segmentFrames } from '../../skeleton/segmentFrames.ts';
+import type { JointId, Skeleton } from '../../skeleton/skeleton.ts';
+import { spanningTree } from '../../skeleton/spanningTree.ts';
+import { checkMotion, figureHeight, type JointMotion } from '../checkMotion.ts';
+import { exportJointNames, uniqueToken, type JointNaming } from '../jointNames.ts';
+import { align4, base64Encode, packGlb } from './glbContainer.ts';
+import { stickFigure, type RigidMesh } from './stickFigure.ts';
+
+/** Options for {@link writeGlb} and {@link writeGltf}; defaults in {@link GLTF_WRITE_DEFAULTS}. */
+export interface GltfWriteOptions {
+  /** Root of the joint hierarchy; default the skeleton's most central joint. */
+  root: JointId | undefined;
+  /** Node names: the skeleton's own, or Mixamo names (`mixamorig:Hips`…) for biped points. */
+  naming: JointNaming;
+  /** Metres per scene unit (glTF is in metres). */
+  unitScale: number;
+  /** Add a box per segment bound to its joint (the skin needs some mesh; turn off when `meshes` has one). */
+  stickFigure: boolean;
+  /** The boxes' side, as a fraction of the figure height. */
+  stickWidth: number;
+  /** Extra meshes (costume pieces), each bound rigidly to one joint. */
+  meshes: RigidMesh[];
+  /** Name of the single animation. */
+  animationName: string;
+}
+
+export const GLTF_WRITE_DEFAULTS: GltfWriteOptions = {
+  root: undefined,
+  naming: 'skeleton',
+  unitScale: 1,
+  stickFigure: true,
+  stickWidth: 0.02,
+  meshes: [],
+  animationName: 'flipbook',
+};
+
+/** What was written, besides the bytes. */
+export interface GltfWriteReport {
+  /** Segments left out of the hierarchy to break cycles, as `"a>b"` keys. */
+  brokenSegments: string[];
+  /** By joint id: that joint's node name. */
+  jointNames: string[];
+}
+
+/** A binary glTF (.glb). */
+export function writeGlb(skeleton: Skeleton, motion: JointMotion, options: Partial<GltfWriteOptions> = {}): GltfWriteReport & { bytes: Uint8Array } {
+  const { json, bin, report } = buildGltf(skeleton, motion, options);
+  json.buffers = [{ byteLength: bin.length }];
+  return { ...report, bytes: packGlb(json, bin) };
+}
+
+/** A text glTF (.gltf) with its buffer embedded as a base64 data URI. */
+export function writeGltf(skeleton: Skeleton, motion: JointMotion, options: Partial<GltfWriteOptions> = {}): GltfWriteReport & { text: string } {
+  const { json, bin, report } = buildGltf(skeleton, motion, options);
+  json.buffers = [{ byteLength: bin.length, uri: `data:application/octet-stream;base64,${base64Encode(bin)}` }];
+  return { ...report, text: JSON.stringify(json) };
+}
+
+type Json = Record<string, unknown> & { buffers?: unknown[] };
+
+const FLOAT = 5126;
+const UNSIGNED_BYTE = 5121;
+const UNSIGNED_SHORT = 5123;
+const UNSIGNED_INT = 5125;
+const ARRAY_BUFFER = 34962;
+const ELEMENT_ARRAY_BUFFER = 34963;
+
+/** Collects typed arrays into one 4-byte-aligned buffer, one bufferView and accessor each. */
+class BufferBuilder {
+  private chunks: Uint8Array[] = [];
+  private size = 0;
+  readonly bufferViews: Record<string, unknown>[] = [];
+  readonly accessors: Record<string, unknown>[] = [];
+
+  /** Adds an accessor over `data`; returns its index. */
+  add(
+    data: Float32Array | Uint8Array | Uint16Array | Uint32Array,
+    type: 'SCALAR' | 'VEC3' | 'VEC4' | 'MAT4',
+    target?: number,
+    bounds = false,
+  ): number {
+    const componentType =
+      data instanceof Float32Array ? FLOAT : data instanceof Uint8Array ? UNSIGNED_BYTE : data instanceof Uint16Array ? UNSIGNED_SHORT : UNSIGNED_INT;
+    const width = { SCALAR: 1, VEC3: 3, VEC4: 4, MAT4: 16 }[type];
+    const bytes = new Uint8Array(data.buffer, data.byteOffset, data.byteLength);
+    const view: Record<string, unknown> = { buffer: 0, byteOffset: this.size, byteLength: bytes.length };
+    if (target !== undefined) view.target = target;
+    this.chunks.push(bytes);
+    const padded = align4(bytes.length);
+    if (padded > bytes.length) this.chunks.push(new Uint8Array(padded - bytes.length));
+    this.size += padded;
+    this.bufferViews.push(view);
+    const accessor: Record<string, unknown> = {
+      bufferView: this.bufferViews.length - 1,
+      componentType,
+      count: data.length / width,
+      type,
+    };
+    if (bounds) {
+      const min = new Array<number>(width).fill(Infinity);
+      const max = new Array<number>(width).fill(-Infinity);
+      for (let i = 0; i < data.length; i++) {
+        min[i % width] = Math.min(min[i % width], data[i]);
+        max[i % width] = Math.max(max[i % width], data[i]);
+      }
+      accessor.min = min;
+      accessor.max = max;
+    }
+    this.accessors.push(accessor);
+    return this.accessors.length - 1;
+  }
+
+  bytes(): Uint8Array {
+    const out = new Uint8Array(this.size);
+    let at = 0;
+    for (const c of this.chunks) {
+      out.set(c, at);
+      at += c.length;
+    }
+    return out;
+  }
+}
+
+/**
+ * The glTF document for a point skeleton's motion.
+ *
+ * Nodes: one per joint (node i = joint i), arranged as the {@link spanningTree} (cycles broken and
+ * reported); several connected parts hang under a still node `flipbook_root`. All joint nodes
+ * form one skin whose inverse bind matrices undo the rest pose (rest rotations are the identity,
+ * so each is a translation). Each joint node's world rotation is its {@link segmentFrames}
+ * twist-minimising bone frame and its world position the joint's position; the one animation
+ * keys every joint's local translation and rotation per frame at `fps` (LINEAR), so the joints
+ * land exactly on the input positions even where the motion stretches a segment. The skinned
+ * mesh node sits at the scene root with no transform, as the spec asks.
+ */
+function buildGltf(skeleton: Skeleton, motion: JointMotion, options: Partial<GltfWriteOptions>): { json: Json; bin: Uint8Array; report: GltfWriteReport } {
+  const opts = { ...GLTF_WRITE_DEFAULTS, ...options };
+  checkMotion('writeGltf', skeleton, motion);
+  const n = skeleton.joints.length;
+  if (n === 0) throw new Error('writeGltf: the skeleton has no joints');
+  if (!(Number.isFinite(opts.unitScale) && opts.unitScale > 0)) throw new Error(`writeGltf: unitScale must be a positive number, got ${opts.unitScale}`);
+  opts.meshes.forEach((m, i) => checkMesh(m, i, n));
+
+  const k = opts.unitScale;
+  const toMetres = (p: WorldPoint): WorldPoint => scale(p, k);
+  const rest = skeleton.joints.map((j) => toMetres(j.rest));
+  const frames = motion.frames.map((pos) => pos.map(toMetres));
+  const tree = spanningTree(skeleton, opts.root);
+  const q = segmentFrames(skeleton, tree, motion.frames);
+
+  const taken = new Set<string>();
+  const multiPart = tree.roots.length > 1;
+  const virtualName = multiPart ? uniqueToken('flipbook_root', taken) : '';
+  const names = exportJointNames(skeleton, opts.naming, taken);
+  const virtualNode = multiPart ? n : -1;
+  const jointNodes = multiPart ? [...Array(n).keys(), virtualNode] : [...Array(n).keys()];
+
+  const nodes: Record<string, unknown>[] = skeleton.joints.map((_, j) => {
+    const p = tree.parent[j];
+    const node: Record<string, unknown> = { name: names[j], translation: p >= 0 ? sub(rest[j], rest[p]) : rest[j] };
+    if (tree.children[j].length) node.children = tree.children[j];
+    return node;
+  });
+  if (multiPart) nodes.push({ name: virtualName, children: tree.roots });
+  const sceneRoot = multiPart ? virtualNode : tree.roots[0];
+
+  const buf = new BufferBuilder();
+  // Inverse bind matrices: column-major translate(-rest world position).
+  const ibm = new Float32Array(16 * jointNodes.length);
+  jointNodes.forEach((node, i) => {
+    const p = node === virtualNode ? ([0, 0, 0] as Vec3) : rest[node];
+    ibm.set([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -p[0], -p[1], -p[2], 1], 16 * i);
+  });
+  const skin = { joints: jointNodes, inverseBindMatrices: buf.add(ibm, 'MAT4'), skeleton: sceneRoot };
+
+  const meshes = opts.stickFigure ? [...stickFigure(skeleton, tree, opts.stickWidth * Math.max(figureHeight(skeleton), 1e-6)), ...opts.meshes] : opts.meshes;
+  if (meshes.length === 0) throw new Error('writeGltf: nothing to skin — turn on stickFigure or pass meshes');
+  const skinIndex = (joint: JointId) => jointNodes.indexOf(joint);
+  const materials: Record<string, unknown>[] = [];
+  const materialFor = new Map<string, number>();
+  const material = (color: [number, number, number, number]) => {
+    const key = color.join(',');
+    if (!materialFor.has(key)) {
+      materialFor.set(key, materials.length);
+      materials.push({ pbrMetallicRoughness: { baseColorFactor: color, metallicFactor: 0, roughnessFactor: 0.8 } });
+    }
+    return materialFor.get(key)!;
+  };
+  // The stick figure's boxes share one primitive; each extra mesh is its own primitive.
+  const groups: RigidMesh[][] = opts.stickFigure ? [meshes.slice(0, meshes.length - opts.meshes.length), ...opts.meshes.map((m) => [m])] : opts.meshes.map((m) => [m]);
+  const jointCount = jointNodes.length;
+  const primitives = groups.map((group) => primitive(group, buf, skinIndex, jointCount, k, material));
+
+  const nodeCount = nodes.length;
+  nodes.push({ name: 'skinned mesh', mesh: 0, skin: 0 });
+
+  const json: Json = {
+    asset: { version: '2.0', generator: 'Flipbook3D' },
+    scene: 0,
+    scenes: [{ nodes: [sceneRoot, nodeCount] }],
+    nodes,
+    skins: [skin],
+    meshes: [{ name: 'figure', primitives }],
+    materials,
+  };
+
+  if (frames.length > 0) {
+    const times = new Float32Array(frames.map((_, f) => f / motion.fps));
+    const input = buf.add(times, 'SCALAR', undefined, true);
+    const samplers: Record<string, unknown>[] = [];
+    const channels: Record<string, unknown>[] = [];
+    for (let j = 0; j < n; j++) {
+      const p = tree.parent[j];
+      const t = new Float32Array(3 * frames.length);
+      const r = new Float32Array(4 * frames.length);
+      let prev: Quat | null = null;
+      frames.forEach((pos, f) => {
+        const parentRot = p >= 0 ? q[f][p] : quatIdentity();
+        const inv = quatConjugate(parentRot);
+        const local = quatMultiply(inv, q[f][j]);
+        const rot: Quat = prev ? quatNearest(local, prev) : local;
+        prev = rot;
+        t.set(p >= 0 ? quatRotate(inv, sub(pos[j], pos[p])) : pos[j], 3 * f);
+        r.set(rot, 4 * f);
+      });
+      samplers.push({ input, output: buf.add(t, 'VEC3'), interpolation: 'LINEAR' });
+      channels.push({ sampler: samplers.length - 1, target: { node: j, path: 'translation' } });
+      samplers.push({ input, output: buf.add(r, 'VEC4'), interpolation: 'LINEAR' });
+      channels.push({ sampler: samplers.length - 1, target: { node: j, path: 'rotation' } });
+    }
+    json.animations = [{ name: opts.animationName, samplers, channels }];
+  }
+  json.accessors = buf.accessors;
+  json.bufferViews = buf.bufferViews;
+  return { json, bin: buf.bytes(), report: { brokenSegments: tree.brokenSegments, jointNames: names } };
+}
+
+/** One skinned primitive from rigid meshes: JOINTS_0 = (joint, 0, 0, 0), WEIGHTS_0 = (1, 0, 0, 0). */
+function primitive(
+  group: RigidMesh[],
+  buf: BufferBuilder,
+  skinIndex: (j: JointId) => number,
+  jointCount: number,
+  unitScale: number,
+  material: (c: [number, number, number, number]) => number,
+): Record<string, unknown> {
+  const vertexCount = group.reduce((s, m) => s + m.positions.length / 3, 0);
+  const positions = new Float32Array(3 * vertexCount);
+  const normals = new Float32Array(3 * vertexCount);
+  const joints = jointCount <= 256 ? new Uint8Array(4 * vertexCount) : new Uint16Array(4 * vertexCount);
+  const weights = new Float32Array(4 * vertexCount);
+  const indexList: number[] = [];
+  const hasNormals = group.every((m) => m.normals);
+  let base = 0;
+  for (const m of group) {
+    const count = m.positions.length / 3;
+    for (let i = 0; i < m.positions.length; i++) positions[3 * base + i] = m.positions[i] * unitScale;
+    if (hasNormals) normals.set(m.normals!, 3 * base);
+    for (let v = 0; v < count; v++) {
+      joints[4 * (base + v)] = skinIndex(m.joint);
+      weights[4 * (base + v)] = 1;
+    }
+    for (const i of m.indices) indexList.push(base + i);
+    base += count;
+  }
+  const attributes: Record<string, number> = { POSITION: buf.add(positions, 'VEC3', ARRAY_BUFFER, true) };
+  if (hasNormals) attributes.NORMAL = buf.add(normals, 'VEC3', ARRAY_BUFFER);
+  attributes.JOINTS_0 = buf.add(joints, 'VEC4', ARRAY_BUFFER);
+  attributes.WEIGHTS_0 = buf.add(weights, 'VEC4', ARRAY_BUFFER);
+  const indices = vertexCount <= 65535 ? new Uint16Array(indexList) : new Uint32Array(indexList);
+  return {
+    attributes,
+    indices: buf.add(indices, 'SCALAR', ELEMENT_ARRAY_BUFFER),
+    material: material(group[0].color ?? [0.8, 0.8, 0.8, 1]),
+  };
+}
+
+/** Throws a sentence naming the first problem in an extra mesh (its fields come from the app). */
+function checkMesh(m: RigidMesh, i: number, jointCount: number): void {
+  const at = `writeGltf: meshes[${i}] ("${m.name}")`;
+  if (!(Number.isInteger(m.joint) && m.joint >= 0 && m.joint < jointCount)) throw new Error(`${at}: joint ${m.joint} is not a joint id`);
+  if (m.positions.length === 0 || m.positions.length % 3 !== 0 || !m.positions.every(Number.isFinite)) {
+    throw new Error(`${at}: positions must be a non-empty list of finite x, y, z triples`);
+  }
+  const count = m.positions.length / 3;
+  if (m.normals && (m.normals.length !== m.positions.length || !m.normals.every(Number.isFinite))) {
+    throw new Error(`${at}: normals must match positions, three finite numbers per vertex`);
+  }
+  if (m.indices.length === 0 || m.indices.length % 3 !== 0 || !m.indices.every((x) => Number.isInteger(x) && x >= 0 && x < count)) {
+    throw new Error(`${at}: indices must be triangles of vertex indices below ${count}`);
+  }
+}
