@@ -1,0 +1,96 @@
+/// <reference types="node" />
+import { execFileSync, spawnSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { afterAll, describe, expect, it } from 'vitest';
+import { listMocapClips, readMocapClip } from '../../test-support/mocapClips.ts';
+import { bvhSkeletonPositions, bvhToSkeleton } from '../../src/formats/bvh/bvhToSkeleton.ts';
+import { parseBvh } from '../../src/formats/bvh/parseBvh.ts';
+import { writeBvh } from '../../src/formats/bvh/writeBvh.ts';
+import { figureHeight } from '../../src/formats/checkMotion.ts';
+import { writeGlb } from '../../src/formats/gltf/writeGltf.ts';
+import type { WorldPoint } from '../../src/math/vec3.ts';
+import { makeSkeleton, type Skeleton } from '../../src/skeleton/skeleton.ts';
+
+/**
+ * Blender as a third reader of our BVH and glTF. Needs the Debian packages `blender` and
+ * `python3-numpy`; without a `blender` on PATH the tests are skipped, saying so.
+ */
+const hasBlender = spawnSync('blender', ['-b', '--factory-startup', '--version'], { encoding: 'utf8' }).status === 0;
+if (!hasBlender) console.warn('blenderImport.test.ts: SKIPPED — no `blender` on PATH (apt-get install -y blender python3-numpy)');
+
+const script = join(dirname(fileURLToPath(import.meta.url)), 'blenderImport.py');
+const work = mkdtempSync(join(tmpdir(), 'flipbook3d-blender-'));
+afterAll(() => rmSync(work, { recursive: true, force: true }));
+
+/** Blender's world is Z-up: its importers map file (x, y, z) to (x, −z, y). */
+const toBlender = (p: WorldPoint): WorldPoint => [p[0], -p[2], p[1]];
+
+function runBlender(name: string, skeleton: Skeleton, frames: WorldPoint[][], fps: number) {
+  const bvh = writeBvh(skeleton, { frames, fps }, { decimals: 7 });
+  const glb = writeGlb(skeleton, { frames, fps });
+  const job = { bvh: join(work, `${name}.bvh`), gltf: join(work, `${name}.glb`), fps, frames: frames.length };
+  writeFileSync(job.bvh, bvh.text);
+  writeFileSync(job.gltf, glb.bytes);
+  writeFileSync(join(work, `${name}.json`), JSON.stringify(job));
+  execFileSync(
+    'blender',
+    ['-b', '--factory-startup', '--python-exit-code', '2', '--python', script, '--', join(work, `${name}.json`), join(work, `${name}.out.json`)],
+    { stdio: 'pipe', timeout: 120_000 },
+  );
+  const read = JSON.parse(readFileSync(join(work, `${name}.out.json`), 'utf8')) as Record<'bvh' | 'gltf', Record<string, WorldPoint[]>>;
+  return { read, bvhNames: bvh.jointNames, gltfNames: glb.jointNames };
+}
+
+function worstError(names: string[], frames: WorldPoint[][], bones: Record<string, WorldPoint[]>): number {
+  let worst = 0;
+  names.forEach((name, j) => {
+    const got = bones[name];
+    if (!got) throw new Error(`Blender has no bone "${name}" (has ${Object.keys(bones).slice(0, 8).join(', ')}…)`);
+    expect(got.length).toBe(frames.length);
+    frames.forEach((pos, f) => {
+      const e = toBlender(pos[j]);
+      worst = Math.max(worst, Math.hypot(got[f][0] - e[0], got[f][1] - e[1], got[f][2] - e[2]));
+    });
+  });
+  return worst;
+}
+
+describe.skipIf(!hasBlender)('Blender 3.4 imports our BVH and glTF with the same joint positions', () => {
+  it('on a real walk clip (bvhToSkeleton, every point, every 4th frame), to 1e-4 of the figure height', () => {
+    const info = listMocapClips().find((c) => c.file === 'TMoCo__InverseKinematics/cmu_02_01_walk.bvh')!;
+    const parsed = parseBvh(readMocapClip(info));
+    if (!parsed.ok) throw new Error(parsed.error);
+    const made = bvhToSkeleton(parsed.clip);
+    if (!made.ok) throw new Error(made.error);
+    const frames: WorldPoint[][] = [];
+    for (let f = 0; f < parsed.clip.frameCount; f += 4) frames.push(bvhSkeletonPositions(parsed.clip, made.mapping, f));
+    const { read, bvhNames, gltfNames } = runBlender('walk', made.skeleton, frames, info.trueFps / 4);
+    const tol = 1e-4 * figureHeight(made.skeleton);
+    expect(worstError(bvhNames, frames, read.bvh)).toBeLessThan(tol);
+    expect(worstError(gltfNames, frames, read.gltf)).toBeLessThan(tol);
+  });
+
+  it('on a closed quad exported with one segment broken', () => {
+    const s = makeSkeleton({
+      joints: [
+        { name: 'a', rest: [0, 0, 0] },
+        { name: 'b', rest: [1, 0, 0] },
+        { name: 'c', rest: [1, 1, 0] },
+        { name: 'd', rest: [0, 1, 0] },
+      ],
+      segments: [
+        ['a', 'b'],
+        ['b', 'c'],
+        ['c', 'd'],
+        ['d', 'a'],
+      ],
+    });
+    const frames = [0, 1, 2].map((k) => s.joints.map((j): WorldPoint => [j.rest[0] * Math.cos(k) - j.rest[2] * Math.sin(k), j.rest[1] + k, j.rest[0] * Math.sin(k) + j.rest[2] * Math.cos(k)]));
+    const { read } = runBlender('quad', s, frames, 24);
+    expect(worstError(['a', 'b', 'c', 'd'], frames, read.bvh)).toBeLessThan(1e-4);
+    expect(worstError(['a', 'b', 'c', 'd'], frames, read.gltf)).toBeLessThan(1e-4);
+  });
+});
