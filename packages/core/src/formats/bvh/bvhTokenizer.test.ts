@@ -47,6 +47,33 @@ describe('BvhTokenizer.number', () => {
     );
   });
 
+  it('reads a motion row exactly as Number() reads each word, stopping at the line end', () => {
+    const word = fc.oneof(
+      fc.double({ noNaN: true, noDefaultInfinity: true }).map(String),
+      fc.tuple(fc.boolean(), fc.nat(), fc.stringMatching(/^[0-9]{0,12}$/)).map(([neg, i, f]) => `${neg ? '-' : ''}${i}.${f}`),
+    );
+    const gap = fc.stringMatching(/^[ \t]{1,3}$/);
+    fc.assert(
+      fc.property(fc.array(fc.tuple(word, gap), { minLength: 1, maxLength: 30 }), fc.constantFrom('\n', '\r\n', '\r'), (cells, end) => {
+        const text = cells.map(([w, g]) => w + g).join('') + end + '7';
+        const out = new Float64Array(cells.length + 1);
+        const tok = new BvhTokenizer(text);
+        expect(tok.row(out, 1, cells.length + 1)).toBe(cells.length);
+        expect(Array.from(out.subarray(1))).toEqual(cells.map(([w]) => Number(w)));
+        expect(tok.atLineEnd).toBe(true);
+      }),
+      { seed: 5, numRuns: 500 },
+    );
+  });
+
+  it('stops a motion row at the first word that is not a number', () => {
+    const tok = new BvhTokenizer('1.5 -2 3e2 x4 5');
+    const out = new Float64Array(5);
+    expect(tok.row(out, 0, 5)).toBe(3);
+    expect(Array.from(out.subarray(0, 3))).toEqual([1.5, -2, 300]);
+    expect(tok.rawWord()).toBe('x4');
+  });
+
   it('counts CRLF, LF and a lone CR as one line each', () => {
     const tok = new BvhTokenizer('a\r\nb\nc\rd');
     expect([tok.word(), tok.word(), tok.word(), tok.word()]).toEqual(['a', 'b', 'c', 'd']);

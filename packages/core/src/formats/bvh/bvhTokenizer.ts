@@ -117,6 +117,74 @@ export class BvhTokenizer {
    * `undefined` — cursor unmoved — when the word there is not a complete finite number.
    */
   number(): number | undefined {
+    return this.numberInto(this.scratch, 0) ? this.scratch[0] : undefined;
+  }
+
+  private readonly scratch = new Float64Array(1);
+
+  /**
+   * Reads up to `count` numbers from the current line into `out[at…]`: the motion section's hot
+   * loop, fused so plain decimals (`-12.345678`, the form every BVH writer uses) never leave it.
+   * Returns how many it read; fewer than `count` means the cursor stopped at the line's end or at
+   * a word that is not a finite number.
+   */
+  row(out: Float64Array, at: number, count: number): number {
+    const t = this.text;
+    const n = t.length;
+    let p = this.pos;
+    for (let i = 0; i < count; i++) {
+      let c = p < n ? t.charCodeAt(p) : -1;
+      if (i > 0) {
+        while (isInlineSpace(c)) c = ++p < n ? t.charCodeAt(p) : -1;
+        if (c === -1 || c === LF || c === CR) {
+          this.pos = p;
+          return i;
+        }
+      }
+      const start = p;
+      let negative = false;
+      if (c === MINUS) {
+        negative = true;
+        c = ++p < n ? t.charCodeAt(p) : -1;
+      }
+      let mantissa = 0;
+      let digits = 0;
+      let fractionDigits = 0;
+      while (c >= D0 && c <= D9) {
+        mantissa = mantissa * 10 + (c - D0);
+        digits++;
+        c = ++p < n ? t.charCodeAt(p) : -1;
+      }
+      if (c === DOT) {
+        c = ++p < n ? t.charCodeAt(p) : -1;
+        while (c >= D0 && c <= D9) {
+          mantissa = mantissa * 10 + (c - D0);
+          digits++;
+          fractionDigits++;
+          c = ++p < n ? t.charCodeAt(p) : -1;
+        }
+      }
+      if (digits > 0 && digits <= EXACT_DIGITS && (c === -1 || isSpace(c))) {
+        // Exact mantissa over an exact power of ten: one rounding, as Number() gives.
+        const v = mantissa / POW10[fractionDigits];
+        out[at + i] = negative ? -v : v;
+      } else {
+        // Exponents, a leading '+', long digit strings and garbage take the general path.
+        this.pos = start;
+        if (!this.numberInto(out, at + i)) return i;
+        p = this.pos;
+      }
+    }
+    this.pos = p;
+    return count;
+  }
+
+  /**
+   * {@link number} for the motion section's hot loop: stores the value at `out[at]` and returns
+   * true, or returns false with the cursor unmoved. Writing into a Float64Array rather than
+   * returning a double spares the engine a heap number per value.
+   */
+  numberInto(out: Float64Array, at: number): boolean {
     const t = this.text;
     const n = t.length;
     const start = this.pos;
@@ -149,7 +217,7 @@ export class BvhTokenizer {
         c = ++p < n ? t.charCodeAt(p) : -1;
       }
     }
-    if (digits === 0) return undefined;
+    if (digits === 0) return false;
     let exponent = 0;
     if (c === LOWER_E || c === UPPER_E) {
       c = ++p < n ? t.charCodeAt(p) : -1;
@@ -165,10 +233,10 @@ export class BvhTokenizer {
         expDigits++;
         c = ++p < n ? t.charCodeAt(p) : -1;
       }
-      if (expDigits === 0) return undefined;
+      if (expDigits === 0) return false;
       if (expNegative) exponent = -exponent;
     }
-    if (c !== -1 && !isSpace(c)) return undefined;
+    if (c !== -1 && !isSpace(c)) return false;
 
     let value: number;
     const scale = exponent - fractionDigits;
@@ -179,8 +247,9 @@ export class BvhTokenizer {
     } else {
       value = Number(t.slice(start, p));
     }
-    if (!Number.isFinite(value)) return undefined;
+    if (!Number.isFinite(value)) return false;
     this.pos = p;
-    return value;
+    out[at] = value;
+    return true;
   }
 }

@@ -236,20 +236,13 @@ class BvhReader {
       this.fail(`the header promises ${frameCount} frames of ${width} values, but only ${remaining} characters follow (truncated file?)`, framesLine);
     }
     const values = new Float64Array(total);
-    let k = 0;
     for (let f = 0; f < frameCount && width > 0; f++) {
       tok.skipWhitespace();
       if (tok.atEnd) this.fail(`the file ends after ${f} of ${frameCount} frames (truncated file?)`);
-      for (let c = 0; c < width; c++) {
-        if (c > 0) {
-          tok.skipInlineSpace();
-          if (tok.atLineEnd) this.fail(`frame ${f + 1} has ${c} values, expected ${width}`);
-        }
-        const v = tok.number();
-        if (v === undefined) {
-          this.fail(`expected a finite number for frame ${f + 1}, ${this.channelLabel(c)}, got ${this.found(tok.rawWord())}`);
-        }
-        values[k++] = v;
+      const read = tok.row(values, f * width, width);
+      if (read < width) {
+        if (tok.atLineEnd) this.fail(`frame ${f + 1} has ${read} values, expected ${width}`);
+        this.fail(`expected a finite number for frame ${f + 1}, ${this.channelLabel(read)}, got ${this.found(tok.rawWord())}`);
       }
       tok.skipInlineSpace();
       if (!tok.atLineEnd) this.fail(`frame ${f + 1} has more than the ${width} values the hierarchy declares`);
