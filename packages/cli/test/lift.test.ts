@@ -1,0 +1,202 @@
+import { spawn } from 'node:child_process';
+import { mkdtempSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { liftToPose3d, parseLift, parsePose3d, pose3dFrames, type LiftMode } from '@flipbook3d/core';
+import { afterAll, describe, expect, it } from 'vitest';
+import { liftSpecInputText } from '../../core/test-support/liftSpecExample.ts';
+import { toolHelp } from '../src/runCli.ts';
+import { liftVerb } from '../src/verbs/lift.ts';
+import { syntheticLiftText } from './syntheticLift.ts';
+
+const BIN = fileURLToPath(new URL('../bin/flipbook3d.js', import.meta.url));
+const REPO = fileURLToPath(new URL('../../../', import.meta.url));
+const dir = mkdtempSync(join(tmpdir(), 'flipbook3d-cli-'));
+afterAll(() => rmSync(dir, { recursive: true, force: true }));
+
+interface Run {
+  code: number | null;
+  stdout: string;
+  stderr: string;
+}
+/** Runs the real CLI as a user would: a separate node process on the bin shim. */
+function run(args: string[], options: { stdin?: string; command?: string[] } = {}): Promise<Run> {
+  const [cmd, ...pre] = options.command ?? [process.execPath, BIN];
+  const child = spawn(cmd, [...pre, ...args], { cwd: REPO, stdio: ['pipe', 'pipe', 'pipe'] });
+  const out: Buffer[] = [];
+  const err: Buffer[] = [];
+  child.stdout.on('data', (b: Buffer) => out.push(b));
+  child.stderr.on('data', (b: Buffer) => err.push(b));
+  child.stdin.end(options.stdin ?? '');
+  return new Promise((resolve, reject) => {
+    child.on('error', reject);
+    child.on('close', (code) => resolve({ code, stdout: Buffer.concat(out).toString('utf8'), stderr: Buffer.concat(err).toString('utf8') }));
+  });
+}
+
+let fileCount = 0;
+/** Writes `text` to a fresh file in the test folder and returns its path. */
+const file = (text: string, name = `in${fileCount++}.json`) => {
+  const path = join(dir, name);
+  writeFileSync(path, text);
+  return path;
+};
+const outPath = () => join(dir, `out${fileCount++}.json`);
+const tempFilesIn = (folder: string) => readdirSync(folder).filter((n) => n.endsWith('.tmp'));
+const coreText = (text: string, mode?: LiftMode) => {
+  const r = liftToPose3d(text, { mode });
+  if (!r.ok) throw new Error(r.error);
+  return [...r.value.chunks].join('');
+};
+
+const spec = liftSpecInputText();
+const specFile = file(spec, 'spec.lift.json');
+
+describe('flipbook3d help', () => {
+  it('prints the tool help for --help and exits 0', async () => {
+    expect(await run(['--help'])).toEqual({ code: 0, stdout: toolHelp(), stderr: '' });
+  });
+
+  it('prints the verb help for lift --help and for help lift', async () => {
+    expect(await run(['lift', '--help'])).toEqual({ code: 0, stdout: liftVerb.help, stderr: '' });
+    expect(await run(['help', 'lift'])).toEqual({ code: 0, stdout: liftVerb.help, stderr: '' });
+  });
+
+  it('runs through npx from the repository root with no build step', async () => {
+    const r = await run(['flipbook3d', 'lift', '--help'], { command: ['npx', '--no-install'] });
+    expect(r).toMatchObject({ code: 0, stdout: liftVerb.help });
+  });
+
+  it('exits 2 with the help on standard error when no verb is given', async () => {
+    expect(await run([])).toEqual({ code: 2, stdout: '', stderr: toolHelp() });
+  });
+
+  it('exits 2 naming an unknown verb', async () => {
+    expect(await run(['lfit'])).toEqual({ code: 2, stdout: '', stderr: 'flipbook3d: unknown verb "lfit" (verbs: lift; see flipbook3d --help)\n' });
+  });
+});
+
+describe('flipbook3d lift on good input', () => {
+  it('writes the pose3d/1 file given by -o, and nothing else', async () => {
+    const out = outPath();
+    expect(await run(['lift', specFile, '-o', out])).toEqual({ code: 0, stdout: '', stderr: '' });
+    const text = readFileSync(out, 'utf8');
+    expect(text).toBe(coreText(spec));
+    const read = parsePose3d(text);
+    const input = parseLift(spec);
+    if (!read.ok || !input.ok) throw new Error('unreadable');
+    const frames = pose3dFrames(read.value, input.value.skeleton);
+    expect(frames.ok && frames.value).toHaveLength(2);
+    expect(tempFilesIn(dir)).toEqual([]);
+  });
+
+  it('writes the same text to standard output when -o is absent', async () => {
+    expect(await run(['lift', specFile])).toEqual({ code: 0, stdout: coreText(spec), stderr: '' });
+  });
+
+  it('reads standard input for -', async () => {
+    expect(await run(['lift', '-'], { stdin: spec })).toEqual({ code: 0, stdout: coreText(spec), stderr: '' });
+  });
+
+  it('lets --mode override the file, and --output=FILE replace an existing file', async () => {
+    const out = file('old contents');
+    expect(await run(['lift', specFile, '--mode', 'greedy', `--output=${out}`])).toMatchObject({ code: 0 });
+    expect(readFileSync(out, 'utf8')).toBe(coreText(spec, 'greedy'));
+    expect(coreText(spec, 'greedy')).not.toBe(coreText(spec));
+  });
+
+  it('prints one summarised warning per joint whose part had no anchor', async () => {
+    const doc = {
+      format: 'flipbook3d.lift/1',
+      camera: { projection: 'orthographic', position: [0, 0, 10], target: [0, 0, 0], up: [0, 1, 0], viewHeight: 2, width: 200, height: 200 },
+      skeleton: { joints: [{ name: 'a', rest: [0, 0, 0] }, { name: 'b', rest: [0.5, 0, 0] }, { name: 'c', rest: [1, 0, 0] }], segments: [['a', 'b'], ['b', 'c']] },
+      frames: [0, 1, 2, 3].map((f) => ({ points: { a: [100 + f, 100], b: [140 + f, 100], c: [180 + f, 100] } })),
+    };
+    const r = await run(['lift', file(JSON.stringify(doc)), '-o', outPath()]);
+    expect(r).toEqual({
+      code: 0,
+      stdout: '',
+      stderr: 'warning: no anchor for the part containing "b" in 3 frames (first frames[1]); kept its depth from the previous frame\n',
+    });
+  });
+});
+
+describe('flipbook3d lift on bad input', () => {
+  const cases: [string, string, string][] = [
+    ['text that is not JSON', spec.slice(0, 200), "not valid JSON: line 8, column 4: unexpected end of text (expected ',' or '}' after a property value)"],
+    ['an unknown joint', spec.replace('"ankle": [985, 850]', '"ankel": [985, 850]'), 'frames[1].points.ankel: no joint of that name in skeleton.joints'],
+    ['a non-finite number', spec.replace('"pins":  { "hips": [0.1, 1.02, 0.0] }', '"pins":  { "hips": [0.1, 1e999, 0.0] }'), 'frames[1].pins.hips[1]: expected a finite number, got Infinity (a number too large for a double)'],
+    ['a degenerate camera', spec.replace('"target": [0, 1, 0]', '"target": [0, 1, 6]'), 'camera.target: equals camera.position, so the camera looks nowhere'],
+    ['a point that is not [u, v]', spec.replace('"knee": [975, 700]', '"knee": [975, 700, 1]'), 'frames[0].points.knee: expected [u, v], got an array of 3'],
+  ];
+
+  it.each(cases)('refuses %s: exit 2, the field named, no output file', async (_, text, message) => {
+    const input = file(text);
+    const out = outPath();
+    expect(await run(['lift', input, '-o', out])).toEqual({ code: 2, stdout: '', stderr: `flipbook3d lift: ${input}: ${message}\n` });
+    expect(() => statSync(out)).toThrow();
+    expect(tempFilesIn(dir)).toEqual([]);
+  });
+
+  it.each(cases)('refuses %s and leaves an existing output file untouched', async (_, text) => {
+    const out = file('{"keep": "me"}');
+    const before = statSync(out).mtimeMs;
+    expect(await run(['lift', file(text), '-o', out])).toMatchObject({ code: 2, stdout: '' });
+    expect(readFileSync(out, 'utf8')).toBe('{"keep": "me"}');
+    expect(statSync(out).mtimeMs).toBe(before);
+  });
+
+  it('refuses bad input read from standard input, naming it', async () => {
+    expect(await run(['lift', '-'], { stdin: '{' })).toEqual({
+      code: 2,
+      stdout: '',
+      stderr: "flipbook3d lift: standard input: not valid JSON: line 1, column 2: unexpected end of text (expected a property name in double quotes or '}')\n",
+    });
+  });
+
+  const usage: [string, string[], string][] = [
+    ['an unknown mode', ['lift', 'x.json', '--mode', 'fast'], '--mode: expected greedy, refine, auto, got "fast"'],
+    ['no input file', ['lift'], 'expected one input file, got 0 (see flipbook3d lift --help)'],
+    ['two input files', ['lift', 'a.json', 'b.json'], 'expected one input file, got 2 (see flipbook3d lift --help)'],
+    ['a missing input file', ['lift', 'no-such-file.json'], 'cannot read no-such-file.json: no such file or directory'],
+  ];
+  it.each(usage)('exits 2 on %s', async (_, args, message) => {
+    expect(await run(args)).toEqual({ code: 2, stdout: '', stderr: `flipbook3d lift: ${message}\n` });
+  });
+
+  it('exits 2 on an unknown option, naming it', async () => {
+    const r = await run(['lift', specFile, '--frobnicate']);
+    expect(r.code).toBe(2);
+    expect(r.stderr).toMatch(/^flipbook3d lift: Unknown option '--frobnicate'.*\(see flipbook3d lift --help\)\n$/);
+  });
+
+  it('exits 1 when the output cannot be written, leaving nothing behind', async () => {
+    const out = join(dir, 'no-such-folder', 'out.json');
+    expect(await run(['lift', specFile, '-o', out])).toEqual({ code: 1, stdout: '', stderr: `flipbook3d lift: cannot write ${out}: no such file or directory\n` });
+    expect(tempFilesIn(dir)).toEqual([]);
+  });
+});
+
+describe('flipbook3d lift on a large input', () => {
+  it('solves 10,000 frames of a 100-joint skeleton and writes output that parses', async () => {
+    const input = file(syntheticLiftText(10_000, 100));
+    const out = outPath();
+    const r = await run(['lift', input, '-o', out]);
+    expect(r.code).toBe(0);
+    // Standard error carries progress lines only.
+    for (const line of r.stderr.split('\n').filter(Boolean)) expect(line).toMatch(/^lift: \d+\/10000 frames$/);
+    const doc = JSON.parse(readFileSync(out, 'utf8'));
+    expect(doc.format).toBe('flipbook3d.pose3d/1');
+    expect(doc.frames).toHaveLength(10_000);
+    let worst = 0;
+    for (const f of doc.frames) {
+      expect(Object.keys(f.joints)).toHaveLength(100);
+      expect(Object.keys(f.flips)).toHaveLength(99);
+      expect(f.strained).toEqual([]);
+      worst = Math.max(worst, f.residualPx);
+    }
+    // Every frame is an exact projection of the turning tree, so the solve matches it.
+    expect(worst).toBeLessThan(1e-6);
+  });
+});
