@@ -150,9 +150,8 @@ export function bvhToSkeleton(clip: BvhClip, options: Partial<BvhSkeletonOptions
     family: match?.family,
     metresPerUnit,
     figureHeight: unitHeight * metresPerUnit,
-    segmentLengthRange: [],
+    segmentLengthRange: segmentLengthRanges(clip, skeleton, kept, metresPerUnit),
   };
-  mapping.segmentLengthRange = segmentLengthRanges(clip, skeleton, mapping);
   return { ok: true, skeleton, mapping };
 }
 
@@ -164,10 +163,12 @@ export function bvhSkeletonPositions(clip: BvhClip, mapping: BvhSkeletonMapping,
 
 /**
  * Estimated standing height in file units, pose-independent: the hip-to-ankle leg (mean of
- * both sides) plus the hips-to-head trunk chain, divided by 0.82 — the share of stature those
+ * both sides) plus the hips-to-head trunk chain, divided by 0.82, the share of stature those
  * links span once ankle height, the pelvis-to-hip drop and the skull above the head joint are
- * added (calibrated on the shared CMU clips: 0.79–0.86). Without a biped match, the largest
- * extent of the OFFSET pose (a T-pose's arm span is about the height).
+ * added. Proportions differ between rigs: with 0.82 the shared clips' guessed units land within
+ * 16% of the units SOURCES.md states (cgspeed +10% and +16%, DAZ -3%, MakeHuman -6%, iClone
+ * -13%). Without a biped match, the largest extent of the OFFSET pose (a T-pose's arm span is
+ * about the height).
  */
 export function bvhFigureHeight(clip: BvhClip, biped?: Record<BipedJoint, number>): number {
   const offsets = bvhOffsetPositions(clip);
@@ -274,13 +275,13 @@ function point(positions: Float64Array, joint: number, s: number): WorldPoint {
   return [positions[joint * 3] * s, positions[joint * 3 + 1] * s, positions[joint * 3 + 2] * s];
 }
 
-function segmentLengthRanges(clip: BvhClip, skeleton: Skeleton, mapping: BvhSkeletonMapping): [number, number][] {
+function segmentLengthRanges(clip: BvhClip, skeleton: Skeleton, sourceJoint: number[], metresPerUnit: number): [number, number][] {
   const ranges = skeleton.segments.map((s): [number, number] => [s.length, s.length]);
   const out = new Float64Array(clip.joints.length * 3);
   for (let f = 0; f < clip.frameCount; f++) {
     bvhPosePositions(clip, clip.values, f * clip.channelCount, out);
     skeleton.segments.forEach((s, i) => {
-      const d = distance(point(out, mapping.sourceJoint[s.a], 1), point(out, mapping.sourceJoint[s.b], 1)) * mapping.metresPerUnit;
+      const d = distance(point(out, sourceJoint[s.a], 1), point(out, sourceJoint[s.b], 1)) * metresPerUnit;
       if (d < ranges[i][0]) ranges[i][0] = d;
       if (d > ranges[i][1]) ranges[i][1] = d;
     });
