@@ -10,6 +10,7 @@ import { bvhSkeletonPositions, bvhToSkeleton } from '../../src/formats/bvh/bvhTo
 import { parseBvh } from '../../src/formats/bvh/parseBvh.ts';
 import { writeBvh } from '../../src/formats/bvh/writeBvh.ts';
 import { figureHeight } from '../../src/formats/checkMotion.ts';
+import type { JointNaming } from '../../src/formats/jointNames.ts';
 import { writeGlb } from '../../src/formats/gltf/writeGltf.ts';
 import type { WorldPoint } from '../../src/math/vec3.ts';
 import { makeSkeleton, type Skeleton } from '../../src/skeleton/skeleton.ts';
@@ -28,9 +29,9 @@ afterAll(() => rmSync(work, { recursive: true, force: true }));
 /** Blender's world is Z-up: its importers map file (x, y, z) to (x, −z, y). */
 const toBlender = (p: WorldPoint): WorldPoint => [p[0], -p[2], p[1]];
 
-function runBlender(name: string, skeleton: Skeleton, frames: WorldPoint[][], fps: number) {
-  const bvh = writeBvh(skeleton, { frames, fps }, { decimals: 7 });
-  const glb = writeGlb(skeleton, { frames, fps });
+function runBlender(name: string, skeleton: Skeleton, frames: WorldPoint[][], fps: number, naming: JointNaming = 'skeleton') {
+  const bvh = writeBvh(skeleton, { frames, fps }, { decimals: 7, naming });
+  const glb = writeGlb(skeleton, { frames, fps }, { naming });
   const job = { bvh: join(work, `${name}.bvh`), gltf: join(work, `${name}.glb`), fps, frames: frames.length };
   writeFileSync(job.bvh, bvh.text);
   writeFileSync(job.gltf, glb.bytes);
@@ -41,7 +42,7 @@ function runBlender(name: string, skeleton: Skeleton, frames: WorldPoint[][], fp
     { stdio: 'pipe', timeout: 120_000 },
   );
   const read = JSON.parse(readFileSync(join(work, `${name}.out.json`), 'utf8')) as Record<'bvh' | 'gltf', Record<string, WorldPoint[]>>;
-  return { read, bvhNames: bvh.jointNames, gltfNames: glb.jointNames };
+  return { read, bvhNames: bvh.jointNames, gltfNames: glb.jointNames, stretched: bvh.stretchedJoints };
 }
 
 function worstError(names: string[], frames: WorldPoint[][], bones: Record<string, WorldPoint[]>): number {
@@ -68,6 +69,21 @@ describe.skipIf(!hasBlender)('Blender 3.4 imports our BVH and glTF with the same
     const frames: WorldPoint[][] = [];
     for (let f = 0; f < parsed.clip.frameCount; f += 4) frames.push(bvhSkeletonPositions(parsed.clip, made.mapping, f));
     const { read, bvhNames, gltfNames } = runBlender('walk', made.skeleton, frames, info.trueFps / 4);
+    const tol = 1e-4 * figureHeight(made.skeleton);
+    expect(worstError(bvhNames, frames, read.bvh)).toBeLessThan(tol);
+    expect(worstError(gltfNames, frames, read.gltf)).toBeLessThan(tol);
+  });
+
+  it('on an iClone clip as the Mixamo-named biped, whose skipped collar bones make segments stretch', () => {
+    const info = listMocapClips().find((c) => c.file === 'DragonForgedTheArtist__IClone-CMU-Mocap/cmu_02_05_punch_strike_cc.bvh')!;
+    const parsed = parseBvh(readMocapClip(info));
+    if (!parsed.ok) throw new Error(parsed.error);
+    const made = bvhToSkeleton(parsed.clip, { majorLimbs: true });
+    if (!made.ok) throw new Error(made.error);
+    const frames: WorldPoint[][] = [];
+    for (let f = 0; f < parsed.clip.frameCount; f += 6) frames.push(bvhSkeletonPositions(parsed.clip, made.mapping, f));
+    const { read, bvhNames, gltfNames, stretched } = runBlender('punch', made.skeleton, frames, info.trueFps / 6, 'mixamo');
+    expect(stretched.length).toBeGreaterThan(0);
     const tol = 1e-4 * figureHeight(made.skeleton);
     expect(worstError(bvhNames, frames, read.bvh)).toBeLessThan(tol);
     expect(worstError(gltfNames, frames, read.gltf)).toBeLessThan(tol);

@@ -1,7 +1,7 @@
 import fc from 'fast-check';
-import { Bone, Quaternion, Vector3 } from 'three';
-import { BVHLoader } from 'three/examples/jsm/loaders/BVHLoader.js';
+import { Quaternion, Vector3 } from 'three';
 import { describe, expect, it } from 'vitest';
+import { readBvhOurs as readBackOurs, readBvhThree as readBackThree, worstNamedError as worstError } from '../../../test-support/exportReaders.ts';
 import { listMocapClips, readMocapClip } from '../../../test-support/mocapClips.ts';
 import type { WorldPoint } from '../../math/vec3.ts';
 import { makeSkeleton, type Skeleton } from '../../skeleton/skeleton.ts';
@@ -27,59 +27,6 @@ function parseOrThrow(text: string): BvhClip {
   const r = parseBvh(text);
   if (!r.ok) throw new Error(r.error);
   return r.clip;
-}
-
-/** Positions by joint name per frame, from our own reader's forward kinematics. */
-function readBackOurs(text: string): Map<string, WorldPoint[]> {
-  const clip = parseOrThrow(text);
-  const pos = bvhClipPositions(clip);
-  const out = new Map<string, WorldPoint[]>();
-  clip.joints.forEach((j, i) => {
-    out.set(j.name, Array.from({ length: clip.frameCount }, (_, f) => bvhPositionAt(pos, f, i)));
-  });
-  return out;
-}
-
-/** Positions by joint name per frame, from three.js's BVHLoader (bones posed from its tracks). */
-function readBackThree(text: string): Map<string, WorldPoint[]> {
-  const { skeleton, clip } = new BVHLoader().parse(text);
-  const byName = new Map<string, Bone>(skeleton.bones.map((b) => [b.name, b]));
-  const frameCount = clip.tracks[0].times.length;
-  const out = new Map<string, WorldPoint[]>();
-  for (const b of skeleton.bones) if (b.name !== 'ENDSITE') out.set(b.name, []);
-  const v = new Vector3();
-  const qt = new Quaternion();
-  for (let f = 0; f < frameCount; f++) {
-    for (const track of clip.tracks) {
-      const dot = track.name.lastIndexOf('.');
-      const bone = byName.get(track.name.slice(0, dot))!;
-      const vals = track.values;
-      if (track.name.endsWith('.position')) bone.position.set(vals[f * 3], vals[f * 3 + 1], vals[f * 3 + 2]);
-      else bone.quaternion.copy(qt.set(vals[f * 4], vals[f * 4 + 1], vals[f * 4 + 2], vals[f * 4 + 3]));
-    }
-    skeleton.bones[0].updateMatrixWorld(true);
-    for (const b of skeleton.bones) {
-      if (b.name === 'ENDSITE') continue;
-      b.getWorldPosition(v);
-      out.get(b.name)!.push([v.x, v.y, v.z]);
-    }
-  }
-  return out;
-}
-
-/** Largest distance, over frames and joints, between the input motion and a re-read file. */
-function worstError(names: string[], frames: WorldPoint[][], read: Map<string, WorldPoint[]>, map = (p: WorldPoint) => p): number {
-  let worst = 0;
-  names.forEach((name, j) => {
-    const got = read.get(name);
-    if (!got) throw new Error(`joint "${name}" is missing from the re-read file`);
-    expect(got.length).toBe(frames.length);
-    frames.forEach((pos, f) => {
-      const e = map(pos[j]);
-      worst = Math.max(worst, Math.hypot(got[f][0] - e[0], got[f][1] - e[1], got[f][2] - e[2]));
-    });
-  });
-  return worst;
 }
 
 const quad = (): Skeleton =>
@@ -189,6 +136,32 @@ describe('writeBvh', () => {
     expect(out.jointNames).toEqual(['mixamorig:Hips', 'mixamorig:Spine', 'tail_tip', 'tail_tip_2']);
     expect(out.text).toContain('ROOT mixamorig:Hips');
     expect(worstError(out.jointNames, [rest], readBackThree(out.text))).toBeLessThan(1e-5);
+  });
+
+  it('gives a stretching segment position channels with OFFSET 0 0 0, so both reader conventions land it exactly', () => {
+    const skeleton = makeSkeleton({
+      joints: [
+        { name: 'hip', rest: [0, 1, 0] },
+        { name: 'knee', rest: [0, 0.5, 0] },
+        { name: 'ankle', rest: [0, 0, 0] },
+      ],
+      segments: [
+        ['hip', 'knee'],
+        ['knee', 'ankle'],
+      ],
+    });
+    const frames: WorldPoint[][] = [
+      [[0, 1, 0], [0, 0.5, 0], [0, 0, 0]],
+      // The shin grows by a fifth and swings forward.
+      [[0, 1, 0], [0, 0.5, 0], [0, 0.5 - 0.6 * Math.cos(0.4), 0.6 * Math.sin(0.4)]],
+    ];
+    const out = writeBvh(skeleton, { frames, fps: 24 });
+    expect(out.stretchedJoints).toEqual(['ankle']);
+    expect(out.text).toMatch(/JOINT ankle\n\t\t\{\n\t\t\tOFFSET 0\.000000 0\.000000 0\.000000\n\t\t\tCHANNELS 6 Xposition/);
+    const names = ['hip', 'knee', 'ankle'];
+    expect(worstError(names, frames, readBackOurs(out.text))).toBeLessThan(1e-6);
+    expect(worstError(names, frames, readBackThree(out.text))).toBeLessThan(1e-6);
+    expect(writeBvh(skeleton, { frames: [frames[0]], fps: 24 }).stretchedJoints).toEqual([]);
   });
 
   it('writes Z-up centimetres when asked: file point = 100 × (x, −z, y)', () => {

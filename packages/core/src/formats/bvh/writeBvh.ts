@@ -1,5 +1,5 @@
-import { quatConjugate, quatIdentity, quatMultiply, quatToEuler, type Degrees, type Quat } from '../../math/quat.ts';
-import { length, scale, sub, type Vec3, type WorldPoint } from '../../math/vec3.ts';
+import { quatConjugate, quatIdentity, quatMultiply, quatRotate, quatToEuler, type Degrees, type Quat } from '../../math/quat.ts';
+import { distance, length, scale, sub, type Vec3, type WorldPoint } from '../../math/vec3.ts';
 import { segmentFrames } from '../../skeleton/segmentFrames.ts';
 import type { JointId, Skeleton } from '../../skeleton/skeleton.ts';
 import { spanningTree } from '../../skeleton/spanningTree.ts';
@@ -18,6 +18,12 @@ export interface BvhWriteOptions {
   upAxis: 'Y' | 'Z';
   /** Digits after the decimal point for offsets, positions and angles. */
   decimals: number;
+  /**
+   * A joint whose distance from its tree parent departs from the rest length by more than this
+   * fraction of the figure height, in any frame, gets position channels (see {@link writeBvh});
+   * `Infinity` never adds them.
+   */
+  stretchTolerance: number;
 }
 
 export const BVH_WRITE_DEFAULTS: BvhWriteOptions = {
@@ -26,6 +32,7 @@ export const BVH_WRITE_DEFAULTS: BvhWriteOptions = {
   unitScale: 1,
   upAxis: 'Y',
   decimals: 6,
+  stretchTolerance: 1e-6,
 };
 
 /** What {@link writeBvh} wrote. */
@@ -35,6 +42,8 @@ export interface BvhWriteResult {
   brokenSegments: string[];
   /** By joint id: the name of that joint's JOINT (or ROOT) in the file. */
   jointNames: string[];
+  /** Names of the non-root joints that got position channels because the motion stretches their segment. */
+  stretchedJoints: string[];
 }
 
 /**
@@ -74,8 +83,15 @@ interface BvhNode {
  * (the root's children: rest position minus the root's rest position). A skeleton with several
  * connected parts gets a still ROOT `flipbook_root` at the origin whose part roots have six
  * channels each. Re-reading the file with forward kinematics puts every joint where `motion`
- * put it, to the printed precision, as long as the motion keeps the rest segment lengths (BVH
- * cannot stretch a segment).
+ * put it, to the printed precision.
+ *
+ * Stretch: rotations alone cannot change a segment's length, and motion that does (a biped
+ * taken from a rig with skipped bones, an unsolved drawing) would come back wrong. A joint whose
+ * segment length departs from the rest length by more than `stretchTolerance` gets six channels
+ * too, with OFFSET 0 0 0 and its whole parent-frame translation in the position channels —
+ * readers disagree on whether position channels add to the OFFSET (three.js) or replace it
+ * (Blender), and with a zero OFFSET both read the same point. Such joints are listed in
+ * `stretchedJoints`; motion that keeps its lengths gets none.
  *
  * @example
  * const { text, brokenSegments } = writeBvh(skeleton, { frames, fps: 24 }, { naming: 'mixamo', unitScale: 100 });
@@ -105,7 +121,14 @@ export function writeBvh(skeleton: Skeleton, motion: JointMotion, options: Parti
   const multiPart = tree.roots.length > 1;
   const rootName = multiPart ? uniqueToken('flipbook_root', taken) : '';
   const names = exportJointNames(skeleton, opts.naming, taken);
-  const tail = Math.max(figureHeight(fileSkeleton) * 0.05, 1e-3 * opts.unitScale);
+  const height = figureHeight(fileSkeleton);
+  const tail = Math.max(height * 0.05, 1e-3 * opts.unitScale);
+  const stretchy = fileSkeleton.joints.map((_, j) => {
+    const p = tree.parent[j];
+    if (p < 0) return false;
+    const restLength = distance(rest[j], rest[p]);
+    return frames.some((pos) => Math.abs(distance(pos[j], pos[p]) - restLength) > opts.stretchTolerance * height);
+  });
 
   /** Rotation of joint j's own node: its first child's segment frame, or its own for a leaf. */
   const jointRotation = (j: JointId) => {
@@ -124,7 +147,7 @@ export function writeBvh(skeleton: Skeleton, motion: JointMotion, options: Parti
       endSite: null,
     };
     kids.forEach((c, i) => {
-      const child = jointNode(c, sub(rest[c], rest[j]), false);
+      const child = stretchy[c] ? jointNode(c, [0, 0, 0], true) : jointNode(c, sub(rest[c], rest[j]), false);
       if (i === 0) {
         node.children.push(child);
         return;
@@ -189,8 +212,11 @@ export function writeBvh(skeleton: Skeleton, motion: JointMotion, options: Parti
     const values: string[] = [];
     flat.forEach(({ node, parent }, i) => {
       if (node.moves) {
-        // A moving node hangs from the origin (ROOT) or from the still flipbook_root.
-        values.push(...node.position(f).map(fmt));
+        // Moving nodes have OFFSET 0, so the channels hold the whole translation in the parent's frame.
+        const t = parent
+          ? quatRotate(quatConjugate(parent.rotation(f)), sub(node.position(f), parent.position(f)))
+          : node.position(f);
+        values.push(...t.map(fmt));
       }
       const local = parent ? quatMultiply(quatConjugate(parent.rotation(f)), node.rotation(f)) : node.rotation(f);
       const angles = continuousEuler(quatToEuler(local, ORDER), previous[i]);
@@ -199,7 +225,12 @@ export function writeBvh(skeleton: Skeleton, motion: JointMotion, options: Parti
     });
     lines.push(values.join(' '));
   }
-  return { text: lines.join('\n') + '\n', brokenSegments: tree.brokenSegments, jointNames: names };
+  return {
+    text: lines.join('\n') + '\n',
+    brokenSegments: tree.brokenSegments,
+    jointNames: names,
+    stretchedJoints: names.filter((_, j) => stretchy[j]),
+  };
 }
 
 /**

@@ -1,7 +1,5 @@
-import validator from 'gltf-validator';
-import { AnimationMixer, LoopOnce, Object3D, Vector3 } from 'three';
-import { GLTFLoader, type GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { describe, expect, it } from 'vitest';
+import { expectGltfValid as expectValid, gltfJointPositions as threeJointPositions, loadGltfThree as loadWithThree, worstError } from '../../../test-support/exportReaders.ts';
 import { listMocapClips, readMocapClip } from '../../../test-support/mocapClips.ts';
 import type { WorldPoint } from '../../math/vec3.ts';
 import { makeSkeleton, type Skeleton } from '../../skeleton/skeleton.ts';
@@ -9,71 +7,6 @@ import { bvhClipPositions, bvhPositionAt } from '../bvh/bvhForwardKinematics.ts'
 import { parseBvh } from '../bvh/parseBvh.ts';
 import { figureHeight } from '../checkMotion.ts';
 import { writeGlb, writeGltf } from './writeGltf.ts';
-
-/** Runs the Khronos validator and expects no errors, warnings, infos or hints. */
-async function expectValid(data: Uint8Array | string): Promise<void> {
-  const report = typeof data === 'string' ? await validator.validateString(data) : await validator.validateBytes(data);
-  const issues = report.issues;
-  const serious = issues.messages.filter((m) => m.severity <= 3);
-  expect(serious.map((m) => `${m.code} ${m.pointer ?? ''}: ${m.message}`)).toEqual([]);
-}
-
-// three's FileLoader (which fetches the .gltf's data: URI) reports progress with ProgressEvent,
-// a browser class Node lacks; a minimal stand-in is enough.
-const g = globalThis as { ProgressEvent?: unknown };
-g.ProgressEvent ??= class extends Event {
-  readonly lengthComputable: boolean;
-  readonly loaded: number;
-  readonly total: number;
-  constructor(type: string, init: { lengthComputable?: boolean; loaded?: number; total?: number } = {}) {
-    super(type);
-    this.lengthComputable = init.lengthComputable ?? false;
-    this.loaded = init.loaded ?? 0;
-    this.total = init.total ?? 0;
-  }
-};
-
-/** Loads with three.js's GLTFLoader, as a browser would (an ArrayBuffer, or the JSON text). */
-function loadWithThree(data: Uint8Array | string): Promise<GLTF> {
-  const input = typeof data === 'string' ? data : data.slice().buffer;
-  return new Promise((resolve, reject) => new GLTFLoader().parse(input, '', resolve, reject));
-}
-
-/** World position of every joint node (by node index = joint id) at each key time of the animation. */
-function threeJointPositions(gltf: GLTF, jointCount: number): WorldPoint[][] {
-  const byIndex = new Map<number, Object3D>();
-  gltf.scene.traverse((o) => {
-    const nodes = gltf.parser.associations.get(o)?.nodes;
-    if (nodes !== undefined && nodes < jointCount) byIndex.set(nodes, o);
-  });
-  const clip = gltf.animations[0];
-  const mixer = new AnimationMixer(gltf.scene);
-  const action = mixer.clipAction(clip);
-  action.setLoop(LoopOnce, 1);
-  action.clampWhenFinished = true;
-  action.play();
-  const times = clip.tracks[0].times;
-  const v = new Vector3();
-  return Array.from(times, (t) => {
-    mixer.setTime(t);
-    gltf.scene.updateMatrixWorld(true);
-    return Array.from({ length: jointCount }, (_, j) => {
-      byIndex.get(j)!.getWorldPosition(v);
-      return [v.x, v.y, v.z] as WorldPoint;
-    });
-  });
-}
-
-function worstError(a: WorldPoint[][], b: WorldPoint[][]): number {
-  expect(a.length).toBe(b.length);
-  let worst = 0;
-  a.forEach((frame, f) =>
-    frame.forEach((p, j) => {
-      worst = Math.max(worst, Math.hypot(p[0] - b[f][j][0], p[1] - b[f][j][1], p[2] - b[f][j][2]));
-    }),
-  );
-  return worst;
-}
 
 const quad = (): Skeleton =>
   makeSkeleton({
