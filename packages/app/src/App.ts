@@ -216,7 +216,7 @@ export class App {
   /** Saves the project as a `.flipbook3d` file (a save dialog where the browser has one). */
   async saveFile(): Promise<void> {
     const doc = this.store.document;
-    const name = `${(doc.name || 'project').replace(/[^\w.-]+/g, '_')}.flipbook3d`;
+    const name = `${doc.name.replace(/[^\w.-]+/g, '_').replace(/^_+|_+$/g, '') || 'project'}.flipbook3d`;
     const blob = new Blob([serializeDocument(doc)], { type: 'application/json' });
     const picker = (window as unknown as { showSaveFilePicker?: (o: unknown) => Promise<FileSystemFileHandle> }).showSaveFilePicker;
     if (picker) {

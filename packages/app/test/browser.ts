@@ -124,18 +124,22 @@ export interface Pixels {
   data: Uint8ClampedArray;
 }
 
-/** Takes a screenshot and decodes it to pixels. */
+/** Takes a screenshot and decodes it to pixels (in the page, which has a PNG decoder). */
 export async function screenshotPixels(page: Page, path?: string): Promise<Pixels> {
   const png = await page.screenshot({ path });
-  const { width, height, data } = await page.evaluate(async (b64) => {
+  const { width, height, rgba } = await page.evaluate(async (b64) => {
     const blob = await (await fetch(`data:image/png;base64,${b64}`)).blob();
     const bmp = await createImageBitmap(blob);
     const c = new OffscreenCanvas(bmp.width, bmp.height);
     const ctx = c.getContext('2d')!;
     ctx.drawImage(bmp, 0, 0);
-    return { width: bmp.width, height: bmp.height, data: Array.from(ctx.getImageData(0, 0, bmp.width, bmp.height).data) };
+    const bytes = new Uint8Array(ctx.getImageData(0, 0, bmp.width, bmp.height).data.buffer);
+    // Base64 crosses the CDP boundary far faster than a JSON array of four million numbers.
+    let bin = '';
+    for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+    return { width: bmp.width, height: bmp.height, rgba: btoa(bin) };
   }, png.toString('base64'));
-  return { width, height, data: Uint8ClampedArray.from(data) };
+  return { width, height, data: new Uint8ClampedArray(Buffer.from(rgba, 'base64')) };
 }
 
 /** Luminance (0..255) of a pixel. */

@@ -1,0 +1,129 @@
+/// <reference types="node" />
+import { readFileSync } from 'node:fs';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { parseDocument } from '@flipbook3d/core';
+import { line, openApp, penStroke, screenshotPixels, settle, startApp, type AppHarness } from './browser.ts';
+import { documentOf, placement, toClient } from './sheet.ts';
+
+let app: AppHarness;
+const demo = readFileSync(new URL('../../../examples/jump.flipbook3d', import.meta.url), 'utf8');
+const v1Fixture = readFileSync(new URL('../../core/src/document/fixtures/v1.flipbook3d', import.meta.url), 'utf8');
+
+beforeAll(async () => {
+  app = await startApp();
+  await openApp(app);
+});
+afterAll(async () => {
+  await app?.close();
+});
+
+/** Chooses a file in the app's Open dialog, exactly as a user picking it would. */
+async function openFile(name: string, content: string | Buffer): Promise<void> {
+  await app.page.setInputFiles('input[type=file][accept=".flipbook3d,application/json"]', {
+    name,
+    mimeType: 'application/json',
+    buffer: typeof content === 'string' ? Buffer.from(content) : content,
+  });
+}
+
+async function drawMark(y: number): Promise<void> {
+  const pl = await placement(app.page);
+  const a = toClient(pl, 300, y);
+  const b = toClient(pl, 900, y + 40);
+  await penStroke(app.cdp, line(a.x, a.y, b.x, b.y, 20, (u) => 0.3 + 0.5 * u));
+}
+
+describe('documents and data safety in Chromium', () => {
+  it('restores the work from IndexedDB after a reload', async () => {
+    const { page } = app;
+    await page.keyboard.press('End');
+    await drawMark(900);
+    await page.keyboard.press('h');
+    const before = await documentOf(page);
+    expect(before.frames[18].layers.rough.strokes.length).toBe(2);
+    expect(before.frames[18].hold).toBe(3);
+    // The debounced autosave lands by itself shortly after the last edit.
+    await expect.poll(() => page.evaluate(() => window.__flipbook3d!.app.autosave.lastSavedAt), { timeout: 5000 }).toBeGreaterThan(0);
+    await page.evaluate(() => window.__flipbook3d!.app.autosave.flush());
+    await page.reload();
+    await page.waitForFunction(() => !!window.__flipbook3d);
+    expect(await page.evaluate(() => window.__flipbook3d!.restored)).toBe(true);
+    expect(await documentOf(page)).toEqual(before);
+  });
+
+  it('writes only the changed frame on an edit', async () => {
+    const { page } = app;
+    await page.keyboard.press('Home');
+    await drawMark(100);
+    await page.evaluate(() => window.__flipbook3d!.app.autosave.flush());
+    expect(await page.evaluate(() => window.__flipbook3d!.app.autosave.lastWrites)).toBe(1);
+  });
+
+  for (const [what, name, content, message] of [
+    ['a truncated file', 'cut.flipbook3d', demo.slice(0, demo.length / 3), 'corrupt or truncated'],
+    ['a file from a newer version', 'future.flipbook3d', demo.replace('"version": 2', '"version": 9'), 'newer Flipbook3D (document version 9)'],
+    ['a file that is not a project', 'picture.flipbook3d', Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0, 0, 0, 13]), 'not valid JSON'],
+    ['JSON that is not a project', 'data.json', '{"type": "FeatureCollection", "features": []}', 'not a Flipbook3D project'],
+    ['a damaged project', 'bad.flipbook3d', demo.replace('"hold": 2', '"hold": 0'), 'frames.0.hold'],
+  ] as const) {
+    it(`refuses ${what} with a clear message and keeps the work`, async () => {
+      const { page } = app;
+      const before = await documentOf(page);
+      await page.evaluate(() => (window.__flipbook3d!.app.lastError = null));
+      await openFile(name, content);
+      await expect.poll(() => page.evaluate(() => window.__flipbook3d!.app.lastError), { timeout: 5000 }).toContain(message);
+      const error = await page.evaluate(() => window.__flipbook3d!.app.lastError);
+      expect(error).toContain(`Could not open "${name}"`);
+      expect(error).toContain('Your current work is unchanged.');
+      expect(await documentOf(page)).toEqual(before);
+      await expect.poll(() => page.locator('.toast.error').last().textContent()).toContain(message);
+    });
+  }
+
+  it('still has the work after the refusals and a reload', async () => {
+    const { page } = app;
+    const before = await documentOf(page);
+    await page.evaluate(() => window.__flipbook3d!.app.autosave.flush());
+    await page.reload();
+    await page.waitForFunction(() => !!window.__flipbook3d);
+    expect(await documentOf(page)).toEqual(before);
+    const shot = await screenshotPixels(page, 'test-output/restored.png');
+    expect(shot.width).toBe(1280);
+  });
+
+  it('saves the project to a .flipbook3d file that reads back the same', async () => {
+    const { page } = app;
+    const before = await documentOf(page);
+    // Headless Chromium has no save dialog to answer, so take the download route.
+    await page.evaluate(() => {
+      (window as unknown as { showSaveFilePicker?: unknown }).showSaveFilePicker = undefined;
+    });
+    const [download] = await Promise.all([page.waitForEvent('download'), page.keyboard.press('Control+s')]);
+    expect(download.suggestedFilename()).toBe('Jump_demo.flipbook3d');
+    const text = readFileSync((await download.path())!, 'utf8');
+    const back = parseDocument(text);
+    expect(back.ok && back.document).toEqual(before);
+  });
+
+  it('opens an older-version file, upgrading it, with undo history cleared', async () => {
+    const { page } = app;
+    await openFile('old.flipbook3d', v1Fixture);
+    await expect.poll(async () => (await documentOf(page)).name).toBe('Two frames, version 1');
+    const doc = await documentOf(page);
+    expect(doc.version).toBe(2);
+    expect(doc.frames[0].layers.rough.strokes[0].points).toEqual([[10, 20, 0.5, 0], [30, 40, 0.75, 16]]);
+    expect(await page.evaluate(() => window.__flipbook3d!.app.store.canUndo)).toBe(false);
+  });
+
+  it('opens a project dropped on the window', async () => {
+    const { page } = app;
+    await page.evaluate((text) => {
+      const dt = new DataTransfer();
+      dt.items.add(new File([text], 'jump.flipbook3d', { type: 'application/json' }));
+      document.querySelector('.app')!.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }, demo);
+    await expect.poll(async () => (await documentOf(page)).name).toBe('Jump (demo)');
+    expect((await documentOf(page)).frames.length).toBe(19);
+    await settle(page);
+  });
+});

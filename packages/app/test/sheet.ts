@@ -1,0 +1,43 @@
+import type { Page } from 'playwright-core';
+import type { ProjectDocument } from '@flipbook3d/core';
+import type { SessionState } from '../src/state/Session.ts';
+
+/** Where the sheet is on the page: client = origin + sheet * zoom. */
+export interface SheetPlacement {
+  left: number;
+  top: number;
+  zoom: number;
+}
+
+/** Reads the sheet's placement from the running app. */
+export function placement(page: Page): Promise<SheetPlacement> {
+  return page.evaluate(() => {
+    const app = window.__flipbook3d!.app;
+    const r = app.sheet.element.getBoundingClientRect();
+    const v = app.session.state.view;
+    return { left: r.left + v.panX, top: r.top + v.panY, zoom: v.zoom };
+  });
+}
+
+/** Sheet pixels to page CSS pixels. */
+export function toClient(p: SheetPlacement, x: number, y: number): { x: number; y: number } {
+  return { x: p.left + x * p.zoom, y: p.top + y * p.zoom };
+}
+
+/** The current document (a JSON copy). */
+export function documentOf(page: Page): Promise<ProjectDocument> {
+  return page.evaluate(() => window.__flipbook3d!.app.store.document);
+}
+
+/** The session state fields that serialize (selection as an array). */
+export function sessionOf(page: Page): Promise<Omit<SessionState, 'selection'> & { selection: string[] }> {
+  return page.evaluate(() => {
+    const s = window.__flipbook3d!.app.session.state;
+    return { ...s, selection: [...s.selection] };
+  });
+}
+
+/** Sets session state in the app (view, tool, size...), as a user would with the controls. */
+export function setSession(page: Page, patch: Partial<Omit<SessionState, 'selection'>>): Promise<void> {
+  return page.evaluate((p) => window.__flipbook3d!.app.session.set(p), patch);
+}
