@@ -1,6 +1,6 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { BvhTokenizer } from './bvhTokenizer.ts';
+import { BvhTokenizer, MAX_MAGNITUDE } from './bvhTokenizer.ts';
 
 const readNumber = (text: string): number | undefined => new BvhTokenizer(text).number();
 
@@ -17,7 +17,7 @@ describe('BvhTokenizer.number', () => {
   });
 
   it('refuses words that are not one finite number, leaving the cursor where it was', () => {
-    for (const bad of ['NaN', 'Infinity', '-inf', '1e400', '-1e400', 'abc', '1.2.3', '12abc', '0x10', '-', '.', '1e', '1e+', '']) {
+    for (const bad of ['NaN', 'Infinity', '-inf', '1e400', '-1e400', '2e15', 'abc', '1.2.3', '12abc', '0x10', '-', '.', '1e', '1e+', '']) {
       const tok = new BvhTokenizer(bad);
       expect(tok.number(), bad).toBeUndefined();
       expect(tok.pos).toBe(0);
@@ -32,7 +32,7 @@ describe('BvhTokenizer.number', () => {
     fc.assert(
       fc.property(decimal, (text) => {
         const expected = Number(text);
-        expect(readNumber(text)).toBe(Number.isFinite(expected) ? expected : undefined);
+        expect(readNumber(text)).toBe(Math.abs(expected) <= MAX_MAGNITUDE ? expected : undefined);
       }),
       { seed: 20261213, numRuns: 3000 },
     );
@@ -40,7 +40,7 @@ describe('BvhTokenizer.number', () => {
 
   it('gives exactly what Number() gives for any double printed by JavaScript', () => {
     fc.assert(
-      fc.property(fc.double({ noNaN: true, noDefaultInfinity: true }), (x) => {
+      fc.property(fc.double({ noNaN: true, min: -MAX_MAGNITUDE, max: MAX_MAGNITUDE }), (x) => {
         expect(readNumber(String(x))).toBe(Number(String(x)));
       }),
       { seed: 7, numRuns: 3000 },
@@ -49,7 +49,7 @@ describe('BvhTokenizer.number', () => {
 
   it('reads a motion row exactly as Number() reads each word, stopping at the line end', () => {
     const word = fc.oneof(
-      fc.double({ noNaN: true, noDefaultInfinity: true }).map(String),
+      fc.double({ noNaN: true, min: -MAX_MAGNITUDE, max: MAX_MAGNITUDE }).map(String),
       fc.tuple(fc.boolean(), fc.nat(), fc.stringMatching(/^[0-9]{0,12}$/)).map(([neg, i, f]) => `${neg ? '-' : ''}${i}.${f}`),
     );
     const gap = fc.stringMatching(/^[ \t]{1,3}$/);

@@ -26,6 +26,11 @@ const POW10 = [
 ];
 /** Digits a mantissa may have and still be exact in a double (10^15 < 2^53). */
 const EXACT_DIGITS = 15;
+/**
+ * Largest magnitude read as a number. No BVH holds coordinates or angles near it, and the bound
+ * keeps forward kinematics finite (sums of ≤ 10k such offsets stay far below 1.8e308).
+ */
+export const MAX_MAGNITUDE = 1e15;
 
 const isInlineSpace = (c: number): boolean => c === SPACE || c === TAB || c === VT || c === FF;
 const isSpace = (c: number): boolean => isInlineSpace(c) || c === LF || c === CR;
@@ -114,7 +119,8 @@ export class BvhTokenizer {
 
   /**
    * Reads a decimal number at the cursor (no whitespace skipped). Returns the number, or
-   * `undefined` — cursor unmoved — when the word there is not a complete finite number.
+   * `undefined` — cursor unmoved — when the word there is not a complete finite number within
+   * ±{@link MAX_MAGNITUDE}.
    */
   number(): number | undefined {
     return this.numberInto(this.scratch, 0) ? this.scratch[0] : undefined;
@@ -247,7 +253,7 @@ export class BvhTokenizer {
     } else {
       value = Number(t.slice(start, p));
     }
-    if (!Number.isFinite(value)) return false;
+    if (!(Math.abs(value) <= MAX_MAGNITUDE)) return false;
     this.pos = p;
     out[at] = value;
     return true;

@@ -86,6 +86,7 @@ describe('parseBvh errors name the line and the problem', () => {
     ['NaN in the motion', TINY.replace('1 2 3 4 5', '1 2 NaN 4 5'), 'line 19: expected a finite number for frame 1, channel 3 (Hips Zposition), got "NaN"'],
     ['Infinity in an OFFSET', TINY.replace('OFFSET 0 3 0', 'OFFSET 0 Infinity 0'), 'line 12: expected a finite number after OFFSET, got "Infinity"'],
     ['an overflowing number', TINY.replace('-7 -8', '-7 -8e999'), 'line 20: expected a finite number for frame 2, channel 8 (Chest Zrotation), got "-8e999"'],
+    ['an implausibly large number', TINY.replace('OFFSET 0 2 0', 'OFFSET 0 2e300 0'), 'line 8: expected a number within ±1000000000000000 after OFFSET, got "2e300"'],
     ['too few values in a frame', TINY.replace('-7 -8 -9', '-7 -8'), 'line 20: frame 2 has 8 values, expected 9'],
     ['too many values in a frame', TINY.replace('7 8 9\n', '7 8 9 10\n'), 'line 19: frame 1 has more than the 9 values the hierarchy declares'],
     ['fewer frames than the header says', TINY.replace('Frames: 2', 'Frames: 3') + '\n'.repeat(8), 'line 29: the file ends after 2 of 3 frames (truncated file?)'],
@@ -123,8 +124,8 @@ describe('parseBvh limits', () => {
   });
 
   it('refuses a frame count above maxValues even when there are no channels', () => {
-    const text = 'HIERARCHY\nROOT r { OFFSET 0 0 0 CHANNELS 0 }\nMOTION\nFrames: 1e300\nFrame Time: 1\n';
-    expect(error(parseBvh(text))).toBe('line 4: 1e+300 frames of 0 values is more than the limit of 10000000 values');
+    const text = 'HIERARCHY\nROOT r { OFFSET 0 0 0 CHANNELS 0 }\nMOTION\nFrames: 1e14\nFrame Time: 1\n';
+    expect(error(parseBvh(text))).toBe('line 4: 100000000000000 frames of 0 values is more than the limit of 10000000 values');
   });
 
   it('refuses more frames × joints than maxJointFrames', () => {

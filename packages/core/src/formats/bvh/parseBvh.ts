@@ -1,5 +1,5 @@
 import type { Vec3 } from '../../math/vec3.ts';
-import { BvhTokenizer, quote } from './bvhTokenizer.ts';
+import { BvhTokenizer, MAX_MAGNITUDE, quote } from './bvhTokenizer.ts';
 
 /** One motion channel of a joint, as named in the file's CHANNELS line. */
 export type BvhChannel = 'Xposition' | 'Yposition' | 'Zposition' | 'Xrotation' | 'Yrotation' | 'Zrotation';
@@ -242,7 +242,7 @@ class BvhReader {
       const read = tok.row(values, f * width, width);
       if (read < width) {
         if (tok.atLineEnd) this.fail(`frame ${f + 1} has ${read} values, expected ${width}`);
-        this.fail(`expected a finite number for frame ${f + 1}, ${this.channelLabel(read)}, got ${this.found(tok.rawWord())}`);
+        this.badNumber(`for frame ${f + 1}, ${this.channelLabel(read)}`);
       }
       tok.skipInlineSpace();
       if (!tok.atLineEnd) this.fail(`frame ${f + 1} has more than the ${width} values the hierarchy declares`);
@@ -270,8 +270,15 @@ class BvhReader {
   private number(context: string): number {
     this.tok.skipWhitespace();
     const v = this.tok.number();
-    if (v === undefined) this.fail(`expected a finite number ${context}, got ${this.found(this.tok.rawWord())}`);
+    if (v === undefined) this.badNumber(context);
     return v;
+  }
+
+  /** Fails on the word at the cursor, which the tokenizer refused as a number. */
+  private badNumber(context: string): never {
+    const word = this.tok.rawWord();
+    const what = Number.isFinite(Number(word)) ? `a number within ±${MAX_MAGNITUDE}` : 'a finite number';
+    this.fail(`expected ${what} ${context}, got ${this.found(word)}`);
   }
 
   private integer(context: string): number {
