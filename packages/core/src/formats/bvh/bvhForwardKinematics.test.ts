@@ -159,6 +159,50 @@ describe('bvhPosePositions agrees with three.js BVHLoader', () => {
   }
 });
 
+describe('bvhPosePositions agrees with three.js BVHLoader on odd channel layouts', () => {
+  it('with position channels on a child joint, mixed in among rotations, in every rotation order', () => {
+    const orders = ['Xrotation Yrotation Zrotation', 'Xrotation Zrotation Yrotation', 'Yrotation Xrotation Zrotation', 'Yrotation Zrotation Xrotation', 'Zrotation Xrotation Yrotation', 'Zrotation Yrotation Xrotation'];
+    const value = fc.double({ min: -400, max: 400, noNaN: true });
+    fc.assert(
+      fc.property(fc.constantFrom(...orders), fc.constantFrom(...orders), fc.array(fc.array(value, { minLength: 13, maxLength: 13 }), { minLength: 1, maxLength: 4 }), (rootOrder, jointOrder, frames) => {
+        const [r1, r2, r3] = rootOrder.split(' ');
+        const text = `HIERARCHY
+ROOT a
+{
+  OFFSET 0 105.2 0
+  CHANNELS 6 ${r1} Xposition ${r2} Yposition Zposition ${r3}
+  JOINT b
+  {
+    OFFSET 1.5 -2 0.25
+    CHANNELS 4 ${jointOrder.replace(' ', ' Yposition ')}
+    JOINT c
+    {
+      OFFSET 0 -3 1
+      CHANNELS 3 Zposition ${jointOrder.split(' ')[0]} Xposition
+      End Site
+      {
+        OFFSET 0 0 2
+      }
+    }
+  }
+}
+MOTION
+Frames: ${frames.length}
+Frame Time: 0.1
+${frames.map((f) => f.join(' ')).join('\n')}
+`;
+        const clip = parse(text);
+        const reference = threePositions(text, frames.map((_, i) => i));
+        frames.forEach((_, f) => {
+          const ours = bvhFramePositions(clip, f);
+          reference.get(f)!.forEach((p, j) => p.forEach((v, k) => expect(ours[j * 3 + k]).toBeCloseTo(v, 9)));
+        });
+      }),
+      { seed: 13, numRuns: 60 },
+    );
+  });
+});
+
 describe('the add-to-OFFSET convention on real files', () => {
   it('puts the iClone figures (ROOT OFFSET 0 105.2 0) on the floor rather than a metre under it', () => {
     for (const c of listMocapClips().filter((m) => m.root === 'CC_Base_Hip')) {
