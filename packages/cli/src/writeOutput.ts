@@ -1,5 +1,6 @@
 import { randomBytes } from 'node:crypto';
 import { once } from 'node:events';
+import { rmSync } from 'node:fs';
 import { open, rename, rm } from 'node:fs/promises';
 import { basename, dirname, join } from 'node:path';
 import { systemReason } from './readInput.ts';
@@ -18,8 +19,10 @@ export async function writeFileAtomic(path: string, chunks: Iterable<string>): P
   } catch (e) {
     throw new CliError(`cannot write ${path}: ${systemReason(e)}`, EXIT_FAILURE);
   }
+  // Synchronous, so the process cannot go on to rename the file after the signal.
   const interrupted = (signal: NodeJS.Signals) => {
-    void rm(temp, { force: true }).finally(() => process.exit(128 + (signal === 'SIGINT' ? 2 : 15)));
+    rmSync(temp, { force: true });
+    process.exit(128 + (signal === 'SIGINT' ? 2 : 15));
   };
   process.once('SIGINT', interrupted);
   process.once('SIGTERM', interrupted);
@@ -44,19 +47,25 @@ export async function writeFileAtomic(path: string, chunks: Iterable<string>): P
 /** Writes chunks to standard output, waiting whenever the reader is slower than we are. */
 export async function writeStdout(chunks: Iterable<string>): Promise<void> {
   const out = process.stdout;
+  // Errors on a pipe arrive as events, possibly after write() has returned true.
   let failure: Error | undefined;
   const onError = (e: Error) => {
-    failure = e;
+    failure ??= e;
   };
+  // It stays attached: an 'error' arriving after the last write must not crash the process as unhandled.
   out.on('error', onError);
-  try {
-    for (const chunk of chunks) {
-      if (failure) break;
-      if (!out.write(chunk)) await Promise.race([once(out, 'drain'), once(out, 'error')]);
-    }
-    if (!failure) await new Promise<void>((done) => out.write('', () => done()));
-  } finally {
-    out.off('error', onError);
+  for (const chunk of chunks) {
+    if (failure) break;
+    // once() rejects if 'error' comes instead of 'drain'; onError has recorded it.
+    if (!out.write(chunk)) await once(out, 'drain').catch(() => undefined);
+  }
+  if (!failure) {
+    await new Promise<void>((done) =>
+      out.write('', (e) => {
+        if (e) onError(e);
+        done();
+      }),
+    );
   }
   if (failure) {
     const reason = (failure as NodeJS.ErrnoException).code === 'EPIPE' ? 'the reader closed the pipe' : systemReason(failure);

@@ -178,6 +178,22 @@ describe('flipbook3d lift on bad input', () => {
   });
 });
 
+describe('flipbook3d lift writing to a pipe', () => {
+  it('exits 1 with a plain message when the reader closes the pipe early', async () => {
+    const input = file(syntheticLiftText(300, 100));
+    const child = spawn(process.execPath, [BIN, 'lift', input], { cwd: REPO });
+    const err: Buffer[] = [];
+    child.stderr.on('data', (b: Buffer) => err.push(b));
+    // Stop reading after the first chunk, as `| head -c 100` would; the output is far larger than a pipe buffer.
+    child.stdout.once('data', () => child.stdout.destroy());
+    const code = await new Promise((resolve) => child.on('close', resolve));
+    expect({ code, stderr: Buffer.concat(err).toString('utf8') }).toEqual({
+      code: 1,
+      stderr: 'flipbook3d lift: cannot write standard output: the reader closed the pipe\n',
+    });
+  });
+});
+
 describe('flipbook3d lift on a large input', () => {
   it('solves 10,000 frames of a 100-joint skeleton and writes output that parses', async () => {
     const input = file(syntheticLiftText(10_000, 100));
