@@ -22,8 +22,9 @@ const MAX_PROJECTIONS = 20;
  *
  * Never returns a larger residual than an unstrained `start`: if it cannot improve, `start` comes back.
  */
-export function refineFrame(problem: SolveProblem, frame: FrameInput, start: FrameSolution): FrameSolution {
-  const sys = buildSystem(problem, frame, start.pose.positions);
+export function refineFrame(problem: SolveProblem, frame: FrameInput, start: FrameSolution, options: Partial<RefineOptions> = {}): FrameSolution {
+  const opts = { ...REFINE_DEFAULTS, ...options };
+  const sys = buildSystem(problem, frame, start.pose.positions, opts);
   let x = sys.x;
   let rows = constraintRows(sys, x);
   let f = objective(sys, x);
@@ -56,13 +57,30 @@ export function refineFrame(problem: SolveProblem, frame: FrameInput, start: Fra
   const strained = strainedSegments(problem.skeleton, positions, lengthFloor(problem));
   const res = residualPx(problem.camera, positions, frame.targets);
   const startUnstrained = start.strained.length === 0;
-  if (startUnstrained && (strained.length > 0 || res > start.residualPx)) return start;
+  if (opts.neverWorse && startUnstrained && (strained.length > 0 || res > start.residualPx)) return start;
   const tol = flipTolerance(problem);
   const flips = problem.skeleton.segments.map(
     (seg, s) => flipOf(problem.camera, positions[seg.a], positions[seg.b], tol) ?? start.pose.flips[s],
   );
   return { pose: { positions, flips }, residualPx: res, strained, depthKeptAt: start.depthKeptAt };
 }
+
+/** Options for {@link refineFrame}. */
+export interface RefineOptions {
+  /**
+   * Weight of the pull towards `start`, relative to the pixel term's curvature. The default only
+   * fixes what the camera cannot see; the sequence solver raises it to keep its smoothed depths.
+   */
+  proximal: number;
+  /**
+   * Keep `start` unless the solve lowers the residual. Off when `start` is a deliberate
+   * compromise (a smoothed sequence) that only needs its constraints restored.
+   */
+  neverWorse: boolean;
+}
+
+/** Defaults for {@link RefineOptions}. */
+export const REFINE_DEFAULTS: RefineOptions = { proximal: 1e-6, neverWorse: true };
 
 /** The fixed data of one frame's solve: which joints are free, their targets, weights and prox term. */
 interface System {
@@ -86,7 +104,7 @@ interface System {
   toPositions(x: Float64Array): WorldPoint[];
 }
 
-function buildSystem(problem: SolveProblem, frame: FrameInput, start: WorldPoint[]): System {
+function buildSystem(problem: SolveProblem, frame: FrameInput, start: WorldPoint[], options: RefineOptions): System {
   const n = problem.skeleton.joints.length;
   const varOf = new Int32Array(n).fill(-1);
   const jointList: number[] = [];
@@ -120,7 +138,7 @@ function buildSystem(problem: SolveProblem, frame: FrameInput, start: WorldPoint
   // Pixels per scene unit at the target distance, squared: the curvature of the pixel term.
   const pxPerUnit = cam.camera.projection === 'perspective' ? cam.pixelScale / scale : cam.pixelScale;
   const curvature = pxPerUnit * pxPerUnit;
-  const mu = 1e-6 * curvature;
+  const mu = options.proximal * curvature;
   return {
     problem,
     varOf,

@@ -1,0 +1,118 @@
+/** Margin reported where one sign is forbidden: certain, but finite so it survives JSON. */
+export const MAX_MARGIN = 1e9;
+
+/** Finite-difference weights of each order: (x_{t+1} - x_t), (x_{t+1} - 2x_t + x_{t-1}), ... */
+const DIFFERENCE: Record<number, number[]> = { 1: [-1, 1], 2: [1, -2, 1], 3: [-1, 3, -3, 1], 4: [1, -4, 6, -4, 1] };
+
+/**
+ * Chooses a sign (+1 / -1) per frame for a sequence of two-valued candidates x_t = sign_t · m_t so
+ * that the chosen values move smoothly: the exact minimiser of Σ_t (Δ^k x_t / s_t)^2 plus per-frame
+ * costs, by dynamic programming over the last k signs (2^k states, O(2^k · T)).
+ *
+ * Why order 3 (jerk) by default: a limb crossing the picture plane is smooth, one bouncing off it
+ * has a kink in |x|. The kink's k-th difference stays near 2·speed·dt whatever k, while smooth
+ * motion's shrinks by a factor ω·dt per order, so higher orders tell the two apart better.
+ *
+ * `allowed[t]` restricts frame t to one sign (+1 or -1) where the animator fixed it. `unary`
+ * (2 per frame: plus, minus) adds per-frame costs: a smooth path and its mirror image cost the
+ * same, so something must say which side the motion is on — the state inherited at frame 0, and
+ * plausibility (a knee bends one way). `value(t, sign)` overrides sign · magnitude[t] (frames with
+ * no drawing carry one value for both signs).
+ *
+ * Returns the signs and, per frame, the min-marginal margin: how much more the best path that
+ * takes the other sign at t costs (0 means a tie; large means the choice is certain).
+ */
+export function viterbiSigns(
+  magnitude: ArrayLike<number>,
+  scale: ArrayLike<number>,
+  allowed: ArrayLike<number>,
+  value: (t: number, sign: 1 | -1) => number = (t, s) => s * magnitude[t],
+  unary: Float64Array = new Float64Array(2 * magnitude.length),
+  order = 3,
+): { signs: Int8Array; margin: Float64Array } {
+  const T = magnitude.length;
+  const signs = new Int8Array(T).fill(1);
+  const margin = new Float64Array(T);
+  const ok = (t: number, bit: number) => allowed[t] === 0 || allowed[t] === (bit ? -1 : 1);
+  if (T <= order) {
+    for (let t = 0; t < T; t++) signs[t] = ok(t, 0) && (!ok(t, 1) || unary[2 * t] <= unary[2 * t + 1]) ? 1 : -1;
+    return { signs, margin };
+  }
+  const k = order;
+  const S = 1 << k; // state: bit i = sign bit of frame (t - i), 1 meaning minus
+  const w = DIFFERENCE[k];
+  const vals = new Float64Array(2 * T);
+  for (let t = 0; t < T; t++) {
+    vals[2 * t] = value(t, 1);
+    vals[2 * t + 1] = value(t, -1);
+  }
+  // cost of the difference ending at frame t (covering t-k..t) for state `s` at t
+  const diffCost = (t: number, s: number) => {
+    let acc = 0;
+    for (let i = 0; i <= k; i++) acc += w[k - i] * vals[2 * (t - i) + ((s >> i) & 1)];
+    const r = acc / scale[t - 1];
+    return r * r;
+  };
+  // F[t*S + s]: best cost of frames 0..t with the last k signs `s` (bits for t, t-1, ..., t-k+1).
+  const F = new Float64Array(T * S).fill(Infinity);
+  const arg = new Uint8Array(T * S);
+  const t0 = k - 1;
+  for (let s = 0; s < S; s++) {
+    let c = 0;
+    let feasible = true;
+    for (let i = 0; i < k; i++) {
+      const bit = (s >> i) & 1;
+      if (!ok(t0 - i, bit)) feasible = false;
+      c += unary[2 * (t0 - i) + bit];
+    }
+    if (feasible) F[t0 * S + s] = c;
+  }
+  const mask = S - 1;
+  for (let t = t0 + 1; t < T; t++) {
+    for (let bit = 0; bit < 2; bit++) {
+      if (!ok(t, bit)) continue;
+      for (let prev = 0; prev < S; prev++) {
+        const f = F[(t - 1) * S + prev];
+        if (f === Infinity) continue;
+        const full = (prev << 1) | bit; // k+1 bits: t, t-1, ..., t-k
+        const s = full & mask;
+        const v = f + diffCost(t, full) + unary[2 * t + bit];
+        if (v < F[t * S + s]) {
+          F[t * S + s] = v;
+          arg[t * S + s] = full >> k; // the bit of frame t-k that dropped out
+        }
+      }
+    }
+  }
+  // Backward: B[t*S + s] = best cost of frames after t given the last k signs `s` at t.
+  const B = new Float64Array(T * S);
+  for (let t = T - 2; t >= t0; t--) {
+    for (let s = 0; s < S; s++) {
+      let best = Infinity;
+      for (let bit = 0; bit < 2; bit++) {
+        if (!ok(t + 1, bit)) continue;
+        const full = (s << 1) | bit;
+        best = Math.min(best, diffCost(t + 1, full) + unary[2 * (t + 1) + bit] + B[(t + 1) * S + (full & mask)]);
+      }
+      B[t * S + s] = best;
+    }
+  }
+  let state = 0;
+  for (let s = 1; s < S; s++) if (F[(T - 1) * S + s] < F[(T - 1) * S + state]) state = s;
+  for (let t = T - 1; t >= t0; t--) {
+    signs[t] = state & 1 ? -1 : 1;
+    if (t === t0) {
+      for (let i = 1; i < k; i++) signs[t0 - i] = (state >> i) & 1 ? -1 : 1;
+      break;
+    }
+    const dropped = arg[t * S + state];
+    state = (state >> 1) | (dropped << (k - 1));
+  }
+  for (let t = t0; t < T; t++) {
+    const m = [Infinity, Infinity];
+    for (let s = 0; s < S; s++) m[s & 1] = Math.min(m[s & 1], F[t * S + s] + B[t * S + s]);
+    margin[t] = Math.min(Math.abs(m[0] - m[1]), MAX_MARGIN);
+  }
+  for (let t = 0; t < t0; t++) margin[t] = margin[t0];
+  return { signs, margin };
+}
