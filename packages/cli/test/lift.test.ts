@@ -1,7 +1,7 @@
 import { spawn } from 'node:child_process';
 import { mkdtempSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { join } from 'node:path';
+import { basename, dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { liftToPose3d, parseLift, parsePose3d, pose3dFrames, type LiftMode } from '@flipbook3d/core';
 import { afterAll, describe, expect, it } from 'vitest';
@@ -43,7 +43,8 @@ const file = (text: string, name = `in${fileCount++}.json`) => {
   return path;
 };
 const outPath = () => join(dir, `out${fileCount++}.json`);
-const tempFilesIn = (folder: string) => readdirSync(folder).filter((n) => n.endsWith('.tmp'));
+/** Temporary files an atomic write of `out` may have left beside it (tests run concurrently, so by name). */
+const leftoversOf = (out: string) => readdirSync(dirname(out)).filter((n) => n.startsWith(`.${basename(out)}.`));
 const coreText = (text: string, mode?: LiftMode) => {
   const r = liftToPose3d(text, { mode });
   if (!r.ok) throw new Error(r.error);
@@ -53,7 +54,7 @@ const coreText = (text: string, mode?: LiftMode) => {
 const spec = liftSpecInputText();
 const specFile = file(spec, 'spec.lift.json');
 
-describe('flipbook3d help', () => {
+describe.concurrent('flipbook3d help', () => {
   it('prints the tool help for --help and exits 0', async () => {
     expect(await run(['--help'])).toEqual({ code: 0, stdout: toolHelp(), stderr: '' });
   });
@@ -77,7 +78,7 @@ describe('flipbook3d help', () => {
   });
 });
 
-describe('flipbook3d lift on good input', () => {
+describe.concurrent('flipbook3d lift on good input', () => {
   it('writes the pose3d/1 file given by -o, and nothing else', async () => {
     const out = outPath();
     expect(await run(['lift', specFile, '-o', out])).toEqual({ code: 0, stdout: '', stderr: '' });
@@ -88,7 +89,7 @@ describe('flipbook3d lift on good input', () => {
     if (!read.ok || !input.ok) throw new Error('unreadable');
     const frames = pose3dFrames(read.value, input.value.skeleton);
     expect(frames.ok && frames.value).toHaveLength(2);
-    expect(tempFilesIn(dir)).toEqual([]);
+    expect(leftoversOf(out)).toEqual([]);
   });
 
   it('writes the same text to standard output when -o is absent', async () => {
@@ -122,7 +123,7 @@ describe('flipbook3d lift on good input', () => {
   });
 });
 
-describe('flipbook3d lift on bad input', () => {
+describe.concurrent('flipbook3d lift on bad input', () => {
   const cases: [string, string, string][] = [
     ['text that is not JSON', spec.slice(0, 200), "not valid JSON: line 8, column 4: unexpected end of text (expected ',' or '}' after a property value)"],
     ['an unknown joint', spec.replace('"ankle": [985, 850]', '"ankel": [985, 850]'), 'frames[1].points.ankel: no joint of that name in skeleton.joints'],
@@ -136,7 +137,7 @@ describe('flipbook3d lift on bad input', () => {
     const out = outPath();
     expect(await run(['lift', input, '-o', out])).toEqual({ code: 2, stdout: '', stderr: `flipbook3d lift: ${input}: ${message}\n` });
     expect(() => statSync(out)).toThrow();
-    expect(tempFilesIn(dir)).toEqual([]);
+    expect(leftoversOf(out)).toEqual([]);
   });
 
   it.each(cases)('refuses %s and leaves an existing output file untouched', async (_, text) => {
@@ -174,7 +175,7 @@ describe('flipbook3d lift on bad input', () => {
   it('exits 1 when the output cannot be written, leaving nothing behind', async () => {
     const out = join(dir, 'no-such-folder', 'out.json');
     expect(await run(['lift', specFile, '-o', out])).toEqual({ code: 1, stdout: '', stderr: `flipbook3d lift: cannot write ${out}: no such file or directory\n` });
-    expect(tempFilesIn(dir)).toEqual([]);
+    expect(readdirSync(dir).filter((n) => n.includes('out.json'))).toEqual([]);
   });
 });
 

@@ -27,29 +27,36 @@ const EXPECTED: Record<string, string> = {
 };
 
 /**
- * One zod issue as a user-facing sentence naming the field: `camera.fovY: missing, expected a
- * finite number`. Issues whose schema set its own message keep it.
- *
- * Needs the issue's `input`, so parse with `{ reportInput: true }`.
+ * A per-parse zod error map wording each issue as what was expected and what was found:
+ * `missing, expected a finite number`, `expected "toward" or "away", got a string ("left")`.
+ * Messages set by a schema itself (`expected [u, v]`) take precedence. Use as
+ * `schema.safeParse(value, { error: fieldError })`, then {@link issueMessage}.
+ */
+export const fieldError: z.core.$ZodErrorMap = (issue) => {
+  switch (issue.code) {
+    case 'invalid_type':
+      return expectation(EXPECTED[issue.expected] ?? issue.expected, issue.input);
+    case 'invalid_value':
+      return expectation(oneOf(issue.values.map((v) => JSON.stringify(v))), issue.input);
+    case 'unrecognized_keys':
+      return 'unknown field';
+    case 'too_small':
+      if (issue.origin === 'string' && issue.minimum === 1) return 'expected a non-empty string';
+      if (issue.origin === 'number') return `expected a number >= ${issue.minimum}, got ${describeValue(issue.input)}`;
+      return undefined;
+    default:
+      return undefined;
+  }
+};
+
+/**
+ * One issue of a parse made with {@link fieldError} as a sentence naming the field:
+ * `frames[3].points.knee: expected [u, v], got an array of 1`. An unknown key is named itself:
+ * `frames[1].pin: unknown field`.
  */
 export function issueMessage(issue: z.core.$ZodIssue): string {
-  const at = formatPath(issue.path);
-  switch (issue.code) {
-    case 'invalid_type': {
-      if (!/^Invalid input/.test(issue.message)) return `${at}: ${issue.message}`;
-      return `${at}: ${expectation(EXPECTED[issue.expected] ?? issue.expected, issue.input)}`;
-    }
-    case 'invalid_value':
-      return `${at}: ${expectation(oneOf(issue.values.map((v) => JSON.stringify(v))), issue.input)}`;
-    case 'unrecognized_keys':
-      return `${formatPath([...issue.path, issue.keys[0]])}: unknown field`;
-    case 'too_small':
-      if (issue.origin === 'string' && issue.minimum === 1) return `${at}: expected a non-empty string`;
-      if (issue.origin === 'number') return `${at}: expected a number >= ${issue.minimum}, got ${describeValue(issue.input)}`;
-      return `${at}: ${issue.message}`;
-    default:
-      return `${at}: ${issue.message}`;
-  }
+  const path = issue.code === 'unrecognized_keys' ? [...issue.path, issue.keys[0]] : issue.path;
+  return `${formatPath(path)}: ${issue.message}`;
 }
 
 /** `"a"`, `"a" or "b"`, `"a", "b" or "c"`. */

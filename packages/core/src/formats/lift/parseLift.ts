@@ -4,8 +4,7 @@ import type { Flip } from '../../skeleton/pose.ts';
 import { makeSkeleton, type Joint, type JointId, type SegmentId, type Skeleton } from '../../skeleton/skeleton.ts';
 import type { FrameInput } from '../../solve/problem.ts';
 import type { LiftMode } from '../../solve/solveSequence.ts';
-import { formatPath } from './issueMessage.ts';
-import { issueMessage } from './issueMessage.ts';
+import { fieldError, formatPath, issueMessage } from './issueMessage.ts';
 import { liftSchema, type LiftFile } from './liftSchema.ts';
 import { parseJson, type ParseResult } from './parseJson.ts';
 
@@ -38,7 +37,7 @@ export function parseLift(text: string): ParseResult<LiftInput> {
 
 /** {@link parseLift} for a value already parsed from JSON. */
 export function liftFromJson(value: unknown): ParseResult<LiftInput> {
-  const checked = liftSchema.safeParse(value, { reportInput: true });
+  const checked = liftSchema.safeParse(value, { error: fieldError });
   if (!checked.success) return { ok: false, error: issueMessage(checked.error.issues[0]) };
   // The checked shape holds for `value` itself (the schema has no transforms or defaults). Reading
   // `value` rather than zod's copy sees every key as written: zod's records skip a "__proto__"

@@ -1,6 +1,6 @@
 import type { Flip, Pose } from '../../skeleton/pose.ts';
 import { segmentKey, type Skeleton } from '../../skeleton/skeleton.ts';
-import { issueMessage } from './issueMessage.ts';
+import { fieldError, issueMessage } from './issueMessage.ts';
 import { pose3dSchema, type Pose3dFile } from './liftSchema.ts';
 import { parseJson, type ParseResult } from './parseJson.ts';
 
@@ -19,7 +19,7 @@ export interface Pose3dFrame {
 export function parsePose3d(text: string): ParseResult<Pose3dFile> {
   const json = parseJson(text);
   if (!json.ok) return json;
-  const checked = pose3dSchema.safeParse(json.value, { reportInput: true });
+  const checked = pose3dSchema.safeParse(json.value, { error: fieldError });
   if (!checked.success) return { ok: false, error: issueMessage(checked.error.issues[0]) };
   return { ok: true, value: checked.data };
 }
