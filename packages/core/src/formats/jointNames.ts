@@ -1,5 +1,5 @@
 import type { BipedJoint } from './bvh/bipedJoints.ts';
-import type { Skeleton } from '../skeleton/skeleton.ts';
+import type { JointId, Skeleton } from '../skeleton/skeleton.ts';
 
 /**
  * Mixamo rig names for the canonical biped's points. The biped's points are joint centres, so
@@ -44,6 +44,17 @@ export function exportJointNames(skeleton: Skeleton, naming: JointNaming, taken 
       naming === 'mixamo' && Object.hasOwn(MIXAMO_NAMES, j.name) ? MIXAMO_NAMES[j.name as BipedJoint] : undefined;
     return uniqueToken(preset ?? j.name, taken);
   });
+}
+
+/**
+ * The hierarchy root an export uses when the caller names none: the biped's `hips` under the
+ * Mixamo preset (Mixamo rigs are rooted there), else undefined — the skeleton's most central
+ * joint, as {@link spanningTree} chooses.
+ */
+export function exportRoot(skeleton: Skeleton, naming: JointNaming, root: JointId | undefined): JointId | undefined {
+  if (root !== undefined || naming !== 'mixamo') return root;
+  const hips = skeleton.joints.findIndex((j) => j.name === 'hips');
+  return hips >= 0 ? hips : undefined;
 }
 
 /** `name` made into one whitespace- and brace-free token not yet in `taken`, then taken. */

@@ -12,6 +12,7 @@ export type Degrees = number;
 /** Euler orders as BVH CHANNELS lists them: `'ZXY'` means `R = Rz · Rx · Ry` (Z applied last). */
 export type EulerOrder = 'ZXY' | 'ZYX';
 
+/** The rotation that leaves every vector where it is. */
 export const quatIdentity = (): Quat => [0, 0, 0, 1];
 
 /** The product `a · b`: rotating by the result rotates by `b` first, then by `a`. */
@@ -29,6 +30,7 @@ export function quatMultiply(a: Quat, b: Quat): Quat {
 /** The inverse of a unit quaternion. */
 export const quatConjugate = (q: Quat): Quat => [-q[0], -q[1], -q[2], q[3]];
 
+/** Four-component dot product: the cosine of half the angle between two unit rotations (up to sign). */
 export const quatDot = (a: Quat, b: Quat): number => a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
 
 /** Rescales to unit length; the zero quaternion becomes the identity rather than NaN. */

@@ -164,6 +164,25 @@ describe('writeBvh', () => {
     expect(writeBvh(skeleton, { frames: [frames[0]], fps: 24 }).stretchedJoints).toEqual([]);
   });
 
+  it('roots a Mixamo-named export at the hips even when another joint is more central', () => {
+    const skeleton = makeSkeleton({
+      joints: [
+        { name: 'neck', rest: [0, 1.5, 0] },
+        { name: 'chest', rest: [0, 1.3, 0] },
+        { name: 'spine', rest: [0, 1.1, 0] },
+        { name: 'hips', rest: [0, 0.9, 0] },
+      ],
+      segments: [
+        ['neck', 'chest'],
+        ['chest', 'spine'],
+        ['spine', 'hips'],
+      ],
+    });
+    const rest = [skeleton.joints.map((j) => j.rest)];
+    expect(writeBvh(skeleton, { frames: rest, fps: 24 }).text).toContain('ROOT chest');
+    expect(writeBvh(skeleton, { frames: rest, fps: 24 }, { naming: 'mixamo' }).text).toContain('ROOT mixamorig:Hips');
+  });
+
   it('writes Z-up centimetres when asked: file point = 100 × (x, −z, y)', () => {
     const skeleton = quad();
     const frames = [skeleton.joints.map((j): WorldPoint => [j.rest[0], j.rest[1], j.rest[2] + 0.25])];

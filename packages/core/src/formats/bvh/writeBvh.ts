@@ -4,11 +4,11 @@ import { segmentFrames } from '../../skeleton/segmentFrames.ts';
 import type { JointId, Skeleton } from '../../skeleton/skeleton.ts';
 import { spanningTree } from '../../skeleton/spanningTree.ts';
 import { checkMotion, figureHeight, type JointMotion } from '../checkMotion.ts';
-import { exportJointNames, uniqueToken, type JointNaming } from '../jointNames.ts';
+import { exportJointNames, exportRoot, uniqueToken, type JointNaming } from '../jointNames.ts';
 
 /** Options for {@link writeBvh}; every field has a default in {@link BVH_WRITE_DEFAULTS}. */
 export interface BvhWriteOptions {
-  /** Root of the hierarchy; default the skeleton's most central joint. */
+  /** Root of the hierarchy; default `hips` under the Mixamo naming, else the skeleton's most central joint. */
   root: JointId | undefined;
   /** Joint names: the skeleton's own, or Mixamo names (`mixamorig:Hips`…) for biped points. */
   naming: JointNaming;
@@ -113,7 +113,7 @@ export function writeBvh(skeleton: Skeleton, motion: JointMotion, options: Parti
     segments: skeleton.segments,
   };
   const frames = motion.frames.map((pos) => pos.map(toFile));
-  const tree = spanningTree(fileSkeleton, opts.root);
+  const tree = spanningTree(fileSkeleton, exportRoot(skeleton, opts.naming, opts.root));
   const q = segmentFrames(fileSkeleton, tree, frames);
   const rest = fileSkeleton.joints.map((j) => j.rest);
 

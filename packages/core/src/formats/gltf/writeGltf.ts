@@ -4,13 +4,13 @@ import { segmentFrames } from '../../skeleton/segmentFrames.ts';
 import type { JointId, Skeleton } from '../../skeleton/skeleton.ts';
 import { spanningTree } from '../../skeleton/spanningTree.ts';
 import { checkMotion, figureHeight, type JointMotion } from '../checkMotion.ts';
-import { exportJointNames, uniqueToken, type JointNaming } from '../jointNames.ts';
+import { exportJointNames, exportRoot, uniqueToken, type JointNaming } from '../jointNames.ts';
 import { align4, base64Encode, packGlb } from './glbContainer.ts';
 import { stickFigure, type RigidMesh } from './stickFigure.ts';
 
 /** Options for {@link writeGlb} and {@link writeGltf}; defaults in {@link GLTF_WRITE_DEFAULTS}. */
 export interface GltfWriteOptions {
-  /** Root of the joint hierarchy; default the skeleton's most central joint. */
+  /** Root of the joint hierarchy; default `hips` under the Mixamo naming, else the skeleton's most central joint. */
   root: JointId | undefined;
   /** Node names: the skeleton's own, or Mixamo names (`mixamorig:Hips`…) for biped points. */
   naming: JointNaming;
@@ -147,7 +147,7 @@ function buildGltf(skeleton: Skeleton, motion: JointMotion, options: Partial<Glt
   const toMetres = (p: WorldPoint): WorldPoint => scale(p, k);
   const rest = skeleton.joints.map((j) => toMetres(j.rest));
   const frames = motion.frames.map((pos) => pos.map(toMetres));
-  const tree = spanningTree(skeleton, opts.root);
+  const tree = spanningTree(skeleton, exportRoot(skeleton, opts.naming, opts.root));
   const q = segmentFrames(skeleton, tree, motion.frames);
 
   const taken = new Set<string>();
