@@ -84,6 +84,21 @@ describe('writeGlb / writeGltf', () => {
     );
   });
 
+  it('uses 16-bit joint indices past 256 joints and still validates and loads exactly', async () => {
+    const n = 300;
+    const s = makeSkeleton({
+      joints: Array.from({ length: n }, (_, i) => ({ name: `j${i}`, rest: [Math.cos(i / 7) * i * 0.01, i * 0.01, Math.sin(i / 7) * i * 0.01] as WorldPoint })),
+      segments: Array.from({ length: n - 1 }, (_, i) => [`j${i}`, `j${i + 1}`] as [string, string]),
+    });
+    const rest = s.joints.map((j) => j.rest);
+    const bent = rest.map((p): WorldPoint => [p[0] + 0.3, p[1], p[2]]);
+    const out = writeGlb(s, { frames: [rest, bent], fps: 24 });
+    await expectValid(out.bytes);
+    const gltf = await loadWithThree(out.bytes);
+    expect(gltf.parser.json.accessors[gltf.parser.json.meshes[0].primitives[0].attributes.JOINTS_0].componentType).toBe(5123);
+    expect(worstError(threeJointPositions(gltf, n), [rest, bent])).toBeLessThan(1e-5);
+  });
+
   it.each([
     ['yuki-koyama__bvh11/cmu_131_01_start_walk_stop.bvh', 10],
     ['DragonForgedTheArtist__IClone-CMU-Mocap/cmu_05_02_dance_pirouette_cc.bvh', 6],
