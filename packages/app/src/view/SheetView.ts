@@ -61,8 +61,10 @@ export class SheetView {
   private cursor: { x: number; y: number } | null = null;
   private userMovedView = false;
   private raf = 0;
-  /** Strokes filled in the last render (current frame and onion skins), for tests and the status bar. */
+  /** Strokes filled in the last render (current frame and onion skins), for tests and benchmarks. */
   lastDrawn = 0;
+  /** Milliseconds the last base-canvas render took, for benchmarks. */
+  lastRenderMs = 0;
 
   constructor(
     private store: DocumentStore,
@@ -146,6 +148,7 @@ export class SheetView {
   }
 
   private renderBase(): void {
+    const t0 = performance.now();
     this.dirty = false;
     const doc = this.store.document;
     const s = this.session.state;
@@ -221,6 +224,7 @@ export class SheetView {
       ctx.setLineDash([]);
     }
     this.lastDrawn = drawn;
+    this.lastRenderMs = performance.now() - t0;
   }
 
   private renderOverlay(): void {

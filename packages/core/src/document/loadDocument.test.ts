@@ -76,10 +76,17 @@ describe('loading a file of every version', () => {
     expect(mustLoad(serializeDocument(blank)).document).toEqual(blank);
   });
 
-  it('keeps stroke points on one line each so files stay small', () => {
+  it('keeps each stroke\'s points on one line so files stay small', () => {
     const text = serializeDocument(mustLoad(fixture('v2.flipbook3d')).document);
-    expect(text).toContain('[10,20,0.5,0]');
+    expect(text).toContain('"points": [[10,20,0.5,0],[30,40,0.75,16]]');
     expect(text).toContain('"position": [0,1,6]');
+  });
+
+  it('leaves brackets and spaces inside strings alone', () => {
+    const doc = { ...newDocument('x'), name: 'Take [1, 2]  "final"' };
+    const text = serializeDocument(doc);
+    expect(JSON.parse(text)).toEqual(doc);
+    expect(text).toContain('"name": "Take [1, 2]  \\"final\\""');
   });
 });
 
