@@ -1,8 +1,11 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { expectVecClose } from '../../test-support/closeTo.ts';
+import { listMocapClips, readMocapClip } from '../../test-support/mocapClips.ts';
+import { bvhSkeletonPositions, bvhToSkeleton } from '../formats/bvh/bvhToSkeleton.ts';
+import { parseBvh } from '../formats/bvh/parseBvh.ts';
 import { quatDot, quatFromAxisAngle, quatRotate, type Quat } from '../math/quat.ts';
-import { cross, length, normalize, sub, type WorldPoint } from '../math/vec3.ts';
+import { cross, dot, length, normalize, sub, type WorldPoint } from '../math/vec3.ts';
 import { segmentFrames } from './segmentFrames.ts';
 import { makeSkeleton, type Skeleton } from './skeleton.ts';
 import { spanningTree } from './spanningTree.ts';
@@ -118,5 +121,31 @@ describe('segmentFrames', () => {
     for (let f = 1; f < q.length; f++) worstStep = Math.max(worstStep, angleBetween(q[f][2], q[f - 1][2]));
     // The wrist direction itself moves 0.003 rad per frame; allow a modest twist on top.
     expect(worstStep).toBeLessThan(0.2);
+  });
+
+  it('never spins a bone on real mocap: each frame it turns at most its parent\'s turn + its own swing + 15° of twist catch-up', () => {
+    // A spinning joint would turn far more than its segment moves; the 15° is the most the
+    // twist may catch up per frame after a fold (see segmentFrames). Every clip, every frame.
+    const deg = (r: number) => (r * 180) / Math.PI;
+    for (const info of listMocapClips()) {
+      const parsed = parseBvh(readMocapClip(info));
+      if (!parsed.ok) throw new Error(parsed.error);
+      for (const majorLimbs of [true, false]) {
+        const made = bvhToSkeleton(parsed.clip, { majorLimbs });
+        if (!made.ok) throw new Error(made.error);
+        const frames = Array.from({ length: parsed.clip.frameCount }, (_, f) => bvhSkeletonPositions(parsed.clip, made.mapping, f));
+        const tree = spanningTree(made.skeleton);
+        const q = segmentFrames(made.skeleton, tree, frames);
+        for (let f = 1; f < q.length; f++) {
+          for (const j of tree.order) {
+            const p = tree.parent[j];
+            if (p < 0) continue;
+            const swingStep = Math.acos(Math.max(-1, Math.min(1, dot(normalize(sub(frames[f - 1][j], frames[f - 1][p])), normalize(sub(frames[f][j], frames[f][p]))))));
+            const excess = deg(angleBetween(q[f][j], q[f - 1][j])) - deg(angleBetween(q[f][p], q[f - 1][p])) - deg(swingStep);
+            if (excess > 15 + 1e-6) throw new Error(`${info.file}: ${made.skeleton.joints[j].name} turned ${excess.toFixed(1)}° too far at frame ${f}`);
+          }
+        }
+      }
+    }
   });
 });

@@ -20,6 +20,8 @@ import type { SpanningTree } from './spanningTree.ts';
  */
 const NEAR_OPPOSITE_COS = -0.999;
 const WELL_CONDITIONED_COS = -0.9;
+/** The most a bone's twist may catch up with its parent-relative twist in one frame (15°). */
+const MAX_TWIST_STEP = Math.PI / 12;
 /** Below this sine between the root's two reference directions they count as collinear. */
 const COLLINEAR_SIN = 1e-3;
 
@@ -31,9 +33,9 @@ const COLLINEAR_SIN = 1e-3;
  *   parent's rotation followed by the minimal (swing-only) rotation taking the parent-carried rest
  *   direction onto the current direction — parallel transport down the tree, so a forearm's
  *   twist follows the upper arm's. When that swing nears 180° (the bone folded back on its
- *   parent, where the swing axis is undetermined), the bone's own previous-frame rotation is
- *   carried forward instead and eased back to the parent-relative twist as the fold opens, so the
- *   twist stays continuous in time.
+ *   parent, where the swing axis is undetermined), the bone's previous twist relative to its
+ *   parent is held instead and eased back to the parent-relative twist as the fold opens, at no
+ *   more than 15° a frame, so the twist stays continuous in time.
  * - A root's bone frame comes from its first child's direction and the child direction most
  *   spread from it (Gram–Schmidt), which fixes facing as well as lean — a hips root turns when
  *   the legs turn. With one usable child (or collinear children) it is the world-relative swing
@@ -69,7 +71,8 @@ export function segmentFrames(skeleton: Skeleton, tree: SpanningTree, frames: Wo
       if (p < 0) continue;
       const d = restDir[j];
       const cur = sub(pos[j], pos[p]);
-      q[j] = d && length(cur) > tiny ? swing(q[p], d, normalize(cur), prev?.[j] ?? null) : q[p];
+      const prevLocal = prev ? quatMultiply(quatConjugate(prev[p]), prev[j]) : null;
+      q[j] = d && length(cur) > tiny ? swing(q[p], d, normalize(cur), prevLocal) : q[p];
     }
     if (prev) for (let j = 0; j < n; j++) q[j] = quatNearest(q[j], prev[j]);
     out.push(q);
@@ -79,25 +82,33 @@ export function segmentFrames(skeleton: Skeleton, tree: SpanningTree, frames: Wo
 }
 
 /**
- * The rotation `ref` followed by the swing carrying `ref`'s image of `restDir` onto `cur` — unless
- * that swing nears a half turn, where its axis (and so the bone's twist) becomes ill-conditioned.
- * There the previous frame's rotation, swung onto `cur`, is kept, and blended back towards the
- * parent-relative twist as the swing leaves the danger zone: the twist gap shrinks by a factor
- * (1 − w) per frame, w rising smoothly from 0 at ~177° to 1 at ~154°.
+ * The rotation `ref` followed by the swing carrying `ref`'s image of `restDir` onto `cur` (the
+ * parent-relative minimal rotation) — as long as that is well conditioned and continuous with
+ * the previous frame. `prevLocal` is the previous frame's rotation relative to the previous `ref`.
+ * Holding it (carried along with `ref` and swung onto `cur`) gives a second candidate; the two
+ * differ only by a twist about `cur`. Near a half-turn swing (cosine below ~-0.9, i.e. past
+ * ~154°) the parent-relative twist is ill-conditioned, so only a share w of the gap is closed per
+ * frame, w easing from 1 at ~154° to 0 at ~177°; and no frame closes more than
+ * {@link MAX_TWIST_STEP}, so a twist the minimal rotation would flip in one frame unwinds over a
+ * few instead.
  */
-function swing(ref: Quat, restDir: Vec3, cur: Vec3, prev: Quat | null): Quat {
+function swing(ref: Quat, restDir: Vec3, cur: Vec3, prevLocal: Quat | null): Quat {
   const d = quatRotate(ref, restDir);
-  const c = dot(d, cur);
   const relative = quatMultiply(quatFromTo(d, cur, anyPerpendicular(d)), ref);
-  if (c >= WELL_CONDITIONED_COS || !prev) return relative;
-  const dPrev = quatRotate(prev, restDir);
-  const carried = quatMultiply(quatFromTo(dPrev, cur, anyPerpendicular(dPrev)), prev);
-  // Both map restDir onto cur, so they differ by a twist about cur: relative = twist(gap) · carried.
+  if (!prevLocal) return relative;
+  const held = quatMultiply(ref, prevLocal);
+  const dHeld = quatRotate(held, restDir);
+  const carried = quatMultiply(quatFromTo(dHeld, cur, anyPerpendicular(dHeld)), held);
+  // relative = twist(gap) · carried, a rotation about cur.
   const diff = quatMultiply(relative, quatConjugate(carried));
-  const gap = 2 * Math.atan2(dot([diff[0], diff[1], diff[2]], cur), diff[3]);
-  const t = Math.min(1, Math.max(0, (c - NEAR_OPPOSITE_COS) / (WELL_CONDITIONED_COS - NEAR_OPPOSITE_COS)));
+  let gap = 2 * Math.atan2(dot([diff[0], diff[1], diff[2]], cur), diff[3]);
+  if (gap > Math.PI) gap -= 2 * Math.PI;
+  if (gap < -Math.PI) gap += 2 * Math.PI;
+  const t = Math.min(1, Math.max(0, (dot(d, cur) - NEAR_OPPOSITE_COS) / (WELL_CONDITIONED_COS - NEAR_OPPOSITE_COS)));
   const w = t * t * (3 - 2 * t);
-  return quatNormalize(quatMultiply(quatFromAxisAngle(cur, w * gap), carried));
+  const step = Math.max(-MAX_TWIST_STEP, Math.min(MAX_TWIST_STEP, w * gap));
+  if (step === gap) return relative;
+  return quatNormalize(quatMultiply(quatFromAxisAngle(cur, step), carried));
 }
 
 /** Which children define a root's frame, with their rest directions. */
