@@ -46,6 +46,16 @@ const quad = (): Skeleton =>
   });
 
 describe('writeBvh', () => {
+  it('writes a lone joint as a ROOT with a short End Site, and refuses an empty skeleton or a bad frame', () => {
+    const lone = makeSkeleton({ joints: [{ name: 'a', rest: [0, 0, 0] }], segments: [] });
+    const out = writeBvh(lone, { frames: [[[1, 2, 3]]], fps: 24 });
+    expect(out.text).toContain('\tEnd Site\n\t{\n\t\tOFFSET 0.000000 0.001000 0.000000\n\t}');
+    expect(worstError(['a'], [[[1, 2, 3]]], readBackOurs(out.text))).toBe(0);
+    expect(() => writeBvh({ joints: [], segments: [] }, { frames: [], fps: 24 })).toThrow('writeBvh: the skeleton has no joints');
+    expect(() => writeBvh(lone, { frames: [[[0, Number.NaN, 0]]], fps: 24 })).toThrow('writeBvh: frame 0, joint "a": position is not three finite numbers');
+    expect(() => writeBvh(lone, { frames: [], fps: 0 })).toThrow('writeBvh: fps must be a positive number, got 0');
+  });
+
   it('writes a single segment as a ROOT with six channels, OFFSET 0 0 0, and a three-channel child with an End Site', () => {
     const skeleton = makeSkeleton({
       joints: [

@@ -36,6 +36,17 @@ function clipMotion(file: string, step: number): { skeleton: Skeleton; frames: W
 }
 
 describe('writeGlb / writeGltf', () => {
+  it('writes the degenerate cases validly: a lone joint, and a motion with no frames (no animation)', async () => {
+    const lone = makeSkeleton({ joints: [{ name: 'a', rest: [0, 0, 0] }], segments: [] });
+    const frames: WorldPoint[][] = [[[1, 2, 3]]];
+    const out = writeGlb(lone, { frames, fps: 24 });
+    await expectValid(out.bytes);
+    expect(worstError(threeJointPositions(await loadWithThree(out.bytes), 1), frames)).toBeLessThan(1e-6);
+    const still = writeGltf(quad(), { frames: [], fps: 24 });
+    await expectValid(still.text);
+    expect(JSON.parse(still.text).animations).toBeUndefined();
+  });
+
   it('writes a GLB the Khronos validator passes with no errors, warnings, infos or hints', async () => {
     const s = quad();
     const frames = [s.joints.map((j) => j.rest), s.joints.map((j): WorldPoint => [j.rest[0] + 1, j.rest[1], j.rest[2]])];
