@@ -19,8 +19,11 @@ import {
   parseDocument,
   projectPoint,
   serializeDocument,
+  skeletonToDocument,
   type DocumentCamera,
+  type DocumentSkeleton,
   type Frame,
+  type Grid,
   type PixelPoint,
   type ProjectDocument,
   type Stroke,
@@ -52,6 +55,9 @@ const CAMERA: DocumentCamera = {
   width: 1920,
   height: 1080,
 };
+
+/** The construction grid, in the plane the figure jumps in (world YZ), facing the camera: 2.4 m square, 10 cm cells. */
+const GRID: Grid = { origin: [0, 1.1, 0], rotation: [0, -90, 0], width: 2.4, height: 2.4, divisions: 24 };
 
 /** mulberry32: a tiny seeded generator, so the wobble is the same on every run. */
 function rng(seed: number): () => number {
@@ -134,8 +140,14 @@ function main(): void {
   const random = rng(19910501);
 
   const frames: Frame[] = [];
+  let skeleton: DocumentSkeleton | null = null;
   for (let f = FIRST_FRAME, k = 0; f <= LAST_FRAME; f += STEP, k++) {
     const world = bvhSkeletonPositions(parsed.clip, made.mapping, f).map((p): WorldPoint => [p[0] - ORIGIN[0], p[1] - ORIGIN[1], p[2] - ORIGIN[2]]);
+    // The skeleton is built in the first drawing's standing pose, where the animator starts.
+    skeleton ??= skeletonToDocument({
+      joints: made.skeleton.joints.map((j, i) => ({ name: j.name, rest: world[i].map((v) => round(v, 4)) as WorldPoint })),
+      segments: made.skeleton.segments,
+    });
     const px = (name: string): PixelPoint => {
       const p = projectPoint(camera, world[byName.get(name)!]);
       if (!p) throw new Error(`make-demo: ${name} is behind the camera in frame ${f}`);
@@ -179,7 +191,7 @@ function main(): void {
     format: 'flipbook3d',
     version: CURRENT_VERSION,
     name: 'Jump (demo)',
-    scene: { fps: FPS, camera: CAMERA },
+    scene: { fps: FPS, camera: CAMERA, skeleton: skeleton!, grid: GRID, poses: {} },
     layerSettings: { rough: { visible: true, locked: false }, clean: { visible: true, locked: false } },
     reference: null,
     frames,

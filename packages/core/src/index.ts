@@ -32,3 +32,7 @@ export * from './formats/gltf/writeGltf.ts';
 export * from './formats/keypoints/keypointLayouts.ts';
 export * from './formats/keypoints/readMediaPipe.ts';
 export * from './formats/keypoints/importKeypoints.ts';
+export * from './skeleton/mirror.ts';
+export * from './skeleton/gridPicking.ts';
+export * from './skeleton/pointGravity.ts';
+export * from './skeleton/templates.ts';

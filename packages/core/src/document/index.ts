@@ -5,3 +5,7 @@ export * from './serializeDocument.ts';
 export * from './newDocument.ts';
 export * from './edits.ts';
 export * from './timeline.ts';
+export * from './sceneProblems.ts';
+export * from './documentSkeleton.ts';
+export * from './skeletonEdits.ts';
+export * from './sceneEdits.ts';

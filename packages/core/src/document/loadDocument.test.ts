@@ -33,8 +33,9 @@ describe('migrations', () => {
 
   it('cel-layers-and-scene turns a version 1 file into exactly this version 2 document', () => {
     const r = mustLoad(fixture('v1.flipbook3d'));
-    expect(r.migrated).toEqual(['cel-layers-and-scene']);
-    expect(r.document).toEqual({
+    expect(r.migrated).toEqual(['cel-layers-and-scene', 'skeleton-and-poses']);
+    const [celLayers] = MIGRATIONS;
+    expect(celLayers.migrate(celLayers.schema.parse(JSON.parse(fixture('v1.flipbook3d'))) as never)).toEqual({
       format: 'flipbook3d',
       version: 2,
       name: 'Two frames, version 1',
@@ -57,12 +58,59 @@ describe('migrations', () => {
       ],
     });
   });
+
+  it('skeleton-and-poses turns the version 2 fixture into exactly this version 3 document', () => {
+    const r = mustLoad(fixture('v2.flipbook3d'));
+    expect(r.migrated).toEqual(['skeleton-and-poses']);
+    expect(r.document).toEqual({
+      format: 'flipbook3d',
+      version: 3,
+      name: 'Two frames, version 2',
+      scene: {
+        fps: 12,
+        camera: { projection: 'perspective', position: [0, 1, 6], target: [0, 1, 0], up: [0, 1, 0], fovY: 35, width: 640, height: 480 },
+        skeleton: { points: [], segments: [] },
+        grid: { origin: [0, 1, 0], rotation: [0, 0, 0], width: 2, height: 2, divisions: 20 },
+        poses: {},
+      },
+      layerSettings: { rough: { visible: true, locked: false }, clean: { visible: false, locked: true } },
+      reference: { kind: 'video', name: 'jump.webm', offset: 2, opacity: 0.5, visible: true },
+      frames: [
+        {
+          id: 'a',
+          hold: 2,
+          layers: {
+            rough: { strokes: [{ id: 's1', color: '#202020', size: 4, points: [[10, 20, 0.5, 0], [30, 40, 0.75, 16]] }] },
+            clean: { strokes: [{ id: 's2', color: '#0000ff', size: 2.5, points: [[12, 22, 1, 0]] }] },
+          },
+        },
+        { id: 'b', hold: 1, layers: { rough: { strokes: [] }, clean: { strokes: [] } } },
+      ],
+    });
+  });
 });
 
 describe('loading a file of every version', () => {
-  it('reads the version 2 fixture without migrating and keeps every field', () => {
-    const r = mustLoad(fixture('v2.flipbook3d'));
+  it('reads the version 3 fixture without migrating and keeps its skeleton, grid and poses', () => {
+    const r = mustLoad(fixture('v3.flipbook3d'));
     expect(r.migrated).toEqual([]);
+    const { skeleton, grid, poses } = r.document.scene;
+    expect(skeleton.points.map((p) => p.name)).toEqual(['hip', 'knee', 'foot']);
+    expect(skeleton.points[2].lock).toEqual({ point: [0, 0, 0], normal: [0, 1, 0] });
+    expect(skeleton.segments).toEqual([{ id: 's1', a: 'p1', b: 'p2' }, { id: 's2', a: 'p2', b: 'p3' }]);
+    expect(grid).toEqual({ origin: [0, 0.5, 0], rotation: [0, 90, 0], width: 2, height: 1.5, divisions: 8 });
+    expect(poses.a).toEqual({
+      targets: { p1: [320, 120], p2: [330, 240] },
+      pins: { p3: [0, 0, 0] },
+      flips: { s1: 'toward' },
+      key: true,
+      positions: { p1: [0, 1, 0], p2: [0, 0.5, 0.1], p3: [0, 0, 0] },
+    });
+    expect(mustLoad(serializeDocument(r.document)).document).toEqual(r.document);
+  });
+
+  it('reads the version 2 fixture and keeps every field', () => {
+    const r = mustLoad(fixture('v2.flipbook3d'));
     expect(r.document.frames.map((f) => f.hold)).toEqual([2, 1]);
     expect(r.document.layerSettings.clean).toEqual({ visible: false, locked: true });
     expect(r.document.reference).toEqual({ kind: 'video', name: 'jump.webm', offset: 2, opacity: 0.5, visible: true });

@@ -1,4 +1,5 @@
 import { z } from 'zod';
+import { v2Schema, type V2Document } from './frozen/v2Schema.ts';
 import { CURRENT_VERSION } from './schema.ts';
 
 /**
@@ -81,8 +82,29 @@ const celLayersAndScene: Migration = {
   }),
 };
 
+/**
+ * Version 2 -> 3: the scene gains an empty skeleton, the construction grid (2 m x 2 m in the
+ * world's XY plane, centred 1 m up, 10 cm cells, facing the default drawing camera — a figure
+ * standing at the origin is drawn on it) and an empty set of poses. Everything else is kept as it was.
+ */
+const skeletonAndPoses: Migration = {
+  name: 'skeleton-and-poses',
+  from: 2,
+  schema: v2Schema,
+  migrate: (doc: V2Document) => ({
+    ...doc,
+    version: 3,
+    scene: {
+      ...doc.scene,
+      skeleton: { points: [], segments: [] },
+      grid: { origin: [0, 1, 0], rotation: [0, 0, 0], width: 2, height: 2, divisions: 20 },
+      poses: {},
+    },
+  }),
+};
+
 /** Every migration, oldest first: `MIGRATIONS[i]` upgrades version `i + 1`. */
-export const MIGRATIONS: readonly Migration[] = [celLayersAndScene];
+export const MIGRATIONS: readonly Migration[] = [celLayersAndScene, skeletonAndPoses];
 
 /**
  * Checks that migrations form one unbroken chain from version 1 up to `current`. A broken chain

@@ -1,4 +1,4 @@
-import type { DocumentCamera, Frame, ProjectDocument } from './schema.ts';
+import type { DocumentCamera, Frame, Grid, ProjectDocument } from './schema.ts';
 import { CURRENT_VERSION, DOCUMENT_FORMAT } from './schema.ts';
 
 /** A frame with empty rough and clean cels, shown for one frame of screen time. */
@@ -22,13 +22,21 @@ export function defaultCamera(): DocumentCamera {
   };
 }
 
-/** A blank project: one empty frame at 24 fps, both cel layers visible and unlocked. */
+/**
+ * The default construction grid: 2 m x 2 m in the world's XY plane centred 1 m up, facing the
+ * default camera, in 10 cm cells — big enough for a standing figure at the origin.
+ */
+export function defaultGrid(): Grid {
+  return { origin: [0, 1, 0], rotation: [0, 0, 0], width: 2, height: 2, divisions: 20 };
+}
+
+/** A blank project: one empty frame at 24 fps, both cel layers visible and unlocked, no skeleton. */
 export function newDocument(firstFrameId: string, name = 'Untitled'): ProjectDocument {
   return {
     format: DOCUMENT_FORMAT,
     version: CURRENT_VERSION,
     name,
-    scene: { fps: 24, camera: defaultCamera() },
+    scene: { fps: 24, camera: defaultCamera(), skeleton: { points: [], segments: [] }, grid: defaultGrid(), poses: {} },
     layerSettings: { rough: { visible: true, locked: false }, clean: { visible: true, locked: false } },
     reference: null,
     frames: [emptyFrame(firstFrameId)],

@@ -1,16 +1,18 @@
 import { z } from 'zod';
+import { sceneProblems } from './sceneProblems.ts';
 
 /**
  * The project document, current version. What is saved lives here and only here: drawings,
- * frames, layer settings, the scene's drawing camera. Per-user session state (view zoom, tool,
- * onion-skin settings, selection) is deliberately absent — see the app's session store.
+ * frames, layer settings, and the scene — drawing camera, construction grid, skeleton and poses.
+ * Per-user session state (view zoom, tool, onion-skin settings, selection, viewport orbits) is
+ * deliberately absent — see the app's session store.
  *
- * Later features (skeleton, poses, costume, keyframes) arrive as new optional sections added by
- * a migration, so every older file stays loadable.
+ * Later features (costume, keyframes) arrive as new sections added by a migration, so every
+ * older file stays loadable.
  */
 export const DOCUMENT_FORMAT = 'flipbook3d';
 /** The version this code writes. Files with a higher version are refused, never mangled. */
-export const CURRENT_VERSION = 2;
+export const CURRENT_VERSION = 3;
 
 const finite = z.number().refine(Number.isFinite, { message: 'expected a finite number' });
 const vec3 = z.tuple([finite, finite, finite]);
@@ -82,12 +84,80 @@ export const cameraSchema = z.discriminatedUnion('projection', [
   z.object({ projection: z.literal('orthographic'), ...cameraBase, viewHeight: positive }),
 ]);
 
-/** The 3D scene the drawings are made in; later versions add skeleton and poses here. */
+const id = z.string().min(1, { message: 'expected a non-empty id' });
+const pixel = z.tuple([finite, finite]);
+
+/** A plane a point is confined to (the thesis' plane-lock): through `point`, with a non-zero `normal`. */
+export const planeSchema = z.object({
+  point: vec3,
+  normal: vec3.refine((n) => n[0] !== 0 || n[1] !== 0 || n[2] !== 0, { message: 'expected a non-zero normal' }),
+});
+
+/**
+ * A skeleton point. `id` is its stable identity (poses, segments and costume refer to it) and
+ * never changes; `name` is what the animator calls it and may be renamed. `rest` is the as-built
+ * position in metres, in the right-handed +Y-up world.
+ */
+export const skeletonPointSchema = z.object({
+  id,
+  name: z.string().trim().min(1, { message: 'expected a non-empty name' }),
+  rest: vec3,
+  lock: planeSchema.nullable(),
+});
+
+/** A rigid segment between points `a` and `b` (point ids); its length is the rest distance. */
+export const skeletonSegmentSchema = z.object({ id, a: id, b: id });
+
+/**
+ * The skeleton as built: a point-and-segment graph (branches, cycles and several parts are all
+ * allowed). Core's solver form is derived by `documentSkeleton`. Every segment has a rest length
+ * of at least {@link MIN_SEGMENT_LENGTH}; ids and names are unique.
+ */
+export const skeletonSchema = z.object({
+  points: z.array(skeletonPointSchema),
+  segments: z.array(skeletonSegmentSchema),
+});
+
+/**
+ * The construction grid: a finite plane the skeleton is drawn on. Its local frame is `origin`
+ * plus the world axes rotated by `rotation`, Euler angles in degrees applied in three.js order
+ * `'XYZ'` (R = Rx · Ry · Rz). The grid lies in its local XY plane — local +X is its width
+ * direction, local +Y its height, local +Z its normal — centred on `origin`, `width` x `height`
+ * metres, split into `divisions` cells along each side. Rotation [0, 0, 0] is the world's XY
+ * plane, facing the default drawing camera.
+ */
+export const gridSchema = z.object({
+  origin: vec3,
+  rotation: vec3,
+  width: positive,
+  height: positive,
+  divisions: z.number().int().min(1, { message: 'expected at least 1 division' }).max(400, { message: 'expected at most 400 divisions' }),
+});
+
+/**
+ * The skeleton in one drawing frame, keyed by point and segment ids. Filled by posing: `targets`
+ * are the drawn 2D positions (sheet pixels) the animator matched each point to, `pins` fixed 3D
+ * positions, `flips` each segment's toward/away choice, `key` whether this frame is a keyframe
+ * (rather than solved or inbetweened), and `positions` the resulting 3D pose.
+ */
+export const poseSchema = z.object({
+  targets: z.record(z.string(), pixel),
+  pins: z.record(z.string(), vec3),
+  flips: z.record(z.string(), z.enum(['toward', 'away'])),
+  key: z.boolean(),
+  positions: z.record(z.string(), vec3),
+});
+
+/** The 3D scene the drawings are made in. */
 export const sceneSchema = z.object({
   /** Screen frames per second for playback and hold-to-scan. */
   fps: finite.refine((f) => f >= 1 && f <= 120, { message: 'expected a frame rate from 1 to 120' }),
   /** The drawing camera: the sheet is exactly its image (`width` x `height` pixels). */
   camera: cameraSchema,
+  skeleton: skeletonSchema,
+  grid: gridSchema,
+  /** Poses by frame id; a frame without an entry has not been posed. */
+  poses: z.record(z.string(), poseSchema),
 });
 
 export const documentSchema = z
@@ -108,6 +178,7 @@ export const documentSchema = z
         ctx.addIssue({ code: 'custom', path: ['frames', i, 'id'], message: `duplicate frame id "${f.id}" (also frame ${first})` });
       } else seen.set(f.id, i);
     });
+    for (const p of sceneProblems(doc.scene, new Set(seen.keys()))) ctx.addIssue({ code: 'custom', path: ['scene', ...p.path], message: p.message });
   });
 
 export type StrokePoint = z.infer<typeof strokePointSchema>;
@@ -118,5 +189,11 @@ export type LayerSettings = z.infer<typeof layerSettingsSchema>;
 export type Reference = z.infer<typeof referenceSchema>;
 export type DocumentCamera = z.infer<typeof cameraSchema>;
 export type Scene = z.infer<typeof sceneSchema>;
+export type DocumentPlane = z.infer<typeof planeSchema>;
+export type SkeletonPoint = z.infer<typeof skeletonPointSchema>;
+export type SkeletonSegment = z.infer<typeof skeletonSegmentSchema>;
+export type DocumentSkeleton = z.infer<typeof skeletonSchema>;
+export type Grid = z.infer<typeof gridSchema>;
+export type DocumentPose = z.infer<typeof poseSchema>;
 /** A validated project document of the current version. */
 export type ProjectDocument = z.infer<typeof documentSchema>;

@@ -1,0 +1,247 @@
+import { distance, isFiniteVec, type WorldPoint } from '../math/vec3.ts';
+import { mirrorDirection, mirrorPoint, planeDistance, projectOntoPlane } from '../skeleton/mirror.ts';
+import type { Plane } from '../skeleton/skeleton.ts';
+import { skeletonProblems, type SkeletonProblemReason } from './sceneProblems.ts';
+import type { DocumentPose, DocumentSkeleton, ProjectDocument, SkeletonPoint } from './schema.ts';
+
+/*
+ * Pure skeleton edits. Each returns a new document, or a refusal naming why — never a document
+ * whose skeleton is invalid: every result passes `skeletonProblems` before it is returned.
+ */
+
+/** Why an edit was refused: a skeleton problem it would cause, or a bad request. */
+export type SkeletonEditReason = SkeletonProblemReason | 'empty name' | 'non-finite position' | 'nothing to mirror';
+
+/** An edit's outcome. `message` is a sentence fit for a toast. */
+export type SkeletonEditResult =
+  | { ok: true; document: ProjectDocument }
+  | { ok: false; reason: SkeletonEditReason; message: string };
+
+/** One end of a segment being drawn: an existing point, or a new point at a position. */
+export type SegmentEnd = { point: string } | { at: WorldPoint; id: string; name?: string };
+
+/** Two points closer than this are treated as one when mirroring (on the mirror plane). */
+const ON_PLANE = 1e-6;
+
+const refuse = (reason: SkeletonEditReason, message: string): SkeletonEditResult => ({ ok: false, reason, message });
+
+function pointById(skeleton: DocumentSkeleton, id: string): SkeletonPoint | undefined {
+  return skeleton.points.find((p) => p.id === id);
+}
+
+/** "knee" for messages; the id when a point has no entry (which validation then reports). */
+const nameOf = (skeleton: DocumentSkeleton, id: string) => pointById(skeleton, id)?.name ?? id;
+
+/**
+ * Checks the edited skeleton and builds the document: the specific refusal for the first
+ * problem, with point names rather than ids in the message.
+ */
+function commit(doc: ProjectDocument, skeleton: DocumentSkeleton, poses = doc.scene.poses): SkeletonEditResult {
+  const [problem] = skeletonProblems(skeleton);
+  if (problem) {
+    const seg = problem.path[1] === 'segments' ? skeleton.segments[problem.path[2] as number] : undefined;
+    const pair = seg ? `"${nameOf(skeleton, seg.a)}" and "${nameOf(skeleton, seg.b)}"` : '';
+    const messages: Partial<Record<SkeletonProblemReason, string>> = {
+      'zero-length segment': `A segment needs two different places: ${pair} would be at the same spot.`,
+      'duplicate segment': `${pair} are already joined by a segment.`,
+      'same point': 'A segment needs two different points.',
+      'duplicate name': `Another point is already called "${problem.message.match(/"(.*)"/)?.[1] ?? ''}".`,
+    };
+    return refuse(problem.reason, messages[problem.reason] ?? `The skeleton would be invalid: ${problem.path.join('.')}: ${problem.message}.`);
+  }
+  return { ok: true, document: { ...doc, scene: { ...doc.scene, skeleton, poses } } };
+}
+
+/** The first unused name of the form `point 1`, `point 2`, ... */
+export function nextPointName(skeleton: DocumentSkeleton, stem = 'point'): string {
+  const names = new Set(skeleton.points.map((p) => p.name));
+  for (let k = 1; ; k++) if (!names.has(`${stem} ${k}`)) return `${stem} ${k}`;
+}
+
+/** Adds an unconnected point (named `point N` unless a name is given). */
+export function addPoint(doc: ProjectDocument, point: { id: string; rest: WorldPoint; name?: string }): SkeletonEditResult {
+  if (!isFiniteVec(point.rest)) return refuse('non-finite position', 'A point needs a finite position.');
+  const skeleton = doc.scene.skeleton;
+  const name = point.name?.trim() ?? nextPointName(skeleton);
+  if (!name) return refuse('empty name', 'A point needs a name.');
+  return commit(doc, { ...skeleton, points: [...skeleton.points, { id: point.id, name, rest: [...point.rest], lock: null }] });
+}
+
+/** Adds segment `id` between two existing points. */
+export function addSegment(doc: ProjectDocument, segment: { id: string; a: string; b: string }): SkeletonEditResult {
+  const skeleton = doc.scene.skeleton;
+  for (const end of [segment.a, segment.b]) {
+    if (!pointById(skeleton, end)) return refuse('unknown point', `There is no point "${end}".`);
+  }
+  return commit(doc, { ...skeleton, segments: [...skeleton.segments, { ...segment }] });
+}
+
+/**
+ * The draw tool's one undoable step: a segment from `from` to `to`, creating whichever ends are
+ * new points. Refused whole (no stray points left behind) if the segment would be invalid.
+ */
+export function drawSegment(doc: ProjectDocument, from: SegmentEnd, to: SegmentEnd, segmentId: string): SkeletonEditResult {
+  let skeleton = doc.scene.skeleton;
+  const ids: string[] = [];
+  for (const end of [from, to]) {
+    if ('point' in end) {
+      if (!pointById(skeleton, end.point)) return refuse('unknown point', `There is no point "${end.point}".`);
+      ids.push(end.point);
+      continue;
+    }
+    if (!isFiniteVec(end.at)) return refuse('non-finite position', 'A point needs a finite position.');
+    const name = end.name?.trim() || nextPointName(skeleton);
+    skeleton = { ...skeleton, points: [...skeleton.points, { id: end.id, name, rest: [...end.at], lock: null }] };
+    ids.push(end.id);
+  }
+  return commit(doc, { ...skeleton, segments: [...skeleton.segments, { id: segmentId, a: ids[0], b: ids[1] }] });
+}
+
+/**
+ * Moves a point's rest position. A plane-locked point stays on its plane: `rest` is projected
+ * onto it. Refused when a segment touching the point would become zero length.
+ */
+export function movePoint(doc: ProjectDocument, id: string, rest: WorldPoint): SkeletonEditResult {
+  if (!isFiniteVec(rest)) return refuse('non-finite position', 'A point needs a finite position.');
+  const skeleton = doc.scene.skeleton;
+  const point = pointById(skeleton, id);
+  if (!point) return refuse('unknown point', `There is no point "${id}".`);
+  const at = point.lock ? projectOntoPlane(point.lock, rest) : [...rest] as WorldPoint;
+  if (at.every((v, i) => v === point.rest[i])) return { ok: true, document: doc };
+  return commit(doc, { ...skeleton, points: skeleton.points.map((p) => (p.id === id ? { ...p, rest: at } : p)) });
+}
+
+/** Renames a point; names are trimmed, must be non-empty and unique. */
+export function renamePoint(doc: ProjectDocument, id: string, name: string): SkeletonEditResult {
+  const skeleton = doc.scene.skeleton;
+  const point = pointById(skeleton, id);
+  if (!point) return refuse('unknown point', `There is no point "${id}".`);
+  const trimmed = name.trim();
+  if (!trimmed) return refuse('empty name', 'A point needs a name.');
+  if (trimmed === point.name) return { ok: true, document: doc };
+  return commit(doc, { ...skeleton, points: skeleton.points.map((p) => (p.id === id ? { ...p, name: trimmed } : p)) });
+}
+
+/** Poses without the given points and segments. */
+function prunePoses(poses: Record<string, DocumentPose>, points: ReadonlySet<string>, segments: ReadonlySet<string>): Record<string, DocumentPose> {
+  if (!points.size && !segments.size) return poses;
+  const without = <T>(r: Record<string, T>, drop: ReadonlySet<string>) => Object.fromEntries(Object.entries(r).filter(([k]) => !drop.has(k)));
+  return Object.fromEntries(
+    Object.entries(poses).map(([frame, pose]) => [
+      frame,
+      { ...pose, targets: without(pose.targets, points), pins: without(pose.pins, points), positions: without(pose.positions, points), flips: without(pose.flips, segments) },
+    ]),
+  );
+}
+
+/** Deletes points and every segment touching them, and their entries in every pose. */
+export function deletePoints(doc: ProjectDocument, ids: ReadonlySet<string>): SkeletonEditResult {
+  const skeleton = doc.scene.skeleton;
+  const unknown = [...ids].find((id) => !pointById(skeleton, id));
+  if (unknown !== undefined) return refuse('unknown point', `There is no point "${unknown}".`);
+  const gone = skeleton.segments.filter((s) => ids.has(s.a) || ids.has(s.b));
+  const segments = skeleton.segments.filter((s) => !(ids.has(s.a) || ids.has(s.b)));
+  return commit(
+    doc,
+    { points: skeleton.points.filter((p) => !ids.has(p.id)), segments },
+    prunePoses(doc.scene.poses, ids, new Set(gone.map((s) => s.id))),
+  );
+}
+
+/** Deletes segments (their points stay) and their flips in every pose. */
+export function deleteSegments(doc: ProjectDocument, ids: ReadonlySet<string>): SkeletonEditResult {
+  const skeleton = doc.scene.skeleton;
+  const unknown = [...ids].find((id) => !skeleton.segments.some((s) => s.id === id));
+  if (unknown !== undefined) return refuse('unknown segment', `There is no segment "${unknown}".`);
+  return commit(doc, { ...skeleton, segments: skeleton.segments.filter((s) => !ids.has(s.id)) }, prunePoses(doc.scene.poses, new Set(), ids));
+}
+
+/**
+ * Plane-locks points (the thesis' plane-lock: confined to the plane in every frame). Each point
+ * is moved onto the plane (projected) if it is not on it already; refused if that would make a
+ * segment zero length.
+ */
+export function lockPoints(doc: ProjectDocument, ids: ReadonlySet<string>, plane: Plane): SkeletonEditResult {
+  if (!isFiniteVec([...plane.point, ...plane.normal]) || plane.normal.every((v) => v === 0)) {
+    return refuse('non-finite position', 'A lock plane needs a finite point and a non-zero normal.');
+  }
+  const skeleton = doc.scene.skeleton;
+  const unknown = [...ids].find((id) => !pointById(skeleton, id));
+  if (unknown !== undefined) return refuse('unknown point', `There is no point "${unknown}".`);
+  const lock = { point: [...plane.point] as WorldPoint, normal: [...plane.normal] as WorldPoint };
+  return commit(doc, {
+    ...skeleton,
+    points: skeleton.points.map((p) => (ids.has(p.id) ? { ...p, rest: projectOntoPlane(lock, p.rest), lock } : p)),
+  });
+}
+
+/** Removes the plane-lock of points. */
+export function unlockPoints(doc: ProjectDocument, ids: ReadonlySet<string>): SkeletonEditResult {
+  const skeleton = doc.scene.skeleton;
+  const unknown = [...ids].find((id) => !pointById(skeleton, id));
+  if (unknown !== undefined) return refuse('unknown point', `There is no point "${unknown}".`);
+  if (!skeleton.points.some((p) => ids.has(p.id) && p.lock)) return { ok: true, document: doc };
+  return commit(doc, { ...skeleton, points: skeleton.points.map((p) => (ids.has(p.id) ? { ...p, lock: null } : p)) });
+}
+
+/** `leftKnee` -> `rightKnee`, `Right Arm` -> `Left Arm`; null when the name has no side. */
+export function mirroredName(name: string): string | null {
+  const swapped = name.replace(/left|right/gi, (w) => {
+    const to = w.toLowerCase() === 'left' ? 'right' : 'left';
+    if (w === w.toUpperCase()) return to.toUpperCase();
+    if (w[0] === w[0].toUpperCase()) return to[0].toUpperCase() + to.slice(1);
+    return to;
+  });
+  return swapped === name ? null : swapped;
+}
+
+/**
+ * Mirrors a selection across a plane, for symmetry: each selected point off the plane gets a
+ * mirrored copy (side words swapped in its name, its lock mirrored too); points on the plane
+ * are shared, not copied. Segments from a selected point to a selected or on-plane point are
+ * copied between the images. `newId` supplies ids for the copies.
+ */
+export function mirrorPoints(doc: ProjectDocument, ids: ReadonlySet<string>, plane: Plane, newId: () => string): SkeletonEditResult {
+  const skeleton = doc.scene.skeleton;
+  const unknown = [...ids].find((id) => !pointById(skeleton, id));
+  if (unknown !== undefined) return refuse('unknown point', `There is no point "${unknown}".`);
+  const onPlane = (p: SkeletonPoint) => Math.abs(planeDistance(plane, p.rest)) < ON_PLANE;
+  const image = new Map<string, string>();
+  for (const p of skeleton.points) if (onPlane(p)) image.set(p.id, p.id);
+  const names = new Set(skeleton.points.map((p) => p.name));
+  const added: SkeletonPoint[] = [];
+  for (const p of skeleton.points) {
+    if (!ids.has(p.id) || onPlane(p)) continue;
+    let name = mirroredName(p.name) ?? `${p.name} mirror`;
+    for (let k = 2; names.has(name); k++) name = `${mirroredName(p.name) ?? `${p.name} mirror`} ${k}`;
+    names.add(name);
+    const id = newId();
+    image.set(p.id, id);
+    const lock = p.lock ? { point: mirrorPoint(plane, p.lock.point), normal: mirrorDirection(plane, p.lock.normal) } : null;
+    added.push({ id, name, rest: mirrorPoint(plane, p.rest), lock });
+  }
+  if (!added.length) return refuse('nothing to mirror', 'Select points off the mirror plane to mirror them.');
+  // A segment is copied when both ends have an image and at least one end is a new copy.
+  const copies = skeleton.segments
+    .filter((s) => image.has(s.a) && image.has(s.b) && (image.get(s.a) !== s.a || image.get(s.b) !== s.b))
+    .map((s) => ({ id: newId(), a: image.get(s.a)!, b: image.get(s.b)! }));
+  return commit(doc, { points: [...skeleton.points, ...added], segments: [...skeleton.segments, ...copies] });
+}
+
+/**
+ * Replaces the whole skeleton (a template, an imported BVH skeleton). Poses are dropped, since
+ * they refer to the old points. Refused, with the first problem, if the skeleton is invalid.
+ */
+export function replaceSkeleton(doc: ProjectDocument, skeleton: DocumentSkeleton): SkeletonEditResult {
+  return commit(doc, skeleton, {});
+}
+
+/** Length of a segment at rest, in metres; for the skeleton panel. */
+export function segmentRestLength(skeleton: DocumentSkeleton, segmentId: string): number {
+  const s = skeleton.segments.find((x) => x.id === segmentId);
+  if (!s) throw new Error(`segmentRestLength: no segment "${segmentId}"`);
+  const a = pointById(skeleton, s.a);
+  const b = pointById(skeleton, s.b);
+  if (!a || !b) throw new Error(`segmentRestLength: segment "${segmentId}" names an unknown point`);
+  return distance(a.rest, b.rest);
+}
