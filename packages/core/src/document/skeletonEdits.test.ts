@@ -1,0 +1,199 @@
+import fc from 'fast-check';
+import { describe, expect, it } from 'vitest';
+import { expectVecClose } from '../../test-support/closeTo.ts';
+import { distance, type WorldPoint } from '../math/vec3.ts';
+import { newDocument } from './newDocument.ts';
+import { documentSchema, type ProjectDocument } from './schema.ts';
+import {
+  addPoint,
+  addSegment,
+  deletePoints,
+  deleteSegments,
+  drawSegment,
+  lockPoints,
+  mirroredName,
+  mirrorPoints,
+  movePoint,
+  renamePoint,
+  replaceSkeleton,
+  unlockPoints,
+  type SkeletonEditResult,
+} from './skeletonEdits.ts';
+
+function ok(r: SkeletonEditResult): ProjectDocument {
+  if (!r.ok) throw new Error(`refused: ${r.reason}: ${r.message}`);
+  return r.document;
+}
+
+/** hip (0,1,0) - knee (0,0.5,0.1) - foot (0,0,0), with a pose on frame f. */
+function leg(): ProjectDocument {
+  let doc = newDocument('f');
+  doc = ok(drawSegment(doc, { at: [0, 1, 0], id: 'hip', name: 'hip' }, { at: [0, 0.5, 0.1], id: 'knee', name: 'knee' }, 's1'));
+  doc = ok(drawSegment(doc, { point: 'knee' }, { at: [0, 0, 0], id: 'foot', name: 'foot' }, 's2'));
+  const pose = { targets: { hip: [1, 2] as [number, number], foot: [3, 4] as [number, number] }, pins: { foot: [0, 0, 0] as WorldPoint }, flips: { s1: 'toward' as const, s2: 'away' as const }, key: true, positions: { hip: [0, 1, 0] as WorldPoint, knee: [0, 0.5, 0.1] as WorldPoint, foot: [0, 0, 0] as WorldPoint } };
+  return { ...doc, scene: { ...doc.scene, poses: { f: pose } } };
+}
+
+describe('skeleton edits', () => {
+  it('draw a segment between new points named point 1, point 2, then continue from an existing point', () => {
+    let doc = ok(drawSegment(newDocument('f'), { at: [0, 0, 0], id: 'a' }, { at: [1, 0, 0], id: 'b' }, 's'));
+    doc = ok(drawSegment(doc, { point: 'b' }, { at: [1, 1, 0], id: 'c' }, 't'));
+    expect(doc.scene.skeleton).toEqual({
+      points: [
+        { id: 'a', name: 'point 1', rest: [0, 0, 0], lock: null },
+        { id: 'b', name: 'point 2', rest: [1, 0, 0], lock: null },
+        { id: 'c', name: 'point 3', rest: [1, 1, 0], lock: null },
+      ],
+      segments: [{ id: 's', a: 'a', b: 'b' }, { id: 't', a: 'b', b: 'c' }],
+    });
+  });
+
+  it('refuse a zero-length segment whole, leaving no stray point behind', () => {
+    const doc = leg();
+    const r = drawSegment(doc, { point: 'foot' }, { at: [0, 0, 0], id: 'x' }, 's3');
+    expect(r).toEqual({ ok: false, reason: 'zero-length segment', message: 'A segment needs two different places: "foot" and "point 1" would be at the same spot.' });
+    expect(doc.scene.skeleton.points.length).toBe(3);
+  });
+
+  it('refuse a segment from a point to itself, a second segment between the same points, and unknown points', () => {
+    const doc = leg();
+    expect(drawSegment(doc, { point: 'hip' }, { point: 'hip' }, 'x')).toMatchObject({ ok: false, reason: 'same point' });
+    expect(addSegment(doc, { id: 'x', a: 'knee', b: 'hip' })).toMatchObject({ ok: false, reason: 'duplicate segment', message: '"knee" and "hip" are already joined by a segment.' });
+    expect(addSegment(doc, { id: 'x', a: 'nope', b: 'hip' })).toMatchObject({ ok: false, reason: 'unknown point' });
+    expect(addSegment(doc, { id: 's1', a: 'foot', b: 'hip' })).toMatchObject({ ok: false, reason: 'duplicate id' });
+    expect(ok(addSegment(doc, { id: 's3', a: 'foot', b: 'hip' })).scene.skeleton.segments.length).toBe(3);
+  });
+
+  it('add a lone point, refusing a non-finite position and a taken id', () => {
+    const doc = ok(addPoint(leg(), { id: 'p', rest: [2, 0, 0] }));
+    expect(doc.scene.skeleton.points.at(-1)).toEqual({ id: 'p', name: 'point 1', rest: [2, 0, 0], lock: null });
+    expect(addPoint(doc, { id: 'q', rest: [NaN, 0, 0] })).toMatchObject({ ok: false, reason: 'non-finite position' });
+    expect(addPoint(doc, { id: 'p', rest: [3, 0, 0] })).toMatchObject({ ok: false, reason: 'duplicate id' });
+  });
+
+  it('move a point, refusing a move onto its neighbour; a locked point stays on its plane', () => {
+    const doc = leg();
+    expect(ok(movePoint(doc, 'knee', [0, 0.5, 0.3])).scene.skeleton.points[1].rest).toEqual([0, 0.5, 0.3]);
+    expect(movePoint(doc, 'knee', [0, 0, 0])).toMatchObject({ ok: false, reason: 'zero-length segment' });
+    expect(movePoint(doc, 'knee', [0, 0.5, 0.1])).toEqual({ ok: true, document: doc });
+    const locked = ok(lockPoints(doc, new Set(['foot']), { point: [0, 0, 0], normal: [0, 2, 0] }));
+    expectVecClose(ok(movePoint(locked, 'foot', [0.3, 0.2, 0.1])).scene.skeleton.points[2].rest, [0.3, 0, 0.1], 1e-15);
+  });
+
+  it('rename a point, refusing an empty or taken name', () => {
+    const doc = leg();
+    expect(ok(renamePoint(doc, 'knee', '  leftKnee ')).scene.skeleton.points[1].name).toBe('leftKnee');
+    expect(renamePoint(doc, 'knee', '  ')).toMatchObject({ ok: false, reason: 'empty name' });
+    expect(renamePoint(doc, 'knee', 'hip')).toEqual({ ok: false, reason: 'duplicate name', message: 'Another point is already called "hip".' });
+    expect(renamePoint(doc, 'knee', 'knee')).toEqual({ ok: true, document: doc });
+  });
+
+  it('delete a point with its segments and its entries in every pose', () => {
+    const doc = ok(deletePoints(leg(), new Set(['knee'])));
+    expect(doc.scene.skeleton.points.map((p) => p.id)).toEqual(['hip', 'foot']);
+    expect(doc.scene.skeleton.segments).toEqual([]);
+    expect(doc.scene.poses.f).toEqual({ targets: { hip: [1, 2], foot: [3, 4] }, pins: { foot: [0, 0, 0] }, flips: {}, key: true, positions: { hip: [0, 1, 0], foot: [0, 0, 0] } });
+    expect(deletePoints(leg(), new Set(['zz']))).toMatchObject({ ok: false, reason: 'unknown point' });
+  });
+
+  it('delete a segment, keeping its points, and its flips', () => {
+    const doc = ok(deleteSegments(leg(), new Set(['s2'])));
+    expect(doc.scene.skeleton.points.length).toBe(3);
+    expect(doc.scene.skeleton.segments.map((s) => s.id)).toEqual(['s1']);
+    expect(doc.scene.poses.f.flips).toEqual({ s1: 'toward' });
+    expect(deleteSegments(leg(), new Set(['s9']))).toMatchObject({ ok: false, reason: 'unknown segment' });
+  });
+
+  it('plane-lock points onto a plane (projecting them onto it) and unlock them', () => {
+    const plane = { point: [0, 0, 0.1] as WorldPoint, normal: [0, 0, 1] as WorldPoint };
+    const doc = ok(lockPoints(leg(), new Set(['hip', 'knee']), plane));
+    expect(doc.scene.skeleton.points[0]).toEqual({ id: 'hip', name: 'hip', rest: [0, 1, 0.1], lock: plane });
+    expect(doc.scene.skeleton.points[1].rest).toEqual([0, 0.5, 0.1]);
+    expect(lockPoints(leg(), new Set(['knee']), { point: [0, 0, 0], normal: [0, 0, 0] })).toMatchObject({ ok: false, reason: 'non-finite position' });
+    // Projecting the knee onto the plane through the foot along the knee-foot line lands on the foot.
+    expect(lockPoints(leg(), new Set(['knee']), { point: [0, 0, 0], normal: [0, 0.5, 0.1] })).toMatchObject({ ok: false, reason: 'zero-length segment' });
+    const unlocked = ok(unlockPoints(doc, new Set(['hip'])));
+    expect(unlocked.scene.skeleton.points.map((p) => p.lock)).toEqual([null, plane, null]);
+    expect(unlockPoints(unlocked, new Set(['hip']))).toEqual({ ok: true, document: unlocked });
+  });
+
+  it('swap side words when naming mirrored points', () => {
+    expect(mirroredName('leftKnee')).toBe('rightKnee');
+    expect(mirroredName('RightArm')).toBe('LeftArm');
+    expect(mirroredName('LEFT_HAND')).toBe('RIGHT_HAND');
+    expect(mirroredName('spine')).toBeNull();
+  });
+
+  it('mirror an arm across the midline, sharing the chest on the plane and copying its segments', () => {
+    let doc = newDocument('f');
+    doc = ok(drawSegment(doc, { at: [0, 1.4, 0], id: 'chest', name: 'chest' }, { at: [0.2, 1.4, 0], id: 'ls', name: 'leftShoulder' }, 'a'));
+    doc = ok(drawSegment(doc, { point: 'ls' }, { at: [0.25, 1.1, 0], id: 'le', name: 'leftElbow' }, 'b'));
+    doc = ok(lockPoints(doc, new Set(['le']), { point: [0.25, 0, 0], normal: [1, 0, 0] }));
+    let n = 0;
+    const mirrored = ok(mirrorPoints(doc, new Set(['chest', 'ls', 'le']), { point: [0, 0, 0], normal: [1, 0, 0] }, () => `m${n++}`));
+    const { points, segments } = mirrored.scene.skeleton;
+    expect(points.slice(3)).toEqual([
+      { id: 'm0', name: 'rightShoulder', rest: [-0.2, 1.4, 0], lock: null },
+      { id: 'm1', name: 'rightElbow', rest: [-0.25, 1.1, 0], lock: { point: [-0.25, 0, 0], normal: [-1, 0, 0] } },
+    ]);
+    expect(segments.slice(2)).toEqual([{ id: 'm2', a: 'chest', b: 'm0' }, { id: 'm3', a: 'm0', b: 'm1' }]);
+    // Mirroring again makes new names rather than clashing.
+    const again = ok(mirrorPoints(mirrored, new Set(['ls']), { point: [0, 0, 0], normal: [1, 0, 0] }, () => `z${n++}`));
+    expect(again.scene.skeleton.points.at(-1)!.name).toBe('rightShoulder 2');
+    expect(mirrorPoints(doc, new Set(['chest']), { point: [0, 0, 0], normal: [1, 0, 0] }, () => 'x')).toMatchObject({ ok: false, reason: 'nothing to mirror' });
+  });
+
+  it('replace the whole skeleton, dropping poses, and refuse an invalid one', () => {
+    const doc = ok(replaceSkeleton(leg(), { points: [{ id: 'a', name: 'a', rest: [0, 0, 0], lock: null }], segments: [] }));
+    expect(doc.scene.poses).toEqual({});
+    const bad = replaceSkeleton(leg(), { points: [{ id: 'a', name: 'a', rest: [0, 0, 0], lock: null }, { id: 'b', name: 'b', rest: [0, 0, 0], lock: null }], segments: [{ id: 's', a: 'a', b: 'b' }] });
+    expect(bad).toMatchObject({ ok: false, reason: 'zero-length segment' });
+  });
+
+  it('never leave an invalid document, whatever sequence of edits is tried', () => {
+    const cell = fc.integer({ min: -2, max: 2 }).map((k) => k * 0.1);
+    const at = fc.tuple(cell, cell, fc.constantFrom(0, 0.1));
+    const op = fc.oneof(
+      fc.record({ kind: fc.constant('draw' as const), from: fc.oneof(at, fc.nat(20)), to: fc.oneof(at, fc.nat(20)) }),
+      fc.record({ kind: fc.constant('move' as const), point: fc.nat(20), to: at }),
+      fc.record({ kind: fc.constant('deletePoint' as const), point: fc.nat(20) }),
+      fc.record({ kind: fc.constant('deleteSegment' as const), segment: fc.nat(20) }),
+      fc.record({ kind: fc.constant('lock' as const), point: fc.nat(20), normal: fc.constantFrom<WorldPoint>([0, 1, 0], [1, 0, 0], [0, 0, 1]) }),
+      fc.record({ kind: fc.constant('mirror' as const), point: fc.nat(20) }),
+      fc.record({ kind: fc.constant('rename' as const), point: fc.nat(20), name: fc.constantFrom('a', 'b', 'leftA', ' ') }),
+    );
+    fc.assert(
+      fc.property(fc.array(op, { maxLength: 25 }), (ops) => {
+        let doc = newDocument('f');
+        let next = 0;
+        const id = () => `i${next++}`;
+        for (const o of ops) {
+          const { points, segments } = doc.scene.skeleton;
+          const pt = (k: number) => points[k % Math.max(1, points.length)]?.id ?? 'none';
+          const end = (e: number | WorldPoint) => (typeof e === 'number' ? { point: pt(e) } : { at: e, id: id() });
+          let r: SkeletonEditResult;
+          if (o.kind === 'draw') r = drawSegment(doc, end(o.from), end(o.to), id());
+          else if (o.kind === 'move') r = movePoint(doc, pt(o.point), o.to);
+          else if (o.kind === 'deletePoint') r = deletePoints(doc, new Set([pt(o.point)]));
+          else if (o.kind === 'deleteSegment') r = deleteSegments(doc, new Set([segments[o.segment % Math.max(1, segments.length)]?.id ?? 'none']));
+          else if (o.kind === 'lock') r = lockPoints(doc, new Set([pt(o.point)]), { point: [0.05, 0.05, 0.05], normal: o.normal });
+          else if (o.kind === 'mirror') r = mirrorPoints(doc, new Set([pt(o.point)]), { point: [0, 0, 0], normal: [1, 0, 0] }, id);
+          else r = renamePoint(doc, pt(o.point), o.name);
+          if (!r.ok) {
+            expect(r.message.length).toBeGreaterThan(0);
+            continue;
+          }
+          doc = r.document;
+          const check = documentSchema.safeParse(doc);
+          if (!check.success) throw new Error(`${o.kind} left an invalid document: ${JSON.stringify(check.error.issues[0])}`);
+          for (const s of doc.scene.skeleton.segments) {
+            const a = doc.scene.skeleton.points.find((p) => p.id === s.a)!;
+            const b = doc.scene.skeleton.points.find((p) => p.id === s.b)!;
+            expect(distance(a.rest, b.rest)).toBeGreaterThan(1e-6);
+          }
+        }
+      }),
+      { seed: 56, numRuns: 300 },
+    );
+  });
+});
