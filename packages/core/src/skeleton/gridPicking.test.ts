@@ -47,7 +47,7 @@ describe('grid picking', () => {
     fc.assert(
       fc.property(fc.tuple(fc.double({ min: -180, max: 180, noNaN: true }), fc.double({ min: -180, max: 180, noNaN: true }), fc.double({ min: -180, max: 180, noNaN: true })), (rotation) => {
         const f = gridFrame({ ...front, rotation });
-        const m = new THREE.Matrix4().makeRotationFromEuler(new THREE.Euler(...rotation.map(THREE.MathUtils.degToRad), 'XYZ'));
+        const m = new THREE.Matrix4().makeRotationFromEuler(new THREE.Euler(...(rotation.map(THREE.MathUtils.degToRad) as [number, number, number]), 'XYZ'));
         const [x, y, z] = [new THREE.Vector3(), new THREE.Vector3(), new THREE.Vector3()];
         m.extractBasis(x, y, z);
         expectVecClose(f.u, x.toArray(), 1e-12, 'u');
