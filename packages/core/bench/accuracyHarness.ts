@@ -5,7 +5,7 @@
 import type { Camera } from '../src/camera/camera.ts';
 import { distance, type WorldPoint } from '../src/math/vec3.ts';
 import type { Flip } from '../src/skeleton/pose.ts';
-import { bipedHinges } from '../src/sequence/bipedHinges.ts';
+import { bipedPriors } from '../src/sequence/posePriors.ts';
 import { solveAuto } from '../src/sequence/solveAuto.ts';
 import { greedyFrame } from '../src/solve/greedyFrame.ts';
 import { makeProblem, type FrameInput, type PreviousFrame } from '../src/solve/problem.ts';
@@ -88,8 +88,8 @@ export function runAccuracy(truth: MocapTruth, camera: Camera, noise: NoiseModel
   };
 
   const t0 = performance.now();
-  const hinges = bipedHinges(truth.skeleton, truth.mapping.bipedJoint);
-  const auto = solveAuto(problem, drawn as FrameInput[], { fps: truth.fps, hinges });
+  const priors = bipedPriors(truth.skeleton, truth.mapping.bipedJoint);
+  const auto = solveAuto(problem, drawn as FrameInput[], { fps: truth.fps, priors });
   const us = ((performance.now() - t0) * 1000) / T;
   const solved = auto.frames.map((s) => s.pose.positions);
   let right = 0;

@@ -9,7 +9,8 @@ import { bvhSkeletonPositions, bvhToSkeleton, type BvhSkeletonMapping } from '..
 import { parseBvh } from '../src/formats/bvh/parseBvh.ts';
 import { distance, type PixelPoint, type WorldPoint } from '../src/math/vec3.ts';
 import type { Flip } from '../src/skeleton/pose.ts';
-import { otherEnd, skeletonTopology, type JointId, type Skeleton } from '../src/skeleton/skeleton.ts';
+import type { JointId, Skeleton } from '../src/skeleton/skeleton.ts';
+import { spanningTree } from '../src/skeleton/spanningTree.ts';
 import { flipOf } from '../src/solve/convertLine.ts';
 import type { FrameInput } from '../src/solve/problem.ts';
 import { readMocapClip, type MocapClip } from './mocapClips.ts';
@@ -101,29 +102,11 @@ export type NoiseModel =
   | { kind: 'white'; lengthSigma: number; jitterPx: number }
   | { kind: 'hand'; biasSigma: number; driftSigma: number; scaleSigma: number; jitterPx: number };
 
-/** Breadth-first order from `root`: each joint after its tree parent. */
-export function treeOrder(skeleton: Skeleton, root: JointId): { order: JointId[]; parent: JointId[] } {
-  const topo = skeletonTopology(skeleton);
-  const parent = new Array<JointId>(skeleton.joints.length).fill(-1);
-  const seen = new Set([root]);
-  const order = [root];
-  for (let i = 0; i < order.length; i++) {
-    for (const s of topo.jointSegments[order[i]]) {
-      const o = otherEnd(skeleton.segments[s], order[i]);
-      if (seen.has(o)) continue;
-      seen.add(o);
-      parent[o] = order[i];
-      order.push(o);
-    }
-  }
-  return { order, parent };
-}
-
 /** Draws every frame of `truth` through `camera` with `noise`; the root is pinned to its true position. */
 export function drawMocap(truth: MocapTruth, camera: Camera, noise: NoiseModel, seed = 1): FrameInput[] {
   const frame = cameraFrame(camera);
   const randn = seededNormal(seed);
-  const { order, parent } = treeOrder(truth.skeleton, truth.root);
+  const { order, parent } = spanningTree(truth.skeleton, truth.root);
   const n = truth.skeleton.joints.length;
   const bias = new Float64Array(n);
   const drift = new Float64Array(n);

@@ -52,3 +52,36 @@ export function whittakerSmooth(y: ArrayLike<number>, w: ArrayLike<number>, lamb
   }
   return out;
 }
+
+/**
+ * {@link whittakerSmooth} with λ chosen by Morozov's discrepancy principle: the smoothest curve
+ * whose RMS distance from the weighted samples does not exceed the noise level `sigma`. λ is found
+ * by bisection in log space between 1e-6 and 1e10 (40 solves at most), so the smoother removes
+ * about as much as the noise put in, and an exact sequence (sigma ≈ 0) is left untouched.
+ */
+export function smoothToNoise(y: ArrayLike<number>, w: ArrayLike<number>, sigma: number): Float64Array {
+  let count = 0;
+  for (let i = 0; i < y.length; i++) if (w[i] > 0) count++;
+  if (count < 3) return Float64Array.from(y as ArrayLike<number>);
+  const rms = (z: Float64Array) => {
+    let s = 0;
+    for (let i = 0; i < y.length; i++) if (w[i] > 0) s += (z[i] - y[i]) ** 2;
+    return Math.sqrt(s / count);
+  };
+  const ones = Array.from(w, (x) => (x > 0 ? 1 : 0));
+  let lo = -6;
+  let hi = 10;
+  let best = whittakerSmooth(y, ones, 10 ** lo);
+  if (rms(best) > sigma) return best;
+  const top = whittakerSmooth(y, ones, 10 ** hi);
+  if (rms(top) <= sigma) return top;
+  for (let it = 0; it < 40 && hi - lo > 0.05; it++) {
+    const mid = (lo + hi) / 2;
+    const z = whittakerSmooth(y, ones, 10 ** mid);
+    if (rms(z) <= sigma) {
+      lo = mid;
+      best = z;
+    } else hi = mid;
+  }
+  return best;
+}

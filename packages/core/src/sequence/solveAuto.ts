@@ -1,13 +1,15 @@
-import { pixelRay, viewDirectionAt } from '../camera/camera.ts';
+import { pixelRay, projectPoint, viewDirectionAt } from '../camera/camera.ts';
 import { addScaled, anyPerpendicular, cross, dot, normalize, scale, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
-import { whittakerSmooth } from '../math/whittakerSmooth.ts';
-import { otherEnd, type JointId, type SegmentId } from '../skeleton/skeleton.ts';
+import { smoothToNoise } from '../math/whittakerSmooth.ts';
+import { spanningTree } from '../skeleton/spanningTree.ts';
+import type { JointId, SegmentId } from '../skeleton/skeleton.ts';
 import { flipOf } from '../solve/convertLine.ts';
 import { residualPx, strainedSegments } from '../solve/frameDiagnostics.ts';
 import { flipTolerance, lengthFloor } from '../solve/greedyFrame.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { refineFrame } from '../solve/refineFrame.ts';
 import { restFrame, solveFrames } from '../solve/solveSequence.ts';
+import { priorCost, priorJoints, priorSegment, type PosePrior } from './posePriors.ts';
 import { viterbiSigns } from './viterbiSigns.ts';
 
 /** Options for {@link solveAuto}; every field has a default in {@link AUTO_DEFAULTS}. */
@@ -21,26 +23,15 @@ export interface AutoOptions {
   angularAcceleration: number;
   /** A limb whose 95th-percentile drawn/true length ratio exceeds 1 + this is a proportion error. */
   proportionTolerance: number;
-  /** Joints that bend one way (knees, elbows): see {@link Hinge} and {@link bipedHinges}. */
-  hinges: Hinge[];
-}
-
-/**
- * A joint that bends one way: where the `lower` segment bends away from the `upper` one, the bend
- * axis (upper × lower, each taken away from the shared joint's parent side) points along
- * `axis[1] - axis[0]` (e.g. from the right hip to the left hip for a knee).
- */
-export interface Hinge {
-  upper: SegmentId;
-  lower: SegmentId;
-  axis: [JointId, JointId];
+  /** Plausibility priors (knees bend one way...): see {@link PosePrior} and {@link bipedPriors}. */
+  priors: PosePrior[];
 }
 
 /** Defaults for {@link AutoOptions}. */
-export const AUTO_DEFAULTS: AutoOptions = { fps: 24, angularAcceleration: 60, proportionTolerance: 0.03, hinges: [] };
+export const AUTO_DEFAULTS: AutoOptions = { fps: 24, angularAcceleration: 60, proportionTolerance: 0.03, priors: [] };
 
-/** Cost (in units of one squared normalised acceleration) of a fully reversed hinge. */
-const HINGE_WEIGHT = 4;
+/** Drawing noise below this fraction of a limb's length counts as an exact drawing. */
+const NOISE_FLOOR = 0.004;
 
 /** How a segment's toward/away state was decided in one frame. */
 export interface FlipDiagnostic {
@@ -82,17 +73,17 @@ export interface AutoResult {
  * Walking each part's spanning tree outwards from its anchor, for each segment over all frames:
  * 1. from the placed parent and the child's viewing ray, the in-picture length h and the two
  *    candidate depths ±sqrt(L² - h²) along the ray (the thesis' two roots);
- * 2. a consistent proportion error (95th percentile of h / L above 1) is divided out;
- * 3. the sign per frame by an exact second-order Viterbi over the whole sequence (smooth depth
- *    acceleration; the animator's flips are hard constraints) — this is what tells a limb that
- *    swings through the picture plane from one that bounces off it;
- * 4. the signed depth smoothed over time (Whittaker), each frame weighted by how well its drawing
- *    determines depth — barely at all for a limb in the picture plane, where a 5% length error
- *    means 18° of tilt — against a smoothness prior from `fps` and `angularAcceleration`;
- * 5. the child placed at the smoothed depth in the plane of the drawn direction, so its projection
- *    stays on the drawn line and every length is exact.
- * Frames with cycles, locks or extra pins are then finished by a refine that keeps the result as
- * its starting point.
+ * 2. h denoised over time (Whittaker smoother, λ by the discrepancy principle against a noise
+ *    level read off h's third differences; an exact drawing is left alone), and a consistent
+ *    proportion error (95th percentile of the denoised h / L above 1) divided out;
+ * 3. the sign per frame by an exact third-order Viterbi over the whole sequence (smooth depth
+ *    jerk; the animator's flips are hard constraints; frame 0 leans to the rest pose's side; the
+ *    plausibility priors tip mirror-image poses) — this is what tells a limb that swings through
+ *    the picture plane from one that bounces off it;
+ * 4. the child placed at that depth in the plane of the drawn direction, so its projection stays
+ *    on the drawn line and every length is exact.
+ * Frames with cycles, locks or extra pins are then finished by a refine that starts from the
+ * result and keeps close to it.
  */
 export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: Partial<AutoOptions> = {}): AutoResult {
   const opts = { ...AUTO_DEFAULTS, ...options };
@@ -103,10 +94,12 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
   const positions = baseline.map((s) => s.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]));
   const diagnostics: AutoFrameDiagnostics[] = frames.map(() => ({ flips: [], drawnTooLong: [] }));
   const proportionErrors: ProportionError[] = [];
-  const tree = spanningTrees(problem, frames);
+  const walk = solveTree(problem, frames);
   const rest = restFrame(problem).pose.positions;
-  const hingesBySegment = new Map<SegmentId, Hinge[]>();
-  for (const hinge of opts.hinges) hingesBySegment.set(hinge.lower, [...(hingesBySegment.get(hinge.lower) ?? []), hinge]);
+  const priorsBySegment = new Map<SegmentId, PosePrior[]>();
+  for (const prior of opts.priors) priorsBySegment.set(priorSegment(prior), [...(priorsBySegment.get(priorSegment(prior)) ?? []), prior]);
+  const placed = new Uint8Array(skeleton.joints.length);
+  for (const r of walk.tree.roots) placed[r] = 1;
   const dt = 1 / opts.fps;
 
   const h = new Float64Array(T);
@@ -114,7 +107,10 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
   const drawn = new Uint8Array(T);
   const e: Vec3[] = new Array(T);
   const d: Vec3[] = new Array(T);
-  for (const { segment: s, parent: p, child: c } of tree.edges) {
+  for (const c of walk.tree.order) {
+    const s = walk.tree.parentSegment[c];
+    const p = walk.tree.parent[c];
+    if (p < 0) continue;
     const seg = skeleton.segments[s];
     const L = seg.length;
     if (!(L > lengthFloor(problem))) continue;
@@ -132,7 +128,11 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
         positions[t][c] = [P[0] + off[0], P[1] + off[1], P[2] + off[2]];
         continue;
       }
-      const ray = pixelRay(camera, target);
+      // Each limb is observed as drawn — the vector from its parent's drawn point — hung from where
+      // the parent was placed, so a limb drawn out of proportion does not bend the ones below it.
+      const parentDrawn = frames[t].targets[p];
+      const parentPx = parentDrawn ? projectPoint(camera, P) : null;
+      const ray = pixelRay(camera, parentDrawn && parentPx ? [parentPx[0] + target[0] - parentDrawn[0], parentPx[1] + target[1] - parentDrawn[1]] : target);
       const dir = ray.direction;
       const tc = (P[0] - ray.origin[0]) * dir[0] + (P[1] - ray.origin[1]) * dir[1] + (P[2] - ray.origin[2]) * dir[2];
       const w: Vec3 = [ray.origin[0] + dir[0] * tc - P[0], ray.origin[1] + dir[1] * tc - P[1], ray.origin[2] + dir[2] * tc - P[2]];
@@ -143,30 +143,26 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
       lastE = e[t];
     }
 
-    const factor = proportionFactor(h, drawn, L, opts.proportionTolerance);
+    const noise = drawingNoise(h, drawn, L);
+    // The drawn length h is smooth in time even where the limb crosses the picture plane (there it
+    // peaks), so it is denoised before depth, whose magnitude has a kink at every crossing.
+    // Averaging depth instead would average a biased quantity: near the plane a noisy h gives
+    // depth 0 (drawn too long) or a large one (the square root of a small difference).
+    // Below NOISE_FLOOR the drawing is taken as exact: smoothing it could only blur true motion.
+    const exact = noise <= NOISE_FLOOR * L;
+    const hSmooth = exact ? Float64Array.from(h) : smoothToNoise(h, drawn, noise);
+    // Proportion errors are judged on the denoised lengths, or noise alone would look like one.
+    const factor = proportionFactor(hSmooth, drawn, L, opts.proportionTolerance, exact ? 1 : 0.95);
     if (factor !== 1) proportionErrors.push({ segment: s, factor });
+    // Roughly what smoothing leaves of the noise.
+    const residual = exact ? 0 : noise / 3;
     for (let t = 0; t < T; t++) {
       if (!drawn[t]) continue;
-      const hs = h[t] / factor;
-      h[t] = hs;
-      half[t] = hs < L ? Math.sqrt((L - hs) * (L + hs)) : 0;
-      if (hs > L * (1 + 1e-9)) diagnostics[t].drawnTooLong.push(s);
+      h[t] = hSmooth[t] / factor;
+      half[t] = h[t] < L ? Math.sqrt((L - h[t]) * (L + h[t])) : 0;
+      if (h[t] > L * (1 + 1e-9) + residual) diagnostics[t].drawnTooLong.push(s);
     }
 
-    const noise = drawingNoise(h, drawn, L);
-    const prior = L * opts.angularAcceleration * dt * dt;
-    // The drawn length h is smooth in time even where the limb crosses the picture plane (there it
-    // peaks), so it can be denoised before the depth, whose magnitude has a kink at every crossing.
-    const hWeight = new Float64Array(T);
-    for (let t = 0; t < T; t++) hWeight[t] = drawn[t];
-    const hSmooth = whittakerSmooth(h, hWeight, (noise / prior) ** 2);
-    for (let t = 0; t < T; t++) {
-      if (!drawn[t]) continue;
-      h[t] = hSmooth[t];
-      half[t] = h[t] < L ? Math.sqrt((L - h[t]) * (L + h[t])) : 0;
-    }
-    // Acceleration scale for the sign choice: the prior plus what noise alone puts in a 2nd difference.
-    const accScale = new Float64Array(T).fill(Math.sqrt(prior * prior + 6 * noise * noise + (1e-9 * L) ** 2));
     const forward = seg.a === p;
     const allowed = new Int8Array(T);
     for (let t = 0; t < T; t++) {
@@ -174,38 +170,48 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
       if (!fixed || !drawn[t] || half[t] === 0) continue;
       allowed[t] = signForFlip(problem, positions[t][p], h[t], half[t], e[t], d[t], forward, fixed);
     }
-    // Undrawn frames carry the baseline's depth offset on both candidates, so they cost nothing to cross.
-    const depthOf = (t: number, sign: 1 | -1) =>
-      drawn[t] ? sign * half[t] : dot(sub(positions[t][c], positions[t][p]), d[t]);
-    // Frame 0 inherits from the pose before it (the rest pose), as in the thesis: prefer the
-    // candidate nearer the rest pose's depth offset.
-    const unary = new Float64Array(2 * T);
-    if (T > 0) {
-      const restDepth = dot(sub(rest[c], rest[p]), d[0]);
-      unary[0] = ((depthOf(0, 1) - restDepth) / (0.5 * L)) ** 2;
-      unary[1] = ((depthOf(0, -1) - restDepth) / (0.5 * L)) ** 2;
+    // Frames that say nothing about depth stay out of the sign choice: an undrawn limb, or one drawn
+    // longer than it is (its depth is only "small"), whose depth taken as a measured 0 would make a
+    // crossing look like two kinks. The choice bridges them by divided differences.
+    const informative: number[] = [];
+    for (let t = 0; t < T; t++) if (drawn[t] && h[t] <= L * (1 + 1e-9)) informative.push(t);
+    const K = informative.length;
+    const magnitude = new Float64Array(K);
+    const allowedK = new Int8Array(K);
+    const unary = new Float64Array(2 * K);
+    informative.forEach((t, k) => {
+      magnitude[k] = half[t];
+      allowedK[k] = allowed[t];
+    });
+    // The first of them inherits from the pose before the sequence (the rest pose), as in the
+    // thesis: it leans to the candidate nearer the rest pose's depth offset.
+    if (K > 0) {
+      const t0 = informative[0];
+      const restDepth = dot(sub(rest[c], rest[p]), d[t0]);
+      unary[0] = ((half[t0] - restDepth) / (0.5 * L)) ** 2;
+      unary[1] = ((-half[t0] - restDepth) / (0.5 * L)) ** 2;
     }
-    for (const hinge of hingesBySegment.get(s) ?? []) {
-      const up = skeleton.segments[hinge.upper];
-      addHingeCosts(unary, hinge, up.a === p ? up.b : up.a, p, positions, { drawn, h, half, e, d });
+    for (const prior of priorsBySegment.get(s) ?? []) {
+      if (!priorJoints(skeleton, prior, p).every((j) => placed[j])) continue;
+      informative.forEach((t, k) => {
+        for (const [i, sign] of [[0, 1], [1, -1]] as const) {
+          const dir = normalize(addScaled(scale(e[t], h[t]), d[t], sign * half[t]));
+          unary[2 * k + i] += priorCost(skeleton, prior, p, positions[t], dir);
+        }
+      });
     }
-    const { signs, margin } = viterbiSigns(half, accScale, allowed, depthOf, unary);
-
-    const observed = new Float64Array(T);
-    const weight = new Float64Array(T);
+    const prior = L * opts.angularAcceleration * dt * dt;
+    const accScale = Math.sqrt(prior * prior + 20 * residual * residual + (1e-9 * L) ** 2);
+    const chosen = viterbiSigns(magnitude, accScale, allowedK, unary, informative);
+    const signs = new Int8Array(T).fill(1);
+    const margin = new Float64Array(T);
+    informative.forEach((t, k) => {
+      signs[t] = chosen.signs[k];
+      margin[t] = chosen.margin[k];
+    });
     for (let t = 0; t < T; t++) {
       if (!drawn[t]) continue;
-      observed[t] = signs[t] * half[t];
-      // Var(depth) from Var(h) through depth = sqrt(L² - h²), regularised where the limb lies in
-      // the picture plane and the derivative blows up.
-      const variance = (h[t] * h[t] * noise * noise) / (half[t] * half[t] + 2 * L * noise) + (1e-12 * L) ** 2;
-      weight[t] = 1 / variance;
-    }
-    const smooth = whittakerSmooth(observed, weight, 1 / (prior * prior));
-
-    for (let t = 0; t < T; t++) {
-      if (!drawn[t]) continue;
-      const depth = Math.max(-L, Math.min(L, smooth[t]));
+      const depth = signs[t] * half[t];
       const inPlane = Math.sqrt(Math.max(0, (L - depth) * (L + depth)));
       const P = positions[t][p];
       positions[t][c] = [
@@ -220,6 +226,7 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
         rootGap: 2 * half[t],
       });
     }
+    placed[c] = 1;
   }
 
   const tol = flipTolerance(problem);
@@ -233,7 +240,7 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
       strained: strainedSegments(skeleton, pts, floor),
       depthKeptAt: baseline[t].depthKeptAt,
     };
-    if (solution.strained.length || tree.needsRefine(frame)) {
+    if (solution.strained.length || walk.needsRefine(frame)) {
       solution = refineFrame(problem, frame, solution, { proximal: 1e-2, neverWorse: false });
     }
     return solution;
@@ -242,83 +249,32 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
 }
 
 /**
- * Adds, for each frame and each depth sign of a hinge's lower segment (hanging off `joint`), the
- * cost of bending the hinge the wrong way: HINGE_WEIGHT · (reversed share of the bend)², nothing
- * for a straight limb. The upper segment and the axis joints are already placed.
+ * The spanning tree the solve walks: per part, rooted at the joint pinned in most frames (else a
+ * plane-locked joint, else the part's central joint). Segments left out close cycles.
  */
-function addHingeCosts(
-  unary: Float64Array,
-  hinge: Hinge,
-  upperFrom: JointId,
-  joint: JointId,
-  positions: WorldPoint[][],
-  candidates: { drawn: Uint8Array; h: Float64Array; half: Float64Array; e: Vec3[]; d: Vec3[] },
-): void {
-  const { drawn, h, half, e, d } = candidates;
-  for (let t = 0; t < drawn.length; t++) {
-    if (!drawn[t]) continue;
-    const pts = positions[t];
-    const u = normalize(sub(pts[joint], pts[upperFrom]));
-    const axis = normalize(sub(pts[hinge.axis[1]], pts[hinge.axis[0]]));
-    for (const [i, sign] of [[0, 1], [1, -1]] as const) {
-      const v = normalize(addScaled(scale(e[t], h[t]), d[t], sign * half[t]));
-      const bend = dot(cross(u, v), axis);
-      if (bend < 0) unary[2 * t + i] += HINGE_WEIGHT * bend * bend;
-    }
-  }
-}
-
-interface TreeEdge {
-  segment: SegmentId;
-  parent: JointId;
-  child: JointId;
-}
-
-/**
- * Breadth-first spanning trees, one per part, each rooted at the joint pinned in most frames
- * (else a plane-locked joint, else the part's central joint). Segments left out close cycles.
- */
-function spanningTrees(problem: SolveProblem, frames: FrameInput[]) {
+function solveTree(problem: SolveProblem, frames: FrameInput[]) {
   const { skeleton, topology } = problem;
   const n = skeleton.joints.length;
   const pinCount = new Array<number>(n).fill(0);
   for (const f of frames) f.pins?.forEach((p, j) => p && pinCount[j]++);
-  const roots: JointId[] = topology.partCenter.map((center, part) => {
+  const partRoots: JointId[] = topology.partCenter.map((center, part) => {
     let best = center;
-    let bestScore = -1;
+    let bestScore = 0;
     for (let j = 0; j < n; j++) {
-      if (topology.part[j] !== part) continue;
-      const score = pinCount[j] * 2 + (skeleton.joints[j].lock ? 1 : 0);
-      if (score > bestScore || (score === bestScore && j === center)) {
+      const score = topology.part[j] === part ? pinCount[j] * 2 + (skeleton.joints[j].lock ? 1 : 0) : 0;
+      if (score > bestScore) {
         best = j;
         bestScore = score;
       }
     }
-    return bestScore > 0 ? best : center;
+    return best;
   });
-  const edges: TreeEdge[] = [];
-  const inTree = new Uint8Array(skeleton.segments.length);
-  const seen = new Uint8Array(n);
-  for (const root of roots) {
-    const queue = [root];
-    seen[root] = 1;
-    for (let i = 0; i < queue.length; i++) {
-      const j = queue[i];
-      for (const s of topology.jointSegments[j]) {
-        const o = otherEnd(skeleton.segments[s], j);
-        if (seen[o]) continue;
-        seen[o] = 1;
-        inTree[s] = 1;
-        edges.push({ segment: s, parent: j, child: o });
-        queue.push(o);
-      }
-    }
-  }
-  const rootSet = new Set(roots);
-  const hasCycle = inTree.some((x) => !x);
+  const tree = spanningTree(skeleton, undefined, partRoots);
+  const rootSet = new Set(tree.roots);
+  const hasCycle = tree.brokenSegmentIds.length > 0;
   const hasLock = skeleton.joints.some((j, i) => j.lock && !rootSet.has(i));
   return {
-    edges,
+    tree,
     /** A frame whose constraints the tree walk alone does not meet. */
     needsRefine(frame: FrameInput): boolean {
       if (hasCycle || hasLock) return true;
@@ -328,16 +284,17 @@ function spanningTrees(problem: SolveProblem, frames: FrameInput[]) {
 }
 
 /**
- * The proportion factor of a limb: the 95th percentile of its drawn-to-true length ratio when
- * that exceeds 1 + tolerance (a limb is never longer than itself, so a sequence that keeps drawing
- * it longer has it out of proportion), else 1.
+ * The proportion factor of a limb: a high quantile of its drawn-to-true length ratio (the maximum
+ * for an exact drawing, the 95th percentile for a noisy one) when that exceeds 1 + tolerance — a
+ * limb is never longer than itself, so a sequence that keeps drawing it longer has it out of
+ * proportion — else 1.
  */
-function proportionFactor(h: Float64Array, drawn: Uint8Array, L: number, tolerance: number): number {
+function proportionFactor(h: Float64Array, drawn: Uint8Array, L: number, tolerance: number, quantile: number): number {
   const ratios: number[] = [];
   for (let t = 0; t < h.length; t++) if (drawn[t]) ratios.push(h[t] / L);
   if (ratios.length < 10) return 1;
   ratios.sort((a, b) => a - b);
-  const q = ratios[Math.floor(0.95 * (ratios.length - 1))];
+  const q = ratios[Math.floor(quantile * (ratios.length - 1))];
   return q > 1 + tolerance ? q : 1;
 }
 

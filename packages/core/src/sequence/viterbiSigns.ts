@@ -1,8 +1,21 @@
 /** Margin reported where one sign is forbidden: certain, but finite so it survives JSON. */
 export const MAX_MARGIN = 1e9;
 
-/** Finite-difference weights of each order: (x_{t+1} - x_t), (x_{t+1} - 2x_t + x_{t-1}), ... */
-const DIFFERENCE: Record<number, number[]> = { 1: [-1, 1], 2: [1, -2, 1], 3: [-1, 3, -3, 1], 4: [1, -4, 6, -4, 1] };
+/**
+ * Weights of the k-th difference over samples at `times` (k+1 of them): k! times the divided
+ * difference, so uniform unit spacing gives the ordinary (1, -3, 3, -1)-style differences.
+ */
+function differenceWeights(times: ArrayLike<number>, start: number, k: number): number[] {
+  let factorial = 1;
+  for (let i = 2; i <= k; i++) factorial *= i;
+  const w: number[] = [];
+  for (let i = 0; i <= k; i++) {
+    let denom = 1;
+    for (let j = 0; j <= k; j++) if (j !== i) denom *= times[start + i] - times[start + j];
+    w.push(factorial / denom);
+  }
+  return w;
+}
 
 /**
  * Chooses a sign (+1 / -1) per frame for a sequence of two-valued candidates x_t = sign_t · m_t so
@@ -16,18 +29,18 @@ const DIFFERENCE: Record<number, number[]> = { 1: [-1, 1], 2: [1, -2, 1], 3: [-1
  * `allowed[t]` restricts frame t to one sign (+1 or -1) where the animator fixed it. `unary`
  * (2 per frame: plus, minus) adds per-frame costs: a smooth path and its mirror image cost the
  * same, so something must say which side the motion is on — the state inherited at frame 0, and
- * plausibility (a knee bends one way). `value(t, sign)` overrides sign · magnitude[t] (frames with
- * no drawing carry one value for both signs).
+ * plausibility (a knee bends one way). `scale` normalises the differences; `times` are the
+ * samples' frame times (gaps where a frame says nothing are bridged by divided differences).
  *
  * Returns the signs and, per frame, the min-marginal margin: how much more the best path that
  * takes the other sign at t costs (0 means a tie; large means the choice is certain).
  */
 export function viterbiSigns(
   magnitude: ArrayLike<number>,
-  scale: ArrayLike<number>,
+  scale: number,
   allowed: ArrayLike<number>,
-  value: (t: number, sign: 1 | -1) => number = (t, s) => s * magnitude[t],
   unary: Float64Array = new Float64Array(2 * magnitude.length),
+  times: ArrayLike<number> = Float64Array.from({ length: magnitude.length }, (_, i) => i),
   order = 3,
 ): { signs: Int8Array; margin: Float64Array } {
   const T = magnitude.length;
@@ -40,17 +53,20 @@ export function viterbiSigns(
   }
   const k = order;
   const S = 1 << k; // state: bit i = sign bit of frame (t - i), 1 meaning minus
-  const w = DIFFERENCE[k];
+  // weights[t] holds the k+1 weights of the difference ending at sample t, oldest first.
+  const weights: number[][] = [];
+  for (let t = k; t < T; t++) weights[t] = differenceWeights(times, t - k, k);
   const vals = new Float64Array(2 * T);
   for (let t = 0; t < T; t++) {
-    vals[2 * t] = value(t, 1);
-    vals[2 * t + 1] = value(t, -1);
+    vals[2 * t] = magnitude[t];
+    vals[2 * t + 1] = -magnitude[t];
   }
   // cost of the difference ending at frame t (covering t-k..t) for state `s` at t
   const diffCost = (t: number, s: number) => {
     let acc = 0;
+    const w = weights[t];
     for (let i = 0; i <= k; i++) acc += w[k - i] * vals[2 * (t - i) + ((s >> i) & 1)];
-    const r = acc / scale[t - 1];
+    const r = acc / scale;
     return r * r;
   };
   // F[t*S + s]: best cost of frames 0..t with the last k signs `s` (bits for t, t-1, ..., t-k+1).

@@ -35,20 +35,22 @@ export interface SpanningTree {
  * Builds a breadth-first spanning tree of the point graph. Breadth-first keeps every joint at
  * its fewest-segments distance from the root, so a cycle is broken at the segment farthest from
  * the root. `root` defaults to the most central joint of the first part
- * ({@link skeletonTopology}'s `partCenter`); the other parts are rooted at their own centres.
- * Throws if `root` is not a joint id.
+ * ({@link skeletonTopology}'s `partCenter`); the other parts are rooted at their own centres,
+ * or at `partRoots[part]` where given. Throws if a root is not a joint id.
  */
-export function spanningTree(skeleton: Skeleton, root?: JointId): SpanningTree {
+export function spanningTree(skeleton: Skeleton, root?: JointId, partRoots: JointId[] = []): SpanningTree {
   const n = skeleton.joints.length;
-  if (root !== undefined && !(Number.isInteger(root) && root >= 0 && root < n)) {
-    throw new Error(`spanningTree: root ${root} is not a joint id (the skeleton has ${n} joints)`);
+  for (const r of [root, ...partRoots]) {
+    if (r !== undefined && !(Number.isInteger(r) && r >= 0 && r < n)) {
+      throw new Error(`spanningTree: root ${r} is not a joint id (the skeleton has ${n} joints)`);
+    }
   }
   const topo = skeletonTopology(skeleton);
   const firstPart = root === undefined ? 0 : topo.part[root];
   const roots: JointId[] = [];
-  if (n > 0) roots.push(root ?? topo.partCenter[firstPart]);
+  if (n > 0) roots.push(root ?? partRoots[firstPart] ?? topo.partCenter[firstPart]);
   topo.partCenter.forEach((c, p) => {
-    if (p !== firstPart) roots.push(c);
+    if (p !== firstPart) roots.push(partRoots[p] ?? c);
   });
 
   const parent = new Array<JointId>(n).fill(-1);

@@ -9,8 +9,6 @@ import { refineFrame } from './refineFrame.ts';
 
 /** `greedy`: the thesis exactly. `refine`: plus a global solve per frame. */
 export type FrameMode = 'greedy' | 'refine';
-/** The lift modes: `auto` is the sequence-level solve (automatic flips, stabilising). */
-export type LiftMode = FrameMode | 'auto';
 
 /**
  * The state before frame 0: the skeleton as built, the projection of its rest pose as the
@@ -52,22 +50,4 @@ export function solveFrames(
     onFrame(solution, i++);
     previous = { pose: solution.pose, targets: frame.targets };
   }
-}
-
-export interface SolveSequenceOptions {
-  mode: LiftMode;
-  /** Called now and then with the number of frames done, for progress reports. */
-  onProgress?: (done: number, total: number) => void;
-}
-
-/** Solves a whole drawn sequence in the given mode; one solution per input frame, in order. */
-export function solveSequence(problem: SolveProblem, frames: FrameInput[], options: SolveSequenceOptions): FrameSolution[] {
-  const out: FrameSolution[] = [];
-  // Until the sequence solver lands, `auto` is the per-frame refine (as the foundation issue allows).
-  const mode: FrameMode = options.mode === 'greedy' ? 'greedy' : 'refine';
-  solveFrames(problem, frames, mode, (s, i) => {
-    out.push(s);
-    if (options.onProgress && (i % 256 === 255 || i === frames.length - 1)) options.onProgress(i + 1, frames.length);
-  });
-  return out;
 }

@@ -1,5 +1,5 @@
 import { z } from 'zod';
-import type { LiftMode } from '../../solve/solveSequence.ts';
+import type { LiftMode } from '../../sequence/solveSequence.ts';
 
 /**
  * Zod schemas for the lift interchange format (shared/spec/lift-format.md): `flipbook3d.lift/1`

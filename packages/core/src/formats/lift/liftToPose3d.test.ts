@@ -2,7 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { liftSpecInputText } from '../../../test-support/liftSpecExample.ts';
 import { cameraFrame, projectPoint, type Camera } from '../../camera/camera.ts';
 import { distance, type PixelPoint } from '../../math/vec3.ts';
-import type { LiftMode } from '../../solve/solveSequence.ts';
+import type { LiftMode } from '../../sequence/solveSequence.ts';
 import { liftToPose3d } from './liftToPose3d.ts';
 import { parseLift } from './parseLift.ts';
 import { parsePose3d, pose3dFrames, type Pose3dFrame } from './parsePose3d.ts';

@@ -1,5 +1,5 @@
 import { makeProblem } from '../../solve/problem.ts';
-import { solveSequence, type LiftMode } from '../../solve/solveSequence.ts';
+import { solveSequence, type LiftMode } from '../../sequence/solveSequence.ts';
 import { parseLift } from './parseLift.ts';
 import type { ParseResult } from './parseJson.ts';
 import { pose3dChunks } from './pose3dChunks.ts';

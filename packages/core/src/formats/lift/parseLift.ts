@@ -3,7 +3,7 @@ import type { PixelPoint, Vec3, WorldPoint } from '../../math/vec3.ts';
 import type { Flip } from '../../skeleton/pose.ts';
 import { makeSkeleton, type Joint, type JointId, type SegmentId, type Skeleton } from '../../skeleton/skeleton.ts';
 import type { FrameInput } from '../../solve/problem.ts';
-import type { LiftMode } from '../../solve/solveSequence.ts';
+import type { LiftMode } from '../../sequence/solveSequence.ts';
 import { fieldError, formatPath, issueMessage } from './issueMessage.ts';
 import { liftSchema, type LiftFile } from './liftSchema.ts';
 import { parseJson, type ParseResult } from './parseJson.ts';

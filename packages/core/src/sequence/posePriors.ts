@@ -1,0 +1,95 @@
+import { cross, dot, normalize, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import type { JointId, SegmentId, Skeleton } from '../skeleton/skeleton.ts';
+
+/**
+ * What a body can plausibly do, for the sequence solve to choose between a pose and its mirror
+ * image through the picture plane (both fit the drawing, and both move equally smoothly).
+ * - `hinge`: a joint that bends one way. Where `lower` bends away from `upper`, the bend axis
+ *   (upper × lower, both pointing away from the body) points along `axis[1] - axis[0]`.
+ * - `facing`: `segment` (pointing away from the body) keeps a forward component of at least
+ *   `minForward` (a cosine), forward being `lateral × up` of the body: a thigh swings far forward
+ *   but only a little backward.
+ */
+export type PosePrior =
+  | { kind: 'hinge'; upper: SegmentId; lower: SegmentId; axis: [JointId, JointId] }
+  | { kind: 'facing'; segment: SegmentId; lateral: [JointId, JointId]; up: [JointId, JointId]; minForward: number };
+
+/** Cost, in squared normalised accelerations, of a prior broken completely. */
+const PRIOR_WEIGHT = 4;
+
+/** The segment a prior constrains. */
+export const priorSegment = (prior: PosePrior): SegmentId => (prior.kind === 'hinge' ? prior.lower : prior.segment);
+
+/** Joints that must already be placed for the prior to be evaluated (besides the segment's own parent). */
+export function priorJoints(skeleton: Skeleton, prior: PosePrior, parent: JointId): JointId[] {
+  if (prior.kind === 'facing') return [...prior.lateral, ...prior.up];
+  const up = skeleton.segments[prior.upper];
+  return [up.a === parent ? up.b : up.a, ...prior.axis];
+}
+
+/**
+ * Cost of the constrained segment pointing along unit `direction` from its placed `parent`:
+ * zero where the prior holds, growing with the square of how far it is broken.
+ */
+export function priorCost(skeleton: Skeleton, prior: PosePrior, parent: JointId, pts: WorldPoint[], direction: Vec3): number {
+  if (prior.kind === 'hinge') {
+    const up = skeleton.segments[prior.upper];
+    const upperFrom = up.a === parent ? up.b : up.a;
+    const u = normalize(sub(pts[parent], pts[upperFrom]));
+    const axis = normalize(sub(pts[prior.axis[1]], pts[prior.axis[0]]));
+    const bend = dot(cross(u, direction), axis);
+    return bend < 0 ? PRIOR_WEIGHT * bend * bend : 0;
+  }
+  const lateral = sub(pts[prior.lateral[1]], pts[prior.lateral[0]]);
+  const upward = sub(pts[prior.up[1]], pts[prior.up[0]]);
+  const forward = normalize(cross(lateral, upward));
+  const f = dot(direction, forward);
+  if (f >= prior.minForward) return 0;
+  const broken = (prior.minForward - f) / (1 + prior.minForward);
+  return PRIOR_WEIGHT * broken * broken;
+}
+
+/** Canonical biped joints the priors need (see BIPED_JOINTS). */
+type PriorJoint =
+  | 'hips' | 'spine' | 'leftHip' | 'leftKnee' | 'leftAnkle' | 'rightHip' | 'rightKnee' | 'rightAnkle'
+  | 'leftShoulder' | 'leftElbow' | 'leftWrist' | 'rightShoulder' | 'rightElbow' | 'rightWrist';
+
+/**
+ * The biped's priors: knees bend the foot backwards (bend axis to the figure's left), elbows bend
+ * the hand forwards (axis to its right), and thighs reach at most about 35° behind the body. For a
+ * figure facing +Z with +Y up, its left is +X. Only priors whose joints and segments exist are made.
+ */
+export function bipedPriors(skeleton: Skeleton, joints: Partial<Record<PriorJoint, JointId>>): PosePrior[] {
+  const seg = (a: JointId | undefined, b: JointId | undefined): SegmentId | undefined => {
+    if (a === undefined || b === undefined) return undefined;
+    const s = skeleton.segments.findIndex((x) => (x.a === a && x.b === b) || (x.a === b && x.b === a));
+    return s >= 0 ? s : undefined;
+  };
+  const out: PosePrior[] = [];
+  const hinge = (top: PriorJoint, mid: PriorJoint, end: PriorJoint, from: PriorJoint, to: PriorJoint) => {
+    const upper = seg(joints[top], joints[mid]);
+    const lower = seg(joints[mid], joints[end]);
+    const a = joints[from];
+    const b = joints[to];
+    if (upper !== undefined && lower !== undefined && a !== undefined && b !== undefined) out.push({ kind: 'hinge', upper, lower, axis: [a, b] });
+  };
+  hinge('leftHip', 'leftKnee', 'leftAnkle', 'rightHip', 'leftHip');
+  hinge('rightHip', 'rightKnee', 'rightAnkle', 'rightHip', 'leftHip');
+  hinge('leftShoulder', 'leftElbow', 'leftWrist', 'leftShoulder', 'rightShoulder');
+  hinge('rightShoulder', 'rightElbow', 'rightWrist', 'leftShoulder', 'rightShoulder');
+  const { rightHip, leftHip, hips, spine } = joints;
+  if (rightHip !== undefined && leftHip !== undefined && hips !== undefined && spine !== undefined) {
+    for (const [hip, knee] of [['leftHip', 'leftKnee'], ['rightHip', 'rightKnee']] as const) {
+      const segment = seg(joints[hip], joints[knee]);
+      if (segment !== undefined) out.push({ kind: 'facing', segment, lateral: [rightHip, leftHip], up: [hips, spine], minForward: -0.57 });
+    }
+  }
+  return out;
+}
+
+/** {@link bipedPriors} for a skeleton whose joints carry the canonical biped names. */
+export function bipedPriorsByName(skeleton: Skeleton): PosePrior[] {
+  const byName: Record<string, JointId> = {};
+  skeleton.joints.forEach((j, i) => (byName[j.name] = i));
+  return bipedPriors(skeleton, byName);
+}

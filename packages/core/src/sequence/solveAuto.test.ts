@@ -1,0 +1,142 @@
+import { describe, expect, it } from 'vitest';
+import { projectPoint, type Camera } from '../camera/camera.ts';
+import { distance, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
+import { makeSkeleton } from '../skeleton/skeleton.ts';
+import { makeProblem, type FrameInput } from '../solve/problem.ts';
+import { solveFrames } from '../solve/solveSequence.ts';
+import { listMocapClips } from '../../test-support/mocapClips.ts';
+import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe } from '../../test-support/mocapDrawings.ts';
+import { expectVecClose } from '../../test-support/closeTo.ts';
+import { bipedPriors, bipedPriorsByName } from './posePriors.ts';
+import { solveAuto } from './solveAuto.ts';
+
+const ortho: Camera = {
+  projection: 'orthographic',
+  position: [0, 1, 10],
+  target: [0, 1, 0],
+  up: [0, 1, 0],
+  viewHeight: 4,
+  width: 1000,
+  height: 1000,
+};
+
+// A two-segment arm turning about the vertical axis through its shoulder: both limbs swing
+// through the picture plane once, at constant speed.
+const arm = makeSkeleton({
+  joints: [
+    { name: 'shoulder', rest: [0, 1, 0] },
+    { name: 'elbow', rest: [0.3 * Math.cos(-1), 1, 0.3 * Math.sin(-1)] },
+    { name: 'wrist', rest: [0.6 * Math.cos(-1), 0.8, 0.6 * Math.sin(-1)] },
+  ],
+  segments: [
+    ['shoulder', 'elbow'],
+    ['elbow', 'wrist'],
+  ],
+});
+const armAt = (angle: number): WorldPoint[] => [
+  [0, 1, 0],
+  [0.3 * Math.cos(angle), 1, 0.3 * Math.sin(angle)],
+  [0.6 * Math.cos(angle), 0.8, 0.6 * Math.sin(angle)],
+];
+const swing = Array.from({ length: 40 }, (_, t) => armAt(-1 + t * 0.05));
+
+function drawings(truth: WorldPoint[][], camera: Camera): FrameInput[] {
+  const problem = makeProblem(arm, camera);
+  return truth.map((pts) => ({
+    targets: pts.map((p) => projectPoint(problem.camera, p)!) as PixelPoint[],
+    pins: [pts[0]],
+  }));
+}
+
+describe('solveAuto (the sequence solve)', () => {
+  it('follows a limb through the picture plane where the thesis bounces it back', () => {
+    const problem = makeProblem(arm, ortho);
+    const frames = drawings(swing, ortho);
+    const greedy: WorldPoint[][] = [];
+    solveFrames(problem, frames, 'greedy', (s) => greedy.push(s.pose.positions));
+    // After the crossing the inherited flip mirrors the arm: the thesis' "press a key here".
+    expect(distance(greedy[39][1], swing[39][1])).toBeGreaterThan(0.3);
+    const auto = solveAuto(problem, frames);
+    auto.frames.forEach((f, t) => f.pose.positions.forEach((p, j) => expectVecClose(p, swing[t][j], 1e-6, `frame ${t} joint ${j}`)));
+  });
+
+  it('keeps the animator flips as hard constraints', () => {
+    const problem = makeProblem(arm, ortho);
+    // Frame 30's elbow explicitly "away": the solve must put it behind the shoulder there.
+    const frames = drawings(swing, ortho).map((f, t) => (t === 30 ? { ...f, flips: ['away' as const] } : f));
+    const auto = solveAuto(problem, frames);
+    expect(auto.frames[30].pose.flips[0]).toBe('away');
+    expect(auto.frames[30].pose.positions[1][2]).toBeLessThan(0);
+    expect(auto.diagnostics[30].flips.find((d) => d.segment === 0)?.automatic).toBe(false);
+    expect(auto.diagnostics[29].flips.find((d) => d.segment === 0)?.automatic).toBe(true);
+  });
+
+  it('detects a limb drawn consistently too long and divides the error out', () => {
+    const problem = makeProblem(arm, ortho);
+    const frames = drawings(swing, ortho).map((f) => {
+      const [s, e, w] = f.targets as PixelPoint[];
+      const long = 1.12;
+      const elbow: PixelPoint = [s[0] + long * (e[0] - s[0]), s[1] + long * (e[1] - s[1])];
+      return { ...f, targets: [s, elbow, [elbow[0] + w[0] - e[0], elbow[1] + w[1] - e[1]]] as PixelPoint[] };
+    });
+    const auto = solveAuto(problem, frames);
+    expect(auto.proportionErrors.map((p) => p.segment)).toEqual([0]);
+    expect(auto.proportionErrors[0].factor).toBeCloseTo(1.12, 2);
+    const err = Math.max(...auto.frames.map((f, t) => distance(f.pose.positions[1], swing[t][1])));
+    expect(err).toBeLessThan(0.02);
+  });
+
+  it('keeps every segment length exact on a noisy real clip and beats the thesis there', () => {
+    const clip = listMocapClips().find((c) => c.file.includes('fairmotion'))!;
+    const truth = loadMocapTruth(clip, 30, 120);
+    const { camera } = benchmarkCameras(truth)[1];
+    const problem = makeProblem(truth.skeleton, camera);
+    const frames = drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 7);
+    const auto = solveAuto(problem, frames, { fps: 30, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint) });
+    for (const f of auto.frames) {
+      for (const s of truth.skeleton.segments) {
+        expect(Math.abs(distance(f.pose.positions[s.a], f.pose.positions[s.b]) - s.length) / s.length).toBeLessThan(1e-9);
+      }
+    }
+    const greedy: WorldPoint[][] = [];
+    solveFrames(problem, frames, 'greedy', (s) => greedy.push(s.pose.positions));
+    expect(mpjpe(truth, auto.frames.map((f) => f.pose.positions))).toBeLessThan(mpjpe(truth, greedy));
+    for (const d of auto.diagnostics) for (const f of d.flips) expect(f.confidence).toBeGreaterThanOrEqual(0), expect(f.confidence).toBeLessThanOrEqual(1);
+  });
+
+  it('closes cycles and keeps plane locks through the refine pass', () => {
+    const looped = makeSkeleton({
+      joints: [
+        { name: 'shoulder', rest: [0, 1, 0], lock: { point: [0, 1, 0], normal: [0, 1, 0] } },
+        { name: 'elbow', rest: arm.joints[1].rest },
+        { name: 'wrist', rest: arm.joints[2].rest },
+      ],
+      segments: [
+        ['shoulder', 'elbow'],
+        ['elbow', 'wrist'],
+        ['wrist', 'shoulder'],
+      ],
+    });
+    const problem = makeProblem(looped, ortho);
+    const frames = swing.map((pts) => ({ targets: pts.map((p) => projectPoint(problem.camera, p)!) as PixelPoint[] }));
+    const auto = solveAuto(problem, frames);
+    auto.frames.forEach((f) => {
+      expect(f.strained).toEqual([]);
+      expect(f.pose.positions[0][1]).toBeCloseTo(1, 9);
+    });
+  });
+
+  it('makes the biped knees and elbows bend one way, and finds them by canonical names', () => {
+    const names = ['leftHip', 'leftKnee', 'leftAnkle', 'rightHip'];
+    const leg = makeSkeleton({
+      joints: names.map((name, i) => ({ name, rest: [[0.1, 1, 0], [0.1, 0.55, 0.05], [0.1, 0.1, 0], [-0.1, 1, 0]][i] as WorldPoint })),
+      segments: [
+        ['leftHip', 'leftKnee'],
+        ['leftKnee', 'leftAnkle'],
+        ['leftHip', 'rightHip'],
+      ],
+    });
+    const priors = bipedPriorsByName(leg);
+    expect(priors).toEqual([{ kind: 'hinge', upper: 0, lower: 1, axis: [3, 0] }]);
+  });
+});

@@ -1,0 +1,32 @@
+import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
+import { solveFrames, type FrameMode } from '../solve/solveSequence.ts';
+import { bipedPriorsByName } from './posePriors.ts';
+import { solveAuto } from './solveAuto.ts';
+
+/** The lift modes: `auto` is the sequence-level solve (automatic flips, stabilising). */
+export type LiftMode = FrameMode | 'auto';
+
+export interface SolveSequenceOptions {
+  mode: LiftMode;
+  /** Called now and then with the number of frames done, for progress reports. */
+  onProgress?: (done: number, total: number) => void;
+}
+
+/**
+ * Solves a whole drawn sequence in the given mode; one solution per input frame, in order. `auto`
+ * is {@link solveAuto}, with the biped's plausibility priors where the joints carry biped names.
+ */
+export function solveSequence(problem: SolveProblem, frames: FrameInput[], options: SolveSequenceOptions): FrameSolution[] {
+  if (options.mode === 'auto') {
+    const result = solveAuto(problem, frames, { priors: bipedPriorsByName(problem.skeleton) }).frames;
+    options.onProgress?.(frames.length, frames.length);
+    return result;
+  }
+  const out: FrameSolution[] = [];
+  const mode = options.mode;
+  solveFrames(problem, frames, mode, (s, i) => {
+    out.push(s);
+    if (options.onProgress && (i % 256 === 255 || i === frames.length - 1)) options.onProgress(i + 1, frames.length);
+  });
+  return out;
+}
