@@ -74,19 +74,34 @@ try {
     const times = [];
     const walls = [];
     const syncs = [];
+    // Flipping forward through 100 frames never shown before (outlines and thumbnails computed
+    // on the spot), then through the same 100 again (all cached), as playback would.
     for (let i = 0; i < 200; i++) {
       const t = performance.now();
-      app.session.set({ frame: (i * 7) % 1000 });
+      app.session.set({ frame: 500 + (i % 100) });
       syncs.push(performance.now() - t);
       await new Promise((r) => requestAnimationFrame(r));
       walls.push(performance.now() - t);
       times.push(app.sheet.lastRenderMs);
     }
-    times.sort((a, b) => a - b);
-    walls.sort((a, b) => a - b);
-    return { median: times[100], p95: times[190], max: times[199], drawn: app.sheet.lastDrawn, wallMedian: walls[100], syncMedian: syncs.sort((a, b) => a - b)[100], idleMedian: idle.sort((a, b) => a - b)[10] };
-  })()`)) as { median: number; p95: number; max: number; drawn: number; wallMedian: number; syncMedian: number; idleMedian: number };
-  console.log(`flip to an unseen frame (50 strokes + 4 onion neighbours = ${flip.drawn} strokes): render median ${flip.median.toFixed(1)} ms, p95 ${flip.p95.toFixed(1)} ms, max ${flip.max.toFixed(1)} ms; frame-to-frame wall median ${flip.wallMedian.toFixed(1)} ms (of which UI updates ${flip.syncMedian.toFixed(1)} ms; an idle animation frame here takes ${flip.idleMedian.toFixed(1)} ms)`);
+    const med = (a) => a.slice().sort((x, y) => x - y)[Math.floor(a.length / 2)];
+    const p95 = (a) => a.slice().sort((x, y) => x - y)[Math.floor(a.length * 0.95)];
+    return {
+      cold: { render: med(times.slice(0, 100)), renderP95: p95(times.slice(0, 100)), wall: med(walls.slice(0, 100)), sync: med(syncs.slice(0, 100)) },
+      warm: { render: med(times.slice(100)), renderP95: p95(times.slice(100)), wall: med(walls.slice(100)), wallP95: p95(walls.slice(100)), sync: med(syncs.slice(100)) },
+      drawn: app.sheet.lastDrawn,
+      idle: med(idle),
+    };
+  })()`)) as {
+    cold: { render: number; renderP95: number; wall: number; sync: number };
+    warm: { render: number; renderP95: number; wall: number; wallP95: number; sync: number };
+    drawn: number;
+    idle: number;
+  };
+  const f = (v: number) => v.toFixed(1);
+  console.log(`each flip draws ${flip.drawn} strokes (50 + 4 onion neighbours); an idle animation frame takes ${f(flip.idle)} ms on this machine`);
+  console.log(`flip to an unseen frame: UI ${f(flip.cold.sync)} ms + canvas commands ${f(flip.cold.render)} ms (p95 ${f(flip.cold.renderP95)}); request to next frame on screen, median ${f(flip.cold.wall)} ms`);
+  console.log(`flip to a seen frame:    UI ${f(flip.warm.sync)} ms + canvas commands ${f(flip.warm.render)} ms (p95 ${f(flip.warm.renderP95)}); request to next frame on screen, median ${f(flip.warm.wall)} ms, p95 ${f(flip.warm.wallP95)} ms`);
 
   const pl = await placement(h.page);
   const a = toClient(pl, 300, 500);

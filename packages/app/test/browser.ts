@@ -53,6 +53,9 @@ export async function startApp(): Promise<AppHarness> {
       '--disable-sync',
       '--no-first-run',
       '--disable-quic',
+      // 2D canvases on Skia's CPU rasteriser: SwiftShader is needed for WebGL but rasterises
+      // canvas paths five times slower (measured: 728 vs 141 ms per onion-skinned flip).
+      '--disable-accelerated-2d-canvas',
     ],
   });
   const page = context.pages()[0] ?? (await context.newPage());

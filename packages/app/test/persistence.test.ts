@@ -1,7 +1,7 @@
 /// <reference types="node" />
 import { readFileSync } from 'node:fs';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { parseDocument } from '@flipbook3d/core';
+import { CURRENT_VERSION, parseDocument } from '@flipbook3d/core';
 import { line, openApp, penStroke, screenshotPixels, settle, startApp, type AppHarness } from './browser.ts';
 import { documentOf, placement, toClient } from './sheet.ts';
 
@@ -61,7 +61,7 @@ describe('documents and data safety in Chromium', () => {
 
   for (const [what, name, content, message] of [
     ['a truncated file', 'cut.flipbook3d', demo.slice(0, demo.length / 3), 'corrupt or truncated'],
-    ['a file from a newer version', 'future.flipbook3d', demo.replace('"version": 2', '"version": 9'), 'newer Flipbook3D (document version 9)'],
+    ['a file from a newer version', 'future.flipbook3d', demo.replace(/"version": \d+/, `"version": ${CURRENT_VERSION + 1}`), `newer Flipbook3D (document version ${CURRENT_VERSION + 1})`],
     ['a file that is not a project', 'picture.flipbook3d', Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0, 0, 0, 13]), 'not valid JSON'],
     ['JSON that is not a project', 'data.json', '{"type": "FeatureCollection", "features": []}', 'not a Flipbook3D project'],
     ['a damaged project', 'bad.flipbook3d', demo.replace('"hold": 2', '"hold": 0'), 'frames.0.hold'],
@@ -110,7 +110,7 @@ describe('documents and data safety in Chromium', () => {
     await openFile('old.flipbook3d', v1Fixture);
     await expect.poll(async () => (await documentOf(page)).name).toBe('Two frames, version 1');
     const doc = await documentOf(page);
-    expect(doc.version).toBe(2);
+    expect(doc.version).toBe(CURRENT_VERSION);
     expect(doc.frames[0].layers.rough.strokes[0].points).toEqual([[10, 20, 0.5, 0], [30, 40, 0.75, 16]]);
     expect(await page.evaluate(() => window.__flipbook3d!.app.store.canUndo)).toBe(false);
   });

@@ -48,19 +48,28 @@ export class SceneBackdrop {
   readonly scene = new THREE.Scene();
   private renderer: THREE.WebGLRenderer | null = null;
   private canvas: HTMLCanvasElement | null = null;
+  /** A 2D copy of the last render: drawing a WebGL canvas reads it back from the GPU every time. */
+  private copy = document.createElement('canvas');
   private renderedFor: DocumentCamera | null = null;
   private failed = false;
+
+  invalidate(): void {
+    this.renderedFor = null;
+  }
 
   constructor() {
     this.scene.add(groundGrid(10, 1));
     this.scene.add(new THREE.AxesHelper(1));
   }
 
-  /** The scene as seen by the document's camera, or null where WebGL is unavailable. */
+  /**
+   * The scene as seen by the document's camera, or null where WebGL is unavailable. Code that
+   * changes {@link scene} calls {@link invalidate} so the next call renders again.
+   */
   image(doc: ProjectDocument): HTMLCanvasElement | null {
     if (this.failed) return null;
     const camera = doc.scene.camera;
-    if (this.renderedFor === camera && this.canvas) return this.canvas;
+    if (this.renderedFor === camera) return this.copy;
     try {
       if (!this.renderer) {
         this.canvas = document.createElement('canvas');
@@ -71,8 +80,11 @@ export class SceneBackdrop {
       // about half size, so full-resolution grid lines would thin out to nothing.
       this.renderer.setSize(Math.ceil(camera.width / 2), Math.ceil(camera.height / 2), false);
       this.renderer.render(this.scene, threeCamera(camera));
+      this.copy.width = this.canvas!.width;
+      this.copy.height = this.canvas!.height;
+      this.copy.getContext('2d')!.drawImage(this.canvas!, 0, 0);
       this.renderedFor = camera;
-      return this.canvas;
+      return this.copy;
     } catch {
       // No WebGL (old hardware, locked-down browser): the light table works without the grid.
       this.failed = true;

@@ -163,11 +163,15 @@ export class SheetView {
     ctx.setTransform(1, 0, 0, 1, 0, 0);
     ctx.clearRect(0, 0, this.base.width, this.base.height);
     ctx.setTransform(dpr * zoom, 0, 0, dpr * zoom, dpr * panX, dpr * panY);
-    ctx.shadowColor = 'rgba(0,0,0,0.45)';
-    ctx.shadowBlur = 18 * zoom * dpr;
+    // A cheap drop shadow: a few widening translucent rims (canvas shadowBlur costs a Gaussian
+    // blur of the whole sheet on every flip).
+    ctx.fillStyle = 'rgba(0,0,0,0.12)';
+    for (let k = 1; k <= 4; k++) {
+      const r = (k * 3) / zoom;
+      ctx.fillRect(-r / 2, -r / 2 + 2 / zoom, width + r, height + r);
+    }
     ctx.fillStyle = '#fbfaf6';
     ctx.fillRect(0, 0, width, height);
-    ctx.shadowColor = 'transparent';
     ctx.save();
     ctx.beginPath();
     ctx.rect(0, 0, width, height);
