@@ -4,6 +4,7 @@ import { App } from './App.ts';
 import { restoreAutosave } from './persist/Autosave.ts';
 import { openDatabase } from './persist/idb.ts';
 import { newId } from './state/newId.ts';
+import { rememberSession } from './state/sessionMemory.ts';
 import './styles.css';
 
 /** What the tests (and curious users in the console) can reach: the running app. */
@@ -42,6 +43,7 @@ async function start(): Promise<void> {
   }
   const app = new App(doc ?? newDocument(newId()), db);
   if (restored) app.autosave.markSaved(app.store.document);
+  rememberSession(app.session);
   app.mount(document.body);
   for (const p of problems) app.toast.show(p, 'error');
   window.__flipbook3d = { app, restored };

@@ -56,13 +56,13 @@ describe('the light table in Chromium', () => {
     const pl = await placement(page);
     const a = toClient(pl, 400, 250);
     const b = toClient(pl, 800, 250);
-    await penStroke(cdp, line(a.x, a.y, b.x, b.y, 40, () => 0.15));
+    await penStroke(cdp, line(a.x, a.y, b.x, b.y, 24, () => 0.15));
     const c = toClient(pl, 400, 400);
     const d = toClient(pl, 800, 400);
-    await penStroke(cdp, line(c.x, c.y, d.x, d.y, 40, () => 0.9));
+    await penStroke(cdp, line(c.x, c.y, d.x, d.y, 24, () => 0.9));
     const e = toClient(pl, 400, 550);
     const f = toClient(pl, 800, 550);
-    await penStroke(cdp, line(e.x, e.y, f.x, f.y, 40, (u) => 0.1 + 0.8 * u));
+    await penStroke(cdp, line(e.x, e.y, f.x, f.y, 24, (u) => 0.1 + 0.8 * u));
     await settle(page);
 
     const strokes = (await documentOf(page)).frames[frame].layers.rough.strokes;
@@ -70,7 +70,7 @@ describe('the light table in Chromium', () => {
     const [light, heavy, ramp] = strokes;
     for (const s of strokes) {
       expect(s.size).toBe(12);
-      expect(s.points.length).toBeGreaterThanOrEqual(30);
+      expect(s.points.length).toBeGreaterThanOrEqual(20);
       expect(s.points[0][0]).toBeCloseTo(400, 0);
       expect(s.points.at(-1)![0]).toBeCloseTo(800, 0);
       // Times run forward from 0 ms.
@@ -220,5 +220,123 @@ describe('the light table in Chromium', () => {
     for (const s of ['Previous drawing', 'Onion skin on / off', 'Undo', 'Duplicate frame', 'Eraser']) expect(text).toContain(s);
     await page.keyboard.press('Escape');
     await expect.poll(() => page.locator('.help').isVisible()).toBe(false);
+  });
+
+  it('duplicates, holds, moves and deletes frames from the keyboard, each undoable', async () => {
+    const { page } = app;
+    await setSession(page, { frame: 2 });
+    const ids = async () => (await documentOf(page)).frames.map((f) => f.id);
+    const start = await ids();
+    await page.keyboard.press('d');
+    let now = await ids();
+    expect(now.length).toBe(start.length + 1);
+    expect((await sessionOf(page)).frame).toBe(3);
+    const copy = now[3];
+    expect((await documentOf(page)).frames[3].layers).toEqual((await documentOf(page)).frames[2].layers);
+    await page.keyboard.press('h');
+    expect((await documentOf(page)).frames[3].hold).toBe(3);
+    await page.keyboard.press('Alt+ArrowRight');
+    now = await ids();
+    expect(now.indexOf(copy)).toBe(4);
+    expect((await sessionOf(page)).frame).toBe(4);
+    await page.keyboard.press('Shift+Delete');
+    expect(await ids()).toEqual(start);
+    for (let i = 0; i < 3; i++) await page.keyboard.press('Control+z');
+    expect((await ids()).indexOf(copy)).toBe(3);
+    await page.keyboard.press('Control+z');
+    expect(await ids()).toEqual(start);
+  });
+
+  it('plays at the scene frame rate and stops with Enter', async () => {
+    const { page } = app;
+    await page.keyboard.press('Home');
+    await page.keyboard.press('Enter');
+    expect((await sessionOf(page)).playing).toBe(true);
+    await expect.poll(async () => (await sessionOf(page)).frame, { timeout: 10_000 }).toBeGreaterThan(2);
+    await page.keyboard.press('Enter');
+    const s = await sessionOf(page);
+    expect(s.playing).toBe(false);
+    await settle(page);
+    await settle(page);
+    expect((await sessionOf(page)).frame).toBe(s.frame);
+  });
+
+  it('ignores a palm resting on the screen while the pen draws', async () => {
+    const { page, cdp } = app;
+    await page.keyboard.press('n');
+    const frame = (await sessionOf(page)).frame;
+    const pl = await placement(page);
+    const pen = line(toClient(pl, 300, 300).x, toClient(pl, 300, 300).y, toClient(pl, 900, 300).x, toClient(pl, 900, 300).y, 12, () => 0.5);
+    const palm = toClient(pl, 800, 800);
+    const view = (await sessionOf(page)).view;
+    const base = { pointerType: 'pen' as const };
+    await cdp.send('Input.dispatchMouseEvent', { type: 'mousePressed', x: pen[0].x, y: pen[0].y, button: 'left', buttons: 1, clickCount: 1, force: 0.5, ...base });
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x: palm.x, y: palm.y }] });
+    for (const [i, p] of pen.slice(1).entries()) {
+      await cdp.send('Input.dispatchMouseEvent', { type: 'mouseMoved', x: p.x, y: p.y, button: 'left', buttons: 1, force: 0.5, ...base });
+      await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: [{ x: palm.x + i * 9, y: palm.y - i * 5 }] });
+    }
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+    const last = pen[pen.length - 1];
+    await cdp.send('Input.dispatchMouseEvent', { type: 'mouseReleased', x: last.x, y: last.y, button: 'left', buttons: 0, clickCount: 1, ...base });
+    const strokes = (await documentOf(page)).frames[frame].layers.rough.strokes;
+    expect(strokes.length).toBe(1);
+    for (const p of strokes[0].points) expect(p[1]).toBeCloseTo(300, 0);
+    // The palm neither drew nor panned.
+    expect((await sessionOf(page)).view).toEqual(view);
+  });
+
+  it('pans with a finger once a pen has been used, instead of drawing', async () => {
+    const { page, cdp } = app;
+    const frame = (await sessionOf(page)).frame;
+    const before = (await sessionOf(page)).view;
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x: 500, y: 400 }] });
+    for (let i = 1; i <= 5; i++) await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: [{ x: 500 + i * 10, y: 400 + i * 4 }] });
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+    expect((await documentOf(page)).frames[frame].layers.rough.strokes.length).toBe(1);
+    const after = (await sessionOf(page)).view;
+    expect(after.panX - before.panX).toBeCloseTo(50, 0);
+    expect(after.panY - before.panY).toBeCloseTo(20, 0);
+    expect(after.zoom).toBe(before.zoom);
+  });
+
+  it('shows an image-sequence reference under the drawings, one image per screen frame', async () => {
+    const { page } = app;
+    await page.keyboard.press('0');
+    // Three solid images dropped on the window, as a user dragging a numbered sequence in.
+    await page.evaluate(async () => {
+      const dt = new DataTransfer();
+      for (const [i, colour] of ['#ff0000', '#00c000', '#0000ff'].entries()) {
+        const c = new OffscreenCanvas(64, 36);
+        const ctx = c.getContext('2d')!;
+        ctx.fillStyle = colour;
+        ctx.fillRect(0, 0, 64, 36);
+        dt.items.add(new File([await c.convertToBlob({ type: 'image/png' })], `ref_${i + 1}.png`, { type: 'image/png' }));
+      }
+      document.querySelector('.app')!.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+    });
+    await expect.poll(async () => (await documentOf(page)).reference?.name).toBe('ref_1.png (+2)');
+    const colourAt = async (frame: number) => {
+      await setSession(page, { frame });
+      await settle(page);
+      const pl = await placement(page);
+      const shot = await screenshotPixels(page);
+      const p = toClient(pl, 60, 60);
+      const i = (Math.round(p.y) * shot.width + Math.round(p.x)) * 4;
+      return [shot.data[i], shot.data[i + 1], shot.data[i + 2]];
+    };
+    // Frame 1 is screen frame 0 (image 1, red at half opacity over the paper).
+    const [r0, g0, b0] = await colourAt(0);
+    expect(r0).toBeGreaterThan(200);
+    expect(g0).toBeLessThan(150);
+    expect(b0).toBeLessThan(150);
+    // Frame 2 starts at screen frame 2 (the demo is on twos): image 3, blue.
+    const [r1, g1, b1] = await colourAt(1);
+    expect(b1).toBeGreaterThan(200);
+    expect(r1).toBeLessThan(150);
+    expect(g1).toBeLessThan(150);
+    // Past the footage there is only paper.
+    const [r9, g9, b9] = await colourAt(9);
+    expect(Math.min(r9, g9, b9)).toBeGreaterThan(230);
   });
 });

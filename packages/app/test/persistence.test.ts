@@ -3,7 +3,7 @@ import { readFileSync } from 'node:fs';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { CURRENT_VERSION, parseDocument } from '@flipbook3d/core';
 import { line, openApp, penStroke, screenshotPixels, settle, startApp, type AppHarness } from './browser.ts';
-import { documentOf, placement, toClient } from './sheet.ts';
+import { documentOf, placement, sessionOf, toClient } from './sheet.ts';
 
 let app: AppHarness;
 const demo = readFileSync(new URL('../../../examples/jump.flipbook3d', import.meta.url), 'utf8');
@@ -49,6 +49,25 @@ describe('documents and data safety in Chromium', () => {
     await page.waitForFunction(() => !!window.__flipbook3d);
     expect(await page.evaluate(() => window.__flipbook3d!.restored)).toBe(true);
     expect(await documentOf(page)).toEqual(before);
+  });
+
+  it('remembers the tool and onion settings between visits, outside the project', async () => {
+    const { page } = app;
+    await page.keyboard.press('v');
+    await page.evaluate(() => {
+      const s = window.__flipbook3d!.app.session;
+      s.set({ onion: { ...s.state.onion, before: 3 } });
+    });
+    await expect.poll(() => page.evaluate(() => localStorage.getItem('flipbook3d.session') ?? '')).toContain('"before":3');
+    const doc = await documentOf(page);
+    await page.reload();
+    await page.waitForFunction(() => !!window.__flipbook3d);
+    const s = await sessionOf(page);
+    expect(s.tool).toBe('select');
+    expect(s.onion.before).toBe(3);
+    expect(await documentOf(page)).toEqual(doc);
+    expect(JSON.stringify(doc)).not.toContain('onion');
+    await page.keyboard.press('b');
   });
 
   it('writes only the changed frame on an edit', async () => {
