@@ -13,6 +13,7 @@ import {
   type ProjectDocument,
 } from '@flipbook3d/core';
 import { Autosave } from './persist/Autosave.ts';
+import { BuildWorkspace } from './viewport/BuildWorkspace.ts';
 import { DocumentStore } from './state/DocumentStore.ts';
 import { newId } from './state/newId.ts';
 import { Player } from './state/Player.ts';
@@ -42,6 +43,8 @@ export class App {
   readonly reference: ReferenceMedia;
   readonly backdrop = new SceneBackdrop();
   readonly toast = new Toast();
+  /** The skeleton workspace: 3D viewports, skeleton tool and panel. */
+  readonly build: BuildWorkspace;
   readonly commands: Command[];
   readonly root: HTMLElement;
   private help: HTMLElement;
@@ -70,7 +73,8 @@ export class App {
     );
     this.strip = new FrameStrip(this.store, this.session);
     this.autosave = new Autosave(db, this.store, (m) => this.error(m));
-    this.commands = this.buildCommands();
+    this.build = new BuildWorkspace(this.store, this.session, () => this.root.querySelector<HTMLElement>('[data-viewport=sheet]'), (m) => this.toast.show(m));
+    this.commands = [...this.buildCommands(), ...this.build.commands];
 
     this.fileInput = h('input', { type: 'file', accept: '.flipbook3d,application/json', hidden: true, onchange: () => this.openChosenFile() });
     this.refInput = h('input', { type: 'file', accept: 'image/*,video/*', multiple: true, hidden: true, onchange: () => this.importChosenReference() });
@@ -102,6 +106,7 @@ export class App {
       importReference: () => this.refInput.click(),
       notify: (m) => this.toast.show(m),
     });
+    side.element.append(this.build.panel.element);
     this.root = h(
       'div',
       { class: 'app' },
@@ -109,7 +114,7 @@ export class App {
       this.buildToolRail(),
       // The viewports area holds the light table now; the 3D viewports of the skeleton and
       // posing features go beside it as further `.viewport` children.
-      h('main', { class: 'viewports' }, h('div', { class: 'viewport', dataset: { viewport: 'sheet' } }, this.sheet.element)),
+      h('main', { class: 'viewports' }, h('div', { class: 'viewport', dataset: { viewport: 'sheet' } }, this.sheet.element), this.build.element),
       side.element,
       h('footer', { class: 'timeline' }, this.buildTransport(), this.strip.element),
       this.help,

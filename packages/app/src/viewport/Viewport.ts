@@ -1,0 +1,257 @@
+import * as THREE from 'three';
+import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { TransformControls } from 'three/examples/jsm/controls/TransformControls.js';
+import type { DocumentCamera, PixelPoint, Ray, WorldPoint } from '@flipbook3d/core';
+import type { ViewKind } from '../skeleton/SkeletonSession.ts';
+import { h } from '../ui/dom.ts';
+import { threeCamera } from '../view/SceneBackdrop.ts';
+import type { SceneContent } from './SceneContent.ts';
+
+/** The part of the canvas the camera's image fills, in CSS pixels from the canvas's top-left. */
+export interface ImageRect {
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+}
+
+export const VIEW_LABELS: Record<ViewKind, string> = {
+  drawing: 'Drawing camera',
+  perspective: 'Perspective',
+  front: 'Front (ortho)',
+  side: 'Side (ortho)',
+  top: 'Top (ortho)',
+};
+
+/** Where each fixed orthographic view looks from, relative to its target. */
+const ORTHO_FROM: Record<'front' | 'side' | 'top', [number, number, number]> = { front: [0, 0, 10], side: [10, 0, 0], top: [0, 10, 0] };
+
+/**
+ * One 3D viewport: its own canvas, renderer and camera. A `perspective` view orbits (drag),
+ * pans and zooms (wheel, pinch) around a target; the fixed orthographic views pan and zoom; the
+ * `drawing` view looks exactly through the document's drawing camera, letterboxed to the sheet's
+ * shape. Each viewport also has its own grid gizmo, since a gizmo sizes itself to one camera.
+ */
+export class Viewport {
+  readonly element: HTMLElement;
+  readonly canvas: HTMLCanvasElement;
+  readonly orbit: OrbitControls;
+  readonly gizmo: TransformControls;
+  kind: ViewKind;
+  /** Show the current frame's drawing on its sheet in this view. */
+  showDrawing: boolean;
+  private renderer: THREE.WebGLRenderer | null = null;
+  private perspective = new THREE.PerspectiveCamera(40, 1, 0.01, 500);
+  private ortho = new THREE.OrthographicCamera(-1, 1, 1, -1, -100, 100);
+  private drawingCamera: THREE.Camera = new THREE.PerspectiveCamera();
+  private drawingFor: DocumentCamera | null = null;
+  private sheetAspect = 16 / 9;
+  readonly select: HTMLSelectElement;
+  readonly drawingToggle: HTMLInputElement;
+  /** Set when WebGL could not start: the viewport then shows a message instead. */
+  failed = false;
+
+  constructor(
+    private content: SceneContent,
+    kind: ViewKind,
+    private onChange: () => void,
+    actions: { useAsDrawingCamera: (v: Viewport) => void },
+  ) {
+    this.kind = kind;
+    this.showDrawing = kind === 'drawing';
+    this.canvas = h('canvas', { class: 'view3d-canvas' });
+    this.select = h(
+      'select',
+      { class: 'view3d-kind', title: 'Camera of this view', onchange: () => this.setKind(this.select.value as ViewKind) },
+      ...(Object.keys(VIEW_LABELS) as ViewKind[]).map((k) => h('option', { value: k }, VIEW_LABELS[k])),
+    );
+    this.select.value = kind;
+    this.drawingToggle = h('input', { type: 'checkbox', checked: this.showDrawing, onchange: () => { this.showDrawing = this.drawingToggle.checked; onChange(); } });
+    const useButton = h('button', { class: 'small', title: 'Make what this view sees the drawing camera (lens from the Camera panel)', onclick: () => actions.useAsDrawingCamera(this) }, 'Use as drawing camera');
+    this.element = h(
+      'div',
+      { class: 'viewport view3d', dataset: { viewport: '3d' } },
+      this.canvas,
+      h('div', { class: 'view3d-bar' }, this.select, h('label', { class: 'view3d-check', title: 'Show the current drawing in the drawing camera' }, this.drawingToggle, 'Drawing'), useButton),
+    );
+
+    this.perspective.position.set(3.2, 2.2, 4.2);
+    this.orbit = new OrbitControls(this.perspective, this.canvas);
+    this.orbit.target.set(0, 1, 0);
+    this.orbit.enableDamping = false;
+    this.orbit.addEventListener('change', () => onChange());
+    this.gizmo = new TransformControls(this.perspective, this.canvas);
+    this.gizmo.setSize(0.9);
+    this.gizmo.addEventListener('dragging-changed', (e) => {
+      this.orbit.enabled = !(e as unknown as { value: boolean }).value;
+    });
+    this.gizmo.addEventListener('change', () => onChange());
+    this.setKind(kind);
+    new ResizeObserver(() => onChange()).observe(this.element);
+  }
+
+  /** Switches this view's camera. */
+  setKind(kind: ViewKind): void {
+    this.kind = kind;
+    this.select.value = kind;
+    const cam = this.camera();
+    this.orbit.object = cam;
+    this.gizmo.camera = cam;
+    this.orbit.enabled = kind !== 'drawing';
+    this.orbit.enableRotate = kind === 'perspective';
+    if (kind === 'front' || kind === 'side' || kind === 'top') {
+      const t = this.orbit.target;
+      this.ortho.position.set(t.x + ORTHO_FROM[kind][0], t.y + ORTHO_FROM[kind][1], t.z + ORTHO_FROM[kind][2]);
+      this.ortho.up.set(0, kind === 'top' ? 0 : 1, kind === 'top' ? -1 : 0);
+      this.ortho.lookAt(t);
+      this.ortho.zoom = 1;
+      this.ortho.updateProjectionMatrix();
+    }
+    this.onChange();
+  }
+
+  /** The camera this view renders with now. */
+  camera(): THREE.Camera {
+    if (this.kind === 'drawing') return this.drawingCamera;
+    return this.kind === 'perspective' ? this.perspective : this.ortho;
+  }
+
+  /** Follows the document's drawing camera (used by the `drawing` view). */
+  setDrawingCamera(camera: DocumentCamera): void {
+    if (camera === this.drawingFor) return;
+    this.drawingFor = camera;
+    this.sheetAspect = camera.width / camera.height;
+    this.drawingCamera = threeCamera(camera);
+    if (this.kind === 'drawing') {
+      this.orbit.object = this.drawingCamera;
+      this.gizmo.camera = this.drawingCamera;
+    }
+  }
+
+  /** The canvas area the image fills: all of it, or the sheet-shaped letterbox for the drawing camera. */
+  imageRect(): ImageRect {
+    const w = this.canvas.clientWidth || 1;
+    const hgt = this.canvas.clientHeight || 1;
+    if (this.kind !== 'drawing') return { x: 0, y: 0, width: w, height: hgt };
+    const width = Math.min(w, hgt * this.sheetAspect);
+    const height = width / this.sheetAspect;
+    return { x: (w - width) / 2, y: (hgt - height) / 2, width, height };
+  }
+
+  /** Keeps the cameras' aspect and the ortho frustum in step with the image rectangle. */
+  private fitCameras(rect: ImageRect): void {
+    const aspect = rect.width / rect.height;
+    if (this.perspective.aspect !== aspect) {
+      this.perspective.aspect = aspect;
+      this.perspective.updateProjectionMatrix();
+    }
+    // The ortho views show 3 m of height at zoom 1.
+    const half = 1.5;
+    if (this.ortho.right !== half * aspect || this.ortho.top !== half) {
+      Object.assign(this.ortho, { left: -half * aspect, right: half * aspect, top: half, bottom: -half });
+      this.ortho.updateProjectionMatrix();
+    }
+  }
+
+  /** Renders the shared scene through this view's camera. */
+  render(): void {
+    if (this.failed) return;
+    try {
+      if (!this.renderer) {
+        this.renderer = new THREE.WebGLRenderer({ canvas: this.canvas, antialias: true, preserveDrawingBuffer: true });
+        this.renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
+        this.renderer.setScissorTest(true);
+      }
+    } catch {
+      this.failed = true;
+      this.element.append(h('div', { class: 'view3d-failed' }, 'WebGL is not available in this browser, so the 3D views cannot be shown.'));
+      return;
+    }
+    const r = this.renderer;
+    const w = this.canvas.clientWidth;
+    const hgt = this.canvas.clientHeight;
+    if (w === 0 || hgt === 0) return;
+    r.setSize(w, hgt, false);
+    const rect = this.imageRect();
+    this.fitCameras(rect);
+    r.setScissor(0, 0, w, hgt);
+    r.setViewport(0, 0, w, hgt);
+    r.setClearColor(0x0e0f12);
+    r.clear();
+    // WebGL's viewport origin is bottom-left.
+    const y = hgt - rect.y - rect.height;
+    r.setScissor(rect.x, y, rect.width, rect.height);
+    r.setViewport(rect.x, y, rect.width, rect.height);
+    r.render(this.content.scene, this.camera());
+  }
+
+  /** The viewing ray through a client (page) position, in world space. */
+  rayAt(clientX: number, clientY: number): Ray {
+    const ndc = this.toNdc(clientX, clientY);
+    const cam = this.camera() as THREE.PerspectiveCamera | THREE.OrthographicCamera;
+    cam.updateMatrixWorld();
+    const near = new THREE.Vector3(ndc.x, ndc.y, -1).unproject(cam);
+    const far = new THREE.Vector3(ndc.x, ndc.y, 1).unproject(cam);
+    const dir = far.sub(near).normalize();
+    const origin = cam instanceof THREE.OrthographicCamera ? near : cam.position.clone();
+    return { origin: origin.toArray() as WorldPoint, direction: dir.toArray() as WorldPoint };
+  }
+
+  /** Client (page) position of a world point, and its depth from the camera; null when behind it. */
+  project(p: WorldPoint): { pixel: PixelPoint; depth: number } | null {
+    const cam = this.camera();
+    cam.updateMatrixWorld();
+    const v = new THREE.Vector3(...p);
+    const depth = v.clone().applyMatrix4(cam.matrixWorldInverse).z * -1;
+    if ((cam as THREE.PerspectiveCamera).isPerspectiveCamera && depth <= 0) return null;
+    v.project(cam);
+    const r = this.canvas.getBoundingClientRect();
+    const rect = this.imageRect();
+    return { pixel: [r.left + rect.x + ((v.x + 1) / 2) * rect.width, r.top + rect.y + ((1 - v.y) / 2) * rect.height], depth };
+  }
+
+  private toNdc(clientX: number, clientY: number): { x: number; y: number } {
+    const r = this.canvas.getBoundingClientRect();
+    const rect = this.imageRect();
+    return { x: ((clientX - r.left - rect.x) / rect.width) * 2 - 1, y: 1 - ((clientY - r.top - rect.y) / rect.height) * 2 };
+  }
+
+  /** Frames the perspective view on a box around `points` (or the grid when there are none). */
+  frame(points: WorldPoint[]): void {
+    if (!points.length) return;
+    const box = new THREE.Box3().setFromPoints(points.map((p) => new THREE.Vector3(...p)));
+    const centre = box.getCenter(new THREE.Vector3());
+    const size = Math.max(0.5, box.getSize(new THREE.Vector3()).length());
+    const dir = this.perspective.position.clone().sub(this.orbit.target).normalize();
+    this.orbit.target.copy(centre);
+    this.perspective.position.copy(centre).addScaledVector(dir, size * 1.6);
+    this.ortho.zoom = 3 / size;
+    this.ortho.updateProjectionMatrix();
+    this.setKind(this.kind);
+  }
+
+  /** Camera position, orbit target and true up vector of the current view (for saving it as the drawing camera). */
+  pose(): { position: WorldPoint; target: WorldPoint; up: WorldPoint; fovY: number; viewHeight: number } {
+    const cam = this.camera() as THREE.PerspectiveCamera | THREE.OrthographicCamera;
+    cam.updateMatrixWorld();
+    const up = new THREE.Vector3().setFromMatrixColumn(cam.matrixWorld, 1).normalize();
+    const position = cam.position.clone();
+    const target = this.kind === 'drawing' && this.drawingFor ? new THREE.Vector3(...this.drawingFor.target) : this.orbit.target.clone();
+    const d = position.distanceTo(target);
+    let fovY = 40;
+    let viewHeight = 3;
+    if (cam instanceof THREE.PerspectiveCamera) {
+      fovY = cam.fov;
+      viewHeight = 2 * d * Math.tan((cam.fov / 2) * (Math.PI / 180));
+    } else {
+      viewHeight = (cam.top - cam.bottom) / cam.zoom;
+    }
+    return { position: position.toArray() as WorldPoint, target: target.toArray() as WorldPoint, up: up.toArray() as WorldPoint, fovY, viewHeight };
+  }
+
+  dispose(): void {
+    this.orbit.dispose();
+    this.gizmo.dispose();
+    this.renderer?.dispose();
+  }
+}
