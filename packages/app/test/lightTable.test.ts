@@ -300,6 +300,42 @@ describe('the light table in Chromium', () => {
     expect(after.zoom).toBe(before.zoom);
   });
 
+  it('scrubs by dragging along the frame strip, and Alt+drag moves a frame', async () => {
+    const { page } = app;
+    const cell = async (i: number) => {
+      const box = await page.evaluate((i) => {
+        const strip = document.querySelector('.frame-strip')!.getBoundingClientRect();
+        return { x: strip.left + 8 + i * 104 + 48, y: strip.top + 40 };
+      }, i);
+      return box;
+    };
+    await page.evaluate(() => (document.querySelector('.frame-strip')!.scrollLeft = 0));
+    const a = await cell(0);
+    const b = await cell(5);
+    await page.mouse.move(a.x, a.y);
+    await page.mouse.down();
+    const seen: number[] = [];
+    for (let k = 1; k <= 5; k++) {
+      await page.mouse.move(a.x + ((b.x - a.x) * k) / 5, a.y);
+      seen.push((await sessionOf(page)).frame);
+    }
+    await page.mouse.up();
+    expect(seen).toEqual([1, 2, 3, 4, 5]);
+    const ids = (await documentOf(page)).frames.map((f) => f.id);
+    await page.keyboard.down('Alt');
+    await page.mouse.move(a.x, a.y);
+    await page.mouse.down();
+    await page.mouse.move((a.x + b.x) / 2, a.y);
+    await page.mouse.move(b.x, b.y);
+    await page.mouse.up();
+    await page.keyboard.up('Alt');
+    const moved = (await documentOf(page)).frames.map((f) => f.id);
+    expect(moved[5]).toBe(ids[0]);
+    expect(moved.slice(0, 5)).toEqual(ids.slice(1, 6));
+    await page.keyboard.press('Control+z');
+    expect((await documentOf(page)).frames.map((f) => f.id)).toEqual(ids);
+  });
+
   it('shows an image-sequence reference under the drawings, one image per screen frame', async () => {
     const { page } = app;
     await page.keyboard.press('0');
@@ -338,5 +374,63 @@ describe('the light table in Chromium', () => {
     // Past the footage there is only paper.
     const [r9, g9, b9] = await colourAt(9);
     expect(Math.min(r9, g9, b9)).toBeGreaterThan(230);
+  });
+
+  it('shows a video reference frame by frame', async () => {
+    const { page } = app;
+    // Record a real WebM in the page: red for the first 0.6 s, then blue.
+    await page.evaluate(async () => {
+      const c = document.createElement('canvas');
+      c.width = 160;
+      c.height = 90;
+      const ctx = c.getContext('2d')!;
+      const stream = c.captureStream(30);
+      const rec = new MediaRecorder(stream, { mimeType: 'video/webm' });
+      const chunks: Blob[] = [];
+      rec.ondataavailable = (e) => chunks.push(e.data);
+      const stopped = new Promise((r) => (rec.onstop = r));
+      const t0 = performance.now();
+      rec.start();
+      await new Promise<void>((resolve) => {
+        const paint = () => {
+          const t = performance.now() - t0;
+          ctx.fillStyle = t < 600 ? '#ff0000' : '#0000ff';
+          ctx.fillRect(0, 0, 160, 90);
+          if (t < 1600) requestAnimationFrame(paint);
+          else resolve();
+        };
+        paint();
+      });
+      rec.stop();
+      await stopped;
+      const dt = new DataTransfer();
+      dt.items.add(new File(chunks, 'take1.webm', { type: 'video/webm' }));
+      document.querySelector('.app')!.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+    });
+    await expect.poll(async () => (await documentOf(page)).reference?.kind, { timeout: 10_000 }).toBe('video');
+    /** Red minus blue on an empty spot of the sheet, once the seek for `frame` has landed there. */
+    const redMinusBlue = async (frame: number, want: 'red' | 'blue') => {
+      await setSession(page, { frame });
+      let diff = 0;
+      // A seek lands asynchronously (the old picture stays up meanwhile), so wait for the change.
+      await expect
+        .poll(
+          async () => {
+            const pl = await placement(page);
+            const shot = await screenshotPixels(page);
+            const p = toClient(pl, 60, 60);
+            const i = (Math.round(p.y) * shot.width + Math.round(p.x)) * 4;
+            diff = shot.data[i] - shot.data[i + 2];
+            return want === 'red' ? diff : -diff;
+          },
+          { timeout: 10_000 },
+        )
+        .toBeGreaterThan(80);
+      return diff;
+    };
+    // Drawing 1 shows screen frame 0 (0.02 s): red. Drawing 13 starts at screen frame 24 (1.02 s): blue.
+    expect(await redMinusBlue(0, 'red')).toBeGreaterThan(80);
+    expect(await redMinusBlue(12, 'blue')).toBeLessThan(-80);
+    expect(await redMinusBlue(1, 'red')).toBeGreaterThan(80);
   });
 });

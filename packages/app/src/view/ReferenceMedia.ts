@@ -22,17 +22,13 @@ export class ReferenceMedia {
   private videoCanvas = document.createElement('canvas');
   private shownTime = -1;
   private wantedTime = -1;
+  private requestedTime = -1;
   private seeking = false;
 
   constructor(
     private db: IDBDatabase,
     private onUpdate: () => void,
   ) {}
-
-  /** Whether footage matching the document's reference is loaded. */
-  has(reference: Reference | null): boolean {
-    return !!reference && reference.name === this.name;
-  }
 
   /**
    * Loads footage from files: one video, or images sorted by name as a sequence. Returns the
@@ -75,6 +71,7 @@ export class ReferenceMedia {
         v.onloadeddata = () => resolve();
         v.onerror = () => reject(new Error(`This browser cannot play the video "${media.name}".`));
       });
+      if (!Number.isFinite(v.duration)) await discoverDuration(v);
       v.addEventListener('seeked', () => this.onSeeked());
       this.video = v;
       this.videoCanvas.width = v.videoWidth;
@@ -89,7 +86,8 @@ export class ReferenceMedia {
     this.images = [];
     if (this.video) URL.revokeObjectURL(this.video.src);
     this.video = null;
-    this.shownTime = this.wantedTime = -1;
+    this.shownTime = this.wantedTime = this.requestedTime = -1;
+    this.seeking = false;
     this.name = null;
   }
 
@@ -119,18 +117,37 @@ export class ReferenceMedia {
     this.wantedTime = time;
     if (this.seeking || !this.video) return;
     this.seeking = true;
+    this.requestedTime = time;
     this.video.currentTime = time;
   }
 
   private onSeeked(): void {
     const v = this.video;
-    if (!v) return;
+    if (!v || !this.seeking) return;
     this.seeking = false;
     this.videoCanvas.getContext('2d')!.drawImage(v, 0, 0);
-    this.shownTime = v.currentTime;
-    // Scrubbing asks for new frames faster than seeks land; catch up to the latest request.
-    if (Math.abs(this.wantedTime - v.currentTime) > 1e-3) this.seek(this.wantedTime);
-    else this.shownTime = this.wantedTime;
+    this.shownTime = this.requestedTime;
+    // Scrubbing asks for frames faster than seeks land: go straight to the latest request.
+    if (this.wantedTime !== this.requestedTime) this.seek(this.wantedTime);
     this.onUpdate();
   }
+}
+
+/**
+ * Some videos (notably WebM straight from a MediaRecorder) carry no duration, so the browser
+ * reports Infinity until it has seen the end; seeking far past the end makes it find out.
+ */
+function discoverDuration(v: HTMLVideoElement): Promise<void> {
+  return new Promise((resolve) => {
+    const done = () => {
+      if (!Number.isFinite(v.duration)) return;
+      v.removeEventListener('durationchange', done);
+      v.removeEventListener('seeked', done);
+      v.addEventListener('seeked', () => resolve(), { once: true });
+      v.currentTime = 0;
+    };
+    v.addEventListener('durationchange', done);
+    v.addEventListener('seeked', done);
+    v.currentTime = 1e9;
+  });
 }
