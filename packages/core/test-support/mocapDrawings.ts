@@ -29,13 +29,13 @@ export interface MocapTruth {
 }
 
 /**
- * Loads a clip as a full point skeleton (every BVH joint, zero-length links merged, no End Sites:
- * all its links are rigid), resampled to `fps` by taking the nearest captured frame.
+ * Loads a clip as a full point skeleton (every BVH joint, zero-length links merged, End Sites only
+ * if asked: every link is rigid), resampled to `fps` by taking the nearest captured frame.
  */
-export function loadMocapTruth(clip: MocapClip, fps = 30, maxFrames = Infinity): MocapTruth {
+export function loadMocapTruth(clip: MocapClip, fps = 30, maxFrames = Infinity, options: { endSites?: boolean } = {}): MocapTruth {
   const parsed = parseBvh(readMocapClip(clip));
   if (!parsed.ok) throw new Error(`${clip.file}: ${parsed.error}`);
-  const made = bvhToSkeleton(parsed.clip, { endSites: false, names: 'bvh' });
+  const made = bvhToSkeleton(parsed.clip, { endSites: options.endSites ?? false, names: 'bvh' });
   if (!made.ok) throw new Error(`${clip.file}: ${made.error}`);
   const step = clip.trueFps / fps;
   const frames: WorldPoint[][] = [];

@@ -7,6 +7,8 @@ import type { FrameInput, FrameSolution, SolveProblem } from './problem.ts';
 /** Iteration caps: explicit, so a pathological frame costs a bounded time. */
 const MAX_ITERATIONS = 30;
 const MAX_PROJECTIONS = 20;
+/** Relative decrease of the merit below which the solve stops. */
+const CONVERGED = 1e-3;
 
 /**
  * One frame's global solve (beyond the thesis): minimises the weighted squared pixel distance between
@@ -39,12 +41,18 @@ export function refineFrame(problem: SolveProblem, frame: FrameInput, start: Fra
     const xt = axpy(x, step.dx, 1);
     const rt = constraintRows(sys, xt);
     const ft = objective(sys, xt);
-    if (ft + rho * rt.absSum <= f + rho * rows.absSum) {
+    const before = f + rho * rows.absSum;
+    const after = ft + rho * rt.absSum;
+    if (after <= before) {
       x = xt;
       rows = rt;
       f = ft;
       damping = Math.max(damping * 0.3, 1e-12 * sys.curvature);
-      if (step.maxStep < 1e-12 * sys.scale) break;
+      // Converged for any drawing purpose: the last step bought less than CONVERGED of the cost.
+      // Near a limb lying in the picture plane Gauss–Newton only creeps (the drawing constrains its
+      // depth to second order only), so exact convergence would cost many more steps for a
+      // hundredth of a pixel; MAX_ITERATIONS bounds an interactive drag's cost per move.
+      if (before - after <= CONVERGED * before || step.maxStep < 1e-12 * sys.scale) break;
     } else {
       damping *= 10;
       if (damping > 1e12 * sys.curvature) break;

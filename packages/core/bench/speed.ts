@@ -1,0 +1,116 @@
+/**
+ * `npm run bench` (speed): one frame's conversion in greedy and refine for a 25-point stick figure
+ * from a mocap clip and a 200-point synthetic skeleton, and whole-run times of lift on a
+ * 1,000-frame clip. Prints median and 95th percentile per frame.
+ */
+import { projectPoint } from '../src/camera/camera.ts';
+import { liftToPose3d } from '../src/formats/lift/liftToPose3d.ts';
+import type { PixelPoint, WorldPoint } from '../src/math/vec3.ts';
+import { makeSkeleton, segmentKey, type Skeleton } from '../src/skeleton/skeleton.ts';
+import { greedyFrame } from '../src/solve/greedyFrame.ts';
+import { makeProblem, type FrameInput, type PreviousFrame } from '../src/solve/problem.ts';
+import { refineFrame } from '../src/solve/refineFrame.ts';
+import { solveFrames } from '../src/solve/solveSequence.ts';
+import { solveAuto } from '../src/sequence/solveAuto.ts';
+import { listMocapClips } from '../test-support/mocapClips.ts';
+import { benchmarkCameras, drawMocap, loadMocapTruth, seededNormal, type MocapTruth } from '../test-support/mocapDrawings.ts';
+
+const quantile = (xs: number[], q: number) => {
+  const s = [...xs].sort((a, b) => a - b);
+  return s[Math.min(s.length - 1, Math.floor(q * s.length))];
+};
+const fmt = (us: number) => (us < 1000 ? `${us.toFixed(1)} µs` : `${(us / 1000).toFixed(2)} ms`);
+
+/** Times each frame's greedy and refine, from the previous frame's solution, over `rounds` passes. */
+function perFrame(truth: { skeleton: Skeleton }, frames: FrameInput[], camera: Parameters<typeof makeProblem>[1], rounds: number) {
+  const problem = makeProblem(truth.skeleton, camera);
+  const previous: PreviousFrame[] = [];
+  solveFrames(problem, frames, 'greedy', (s, i) => previous.push({ pose: s.pose, targets: frames[i].targets }));
+  const greedy: number[] = [];
+  const refine: number[] = [];
+  for (let r = 0; r < rounds; r++) {
+    for (let f = 1; f < frames.length; f++) {
+      let t0 = performance.now();
+      const g = greedyFrame(problem, previous[f - 1], frames[f]);
+      greedy.push((performance.now() - t0) * 1000);
+      t0 = performance.now();
+      refineFrame(problem, frames[f], g);
+      refine.push((performance.now() - t0) * 1000);
+    }
+  }
+  return { greedy, refine };
+}
+
+function report(label: string, times: { greedy: number[]; refine: number[] }) {
+  console.log(`  ${label}`);
+  for (const mode of ['greedy', 'refine'] as const) {
+    console.log(`    ${mode.padEnd(7)} median ${fmt(quantile(times[mode], 0.5)).padStart(9)}   p95 ${fmt(quantile(times[mode], 0.95)).padStart(9)}`);
+  }
+}
+
+/** A random 200-point tree (a "centipede": a spine with legs), drawn with noise from a random pose. */
+function synthetic(points: number): { truth: { skeleton: Skeleton }; frames: FrameInput[]; camera: Parameters<typeof makeProblem>[1] } {
+  const randn = seededNormal(42);
+  const joints = [{ name: 'p0', rest: [0, 1, 0] as WorldPoint }];
+  const segments: [string, string][] = [];
+  for (let i = 1; i < points; i++) {
+    const parent = i % 4 === 1 ? Math.max(0, i - 4) : i - 1;
+    const p = joints[parent].rest;
+    joints.push({ name: `p${i}`, rest: [p[0] + 0.05 + 0.02 * randn(), p[1] + 0.03 * randn(), p[2] + 0.03 * randn()] });
+    segments.push([`p${parent}`, `p${i}`]);
+  }
+  const skeleton = makeSkeleton({ joints, segments });
+  const camera = { projection: 'perspective' as const, position: [3, 1.5, 8] as WorldPoint, target: [3, 1, 0] as WorldPoint, up: [0, 1, 0] as WorldPoint, fovY: 40, width: 1920, height: 1080 };
+  const problem = makeProblem(skeleton, camera);
+  const frames: FrameInput[] = Array.from({ length: 60 }, (_, f) => ({
+    targets: skeleton.joints.map((j) => {
+      const q = projectPoint(problem.camera, [j.rest[0], j.rest[1] + 0.02 * Math.sin(f / 5 + j.rest[0]), j.rest[2]])!;
+      return [q[0] + randn(), q[1] + randn()] as PixelPoint;
+    }),
+    pins: [skeleton.joints[0].rest],
+  }));
+  return { truth: { skeleton }, frames, camera };
+}
+
+function liftFile(truth: MocapTruth, frames: FrameInput[], camera: object): string {
+  const names = truth.skeleton.joints.map((j) => j.name);
+  return JSON.stringify({
+    format: 'flipbook3d.lift/1',
+    camera,
+    skeleton: {
+      joints: truth.skeleton.joints.map((j) => ({ name: j.name, rest: j.rest })),
+      segments: truth.skeleton.segments.map((_, s) => segmentKey(truth.skeleton, s).split('>')),
+    },
+    frames: frames.map((f) => ({
+      points: Object.fromEntries(f.targets.flatMap((t, j) => (t ? [[names[j], t]] : []))),
+      pins: { [names[truth.root]]: f.pins![truth.root] },
+    })),
+  });
+}
+
+const clip = listMocapClips().find((c) => c.file.includes('cmu_01_01_playground_forward_jumps.bvh'))!;
+const figure = loadMocapTruth(clip, 30, 1000, { endSites: true });
+const { camera } = benchmarkCameras(figure)[1];
+const noisy = drawMocap(figure, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 3);
+console.log(`bench (speed) — ${figure.skeleton.joints.length}-point figure from ${clip.file}, ${figure.frames.length} frames at 30 fps`);
+report(`one frame, ${figure.skeleton.joints.length}-point figure, drawing with 5% / 2 px noise`, perFrame(figure, noisy.slice(0, 200), camera, 3));
+const big = synthetic(200);
+report('one frame, 200-point synthetic skeleton, 1 px noise', perFrame(big.truth, big.frames, big.camera, 2));
+
+const problem = makeProblem(figure.skeleton, camera);
+const autoRuns: number[] = [];
+for (let r = 0; r < 5; r++) {
+  const t0 = performance.now();
+  solveAuto(problem, noisy);
+  autoRuns.push(performance.now() - t0);
+}
+console.log(`  auto (sequence solve) of all ${noisy.length} frames: median ${quantile(autoRuns, 0.5).toFixed(0)} ms`);
+const text = liftFile(figure, noisy, camera);
+for (const mode of ['greedy', 'refine', 'auto'] as const) {
+  const t0 = performance.now();
+  const out = liftToPose3d(text, { mode });
+  if (!out.ok) throw new Error(out.error);
+  let chars = 0;
+  for (const chunk of out.value.chunks) chars += chunk.length;
+  console.log(`  lift --mode ${mode.padEnd(6)} ${noisy.length} frames, whole run (parse, solve, write ${(chars / 1e6).toFixed(1)} MB): ${(performance.now() - t0).toFixed(0)} ms`);
+}
