@@ -137,7 +137,7 @@ export class BuildWorkspace {
       // Each view shows only its own gizmo, sized for its camera.
       const helpers = views.map((o) => o.gizmo.getHelper());
       for (const [i, helper] of helpers.entries()) helper.visible = gizmoOn && views[i] === v;
-      v.render();
+      v.render((camera, rect) => this.content.fitToCamera(camera, rect.height));
     }
     this.renders++;
   }

@@ -72,16 +72,31 @@ function floor(): THREE.Group {
 
 const UP = new THREE.Vector3(0, 1, 0);
 
-/** A cylinder from `a` to `b` (a visible segment: WebGL lines are one pixel wide). */
-function rod(a: WorldPoint, b: WorldPoint, radius: number, material: THREE.Material): THREE.Mesh {
+/**
+ * A cylinder from `a` to `b` (a visible segment: WebGL lines are one pixel wide), `px` screen
+ * pixels thick whatever the zoom: {@link SceneContent.fitToCamera} scales its radius per view.
+ */
+function rod(a: WorldPoint, b: WorldPoint, px: number, material: THREE.Material): THREE.Mesh {
   const va = new THREE.Vector3(...a);
   const vb = new THREE.Vector3(...b);
   const d = vb.clone().sub(va);
-  const mesh = new THREE.Mesh(new THREE.CylinderGeometry(radius, radius, Math.max(d.length(), 1e-6), 8, 1), material);
+  const mesh = new THREE.Mesh(new THREE.CylinderGeometry(1, 1, Math.max(d.length(), 1e-6), 8, 1), material);
   mesh.position.copy(va).addScaledVector(d, 0.5);
   if (d.lengthSq() > 0) mesh.quaternion.setFromUnitVectors(UP, d.normalize());
+  mesh.userData.px = px;
+  mesh.userData.rod = true;
   return mesh;
 }
+
+/** A ball `px` screen pixels in radius at `p` (scaled per view like {@link rod}). */
+function ball(p: WorldPoint, px: number, material: THREE.Material): THREE.Mesh {
+  const mesh = new THREE.Mesh(SPHERE, material);
+  mesh.position.set(...p);
+  mesh.userData.px = px;
+  return mesh;
+}
+
+const SPHERE = new THREE.SphereGeometry(1, 16, 12);
 
 /**
  * The 3D scene every viewport renders: the floor, the construction grid, the skeleton, the
@@ -138,15 +153,14 @@ export class SceneContent {
     this.clear(this.skeletonGroup);
     const at = new Map(skeleton.points.map((p) => [p.id, p.rest]));
     for (const s of skeleton.segments) {
-      const m = rod(at.get(s.a)!, at.get(s.b)!, 0.009, selection.segments.has(s.id) ? this.mat.selected : this.mat.segment);
-      m.userData = { segment: s.id };
+      const m = rod(at.get(s.a)!, at.get(s.b)!, 1.8, selection.segments.has(s.id) ? this.mat.selected : this.mat.segment);
+      m.userData.segment = s.id;
       this.skeletonGroup.add(m);
     }
     for (const p of skeleton.points) {
       const material = selection.points.has(p.id) ? this.mat.selected : p.lock ? this.mat.locked : this.mat.point;
-      const m = new THREE.Mesh(new THREE.SphereGeometry(0.024, 14, 10), material);
-      m.position.set(...p.rest);
-      m.userData = { point: p.id };
+      const m = ball(p.rest, 5, material);
+      m.userData.point = p.id;
       this.skeletonGroup.add(m);
     }
   }
@@ -157,22 +171,42 @@ export class SceneContent {
     const mat = h.removing ? this.mat.remove : this.mat.hover;
     const point = h.hoverPoint ? skeleton.points.find((p) => p.id === h.hoverPoint) : undefined;
     if (point) {
-      const m = new THREE.Mesh(new THREE.SphereGeometry(0.034, 14, 10), mat);
-      m.position.set(...point.rest);
-      this.highlightGroup.add(m);
+      this.highlightGroup.add(ball(point.rest, 8, mat));
     }
     const seg = h.hoverSegment ? skeleton.segments.find((s) => s.id === h.hoverSegment) : undefined;
     if (seg) {
       const at = new Map(skeleton.points.map((p) => [p.id, p.rest]));
-      this.highlightGroup.add(rod(at.get(seg.a)!, at.get(seg.b)!, 0.014, mat));
+      this.highlightGroup.add(rod(at.get(seg.a)!, at.get(seg.b)!, 3.5, mat));
     }
     if (h.cursor && !point) {
-      const m = new THREE.Mesh(new THREE.SphereGeometry(0.016, 10, 8), this.mat.band);
-      m.position.set(...h.cursor);
-      this.highlightGroup.add(m);
+      this.highlightGroup.add(ball(h.cursor, 4, this.mat.band));
     }
-    if (h.band) this.highlightGroup.add(rod(h.band[0], h.band[1], 0.007, this.mat.band));
+    if (h.band) this.highlightGroup.add(rod(h.band[0], h.band[1], 1.5, this.mat.band));
     for (const o of this.highlightGroup.children) o.renderOrder = 5;
+  }
+
+  /**
+   * Sizes points and segments for one view, so a node stays a few pixels across at any zoom:
+   * world size per pixel is depth · 2 tan(fov / 2) / image height (perspective) or the view
+   * height over the image height (orthographic).
+   */
+  fitToCamera(camera: THREE.Camera, imageHeightPx: number): void {
+    camera.updateMatrixWorld();
+    const persp = camera instanceof THREE.PerspectiveCamera ? camera : null;
+    const ortho = camera instanceof THREE.OrthographicCamera ? camera : null;
+    const perPxOrtho = ortho ? (ortho.top - ortho.bottom) / ortho.zoom / imageHeightPx : 0;
+    const tan = persp ? 2 * Math.tan((persp.fov / 2) * (Math.PI / 180)) / imageHeightPx : 0;
+    const v = new THREE.Vector3();
+    for (const group of [this.skeletonGroup, this.highlightGroup]) {
+      for (const o of group.children) {
+        const px = o.userData.px as number | undefined;
+        if (!px) continue;
+        const perPx = persp ? Math.max(1e-4, -v.copy(o.position).applyMatrix4(camera.matrixWorldInverse).z) * tan : perPxOrtho;
+        const r = px * perPx;
+        if (o.userData.rod) o.scale.set(r, 1, r);
+        else o.scale.setScalar(r);
+      }
+    }
   }
 
   /**
@@ -198,13 +232,14 @@ export class SceneContent {
     const w = (h * camera.width) / camera.height;
     const plane = new THREE.Mesh(
       new THREE.PlaneGeometry(w, h),
-      new THREE.MeshBasicMaterial({ map: this.sheetTexture, transparent: true, depthTest: false, depthWrite: false, side: THREE.DoubleSide }),
+      // Drawn first, in the opaque pass, without depth: the skeleton always shows on top of the drawing.
+      new THREE.MeshBasicMaterial({ map: this.sheetTexture, alphaTest: 0.15, depthTest: false, depthWrite: false, side: THREE.DoubleSide }),
     );
     const border = new THREE.LineLoop(
       new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(-w / 2, -h / 2, 0), new THREE.Vector3(w / 2, -h / 2, 0), new THREE.Vector3(w / 2, h / 2, 0), new THREE.Vector3(-w / 2, h / 2, 0)]),
       new THREE.LineBasicMaterial({ color: 0x8a8f99, transparent: true, opacity: 0.6 }),
     );
-    plane.renderOrder = 4;
+    plane.renderOrder = -1;
     this.sheet.add(plane, border);
     // The sheet faces the camera: local +Z toward the eye, +Y along the camera's true up.
     this.sheet.position.copy(target);

@@ -153,8 +153,8 @@ export class Viewport {
     }
   }
 
-  /** Renders the shared scene through this view's camera. */
-  render(): void {
+  /** Renders the shared scene through this view's camera; `prepare` runs once the camera fits the image. */
+  render(prepare: (camera: THREE.Camera, rect: ImageRect) => void): void {
     if (this.failed) return;
     try {
       if (!this.renderer) {
@@ -182,6 +182,7 @@ export class Viewport {
     const y = hgt - rect.y - rect.height;
     r.setScissor(rect.x, y, rect.width, rect.height);
     r.setViewport(rect.x, y, rect.width, rect.height);
+    prepare(this.camera(), rect);
     r.render(this.content.scene, this.camera());
   }
 

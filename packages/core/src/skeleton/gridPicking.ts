@@ -101,5 +101,6 @@ export function pickGrid(grid: ConstructionGrid, ray: Ray, options: { snap?: boo
  */
 function snapAxis(x: number, cell: number, half: number, divisions: number): number {
   const k = Math.max(0, Math.min(divisions, Math.round((x + half) / cell)));
-  return -half + k * cell;
+  // (2k - n) half / n rather than -half + k cell: exact for round sizes (0.4, not 0.40000000000000013).
+  return ((2 * k - divisions) * half) / divisions;
 }

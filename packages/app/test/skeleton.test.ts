@@ -1,0 +1,202 @@
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { gridFrame, planeDistance, worldToGrid, type ProjectDocument, type WorldPoint } from '@flipbook3d/core';
+import { meanColour, openApp, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
+import { documentOf } from './sheet.ts';
+import { mouseClick, mouseDrag, rendered, viewPixel } from './viewport.ts';
+
+let app: AppHarness;
+
+beforeAll(async () => {
+  app = await startApp();
+  await openApp(app);
+});
+afterAll(async () => {
+  await app?.close();
+});
+
+const DRAWING = 1;
+const PERSPECTIVE = 0;
+
+const skeletonOf = async () => (await documentOf(app.page)).scene.skeleton;
+const pointAt = (doc: ProjectDocument['scene']['skeleton'], p: WorldPoint) =>
+  doc.points.find((q) => q.rest.every((v, i) => Math.abs(v - p[i]) < 1e-9));
+
+/** Orange (point), near-white (segment) or accent-blue (selected) pixels: the skeleton's own colours. */
+const isSkeleton = ([r, g, b]: [number, number, number]) =>
+  (r > 200 && g > 120 && b < 140) || (r > 200 && g > 200 && b > 200) || (r < 120 && g > 100 && b > 200);
+
+function countIn(p: Pixels, box: { x: number; y: number; w: number; h: number }, test: (c: [number, number, number]) => boolean): number {
+  let n = 0;
+  for (let y = Math.round(box.y); y < box.y + box.h; y++) {
+    for (let x = Math.round(box.x); x < box.x + box.w; x++) {
+      const i = (y * p.width + x) * 4;
+      if (test([p.data[i], p.data[i + 1], p.data[i + 2]])) n++;
+    }
+  }
+  return n;
+}
+
+async function toastText(): Promise<string> {
+  return app.page.evaluate(() => [...document.querySelectorAll('.toast-text')].map((t) => t.textContent).join(' | '));
+}
+
+async function setField(name: string, value: number): Promise<void> {
+  const input = app.page.locator(`input[data-grid="${name}"]`);
+  await input.fill(String(value));
+  await input.press('Enter');
+  await input.blur();
+}
+
+describe('building a skeleton in the 3D viewports', () => {
+  it('shows the demo biped in two viewports, the drawing camera and a perspective view', async () => {
+    const { page } = app;
+    await page.getByRole('button', { name: '2 views' }).click();
+    await rendered(page);
+    const doc = await documentOf(page);
+    expect(doc.scene.skeleton.points.length).toBe(19);
+    const shot = await screenshotPixels(page, 'test-output/skeleton-demo.png');
+    // Every biped point is drawn where the drawing camera projects it: orange under each one.
+    let hits = 0;
+    for (const p of doc.scene.skeleton.points) {
+      const px = await viewPixel(page, DRAWING, p.rest);
+      const [r, g, b] = meanColour(shot, px.x, px.y, 1);
+      if (r > 150 && r > b + 60) hits++;
+    }
+    expect(hits).toBeGreaterThanOrEqual(17);
+  });
+
+  it('builds a small skeleton by dragging grid point to grid point, point gravity joining the segments', async () => {
+    const { page } = app;
+    await page.getByRole('button', { name: 'New project' }).click();
+    await rendered(page);
+    expect((await skeletonOf()).points).toEqual([]);
+    // The default grid: the world XY plane, 2 m square around (0, 1, 0), 10 cm cells, facing the drawing camera.
+    const at = (p: WorldPoint) => viewPixel(page, DRAWING, p);
+    await page.mouse.move((await at([0, 1, 0])).x, (await at([0, 1, 0])).y);
+    await page.keyboard.press('s');
+    // Slightly off the grid intersections: the ends snap to them.
+    const a = await at([0.012, 1.508, 0]);
+    const b = await at([-0.01, 1.0, 0]);
+    await mouseDrag(page, a, b);
+    let sk = await skeletonOf();
+    expect(sk.points.map((p) => p.rest)).toEqual([[0, 1.5, 0], [0, 1, 0]]);
+    expect(sk.segments.length).toBe(1);
+
+    // Start 6 px away from the node at (0, 1, 0): gravity starts the segment on that node.
+    const nearB = await at([0, 1, 0]);
+    await mouseDrag(page, { x: nearB.x + 6, y: nearB.y + 3 }, await at([0.3, 0.6, 0]));
+    // End 5 px away from the top node: gravity ends it there, closing a triangle.
+    const top = await at([0, 1.5, 0]);
+    await mouseDrag(page, await at([0.3, 0.6, 0]), { x: top.x - 5, y: top.y + 4 });
+    sk = await skeletonOf();
+    expect(sk.points.length).toBe(3);
+    expect(sk.segments.length).toBe(3);
+    const [hi, mid, low] = [[0, 1.5, 0], [0, 1, 0], [0.3, 0.6, 0]].map((p) => pointAt(sk, p as WorldPoint)!.id);
+    expect(sk.segments.map((s) => [s.a, s.b])).toEqual([[hi, mid], [mid, low], [low, hi]]);
+    expect(sk.points.map((p) => p.name)).toEqual(['point 1', 'point 2', 'point 3']);
+  });
+
+  it('refuses to move a node onto its neighbour, with a message, and keeps the skeleton valid', async () => {
+    const { page } = app;
+    await page.keyboard.press('m');
+    const at = (p: WorldPoint) => viewPixel(page, DRAWING, p);
+    const before = await skeletonOf();
+    await mouseDrag(page, await at([0.3, 0.6, 0]), await at([0, 1, 0]), 20);
+    const after = await skeletonOf();
+    expect(await toastText()).toContain('A segment needs two different places');
+    for (const s of after.segments) {
+      const [p, q] = [s.a, s.b].map((id) => after.points.find((x) => x.id === id)!.rest);
+      expect(Math.hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2])).toBeGreaterThan(0.05);
+    }
+    // A real move: the node follows the pointer across the grid and snaps to it.
+    await mouseDrag(page, await at(after.points[2].rest), await at([0.4, 0.7, 0]), 10);
+    expect((await skeletonOf()).points[2].rest).toEqual([0.4, 0.7, 0]);
+    expect(before.points[2].rest).toEqual([0.3, 0.6, 0]);
+  });
+
+  it('moves the grid with its numeric fields and builds off-axis on it in the perspective view', async () => {
+    const { page } = app;
+    await setField('rotation.1', 40);
+    await setField('origin.2', 0.2);
+    await setField('divisions', 10);
+    const grid = (await documentOf(page)).scene.grid;
+    expect(grid).toEqual({ origin: [0, 1, 0.2], rotation: [0, 40, 0], width: 2, height: 2, divisions: 10 });
+    await rendered(page);
+    await page.keyboard.press('s');
+    const mid = (await skeletonOf()).points[1];
+    const from = await viewPixel(page, PERSPECTIVE, mid.rest);
+    // A point on the turned grid: 0.6 m along its width, 0.4 m below its centre.
+    const f = gridFrame(grid);
+    const target: WorldPoint = [0, 1, 0.2].map((o, i) => o + f.u[i] * 0.6 - f.v[i] * 0.4) as WorldPoint;
+    const to = await viewPixel(page, PERSPECTIVE, target);
+    await mouseDrag(page, from, { x: to.x + 2, y: to.y - 2 });
+    const sk = await skeletonOf();
+    expect(sk.points.length).toBe(4);
+    const made = sk.points[3];
+    expect(planeDistance({ point: grid.origin, normal: f.normal }, made.rest)).toBeCloseTo(0, 9);
+    const g = worldToGrid(f, made.rest);
+    expect(g[0]).toBeCloseTo(0.6, 9);
+    expect(g[1]).toBeCloseTo(-0.4, 9);
+    // Off-axis: the new point is not in the world XY plane the first ones were drawn in.
+    expect(Math.abs(made.rest[2])).toBeGreaterThan(0.1);
+    expect(sk.segments.at(-1)).toMatchObject({ a: mid.id, b: made.id });
+  });
+
+  it("plane-locks a point to the grid's current plane from the skeleton panel", async () => {
+    const { page } = app;
+    const sk = await skeletonOf();
+    await page.locator(`li[data-point="${sk.points[3].id}"]`).click();
+    await page.locator('button[data-action=lock]').click();
+    const locked = (await skeletonOf()).points[3];
+    const grid = (await documentOf(page)).scene.grid;
+    const f = gridFrame(grid);
+    expect(locked.lock!.point).toEqual(grid.origin);
+    locked.lock!.normal.forEach((v, i) => expect(v).toBeCloseTo(f.normal[i], 12));
+    expect(await page.locator(`li[data-point="${locked.id}"] .badge`).textContent()).toBe('locked');
+  });
+
+  it('deletes a segment in delete mode and brings it back with undo', async () => {
+    const { page } = app;
+    const before = await skeletonOf();
+    await page.mouse.move(100, 100);
+    await page.keyboard.press('x');
+    const seg = before.segments[0];
+    const [p, q] = [seg.a, seg.b].map((id) => before.points.find((x) => x.id === id)!.rest);
+    const midpoint: WorldPoint = [(p[0] + q[0]) / 2, (p[1] + q[1]) / 2, (p[2] + q[2]) / 2];
+    await mouseClick(page, await viewPixel(page, DRAWING, midpoint));
+    const after = await skeletonOf();
+    expect(after.segments.map((s) => s.id)).toEqual(before.segments.slice(1).map((s) => s.id));
+    expect(after.points).toEqual(before.points);
+    await page.keyboard.press('Control+z');
+    expect(await skeletonOf()).toEqual(before);
+  });
+
+  it('draws the skeleton where it is in both views (screenshot)', async () => {
+    const { page } = app;
+    await rendered(page);
+    const shot = await screenshotPixels(page, 'test-output/skeleton-built.png');
+    const sk = await skeletonOf();
+    for (const view of [DRAWING, PERSPECTIVE]) {
+      for (const p of sk.points) {
+        const px = await viewPixel(page, view, p.rest);
+        expect(countIn(shot, { x: px.x - 4, y: px.y - 4, w: 9, h: 9 }, isSkeleton), `point ${p.name} in view ${view}`).toBeGreaterThan(10);
+      }
+    }
+    // Away from the skeleton the views are not painted over: the corner of each view is background.
+    const rect = await page.evaluate(() => window.__flipbook3d!.app.build.viewports[0].canvas.getBoundingClientRect().toJSON());
+    expect(countIn(shot, { x: rect.right - 40, y: rect.bottom - 40, w: 30, h: 30 }, isSkeleton)).toBe(0);
+  });
+
+  it('restores the skeleton, its lock and the grid after a reload', async () => {
+    const { page } = app;
+    const before = await documentOf(page);
+    await page.evaluate(() => window.__flipbook3d!.app.autosave.flush());
+    await page.reload();
+    await page.waitForFunction(() => !!window.__flipbook3d);
+    await settle(page);
+    const after = await documentOf(page);
+    expect(after.scene.skeleton).toEqual(before.scene.skeleton);
+    expect(after.scene.grid).toEqual(before.scene.grid);
+    expect(after.scene.skeleton.points[3].lock).not.toBeNull();
+  });
+});
