@@ -41,3 +41,4 @@ export * from './skeleton/mirror.ts';
 export * from './skeleton/gridPicking.ts';
 export * from './skeleton/pointGravity.ts';
 export * from './skeleton/templates.ts';
+export * from './sequence/inbetween.ts';
