@@ -103,13 +103,15 @@ export async function penStroke(cdp: CDPSession, samples: PenSample[], options: 
   const buttons = 1;
   const [first, ...rest] = samples;
   const base = { pointerType: 'pen' as const, tiltX: 0, tiltY: 0 };
-  await cdp.send('Input.dispatchMouseEvent', { type: 'mouseMoved', x: first.x, y: first.y, ...base, force: 0, buttons: 0 });
-  await cdp.send('Input.dispatchMouseEvent', { type: 'mousePressed', x: first.x, y: first.y, button, buttons, clickCount: 1, force: first.pressure, ...base });
-  for (const s of rest) {
-    await cdp.send('Input.dispatchMouseEvent', { type: 'mouseMoved', x: s.x, y: s.y, button, buttons, force: s.pressure, ...base });
-  }
   const last = samples[samples.length - 1];
-  await cdp.send('Input.dispatchMouseEvent', { type: 'mouseReleased', x: last.x, y: last.y, button, buttons: 0, clickCount: 1, force: 0, ...base });
+  // Sent without waiting for each reply: CDP handles one session's input commands in order, and
+  // pipelining them keeps a 60-sample stroke from costing a round trip per sample.
+  await Promise.all([
+    cdp.send('Input.dispatchMouseEvent', { type: 'mouseMoved', x: first.x, y: first.y, ...base, force: 0, buttons: 0 }),
+    cdp.send('Input.dispatchMouseEvent', { type: 'mousePressed', x: first.x, y: first.y, button, buttons, clickCount: 1, force: first.pressure, ...base }),
+    ...rest.map((s) => cdp.send('Input.dispatchMouseEvent', { type: 'mouseMoved', x: s.x, y: s.y, button, buttons, force: s.pressure, ...base })),
+    cdp.send('Input.dispatchMouseEvent', { type: 'mouseReleased', x: last.x, y: last.y, button, buttons: 0, clickCount: 1, force: 0, ...base }),
+  ]);
 }
 
 /** A straight pen line from (x0, y0) to (x1, y1) in `n` samples with pressure `pressure(u)`, u in 0..1. */

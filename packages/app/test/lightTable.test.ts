@@ -70,7 +70,9 @@ describe('the light table in Chromium', () => {
     const [light, heavy, ramp] = strokes;
     for (const s of strokes) {
       expect(s.size).toBe(12);
-      expect(s.points.length).toBeGreaterThanOrEqual(20);
+      // Every sample arrives (pen down + 24 moves): the moves reach the page in bursts, so this
+      // only holds because the app reads each pointermove's coalesced events.
+      expect(s.points.length).toBe(25);
       expect(s.points[0][0]).toBeCloseTo(400, 0);
       expect(s.points.at(-1)![0]).toBeCloseTo(800, 0);
       // Times run forward from 0 ms.
