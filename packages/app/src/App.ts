@@ -138,7 +138,7 @@ export class App {
       this.refreshChrome();
     });
     this.session.subscribe((_, changed) => {
-      if (changed.has('frame')) this.session.set({ selection: new Set() });
+      if (changed.has('frame') && this.session.state.selection.size) this.session.set({ selection: new Set() });
       this.refreshChrome();
     });
     this.bindKeys();
@@ -153,7 +153,13 @@ export class App {
   }
 
   private button(label: string, d: string, onclick: () => void): HTMLButtonElement {
-    return h('button', { class: 'icon-button', title: label, 'aria-label': label, onclick }, icon(d));
+    const el = h('button', { class: 'icon-button', title: label, 'aria-label': label }, icon(d));
+    el.addEventListener('click', (e) => {
+      // A clicked button must not keep focus: Space would press it again instead of panning.
+      if (e.detail > 0) el.blur();
+      onclick();
+    });
+    return el;
   }
 
   private error(message: string): void {
