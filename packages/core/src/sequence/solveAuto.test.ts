@@ -71,6 +71,18 @@ describe('solveAuto (the sequence solve)', () => {
     expect(auto.diagnostics[29].flips.find((d) => d.segment === 0)?.automatic).toBe(true);
   });
 
+  it('re-solves only what hangs off a flipped segment, with the same result as a full solve', () => {
+    const problem = makeProblem(arm, ortho);
+    const frames = drawings(swing, ortho);
+    const first = solveAuto(problem, frames);
+    const flipped = frames.map((f, t) => (t === 35 ? { ...f, flips: [undefined, 'toward' as const] } : f));
+    const full = solveAuto(problem, flipped);
+    const partial = solveAuto(problem, flipped, { reuse: { result: first, segments: [1] } });
+    expect(partial.frames.map((f) => f.pose.positions)).toEqual(full.frames.map((f) => f.pose.positions));
+    expect(partial.diagnostics).toEqual(full.diagnostics);
+    expect(full.frames[35].pose.flips[1]).toBe('toward');
+  });
+
   it('detects a limb drawn consistently too long and divides the error out', () => {
     const problem = makeProblem(arm, ortho);
     const frames = drawings(swing, ortho).map((f) => {

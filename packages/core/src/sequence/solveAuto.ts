@@ -1,8 +1,8 @@
 import { pixelRay, projectPoint, viewDirectionAt } from '../camera/camera.ts';
 import { addScaled, anyPerpendicular, cross, dot, normalize, scale, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import { smoothToNoise } from '../math/whittakerSmooth.ts';
-import { spanningTree } from '../skeleton/spanningTree.ts';
-import type { JointId, SegmentId } from '../skeleton/skeleton.ts';
+import { spanningTree, type SpanningTree } from '../skeleton/spanningTree.ts';
+import type { JointId, SegmentId, Skeleton } from '../skeleton/skeleton.ts';
 import { flipOf } from '../solve/convertLine.ts';
 import { residualPx, strainedSegments } from '../solve/frameDiagnostics.ts';
 import { flipTolerance, lengthFloor } from '../solve/greedyFrame.ts';
@@ -25,10 +25,16 @@ export interface AutoOptions {
   proportionTolerance: number;
   /** Plausibility priors (knees bend one way...): see {@link PosePrior} and {@link bipedPriors}. */
   priors: PosePrior[];
+  /**
+   * An earlier result for the same drawings and the segments whose constraints changed since (an
+   * animator's flip or pin): only those segments and what hangs off them are solved again, the
+   * rest is taken from `result` — what makes a flip in the app re-solve at once.
+   */
+  reuse: { result: AutoResult; segments: SegmentId[] } | null;
 }
 
 /** Defaults for {@link AutoOptions}. */
-export const AUTO_DEFAULTS: AutoOptions = { fps: 24, angularAcceleration: 60, proportionTolerance: 0.03, priors: [] };
+export const AUTO_DEFAULTS: AutoOptions = { fps: 24, angularAcceleration: 60, proportionTolerance: 0.03, priors: [], reuse: null };
 
 /** Drawing noise below this fraction of a limb's length counts as an exact drawing. */
 const NOISE_FLOOR = 0.004;
@@ -89,12 +95,14 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
   const opts = { ...AUTO_DEFAULTS, ...options };
   const { skeleton, camera } = problem;
   const T = frames.length;
-  const baseline: FrameSolution[] = [];
-  solveFrames(problem, frames, 'greedy', (s) => baseline.push(s));
+  const reuse = opts.reuse && opts.reuse.result.frames.length === T ? opts.reuse : null;
+  const baseline: FrameSolution[] = reuse ? reuse.result.frames : [];
+  if (!reuse) solveFrames(problem, frames, 'greedy', (s) => baseline.push(s));
   const positions = baseline.map((s) => s.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]));
   const diagnostics: AutoFrameDiagnostics[] = frames.map(() => ({ flips: [], drawnTooLong: [] }));
   const proportionErrors: ProportionError[] = [];
   const walk = solveTree(problem, frames);
+  const affected = reuse ? subtreesBelow(walk.tree, skeleton, reuse.segments) : null;
   const rest = restFrame(problem).pose.positions;
   const priorsBySegment = new Map<SegmentId, PosePrior[]>();
   for (const prior of opts.priors) priorsBySegment.set(priorSegment(prior), [...(priorsBySegment.get(priorSegment(prior)) ?? []), prior]);
@@ -111,6 +119,16 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
     const s = walk.tree.parentSegment[c];
     const p = walk.tree.parent[c];
     if (p < 0) continue;
+    if (reuse && affected && !affected[c]) {
+      reuse.result.diagnostics.forEach((d, t) => {
+        const flip = d.flips.find((f) => f.segment === s);
+        if (flip) diagnostics[t].flips.push(flip);
+        if (d.drawnTooLong.includes(s)) diagnostics[t].drawnTooLong.push(s);
+      });
+      proportionErrors.push(...reuse.result.proportionErrors.filter((e) => e.segment === s));
+      placed[c] = 1;
+      continue;
+    }
     const seg = skeleton.segments[s];
     const L = seg.length;
     if (!(L > lengthFloor(problem))) continue;
@@ -281,6 +299,23 @@ function solveTree(problem: SolveProblem, frames: FrameInput[]) {
       return !!frame.pins?.some((p, j) => p && !rootSet.has(j));
     },
   };
+}
+
+/** Joints at or below the child end of each of `segments` in the tree, as flags by joint id. */
+function subtreesBelow(tree: SpanningTree, skeleton: Skeleton, segments: SegmentId[]): Uint8Array {
+  const flag = new Uint8Array(skeleton.joints.length);
+  const stack: JointId[] = [];
+  for (const s of segments) {
+    const { a, b } = skeleton.segments[s];
+    stack.push(tree.parent[b] === a ? b : a);
+  }
+  while (stack.length) {
+    const j = stack.pop()!;
+    if (flag[j]) continue;
+    flag[j] = 1;
+    stack.push(...tree.children[j]);
+  }
+  return flag;
 }
 
 /**
