@@ -1,4 +1,4 @@
+// `npm run bench` (core): speed, then the full accuracy table (`npm run bench:accuracy` alone runs the latter).
 export {};
-// `npm run bench`: speed first, then accuracy (pass --quick for a shorter accuracy run).
 await import('./speed.ts');
 await import('./accuracy.ts');
