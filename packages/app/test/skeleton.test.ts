@@ -200,3 +200,112 @@ describe('building a skeleton in the 3D viewports', () => {
     expect(after.scene.skeleton.points[3].lock).not.toBeNull();
   });
 });
+
+describe('the grid gizmo, the drawing camera, mirroring and templates', () => {
+  it('moves the grid by dragging the gizmo, as one undo step', async () => {
+    const { page } = app;
+    await page.getByRole('button', { name: '2 views' }).click();
+    const grid0 = (await documentOf(page)).scene.grid;
+    const o = await viewPixel(page, PERSPECTIVE, grid0.origin);
+    await page.mouse.move(o.x, o.y);
+    await page.keyboard.press('t');
+    await rendered(page);
+    // Find the gizmo's X arrow by hovering along the world X axis's image, as a user would.
+    const ex = await viewPixel(page, PERSPECTIVE, [grid0.origin[0] + 1, grid0.origin[1], grid0.origin[2]]);
+    const len = Math.hypot(ex.x - o.x, ex.y - o.y);
+    const dir = { x: (ex.x - o.x) / len, y: (ex.y - o.y) / len };
+    let grip: { x: number; y: number } | null = null;
+    for (let d = 20; d < 200 && !grip; d += 4) {
+      const p = { x: o.x + dir.x * d, y: o.y + dir.y * d };
+      await page.mouse.move(p.x, p.y);
+      if ((await page.evaluate(() => window.__flipbook3d!.app.build.viewports[0].gizmo.axis)) === 'X') grip = p;
+    }
+    if (!grip) throw new Error('no X arrow found along the x axis');
+    await mouseDrag(page, grip, { x: grip.x + dir.x * 60, y: grip.y + dir.y * 60 }, 10);
+    const grid1 = (await documentOf(page)).scene.grid;
+    expect(grid1.origin[0]).toBeGreaterThan(grid0.origin[0] + 0.05);
+    expect(grid1.origin[1]).toBeCloseTo(grid0.origin[1], 6);
+    expect(grid1.origin[2]).toBeCloseTo(grid0.origin[2], 6);
+    expect(grid1.rotation).toEqual(grid0.rotation);
+    expect(await page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Move grid');
+    await page.keyboard.press('Control+z');
+    expect((await documentOf(page)).scene.grid).toEqual(grid0);
+  });
+
+  it('snaps the grid to the world axes with one click', async () => {
+    const { page } = app;
+    await page.locator('button[data-snap=XZ]').click();
+    expect((await documentOf(page)).scene.grid.rotation).toEqual([-90, 0, 0]);
+    await page.locator('button[data-snap=XY]').click();
+    expect((await documentOf(page)).scene.grid.rotation).toEqual([0, 0, 0]);
+  });
+
+  it('orbits the perspective view with the right button and saves it as the drawing camera with a lens', async () => {
+    const { page } = app;
+    await page.keyboard.press('s');
+    const rect = await page.evaluate(() => window.__flipbook3d!.app.build.viewports[0].canvas.getBoundingClientRect().toJSON());
+    const before = await page.evaluate(() => window.__flipbook3d!.app.build.viewports[0].pose());
+    const c = { x: rect.left + rect.width / 2, y: rect.top + rect.height / 2 };
+    await page.mouse.move(c.x, c.y);
+    await page.mouse.down({ button: 'right' });
+    await page.mouse.move(c.x + 120, c.y + 30, { steps: 10 });
+    await page.mouse.up({ button: 'right' });
+    const after = await page.evaluate(() => window.__flipbook3d!.app.build.viewports[0].pose());
+    expect(Math.hypot(...after.position.map((v, i) => v - before.position[i]))).toBeGreaterThan(0.5);
+    // The orbit keeps the distance to the target.
+    const dist = (p: typeof before) => Math.hypot(...p.position.map((v, i) => v - p.target[i]));
+    expect(dist(after)).toBeCloseTo(dist(before), 6);
+
+    await page.locator('select[aria-label=Lens]').selectOption('35');
+    await page.locator('.view3d').nth(1).getByRole('button', { name: 'Use as drawing camera' }).click();
+    const cam = (await documentOf(page)).scene.camera;
+    expect(cam.projection).toBe('perspective');
+    if (cam.projection !== 'perspective') return;
+    expect(cam.fovY).toBeCloseTo((2 * Math.atan(12 / 35) * 180) / Math.PI, 2);
+    cam.position.forEach((v, i) => expect(v).toBeCloseTo(after.position[i], 3));
+    expect([cam.width, cam.height]).toEqual([1920, 1080]);
+    // The drawing-camera view now looks from there: the grid's origin projects to the same place in both.
+    await rendered(page);
+    expect(await page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Set drawing camera');
+
+    await page.locator('select[aria-label="Drawing camera projection"]').selectOption('orthographic');
+    await page.locator('.view3d').nth(1).getByRole('button', { name: 'Use as drawing camera' }).click();
+    const ortho = (await documentOf(page)).scene.camera;
+    expect(ortho.projection).toBe('orthographic');
+    await page.keyboard.press('Control+z');
+    await page.keyboard.press('Control+z');
+    expect((await documentOf(page)).scene.camera.position).toEqual([0, 1, 6]);
+  });
+
+  it('mirrors selected points across x = 0, copying their segments', async () => {
+    const { page } = app;
+    const sk = await skeletonOf();
+    const low = pointAt(sk, [0.4, 0.7, 0])!;
+    await page.locator(`li[data-point="${low.id}"]`).click();
+    await page.locator('button[data-action=mirror]').click();
+    const after = await skeletonOf();
+    expect(after.points.length).toBe(sk.points.length + 1);
+    const copy = after.points.at(-1)!;
+    expect(copy.rest).toEqual([-0.4, 0.7, 0]);
+    // The low point's segments to points on the plane x = 0 are mirrored too.
+    const onPlane = sk.segments.filter((s) => [s.a, s.b].includes(low.id)).filter((s) => {
+      const other = sk.points.find((p) => p.id === (s.a === low.id ? s.b : s.a))!;
+      return other.rest[0] === 0;
+    });
+    expect(after.segments.length).toBe(sk.segments.length + onPlane.length);
+  });
+
+  it('loads the desk lamp template, replacing the skeleton after asking, and undo brings the old one back', async () => {
+    const { page } = app;
+    const before = await skeletonOf();
+    page.once('dialog', (d) => void d.accept());
+    await page.locator('select[aria-label="Skeleton template"]').selectOption('lamp');
+    await page.getByRole('button', { name: 'Load', exact: true }).click();
+    const lamp = await skeletonOf();
+    expect(lamp.points.map((p) => p.name)).toEqual(['baseBack', 'baseFront', 'pivot', 'elbow', 'headHinge', 'shade']);
+    expect(lamp.segments.length).toBe(6);
+    expect(await page.locator('ol[data-list=points] li').count()).toBe(6);
+    await page.keyboard.press('Control+z');
+    expect(await skeletonOf()).toEqual(before);
+  });
+});

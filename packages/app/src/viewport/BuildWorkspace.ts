@@ -32,7 +32,8 @@ import { Viewport } from './Viewport.ts';
 import './views3d.css';
 
 const DEG = 180 / Math.PI;
-const round = (v: number, d = 4) => Math.round(v * 10 ** d) / 10 ** d;
+/** Rounds to `d` decimals; -0 becomes 0 so files and comparisons stay clean. */
+const round = (v: number, d = 4) => Math.round(v * 10 ** d) / 10 ** d || 0;
 
 /** Which of the four viewports each layout shows, in order (0 perspective, 1 drawing camera, 2 front, 3 side). */
 const LAYOUT_VIEWS: Record<Layout, number[]> = { sheet: [], 'sheet+3d': [0], '2': [1, 0], '4': [1, 0, 2, 3] };
@@ -180,11 +181,13 @@ export class BuildWorkspace {
     });
     v.gizmo.addEventListener('objectChange', () => {
       const g = this.content.grid;
-      const e = new THREE.Euler().setFromQuaternion(g.quaternion, 'XYZ');
-      const patch: Partial<Grid> = {
-        origin: [round(g.position.x), round(g.position.y), round(g.position.z)],
-        rotation: [round(e.x * DEG, 2), round(e.y * DEG, 2), round(e.z * DEG, 2)],
-      };
+      // Only what the handle changes, so a move never re-derives (and drifts) the rotation.
+      let patch: Partial<Grid>;
+      if (this.skel.state.gizmo === 'translate') patch = { origin: [round(g.position.x), round(g.position.y), round(g.position.z)] };
+      else {
+        const e = new THREE.Euler().setFromQuaternion(g.quaternion, 'XYZ');
+        patch = { rotation: [round(e.x * DEG, 2), round(e.y * DEG, 2), round(e.z * DEG, 2)] };
+      }
       this.store.preview((current, base) => {
         const r = setGrid(base, patch);
         return r.ok ? r.document : current;

@@ -182,6 +182,8 @@ export class Viewport {
     const y = hgt - rect.y - rect.height;
     r.setScissor(rect.x, y, rect.width, rect.height);
     r.setViewport(rect.x, y, rect.width, rect.height);
+    // The gizmo picks in the letterboxed image, like the tool (WebGL-style origin at the bottom-left).
+    (this.gizmo as unknown as { viewport: THREE.Vector4 | null }).viewport = this.kind === 'drawing' ? new THREE.Vector4(rect.x, y, rect.width, rect.height) : null;
     prepare(this.camera(), rect);
     r.render(this.content.scene, this.camera());
   }
