@@ -1,8 +1,14 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { loadDocument } from './loadDocument.ts';
+import { loadDocument, parseDocument } from './loadDocument.ts';
+import { serializeDocument } from './serializeDocument.ts';
 
-const v3 = () => JSON.parse(readFileSync(new URL('./fixtures/v3.flipbook3d', import.meta.url), 'utf8'));
+/** The version 3 fixture as the current version writes it, so these checks follow later versions. */
+const v3 = () => {
+  const r = parseDocument(readFileSync(new URL('./fixtures/v3.flipbook3d', import.meta.url), 'utf8'));
+  if (!r.ok) throw new Error(r.error.message);
+  return JSON.parse(serializeDocument(r.document));
+};
 
 function refusal(doc: unknown) {
   const r = loadDocument(doc);
