@@ -86,6 +86,7 @@ export const cameraSchema = z.discriminatedUnion('projection', [
 
 const id = z.string().min(1, { message: 'expected a non-empty id' });
 const pixel = z.tuple([finite, finite]);
+const unitInterval = finite.refine((v) => v >= 0 && v <= 1, { message: 'expected a number from 0 to 1' });
 
 /** A plane a point is confined to (the thesis' plane-lock): through `point`, with a non-zero `normal`. */
 export const planeSchema = z.object({
@@ -138,7 +139,9 @@ export const gridSchema = z.object({
  * The skeleton in one drawing frame, keyed by point and segment ids. Filled by posing: `targets`
  * are the drawn 2D positions (sheet pixels) the animator matched each point to, `pins` fixed 3D
  * positions, `flips` each segment's toward/away choice, `key` whether this frame is a keyframe
- * (rather than solved or inbetweened), and `positions` the resulting 3D pose.
+ * (rather than solved or inbetweened), and `positions` the resulting 3D pose. `flips` holds only
+ * the animator's explicit choices (hard constraints for the sequence solve); the state of the
+ * other segments follows from `positions`.
  */
 export const poseSchema = z.object({
   targets: z.record(z.string(), pixel),
@@ -146,6 +149,14 @@ export const poseSchema = z.object({
   flips: z.record(z.string(), z.enum(['toward', 'away'])),
   key: z.boolean(),
   positions: z.record(z.string(), vec3),
+  /**
+   * Inbetweening at this key, 0..1: `easeIn` slows the motion into it, `easeOut` out of it (0 moves
+   * through at the spline's own speed, 1 comes to rest). `hold` keeps this pose until the next key.
+   * Optional in files (0, 0, false).
+   */
+  easeIn: unitInterval.default(0),
+  easeOut: unitInterval.default(0),
+  hold: z.boolean().default(false),
 });
 
 /** The 3D scene the drawings are made in. */
