@@ -48,7 +48,8 @@ export class SidePanel {
       store.apply('Toggle reference visibility', (d) => (d.reference ? setReference(d, { ...d.reference, visible: !d.reference.visible }) : d)),
     );
     const refName = h('span', { class: 'layer-name muted' }, 'Reference');
-    const refImport = h('button', { class: 'small', title: 'Import an image sequence or a video', onclick: actions.importReference }, icon(ICONS.image), 'Import…');
+    const refImport = h('button', { class: 'icon-toggle', title: 'Import an image sequence or a video (or drop one on the window)', 'aria-label': 'Import reference', onclick: actions.importReference }, icon(ICONS.image));
+    const refFile = h('div', { class: 'ref-file muted' });
     const refOpacity = h('input', {
       type: 'range', min: '0', max: '1', step: '0.05', title: 'Reference opacity',
       oninput: () => store.apply('Reference opacity', (d) => (d.reference ? setReference(d, { ...d.reference, opacity: Number(refOpacity.value) }) : d), 'ref-opacity'),
@@ -57,7 +58,7 @@ export class SidePanel {
       store.apply('Reference offset', (d) => (d.reference && Number.isInteger(v) ? setReference(d, { ...d.reference, offset: v }) : d)),
     );
     const refClear = h('button', { class: 'small', onclick: () => store.apply('Remove reference', (d) => setReference(d, null)) }, 'Remove');
-    const refControls = h('div', { class: 'ref-controls' }, h('label', { class: 'field' }, h('span', {}, 'Opacity'), refOpacity), refOffset.row, refClear);
+    const refControls = h('div', { class: 'ref-controls' }, refFile, h('label', { class: 'field' }, h('span', {}, 'Opacity'), refOpacity), refOffset.row, refClear);
     const refRow = h('div', { class: 'layer-row' }, refEye, h('span', { class: 'icon-spacer' }), refName, refImport);
 
     const sceneEye = toggle('Show 3D scene', ICONS.eye, () => session.set({ showScene: !session.state.showScene }));
@@ -119,7 +120,8 @@ export class SidePanel {
       }
       refEye.disabled = !d.reference;
       refEye.classList.toggle('off', !d.reference?.visible);
-      refName.textContent = d.reference ? `Reference: ${d.reference.name}` : 'Reference';
+      refFile.textContent = d.reference ? `${d.reference.kind === 'video' ? 'Video' : 'Images'}: ${d.reference.name}` : '';
+      refFile.title = refFile.textContent;
       refControls.hidden = !d.reference;
       if (d.reference) {
         setValue(refOpacity, String(d.reference.opacity));
