@@ -120,46 +120,22 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
     const p = walk.tree.parent[c];
     if (p < 0) continue;
     if (reuse && affected && !affected[c]) {
-      reuse.result.diagnostics.forEach((d, t) => {
-        const flip = d.flips.find((f) => f.segment === s);
+      reuse.result.diagnostics.forEach((earlier, t) => {
+        const flip = earlier.flips.find((f) => f.segment === s);
         if (flip) diagnostics[t].flips.push(flip);
-        if (d.drawnTooLong.includes(s)) diagnostics[t].drawnTooLong.push(s);
+        if (earlier.drawnTooLong.includes(s)) diagnostics[t].drawnTooLong.push(s);
       });
-      proportionErrors.push(...reuse.result.proportionErrors.filter((e) => e.segment === s));
+      proportionErrors.push(...reuse.result.proportionErrors.filter((err) => err.segment === s));
       placed[c] = 1;
       continue;
     }
     const seg = skeleton.segments[s];
     const L = seg.length;
-    if (!(L > lengthFloor(problem))) continue;
-    let lastE: Vec3 | undefined;
-    for (let t = 0; t < T; t++) {
-      const target = frames[t].targets[c];
-      const P = positions[t][p];
-      drawn[t] = target ? 1 : 0;
-      if (!target) {
-        const off = sub(baseline[t].pose.positions[c], baseline[t].pose.positions[p]);
-        d[t] = viewDirectionAt(camera, positions[t][c]);
-        e[t] = lastE ?? anyPerpendicular(d[t]);
-        h[t] = 0;
-        half[t] = 0;
-        positions[t][c] = [P[0] + off[0], P[1] + off[1], P[2] + off[2]];
-        continue;
-      }
-      // Each limb is observed as drawn — the vector from its parent's drawn point — hung from where
-      // the parent was placed, so a limb drawn out of proportion does not bend the ones below it.
-      const parentDrawn = frames[t].targets[p];
-      const parentPx = parentDrawn ? projectPoint(camera, P) : null;
-      const ray = pixelRay(camera, parentDrawn && parentPx ? [parentPx[0] + target[0] - parentDrawn[0], parentPx[1] + target[1] - parentDrawn[1]] : target);
-      const dir = ray.direction;
-      const tc = (P[0] - ray.origin[0]) * dir[0] + (P[1] - ray.origin[1]) * dir[1] + (P[2] - ray.origin[2]) * dir[2];
-      const w: Vec3 = [ray.origin[0] + dir[0] * tc - P[0], ray.origin[1] + dir[1] * tc - P[1], ray.origin[2] + dir[2] * tc - P[2]];
-      const hl = Math.hypot(w[0], w[1], w[2]);
-      h[t] = hl;
-      d[t] = dir;
-      e[t] = hl > 1e-12 * L ? [w[0] / hl, w[1] / hl, w[2] / hl] : (lastE ?? anyPerpendicular(dir));
-      lastE = e[t];
+    if (!(L > lengthFloor(problem))) {
+      placed[c] = 1;
+      continue;
     }
+    observeSegment(problem, frames, baseline, positions, p, c, L, { h, drawn, e, d });
 
     const noise = drawingNoise(h, drawn, L);
     // The drawn length h is smooth in time even where the limb crosses the picture plane (there it
@@ -172,8 +148,9 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
     // Proportion errors are judged on the denoised lengths, or noise alone would look like one.
     const factor = proportionFactor(hSmooth, drawn, L, opts.proportionTolerance, exact ? 1 : 0.95);
     if (factor !== 1) proportionErrors.push({ segment: s, factor });
-    // Roughly what smoothing leaves of the noise.
+    // Roughly what smoothing leaves of the noise, and the depth acceleration a limb may have.
     const residual = exact ? 0 : noise / 3;
+    const prior = L * opts.angularAcceleration * dt * dt;
     for (let t = 0; t < T; t++) {
       if (!drawn[t]) continue;
       h[t] = hSmooth[t] / factor;
@@ -188,44 +165,15 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
       if (!fixed || !drawn[t] || half[t] === 0) continue;
       allowed[t] = signForFlip(problem, positions[t][p], h[t], half[t], e[t], d[t], forward, fixed);
     }
-    // Frames that say nothing about depth stay out of the sign choice: an undrawn limb, or one drawn
-    // longer than it is (its depth is only "small"), whose depth taken as a measured 0 would make a
-    // crossing look like two kinks. The choice bridges them by divided differences.
-    const informative: number[] = [];
-    for (let t = 0; t < T; t++) if (drawn[t] && h[t] <= L * (1 + 1e-9)) informative.push(t);
-    const K = informative.length;
-    const magnitude = new Float64Array(K);
-    const allowedK = new Int8Array(K);
-    const unary = new Float64Array(2 * K);
-    informative.forEach((t, k) => {
-      magnitude[k] = half[t];
-      allowedK[k] = allowed[t];
-    });
-    // The first of them inherits from the pose before the sequence (the rest pose), as in the
-    // thesis: it leans to the candidate nearer the rest pose's depth offset.
-    if (K > 0) {
-      const t0 = informative[0];
-      const restDepth = dot(sub(rest[c], rest[p]), d[t0]);
-      unary[0] = ((half[t0] - restDepth) / (0.5 * L)) ** 2;
-      unary[1] = ((-half[t0] - restDepth) / (0.5 * L)) ** 2;
-    }
-    for (const prior of priorsBySegment.get(s) ?? []) {
-      if (!priorJoints(skeleton, prior, p).every((j) => placed[j])) continue;
-      informative.forEach((t, k) => {
-        for (const [i, sign] of [[0, 1], [1, -1]] as const) {
-          const dir = normalize(addScaled(scale(e[t], h[t]), d[t], sign * half[t]));
-          unary[2 * k + i] += priorCost(skeleton, prior, p, positions[t], dir);
-        }
-      });
-    }
-    const prior = L * opts.angularAcceleration * dt * dt;
-    const accScale = Math.sqrt(prior * prior + 20 * residual * residual + (1e-9 * L) ** 2);
-    const chosen = viterbiSigns(magnitude, accScale, allowedK, unary, informative);
-    const signs = new Int8Array(T).fill(1);
-    const margin = new Float64Array(T);
-    informative.forEach((t, k) => {
-      signs[t] = chosen.signs[k];
-      margin[t] = chosen.margin[k];
+    const usable = (prior: PosePrior) => priorJoints(skeleton, prior, p).every((j) => placed[j]);
+    const { signs, margin } = chooseSigns(problem, { h, half, drawn, e, d }, allowed, {
+      parent: p,
+      child: c,
+      length: L,
+      rest,
+      positions,
+      priors: (priorsBySegment.get(s) ?? []).filter(usable),
+      accScale: Math.sqrt(prior * prior + 20 * residual * residual + (1e-9 * L) ** 2),
     });
     for (let t = 0; t < T; t++) {
       if (!drawn[t]) continue;
@@ -264,6 +212,112 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
     return solution;
   });
   return { frames: solutions, diagnostics, proportionErrors };
+}
+
+/** Per-frame observations of one segment, filled by {@link observeSegment}. */
+interface SegmentObservations {
+  /** In-picture length: distance from the placed parent to the child's (drawn) viewing ray. */
+  h: Float64Array;
+  drawn: Uint8Array;
+  /** Unit in-picture direction from the parent towards the ray. */
+  e: Vec3[];
+  /** Unit viewing direction at the child: depth is measured along it. */
+  d: Vec3[];
+}
+
+/**
+ * Measures segment parent→child in every frame against its drawing. Each limb is observed as
+ * drawn — the vector from its parent's drawn point — hung from where the parent was placed, so a
+ * limb drawn out of proportion does not bend the ones below it. An undrawn child is carried
+ * rigidly with its parent (the per-frame greedy pose's offset).
+ */
+function observeSegment(
+  problem: SolveProblem,
+  frames: FrameInput[],
+  baseline: FrameSolution[],
+  positions: WorldPoint[][],
+  p: JointId,
+  c: JointId,
+  L: number,
+  out: SegmentObservations,
+): void {
+  const { camera } = problem;
+  const { h, drawn, e, d } = out;
+  let lastE: Vec3 | undefined;
+  for (let t = 0; t < frames.length; t++) {
+    const target = frames[t].targets[c];
+    const P = positions[t][p];
+    drawn[t] = target ? 1 : 0;
+    if (!target) {
+      const off = sub(baseline[t].pose.positions[c], baseline[t].pose.positions[p]);
+      d[t] = viewDirectionAt(camera, positions[t][c]);
+      e[t] = lastE ?? anyPerpendicular(d[t]);
+      h[t] = 0;
+      positions[t][c] = [P[0] + off[0], P[1] + off[1], P[2] + off[2]];
+      continue;
+    }
+    const parentDrawn = frames[t].targets[p];
+    const parentPx = parentDrawn ? projectPoint(camera, P) : null;
+    const ray = pixelRay(camera, parentDrawn && parentPx ? [parentPx[0] + target[0] - parentDrawn[0], parentPx[1] + target[1] - parentDrawn[1]] : target);
+    const dir = ray.direction;
+    const tc = (P[0] - ray.origin[0]) * dir[0] + (P[1] - ray.origin[1]) * dir[1] + (P[2] - ray.origin[2]) * dir[2];
+    const w: Vec3 = [ray.origin[0] + dir[0] * tc - P[0], ray.origin[1] + dir[1] * tc - P[1], ray.origin[2] + dir[2] * tc - P[2]];
+    const hl = Math.hypot(w[0], w[1], w[2]);
+    h[t] = hl;
+    d[t] = dir;
+    e[t] = hl > 1e-12 * L ? [w[0] / hl, w[1] / hl, w[2] / hl] : (lastE ?? anyPerpendicular(dir));
+    lastE = e[t];
+  }
+}
+
+/**
+ * The depth sign of one segment in every frame, by {@link viterbiSigns}. Frames that say nothing
+ * about depth stay out of the choice — an undrawn limb, or one drawn longer than it is (its depth
+ * is only "small"; taken as a measured 0 it would make a crossing look like two kinks) — and are
+ * bridged by divided differences. The first informative frame inherits from the pose before the
+ * sequence (the rest pose), as in the thesis; priors add their costs per frame and sign.
+ */
+function chooseSigns(
+  problem: SolveProblem,
+  obs: SegmentObservations & { half: Float64Array },
+  allowed: Int8Array,
+  ctx: { parent: JointId; child: JointId; length: number; rest: WorldPoint[]; positions: WorldPoint[][]; priors: PosePrior[]; accScale: number },
+): { signs: Int8Array; margin: Float64Array } {
+  const { h, half, drawn, e, d } = obs;
+  const { parent: p, child: c, length: L } = ctx;
+  const T = h.length;
+  const informative: number[] = [];
+  for (let t = 0; t < T; t++) if (drawn[t] && h[t] <= L * (1 + 1e-9)) informative.push(t);
+  const K = informative.length;
+  const magnitude = new Float64Array(K);
+  const allowedK = new Int8Array(K);
+  const unary = new Float64Array(2 * K);
+  informative.forEach((t, k) => {
+    magnitude[k] = half[t];
+    allowedK[k] = allowed[t];
+  });
+  if (K > 0) {
+    const t0 = informative[0];
+    const restDepth = dot(sub(ctx.rest[c], ctx.rest[p]), d[t0]);
+    unary[0] = ((half[t0] - restDepth) / (0.5 * L)) ** 2;
+    unary[1] = ((-half[t0] - restDepth) / (0.5 * L)) ** 2;
+  }
+  for (const prior of ctx.priors) {
+    informative.forEach((t, k) => {
+      for (const [i, sign] of [[0, 1], [1, -1]] as const) {
+        const dir = normalize(addScaled(scale(e[t], h[t]), d[t], sign * half[t]));
+        unary[2 * k + i] += priorCost(problem.skeleton, prior, p, ctx.positions[t], dir);
+      }
+    });
+  }
+  const chosen = viterbiSigns(magnitude, ctx.accScale, allowedK, unary, informative);
+  const signs = new Int8Array(T).fill(1);
+  const margin = new Float64Array(T);
+  informative.forEach((t, k) => {
+    signs[t] = chosen.signs[k];
+    margin[t] = chosen.margin[k];
+  });
+  return { signs, margin };
 }
 
 /**
