@@ -68,7 +68,7 @@ export class App {
     this.sheet = new SheetView(
       this.store,
       this.session,
-      { reference: (doc, f) => this.reference.image(doc, f), scene: (doc) => this.backdrop.image(doc) },
+      { reference: (doc, f) => this.reference.image(doc, f), scene: (doc) => this.build.backdrop(doc, this.backdrop.image(doc)) },
       (m) => this.toast.show(m),
     );
     this.strip = new FrameStrip(this.store, this.session);

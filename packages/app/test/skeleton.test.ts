@@ -1,7 +1,7 @@
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { gridFrame, planeDistance, worldToGrid, type ProjectDocument, type WorldPoint } from '@flipbook3d/core';
+import { cameraFrame, gridFrame, planeDistance, projectPoint, worldToGrid, type ProjectDocument, type WorldPoint } from '@flipbook3d/core';
 import { meanColour, openApp, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
-import { documentOf } from './sheet.ts';
+import { documentOf, placement, setSession, toClient } from './sheet.ts';
 import { mouseClick, mouseDrag, rendered, viewPixel } from './viewport.ts';
 
 let app: AppHarness;
@@ -272,6 +272,8 @@ describe('the grid gizmo, the drawing camera, mirroring and templates', () => {
     await page.locator('.view3d').nth(1).getByRole('button', { name: 'Use as drawing camera' }).click();
     const ortho = (await documentOf(page)).scene.camera;
     expect(ortho.projection).toBe('orthographic');
+    // Pressing the view's buttons never reaches the skeleton tool.
+    expect(await toastText()).not.toContain('Start a segment');
     await page.keyboard.press('Control+z');
     await page.keyboard.press('Control+z');
     expect((await documentOf(page)).scene.camera.position).toEqual([0, 1, 6]);
@@ -307,5 +309,26 @@ describe('the grid gizmo, the drawing camera, mirroring and templates', () => {
     expect(await page.locator('ol[data-list=points] li').count()).toBe(6);
     await page.keyboard.press('Control+z');
     expect(await skeletonOf()).toEqual(before);
+  });
+
+  it('shows the skeleton behind the drawing on the light table, through the drawing camera', async () => {
+    const { page } = app;
+    await page.getByRole('button', { name: 'Light table' }).click();
+    await setSession(page, { showScene: true });
+    await page.keyboard.press('0');
+    await settle(page);
+    const doc = await documentOf(page);
+    const shot = await screenshotPixels(page, 'test-output/skeleton-light-table.png');
+    const pl = await placement(page);
+    const frame = cameraFrame(doc.scene.camera);
+    // Orange points, green for the plane-locked one.
+    const orange = ([r, g, b]: [number, number, number]) => (r > 180 && g > 100 && g < 190 && b < 120) || (g > 140 && g > r + 60 && g > b + 30);
+    let seen = 0;
+    for (const p of doc.scene.skeleton.points) {
+      const px = projectPoint(frame, p.rest)!;
+      const c = toClient(pl, px[0], px[1]);
+      if (countIn(shot, { x: c.x - 3, y: c.y - 3, w: 7, h: 7 }, orange) > 3) seen++;
+    }
+    expect(seen).toBe(doc.scene.skeleton.points.length);
   });
 });

@@ -23,6 +23,7 @@ import { newId } from '../state/newId.ts';
 import type { Session } from '../state/Session.ts';
 import type { Command } from '../ui/commands.ts';
 import { h } from '../ui/dom.ts';
+import { threeCamera } from '../view/SceneBackdrop.ts';
 import { isTyping } from '../view/SheetView.ts';
 import { SkeletonPanel, type MirrorPlane } from '../skeleton/SkeletonPanel.ts';
 import { lensFovY, SkeletonSession, type Layout, type SkeletonMode } from '../skeleton/SkeletonSession.ts';
@@ -58,6 +59,12 @@ export class BuildWorkspace {
   private gizmoDragging = false;
   /** Renders done, for tests that wait for the views to catch up. */
   renders = 0;
+  /** The light table's underlay: grid and skeleton in paper colours through the drawing camera. */
+  private paper = new SceneContent({ paper: true });
+  private paperGl: THREE.WebGLRenderer | null = null;
+  private paperCanvas: HTMLCanvasElement | null = null;
+  private paperFor: { camera: unknown; skeleton: unknown; grid: unknown; base: unknown } | null = null;
+  private paperFailed = false;
 
   constructor(
     private store: DocumentStore,
@@ -141,6 +148,46 @@ export class BuildWorkspace {
       v.render((camera, rect) => this.content.fitToCamera(camera, rect.height));
     }
     this.renders++;
+  }
+
+  /**
+   * The 3D scene behind the light table's drawing: the light table's own backdrop (`base`, the
+   * floor) with the construction grid and the skeleton drawn over it through the drawing camera,
+   * at half the sheet's resolution like `base`. Re-rendered only when the camera, grid or
+   * skeleton changed; null without WebGL.
+   */
+  backdrop(doc: ProjectDocument, base: CanvasImageSource | null): CanvasImageSource | null {
+    if (this.paperFailed) return base;
+    const { camera, skeleton, grid } = doc.scene;
+    const f = this.paperFor;
+    if (this.paperCanvas && f && f.camera === camera && f.skeleton === skeleton && f.grid === grid && f.base === base) return this.paperCanvas;
+    const width = Math.ceil(camera.width / 2);
+    const height = Math.ceil(camera.height / 2);
+    try {
+      if (!this.paperGl) {
+        this.paperGl = new THREE.WebGLRenderer({ antialias: true, alpha: true, preserveDrawingBuffer: true });
+        this.paperGl.setClearColor(0x000000, 0);
+        this.paperCanvas = document.createElement('canvas');
+      }
+    } catch {
+      this.paperFailed = true;
+      return base;
+    }
+    const gl = this.paperGl;
+    gl.setSize(width, height, false);
+    this.paper.syncGrid(grid, false);
+    this.paper.syncSkeleton(skeleton, { points: new Set(), segments: new Set() });
+    const cam = threeCamera(camera);
+    this.paper.fitToCamera(cam, height);
+    gl.render(this.paper.scene, cam);
+    const out = this.paperCanvas!;
+    out.width = width;
+    out.height = height;
+    const ctx = out.getContext('2d')!;
+    if (base) ctx.drawImage(base, 0, 0, width, height);
+    ctx.drawImage(gl.domElement, 0, 0);
+    this.paperFor = { camera, skeleton, grid, base };
+    return out;
   }
 
   private applyLayout(): void {

@@ -5,7 +5,7 @@ import { fillStrokes } from '../view/strokePaths.ts';
 const DEG = Math.PI / 180;
 
 /** Colours of the skeleton, chosen to read on the dark viewport background and in screenshots. */
-export const SKELETON_COLOURS = {
+export const SKELETON_COLOURS: Palette = {
   point: 0xffa24c,
   segment: 0xf2f2f2,
   selected: 0x4c8dff,
@@ -15,7 +15,33 @@ export const SKELETON_COLOURS = {
   band: 0xffe14c,
   grid: 0x5d7fa8,
   gridEdge: 0x9cc0ea,
-} as const;
+};
+
+/** The same roles in colours that read on the light table's white paper, under the pencil lines. */
+export const PAPER_COLOURS: Palette = {
+  point: 0xe58a3a,
+  segment: 0x8d9bb8,
+  selected: 0x4c8dff,
+  hover: 0xd8b400,
+  remove: 0xff4c4c,
+  locked: 0x2fae6f,
+  band: 0xd8b400,
+  grid: 0xc9d6e6,
+  gridEdge: 0xa9bfd9,
+};
+
+/** Colours by role. */
+export interface Palette {
+  point: number;
+  segment: number;
+  selected: number;
+  hover: number;
+  remove: number;
+  locked: number;
+  band: number;
+  grid: number;
+  gridEdge: number;
+}
 
 /** What the pointer is over or dragging, drawn on top of the skeleton. */
 export interface Highlight {
@@ -38,7 +64,7 @@ export function placeGrid(object: THREE.Object3D, grid: Grid): void {
   object.updateMatrixWorld();
 }
 
-function gridLines(grid: Grid): THREE.Group {
+function gridLines(grid: Grid, colours: Palette): THREE.Group {
   const group = new THREE.Group();
   const inner: number[] = [];
   const hw = grid.width / 2;
@@ -50,14 +76,14 @@ function gridLines(grid: Grid): THREE.Group {
   }
   const lines = new THREE.BufferGeometry();
   lines.setAttribute('position', new THREE.Float32BufferAttribute(inner, 3));
-  group.add(new THREE.LineSegments(lines, new THREE.LineBasicMaterial({ color: SKELETON_COLOURS.grid, transparent: true, opacity: 0.7 })));
+  group.add(new THREE.LineSegments(lines, new THREE.LineBasicMaterial({ color: colours.grid, transparent: true, opacity: 0.7 })));
   const edge = new THREE.BufferGeometry().setFromPoints([
     new THREE.Vector3(-hw, -hh, 0), new THREE.Vector3(hw, -hh, 0), new THREE.Vector3(hw, hh, 0), new THREE.Vector3(-hw, hh, 0), new THREE.Vector3(-hw, -hh, 0),
   ]);
-  group.add(new THREE.Line(edge, new THREE.LineBasicMaterial({ color: SKELETON_COLOURS.gridEdge })));
+  group.add(new THREE.Line(edge, new THREE.LineBasicMaterial({ color: colours.gridEdge })));
   const fill = new THREE.Mesh(
     new THREE.PlaneGeometry(grid.width, grid.height),
-    new THREE.MeshBasicMaterial({ color: SKELETON_COLOURS.grid, transparent: true, opacity: 0.08, side: THREE.DoubleSide, depthWrite: false }),
+    new THREE.MeshBasicMaterial({ color: colours.grid, transparent: true, opacity: 0.08, side: THREE.DoubleSide, depthWrite: false }),
   );
   group.add(fill);
   return group;
@@ -109,26 +135,39 @@ export class SceneContent {
   readonly grid = new THREE.Group();
   private gridShape: THREE.Group | null = null;
   private gridFor: Grid | null = null;
+  /** Show the skeleton as built (off while the posed figure stands in for it). */
+  showRest = true;
   private skeletonGroup = new THREE.Group();
   private highlightGroup = new THREE.Group();
   private sheet: THREE.Group = new THREE.Group();
   private sheetCanvas = document.createElement('canvas');
   private sheetTexture = new THREE.CanvasTexture(this.sheetCanvas);
   private sheetFor: { frame: Frame | null; camera: DocumentCamera | null } = { frame: null, camera: null };
+  private colours: Palette;
   /** Materials by role, shared by all parts. */
-  private mat = {
-    point: new THREE.MeshBasicMaterial({ color: SKELETON_COLOURS.point }),
-    locked: new THREE.MeshBasicMaterial({ color: SKELETON_COLOURS.locked }),
-    segment: new THREE.MeshBasicMaterial({ color: SKELETON_COLOURS.segment }),
-    selected: new THREE.MeshBasicMaterial({ color: SKELETON_COLOURS.selected }),
-    hover: new THREE.MeshBasicMaterial({ color: SKELETON_COLOURS.hover, depthTest: false, transparent: true }),
-    remove: new THREE.MeshBasicMaterial({ color: SKELETON_COLOURS.remove, depthTest: false, transparent: true }),
-    band: new THREE.MeshBasicMaterial({ color: SKELETON_COLOURS.band, depthTest: false, transparent: true, opacity: 0.9 }),
-  };
+  private mat: Record<'point' | 'locked' | 'segment' | 'selected' | 'hover' | 'remove' | 'band', THREE.MeshBasicMaterial>;
 
-  constructor() {
-    this.scene.background = new THREE.Color(0x15171b);
-    this.scene.add(floor(), this.grid, this.skeletonGroup, this.highlightGroup, this.sheet);
+  /**
+   * `paper`: the light table's underlay — no background, floor, highlights or drawing (the light
+   * table has its own) and colours that read on white paper.
+   */
+  constructor(options: { paper?: boolean } = {}) {
+    const c = options.paper ? PAPER_COLOURS : SKELETON_COLOURS;
+    this.colours = c;
+    this.mat = {
+      point: new THREE.MeshBasicMaterial({ color: c.point }),
+      locked: new THREE.MeshBasicMaterial({ color: c.locked }),
+      segment: new THREE.MeshBasicMaterial({ color: c.segment }),
+      selected: new THREE.MeshBasicMaterial({ color: c.selected }),
+      hover: new THREE.MeshBasicMaterial({ color: c.hover, depthTest: false, transparent: true }),
+      remove: new THREE.MeshBasicMaterial({ color: c.remove, depthTest: false, transparent: true }),
+      band: new THREE.MeshBasicMaterial({ color: c.band, depthTest: false, transparent: true, opacity: 0.9 }),
+    };
+    if (options.paper) this.scene.add(this.grid, this.skeletonGroup);
+    else {
+      this.scene.background = new THREE.Color(0x15171b);
+      this.scene.add(floor(), this.grid, this.skeletonGroup, this.highlightGroup, this.sheet);
+    }
     this.highlightGroup.renderOrder = 5;
     this.sheetCanvas.width = 960;
     this.sheetCanvas.height = 540;
@@ -142,7 +181,7 @@ export class SceneContent {
     this.gridFor = grid;
     if (sizeChanged) {
       if (this.gridShape) this.grid.remove(this.gridShape);
-      this.gridShape = gridLines(grid);
+      this.gridShape = gridLines(grid, this.colours);
       this.grid.add(this.gridShape);
     }
     if (!dragging) placeGrid(this.grid, grid);
@@ -151,6 +190,7 @@ export class SceneContent {
   /** Rebuilds the skeleton's points (spheres) and segments (rods); selected parts in the accent colour. */
   syncSkeleton(skeleton: DocumentSkeleton, selection: { points: ReadonlySet<string>; segments: ReadonlySet<string> }): void {
     this.clear(this.skeletonGroup);
+    this.skeletonGroup.visible = this.highlightGroup.visible = this.showRest;
     const at = new Map(skeleton.points.map((p) => [p.id, p.rest]));
     for (const s of skeleton.segments) {
       const m = rod(at.get(s.a)!, at.get(s.b)!, 1.8, selection.segments.has(s.id) ? this.mat.selected : this.mat.segment);

@@ -110,12 +110,13 @@ export class SkeletonTool {
     return hit.ok ? hit.point : null;
   }
 
-  private isToolPointer(e: PointerEvent): boolean {
-    return e.button === 0 && !e.altKey && this.skel.state.mode !== 'view' && this.skel.state.mode !== 'grid';
+  private isToolPointer(view: Viewport, e: PointerEvent): boolean {
+    // Presses on the view's own controls (camera menu, buttons) are theirs, not the tool's.
+    return e.target === view.canvas && e.button === 0 && !e.altKey && this.skel.state.mode !== 'view' && this.skel.state.mode !== 'grid';
   }
 
   private down(view: Viewport, e: PointerEvent): void {
-    if (!this.isToolPointer(e)) return;
+    if (!this.isToolPointer(view, e)) return;
     // The tool owns this press: the orbit controls must not start rotating.
     e.stopPropagation();
     e.preventDefault();
