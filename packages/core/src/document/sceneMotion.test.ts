@@ -1,0 +1,70 @@
+import { describe, expect, it } from 'vitest';
+import type { WorldPoint } from '../math/vec3.ts';
+import { emptyFrame, newDocument } from './newDocument.ts';
+import type { ProjectDocument } from './schema.ts';
+import { sceneMotion } from './sceneMotion.ts';
+
+/** A two-point stick (p0 at the origin, p1 above it) with drawings held `holds`, posed where `posed[i]` says. */
+function scene(holds: number[], posed: boolean[]): ProjectDocument {
+  const doc = newDocument('d0');
+  doc.frames = holds.map((h, i) => ({ ...emptyFrame(`d${i}`), hold: h }));
+  doc.scene.skeleton = {
+    points: [
+      { id: 'p0', name: 'foot', rest: [0, 0, 0], lock: null },
+      { id: 'p1', name: 'head', rest: [0, 1, 0], lock: null },
+    ],
+    segments: [{ id: 's0', a: 'p0', b: 'p1' }],
+  };
+  holds.forEach((_, i) => {
+    if (!posed[i]) return;
+    doc.scene.poses[`d${i}`] = { ...(doc.scene.poses[`d${i}`] ?? {}), targets: {}, pins: {}, flips: {}, key: true, positions: { p0: [i, 0, 0], p1: [i, 1, 0] } } as ProjectDocument['scene']['poses'][string];
+  });
+  return doc;
+}
+const xs = (frames: WorldPoint[][]) => frames.map((f) => f[0][0]);
+
+describe('sceneMotion', () => {
+  it('refuses a scene without a skeleton, or with no posed drawing, and a bad frame rate', () => {
+    expect(sceneMotion(newDocument('a'))).toEqual({ ok: false, error: 'the scene has no skeleton to export (build or import one first)' });
+    expect(sceneMotion(scene([1, 1], [false, false]))).toEqual({ ok: false, error: 'no drawing has a 3D pose yet (lift or pose the drawings first)' });
+    expect(sceneMotion(scene([1], [true]), { fps: 0 })).toEqual({ ok: false, error: 'fps: expected a frame rate above 0 and at most 1000, got 0' });
+  });
+
+  it('holds each drawing for its exposure in screen frames, at the scene rate', () => {
+    const r = sceneMotion(scene([2, 1, 3], [true, true, true]));
+    if (!r.ok) throw new Error(r.error);
+    expect(r.value.fps).toBe(24);
+    expect(xs(r.value.frames)).toEqual([0, 0, 1, 2, 2, 2]);
+    expect(r.value.drawing).toEqual([0, 0, 1, 2, 2, 2]);
+    expect(r.value.frames[3]).toEqual([[2, 0, 0], [2, 1, 0]]);
+    expect(r.value.filled).toEqual([]);
+    expect(r.value.skeleton.joints.map((j) => j.name)).toEqual(['foot', 'head']);
+  });
+
+  it('fills unposed drawings from the nearest posed one, the earlier on a tie, and says which', () => {
+    const r = sceneMotion(scene([1, 1, 1, 1, 1], [false, true, false, false, true]));
+    if (!r.ok) throw new Error(r.error);
+    expect(xs(r.value.frames)).toEqual([1, 1, 1, 4, 4]);
+    expect(r.value.filled).toEqual([0, 2, 3]);
+  });
+
+  it('counts a pose missing a point as unposed', () => {
+    const doc = scene([1, 1], [true, true]);
+    delete doc.scene.poses.d1.positions.p1;
+    const r = sceneMotion(doc);
+    if (!r.ok) throw new Error(r.error);
+    expect(r.value.filled).toEqual([1]);
+    expect(xs(r.value.frames)).toEqual([0, 0]);
+  });
+
+  it('resamples to another frame rate by showing what is on screen at each time', () => {
+    // 24 fps, drawings on twos: 8 screen frames = 1/3 s.
+    const doc = scene([2, 2, 2, 2], [true, true, true, true]);
+    const at12 = sceneMotion(doc, { fps: 12 });
+    const at48 = sceneMotion(doc, { fps: 48 });
+    if (!at12.ok || !at48.ok) throw new Error('refused');
+    expect(xs(at12.value.frames)).toEqual([0, 1, 2, 3]);
+    expect(xs(at48.value.frames)).toEqual([0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3]);
+    expect(at48.value.fps).toBe(48);
+  });
+});

@@ -1,0 +1,78 @@
+import type { WorldPoint } from '../math/vec3.ts';
+import type { Skeleton } from '../skeleton/skeleton.ts';
+import { documentSkeleton } from './documentSkeleton.ts';
+import type { ProjectDocument } from './schema.ts';
+
+/** Options of {@link sceneMotion}. */
+export interface SceneMotionOptions {
+  /** Output frame rate; default the scene's. Other rates sample the held drawings at their times. */
+  fps: number | undefined;
+}
+
+/** What exporters need from a scene: its skeleton and every screen frame's 3D pose. */
+export interface SceneMotion {
+  skeleton: Skeleton;
+  /** Document point id of each joint, by joint id. */
+  pointIds: string[];
+  /** Per output frame, every joint's position (metres, +Y up), by joint id. */
+  frames: WorldPoint[][];
+  fps: number;
+  /** Per output frame, the index of the drawing on screen (see `filled` for where its pose came from). */
+  drawing: number[];
+  /**
+   * Drawings (by index) with no complete 3D pose — unposed, or missing some point — whose screen
+   * time shows the nearest posed drawing instead (the earlier one on a tie).
+   */
+  filled: number[];
+}
+
+export type SceneMotionResult = { ok: true; value: SceneMotion } | { ok: false; error: string };
+
+/**
+ * A scene's motion in screen time: each drawing's pose (`scene.poses[frame.id].positions`)
+ * held for `frame.hold` screen frames at `scene.fps`, optionally resampled to another rate.
+ * Fails with a sentence when there is nothing to export: no skeleton, or no drawing posed.
+ */
+export function sceneMotion(doc: ProjectDocument, options: Partial<SceneMotionOptions> = {}): SceneMotionResult {
+  const fps = options.fps ?? doc.scene.fps;
+  if (!(Number.isFinite(fps) && fps > 0 && fps <= 1000)) return { ok: false, error: `fps: expected a frame rate above 0 and at most 1000, got ${fps}` };
+  const view = documentSkeleton(doc.scene.skeleton);
+  if (view.pointIds.length === 0) return { ok: false, error: 'the scene has no skeleton to export (build or import one first)' };
+  const posed = doc.frames.map((f) => {
+    const positions = doc.scene.poses[f.id]?.positions;
+    if (!positions) return null;
+    const out: WorldPoint[] = [];
+    for (const id of view.pointIds) {
+      const p = positions[id];
+      if (!p) return null;
+      out.push([p[0], p[1], p[2]]);
+    }
+    return out;
+  });
+  const posedIndices = posed.flatMap((p, i) => (p ? [i] : []));
+  if (posedIndices.length === 0) return { ok: false, error: 'no drawing has a 3D pose yet (lift or pose the drawings first)' };
+  const filled: number[] = [];
+  const source = posed.map((p, i) => {
+    if (p) return i;
+    filled.push(i);
+    let best = posedIndices[0];
+    for (const k of posedIndices) if (Math.abs(k - i) < Math.abs(best - i)) best = k;
+    return best;
+  });
+
+  // Screen frame → drawing, then output frame k at time k / fps shows the screen frame on at that time.
+  const screen: number[] = [];
+  doc.frames.forEach((f, i) => {
+    for (let h = 0; h < f.hold; h++) screen.push(i);
+  });
+  const count = fps === doc.scene.fps ? screen.length : Math.max(1, Math.round((screen.length * fps) / doc.scene.fps));
+  const drawing: number[] = [];
+  const frames: WorldPoint[][] = [];
+  for (let k = 0; k < count; k++) {
+    // The tiny bias keeps exact frame boundaries (k·sceneFps/fps a whole number) from rounding down.
+    const t = Math.min(screen.length - 1, Math.floor((k * doc.scene.fps) / fps + 1e-9));
+    drawing.push(screen[t]);
+    frames.push(posed[source[screen[t]]]!.map((p): WorldPoint => [p[0], p[1], p[2]]));
+  }
+  return { ok: true, value: { skeleton: view.skeleton, pointIds: view.pointIds, frames, fps, drawing, filled } };
+}

@@ -1,0 +1,68 @@
+import { sceneMotion, type SceneMotion } from '../document/sceneMotion.ts';
+import type { ProjectDocument } from '../document/schema.ts';
+import { writeBvh } from './bvh/writeBvh.ts';
+import { writeGlb, writeGltf } from './gltf/writeGltf.ts';
+import type { JointNaming } from './jointNames.ts';
+
+/** The file formats a scene exports to. */
+export const EXPORT_FORMATS = ['glb', 'gltf', 'bvh'] as const;
+export type ExportFormat = (typeof EXPORT_FORMATS)[number];
+
+/** Options of {@link exportScene}; defaults in {@link EXPORT_SCENE_DEFAULTS}. */
+export interface ExportSceneOptions {
+  format: ExportFormat;
+  /** Frame rate of the exported animation; default the scene's. */
+  fps: number | undefined;
+  /** Joint names: the skeleton's own, or Mixamo names for the biped's points. */
+  naming: JointNaming;
+  /** BVH only: file units per metre (100 writes centimetres). */
+  unitScale: number;
+  /** BVH only: the file's up axis. */
+  upAxis: 'Y' | 'Z';
+}
+
+export const EXPORT_SCENE_DEFAULTS: ExportSceneOptions = { format: 'glb', fps: undefined, naming: 'skeleton', unitScale: 1, upAxis: 'Y' };
+
+/** An exported file and what the user should be told about it. */
+export interface SceneExport {
+  /** The file's bytes (GLB) or text (glTF, BVH). */
+  data: Uint8Array | string;
+  /** File name extension without the dot. */
+  extension: ExportFormat;
+  /** MIME type for a download. */
+  mimeType: string;
+  /** Segments left out of the hierarchy to break cycles, as `"a>b"` keys (their points still move right). */
+  brokenSegments: string[];
+  /** BVH only: joints that got position channels because the motion stretches their segment. */
+  stretchedJoints: string[];
+  /** The motion written. */
+  motion: SceneMotion;
+}
+
+export type SceneExportResult = { ok: true; value: SceneExport } | { ok: false; error: string };
+
+const MIME: Record<ExportFormat, string> = { glb: 'model/gltf-binary', gltf: 'model/gltf+json', bvh: 'application/octet-stream' };
+
+/**
+ * A scene's animation as a glTF 2.0 (binary or text) or BVH file: the skeleton and every screen
+ * frame's pose from {@link sceneMotion}. Fails with a sentence when the scene has nothing to
+ * export or an option is out of range.
+ */
+export function exportScene(doc: ProjectDocument, options: Partial<ExportSceneOptions> = {}): SceneExportResult {
+  const o = { ...EXPORT_SCENE_DEFAULTS, ...options };
+  if (!EXPORT_FORMATS.includes(o.format)) return { ok: false, error: `format: expected ${EXPORT_FORMATS.join(', ')}, got ${JSON.stringify(o.format)}` };
+  if (!(Number.isFinite(o.unitScale) && o.unitScale > 0)) return { ok: false, error: `unitScale: expected a positive number, got ${o.unitScale}` };
+  const made = sceneMotion(doc, { fps: o.fps });
+  if (!made.ok) return made;
+  const motion = made.value;
+  const { skeleton } = motion;
+  const input = { frames: motion.frames, fps: motion.fps };
+  if (o.format === 'bvh') {
+    const r = writeBvh(skeleton, input, { naming: o.naming, unitScale: o.unitScale, upAxis: o.upAxis });
+    return { ok: true, value: { data: r.text, extension: 'bvh', mimeType: MIME.bvh, brokenSegments: r.brokenSegments, stretchedJoints: r.stretchedJoints, motion } };
+  }
+  const gltfOptions = { naming: o.naming, animationName: doc.name || 'flipbook' };
+  const r = o.format === 'glb' ? writeGlb(skeleton, input, gltfOptions) : writeGltf(skeleton, input, gltfOptions);
+  const data = 'bytes' in r ? r.bytes : r.text;
+  return { ok: true, value: { data, extension: o.format, mimeType: MIME[o.format], brokenSegments: r.brokenSegments, stretchedJoints: [], motion } };
+}

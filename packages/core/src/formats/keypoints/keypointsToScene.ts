@@ -1,0 +1,82 @@
+import { skeletonToDocument } from '../../document/documentSkeleton.ts';
+import { drawingNumber, stickFigureStrokes } from '../../document/flipbookFromMotion.ts';
+import { defaultCamera, defaultGrid } from '../../document/newDocument.ts';
+import { builtDocument, type BuiltPose } from '../../document/builtDocument.ts';
+import type { DocumentPose, Frame, ProjectDocument } from '../../document/schema.ts';
+import { seededRandom } from '../../math/seededRandom.ts';
+import type { PixelPoint } from '../../math/vec3.ts';
+import type { Skeleton } from '../../skeleton/skeleton.ts';
+import { strokeChains } from '../../skeleton/strokeChains.ts';
+import { bipedTemplate } from '../../skeleton/templates.ts';
+import type { KeypointImport } from './importKeypoints.ts';
+
+/** Options of {@link keypointsToScene}; defaults in {@link KEYPOINTS_SCENE_DEFAULTS}. */
+export interface KeypointsSceneOptions {
+  /** The skeleton to lift onto; its point names must include every mapped keypoint name. Default the biped template. */
+  skeleton: Skeleton | undefined;
+  /** Frame rate of the footage the keypoints came from. */
+  fps: number;
+  /** Frame ids are this prefix and the frame number. */
+  idPrefix: string;
+  /** Trace the keypoints as a stick figure on the rough layer, to see them and draw over them. */
+  trace: boolean;
+  /** Seed of the trace's hand wobble. */
+  seed: number;
+  name: string;
+}
+
+export const KEYPOINTS_SCENE_DEFAULTS: KeypointsSceneOptions = {
+  skeleton: undefined,
+  fps: 30,
+  idPrefix: 'k',
+  trace: true,
+  seed: 19910501,
+  name: 'Keypoints',
+};
+
+export type KeypointsSceneResult = { ok: true; document: ProjectDocument } | { ok: false; error: string };
+
+/**
+ * A project ready to lift from imported 2D keypoints: one frame per keypoint frame, whose pose
+ * holds the keypoints as targets (no 3D positions yet), the biped template (or the given
+ * skeleton) as the skeleton, and a drawing camera whose sheet is the footage's image size. A
+ * point below the confidence threshold simply has no target in that frame. With `trace`, the
+ * rough layer shows the keypoints as a pencil stick figure.
+ */
+export function keypointsToScene(imported: KeypointImport, options: Partial<KeypointsSceneOptions> = {}): KeypointsSceneResult {
+  const o = { ...KEYPOINTS_SCENE_DEFAULTS, ...options };
+  if (!(Number.isFinite(o.fps) && o.fps >= 1 && o.fps <= 120)) return { ok: false, error: `fps: expected a frame rate from 1 to 120, got ${o.fps}` };
+  if (imported.frames.length === 0) return { ok: false, error: 'the keypoints hold no frames' };
+  const skeleton = o.skeleton ?? bipedTemplate();
+  const doc = skeletonToDocument(skeleton);
+  const byName = new Map(doc.points.map((p, j) => [p.name, j]));
+  const jointOf: number[] = [];
+  for (const name of imported.joints) {
+    const j = byName.get(name);
+    if (j === undefined) return { ok: false, error: `mapping: "${name}" is not a point of the skeleton (points: ${doc.points.map((p) => p.name).join(', ')})` };
+    jointOf.push(j);
+  }
+  const width = Math.max(1, Math.ceil(imported.imageSize.width));
+  const height = Math.max(1, Math.ceil(imported.imageSize.height));
+  if (!(width <= 100_000 && height <= 100_000)) return { ok: false, error: `imageSize: ${width}×${height} pixels is larger than 100000 on a side` };
+  const chains = strokeChains(skeleton);
+  const random = seededRandom(o.seed);
+  const weight = skeleton.joints.map(() => 1);
+  const frames: Frame[] = [];
+  const poses: Record<string, BuiltPose> = {};
+  imported.frames.forEach((f, k) => {
+    const id = `${o.idPrefix}${drawingNumber(k, imported.frames.length)}`;
+    const pixels: (PixelPoint | null)[] = skeleton.joints.map(() => null);
+    const targets: DocumentPose['targets'] = {};
+    f.points.forEach((p, i) => {
+      if (!p) return;
+      pixels[jointOf[i]] = p;
+      targets[doc.points[jointOf[i]].id] = [p[0], p[1]];
+    });
+    const rough = o.trace ? stickFigureStrokes(skeleton, chains, pixels, weight, random, { color: '#8a8f99', lineWidth: 3, wobble: 0.6, idPrefix: `${id}r` }) : [];
+    frames.push({ id, hold: 1, layers: { rough: { strokes: rough }, clean: { strokes: [] } } });
+    poses[id] = { targets, pins: {}, flips: {}, key: true, positions: {} };
+  });
+  return builtDocument({ name: o.name, fps: o.fps, camera: { ...defaultCamera(), width, height }, grid: defaultGrid(), skeleton: doc, poses, frames });
+
+}
