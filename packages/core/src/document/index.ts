@@ -9,3 +9,5 @@ export * from './sceneProblems.ts';
 export * from './documentSkeleton.ts';
 export * from './skeletonEdits.ts';
 export * from './sceneEdits.ts';
+export * from './objectSchema.ts';
+export * from './objectProblems.ts';

@@ -33,7 +33,7 @@ describe('migrations', () => {
 
   it('cel-layers-and-scene turns a version 1 file into exactly this version 2 document', () => {
     const r = mustLoad(fixture('v1.flipbook3d'));
-    expect(r.migrated).toEqual(['cel-layers-and-scene', 'skeleton-and-poses']);
+    expect(r.migrated).toEqual(['cel-layers-and-scene', 'skeleton-and-poses', 'costume-and-animation']);
     const [celLayers] = MIGRATIONS;
     expect(celLayers.migrate(celLayers.schema.parse(JSON.parse(fixture('v1.flipbook3d'))) as never)).toEqual({
       format: 'flipbook3d',
@@ -61,8 +61,9 @@ describe('migrations', () => {
 
   it('skeleton-and-poses turns the version 2 fixture into exactly this version 3 document', () => {
     const r = mustLoad(fixture('v2.flipbook3d'));
-    expect(r.migrated).toEqual(['skeleton-and-poses']);
-    expect(r.document).toEqual({
+    expect(r.migrated).toEqual(['skeleton-and-poses', 'costume-and-animation']);
+    const skeletonAndPoses = MIGRATIONS[1];
+    expect(skeletonAndPoses.migrate(skeletonAndPoses.schema.parse(JSON.parse(fixture('v2.flipbook3d'))) as never)).toEqual({
       format: 'flipbook3d',
       version: 3,
       name: 'Two frames, version 2',
@@ -88,18 +89,54 @@ describe('migrations', () => {
       ],
     });
   });
+
+  it('costume-and-animation turns the version 3 fixture into exactly this version 4 document', () => {
+    const r = mustLoad(fixture('v3.flipbook3d'));
+    expect(r.migrated).toEqual(['costume-and-animation']);
+    const v3 = JSON.parse(fixture('v3.flipbook3d'));
+    expect(r.document).toEqual({
+      ...v3,
+      version: 4,
+      scene: {
+        ...v3.scene,
+        poses: { a: { ...v3.scene.poses.a, easeIn: 0, easeOut: 0, hold: false } },
+        objects: [],
+        meshes: [],
+        renderCamera: null,
+      },
+    });
+  });
+
+  it('keeps a version 3 pose\'s eases and hold through costume-and-animation', () => {
+    const v3 = JSON.parse(fixture('v3.flipbook3d'));
+    Object.assign(v3.scene.poses.a, { easeIn: 0.25, easeOut: 1, hold: true });
+    const r = loadDocument(v3);
+    if (!r.ok) throw new Error(r.error.message);
+    expect(r.document.scene.poses.a).toMatchObject({ easeIn: 0.25, easeOut: 1, hold: true });
+  });
 });
 
 describe('loading a file of every version', () => {
-  it('reads the version 3 fixture without migrating and keeps its skeleton, grid and poses', () => {
-    const r = mustLoad(fixture('v3.flipbook3d'));
+  it('reads the version 4 fixture without migrating and keeps its objects, meshes and render camera', () => {
+    const r = mustLoad(fixture('v4.flipbook3d'));
     expect(r.migrated).toEqual([]);
+    const { objects, meshes, renderCamera } = r.document.scene;
+    expect(objects.map((o) => `${o.id}:${o.shape.kind}`)).toEqual(['thigh:cylinder', 'eye:sphere', 'shotcam:camera', 'sun:light', 'rock:mesh', 'title:text']);
+    expect(objects[0].parent).toEqual({ kind: 'segment', id: 's1' });
+    expect(objects[1].tracks.visible.map((k) => [k.time, k.value[0], k.interpolation])).toEqual([[0, 1, 'step'], [1.5, 0, 'step']]);
+    expect(meshes[0].indices).toEqual([0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3]);
+    expect(renderCamera).toBe('shotcam');
+    expect(mustLoad(serializeDocument(r.document)).document).toEqual(r.document);
+  });
+
+  it('reads the version 3 fixture and keeps its skeleton, grid and poses', () => {
+    const r = mustLoad(fixture('v3.flipbook3d'));
     const { skeleton, grid, poses } = r.document.scene;
     expect(skeleton.points.map((p) => p.name)).toEqual(['hip', 'knee', 'foot']);
     expect(skeleton.points[2].lock).toEqual({ point: [0, 0, 0], normal: [0, 1, 0] });
     expect(skeleton.segments).toEqual([{ id: 's1', a: 'p1', b: 'p2' }, { id: 's2', a: 'p2', b: 'p3' }]);
     expect(grid).toEqual({ origin: [0, 0.5, 0], rotation: [0, 90, 0], width: 2, height: 1.5, divisions: 8 });
-    expect(poses.a).toEqual({
+    expect(poses.a).toMatchObject({
       targets: { p1: [320, 120], p2: [330, 240] },
       pins: { p3: [0, 0, 0] },
       flips: { s1: 'toward' },

@@ -1,5 +1,6 @@
 import { z } from 'zod';
 import { v2Schema, type V2Document } from './frozen/v2Schema.ts';
+import { v3Schema, type V3Document } from './frozen/v3Schema.ts';
 import { CURRENT_VERSION } from './schema.ts';
 
 /**
@@ -103,8 +104,24 @@ const skeletonAndPoses: Migration = {
   }),
 };
 
+/**
+ * Version 3 -> 4: the scene gains objects (costume, props, groups, cameras, lights, 2D elements,
+ * each with keyframe tracks), imported meshes, and the render camera — none yet, and the shot is
+ * rendered through the drawing camera. Everything else is kept as it was.
+ */
+const costumeAndAnimation: Migration = {
+  name: 'costume-and-animation',
+  from: 3,
+  schema: v3Schema,
+  migrate: (doc: V3Document) => ({
+    ...doc,
+    version: 4,
+    scene: { ...doc.scene, objects: [], meshes: [], renderCamera: null },
+  }),
+};
+
 /** Every migration, oldest first: `MIGRATIONS[i]` upgrades version `i + 1`. */
-export const MIGRATIONS: readonly Migration[] = [celLayersAndScene, skeletonAndPoses];
+export const MIGRATIONS: readonly Migration[] = [celLayersAndScene, skeletonAndPoses, costumeAndAnimation];
 
 /**
  * Checks that migrations form one unbroken chain from version 1 up to `current`. A broken chain

@@ -30,13 +30,13 @@ export function defaultGrid(): Grid {
   return { origin: [0, 1, 0], rotation: [0, 0, 0], width: 2, height: 2, divisions: 20 };
 }
 
-/** A blank project: one empty frame at 24 fps, both cel layers visible and unlocked, no skeleton. */
+/** A blank project: one empty frame at 24 fps, both cel layers visible and unlocked, no skeleton, no objects. */
 export function newDocument(firstFrameId: string, name = 'Untitled'): ProjectDocument {
   return {
     format: DOCUMENT_FORMAT,
     version: CURRENT_VERSION,
     name,
-    scene: { fps: 24, camera: defaultCamera(), skeleton: { points: [], segments: [] }, grid: defaultGrid(), poses: {} },
+    scene: { fps: 24, camera: defaultCamera(), skeleton: { points: [], segments: [] }, grid: defaultGrid(), poses: {}, objects: [], meshes: [], renderCamera: null },
     layerSettings: { rough: { visible: true, locked: false }, clean: { visible: true, locked: false } },
     reference: null,
     frames: [emptyFrame(firstFrameId)],

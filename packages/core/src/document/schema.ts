@@ -1,18 +1,20 @@
 import { z } from 'zod';
+import { meshSchema, sceneObjectSchema } from './objectSchema.ts';
+import { objectProblems } from './objectProblems.ts';
 import { sceneProblems } from './sceneProblems.ts';
 
 /**
  * The project document, current version. What is saved lives here and only here: drawings,
- * frames, layer settings, and the scene — drawing camera, construction grid, skeleton and poses.
+ * frames, layer settings, and the scene — drawing camera, construction grid, skeleton, poses, and
+ * the scene objects (costume, props, groups, cameras, lights, 2D elements) with their keyframes.
  * Per-user session state (view zoom, tool, onion-skin settings, selection, viewport orbits) is
  * deliberately absent — see the app's session store.
  *
- * Later features (costume, keyframes) arrive as new sections added by a migration, so every
- * older file stays loadable.
+ * Later features arrive as new sections added by a migration, so every older file stays loadable.
  */
 export const DOCUMENT_FORMAT = 'flipbook3d';
 /** The version this code writes. Files with a higher version are refused, never mangled. */
-export const CURRENT_VERSION = 3;
+export const CURRENT_VERSION = 4;
 
 const finite = z.number().refine(Number.isFinite, { message: 'expected a finite number' });
 const vec3 = z.tuple([finite, finite, finite]);
@@ -169,6 +171,12 @@ export const sceneSchema = z.object({
   grid: gridSchema,
   /** Poses by frame id; a frame without an entry has not been posed. */
   poses: z.record(z.string(), poseSchema),
+  /** Costume pieces, props, groups, cameras, lights and 2D elements (see objectSchema.ts), parents before or after children. */
+  objects: z.array(sceneObjectSchema),
+  /** Imported meshes that `mesh` objects show. */
+  meshes: z.array(meshSchema),
+  /** The camera object the shot is rendered through, or null for the drawing camera. */
+  renderCamera: z.string().nullable(),
 });
 
 export const documentSchema = z
@@ -190,6 +198,8 @@ export const documentSchema = z
       } else seen.set(f.id, i);
     });
     for (const p of sceneProblems(doc.scene, new Set(seen.keys()))) ctx.addIssue({ code: 'custom', path: ['scene', ...p.path], message: p.message });
+    const segmentIds = new Set(doc.scene.skeleton.segments.map((s) => s.id));
+    for (const p of objectProblems({ ...doc.scene, segmentIds })) ctx.addIssue({ code: 'custom', path: ['scene', ...p.path], message: p.message });
   });
 
 export type StrokePoint = z.infer<typeof strokePointSchema>;
