@@ -22,13 +22,13 @@ async function start(): Promise<void> {
   const db = await openDatabase();
   const problems: string[] = [];
   let doc: ProjectDocument | null = null;
-  let restored = false;
+  let restoredAt: number | null = null;
   try {
     const saved = await restoreAutosave(db);
-    if (saved?.ok) {
-      doc = saved.document;
-      restored = true;
-    } else if (saved) problems.push(`The autosaved project could not be restored: ${saved.error.message}`);
+    if (saved?.result.ok) {
+      doc = saved.result.document;
+      restoredAt = saved.savedAt;
+    } else if (saved && !saved.result.ok) problems.push(`The autosaved project could not be restored: ${saved.result.error.message}`);
   } catch (e) {
     problems.push(`The browser's storage could not be read (${e instanceof Error ? e.message : String(e)}).`);
   }
@@ -42,11 +42,11 @@ async function start(): Promise<void> {
     }
   }
   const app = new App(doc ?? newDocument(newId()), db);
-  if (restored) app.autosave.markSaved(app.store.document);
+  if (restoredAt !== null) app.autosave.markSaved(app.store.document, restoredAt);
   rememberSession(app.session);
   app.mount(document.body);
   for (const p of problems) app.toast.show(p, 'error');
-  window.__flipbook3d = { app, restored };
+  window.__flipbook3d = { app, restored: restoredAt !== null };
 }
 
 void start();

@@ -78,6 +78,37 @@ describe('documents and data safety in Chromium', () => {
     expect(await page.evaluate(() => window.__flipbook3d!.app.autosave.lastWrites)).toBe(1);
   });
 
+  it('keeps a consistent autosave when two tabs edit in turn (the last to save wins)', async () => {
+    const { page, context, url } = app;
+    const other = await context.newPage();
+    try {
+      await other.goto(url);
+      await other.waitForFunction(() => !!window.__flipbook3d);
+      const frames = async (p: typeof page) => (await documentOf(p)).frames.map((f) => f.id);
+      const flush = (p: typeof page) => p.evaluate(() => window.__flipbook3d!.app.autosave.flush());
+      await page.keyboard.press('n');
+      await flush(page);
+      // The other tab never saw that frame; it deletes its first frame, which this tab still
+      // has, and its save replaces the project wholesale.
+      await other.keyboard.press('Home');
+      await other.keyboard.press('Shift+Delete');
+      await flush(other);
+      expect(await other.evaluate(() => window.__flipbook3d!.app.autosave.lastWrites)).toBe((await frames(other)).length);
+      // Closing a tab saves it once more (pagehide); that must happen before this tab's save.
+      await other.close();
+      // This tab now changes only its new frame, yet must write back the one the other deleted.
+      await page.keyboard.press('h');
+      await flush(page);
+      const expected = await documentOf(page);
+      await page.reload();
+      await page.waitForFunction(() => !!window.__flipbook3d);
+      expect(await page.evaluate(() => window.__flipbook3d!.restored)).toBe(true);
+      expect(await documentOf(page)).toEqual(expected);
+    } finally {
+      if (!other.isClosed()) await other.close();
+    }
+  });
+
   for (const [what, name, content, message] of [
     ['a truncated file', 'cut.flipbook3d', demo.slice(0, demo.length / 3), 'corrupt or truncated'],
     ['a file from a newer version', 'future.flipbook3d', demo.replace(/"version": \d+/, `"version": ${CURRENT_VERSION + 1}`), `newer Flipbook3D (document version ${CURRENT_VERSION + 1})`],

@@ -43,9 +43,13 @@ export class Autosave {
     });
   }
 
-  /** Records that `doc` (just restored) is what the database holds, so nothing is rewritten. */
-  markSaved(doc: ProjectDocument): void {
+  /**
+   * Records that `doc`, restored from the save stamped `savedAt`, is what the database holds,
+   * so nothing is rewritten.
+   */
+  markSaved(doc: ProjectDocument, savedAt: number): void {
     this.saved = new Map(doc.frames.map((f) => [f.id, f]));
+    this.lastSavedAt = savedAt;
   }
 
   /** Whether a save is pending or running. */
@@ -70,19 +74,34 @@ export class Autosave {
 
   private async save(doc: ProjectDocument): Promise<void> {
     const tx = this.db.transaction(['meta', 'frames'], 'readwrite');
+    const meta = tx.objectStore('meta');
     const frames = tx.objectStore('frames');
     const { frames: list, ...rest } = doc;
-    const head: Head = { document: rest, frameIds: list.map((f) => f.id), savedAt: Date.now() };
-    tx.objectStore('meta').put(head, HEAD_KEY);
+    const head: Head = { document: rest, frameIds: list.map((f) => f.id), savedAt: Math.max(Date.now(), this.lastSavedAt + 1) };
     let writes = 0;
-    const keep = new Set(head.frameIds);
-    for (const f of list) {
-      if (this.saved.get(f.id) !== f) {
-        frames.put(f, f.id);
-        writes++;
+    const read = meta.get(HEAD_KEY);
+    read.onsuccess = () => {
+      // Another tab saved since we last did: what the database holds is not what we think, so
+      // write every frame (the check and the writes share one transaction, so no tab can slip
+      // in between).
+      const stored = read.result as Head | undefined;
+      if (stored && stored.savedAt !== this.lastSavedAt) this.saved.clear();
+      meta.put(head, HEAD_KEY);
+      const keep = new Set(head.frameIds);
+      for (const f of list) {
+        if (this.saved.get(f.id) !== f) {
+          frames.put(f, f.id);
+          writes++;
+        }
       }
-    }
-    for (const id of this.saved.keys()) if (!keep.has(id)) frames.delete(id);
+      if (this.saved.size === 0) {
+        // Without a record of what is stored, sweep for frames no longer in the project.
+        const keys = frames.getAllKeys();
+        keys.onsuccess = () => {
+          for (const id of keys.result) if (!keep.has(String(id))) frames.delete(id);
+        };
+      } else for (const id of this.saved.keys()) if (!keep.has(id)) frames.delete(id);
+    };
     await transactionDone(tx);
     this.saved = new Map(list.map((f) => [f.id, f]));
     this.lastSavedAt = head.savedAt;
@@ -90,11 +109,17 @@ export class Autosave {
   }
 }
 
+/** A restored autosave: the load result and the stamp of the save it came from. */
+export interface RestoredAutosave {
+  result: LoadResult;
+  savedAt: number;
+}
+
 /**
  * Reads the autosaved project back, validated and migrated like a file. Null when nothing was
  * saved yet.
  */
-export async function restoreAutosave(db: IDBDatabase): Promise<LoadResult | null> {
+export async function restoreAutosave(db: IDBDatabase): Promise<RestoredAutosave | null> {
   const tx = db.transaction(['meta', 'frames'], 'readonly');
   const head = (await requestResult(tx.objectStore('meta').get(HEAD_KEY))) as Head | undefined;
   if (!head) return null;
@@ -103,9 +128,12 @@ export async function restoreAutosave(db: IDBDatabase): Promise<LoadResult | nul
   const missing = head.frameIds.filter((_, i) => !list[i]);
   if (missing.length) {
     return {
-      ok: false,
-      error: { kind: 'invalid', message: `The autosaved project is incomplete: ${missing.length} frame(s) are missing from the browser's storage.` },
+      savedAt: head.savedAt,
+      result: {
+        ok: false,
+        error: { kind: 'invalid', message: `The autosaved project is incomplete: ${missing.length} frame(s) are missing from the browser's storage.` },
+      },
     };
   }
-  return loadDocument({ ...head.document, frames: list });
+  return { savedAt: head.savedAt, result: loadDocument({ ...head.document, frames: list }) };
 }
