@@ -33,6 +33,8 @@ export interface SceneExport {
   mimeType: string;
   /** Segments left out of the hierarchy to break cycles, as `"a>b"` keys (their points still move right). */
   brokenSegments: string[];
+  /** By joint id (document point order): the joint's name in the file. */
+  jointNames: string[];
   /** BVH only: joints that got position channels because the motion stretches their segment. */
   stretchedJoints: string[];
   /** The motion written. */
@@ -59,10 +61,10 @@ export function exportScene(doc: ProjectDocument, options: Partial<ExportSceneOp
   const input = { frames: motion.frames, fps: motion.fps };
   if (o.format === 'bvh') {
     const r = writeBvh(skeleton, input, { naming: o.naming, unitScale: o.unitScale, upAxis: o.upAxis });
-    return { ok: true, value: { data: r.text, extension: 'bvh', mimeType: MIME.bvh, brokenSegments: r.brokenSegments, stretchedJoints: r.stretchedJoints, motion } };
+    return { ok: true, value: { data: r.text, extension: 'bvh', mimeType: MIME.bvh, brokenSegments: r.brokenSegments, jointNames: r.jointNames, stretchedJoints: r.stretchedJoints, motion } };
   }
   const gltfOptions = { naming: o.naming, animationName: doc.name || 'flipbook' };
   const r = o.format === 'glb' ? writeGlb(skeleton, input, gltfOptions) : writeGltf(skeleton, input, gltfOptions);
   const data = 'bytes' in r ? r.bytes : r.text;
-  return { ok: true, value: { data, extension: o.format, mimeType: MIME[o.format], brokenSegments: r.brokenSegments, stretchedJoints: [], motion } };
+  return { ok: true, value: { data, extension: o.format, mimeType: MIME[o.format], brokenSegments: r.brokenSegments, jointNames: r.jointNames, stretchedJoints: [], motion } };
 }
