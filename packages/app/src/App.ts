@@ -13,6 +13,7 @@ import {
   type ProjectDocument,
 } from '@flipbook3d/core';
 import { Autosave } from './persist/Autosave.ts';
+import { PoseWorkspace } from './pose/PoseWorkspace.ts';
 import { BuildWorkspace } from './viewport/BuildWorkspace.ts';
 import { DocumentStore } from './state/DocumentStore.ts';
 import { newId } from './state/newId.ts';
@@ -45,6 +46,8 @@ export class App {
   readonly toast = new Toast();
   /** The skeleton workspace: 3D viewports, skeleton tool and panel. */
   readonly build: BuildWorkspace;
+  /** Pose mode: posing the skeleton over the drawings, keys, inbetweens, the sequence solve. */
+  readonly pose: PoseWorkspace;
   readonly commands: Command[];
   readonly root: HTMLElement;
   private help: HTMLElement;
@@ -74,7 +77,10 @@ export class App {
     this.strip = new FrameStrip(this.store, this.session);
     this.autosave = new Autosave(db, this.store, (m) => this.error(m));
     this.build = new BuildWorkspace(this.store, this.session, () => this.root.querySelector<HTMLElement>('[data-viewport=sheet]'), (m) => this.toast.show(m));
-    this.commands = [...this.buildCommands(), ...this.build.commands];
+    this.pose = new PoseWorkspace(this.store, this.session, this.sheet, this.build, (m) => this.toast.show(m));
+    this.pose.onDragStart = () => this.player.stop();
+    this.strip.element.append(this.pose.keys.element);
+    this.commands = [...this.buildCommands(), ...this.build.commands, ...this.pose.commands];
 
     this.fileInput = h('input', { type: 'file', accept: '.flipbook3d,application/json', hidden: true, onchange: () => this.openChosenFile() });
     this.refInput = h('input', { type: 'file', accept: 'image/*,video/*', multiple: true, hidden: true, onchange: () => this.importChosenReference() });
@@ -106,7 +112,7 @@ export class App {
       importReference: () => this.refInput.click(),
       notify: (m) => this.toast.show(m),
     });
-    side.element.append(this.build.panel.element);
+    side.element.append(this.build.panel.element, this.pose.panel);
     this.root = h(
       'div',
       { class: 'app' },

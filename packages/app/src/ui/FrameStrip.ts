@@ -4,7 +4,8 @@ import type { Session } from '../state/Session.ts';
 import { fillStrokes } from '../view/strokePaths.ts';
 import { h } from './dom.ts';
 
-const CELL = 104;
+/** Width of one frame cell in the strip (CSS pixels), after an 8 px left margin. */
+export const CELL = 104;
 const THUMB_W = 92;
 const THUMB_H = 52;
 

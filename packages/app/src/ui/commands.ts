@@ -2,7 +2,7 @@
 export interface Command {
   id: string;
   label: string;
-  group: 'Flip' | 'Frames' | 'Draw' | 'View' | 'Edit' | 'File' | 'Skeleton';
+  group: 'Flip' | 'Frames' | 'Draw' | 'View' | 'Edit' | 'File' | 'Skeleton' | 'Pose';
   /** Shortcuts as shown: `Mod` is Ctrl, or Cmd on a Mac. */
   keys: string[];
   run: () => void;

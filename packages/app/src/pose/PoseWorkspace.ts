@@ -1,0 +1,730 @@
+import {
+  documentSkeleton,
+  lengthFloor,
+  projectPoint,
+  residualPx,
+  strainedSegments,
+  type PixelPoint,
+  type ProjectDocument,
+  type StrainedSegment,
+  type WorldPoint,
+} from '@flipbook3d/core';
+import type { BuildWorkspace } from '../viewport/BuildWorkspace.ts';
+import type { DocumentStore } from '../state/DocumentStore.ts';
+import type { Session } from '../state/Session.ts';
+import type { Command } from '../ui/commands.ts';
+import { h } from '../ui/dom.ts';
+import type { SheetView } from '../view/SheetView.ts';
+import { flipColour, foreshortening } from './flipColour.ts';
+import { KeyTrack } from './KeyTrack.ts';
+import { PoseFigure, type SegmentLook } from './PoseFigure.ts';
+import {
+  applySequence,
+  bakeInbetweens,
+  dragSolve,
+  flipSolve,
+  framePose,
+  moveKey,
+  pinSolve,
+  poseKeys,
+  poseRig,
+  sequenceInput,
+  setEase,
+  setPose,
+  toEntry,
+  toggleKey,
+  type FramePose,
+  type PoseRig,
+  type PoseSolve,
+} from './posing.ts';
+import type { FrameNotes, SolveReply, SolveRequest } from './solveWorker.ts';
+import './pose.css';
+
+/** How near (CSS pixels) the pointer must come to a node to grab it, and to a band to select it. */
+const NODE_PX = 11;
+const BAND_PX = 6;
+
+/** Per-user posing state (never saved in the project). */
+export interface PoseState {
+  enabled: boolean;
+  /** Selected joint or segment (by index). */
+  point: number | null;
+  segment: number | null;
+  /** Ghosts of the neighbouring frames' poses in the 3D views. */
+  ghosts: boolean;
+}
+
+/** What is on screen for the current frame: the pose and its diagnostics. */
+export interface PoseDisplay {
+  frame: number;
+  pose: FramePose;
+  residualPx: number;
+  strained: StrainedSegment[];
+  /** Segments that stopped short of the cursor in the drag now under way. */
+  tooLong: number[];
+}
+
+interface Drag {
+  pointerId: number;
+  frame: number;
+  joint: number;
+  base: FramePose;
+  cursor: PixelPoint;
+  result: PoseSolve | null;
+}
+
+/** A sequence solve under way in the worker. */
+interface Solving {
+  worker: Worker;
+  frameIds: string[];
+  skeleton: unknown;
+  camera: unknown;
+  cancel?: () => void;
+}
+
+/**
+ * Pose mode: the skeleton's projection over the current drawing as rubber bands with grabbable
+ * nodes, coloured by toward/away; dragging a node re-poses the 3D skeleton on every pointer move
+ * (the thesis' conversion, then the global refine); flips, pins, keys, eases, inbetweens and the
+ * sequence solve; the posed figure (and ghosts of its neighbours) in every 3D viewport. Every
+ * change to the project is one undo step through the store; a drag previews outside the store so
+ * nothing but the pose redraws while it lasts.
+ */
+export class PoseWorkspace {
+  state: PoseState = { enabled: false, point: null, segment: null, ghosts: true };
+  readonly canvas: HTMLCanvasElement;
+  readonly panel: HTMLElement;
+  readonly keys: KeyTrack;
+  readonly commands: Command[];
+  readonly figure: PoseFigure;
+  private drag: Drag | null = null;
+  private solving: Solving | null = null;
+  private notes = new Map<string, FrameNotes>();
+  private raf = 0;
+  private spaceHeld = false;
+  private pendingEvent: number | null = null;
+  private keysCache: { doc: ProjectDocument | null; keys: ReturnType<typeof poseKeys> } = { doc: null, keys: [] };
+  private sceneWas: boolean | null = null;
+  private ui: Record<string, HTMLElement> = {};
+  /** Milliseconds from pointer event to the drawn pose (overlay and 3D views), per drag move, for the benchmark. */
+  readonly latencies: number[] = [];
+  /** Milliseconds each drag move's solve took. */
+  readonly solveTimes: number[] = [];
+  /** Completed sequence solves, for tests. */
+  solves = 0;
+  /** Message of the last sequence solve. */
+  lastSolve = '';
+
+  constructor(
+    private store: DocumentStore,
+    private session: Session,
+    private sheet: SheetView,
+    private build: BuildWorkspace,
+    private notify: (message: string) => void,
+  ) {
+    this.canvas = h('canvas', { class: 'pose-overlay', hidden: true });
+    sheet.element.append(this.canvas);
+    this.figure = new PoseFigure(build.content.scene, [0xe0483e, 0x2e86de]);
+    this.keys = new KeyTrack(store, session, (from, to) => this.retimeKey(from, to));
+    this.panel = this.buildPanel();
+    this.commands = this.buildCommands();
+    new ResizeObserver(() => this.resize()).observe(sheet.element);
+    store.subscribe((change) => {
+      if (change.cause === 'replace') this.select(null, null);
+      this.refresh();
+    });
+    session.subscribe((_, changed) => {
+      if (changed.has('frame')) this.select(this.state.point, this.state.segment);
+      if (changed.has('frame') || changed.has('view')) this.refresh();
+    });
+    build.skel.subscribe((_, changed) => {
+      if (changed.has('mode')) this.refresh();
+    });
+    this.bindPointer();
+    window.addEventListener('keydown', (e) => e.code === 'Space' && (this.spaceHeld = true));
+    window.addEventListener('keyup', (e) => e.code === 'Space' && (this.spaceHeld = false));
+    window.addEventListener('blur', () => (this.spaceHeld = false));
+    this.refresh();
+  }
+
+  private get rig(): PoseRig | null {
+    return poseRig(this.store.document);
+  }
+
+  /** Turns pose mode on or off. On: the 3D views orbit instead of editing the skeleton, and one 3D view is shown. */
+  setEnabled(enabled: boolean): void {
+    if (enabled === this.state.enabled) return;
+    if (enabled && !this.rig) {
+      this.notify('Build a skeleton first: load a template in the Skeleton panel, or draw one in a 3D view (3, then S).');
+      return;
+    }
+    this.state = { ...this.state, enabled };
+    if (enabled) {
+      this.build.skel.set({ mode: 'view', ...(this.build.skel.state.layout === 'sheet' ? { layout: 'sheet+3d' as const } : {}) });
+      // The backdrop's as-built skeleton would sit under the posed one: hide the 3D scene while posing.
+      this.sceneWas = this.session.state.showScene;
+      this.session.set({ showScene: false });
+    } else {
+      this.cancelDrag();
+      if (this.sceneWas !== null) this.session.set({ showScene: this.sceneWas });
+      this.sceneWas = null;
+    }
+    this.refresh();
+  }
+
+  private select(point: number | null, segment: number | null): void {
+    const rig = this.rig;
+    const n = rig?.view.pointIds.length ?? 0;
+    const m = rig?.view.segmentIds.length ?? 0;
+    this.state = { ...this.state, point: point !== null && point < n ? point : null, segment: segment !== null && segment < m ? segment : null };
+  }
+
+  /** The pose on screen for the current frame (the drag's while one is under way), or null without a skeleton. */
+  display(): PoseDisplay | null {
+    const rig = this.rig;
+    if (!rig) return null;
+    const doc = this.store.document;
+    const frame = Math.min(this.session.state.frame, doc.frames.length - 1);
+    const d = this.drag;
+    if (d && d.frame === frame && d.result) {
+      const s = d.result.solution;
+      const pose: FramePose = { ...d.base, positions: s.pose.positions, flips: s.pose.flips, targets: d.result.targets.map((t, j) => (j === d.joint ? d.cursor : t)) };
+      return { frame, pose, residualPx: s.residualPx, strained: s.strained, tooLong: d.result.placedBy.flatMap((k, i) => (k === 'too-long' ? [i] : [])) };
+    }
+    const pose = framePose(rig, doc, frame, this.keysOf(rig, doc));
+    const drawn = pose.entry ? pose.targets : pose.targets.map(() => undefined);
+    return {
+      frame,
+      pose,
+      residualPx: residualPx(rig.problem.camera, pose.positions, drawn),
+      strained: strainedSegments(rig.view.skeleton, pose.positions, lengthFloor(rig.problem)),
+      tooLong: [],
+    };
+  }
+
+  private keysOf(rig: PoseRig, doc: ProjectDocument) {
+    if (this.keysCache.doc !== doc) this.keysCache = { doc, keys: poseKeys(rig, doc) };
+    return this.keysCache.keys;
+  }
+
+  // ---- pointer ------------------------------------------------------------
+
+  private bindPointer(): void {
+    const el = this.sheet.element;
+    el.addEventListener('pointerdown', (e) => this.down(e), { capture: true });
+    el.addEventListener('pointermove', (e) => this.move(e), { capture: true });
+    el.addEventListener('pointerup', (e) => this.up(e, false), { capture: true });
+    el.addEventListener('pointercancel', (e) => this.up(e, true), { capture: true });
+  }
+
+  private screenOf(p: WorldPoint | PixelPoint | undefined, rig: PoseRig): PixelPoint | null {
+    if (!p) return null;
+    const px = p.length === 3 ? projectPoint(rig.problem.camera, p as WorldPoint) : (p as PixelPoint);
+    if (!px) return null;
+    const { zoom, panX, panY } = this.session.state.view;
+    return [px[0] * zoom + panX, px[1] * zoom + panY];
+  }
+
+  /** The node nearest (x, y) (element CSS pixels) within grabbing range, or null. */
+  nodeAt(x: number, y: number): number | null {
+    const rig = this.rig;
+    const shown = this.display();
+    if (!rig || !shown) return null;
+    let best: number | null = null;
+    let bestD = NODE_PX;
+    shown.pose.positions.forEach((p, j) => {
+      const s = this.screenOf(p, rig);
+      const d = s ? Math.hypot(s[0] - x, s[1] - y) : Infinity;
+      if (d <= bestD) (best = j), (bestD = d);
+    });
+    return best;
+  }
+
+  private segmentAt(x: number, y: number): number | null {
+    const rig = this.rig;
+    const shown = this.display();
+    if (!rig || !shown) return null;
+    let best: number | null = null;
+    let bestD = BAND_PX;
+    rig.view.skeleton.segments.forEach((seg, i) => {
+      const a = this.screenOf(shown.pose.positions[seg.a], rig);
+      const b = this.screenOf(shown.pose.positions[seg.b], rig);
+      if (!a || !b) return;
+      const dx = b[0] - a[0];
+      const dy = b[1] - a[1];
+      const l2 = dx * dx + dy * dy || 1;
+      const t = Math.max(0, Math.min(1, ((x - a[0]) * dx + (y - a[1]) * dy) / l2));
+      const d = Math.hypot(x - a[0] - t * dx, y - a[1] - t * dy);
+      if (d <= bestD) (best = i), (bestD = d);
+    });
+    return best;
+  }
+
+  private local(e: PointerEvent): [number, number] {
+    const r = this.sheet.element.getBoundingClientRect();
+    return [e.clientX - r.left, e.clientY - r.top];
+  }
+
+  private down(e: PointerEvent): void {
+    if (!this.state.enabled || this.drag) return;
+    // Panning (Space, middle button), the other buttons, touch gestures and the pen's eraser go on to the light table.
+    if (e.button !== 0 || this.spaceHeld || e.pointerType === 'touch' || (e.buttons & 32) !== 0) return;
+    e.stopPropagation();
+    e.preventDefault();
+    const [x, y] = this.local(e);
+    const joint = this.nodeAt(x, y);
+    const shown = this.display();
+    if (joint === null || !shown) {
+      this.select(null, this.segmentAt(x, y));
+      this.refresh();
+      return;
+    }
+    (e.target as Element).setPointerCapture?.(e.pointerId);
+    this.onDragStart?.();
+    this.select(joint, null);
+    this.drag = { pointerId: e.pointerId, frame: shown.frame, joint, base: shown.pose, cursor: this.sheet.toSheet(e.clientX, e.clientY), result: null };
+    this.refresh();
+  }
+
+  /** Called when a drag starts (the app stops playback). */
+  onDragStart: (() => void) | null = null;
+
+  private move(e: PointerEvent): void {
+    const d = this.drag;
+    if (!d || e.pointerId !== d.pointerId) return;
+    e.stopPropagation();
+    const rig = this.rig;
+    if (!rig) return;
+    const t0 = performance.now();
+    d.cursor = this.sheet.toSheet(e.clientX, e.clientY);
+    d.result = dragSolve(rig, d.base, d.joint, d.cursor);
+    this.solveTimes.push(performance.now() - t0);
+    this.pendingEvent = e.timeStamp;
+    this.refresh();
+  }
+
+  private up(e: PointerEvent, cancelled: boolean): void {
+    const d = this.drag;
+    if (!d || e.pointerId !== d.pointerId) return;
+    e.stopPropagation();
+    this.drag = null;
+    const rig = this.rig;
+    if (cancelled || !d.result || !rig) return this.refresh();
+    const r = d.result;
+    const name = rig.view.skeleton.joints[d.joint].name;
+    this.store.apply(`Pose ${name}`, (doc) => setPose(doc, d.frame, toEntry(rig, { ...r, positions: r.solution.pose.positions }, d.base.entry && { ...d.base.entry, key: true })));
+  }
+
+  private cancelDrag(): void {
+    this.drag = null;
+  }
+
+  // ---- commands -------------------------------------------------------------
+
+  /** Applies a re-solve of the current frame as one undo step. */
+  private resolve(label: string, fn: (rig: PoseRig, base: FramePose) => PoseSolve | null): void {
+    const rig = this.rig;
+    const shown = this.display();
+    if (!rig || !shown || this.drag) return;
+    const r = fn(rig, shown.pose);
+    if (!r) return;
+    this.store.apply(label, (doc) => setPose(doc, shown.frame, toEntry(rig, { ...r, positions: r.solution.pose.positions }, shown.pose.entry)));
+  }
+
+  /** Flips the selected limb (the selected segment, or the one the selected joint hangs from). */
+  flipSelected(): void {
+    const rig = this.rig;
+    if (!rig) return;
+    const s = this.state.segment ?? (this.state.point !== null ? rig.tree.parentSegment[this.state.point] : -1);
+    if (s === null || s < 0) return this.notify('Select a limb to flip: click its band, or a node below it.');
+    const seg = rig.view.skeleton.segments[s];
+    this.resolve(`Flip ${rig.view.skeleton.joints[seg.a].name}–${rig.view.skeleton.joints[seg.b].name}`, (r, base) => flipSolve(r, base, s));
+  }
+
+  /** Pins (or unpins) the selected joint in 3D for this frame. */
+  pinSelected(): void {
+    const j = this.state.point;
+    const rig = this.rig;
+    if (!rig) return;
+    if (j === null) return this.notify('Select a joint to pin: click its node.');
+    const pinned = !!this.display()?.pose.pins[j];
+    this.resolve(`${pinned ? 'Unpin' : 'Pin'} ${rig.view.skeleton.joints[j].name}`, (r, base) => pinSolve(r, base, j));
+  }
+
+  /** Makes the current frame a key, or not. */
+  toggleKey(): void {
+    const rig = this.rig;
+    if (!rig) return;
+    const i = this.session.state.frame;
+    this.store.apply('Toggle key', (doc) => toggleKey(rig, doc, i));
+  }
+
+  /** Removes the current frame's stored pose (it goes back to the inbetween). */
+  clearPose(): void {
+    const i = this.session.state.frame;
+    this.store.apply('Clear pose', (doc) => setPose(doc, i, null));
+  }
+
+  /** Stores the inbetweens of every frame between the keys. */
+  makeInbetweens(): void {
+    const rig = this.rig;
+    if (!rig) return;
+    const before = this.store.document;
+    this.store.apply('Make inbetweens', (doc) => bakeInbetweens(rig, doc));
+    if (this.store.document === before) this.notify('Make at least two keys first (K on a posed frame).');
+  }
+
+  private retimeKey(from: number, to: number): void {
+    const rig = this.rig;
+    if (!rig) return;
+    let refused: string | null = null;
+    this.store.apply('Retime key', (doc) => {
+      const r = moveKey(rig, doc, from, to);
+      if (typeof r === 'string') {
+        refused = r;
+        return doc;
+      }
+      return r;
+    });
+    if (refused) this.notify(refused);
+    else this.session.set({ frame: to });
+  }
+
+  /**
+   * Runs the sequence solve over frames `from`..`to` (0-based, inclusive) in a worker: automatic
+   * flips and stabilising over the whole range, the animator's own flips and pins kept fixed.
+   * Resolves when it has been applied (one undo step), refused or cancelled.
+   */
+  solveSequence(from = 0, to = this.store.document.frames.length - 1): Promise<string> {
+    const rig = this.rig;
+    if (!rig) return Promise.resolve('No skeleton to solve.');
+    if (this.solving) return Promise.resolve('A sequence solve is already running.');
+    const doc = this.store.document;
+    const { indices, frames } = sequenceInput(rig, doc, from, to);
+    if (indices.length < 1) {
+      const m = 'Pose at least one drawing in the range first: drag the nodes onto it.';
+      this.notify(m);
+      return Promise.resolve(m);
+    }
+    const worker = new Worker(new URL('./solveWorker.ts', import.meta.url), { type: 'module' });
+    const solving: Solving = { worker, frameIds: indices.map((i) => doc.frames[i].id), skeleton: doc.scene.skeleton, camera: doc.scene.camera };
+    this.solving = solving;
+    this.showProgress('running', `Solving ${indices.length} frames…`);
+    const request: SolveRequest = { skeleton: documentSkeleton(doc.scene.skeleton).skeleton, camera: doc.scene.camera, frames, fps: doc.scene.fps };
+    return new Promise((resolve) => {
+      const finish = (message: string, state: 'done' | 'failed') => {
+        worker.terminate();
+        if (this.solving === solving) this.solving = null;
+        this.lastSolve = message;
+        this.showProgress(state, message);
+        this.solves++;
+        resolve(message);
+      };
+      solving.cancel = () => finish('Sequence solve cancelled; nothing changed.', 'failed');
+      worker.onerror = (e) => finish(`The sequence solve failed: ${e.message}`, 'failed');
+      worker.onmessage = (e: MessageEvent<SolveReply>) => {
+        const reply = e.data;
+        if (!reply.ok) return finish(`The sequence solve failed: ${reply.message}`, 'failed');
+        const now = this.store.document;
+        if (now.scene.skeleton !== solving.skeleton || now.scene.camera !== solving.camera) {
+          return finish('The skeleton or camera changed while solving; solve again.', 'failed');
+        }
+        const at = new Map(now.frames.map((f, i) => [f.id, i]));
+        const keep = solving.frameIds.flatMap((id, k) => (at.has(id) && now.scene.poses[id] ? [k] : []));
+        this.store.apply('Solve sequence', (d) => applySequence(rig, d, keep.map((k) => at.get(solving.frameIds[k])!), keep.map((k) => reply.positions[k])));
+        solving.frameIds.forEach((id, k) => this.notes.set(id, reply.notes[k]));
+        const uncertain = reply.notes.reduce((n, f) => n + f.uncertain.length, 0);
+        const tooLong = reply.notes.reduce((n, f) => n + f.drawnTooLong.length, 0);
+        const props = reply.proportionErrors.map((p) => `${this.segmentName(rig, p.segment)} ×${p.factor.toFixed(2)}`).join(', ');
+        finish(
+          `Solved ${keep.length} frames. ${uncertain ? `${uncertain} uncertain flip${uncertain > 1 ? 's' : ''}` : 'Every flip confident'}` +
+            `${tooLong ? `, ${tooLong} limb${tooLong > 1 ? 's' : ''} drawn too long` : ''}${props ? `; drawn long throughout: ${props}` : ''}.`,
+          'done',
+        );
+      };
+      worker.postMessage(request);
+    });
+  }
+
+  /** Stops a running sequence solve. */
+  cancelSolve(): void {
+    this.solving?.cancel?.();
+  }
+
+  private segmentName(rig: PoseRig, s: number): string {
+    const seg = rig.view.skeleton.segments[s];
+    return `${rig.view.skeleton.joints[seg.a].name}–${rig.view.skeleton.joints[seg.b].name}`;
+  }
+
+  private buildCommands(): Command[] {
+    return [
+      { id: 'poseMode', group: 'Pose', label: 'Pose mode: drag the skeleton’s nodes onto the drawing', keys: ['A'], run: () => this.setEnabled(!this.state.enabled) },
+      { id: 'poseFlip', group: 'Pose', label: 'Flip the selected limb toward / away (what hangs off it follows)', keys: ['R'], run: () => this.flipSelected() },
+      { id: 'posePin', group: 'Pose', label: 'Pin / unpin the selected joint in 3D for this frame', keys: ['I'], run: () => this.pinSelected() },
+      { id: 'poseKey', group: 'Pose', label: 'Make this frame a key / not a key', keys: ['K'], run: () => this.toggleKey() },
+      { id: 'poseInbetween', group: 'Pose', label: 'Make inbetweens between the keys', keys: ['Shift+K'], run: () => this.makeInbetweens() },
+      { id: 'poseSolve', group: 'Pose', label: 'Solve the sequence (automatic flips, steadier depth)', keys: ['Shift+A'], run: () => void this.solveRange() },
+      { id: 'poseGhosts', group: 'Pose', label: 'Ghosts of the neighbouring poses in 3D on / off', keys: ['J'], run: () => this.setGhosts(!this.state.ghosts) },
+    ];
+  }
+
+  private setGhosts(on: boolean): void {
+    this.state = { ...this.state, ghosts: on };
+    this.refresh();
+  }
+
+  // ---- panel ----------------------------------------------------------------
+
+  private solveRange(): Promise<string> {
+    const n = this.store.document.frames.length;
+    const from = Math.max(1, Math.min(n, Number((this.ui.from as HTMLInputElement).value) || 1));
+    const to = Math.max(from, Math.min(n, Number((this.ui.to as HTMLInputElement).value) || n));
+    return this.solveSequence(from - 1, to - 1);
+  }
+
+  private showProgress(state: 'running' | 'done' | 'failed', message: string): void {
+    const bar = this.ui.progress as HTMLProgressElement;
+    bar.hidden = false;
+    // Indeterminate while the worker runs (the solve is one call with no partial progress), full when done.
+    if (state === 'running') bar.removeAttribute('value');
+    else bar.value = state === 'done' ? 1 : 0;
+    (this.ui.cancel as HTMLButtonElement).hidden = state !== 'running';
+    (this.ui.solve as HTMLButtonElement).disabled = state === 'running';
+    this.ui.solveMessage.textContent = message;
+  }
+
+  private buildPanel(): HTMLElement {
+    const button = (label: string, title: string, onclick: () => void) => h('button', { class: 'small', title, onclick: (e: Event) => ((e as MouseEvent).detail > 0 && (e.target as HTMLElement).blur(), onclick()) }, label);
+    const slider = (key: 'easeIn' | 'easeOut', title: string) =>
+      h('input', {
+        type: 'range', min: '0', max: '1', step: '0.05', title, dataset: { ease: key },
+        oninput: (e: Event) => {
+          const v = Number((e.target as HTMLInputElement).value);
+          const i = this.session.state.frame;
+          this.store.apply(title, (d) => setEase(d, i, { [key]: v }), `ease-${key}-${i}`);
+        },
+      });
+    this.ui.toggle = button('Pose mode (A)', 'Drag the skeleton’s nodes onto the drawing', () => this.setEnabled(!this.state.enabled));
+    this.ui.status = h('div', { class: 'pose-status' });
+    this.ui.selection = h('div', { class: 'pose-selection muted' });
+    this.ui.easeIn = slider('easeIn', 'Slow in');
+    this.ui.easeOut = slider('easeOut', 'Slow out');
+    this.ui.hold = h('input', {
+      type: 'checkbox', title: 'Hold this pose until the next key',
+      onchange: (e: Event) => {
+        const i = this.session.state.frame;
+        this.store.apply('Hold key', (d) => setEase(d, i, { hold: (e.target as HTMLInputElement).checked }));
+      },
+    });
+    this.ui.keyRow = h('div', { class: 'pose-key' },
+      h('label', { class: 'field' }, h('span', {}, 'Slow in'), this.ui.easeIn),
+      h('label', { class: 'field' }, h('span', {}, 'Slow out'), this.ui.easeOut),
+      h('label', { class: 'check' }, this.ui.hold, 'Hold until the next key'),
+    );
+    this.ui.ghosts = h('input', { type: 'checkbox', checked: true, onchange: (e: Event) => this.setGhosts((e.target as HTMLInputElement).checked) });
+    this.ui.from = h('input', { type: 'number', min: '1', value: '1', title: 'First frame to solve', class: 'pose-range' });
+    this.ui.to = h('input', { type: 'number', min: '1', value: '', placeholder: 'last', title: 'Last frame to solve', class: 'pose-range' });
+    this.ui.solve = button('Solve sequence', 'Automatic flips and steadier depth over the range, keeping your flips and pins (Shift+A)', () => void this.solveRange());
+    this.ui.cancel = button('Cancel', 'Stop the sequence solve', () => this.cancelSolve());
+    this.ui.cancel.hidden = true;
+    this.ui.progress = h('progress', { class: 'pose-progress', max: 1, hidden: true });
+    this.ui.solveMessage = h('div', { class: 'pose-message muted' });
+    return h(
+      'section',
+      { class: 'panel pose-panel' },
+      h('h2', {}, 'Pose'),
+      h('div', { class: 'row' }, this.ui.toggle),
+      this.ui.status,
+      this.ui.selection,
+      h('div', { class: 'row' },
+        button('Flip (R)', 'Flip the selected limb toward / away', () => this.flipSelected()),
+        button('Pin (I)', 'Pin / unpin the selected joint in 3D for this frame', () => this.pinSelected()),
+        button('Key (K)', 'Make this frame a key / not a key', () => this.toggleKey()),
+        button('Clear', 'Remove this frame’s pose (back to the inbetween)', () => this.clearPose()),
+      ),
+      this.ui.keyRow,
+      h('div', { class: 'row' }, button('Make inbetweens (Shift+K)', 'Store the inbetweens between the keys', () => this.makeInbetweens())),
+      h('label', { class: 'check' }, this.ui.ghosts, 'Ghosts of the neighbouring frames in 3D (J)'),
+      h('div', { class: 'row' }, h('span', {}, 'Frames'), this.ui.from, h('span', {}, 'to'), this.ui.to),
+      h('div', { class: 'row' }, this.ui.solve, this.ui.cancel),
+      this.ui.progress,
+      this.ui.solveMessage,
+    );
+  }
+
+  private updatePanel(shown: PoseDisplay | null, rig: PoseRig | null): void {
+    this.ui.toggle.classList.toggle('on', this.state.enabled);
+    if (!rig || !shown) {
+      this.ui.status.textContent = 'No skeleton yet: build one in the Skeleton panel to pose it.';
+      this.ui.keyRow.hidden = true;
+      return;
+    }
+    const p = shown.pose;
+    const names = rig.view.skeleton.joints.map((j) => j.name);
+    const label = { key: 'Key', posed: 'Posed (not a key)', inbetween: 'Inbetween', rest: 'Not posed (rest pose)' }[p.source];
+    const pinned = p.pins.flatMap((q, j) => (q ? [names[j]] : []));
+    const locked = rig.view.skeleton.joints.flatMap((j) => (j.lock ? [j.name] : []));
+    const lines = [
+      `Frame ${shown.frame + 1}: ${label}`,
+      p.entry ? `Residual ${shown.residualPx.toFixed(2)} px` : '',
+      shown.strained.length ? `Strained: ${shown.strained.map((s) => `${this.segmentName(rig, s.segment)} ${s.length.toFixed(3)} of ${rig.view.skeleton.segments[s.segment].length.toFixed(3)} m`).join(', ')}` : 'No strained segments',
+      shown.tooLong.length ? `Drawn too long: ${shown.tooLong.map((s) => this.segmentName(rig, s)).join(', ')}` : '',
+      `Pinned: ${pinned.length ? pinned.join(', ') : 'none'} · Plane-locked: ${locked.length ? locked.join(', ') : 'none'}`,
+    ];
+    const note = this.store.document.frames[shown.frame] && this.notes.get(this.store.document.frames[shown.frame].id);
+    if (note?.uncertain.length) lines.push(`Uncertain flips: ${note.uncertain.map((u) => `${this.segmentName(rig, u.segment)} (${Math.round(u.confidence * 100)}%)`).join(', ')}`);
+    this.ui.status.replaceChildren(...lines.filter(Boolean).map((l) => h('div', {}, l)));
+    const sel = this.state.segment !== null ? `Limb ${this.segmentName(rig, this.state.segment)}: ${p.flips[this.state.segment]}` : this.state.point !== null ? `Joint ${names[this.state.point]}${p.pins[this.state.point] ? ' (pinned)' : ''}` : 'Click a node or a band to select it.';
+    this.ui.selection.textContent = sel;
+    const e = p.entry;
+    this.ui.keyRow.hidden = !e?.key;
+    if (e) {
+      const ei = this.ui.easeIn as HTMLInputElement;
+      const eo = this.ui.easeOut as HTMLInputElement;
+      if (String(e.easeIn) !== ei.value) ei.value = String(e.easeIn);
+      if (String(e.easeOut) !== eo.value) eo.value = String(e.easeOut);
+      (this.ui.hold as HTMLInputElement).checked = e.hold;
+    }
+    (this.ui.ghosts as HTMLInputElement).checked = this.state.ghosts;
+    (this.ui.to as HTMLInputElement).max = (this.ui.from as HTMLInputElement).max = String(this.store.document.frames.length);
+  }
+
+  // ---- drawing --------------------------------------------------------------
+
+  private resize(): void {
+    const dpr = window.devicePixelRatio || 1;
+    const w = this.sheet.element.clientWidth;
+    const hgt = this.sheet.element.clientHeight;
+    this.canvas.width = Math.max(1, Math.round(w * dpr));
+    this.canvas.height = Math.max(1, Math.round(hgt * dpr));
+    this.canvas.style.width = `${w}px`;
+    this.canvas.style.height = `${hgt}px`;
+    this.refresh();
+  }
+
+  /** Brings the overlay, the 3D figure, the key track and the panel up to date on the next frame. */
+  refresh(): void {
+    this.sync3d();
+    this.keys.render();
+    // Re-queued behind the 3D views' own frame callback, so the latency sample covers both.
+    cancelAnimationFrame(this.raf);
+    this.raf = requestAnimationFrame(() => {
+      this.raf = 0;
+      this.drawOverlay();
+      if (this.pendingEvent !== null) {
+        this.latencies.push(performance.now() - this.pendingEvent);
+        this.pendingEvent = null;
+      }
+    });
+  }
+
+  private showsFigure(): boolean {
+    const doc = this.store.document;
+    return this.state.enabled || (Object.keys(doc.scene.poses).length > 0 && this.build.skel.state.mode === 'view');
+  }
+
+  private looks(rig: PoseRig, shown: PoseDisplay): SegmentLook[] {
+    const strained = new Set(shown.strained.map((s) => s.segment));
+    const p = shown.pose.positions;
+    return rig.view.skeleton.segments.map((seg, i) => ({
+      a: seg.a,
+      b: seg.b,
+      colour: flipColour(shown.pose.flips[i], foreshortening(rig.problem.camera, p[seg.a], p[seg.b], seg.length)),
+      strained: strained.has(i),
+      selected: this.state.segment === i,
+    }));
+  }
+
+  private sync3d(): void {
+    const rig = this.rig;
+    const shown = this.showsFigure() ? this.display() : null;
+    this.build.content.showRest = !shown;
+    if (!rig || !shown) {
+      this.figure.hide();
+      this.build.invalidate();
+      return;
+    }
+    const pinned = new Set(shown.pose.pins.flatMap((q, j) => (q ? [j] : [])));
+    this.figure.show(shown.pose.positions, this.looks(rig, shown), pinned, this.state.point);
+    const doc = this.store.document;
+    const segs = rig.view.skeleton.segments.map((s): [number, number] => [s.a, s.b]);
+    const keys = this.keysOf(rig, doc);
+    [-1, 1].forEach((dir, k) => {
+      const i = shown.frame + dir;
+      const on = this.state.ghosts && i >= 0 && i < doc.frames.length && !this.session.state.playing;
+      this.figure.ghost(k, on ? framePose(rig, doc, i, keys).positions : null, segs);
+    });
+    this.build.invalidate();
+  }
+
+  private drawOverlay(): void {
+    const ctx = this.canvas.getContext('2d')!;
+    const dpr = window.devicePixelRatio || 1;
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    ctx.clearRect(0, 0, this.canvas.width, this.canvas.height);
+    const rig = this.rig;
+    const shown = this.display();
+    this.updatePanel(shown, rig);
+    this.canvas.hidden = !this.state.enabled;
+    if (!this.state.enabled || !rig || !shown) return;
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    const scr = shown.pose.positions.map((p) => this.screenOf(p, rig));
+    const looks = this.looks(rig, shown);
+    ctx.lineCap = 'round';
+    // Residuals: where a node's drawn position is more than a pixel from its projection.
+    ctx.strokeStyle = 'rgba(60,60,70,0.7)';
+    ctx.lineWidth = 1;
+    shown.pose.targets.forEach((t, j) => {
+      const a = scr[j];
+      const b = shown.pose.entry || this.drag ? this.screenOf(t, rig) : null;
+      if (!a || !b || Math.hypot(a[0] - b[0], a[1] - b[1]) < 1) return;
+      ctx.setLineDash([3, 3]);
+      ctx.beginPath();
+      ctx.moveTo(a[0], a[1]);
+      ctx.lineTo(b[0], b[1]);
+      ctx.stroke();
+      ctx.setLineDash([]);
+      ctx.beginPath();
+      ctx.moveTo(b[0] - 4, b[1] - 4);
+      ctx.lineTo(b[0] + 4, b[1] + 4);
+      ctx.moveTo(b[0] + 4, b[1] - 4);
+      ctx.lineTo(b[0] - 4, b[1] + 4);
+      ctx.stroke();
+    });
+    looks.forEach((look) => {
+      const a = scr[look.a];
+      const b = scr[look.b];
+      if (!a || !b) return;
+      if (look.selected) {
+        ctx.strokeStyle = '#4c8dff';
+        ctx.lineWidth = 9;
+        ctx.beginPath();
+        ctx.moveTo(a[0], a[1]);
+        ctx.lineTo(b[0], b[1]);
+        ctx.stroke();
+      }
+      ctx.strokeStyle = look.strained ? '#ffb000' : look.colour;
+      ctx.lineWidth = 4;
+      ctx.setLineDash(look.strained ? [8, 5] : []);
+      ctx.beginPath();
+      ctx.moveTo(a[0], a[1]);
+      ctx.lineTo(b[0], b[1]);
+      ctx.stroke();
+    });
+    ctx.setLineDash([]);
+    const locked = rig.view.skeleton.joints.map((j) => !!j.lock);
+    scr.forEach((s, j) => {
+      if (!s) return;
+      const pinned = !!shown.pose.pins[j];
+      const selected = this.state.point === j;
+      ctx.fillStyle = selected ? '#4c8dff' : pinned ? '#3fd0ff' : '#ffffff';
+      ctx.strokeStyle = locked[j] ? '#2fae6f' : '#1d1d24';
+      ctx.lineWidth = locked[j] ? 3 : 1.5;
+      ctx.beginPath();
+      if (pinned) ctx.rect(s[0] - 5.5, s[1] - 5.5, 11, 11);
+      else ctx.arc(s[0], s[1], 5.5, 0, Math.PI * 2);
+      ctx.fill();
+      ctx.stroke();
+    });
+  }
+}
