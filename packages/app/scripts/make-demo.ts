@@ -12,8 +12,18 @@
 import { readFileSync, writeFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import {
+  bipedPriorsByName,
   builtDocument,
   bvhSkeletonPositions,
+  cameraFrame,
+  documentSkeleton,
+  makeProblem,
+  projectPoint,
+  solveAuto,
+  type BuiltPose,
+  type DocumentSkeleton,
+  type Frame,
+  type Skeleton,
   bvhToSkeleton,
   flipbookFromMotion,
   parseBvh,
@@ -52,6 +62,30 @@ const CAMERA: DocumentCamera = {
 /** The construction grid, in the plane the figure jumps in (world YZ), facing the camera: 2.4 m square, 10 cm cells. */
 const GRID: Grid = { origin: [0, 1.1, 0], rotation: [0, -90, 0], width: 2.4, height: 2.4, divisions: 24 };
 
+/**
+ * The demo opens posed, as the thesis' Extended Figure 1: every drawing's nodes matched to the
+ * drawn joints (the capture's projection, which the strokes trace) and lifted by the sequence
+ * solve from the skeleton alone — automatic flips and all — so the 3D figure is the solver's
+ * work, not the capture's. Every drawing is a key, as in the thesis' frame-by-frame workflow.
+ */
+function demoPoses(skeleton: Skeleton, doc: DocumentSkeleton, frames: Frame[], world: WorldPoint[][]): Record<string, BuiltPose> {
+  const camera = cameraFrame(CAMERA);
+  const targets = world.map((pts) => pts.map((p) => {
+    const px = projectPoint(camera, p);
+    if (!px) throw new Error('make-demo: a joint is behind the drawing camera');
+    return px.map((v) => Math.round(v * 100) / 100) as [number, number];
+  }));
+  const solved = solveAuto(makeProblem(skeleton, CAMERA), targets.map((t) => ({ targets: t })), { fps: FPS / HOLD, priors: bipedPriorsByName(skeleton) });
+  const ids = doc.points.map((p) => p.id);
+  return Object.fromEntries(frames.map((f, k) => [f.id, {
+    targets: Object.fromEntries(ids.map((id, j) => [id, targets[k][j]])),
+    pins: {},
+    flips: {},
+    key: true,
+    positions: Object.fromEntries(ids.map((id, j) => [id, solved.frames[k].pose.positions[j]])),
+  }]));
+}
+
 function main(): void {
   const parsed = parseBvh(readFileSync(CLIP, 'utf8'));
   if (!parsed.ok) throw new Error(`make-demo: ${parsed.error}`);
@@ -68,7 +102,9 @@ function main(): void {
     segments: made.skeleton.segments,
   });
   const frames = flipbookFromMotion(made.skeleton, world, CAMERA, { seed: 19910501, hold: HOLD, idPrefix: 'jump', floorY: 0 });
-  const built = builtDocument({ name: 'Jump (demo)', fps: FPS, camera: CAMERA, grid: GRID, skeleton, poses: {}, frames });
+  // Posed against the skeleton as the app sees it (lengths from the rounded rest pose).
+  const poses = demoPoses(documentSkeleton(skeleton).skeleton, skeleton, frames, world);
+  const built = builtDocument({ name: 'Jump (demo)', fps: FPS, camera: CAMERA, grid: GRID, skeleton, poses, frames });
   if (!built.ok) throw new Error(`make-demo: the generated document does not load: ${built.error}`);
   const doc = built.document;
   const text = serializeDocument(doc);
