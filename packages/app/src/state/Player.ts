@@ -55,7 +55,11 @@ export class Player {
     this.session.set({ frame });
     this.scanDelay = setTimeout(() => {
       this.scanDelay = null;
-      this.run(drawingStart(this.store.document, frame), dir, false);
+      // Scanning backwards enters a held drawing at its last screen frame, so it stays up for
+      // its whole exposure either way.
+      const d = this.store.document;
+      const start = drawingStart(d, frame) + (dir < 0 ? d.frames[frame].hold - 1 : 0);
+      this.run(start, dir, false);
     }, SCAN_DELAY_MS);
   }
 
