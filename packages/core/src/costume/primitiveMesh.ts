@@ -82,7 +82,9 @@ function arc(r: number, cy: number, a0: number, a1: number, steps: number): Prof
   const out: Profile[] = [];
   for (let i = 0; i <= steps; i++) {
     const a = a0 + ((a1 - a0) * i) / steps;
-    out.push({ r: r * Math.cos(a), y: cy + r * Math.sin(a), nr: Math.cos(a), ny: Math.sin(a) });
+    // Exactly 0 at the poles (cos(π/2) is 6e-17), so pole triangles are dropped, not left degenerate.
+    const c = Math.abs(a) === Math.PI / 2 ? 0 : Math.cos(a);
+    out.push({ r: r * c, y: cy + r * Math.sin(a), nr: c, ny: Math.sin(a) });
   }
   return out;
 }
