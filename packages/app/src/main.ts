@@ -23,6 +23,7 @@ async function start(): Promise<void> {
   const problems: string[] = [];
   let doc: ProjectDocument | null = null;
   let restoredAt: number | null = null;
+  let demo = false;
   try {
     const saved = await restoreAutosave(db);
     if (saved?.result.ok) {
@@ -34,9 +35,11 @@ async function start(): Promise<void> {
   }
   if (!doc) {
     try {
-      const demo = parseDocument(await (await fetch(demoUrl)).text());
-      if (demo.ok) doc = demo.document;
-      else problems.push(`The demo scene could not be loaded: ${demo.error.message}`);
+      const loaded = parseDocument(await (await fetch(demoUrl)).text());
+      if (loaded.ok) {
+        doc = loaded.document;
+        demo = true;
+      } else problems.push(`The demo scene could not be loaded: ${loaded.error.message}`);
     } catch (e) {
       problems.push(`The demo scene could not be fetched (${e instanceof Error ? e.message : String(e)}).`);
     }
@@ -45,6 +48,8 @@ async function start(): Promise<void> {
   if (restoredAt !== null) app.autosave.markSaved(app.store.document, restoredAt);
   rememberSession(app.session);
   app.mount(document.body);
+  // A new user first sees the thesis' Extended Figure 1: the drawings posed, and the motion from the front.
+  if (demo) app.pose.showFigureOne();
   for (const p of problems) app.toast.show(p, 'error');
   window.__flipbook3d = { app, restored: restoredAt !== null };
 }

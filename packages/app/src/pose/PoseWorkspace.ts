@@ -172,6 +172,21 @@ export class PoseWorkspace {
     this.refresh();
   }
 
+  /**
+   * The thesis' Extended Figure 1, how the demo opens: the drawings with the posed skeleton's
+   * projection over them (the 3D figure from the drawing angle) beside the same motion from the front.
+   */
+  showFigureOne(): void {
+    this.setEnabled(true);
+    if (!this.state.enabled) return;
+    this.build.skel.set({ layout: 'sheet+3d' });
+    const front = this.build.viewports[0];
+    front.setKind('front');
+    const rig = this.rig!;
+    const doc = this.store.document;
+    front.frame(doc.frames.flatMap((_, i) => framePose(rig, doc, i).positions));
+  }
+
   private select(point: number | null, segment: number | null): void {
     const rig = this.rig;
     const n = rig?.view.pointIds.length ?? 0;
@@ -721,8 +736,8 @@ export class PoseWorkspace {
       ctx.strokeStyle = locked[j] ? '#2fae6f' : '#1d1d24';
       ctx.lineWidth = locked[j] ? 3 : 1.5;
       ctx.beginPath();
-      if (pinned) ctx.rect(s[0] - 5.5, s[1] - 5.5, 11, 11);
-      else ctx.arc(s[0], s[1], 5.5, 0, Math.PI * 2);
+      if (pinned) ctx.rect(s[0] - 4.5, s[1] - 4.5, 9, 9);
+      else ctx.arc(s[0], s[1], 3.5, 0, Math.PI * 2);
       ctx.fill();
       ctx.stroke();
     });

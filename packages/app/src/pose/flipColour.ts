@@ -14,11 +14,11 @@ export function foreshortening(camera: CameraFrame, a: WorldPoint, b: WorldPoint
 }
 
 /**
- * The rubber band's colour for a segment: its state's hue, greyish and dark when it lies in the
- * picture plane (where the toward/away choice hardly matters) and vivid and bright the more it is
- * foreshortened (where a wrong choice matters most).
+ * The rubber band's colour for a segment: its state's hue, deep when it lies in the picture plane
+ * (where the toward/away choice hardly matters) and brighter the more it is foreshortened (where
+ * a wrong choice matters most). Comma syntax, which both canvas and three.js parse.
  */
 export function flipColour(flip: Flip, foreshortened: number): string {
   const k = Math.sqrt(Math.min(1, Math.max(0, foreshortened)));
-  return `hsl(${HUE[flip]} ${Math.round(35 + 55 * k)}% ${Math.round(36 + 22 * k)}%)`;
+  return `hsl(${HUE[flip]}, ${Math.round(75 + 20 * k)}%, ${Math.round(30 + 32 * k)}%)`;
 }
