@@ -2,7 +2,7 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { cameraFrame, gridFrame, planeDistance, projectPoint, worldToGrid, type ProjectDocument, type WorldPoint } from '@flipbook3d/core';
 import { meanColour, openApp, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
 import { documentOf, placement, setSession, toClient } from './sheet.ts';
-import { mouseClick, mouseDrag, rendered, viewPixel } from './viewport.ts';
+import { mouseClick, mouseDrag, rendered, touchGesture, viewPixel } from './viewport.ts';
 
 let app: AppHarness;
 
@@ -330,5 +330,53 @@ describe('the grid gizmo, the drawing camera, mirroring and templates', () => {
       if (countIn(shot, { x: c.x - 3, y: c.y - 3, w: 7, h: 7 }, orange) > 3) seen++;
     }
     expect(seen).toBe(doc.scene.skeleton.points.length);
+  });
+
+  it('draws with one finger and pinch-zooms with two on a touch screen', async () => {
+    const { page, cdp } = app;
+    await page.getByRole('button', { name: '2 views' }).click();
+    await page.locator('button[data-snap=XY]').click();
+    await setField('origin.2', 0);
+    await page.keyboard.press('s');
+    await rendered(page);
+    const before = await skeletonOf();
+    const a = await viewPixel(page, DRAWING, [-0.6, 1.6, 0]);
+    const b = await viewPixel(page, DRAWING, [-0.6, 1.2, 0]);
+    await touchGesture(cdp, [{ from: a, to: b }]);
+    const drawn = await skeletonOf();
+    expect(drawn.segments.length).toBe(before.segments.length + 1);
+    expect(drawn.points.slice(-2).map((p) => p.rest.map((v) => Math.round(v * 10) / 10))).toEqual([[-0.6, 1.6, 0], [-0.6, 1.2, 0]]);
+
+    const pose0 = await page.evaluate(() => window.__flipbook3d!.app.build.viewports[0].pose());
+    const rect = await page.evaluate(() => window.__flipbook3d!.app.build.viewports[0].canvas.getBoundingClientRect().toJSON());
+    const c = { x: rect.left + rect.width / 2, y: rect.top + rect.height / 2 };
+    await touchGesture(cdp, [
+      { from: { x: c.x - 30, y: c.y }, to: { x: c.x - 120, y: c.y } },
+      { from: { x: c.x + 30, y: c.y }, to: { x: c.x + 120, y: c.y } },
+    ]);
+    const pose1 = await page.evaluate(() => window.__flipbook3d!.app.build.viewports[0].pose());
+    const dist = (p: typeof pose0) => Math.hypot(...p.position.map((v, i) => v - p.target[i]));
+    expect(dist(pose1)).toBeLessThan(dist(pose0) * 0.8);
+    expect((await skeletonOf()).segments.length).toBe(drawn.segments.length);
+  });
+
+  it('deletes the selected point with the Delete key over a 3D view, and Escape clears the selection', async () => {
+    const { page } = app;
+    const before = await skeletonOf();
+    const last = before.points.at(-1)!;
+    await page.locator(`li[data-point="${last.id}"]`).click();
+    const rect = await page.evaluate(() => window.__flipbook3d!.app.build.viewports[0].canvas.getBoundingClientRect().toJSON());
+    const c = { x: rect.left + rect.width - 20, y: rect.top + rect.height - 20 };
+    await page.mouse.move(c.x, c.y);
+    await page.keyboard.press('Delete');
+    const after = await skeletonOf();
+    expect(after.points.map((p) => p.id)).toEqual(before.points.slice(0, -1).map((p) => p.id));
+    expect(after.segments.length).toBe(before.segments.length - 1);
+    await page.keyboard.press('Control+z');
+    expect(await skeletonOf()).toEqual(before);
+    await page.locator(`li[data-point="${last.id}"]`).click();
+    await page.mouse.move(c.x, c.y);
+    await page.keyboard.press('Escape');
+    expect(await page.evaluate(() => window.__flipbook3d!.app.build.skel.state.points.size)).toBe(0);
   });
 });

@@ -1,4 +1,4 @@
-import type { Page } from 'playwright-core';
+import type { CDPSession, Page } from 'playwright-core';
 import type { WorldPoint } from '@flipbook3d/core';
 
 /** Page position of a world point in 3D viewport `index` (0 perspective, 1 drawing camera, 2 front, 3 side). */
@@ -28,4 +28,12 @@ export async function rendered(page: Page): Promise<void> {
   const before = await page.evaluate(() => window.__flipbook3d!.app.build.renders);
   await page.evaluate(() => window.__flipbook3d!.app.build.invalidate());
   await page.waitForFunction((n) => window.__flipbook3d!.app.build.renders > n, before);
+}
+
+/** A touch gesture through CDP: each finger moves from its start to its end in `steps` moves. */
+export async function touchGesture(cdp: CDPSession, fingers: { from: { x: number; y: number }; to: { x: number; y: number } }[], steps = 10): Promise<void> {
+  const at = (u: number) => fingers.map((f, id) => ({ x: f.from.x + (f.to.x - f.from.x) * u, y: f.from.y + (f.to.y - f.from.y) * u, id }));
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: at(0) });
+  for (let i = 1; i <= steps; i++) await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: at(i / steps) });
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
 }

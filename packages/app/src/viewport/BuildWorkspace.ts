@@ -208,6 +208,8 @@ export class BuildWorkspace {
       v.element.dataset.mode = mode;
       // Left drag orbits only in view mode; the right button always orbits, the middle pans.
       v.orbit.mouseButtons = { LEFT: mode === 'view' ? THREE.MOUSE.ROTATE : null, MIDDLE: THREE.MOUSE.PAN, RIGHT: THREE.MOUSE.ROTATE } as typeof v.orbit.mouseButtons;
+      // One finger orbits only in view mode (else it is the tool's); two fingers always pinch-zoom and pan.
+      v.orbit.touches = { ONE: mode === 'view' ? THREE.TOUCH.ROTATE : null, TWO: THREE.TOUCH.DOLLY_PAN } as typeof v.orbit.touches;
       if (mode === 'grid') {
         v.gizmo.attach(this.content.grid);
         v.gizmo.setMode(gizmo);

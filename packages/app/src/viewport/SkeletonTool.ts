@@ -51,6 +51,8 @@ function distanceToSegment(p: PixelPoint, a: PixelPoint, b: PixelPoint): number 
  */
 export class SkeletonTool {
   private drag: Drag | null = null;
+  /** Fingers down on the views: a second one turns the gesture into a pinch for the orbit controls. */
+  private touches = new Set<number>();
   highlight: Highlight = NO_HIGHLIGHT;
 
   constructor(
@@ -66,7 +68,10 @@ export class SkeletonTool {
     el.addEventListener('pointerdown', (e) => this.down(view, e), { capture: true });
     el.addEventListener('pointermove', (e) => this.moveEvent(view, e), { capture: true });
     el.addEventListener('pointerup', (e) => this.up(view, e), { capture: true });
-    el.addEventListener('pointercancel', () => this.cancel());
+    el.addEventListener('pointercancel', (e) => {
+      this.touches.delete(e.pointerId);
+      this.cancel();
+    });
     el.addEventListener('pointerleave', () => {
       if (!this.drag) this.setHighlight(NO_HIGHLIGHT);
     });
@@ -117,8 +122,18 @@ export class SkeletonTool {
 
   private down(view: Viewport, e: PointerEvent): void {
     if (!this.isToolPointer(view, e)) return;
-    // The tool owns this press: the orbit controls must not start rotating.
-    e.stopPropagation();
+    if (e.pointerType === 'touch') {
+      // Touches always reach the orbit controls too (they do nothing for one finger outside view
+      // mode), so a second finger pinches and pans; it also ends the one-finger tool gesture.
+      this.touches.add(e.pointerId);
+      if (this.touches.size > 1) {
+        this.cancel();
+        return;
+      }
+    } else {
+      // The tool owns this press: the orbit controls must not start rotating.
+      e.stopPropagation();
+    }
     e.preventDefault();
     (e.target as Element).setPointerCapture?.(e.pointerId);
     const mode = this.skel.state.mode;
@@ -163,7 +178,7 @@ export class SkeletonTool {
       return;
     }
     if (e.pointerId !== d.pointerId) return;
-    e.stopPropagation();
+    if (e.pointerType !== 'touch') e.stopPropagation();
     if (d.kind === 'draw') {
       const exclude = new Set('point' in d.from ? [d.from.point] : []);
       const node = this.nodeAt(view, e.clientX, e.clientY, exclude);
@@ -189,9 +204,10 @@ export class SkeletonTool {
   }
 
   private up(view: Viewport, e: PointerEvent): void {
+    this.touches.delete(e.pointerId);
     const d = this.drag;
     if (!d || e.pointerId !== d.pointerId) return;
-    e.stopPropagation();
+    if (e.pointerType !== 'touch') e.stopPropagation();
     this.drag = null;
     if (d.kind === 'draw') {
       const to = d.to;
