@@ -15,6 +15,7 @@ import {
   type Grid,
   type Plane,
   type ProjectDocument,
+  type SceneEditResult,
   type SkeletonEditResult,
   type SkeletonTemplate,
 } from '@flipbook3d/core';
@@ -65,6 +66,8 @@ export class BuildWorkspace {
   private paperCanvas: HTMLCanvasElement | null = null;
   private paperFor: { camera: unknown; skeleton: unknown; grid: unknown; base: unknown } | null = null;
   private paperFailed = false;
+  /** What the skeleton meshes were last built from. */
+  private shown: unknown[] | null = null;
 
   constructor(
     private store: DocumentStore,
@@ -72,7 +75,7 @@ export class BuildWorkspace {
     private sheetViewport: () => HTMLElement | null,
     private notify: (message: string) => void,
   ) {
-    this.tool = new SkeletonTool(store, this.skel, notify, () => this.invalidate());
+    this.tool = new SkeletonTool(store, this.skel, notify, () => this.invalidate(), (label, fn) => this.edit(label, fn));
     const actions = { useAsDrawingCamera: (v: Viewport) => this.useAsDrawingCamera(v) };
     this.viewports = (['perspective', 'drawing', 'front', 'side'] as const).map((k) => new Viewport(this.content, k, () => this.invalidate(), actions));
     for (const v of this.viewports) {
@@ -136,8 +139,13 @@ export class BuildWorkspace {
     const doc = this.store.document;
     const sel = { points: this.skel.state.points, segments: this.skel.state.segments };
     this.content.syncGrid(doc.scene.grid, this.gizmoDragging);
-    this.content.syncSkeleton(doc.scene.skeleton, sel);
-    this.content.syncHighlight(doc.scene.skeleton, this.tool.highlight);
+    // Rebuilt only when what they show changed (hover moves re-render often).
+    const shown = [doc.scene.skeleton, sel.points, sel.segments, this.content.showRest, this.tool.highlight];
+    if (!this.shown || shown.some((x, i) => x !== this.shown![i])) {
+      this.content.syncSkeleton(doc.scene.skeleton, sel);
+      this.content.syncHighlight(doc.scene.skeleton, this.tool.highlight);
+      this.shown = shown;
+    }
     const gizmoOn = this.skel.state.mode === 'grid';
     for (const v of views) {
       v.setDrawingCamera(doc.scene.camera);
@@ -245,18 +253,11 @@ export class BuildWorkspace {
   }
 
   setGrid(patch: Partial<Grid>, label: string): void {
-    let message: string | null = null;
-    this.store.apply(label, (d) => {
-      const r = setGrid(d, patch);
-      if (r.ok) return r.document;
-      message = r.message;
-      return d;
-    });
-    if (message) this.notify(message);
+    this.edit(label, (d) => setGrid(d, patch));
   }
 
-  /** Applies a skeleton edit as one undo step, or shows why it was refused. */
-  edit(label: string, fn: (doc: ProjectDocument) => SkeletonEditResult): boolean {
+  /** Applies a scene or skeleton edit as one undo step, or shows why it was refused; true when applied. */
+  edit(label: string, fn: (doc: ProjectDocument) => SkeletonEditResult | SceneEditResult): boolean {
     let message: string | null = null;
     this.store.apply(label, (d) => {
       const r = fn(d);
@@ -311,14 +312,7 @@ export class BuildWorkspace {
     const base = { position: pose.position.map((x) => round(x)), target: pose.target.map((x) => round(x)), up: pose.up.map((x) => round(x, 6)), width: old.width, height: old.height } as Omit<DocumentCamera, 'projection' | 'fovY' | 'viewHeight'>;
     const camera: DocumentCamera =
       projection === 'perspective' ? { ...base, projection, fovY: round(lensFovY(lensMm), 3) } : { ...base, projection, viewHeight: round(pose.viewHeight) };
-    let message: string | null = null;
-    this.store.apply('Set drawing camera', (d) => {
-      const r = setDrawingCamera(d, camera);
-      if (r.ok) return r.document;
-      message = r.message;
-      return d;
-    });
-    this.notify(message ?? 'The drawing camera now looks from this view.');
+    if (this.edit('Set drawing camera', (d) => setDrawingCamera(d, camera))) this.notify('The drawing camera now looks from this view.');
   }
 
   /** Keys that act on the 3D view under the pointer (Delete, Escape, F) before the light table sees them. */

@@ -60,6 +60,7 @@ export class SkeletonTool {
     private skel: SkeletonSession,
     private notify: (message: string) => void,
     private redraw: () => void,
+    private edit: (label: string, fn: (doc: ProjectDocument) => SkeletonEditResult) => boolean,
   ) {}
 
   /** Binds the tool to a viewport; its listeners run before the orbit controls' own. */
@@ -165,8 +166,8 @@ export class SkeletonTool {
     } else if (mode === 'edit') {
       const node = this.nodeAt(view, e.clientX, e.clientY);
       const seg = node ? null : this.segmentAt(view, e.clientX, e.clientY);
-      if (node) this.applyEdit('Delete point', (d) => deletePoints(d, new Set([node])));
-      else if (seg) this.applyEdit('Delete segment', (d) => deleteSegments(d, new Set([seg])));
+      if (node) this.edit('Delete point', (d) => deletePoints(d, new Set([node])));
+      else if (seg) this.edit('Delete segment', (d) => deleteSegments(d, new Set([seg])));
       this.hover(view, e.clientX, e.clientY);
     }
   }
@@ -215,7 +216,7 @@ export class SkeletonTool {
       if (!to || !d.toAt || d.toAt.every((v, i) => v === d.fromAt[i])) {
         // A click on a node selects it; a click on bare grid does nothing.
         if ('point' in d.from) this.skel.set({ points: new Set([d.from.point]), segments: new Set() });
-      } else this.applyEdit('Draw segment', (doc) => drawSegment(doc, d.from, to, newId()));
+      } else this.edit('Draw segment', (doc) => drawSegment(doc, d.from, to, newId()));
     } else {
       if (!d.moved) {
         this.store.cancelGesture();
@@ -252,17 +253,5 @@ export class SkeletonTool {
   private setHighlight(h: Highlight): void {
     this.highlight = h;
     this.redraw();
-  }
-
-  /** Applies a skeleton edit as one undo step, or shows why it was refused. */
-  private applyEdit(label: string, edit: (doc: ProjectDocument) => SkeletonEditResult): void {
-    let refused: string | null = null;
-    this.store.apply(label, (doc) => {
-      const r = edit(doc);
-      if (r.ok) return r.document;
-      refused = r.message;
-      return doc;
-    });
-    if (refused) this.notify(refused);
   }
 }
