@@ -1,13 +1,14 @@
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { strokeWidth } from '../src/drawing/strokeOutline.ts';
 import { darkRun, line, openApp, penStroke, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
-import { documentOf, placement, sessionOf, setSession, toClient } from './sheet.ts';
+import { documentOf, placement, sessionOf, setSession, toClient, useLightTable } from './sheet.ts';
 
 let app: AppHarness;
 
 beforeAll(async () => {
   app = await startApp();
   await openApp(app);
+  await useLightTable(app.page);
 });
 afterAll(async () => {
   await app?.close();
@@ -300,6 +301,33 @@ describe('the light table in Chromium', () => {
     expect(after.panX - before.panX).toBeCloseTo(50, 0);
     expect(after.panY - before.panY).toBeCloseTo(20, 0);
     expect(after.zoom).toBe(before.zoom);
+  });
+
+  it('zooms with two fingers about their midpoint, and with the wheel about the pointer', async () => {
+    const { page, cdp } = app;
+    const before = await placement(page);
+    const sheetAt = (p: { left: number; top: number; zoom: number }, x: number, y: number) => [(x - p.left) / p.zoom, (y - p.top) / p.zoom];
+    const centre = sheetAt(before, 500, 400);
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x: 450, y: 400, id: 1 }, { x: 550, y: 400, id: 2 }] });
+    for (let i = 1; i <= 5; i++) {
+      await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: [{ x: 450 - i * 10, y: 400, id: 1 }, { x: 550 + i * 10, y: 400, id: 2 }] });
+    }
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+    const pinched = await placement(page);
+    expect(pinched.zoom / before.zoom).toBeCloseTo(2, 2);
+    const [cx, cy] = sheetAt(pinched, 500, 400);
+    expect(cx).toBeCloseTo(centre[0], 0);
+    expect(cy).toBeCloseTo(centre[1], 0);
+    // A mouse wheel notch zooms out about the pointer: the sheet point under it stays put.
+    await page.mouse.move(300, 300);
+    const under = sheetAt(pinched, 300, 300);
+    await page.mouse.wheel(0, 100);
+    await expect.poll(async () => (await placement(page)).zoom).toBeLessThan(pinched.zoom);
+    const wheeled = await placement(page);
+    const [wx, wy] = sheetAt(wheeled, 300, 300);
+    expect(wx).toBeCloseTo(under[0], 0);
+    expect(wy).toBeCloseTo(under[1], 0);
+    await page.keyboard.press('0');
   });
 
   it('scrubs by dragging along the frame strip, and Alt+drag moves a frame', async () => {

@@ -3,7 +3,7 @@ import { readFileSync } from 'node:fs';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { CURRENT_VERSION, parseDocument } from '@flipbook3d/core';
 import { line, openApp, penStroke, screenshotPixels, settle, startApp, type AppHarness } from './browser.ts';
-import { documentOf, placement, sessionOf, toClient } from './sheet.ts';
+import { documentOf, placement, sessionOf, toClient, useLightTable } from './sheet.ts';
 
 let app: AppHarness;
 const demo = readFileSync(new URL('../../../examples/jump.flipbook3d', import.meta.url), 'utf8');
@@ -12,6 +12,7 @@ const v1Fixture = readFileSync(new URL('../../core/src/document/fixtures/v1.flip
 beforeAll(async () => {
   app = await startApp();
   await openApp(app);
+  await useLightTable(app.page);
 });
 afterAll(async () => {
   await app?.close();

@@ -41,3 +41,17 @@ export function sessionOf(page: Page): Promise<Omit<SessionState, 'selection'> &
 export function setSession(page: Page, patch: Partial<Omit<SessionState, 'selection'>>): Promise<void> {
   return page.evaluate((p) => window.__flipbook3d!.app.session.set(p), patch);
 }
+
+/**
+ * Puts the app in plain light-table drawing: pose mode off and the sheet alone in the window
+ * (the demo opens posed, beside a 3D view), and waits for the sheet to settle at its new size.
+ */
+export async function useLightTable(page: Page): Promise<void> {
+  await page.evaluate(() => {
+    const app = window.__flipbook3d!.app;
+    app.pose.setEnabled(false);
+    app.build.skel.set({ layout: 'sheet' });
+  });
+  await page.evaluate(() => new Promise<void>((r) => setTimeout(r, 50)));
+  await page.keyboard.press('0');
+}
