@@ -17,10 +17,16 @@ describe('sceneSampler on the version 4 fixture', () => {
   const doc = fixture();
   const sampler = sceneSampler(doc);
 
-  it('holds the rest pose on a drawing before any pose, and uses the pose on a posed drawing', () => {
+  it('puts the skeleton in each drawing\'s pose, the drawing on screen following the holds', () => {
     expect(sampler.drawingPoses[0]).toEqual([[0, 1, 0], [0, 0.5, 0], [0, 0, 0]]);
     expect(sampler.drawingPoses[1]).toEqual([[0, 1, 0], [0.5, 1, 0], [0.5, 0.5, 0]]);
     expect(sampler.sample(2.5).drawing).toBe(1);
+  });
+
+  it('shows the nearest posed drawing on an unposed one, as the exporters do, and the rest pose when nothing is posed', () => {
+    const { a: _a, ...onlyB } = doc.scene.poses;
+    expect(sceneSampler({ ...doc, scene: { ...doc.scene, poses: onlyB } }).drawingPoses[0]).toEqual([[0, 1, 0], [0.5, 1, 0], [0.5, 0.5, 0]]);
+    expect(sceneSampler({ ...doc, scene: { ...doc.scene, poses: {} } }).drawingPoses[1]).toEqual([[0, 1, 0], [0, 0.5, 0], [0, 0, 0]]);
   });
 
   it('carries the thigh cylinder onto its segment: centred on the thigh, its axis along it', () => {

@@ -2,7 +2,8 @@ import type { Camera } from '../camera/camera.ts';
 import { documentSkeleton, type SkeletonView } from '../document/documentSkeleton.ts';
 import type { SceneObject } from '../document/objectSchema.ts';
 import type { ProjectDocument } from '../document/schema.ts';
-import { drawingAtTime } from '../document/timeline.ts';
+import { sceneMotion } from '../document/sceneMotion.ts';
+import { drawingAtTime, drawingStart } from '../document/timeline.ts';
 import { mat4Compose, mat4Identity, mat4Multiply, mat4TransformPoint, mat4TransformVector, quatFromEulerXYZ, type Mat4 } from '../math/mat4.ts';
 import { add, normalize, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import { attachmentMatrix, segmentMotion, type SegmentMotion } from '../costume/segmentAttachment.ts';
@@ -36,7 +37,7 @@ export interface SampledScene {
 /** Samples a document's scene at any screen time; build once per document version. */
 export interface SceneSampler {
   skeleton: SkeletonView;
-  /** Skeleton positions per drawing, as used (posed, held from the last posed drawing, or rest). */
+  /** Skeleton positions per drawing, as the exporters use them (see {@link sceneSampler}). */
   drawingPoses: WorldPoint[][];
   /** Segment rest-to-current motion per drawing. */
   motion: SegmentMotion | null;
@@ -83,9 +84,10 @@ export function objectsInParentOrder(objects: readonly SceneObject[]): SceneObje
 }
 
 /**
- * Prepares sampling: the skeleton on each drawing (its pose's positions; a drawing without a pose
- * holds the last posed drawing, or the rest pose before any; a point missing from a pose stays at
- * rest) and every segment's rest-to-current motion over the drawings, so twist is continuous.
+ * Prepares sampling: the skeleton on each drawing exactly as the exporters see it
+ * ({@link sceneMotion}: its own complete pose, else the nearest posed drawing's; the rest pose
+ * when nothing is posed) and every segment's rest-to-current motion over the drawings, so twist
+ * is continuous.
  *
  * `sample(time)` then gives every object's world matrix: `world = parentWorld · local(time)`,
  * where an object parent contributes its own world matrix and a segment parent the segment's
@@ -94,12 +96,8 @@ export function objectsInParentOrder(objects: readonly SceneObject[]): SceneObje
 export function sceneSampler(doc: ProjectDocument): SceneSampler {
   const view = documentSkeleton(doc.scene.skeleton);
   const rest = view.skeleton.joints.map((j) => j.rest);
-  let held: WorldPoint[] = rest;
-  const drawingPoses = doc.frames.map((f) => {
-    const pose = doc.scene.poses[f.id];
-    if (pose) held = view.pointIds.map((id, j) => (pose.positions[id] ? ([...pose.positions[id]] as WorldPoint) : rest[j]));
-    return held;
-  });
+  const motionOnScreen = view.pointIds.length ? sceneMotion(doc) : null;
+  const drawingPoses = doc.frames.map((_, i) => (motionOnScreen?.ok ? motionOnScreen.value.frames[drawingStart(doc, i)] : rest));
   const motion = view.skeleton.joints.length > 0 ? segmentMotion(view.skeleton, drawingPoses) : null;
   const ordered = objectsInParentOrder(doc.scene.objects);
 

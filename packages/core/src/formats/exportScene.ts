@@ -1,6 +1,7 @@
 import { sceneMotion, type SceneMotion } from '../document/sceneMotion.ts';
 import type { ProjectDocument } from '../document/schema.ts';
 import { writeBvh } from './bvh/writeBvh.ts';
+import { sceneGltfObjects } from './gltf/sceneGltfObjects.ts';
 import { writeGlb, writeGltf } from './gltf/writeGltf.ts';
 import type { JointNaming } from './jointNames.ts';
 
@@ -63,7 +64,8 @@ export function exportScene(doc: ProjectDocument, options: Partial<ExportSceneOp
     const r = writeBvh(skeleton, input, { naming: o.naming, unitScale: o.unitScale, upAxis: o.upAxis });
     return { ok: true, value: { data: r.text, extension: 'bvh', mimeType: MIME.bvh, brokenSegments: r.brokenSegments, jointNames: r.jointNames, stretchedJoints: r.stretchedJoints, motion } };
   }
-  const gltfOptions = { naming: o.naming, animationName: doc.name || 'flipbook' };
+  // The costume, props, cameras and lights ride along as their own animated nodes.
+  const gltfOptions = { naming: o.naming, animationName: doc.name || 'flipbook', objects: sceneGltfObjects(doc, motion).objects };
   const r = o.format === 'glb' ? writeGlb(skeleton, input, gltfOptions) : writeGltf(skeleton, input, gltfOptions);
   const data = 'bytes' in r ? r.bytes : r.text;
   return { ok: true, value: { data, extension: o.format, mimeType: MIME[o.format], brokenSegments: r.brokenSegments, jointNames: r.jointNames, stretchedJoints: [], motion } };

@@ -1,3 +1,4 @@
+import { mat4Compose, mat4Decompose, mat4InvertAffine, mat4Multiply, type Mat4 } from '../../math/mat4.ts';
 import { quatConjugate, quatIdentity, quatMultiply, quatNearest, quatRotate, type Quat } from '../../math/quat.ts';
 import { scale, sub, type Vec3, type WorldPoint } from '../../math/vec3.ts';
 import { segmentFrames } from '../../skeleton/segmentFrames.ts';
@@ -24,6 +25,29 @@ export interface GltfWriteOptions {
   meshes: RigidMesh[];
   /** Name of the single animation. */
   animationName: string;
+  /** Scene objects (costume, props, cameras, lights) as their own animated nodes; see {@link GltfObject}. */
+  objects: GltfObject[];
+}
+
+/**
+ * A scene object baked for export: its world matrix (scene units) and visibility on every motion
+ * frame — one entry for a motion with no frames — written as a node with translation, rotation
+ * and scale keys. With a `joint` the node hangs under that joint's node (so in Blender a costume
+ * piece is parented to its bone) and its keys are relative to it; otherwise under the scene root.
+ * A hidden frame is written as scale 0 (core glTF has no visibility). Shear, which only a
+ * non-uniformly scaled group with rotated children produces, cannot be written and is dropped.
+ */
+export interface GltfObject {
+  name: string;
+  joint: JointId | null;
+  world: Mat4[];
+  visible: boolean[];
+  /** A triangle mesh in the object's own frame, with a linear RGBA colour. */
+  mesh: { positions: number[]; normals: number[]; indices: number[]; color: [number, number, number, number] } | null;
+  /** A camera looking down the node's −Z; `aspect` is width / height; `yfov` radians; `ymag` half the view height. */
+  camera: { type: 'perspective'; yfov: number; aspect: number; znear: number; zfar: number } | { type: 'orthographic'; ymag: number; aspect: number; znear: number; zfar: number } | null;
+  /** A KHR_lights_punctual light shining down the node's −Z; linear RGB colour. */
+  light: { type: 'directional' | 'point'; color: [number, number, number]; intensity: number } | null;
 }
 
 export const GLTF_WRITE_DEFAULTS: GltfWriteOptions = {
@@ -34,6 +58,7 @@ export const GLTF_WRITE_DEFAULTS: GltfWriteOptions = {
   stickWidth: 0.02,
   meshes: [],
   animationName: 'flipbook',
+  objects: [],
 };
 
 /** What was written, besides the bytes. */
@@ -142,6 +167,7 @@ function buildGltf(skeleton: Skeleton, motion: JointMotion, options: Partial<Glt
   if (n === 0) throw new Error('writeGltf: the skeleton has no joints');
   if (!(Number.isFinite(opts.unitScale) && opts.unitScale > 0)) throw new Error(`writeGltf: unitScale must be a positive number, got ${opts.unitScale}`);
   opts.meshes.forEach((m, i) => checkMesh(m, i, n));
+  opts.objects.forEach((o, i) => checkObject(o, i, n, Math.max(1, motion.frames.length)));
 
   const k = opts.unitScale;
   const toMetres = (p: WorldPoint): WorldPoint => scale(p, k);
@@ -205,6 +231,54 @@ function buildGltf(skeleton: Skeleton, motion: JointMotion, options: Partial<Glt
     meshes: [{ name: 'figure', primitives }],
     materials,
   };
+  // Scene objects: each frame's transform relative to its parent node — the joint node's world
+  // transform is T(position) · R(bone frame), the same as the animation below writes.
+  const jointWorld = (f: number, j: JointId): Mat4 => (frames.length ? mat4Compose(frames[f][j], q[f][j], [1, 1, 1]) : mat4Compose(rest[j], quatIdentity(), [1, 1, 1]));
+  const objectTracks = opts.objects.map((o) => {
+    const node: Record<string, unknown> = { name: o.name };
+    const index = nodes.length;
+    nodes.push(node);
+    if (o.joint === null) (json.scenes as { nodes: number[] }[])[0].nodes.push(index);
+    else {
+      const parent = nodes[o.joint];
+      parent.children = [...((parent.children as number[] | undefined) ?? []), index];
+    }
+    if (o.mesh) {
+      const gltfMeshes = json.meshes as Record<string, unknown>[];
+      node.mesh = gltfMeshes.length;
+      gltfMeshes.push({ name: o.name, primitives: [plainPrimitive(o.mesh, buf, k, material)] });
+    }
+    if (o.camera) {
+      const cameras = ((json.cameras as Record<string, unknown>[] | undefined) ??= []);
+      node.camera = cameras.length;
+      const c = o.camera;
+      cameras.push(
+        c.type === 'perspective'
+          ? { type: 'perspective', perspective: { yfov: c.yfov, aspectRatio: c.aspect, znear: c.znear * k, zfar: c.zfar * k } }
+          : { type: 'orthographic', orthographic: { xmag: c.ymag * c.aspect * k, ymag: c.ymag * k, znear: c.znear * k, zfar: c.zfar * k } },
+      );
+    }
+    if (o.light) {
+      json.extensionsUsed = ['KHR_lights_punctual'];
+      const ext = ((json.extensions as { KHR_lights_punctual: { lights: unknown[] } } | undefined) ??= { KHR_lights_punctual: { lights: [] } });
+      node.extensions = { KHR_lights_punctual: { light: ext.KHR_lights_punctual.lights.length } };
+      ext.KHR_lights_punctual.lights.push({ name: o.name, type: o.light.type, color: o.light.color, intensity: o.light.intensity });
+    }
+    const trs = o.world.map((w, f) => {
+      const scaled = [...w];
+      scaled[12] *= k;
+      scaled[13] *= k;
+      scaled[14] *= k;
+      const local = o.joint === null ? scaled : mat4Multiply(mat4InvertAffine(jointWorld(f, o.joint)), scaled);
+      const d = mat4Decompose(local);
+      return { ...d, scale: o.visible[f] ? d.scale : ([0, 0, 0] as Vec3) };
+    });
+    for (let f = 1; f < trs.length; f++) trs[f].rotation = quatNearest(trs[f].rotation, trs[f - 1].rotation);
+    node.translation = trs[0].translation;
+    node.rotation = trs[0].rotation;
+    node.scale = trs[0].scale;
+    return { index, trs };
+  });
 
   if (frames.length > 0) {
     const times = new Float32Array(frames.map((_, f) => f / motion.fps));
@@ -229,6 +303,17 @@ function buildGltf(skeleton: Skeleton, motion: JointMotion, options: Partial<Glt
       channels.push({ sampler: samplers.length - 1, target: { node: j, path: 'translation' } });
       samplers.push({ input, output: buf.add(r, 'VEC4'), interpolation: 'LINEAR' });
       channels.push({ sampler: samplers.length - 1, target: { node: j, path: 'rotation' } });
+    }
+    for (const { index, trs } of objectTracks) {
+      const paths = [
+        ['translation', 'VEC3', (x: (typeof trs)[number]) => x.translation],
+        ['rotation', 'VEC4', (x: (typeof trs)[number]) => x.rotation],
+        ['scale', 'VEC3', (x: (typeof trs)[number]) => x.scale],
+      ] as const;
+      for (const [path, type, get] of paths) {
+        samplers.push({ input, output: buf.add(new Float32Array(trs.flatMap(get)), type), interpolation: 'LINEAR' });
+        channels.push({ sampler: samplers.length - 1, target: { node: index, path } });
+      }
     }
     json.animations = [{ name: opts.animationName, samplers, channels }];
   }
@@ -275,6 +360,31 @@ function primitive(
     indices: buf.add(indices, 'SCALAR', ELEMENT_ARRAY_BUFFER),
     material: material(group[0].color ?? [0.8, 0.8, 0.8, 1]),
   };
+}
+
+/** A plain (not skinned) primitive for a scene object's mesh, positions scaled to metres. */
+function plainPrimitive(
+  mesh: NonNullable<GltfObject['mesh']>,
+  buf: BufferBuilder,
+  unitScale: number,
+  material: (c: [number, number, number, number]) => number,
+): Record<string, unknown> {
+  const positions = new Float32Array(mesh.positions.map((p) => p * unitScale));
+  const count = mesh.positions.length / 3;
+  return {
+    attributes: { POSITION: buf.add(positions, 'VEC3', ARRAY_BUFFER, true), NORMAL: buf.add(new Float32Array(mesh.normals), 'VEC3', ARRAY_BUFFER) },
+    indices: buf.add(count <= 65535 ? new Uint16Array(mesh.indices) : new Uint32Array(mesh.indices), 'SCALAR', ELEMENT_ARRAY_BUFFER),
+    material: material(mesh.color),
+  };
+}
+
+/** Throws a sentence naming the first problem in a scene object (its fields come from the app). */
+function checkObject(o: GltfObject, i: number, jointCount: number, frameCount: number): void {
+  const at = `writeGltf: objects[${i}] ("${o.name}")`;
+  if (o.joint !== null && !(Number.isInteger(o.joint) && o.joint >= 0 && o.joint < jointCount)) throw new Error(`${at}: joint ${o.joint} is not a joint id`);
+  if (o.world.length !== frameCount || o.visible.length !== frameCount) throw new Error(`${at}: expected ${frameCount} world matrices and visibilities, one per frame`);
+  if (!o.world.every((m) => m.length === 16 && m.every(Number.isFinite))) throw new Error(`${at}: world matrices must be 16 finite numbers`);
+  if (o.mesh) checkMesh({ name: o.name, joint: 0, positions: o.mesh.positions, normals: o.mesh.normals, indices: o.mesh.indices }, i, jointCount);
 }
 
 /** Throws a sentence naming the first problem in an extra mesh (its fields come from the app). */
