@@ -7,11 +7,11 @@ import { systemReason } from './readInput.ts';
 import { CliError, EXIT_FAILURE } from './verb.ts';
 
 /**
- * Writes chunks to `path` atomically: into a temporary file beside it, flushed to disk, then
+ * Writes chunks (text as UTF-8, or bytes) to `path` atomically: into a temporary file beside it, flushed to disk, then
  * renamed over `path`. On any failure, including Ctrl-C during the write, the temporary file is
  * removed, so `path` is either untouched or complete.
  */
-export async function writeFileAtomic(path: string, chunks: Iterable<string>): Promise<void> {
+export async function writeFileAtomic(path: string, chunks: Iterable<string | Uint8Array>): Promise<void> {
   const temp = join(dirname(path), `.${basename(path)}.${process.pid}.${randomBytes(4).toString('hex')}.tmp`);
   let file;
   try {
@@ -27,7 +27,7 @@ export async function writeFileAtomic(path: string, chunks: Iterable<string>): P
   process.once('SIGINT', interrupted);
   process.once('SIGTERM', interrupted);
   try {
-    for (const chunk of chunks) await file.write(chunk);
+    for (const chunk of chunks) await (typeof chunk === 'string' ? file.write(chunk) : file.write(chunk));
     await file.sync();
     await file.close();
     file = undefined;

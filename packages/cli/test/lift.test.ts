@@ -2,38 +2,16 @@ import { spawn } from 'node:child_process';
 import { mkdtempSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { basename, dirname, join } from 'node:path';
-import { fileURLToPath } from 'node:url';
 import { liftToPose3d, parseLift, parsePose3d, pose3dFrames, type LiftMode } from '@flipbook3d/core';
 import { afterAll, describe, expect, it } from 'vitest';
 import { liftSpecInputText } from '../../core/test-support/liftSpecExample.ts';
 import { toolHelp } from '../src/runCli.ts';
 import { liftVerb } from '../src/verbs/lift.ts';
+import { BIN, REPO, run } from './runBin.ts';
 import { syntheticLiftText } from './syntheticLift.ts';
 
-const BIN = fileURLToPath(new URL('../bin/flipbook3d.js', import.meta.url));
-const REPO = fileURLToPath(new URL('../../../', import.meta.url));
 const dir = mkdtempSync(join(tmpdir(), 'flipbook3d-cli-'));
 afterAll(() => rmSync(dir, { recursive: true, force: true }));
-
-interface Run {
-  code: number | null;
-  stdout: string;
-  stderr: string;
-}
-/** Runs the real CLI as a user would: a separate node process on the bin shim. */
-function run(args: string[], options: { stdin?: string; command?: string[] } = {}): Promise<Run> {
-  const [cmd, ...pre] = options.command ?? [process.execPath, BIN];
-  const child = spawn(cmd, [...pre, ...args], { cwd: REPO, stdio: ['pipe', 'pipe', 'pipe'] });
-  const out: Buffer[] = [];
-  const err: Buffer[] = [];
-  child.stdout.on('data', (b: Buffer) => out.push(b));
-  child.stderr.on('data', (b: Buffer) => err.push(b));
-  child.stdin.end(options.stdin ?? '');
-  return new Promise((resolve, reject) => {
-    child.on('error', reject);
-    child.on('close', (code) => resolve({ code, stdout: Buffer.concat(out).toString('utf8'), stderr: Buffer.concat(err).toString('utf8') }));
-  });
-}
 
 let fileCount = 0;
 /** Writes `text` to a fresh file in the test folder and returns its path. */
@@ -74,7 +52,7 @@ describe.concurrent('flipbook3d help', () => {
   });
 
   it('exits 2 naming an unknown verb', async () => {
-    expect(await run(['lfit'])).toEqual({ code: 2, stdout: '', stderr: 'flipbook3d: unknown verb "lfit" (verbs: lift; see flipbook3d --help)\n' });
+    expect(await run(['lfit'])).toEqual({ code: 2, stdout: '', stderr: 'flipbook3d: unknown verb "lfit" (verbs: lift, export, from-bvh, import-keypoints; see flipbook3d --help)\n' });
   });
 });
 

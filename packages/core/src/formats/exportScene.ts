@@ -52,7 +52,9 @@ const MIME: Record<ExportFormat, string> = { glb: 'model/gltf-binary', gltf: 'mo
  * export or an option is out of range.
  */
 export function exportScene(doc: ProjectDocument, options: Partial<ExportSceneOptions> = {}): SceneExportResult {
-  const o = { ...EXPORT_SCENE_DEFAULTS, ...options };
+  // An option given as undefined (a form field left empty) takes its default.
+  const given = Object.fromEntries(Object.entries(options).filter(([, v]) => v !== undefined)) as Partial<ExportSceneOptions>;
+  const o = { ...EXPORT_SCENE_DEFAULTS, ...given };
   if (!EXPORT_FORMATS.includes(o.format)) return { ok: false, error: `format: expected ${EXPORT_FORMATS.join(', ')}, got ${JSON.stringify(o.format)}` };
   if (!(Number.isFinite(o.unitScale) && o.unitScale > 0)) return { ok: false, error: `unitScale: expected a positive number, got ${o.unitScale}` };
   const made = sceneMotion(doc, { fps: o.fps });

@@ -8,7 +8,7 @@ import type { PixelPoint } from '../../math/vec3.ts';
 import type { Skeleton } from '../../skeleton/skeleton.ts';
 import { strokeChains } from '../../skeleton/strokeChains.ts';
 import { bipedTemplate } from '../../skeleton/templates.ts';
-import type { KeypointImport } from './importKeypoints.ts';
+import { importKeypoints, type KeypointFile, type KeypointFormat, type KeypointImport, type KeypointImportOptions } from './importKeypoints.ts';
 
 /** Options of {@link keypointsToScene}; defaults in {@link KEYPOINTS_SCENE_DEFAULTS}. */
 export interface KeypointsSceneOptions {
@@ -79,4 +79,19 @@ export function keypointsToScene(imported: KeypointImport, options: Partial<Keyp
   });
   return builtDocument({ name: o.name, fps: o.fps, camera: { ...defaultCamera(), width, height }, grid: defaultGrid(), skeleton: doc, poses, frames });
 
+}
+
+/**
+ * {@link importKeypoints} then {@link keypointsToScene}: pose-estimator files (one, or a
+ * folder's) straight to a project ready to lift. Never throws on bad input.
+ */
+export function keypointFilesToScene(
+  files: KeypointFile[],
+  format: KeypointFormat,
+  options: { read?: Partial<KeypointImportOptions>; scene?: Partial<KeypointsSceneOptions> } = {},
+): KeypointsSceneResult & { imported?: KeypointImport } {
+  const read = importKeypoints(files, format, options.read);
+  if (!read.ok) return read;
+  const made = keypointsToScene(read.value, options.scene);
+  return made.ok ? { ...made, imported: read.value } : made;
 }

@@ -1,0 +1,41 @@
+import { CliError, type VerbArgs } from './verb.ts';
+
+type Values = VerbArgs['values'];
+
+/** The string value of `--name`, or undefined when absent. */
+function text(values: Values, name: string): string | undefined {
+  const v = values[name];
+  return typeof v === 'string' ? v : undefined;
+}
+
+/** `--name` as a finite number in [min, max], or undefined when absent; anything else is a usage error naming the option. */
+export function numberOption(values: Values, name: string, min: number, max: number, whole = false): number | undefined {
+  const raw = text(values, name);
+  if (raw === undefined) return undefined;
+  const n = raw.trim() === '' ? NaN : Number(raw);
+  if (!(Number.isFinite(n) && n >= min && n <= max && (!whole || Number.isInteger(n)))) {
+    throw new CliError(`--${name}: expected ${whole ? 'a whole number' : 'a number'} from ${min} to ${max}, got ${JSON.stringify(raw)}`);
+  }
+  return n;
+}
+
+/** `--name` as one of `choices`, or undefined when absent. */
+export function choiceOption<T extends string>(values: Values, name: string, choices: readonly T[]): T | undefined {
+  const raw = text(values, name);
+  if (raw === undefined) return undefined;
+  if (!choices.includes(raw as T)) throw new CliError(`--${name}: expected ${choices.join(', ')}, got ${JSON.stringify(raw)}`);
+  return raw as T;
+}
+
+/** The required `-o/--output` file name. */
+export function outputOption(values: Values, verb: string): string {
+  const out = text(values, 'output');
+  if (out === undefined || out === '') throw new CliError(`--output: expected a file name (see flipbook3d ${verb} --help)`);
+  return out;
+}
+
+/** The one input path a verb takes. */
+export function oneInput(positionals: string[], verb: string, what = 'input file'): string {
+  if (positionals.length !== 1) throw new CliError(`expected one ${what}, got ${positionals.length} (see flipbook3d ${verb} --help)`);
+  return positionals[0];
+}

@@ -1,0 +1,72 @@
+import { EXPORT_FORMATS, exportScene, parseDocument, type ExportFormat } from '@flipbook3d/core';
+import { choiceOption, numberOption, oneInput, outputOption } from '../options.ts';
+import { readInput } from '../readInput.ts';
+import { CliError, type Verb } from '../verb.ts';
+import { writeFileAtomic } from '../writeOutput.ts';
+
+const HELP = `Usage: flipbook3d export SCENE.flipbook3d --format glb|gltf|bvh -o FILE [--fps N] [--names mixamo]
+
+Exports a scene's skeleton and the 3D pose of every screen frame (each drawing held for its
+exposure) as an animation: glTF 2.0 binary (.glb) or text (.gltf) — a skin of one joint per
+skeleton point, with a stick-figure mesh — or BVH. SCENE may be - for standard input.
+
+Options:
+  --format FORMAT     glb, gltf or bvh (default: from the output's extension)
+  -o, --output FILE   the file to write (atomically: it is complete or untouched)
+  --fps N             frame rate of the animation (default the scene's, 1 to 1000)
+  --names NAMING      skeleton: the points' own names (default); mixamo: Mixamo names
+                      (mixamorig:Hips...) for the biped's points, rooted at the hips
+  --unit-scale N      BVH only: file units per metre (default 1; 100 writes centimetres)
+  --up Y|Z            BVH only: the file's up axis (default Y)
+  -h, --help          show this help
+
+Standard error lists segments left out of the hierarchy to break a closed loop (every point
+still moves exactly), joints given position channels because their segment stretches, and
+drawings without a 3D pose (they show the nearest posed drawing).
+Exit status: 0 done; 2 bad input or usage (no output is written); 1 the output could not be
+written, or an internal error.
+`;
+
+/** `flipbook3d export`: parse arguments, call {@link exportScene}, write the file. */
+export const exportVerb: Verb = {
+  name: 'export',
+  summary: 'export a scene as a glTF (.glb, .gltf) or BVH animation',
+  help: HELP,
+  options: {
+    output: { type: 'string', short: 'o' },
+    format: { type: 'string' },
+    fps: { type: 'string' },
+    names: { type: 'string' },
+    'unit-scale': { type: 'string' },
+    up: { type: 'string' },
+  },
+  async run({ positionals, values }) {
+    const input = oneInput(positionals, 'export', 'scene file');
+    const output = outputOption(values, 'export');
+    let format = choiceOption<ExportFormat>(values, 'format', EXPORT_FORMATS);
+    if (!format) {
+      const ext = /\.([a-z]+)$/i.exec(output)?.[1]?.toLowerCase();
+      if (!ext || !EXPORT_FORMATS.includes(ext as ExportFormat)) throw new CliError(`--format: expected ${EXPORT_FORMATS.join(', ')} (the output's extension does not say)`);
+      format = ext as ExportFormat;
+    }
+    const fps = numberOption(values, 'fps', 1e-3, 1000);
+    const naming = choiceOption(values, 'names', ['skeleton', 'mixamo'] as const);
+    const unitScale = numberOption(values, 'unit-scale', 1e-9, 1e9);
+    const upAxis = choiceOption(values, 'up', ['Y', 'Z'] as const);
+    if (format !== 'bvh' && (unitScale !== undefined || upAxis !== undefined)) throw new CliError('--unit-scale and --up apply to BVH only (glTF is in metres, +Y up)');
+
+    const where = input === '-' ? 'standard input' : input;
+    const loaded = parseDocument(await readInput(input));
+    if (!loaded.ok) throw new CliError(`${where}: ${loaded.error.message}`);
+    const result = exportScene(loaded.document, { format, fps, naming, unitScale, upAxis });
+    if (!result.ok) throw new CliError(`${where}: ${result.error}`);
+    const { brokenSegments, stretchedJoints, motion } = result.value;
+    if (brokenSegments.length) process.stderr.write(`note: closed loops broken at ${brokenSegments.join(', ')} (those points still move exactly)\n`);
+    if (stretchedJoints.length) process.stderr.write(`note: position channels for stretching segments at ${stretchedJoints.join(', ')}\n`);
+    if (motion.filled.length) {
+      const ids = motion.filled.map((i) => loaded.document.frames[i].id);
+      process.stderr.write(`warning: ${ids.length} drawing${ids.length === 1 ? ' has' : 's have'} no 3D pose and show${ids.length === 1 ? 's' : ''} the nearest posed one: ${ids.slice(0, 10).join(', ')}${ids.length > 10 ? ', ...' : ''}\n`);
+    }
+    await writeFileAtomic(output, [result.value.data]);
+  },
+};

@@ -1,0 +1,117 @@
+import { readdir, readFile, stat } from 'node:fs/promises';
+import { join } from 'node:path';
+import { KEYPOINT_IMPORT_DEFAULTS, keypointFilesToScene, serializeDocument, type KeypointFile, type KeypointFormat } from '@flipbook3d/core';
+import { choiceOption, numberOption, oneInput, outputOption } from '../options.ts';
+import { progressReporter } from '../progress.ts';
+import { systemReason } from '../readInput.ts';
+import { CliError, type Verb } from '../verb.ts';
+import { writeFileAtomic } from '../writeOutput.ts';
+
+const HELP = `Usage: flipbook3d import-keypoints DIR_OR_FILE --format openpose|coco|mediapipe -o SCENE.flipbook3d [options]
+
+Makes a scene ready to lift from a 2D pose estimator's output: one frame per detected frame,
+whose pose holds the keypoints as 2D targets on the biped skeleton, a drawing camera the size
+of the footage, and the keypoints traced as a pencil stick figure on the rough layer.
+DIR_OR_FILE is one JSON file, or a folder whose .json files are taken in natural name order
+(frame_2 before frame_10).
+
+Options:
+  --format FORMAT       openpose: OpenPose JSON, BODY_25 or COCO-18, one file per frame;
+                        coco: COCO keypoint results (17 joints); mediapipe: MediaPipe Pose
+                        landmarks (33), needs --image-size
+  -o, --output SCENE    the scene to write (atomically: it is complete or untouched)
+  --skeleton biped      the skeleton to lift onto (default and only choice: biped)
+  --threshold N         keypoints less confident than N (0 to 1) are missing (default ${KEYPOINT_IMPORT_DEFAULTS.threshold})
+  --image-size WxH      the footage's size in pixels, e.g. 1920x1080 (default: the points' extent)
+  --fps N               the footage's frame rate (default 30)
+  -h, --help            show this help
+
+Limits: ${KEYPOINT_IMPORT_DEFAULTS.maxFiles} files, ${KEYPOINT_IMPORT_DEFAULTS.maxFileLength / 1024 / 1024} MiB a file.
+Exit status: 0 done; 2 bad input or usage (no output is written); 1 the output could not be
+written, or an internal error.
+`;
+
+const MAX_BYTES = KEYPOINT_IMPORT_DEFAULTS.maxFileLength;
+
+/** The file, or the folder's .json files; unreadable, oversized or too many files are the user's error. */
+async function readKeypointFiles(path: string): Promise<KeypointFile[]> {
+  let info;
+  try {
+    info = await stat(path);
+  } catch (e) {
+    throw new CliError(`cannot read ${path}: ${systemReason(e)}`);
+  }
+  let paths: { name: string; path: string }[];
+  if (info.isDirectory()) {
+    const names = (await readdir(path)).filter((n) => n.toLowerCase().endsWith('.json') && !n.startsWith('.'));
+    if (names.length === 0) throw new CliError(`${path}: the folder has no .json files`);
+    if (names.length > KEYPOINT_IMPORT_DEFAULTS.maxFiles) throw new CliError(`${path}: ${names.length} .json files, more than the limit of ${KEYPOINT_IMPORT_DEFAULTS.maxFiles}`);
+    paths = names.map((name) => ({ name, path: join(path, name) }));
+  } else {
+    paths = [{ name: path.replace(/^.*[\\/]/, ''), path }];
+  }
+  const progress = progressReporter('import-keypoints: reading');
+  const files: KeypointFile[] = [];
+  for (const [i, f] of paths.entries()) {
+    try {
+      const size = (await stat(f.path)).size;
+      // Bytes bound characters from above for UTF-8, so this refuses before reading a huge file.
+      if (size > MAX_BYTES * 3) throw new CliError(`${f.path}: ${size} bytes, more than the limit of ${MAX_BYTES} characters`);
+      files.push({ name: f.name, text: await readFile(f.path, 'utf8') });
+    } catch (e) {
+      if (e instanceof CliError) throw e;
+      throw new CliError(`cannot read ${f.path}: ${systemReason(e)}`);
+    }
+    progress(i + 1, paths.length);
+  }
+  return files;
+}
+
+/** `--image-size WxH` as pixels. */
+function imageSize(raw: string | boolean | undefined): { width: number; height: number } | undefined {
+  if (typeof raw !== 'string') return undefined;
+  const m = /^\s*(\d+(?:\.\d+)?)\s*[x×]\s*(\d+(?:\.\d+)?)\s*$/i.exec(raw);
+  const size = m ? { width: Number(m[1]), height: Number(m[2]) } : null;
+  if (!size || !(size.width >= 1 && size.height >= 1 && size.width <= 100_000 && size.height <= 100_000)) {
+    throw new CliError(`--image-size: expected WIDTHxHEIGHT in pixels (1 to 100000), e.g. 1920x1080, got ${JSON.stringify(raw)}`);
+  }
+  return size;
+}
+
+/** `flipbook3d import-keypoints`: read the files, call {@link keypointFilesToScene}, write the scene. */
+export const importKeypointsVerb: Verb = {
+  name: 'import-keypoints',
+  summary: 'make a scene ready to lift from OpenPose, COCO or MediaPipe 2D keypoints',
+  help: HELP,
+  options: {
+    output: { type: 'string', short: 'o' },
+    format: { type: 'string' },
+    skeleton: { type: 'string' },
+    threshold: { type: 'string' },
+    'image-size': { type: 'string' },
+    fps: { type: 'string' },
+  },
+  async run({ positionals, values }) {
+    const input = oneInput(positionals, 'import-keypoints', 'file or folder');
+    const output = outputOption(values, 'import-keypoints');
+    const format = choiceOption<KeypointFormat>(values, 'format', ['openpose', 'coco', 'mediapipe']);
+    if (!format) throw new CliError('--format: expected openpose, coco or mediapipe (see flipbook3d import-keypoints --help)');
+    choiceOption(values, 'skeleton', ['biped'] as const);
+    const threshold = numberOption(values, 'threshold', 0, 1);
+    const size = imageSize(values['image-size']);
+    const fps = numberOption(values, 'fps', 1, 120);
+    const files = await readKeypointFiles(input);
+    const result = keypointFilesToScene(files, format, {
+      read: { ...(threshold !== undefined ? { threshold } : {}), ...(size ? { imageSize: size } : {}) },
+      scene: { ...(fps !== undefined ? { fps } : {}), name: input.replace(/[\\/]+$/, '').replace(/^.*[\\/]/, '') || 'Keypoints' },
+    });
+    if (!result.ok) throw new CliError(`${input}: ${result.error}`);
+    const imp = result.imported!;
+    const missing = imp.frames.filter((f) => f.points.every((p) => p === null)).length;
+    process.stderr.write(
+      `${imp.frames.length} frames of ${imp.layout} keypoints on a ${imp.imageSize.width}x${imp.imageSize.height} sheet${imp.imageSizeEstimated ? ' (estimated from the points; give --image-size)' : ''}` +
+        `${missing ? `; ${missing} with nobody detected` : ''}\n`,
+    );
+    await writeFileAtomic(output, [serializeDocument(result.document)]);
+  },
+};

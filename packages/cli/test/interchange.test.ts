@@ -1,0 +1,270 @@
+/// <reference path="../../core/src/formats/gltf/gltf-validator.d.ts" />
+import { existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, truncateSync, writeFileSync, mkdirSync, copyFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { basename, dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { bvhToScene, exportJointNames, parseDocument, sceneMotion, serializeDocument, keypointFilesToScene, type ProjectDocument } from '@flipbook3d/core';
+import { afterAll, describe, expect, it } from 'vitest';
+import { expectGltfValid, gltfJointPositions, loadGltfThree, readBvhOurs, readBvhThree, worstError, worstNamedError } from '../../core/test-support/exportReaders.ts';
+import { listMocapClips } from '../../core/test-support/mocapClips.ts';
+import { exportVerb } from '../src/verbs/export.ts';
+import { fromBvhVerb } from '../src/verbs/fromBvh.ts';
+import { importKeypointsVerb } from '../src/verbs/importKeypoints.ts';
+import { run } from './runBin.ts';
+
+const dir = mkdtempSync(join(tmpdir(), 'flipbook3d-interchange-'));
+afterAll(() => rmSync(dir, { recursive: true, force: true }));
+let count = 0;
+const path = (ext: string) => join(dir, `f${count++}.${ext}`);
+const file = (text: string, ext: string) => {
+  const p = path(ext);
+  writeFileSync(p, text);
+  return p;
+};
+/** Temporary files an atomic write of `out` may have left beside it. */
+const leftoversOf = (out: string) => readdirSync(dirname(out)).filter((n) => n.startsWith(`.${basename(out)}.`));
+const expectNoOutput = (out: string) => {
+  expect(existsSync(out)).toBe(false);
+  expect(leftoversOf(out)).toEqual([]);
+};
+
+const clips = listMocapClips();
+const jump = clips.find((c) => c.file.endsWith('fairmotion/cmu_01_01_playground_forward_jumps.bvh'))!;
+/** A Daz-rig clip whose header frame time is right: a second family through the same verbs. */
+const kata = clips.find((c) => c.file.endsWith('martial_03_kata.bvh'))!;
+const fixtures = fileURLToPath(new URL('../../core/src/formats/keypoints/fixtures/', import.meta.url));
+const load = (p: string): ProjectDocument => {
+  const r = parseDocument(readFileSync(p, 'utf8'));
+  if (!r.ok) throw new Error(r.error.message);
+  return r.document;
+};
+
+describe.concurrent('flipbook3d interchange verbs: help', () => {
+  it.each([exportVerb, fromBvhVerb, importKeypointsVerb])('prints the help of $name and exits 0', async (verb) => {
+    expect(await run([verb.name, '--help'])).toEqual({ code: 0, stdout: verb.help, stderr: '' });
+  });
+});
+
+describe.concurrent('flipbook3d from-bvh', () => {
+  it('writes exactly the scene bvhToScene makes, and says what it made', async () => {
+    const out = path('flipbook3d');
+    const r = await run(['from-bvh', jump.path, '-o', out, '--first', '20', '--last', '200', '--view', 'side', '--hold', '2']);
+    expect(r.code).toBe(0);
+    // Progress lines appear only on a slow run.
+    const messages = r.stderr.split('\n').filter((l) => !/^from-bvh: \d+\/\d+ frames$/.test(l));
+    expect(messages).toEqual(['19 drawings at 24 fps from capture frames 20-200; 19-point biped (cgspeed-motionbuilder rig)', '']);
+    const made = bvhToScene(readFileSync(jump.path, 'utf8'), {
+      firstFrame: 20,
+      lastFrame: 200,
+      view: 'side',
+      flipbook: { hold: 2 },
+      name: 'cmu_01_01_playground_forward_jumps',
+    });
+    if (!made.ok) throw new Error(made.error);
+    expect(readFileSync(out, 'utf8')).toBe(serializeDocument(made.value.document));
+    expect(made.value.document.frames.every((f) => f.hold === 2)).toBe(true);
+  });
+
+  it('keeps every joint with --skeleton full and takes the true capture rate from --capture-fps', async () => {
+    const out = path('flipbook3d');
+    const r = await run(['from-bvh', kata.path, '-o', out, '--skeleton', 'full', '--names', 'bvh', '--capture-fps', String(kata.trueFps), '--step', '40']);
+    expect(r.code).toBe(0);
+    const doc = load(out);
+    expect(doc.scene.skeleton.points.length).toBeGreaterThan(19);
+    expect(doc.scene.fps).toBeCloseTo(kata.trueFps / 40, 9);
+    expect(doc.frames).toHaveLength(Math.ceil(kata.frames / 40));
+  });
+
+  it.each([
+    ['a truncated file', 'HIERARCHY\nROOT hips\n{\n  OFFSET 0 0', /^flipbook3d from-bvh: .*\.bvh: /],
+    ['not a BVH at all', '{"format":"flipbook3d"}', /^flipbook3d from-bvh: .*\.bvh: /],
+  ])('exits 2 on %s and writes nothing', async (_label, text, message) => {
+    const out = path('flipbook3d');
+    const r = await run(['from-bvh', file(text, 'bvh'), '-o', out]);
+    expect(r).toMatchObject({ code: 2, stdout: '' });
+    expect(r.stderr).toMatch(message);
+    expectNoOutput(out);
+  });
+
+  it.each([
+    [['--step', '0'], '--step: expected a whole number from 1 to 1000000000, got "0"'],
+    [['--view', 'top'], '--view: expected front, side, got "top"'],
+    [['--first', '999999'], `${jump.path}: firstFrame: expected a frame from 0 to ${jump.frames - 1}, got 999999`],
+    [['--step', '1', '--hold', '2'], `${jump.path}: fps: the scene would play at 240 frames per second; expected 1 to 120 (set fps, or change step)`],
+  ])('exits 2 on bad options %j naming the option', async (args, message) => {
+    const out = path('flipbook3d');
+    const r = await run(['from-bvh', jump.path, '-o', out, ...args]);
+    expect(r).toEqual({ code: 2, stdout: '', stderr: `flipbook3d from-bvh: ${message}\n` });
+    expectNoOutput(out);
+  });
+});
+
+describe.concurrent('flipbook3d export', () => {
+  // One scene for every export test: the jump, 24 drawings, on twos.
+  const scene = path('flipbook3d');
+  const made = bvhToScene(readFileSync(jump.path, 'utf8'), { lastFrame: 230, flipbook: { hold: 2 } });
+  if (!made.ok) throw new Error(made.error);
+  writeFileSync(scene, serializeDocument(made.value.document));
+  const motion = sceneMotion(made.value.document);
+  if (!motion.ok) throw new Error(motion.error);
+  const { frames, skeleton } = motion.value;
+  const tol = 1e-4 * 1.7;
+
+  it('writes a GLB the Khronos validator passes and three.js plays back at every point', async () => {
+    const out = path('glb');
+    expect(await run(['export', scene, '--format', 'glb', '-o', out])).toEqual({ code: 0, stdout: '', stderr: '' });
+    const bytes = new Uint8Array(readFileSync(out));
+    await expectGltfValid(bytes);
+    const gltf = await loadGltfThree(bytes);
+    expect(worstError(gltfJointPositions(gltf, skeleton.joints.length), frames)).toBeLessThan(1e-6);
+    expect(frames).toHaveLength(48);
+  });
+
+  it('writes a .gltf (format from the extension) and resamples with --fps', async () => {
+    const out = path('gltf');
+    expect(await run(['export', scene, '-o', out, '--fps', '12'])).toMatchObject({ code: 0 });
+    const text = readFileSync(out, 'utf8');
+    await expectGltfValid(text);
+    const got = gltfJointPositions(await loadGltfThree(text), skeleton.joints.length);
+    // On twos at 24 fps, 12 fps shows each drawing once.
+    expect(worstError(got, frames.filter((_, k) => k % 2 === 0))).toBeLessThan(1e-6);
+  });
+
+  it('writes a BVH with Mixamo names that our reader and three.js read back to the same positions', async () => {
+    const out = path('bvh');
+    const r = await run(['export', scene, '--format', 'bvh', '-o', out, '--names', 'mixamo']);
+    expect(r.code).toBe(0);
+    const text = readFileSync(out, 'utf8');
+    expect(text).toMatch(/^ROOT mixamorig:Hips$/m);
+    const names = exportJointNames(skeleton, 'mixamo');
+    expect(names).toContain('mixamorig:LeftUpLeg');
+    expect(worstNamedError(names, frames, readBvhOurs(text))).toBeLessThan(tol);
+    expect(worstNamedError(names, frames, readBvhThree(text))).toBeLessThan(tol);
+  });
+
+  it('writes centimetres, Z up, with --unit-scale 100 --up Z', async () => {
+    const out = path('bvh');
+    expect(await run(['export', scene, '-o', out, '--unit-scale', '100', '--up', 'Z'])).toMatchObject({ code: 0 });
+    const hips = readBvhOurs(readFileSync(out, 'utf8')).get('hips')!;
+    const [x, y, z] = frames[5][0];
+    expect(hips[5][0]).toBeCloseTo(100 * x, 3);
+    expect(hips[5][1]).toBeCloseTo(-100 * z, 3);
+    expect(hips[5][2]).toBeCloseTo(100 * y, 3);
+  });
+
+  it('warns about unposed drawings, still exporting them as the nearest posed one', async () => {
+    const doc = structuredClone(made.value.document);
+    delete doc.scene.poses[doc.frames[3].id];
+    const out = path('glb');
+    const r = await run(['export', file(serializeDocument(doc), 'flipbook3d'), '-o', out]);
+    expect(r).toEqual({ code: 0, stdout: '', stderr: `warning: 1 drawing has no 3D pose and shows the nearest posed one: ${doc.frames[3].id}\n` });
+  });
+
+  it.each([
+    ['a corrupt scene', '{"format":"flipbook3d","version":3,', /The file is not valid JSON/],
+    ['a scene with nothing posed', 'unposed', /no drawing has a 3D pose yet/],
+    ['a BVH given as the scene', 'HIERARCHY', /The file is not valid JSON/],
+  ])('exits 2 on %s and writes nothing', async (_label, text, message) => {
+    const input = text === 'unposed' ? file(serializeDocument({ ...made.value.document, scene: { ...made.value.document.scene, poses: {} } }), 'flipbook3d') : file(text, 'flipbook3d');
+    const out = path('glb');
+    const r = await run(['export', input, '-o', out]);
+    expect(r).toMatchObject({ code: 2, stdout: '' });
+    expect(r.stderr).toMatch(message);
+    expectNoOutput(out);
+  });
+
+  it.each([
+    [['--format', 'fbx'], '--format: expected glb, gltf, bvh, got "fbx"'],
+    [['--fps', 'fast'], '--fps: expected a number from 0.001 to 1000, got "fast"'],
+    [['--names', 'unreal'], '--names: expected skeleton, mixamo, got "unreal"'],
+  ])('exits 2 on %j naming the option', async (args, message) => {
+    const out = path('glb');
+    expect(await run(['export', scene, '-o', out, ...args])).toEqual({ code: 2, stdout: '', stderr: `flipbook3d export: ${message}\n` });
+    expectNoOutput(out);
+  });
+
+  it('exits 2 when neither --format nor the extension says the format, or -o is missing', async () => {
+    const out = path('dat');
+    expect(await run(['export', scene, '-o', out])).toEqual({ code: 2, stdout: '', stderr: 'flipbook3d export: --format: expected glb, gltf, bvh (the output\'s extension does not say)\n' });
+    expect(await run(['export', scene])).toEqual({ code: 2, stdout: '', stderr: 'flipbook3d export: --output: expected a file name (see flipbook3d export --help)\n' });
+    expectNoOutput(out);
+  });
+});
+
+describe.concurrent('flipbook3d import-keypoints', () => {
+  const folder = join(fixtures, 'openpose_coco18');
+  const folderFiles = readdirSync(folder).map((name) => ({ name, text: readFileSync(join(folder, name), 'utf8') }));
+
+  it('makes the scene keypointFilesToScene makes from a folder of OpenPose frames', async () => {
+    const out = path('flipbook3d');
+    const r = await run(['import-keypoints', folder, '--format', 'openpose', '--skeleton', 'biped', '-o', out, '--image-size', '640x480']);
+    expect(r.code).toBe(0);
+    expect(r.stderr).toBe('3 frames of openpose-coco18 keypoints on a 640x480 sheet; 1 with nobody detected\n');
+    const want = keypointFilesToScene(folderFiles, 'openpose', { read: { imageSize: { width: 640, height: 480 } }, scene: { name: 'openpose_coco18' } });
+    if (!want.ok) throw new Error(want.error);
+    expect(readFileSync(out, 'utf8')).toBe(serializeDocument(want.document));
+    const doc = load(out);
+    expect([doc.scene.camera.width, doc.scene.camera.height]).toEqual([640, 480]);
+    expect(Object.keys(doc.scene.poses[doc.frames[0].id].targets).length).toBeGreaterThan(5);
+  });
+
+  it('reads one COCO results file, and one MediaPipe file given the image size', async () => {
+    const coco = path('flipbook3d');
+    expect(await run(['import-keypoints', join(fixtures, 'coco_person_keypoints_results.json'), '--format', 'coco', '-o', coco])).toMatchObject({ code: 0 });
+    expect(load(coco).frames.length).toBeGreaterThan(0);
+    const mp = path('flipbook3d');
+    expect(await run(['import-keypoints', join(fixtures, 'mediapipe_pose_landmarks.json'), '--format', 'mediapipe', '--image-size', '1280x720', '-o', mp])).toMatchObject({ code: 0 });
+    const doc = load(mp);
+    const [x, y] = Object.values(doc.scene.poses[doc.frames[0].id].targets)[0];
+    expect(x).toBeGreaterThan(0);
+    expect(x).toBeLessThan(1280);
+    expect(y).toBeLessThan(720);
+  });
+
+  it('exits 2 naming the file and field of a corrupt frame in a folder, writing nothing', async () => {
+    const bad = join(dir, `bad${count++}`);
+    mkdirSync(bad);
+    for (const name of readdirSync(folder)) copyFileSync(join(folder, name), join(bad, name));
+    writeFileSync(join(bad, 'walk_3_keypoints.json'), '{"people": [{"pose_keypoints_2d": [1, 2, "x"]}]}');
+    const out = path('flipbook3d');
+    const r = await run(['import-keypoints', bad, '--format', 'openpose', '-o', out]);
+    expect(r).toMatchObject({ code: 2, stdout: '' });
+    expect(r.stderr).toMatch(/^flipbook3d import-keypoints: .*: walk_3_keypoints\.json: people\[0\]\.pose_keypoints_2d/);
+    expectNoOutput(out);
+  });
+
+  it('refuses a file over the size limit without reading it', async () => {
+    const huge = path('json');
+    writeFileSync(huge, '');
+    truncateSync(huge, 200 * 1024 * 1024); // sparse: no disk space used
+    const out = path('flipbook3d');
+    const r = await run(['import-keypoints', huge, '--format', 'coco', '-o', out]);
+    expect(r).toEqual({ code: 2, stdout: '', stderr: `flipbook3d import-keypoints: ${huge}: ${200 * 1024 * 1024} bytes, more than the limit of ${64 * 1024 * 1024} characters\n` });
+    expectNoOutput(out);
+  });
+
+  it.each([
+    [['--format', 'mediapipe'], 'mediapipe_pose_landmarks.json', 'MediaPipe landmarks are fractions of the image size; give the image size in pixels (imageSize)'],
+    [['--format', 'openpose', '--skeleton', 'quadruped'], 'openpose_body25_000000000000_keypoints.json', '--skeleton: expected biped, got "quadruped"'],
+    [['--format', 'openpose', '--threshold', '2'], 'openpose_body25_000000000000_keypoints.json', '--threshold: expected a number from 0 to 1, got "2"'],
+    [['--format', 'openpose', '--image-size', 'big'], 'openpose_body25_000000000000_keypoints.json', '--image-size: expected WIDTHxHEIGHT in pixels (1 to 100000), e.g. 1920x1080, got "big"'],
+    [[], 'openpose_body25_000000000000_keypoints.json', '--format: expected openpose, coco or mediapipe (see flipbook3d import-keypoints --help)'],
+  ])('exits 2 on %j naming the problem', async (args, name, message) => {
+    const out = path('flipbook3d');
+    const input = join(fixtures, name);
+    const r = await run(['import-keypoints', input, '-o', out, ...args]);
+    expect(r.code).toBe(2);
+    expect(r.stderr).toBe(`flipbook3d import-keypoints: ${message.startsWith('--') ? '' : `${input}: `}${message}\n`);
+    expectNoOutput(out);
+  });
+
+  it('exits 2 on a missing path and on a folder without .json files', async () => {
+    const out = path('flipbook3d');
+    const missing = join(dir, 'nowhere');
+    expect(await run(['import-keypoints', missing, '--format', 'coco', '-o', out])).toEqual({ code: 2, stdout: '', stderr: `flipbook3d import-keypoints: cannot read ${missing}: no such file or directory\n` });
+    const empty = join(dir, `empty${count++}`);
+    mkdirSync(empty);
+    expect(await run(['import-keypoints', empty, '--format', 'coco', '-o', out])).toEqual({ code: 2, stdout: '', stderr: `flipbook3d import-keypoints: ${empty}: the folder has no .json files\n` });
+    expectNoOutput(out);
+  });
+});
