@@ -307,6 +307,18 @@ describe('the grid gizmo, the drawing camera, mirroring and templates', () => {
     expect(lamp.points.map((p) => p.name)).toEqual(['baseBack', 'baseFront', 'pivot', 'elbow', 'headHinge', 'shade']);
     expect(lamp.segments.length).toBe(6);
     expect(await page.locator('ol[data-list=points] li').count()).toBe(6);
+    // Loading frames the views on the new skeleton: every point is in view, and it fills a fair part of it.
+    const rect = await page.evaluate(() => window.__flipbook3d!.app.build.viewports[0].canvas.getBoundingClientRect().toJSON());
+    const xs: number[] = [];
+    for (const p of lamp.points) {
+      const px = await viewPixel(page, PERSPECTIVE, p.rest);
+      expect(px.x).toBeGreaterThan(rect.left);
+      expect(px.x).toBeLessThan(rect.right);
+      expect(px.y).toBeGreaterThan(rect.top);
+      expect(px.y).toBeLessThan(rect.bottom);
+      xs.push(px.x);
+    }
+    expect(Math.max(...xs) - Math.min(...xs)).toBeGreaterThan(rect.width / 6);
     await page.keyboard.press('Control+z');
     expect(await skeletonOf()).toEqual(before);
   });

@@ -99,15 +99,20 @@ export class Viewport {
     this.gizmo.camera = cam;
     this.orbit.enabled = kind !== 'drawing';
     this.orbit.enableRotate = kind === 'perspective';
-    if (kind === 'front' || kind === 'side' || kind === 'top') {
-      const t = this.orbit.target;
-      this.ortho.position.set(t.x + ORTHO_FROM[kind][0], t.y + ORTHO_FROM[kind][1], t.z + ORTHO_FROM[kind][2]);
-      this.ortho.up.set(0, kind === 'top' ? 0 : 1, kind === 'top' ? -1 : 0);
-      this.ortho.lookAt(t);
-      this.ortho.zoom = 1;
-      this.ortho.updateProjectionMatrix();
-    }
+    this.ortho.zoom = 1;
+    this.placeOrtho();
     this.onChange();
+  }
+
+  /** Puts the fixed orthographic camera on its axis, looking at the orbit target. */
+  private placeOrtho(): void {
+    const kind = this.kind;
+    if (kind !== 'front' && kind !== 'side' && kind !== 'top') return;
+    const t = this.orbit.target;
+    this.ortho.position.set(t.x + ORTHO_FROM[kind][0], t.y + ORTHO_FROM[kind][1], t.z + ORTHO_FROM[kind][2]);
+    this.ortho.up.set(0, kind === 'top' ? 0 : 1, kind === 'top' ? -1 : 0);
+    this.ortho.lookAt(t);
+    this.ortho.updateProjectionMatrix();
   }
 
   /** The camera this view renders with now. */
@@ -219,7 +224,7 @@ export class Viewport {
     return { x: ((clientX - r.left - rect.x) / rect.width) * 2 - 1, y: 1 - ((clientY - r.top - rect.y) / rect.height) * 2 };
   }
 
-  /** Frames the perspective view on a box around `points` (or the grid when there are none). */
+  /** Frames the view on a box around `points`: its centre becomes the orbit target, the box fills the view. */
   frame(points: WorldPoint[]): void {
     if (!points.length) return;
     const box = new THREE.Box3().setFromPoints(points.map((p) => new THREE.Vector3(...p)));
@@ -229,8 +234,9 @@ export class Viewport {
     this.orbit.target.copy(centre);
     this.perspective.position.copy(centre).addScaledVector(dir, size * 1.6);
     this.ortho.zoom = 3 / size;
-    this.ortho.updateProjectionMatrix();
-    this.setKind(this.kind);
+    this.placeOrtho();
+    this.orbit.update();
+    this.onChange();
   }
 
   /** Camera position, orbit target and true up vector of the current view (for saving it as the drawing camera). */
