@@ -1,5 +1,5 @@
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { cameraFrame, distance, documentSkeleton, projectPoint, type PixelPoint, type ProjectDocument, type WorldPoint } from '@flipbook3d/core';
+import { cameraFrame, distance, documentSkeleton, projectPoint, type DocumentPose, type PixelPoint, type ProjectDocument, type WorldPoint } from '@flipbook3d/core';
 import { meanColour, openApp, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
 import { documentOf, placement, toClient } from './sheet.ts';
 import { rendered } from './viewport.ts';
@@ -9,6 +9,7 @@ let demo: ProjectDocument;
 
 beforeAll(async () => {
   app = await startApp();
+  app.page.on('pageerror', (e) => console.error('page error:', e.message));
   await openApp(app);
   demo = await documentOf(app.page);
 });
@@ -33,9 +34,6 @@ function shown(): Promise<Shown> {
     return { frame: d.frame, positions: d.pose.positions, flips: d.pose.flips, targets: d.pose.targets.map((t) => t ?? null), source: d.pose.source, residualPx: d.residualPx, tooLong: d.tooLong };
   });
 }
-
-const view = documentSkeleton(structuredClone({ points: [], segments: [] }));
-void view;
 
 /** Joint and segment indices by name in the demo biped. */
 function names(doc: ProjectDocument) {
@@ -135,5 +133,259 @@ describe('pose mode', () => {
       if (Math.max(...c) > 90) lit++;
     }
     expect(lit).toBeGreaterThanOrEqual(s.positions.length - 3);
+  });
+
+  /** Zooms the light table to 1:1 with sheet pixel `p` in the middle of the view. */
+  async function focus(p: PixelPoint): Promise<void> {
+    await app.page.evaluate((q) => {
+      const a = window.__flipbook3d!.app;
+      const el = a.sheet.element;
+      a.session.set({ view: { zoom: 1, panX: el.clientWidth / 2 - q[0], panY: el.clientHeight / 2 - q[1] } });
+    }, p);
+    await settle(app.page);
+  }
+
+  const sheetOf = (p: WorldPoint) => projectPoint(cameraFrame(demo.scene.camera), p)!;
+  const poseOf = async (i: number): Promise<DocumentPose> => {
+    const d = await documentOf(app.page);
+    return d.scene.poses[d.frames[i].id];
+  };
+  const positionsOf = (doc: ProjectDocument, e: DocumentPose) => doc.scene.skeleton.points.map((p) => e.positions[p.id]);
+  const toSheet = (q: { x: number; y: number }) => app.page.evaluate(([x, y]) => window.__flipbook3d!.app.sheet.toSheet(x, y), [q.x, q.y] as const);
+
+  it('drags a knee with the mouse: every length kept, the knee under the cursor, the ankle and foot sliding with it', async () => {
+    await load(unposed(), 0);
+    const { joint } = names(demo);
+    const before = await shown();
+    const knee = joint('leftKnee');
+    await focus(before.targets[knee]!);
+    const from = await client(sheetOf(before.positions[knee]));
+    const to = { x: from.x + 30, y: from.y - 12 };
+    await drag(from, to);
+    const e = await poseOf(0);
+    expect(e.key).toBe(true);
+    const p = positionsOf(demo, e);
+    expect(lengthsKept(demo, p)).toBe(true);
+    const cursor = await toSheet(to);
+    const at = sheetOf(p[knee]);
+    expect(Math.hypot(at[0] - cursor[0], at[1] - cursor[1])).toBeLessThan(0.5);
+    const hips = sheetOf(p[joint('hips')]);
+    const hipsBefore = before.targets[joint('hips')]!;
+    expect(Math.hypot(hips[0] - hipsBefore[0], hips[1] - hipsBefore[1])).toBeLessThan(0.5);
+    const ankle = joint('leftAnkle');
+    for (let c = 0; c < 3; c++) expect(p[ankle][c] - p[knee][c]).toBeCloseTo(before.positions[ankle][c] - before.positions[knee][c], 3);
+    expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Pose leftKnee');
+  });
+
+  it('stops a leg drawn too long at its full length and says so while dragging', async () => {
+    await load(unposed(), 0);
+    const { joint, segment } = names(demo);
+    const before = await shown();
+    const knee = joint('leftKnee');
+    const hip = joint('leftHip');
+    await focus(before.targets[knee]!);
+    const h = before.targets[hip]!;
+    const k = before.targets[knee]!;
+    const far: PixelPoint = [h[0] + (k[0] - h[0]) * 2.5, h[1] + (k[1] - h[1]) * 2.5];
+    await drag(await client(k), await client(far), 10, true);
+    const live = await shown();
+    expect(live.tooLong).toContain(segment('leftHip', 'leftKnee'));
+    expect(await app.page.locator('.pose-status').textContent()).toContain('Drawn too long: leftHip–leftKnee');
+    await app.page.mouse.up();
+    const p = positionsOf(demo, await poseOf(0));
+    expect(lengthsKept(demo, p)).toBe(true);
+    const at = sheetOf(p[knee]);
+    const hipAt = sheetOf(p[hip]);
+    expect(Math.hypot(at[0] - far[0], at[1] - far[1])).toBeGreaterThan(50);
+    // On the line from the hip to the cursor: the limb points where it was drawn.
+    const cross = (at[0] - hipAt[0]) * (far[1] - hipAt[1]) - (at[1] - hipAt[1]) * (far[0] - hipAt[0]);
+    expect(Math.abs(cross) / Math.hypot(far[0] - hipAt[0], far[1] - hipAt[1])).toBeLessThan(3);
+  });
+
+  it('flips the selected limb with R: its band changes colour, its 3D end changes depth, and what hangs off it follows', async () => {
+    await load(structuredClone(demo), 0);
+    const { sk, segment } = names(demo);
+    const before = await shown();
+    const camera = cameraFrame(demo.scene.camera);
+    // The most foreshortened leg or arm segment, where a flip moves the most.
+    const limbs = [['hips', 'leftHip'], ['chest', 'leftShoulder'], ['leftHip', 'leftKnee'], ['leftKnee', 'leftAnkle'], ['leftShoulder', 'leftElbow'], ['leftElbow', 'leftWrist']].map(([a, b]) => segment(a, b));
+    const depth = (s: number) => {
+      const seg = sk.skeleton.segments[s];
+      const d = [0, 1, 2].map((c) => before.positions[seg.b][c] - before.positions[seg.a][c]);
+      return Math.abs(d[0] * camera.forward[0] + d[1] * camera.forward[1] + d[2] * camera.forward[2]);
+    };
+    const s = limbs.reduce((best, x) => (depth(x) > depth(best) ? x : best));
+    const seg = sk.skeleton.segments[s];
+    const a = before.targets[seg.a]!;
+    const b = before.targets[seg.b]!;
+    const mid: PixelPoint = [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2];
+    await focus(mid);
+    const m = await client(mid);
+    await app.page.mouse.click(m.x, m.y);
+    expect(await app.page.evaluate(() => window.__flipbook3d!.app.pose.state.segment)).toBe(s);
+    await app.page.mouse.move(m.x, m.y + 200);
+    await settle(app.page);
+    const hueBefore = hue(bandColour(await screenshotPixels(app.page), m.x, m.y));
+    await app.page.keyboard.press('r');
+    await settle(app.page);
+    const after = await shown();
+    const hueAfter = hue(bandColour(await screenshotPixels(app.page, 'test-output/pose-flip.png'), m.x, m.y));
+    const isRed = (x: number) => x < 25 || x > 335;
+    const isPurple = (x: number) => x > 250 && x < 305;
+    expect(after.flips[s]).not.toBe(before.flips[s]);
+    expect(before.flips[s] === 'toward' ? isRed(hueBefore) && isPurple(hueAfter) : isPurple(hueBefore) && isRed(hueAfter)).toBe(true);
+    const moved = (j: number) => distance(after.positions[j], before.positions[j]);
+    expect(Math.max(moved(seg.a), moved(seg.b))).toBeGreaterThan(0.1);
+    expect(lengthsKept(demo, after.positions)).toBe(true);
+    // The drawing is kept: every node still projects onto its drawn position.
+    after.positions.forEach((p, j) => {
+      const q = sheetOf(p);
+      expect(Math.hypot(q[0] - before.targets[j]![0], q[1] - before.targets[j]![1])).toBeLessThan(0.5);
+    });
+    expect((await poseOf(0)).flips[demo.scene.skeleton.segments[s].id]).toBe(after.flips[s]);
+  });
+
+  it('gives a new frame the pose and flips of the frame before it', async () => {
+    await load(unposed(), 0);
+    const { joint } = names(demo);
+    const wrist = joint('leftWrist');
+    const start = await shown();
+    await focus(start.targets[wrist]!);
+    const from = await client(start.targets[wrist]!);
+    await drag(from, { x: from.x - 25, y: from.y - 30 });
+    const posed = await shown();
+    await app.page.keyboard.press('.');
+    await settle(app.page);
+    const next = await shown();
+    expect(next.frame).toBe(1);
+    expect(next.source).toBe('inbetween');
+    expect(next.positions).toEqual(posed.positions);
+    expect(next.flips).toEqual(posed.flips);
+  });
+
+  it('solves the sequence in a worker with a progress bar, keeping the animator’s flip, as one undo step', async () => {
+    const { sk, segment } = names(demo);
+    const doc = structuredClone(demo);
+    const rest = Object.fromEntries(doc.scene.skeleton.points.map((p) => [p.id, p.rest]));
+    const s = segment('rightKnee', 'rightAnkle');
+    const sid = doc.scene.skeleton.segments[s].id;
+    const t9 = demo.frames[9].id;
+    const demo9 = positionsOf(demo, demo.scene.poses[t9]);
+    const seg = sk.skeleton.segments[s];
+    const was = (projectPoint(cameraFrame(demo.scene.camera), demo9[seg.b]) && (() => {
+      const d = [0, 1, 2].map((c) => demo9[seg.b][c] - demo9[seg.a][c]);
+      const v = [0, 1, 2].map((c) => demo9[seg.b][c] - demo.scene.camera.position[c]);
+      return d[0] * v[0] + d[1] * v[1] + d[2] * v[2] < 0 ? 'toward' : 'away';
+    })())!;
+    const wanted = was === 'toward' ? 'away' : 'toward';
+    for (const f of doc.frames) doc.scene.poses[f.id] = { ...doc.scene.poses[f.id], positions: rest };
+    doc.scene.poses[t9].flips = { [sid]: wanted };
+    await load(doc, 9);
+    const started = await app.page.evaluate(() => {
+      const b = [...document.querySelectorAll('button')].find((x) => x.textContent === 'Solve sequence')!;
+      b.click();
+      const bar = document.querySelector<HTMLProgressElement>('.pose-progress')!;
+      return { shown: !bar.hidden, indeterminate: !bar.hasAttribute('value') };
+    });
+    expect(started).toEqual({ shown: true, indeterminate: true });
+    await app.page.waitForFunction(() => window.__flipbook3d!.app.pose.solves > 0, null, { timeout: 60_000 });
+    const out = await documentOf(app.page);
+    for (const f of out.frames) {
+      const p = positionsOf(out, out.scene.poses[f.id]);
+      expect(lengthsKept(out, p)).toBe(true);
+      for (const [j, pt] of out.scene.skeleton.points.entries()) {
+        const q = sheetOf(p[j]);
+        const t = out.scene.poses[f.id].targets[pt.id];
+        // The solve denoises drawn lengths, so a node may sit a pixel or two off a sloppy line.
+        expect(Math.hypot(q[0] - t[0], q[1] - t[1])).toBeLessThan(3);
+      }
+    }
+    expect((await shown()).flips[s]).toBe(wanted);
+    expect(await app.page.evaluate(() => (document.querySelector('.pose-progress') as HTMLProgressElement).value)).toBe(1);
+    expect(await app.page.locator('.pose-message').textContent()).toContain(`Solved ${out.frames.length} frames`);
+    expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Solve sequence');
+    await app.page.evaluate(() => window.__flipbook3d!.app.store.undo());
+    expect(positionsOf(demo, await poseOf(3))).toEqual(demo.scene.skeleton.points.map((p) => p.rest));
+  });
+
+  it('cancels a sequence solve, leaving the project as it was', async () => {
+    await load(structuredClone(demo), 0);
+    const message = await app.page.evaluate(async () => {
+      const a = window.__flipbook3d!.app;
+      const done = a.pose.solveSequence();
+      a.pose.cancelSolve();
+      return done;
+    });
+    expect(message).toBe('Sequence solve cancelled; nothing changed.');
+    expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.canUndo)).toBe(false);
+  });
+
+  it('makes inbetweens between two keys, eases them, retimes a key by dragging it on the timeline, and plays the 3D motion in every view', async () => {
+    const { page } = app;
+    await load(unposed(), 0);
+    const { joint } = names(demo);
+    const wrist = joint('leftWrist');
+    const dragWrist = async (dx: number, dy: number) => {
+      const s = await shown();
+      await focus(s.targets[wrist]!);
+      const from = await client(s.targets[wrist]!);
+      await drag(from, { x: from.x + dx, y: from.y + dy });
+    };
+    await dragWrist(-10, 10);
+    await page.evaluate(() => window.__flipbook3d!.app.session.set({ frame: 6 }));
+    await dragWrist(60, -90);
+    await page.getByRole('button', { name: 'Make inbetweens (Shift+K)' }).click();
+    let doc = await documentOf(page);
+    const key0 = positionsOf(doc, doc.scene.poses[doc.frames[0].id]);
+    const key6 = positionsOf(doc, doc.scene.poses[doc.frames[6].id]);
+    const along = (d: ProjectDocument, i: number) => distance(positionsOf(d, d.scene.poses[d.frames[i].id])[wrist], key0[wrist]) / distance(key6[wrist], key0[wrist]);
+    for (let i = 1; i < 6; i++) {
+      const e = doc.scene.poses[doc.frames[i].id];
+      expect(e.key).toBe(false);
+      expect(lengthsKept(doc, positionsOf(doc, e))).toBe(true);
+      expect(along(doc, i)).toBeGreaterThan(along(doc, i - 1));
+    }
+    const linear = along(doc, 5);
+    // Slow into key 6: the frame before it is further along.
+    await page.evaluate(() => window.__flipbook3d!.app.session.set({ frame: 6 }));
+    await settle(page);
+    await page.locator('input[data-ease="easeIn"]').fill('1');
+    await page.getByRole('button', { name: 'Make inbetweens (Shift+K)' }).click();
+    doc = await documentOf(page);
+    expect(doc.scene.poses[doc.frames[6].id].easeIn).toBe(1);
+    expect(along(doc, 5)).toBeGreaterThan(linear + 0.02);
+
+    // Retime: drag key 6's diamond two cells left, onto frame 4.
+    const box = (await page.locator('.key-mark.key[data-frame="6"]').boundingBox())!;
+    const c = { x: box.x + box.width / 2, y: box.y + box.height / 2 };
+    await drag(c, { x: c.x - 2 * 104, y: c.y }, 8);
+    doc = await documentOf(page);
+    expect(doc.frames.flatMap((f, i) => (doc.scene.poses[f.id]?.key ? [i] : []))).toEqual([0, 4]);
+    expect(positionsOf(doc, doc.scene.poses[doc.frames[4].id])).toEqual(key6);
+    expect(doc.scene.poses[doc.frames[5].id]).toBeUndefined();
+    expect(doc.scene.poses[doc.frames[3].id].key).toBe(false);
+    expect(await page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Retime key');
+
+    // Play in all four 3D views: the figure moves through the keys and inbetweens.
+    await page.evaluate(() => {
+      const a = window.__flipbook3d!.app;
+      a.build.skel.set({ layout: '4' });
+      a.session.set({ frame: 0, loop: true });
+    });
+    await rendered(page);
+    const renders0 = await page.evaluate(() => window.__flipbook3d!.app.build.renders);
+    await page.keyboard.press('Enter');
+    const seen = new Map<number, WorldPoint>();
+    for (let k = 0; k < 30 && seen.size < 4; k++) {
+      const s = await shown();
+      seen.set(s.frame, s.positions[wrist]);
+      await page.waitForTimeout(40);
+    }
+    await page.keyboard.press('Enter');
+    expect(seen.size).toBeGreaterThanOrEqual(3);
+    const wrists = [...seen.values()];
+    expect(wrists.some((w) => distance(w, wrists[0]) > 0.01)).toBe(true);
+    expect(await page.evaluate(() => window.__flipbook3d!.app.build.visibleViewports.length)).toBe(4);
+    expect(await page.evaluate(() => window.__flipbook3d!.app.build.renders)).toBeGreaterThan(renders0 + 2);
   });
 });

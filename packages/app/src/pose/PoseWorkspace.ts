@@ -706,7 +706,8 @@ export class PoseWorkspace {
       ctx.lineTo(b[0] - 4, b[1] + 4);
       ctx.stroke();
     });
-    looks.forEach((look) => {
+    // The selected band last, on top of any it crosses.
+    [...looks.filter((l) => !l.selected), ...looks.filter((l) => l.selected)].forEach((look) => {
       const a = scr[look.a];
       const b = scr[look.b];
       if (!a || !b) return;
