@@ -5,7 +5,7 @@ import { parseDocument } from '../../document/loadDocument.ts';
 import { serializeDocument } from '../../document/serializeDocument.ts';
 import { flipOf } from '../../solve/convertLine.ts';
 import { bvhSkeletonPositions, bvhToSkeleton } from './bvhToSkeleton.ts';
-import { bvhToScene } from './bvhToScene.ts';
+import { bvhToScene, standAt } from './bvhToScene.ts';
 import { parseBvh } from './parseBvh.ts';
 
 /** A three-joint arm no rig preset knows, 4 frames at 30 fps, swinging about Z. */
@@ -121,5 +121,16 @@ describe('bvhToScene', () => {
     const r = bvhToScene(ARM, { onProgress: (d, t) => calls.push([d, t]) });
     expect(r.ok).toBe(true);
     expect(calls).toEqual([[1, 4], [2, 4], [3, 4], [4, 4]]);
+  });
+
+  it('moves the whole motion by the offset, and standAt stands a figure on a spot', () => {
+    const at = bvhToScene(ARM, { metresPerUnit: 0.01 });
+    const moved = bvhToScene(ARM, { metresPerUnit: 0.01, offset: [1, -1, 2] });
+    if (!at.ok || !moved.ok) throw new Error('refused');
+    const a = at.value.document;
+    const b = moved.value.document;
+    expect(b.scene.poses[b.frames[2].id].positions.p2).toEqual(a.scene.poses[a.frames[2].id].positions.p2.map((v, i) => Math.round((v + [1, -1, 2][i]) * 1e7) / 1e7));
+    expect(standAt([[1, 2, 3], [3, 1, 5]], [0, 0, 0])).toEqual([-2, -1, -4]);
+    expect(standAt([], [5, 5, 5])).toEqual([0, 0, 0]);
   });
 });

@@ -35,6 +35,8 @@ export interface BvhSceneOptions {
   camera: DocumentCamera | undefined;
   /** Where the fitted camera looks from: in front (+Z, looking along -Z) or the side (+X, looking along -X). */
   view: 'front' | 'side';
+  /** Added to every captured position (metres), to place the motion in a scene; see {@link standAt}. */
+  offset: WorldPoint;
   /** Most drawings made: a longer clip is refused with a hint to raise `step`. */
   maxDrawings: number;
   /** The stick-figure drawing's look (seed, wobble, hold…). */
@@ -59,6 +61,7 @@ export const BVH_SCENE_DEFAULTS: BvhSceneOptions = {
   fps: undefined,
   camera: undefined,
   view: 'front',
+  offset: [0, 0, 0],
   maxDrawings: 5000,
   flipbook: {},
   name: 'Motion capture',
@@ -134,7 +137,9 @@ export function bvhToScene(text: string, options: Partial<BvhSceneOptions> = {})
 
   // 0.1 µm keeps files short yet rigid segments rigid to well within the exporters' stretch tolerance.
   const round = (v: number) => Math.round(v * 1e7) / 1e7;
-  const world = captureFrames.map((f) => bvhSkeletonPositions(clip, mapping, f).map((p): WorldPoint => [round(p[0]), round(p[1]), round(p[2])]));
+  const [ox, oy, oz] = o.offset;
+  if (![ox, oy, oz].every(Number.isFinite)) return { ok: false, error: `offset: expected three finite numbers, got ${JSON.stringify(o.offset)}` };
+  const world = captureFrames.map((f) => bvhSkeletonPositions(clip, mapping, f).map((p): WorldPoint => [round(p[0] + ox), round(p[1] + oy), round(p[2] + oz)]));
   const camera = o.camera ?? fitCamera(world, o.view);
   const grid = fitGrid(world, o.view);
   const frames = flipbookFromMotion(skeleton, world, camera, { ...o.flipbook, hold });
@@ -214,4 +219,22 @@ function fitGrid(frames: readonly WorldPoint[][], view: 'front' | 'side'): Grid 
     height: size,
     divisions: Math.min(400, Math.round(size / 0.1)),
   };
+}
+
+/**
+ * The offset that stands a captured figure at `spot`: its joints' mean (x, z) moves onto the
+ * spot's (x, z) and its lowest joint onto the spot's height (the floor). `pose` is the figure's
+ * first frame, so the motion then travels from there as captured.
+ */
+export function standAt(pose: readonly WorldPoint[], spot: WorldPoint): WorldPoint {
+  if (pose.length === 0) return [0, 0, 0];
+  let x = 0;
+  let z = 0;
+  let low = Infinity;
+  for (const p of pose) {
+    x += p[0] / pose.length;
+    z += p[2] / pose.length;
+    low = Math.min(low, p[1]);
+  }
+  return [spot[0] - x, spot[1] - low, spot[2] - z];
 }
