@@ -463,4 +463,58 @@ describe('the light table in Chromium', () => {
     expect(await redMinusBlue(12, 'blue')).toBeLessThan(-80);
     expect(await redMinusBlue(1, 'red')).toBeGreaterThan(80);
   });
+
+  it('keeps a 1,000-frame project light: few strip cells, culled strokes, one frame per autosave', async () => {
+    const { page } = app;
+    await page.evaluate(() => {
+      const app = window.__flipbook3d!.app;
+      const base = app.store.document;
+      // 1,000 drawings of 50 strokes in a 10 x 5 grid across the sheet.
+      const frames = Array.from({ length: 1000 }, (_, f) => ({
+        id: `big${f}`,
+        hold: 1,
+        layers: {
+          rough: { strokes: [] },
+          clean: {
+            strokes: Array.from({ length: 50 }, (_, k) => {
+              const x = 100 + (k % 10) * 175;
+              const y = 100 + Math.floor(k / 10) * 200;
+              return {
+                id: `s${k}`,
+                color: '#1d1d24',
+                size: 5,
+                points: Array.from({ length: 30 }, (_, i): [number, number, number, number] => [x + i * 4, y + ((f + i) % 7), 0.5, i * 8]),
+              };
+            }),
+          },
+        },
+      }));
+      app.store.replace({ ...base, reference: null, frames }, 'big');
+    });
+    await page.evaluate(() => window.__flipbook3d!.app.autosave.flush());
+    await setSession(page, { onion: { enabled: true, before: 2, after: 1, opacity: 0.35, beforeColor: '#e0483e', afterColor: '#2e86de' } });
+    await page.keyboard.press('End');
+    await settle(page);
+    expect(await page.locator('.strip-cell').count()).toBeLessThan(30);
+    // The last drawing and its two predecessors in onion skin (there is no next one).
+    expect(await page.evaluate(() => window.__flipbook3d!.app.sheet.lastDrawn)).toBe(50 * (1 + 2));
+    // Zoomed in on the top-left corner only the strokes in view are drawn.
+    await setSession(page, { view: { zoom: 2, panX: 0, panY: 0 } });
+    await settle(page);
+    const drawn = await page.evaluate(() => window.__flipbook3d!.app.sheet.lastDrawn);
+    expect(drawn).toBeGreaterThan(0);
+    expect(drawn).toBeLessThan(50);
+    await page.keyboard.press('0');
+    await drawStroke();
+    await page.evaluate(() => window.__flipbook3d!.app.autosave.flush());
+    expect(await page.evaluate(() => window.__flipbook3d!.app.autosave.lastWrites)).toBe(1);
+  });
 });
+
+/** A short pen stroke across the middle of the sheet. */
+async function drawStroke(): Promise<void> {
+  const pl = await placement(app.page);
+  const a = toClient(pl, 800, 540);
+  const b = toClient(pl, 1100, 560);
+  await penStroke(app.cdp, line(a.x, a.y, b.x, b.y, 10, () => 0.6));
+}
