@@ -11,3 +11,4 @@ export * from './skeletonEdits.ts';
 export * from './sceneEdits.ts';
 export * from './objectSchema.ts';
 export * from './objectProblems.ts';
+export * from './objectEdits.ts';

@@ -105,3 +105,17 @@ export function mat4Decompose(m: Mat4): { translation: Vec3; rotation: Quat; sca
   const u = cols.map((c, k) => (s[k] !== 0 ? [c[0] / s[k], c[1] / s[k], c[2] / s[k]] : [k === 0 ? 1 : 0, k === 1 ? 1 : 0, k === 2 ? 1 : 0])) as Vec3[];
   return { translation: [m[12], m[13], m[14]], rotation: quatFromBasis(u[0], u[1], u[2]), scale: s };
 }
+
+/**
+ * Euler angles in degrees, three.js order `'XYZ'`, such that {@link quatFromEulerXYZ} rebuilds
+ * the rotation; the middle (y) angle lies in [−90, 90]. From R = Rx · Ry · Rz: m02 = sin y,
+ * m12 = −sin x cos y, m22 = cos x cos y, m01 = −cos y sin z, m00 = cos y cos z.
+ */
+export function eulerXYZFromQuat(q: Quat): Vec3 {
+  const m = quatToMatrix(q);
+  const cy = Math.hypot(m[0][0], m[0][1]);
+  const y = Math.atan2(m[0][2], cy);
+  if (cy > 1e-9) return [Math.atan2(-m[1][2], m[2][2]) / DEG, y / DEG, Math.atan2(-m[0][1], m[0][0]) / DEG];
+  // Gimbal lock: only x ± z is determined; put it all in x.
+  return [Math.atan2(m[2][1], m[1][1]) / DEG, y / DEG, 0];
+}
