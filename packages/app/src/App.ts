@@ -12,6 +12,7 @@ import {
   type LoadResult,
   type ProjectDocument,
 } from '@flipbook3d/core';
+import { InterchangePanel } from './interchange/InterchangePanel.ts';
 import { Autosave } from './persist/Autosave.ts';
 import { PoseWorkspace } from './pose/PoseWorkspace.ts';
 import { BuildWorkspace } from './viewport/BuildWorkspace.ts';
@@ -48,6 +49,8 @@ export class App {
   readonly build: BuildWorkspace;
   /** Pose mode: posing the skeleton over the drawings, keys, inbetweens, the sequence solve. */
   readonly pose: PoseWorkspace;
+  /** Import and export: glTF/BVH export, BVH and keypoint imports, the reference-motion ghost. */
+  readonly interchange: InterchangePanel;
   readonly commands: Command[];
   readonly root: HTMLElement;
   private help: HTMLElement;
@@ -71,7 +74,11 @@ export class App {
     this.sheet = new SheetView(
       this.store,
       this.session,
-      { reference: (doc, f) => this.reference.image(doc, f), scene: (doc) => this.build.backdrop(doc, this.backdrop.image(doc)) },
+      {
+        reference: (doc, f) => this.reference.image(doc, f),
+        scene: (doc) => this.build.backdrop(doc, this.backdrop.image(doc)),
+        motion: (doc, f) => this.interchange.ghostImage(doc, f),
+      },
       (m) => this.toast.show(m),
     );
     this.strip = new FrameStrip(this.store, this.session);
@@ -80,6 +87,14 @@ export class App {
     this.pose = new PoseWorkspace(this.store, this.session, this.sheet, this.build, (m) => this.toast.show(m));
     this.pose.onDragStart = () => this.player.stop();
     this.strip.element.append(this.pose.keys.element);
+    this.interchange = new InterchangePanel({
+      store: this.store,
+      session: this.session,
+      build: this.build,
+      redrawSheet: () => this.sheet.invalidate(),
+      notify: (m) => this.toast.show(m),
+      error: (m) => this.error(m),
+    });
     this.commands = [...this.buildCommands(), ...this.build.commands, ...this.pose.commands];
 
     this.fileInput = h('input', { type: 'file', accept: '.flipbook3d,application/json', hidden: true, onchange: () => this.openChosenFile() });
@@ -102,6 +117,7 @@ export class App {
         this.button('New project', ICONS.file, () => this.newProject()),
         this.button('Open… (Ctrl+O)', ICONS.open, () => this.fileInput.click()),
         this.button('Save to file (Ctrl+S)', ICONS.save, () => void this.saveFile()),
+        this.interchange.button,
       ),
       h('div', { class: 'group' }, this.undoButton, this.redoButton),
       h('div', { class: 'spacer' }),
@@ -127,6 +143,8 @@ export class App {
       this.toast.element,
       this.fileInput,
       this.refInput,
+      this.interchange.element,
+      ...this.interchange.inputs,
     );
 
     this.store.subscribe((change) => {

@@ -18,6 +18,8 @@ export interface Underlays {
   reference(doc: ProjectDocument, frame: number): CanvasImageSource | null;
   /** The 3D scene rendered through the drawing camera at sheet size, or null. */
   scene(doc: ProjectDocument): CanvasImageSource | null;
+  /** A reference motion (a ghost stick figure) for drawing `frame` at sheet size, or null. */
+  motion?(doc: ProjectDocument, frame: number): CanvasImageSource | null;
 }
 
 type Gesture =
@@ -185,6 +187,8 @@ export class SheetView {
     }
     const scene = s.showScene ? this.underlays.scene(doc) : null;
     if (scene) ctx.drawImage(scene, 0, 0, width, height);
+    const ghost = this.underlays.motion?.(doc, frameIndex);
+    if (ghost) ctx.drawImage(ghost, 0, 0, width, height);
 
     let drawn = 0;
     if (s.onion.enabled) {
