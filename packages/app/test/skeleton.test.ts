@@ -68,6 +68,8 @@ describe('building a skeleton in the 3D viewports', () => {
   it('builds a small skeleton by dragging grid point to grid point, point gravity joining the segments', async () => {
     const { page } = app;
     await page.getByRole('button', { name: 'New project' }).click();
+    // Building happens outside pose mode (which the posed demo may have left on), so the views show the skeleton as built.
+    await page.evaluate(() => (window.__flipbook3d!.app as unknown as { pose?: { setEnabled(on: boolean): void } }).pose?.setEnabled(false));
     await rendered(page);
     expect((await skeletonOf()).points).toEqual([]);
     // The default grid: the world XY plane, 2 m square around (0, 1, 0), 10 cm cells, facing the drawing camera.
@@ -182,6 +184,13 @@ describe('building a skeleton in the 3D viewports', () => {
         expect(countIn(shot, { x: px.x - 4, y: px.y - 4, w: 9, h: 9 }, isSkeleton), `point ${p.name} in view ${view}`).toBeGreaterThan(10);
       }
     }
+    // Each node carries its number from the skeleton panel's list, beside it.
+    const labels = page.locator('.view3d').first().locator('.view3d-labels span');
+    expect(await labels.allTextContents()).toEqual(sk.points.map((_, i) => String(i + 1)));
+    const first = await labels.first().boundingBox();
+    // The first view in the page is the drawing camera's.
+    const p0 = await viewPixel(page, DRAWING, sk.points[0].rest);
+    expect(Math.hypot(first!.x - p0.x, first!.y + first!.height - p0.y)).toBeLessThan(20);
     // Away from the skeleton the views are not painted over: the corner of each view is background.
     const rect = await page.evaluate(() => window.__flipbook3d!.app.build.viewports[0].canvas.getBoundingClientRect().toJSON());
     expect(countIn(shot, { x: rect.right - 40, y: rect.bottom - 40, w: 30, h: 30 }, isSkeleton)).toBe(0);

@@ -47,6 +47,8 @@ export class Viewport {
   private drawingFor: DocumentCamera | null = null;
   private sheetAspect = 16 / 9;
   readonly select: HTMLSelectElement;
+  /** Point numbers (as in the skeleton panel's list), drawn beside each node. */
+  private labels = h('div', { class: 'view3d-labels', 'aria-hidden': 'true' });
   readonly drawingToggle: HTMLInputElement;
   /** Set when WebGL could not start: the viewport then shows a message instead. */
   failed = false;
@@ -72,6 +74,7 @@ export class Viewport {
       'div',
       { class: 'viewport view3d', dataset: { viewport: '3d' } },
       this.canvas,
+      this.labels,
       h('div', { class: 'view3d-bar' }, this.select, h('label', { class: 'view3d-check', title: 'Show the current drawing in the drawing camera' }, this.drawingToggle, 'Drawing'), useButton),
     );
 
@@ -191,6 +194,19 @@ export class Viewport {
     (this.gizmo as unknown as { viewport: THREE.Vector4 | null }).viewport = this.kind === 'drawing' ? new THREE.Vector4(rect.x, y, rect.width, rect.height) : null;
     prepare(this.camera(), rect);
     r.render(this.content.scene, this.camera());
+  }
+
+  /** Places the number labels: `points[i]` gets the label `i + 1`; points behind the camera get none. */
+  placeLabels(points: readonly WorldPoint[]): void {
+    const box = this.element.getBoundingClientRect();
+    while (this.labels.children.length > points.length) this.labels.lastElementChild!.remove();
+    while (this.labels.children.length < points.length) this.labels.append(h('span', {}, String(this.labels.children.length + 1)));
+    points.forEach((p, i) => {
+      const el = this.labels.children[i] as HTMLElement;
+      const at = this.project(p);
+      el.hidden = !at;
+      if (at) el.style.transform = `translate(${Math.round(at.pixel[0] - box.left + 7)}px, ${Math.round(at.pixel[1] - box.top - 16)}px)`;
+    });
   }
 
   /** The viewing ray through a client (page) position, in world space. */
