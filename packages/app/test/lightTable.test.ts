@@ -262,6 +262,16 @@ describe('the light table in Chromium', () => {
     await settle(page);
     await settle(page);
     expect((await sessionOf(page)).frame).toBe(s.frame);
+    // Putting the pen down during playback stops it, and the stroke lands on the frame it began on.
+    await page.keyboard.press('Enter');
+    await expect.poll(async () => (await sessionOf(page)).frame, { timeout: 10_000 }).not.toBe(s.frame);
+    const before = await documentOf(page);
+    await drawStroke();
+    const after = await sessionOf(page);
+    expect(after.playing).toBe(false);
+    const doc = await documentOf(page);
+    expect(doc.frames[after.frame].layers.rough.strokes.length).toBe(before.frames[after.frame].layers.rough.strokes.length + 1);
+    await page.keyboard.press('Control+z');
   });
 
   it('ignores a palm resting on the screen while the pen draws', async () => {
@@ -408,8 +418,9 @@ describe('the light table in Chromium', () => {
 
   it('shows a video reference frame by frame', async () => {
     const { page } = app;
-    // Record a real WebM in the page: red for the first 0.6 s, then blue.
-    await page.evaluate(async () => {
+    // Record a real WebM in the page: red for at least 0.6 s and 12 painted frames, then blue
+    // for as long again. A loaded machine may stall the painting, so the switch time is measured.
+    const switchAt = await page.evaluate(async () => {
       const c = document.createElement('canvas');
       c.width = 160;
       c.height = 90;
@@ -419,23 +430,36 @@ describe('the light table in Chromium', () => {
       const chunks: Blob[] = [];
       rec.ondataavailable = (e) => chunks.push(e.data);
       const stopped = new Promise((r) => (rec.onstop = r));
+      ctx.fillStyle = '#ff0000';
+      ctx.fillRect(0, 0, 160, 90);
       const t0 = performance.now();
       rec.start();
+      let switched = 0;
       await new Promise<void>((resolve) => {
+        let red = 0;
+        let blue = 0;
         const paint = () => {
           const t = performance.now() - t0;
-          ctx.fillStyle = t < 600 ? '#ff0000' : '#0000ff';
+          if (!switched && (t < 600 || red < 12)) {
+            ctx.fillStyle = '#ff0000';
+            red++;
+          } else {
+            if (!switched) switched = t;
+            ctx.fillStyle = '#0000ff';
+            blue++;
+          }
           ctx.fillRect(0, 0, 160, 90);
-          if (t < 1600) requestAnimationFrame(paint);
+          if (!switched || t < switched + 900 || blue < 12) requestAnimationFrame(paint);
           else resolve();
         };
-        paint();
+        requestAnimationFrame(paint);
       });
       rec.stop();
       await stopped;
       const dt = new DataTransfer();
       dt.items.add(new File(chunks, 'take1.webm', { type: 'video/webm' }));
       document.querySelector('.app')!.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+      return switched / 1000;
     });
     await expect.poll(async () => (await documentOf(page)).reference?.kind, { timeout: 10_000 }).toBe('video');
     /** Red minus blue on an empty spot of the sheet, once the seek for `frame` has landed there. */
@@ -458,10 +482,13 @@ describe('the light table in Chromium', () => {
         .toBeGreaterThan(80);
       return diff;
     };
-    // Drawing 1 shows screen frame 0 (0.02 s): red. Drawing 13 starts at screen frame 24 (1.02 s): blue.
+    // Drawing 1 shows screen frame 0 (0.02 s): red. Drawing k starts at screen frame 2k (the
+    // demo is on twos), (2k + 0.5) / 24 s into the footage: pick the first well past the switch.
+    const blueDrawing = Math.ceil(((switchAt + 0.25) * 24 - 0.5) / 2);
+    expect(blueDrawing, 'the recording stalled past the demo\'s length').toBeLessThan(19);
     expect(await redMinusBlue(0, 'red')).toBeGreaterThan(80);
-    expect(await redMinusBlue(12, 'blue')).toBeLessThan(-80);
-    expect(await redMinusBlue(1, 'red')).toBeGreaterThan(80);
+    expect(await redMinusBlue(blueDrawing, 'blue')).toBeLessThan(-80);
+    expect(await redMinusBlue(0, 'red')).toBeGreaterThan(80);
   });
 
   it('keeps a 1,000-frame project light: few strip cells, culled strokes, one frame per autosave', async () => {

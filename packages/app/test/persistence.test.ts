@@ -166,6 +166,16 @@ describe('documents and data safety in Chromium', () => {
     expect(await page.evaluate(() => window.__flipbook3d!.app.store.canUndo)).toBe(false);
   });
 
+  it('says so when a project names reference footage this browser does not have', async () => {
+    const { page } = app;
+    const withRef = JSON.parse(demo);
+    withRef.name = 'Rotoscope';
+    withRef.reference = { kind: 'video', name: 'missing-take.webm', offset: 0, opacity: 0.5, visible: true };
+    await openFile('roto.flipbook3d', JSON.stringify(withRef));
+    await expect.poll(() => page.locator('.toast').last().textContent()).toContain('"missing-take.webm" is not in this browser');
+    expect((await documentOf(page)).reference?.name).toBe('missing-take.webm');
+  });
+
   it('opens a project dropped on the window', async () => {
     const { page } = app;
     await page.evaluate((text) => {

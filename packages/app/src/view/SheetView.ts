@@ -67,6 +67,8 @@ export class SheetView {
   lastDrawn = 0;
   /** Milliseconds the last base-canvas render took, for benchmarks. */
   lastRenderMs = 0;
+  /** Called when a pen, eraser or selection gesture begins (playback stops so the frame holds still). */
+  onGestureStart: (() => void) | null = null;
 
   constructor(
     private store: DocumentStore,
@@ -363,6 +365,7 @@ export class SheetView {
       return;
     }
     if (e.button === 2) return;
+    this.onGestureStart?.();
     // The pen's eraser end reports button 5 (buttons bit 32) on contact.
     const eraserEnd = e.pointerType === 'pen' && (e.button === 5 || (e.buttons & 32) !== 0);
     const tool = eraserEnd ? 'eraser' : s.tool;
