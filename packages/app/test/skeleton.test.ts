@@ -59,7 +59,7 @@ describe('building a skeleton in the 3D viewports', () => {
     let hits = 0;
     for (const p of doc.scene.skeleton.points) {
       const px = await viewPixel(page, DRAWING, p.rest);
-      const [r, g, b] = meanColour(shot, px.x, px.y, 1);
+      const [r, , b] = meanColour(shot, px.x, px.y, 1);
       if (r > 150 && r > b + 60) hits++;
     }
     expect(hits).toBeGreaterThanOrEqual(17);

@@ -110,7 +110,7 @@ export class BuildWorkspace {
     session.subscribe((_, changed) => {
       if (changed.has('frame')) this.invalidate();
     });
-    this.skel.subscribe((s, changed) => {
+    this.skel.subscribe((_, changed) => {
       if (changed.has('layout')) this.applyLayout();
       if (changed.has('mode') || changed.has('gizmo')) this.applyMode();
       this.invalidate();

@@ -3,7 +3,7 @@ import { describe, expect, it } from 'vitest';
 import { expectVecClose } from '../../test-support/closeTo.ts';
 import { distance, type WorldPoint } from '../math/vec3.ts';
 import { newDocument } from './newDocument.ts';
-import { documentSchema, type ProjectDocument } from './schema.ts';
+import { documentSchema, poseSchema, type ProjectDocument } from './schema.ts';
 import {
   addPoint,
   addSegment,
@@ -30,7 +30,8 @@ function leg(): ProjectDocument {
   let doc = newDocument('f');
   doc = ok(drawSegment(doc, { at: [0, 1, 0], id: 'hip', name: 'hip' }, { at: [0, 0.5, 0.1], id: 'knee', name: 'knee' }, 's1'));
   doc = ok(drawSegment(doc, { point: 'knee' }, { at: [0, 0, 0], id: 'foot', name: 'foot' }, 's2'));
-  const pose = { targets: { hip: [1, 2] as [number, number], foot: [3, 4] as [number, number] }, pins: { foot: [0, 0, 0] as WorldPoint }, flips: { s1: 'toward' as const, s2: 'away' as const }, key: true, positions: { hip: [0, 1, 0] as WorldPoint, knee: [0, 0.5, 0.1] as WorldPoint, foot: [0, 0, 0] as WorldPoint } };
+  // Parsed, so fields later versions add get their defaults.
+  const pose = poseSchema.parse({ targets: { hip: [1, 2], foot: [3, 4] }, pins: { foot: [0, 0, 0] }, flips: { s1: 'toward', s2: 'away' }, key: true, positions: { hip: [0, 1, 0], knee: [0, 0.5, 0.1], foot: [0, 0, 0] } });
   return { ...doc, scene: { ...doc.scene, poses: { f: pose } } };
 }
 
@@ -92,7 +93,7 @@ describe('skeleton edits', () => {
     const doc = ok(deletePoints(leg(), new Set(['knee'])));
     expect(doc.scene.skeleton.points.map((p) => p.id)).toEqual(['hip', 'foot']);
     expect(doc.scene.skeleton.segments).toEqual([]);
-    expect(doc.scene.poses.f).toEqual({ targets: { hip: [1, 2], foot: [3, 4] }, pins: { foot: [0, 0, 0] }, flips: {}, key: true, positions: { hip: [0, 1, 0], foot: [0, 0, 0] } });
+    expect(doc.scene.poses.f).toMatchObject({ targets: { hip: [1, 2], foot: [3, 4] }, pins: { foot: [0, 0, 0] }, flips: {}, key: true, positions: { hip: [0, 1, 0], foot: [0, 0, 0] } });
     expect(deletePoints(leg(), new Set(['zz']))).toMatchObject({ ok: false, reason: 'unknown point' });
   });
 
