@@ -102,12 +102,16 @@ export class PoseWorkspace {
   private notes = new Map<string, FrameNotes>();
   private raf = 0;
   private spaceHeld = false;
-  private pendingEvent: number | null = null;
+  private pendingEvent: { event: number; handler: number } | null = null;
   private keysCache: { doc: ProjectDocument | null; keys: ReturnType<typeof poseKeys> } = { doc: null, keys: [] };
   private sceneWas: boolean | null = null;
   private ui: Record<string, HTMLElement> = {};
-  /** Milliseconds from pointer event to the drawn pose (overlay and 3D views), per drag move, for the benchmark. */
+  /** Milliseconds from pointer event (its timeStamp) to the drawn pose (overlay and 3D views), per drag move, for the benchmark. */
   readonly latencies: number[] = [];
+  /** Milliseconds from the move's handler starting to the drawn pose: the app's own share of {@link latencies}. */
+  readonly handlerLatencies: number[] = [];
+  /** Milliseconds from each drag move's pointer event to its handler starting (the browser's input queue). */
+  readonly inputDelays: number[] = [];
   /** Milliseconds each drag move's solve took. */
   readonly solveTimes: number[] = [];
   /** Completed sequence solves, for tests. */
@@ -311,10 +315,11 @@ export class PoseWorkspace {
     const rig = this.rig;
     if (!rig) return;
     const t0 = performance.now();
+    this.inputDelays.push(t0 - e.timeStamp);
     d.cursor = this.sheet.toSheet(e.clientX, e.clientY);
     d.result = dragSolve(rig, d.base, d.joint, d.cursor);
     this.solveTimes.push(performance.now() - t0);
-    this.pendingEvent = e.timeStamp;
+    this.pendingEvent = { event: e.timeStamp, handler: t0 };
     this.refresh();
   }
 
@@ -627,7 +632,9 @@ export class PoseWorkspace {
       this.raf = 0;
       this.drawOverlay();
       if (this.pendingEvent !== null) {
-        this.latencies.push(performance.now() - this.pendingEvent);
+        const now = performance.now();
+        this.latencies.push(now - this.pendingEvent.event);
+        this.handlerLatencies.push(now - this.pendingEvent.handler);
         this.pendingEvent = null;
       }
     });
