@@ -13,7 +13,6 @@ import {
   type ProjectDocument,
 } from '@flipbook3d/core';
 import { InterchangePanel } from './interchange/InterchangePanel.ts';
-import { CostumeWorkspace } from './costume/CostumeWorkspace.ts';
 import { Autosave } from './persist/Autosave.ts';
 import { PoseWorkspace } from './pose/PoseWorkspace.ts';
 import { BuildWorkspace } from './viewport/BuildWorkspace.ts';
@@ -50,8 +49,6 @@ export class App {
   readonly build: BuildWorkspace;
   /** Pose mode: posing the skeleton over the drawings, keys, inbetweens, the sequence solve. */
   readonly pose: PoseWorkspace;
-  /** Costume, detail keys, cameras and lights, and the shot window. */
-  readonly costume: CostumeWorkspace;
   /** Import and export: glTF/BVH export, BVH and keypoint imports, the reference-motion ghost. */
   readonly interchange: InterchangePanel;
   readonly commands: Command[];
@@ -84,15 +81,12 @@ export class App {
       },
       (m) => this.toast.show(m),
     );
-    this.sheet.onGestureStart = () => this.player.stop();
     this.strip = new FrameStrip(this.store, this.session);
     this.autosave = new Autosave(db, this.store, (m) => this.error(m));
     this.build = new BuildWorkspace(this.store, this.session, () => this.root.querySelector<HTMLElement>('[data-viewport=sheet]'), (m) => this.toast.show(m));
     this.pose = new PoseWorkspace(this.store, this.session, this.sheet, this.build, (m) => this.toast.show(m));
     this.pose.onDragStart = () => this.player.stop();
     this.strip.element.append(this.pose.keys.element);
-    this.costume = new CostumeWorkspace(this.store, this.session, this.build, (m) => this.toast.show(m));
-    this.strip.element.append(this.costume.keys.element);
     this.interchange = new InterchangePanel({
       store: this.store,
       session: this.session,
@@ -134,7 +128,7 @@ export class App {
       importReference: () => this.refInput.click(),
       notify: (m) => this.toast.show(m),
     });
-    side.element.append(this.build.panel.element, this.pose.panel, this.costume.panel.element);
+    side.element.append(this.build.panel.element, this.pose.panel);
     this.root = h(
       'div',
       { class: 'app' },
@@ -146,8 +140,6 @@ export class App {
       side.element,
       h('footer', { class: 'timeline' }, this.buildTransport(), this.strip.element),
       this.help,
-      this.costume.shot.element,
-      this.costume.inputs,
       this.toast.element,
       this.fileInput,
       this.refInput,
@@ -181,18 +173,7 @@ export class App {
   mount(parent: HTMLElement): void {
     parent.append(this.root);
     this.refreshChrome();
-    void this.restoreReference(this.store.document);
-  }
-
-  /** Loads the footage the project's reference layer names, or says it has to be imported again. */
-  private async restoreReference(doc: ProjectDocument): Promise<void> {
-    if (!doc.reference) return;
-    try {
-      if (await this.reference.restore(doc.reference)) return;
-    } catch {
-      // Unreadable storage or an unplayable file: same remedy as missing footage.
-    }
-    this.toast.show(`The reference footage "${doc.reference.name}" is not in this browser; import it again to see it under the drawings.`);
+    void this.reference.restore(this.store.document.reference);
   }
 
   private button(label: string, d: string, onclick: () => void): HTMLButtonElement {
@@ -306,7 +287,7 @@ export class App {
     this.lastError = null;
     this.store.replace(result.document, `Open ${fileName}`);
     this.sheet.fit();
-    void this.restoreReference(result.document);
+    void this.reference.restore(result.document.reference);
     const note = result.migrated.length ? ` (upgraded from an older version: ${result.migrated.join(', ')})` : '';
     this.toast.show(`Opened ${fileName}${note}`);
     return result;

@@ -1,0 +1,232 @@
+import * as THREE from 'three';
+import {
+  costumeIntersections,
+  isPrimitiveShape,
+  primitiveMesh,
+  sceneSampler,
+  type ProjectDocument,
+  type SampledScene,
+  type SceneObject,
+  type SceneSampler,
+} from '@flipbook3d/core';
+
+/** Per object: the three.js object placed each frame, and the material its colour goes to. */
+interface Built {
+  node: THREE.Object3D;
+  material: THREE.MeshStandardMaterial | THREE.MeshBasicMaterial | null;
+  light: THREE.Light | null;
+}
+
+/** The last sampler, shared per document so the editor and the shot renderer build it once. */
+let cached: { doc: ProjectDocument; sampler: SceneSampler } | null = null;
+
+/** The document's scene sampler (segment motion over every drawing), rebuilt when the document changes. */
+export function samplerFor(doc: ProjectDocument): SceneSampler {
+  if (cached?.doc !== doc) cached = { doc, sampler: sceneSampler(doc) };
+  return cached.sampler;
+}
+
+/** A three.js geometry from core's flat mesh lists. */
+export function bufferGeometry(m: { positions: number[]; normals: number[]; indices: number[]; uvs?: number[] | null }): THREE.BufferGeometry {
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.Float32BufferAttribute(m.positions, 3));
+  g.setAttribute('normal', new THREE.Float32BufferAttribute(m.normals, 3));
+  if (m.uvs) g.setAttribute('uv', new THREE.Float32BufferAttribute(m.uvs, 2));
+  g.setIndex(m.indices);
+  return g;
+}
+
+/** A text label as a transparent texture, `size` metres tall per line. */
+function textPlane(text: string, size: number, material: THREE.MeshBasicMaterial): THREE.Mesh {
+  const c = document.createElement('canvas');
+  const px = 64;
+  const ctx = c.getContext('2d')!;
+  ctx.font = `${px}px sans-serif`;
+  c.width = Math.max(1, Math.ceil(ctx.measureText(text).width) + 8);
+  c.height = Math.ceil(px * 1.25);
+  ctx.font = `${px}px sans-serif`;
+  ctx.fillStyle = '#ffffff';
+  ctx.textBaseline = 'middle';
+  ctx.fillText(text, 4, c.height / 2);
+  const tex = new THREE.CanvasTexture(c);
+  tex.colorSpace = THREE.SRGBColorSpace;
+  material.map = tex;
+  material.transparent = true;
+  const h = size * 1.25;
+  return new THREE.Mesh(new THREE.PlaneGeometry((h * c.width) / c.height, h), material);
+}
+
+/** A small wire pyramid showing a camera object's view direction (down local −Z). */
+function cameraGlyph(): THREE.LineSegments {
+  const s = 0.12;
+  const pts = [0, 0, 0, -s, -s * 0.6, -2 * s, 0, 0, 0, s, -s * 0.6, -2 * s, 0, 0, 0, s, s * 0.6, -2 * s, 0, 0, 0, -s, s * 0.6, -2 * s,
+    -s, -s * 0.6, -2 * s, s, -s * 0.6, -2 * s, s, -s * 0.6, -2 * s, s, s * 0.6, -2 * s, s, s * 0.6, -2 * s, -s, s * 0.6, -2 * s, -s, s * 0.6, -2 * s, -s, -s * 0.6, -2 * s,
+    -s * 0.5, s * 0.7, -2 * s, 0, s * 1.1, -2 * s, 0, s * 1.1, -2 * s, s * 0.5, s * 0.7, -2 * s];
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.Float32BufferAttribute(pts, 3));
+  return new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color: 0x9fd0ff }));
+}
+
+/**
+ * The scene objects as three.js objects: costume pieces and props as lit meshes, 2D text and
+ * polygons as flat meshes, lights as real lights, cameras as small glyphs (`glyphs`, for the
+ * editor's views; the shot leaves them out). `sync` places everything at a screen time from the
+ * core sampler — the same world matrices the glTF export writes — and can tint interpenetrating
+ * pieces red. A scene without lights gets a soft default rig so pieces are never black.
+ */
+export class CostumeLayer {
+  readonly group = new THREE.Group();
+  private built = new Map<string, Built>();
+  private builtFrom: { objects: SceneObject[]; meshes: unknown } | null = null;
+  private defaultLights = new THREE.Group();
+  private selection: THREE.BoxHelper | null = null;
+  /** Ids of pieces found interpenetrating on the last sync (when the overlay is on). */
+  intersecting = new Set<string>();
+  /** The last sampled scene. */
+  last: SampledScene | null = null;
+
+  constructor(private options: { glyphs: boolean; shadows: boolean }) {
+    const hemi = new THREE.HemisphereLight(0xffffff, 0x404650, 1.6);
+    const key = new THREE.DirectionalLight(0xffffff, 1.4);
+    key.position.set(2, 4, 3);
+    this.defaultLights.add(hemi, key);
+    this.group.add(this.defaultLights);
+  }
+
+  /** The three.js object showing scene object `id`, for gizmos and tests. */
+  nodeOf(id: string): THREE.Object3D | undefined {
+    return this.built.get(id)?.node;
+  }
+
+  /**
+   * Places every object at screen time `time`. Rebuilds the three.js objects only when the
+   * objects or meshes changed; `selected` gets a box outline; `overlay` checks intersections.
+   */
+  sync(doc: ProjectDocument, time: number, options: { selected?: string | null; overlay?: boolean } = {}): SampledScene {
+    if (!this.builtFrom || this.builtFrom.objects !== doc.scene.objects || this.builtFrom.meshes !== doc.scene.meshes) this.rebuild(doc);
+    const scene = samplerFor(doc).sample(time);
+    this.last = scene;
+    this.intersecting = new Set();
+    if (options.overlay) {
+      for (const hit of costumeIntersections(scene, doc.scene.skeleton, doc.scene.meshes)) {
+        this.intersecting.add(hit.a);
+        this.intersecting.add(hit.b);
+      }
+    }
+    for (const s of scene.objects) {
+      const b = this.built.get(s.object.id);
+      if (!b) continue;
+      b.node.matrix.fromArray(s.world);
+      b.node.matrixWorldNeedsUpdate = true;
+      b.node.visible = s.visible;
+      const colour = new THREE.Color().setRGB(s.color[0], s.color[1], s.color[2], THREE.SRGBColorSpace);
+      if (b.material) {
+        b.material.color.copy(colour);
+        if (b.material instanceof THREE.MeshStandardMaterial) b.material.emissive.setHex(this.intersecting.has(s.object.id) ? 0xaa1010 : 0x000000);
+      }
+      if (b.light) b.light.color.copy(colour);
+    }
+    this.defaultLights.visible = !doc.scene.objects.some((o) => o.shape.kind === 'light');
+    if (this.selection) {
+      this.group.remove(this.selection);
+      this.selection.dispose();
+      this.selection = null;
+    }
+    const sel = options.selected ? this.built.get(options.selected) : undefined;
+    if (sel && this.options.glyphs) {
+      this.group.updateMatrixWorld(true);
+      this.selection = new THREE.BoxHelper(sel.node, 0x4c8dff);
+      this.group.add(this.selection);
+    }
+    return scene;
+  }
+
+  private rebuild(doc: ProjectDocument): void {
+    for (const b of this.built.values()) {
+      this.group.remove(b.node);
+      b.node.traverse((o) => {
+        if (o instanceof THREE.Mesh || o instanceof THREE.Line) {
+          o.geometry.dispose();
+          (o.material as THREE.Material).dispose();
+        }
+      });
+    }
+    this.built.clear();
+    const meshes = new Map(doc.scene.meshes.map((m) => [m.id, m]));
+    for (const o of doc.scene.objects) {
+      const b = this.build(o, meshes);
+      b.node.matrixAutoUpdate = false;
+      b.node.name = o.name;
+      b.node.userData.objectId = o.id;
+      this.group.add(b.node);
+      this.built.set(o.id, b);
+    }
+    this.builtFrom = { objects: doc.scene.objects, meshes: doc.scene.meshes };
+  }
+
+  private build(o: SceneObject, meshes: Map<string, ProjectDocument['scene']['meshes'][number]>): Built {
+    const shape = o.shape;
+    const lit = () => {
+      const m = new THREE.MeshStandardMaterial({ roughness: 0.7, metalness: 0, opacity: o.material.opacity, transparent: o.material.opacity < 1 });
+      return m;
+    };
+    const solid = (geometry: THREE.BufferGeometry, material: THREE.MeshStandardMaterial): Built => {
+      const mesh = new THREE.Mesh(geometry, material);
+      mesh.castShadow = mesh.receiveShadow = this.options.shadows;
+      return { node: mesh, material, light: null };
+    };
+    if (isPrimitiveShape(shape)) return solid(bufferGeometry(primitiveMesh(shape)), lit());
+    switch (shape.kind) {
+      case 'mesh': {
+        const m = meshes.get(shape.mesh);
+        return m ? solid(bufferGeometry(m), lit()) : { node: new THREE.Object3D(), material: null, light: null };
+      }
+      case 'polygon': {
+        const material = lit();
+        material.side = THREE.DoubleSide;
+        const node = shape.overlay ? new THREE.Object3D() : solid(new THREE.ShapeGeometry(new THREE.Shape(shape.points.map(([x, y]) => new THREE.Vector2(x, y)))), material).node;
+        return { node, material, light: null };
+      }
+      case 'text': {
+        const material = new THREE.MeshBasicMaterial({ side: THREE.DoubleSide, depthWrite: false });
+        return { node: shape.overlay ? new THREE.Object3D() : textPlane(shape.text, shape.size, material), material, light: null };
+      }
+      case 'image': {
+        const material = new THREE.MeshBasicMaterial({ side: THREE.DoubleSide, transparent: true });
+        if (!shape.overlay) {
+          const tex = new THREE.TextureLoader().load(shape.image);
+          tex.colorSpace = THREE.SRGBColorSpace;
+          material.map = tex;
+        }
+        const node = shape.overlay ? new THREE.Object3D() : new THREE.Mesh(new THREE.PlaneGeometry(shape.width, shape.height), material);
+        return { node, material, light: null };
+      }
+      case 'camera':
+        return { node: this.options.glyphs ? cameraGlyph() : new THREE.Object3D(), material: null, light: null };
+      case 'light': {
+        const node = new THREE.Object3D();
+        let light: THREE.Light;
+        if (shape.light === 'ambient') light = new THREE.AmbientLight(0xffffff, shape.intensity);
+        else if (shape.light === 'point') {
+          const p = new THREE.PointLight(0xffffff, shape.intensity, 0, 2);
+          p.castShadow = this.options.shadows && shape.castShadow;
+          light = p;
+        } else {
+          const d = new THREE.DirectionalLight(0xffffff, shape.intensity);
+          d.castShadow = this.options.shadows && shape.castShadow;
+          d.shadow.mapSize.set(1024, 1024);
+          Object.assign(d.shadow.camera, { left: -3, right: 3, top: 3, bottom: -3, near: 0.1, far: 30 });
+          // Shines down the object's −Z: its target rides one metre ahead.
+          d.target.position.set(0, 0, -1);
+          node.add(d.target);
+          light = d;
+        }
+        node.add(light);
+        if (this.options.glyphs) node.add(new THREE.Mesh(new THREE.SphereGeometry(0.05, 8, 6), new THREE.MeshBasicMaterial({ color: 0xffe14c })));
+        return { node, material: null, light };
+      }
+      case 'group':
+        return { node: new THREE.Object3D(), material: null, light: null };
+    }
+  }
+}

@@ -1,0 +1,31 @@
+/**
+ * Per-user state of the costume workspace, never saved in the project: the selected object,
+ * whether interpenetrating pieces are tinted, the gizmo's handle kind.
+ */
+export interface CostumeSessionState {
+  selected: string | null;
+  overlay: boolean;
+  gizmo: 'off' | 'translate' | 'rotate' | 'scale';
+}
+
+/** A small observable holder for {@link CostumeSessionState}; `set` merges a patch and notifies. */
+export class CostumeSession {
+  private value: CostumeSessionState = { selected: null, overlay: false, gizmo: 'translate' };
+  private listeners = new Set<(state: CostumeSessionState, changed: ReadonlySet<keyof CostumeSessionState>) => void>();
+
+  get state(): CostumeSessionState {
+    return this.value;
+  }
+
+  set(patch: Partial<CostumeSessionState>): void {
+    const changed = new Set((Object.keys(patch) as (keyof CostumeSessionState)[]).filter((k) => patch[k] !== this.value[k]));
+    if (changed.size === 0) return;
+    this.value = { ...this.value, ...patch };
+    for (const fn of this.listeners) fn(this.value, changed);
+  }
+
+  subscribe(fn: (state: CostumeSessionState, changed: ReadonlySet<keyof CostumeSessionState>) => void): () => void {
+    this.listeners.add(fn);
+    return () => this.listeners.delete(fn);
+  }
+}

@@ -1,0 +1,164 @@
+import { unzipSync } from 'fflate';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { screenLength, type ProjectDocument, type WorldPoint } from '@flipbook3d/core';
+import { webmInfo } from '../src/render/webmInfo.ts';
+import { openApp, screenshotPixels, settle, startApp, type AppHarness } from './browser.ts';
+import { documentOf } from './sheet.ts';
+import { rendered, viewPixel } from './viewport.ts';
+
+let app: AppHarness;
+
+beforeAll(async () => {
+  app = await startApp();
+  await openApp(app);
+});
+afterAll(async () => {
+  await app?.close();
+});
+
+const DRAWING = 1;
+
+/** World position of a point given in an object's own frame, as the editor placed it. */
+function objectPoint(id: string, local: WorldPoint): Promise<WorldPoint> {
+  return app.page.evaluate(([oid, p]) => {
+    const node = window.__flipbook3d!.app.costume.layer.nodeOf(oid as string)!;
+    const m = node.matrix.elements;
+    const [x, y, z] = p as number[];
+    return [m[0] * x + m[4] * y + m[8] * z + m[12], m[1] * x + m[5] * y + m[9] * z + m[13], m[2] * x + m[6] * y + m[10] * z + m[14]] as WorldPoint;
+  }, [id, local] as const);
+}
+
+async function selectedId(): Promise<string> {
+  return app.page.evaluate(() => window.__flipbook3d!.app.costume.session.state.selected!);
+}
+
+async function gotoFrame(i: number): Promise<void> {
+  await app.page.evaluate((f) => window.__flipbook3d!.app.session.set({ frame: f }), i);
+  await settle(app.page);
+}
+
+const dist = (a: WorldPoint, b: WorldPoint) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+
+describe('costume', () => {
+  it('attaches a cylinder to the forearm: it spans the segment, and follows it as the figure is posed', async () => {
+    const { page } = app;
+    await page.getByRole('button', { name: '2 views' }).click();
+    await page.locator('select.costume-kind').selectOption('cylinder');
+    await page.locator('[data-action=add-object]').click();
+    const id = await selectedId();
+    await page.locator('select[data-field=snapSegment]').selectOption('s6');
+    await page.locator('input[data-field=snapRadius]').fill('0.06');
+    await page.locator('[data-action=snap-segment]').click();
+    await page.locator('input[data-field=color]').evaluate((el: HTMLInputElement) => {
+      el.value = '#00ff00';
+      el.dispatchEvent(new Event('change'));
+    });
+    const doc = await documentOf(page);
+    const cyl = doc.scene.objects.find((o) => o.id === id)!;
+    expect(cyl.parent).toEqual({ kind: 'segment', id: 's6' });
+    const rest = new Map(doc.scene.skeleton.points.map((p) => [p.id, p.rest]));
+    const length = dist(rest.get('p14')!, rest.get('p15')!);
+    expect(cyl.shape).toEqual({ kind: 'cylinder', radius: 0.06, length: expect.closeTo(length, 5) });
+
+    // On every posed drawing the cylinder's ends sit on the elbow and the wrist of that pose.
+    let worst = 0;
+    for (const f of [0, 6, 12]) {
+      await gotoFrame(f);
+      const pose = doc.scene.poses[doc.frames[f].id].positions;
+      const ends = [await objectPoint(id, [0, -length / 2, 0]), await objectPoint(id, [0, length / 2, 0])].sort((a, b) => dist(a, pose.p14) - dist(b, pose.p14));
+      worst = Math.max(worst, dist(ends[0], pose.p14), dist(ends[1], pose.p15));
+    }
+    expect(worst).toBeLessThan(1e-4);
+
+    // And it is drawn there: green pixels (no other part of the view is green) around the
+    // forearm's middle in the drawing camera's view, where the figure's own lines cross it.
+    await gotoFrame(12);
+    await rendered(page);
+    const pose = doc.scene.poses[doc.frames[12].id].positions;
+    const mid: WorldPoint = [(pose.p14[0] + pose.p15[0]) / 2, (pose.p14[1] + pose.p15[1]) / 2, (pose.p14[2] + pose.p15[2]) / 2];
+    const at = await viewPixel(page, DRAWING, mid);
+    const shot = await screenshotPixels(page, 'test-output/costume-forearm.png');
+    const green = (x0: number, y0: number) => {
+      let n = 0;
+      for (let dy = -6; dy <= 6; dy++) {
+        for (let dx = -6; dx <= 6; dx++) {
+          const i = ((Math.round(y0) + dy) * shot.width + Math.round(x0) + dx) * 4;
+          if (shot.data[i + 1] > 110 && shot.data[i] < 90 && shot.data[i + 2] < 90) n++;
+        }
+      }
+      return n;
+    };
+    expect(green(at.x, at.y)).toBeGreaterThan(10);
+    // Not where the forearm was in the rest pose, 0.25 m away.
+    const restAt = await viewPixel(page, DRAWING, [(rest.get('p14')![0] + rest.get('p15')![0]) / 2, (rest.get('p14')![1] + rest.get('p15')![1]) / 2, (rest.get('p14')![2] + rest.get('p15')![2]) / 2]);
+    if (Math.hypot(restAt.x - at.x, restAt.y - at.y) > 20) expect(green(restAt.x, restAt.y)).toBe(0);
+  });
+
+  it('keyframes a blink: the eye is shown, hidden two drawings later, and shown again, with its keys on the timeline', async () => {
+    const { page } = app;
+    await gotoFrame(0);
+    await page.locator('select.costume-kind').selectOption('sphere');
+    await page.locator('[data-action=add-object]').click();
+    const id = await selectedId();
+    await page.locator('select[data-field=snapPoint]').selectOption('p12'); // the head
+    await page.locator('[data-action=snap-point]').click();
+    await page.locator('[data-key=visible]').click();
+    await gotoFrame(2);
+    await page.locator('input[data-field=visible]').uncheck();
+    await gotoFrame(3);
+    await page.locator('input[data-field=visible]').check();
+    const doc = await documentOf(page);
+    const eye = doc.scene.objects.find((o) => o.id === id)!;
+    expect(eye.parent).toEqual({ kind: 'segment', id: 's3' });
+    expect(eye.tracks.visible.map((k) => [k.time, k.value[0], k.interpolation])).toEqual([[0, 1, 'step'], [4, 0, 'step'], [6, 1, 'step']]);
+    const shown: boolean[] = [];
+    for (let f = 0; f < 5; f++) {
+      await gotoFrame(f);
+      shown.push(await page.evaluate((oid) => window.__flipbook3d!.app.costume.layer.nodeOf(oid)!.visible, id));
+    }
+    expect(shown).toEqual([true, true, false, true, true]);
+    expect(await page.locator('.object-key').count()).toBe(3);
+  });
+
+  it('exports the shot as WebM video whose own header gives the frame size and whose blocks are every screen frame', async () => {
+    const { page } = app;
+    await page.locator('[data-action=open-shot]').click();
+    await page.locator('select[data-field=shotSize]').selectOption('0'); // 320 x 180
+    await page.locator('select[data-field=shotFormat]').selectOption('webm');
+    const b64 = await page.evaluate(async () => {
+      const r = await window.__flipbook3d!.app.costume.shot.runExport();
+      if (!r) throw new Error('the export failed');
+      let bin = '';
+      for (let i = 0; i < r.bytes.length; i += 0x8000) bin += String.fromCharCode(...r.bytes.subarray(i, i + 0x8000));
+      return btoa(bin);
+    });
+    const doc: ProjectDocument = await documentOf(page);
+    const info = webmInfo(new Uint8Array(Buffer.from(b64, 'base64')));
+    expect([info.width, info.height]).toEqual([320, 180]);
+    expect(info.frames).toBe(screenLength(doc));
+    // Time stamps one frame period apart on average (the recorder stamps by the wall clock).
+    const span = info.timestamps[info.timestamps.length - 1] - info.timestamps[0];
+    expect(span / (info.frames - 1)).toBeGreaterThan(1000 / doc.scene.fps / 2);
+  });
+
+  it('exports the shot as a zip of PNGs, one per screen frame at the chosen size', async () => {
+    const { page } = app;
+    await page.locator('select[data-field=shotFormat]').selectOption('png-zip');
+    const b64 = await page.evaluate(async () => {
+      const r = await window.__flipbook3d!.app.costume.shot.runExport();
+      if (!r) throw new Error('the export failed');
+      let bin = '';
+      for (let i = 0; i < r.bytes.length; i += 0x8000) bin += String.fromCharCode(...r.bytes.subarray(i, i + 0x8000));
+      return btoa(bin);
+    });
+    const files = unzipSync(new Uint8Array(Buffer.from(b64, 'base64')));
+    const names = Object.keys(files).sort();
+    const doc = await documentOf(page);
+    expect(names.length).toBe(screenLength(doc));
+    expect(names[0]).toBe('frame_0001.png');
+    const png = files[names[names.length - 1]];
+    const view = new DataView(png.buffer, png.byteOffset);
+    expect([view.getUint32(16), view.getUint32(20)]).toEqual([320, 180]);
+    await page.locator('[data-action=shot-close]').click();
+  });
+});
