@@ -1,0 +1,166 @@
+/// <reference types="node" />
+/// <reference path="../../core/src/formats/gltf/gltf-validator.d.ts" />
+import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { parseDocument, sceneMotion, type ProjectDocument } from '@flipbook3d/core';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { expectGltfValid, gltfJointPositions, loadGltfThree, worstError } from '../../core/test-support/exportReaders.ts';
+import { openApp, settle, startApp, type AppHarness } from './browser.ts';
+import { documentOf } from './sheet.ts';
+
+let app: AppHarness;
+const demoText = readFileSync(new URL('../../../examples/jump.flipbook3d', import.meta.url), 'utf8');
+const jumpBvh = readFileSync(new URL('../../../../shared/data/mocap/facebookresearch__fairmotion/cmu_01_01_playground_forward_jumps.bvh', import.meta.url));
+const kataBvh = readFileSync(new URL('../../../../shared/data/mocap/papagina__Auto_Conditioned_RNN_motion/martial_03_kata.bvh', import.meta.url));
+const keypointDir = new URL('../../core/src/formats/keypoints/fixtures/openpose_coco18/', import.meta.url);
+const demo = (() => {
+  const r = parseDocument(demoText);
+  if (!r.ok) throw new Error(r.error.message);
+  return r.document;
+})();
+
+beforeAll(async () => {
+  app = await startApp();
+  await openApp(app);
+});
+afterAll(async () => {
+  await app?.close();
+});
+
+/** Chooses files in one of the interchange dialog's file inputs, as a user picking them would. */
+async function choose(kind: string, files: { name: string; buffer: Buffer }[]): Promise<void> {
+  await app.page.setInputFiles(`input[data-import="${kind}"]`, files.map((f) => ({ ...f, mimeType: 'application/octet-stream' })));
+}
+/** The interchange dialog's last refusal message. */
+const lastError = () => app.page.evaluate(() => window.__flipbook3d!.app.interchange.lastError);
+const toasts = () => app.page.evaluate(() => [...document.querySelectorAll('.toast.error .toast-text')].map((t) => t.textContent));
+async function reopenDemo(): Promise<void> {
+  await app.page.evaluate((text) => window.__flipbook3d!.app.openText(text, 'jump.flipbook3d'), demoText);
+  await settle(app.page);
+}
+
+describe('import and export in Chromium', () => {
+  it('exports the demo as a GLB download that the Khronos validator passes and three.js plays at the scene’s poses', async () => {
+    const { page } = app;
+    await page.click('button[aria-label="Import and export"]');
+    await page.selectOption('.interchange select[name=format]', 'glb');
+    const [file] = await Promise.all([page.waitForEvent('download'), page.click('.interchange button.primary')]);
+    expect(file.suggestedFilename()).toBe('Jump_demo.glb');
+    const path = await file.path();
+    const bytes = new Uint8Array(readFileSync(path));
+    await expectGltfValid(bytes);
+    const motion = sceneMotion(await documentOf(page));
+    if (!motion.ok) throw new Error(motion.error);
+    expect(motion.value.frames).toHaveLength(demo.frames.reduce((n, f) => n + f.hold, 0));
+    const got = gltfJointPositions(await loadGltfThree(bytes), motion.value.skeleton.joints.length);
+    expect(worstError(got, motion.value.frames)).toBeLessThan(1e-6);
+    expect(await page.evaluate(() => window.__flipbook3d!.app.interchange.lastExport)).toMatchObject({ fileName: 'Jump_demo.glb', format: 'glb', filled: 0 });
+  });
+
+  it('exports a BVH with Mixamo names at another frame rate', async () => {
+    const { page } = app;
+    await page.selectOption('.interchange select[name=format]', 'bvh');
+    await page.selectOption('.interchange select[name=naming]', 'mixamo');
+    await page.fill('.interchange input[name=fps]', '12');
+    const [file] = await Promise.all([page.waitForEvent('download'), page.click('.interchange button.primary')]);
+    const text = readFileSync(await file.path(), 'utf8');
+    expect(text).toMatch(/^ROOT mixamorig:Hips$/m);
+    // 19 drawings on twos at 24 fps: 38 screen frames, 19 at 12 fps.
+    expect(text).toMatch(/^Frames: 19$/m);
+    expect(text).toMatch(/^Frame Time: 0\.0833/m);
+    await page.fill('.interchange input[name=fps]', '');
+    await page.click('.interchange button:text("Close")');
+  });
+
+  it('imports a BVH rig as the skeleton in one undoable step', async () => {
+    const { page } = app;
+    const before = await documentOf(page);
+    await choose('bvh-skeleton', [{ name: 'martial_03_kata.bvh', buffer: kataBvh }]);
+    await page.waitForFunction(() => window.__flipbook3d!.app.store.undoLabel?.startsWith('Import skeleton'));
+    const after = await documentOf(page);
+    expect(after.scene.skeleton.points.map((p) => p.name)).toEqual(expect.arrayContaining(['hips', 'leftKnee', 'rightWrist', 'head']));
+    expect(after.scene.skeleton.points).toHaveLength(19);
+    // Standing on the floor at the origin, like a template.
+    expect(Math.min(...after.scene.skeleton.points.map((p) => p.rest[1]))).toBeCloseTo(0, 9);
+    expect(after.frames).toEqual(before.frames);
+    await page.evaluate(() => window.__flipbook3d!.app.store.undo());
+    expect(await documentOf(page)).toEqual(before);
+  });
+
+  it('refuses a corrupt BVH, a truncated one and a damaged keypoint folder with a message, keeping the work', async () => {
+    const { page } = app;
+    const before = await documentOf(page);
+    const cases: [string, { name: string; buffer: Buffer }[], RegExp][] = [
+      ['bvh-skeleton', [{ name: 'broken.bvh', buffer: Buffer.from('HIERARCHY\nROOT hips\n{\n  OFFSET 0 0 zero\n') }], /^Could not import the skeleton from "broken\.bvh": .+ Your current work is unchanged\.$/],
+      ['bvh-reference', [{ name: 'half.bvh', buffer: jumpBvh.subarray(0, 5000) }], /^Could not import "half\.bvh" as a reference motion: .+ Your current work is unchanged\.$/],
+      ['bvh-flipbook', [{ name: 'image.bvh', buffer: Buffer.from([0x89, 0x50, 0x4e, 0x47, 0, 0, 0xff]) }], /^Could not import "image\.bvh" as a reference motion: /],
+      ['keypoints', [
+        { name: 'walk_1_keypoints.json', buffer: readFileSync(new URL('walk_1_keypoints.json', keypointDir)) },
+        { name: 'walk_2_keypoints.json', buffer: Buffer.from('{"people": [{"pose_keypoints_2d": [1, 2') },
+      ], /^Could not import 2 keypoint files: walk_2_keypoints\.json: .+ Your current work is unchanged\.$/],
+    ];
+    for (const [kind, files, message] of cases) {
+      await page.evaluate(() => (window.__flipbook3d!.app.interchange.lastError = null));
+      await choose(kind, files);
+      await page.waitForFunction(() => window.__flipbook3d!.app.interchange.lastError !== null);
+      expect(await lastError()).toMatch(message);
+      expect((await toasts()).at(-1)).toMatch(message);
+      expect(await documentOf(page)).toEqual(before);
+    }
+    // Error messages stay until dismissed, as a user would.
+    await page.evaluate(() => document.querySelectorAll<HTMLButtonElement>('.toast.error .toast-close').forEach((b) => b.click()));
+  });
+
+  it('shows a BVH as a reference motion: a ghost in the 3D views and on the sheet, then makes a flipbook from it', async () => {
+    const { page } = app;
+    await choose('bvh-reference', [{ name: 'jump.bvh', buffer: jumpBvh }]);
+    await page.waitForFunction(() => window.__flipbook3d!.app.interchange.reference.motion !== null);
+    const shown = await page.evaluate(() => {
+      const a = window.__flipbook3d!.app;
+      const r = a.interchange.reference;
+      const img = a.interchange.ghostImage(a.store.document, 3) as HTMLCanvasElement | null;
+      // Some pixel of the ghost is orange: drawn through the drawing camera onto the sheet's picture.
+      const data = img?.getContext('2d')?.getImageData(0, 0, img.width, img.height).data;
+      let orange = 0;
+      if (data) for (let i = 0; i < data.length; i += 4) if (data[i + 3] > 0 && data[i] > 200 && data[i + 2] < 120) orange++;
+      return { visible: r.group.visible, inScene: a.build.content.scene.children.includes(r.group), width: img?.width, orange, capture: r.captureFrame(a.store.document, 3) };
+    });
+    // Drawing 3 starts at screen frame 6 (on twos): 6/24 s into the 120 fps capture.
+    expect(shown).toMatchObject({ visible: true, inScene: true, width: demo.scene.camera.width, capture: 30 });
+    expect(shown.orange).toBeGreaterThan(100);
+
+    const before = await documentOf(page);
+    await page.click('button[aria-label="Import and export"]');
+    await page.click('.interchange button:text("Make a flipbook from it")');
+    await page.waitForFunction(() => window.__flipbook3d!.app.store.undoLabel === 'Make a flipbook from jump.bvh');
+    const made = await documentOf(page);
+    // 24 fps from the 120 fps capture: every 5th frame, the whole clip.
+    const frames = Number(/^Frames:\s*(\d+)/m.exec(jumpBvh.toString('utf8'))![1]);
+    expect(made.frames.length).toBe(Math.ceil(frames / 5));
+    expect(made.scene.camera).toEqual(before.scene.camera);
+    expect(made.frames[10].layers.clean.strokes.length).toBeGreaterThan(5);
+    const motion = sceneMotion(made as ProjectDocument);
+    expect(motion.ok && motion.value.filled).toEqual([]);
+    await page.evaluate(() => window.__flipbook3d!.app.store.undo());
+    expect(await documentOf(page)).toEqual(before);
+    await page.click('.interchange button:text("Close")');
+  });
+
+  it('imports a folder of OpenPose keypoints as frames whose poses hold the points as targets', async () => {
+    const { page } = app;
+    await reopenDemo();
+    await page.click('button[aria-label="Import and export"]');
+    await page.fill('.interchange input[name=imageWidth]', '640');
+    await page.fill('.interchange input[name=imageHeight]', '480');
+    await app.page.setInputFiles('input[data-import="keypoints-folder"]', fileURLToPath(keypointDir));
+    await page.waitForFunction(() => window.__flipbook3d!.app.store.undoLabel === 'Import keypoints');
+    const doc = await documentOf(page);
+    expect(doc.frames).toHaveLength(3);
+    expect([doc.scene.camera.width, doc.scene.camera.height]).toEqual([640, 480]);
+    expect(doc.scene.skeleton.points).toHaveLength(19);
+    const first = doc.scene.poses[doc.frames[0].id];
+    expect(Object.keys(first.targets).length).toBeGreaterThan(5);
+    expect(first.positions).toEqual({});
+    expect(await lastError()).toBeNull();
+  });
+});
