@@ -81,6 +81,7 @@ export class App {
       },
       (m) => this.toast.show(m),
     );
+    this.sheet.onGestureStart = () => this.player.stop();
     this.strip = new FrameStrip(this.store, this.session);
     this.autosave = new Autosave(db, this.store, (m) => this.error(m));
     this.build = new BuildWorkspace(this.store, this.session, () => this.root.querySelector<HTMLElement>('[data-viewport=sheet]'), (m) => this.toast.show(m));
@@ -173,7 +174,18 @@ export class App {
   mount(parent: HTMLElement): void {
     parent.append(this.root);
     this.refreshChrome();
-    void this.reference.restore(this.store.document.reference);
+    void this.restoreReference(this.store.document);
+  }
+
+  /** Loads the footage the project's reference layer names, or says it has to be imported again. */
+  private async restoreReference(doc: ProjectDocument): Promise<void> {
+    if (!doc.reference) return;
+    try {
+      if (await this.reference.restore(doc.reference)) return;
+    } catch {
+      // Unreadable storage or an unplayable file: same remedy as missing footage.
+    }
+    this.toast.show(`The reference footage "${doc.reference.name}" is not in this browser; import it again to see it under the drawings.`);
   }
 
   private button(label: string, d: string, onclick: () => void): HTMLButtonElement {
@@ -287,7 +299,7 @@ export class App {
     this.lastError = null;
     this.store.replace(result.document, `Open ${fileName}`);
     this.sheet.fit();
-    void this.reference.restore(result.document.reference);
+    void this.restoreReference(result.document);
     const note = result.migrated.length ? ` (upgraded from an older version: ${result.migrated.join(', ')})` : '';
     this.toast.show(`Opened ${fileName}${note}`);
     return result;
