@@ -1,7 +1,9 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { addStroke, deleteFrame, duplicateFrame, insertFrame, moveFrame, removeStrokes, setHold, setLayerSettings } from './edits.ts';
+import { parseDocument } from './loadDocument.ts';
 import { emptyFrame, newDocument } from './newDocument.ts';
+import { serializeDocument } from './serializeDocument.ts';
 import type { ProjectDocument, Stroke } from './schema.ts';
 import { drawingAtTime, drawingStart, screenLength } from './timeline.ts';
 
@@ -40,6 +42,18 @@ describe('document edits', () => {
     expect(after.frames.map((f) => f.id)).toEqual(['a', 'a2', 'b', 'c']);
     expect(after.frames[1].hold).toBe(2);
     expect(after.frames[1].layers).toBe(doc.frames[0].layers);
+  });
+
+  it('delete a posed frame with its pose, so the project still loads, and duplicate a posed frame with its pose', () => {
+    const pose = { targets: {}, pins: {}, flips: {}, key: true, positions: {}, easeIn: 0.5, easeOut: 0, hold: false };
+    const doc: ProjectDocument = { ...threeFrames(), scene: { ...threeFrames().scene, poses: { b: pose } } };
+    const gone = deleteFrame(doc, 1);
+    expect(gone.scene.poses).toEqual({});
+    expect(parseDocument(serializeDocument(gone)).ok).toBe(true);
+    expect(deleteFrame(doc, 0).scene.poses).toBe(doc.scene.poses);
+    const copy = duplicateFrame(doc, 1, 'b2');
+    expect(copy.scene.poses).toEqual({ b: pose, b2: pose });
+    expect(duplicateFrame(doc, 0, 'a2').scene.poses).toBe(doc.scene.poses);
   });
 
   it('keep the last frame when asked to delete it', () => {

@@ -70,14 +70,22 @@ export function insertFrame(doc: ProjectDocument, index: number, frame: Frame): 
 export function duplicateFrame(doc: ProjectDocument, index: number, newId: string): ProjectDocument {
   checkIndex(doc, index, 'duplicateFrame');
   // Strokes are immutable, so the copy can share them; only the frame record is new.
-  return insertFrame(doc, index + 1, { ...doc.frames[index], id: newId });
+  const copied = insertFrame(doc, index + 1, { ...doc.frames[index], id: newId });
+  // The copy carries the drawing's pose too, so it stays posed.
+  const pose = doc.scene.poses[doc.frames[index].id];
+  return pose ? { ...copied, scene: { ...copied.scene, poses: { ...copied.scene.poses, [newId]: pose } } } : copied;
 }
 
-/** Deletes frame `index`. A project always keeps one frame, so deleting the last one is a no-op. */
+/** Deletes frame `index` and its pose. A project always keeps one frame, so deleting the last one is a no-op. */
 export function deleteFrame(doc: ProjectDocument, index: number): ProjectDocument {
   checkIndex(doc, index, 'deleteFrame');
   if (doc.frames.length === 1) return doc;
-  return { ...doc, frames: doc.frames.filter((_, i) => i !== index) };
+  const frames = doc.frames.filter((_, i) => i !== index);
+  const id = doc.frames[index].id;
+  if (!(id in doc.scene.poses)) return { ...doc, frames };
+  // A pose naming a frame that is gone would make the project fail to load.
+  const { [id]: _gone, ...poses } = doc.scene.poses;
+  return { ...doc, frames, scene: { ...doc.scene, poses } };
 }
 
 /** Moves frame `from` so that it ends up at index `to`. */
