@@ -13,6 +13,7 @@ import {
   type ProjectDocument,
 } from '@flipbook3d/core';
 import { InterchangePanel } from './interchange/InterchangePanel.ts';
+import { CostumeWorkspace } from './costume/CostumeWorkspace.ts';
 import { Autosave } from './persist/Autosave.ts';
 import { PoseWorkspace } from './pose/PoseWorkspace.ts';
 import { BuildWorkspace } from './viewport/BuildWorkspace.ts';
@@ -49,6 +50,8 @@ export class App {
   readonly build: BuildWorkspace;
   /** Pose mode: posing the skeleton over the drawings, keys, inbetweens, the sequence solve. */
   readonly pose: PoseWorkspace;
+  /** Costume, detail keys, cameras and lights, and the shot window. */
+  readonly costume: CostumeWorkspace;
   /** Import and export: glTF/BVH export, BVH and keypoint imports, the reference-motion ghost. */
   readonly interchange: InterchangePanel;
   readonly commands: Command[];
@@ -88,6 +91,8 @@ export class App {
     this.pose = new PoseWorkspace(this.store, this.session, this.sheet, this.build, (m) => this.toast.show(m));
     this.pose.onDragStart = () => this.player.stop();
     this.strip.element.append(this.pose.keys.element);
+    this.costume = new CostumeWorkspace(this.store, this.session, this.build, (m) => this.toast.show(m));
+    this.strip.element.append(this.costume.keys.element);
     this.interchange = new InterchangePanel({
       store: this.store,
       session: this.session,
@@ -129,7 +134,7 @@ export class App {
       importReference: () => this.refInput.click(),
       notify: (m) => this.toast.show(m),
     });
-    side.element.append(this.build.panel.element, this.pose.panel);
+    side.element.append(this.build.panel.element, this.pose.panel, this.costume.panel.element);
     this.root = h(
       'div',
       { class: 'app' },
@@ -141,6 +146,8 @@ export class App {
       side.element,
       h('footer', { class: 'timeline' }, this.buildTransport(), this.strip.element),
       this.help,
+      this.costume.shot.element,
+      this.costume.inputs,
       this.toast.element,
       this.fileInput,
       this.refInput,
