@@ -298,9 +298,14 @@ export class PoseWorkspace {
       this.refresh();
       return;
     }
+    this.select(joint, null);
+    if (shown.pose.pins[joint]) {
+      this.refresh();
+      this.notify('That joint is pinned in 3D for this frame: press I to unpin it, then drag it.');
+      return;
+    }
     (e.target as Element).setPointerCapture?.(e.pointerId);
     this.onDragStart?.();
-    this.select(joint, null);
     this.drag = { pointerId: e.pointerId, frame: shown.frame, joint, base: shown.pose, cursor: this.sheet.toSheet(e.clientX, e.clientY), result: null };
     this.refresh();
   }
