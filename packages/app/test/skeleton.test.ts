@@ -21,9 +21,9 @@ const skeletonOf = async () => (await documentOf(app.page)).scene.skeleton;
 const pointAt = (doc: ProjectDocument['scene']['skeleton'], p: WorldPoint) =>
   doc.points.find((q) => q.rest.every((v, i) => Math.abs(v - p[i]) < 1e-9));
 
-/** Orange (point), near-white (segment) or accent-blue (selected) pixels: the skeleton's own colours. */
+/** Orange (point), near-white (segment), accent-blue (selected) or green (plane-locked) pixels: the skeleton's own colours. */
 const isSkeleton = ([r, g, b]: [number, number, number]) =>
-  (r > 200 && g > 120 && b < 140) || (r > 200 && g > 200 && b > 200) || (r < 120 && g > 100 && b > 200);
+  (r > 200 && g > 120 && b < 140) || (r > 200 && g > 200 && b > 200) || (r < 120 && g > 100 && b > 200) || (g > 170 && g > r + 80 && b < 170);
 
 function countIn(p: Pixels, box: { x: number; y: number; w: number; h: number }, test: (c: [number, number, number]) => boolean): number {
   let n = 0;
@@ -155,6 +155,22 @@ describe('building a skeleton in the 3D viewports', () => {
     expect(locked.lock!.point).toEqual(grid.origin);
     locked.lock!.normal.forEach((v, i) => expect(v).toBeCloseTo(f.normal[i], 12));
     expect(await page.locator(`li[data-point="${locked.id}"] .badge`).textContent()).toBe('locked');
+  });
+
+  it('renames a point from the panel, refusing a name another point has', async () => {
+    const { page } = app;
+    const sk = await skeletonOf();
+    await page.locator(`li[data-point="${sk.points[0].id}"]`).click();
+    const name = page.locator('input[aria-label="Point name"]');
+    await name.fill('head');
+    await name.press('Enter');
+    expect((await skeletonOf()).points[0].name).toBe('head');
+    expect(await page.locator(`li[data-point="${sk.points[0].id}"]`).textContent()).toBe('1head');
+    await name.fill('point 2');
+    await name.press('Enter');
+    expect((await skeletonOf()).points[0].name).toBe('head');
+    expect(await toastText()).toContain('Another point is already called "point 2".');
+    await name.blur();
   });
 
   it('deletes a segment in delete mode and brings it back with undo', async () => {
