@@ -157,6 +157,17 @@ describe('building a skeleton in the 3D viewports', () => {
     expect(await page.locator(`li[data-point="${locked.id}"] .badge`).textContent()).toBe('locked');
   });
 
+  it('shows a clear cursor for each mode', async () => {
+    const { page } = app;
+    const cursor = () => page.evaluate(() => getComputedStyle(window.__flipbook3d!.app.build.viewports[0].canvas).cursor);
+    const expected: [string, RegExp][] = [['q', /^grab$/], ['s', /^crosshair$/], ['m', /^move$/], ['x', /^url\(.*\) 10 10, not-allowed$/], ['t', /^default$/]];
+    for (const [key, want] of expected) {
+      await page.keyboard.press(key);
+      expect(await cursor()).toMatch(want);
+    }
+    await page.keyboard.press('s');
+  });
+
   it('renames a point from the panel, refusing a name another point has', async () => {
     const { page } = app;
     const sk = await skeletonOf();
