@@ -11,6 +11,7 @@
  */
 import { readFileSync, writeFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
+import { addDemoShot } from './demoShot.ts';
 import {
   bipedPriorsByName,
   builtDocument,
@@ -106,7 +107,8 @@ function main(): void {
   const poses = demoPoses(documentSkeleton(skeleton).skeleton, skeleton, frames, world);
   const built = builtDocument({ name: 'Jump (demo)', fps: FPS, camera: CAMERA, grid: GRID, skeleton, poses, frames });
   if (!built.ok) throw new Error(`make-demo: the generated document does not load: ${built.error}`);
-  const doc = built.document;
+  // The finished shot: costume, lights and a moving render camera (see demoShot.ts).
+  const doc = addDemoShot(built.document);
   const text = serializeDocument(doc);
   writeFileSync(OUT, text);
   process.stdout.write(`wrote ${fileURLToPath(OUT)}: ${frames.length} drawings, ${(text.length / 1024).toFixed(0)} KB\n`);
