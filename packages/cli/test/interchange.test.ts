@@ -3,7 +3,7 @@ import { existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, truncateSyn
 import { tmpdir } from 'node:os';
 import { basename, dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { bvhToScene, exportJointNames, parseDocument, sceneMotion, serializeDocument, keypointFilesToScene, type ProjectDocument } from '@flipbook3d/core';
+import { bvhToScene, exportJointNames, importKeypoints, parseDocument, sceneMotion, serializeDocument, keypointFilesToScene, type ProjectDocument } from '@flipbook3d/core';
 import { afterAll, describe, expect, it } from 'vitest';
 import { expectGltfValid, gltfJointPositions, loadGltfThree, readBvhOurs, readBvhThree, worstError, worstNamedError } from '../../core/test-support/exportReaders.ts';
 import { listMocapClips } from '../../core/test-support/mocapClips.ts';
@@ -245,7 +245,7 @@ describe.concurrent('flipbook3d import-keypoints', () => {
 
   it.each([
     [['--format', 'mediapipe'], 'mediapipe_pose_landmarks.json', 'MediaPipe landmarks are fractions of the image size; give the image size in pixels (imageSize)'],
-    [['--format', 'openpose', '--skeleton', 'quadruped'], 'openpose_body25_000000000000_keypoints.json', '--skeleton: expected biped, got "quadruped"'],
+    [['--format', 'openpose', '--skeleton', 'quadruped'], 'openpose_body25_000000000000_keypoints.json', 'cannot read quadruped: no such file or directory'],
     [['--format', 'openpose', '--threshold', '2'], 'openpose_body25_000000000000_keypoints.json', '--threshold: expected a number from 0 to 1, got "2"'],
     [['--format', 'openpose', '--image-size', 'big'], 'openpose_body25_000000000000_keypoints.json', '--image-size: expected WIDTHxHEIGHT in pixels (1 to 100000), e.g. 1920x1080, got "big"'],
     [[], 'openpose_body25_000000000000_keypoints.json', '--format: expected openpose, coco or mediapipe (see flipbook3d import-keypoints --help)'],
@@ -254,8 +254,41 @@ describe.concurrent('flipbook3d import-keypoints', () => {
     const input = join(fixtures, name);
     const r = await run(['import-keypoints', input, '-o', out, ...args]);
     expect(r.code).toBe(2);
-    expect(r.stderr).toBe(`flipbook3d import-keypoints: ${message.startsWith('--') ? '' : `${input}: `}${message}\n`);
+    expect(r.stderr).toBe(`flipbook3d import-keypoints: ${/^(--|cannot)/.test(message) ? '' : `${input}: `}${message}\n`);
     expectNoOutput(out);
+  });
+
+  it('lifts onto another skeleton with --skeleton SCENE and an edited --mapping', async () => {
+    const stick = bvhToScene(readFileSync(jump.path, 'utf8'), { lastFrame: 0 });
+    if (!stick.ok) throw new Error(stick.error);
+    const doc = structuredClone(stick.value.document);
+    doc.scene.skeleton = {
+      points: [
+        { id: 'a', name: 'pelvis', rest: [0, 1, 0], lock: null },
+        { id: 'b', name: 'neck', rest: [0, 1.5, 0], lock: null },
+        { id: 'c', name: 'nose', rest: [0, 1.6, 0.1], lock: null },
+      ],
+      segments: [{ id: 's', a: 'a', b: 'b' }, { id: 't', a: 'b', b: 'c' }],
+    };
+    doc.scene.poses = {};
+    const scene = file(serializeDocument(doc), 'flipbook3d');
+    const mapping = { pelvis: [{ from: ['MidHip'] }], neck: [{ from: ['Neck'] }], nose: [{ from: ['Nose'] }] };
+    const input = join(fixtures, 'openpose_body25_000000000000_keypoints.json');
+    const out = path('flipbook3d');
+    const r = await run(['import-keypoints', input, '--format', 'openpose', '--skeleton', scene, '--mapping', file(JSON.stringify(mapping), 'json'), '-o', out]);
+    expect(r.code).toBe(0);
+    const made = load(out);
+    expect(made.scene.skeleton.points.map((p) => p.name)).toEqual(['pelvis', 'neck', 'nose']);
+    const want = importKeypoints([{ name: basename(input), text: readFileSync(input, 'utf8') }], 'openpose', { mapping });
+    if (!want.ok) throw new Error(want.error);
+    const [pelvis, neck, nose] = want.value.frames[0].points;
+    expect(made.scene.poses[made.frames[0].id].targets).toEqual({ p0: pelvis, p1: neck, p2: nose });
+    expect(pelvis && neck && nose).toBeTruthy();
+
+    const wrong = await run(['import-keypoints', input, '--format', 'openpose', '--skeleton', scene, '--mapping', file(JSON.stringify({ pelvis: [{ from: ['Tail'] }] }), 'json'), '-o', out + '2']);
+    expect(wrong.code).toBe(2);
+    expect(wrong.stderr).toMatch(/^flipbook3d import-keypoints: .*: mapping\.pelvis.*Tail/);
+    expectNoOutput(out + '2');
   });
 
   it('exits 2 on a missing path and on a folder without .json files', async () => {

@@ -1,9 +1,9 @@
 import { readdir, readFile, stat } from 'node:fs/promises';
 import { join } from 'node:path';
-import { KEYPOINT_IMPORT_DEFAULTS, keypointFilesToScene, serializeDocument, type KeypointFile, type KeypointFormat } from '@flipbook3d/core';
+import { documentSkeleton, KEYPOINT_IMPORT_DEFAULTS, keypointFilesToScene, parseDocument, parseJson, serializeDocument, type KeypointFile, type KeypointFormat, type KeypointMapping, type Skeleton } from '@flipbook3d/core';
 import { choiceOption, numberOption, oneInput, outputOption } from '../options.ts';
 import { progressReporter } from '../progress.ts';
-import { systemReason } from '../readInput.ts';
+import { readInput, systemReason } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
 import { writeFileAtomic } from '../writeOutput.ts';
 
@@ -20,7 +20,11 @@ Options:
                         coco: COCO keypoint results (17 joints); mediapipe: MediaPipe Pose
                         landmarks (33), needs --image-size
   -o, --output SCENE    the scene to write (atomically: it is complete or untouched)
-  --skeleton biped      the skeleton to lift onto (default and only choice: biped)
+  --skeleton SKELETON   the skeleton to lift onto: biped (default), or a .flipbook3d scene
+                        whose skeleton to use (give --mapping onto its point names)
+  --mapping FILE.json   which keypoints place each skeleton point, e.g.
+                        {"head": [{"from": ["LEar", "REar"]}, {"from": ["Nose"]}]}
+                        (default: the biped mapping for the files' model)
   --threshold N         keypoints less confident than N (0 to 1) are missing (default ${KEYPOINT_IMPORT_DEFAULTS.threshold})
   --image-size WxH      the footage's size in pixels, e.g. 1920x1080 (default: the points' extent)
   --fps N               the footage's frame rate (default 30)
@@ -67,6 +71,25 @@ async function readKeypointFiles(path: string): Promise<KeypointFile[]> {
   return files;
 }
 
+/** `--skeleton`: undefined for the biped, else the skeleton of the named scene file. */
+async function skeletonOption(raw: string | boolean | undefined): Promise<Skeleton | undefined> {
+  if (raw === undefined || raw === 'biped') return undefined;
+  if (typeof raw !== 'string' || raw === '') throw new CliError('--skeleton: expected biped or a .flipbook3d scene file');
+  const loaded = parseDocument(await readInput(raw));
+  if (!loaded.ok) throw new CliError(`--skeleton: ${raw}: ${loaded.error.message}`);
+  if (loaded.document.scene.skeleton.points.length === 0) throw new CliError(`--skeleton: ${raw}: the scene has no skeleton`);
+  return documentSkeleton(loaded.document.scene.skeleton).skeleton;
+}
+
+/** `--mapping FILE.json`: the JSON object (checked against the keypoint layout by the import). */
+async function mappingOption(raw: string | boolean | undefined): Promise<KeypointMapping | undefined> {
+  if (raw === undefined) return undefined;
+  if (typeof raw !== 'string' || raw === '') throw new CliError('--mapping: expected a JSON file');
+  const parsed = parseJson(await readInput(raw));
+  if (!parsed.ok) throw new CliError(`--mapping: ${raw}: ${parsed.error}`);
+  return parsed.value as KeypointMapping;
+}
+
 /** `--image-size WxH` as pixels. */
 function imageSize(raw: string | boolean | undefined): { width: number; height: number } | undefined {
   if (typeof raw !== 'string') return undefined;
@@ -90,20 +113,22 @@ export const importKeypointsVerb: Verb = {
     threshold: { type: 'string' },
     'image-size': { type: 'string' },
     fps: { type: 'string' },
+    mapping: { type: 'string' },
   },
   async run({ positionals, values }) {
     const input = oneInput(positionals, 'import-keypoints', 'file or folder');
     const output = outputOption(values, 'import-keypoints');
     const format = choiceOption<KeypointFormat>(values, 'format', ['openpose', 'coco', 'mediapipe']);
     if (!format) throw new CliError('--format: expected openpose, coco or mediapipe (see flipbook3d import-keypoints --help)');
-    choiceOption(values, 'skeleton', ['biped'] as const);
+    const skeleton = await skeletonOption(values.skeleton);
+    const mapping = await mappingOption(values.mapping);
     const threshold = numberOption(values, 'threshold', 0, 1);
     const size = imageSize(values['image-size']);
     const fps = numberOption(values, 'fps', 1, 120);
     const files = await readKeypointFiles(input);
     const result = keypointFilesToScene(files, format, {
-      read: { ...(threshold !== undefined ? { threshold } : {}), ...(size ? { imageSize: size } : {}) },
-      scene: { ...(fps !== undefined ? { fps } : {}), name: input.replace(/[\\/]+$/, '').replace(/^.*[\\/]/, '') || 'Keypoints' },
+      read: { ...(threshold !== undefined ? { threshold } : {}), ...(size ? { imageSize: size } : {}), ...(mapping ? { mapping } : {}) },
+      scene: { ...(fps !== undefined ? { fps } : {}), ...(skeleton ? { skeleton } : {}), name: input.replace(/[\\/]+$/, '').replace(/^.*[\\/]/, '') || 'Keypoints' },
     });
     if (!result.ok) throw new CliError(`${input}: ${result.error}`);
     const imp = result.imported!;
