@@ -1,3 +1,4 @@
+import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { listMocapClips, readMocapClip } from '../../../test-support/mocapClips.ts';
 import { cameraFrame, projectPoint } from '../../camera/camera.ts';
@@ -132,5 +133,27 @@ describe('bvhToScene', () => {
     expect(b.scene.poses[b.frames[2].id].positions.p2).toEqual(a.scene.poses[a.frames[2].id].positions.p2.map((v, i) => Math.round((v + [1, -1, 2][i]) * 1e7) / 1e7));
     expect(standAt([[1, 2, 3], [3, 1, 5]], [0, 0, 0])).toEqual([-2, -1, -4]);
     expect(standAt([], [5, 5, 5])).toEqual([0, 0, 0]);
+  });
+
+  it('never throws on damaged files: truncated anywhere or with garbage spliced in, it makes a valid scene or says why (seeded)', () => {
+    // The jump's rig with its first 30 frames: a real hierarchy, quick to convert.
+    const [head, motion] = jumpText.split(/^MOTION\s*$/m);
+    const rows = motion.split(/\r?\n/).filter((l) => /^[-\d.]/.test(l.trim())).slice(0, 30);
+    const text = `${head}MOTION\nFrames: 30\nFrame Time: 0.008333\n${rows.join('\n')}\n`;
+    const check = (damaged: string) => {
+      const r = bvhToScene(damaged, { step: 3 });
+      if (r.ok) expect(r.value.document.frames.length).toBeGreaterThan(0);
+      else expect(r.error).toMatch(/\S/);
+    };
+    fc.assert(fc.property(fc.nat({ max: text.length }), (cut) => check(text.slice(0, cut))), { seed: 3, numRuns: 80 });
+    const splice = fc.array(fc.tuple(fc.nat({ max: text.length - 1 }), fc.string({ unit: 'binary', minLength: 1, maxLength: 6 })), { minLength: 1, maxLength: 4 });
+    fc.assert(
+      fc.property(splice, (edits) => {
+        let t = text;
+        for (const [at, junk] of edits) t = t.slice(0, at % t.length) + junk + t.slice(at % t.length);
+        check(t);
+      }),
+      { seed: 4, numRuns: 80 },
+    );
   });
 });
