@@ -461,6 +461,9 @@ export class App {
       ['Pen eraser end', 'Erase while held'],
       ['Shift + click', 'Add to / remove from selection'],
       ['Alt + drag a frame', 'Move it in the strip'],
+      ['Drag a node (pose mode)', 'Pose the skeleton over the drawing; the 3D pose follows'],
+      ['Click a band (pose mode)', 'Select the limb (R flips it)'],
+      ['Drag a ◆ on the strip', 'Retime that key'],
     ];
     return h(
       'div',

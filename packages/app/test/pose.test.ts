@@ -388,4 +388,32 @@ describe('pose mode', () => {
     expect(await page.evaluate(() => window.__flipbook3d!.app.build.visibleViewports.length)).toBe(4);
     expect(await page.evaluate(() => window.__flipbook3d!.app.build.renders)).toBeGreaterThan(renders0 + 2);
   });
+
+  it('pins a joint in 3D for this frame with I: it stays put while the rest is dragged, and shows as pinned', async () => {
+    const { page } = app;
+    await load(unposed(), 0);
+    const { joint } = names(demo);
+    const hips = joint('hips');
+    const before = await shown();
+    await focus(before.targets[hips]!);
+    const at = await client(before.targets[hips]!);
+    await page.mouse.click(at.x, at.y);
+    expect(await page.evaluate(() => window.__flipbook3d!.app.pose.state.point)).toBe(hips);
+    await page.keyboard.press('i');
+    const e = await poseOf(0);
+    expect(e.pins[demo.scene.skeleton.points[hips].id]).toEqual(before.positions[hips]);
+    expect(await page.locator('.pose-status').textContent()).toContain('Pinned: hips');
+    const wrist = joint('leftWrist');
+    const w = await client(before.targets[wrist]!);
+    await drag(w, { x: w.x + 40, y: w.y - 40 });
+    const after = await shown();
+    expect(after.positions[hips]).toEqual(before.positions[hips]);
+    expect(distance(after.positions[wrist], before.positions[wrist])).toBeGreaterThan(0.05);
+    // Dragging the pinned node itself says how to unpin it and leaves it where it is.
+    await drag(at, { x: at.x + 30, y: at.y });
+    expect(await page.evaluate(() => [...document.querySelectorAll('.toast-text')].map((t) => t.textContent).join(' | '))).toContain('press I to unpin');
+    expect((await shown()).positions[hips]).toEqual(before.positions[hips]);
+    await page.keyboard.press('i');
+    expect((await poseOf(0)).pins).toEqual({});
+  });
 });

@@ -14,6 +14,7 @@ const MARGIN = 8;
 export class KeyTrack {
   readonly element: HTMLDivElement;
   private drag: { pointerId: number; from: number; to: number; marker: HTMLElement } | null = null;
+  private shown: unknown = null;
 
   constructor(
     private store: DocumentStore,
@@ -39,8 +40,11 @@ export class KeyTrack {
     return `${MARGIN + i * CELL + CELL - 22}px`;
   }
 
-  render(): void {
+  /** Redraws the marks if the document changed since the last time (or `force`). */
+  render(force = false): void {
     const doc = this.store.document;
+    if (doc === this.shown && !force) return;
+    this.shown = doc;
     const marks: HTMLElement[] = [];
     doc.frames.forEach((f, i) => {
       const e = doc.scene.poses[f.id];
@@ -67,7 +71,7 @@ export class KeyTrack {
     const marker = h('div', { class: 'key-mark key dragging' });
     marker.style.left = this.left(from);
     this.drag = { pointerId: e.pointerId, from, to: from, marker };
-    this.render();
+    this.render(true);
     // The dragged marker outlives re-renders, so it keeps the pointer.
     marker.setPointerCapture(e.pointerId);
   }
@@ -91,6 +95,6 @@ export class KeyTrack {
 
   private endDrag(): void {
     this.drag = null;
-    this.render();
+    this.render(true);
   }
 }
