@@ -1,6 +1,6 @@
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { cameraFrame, gridFrame, planeDistance, projectPoint, worldToGrid, type ProjectDocument, type WorldPoint } from '@flipbook3d/core';
-import { meanColour, openApp, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
+import { BIPED_JOINTS, BIPED_SEGMENTS, cameraFrame, gridFrame, planeDistance, projectPoint, worldToGrid, type ProjectDocument, type WorldPoint } from '@flipbook3d/core';
+import { openApp, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
 import { documentOf, placement, setSession, toClient } from './sheet.ts';
 import { mouseClick, mouseDrag, rendered, touchGesture, viewPixel } from './viewport.ts';
 
@@ -48,21 +48,21 @@ async function setField(name: string, value: number): Promise<void> {
 }
 
 describe('building a skeleton in the 3D viewports', () => {
-  it('shows the demo biped in two viewports, the drawing camera and a perspective view', async () => {
+  it('opens the demo with the jump clip\'s biped and shows it in two viewports', async () => {
     const { page } = app;
     await page.getByRole('button', { name: '2 views' }).click();
     await rendered(page);
     const doc = await documentOf(page);
-    expect(doc.scene.skeleton.points.length).toBe(19);
+    expect(doc.scene.skeleton.points.map((p) => p.name).sort()).toEqual([...BIPED_JOINTS].sort());
+    expect(doc.scene.skeleton.segments.length).toBe(BIPED_SEGMENTS.length);
     const shot = await screenshotPixels(page, 'test-output/skeleton-demo.png');
-    // Every biped point is drawn where the drawing camera projects it: orange under each one.
-    let hits = 0;
-    for (const p of doc.scene.skeleton.points) {
-      const px = await viewPixel(page, DRAWING, p.rest);
-      const [r, , b] = meanColour(shot, px.x, px.y, 1);
-      if (r > 150 && r > b + 60) hits++;
-    }
-    expect(hits).toBeGreaterThanOrEqual(17);
+    // Not blank: the drawing camera's view has a figure in it (later features dress it, so any non-background colour counts).
+    const rect = await page.evaluate(() => window.__flipbook3d!.app.build.viewports[1].canvas.getBoundingClientRect().toJSON());
+    const hips = await viewPixel(page, DRAWING, doc.scene.skeleton.points.find((p) => p.name === 'hips')!.rest);
+    expect(hips.x).toBeGreaterThan(rect.left);
+    expect(hips.x).toBeLessThan(rect.right);
+    const figure = countIn(shot, { x: hips.x - 30, y: hips.y - 60, w: 60, h: 120 }, ([r, g, b]) => Math.max(r, g, b) > 120);
+    expect(figure).toBeGreaterThan(150);
   });
 
   it('builds a small skeleton by dragging grid point to grid point, point gravity joining the segments', async () => {
@@ -266,6 +266,39 @@ describe('the grid gizmo, the drawing camera, mirroring and templates', () => {
     expect(await page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Move grid');
     await page.keyboard.press('Control+z');
     expect((await documentOf(page)).scene.grid).toEqual(grid0);
+  });
+
+  it('turns the grid with the gizmo (T again switches to turning), as one undo step', async () => {
+    const { page } = app;
+    const grid0 = (await documentOf(page)).scene.grid;
+    const o = await viewPixel(page, PERSPECTIVE, grid0.origin);
+    await page.mouse.move(o.x, o.y);
+    await page.keyboard.press('t');
+    expect(await page.evaluate(() => window.__flipbook3d!.app.build.skel.state.gizmo)).toBe('rotate');
+    await rendered(page);
+    // Find a rotation ring by hovering around the grid's origin.
+    let grip: { x: number; y: number; axis: string } | null = null;
+    for (let r = 30; r < 160 && !grip; r += 6) {
+      for (let k = 0; k < 16 && !grip; k++) {
+        const p = { x: o.x + r * Math.cos((k * Math.PI) / 8), y: o.y + r * Math.sin((k * Math.PI) / 8) };
+        await page.mouse.move(p.x, p.y);
+        const axis = await page.evaluate(() => window.__flipbook3d!.app.build.viewports[0].gizmo.axis);
+        if (axis === 'X' || axis === 'Y' || axis === 'Z') grip = { ...p, axis };
+      }
+    }
+    if (!grip) throw new Error('no rotation ring found');
+    // Drag across the ring, perpendicular to the line from the centre.
+    const dx = grip.x - o.x;
+    const dy = grip.y - o.y;
+    const l = Math.hypot(dx, dy);
+    await mouseDrag(page, grip, { x: grip.x - (dy / l) * 50, y: grip.y + (dx / l) * 50 }, 10);
+    const grid1 = (await documentOf(page)).scene.grid;
+    expect(grid1.origin).toEqual(grid0.origin);
+    expect(Math.max(...grid1.rotation.map((v, i) => Math.abs(v - grid0.rotation[i])))).toBeGreaterThan(5);
+    expect(await page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Turn grid');
+    await page.keyboard.press('Control+z');
+    expect((await documentOf(page)).scene.grid).toEqual(grid0);
+    await page.keyboard.press('t');
   });
 
   it('snaps the grid to the world axes with one click', async () => {
