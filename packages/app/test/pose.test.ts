@@ -236,6 +236,11 @@ describe('pose mode', () => {
     expect(before.flips[s] === 'toward' ? isRed(hueBefore) && isPurple(hueAfter) : isPurple(hueBefore) && isRed(hueAfter)).toBe(true);
     const moved = (j: number) => distance(after.positions[j], before.positions[j]);
     expect(Math.max(moved(seg.a), moved(seg.b))).toBeGreaterThan(0.1);
+    // What hangs off the flipped end follows it in 3D (the shoulder's elbow and wrist).
+    const end = moved(seg.a) > moved(seg.b) ? seg.a : seg.b;
+    const below = sk.skeleton.segments.filter((q) => q.a === end && q.b !== seg.a && q.b !== seg.b).map((q) => q.b);
+    expect(below.length).toBeGreaterThan(0);
+    for (const j of below) expect(moved(j)).toBeGreaterThan(0.05);
     expect(lengthsKept(demo, after.positions)).toBe(true);
     // The drawing is kept: every node still projects onto its drawn position.
     after.positions.forEach((p, j) => {
