@@ -17,6 +17,9 @@ interface Built {
   light: THREE.Light | null;
 }
 
+/** Where the costume draws among the editor's views' parts: after the sheet (−1), before the skeleton (0). */
+const COSTUME_ORDER = -0.5;
+
 /** The last sampler, shared per document so the editor and the shot renderer build it once. */
 let cached: { doc: ProjectDocument; sampler: SceneSampler } | null = null;
 
@@ -73,6 +76,10 @@ function cameraGlyph(): THREE.LineSegments {
  * editor's views; the shot leaves them out). `sync` places everything at a screen time from the
  * core sampler — the same world matrices the glTF export writes — and can tint interpenetrating
  * pieces red. A scene without lights gets a soft default rig so pieces are never black.
+ *
+ * With `xray` (the editor's views) the costume is drawn first and the depth buffer cleared
+ * after it, so the skeleton, the posed figure and their handles always show through it — the
+ * animator works on the armature, the costume is context.
  */
 export class CostumeLayer {
   readonly group = new THREE.Group();
@@ -85,7 +92,17 @@ export class CostumeLayer {
   /** The last sampled scene. */
   last: SampledScene | null = null;
 
-  constructor(private options: { glyphs: boolean; shadows: boolean }) {
+  constructor(private options: { glyphs: boolean; shadows: boolean; xray: boolean }) {
+    if (options.xray) {
+      // A no-op triangle whose draw call clears depth between the costume and everything else.
+      const g = new THREE.BufferGeometry();
+      g.setAttribute('position', new THREE.Float32BufferAttribute([0, 0, 0, 0, 0, 0, 0, 0, 0], 3));
+      const clear = new THREE.Mesh(g, new THREE.MeshBasicMaterial({ colorWrite: false, depthWrite: false, depthTest: false }));
+      clear.frustumCulled = false;
+      clear.renderOrder = COSTUME_ORDER + 0.25;
+      clear.onBeforeRender = (renderer) => renderer.clearDepth();
+      this.group.add(clear);
+    }
     const hemi = new THREE.HemisphereLight(0xffffff, 0x404650, 1.6);
     const key = new THREE.DirectionalLight(0xffffff, 1.4);
     key.position.set(2, 4, 3);
@@ -158,6 +175,7 @@ export class CostumeLayer {
       b.node.matrixAutoUpdate = false;
       b.node.name = o.name;
       b.node.userData.objectId = o.id;
+      if (this.options.xray) b.node.traverse((x) => (x.renderOrder = COSTUME_ORDER));
       this.group.add(b.node);
       this.built.set(o.id, b);
     }

@@ -45,7 +45,7 @@ const MAX_IMAGE_BYTES = 4 * 1024 * 1024;
  */
 export class CostumeWorkspace {
   readonly session = new CostumeSession();
-  readonly layer = new CostumeLayer({ glyphs: true, shadows: false });
+  readonly layer = new CostumeLayer({ glyphs: true, shadows: false, xray: true });
   readonly panel: CostumePanel;
   readonly keys: ObjectKeyTrack;
   readonly curves: CurveEditor;

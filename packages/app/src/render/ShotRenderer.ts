@@ -73,7 +73,7 @@ export class ShotRenderer {
   readonly canvas = document.createElement('canvas');
   private gl: THREE.WebGLRenderer;
   private scene = new THREE.Scene();
-  private layer = new CostumeLayer({ glyphs: false, shadows: true });
+  private layer = new CostumeLayer({ glyphs: false, shadows: true, xray: false });
   private bones = new THREE.Group();
   private boneMaterial = new THREE.MeshBasicMaterial({ color: 0xffa24c });
 
