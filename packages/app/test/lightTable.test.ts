@@ -482,13 +482,17 @@ describe('the light table in Chromium', () => {
         .toBeGreaterThan(80);
       return diff;
     };
-    // Drawing 1 shows screen frame 0 (0.02 s): red. Drawing k starts at screen frame 2k (the
-    // demo is on twos), (2k + 0.5) / 24 s into the footage: pick the first well past the switch.
+    // Drawing k starts at screen frame 2k (the demo is on twos), (2k + 0.5) / 24 s into the
+    // footage: check one in the middle of the red part and one well into the blue part (the
+    // very first instants are avoided: a recording may start a frame late).
+    const at = (seconds: number) => Math.round((seconds * 24 - 0.5) / 2);
+    const redDrawing = at(switchAt / 2);
     const blueDrawing = Math.ceil(((switchAt + 0.25) * 24 - 0.5) / 2);
     expect(blueDrawing, 'the recording stalled past the demo\'s length').toBeLessThan(19);
-    expect(await redMinusBlue(0, 'red')).toBeGreaterThan(80);
+    expect(await redMinusBlue(redDrawing, 'red')).toBeGreaterThan(80);
     expect(await redMinusBlue(blueDrawing, 'blue')).toBeLessThan(-80);
-    expect(await redMinusBlue(0, 'red')).toBeGreaterThan(80);
+    // And back again: seeking backwards works too.
+    expect(await redMinusBlue(redDrawing, 'red')).toBeGreaterThan(80);
   });
 
   it('keeps a 1,000-frame project light: few strip cells, culled strokes, one frame per autosave', async () => {
