@@ -168,6 +168,15 @@ describe('building a skeleton in the 3D viewports', () => {
     await page.keyboard.press('s');
   });
 
+  it('lists the skeleton shortcuts in the help panel', async () => {
+    const { page } = app;
+    await page.mouse.move(5, 400);
+    await page.keyboard.press('?');
+    const text = await page.locator('.help').textContent();
+    for (const s of ['Skeleton', 'Draw mode: drag grid point to grid point', 'Move mode', 'Delete mode', 'Grid gizmo', 'Cycle the 3D views']) expect(text).toContain(s);
+    await page.keyboard.press('Escape');
+  });
+
   it('renames a point from the panel, refusing a name another point has', async () => {
     const { page } = app;
     const sk = await skeletonOf();
