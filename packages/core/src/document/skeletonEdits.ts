@@ -39,13 +39,15 @@ const nameOf = (skeleton: DocumentSkeleton, id: string) => pointById(skeleton, i
 function commit(doc: ProjectDocument, skeleton: DocumentSkeleton, poses = doc.scene.poses): SkeletonEditResult {
   const [problem] = skeletonProblems(skeleton);
   if (problem) {
-    const seg = problem.path[1] === 'segments' ? skeleton.segments[problem.path[2] as number] : undefined;
+    // Paths are ['skeleton', 'points' | 'segments', index, ...].
+    const index = problem.path[2] as number;
+    const seg = problem.path[1] === 'segments' ? skeleton.segments[index] : undefined;
     const pair = seg ? `"${nameOf(skeleton, seg.a)}" and "${nameOf(skeleton, seg.b)}"` : '';
     const messages: Partial<Record<SkeletonProblemReason, string>> = {
       'zero-length segment': `A segment needs two different places: ${pair} would be at the same spot.`,
       'duplicate segment': `${pair} are already joined by a segment.`,
       'same point': 'A segment needs two different points.',
-      'duplicate name': `Another point is already called "${problem.message.match(/"(.*)"/)?.[1] ?? ''}".`,
+      'duplicate name': `Another point is already called "${problem.path[1] === 'points' ? skeleton.points[index].name : ''}".`,
     };
     return refuse(problem.reason, messages[problem.reason] ?? `The skeleton would be invalid: ${problem.path.join('.')}: ${problem.message}.`);
   }
