@@ -34,6 +34,10 @@ async function choose(kind: string, files: { name: string; buffer: Buffer }[]): 
 /** The interchange dialog's last refusal message. */
 const lastError = () => app.page.evaluate(() => window.__flipbook3d!.app.interchange.lastError);
 const toasts = () => app.page.evaluate(() => [...document.querySelectorAll('.toast.error .toast-text')].map((t) => t.textContent));
+/** Opens the Import and export dialog from the topbar, unless it is open already. */
+async function openDialog(): Promise<void> {
+  if (await app.page.locator('.interchange').isHidden()) await app.page.click('button[aria-label="Import and export"]');
+}
 async function reopenDemo(): Promise<void> {
   await app.page.evaluate((text) => window.__flipbook3d!.app.openText(text, 'jump.flipbook3d'), demoText);
   await settle(app.page);
@@ -42,7 +46,7 @@ async function reopenDemo(): Promise<void> {
 describe('import and export in Chromium', () => {
   it('exports the demo as a GLB download that the Khronos validator passes and three.js plays at the scene’s poses', async () => {
     const { page } = app;
-    await page.click('button[aria-label="Import and export"]');
+    await openDialog();
     await page.selectOption('.interchange select[name=format]', 'glb');
     const [file] = await Promise.all([page.waitForEvent('download'), page.click('.interchange button.primary')]);
     expect(file.suggestedFilename()).toBe('Jump_demo.glb');
@@ -130,7 +134,7 @@ describe('import and export in Chromium', () => {
     expect(shown.orange).toBeGreaterThan(100);
 
     const before = await documentOf(page);
-    await page.click('button[aria-label="Import and export"]');
+    await openDialog();
     await page.click('.interchange button:text("Make a flipbook from it")');
     await page.waitForFunction(() => window.__flipbook3d!.app.store.undoLabel === 'Make a flipbook from jump.bvh');
     const made = await documentOf(page);
@@ -149,7 +153,7 @@ describe('import and export in Chromium', () => {
   it('imports a folder of OpenPose keypoints as frames whose poses hold the points as targets', async () => {
     const { page } = app;
     await reopenDemo();
-    await page.click('button[aria-label="Import and export"]');
+    await openDialog();
     await page.fill('.interchange input[name=imageWidth]', '640');
     await page.fill('.interchange input[name=imageHeight]', '480');
     await app.page.setInputFiles('input[data-import="keypoints-folder"]', fileURLToPath(keypointDir));
@@ -162,5 +166,35 @@ describe('import and export in Chromium', () => {
     expect(Object.keys(first.targets).length).toBeGreaterThan(5);
     expect(first.positions).toEqual({});
     expect(await lastError()).toBeNull();
+  });
+
+  it('lifts keypoints onto the project’s own skeleton through an edited mapping file, and refuses a mapping naming no keypoint', async () => {
+    const { page } = app;
+    await reopenDemo();
+    await openDialog();
+    const mapping = { hips: [{ from: ['RHip', 'LHip'] }], neck: [{ from: ['Neck'] }], head: [{ from: ['Nose'] }] };
+    await choose('keypoint-mapping', [{ name: 'mine.json', buffer: Buffer.from(JSON.stringify(mapping)) }]);
+    await page.waitForFunction(() => window.__flipbook3d!.app.interchange.mapping !== null);
+    await page.selectOption('.interchange select[name=keypointSkeleton]', 'project');
+    const before = await documentOf(page);
+    await app.page.setInputFiles('input[data-import="keypoints-folder"]', fileURLToPath(keypointDir));
+    await page.waitForFunction(() => window.__flipbook3d!.app.store.undoLabel === 'Import keypoints');
+    const doc = await documentOf(page);
+    expect(doc.scene.skeleton.points.map((p) => [p.name, p.rest])).toEqual(before.scene.skeleton.points.map((p) => [p.name, p.rest]));
+    const named = (frame: number) => {
+      const t = doc.scene.poses[doc.frames[frame].id].targets;
+      return Object.keys(t).map((id) => doc.scene.skeleton.points.find((p) => p.id === id)!.name).sort();
+    };
+    expect(named(0)).toEqual(['head', 'hips', 'neck']);
+
+    await reopenDemo();
+    const kept = await documentOf(page);
+    await page.evaluate(() => (window.__flipbook3d!.app.interchange.lastError = null));
+    await choose('keypoint-mapping', [{ name: 'typo.json', buffer: Buffer.from(JSON.stringify({ hips: [{ from: ['MidHipp'] }] })) }]);
+    await page.waitForFunction(() => window.__flipbook3d!.app.interchange.mapping?.name === 'typo.json');
+    await app.page.setInputFiles('input[data-import="keypoints-folder"]', fileURLToPath(keypointDir));
+    await page.waitForFunction(() => window.__flipbook3d!.app.interchange.lastError !== null);
+    expect(await lastError()).toMatch(/^Could not import 3 keypoint files: mapping\.hips.*MidHipp.* Your current work is unchanged\.$/);
+    expect(await documentOf(page)).toEqual(kept);
   });
 });

@@ -1,6 +1,7 @@
 import {
   bvhToScene,
   bvhToSkeleton,
+  documentSkeleton,
   EXPORT_FORMATS,
   exportScene,
   keypointFilesToScene,
@@ -10,6 +11,7 @@ import {
   standAt,
   type ExportFormat,
   type KeypointFormat,
+  type KeypointMapping,
   type ProjectDocument,
   type WorldPoint,
 } from '@flipbook3d/core';
@@ -67,6 +69,9 @@ export class InterchangePanel {
   /** The message of the last refused import, or null after a success. */
   lastError: string | null = null;
   private fields: Record<string, HTMLInputElement | HTMLSelectElement> = {};
+  /** An edited keypoint mapping loaded from a JSON file, or null for the biped's. */
+  mapping: { name: string; value: KeypointMapping } | null = null;
+  private mappingInfo: HTMLElement;
   private referenceInfo: HTMLElement;
   private referenceControls: HTMLElement;
 
@@ -88,7 +93,8 @@ export class InterchangePanel {
     });
     const keypointFiles = input('keypoints', { accept: '.json,application/json', multiple: true }, (fs) => this.importKeypoints(fs));
     const keypointFolder = input('keypoints-folder', { webkitdirectory: true, multiple: true }, (fs) => this.importKeypoints(fs.filter((x) => x.name.toLowerCase().endsWith('.json'))));
-    this.inputs = [bvhSkeleton, bvhReference, bvhFlipbook, keypointFiles, keypointFolder];
+    const mappingFile = input('keypoint-mapping', { accept: '.json,application/json' }, (fs) => this.loadMapping(fs[0]));
+    this.inputs = [bvhSkeleton, bvhReference, bvhFlipbook, keypointFiles, keypointFolder, mappingFile];
 
     f.format = select(EXPORT_FORMATS.map((x) => [x, { glb: 'glTF binary (.glb)', gltf: 'glTF text (.gltf)', bvh: 'BVH (.bvh)' }[x]] as const), 'glb', 'format');
     f.fps = h('input', { type: 'number', name: 'fps', min: '1', max: '1000', step: 'any', placeholder: 'scene' });
@@ -99,6 +105,7 @@ export class InterchangePanel {
     f.keypointFormat = select([['openpose', 'OpenPose (BODY_25, COCO-18)'], ['coco', 'COCO results (17)'], ['mediapipe', 'MediaPipe Pose (33)']], 'openpose', 'keypointFormat');
     f.imageWidth = h('input', { type: 'number', name: 'imageWidth', min: '1', step: '1', placeholder: 'auto' });
     f.imageHeight = h('input', { type: 'number', name: 'imageHeight', min: '1', step: '1', placeholder: 'auto' });
+    f.keypointSkeleton = select([['biped', 'the biped template'], ['project', 'this project’s skeleton']], 'biped', 'keypointSkeleton');
     f.threshold = h('input', { type: 'number', name: 'threshold', min: '0', max: '1', step: '0.05', value: '0.3' });
     f.ghost = h('input', { type: 'checkbox', name: 'ghost', checked: true, onchange: () => this.setGhost((f.ghost as HTMLInputElement).checked) });
     f.ghostOffset = h('input', { type: 'number', name: 'ghostOffset', step: '0.1', value: '0', onchange: () => this.setGhostOffset(Number(f.ghostOffset.value)) });
@@ -106,6 +113,7 @@ export class InterchangePanel {
     const label = (text: string, el: Node) => h('label', {}, text, el);
     const action = (text: string, run: () => void, primary = false) => h('button', { class: primary ? 'primary' : '', onclick: run }, text);
     this.referenceInfo = h('div', { class: 'muted' });
+    this.mappingInfo = h('span', { class: 'muted' }, 'Mapping: the biped’s');
     this.referenceControls = h(
       'div',
       { hidden: true },
@@ -134,6 +142,7 @@ export class InterchangePanel {
       h('h3', {}, '2D keypoints from a pose estimator'),
       h('div', { class: 'row' }, label('Format', f.keypointFormat), label('Confidence at least', f.threshold)),
       h('div', { class: 'row' }, label('Image width', f.imageWidth), label('height (px)', f.imageHeight)),
+      h('div', { class: 'row' }, label('Onto', f.keypointSkeleton), action('Mapping file…', () => mappingFile.click()), this.mappingInfo),
       h('div', { class: 'row' }, action('Files…', () => keypointFiles.click()), action('A folder…', () => keypointFolder.click())),
       h('div', { class: 'row' }, h('span', { class: 'muted' }, 'Every import replaces what it changes as one step: Undo brings your work back.'), h('span', { style: 'flex:1' }), action('Close', () => this.close())),
     );
@@ -280,9 +289,15 @@ export class InterchangePanel {
       const threshold = Number(f.threshold.value);
       const read = await readTextFiles(files, 64 * 1024 * 1024);
       const doc = this.host.store.document;
+      const own = f.keypointSkeleton.value === 'project';
+      if (own && doc.scene.skeleton.points.length === 0) return 'this project has no skeleton to lift onto; build or import one, or choose the biped';
       const r = keypointFilesToScene(read, f.keypointFormat.value as KeypointFormat, {
-        read: { threshold: Number.isFinite(threshold) ? threshold : 0.3, ...(sized ? { imageSize: { width: w, height: hgt } } : {}) },
-        scene: { fps: doc.scene.fps, name: doc.name, idPrefix: `${newId()}-` },
+        read: {
+          threshold: Number.isFinite(threshold) ? threshold : 0.3,
+          ...(sized ? { imageSize: { width: w, height: hgt } } : {}),
+          ...(this.mapping ? { mapping: this.mapping.value } : {}),
+        },
+        scene: { fps: doc.scene.fps, name: doc.name, idPrefix: `${newId()}-`, ...(own ? { skeleton: documentSkeleton(doc.scene.skeleton).skeleton } : {}) },
       });
       if (!r.ok) return r.error;
       const made = r.document;
@@ -290,6 +305,23 @@ export class InterchangePanel {
       this.host.session.set({ frame: 0 });
       const estimated = r.imported?.imageSizeEstimated ? ' (the image size was estimated from the points; give it for an exact camera)' : '';
       this.host.notify(`Imported ${made.frames.length} frames of keypoints as targets on the biped, ready to lift${estimated}. Undo brings your work back.`);
+      return null;
+    });
+  }
+
+  /** Loads an edited keypoint mapping (target point → keypoint alternatives); it is checked against the files on import. */
+  async loadMapping(file: File): Promise<boolean> {
+    return this.guard(`use "${file.name}" as the keypoint mapping`, async () => {
+      const [{ text }] = await readTextFiles([file], 1024 * 1024);
+      let value: unknown;
+      try {
+        value = JSON.parse(text);
+      } catch (e) {
+        return `it is not valid JSON (${e instanceof Error ? e.message : String(e)})`;
+      }
+      if (typeof value !== 'object' || value === null || Array.isArray(value)) return 'expected an object of point name → keypoint alternatives';
+      this.mapping = { name: file.name, value: value as KeypointMapping };
+      this.mappingInfo.textContent = `Mapping: ${file.name} (${Object.keys(value).length} points)`;
       return null;
     });
   }
