@@ -72,7 +72,8 @@ export class ReferenceMedia {
         v.onerror = () => reject(new Error(`This browser cannot play the video "${media.name}".`));
       });
       if (!Number.isFinite(v.duration)) await discoverDuration(v);
-      v.addEventListener('seeked', () => this.onSeeked());
+      // A replaced video may still finish a seek; only the current one's count.
+      v.addEventListener('seeked', () => this.video === v && this.onSeeked());
       this.video = v;
       this.videoCanvas.width = v.videoWidth;
       this.videoCanvas.height = v.videoHeight;
