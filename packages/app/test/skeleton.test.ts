@@ -177,6 +177,22 @@ describe('building a skeleton in the 3D viewports', () => {
     await page.keyboard.press('Escape');
   });
 
+  it('highlights a point in the views while the pointer is over its row in the panel', async () => {
+    const { page } = app;
+    const sk = await skeletonOf();
+    await page.locator(`li[data-point="${sk.points[1].id}"]`).hover();
+    expect(await page.evaluate(() => window.__flipbook3d!.app.build.tool.highlight.hoverPoint)).toBe(sk.points[1].id);
+    await page.locator(`li[data-segment="${sk.segments[0].id}"]`).hover();
+    expect(await page.evaluate(() => window.__flipbook3d!.app.build.tool.highlight)).toMatchObject({ hoverPoint: null, hoverSegment: sk.segments[0].id });
+    await rendered(page);
+    const shot = await screenshotPixels(page);
+    const [a, b] = [sk.segments[0].a, sk.segments[0].b].map((id) => sk.points.find((p) => p.id === id)!.rest);
+    const mid = await viewPixel(page, DRAWING, [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2]);
+    const yellow = ([r, g, bl]: [number, number, number]) => r > 200 && g > 180 && bl < 120;
+    expect(countIn(shot, { x: mid.x - 4, y: mid.y - 4, w: 9, h: 9 }, yellow)).toBeGreaterThan(5);
+    await page.mouse.move(5, 400);
+  });
+
   it('renames a point from the panel, refusing a name another point has', async () => {
     const { page } = app;
     const sk = await skeletonOf();

@@ -17,6 +17,8 @@ export interface SkeletonPanelActions {
   lockSelection(): void;
   unlockSelection(): void;
   mirrorSelection(plane: MirrorPlane): void;
+  /** The list row under the pointer, to highlight its point or segment in the views. */
+  hover(point: string | null, segment: string | null): void;
   notify(message: string): void;
 }
 
@@ -203,6 +205,8 @@ export class SkeletonPanel {
               class: s.points.has(p.id) ? 'selected' : '',
               dataset: { point: p.id },
               onclick: (e: MouseEvent) => toggleSelect(skel, 'points', p.id, e.shiftKey),
+              onpointerenter: () => actions.hover(p.id, null),
+              onpointerleave: () => actions.hover(null, null),
             }, h('span', { class: 'num' }, String(i + 1)), p.name, p.lock ? h('span', { class: 'badge', title: 'Plane-locked' }, 'locked') : null),
           ),
         );
@@ -212,6 +216,8 @@ export class SkeletonPanel {
               class: s.segments.has(seg.id) ? 'selected' : '',
               dataset: { segment: seg.id },
               onclick: (e: MouseEvent) => toggleSelect(skel, 'segments', seg.id, e.shiftKey),
+              onpointerenter: () => actions.hover(null, seg.id),
+              onpointerleave: () => actions.hover(null, null),
             }, h('span', { class: 'num' }, String(i + 1)), `${number.get(seg.a)}–${number.get(seg.b)}`, h('span', { class: 'muted' }, ` ${fmt(segmentRestLength(sk, seg.id))} m`)),
           ),
         );

@@ -95,6 +95,7 @@ export class BuildWorkspace {
       lockSelection: () => this.lockSelection(),
       unlockSelection: () => this.edit('Unlock points', (d) => unlockPoints(d, this.skel.state.points)),
       mirrorSelection: (plane) => this.mirrorSelection(plane),
+      hover: (point, segment) => this.tool.showHover(point, segment),
       notify,
     });
     this.commands = this.buildCommands();

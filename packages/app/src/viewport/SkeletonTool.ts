@@ -250,6 +250,11 @@ export class SkeletonTool {
     this.setHighlight({ ...NO_HIGHLIGHT, hoverPoint: node, hoverSegment: seg, removing: mode === 'edit', cursor });
   }
 
+  /** Highlights a point or segment from outside the views (the panel's list under the pointer). */
+  showHover(point: string | null, segment: string | null): void {
+    if (!this.drag) this.setHighlight({ ...NO_HIGHLIGHT, hoverPoint: point, hoverSegment: segment });
+  }
+
   private setHighlight(h: Highlight): void {
     this.highlight = h;
     this.redraw();
