@@ -132,6 +132,13 @@ describe('import and export in Chromium', () => {
     // Drawing 3 starts at screen frame 6 (on twos): 6/24 s into the 120 fps capture.
     expect(shown).toMatchObject({ visible: true, inScene: true, width: demo.scene.camera.width, capture: 30 });
     expect(shown.orange).toBeGreaterThan(100);
+    // A file whose Frame Time is wrong: the real capture rate, typed in, retimes the ghost.
+    await openDialog();
+    await page.fill('.interchange input[name=ghostFps]', '60');
+    await page.press('.interchange input[name=ghostFps]', 'Enter');
+    expect(await page.evaluate(() => window.__flipbook3d!.app.interchange.reference.captureFrame(window.__flipbook3d!.app.store.document, 3))).toBe(15);
+    await page.fill('.interchange input[name=ghostFps]', '120');
+    await page.press('.interchange input[name=ghostFps]', 'Enter');
 
     const before = await documentOf(page);
     await openDialog();

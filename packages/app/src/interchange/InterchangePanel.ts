@@ -108,6 +108,7 @@ export class InterchangePanel {
     f.keypointSkeleton = select([['biped', 'the biped template'], ['project', 'this project’s skeleton']], 'biped', 'keypointSkeleton');
     f.threshold = h('input', { type: 'number', name: 'threshold', min: '0', max: '1', step: '0.05', value: '0.3' });
     f.ghost = h('input', { type: 'checkbox', name: 'ghost', checked: true, onchange: () => this.setGhost((f.ghost as HTMLInputElement).checked) });
+    f.ghostFps = h('input', { type: 'number', name: 'ghostFps', min: '1', max: '10000', step: 'any', title: 'The real capture rate (some files’ Frame Time is wrong)', onchange: () => this.setCaptureFps(Number(f.ghostFps.value)) });
     f.ghostOffset = h('input', { type: 'number', name: 'ghostOffset', step: '0.1', value: '0', onchange: () => this.setGhostOffset(Number(f.ghostOffset.value)) });
 
     const label = (text: string, el: Node) => h('label', {}, text, el);
@@ -117,7 +118,7 @@ export class InterchangePanel {
     this.referenceControls = h(
       'div',
       { hidden: true },
-      h('div', { class: 'row' }, label('Show ghost', f.ghost), label('Start at (s)', f.ghostOffset)),
+      h('div', { class: 'row' }, label('Show ghost', f.ghost), label('Start at (s)', f.ghostOffset), label('Capture fps', f.ghostFps)),
       h('div', { class: 'row' }, action('Make a flipbook from it', () => this.makeFlipbook()), action('Remove', () => this.removeReference())),
     );
     const card = h(
@@ -261,6 +262,7 @@ export class InterchangePanel {
     const r = bvhToScene(m.text, {
       camera: doc.scene.camera,
       offset: m.offset,
+      captureFps: m.captureFps,
       fps: doc.scene.fps,
       step,
       firstFrame: first,
@@ -336,6 +338,13 @@ export class InterchangePanel {
     this.refreshReference();
   }
 
+  private setCaptureFps(fps: number): void {
+    const m = this.reference.motion;
+    if (m && Number.isFinite(fps) && fps >= 1 && fps <= 10_000) m.captureFps = fps;
+    else this.host.notify('The capture rate must be from 1 to 10000 frames per second.');
+    this.refreshReference();
+  }
+
   private setGhostOffset(seconds: number): void {
     if (Number.isFinite(seconds) && seconds >= 0) this.reference.timeOffset = seconds;
     this.refreshReference();
@@ -345,6 +354,7 @@ export class InterchangePanel {
     const m = this.reference.motion;
     this.referenceInfo.textContent = m ? `Reference motion: ${m.name} — ${m.clip.frameCount} frames at ${+m.captureFps.toFixed(2)} fps, ${m.skeleton.joints.length} points.` : '';
     this.referenceControls.hidden = !m;
+    if (m && document.activeElement !== this.fields.ghostFps) this.fields.ghostFps.value = String(+m.captureFps.toFixed(3));
     this.reference.sync3d(this.host.store.document, this.host.session.state.frame);
     this.host.build.invalidate();
     this.host.redrawSheet();
