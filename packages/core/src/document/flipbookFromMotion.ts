@@ -27,6 +27,7 @@ export interface FlipbookOptions {
   floorY: number | undefined;
 }
 
+/** Defaults for {@link FlipbookOptions}. */
 export const FLIPBOOK_DEFAULTS: FlipbookOptions = {
   seed: 19910501,
   wobble: 1.2,

@@ -26,6 +26,7 @@ export interface SceneMotion {
   filled: number[];
 }
 
+/** The motion, or why there is none to export (a sentence). */
 export type SceneMotionResult = { ok: true; value: SceneMotion } | { ok: false; error: string };
 
 /**

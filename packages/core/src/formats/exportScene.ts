@@ -7,6 +7,7 @@ import type { JointNaming } from './jointNames.ts';
 
 /** The file formats a scene exports to. */
 export const EXPORT_FORMATS = ['glb', 'gltf', 'bvh'] as const;
+/** One of {@link EXPORT_FORMATS}. */
 export type ExportFormat = (typeof EXPORT_FORMATS)[number];
 
 /** Options of {@link exportScene}; defaults in {@link EXPORT_SCENE_DEFAULTS}. */
@@ -22,6 +23,7 @@ export interface ExportSceneOptions {
   upAxis: 'Y' | 'Z';
 }
 
+/** Defaults for {@link ExportSceneOptions}. */
 export const EXPORT_SCENE_DEFAULTS: ExportSceneOptions = { format: 'glb', fps: undefined, naming: 'skeleton', unitScale: 1, upAxis: 'Y' };
 
 /** An exported file and what the user should be told about it. */
@@ -42,6 +44,7 @@ export interface SceneExport {
   motion: SceneMotion;
 }
 
+/** The file, or why the scene cannot be exported (a sentence). */
 export type SceneExportResult = { ok: true; value: SceneExport } | { ok: false; error: string };
 
 const MIME: Record<ExportFormat, string> = { glb: 'model/gltf-binary', gltf: 'model/gltf+json', bvh: 'application/octet-stream' };

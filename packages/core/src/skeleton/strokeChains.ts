@@ -9,6 +9,7 @@ export interface StrokeChainOptions {
   straight: number;
 }
 
+/** Defaults for {@link StrokeChainOptions}. */
 export const STROKE_CHAIN_DEFAULTS: StrokeChainOptions = { bend: 60, straight: 45 };
 
 /**

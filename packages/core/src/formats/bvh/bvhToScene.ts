@@ -49,6 +49,7 @@ export interface BvhSceneOptions {
   onProgress: ((done: number, total: number) => void) | undefined;
 }
 
+/** Defaults for {@link BvhSceneOptions}. */
 export const BVH_SCENE_DEFAULTS: BvhSceneOptions = {
   skeleton: 'auto',
   names: 'biped',
@@ -81,6 +82,7 @@ export interface BvhScene {
   captureFps: number;
 }
 
+/** The scene, or why the clip could not become one (a sentence naming the field or line). */
 export type BvhSceneResult = { ok: true; value: BvhScene } | { ok: false; error: string };
 
 /**

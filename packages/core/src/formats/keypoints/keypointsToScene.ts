@@ -25,6 +25,7 @@ export interface KeypointsSceneOptions {
   name: string;
 }
 
+/** Defaults for {@link KeypointsSceneOptions}. */
 export const KEYPOINTS_SCENE_DEFAULTS: KeypointsSceneOptions = {
   skeleton: undefined,
   fps: 30,
@@ -34,6 +35,7 @@ export const KEYPOINTS_SCENE_DEFAULTS: KeypointsSceneOptions = {
   name: 'Keypoints',
 };
 
+/** The project, or why it could not be made (a sentence). */
 export type KeypointsSceneResult = { ok: true; document: ProjectDocument } | { ok: false; error: string };
 
 /**
