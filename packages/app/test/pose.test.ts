@@ -382,19 +382,43 @@ describe('pose mode', () => {
     });
     await rendered(page);
     const renders0 = await page.evaluate(() => window.__flipbook3d!.app.build.renders);
+    // Every frame the player shows, recorded in the page as it happens (polling from here would miss most).
+    await page.evaluate((w) => {
+      const a = window.__flipbook3d!.app;
+      const seen: [number, WorldPoint][] = [];
+      (window as unknown as { __seen: typeof seen }).__seen = seen;
+      a.session.subscribe((_, changed) => {
+        if (changed.has('frame')) seen.push([a.session.state.frame, a.pose.display()!.pose.positions[w]]);
+      });
+    }, wrist);
     await page.keyboard.press('Enter');
-    const seen = new Map<number, WorldPoint>();
-    for (let k = 0; k < 30 && seen.size < 4; k++) {
-      const s = await shown();
-      seen.set(s.frame, s.positions[wrist]);
-      await page.waitForTimeout(40);
-    }
+    // SwiftShader draws four views slowly: wait for three frame changes rather than a fixed time.
+    await page.waitForFunction(() => (window as unknown as { __seen: unknown[] }).__seen.length >= 3, null, { timeout: 30_000 });
     await page.keyboard.press('Enter');
+    const seen = new Map(await page.evaluate(() => (window as unknown as { __seen: [number, WorldPoint][] }).__seen));
     expect(seen.size).toBeGreaterThanOrEqual(3);
     const wrists = [...seen.values()];
     expect(wrists.some((w) => distance(w, wrists[0]) > 0.01)).toBe(true);
     expect(await page.evaluate(() => window.__flipbook3d!.app.build.visibleViewports.length)).toBe(4);
     expect(await page.evaluate(() => window.__flipbook3d!.app.build.renders)).toBeGreaterThan(renders0);
+    // Every view draws the pose of the frame on show: each one's picture changes between key 0 and key 4.
+    const pictures = async (frame: number) => {
+      await page.evaluate((f) => window.__flipbook3d!.app.session.set({ frame: f }), frame);
+      await rendered(page);
+      return screenshotPixels(page);
+    };
+    const [a0, a4] = [await pictures(0), await pictures(4)];
+    const rects = await page.evaluate(() => window.__flipbook3d!.app.build.visibleViewports.map((v) => v.element.getBoundingClientRect().toJSON() as DOMRect));
+    for (const r of rects) {
+      let changed = 0;
+      for (let y = Math.ceil(r.top) + 30; y < r.bottom - 1; y += 2) {
+        for (let x = Math.ceil(r.left) + 1; x < r.right - 1; x += 2) {
+          const i = (y * a0.width + x) * 4;
+          if (Math.abs(a0.data[i] - a4.data[i]) + Math.abs(a0.data[i + 1] - a4.data[i + 1]) + Math.abs(a0.data[i + 2] - a4.data[i + 2]) > 60) changed++;
+        }
+      }
+      expect(changed).toBeGreaterThan(20);
+    }
   });
 
   it('pins a joint in 3D for this frame with I: it stays put while the rest is dragged, and shows as pinned', async () => {
