@@ -137,8 +137,6 @@ export class SceneContent {
   private gridFor: Grid | null = null;
   /** Show the skeleton as built (off while the posed figure stands in for it). */
   showRest = true;
-  /** Show the skeleton as built (off while the posed figure stands in for it). */
-  showRest = true;
   private skeletonGroup = new THREE.Group();
   private highlightGroup = new THREE.Group();
   private sheet: THREE.Group = new THREE.Group();
@@ -192,7 +190,6 @@ export class SceneContent {
   /** Rebuilds the skeleton's points (spheres) and segments (rods); selected parts in the accent colour. */
   syncSkeleton(skeleton: DocumentSkeleton, selection: { points: ReadonlySet<string>; segments: ReadonlySet<string> }): void {
     this.clear(this.skeletonGroup);
-    this.skeletonGroup.visible = this.highlightGroup.visible = this.showRest;
     this.skeletonGroup.visible = this.highlightGroup.visible = this.showRest;
     const at = new Map(skeleton.points.map((p) => [p.id, p.rest]));
     for (const s of skeleton.segments) {
