@@ -1,3 +1,5 @@
+/// <reference types="node" />
+import { crc32, deflateSync } from 'node:zlib';
 import { unzipSync } from 'fflate';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { screenLength, type ProjectDocument, type WorldPoint } from '@flipbook3d/core';
@@ -162,3 +164,66 @@ describe('costume', () => {
     await page.locator('[data-action=shot-close]').click();
   });
 });
+
+describe('importing meshes', () => {
+  it('imports an OBJ as a mesh object, and a GLB with its base colour texture', async () => {
+    const { page } = app;
+    const obj = 'v 0 0 0\nv 0.3 0 0\nv 0 0.3 0\nv 0 0 0.3\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n';
+    const before = (await documentOf(page)).scene.objects.length;
+    const chooser = page.waitForEvent('filechooser');
+    await page.getByRole('button', { name: 'Mesh…' }).click();
+    await (await chooser).setFiles({ name: 'tetra.obj', mimeType: 'text/plain', buffer: Buffer.from(obj) });
+    await page.waitForFunction((n) => window.__flipbook3d!.app.store.document.scene.objects.length > n, before);
+    let doc = await documentOf(page);
+    const tetra = doc.scene.objects[doc.scene.objects.length - 1];
+    expect(tetra.shape.kind).toBe('mesh');
+    const mesh = doc.scene.meshes.find((m) => tetra.shape.kind === 'mesh' && m.id === tetra.shape.mesh)!;
+    expect(mesh.indices.length).toBe(12);
+    expect(mesh.positions.length).toBe(12);
+
+    const glb = await texturedQuadGlb();
+    const chooser2 = page.waitForEvent('filechooser');
+    await page.getByRole('button', { name: 'Mesh…' }).click();
+    await (await chooser2).setFiles({ name: 'card.glb', mimeType: 'model/gltf-binary', buffer: Buffer.from(glb) });
+    await page.waitForFunction((n) => window.__flipbook3d!.app.store.document.scene.objects.length > n, before + 1);
+    doc = await documentOf(page);
+    const card = doc.scene.objects[doc.scene.objects.length - 1];
+    expect(card.name).toBe('card');
+    expect(card.material.texture).toMatch(/^data:image\/png;base64,/);
+    const cardMesh = doc.scene.meshes.find((m) => card.shape.kind === 'mesh' && m.id === card.shape.mesh)!;
+    expect(cardMesh.uvs).toEqual([0, 0, 1, 0, 1, 1, 0, 1]);
+  });
+});
+
+/** A one-quad GLB with uvs and a 2 x 2 PNG base-colour texture, written with glTF-Transform. */
+async function texturedQuadGlb(): Promise<Uint8Array> {
+  const { Document, NodeIO } = await import('@gltf-transform/core');
+  const d = new Document();
+  const buffer = d.createBuffer();
+  const png = checkerPng();
+  const texture = d.createTexture('checker').setImage(new Uint8Array(png)).setMimeType('image/png');
+  const material = d.createMaterial('card').setBaseColorTexture(texture);
+  const prim = d.createPrimitive()
+    .setAttribute('POSITION', d.createAccessor().setType('VEC3').setArray(new Float32Array([0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0])).setBuffer(buffer))
+    .setAttribute('TEXCOORD_0', d.createAccessor().setType('VEC2').setArray(new Float32Array([0, 0, 1, 0, 1, 1, 0, 1])).setBuffer(buffer))
+    .setIndices(d.createAccessor().setType('SCALAR').setArray(new Uint16Array([0, 1, 2, 0, 2, 3])).setBuffer(buffer))
+    .setMaterial(material);
+  const node = d.createNode('card').setMesh(d.createMesh('card').addPrimitive(prim));
+  d.createScene().addChild(node);
+  return new NodeIO().writeBinary(d);
+}
+
+/** A 2 x 2 RGB checker as a valid PNG (zlib from Node for the data and the chunk CRCs). */
+function checkerPng(): Buffer {
+  const chunk = (type: string, data: Buffer) => {
+    const len = Buffer.alloc(4);
+    len.writeUInt32BE(data.length);
+    const body = Buffer.concat([Buffer.from(type, 'ascii'), data]);
+    const crc = Buffer.alloc(4);
+    crc.writeUInt32BE(crc32(body) >>> 0);
+    return Buffer.concat([len, body, crc]);
+  };
+  const ihdr = Buffer.from([0, 0, 0, 2, 0, 0, 0, 2, 8, 2, 0, 0, 0]);
+  const rows = Buffer.from([0, 255, 0, 0, 0, 0, 255, 0, 0, 0, 255, 255, 0, 0]);
+  return Buffer.concat([Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]), chunk('IHDR', ihdr), chunk('IDAT', deflateSync(rows)), chunk('IEND', Buffer.alloc(0))]);
+}

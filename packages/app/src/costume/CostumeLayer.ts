@@ -186,6 +186,14 @@ export class CostumeLayer {
     const shape = o.shape;
     const lit = () => {
       const m = new THREE.MeshStandardMaterial({ roughness: 0.7, metalness: 0, opacity: o.material.opacity, transparent: o.material.opacity < 1 });
+      if (o.material.texture) {
+        // A texture kept in the project as a data URL (imported with a glTF mesh). glTF's uv
+        // origin is the top-left, as the loader that produced these uvs assumed.
+        const tex = new THREE.TextureLoader().load(o.material.texture);
+        tex.colorSpace = THREE.SRGBColorSpace;
+        tex.flipY = false;
+        m.map = tex;
+      }
       return m;
     };
     const solid = (geometry: THREE.BufferGeometry, material: THREE.MeshStandardMaterial): Built => {

@@ -147,6 +147,7 @@ export class CostumeWorkspace {
     const id = newId();
     const o = makeObject(id, file.name.replace(/\.[^.]+$/, ''), { kind: 'mesh', mesh: meshId });
     if (r.color) o.material.color = r.color;
+    if (r.texture) o.material = { ...o.material, color: '#ffffff', texture: r.texture };
     const done = this.edit('Import mesh', (d) => addObject({ ...d, scene: { ...d.scene, meshes: [...d.scene.meshes, { id: meshId, ...r.mesh }] } }, o));
     if (done) this.session.set({ selected: id });
     for (const n of r.notes) this.notify(n);

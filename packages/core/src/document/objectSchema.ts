@@ -77,7 +77,10 @@ export const parentSchema = z
   .discriminatedUnion('kind', [z.object({ kind: z.literal('object'), id }), z.object({ kind: z.literal('segment'), id })])
   .nullable();
 
-/** Surface look. `texture` names an image kept beside the document (like the reference media), or null. */
+/**
+ * Surface look: sRGB colour (a light's colour for lights), opacity, and `texture`, a base-colour
+ * image as a data URL kept inside the project (imported with a glTF mesh, mapped by its uvs), or null.
+ */
 export const materialSchema = z.object({ color: colour, opacity: unit, texture: z.string().min(1).nullable() });
 
 /**
@@ -99,6 +102,7 @@ export const shapeSchema = z.discriminatedUnion('kind', [
   z.object({ kind: z.literal('group') }),
   z.object({ kind: z.literal('camera'), projection: z.enum(['perspective', 'orthographic']), fovY: positive, viewHeight: positive, near: positive, far: positive }),
   z.object({ kind: z.literal('light'), light: z.enum(['directional', 'point', 'ambient']), intensity: finite.refine((v) => v >= 0, { message: 'expected an intensity of at least 0' }), castShadow: z.boolean() }),
+  /** `image`: the picture as a data URL, kept inside the project; `width` x `height` metres (or screen heights as an overlay). */
   z.object({ kind: z.literal('image'), image: z.string().min(1), width: positive, height: positive, overlay: z.boolean() }),
   z.object({ kind: z.literal('text'), text: z.string(), size: positive, overlay: z.boolean() }),
   z.object({ kind: z.literal('polygon'), points: z.array(z.tuple([finite, finite])).min(3, { message: 'a polygon needs at least 3 points' }), overlay: z.boolean() }),
