@@ -135,6 +135,14 @@ describe('pose mode', () => {
       if (Math.max(...c) > 90) lit++;
     }
     expect(lit).toBeGreaterThanOrEqual(s.positions.length - 3);
+    // A leaves pose mode (the rubber bands go, the light table draws again) and comes back.
+    const mode = () => page.evaluate(() => [window.__flipbook3d!.app.pose.state.enabled, document.querySelector<HTMLCanvasElement>('.pose-overlay')!.hidden]);
+    await page.keyboard.press('a');
+    await settle(page);
+    expect(await mode()).toEqual([false, true]);
+    await page.keyboard.press('a');
+    await settle(page);
+    expect(await mode()).toEqual([true, false]);
   });
 
   /** Zooms the light table to 1:1 with sheet pixel `p` in the middle of the view. */
@@ -397,8 +405,11 @@ describe('pose mode', () => {
     await page.keyboard.press('Enter');
     const seen = new Map(await page.evaluate(() => (window as unknown as { __seen: [number, WorldPoint][] }).__seen));
     expect(seen.size).toBeGreaterThanOrEqual(3);
-    const wrists = [...seen.values()];
-    expect(wrists.some((w) => distance(w, wrists[0]) > 0.01)).toBe(true);
+    // Each frame shown in play carries its own pose: its key or stored inbetween, or after the last key that key's.
+    for (const [i, w] of seen) {
+      const e = doc.scene.poses[doc.frames[i].id] ?? doc.scene.poses[doc.frames[4].id];
+      expect(distance(w, positionsOf(doc, e)[wrist])).toBeLessThan(1e-9);
+    }
     expect(await page.evaluate(() => window.__flipbook3d!.app.build.visibleViewports.length)).toBe(4);
     expect(await page.evaluate(() => window.__flipbook3d!.app.build.renders)).toBeGreaterThan(renders0);
     // Every view draws the pose of the frame on show: each one's picture changes between key 0 and key 4.

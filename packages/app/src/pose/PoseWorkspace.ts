@@ -1,4 +1,5 @@
 import {
+  distance,
   documentSkeleton,
   lengthFloor,
   projectPoint,
@@ -21,6 +22,7 @@ import { PoseFigure, type SegmentLook } from './PoseFigure.ts';
 import {
   applySequence,
   bakeInbetweens,
+  childEnd,
   dragSolve,
   flipSolve,
   framePose,
@@ -362,8 +364,14 @@ export class PoseWorkspace {
     if (!rig) return;
     const s = this.state.segment ?? (this.state.point !== null ? rig.tree.parentSegment[this.state.point] : -1);
     if (s === null || s < 0) return this.notify('Select a limb to flip: click its band, or a node below it.');
-    const seg = rig.view.skeleton.segments[s];
-    this.resolve(`Flip ${rig.view.skeleton.joints[seg.a].name}–${rig.view.skeleton.joints[seg.b].name}`, (r, base) => flipSolve(r, base, s));
+    let still = false;
+    this.resolve(`Flip ${this.segmentName(rig, s)}`, (r, base) => {
+      const out = flipSolve(r, base, s);
+      const end = childEnd(r, s);
+      still = distance(out.solution.pose.positions[end], base.positions[end]) < 1e-4 * r.view.skeleton.segments[s].length;
+      return out;
+    });
+    if (still) this.notify('That limb lies in the picture plane here: toward and away put it in the same place.');
   }
 
   /** Pins (or unpins) the selected joint in 3D for this frame. */
