@@ -227,3 +227,35 @@ function checkerPng(): Buffer {
   const rows = Buffer.from([0, 255, 0, 0, 0, 0, 255, 0, 0, 0, 255, 255, 0, 0]);
   return Buffer.concat([Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]), chunk('IHDR', ihdr), chunk('IDAT', deflateSync(rows)), chunk('IEND', Buffer.alloc(0))]);
 }
+
+describe('the gizmo', () => {
+  it('moves the selected object by dragging the gizmo\'s centre in a view, as one undo step', async () => {
+    const { page } = app;
+    await gotoFrame(0);
+    await page.evaluate(() => {
+      const a = window.__flipbook3d!.app;
+      a.build.skel.set({ mode: 'view', layout: '2' });
+      a.build.viewports[0].setKind('front');
+    });
+    await page.locator('select.costume-kind').selectOption('box');
+    await page.locator('[data-action=add-object]').click();
+    const id = await selectedId();
+    const before = (await documentOf(page)).scene.objects.find((o) => o.id === id)!.transform.position;
+    await rendered(page);
+    const at = await viewPixel(page, 0, before as WorldPoint);
+    await page.mouse.move(at.x - 30, at.y - 30);
+    await page.mouse.move(at.x, at.y, { steps: 4 });
+    await rendered(page);
+    await page.mouse.down();
+    await page.mouse.move(at.x + 60, at.y, { steps: 8 });
+    await page.mouse.up();
+    const after = (await documentOf(page)).scene.objects.find((o) => o.id === id)!.transform.position;
+    // Front view: screen right is world +x; 60 px at this zoom is a few tenths of a metre.
+    const moved = await viewPixel(page, 0, after as WorldPoint);
+    expect(after[0] - before[0]).toBeGreaterThan(0.05);
+    expect(Math.abs(after[1] - before[1])).toBeLessThan(0.02);
+    expect(Math.abs(moved.x - (at.x + 60))).toBeLessThan(4);
+    await page.evaluate(() => window.__flipbook3d!.app.store.undo());
+    expect((await documentOf(page)).scene.objects.find((o) => o.id === id)!.transform.position).toEqual(before);
+  });
+});
