@@ -167,7 +167,7 @@ describe('frames, keys and inbetweens', () => {
     expect(baked.scene.poses[baked.frames[7].id]).toBeUndefined();
   });
 
-  it('retimes a key by moving it, recomputing stored inbetweens, and refuses to land on a key', () => {
+  it('retimes a key by moving it, recomputing stored inbetweens, and refuses to land on a key or a posed drawing', () => {
     const doc = bakeInbetweens(rig, posedAt(posedAt(doc0, 0, 0), 6, 60));
     const moved = moveKey(rig, doc, 6, 3);
     if (typeof moved === 'string') throw new Error(moved);
@@ -176,6 +176,9 @@ describe('frames, keys and inbetweens', () => {
     expect(Object.keys(moved.scene.poses).sort()).toEqual([0, 1, 2, 3].map((i) => moved.frames[i].id).sort());
     expect(moveKey(rig, doc, 6, 0)).toBe('Frame 1 is already a key; move that one first.');
     expect(moveKey(rig, doc, 2, 4)).toBe('Frame 3 is not a key.');
+    const fp = framePose(rig, doc, 3);
+    const drawn = setPose(doc, 3, { ...toEntry(rig, { ...fp, positions: fp.positions }, null), key: false });
+    expect(moveKey(rig, drawn, 6, 3)).toBe('Frame 4 is posed on its drawing; clear its pose first.');
   });
 
   it('toggles a key on a frame showing an inbetween, storing what it shows', () => {

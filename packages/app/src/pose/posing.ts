@@ -293,14 +293,17 @@ function isBaked(e: DocumentPose): boolean {
 }
 
 /**
- * Retimes a key: moves frame `from`'s key pose onto frame `to`. Refused (a message) when `to`
- * already holds a key or `from` is not one. Stored inbetweens are recomputed for the new timing.
+ * Retimes a key: moves frame `from`'s key pose onto frame `to`. Refused (a message) when `from`
+ * is not a key or `to` holds a pose of its own (a key, or a posed drawing); a stored inbetween
+ * there is replaced. Stored inbetweens are recomputed for the new timing.
  */
 export function moveKey(rig: PoseRig, doc: ProjectDocument, from: number, to: number): ProjectDocument | string {
   const entry = poseEntry(doc, from);
   if (!entry?.key) return `Frame ${from + 1} is not a key.`;
   if (from === to) return doc;
-  if (poseEntry(doc, to)?.key) return `Frame ${to + 1} is already a key; move that one first.`;
+  const there = poseEntry(doc, to);
+  if (there?.key) return `Frame ${to + 1} is already a key; move that one first.`;
+  if (there && !isBaked(there)) return `Frame ${to + 1} is posed on its drawing; clear its pose first.`;
   const hadBaked = Object.values(doc.scene.poses).some(isBaked);
   const moved = setPose(setPose(doc, from, null), to, entry);
   return hadBaked ? bakeInbetweens(rig, clearBaked(moved)) : moved;
