@@ -135,6 +135,27 @@ describe('pose mode', () => {
       if (Math.max(...c) > 90) lit++;
     }
     expect(lit).toBeGreaterThanOrEqual(s.positions.length - 3);
+    // J hides the ghosts of the neighbouring frames' poses in the 3D view: its picture loses them.
+    const front = async () => {
+      await rendered(page);
+      return screenshotPixels(page);
+    };
+    await page.evaluate(() => window.__flipbook3d!.app.session.set({ frame: 10 }));
+    const withGhosts = await front();
+    await page.keyboard.press('j');
+    const without = await front();
+    expect(await page.evaluate(() => window.__flipbook3d!.app.pose.state.ghosts)).toBe(false);
+    const r = await page.evaluate(() => window.__flipbook3d!.app.build.viewports[0].element.getBoundingClientRect().toJSON() as DOMRect);
+    let gone = 0;
+    for (let y = Math.ceil(r.top) + 30; y < r.bottom - 1; y++) {
+      for (let x = Math.ceil(r.left) + 1; x < r.right - 1; x++) {
+        const i = (y * without.width + x) * 4;
+        if (Math.abs(withGhosts.data[i] - without.data[i]) + Math.abs(withGhosts.data[i + 2] - without.data[i + 2]) > 40) gone++;
+      }
+    }
+    expect(gone).toBeGreaterThan(100);
+    await page.keyboard.press('j');
+    await page.evaluate(() => window.__flipbook3d!.app.session.set({ frame: 0 }));
     // A leaves pose mode (the rubber bands go, the light table draws again) and comes back.
     const mode = () => page.evaluate(() => [window.__flipbook3d!.app.pose.state.enabled, document.querySelector<HTMLCanvasElement>('.pose-overlay')!.hidden]);
     await page.keyboard.press('a');
