@@ -6,6 +6,9 @@ export type FrameSource = (k: number) => HTMLCanvasElement;
 /** Progress of an export: frames done of the total. */
 export type ProgressFn = (done: number, total: number) => void;
 
+/** The least time between two captured frames: more than one 60 Hz display refresh. */
+const MIN_GAP_MS = 20;
+
 const aborted = () => new DOMException('The export was cancelled.', 'AbortError');
 
 /** The WebM types this browser's MediaRecorder can write, best first. */
@@ -18,7 +21,8 @@ export function webmType(): string | null {
  * Records `total` frames as a WebM video through MediaRecorder: each frame is drawn onto a
  * canvas whose stream is captured only on request (`captureStream(0)` + `requestFrame`), then
  * held for one frame period in real time, since the recorder stamps frames by the wall clock.
- * So a shot exports in about its own running time. Cancelling through `signal` stops and
+ * So a shot exports in about its own running time; where a frame takes longer than a period to
+ * render, the video's clock slips by the difference. Cancelling through `signal` stops and
  * throws an AbortError.
  */
 export async function exportWebm(frame: FrameSource, total: number, fps: number, signal: AbortSignal, progress: ProgressFn): Promise<Blob> {
@@ -37,16 +41,18 @@ export async function exportWebm(frame: FrameSource, total: number, fps: number,
   const stopped = new Promise<void>((resolve) => (recorder.onstop = () => resolve()));
   recorder.start();
   const period = 1000 / fps;
-  const t0 = performance.now();
+  let next = performance.now();
   try {
     for (let k = 0; k < total; k++) {
       if (signal.aborted) throw aborted();
       ctx.drawImage(k === 0 ? first : frame(k), 0, 0);
       track.requestFrame();
       progress(k + 1, total);
-      // Hold until this frame's period is over, on the wall clock the recorder uses.
-      const wait = t0 + (k + 1) * period - performance.now();
-      await new Promise((r) => setTimeout(r, Math.max(0, wait)));
+      // Hold until this frame's period is over, on the wall clock the recorder uses. When
+      // rendering falls behind, the schedule slips rather than catching up: two requests
+      // within one display refresh would be captured as one frame.
+      next = Math.max(next + period, performance.now() + MIN_GAP_MS);
+      await new Promise((r) => setTimeout(r, next - performance.now()));
     }
   } finally {
     recorder.stop();
