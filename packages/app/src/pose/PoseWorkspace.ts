@@ -16,8 +16,10 @@ import type { Session } from '../state/Session.ts';
 import type { Command } from '../ui/commands.ts';
 import { h } from '../ui/dom.ts';
 import type { SheetView } from '../view/SheetView.ts';
+import { drawBands } from './drawBands.ts';
 import { flipColour, foreshortening } from './flipColour.ts';
 import { KeyTrack } from './KeyTrack.ts';
+import { PosePanel, segmentName } from './PosePanel.ts';
 import { PoseFigure, type SegmentLook } from './PoseFigure.ts';
 import {
   applySequence,
@@ -96,6 +98,7 @@ export class PoseWorkspace {
   state: PoseState = { enabled: false, point: null, segment: null, ghosts: true };
   readonly canvas: HTMLCanvasElement;
   readonly panel: HTMLElement;
+  private ui: PosePanel;
   readonly keys: KeyTrack;
   readonly commands: Command[];
   readonly figure: PoseFigure;
@@ -107,7 +110,6 @@ export class PoseWorkspace {
   private pendingEvent: { event: number; handler: number } | null = null;
   private keysCache: { doc: ProjectDocument | null; keys: ReturnType<typeof poseKeys> } = { doc: null, keys: [] };
   private sceneWas: boolean | null = null;
-  private ui: Record<string, HTMLElement> = {};
   /** Milliseconds from pointer event (its timeStamp) to the drawn pose (overlay and 3D views), per drag move, for the benchmark. */
   readonly latencies: number[] = [];
   /** Milliseconds from the move's handler starting to the drawn pose: the app's own share of {@link latencies}. */
@@ -132,7 +134,22 @@ export class PoseWorkspace {
     sheet.element.append(this.canvas);
     this.figure = new PoseFigure(build.content.scene, [0xe0483e, 0x2e86de]);
     this.keys = new KeyTrack(store, session, (from, to) => this.retimeKey(from, to));
-    this.panel = this.buildPanel();
+    this.ui = new PosePanel({
+      toggleMode: () => this.setEnabled(!this.state.enabled),
+      flip: () => this.flipSelected(),
+      pin: () => this.pinSelected(),
+      toggleKey: () => this.toggleKey(),
+      clear: () => this.clearPose(),
+      makeInbetweens: () => this.makeInbetweens(),
+      setGhosts: (on) => this.setGhosts(on),
+      solve: (from, to) => void this.solveSequence(from - 1, to - 1),
+      cancelSolve: () => this.cancelSolve(),
+      setEase: (patch, coalesce) => {
+        const i = this.session.state.frame;
+        this.store.apply(patch.hold === undefined ? (patch.easeIn === undefined ? 'Slow out' : 'Slow in') : 'Hold key', (d) => setEase(d, i, patch), coalesce);
+      },
+    });
+    this.panel = this.ui.element;
     this.commands = this.buildCommands();
     new ResizeObserver(() => this.resize()).observe(sheet.element);
     store.subscribe((change) => {
@@ -365,7 +382,7 @@ export class PoseWorkspace {
     const s = this.state.segment ?? (this.state.point !== null ? rig.tree.parentSegment[this.state.point] : -1);
     if (s === null || s < 0) return this.notify('Select a limb to flip: click its band, or a node below it.');
     let still = false;
-    this.resolve(`Flip ${this.segmentName(rig, s)}`, (r, base) => {
+    this.resolve(`Flip ${segmentName(rig, s)}`, (r, base) => {
       const out = flipSolve(r, base, s);
       const end = childEnd(r, s);
       still = distance(out.solution.pose.positions[end], base.positions[end]) < 1e-4 * r.view.skeleton.segments[s].length;
@@ -442,14 +459,14 @@ export class PoseWorkspace {
     const worker = new Worker(new URL('./solveWorker.ts', import.meta.url), { type: 'module' });
     const solving: Solving = { worker, frameIds: indices.map((i) => doc.frames[i].id), skeleton: doc.scene.skeleton, camera: doc.scene.camera };
     this.solving = solving;
-    this.showProgress('running', `Solving ${indices.length} frames…`);
+    this.ui.showProgress('running', `Solving ${indices.length} frames…`);
     const request: SolveRequest = { skeleton: documentSkeleton(doc.scene.skeleton).skeleton, camera: doc.scene.camera, frames, fps: doc.scene.fps };
     return new Promise((resolve) => {
       const finish = (message: string, state: 'done' | 'failed') => {
         worker.terminate();
         if (this.solving === solving) this.solving = null;
         this.lastSolve = message;
-        this.showProgress(state, message);
+        this.ui.showProgress(state, message);
         this.solves++;
         resolve(message);
       };
@@ -468,7 +485,7 @@ export class PoseWorkspace {
         solving.frameIds.forEach((id, k) => this.notes.set(id, reply.notes[k]));
         const uncertain = reply.notes.reduce((n, f) => n + f.uncertain.length, 0);
         const tooLong = reply.notes.reduce((n, f) => n + f.drawnTooLong.length, 0);
-        const props = reply.proportionErrors.map((p) => `${this.segmentName(rig, p.segment)} ×${p.factor.toFixed(2)}`).join(', ');
+        const props = reply.proportionErrors.map((p) => `${segmentName(rig, p.segment)} ×${p.factor.toFixed(2)}`).join(', ');
         finish(
           `Solved ${keep.length} frames. ${uncertain ? `${uncertain} uncertain flip${uncertain > 1 ? 's' : ''}` : 'Every flip confident'}` +
             `${tooLong ? `, ${tooLong} limb${tooLong > 1 ? 's' : ''} drawn too long` : ''}${props ? `; drawn long throughout: ${props}` : ''}.`,
@@ -484,11 +501,6 @@ export class PoseWorkspace {
     this.solving?.cancel?.();
   }
 
-  private segmentName(rig: PoseRig, s: number): string {
-    const seg = rig.view.skeleton.segments[s];
-    return `${rig.view.skeleton.joints[seg.a].name}–${rig.view.skeleton.joints[seg.b].name}`;
-  }
-
   private buildCommands(): Command[] {
     return [
       { id: 'poseMode', group: 'Pose', label: 'Pose mode: drag the skeleton’s nodes onto the drawing', keys: ['A'], run: () => this.setEnabled(!this.state.enabled) },
@@ -496,7 +508,7 @@ export class PoseWorkspace {
       { id: 'posePin', group: 'Pose', label: 'Pin / unpin the selected joint in 3D for this frame', keys: ['I'], run: () => this.pinSelected() },
       { id: 'poseKey', group: 'Pose', label: 'Make this frame a key / not a key', keys: ['K'], run: () => this.toggleKey() },
       { id: 'poseInbetween', group: 'Pose', label: 'Make inbetweens between the keys', keys: ['Shift+K'], run: () => this.makeInbetweens() },
-      { id: 'poseSolve', group: 'Pose', label: 'Solve the sequence (automatic flips, steadier depth)', keys: ['Shift+A'], run: () => void this.solveRange() },
+      { id: 'poseSolve', group: 'Pose', label: 'Solve the sequence (automatic flips, steadier depth)', keys: ['Shift+A'], run: () => this.ui.solveRange() },
       { id: 'poseGhosts', group: 'Pose', label: 'Ghosts of the neighbouring poses in 3D on / off', keys: ['J'], run: () => this.setGhosts(!this.state.ghosts) },
     ];
   }
@@ -504,122 +516,6 @@ export class PoseWorkspace {
   private setGhosts(on: boolean): void {
     this.state = { ...this.state, ghosts: on };
     this.refresh();
-  }
-
-  // ---- panel ----------------------------------------------------------------
-
-  private solveRange(): Promise<string> {
-    const n = this.store.document.frames.length;
-    const from = Math.max(1, Math.min(n, Number((this.ui.from as HTMLInputElement).value) || 1));
-    const to = Math.max(from, Math.min(n, Number((this.ui.to as HTMLInputElement).value) || n));
-    return this.solveSequence(from - 1, to - 1);
-  }
-
-  private showProgress(state: 'running' | 'done' | 'failed', message: string): void {
-    const bar = this.ui.progress as HTMLProgressElement;
-    bar.hidden = false;
-    // Indeterminate while the worker runs (the solve is one call with no partial progress), full when done.
-    if (state === 'running') bar.removeAttribute('value');
-    else bar.value = state === 'done' ? 1 : 0;
-    (this.ui.cancel as HTMLButtonElement).hidden = state !== 'running';
-    (this.ui.solve as HTMLButtonElement).disabled = state === 'running';
-    this.ui.solveMessage.textContent = message;
-  }
-
-  private buildPanel(): HTMLElement {
-    const button = (label: string, title: string, onclick: () => void) => h('button', { class: 'small', title, onclick: (e: Event) => ((e as MouseEvent).detail > 0 && (e.target as HTMLElement).blur(), onclick()) }, label);
-    const slider = (key: 'easeIn' | 'easeOut', title: string) =>
-      h('input', {
-        type: 'range', min: '0', max: '1', step: '0.05', title, dataset: { ease: key },
-        oninput: (e: Event) => {
-          const v = Number((e.target as HTMLInputElement).value);
-          const i = this.session.state.frame;
-          this.store.apply(title, (d) => setEase(d, i, { [key]: v }), `ease-${key}-${i}`);
-        },
-      });
-    this.ui.toggle = button('Pose mode (A)', 'Drag the skeleton’s nodes onto the drawing', () => this.setEnabled(!this.state.enabled));
-    this.ui.status = h('div', { class: 'pose-status' });
-    this.ui.selection = h('div', { class: 'pose-selection muted' });
-    this.ui.easeIn = slider('easeIn', 'Slow in');
-    this.ui.easeOut = slider('easeOut', 'Slow out');
-    this.ui.hold = h('input', {
-      type: 'checkbox', title: 'Hold this pose until the next key',
-      onchange: (e: Event) => {
-        const i = this.session.state.frame;
-        this.store.apply('Hold key', (d) => setEase(d, i, { hold: (e.target as HTMLInputElement).checked }));
-      },
-    });
-    this.ui.keyRow = h('div', { class: 'pose-key' },
-      h('label', { class: 'field' }, h('span', {}, 'Slow in'), this.ui.easeIn),
-      h('label', { class: 'field' }, h('span', {}, 'Slow out'), this.ui.easeOut),
-      h('label', { class: 'check' }, this.ui.hold, 'Hold until the next key'),
-    );
-    this.ui.ghosts = h('input', { type: 'checkbox', checked: true, onchange: (e: Event) => this.setGhosts((e.target as HTMLInputElement).checked) });
-    this.ui.from = h('input', { type: 'number', min: '1', value: '1', title: 'First frame to solve', class: 'pose-range' });
-    this.ui.to = h('input', { type: 'number', min: '1', value: '', placeholder: 'last', title: 'Last frame to solve', class: 'pose-range' });
-    this.ui.solve = button('Solve sequence', 'Automatic flips and steadier depth over the range, keeping your flips and pins (Shift+A)', () => void this.solveRange());
-    this.ui.cancel = button('Cancel', 'Stop the sequence solve', () => this.cancelSolve());
-    this.ui.cancel.hidden = true;
-    this.ui.progress = h('progress', { class: 'pose-progress', max: 1, hidden: true });
-    this.ui.solveMessage = h('div', { class: 'pose-message muted' });
-    return h(
-      'section',
-      { class: 'panel pose-panel' },
-      h('h2', {}, 'Pose'),
-      h('div', { class: 'row' }, this.ui.toggle),
-      this.ui.status,
-      this.ui.selection,
-      h('div', { class: 'row' },
-        button('Flip (R)', 'Flip the selected limb toward / away', () => this.flipSelected()),
-        button('Pin (I)', 'Pin / unpin the selected joint in 3D for this frame', () => this.pinSelected()),
-        button('Key (K)', 'Make this frame a key / not a key', () => this.toggleKey()),
-        button('Clear', 'Remove this frame’s pose (back to the inbetween)', () => this.clearPose()),
-      ),
-      this.ui.keyRow,
-      h('div', { class: 'row' }, button('Make inbetweens (Shift+K)', 'Store the inbetweens between the keys', () => this.makeInbetweens())),
-      h('label', { class: 'check' }, this.ui.ghosts, 'Ghosts of the neighbouring frames in 3D (J)'),
-      h('div', { class: 'row' }, h('span', {}, 'Frames'), this.ui.from, h('span', {}, 'to'), this.ui.to),
-      h('div', { class: 'row' }, this.ui.solve, this.ui.cancel),
-      this.ui.progress,
-      this.ui.solveMessage,
-    );
-  }
-
-  private updatePanel(shown: PoseDisplay | null, rig: PoseRig | null): void {
-    this.ui.toggle.classList.toggle('on', this.state.enabled);
-    if (!rig || !shown) {
-      this.ui.status.textContent = 'No skeleton yet: build one in the Skeleton panel to pose it.';
-      this.ui.keyRow.hidden = true;
-      return;
-    }
-    const p = shown.pose;
-    const names = rig.view.skeleton.joints.map((j) => j.name);
-    const label = { key: 'Key', posed: 'Posed (not a key)', inbetween: 'Inbetween', rest: 'Not posed (rest pose)' }[p.source];
-    const pinned = p.pins.flatMap((q, j) => (q ? [names[j]] : []));
-    const locked = rig.view.skeleton.joints.flatMap((j) => (j.lock ? [j.name] : []));
-    const lines = [
-      `Frame ${shown.frame + 1}: ${label}`,
-      p.entry ? `Residual ${shown.residualPx.toFixed(2)} px` : '',
-      shown.strained.length ? `Strained: ${shown.strained.map((s) => `${this.segmentName(rig, s.segment)} ${s.length.toFixed(3)} of ${rig.view.skeleton.segments[s.segment].length.toFixed(3)} m`).join(', ')}` : 'No strained segments',
-      shown.tooLong.length ? `Drawn too long: ${shown.tooLong.map((s) => this.segmentName(rig, s)).join(', ')}` : '',
-      `Pinned: ${pinned.length ? pinned.join(', ') : 'none'} · Plane-locked: ${locked.length ? locked.join(', ') : 'none'}`,
-    ];
-    const note = this.store.document.frames[shown.frame] && this.notes.get(this.store.document.frames[shown.frame].id);
-    if (note?.uncertain.length) lines.push(`Uncertain flips: ${note.uncertain.map((u) => `${this.segmentName(rig, u.segment)} (${Math.round(u.confidence * 100)}%)`).join(', ')}`);
-    this.ui.status.replaceChildren(...lines.filter(Boolean).map((l) => h('div', {}, l)));
-    const sel = this.state.segment !== null ? `Limb ${this.segmentName(rig, this.state.segment)}: ${p.flips[this.state.segment]}` : this.state.point !== null ? `Joint ${names[this.state.point]}${p.pins[this.state.point] ? ' (pinned)' : ''}` : 'Click a node or a band to select it.';
-    this.ui.selection.textContent = sel;
-    const e = p.entry;
-    this.ui.keyRow.hidden = !e?.key;
-    if (e) {
-      const ei = this.ui.easeIn as HTMLInputElement;
-      const eo = this.ui.easeOut as HTMLInputElement;
-      if (String(e.easeIn) !== ei.value) ei.value = String(e.easeIn);
-      if (String(e.easeOut) !== eo.value) eo.value = String(e.easeOut);
-      (this.ui.hold as HTMLInputElement).checked = e.hold;
-    }
-    (this.ui.ghosts as HTMLInputElement).checked = this.state.ghosts;
-    (this.ui.to as HTMLInputElement).max = (this.ui.from as HTMLInputElement).max = String(this.store.document.frames.length);
   }
 
   // ---- drawing --------------------------------------------------------------
@@ -699,68 +595,31 @@ export class PoseWorkspace {
     ctx.clearRect(0, 0, this.canvas.width, this.canvas.height);
     const rig = this.rig;
     const shown = this.display();
-    this.updatePanel(shown, rig);
+    const frame = this.store.document.frames[shown?.frame ?? 0];
+    this.ui.update({
+      enabled: this.state.enabled,
+      ghosts: this.state.ghosts,
+      frames: this.store.document.frames.length,
+      rig,
+      frame: shown?.frame ?? 0,
+      pose: shown?.pose ?? null,
+      residualPx: shown?.residualPx ?? 0,
+      strained: shown?.strained ?? [],
+      tooLong: shown?.tooLong ?? [],
+      point: this.state.point,
+      segment: this.state.segment,
+      notes: frame && this.notes.get(frame.id),
+    });
     this.canvas.hidden = !this.state.enabled;
     if (!this.state.enabled || !rig || !shown) return;
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    const scr = shown.pose.positions.map((p) => this.screenOf(p, rig));
-    const looks = this.looks(rig, shown);
-    ctx.lineCap = 'round';
-    // Residuals: where a node's drawn position is more than a pixel from its projection.
-    ctx.strokeStyle = 'rgba(60,60,70,0.7)';
-    ctx.lineWidth = 1;
-    shown.pose.targets.forEach((t, j) => {
-      const a = scr[j];
-      const b = shown.pose.entry || this.drag ? this.screenOf(t, rig) : null;
-      if (!a || !b || Math.hypot(a[0] - b[0], a[1] - b[1]) < 1) return;
-      ctx.setLineDash([3, 3]);
-      ctx.beginPath();
-      ctx.moveTo(a[0], a[1]);
-      ctx.lineTo(b[0], b[1]);
-      ctx.stroke();
-      ctx.setLineDash([]);
-      ctx.beginPath();
-      ctx.moveTo(b[0] - 4, b[1] - 4);
-      ctx.lineTo(b[0] + 4, b[1] + 4);
-      ctx.moveTo(b[0] + 4, b[1] - 4);
-      ctx.lineTo(b[0] - 4, b[1] + 4);
-      ctx.stroke();
-    });
-    // The selected band last, on top of any it crosses.
-    [...looks.filter((l) => !l.selected), ...looks.filter((l) => l.selected)].forEach((look) => {
-      const a = scr[look.a];
-      const b = scr[look.b];
-      if (!a || !b) return;
-      if (look.selected) {
-        ctx.strokeStyle = '#4c8dff';
-        ctx.lineWidth = 9;
-        ctx.beginPath();
-        ctx.moveTo(a[0], a[1]);
-        ctx.lineTo(b[0], b[1]);
-        ctx.stroke();
-      }
-      ctx.strokeStyle = look.strained ? '#ffb000' : look.colour;
-      ctx.lineWidth = 4;
-      ctx.setLineDash(look.strained ? [8, 5] : []);
-      ctx.beginPath();
-      ctx.moveTo(a[0], a[1]);
-      ctx.lineTo(b[0], b[1]);
-      ctx.stroke();
-    });
-    ctx.setLineDash([]);
-    const locked = rig.view.skeleton.joints.map((j) => !!j.lock);
-    scr.forEach((s, j) => {
-      if (!s) return;
-      const pinned = !!shown.pose.pins[j];
-      const selected = this.state.point === j;
-      ctx.fillStyle = selected ? '#4c8dff' : pinned ? '#3fd0ff' : '#ffffff';
-      ctx.strokeStyle = locked[j] ? '#2fae6f' : '#1d1d24';
-      ctx.lineWidth = locked[j] ? 3 : 1.5;
-      ctx.beginPath();
-      if (pinned) ctx.rect(s[0] - 4.5, s[1] - 4.5, 9, 9);
-      else ctx.arc(s[0], s[1], 3.5, 0, Math.PI * 2);
-      ctx.fill();
-      ctx.stroke();
+    drawBands(ctx, {
+      nodes: shown.pose.positions.map((p) => this.screenOf(p, rig)),
+      drawn: shown.pose.entry || this.drag ? shown.pose.targets.map((t) => this.screenOf(t, rig)) : [],
+      looks: this.looks(rig, shown),
+      pinned: shown.pose.pins.map((q) => !!q),
+      locked: rig.view.skeleton.joints.map((j) => !!j.lock),
+      selected: this.state.point,
     });
   }
 }

@@ -1,0 +1,170 @@
+import type { DocumentPose } from '@flipbook3d/core';
+import { h } from '../ui/dom.ts';
+import type { FramePose, PoseRig } from './posing.ts';
+import type { FrameNotes } from './solveWorker.ts';
+
+/** What the panel's controls do; the workspace supplies them. */
+export interface PosePanelActions {
+  toggleMode(): void;
+  flip(): void;
+  pin(): void;
+  toggleKey(): void;
+  clear(): void;
+  makeInbetweens(): void;
+  setGhosts(on: boolean): void;
+  /** Solve frames `from`..`to`, 1-based and inclusive, as the animator typed them. */
+  solve(from: number, to: number): void;
+  cancelSolve(): void;
+  setEase(patch: Partial<Pick<DocumentPose, 'easeIn' | 'easeOut' | 'hold'>>, coalesce?: string): void;
+}
+
+/** Everything the panel shows about the current frame. */
+export interface PosePanelView {
+  enabled: boolean;
+  ghosts: boolean;
+  frames: number;
+  rig: PoseRig | null;
+  frame: number;
+  pose: FramePose | null;
+  residualPx: number;
+  strained: { segment: number; length: number }[];
+  tooLong: number[];
+  point: number | null;
+  segment: number | null;
+  notes: FrameNotes | undefined;
+}
+
+/** "a–b" for segment `s`, by its joints' names. */
+export function segmentName(rig: PoseRig, s: number): string {
+  const seg = rig.view.skeleton.segments[s];
+  return `${rig.view.skeleton.joints[seg.a].name}–${rig.view.skeleton.joints[seg.b].name}`;
+}
+
+/**
+ * The Pose section of the side panel: the mode switch, the current frame's state in words (key,
+ * residual, strained and too-long segments, pins, plane locks, uncertain flips), the selection,
+ * flip / pin / key buttons, the key's slow-in, slow-out and hold, inbetweens, ghosts, and the
+ * sequence solve with its range, progress bar and result.
+ */
+export class PosePanel {
+  readonly element: HTMLElement;
+  private toggle: HTMLButtonElement;
+  private status = h('div', { class: 'pose-status' });
+  private selection = h('div', { class: 'pose-selection muted' });
+  private easeIn: HTMLInputElement;
+  private easeOut: HTMLInputElement;
+  private hold: HTMLInputElement;
+  private keyRow: HTMLElement;
+  private ghosts: HTMLInputElement;
+  private from = h('input', { type: 'number', min: '1', value: '1', title: 'First frame to solve', class: 'pose-range' });
+  private to = h('input', { type: 'number', min: '1', value: '', placeholder: 'last', title: 'Last frame to solve', class: 'pose-range' });
+  private solveButton: HTMLButtonElement;
+  private cancel: HTMLButtonElement;
+  private progress = h('progress', { class: 'pose-progress', max: 1, hidden: true });
+  private message = h('div', { class: 'pose-message muted' });
+  private frame = 0;
+
+  constructor(private actions: PosePanelActions) {
+    const button = (label: string, title: string, onclick: () => void) =>
+      // A clicked button drops focus, so Space pans instead of pressing it again.
+      h('button', { class: 'small', title, onclick: (e: Event) => ((e as MouseEvent).detail > 0 && (e.target as HTMLElement).blur(), onclick()) }, label);
+    const slider = (key: 'easeIn' | 'easeOut', title: string) =>
+      h('input', {
+        type: 'range', min: '0', max: '1', step: '0.05', title, dataset: { ease: key },
+        // One undo step per slider drag on one key.
+        oninput: (e: Event) => actions.setEase({ [key]: Number((e.target as HTMLInputElement).value) }, `ease-${key}-${this.frame}`),
+      });
+    this.toggle = button('Pose mode (A)', 'Drag the skeleton’s nodes onto the drawing', () => actions.toggleMode());
+    this.easeIn = slider('easeIn', 'Slow in');
+    this.easeOut = slider('easeOut', 'Slow out');
+    this.hold = h('input', { type: 'checkbox', title: 'Hold this pose until the next key', onchange: () => actions.setEase({ hold: this.hold.checked }) });
+    this.keyRow = h('div', { class: 'pose-key' },
+      h('label', { class: 'field' }, h('span', {}, 'Slow in'), this.easeIn),
+      h('label', { class: 'field' }, h('span', {}, 'Slow out'), this.easeOut),
+      h('label', { class: 'check' }, this.hold, 'Hold until the next key'),
+    );
+    this.ghosts = h('input', { type: 'checkbox', checked: true, onchange: () => actions.setGhosts(this.ghosts.checked) });
+    this.solveButton = button('Solve sequence', 'Automatic flips and steadier depth over the range, keeping your flips and pins (Shift+A)', () => this.solveRange());
+    this.cancel = button('Cancel', 'Stop the sequence solve', () => actions.cancelSolve());
+    this.cancel.hidden = true;
+    this.element = h(
+      'section',
+      { class: 'panel pose-panel' },
+      h('h2', {}, 'Pose'),
+      h('div', { class: 'row' }, this.toggle),
+      this.status,
+      this.selection,
+      h('div', { class: 'row' },
+        button('Flip (R)', 'Flip the selected limb toward / away', () => actions.flip()),
+        button('Pin (I)', 'Pin / unpin the selected joint in 3D for this frame', () => actions.pin()),
+        button('Key (K)', 'Make this frame a key / not a key', () => actions.toggleKey()),
+        button('Clear', 'Remove this frame’s pose (back to the inbetween)', () => actions.clear()),
+      ),
+      this.keyRow,
+      h('div', { class: 'row' }, button('Make inbetweens (Shift+K)', 'Store the inbetweens between the keys', () => actions.makeInbetweens())),
+      h('label', { class: 'check' }, this.ghosts, 'Ghosts of the neighbouring frames in 3D (J)'),
+      h('div', { class: 'row' }, h('span', {}, 'Frames'), this.from, h('span', {}, 'to'), this.to),
+      h('div', { class: 'row' }, this.solveButton, this.cancel),
+      this.progress,
+      this.message,
+    );
+  }
+
+  /** Solves the range typed in the panel (all frames by default). */
+  solveRange(): void {
+    const n = Number(this.to.max) || 1;
+    const from = Math.max(1, Math.min(n, Number(this.from.value) || 1));
+    this.actions.solve(from, Math.max(from, Math.min(n, Number(this.to.value) || n)));
+  }
+
+  /** Shows the sequence solve's state: an indeterminate bar while the worker runs (the solve is one call with no partial progress), full when done. */
+  showProgress(state: 'running' | 'done' | 'failed', message: string): void {
+    this.progress.hidden = false;
+    if (state === 'running') this.progress.removeAttribute('value');
+    else this.progress.value = state === 'done' ? 1 : 0;
+    this.cancel.hidden = state !== 'running';
+    this.solveButton.disabled = state === 'running';
+    this.message.textContent = message;
+  }
+
+  update(v: PosePanelView): void {
+    this.frame = v.frame;
+    this.toggle.classList.toggle('on', v.enabled);
+    this.ghosts.checked = v.ghosts;
+    this.to.max = this.from.max = String(v.frames);
+    const { rig, pose: p } = v;
+    if (!rig || !p) {
+      this.status.textContent = 'No skeleton yet: build one in the Skeleton panel to pose it.';
+      this.keyRow.hidden = true;
+      return;
+    }
+    const names = rig.view.skeleton.joints.map((j) => j.name);
+    const label = { key: 'Key', posed: 'Posed (not a key)', inbetween: 'Inbetween', rest: 'Not posed (rest pose)' }[p.source];
+    const pinned = p.pins.flatMap((q, j) => (q ? [names[j]] : []));
+    const locked = rig.view.skeleton.joints.flatMap((j) => (j.lock ? [j.name] : []));
+    const lines = [
+      `Frame ${v.frame + 1}: ${label}`,
+      p.entry ? `Residual ${v.residualPx.toFixed(2)} px` : '',
+      v.strained.length
+        ? `Strained: ${v.strained.map((s) => `${segmentName(rig, s.segment)} ${s.length.toFixed(3)} of ${rig.view.skeleton.segments[s.segment].length.toFixed(3)} m`).join(', ')}`
+        : 'No strained segments',
+      v.tooLong.length ? `Drawn too long: ${v.tooLong.map((s) => segmentName(rig, s)).join(', ')}` : '',
+      `Pinned: ${pinned.length ? pinned.join(', ') : 'none'} · Plane-locked: ${locked.length ? locked.join(', ') : 'none'}`,
+      v.notes?.uncertain.length ? `Uncertain flips: ${v.notes.uncertain.map((u) => `${segmentName(rig, u.segment)} (${Math.round(u.confidence * 100)}%)`).join(', ')}` : '',
+    ];
+    this.status.replaceChildren(...lines.filter(Boolean).map((l) => h('div', {}, l)));
+    this.selection.textContent =
+      v.segment !== null
+        ? `Limb ${segmentName(rig, v.segment)}: ${p.flips[v.segment]}`
+        : v.point !== null
+          ? `Joint ${names[v.point]}${p.pins[v.point] ? ' (pinned)' : ''}`
+          : 'Click a node or a band to select it.';
+    const e = p.entry;
+    this.keyRow.hidden = !e?.key;
+    if (e) {
+      if (String(e.easeIn) !== this.easeIn.value) this.easeIn.value = String(e.easeIn);
+      if (String(e.easeOut) !== this.easeOut.value) this.easeOut.value = String(e.easeOut);
+      this.hold.checked = e.hold;
+    }
+  }
+}
