@@ -259,3 +259,26 @@ describe('the gizmo', () => {
     expect((await documentOf(page)).scene.objects.find((o) => o.id === id)!.transform.position).toEqual(before);
   });
 });
+
+describe('the intersection overlay', () => {
+  it('tints two pieces that interpenetrate, and only while it is on', async () => {
+    const { page } = app;
+    const ids: string[] = [];
+    for (const x of [2, 2.15]) {
+      await page.locator('select.costume-kind').selectOption('sphere');
+      await page.locator('[data-action=add-object]').click();
+      ids.push(await selectedId());
+      await page.locator('input[data-field="position.0"]').fill(String(x));
+      await page.locator('input[data-field="position.0"]').press('Enter');
+      await page.locator('input[data-field="position.0"]').blur();
+    }
+    const tinted = () => page.evaluate((list) => list.map((id) => window.__flipbook3d!.app.costume.layer.intersecting.has(id)), ids);
+    expect(await tinted()).toEqual([false, false]);
+    await page.locator('input[data-toggle=overlay]').check();
+    expect(await tinted()).toEqual([true, true]);
+    const emissive = await page.evaluate((id) => ((window.__flipbook3d!.app.costume.layer.nodeOf(id) as unknown as { material: { emissive: { getHex(): number } } }).material.emissive.getHex()), ids[0]);
+    expect(emissive).toBe(0xaa1010);
+    await page.locator('input[data-toggle=overlay]').uncheck();
+    expect(await tinted()).toEqual([false, false]);
+  });
+});
