@@ -164,6 +164,13 @@ describe('pose mode', () => {
     await page.keyboard.press('a');
     await settle(page);
     expect(await mode()).toEqual([true, false]);
+    // Editing the skeleton as built (S: draw mode) leaves posing.
+    await page.keyboard.press('s');
+    await settle(page);
+    expect(await mode()).toEqual([false, true]);
+    await page.keyboard.press('a');
+    await settle(page);
+    expect(await mode()).toEqual([true, false]);
   });
 
   /** Zooms the light table to 1:1 with sheet pixel `p` in the middle of the view. */

@@ -160,8 +160,11 @@ export class PoseWorkspace {
       if (changed.has('frame')) this.select(this.state.point, this.state.segment);
       if (changed.has('frame') || changed.has('view')) this.refresh();
     });
-    build.skel.subscribe((_, changed) => {
-      if (changed.has('mode')) this.refresh();
+    build.skel.subscribe((state, changed) => {
+      if (!changed.has('mode')) return;
+      // Editing the skeleton as built (draw, move, delete, grid) leaves posing: the views show it as built.
+      if (state.mode !== 'view') this.setEnabled(false);
+      this.refresh();
     });
     this.bindPointer();
     window.addEventListener('keydown', (e) => e.code === 'Space' && (this.spaceHeld = true));
