@@ -28,7 +28,6 @@ import { editChannel } from './channelEdits.ts';
 import { CostumeLayer } from './CostumeLayer.ts';
 import { CostumePanel } from './CostumePanel.ts';
 import { CostumeSession } from './CostumeSession.ts';
-import { importMeshFile } from './meshImport.ts';
 import { newObject, type NewObjectKind } from './newObjects.ts';
 import { ObjectKeyTrack } from './ObjectKeyTrack.ts';
 import './costume.css';
@@ -141,6 +140,8 @@ export class CostumeWorkspace {
     const file = this.meshInput.files?.[0];
     this.meshInput.value = '';
     if (!file) return;
+    // Loaded on first use: the glTF loader is a large part of the bundle.
+    const { importMeshFile } = await import('./meshImport.ts');
     const r = await importMeshFile(file);
     if (!r.ok) return this.notify(r.error);
     const meshId = newId();

@@ -1,7 +1,7 @@
 import { screenLength, type ProjectDocument } from '@flipbook3d/core';
 import type { DocumentStore } from '../state/DocumentStore.ts';
 import { h } from '../ui/dom.ts';
-import { exportPngZip, exportWebm, webmType } from './exportShot.ts';
+import { webmType } from './webmType.ts';
 import { ShotRenderer } from './ShotRenderer.ts';
 
 /** Output sizes offered, as [label, width, height]; 'sheet' is the drawing camera's image. */
@@ -155,6 +155,7 @@ export class ShotDialog {
     };
     try {
       await renderer.preload(doc);
+      const { exportPngZip, exportWebm } = await import('./exportShot.ts');
       const bytes = kind === 'webm'
         ? new Uint8Array(await (await exportWebm(frame, total, doc.scene.fps, abort.signal, progress)).arrayBuffer())
         : await exportPngZip(frame, total, abort.signal, progress);

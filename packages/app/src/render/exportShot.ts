@@ -1,4 +1,5 @@
 import { zipSync } from 'fflate';
+import { webmType } from './webmType.ts';
 
 /** Renders frame `k` of the shot into a canvas (the same canvas every time is fine). */
 export type FrameSource = (k: number) => HTMLCanvasElement;
@@ -11,11 +12,6 @@ const MIN_GAP_MS = 20;
 
 const aborted = () => new DOMException('The export was cancelled.', 'AbortError');
 
-/** The WebM types this browser's MediaRecorder can write, best first. */
-export function webmType(): string | null {
-  if (typeof MediaRecorder === 'undefined') return null;
-  return ['video/webm;codecs=vp9', 'video/webm;codecs=vp8', 'video/webm'].find((t) => MediaRecorder.isTypeSupported(t)) ?? null;
-}
 
 /**
  * Records `total` frames as a WebM video through MediaRecorder: each frame is drawn onto a
