@@ -18,7 +18,7 @@ import {
 import type { DocumentStore } from '../state/DocumentStore.ts';
 import type { Session } from '../state/Session.ts';
 import { h } from '../ui/dom.ts';
-import type { CostumeSession } from './CostumeSession.ts';
+import type { CostumeSession, CostumeSessionState } from './CostumeSession.ts';
 import { editChannel } from './channelEdits.ts';
 import { NEW_OBJECT_KINDS, type NewObjectKind } from './newObjects.ts';
 
@@ -74,6 +74,9 @@ export class CostumePanel {
   ) {
     const kind = h('select', { class: 'costume-kind', 'aria-label': 'Kind of object to add' }, ...NEW_OBJECT_KINDS.map((k) => h('option', { value: k.kind }, k.label)));
     this.body = h('div', { class: 'costume-body' });
+    const gizmo = h('select', { dataset: { field: 'gizmo' }, onchange: () => costume.set({ gizmo: gizmo.value as CostumeSessionState['gizmo'] }) },
+      h('option', { value: 'translate' }, 'move'), h('option', { value: 'rotate' }, 'turn'), h('option', { value: 'scale' }, 'scale'), h('option', { value: 'off' }, 'off'));
+    gizmo.value = costume.state.gizmo;
     this.element = h(
       'section',
       { class: 'panel costume-panel', dataset: { panel: 'costume' } },
@@ -85,6 +88,7 @@ export class CostumePanel {
         h('button', { class: 'small', title: 'Add an image (PNG, JPEG) as a flat 2D object', onclick: () => actions.importImage() }, 'Image…'),
       ),
       h('div', { class: 'row' },
+        h('label', { class: 'view3d-check', title: 'The gizmo on the selected object, in the View mode of the 3D views' }, 'Gizmo', gizmo),
         h('label', { class: 'view3d-check' }, this.checkbox('overlay', () => costume.state.overlay, (v) => costume.set({ overlay: v })), 'Show intersections'),
         h('button', { class: 'small', dataset: { action: 'open-shot' }, onclick: () => actions.openShot() }, 'Play / export shot…'),
       ),
