@@ -282,3 +282,28 @@ describe('the intersection overlay', () => {
     expect(await tinted()).toEqual([false, false]);
   });
 });
+
+describe('views through the render camera', () => {
+  it('puts a perspective view where the demo\'s moving render camera is, on every frame', async () => {
+    const { page } = app;
+    await page.evaluate(() => window.__flipbook3d!.app.build.viewports[0].setKind('perspective'));
+    await page.locator('input[data-toggle=follow]').check();
+    const doc = await documentOf(page);
+    expect(doc.scene.renderCamera).toBe('shotCamera');
+    const seen: WorldPoint[] = [];
+    for (const f of [0, 9, 18]) {
+      await gotoFrame(f);
+      const [view, cam] = await page.evaluate(() => {
+        const a = window.__flipbook3d!.app;
+        const c = a.build.viewports[0].camera();
+        const shot = a.costume.layer.last!.byId.get('shotCamera')!.world;
+        return [[c.position.x, c.position.y, c.position.z], [shot[12], shot[13], shot[14]]];
+      });
+      expect(dist(view as WorldPoint, cam as WorldPoint)).toBeLessThan(1e-9);
+      seen.push(view as WorldPoint);
+    }
+    // The camera moves during the shot.
+    expect(dist(seen[0], seen[2])).toBeGreaterThan(1);
+    await page.locator('input[data-toggle=follow]').uncheck();
+  });
+});

@@ -90,6 +90,7 @@ export class CostumePanel {
       h('div', { class: 'row' },
         h('label', { class: 'view3d-check', title: 'The gizmo on the selected object, in the View mode of the 3D views' }, 'Gizmo', gizmo),
         h('label', { class: 'view3d-check' }, this.checkbox('overlay', () => costume.state.overlay, (v) => costume.set({ overlay: v })), 'Show intersections'),
+        h('label', { class: 'view3d-check', title: 'Perspective views look through the render camera: play to see the shot there' }, this.checkbox('follow', () => costume.state.follow, (v) => costume.set({ follow: v })), 'Views through render camera'),
         h('button', { class: 'small', dataset: { action: 'open-shot' }, onclick: () => actions.openShot() }, 'Play / export shot…'),
       ),
       this.body,

@@ -1,16 +1,19 @@
 /**
  * Per-user state of the costume workspace, never saved in the project: the selected object,
- * whether interpenetrating pieces are tinted, the gizmo's handle kind.
+ * whether interpenetrating pieces are tinted, the gizmo's handle kind, whether the perspective
+ * views follow the render camera.
  */
 export interface CostumeSessionState {
   selected: string | null;
   overlay: boolean;
   gizmo: 'off' | 'translate' | 'rotate' | 'scale';
+  /** Perspective views look through the render camera (so playback there shows the shot). */
+  follow: boolean;
 }
 
 /** A small observable holder for {@link CostumeSessionState}; `set` merges a patch and notifies. */
 export class CostumeSession {
-  private value: CostumeSessionState = { selected: null, overlay: false, gizmo: 'translate' };
+  private value: CostumeSessionState = { selected: null, overlay: false, gizmo: 'translate', follow: false };
   private listeners = new Set<(state: CostumeSessionState, changed: ReadonlySet<keyof CostumeSessionState>) => void>();
 
   get state(): CostumeSessionState {

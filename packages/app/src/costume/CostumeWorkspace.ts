@@ -9,8 +9,10 @@ import {
   mat4InvertAffine,
   mat4Multiply,
   removeObject,
+  renderCameraAt,
   snapToPoint,
   snapToSegment,
+  type Camera,
   type Channel,
   type ObjectEditResult,
   type ProjectDocument,
@@ -129,11 +131,30 @@ export class CostumeWorkspace {
     if (id && this.edit('Delete object', (d) => removeObject(d, id))) this.session.set({ selected: null });
   }
 
-  /** Places the layer at the current frame, then re-renders the views. */
+  /** Places the layer at the current frame (and the following views' cameras), then re-renders the views. */
   private sync(): void {
-    this.layer.sync(this.store.document, this.time, { selected: this.selected, overlay: this.session.state.overlay });
+    const doc = this.store.document;
+    const scene = this.layer.sync(doc, this.time, { selected: this.selected, overlay: this.session.state.overlay });
+    if (this.session.state.follow) this.follow(renderCameraAt(doc, scene));
     this.placeGizmo();
     this.build.invalidate();
+  }
+
+  /** Puts every perspective view's camera where the render camera is (its lens too, if perspective). */
+  private follow(cam: Camera): void {
+    for (const v of this.build.viewports) {
+      if (v.kind !== 'perspective') continue;
+      const c = v.camera() as THREE.PerspectiveCamera;
+      c.position.set(...cam.position);
+      c.up.set(...cam.up);
+      v.orbit.target.set(...cam.target);
+      c.lookAt(...cam.target);
+      if (cam.projection === 'perspective' && c.fov !== cam.fovY) {
+        c.fov = cam.fovY;
+        c.updateProjectionMatrix();
+      }
+      c.updateMatrixWorld();
+    }
   }
 
   private async importMesh(): Promise<void> {
