@@ -482,8 +482,11 @@ describe('pose mode', () => {
     expect(after.positions[hips]).toEqual(before.positions[hips]);
     expect(distance(after.positions[wrist], before.positions[wrist])).toBeGreaterThan(0.05);
     // Dragging the pinned node itself says how to unpin it and leaves it where it is.
-    await drag(at, { x: at.x + 30, y: at.y });
-    expect(await page.evaluate(() => [...document.querySelectorAll('.toast-text')].map((t) => t.textContent).join(' | '))).toContain('press I to unpin');
+    await page.mouse.move(at.x, at.y);
+    await page.mouse.down();
+    await page.waitForFunction(() => [...document.querySelectorAll('.toast-text')].some((t) => t.textContent?.includes('press I to unpin')));
+    await page.mouse.move(at.x + 30, at.y, { steps: 5 });
+    await page.mouse.up();
     expect((await shown()).positions[hips]).toEqual(before.positions[hips]);
     await page.keyboard.press('i');
     expect((await poseOf(0)).pins).toEqual({});
