@@ -418,48 +418,57 @@ describe('the light table in Chromium', () => {
 
   it('shows a video reference frame by frame', async () => {
     const { page } = app;
-    // Record a real WebM in the page: red for at least 0.6 s and 12 painted frames, then blue
-    // for as long again. A loaded machine may stall the painting, so the switch time is measured.
-    const switchAt = await page.evaluate(async () => {
+    // Record a real WebM in the page: red for at least 0.7 s and 12 painted frames, then blue for
+    // at least 0.6 s. A cold encoder may drop the first second or so of a recording, so the
+    // timing is measured and the switch located from the end of the video, which is kept.
+    const timing = await page.evaluate(async () => {
       const c = document.createElement('canvas');
       c.width = 160;
       c.height = 90;
       const ctx = c.getContext('2d')!;
       const stream = c.captureStream(30);
-      const rec = new MediaRecorder(stream, { mimeType: 'video/webm' });
-      const chunks: Blob[] = [];
-      rec.ondataavailable = (e) => chunks.push(e.data);
-      const stopped = new Promise((r) => (rec.onstop = r));
-      ctx.fillStyle = '#ff0000';
-      ctx.fillRect(0, 0, 160, 90);
-      const t0 = performance.now();
-      rec.start();
-      let switched = 0;
-      await new Promise<void>((resolve) => {
-        let red = 0;
-        let blue = 0;
-        const paint = () => {
-          const t = performance.now() - t0;
-          if (!switched && (t < 600 || red < 12)) {
-            ctx.fillStyle = '#ff0000';
-            red++;
-          } else {
-            if (!switched) switched = t;
-            ctx.fillStyle = '#0000ff';
-            blue++;
-          }
-          ctx.fillRect(0, 0, 160, 90);
-          if (!switched || t < switched + 900 || blue < 12) requestAnimationFrame(paint);
-          else resolve();
-        };
-        requestAnimationFrame(paint);
+      const record = async (paint: (t: number) => boolean) => {
+        const rec = new MediaRecorder(stream, { mimeType: 'video/webm' });
+        const chunks: Blob[] = [];
+        rec.ondataavailable = (e) => chunks.push(e.data);
+        const stopped = new Promise((r) => (rec.onstop = r));
+        const t0 = performance.now();
+        rec.start();
+        await new Promise<void>((resolve) => {
+          const tick = () => (paint(performance.now() - t0) ? requestAnimationFrame(tick) : resolve());
+          requestAnimationFrame(tick);
+        });
+        rec.stop();
+        await stopped;
+        return chunks;
+      };
+      // Warm the encoder up with a throwaway clip.
+      await record((t) => {
+        ctx.fillStyle = '#808080';
+        ctx.fillRect(0, 0, 160, 90);
+        return t < 300;
       });
-      rec.stop();
-      await stopped;
+      let red = 0;
+      let blue = 0;
+      let switched = 0;
+      let end = 0;
+      const chunks = await record((t) => {
+        if (!switched && (t < 700 || red < 12)) {
+          ctx.fillStyle = '#ff0000';
+          red++;
+        } else {
+          if (!switched) switched = t;
+          ctx.fillStyle = '#0000ff';
+          blue++;
+        }
+        ctx.fillRect(0, 0, 160, 90);
+        end = t;
+        return !switched || t < switched + 600 || blue < 12;
+      });
       const dt = new DataTransfer();
       dt.items.add(new File(chunks, 'take1.webm', { type: 'video/webm' }));
       document.querySelector('.app')!.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
-      return switched / 1000;
+      return { blueSeconds: (end - switched) / 1000 };
     });
     await expect.poll(async () => (await documentOf(page)).reference?.kind, { timeout: 10_000 }).toBe('video');
     /** Red minus blue on an empty spot of the sheet, once the seek for `frame` has landed there. */
@@ -483,12 +492,14 @@ describe('the light table in Chromium', () => {
       return diff;
     };
     // Drawing k starts at screen frame 2k (the demo is on twos), (2k + 0.5) / 24 s into the
-    // footage: check one in the middle of the red part and one well into the blue part (the
-    // very first instants are avoided: a recording may start a frame late).
+    // footage. The video ends with the blue part, so it turned blue at duration - blueSeconds.
+    const duration = await page.evaluate(() => window.__flipbook3d!.app.reference.frameCount(24) / 24);
+    const switchAt = duration - timing.blueSeconds;
+    expect(switchAt, 'the recording kept too little of its red part').toBeGreaterThan(0.3);
     const at = (seconds: number) => Math.round((seconds * 24 - 0.5) / 2);
     const redDrawing = at(switchAt / 2);
-    const blueDrawing = Math.ceil(((switchAt + 0.25) * 24 - 0.5) / 2);
-    expect(blueDrawing, 'the recording stalled past the demo\'s length').toBeLessThan(19);
+    const blueDrawing = at(switchAt + timing.blueSeconds / 2);
+    expect(blueDrawing, 'the recording is longer than the demo').toBeLessThan(19);
     expect(await redMinusBlue(redDrawing, 'red')).toBeGreaterThan(80);
     expect(await redMinusBlue(blueDrawing, 'blue')).toBeLessThan(-80);
     // And back again: seeking backwards works too.
@@ -527,16 +538,17 @@ describe('the light table in Chromium', () => {
     await page.keyboard.press('End');
     await settle(page);
     expect(await page.locator('.strip-cell').count()).toBeLessThan(30);
+    const lastDrawn = () => page.evaluate(() => window.__flipbook3d!.app.sheet.lastDrawn);
     // The last drawing and its two predecessors in onion skin (there is no next one).
-    expect(await page.evaluate(() => window.__flipbook3d!.app.sheet.lastDrawn)).toBe(50 * (1 + 2));
+    await expect.poll(lastDrawn).toBe(50 * (1 + 2));
     // Zoomed in on the top-left corner only the strokes in view are drawn.
     await setSession(page, { view: { zoom: 2, panX: 0, panY: 0 } });
-    await settle(page);
-    const drawn = await page.evaluate(() => window.__flipbook3d!.app.sheet.lastDrawn);
-    expect(drawn).toBeGreaterThan(0);
-    expect(drawn).toBeLessThan(50);
+    await expect.poll(lastDrawn).toBeLessThan(50);
+    expect(await lastDrawn()).toBeGreaterThan(0);
     await page.keyboard.press('0');
+    await settle(page);
     await drawStroke();
+    await expect.poll(async () => (await documentOf(page)).frames[999].layers.rough.strokes.length).toBe(1);
     await page.evaluate(() => window.__flipbook3d!.app.autosave.flush());
     expect(await page.evaluate(() => window.__flipbook3d!.app.autosave.lastWrites)).toBe(1);
   });

@@ -128,6 +128,14 @@ export class ReferenceMedia {
     this.seeking = false;
     this.videoCanvas.getContext('2d')!.drawImage(v, 0, 0);
     this.shownTime = this.requestedTime;
+    // Under load Chromium can fire 'seeked' before the new frame is decoded for drawImage, which
+    // would leave the old frame up for good; paint once more shortly after, unless moved on.
+    const shown = this.shownTime;
+    setTimeout(() => {
+      if (this.video !== v || this.seeking || this.shownTime !== shown) return;
+      this.videoCanvas.getContext('2d')!.drawImage(v, 0, 0);
+      this.onUpdate();
+    }, 120);
     // Scrubbing asks for frames faster than seeks land: go straight to the latest request.
     if (this.wantedTime !== this.requestedTime) this.seek(this.wantedTime);
     this.onUpdate();
