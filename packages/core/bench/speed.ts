@@ -90,6 +90,7 @@ function liftFile(truth: MocapTruth, frames: FrameInput[], camera: object): stri
 
 const clip = listMocapClips().find((c) => c.file.includes('cmu_01_01_playground_forward_jumps.bvh'))!;
 const figure = loadMocapTruth(clip, 30, 1000, { endSites: true });
+const longClip = loadMocapTruth(clip, 120, 1000, { endSites: true });
 const { camera } = benchmarkCameras(figure)[1];
 const noisy = drawMocap(figure, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 3);
 console.log(`bench (speed) — ${figure.skeleton.joints.length}-point figure from ${clip.file}, ${figure.frames.length} frames at 30 fps`);
@@ -97,20 +98,22 @@ report(`one frame, ${figure.skeleton.joints.length}-point figure, drawing with 5
 const big = synthetic(200);
 report('one frame, 200-point synthetic skeleton, 1 px noise', perFrame(big.truth, big.frames, big.camera, 2));
 
-const problem = makeProblem(figure.skeleton, camera);
+// The 1,000-frame runs: the same clip at its capture rate (120 fps), drawn with the same noise.
+const long = drawMocap(longClip, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 4);
+const problem = makeProblem(longClip.skeleton, camera);
 const autoRuns: number[] = [];
 for (let r = 0; r < 5; r++) {
   const t0 = performance.now();
-  solveAuto(problem, noisy);
+  solveAuto(problem, long, { fps: 120 });
   autoRuns.push(performance.now() - t0);
 }
-console.log(`  auto (sequence solve) of all ${noisy.length} frames: median ${quantile(autoRuns, 0.5).toFixed(0)} ms`);
-const text = liftFile(figure, noisy, camera);
+console.log(`  auto (sequence solve) of ${long.length} frames: median ${quantile(autoRuns, 0.5).toFixed(0)} ms`);
+const text = liftFile(longClip, long, camera);
 for (const mode of ['greedy', 'refine', 'auto'] as const) {
   const t0 = performance.now();
   const out = liftToPose3d(text, { mode });
   if (!out.ok) throw new Error(out.error);
   let chars = 0;
   for (const chunk of out.value.chunks) chars += chunk.length;
-  console.log(`  lift --mode ${mode.padEnd(6)} ${noisy.length} frames, whole run (parse, solve, write ${(chars / 1e6).toFixed(1)} MB): ${(performance.now() - t0).toFixed(0)} ms`);
+  console.log(`  lift --mode ${mode.padEnd(6)} ${long.length} frames, whole run (parse, solve, write ${(chars / 1e6).toFixed(1)} MB): ${(performance.now() - t0).toFixed(0)} ms`);
 }
