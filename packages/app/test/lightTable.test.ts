@@ -508,9 +508,13 @@ describe('the light table in Chromium', () => {
 
   it('keeps a 1,000-frame project light: few strip cells, culled strokes, one frame per autosave', async () => {
     const { page } = app;
+    // Core as the dev server serves it to the app (a string, so Vitest leaves the import alone).
+    await page.evaluate("import('/@id/@flipbook3d/core').then((m) => { window.__core = m; })");
     await page.evaluate(() => {
       const app = window.__flipbook3d!.app;
-      const base = app.store.document;
+      const core = (window as unknown as { __core: typeof import('@flipbook3d/core') }).__core;
+      // A fresh project: no skeleton, poses or keys tied to the demo's frames.
+      const base = core.newDocument('big');
       // 1,000 drawings of 50 strokes in a 10 x 5 grid across the sheet.
       const frames = Array.from({ length: 1000 }, (_, f) => ({
         id: `big${f}`,
@@ -531,7 +535,9 @@ describe('the light table in Chromium', () => {
           },
         },
       }));
-      app.store.replace({ ...base, reference: null, frames }, 'big');
+      const checked = core.loadDocument({ ...base, frames });
+      if (!checked.ok) throw new Error(checked.error.message);
+      app.store.replace(checked.document, 'big');
     });
     await page.evaluate(() => window.__flipbook3d!.app.autosave.flush());
     await setSession(page, { onion: { enabled: true, before: 2, after: 1, opacity: 0.35, beforeColor: '#e0483e', afterColor: '#2e86de' } });
@@ -547,9 +553,12 @@ describe('the light table in Chromium', () => {
     expect(await lastDrawn()).toBeGreaterThan(0);
     await page.keyboard.press('0');
     await settle(page);
+    const savedAt = () => page.evaluate(() => window.__flipbook3d!.app.autosave.lastSavedAt);
+    const before = await savedAt();
     await drawStroke();
-    await expect.poll(async () => (await documentOf(page)).frames[999].layers.rough.strokes.length).toBe(1);
-    await page.evaluate(() => window.__flipbook3d!.app.autosave.flush());
+    expect(await page.evaluate(() => window.__flipbook3d!.app.store.document.frames[999].layers.rough.strokes.length)).toBe(1);
+    // The debounced autosave that follows the stroke writes that one frame and nothing else.
+    await expect.poll(savedAt, { timeout: 10_000 }).toBeGreaterThan(before);
     expect(await page.evaluate(() => window.__flipbook3d!.app.autosave.lastWrites)).toBe(1);
   });
 });
