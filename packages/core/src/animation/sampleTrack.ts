@@ -1,5 +1,6 @@
 import type { Key, Track } from '../document/objectSchema.ts';
 import { easeTiming } from '../sequence/inbetween.ts';
+import { hermite } from '../math/hermite.ts';
 
 /** A key with every shaping number at its default: linear, no ease, plain Catmull–Rom tangents. */
 export function makeKey(time: number, value: number[], patch: Partial<Omit<Key, 'time' | 'value'>> = {}): Key {
@@ -41,13 +42,7 @@ export function sampleTrack(track: Track, time: number): number[] | null {
   if (a.interpolation === 'linear') return a.value.map((v, k) => v + (b.value[k] - v) * u);
   const outA = tangent(track, lo, 'out');
   const inB = tangent(track, lo + 1, 'in');
-  const u2 = u * u;
-  const u3 = u2 * u;
-  const h00 = 2 * u3 - 3 * u2 + 1;
-  const h10 = u3 - 2 * u2 + u;
-  const h01 = -2 * u3 + 3 * u2;
-  const h11 = u3 - u2;
-  return a.value.map((v, k) => h00 * v + h10 * outA[k] + h01 * b.value[k] + h11 * inB[k]);
+  return hermite(u, a.value, outA, b.value, inB);
 }
 
 /**

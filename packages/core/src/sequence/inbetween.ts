@@ -1,3 +1,4 @@
+import { hermite } from '../math/hermite.ts';
 import { normalize, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import type { JointId, Skeleton } from '../skeleton/skeleton.ts';
 import { spanningTree, type SpanningTree } from '../skeleton/spanningTree.ts';
@@ -82,13 +83,7 @@ function catmullRom(k0: PoseKey, a: PoseKey, b: PoseKey, k3: PoseKey, value: (k:
   // Tangents in units of "per span": (p2 - p0) / (t2 - t0) * span, one-sided at the ends.
   const m1 = tangent(p0, p2, k0.time, b.time, span);
   const m2 = tangent(p1, p3, a.time, k3.time, span);
-  const u2 = u * u;
-  const u3 = u2 * u;
-  const h00 = 2 * u3 - 3 * u2 + 1;
-  const h10 = u3 - 2 * u2 + u;
-  const h01 = -2 * u3 + 3 * u2;
-  const h11 = u3 - u2;
-  return [0, 1, 2].map((c) => h00 * p1[c] + h10 * m1[c] + h01 * p2[c] + h11 * m2[c]) as Vec3;
+  return hermite(u, p1, m1, p2, m2) as Vec3;
 }
 
 function tangent(from: Vec3, to: Vec3, t0: number, t1: number, span: number): Vec3 {
