@@ -21,20 +21,28 @@ const quantile = (xs: number[], q: number) => {
 };
 const fmt = (us: number) => (us < 1000 ? `${us.toFixed(1)} µs` : `${(us / 1000).toFixed(2)} ms`);
 
-/** Times each frame's greedy and refine, from the previous frame's solution, over `rounds` passes. */
+/**
+ * Times each frame's greedy and refine, from the previous frame's solution, over `rounds` passes.
+ * The two are timed in separate loops so that neither runs with the other's caches and JIT state.
+ */
 function perFrame(truth: { skeleton: Skeleton }, frames: FrameInput[], camera: Parameters<typeof makeProblem>[1], rounds: number) {
   const problem = makeProblem(truth.skeleton, camera);
   const previous: PreviousFrame[] = [];
   solveFrames(problem, frames, 'greedy', (s, i) => previous.push({ pose: s.pose, targets: frames[i].targets }));
   const greedy: number[] = [];
   const refine: number[] = [];
+  const starts = frames.map((f, i) => (i > 0 ? greedyFrame(problem, previous[i - 1], f) : null));
   for (let r = 0; r < rounds; r++) {
     for (let f = 1; f < frames.length; f++) {
-      let t0 = performance.now();
-      const g = greedyFrame(problem, previous[f - 1], frames[f]);
+      const t0 = performance.now();
+      greedyFrame(problem, previous[f - 1], frames[f]);
       greedy.push((performance.now() - t0) * 1000);
-      t0 = performance.now();
-      refineFrame(problem, frames[f], g);
+    }
+  }
+  for (let r = 0; r < rounds; r++) {
+    for (let f = 1; f < frames.length; f++) {
+      const t0 = performance.now();
+      refineFrame(problem, frames[f], starts[f]!);
       refine.push((performance.now() - t0) * 1000);
     }
   }
@@ -94,9 +102,9 @@ const longClip = loadMocapTruth(clip, 120, 1000, { endSites: true });
 const { camera } = benchmarkCameras(figure)[1];
 const noisy = drawMocap(figure, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 3);
 console.log(`bench (speed) — ${figure.skeleton.joints.length}-point figure from ${clip.file}, ${figure.frames.length} frames at 30 fps`);
-report(`one frame, ${figure.skeleton.joints.length}-point figure, drawing with 5% / 2 px noise`, perFrame(figure, noisy.slice(0, 200), camera, 3));
+report(`one frame, ${figure.skeleton.joints.length}-point figure, drawing with 5% / 2 px noise`, perFrame(figure, noisy.slice(0, 200), camera, 10));
 const big = synthetic(200);
-report('one frame, 200-point synthetic skeleton, 1 px noise', perFrame(big.truth, big.frames, big.camera, 2));
+report('one frame, 200-point synthetic skeleton, 1 px noise', perFrame(big.truth, big.frames, big.camera, 3));
 
 // The 1,000-frame runs: the same clip at its capture rate (120 fps), drawn with the same noise.
 const long = drawMocap(longClip, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 4);
