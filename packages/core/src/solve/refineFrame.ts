@@ -16,7 +16,8 @@ const CONVERGED = 1e-3;
  * from `start` (normally the greedy result). Handles what the greedy pass cannot: cycles, segments
  * with both ends locked, undrawn points, over-long limbs whose neighbours should give way.
  *
- * Method: sequential quadratic programming with a Gauss–Newton model. Each pixel residual touches
+ * Method: sequential quadratic programming with a Gauss–Newton model, Levenberg–Marquardt damping
+ * and an l1 merit function (objective + ρ·|constraint violation|). Each pixel residual touches
  * one joint, so the Hessian is block-diagonal (3x3 per joint) and the KKT system reduces to the
  * small Schur complement S = J H^-1 J^T over the constraints. A tiny proximal term towards `start`
  * fixes the directions the camera cannot see (depth of an unanchored orthographic figure, undrawn
