@@ -15,7 +15,7 @@ export type PosePrior =
   | { kind: 'facing'; segment: SegmentId; lateral: [JointId, JointId]; up: [JointId, JointId]; minForward: number };
 
 /** Cost, in squared normalised accelerations, of a prior broken completely. */
-const PRIOR_WEIGHT = 16;
+const PRIOR_WEIGHT = 4;
 
 /** The segment a prior constrains. */
 export const priorSegment = (prior: PosePrior): SegmentId => (prior.kind === 'hinge' ? prior.lower : prior.segment);
