@@ -1,5 +1,5 @@
 import { pixelRay, projectPoint, viewDirectionAt } from '../camera/camera.ts';
-import { addScaled, anyPerpendicular, cross, dot, normalize, scale, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { addScaled, anyPerpendicular, dot, normalize, scale, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import { smoothToNoise } from '../math/whittakerSmooth.ts';
 import { spanningTree, type SpanningTree } from '../skeleton/spanningTree.ts';
 import type { JointId, SegmentId, Skeleton } from '../skeleton/skeleton.ts';

@@ -1,6 +1,7 @@
 import { pixelRay, toCameraSpace, type Ray } from '../camera/camera.ts';
 import { dot, sub, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
 import { oppositeFlip, type Flip } from '../skeleton/pose.ts';
+import { projectOntoPlane } from '../skeleton/mirror.ts';
 import { otherEnd, type JointId, type Plane } from '../skeleton/skeleton.ts';
 import { convertLine, flipOf, type ConvertKind } from './convertLine.ts';
 import { residualPx, strainedSegments } from './frameDiagnostics.ts';
@@ -125,8 +126,7 @@ function rayPlaneOrNearest(ray: Ray, plane: Plane, fallback: WorldPoint): WorldP
     const t = dot(n, sub(plane.point, ray.origin)) / nd;
     return [ray.origin[0] + ray.direction[0] * t, ray.origin[1] + ray.direction[1] * t, ray.origin[2] + ray.direction[2] * t];
   }
-  const k = dot(n, sub(fallback, plane.point)) / nn;
-  return [fallback[0] - n[0] * k, fallback[1] - n[1] * k, fallback[2] - n[2] * k];
+  return projectOntoPlane(plane, fallback);
 }
 
 /** The point of `ray` at the camera-space depth of `reference`: keeps a joint's depth as the drawing moves it. */
