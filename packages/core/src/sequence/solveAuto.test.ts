@@ -83,6 +83,52 @@ describe('solveAuto (the sequence solve)', () => {
     expect(full.frames[35].pose.flips[1]).toBe('toward');
   });
 
+  it('reports its progress in passes over the frames, rising to the total, without changing the result', () => {
+    const problem = makeProblem(arm, ortho);
+    const frames = drawings(swing, ortho);
+    const calls: [number, number][] = [];
+    const reported = solveAuto(problem, frames, { onProgress: (done, total) => calls.push([done, total]) });
+    // 40 frames: the greedy start, the two segments each over all frames, then the frames
+    // finished in chunks of 32.
+    expect(calls).toEqual([
+      [40, 160],
+      [80, 160],
+      [120, 160],
+      [152, 160],
+      [160, 160],
+    ]);
+    expect(reported).toEqual(solveAuto(problem, frames));
+
+    // Re-solving after a flip skips the greedy start; the reused segment still counts as done.
+    const flipped = frames.map((f, t) => (t === 35 ? { ...f, flips: [undefined, 'toward' as const] } : f));
+    const again: [number, number][] = [];
+    const partial = solveAuto(problem, flipped, { reuse: { result: reported, segments: [1] }, onProgress: (done, total) => again.push([done, total]) });
+    expect(again).toEqual([
+      [40, 120],
+      [80, 120],
+      [112, 120],
+      [120, 120],
+    ]);
+    expect(partial).toEqual(solveAuto(problem, flipped, { reuse: { result: reported, segments: [1] } }));
+  });
+
+  it('reports monotone progress ending at the total on a real noisy clip', () => {
+    const clip = listMocapClips().find((c) => c.file.includes('fairmotion'))!;
+    const truth = loadMocapTruth(clip, 30, 45);
+    const { camera } = benchmarkCameras(truth)[0];
+    const problem = makeProblem(truth.skeleton, camera);
+    const frames = drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 3);
+    const calls: [number, number][] = [];
+    const priors = bipedPriors(truth.skeleton, truth.mapping.bipedJoint);
+    const reported = solveAuto(problem, frames, { fps: 30, priors, onProgress: (done, total) => calls.push([done, total]) });
+    const total = frames.length * (truth.skeleton.joints.length + 1);
+    expect(calls.every(([, t]) => t === total)).toBe(true);
+    calls.forEach(([done], i) => expect(done).toBeGreaterThan(i ? calls[i - 1][0] : 0));
+    expect(calls[calls.length - 1][0]).toBe(total);
+    expect(calls.length).toBeGreaterThan(truth.skeleton.segments.length);
+    expect(reported).toEqual(solveAuto(problem, frames, { fps: 30, priors }));
+  });
+
   it('detects a limb drawn consistently too long and divides the error out', () => {
     const problem = makeProblem(arm, ortho);
     const frames = drawings(swing, ortho).map((f) => {

@@ -31,10 +31,16 @@ export interface AutoOptions {
    * rest is taken from `result` — what makes a flip in the app re-solve at once.
    */
   reuse: { result: AutoResult; segments: SegmentId[] } | null;
+  /**
+   * Called as the solve goes with the work done and the total, in passes of one frame: the
+   * per-frame greedy start (one per frame), each segment solved over the whole sequence (one per
+   * frame each), then each frame finished. Monotone, and the last call has done === total.
+   */
+  onProgress: ((done: number, total: number) => void) | null;
 }
 
 /** Defaults for {@link AutoOptions}. */
-export const AUTO_DEFAULTS: AutoOptions = { fps: 24, angularAcceleration: 60, proportionTolerance: 0.03, priors: [], reuse: null };
+export const AUTO_DEFAULTS: AutoOptions = { fps: 24, angularAcceleration: 60, proportionTolerance: 0.03, priors: [], reuse: null, onProgress: null };
 
 /** Drawing noise below this fraction of a limb's length counts as an exact drawing. */
 const NOISE_FLOOR = 0.004;
@@ -109,6 +115,8 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
   const placed = new Uint8Array(skeleton.joints.length);
   for (const r of walk.tree.roots) placed[r] = 1;
   const dt = 1 / opts.fps;
+  const progress = progressCounter(opts.onProgress, T * ((reuse ? 0 : 1) + skeleton.joints.length - walk.tree.roots.length + 1));
+  if (!reuse) progress.add(T);
 
   const h = new Float64Array(T);
   const half = new Float64Array(T);
@@ -127,12 +135,14 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
       });
       proportionErrors.push(...reuse.result.proportionErrors.filter((err) => err.segment === s));
       placed[c] = 1;
+      progress.add(T);
       continue;
     }
     const seg = skeleton.segments[s];
     const L = seg.length;
     if (!(L > lengthFloor(problem))) {
       placed[c] = 1;
+      progress.add(T);
       continue;
     }
     observeSegment(problem, frames, baseline, positions, p, c, L, { h, drawn, e, d });
@@ -193,6 +203,7 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
       });
     }
     placed[c] = 1;
+    progress.add(T);
   }
 
   const tol = flipTolerance(problem);
@@ -209,9 +220,34 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
     if (solution.strained.length || walk.needsRefine(frame)) {
       solution = refineFrame(problem, frame, solution, { proximal: 1e-2, neverWorse: false });
     }
+    progress.add(1, t % PROGRESS_FRAMES !== PROGRESS_FRAMES - 1 && t !== T - 1);
     return solution;
   });
+  progress.finish();
   return { frames: solutions, diagnostics, proportionErrors };
+}
+
+/** While frames are finished, progress is reported once per this many. */
+const PROGRESS_FRAMES = 32;
+
+/** Counts work units towards `total` and reports them to `onProgress` (if any), ending at `total`. */
+function progressCounter(onProgress: ((done: number, total: number) => void) | null, total: number) {
+  let done = 0;
+  let reported = -1;
+  return {
+    /** Adds `units` of work done; reports unless `quiet`. */
+    add(units: number, quiet = false): void {
+      done += units;
+      if (onProgress && !quiet) {
+        reported = done;
+        onProgress(done, total);
+      }
+    },
+    /** Reports the total once more if the last report fell short of it (no work, or quiet units). */
+    finish(): void {
+      if (onProgress && reported !== total) onProgress(total, total);
+    },
+  };
 }
 
 /** Per-frame observations of one segment, filled by {@link observeSegment}. */

@@ -8,7 +8,7 @@ export type LiftMode = FrameMode | 'auto';
 
 export interface SolveSequenceOptions {
   mode: LiftMode;
-  /** Called now and then with the number of frames done, for progress reports. */
+  /** Called now and then with the number of frames done (in `auto`, its share of the work), for progress reports. */
   onProgress?: (done: number, total: number) => void;
 }
 
@@ -18,9 +18,11 @@ export interface SolveSequenceOptions {
  */
 export function solveSequence(problem: SolveProblem, frames: FrameInput[], options: SolveSequenceOptions): FrameSolution[] {
   if (options.mode === 'auto') {
-    const result = solveAuto(problem, frames, { priors: bipedPriorsByName(problem.skeleton) }).frames;
-    options.onProgress?.(frames.length, frames.length);
-    return result;
+    const report = options.onProgress;
+    const T = frames.length;
+    // solveAuto counts passes over frames; scaled here to the frames this option promises.
+    const onProgress = report ? (done: number, total: number) => report(total ? Math.floor((done * T) / total) : T, T) : null;
+    return solveAuto(problem, frames, { priors: bipedPriorsByName(problem.skeleton), onProgress }).frames;
   }
   const out: FrameSolution[] = [];
   const mode = options.mode;
