@@ -326,13 +326,28 @@ describe('pose mode', () => {
     doc.scene.poses[t9].flips = { [sid]: wanted };
     await load(doc, 9);
     const started = await app.page.evaluate(() => {
+      const bar = document.querySelector<HTMLProgressElement>('.pose-progress')!;
+      const percent = document.querySelector('.pose-percent')!;
+      // Every value the bar takes, with the percentage shown beside it at that moment.
+      const seen: { value: number; percent: string; running: boolean }[] = [];
+      (window as unknown as { __barSeen: typeof seen }).__barSeen = seen;
+      new MutationObserver(() => {
+        if (bar.hasAttribute('value')) seen.push({ value: bar.value, percent: percent.textContent ?? '', running: window.__flipbook3d!.app.pose.solves === 0 });
+      }).observe(bar, { attributes: true, attributeFilter: ['value'] });
       const b = [...document.querySelectorAll('button')].find((x) => x.textContent === 'Solve sequence')!;
       b.click();
-      const bar = document.querySelector<HTMLProgressElement>('.pose-progress')!;
-      return { shown: !bar.hidden, indeterminate: !bar.hasAttribute('value') };
+      return { shown: !(bar.parentElement as HTMLElement).hidden, indeterminate: !bar.hasAttribute('value') };
     });
     expect(started).toEqual({ shown: true, indeterminate: true });
     await app.page.waitForFunction(() => window.__flipbook3d!.app.pose.solves > 0, null, { timeout: 60_000 });
+    // The bar went determinate while the worker ran (the core's limb-by-limb reports), only ever
+    // rose, and ended full at 100%.
+    const bar = await app.page.evaluate(() => (window as unknown as { __barSeen: { value: number; percent: string; running: boolean }[] }).__barSeen);
+    const during = bar.filter((b) => b.running && b.value < 1);
+    expect(during.length).toBeGreaterThan(0);
+    for (const b of during) expect(b.percent).toBe(`${Math.floor(b.value * 100)}%`);
+    bar.forEach((b, i) => i && expect(b.value).toBeGreaterThanOrEqual(bar[i - 1].value));
+    expect(bar[bar.length - 1]).toMatchObject({ value: 1, percent: '100%' });
     const out = await documentOf(app.page);
     for (const f of out.frames) {
       const p = positionsOf(out, out.scene.poses[f.id]);

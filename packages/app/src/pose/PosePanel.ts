@@ -60,7 +60,9 @@ export class PosePanel {
   private to = h('input', { type: 'number', min: '1', value: '', placeholder: 'last', title: 'Last frame to solve', class: 'pose-range' });
   private solveButton: HTMLButtonElement;
   private cancel: HTMLButtonElement;
-  private progress = h('progress', { class: 'pose-progress', max: 1, hidden: true });
+  private progress = h('progress', { class: 'pose-progress', max: 1 });
+  private percent = h('span', { class: 'pose-percent' });
+  private progressRow = h('div', { class: 'row', hidden: true }, this.progress, this.percent);
   private message = h('div', { class: 'pose-message muted' });
   private frame = 0;
 
@@ -105,7 +107,7 @@ export class PosePanel {
       h('label', { class: 'check' }, this.ghosts, 'Ghosts of the neighbouring frames in 3D (J)'),
       h('div', { class: 'row' }, h('span', {}, 'Frames'), this.from, h('span', {}, 'to'), this.to),
       h('div', { class: 'row' }, this.solveButton, this.cancel),
-      this.progress,
+      this.progressRow,
       this.message,
     );
   }
@@ -117,11 +119,18 @@ export class PosePanel {
     this.actions.solve(from, Math.max(from, Math.min(n, Number(this.to.value) || n)));
   }
 
-  /** Shows the sequence solve's state: an indeterminate bar while the worker runs (the solve is one call with no partial progress), full when done. */
-  showProgress(state: 'running' | 'done' | 'failed', message: string): void {
-    this.progress.hidden = false;
-    if (state === 'running') this.progress.removeAttribute('value');
-    else this.progress.value = state === 'done' ? 1 : 0;
+  /**
+   * Shows the sequence solve's state: while it runs, the fraction done (0..1) as a bar and a
+   * percentage (an indeterminate bar until the worker's first report, `fraction` null); full
+   * when done.
+   */
+  showProgress(state: 'running' | 'done' | 'failed', message: string, fraction: number | null = null): void {
+    this.progressRow.hidden = false;
+    const value = state === 'running' ? fraction : state === 'done' ? 1 : 0;
+    if (value === null) this.progress.removeAttribute('value');
+    else this.progress.value = value;
+    // Floored, so 100% means finished rather than nearly.
+    this.percent.textContent = value === null || state === 'failed' ? '' : `${Math.floor(value * 100)}%`;
     this.cancel.hidden = state !== 'running';
     this.solveButton.disabled = state === 'running';
     this.message.textContent = message;

@@ -41,7 +41,7 @@ import {
   type PoseRig,
   type PoseSolve,
 } from './posing.ts';
-import type { FrameNotes, SolveReply, SolveRequest } from './solveWorker.ts';
+import type { FrameNotes, SolveProgress, SolveReply, SolveRequest } from './solveWorker.ts';
 import './pose.css';
 
 /** How near (CSS pixels) the pointer must come to a node to grab it, and to a band to select it. */
@@ -462,7 +462,7 @@ export class PoseWorkspace {
     const worker = new Worker(new URL('./solveWorker.ts', import.meta.url), { type: 'module' });
     const solving: Solving = { worker, frameIds: indices.map((i) => doc.frames[i].id), skeleton: doc.scene.skeleton, camera: doc.scene.camera };
     this.solving = solving;
-    this.ui.showProgress('running', `Solving ${indices.length} frames…`);
+    this.ui.showProgress('running', `Solving ${indices.length} frames…`, null);
     const request: SolveRequest = { skeleton: documentSkeleton(doc.scene.skeleton).skeleton, camera: doc.scene.camera, frames, fps: doc.scene.fps };
     return new Promise((resolve) => {
       const finish = (message: string, state: 'done' | 'failed') => {
@@ -475,7 +475,13 @@ export class PoseWorkspace {
       };
       solving.cancel = () => finish('Sequence solve cancelled; nothing changed.', 'failed');
       worker.onerror = (e) => finish(`The sequence solve failed: ${e.message}`, 'failed');
-      worker.onmessage = (e: MessageEvent<SolveReply>) => {
+      const running = `Solving ${indices.length} frames…`;
+      worker.onmessage = (e: MessageEvent<SolveReply | SolveProgress>) => {
+        if ('progress' in e.data) {
+          const { done, total } = e.data.progress;
+          if (this.solving === solving) this.ui.showProgress('running', running, total > 0 ? done / total : 1);
+          return;
+        }
         const reply = e.data;
         if (!reply.ok) return finish(`The sequence solve failed: ${reply.message}`, 'failed');
         const now = this.store.document;

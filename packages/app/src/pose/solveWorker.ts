@@ -15,20 +15,35 @@ export interface FrameNotes {
   drawnTooLong: number[];
 }
 
+/** Sent while the solve runs: work done of the total, in the core's units (see `AutoOptions.onProgress`). */
+export interface SolveProgress {
+  progress: { done: number; total: number };
+}
+
 export type SolveReply =
   | { ok: true; positions: WorldPoint[][]; notes: FrameNotes[]; proportionErrors: { segment: number; factor: number }[] }
   | { ok: false; message: string };
 
+/** Progress is posted at most this often (ms), and always at the end, so a long solve does not flood the page with messages. */
+const PROGRESS_MS = 50;
+
 /**
  * The sequence solve off the main thread, so the editor stays responsive and the solve can be
- * cancelled (by terminating the worker). `solveAuto` is one synchronous call over the whole
- * range, so there is no finer progress to report than "started" and "done".
+ * cancelled (by terminating the worker). While it runs it posts {@link SolveProgress} as the core
+ * reports it (limb by limb, then frames in chunks), then one {@link SolveReply}.
  */
 self.onmessage = (e: MessageEvent<SolveRequest>) => {
   const { skeleton, camera, frames, fps } = e.data;
   try {
     const problem = makeProblem(skeleton, camera);
-    const r = solveAuto(problem, frames, { fps, priors: bipedPriorsByName(skeleton) });
+    let last = -Infinity;
+    const onProgress = (done: number, total: number) => {
+      const now = performance.now();
+      if (done < total && now - last < PROGRESS_MS) return;
+      last = now;
+      postMessage({ progress: { done, total } } satisfies SolveProgress);
+    };
+    const r = solveAuto(problem, frames, { fps, priors: bipedPriorsByName(skeleton), onProgress });
     const reply: SolveReply = {
       ok: true,
       positions: r.frames.map((f) => f.pose.positions),
