@@ -82,8 +82,8 @@ describe('erasing', () => {
     const out = eraseAlong([s, other], [50, -20], [50, 20], 5, ids);
     expect(out.length).toBe(3);
     expect(out[0].id).toBe('s');
-    expect(Math.max(...out[0].points.map((p) => p[0]))).toBe(44);
-    expect(Math.min(...out[1].points.map((p) => p[0]))).toBe(56);
+    expect(Math.max(...out[0].points.map((p) => p[0]))).toBe(45);
+    expect(Math.min(...out[1].points.map((p) => p[0]))).toBe(55);
     expect(out[2]).toBe(other);
   });
 
@@ -96,23 +96,12 @@ describe('erasing', () => {
     expect(eraseAlong(strokes, [0, 50], [100, 50], 5, ids)).toBe(strokes);
   });
 
-  it('never leaves a point inside the eraser and never invents points', () => {
-    fc.assert(
-      fc.property(
-        fc.array(fc.tuple(fc.integer({ min: 0, max: 200 }), fc.integer({ min: 0, max: 200 })), { minLength: 1, maxLength: 30 }),
-        fc.tuple(fc.integer({ min: 0, max: 200 }), fc.integer({ min: 0, max: 200 })),
-        fc.integer({ min: 1, max: 40 }),
-        (pts, [cx, cy], r) => {
-          const s: Stroke = { id: 's', color: '#000000', size: 4, points: pts.map(([x, y], i) => [x, y, 0.5, i]) };
-          const out = eraseAlong([s], [cx, cy], [cx, cy], r, ids);
-          const left = out.flatMap((o) => o.points);
-          for (const [x, y] of left) expect(Math.hypot(x - cx, y - cy)).toBeGreaterThan(r);
-          const kept = s.points.filter(([x, y]) => Math.hypot(x - cx, y - cy) > r);
-          expect(left).toEqual(kept);
-        },
-      ),
-      { seed: 32, numRuns: 300 },
-    );
+  it('cuts a stroke between two far-apart samples where the eraser crosses it', () => {
+    const long: Stroke = { id: 'l', color: '#000000', size: 10, points: [[0, 0, 0.5, 0], [300, 0, 0.5, 30]] };
+    const out = eraseAlong([long], [150, -30], [150, 30], 10, ids);
+    expect(out.map((s) => s.points.map((p) => p[0]))).toEqual([[0, 140], [160, 300]]);
+    expect(out[0].id).toBe('l');
+    expect(out[1].id).not.toBe('l');
   });
 });
 

@@ -1,4 +1,5 @@
 import type { Stroke, StrokePoint } from '@flipbook3d/core';
+import { cutPolyline } from './cutPolyline.ts';
 import { strokeBounds, strokeWidth, type Bounds } from './strokeOutline.ts';
 
 /** Squared distance from (px, py) to the segment a-b. */
@@ -44,10 +45,11 @@ export function strokesInside(strokes: readonly Stroke[], rect: Bounds): Stroke[
 }
 
 /**
- * Erases with a round eraser of `radius` swept from `from` to `to`: every point inside the swept
- * capsule is removed and each stroke splits into the runs that remain. Strokes the eraser does
- * not touch come back as the very same objects (and the same array if nothing changed), so
- * caches and autosave skip them.
+ * Erases with a round eraser of `radius` swept from `from` to `to`: wherever the swept capsule
+ * touches a stroke's line (its segments, not only its samples) the stroke is cut there, and it
+ * splits into the pieces that remain (see {@link cutPolyline}). Strokes the eraser does not touch
+ * come back as the very same objects (and the same array if nothing changed), so caches and
+ * autosave skip them.
  */
 export function eraseAlong(
   strokes: Stroke[],
@@ -56,7 +58,6 @@ export function eraseAlong(
   radius: number,
   newId: () => string,
 ): Stroke[] {
-  const r2 = radius * radius;
   const sweep: Bounds = {
     minX: Math.min(from[0], to[0]) - radius,
     minY: Math.min(from[1], to[1]) - radius,
@@ -67,25 +68,14 @@ export function eraseAlong(
   const out: Stroke[] = [];
   for (const s of strokes) {
     const b = strokeBounds(s);
-    if (b.maxX < sweep.minX || b.minX > sweep.maxX || b.maxY < sweep.minY || b.minY > sweep.maxY) {
-      out.push(s);
-      continue;
-    }
-    const runs: StrokePoint[][] = [];
-    let run: StrokePoint[] = [];
-    for (const p of s.points) {
-      if (segmentDistance2(p[0], p[1], from[0], from[1], to[0], to[1]) <= r2) {
-        if (run.length) runs.push(run);
-        run = [];
-      } else run.push(p);
-    }
-    if (run.length) runs.push(run);
-    if (runs.length === 1 && runs[0].length === s.points.length) {
+    const pieces =
+      b.maxX < sweep.minX || b.minX > sweep.maxX || b.maxY < sweep.minY || b.minY > sweep.maxY ? null : cutPolyline(s.points, from, to, radius);
+    if (!pieces) {
       out.push(s);
       continue;
     }
     changed = true;
-    runs.forEach((points, k) => out.push({ ...s, id: k === 0 ? s.id : newId(), points }));
+    pieces.forEach((points, k) => out.push({ ...s, id: k === 0 ? s.id : newId(), points }));
   }
   return changed ? out : strokes;
 }
