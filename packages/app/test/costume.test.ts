@@ -122,25 +122,78 @@ describe('costume', () => {
     expect(await page.locator('.object-key').count()).toBe(3);
   });
 
-  it('exports the shot as WebM video whose own header gives the frame size and whose blocks are every screen frame', async () => {
+  it('exports the shot as WebM through WebCodecs: its own metadata gives the frame size, every screen frame, and each frame\'s exact time at the scene\'s rate', async () => {
     const { page } = app;
     await page.locator('[data-action=open-shot]').click();
     await page.locator('select[data-field=shotSize]').selectOption('0'); // 320 x 180
     await page.locator('select[data-field=shotFormat]').selectOption('webm');
-    const b64 = await page.evaluate(async () => {
-      const r = await window.__flipbook3d!.app.costume.shot.runExport();
+    const { b64, encoder, progress, status } = await page.evaluate(async () => {
+      const shot = window.__flipbook3d!.app.costume.shot;
+      const r = await shot.runExport();
       if (!r) throw new Error('the export failed');
       let bin = '';
       for (let i = 0; i < r.bytes.length; i += 0x8000) bin += String.fromCharCode(...r.bytes.subarray(i, i + 0x8000));
-      return btoa(bin);
+      const el = shot.element;
+      return { b64: btoa(bin), encoder: r.encoder, progress: el.querySelector('progress')!.value, status: el.querySelector('.shot-status')!.textContent };
     });
     const doc: ProjectDocument = await documentOf(page);
     const info = webmInfo(new Uint8Array(Buffer.from(b64, 'base64')));
+    const total = screenLength(doc);
+    const period = 1000 / doc.scene.fps;
+    expect(encoder).toBe('webcodecs');
+    expect(status).toMatch(/exact frame times/);
+    expect(progress).toBe(1);
+    expect(info.codec).toMatch(/^V_VP[89]$/);
     expect([info.width, info.height]).toEqual([320, 180]);
-    expect(info.frames).toBe(screenLength(doc));
-    // Time stamps one frame period apart on average (the recorder stamps by the wall clock).
-    const span = info.timestamps[info.timestamps.length - 1] - info.timestamps[0];
-    expect(span / (info.frames - 1)).toBeGreaterThan(1000 / doc.scene.fps / 2);
+    expect(info.frames).toBe(total);
+    // Frame k is stamped k / fps (WebM keeps whole milliseconds), whatever the render took.
+    expect(info.timestamps).toEqual(Array.from({ length: total }, (_, k) => Math.round(k * period)));
+    expect(info.frameDuration).toBeCloseTo(period, 5);
+    // The segment lasts the whole shot, to the millisecond it is stored in.
+    expect(Math.abs(info.duration! - total * period)).toBeLessThanOrEqual(1);
+    expect(info.keyframes[0]).toBe(true);
+  });
+
+  it('falls back to MediaRecorder where WebCodecs is missing, and says its frame times follow the clock', async () => {
+    const { page } = app;
+    const r = await page.evaluate(async () => {
+      const w = window as unknown as { VideoEncoder?: unknown };
+      const saved = w.VideoEncoder;
+      delete w.VideoEncoder;
+      try {
+        const shot = window.__flipbook3d!.app.costume.shot;
+        const out = await shot.runExport();
+        return { encoder: out?.encoder, frames: out?.frames, status: shot.element.querySelector('.shot-status')!.textContent };
+      } finally {
+        w.VideoEncoder = saved;
+      }
+    });
+    expect(r.encoder).toBe('mediarecorder');
+    expect(r.status).toMatch(/MediaRecorder: this browser has no WebCodecs/);
+    expect(r.frames).toBe(screenLength(await documentOf(page)));
+  });
+
+  it('cancels a WebM export part-way: the bar stops short, the status says so, and no file is made', async () => {
+    const { page } = app;
+    const r = await page.evaluate(async () => {
+      const shot = window.__flipbook3d!.app.costume.shot;
+      const el = shot.element;
+      const before = shot.lastExport;
+      const bar = el.querySelector('progress')!;
+      // Press Cancel as soon as the bar shows the second frame done.
+      const running = shot.runExport();
+      await new Promise<void>((resolve) => {
+        const poll = () => (bar.value > 0 ? resolve() : requestAnimationFrame(poll));
+        poll();
+      });
+      (el.querySelector('[data-action=shot-cancel]') as HTMLButtonElement).click();
+      const result = await running;
+      return { result, value: bar.value, status: el.querySelector('.shot-status')!.textContent, same: shot.lastExport === before };
+    });
+    expect(r.result).toBeNull();
+    expect(r.value).toBeLessThan(1);
+    expect(r.status).toBe('Export cancelled.');
+    expect(r.same).toBe(true);
   });
 
   it('exports the shot as a zip of PNGs, one per screen frame at the chosen size', async () => {

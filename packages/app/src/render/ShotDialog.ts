@@ -1,6 +1,7 @@
 import { screenLength, type ProjectDocument } from '@flipbook3d/core';
 import type { DocumentStore } from '../state/DocumentStore.ts';
 import { h } from '../ui/dom.ts';
+import type { WebmEncoder } from './exportShot.ts';
 import { webmType } from './webmType.ts';
 import { ShotRenderer } from './ShotRenderer.ts';
 
@@ -16,6 +17,8 @@ const SIZES: [string, number, number][] = [
 export interface ShotExport {
   kind: 'webm' | 'png-zip';
   bytes: Uint8Array;
+  /** For WebM: how it was encoded (WebCodecs with exact frame times, or the MediaRecorder fallback). */
+  encoder: WebmEncoder | null;
   frames: number;
   width: number;
   height: number;
@@ -50,8 +53,8 @@ export class ShotDialog {
     this.view = h('canvas', { class: 'shot-view' });
     this.size = h('select', { dataset: { field: 'shotSize' }, onchange: () => this.draw() }, ...SIZES.map(([label], i) => h('option', { value: String(i) }, label)));
     this.size.value = '1';
-    this.format = h('select', { dataset: { field: 'shotFormat' } }, h('option', { value: 'webm' }, 'WebM video'), h('option', { value: 'png-zip' }, 'PNG sequence (zip)'));
-    if (!webmType()) this.format.value = 'png-zip';
+    this.format = h('select', { dataset: { field: 'shotFormat' } }, h('option', { value: 'webm' }, typeof VideoEncoder === 'undefined' ? 'WebM video (recorded in real time: no WebCodecs here)' : 'WebM video'), h('option', { value: 'png-zip' }, 'PNG sequence (zip)'));
+    if (!webmType() && typeof VideoEncoder === 'undefined') this.format.value = 'png-zip';
     this.skeleton = h('input', { type: 'checkbox', dataset: { field: 'shotSkeleton' }, onchange: () => this.draw() });
     this.slider = h('input', { type: 'range', min: '0', step: '1', value: '0', dataset: { field: 'shotTime' }, oninput: () => this.seek(Number(this.slider.value)) });
     this.progress = h('progress', { max: 1, value: 0 });
@@ -147,24 +150,26 @@ export class ShotDialog {
     const kind = this.format.value as ShotExport['kind'];
     const abort = (this.abort = new AbortController());
     this.exportButton.disabled = true;
-    const renderer = this.renderer;
-    const frame = (k: number) => renderer.render(doc, k, { width, height, skeleton: this.skeleton.checked });
     const progress = (done: number, all: number) => {
       this.progress.value = done / all;
       this.status.textContent = `Frame ${done} of ${all}`;
     };
+    progress(0, total);
+    const renderer = this.renderer;
+    const frame = (k: number) => renderer.render(doc, k, { width, height, skeleton: this.skeleton.checked });
     try {
       await renderer.preload(doc);
       const { exportPngZip, exportWebm } = await import('./exportShot.ts');
-      const bytes = kind === 'webm'
-        ? new Uint8Array(await (await exportWebm(frame, total, doc.scene.fps, abort.signal, progress)).arrayBuffer())
-        : await exportPngZip(frame, total, abort.signal, progress);
-      this.lastExport = { kind, bytes, frames: total, width, height };
+      const webm = kind === 'webm' ? await exportWebm(frame, total, doc.scene.fps, abort.signal, progress) : null;
+      const bytes = webm ? webm.bytes : await exportPngZip(frame, total, abort.signal, progress);
+      this.lastExport = { kind, bytes, encoder: webm?.encoder ?? null, frames: total, width, height };
       const name = `${doc.name.replace(/[^\w.-]+/g, '_').replace(/^_+|_+$/g, '') || 'shot'}${kind === 'webm' ? '.webm' : '-frames.zip'}`;
       const a = h('a', { href: URL.createObjectURL(new Blob([bytes as BlobPart], { type: kind === 'webm' ? 'video/webm' : 'application/zip' })), download: name });
       a.click();
       setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
-      this.status.textContent = `Exported ${total} frames (${width} × ${height}) as ${name}`;
+      // Say when the fallback was used: its frame times follow the wall clock, not the scene's.
+      const how = !webm ? '' : webm.encoder === 'webcodecs' ? ` (${webm.codec.toUpperCase()}, exact frame times)` : ' (MediaRecorder: this browser has no WebCodecs, so frame times follow the clock)';
+      this.status.textContent = `Exported ${total} frames (${width} × ${height}) as ${name}${how}`;
       return this.lastExport;
     } catch (e) {
       const cancelled = e instanceof DOMException && e.name === 'AbortError';

@@ -7,7 +7,13 @@ export interface WebmInfo {
   frames: number;
   /** Time stamps of the frames in milliseconds, in file order. */
   timestamps: number[];
+  /** Per frame: stored as a key frame (a SimpleBlock's key flag, or a Block without a ReferenceBlock). */
+  keyframes: boolean[];
   codec: string;
+  /** The segment's Duration in milliseconds, or null when the file has none (a live recording). */
+  duration: number | null;
+  /** The video track's DefaultDuration (one frame) in milliseconds, or null when absent. */
+  frameDuration: number | null;
 }
 
 const SEGMENT = 0x18538067;
@@ -16,16 +22,20 @@ const TRACKS = 0x1654ae6b;
 const INFO = 0x1549a966;
 /** Level-1 elements: an unknown-size cluster ends where one of these begins. */
 const LEVEL1 = new Set([CLUSTER, TRACKS, INFO, 0x1c53bb6b, 0x1043a770, 0x1254c367, 0x114d9b74, 0x1941a469]);
-const MASTERS = new Set([SEGMENT, CLUSTER, TRACKS, INFO, 0xae, 0xe0, 0xa0]);
+const BLOCK_GROUP = 0xa0;
+const MASTERS = new Set([SEGMENT, CLUSTER, TRACKS, INFO, 0xae, 0xe0, BLOCK_GROUP]);
 
 /**
  * Reads a WebM (Matroska) file's EBML structure — the format MediaRecorder writes, with
  * unknown-size segment and clusters — far enough to count the video frames, their time stamps
- * and the frame size. Throws a sentence on bytes that are not EBML.
+ * and key frames, the frame size and the stored durations. Throws a sentence on bytes that are
+ * not EBML.
  */
 export function webmInfo(bytes: Uint8Array): WebmInfo {
-  const info: WebmInfo = { width: 0, height: 0, frames: 0, timestamps: [], codec: '' };
+  const info: WebmInfo = { width: 0, height: 0, frames: 0, timestamps: [], keyframes: [], codec: '', duration: null, frameDuration: null };
   let scale = 1e6; // TimecodeScale, ns per tick
+  let durationTicks: number | null = null; // read before or after TimecodeScale: scaled at the end
+  let defaultDuration = -1;
   let videoTrack = -1;
   let trackNumber = -1;
   let trackType = -1;
@@ -41,14 +51,22 @@ export function webmInfo(bytes: Uint8Array): WebmInfo {
       const body = at + idLen + sizeLen;
       const bodyEnd = unknown ? end : Math.min(end, body + size);
       if (MASTERS.has(id)) {
-        if (id === 0xae) trackNumber = trackType = -1;
+        if (id === 0xae) trackNumber = trackType = defaultDuration = -1;
+        const frameAt = info.frames;
         const stop = walk(body, bodyEnd, id);
-        if (id === 0xae && trackType === 1 && videoTrack < 0) videoTrack = trackNumber;
+        if (id === 0xae && trackType === 1 && videoTrack < 0) {
+          videoTrack = trackNumber;
+          if (defaultDuration >= 0) info.frameDuration = defaultDuration / 1e6;
+        }
+        // A Block in a group is a key frame unless the group names a block it refers to.
+        if (id === BLOCK_GROUP && info.frames > frameAt) info.keyframes[frameAt] = !hasReference(bytes, body, bodyEnd);
         at = unknown ? stop : bodyEnd;
         continue;
       }
       const uint = () => readUint(bytes, body, bodyEnd - body);
       if (id === 0x2ad7b1) scale = uint();
+      else if (id === 0x4489) durationTicks = readFloat(bytes, body, bodyEnd - body);
+      else if (id === 0x23e383) defaultDuration = uint();
       else if (id === 0xd7) trackNumber = uint();
       else if (id === 0x83) trackType = uint();
       else if (id === 0x86 && !info.codec) info.codec = new TextDecoder().decode(bytes.subarray(body, bodyEnd));
@@ -62,6 +80,7 @@ export function webmInfo(bytes: Uint8Array): WebmInfo {
           const signed = rel & 0x8000 ? rel - 0x10000 : rel;
           info.frames++;
           info.timestamps.push(((clusterTime + signed) * scale) / 1e6);
+          info.keyframes.push(id === 0xa3 && (bytes[body + track.length + 2] & 0x80) !== 0);
         }
       }
       at = bodyEnd;
@@ -69,7 +88,25 @@ export function webmInfo(bytes: Uint8Array): WebmInfo {
     return at;
   };
   walk(0, bytes.length, -1);
+  if (durationTicks !== null) info.duration = (durationTicks * scale) / 1e6;
   return info;
+}
+
+/** Whether a BlockGroup's body holds a ReferenceBlock (so its Block is not a key frame). */
+function hasReference(b: Uint8Array, start: number, end: number): boolean {
+  for (let at = start; at < end; ) {
+    const { id, length } = readId(b, at);
+    const size = readSize(b, at + length);
+    if (id === 0xfb) return true;
+    at += length + size.length + size.value;
+  }
+  return false;
+}
+
+/** An EBML float: 4 or 8 bytes, big-endian (an empty one is 0). */
+function readFloat(b: Uint8Array, at: number, n: number): number {
+  const view = new DataView(b.buffer, b.byteOffset + at, n);
+  return n === 4 ? view.getFloat32(0) : n === 8 ? view.getFloat64(0) : 0;
 }
 
 function readId(b: Uint8Array, at: number): { id: number; length: number } {
