@@ -39,6 +39,22 @@ describe('sceneSampler on the version 4 fixture', () => {
     expect(Math.abs(axis[0])).toBeCloseTo(1, 12);
   });
 
+  it('carries the thigh cylinder onto a pose given between the drawings (playback\'s inbetween), not the drawing\'s', () => {
+    const c = Math.SQRT1_2 * 0.5;
+    const knee: [number, number, number] = [c, 1 - c, 0];
+    const pose: [number, number, number][] = [[0, 1, 0], knee, [knee[0], knee[1] - 0.5, 0]];
+    const at = sampler.sample(0.5, pose);
+    expect(at.drawing).toBe(0);
+    expect(at.pose).toBe(pose);
+    const thigh = at.byId.get('thigh')!;
+    expectVecClose(mat4TransformPoint(thigh.world, [0, 0, 0]), [c / 2, 1 - c / 2, 0], 1e-12);
+    const axis = mat4TransformVector(thigh.world, [0, 1, 0]);
+    expectVecClose(axis.map((x) => x / length(axis)) as [number, number, number], [Math.SQRT1_2, -Math.SQRT1_2, 0].map((x) => x * Math.sign(axis[0])) as [number, number, number], 1e-12);
+    // Given the drawing's own pose, the same as without one.
+    const own = sampler.sample(1).byId.get('thigh')!.world;
+    sampler.sample(1, sampler.drawingPoses[1]).byId.get('thigh')!.world.forEach((x, i) => expect(x).toBeCloseTo(own[i], 12));
+  });
+
   it('moves a child with its parent and its own keys: the eye rides the thigh, twisted 90° by the thigh\'s twist key', () => {
     expectVecClose(mat4TransformPoint(sampler.sample(0).byId.get('eye')!.world, [0, 0, 0]), [0.1, 0.75, 0], 1e-12);
     // Twist 90° about the limb (rest axis +y from the knee anchor) turns the eye's +x offset to −z;

@@ -1,12 +1,13 @@
 import type { Camera } from '../camera/camera.ts';
 import { documentSkeleton, type SkeletonView } from '../document/documentSkeleton.ts';
 import type { SceneObject } from '../document/objectSchema.ts';
-import type { ProjectDocument } from '../document/schema.ts';
+import type { ProjectDocument, Stroke } from '../document/schema.ts';
 import { sceneMotion } from '../document/sceneMotion.ts';
 import { drawingAtTime, drawingStart } from '../document/timeline.ts';
 import { mat4Compose, mat4Identity, mat4Multiply, mat4TransformPoint, mat4TransformVector, quatFromEulerXYZ, type Mat4 } from '../math/mat4.ts';
 import { add, normalize, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import { attachmentMatrix, segmentMotion, type SegmentMotion } from '../costume/segmentAttachment.ts';
+import { celDrawingAt, celSize } from '../costume/celLayer.ts';
 import { sampleTrack } from './sampleTrack.ts';
 
 /** One object at one time. */
@@ -20,6 +21,20 @@ export interface SampledObject {
   visible: boolean;
   /** sRGB red, green, blue, 0..1. */
   color: Vec3;
+  /** For a cel layer: what it shows now. Null for every other kind of object. */
+  cel: SampledCel | null;
+}
+
+/** A cel layer at one time: its drawing, that drawing's strokes on its layer, and where the sheet goes. */
+export interface SampledCel {
+  /** Index of the drawing shown. */
+  drawing: number;
+  /** Its strokes on the cel's layer, bottom to top, in sheet pixels. */
+  strokes: readonly Stroke[];
+  /** The sheet's size in pixels (the drawing camera's image). */
+  sheet: { width: number; height: number };
+  /** The cel's rectangle in its local frame (see celSize). */
+  size: { width: number; height: number };
 }
 
 /** The whole scene at one time. */
@@ -41,7 +56,12 @@ export interface SceneSampler {
   drawingPoses: WorldPoint[][];
   /** Segment rest-to-current motion per drawing. */
   motion: SegmentMotion | null;
-  sample(time: number): SampledScene;
+  /**
+   * The scene at screen time `time`. `pose` (joint positions by index of `skeleton`) replaces the
+   * drawing's pose for the skeleton and what rides on its segments — the app's playback passes the
+   * inbetween at a time between screen frames; without it, the drawing on screen's pose.
+   */
+  sample(time: number, pose?: WorldPoint[]): SampledScene;
 }
 
 /** `#rrggbb` as sRGB components 0..1. */
@@ -101,8 +121,10 @@ export function sceneSampler(doc: ProjectDocument): SceneSampler {
   const motion = view.skeleton.joints.length > 0 ? segmentMotion(view.skeleton, drawingPoses) : null;
   const ordered = objectsInParentOrder(doc.scene.objects);
 
-  const sample = (time: number): SampledScene => {
+  const sample = (time: number, pose?: WorldPoint[]): SampledScene => {
     const drawing = drawingAtTime(doc, time);
+    // A pose of its own moves on from the drawing's, so its twist continues the drawing's.
+    const moved = pose && motion ? segmentMotion(view.skeleton, [drawingPoses[drawing], pose]) : null;
     const byId = new Map<string, SampledObject>();
     const objects: SampledObject[] = [];
     for (const o of ordered) {
@@ -118,15 +140,20 @@ export function sceneSampler(doc: ProjectDocument): SceneSampler {
       } else if (o.parent?.kind === 'segment' && motion) {
         const s = view.segmentOf.get(o.parent.id);
         const twist = sampleTrack(o.tracks.twist, time)?.[0] ?? 0;
-        if (s !== undefined) parentWorld = attachmentMatrix(motion, drawing, s, (twist * Math.PI) / 180);
+        if (s !== undefined) parentWorld = moved ? attachmentMatrix(moved, 1, s, (twist * Math.PI) / 180) : attachmentMatrix(motion, drawing, s, (twist * Math.PI) / 180);
       }
       const shown = (sampleTrack(o.tracks.visible, time)?.[0] ?? (o.visible ? 1 : 0)) >= 0.5;
       const color = (sampleTrack(o.tracks.color, time) ?? hexToRgb(o.material.color)) as Vec3;
-      const sampled: SampledObject = { object: o, local, world: mat4Multiply(parentWorld, local), visible: shown && parentVisible, color };
+      const sampled: SampledObject = { object: o, local, world: mat4Multiply(parentWorld, local), visible: shown && parentVisible, color, cel: null };
+      if (o.shape.kind === 'cel') {
+        const d = celDrawingAt(doc, o.shape, time);
+        const { width, height } = doc.scene.camera;
+        sampled.cel = { drawing: d, strokes: doc.frames[d].layers[o.shape.layer].strokes, sheet: { width, height }, size: celSize(doc, o.shape) };
+      }
       byId.set(o.id, sampled);
       objects.push(sampled);
     }
-    return { time, drawing, pose: drawingPoses[drawing] ?? rest, objects, byId };
+    return { time, drawing, pose: pose ?? drawingPoses[drawing] ?? rest, objects, byId };
   };
   return { skeleton: view, drawingPoses, motion, sample };
 }
