@@ -9,6 +9,7 @@ import { flipTolerance, lengthFloor } from '../solve/greedyFrame.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { refineFrame } from '../solve/refineFrame.ts';
 import { restFrame, solveFrames } from '../solve/solveSequence.ts';
+import { refineSequence } from './refineSequence.ts';
 import { priorCost, priorJoints, priorSegment, type PosePrior } from './posePriors.ts';
 import { viterbiSigns } from './viterbiSigns.ts';
 
@@ -37,10 +38,24 @@ export interface AutoOptions {
    * frame each), then each frame finished. Monotone, and the last call has done === total.
    */
   onProgress: ((done: number, total: number) => void) | null;
+  /**
+   * Finish with {@link refineSequence}: a refinement of every joint over the whole sequence
+   * (reprojection weighted by the drawing's noise + 3D smoothness, every length exact). Not
+   * counted in `onProgress`.
+   */
+  refineSequence: boolean;
 }
 
 /** Defaults for {@link AutoOptions}. */
-export const AUTO_DEFAULTS: AutoOptions = { fps: 24, angularAcceleration: 60, proportionTolerance: 0.03, priors: [], reuse: null, onProgress: null };
+export const AUTO_DEFAULTS: AutoOptions = {
+  fps: 24,
+  angularAcceleration: 60,
+  proportionTolerance: 0.03,
+  priors: [],
+  reuse: null,
+  onProgress: null,
+  refineSequence: false,
+};
 
 /** Drawing noise below this fraction of a limb's length counts as an exact drawing. */
 const NOISE_FLOOR = 0.004;
@@ -224,7 +239,10 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
     return solution;
   });
   progress.finish();
-  return { frames: solutions, diagnostics, proportionErrors };
+  const finished = opts.refineSequence
+    ? refineSequence(problem, frames, solutions, { fps: opts.fps, angularAcceleration: opts.angularAcceleration }).frames
+    : solutions;
+  return { frames: finished, diagnostics, proportionErrors };
 }
 
 /** While frames are finished, progress is reported once per this many. */

@@ -86,10 +86,17 @@ export interface RefineOptions {
    * compromise (a smoothed sequence) that only needs its constraints restored.
    */
   neverWorse: boolean;
+  /**
+   * Pull towards other positions than `start`, with its own weight per joint (px² per scene unit²,
+   * the same units as the pixel term, so the objective is Σ w |projection − drawn|² +
+   * Σ weights[j] |x_j − positions[j]|²); replaces `proximal`. The sequence refinement passes the
+   * frame's temporal prediction from its neighbours here.
+   */
+  anchor: { positions: WorldPoint[]; weights: number[] } | null;
 }
 
 /** Defaults for {@link RefineOptions}. */
-export const REFINE_DEFAULTS: RefineOptions = { proximal: 1e-6, neverWorse: true };
+export const REFINE_DEFAULTS: RefineOptions = { proximal: 1e-6, neverWorse: true, anchor: null };
 
 /** The fixed data of one frame's solve: which joints are free, their targets, weights and prox term. */
 interface System {
@@ -106,7 +113,8 @@ interface System {
   targets: Float64Array;
   hasTarget: Uint8Array;
   weight: Float64Array;
-  mu: number;
+  /** Proximal weight per free variable (px² per scene unit²), towards `x0`. */
+  mu: Float64Array;
   /** Pixel-term curvature (px² per scene unit²): the unit for damping and the proximal weight. */
   curvature: number;
   scale: number;
@@ -147,13 +155,19 @@ function buildSystem(problem: SolveProblem, frame: FrameInput, start: WorldPoint
   // Pixels per scene unit at the target distance, squared: the curvature of the pixel term.
   const pxPerUnit = cam.camera.projection === 'perspective' ? cam.pixelScale / scale : cam.pixelScale;
   const curvature = pxPerUnit * pxPerUnit;
-  const mu = options.proximal * curvature;
+  const mu = new Float64Array(k);
+  const x0 = Float64Array.from(x);
+  const anchor = options.anchor;
+  jointList.forEach((j, v) => {
+    mu[v] = anchor ? anchor.weights[j] : options.proximal * curvature;
+    if (anchor) x0.set(anchor.positions[j], 3 * v);
+  });
   return {
     problem,
     varOf,
     jointOf: Int32Array.from(jointList),
     x,
-    x0: Float64Array.from(x),
+    x0,
     fixed,
     targets,
     hasTarget,
@@ -267,7 +281,7 @@ function objective(sys: System, x: Float64Array): number {
     const dx = x[o] - sys.x0[o];
     const dy = x[o + 1] - sys.x0[o + 1];
     const dz = x[o + 2] - sys.x0[o + 2];
-    f += sys.mu * (dx * dx + dy * dy + dz * dz);
+    f += sys.mu[v] * (dx * dx + dy * dy + dz * dz);
     if (!sys.hasTarget[v]) continue;
     const q = projectXYZ(sys, x[o], x[o + 1], x[o + 2]);
     if (!q) {
@@ -335,12 +349,13 @@ function sqpStep(sys: System, x: Float64Array, rows: Rows, mode: { objective: bo
   const g = new Float64Array(3 * k);
   for (let v = 0; v < k; v++) {
     const o = 3 * v;
-    const d0 = withObjective ? sys.mu + mode.damping : 1;
+    const mu = sys.mu[v];
+    const d0 = withObjective ? mu + mode.damping : 1;
     let h00 = d0, h01 = 0, h02 = 0, h11 = d0, h12 = 0, h22 = d0;
     if (withObjective) {
-      g[o] = sys.mu * (x[o] - sys.x0[o]);
-      g[o + 1] = sys.mu * (x[o + 1] - sys.x0[o + 1]);
-      g[o + 2] = sys.mu * (x[o + 2] - sys.x0[o + 2]);
+      g[o] = mu * (x[o] - sys.x0[o]);
+      g[o + 1] = mu * (x[o + 1] - sys.x0[o + 1]);
+      g[o + 2] = mu * (x[o + 2] - sys.x0[o + 2]);
     }
     if (withObjective && sys.hasTarget[v]) {
       const q = projectXYZ(sys, x[o], x[o + 1], x[o + 2], true);
