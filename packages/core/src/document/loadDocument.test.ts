@@ -33,7 +33,7 @@ describe('migrations', () => {
 
   it('cel-layers-and-scene turns a version 1 file into exactly this version 2 document', () => {
     const r = mustLoad(fixture('v1.flipbook3d'));
-    expect(r.migrated).toEqual(['cel-layers-and-scene', 'skeleton-and-poses', 'costume-and-animation']);
+    expect(r.migrated).toEqual(['cel-layers-and-scene', 'skeleton-and-poses', 'costume-and-animation', 'cel-layer-objects']);
     const [celLayers] = MIGRATIONS;
     expect(celLayers.migrate(celLayers.schema.parse(JSON.parse(fixture('v1.flipbook3d'))) as never)).toEqual({
       format: 'flipbook3d',
@@ -61,7 +61,7 @@ describe('migrations', () => {
 
   it('skeleton-and-poses turns the version 2 fixture into exactly this version 3 document', () => {
     const r = mustLoad(fixture('v2.flipbook3d'));
-    expect(r.migrated).toEqual(['skeleton-and-poses', 'costume-and-animation']);
+    expect(r.migrated).toEqual(['skeleton-and-poses', 'costume-and-animation', 'cel-layer-objects']);
     const skeletonAndPoses = MIGRATIONS[1];
     expect(skeletonAndPoses.migrate(skeletonAndPoses.schema.parse(JSON.parse(fixture('v2.flipbook3d'))) as never)).toEqual({
       format: 'flipbook3d',
@@ -92,9 +92,10 @@ describe('migrations', () => {
 
   it('costume-and-animation turns the version 3 fixture into exactly this version 4 document', () => {
     const r = mustLoad(fixture('v3.flipbook3d'));
-    expect(r.migrated).toEqual(['costume-and-animation']);
+    expect(r.migrated).toEqual(['costume-and-animation', 'cel-layer-objects']);
     const v3 = JSON.parse(fixture('v3.flipbook3d'));
-    expect(r.document).toEqual({
+    const costumeAndAnimation = MIGRATIONS[2];
+    expect(costumeAndAnimation.migrate(costumeAndAnimation.schema.parse(v3) as never)).toEqual({
       ...v3,
       version: 4,
       scene: {
@@ -107,6 +108,30 @@ describe('migrations', () => {
     });
   });
 
+  it('cel-layer-objects turns the version 4 fixture into exactly the same document at version 5', () => {
+    const r = mustLoad(fixture('v4.flipbook3d'));
+    expect(r.migrated).toEqual(['cel-layer-objects']);
+    expect(r.document).toEqual({ ...JSON.parse(fixture('v4.flipbook3d')), version: 5 });
+  });
+
+  it('cel-layer-objects keeps every drawing, pose and object of the real version 4 demo file', () => {
+    const v4 = JSON.parse(fixture('v4-jump.flipbook3d'));
+    expect(v4.version).toBe(4);
+    const r = loadDocument(v4);
+    if (!r.ok) throw new Error(r.error.message);
+    expect(r.migrated).toEqual(['cel-layer-objects']);
+    expect(r.document).toEqual({ ...v4, version: 5 });
+    expect(r.document.scene.objects.length).toBeGreaterThan(0);
+  });
+
+  it('refuses a version 4 file holding a cel layer, naming the path in the file as written', () => {
+    const v4 = JSON.parse(fixture('v4.flipbook3d'));
+    v4.scene.objects[0].shape = { kind: 'cel', layer: 'clean', width: 1, offset: 0, overlay: false };
+    const e = mustFail(v4);
+    expect(e.path).toBe('scene.objects.0.shape.kind');
+    expect(e.message).toContain('[version 4 file]');
+  });
+
   it('keeps a version 3 pose\'s eases and hold through costume-and-animation', () => {
     const v3 = JSON.parse(fixture('v3.flipbook3d'));
     Object.assign(v3.scene.poses.a, { easeIn: 0.25, easeOut: 1, hold: true });
@@ -117,9 +142,28 @@ describe('migrations', () => {
 });
 
 describe('loading a file of every version', () => {
-  it('reads the version 4 fixture without migrating and keeps its objects, meshes and render camera', () => {
-    const r = mustLoad(fixture('v4.flipbook3d'));
+  it('reads the version 5 fixture without migrating and keeps its cel layer', () => {
+    const r = mustLoad(fixture('v5.flipbook3d'));
     expect(r.migrated).toEqual([]);
+    const cel = r.document.scene.objects.find((o) => o.id === 'cel')!;
+    expect(cel.shape).toEqual({ kind: 'cel', layer: 'clean', width: 1.6, offset: 1, overlay: false });
+    expect(cel.tracks.color.map((k) => k.value)).toEqual([[1, 1, 1], [1, 0, 0]]);
+    expect(mustLoad(serializeDocument(r.document)).document).toEqual(r.document);
+  });
+
+  it('names the path of a cel layer with a layer that does not exist or a fractional offset', () => {
+    const v5 = JSON.parse(fixture('v5.flipbook3d'));
+    const i = v5.scene.objects.findIndex((o: { id: string }) => o.id === 'cel');
+    v5.scene.objects[i].shape.layer = 'ink';
+    expect(mustFail(v5).path).toBe(`scene.objects.${i}.shape.layer`);
+    v5.scene.objects[i].shape.layer = 'rough';
+    v5.scene.objects[i].shape.offset = 0.5;
+    expect(mustFail(v5).path).toBe(`scene.objects.${i}.shape.offset`);
+  });
+
+  it('reads the version 4 fixture and keeps its objects, meshes and render camera', () => {
+    const r = mustLoad(fixture('v4.flipbook3d'));
+    expect(r.migrated).toEqual(['cel-layer-objects']);
     const { objects, meshes, renderCamera } = r.document.scene;
     expect(objects.map((o) => `${o.id}:${o.shape.kind}`)).toEqual(['thigh:cylinder', 'eye:sphere', 'shotcam:camera', 'sun:light', 'rock:mesh', 'title:text']);
     expect(objects[0].parent).toEqual({ kind: 'segment', id: 's1' });

@@ -1,6 +1,7 @@
 import { z } from 'zod';
 import { v2Schema, type V2Document } from './frozen/v2Schema.ts';
 import { v3Schema, type V3Document } from './frozen/v3Schema.ts';
+import { v4Schema, type V4Document } from './frozen/v4Schema.ts';
 import { CURRENT_VERSION } from './schema.ts';
 
 /**
@@ -120,8 +121,20 @@ const costumeAndAnimation: Migration = {
   }),
 };
 
+/**
+ * Version 4 -> 5: scene objects may be cel layers (`shape.kind` `cel`: a drawing layer's
+ * drawings, frame by frame, as a keyable 2D object). A version 4 file has none, so it is kept as
+ * it was; the version rises so that an older app refuses a file holding one instead of mangling it.
+ */
+const celLayerObjects: Migration = {
+  name: 'cel-layer-objects',
+  from: 4,
+  schema: v4Schema,
+  migrate: (doc: V4Document) => ({ ...doc, version: 5 }),
+};
+
 /** Every migration, oldest first: `MIGRATIONS[i]` upgrades version `i + 1`. */
-export const MIGRATIONS: readonly Migration[] = [celLayersAndScene, skeletonAndPoses, costumeAndAnimation];
+export const MIGRATIONS: readonly Migration[] = [celLayersAndScene, skeletonAndPoses, costumeAndAnimation, celLayerObjects];
 
 /**
  * Checks that migrations form one unbroken chain from version 1 up to `current`. A broken chain

@@ -1,8 +1,8 @@
 import { z } from 'zod';
 
 /*
- * Scene objects (document version 4): costume pieces, props, groups, cameras, lights and 2D
- * elements, each with its own keyframe tracks. Kept apart from schema.ts because it is a
+ * Scene objects (document version 4; cel layers since version 5): costume pieces, props, groups,
+ * cameras, lights and 2D elements, each with its own keyframe tracks. Kept apart from schema.ts because it is a
  * self-contained section; schema.ts composes it into the scene.
  */
 
@@ -106,6 +106,14 @@ export const shapeSchema = z.discriminatedUnion('kind', [
   z.object({ kind: z.literal('image'), image: z.string().min(1), width: positive, height: positive, overlay: z.boolean() }),
   z.object({ kind: z.literal('text'), text: z.string(), size: positive, overlay: z.boolean() }),
   z.object({ kind: z.literal('polygon'), points: z.array(z.tuple([finite, finite])).min(3, { message: 'a polygon needs at least 3 points' }), overlay: z.boolean() }),
+  /**
+   * `cel` (since version 5): a light-table cel layer — the drawings of one drawing layer, each
+   * shown for its exposure as the flipbook plays, on the sheet's rectangle `width` metres wide (or
+   * screen heights as an overlay) and as tall as the drawing camera's aspect makes it, centred on
+   * the origin. `offset` shifts it in time: on screen frame t it shows the drawing on screen at
+   * t − `offset`. The strokes keep their own colours, multiplied by the material colour.
+   */
+  z.object({ kind: z.literal('cel'), layer: z.enum(['rough', 'clean']), width: positive, offset: z.number().int(), overlay: z.boolean() }),
 ]);
 
 /** A scene object: a plain record with a stable id, a display name and everything above. */

@@ -14,7 +14,7 @@ import { sceneProblems } from './sceneProblems.ts';
  */
 export const DOCUMENT_FORMAT = 'flipbook3d';
 /** The version this code writes. Files with a higher version are refused, never mangled. */
-export const CURRENT_VERSION = 4;
+export const CURRENT_VERSION = 5;
 
 const finite = z.number().refine(Number.isFinite, { message: 'expected a finite number' });
 const vec3 = z.tuple([finite, finite, finite]);
