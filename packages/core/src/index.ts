@@ -58,3 +58,4 @@ export * from './costume/primitiveMesh.ts';
 export * from './costume/parseObj.ts';
 export * from './costume/segmentAttachment.ts';
 export * from './costume/costumeIntersections.ts';
+export * from './costume/celLayer.ts';

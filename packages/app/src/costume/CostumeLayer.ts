@@ -8,13 +8,17 @@ import {
   type SampledScene,
   type SceneObject,
   type SceneSampler,
+  type Stroke,
 } from '@flipbook3d/core';
+import { paintCel } from './celPicture.ts';
 
 /** Per object: the three.js object placed each frame, and the material its colour goes to. */
 interface Built {
   node: THREE.Object3D;
   material: THREE.MeshStandardMaterial | THREE.MeshBasicMaterial | null;
   light: THREE.Light | null;
+  /** A 3D cel layer's picture, repainted when the strokes on show change. */
+  cel?: { canvas: HTMLCanvasElement; texture: THREE.CanvasTexture; painted: readonly Stroke[] | null };
 }
 
 /** Where the costume draws among the editor's views' parts: after the sheet (−1), before the skeleton (0). */
@@ -84,7 +88,7 @@ function cameraGlyph(): THREE.LineSegments {
 export class CostumeLayer {
   readonly group = new THREE.Group();
   private built = new Map<string, Built>();
-  private builtFrom: { objects: SceneObject[]; meshes: unknown } | null = null;
+  private builtFrom: { objects: SceneObject[]; meshes: unknown; camera: unknown } | null = null;
   private defaultLights = new THREE.Group();
   private selection: THREE.BoxHelper | null = null;
   /** Ids of pieces found interpenetrating on the last sync (when the overlay is on). */
@@ -120,7 +124,9 @@ export class CostumeLayer {
    * objects or meshes changed; `selected` gets a box outline; `overlay` checks intersections.
    */
   sync(doc: ProjectDocument, time: number, options: { selected?: string | null; overlay?: boolean } = {}): SampledScene {
-    if (!this.builtFrom || this.builtFrom.objects !== doc.scene.objects || this.builtFrom.meshes !== doc.scene.meshes) this.rebuild(doc);
+    // The drawing camera sizes the cels (its aspect), so a new camera rebuilds them too.
+    const from = this.builtFrom;
+    if (!from || from.objects !== doc.scene.objects || from.meshes !== doc.scene.meshes || from.camera !== doc.scene.camera) this.rebuild(doc);
     const scene = samplerFor(doc).sample(time);
     this.last = scene;
     this.intersecting = new Set();
@@ -142,6 +148,11 @@ export class CostumeLayer {
         if (b.material instanceof THREE.MeshStandardMaterial) b.material.emissive.setHex(this.intersecting.has(s.object.id) ? 0xaa1010 : 0x000000);
       }
       if (b.light) b.light.color.copy(colour);
+      if (b.cel && s.cel && b.cel.painted !== s.cel.strokes) {
+        paintCel(b.cel.canvas, s.cel);
+        b.cel.texture.needsUpdate = true;
+        b.cel.painted = s.cel.strokes;
+      }
     }
     this.defaultLights.visible = !doc.scene.objects.some((o) => o.shape.kind === 'light');
     if (this.selection) {
@@ -171,7 +182,7 @@ export class CostumeLayer {
     this.built.clear();
     const meshes = new Map(doc.scene.meshes.map((m) => [m.id, m]));
     for (const o of doc.scene.objects) {
-      const b = this.build(o, meshes);
+      const b = this.build(o, meshes, doc.scene.camera);
       b.node.matrixAutoUpdate = false;
       b.node.name = o.name;
       b.node.userData.objectId = o.id;
@@ -179,10 +190,10 @@ export class CostumeLayer {
       this.group.add(b.node);
       this.built.set(o.id, b);
     }
-    this.builtFrom = { objects: doc.scene.objects, meshes: doc.scene.meshes };
+    this.builtFrom = { objects: doc.scene.objects, meshes: doc.scene.meshes, camera: doc.scene.camera };
   }
 
-  private build(o: SceneObject, meshes: Map<string, ProjectDocument['scene']['meshes'][number]>): Built {
+  private build(o: SceneObject, meshes: Map<string, ProjectDocument['scene']['meshes'][number]>, sheet: { width: number; height: number }): Built {
     const shape = o.shape;
     const lit = () => {
       const m = new THREE.MeshStandardMaterial({ roughness: 0.7, metalness: 0, opacity: o.material.opacity, transparent: o.material.opacity < 1 });
@@ -226,6 +237,18 @@ export class CostumeLayer {
         }
         const node = shape.overlay ? new THREE.Object3D() : new THREE.Mesh(new THREE.PlaneGeometry(shape.width, shape.height), material);
         return { node, material, light: null };
+      }
+      case 'cel': {
+        // Unlit like the light table, transparent between the strokes; depth is not written so
+        // a cel never hides what stands behind its empty paper.
+        const material = new THREE.MeshBasicMaterial({ side: THREE.DoubleSide, transparent: true, depthWrite: false, opacity: o.material.opacity });
+        if (shape.overlay) return { node: new THREE.Object3D(), material, light: null };
+        const canvas = document.createElement('canvas');
+        const texture = new THREE.CanvasTexture(canvas);
+        texture.colorSpace = THREE.SRGBColorSpace;
+        material.map = texture;
+        const plane = new THREE.Mesh(new THREE.PlaneGeometry(shape.width, (shape.width * sheet.height) / sheet.width), material);
+        return { node: plane, material, light: null, cel: { canvas, texture, painted: null } };
       }
       case 'camera':
         return { node: this.options.glyphs ? cameraGlyph() : new THREE.Object3D(), material: null, light: null };

@@ -272,6 +272,15 @@ export class CostumePanel {
         const overlay = h('input', { type: 'checkbox', checked: s.overlay, dataset: { field: 'overlay' }, onchange: () => set({ ...s, overlay: overlay.checked }) });
         return h('div', {}, row('Text', input), row('Size, overlay', num('size', s.size, (v) => set({ ...s, size: pos(v) })), overlay));
       }
+      case 'cel': {
+        const layer = h('select', { dataset: { field: 'celLayer' }, onchange: () => set({ ...s, layer: layer.value as 'rough' | 'clean' }) }, h('option', { value: 'clean' }, 'clean'), h('option', { value: 'rough' }, 'rough'));
+        layer.value = s.layer;
+        const overlay = h('input', { type: 'checkbox', checked: s.overlay, dataset: { field: 'overlay' }, onchange: () => set({ ...s, overlay: overlay.checked }) });
+        return h('div', {},
+          row('Drawing layer', layer),
+          row(s.overlay ? 'Width (screen heights)' : 'Width (m)', num('celWidth', s.width, (v) => set({ ...s, width: pos(v) }))),
+          row('Offset (frames), overlay', num('celOffset', s.offset, (v) => set({ ...s, offset: Math.round(v) }), '1'), overlay));
+      }
       case 'image':
       case 'polygon': {
         const overlay = h('input', { type: 'checkbox', checked: s.overlay, dataset: { field: 'overlay' }, onchange: () => set({ ...s, overlay: overlay.checked }) });

@@ -121,7 +121,7 @@ export class CostumeWorkspace {
   add(kind: NewObjectKind): string {
     const id = newId();
     const count = this.store.document.scene.objects.length + 1;
-    this.edit(`Add ${kind}`, (d) => addObject(d, newObject(kind, id, count)));
+    this.edit(`Add ${kind}`, (d) => addObject(d, newObject(kind, id, count, d.scene.camera)));
     this.session.set({ selected: id });
     return id;
   }

@@ -1,4 +1,4 @@
-import { makeObject, type SceneObject, type Shape } from '@flipbook3d/core';
+import { celOnDrawingPlane, makeObject, type Camera, type SceneObject, type Shape } from '@flipbook3d/core';
 
 /** What the Add menu offers. */
 export const NEW_OBJECT_KINDS = [
@@ -14,6 +14,8 @@ export const NEW_OBJECT_KINDS = [
   { kind: 'ambient', label: 'Ambient light' },
   { kind: 'text', label: 'Text' },
   { kind: 'polygon', label: 'Flat polygon' },
+  { kind: 'cel', label: 'Cel layer (in 3D)' },
+  { kind: 'cel-overlay', label: 'Cel layer (overlay)' },
 ] as const;
 export type NewObjectKind = (typeof NEW_OBJECT_KINDS)[number]['kind'];
 
@@ -30,17 +32,30 @@ const SHAPES: Record<NewObjectKind, Shape> = {
   ambient: { kind: 'light', light: 'ambient', intensity: 0.4, castShadow: false },
   text: { kind: 'text', text: 'Title', size: 0.15, overlay: false },
   polygon: { kind: 'polygon', points: [[-0.2, -0.2], [0.2, -0.2], [0, 0.25]], overlay: false },
+  cel: { kind: 'cel', layer: 'clean', width: 1, offset: 0, overlay: false },
+  'cel-overlay': { kind: 'cel', layer: 'clean', width: 1, offset: 0, overlay: true },
 };
 
 /**
  * A new object of the chosen kind with sensible sizes in metres, placed where it is useful:
  * solids at figure height in front of the origin, a camera 5 m back looking at the figure, a
- * directional light high and to the side, aimed down at it.
+ * directional light high and to the side, aimed down at it. A cel layer of the clean drawings
+ * goes where the `drawing` camera sees the sheet (so it starts out covering the drawing exactly),
+ * or as an overlay fills the shot's height; its strokes keep their colours (a white material).
  */
-export function newObject(kind: NewObjectKind, id: string, count: number): SceneObject {
+export function newObject(kind: NewObjectKind, id: string, count: number, drawing: Camera): SceneObject {
   const label = NEW_OBJECT_KINDS.find((k) => k.kind === kind)!.label;
   const o = makeObject(id, `${label} ${count}`, structuredClone(SHAPES[kind]));
-  if (kind === 'camera') o.transform.position = [0, 1, 5];
+  if (o.shape.kind === 'cel') {
+    o.material.color = '#ffffff';
+    if (o.shape.overlay) o.shape.width = drawing.width / drawing.height;
+    else {
+      const place = celOnDrawingPlane(drawing);
+      o.shape.width = place.width;
+      o.transform.position = place.position;
+      o.transform.rotation = place.rotation;
+    }
+  } else if (kind === 'camera') o.transform.position = [0, 1, 5];
   else if (kind === 'directional' || kind === 'point') {
     o.transform = { position: [2, 4, 3], rotation: [-50, 33, 0], scale: [1, 1, 1] };
     o.material.color = '#ffffff';

@@ -1,5 +1,6 @@
 import * as THREE from 'three';
 import { renderCameraAt, type ProjectDocument, type SampledScene } from '@flipbook3d/core';
+import { fillCel } from '../costume/celPicture.ts';
 import { CostumeLayer, samplerFor } from '../costume/CostumeLayer.ts';
 import { threeCamera } from '../view/SceneBackdrop.ts';
 
@@ -59,6 +60,11 @@ export function drawOverlays(ctx: CanvasRenderingContext2D, scene: SampledScene,
         ctx.scale(1, -1);
         ctx.drawImage(img, -shape.width / 2, -shape.height / 2, shape.width, shape.height);
       }
+    } else if (shape.kind === 'cel' && s.cel) {
+      const { width: w, height: h } = s.cel.size;
+      ctx.scale(1, -1);
+      ctx.translate(-w / 2, -h / 2);
+      fillCel(ctx, s.cel, w, h, s.color);
     }
     ctx.restore();
   }
