@@ -360,3 +360,68 @@ describe('views through the render camera', () => {
     await page.locator('input[data-toggle=follow]').uncheck();
   });
 });
+
+describe('re-parenting', () => {
+  it('attaches a box placed away from the forearm without moving it, follows the limb from then on, and detaches it in place again', async () => {
+    const { page } = app;
+    await page.evaluate(() => window.__flipbook3d!.app.build.skel.set({ layout: '2' }));
+    await gotoFrame(12);
+    await page.locator('select.costume-kind').selectOption('box');
+    await page.locator('[data-action=add-object]').click();
+    const id = await selectedId();
+    for (const [k, v] of [[0, 0.9], [1, 1.6], [2, 0.4]] as const) {
+      await page.locator(`input[data-field="position.${k}"]`).fill(String(v));
+      await page.locator(`input[data-field="position.${k}"]`).press('Enter');
+      await page.locator(`input[data-field="position.${k}"]`).blur();
+    }
+    await page.locator('input[data-field="rotation.1"]').fill('30');
+    await page.locator('input[data-field="rotation.1"]').press('Enter');
+    await page.locator('input[data-field="rotation.1"]').blur();
+    await page.locator('input[data-field=color]').evaluate((el: HTMLInputElement) => {
+      el.value = '#ff00ff';
+      el.dispatchEvent(new Event('change'));
+    });
+    await page.locator('input[data-field=color]').blur();
+    const world = () => page.evaluate((oid) => window.__flipbook3d!.app.costume.layer.nodeOf(oid)!.matrix.toArray(), id);
+    const magentaNear = async (p: WorldPoint) => {
+      await rendered(page);
+      const at = await viewPixel(page, DRAWING, p);
+      const shot = await screenshotPixels(page, 'test-output/costume-reparent.png');
+      let n = 0;
+      for (let dy = -4; dy <= 4; dy++) {
+        for (let dx = -4; dx <= 4; dx++) {
+          const i = ((Math.round(at.y) + dy) * shot.width + Math.round(at.x) + dx) * 4;
+          // The lit magenta box (no other part of the view is this colour).
+          if (shot.data[i] > 80 && shot.data[i + 2] > 80 && shot.data[i + 1] < 50) n++;
+        }
+      }
+      return n;
+    };
+    const before = await world();
+    const centre: WorldPoint = [before[12], before[13], before[14]];
+    expect(await magentaNear(centre)).toBeGreaterThan(20);
+
+    await page.locator('select[data-field=parent]').selectOption('segment:s6');
+    const doc = await documentOf(page);
+    const box = doc.scene.objects.find((o) => o.id === id)!;
+    expect(box.parent).toEqual({ kind: 'segment', id: 's6' });
+    // Its numbers changed (they now count from the forearm), its place did not.
+    expect(box.transform.position).not.toEqual([0.9, 1.6, 0.4]);
+    const attached = await world();
+    attached.forEach((x, i) => expect(Math.abs(x - before[i])).toBeLessThan(1e-9));
+    expect(await magentaNear(centre)).toBeGreaterThan(20);
+
+    // It rides the forearm now: on another drawing it is elsewhere.
+    await gotoFrame(6);
+    const later = await world();
+    expect(Math.hypot(later[12] - before[12], later[13] - before[13], later[14] - before[14])).toBeGreaterThan(0.05);
+    const onSix = later;
+
+    // Detached on drawing 6, it stays where the forearm had carried it.
+    await page.locator('select[data-field=parent]').selectOption('world:');
+    expect((await documentOf(page)).scene.objects.find((o) => o.id === id)!.parent).toBeNull();
+    (await world()).forEach((x, i) => expect(Math.abs(x - onSix[i])).toBeLessThan(1e-9));
+    await gotoFrame(12);
+    (await world()).forEach((x, i) => expect(Math.abs(x - onSix[i])).toBeLessThan(1e-9));
+  });
+});

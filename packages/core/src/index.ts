@@ -59,3 +59,4 @@ export * from './costume/parseObj.ts';
 export * from './costume/segmentAttachment.ts';
 export * from './costume/costumeIntersections.ts';
 export * from './costume/celLayer.ts';
+export * from './costume/reparentObject.ts';

@@ -4,6 +4,7 @@ import {
   hexToRgb,
   INTERPOLATIONS,
   makeKey,
+  reparentObject,
   rgbToHex,
   sampleTrack,
   updateObject,
@@ -153,7 +154,9 @@ export class CostumePanel {
     const setChannel = (channel: Channel, value: number[]) => this.actions.edit(`Set ${channel}`, (d) => editChannel(d, id, channel, value, t), `${channel}:${id}`);
     const vecRow = (channel: 'position' | 'rotation' | 'scale', label: string) => {
       const v = channelValue(o, channel, t);
-      return row(label, ...v.map((x, k) => num(`${channel}.${k}`, x, (nv) => setChannel(channel, v.map((old, m) => (m === k ? nv : old))), channel === 'rotation' ? '1' : '0.01')));
+      // The other components as they are when this one changes: the panel is not rebuilt while a field has focus.
+      const now = () => channelValue(this.store.document.scene.objects.find((x) => x.id === id) ?? o, channel, t);
+      return row(label, ...v.map((x, k) => num(`${channel}.${k}`, x, (nv) => setChannel(channel, now().map((old, m) => (m === k ? nv : old))), channel === 'rotation' ? '1' : '0.01')));
     };
     const keyButtons = h(
       'div',
@@ -198,8 +201,8 @@ export class CostumePanel {
       dataset: { field: 'parent' },
       onchange: () => {
         const [kind, pid] = parent.value.split(':');
-        // The transform's numbers are kept: they now count from the new parent.
-        this.actions.edit('Set parent', (d) => updateObject(d, id, { parent: kind === 'world' ? null : { kind: kind as 'object' | 'segment', id: pid } }));
+        // The object stays where it is on this frame: its transform (and keys) are re-expressed from the new parent.
+        this.actions.edit('Set parent', (d) => reparentObject(d, id, kind === 'world' ? null : { kind: kind as 'object' | 'segment', id: pid }, t));
       },
     },
     h('option', { value: 'world:' }, 'World'),
