@@ -93,6 +93,11 @@ export class App {
     this.strip.element.append(this.pose.keys.element);
     this.costume = new CostumeWorkspace(this.store, this.session, this.build, (m) => this.toast.show(m));
     this.strip.element.append(this.costume.keys.element);
+    // Playback moves the 3D figure and its costume between screen frames, at the display's rate.
+    this.player.subscribe((time) => {
+      this.pose.setPlaybackTime(time);
+      this.costume.setPlayback(time === null ? null : { time, pose: this.pose.motionAt(time) });
+    });
     this.interchange = new InterchangePanel({
       store: this.store,
       session: this.session,

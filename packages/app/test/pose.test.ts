@@ -1,5 +1,22 @@
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { cameraFrame, distance, documentSkeleton, projectPoint, type DocumentPose, type PixelPoint, type ProjectDocument, type WorldPoint } from '@flipbook3d/core';
+import {
+  cameraFrame,
+  distance,
+  documentSkeleton,
+  drawingAtTime,
+  localMatrix,
+  mat4InvertAffine,
+  mat4Multiply,
+  mat4TransformPoint,
+  projectPoint,
+  sampleInbetween,
+  type DocumentPose,
+  type Mat4,
+  type PixelPoint,
+  type ProjectDocument,
+  type WorldPoint,
+} from '@flipbook3d/core';
+import { poseKeys, poseRig } from '../src/pose/posing.ts';
 import { meanColour, openApp, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
 import { documentOf, placement, toClient } from './sheet.ts';
 import { rendered } from './viewport.ts';
@@ -472,6 +489,76 @@ describe('pose mode', () => {
         }
       }
       expect(changed).toBeGreaterThan(20);
+    }
+  });
+
+  it('plays the 3D motion between screen frames in every view: sub-frame poses between the neighbouring keys, lengths exact, the costume riding them', async () => {
+    const { page } = app;
+    // The demo: 19 keys, each drawing held two screen frames at 24 fps. Start near the end so the loop wraps.
+    await load(structuredClone(demo), 15);
+    await page.evaluate(() => {
+      const a = window.__flipbook3d!.app;
+      a.build.skel.set({ layout: '4' });
+      a.session.set({ loop: true });
+    });
+    await rendered(page);
+    const renders0 = await page.evaluate(() => window.__flipbook3d!.app.build.renders);
+    const riders = demo.scene.objects.filter((o) => o.parent?.kind === 'segment').map((o) => o.id);
+    // Every display frame of playback as it happens: its time, what the 3D figure shows, and where the costume is.
+    await page.evaluate((ids) => {
+      const a = window.__flipbook3d!.app;
+      const seen: { time: number; figure: WorldPoint[]; costume: { time: number; drawing: number; pose: WorldPoint[] }; worlds: number[][] }[] = [];
+      (window as unknown as { __played: typeof seen }).__played = seen;
+      a.player.subscribe((time) => {
+        const last = a.costume.layer.last!;
+        if (time !== null) seen.push({ time, figure: a.pose.figure.shown!, costume: { time: last.time, drawing: last.drawing, pose: last.pose }, worlds: ids.map((id) => a.costume.layer.nodeOf(id)!.matrix.toArray()) });
+      });
+    }, riders);
+    await page.keyboard.press('Enter');
+    await page.waitForFunction(() => {
+      const s = (window as unknown as { __played: { time: number }[] }).__played;
+      return s.length >= 8 && s.some((x, i) => i > 0 && x.time < s[i - 1].time);
+    }, null, { timeout: 60_000 });
+    await page.keyboard.press('Enter');
+    const played = await page.evaluate(() => (window as unknown as { __played: { time: number; figure: WorldPoint[]; costume: { time: number; drawing: number; pose: WorldPoint[] }; worlds: Mat4[] }[] }).__played);
+    expect(await page.evaluate(() => window.__flipbook3d!.app.player.time)).toBeNull();
+    expect(await page.evaluate(() => window.__flipbook3d!.app.build.renders)).toBeGreaterThan(renders0 + played.length / 2);
+    expect(await page.evaluate(() => window.__flipbook3d!.app.build.visibleViewports.length)).toBe(4);
+
+    const rig = poseRig(demo)!;
+    const keys = poseKeys(rig, demo);
+    const skeleton = rig.view.skeleton;
+    const poseDistance = (p: WorldPoint[], q: WorldPoint[]) => p.reduce((sum, x, j) => sum + distance(x, q[j]), 0);
+    const between = played.filter((p) => p.time % 1 > 0.1 && p.time % 1 < 0.9);
+    expect(between.length).toBeGreaterThanOrEqual(3);
+    for (const { time, figure, costume, worlds } of played) {
+      expect(time).toBeGreaterThanOrEqual(0);
+      expect(time).toBeLessThan(38);
+      // Exactly the core's inbetween at playback's own time, every length kept.
+      const expected = sampleInbetween(rig.rig, keys, time);
+      figure.forEach((p, j) => expect(distance(p, expected[j])).toBeLessThan(1e-9));
+      for (const seg of skeleton.segments) expect(Math.abs(distance(figure[seg.a], figure[seg.b]) - seg.length)).toBeLessThan(1e-9 * seg.length);
+      // Between its two neighbouring keys: nearer to each than they are to each other, and
+      // moved off the key it left (not held with its drawing).
+      let k = 0;
+      while (k + 1 < keys.length && keys[k + 1].time <= time) k++;
+      if (k < keys.length - 1) {
+        const [a, b] = [keys[k].positions, keys[k + 1].positions];
+        expect(poseDistance(figure, a)).toBeLessThan(poseDistance(a, b));
+        expect(poseDistance(figure, b)).toBeLessThan(poseDistance(a, b));
+        if (time - keys[k].time > 0.1) expect(poseDistance(figure, a)).toBeGreaterThan(1e-3);
+      }
+      // The costume at the same time, on the drawing then on screen (exposures kept), riding the same pose:
+      // each piece on a segment carries the segment's rest ends exactly onto its ends now.
+      expect(costume.time).toBe(time);
+      expect(costume.drawing).toBe(drawingAtTime(demo, Math.floor(time)));
+      expect(costume.pose).toEqual(figure);
+      riders.forEach((id, r) => {
+        const o = demo.scene.objects.find((x) => x.id === id)!;
+        const seg = skeleton.segments[rig.view.segmentOf.get((o.parent as { id: string }).id)!];
+        const carry = mat4Multiply(worlds[r], mat4InvertAffine(localMatrix(o, time)));
+        for (const j of [seg.a, seg.b]) expect(distance(mat4TransformPoint(carry, skeleton.joints[j].rest), figure[j])).toBeLessThan(1e-6);
+      });
     }
   });
 

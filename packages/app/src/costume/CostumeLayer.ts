@@ -9,6 +9,7 @@ import {
   type SceneObject,
   type SceneSampler,
   type Stroke,
+  type WorldPoint,
 } from '@flipbook3d/core';
 import { paintCel } from './celPicture.ts';
 
@@ -121,13 +122,14 @@ export class CostumeLayer {
 
   /**
    * Places every object at screen time `time`. Rebuilds the three.js objects only when the
-   * objects or meshes changed; `selected` gets a box outline; `overlay` checks intersections.
+   * objects or meshes changed; `selected` gets a box outline; `overlay` checks intersections;
+   * `pose` puts what rides the skeleton on that pose instead of the drawing's (playback between drawings).
    */
-  sync(doc: ProjectDocument, time: number, options: { selected?: string | null; overlay?: boolean } = {}): SampledScene {
+  sync(doc: ProjectDocument, time: number, options: { selected?: string | null; overlay?: boolean; pose?: WorldPoint[] } = {}): SampledScene {
     // The drawing camera sizes the cels (its aspect), so a new camera rebuilds them too.
     const from = this.builtFrom;
     if (!from || from.objects !== doc.scene.objects || from.meshes !== doc.scene.meshes || from.camera !== doc.scene.camera) this.rebuild(doc);
-    const scene = samplerFor(doc).sample(time);
+    const scene = samplerFor(doc).sample(time, options.pose);
     this.last = scene;
     this.intersecting = new Set();
     if (options.overlay) {

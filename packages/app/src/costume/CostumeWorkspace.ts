@@ -17,6 +17,7 @@ import {
   type ObjectEditResult,
   type ProjectDocument,
   type Quat,
+  type WorldPoint,
 } from '@flipbook3d/core';
 import { CurveEditor } from '../animation/CurveEditor.ts';
 import { ShotDialog } from '../render/ShotDialog.ts';
@@ -57,6 +58,8 @@ export class CostumeWorkspace {
   private meshInput: HTMLInputElement;
   private imageInput: HTMLInputElement;
   readonly inputs: HTMLElement;
+  /** While playing: playback's continuous screen time and the skeleton's pose then (see {@link setPlayback}). */
+  private playback: { time: number; pose: WorldPoint[] | null } | null = null;
 
   constructor(
     private store: DocumentStore,
@@ -101,9 +104,18 @@ export class CostumeWorkspace {
     return this.session.state.selected;
   }
 
-  /** The screen time the editor shows: the current drawing's first screen frame. */
+  /** The screen time edits go to: the current drawing's first screen frame. */
   get time(): number {
     return drawingStart(this.store.document, this.appSession.state.frame);
+  }
+
+  /**
+   * Playback's continuous screen time and the pose the figure shows then (null: the drawing's), or
+   * null when it stops: while playing, keys and what rides the skeleton move between screen frames.
+   */
+  setPlayback(playback: { time: number; pose: WorldPoint[] | null } | null): void {
+    this.playback = playback;
+    this.sync();
   }
 
   /** Applies an object edit, or shows why it was refused. */
@@ -134,7 +146,9 @@ export class CostumeWorkspace {
   /** Places the layer at the current frame (and the following views' cameras), then re-renders the views. */
   private sync(): void {
     const doc = this.store.document;
-    const scene = this.layer.sync(doc, this.time, { selected: this.selected, overlay: this.session.state.overlay });
+    // While playing, the views show playback's own time, between screen frames too.
+    const pose = this.playback?.pose ?? undefined;
+    const scene = this.layer.sync(doc, this.playback?.time ?? this.time, { selected: this.selected, overlay: this.session.state.overlay, pose });
     if (this.session.state.follow) this.follow(renderCameraAt(doc, scene));
     this.placeGizmo();
     this.build.invalidate();

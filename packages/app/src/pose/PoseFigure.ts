@@ -52,6 +52,8 @@ export class PoseFigure {
   private ballMat = new THREE.MeshBasicMaterial({ color: 0xffa24c });
   private pinMat = new THREE.MeshBasicMaterial({ color: 0x3fd0ff });
   private selectedMat = new THREE.MeshBasicMaterial({ color: 0x4c8dff });
+  /** The joint positions the figure shows now (null while hidden), for tests. */
+  shown: WorldPoint[] | null = null;
 
   constructor(scene: THREE.Scene, ghostColours: number[]) {
     scene.add(this.group);
@@ -66,6 +68,7 @@ export class PoseFigure {
   /** Shows `positions` with one look per segment; `pinned` joints in the pin colour. */
   show(positions: WorldPoint[], looks: SegmentLook[], pinned: ReadonlySet<number>, selectedPoint: number | null): void {
     this.group.visible = true;
+    this.shown = positions;
     while (this.rods.length < looks.length) {
       const m = new THREE.Mesh(ROD, new THREE.MeshBasicMaterial());
       screenSized(m, 2.2, true);
@@ -113,6 +116,7 @@ export class PoseFigure {
 
   hide(): void {
     this.group.visible = false;
+    this.shown = null;
   }
 }
 

@@ -27,7 +27,9 @@ import {
   childEnd,
   dragSolve,
   flipSolve,
+  flipsOf,
   framePose,
+  motionAt,
   moveKey,
   pinSolve,
   poseKeys,
@@ -110,6 +112,8 @@ export class PoseWorkspace {
   private pendingEvent: { event: number; handler: number } | null = null;
   private keysCache: { doc: ProjectDocument | null; keys: ReturnType<typeof poseKeys> } = { doc: null, keys: [] };
   private sceneWas: boolean | null = null;
+  /** Playback's screen time (fractional) while playing, else null: the 3D figure shows the motion at it. */
+  private playTime: number | null = null;
   /** Milliseconds from pointer event (its timeStamp) to the drawn pose (overlay and 3D views), per drag move, for the benchmark. */
   readonly latencies: number[] = [];
   /** Milliseconds from the move's handler starting to the drawn pose: the app's own share of {@link latencies}. */
@@ -330,6 +334,21 @@ export class PoseWorkspace {
     this.onDragStart?.();
     this.drag = { pointerId: e.pointerId, frame: shown.frame, joint, base: shown.pose, cursor: this.sheet.toSheet(e.clientX, e.clientY), result: null };
     this.refresh();
+  }
+
+  /**
+   * Playback's continuous screen time, or null when it stops: while playing, the 3D figure shows
+   * the inbetween at that time (moving on between screen frames); the overlay keeps the drawing's pose.
+   */
+  setPlaybackTime(time: number | null): void {
+    this.playTime = time;
+    this.sync3d();
+  }
+
+  /** The skeleton's pose at screen time `time` (fractional) as playback shows it, or null without a skeleton. */
+  motionAt(time: number): WorldPoint[] | null {
+    const rig = this.rig;
+    return rig && motionAt(rig, this.store.document, time, this.keysOf(rig, this.store.document));
   }
 
   /** Called when a drag starts (the app stops playback). */
@@ -585,10 +604,13 @@ export class PoseWorkspace {
       return;
     }
     const pinned = new Set(shown.pose.pins.flatMap((q, j) => (q ? [j] : [])));
-    this.figure.show(shown.pose.positions, this.looks(rig, shown), pinned, this.state.point);
     const doc = this.store.document;
-    const segs = rig.view.skeleton.segments.map((s): [number, number] => [s.a, s.b]);
     const keys = this.keysOf(rig, doc);
+    const playing = this.playTime !== null && !this.drag;
+    const at = playing ? motionAt(rig, doc, this.playTime!, keys) : null;
+    const moving = at ? { ...shown, pose: { ...shown.pose, positions: at, flips: flipsOf(rig, at, shown.pose.flips) } } : shown;
+    this.figure.show(moving.pose.positions, this.looks(rig, moving), pinned, this.state.point);
+    const segs = rig.view.skeleton.segments.map((s): [number, number] => [s.a, s.b]);
     [-1, 1].forEach((dir, k) => {
       const i = shown.frame + dir;
       const on = this.state.ghosts && i >= 0 && i < doc.frames.length && !this.session.state.playing;

@@ -2,7 +2,7 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
-import { distance, parseDocument, projectPoint, serializeDocument, type PixelPoint, type ProjectDocument } from '@flipbook3d/core';
+import { distance, drawingStart, parseDocument, projectPoint, serializeDocument, type PixelPoint, type ProjectDocument } from '@flipbook3d/core';
 import {
   applySequence,
   bakeInbetweens,
@@ -11,6 +11,7 @@ import {
   flipSolve,
   framePose,
   keyFrames,
+  motionAt,
   moveKey,
   pinSolve,
   poseRig,
@@ -165,6 +166,32 @@ describe('frames, keys and inbetweens', () => {
       expect(framePose(rig, baked, i).positions).toEqual(framePose(rig, doc, i).positions);
     }
     expect(baked.scene.poses[baked.frames[7].id]).toBeUndefined();
+  });
+
+  it('plays the motion between screen frames: moving through a drawing held on twos, exact at each drawing, every length kept', () => {
+    // Keys on drawings 0 and 6 (each held two screen frames), the wrist far apart in them.
+    const doc = posedAt(posedAt(doc0, 0, 0), 6, 60);
+    const wrist = joint('leftWrist');
+    doc.frames.forEach((_, i) => expect(motionAt(rig, doc, drawingStart(doc, i))).toEqual(framePose(rig, doc, i).positions));
+    const start = drawingStart(doc, 3);
+    expect(doc.frames[3].hold).toBe(2);
+    const along = (t: number) => distance(motionAt(rig, doc, t)[wrist], framePose(rig, doc, 0).positions[wrist]);
+    // Through the held drawing's two screen frames the wrist keeps moving on, towards key 6.
+    const path = [0, 0.25, 0.5, 0.75, 1, 1.5, 1.99].map((u) => along(start + u));
+    path.forEach((d, k) => k && expect(d).toBeGreaterThan(path[k - 1]));
+    fc.assert(
+      fc.property(fc.double({ min: 0, max: 14, noNaN: true }), (t) => lengthsKept(motionAt(rig, doc, t))),
+      { seed: 6, numRuns: 200 },
+    );
+    // A hold key keeps its pose until the next key, between screen frames too.
+    const held = setEase(doc, 0, { hold: true });
+    expect(motionAt(rig, held, drawingStart(doc, 5) + 0.7)).toEqual(framePose(rig, doc, 0).positions);
+    // A drawing posed on its own (not a key) keeps its pose for its whole exposure.
+    const own = posedAt(doc, 3, -40);
+    const unkeyed = setPose(own, 3, { ...own.scene.poses[own.frames[3].id], key: false });
+    const mine = framePose(rig, unkeyed, 3).positions;
+    expect(motionAt(rig, unkeyed, start + 1.5)).toEqual(mine);
+    expect(motionAt(rig, unkeyed, start + 2.5)).not.toEqual(mine);
   });
 
   it('retimes a key by moving it, recomputing stored inbetweens, and refuses to land on a key or a posed drawing', () => {

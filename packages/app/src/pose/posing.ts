@@ -1,5 +1,6 @@
 import {
   documentSkeleton,
+  drawingAtTime,
   drawingStart,
   flipOf,
   flipTolerance,
@@ -101,7 +102,8 @@ function entryPositions(rig: PoseRig, entry: DocumentPose): WorldPoint[] {
   });
 }
 
-function flipsOf(rig: PoseRig, positions: WorldPoint[], fallback: Flip[]): Flip[] {
+/** Every segment's toward/away state in `positions`; a segment in the picture plane keeps its `fallback` state. */
+export function flipsOf(rig: PoseRig, positions: WorldPoint[], fallback: Flip[]): Flip[] {
   const tol = flipTolerance(rig.problem);
   return rig.view.skeleton.segments.map((s, i) => flipOf(rig.problem.camera, positions[s.a], positions[s.b], tol) ?? fallback[i]);
 }
@@ -148,6 +150,20 @@ export function framePose(rig: PoseRig, doc: ProjectDocument, index: number, key
   }
   const positions = keys.length ? sampleInbetween(rig.rig, keys, drawingStart(doc, index)) : rig.rest.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]);
   return { positions, flips: flipsOf(rig, positions, rig.rest.pose.flips), targets: projections(rig, positions), ...none, source: keys.length ? 'inbetween' : 'rest', entry: null };
+}
+
+/**
+ * The pose at screen time `time`, fractional between screen frames — what playback shows in 3D:
+ * the keys' inbetween at that very time, so the motion moves on every display frame even while a
+ * drawing is held on twos. A drawing posed on its own (not a key, not a stored inbetween) does not
+ * steer the inbetweens and keeps its pose for its exposure. At each drawing's first screen frame
+ * this is exactly {@link framePose}'s positions there.
+ */
+export function motionAt(rig: PoseRig, doc: ProjectDocument, time: number, keys: PoseKey[] = poseKeys(rig, doc)): WorldPoint[] {
+  const entry = poseEntry(doc, drawingAtTime(doc, Math.floor(time)));
+  if (entry && !entry.key && !isBaked(entry)) return entryPositions(rig, entry);
+  if (keys.length) return sampleInbetween(rig.rig, keys, time);
+  return entry ? entryPositions(rig, entry) : rig.rest.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]);
 }
 
 /** Joint `j` and every joint hanging off it in the spanning tree (for the root: the whole part). */

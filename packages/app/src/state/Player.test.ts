@@ -46,6 +46,32 @@ describe('Player', () => {
     expect(session.state.playing).toBe(false);
   });
 
+  it('tells its subscribers the continuous screen time on every display frame while playing, and null when it stops', () => {
+    const { session, player } = setup(true);
+    const seen: { time: number | null; frame: number }[] = [];
+    player.subscribe((time) => seen.push({ time, frame: session.state.frame }));
+    player.play();
+    // 0.6 s at 12 fps: 7.2 screen frames, so the loop of 6 wraps once.
+    vi.advanceTimersByTime(600);
+    player.stop();
+    const times = seen.slice(0, -1).map((s) => s.time!);
+    expect(seen[seen.length - 1].time).toBeNull();
+    expect(player.time).toBeNull();
+    // Display frames (16 ms) are finer than screen frames (83 ms): most times fall between them.
+    expect(times.length).toBeGreaterThan(30);
+    expect(times.filter((t) => t % 1 > 0.05 && t % 1 < 0.95).length).toBeGreaterThan(times.length / 2);
+    times.forEach((t, i) => {
+      expect(t).toBeGreaterThanOrEqual(0);
+      expect(t).toBeLessThan(6);
+      // Rising, except once where the loop starts again; each a display frame (at most 16 ms) after the last.
+      if (i) expect(((t - times[i - 1] + 6) % 6) * (1000 / 12)).toBeLessThanOrEqual(16.5);
+    });
+    expect(times.filter((t, i) => i && t < times[i - 1]).length).toBe(1);
+    // The time is sent before the drawing changes; the session then shows the drawing on at that time.
+    const drawingAt = (t: number) => [0, 1, 1, 2, 3, 3][Math.floor(t)];
+    expect(seen.slice(1, -1).every((s, i) => s.frame === drawingAt(times[i]))).toBe(true);
+  });
+
   it('stops on the last drawing when not looping', () => {
     const { session, player } = setup(false);
     player.play();

@@ -9,12 +9,15 @@ const SCAN_DELAY_MS = 280;
  * Runs time: playback (forward at the scene's frame rate, looping or stopping at the end) and
  * hold-to-scan (a held flip key runs through the drawings at the same rate, either way, wrapping
  * round like a flipbook). Both move through screen time, so held drawings stay up for their
- * exposure.
+ * exposure. While playing, the continuous screen time (between screen frames too) goes to the
+ * {@link subscribe}rs on every display frame, so the 3D motion can be drawn at the display's rate.
  */
 export class Player {
   private raf = 0;
   private scanDelay: ReturnType<typeof setTimeout> | null = null;
   private origin = { wall: 0, time: 0, dir: 1 };
+  private listeners = new Set<(time: number | null) => void>();
+  private playTime: number | null = null;
 
   constructor(
     private store: DocumentStore,
@@ -23,6 +26,26 @@ export class Player {
 
   get playing(): boolean {
     return this.session.state.playing;
+  }
+
+  /** Screen time (fractional, in screen frames from the start) of the display frame playing now; null when not playing. */
+  get time(): number | null {
+    return this.playTime;
+  }
+
+  /**
+   * Calls `fn` with the playing time on every display frame of playback, before the drawing
+   * changes, and with null when playback stops. Returns the unsubscribe.
+   */
+  subscribe(fn: (time: number | null) => void): () => void {
+    this.listeners.add(fn);
+    return () => this.listeners.delete(fn);
+  }
+
+  private setTime(time: number | null): void {
+    if (time === this.playTime) return;
+    this.playTime = time;
+    for (const fn of this.listeners) fn(time);
   }
 
   toggle(): void {
@@ -42,6 +65,7 @@ export class Player {
   stop(): void {
     cancelAnimationFrame(this.raf);
     this.raf = 0;
+    this.setTime(null);
     if (this.playing) this.session.set({ playing: false });
   }
 
@@ -79,7 +103,8 @@ export class Player {
     const tick = (now: number) => {
       const doc = this.store.document;
       const length = screenLength(doc);
-      const steps = Math.floor(((now - this.origin.wall) * doc.scene.fps) / 1000);
+      const elapsed = (Math.max(0, now - this.origin.wall) * doc.scene.fps) / 1000;
+      const steps = Math.floor(elapsed);
       let t = this.origin.time + this.origin.dir * steps;
       if (stopAtEnd && t >= length) {
         this.session.set({ frame: doc.frames.length - 1 });
@@ -87,6 +112,8 @@ export class Player {
         return;
       }
       t = ((t % length) + length) % length;
+      // Within the screen frame `t`, playback's time runs on continuously (scanning flips drawings only).
+      if (this.playing) this.setTime(t + (elapsed - steps));
       const frame = drawingAtTime(doc, t);
       if (frame !== this.session.state.frame) this.session.set({ frame });
       this.raf = requestAnimationFrame(tick);
