@@ -5,7 +5,7 @@ import { makeSkeleton } from '../skeleton/skeleton.ts';
 import { makeProblem, type FrameInput } from '../solve/problem.ts';
 import { solveFrames } from '../solve/solveSequence.ts';
 import { listMocapClips } from '../../test-support/mocapClips.ts';
-import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe } from '../../test-support/mocapDrawings.ts';
+import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe, trueFlips } from '../../test-support/mocapDrawings.ts';
 import { expectVecClose } from '../../test-support/closeTo.ts';
 import { bipedPriors, bipedPriorsByName } from './posePriors.ts';
 import { solveAuto } from './solveAuto.ts';
@@ -127,6 +127,52 @@ describe('solveAuto (the sequence solve)', () => {
     expect(calls[calls.length - 1][0]).toBe(total);
     expect(calls.length).toBeGreaterThan(truth.skeleton.segments.length);
     expect(reported).toEqual(solveAuto(problem, frames, { fps: 30, priors }));
+  });
+
+  it('chooses the limbs of a rigid body together: a real capture drawn exactly comes out at least as close on every camera, and 40% closer in all', () => {
+    const clip = listMocapClips().find((c) => c.file.includes('salsa'))!;
+    const truth = loadMocapTruth(clip, 30, 120);
+    const priors = bipedPriors(truth.skeleton, truth.mapping.bipedJoint);
+    const totals = { together: 0, apart: 0, wrongTogether: 0, wrongApart: 0 };
+    const wrong = (auto: ReturnType<typeof solveAuto>, flips: ReturnType<typeof trueFlips>) =>
+      auto.diagnostics.reduce((n, d, t) => n + d.flips.filter((f) => f.rootGap > 0.034 && auto.frames[t].pose.flips[f.segment] !== flips[t][f.segment]).length, 0);
+    for (const { name, camera } of benchmarkCameras(truth)) {
+      const problem = makeProblem(truth.skeleton, camera);
+      const frames = drawMocap(truth, camera, { kind: 'exact' });
+      const flips = trueFlips(truth, camera);
+      const together = solveAuto(problem, frames, { fps: 30, priors, rigidGroups: truth.mapping.rigidGroups });
+      const apart = solveAuto(problem, frames, { fps: 30, priors });
+      const err = (auto: ReturnType<typeof solveAuto>) => mpjpe(truth, auto.frames.map((f) => f.pose.positions));
+      expect(err(together), name).toBeLessThanOrEqual(err(apart) + 1e-9);
+      totals.together += err(together);
+      totals.apart += err(apart);
+      totals.wrongTogether += wrong(together, flips);
+      totals.wrongApart += wrong(apart, flips);
+      for (const f of together.frames) {
+        for (const s of truth.skeleton.segments) expect(Math.abs(distance(f.pose.positions[s.a], f.pose.positions[s.b]) - s.length) / s.length).toBeLessThan(1e-9);
+      }
+    }
+    expect(totals.together).toBeLessThan(0.6 * totals.apart);
+    expect(totals.wrongTogether).toBeLessThan(0.7 * totals.wrongApart);
+  });
+
+  it('re-solves a whole rigid body when the animator flips one of its limbs, as a full solve would', () => {
+    const clip = listMocapClips().find((c) => c.file.includes('salsa'))!;
+    const truth = loadMocapTruth(clip, 30, 40);
+    const { camera } = benchmarkCameras(truth)[1];
+    const problem = makeProblem(truth.skeleton, camera);
+    const rigidGroups = truth.mapping.rigidGroups;
+    const hand = rigidGroups.find((g) => truth.skeleton.joints[g.joint].name === 'rHand')!;
+    const frames = drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 5);
+    const first = solveAuto(problem, frames, { fps: 30, rigidGroups });
+    const ring = hand.segments[3];
+    const state = first.frames[20].pose.flips[ring] === 'toward' ? 'away' : 'toward';
+    const flipped = frames.map((f, t) => (t === 20 ? { ...f, flips: Object.assign([], { [ring]: state }) } : f));
+    const full = solveAuto(problem, flipped, { fps: 30, rigidGroups });
+    const partial = solveAuto(problem, flipped, { fps: 30, rigidGroups, reuse: { result: first, segments: [ring] } });
+    expect(full.frames[20].pose.flips[ring]).toBe(state);
+    expect(partial.frames.map((f) => f.pose.positions)).toEqual(full.frames.map((f) => f.pose.positions));
+    expect(partial.diagnostics).toEqual(full.diagnostics);
   });
 
   it('detects a limb drawn consistently too long and divides the error out', () => {

@@ -1,8 +1,9 @@
 import { pixelRay, projectPoint, viewDirectionAt } from '../camera/camera.ts';
-import { addScaled, anyPerpendicular, dot, normalize, scale, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { anyPerpendicular, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import { smoothToNoise } from '../math/whittakerSmooth.ts';
 import { spanningTree, type SpanningTree } from '../skeleton/spanningTree.ts';
-import type { JointId, SegmentId, Skeleton } from '../skeleton/skeleton.ts';
+import type { RigidGroup } from '../skeleton/rigidGroups.ts';
+import { otherEnd, type JointId, type SegmentId, type Skeleton } from '../skeleton/skeleton.ts';
 import { flipOf } from '../solve/convertLine.ts';
 import { residualPx, strainedSegments } from '../solve/frameDiagnostics.ts';
 import { flipTolerance, lengthFloor } from '../solve/greedyFrame.ts';
@@ -10,8 +11,8 @@ import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.t
 import { refineFrame } from '../solve/refineFrame.ts';
 import { restFrame, solveFrames } from '../solve/solveSequence.ts';
 import { refineSequence } from './refineSequence.ts';
-import { priorCost, priorJoints, priorSegment, type PosePrior } from './posePriors.ts';
-import { viterbiSigns } from './viterbiSigns.ts';
+import { chooseSigns, MAX_RIGID_TRACKS, type SegmentTrack } from './chooseSigns.ts';
+import { priorJoints, priorSegment, type PosePrior } from './posePriors.ts';
 
 /** Options for {@link solveAuto}; every field has a default in {@link AUTO_DEFAULTS}. */
 export interface AutoOptions {
@@ -26,6 +27,11 @@ export interface AutoOptions {
   proportionTolerance: number;
   /** Plausibility priors (knees bend one way...): see {@link PosePrior} and {@link bipedPriors}. */
   priors: PosePrior[];
+  /**
+   * Segments that move as one rigid body ({@link rigidGroupsFromPoses}; a BVH import knows them):
+   * their toward/away states are chosen together, as the body or its mirror image.
+   */
+  rigidGroups: RigidGroup[];
   /**
    * An earlier result for the same drawings and the segments whose constraints changed since (an
    * animator's flip or pin): only those segments and what hangs off them are solved again, the
@@ -52,6 +58,7 @@ export const AUTO_DEFAULTS: AutoOptions = {
   angularAcceleration: 60,
   proportionTolerance: 0.03,
   priors: [],
+  rigidGroups: [],
   reuse: null,
   onProgress: null,
   refineSequence: false,
@@ -123,102 +130,65 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
   const diagnostics: AutoFrameDiagnostics[] = frames.map(() => ({ flips: [], drawnTooLong: [] }));
   const proportionErrors: ProportionError[] = [];
   const walk = solveTree(problem, frames);
-  const affected = reuse ? subtreesBelow(walk.tree, skeleton, reuse.segments) : null;
   const rest = restFrame(problem).pose.positions;
   const priorsBySegment = new Map<SegmentId, PosePrior[]>();
   for (const prior of opts.priors) priorsBySegment.set(priorSegment(prior), [...(priorsBySegment.get(priorSegment(prior)) ?? []), prior]);
   const placed = new Uint8Array(skeleton.joints.length);
   for (const r of walk.tree.roots) placed[r] = 1;
-  const dt = 1 / opts.fps;
   const progress = progressCounter(opts.onProgress, T * ((reuse ? 0 : 1) + skeleton.joints.length - walk.tree.roots.length + 1));
   if (!reuse) progress.add(T);
 
-  const h = new Float64Array(T);
-  const half = new Float64Array(T);
-  const drawn = new Uint8Array(T);
-  const e: Vec3[] = new Array(T);
-  const d: Vec3[] = new Array(T);
-  for (const c of walk.tree.order) {
-    const s = walk.tree.parentSegment[c];
-    const p = walk.tree.parent[c];
-    if (p < 0) continue;
-    if (reuse && affected && !affected[c]) {
-      reuse.result.diagnostics.forEach((earlier, t) => {
-        const flip = earlier.flips.find((f) => f.segment === s);
-        if (flip) diagnostics[t].flips.push(flip);
-        if (earlier.drawnTooLong.includes(s)) diagnostics[t].drawnTooLong.push(s);
-      });
-      proportionErrors.push(...reuse.result.proportionErrors.filter((err) => err.segment === s));
-      placed[c] = 1;
-      progress.add(T);
-      continue;
-    }
-    const seg = skeleton.segments[s];
-    const L = seg.length;
-    if (!(L > lengthFloor(problem))) {
-      placed[c] = 1;
-      progress.add(T);
-      continue;
-    }
-    observeSegment(problem, frames, baseline, positions, p, c, L, { h, drawn, e, d });
-
-    const noise = drawingNoise(h, drawn, L);
-    // The drawn length h is smooth in time even where the limb crosses the picture plane (there it
-    // peaks), so it is denoised before depth, whose magnitude has a kink at every crossing.
-    // Averaging depth instead would average a biased quantity: near the plane a noisy h gives
-    // depth 0 (drawn too long) or a large one (the square root of a small difference).
-    // Below NOISE_FLOOR the drawing is taken as exact: smoothing it could only blur true motion.
-    const exact = noise <= NOISE_FLOOR * L;
-    const hSmooth = exact ? Float64Array.from(h) : smoothToNoise(h, drawn, noise);
-    // Proportion errors are judged on the denoised lengths, or noise alone would look like one.
-    const factor = proportionFactor(hSmooth, drawn, L, opts.proportionTolerance, exact ? 1 : 0.95);
-    if (factor !== 1) proportionErrors.push({ segment: s, factor });
-    // Roughly what smoothing leaves of the noise, and the depth acceleration a limb may have.
-    const residual = exact ? 0 : noise / 3;
-    const prior = L * opts.angularAcceleration * dt * dt;
-    for (let t = 0; t < T; t++) {
-      if (!drawn[t]) continue;
-      h[t] = hSmooth[t] / factor;
-      half[t] = h[t] < L ? Math.sqrt((L - h[t]) * (L + h[t])) : 0;
-      if (h[t] > L * (1 + 1e-9) + residual) diagnostics[t].drawnTooLong.push(s);
-    }
-
-    const forward = seg.a === p;
-    const allowed = new Int8Array(T);
-    for (let t = 0; t < T; t++) {
-      const fixed = frames[t].flips?.[s];
-      if (!fixed || !drawn[t] || half[t] === 0) continue;
-      allowed[t] = signForFlip(problem, positions[t][p], h[t], half[t], e[t], d[t], forward, fixed);
-    }
-    const usable = (prior: PosePrior) => priorJoints(skeleton, prior, p).every((j) => placed[j]);
-    const { signs, margin } = chooseSigns(problem, { h, half, drawn, e, d }, allowed, {
-      parent: p,
-      child: c,
-      length: L,
-      rest,
-      positions,
-      priors: (priorsBySegment.get(s) ?? []).filter(usable),
-      accScale: Math.sqrt(prior * prior + 20 * residual * residual + (1e-9 * L) ** 2),
-    });
-    for (let t = 0; t < T; t++) {
-      if (!drawn[t]) continue;
-      const depth = signs[t] * half[t];
-      const inPlane = Math.sqrt(Math.max(0, (L - depth) * (L + depth)));
-      const P = positions[t][p];
-      positions[t][c] = [
-        P[0] + inPlane * e[t][0] + depth * d[t][0],
-        P[1] + inPlane * e[t][1] + depth * d[t][1],
-        P[2] + inPlane * e[t][2] + depth * d[t][2],
-      ];
-      diagnostics[t].flips.push({
-        segment: s,
-        automatic: frames[t].flips?.[s] === undefined,
-        confidence: 1 - Math.exp(-margin[t] / 2),
-        rootGap: 2 * half[t],
-      });
-    }
+  const units = rigidUnits(walk.tree, skeleton, opts.rigidGroups);
+  const affected = reuse ? subtreesBelow(walk.tree, skeleton, reuse.segments, units) : null;
+  const done = (c: JointId) => {
     placed[c] = 1;
     progress.add(T);
+  };
+  for (const c of walk.tree.order) {
+    if (walk.tree.parent[c] < 0 || placed[c]) continue;
+    const unit = units.get(c);
+    const members = unit?.members ?? [c];
+    if (reuse && affected && !affected[c]) {
+      for (const m of members) {
+        const s = walk.tree.parentSegment[m];
+        reuse.result.diagnostics.forEach((earlier, t) => {
+          const flip = earlier.flips.find((f) => f.segment === s);
+          if (flip) diagnostics[t].flips.push(flip);
+          if (earlier.drawnTooLong.includes(s)) diagnostics[t].drawnTooLong.push(s);
+        });
+        proportionErrors.push(...reuse.result.proportionErrors.filter((err) => err.segment === s));
+        done(m);
+      }
+      continue;
+    }
+    const tracks: SegmentTrack[] = [];
+    for (const m of members) {
+      const p = walk.tree.parent[m];
+      const s = walk.tree.parentSegment[m];
+      if (!(skeleton.segments[s].length > lengthFloor(problem))) {
+        done(m);
+        continue;
+      }
+      const track = trackSegment(problem, frames, baseline, positions, p, m, opts, diagnostics);
+      if (track.factor !== 1) proportionErrors.push({ segment: s, factor: track.factor });
+      track.priors = (priorsBySegment.get(s) ?? []).filter((prior) => priorJoints(skeleton, prior, p).every((j) => placed[j]));
+      tracks.push(track);
+    }
+    if (!tracks.length) continue;
+    const { signs, margin } = chooseSigns(problem, tracks, { rest, positions, rigid: unit && tracks.length ? { anchors: unit.anchors } : null });
+    tracks.forEach((track, j) => {
+      placeTrack(track, signs[j], positions);
+      for (let t = 0; t < T; t++) {
+        if (!track.drawn[t]) continue;
+        diagnostics[t].flips.push({
+          segment: track.segment,
+          automatic: frames[t].flips?.[track.segment] === undefined,
+          confidence: 1 - Math.exp(-margin[t] / 2),
+          rootGap: 2 * track.half[t],
+        });
+      }
+      done(track.child);
+    });
   }
 
   const tol = flipTolerance(problem);
@@ -268,15 +238,91 @@ function progressCounter(onProgress: ((done: number, total: number) => void) | n
   };
 }
 
-/** Per-frame observations of one segment, filled by {@link observeSegment}. */
-interface SegmentObservations {
-  /** In-picture length: distance from the placed parent to the child's (drawn) viewing ray. */
-  h: Float64Array;
-  drawn: Uint8Array;
-  /** Unit in-picture direction from the parent towards the ray. */
-  e: Vec3[];
-  /** Unit viewing direction at the child: depth is measured along it. */
-  d: Vec3[];
+/**
+ * One segment over the whole sequence, ready for its sign choice: observed against the drawing
+ * (see {@link observeSegment}), its drawn length denoised and any proportion error divided out,
+ * the depth magnitudes, the animator's fixed signs. Frames where it is drawn too long are noted
+ * in `diagnostics`.
+ */
+function trackSegment(
+  problem: SolveProblem,
+  frames: FrameInput[],
+  baseline: FrameSolution[],
+  positions: WorldPoint[][],
+  p: JointId,
+  c: JointId,
+  opts: AutoOptions,
+  diagnostics: AutoFrameDiagnostics[],
+): SegmentTrack & { factor: number } {
+  const T = frames.length;
+  const s = problem.topology.jointSegments[c].find((k) => otherEnd(problem.skeleton.segments[k], c) === p)!;
+  const seg = problem.skeleton.segments[s];
+  const L = seg.length;
+  const h = new Float64Array(T);
+  const half = new Float64Array(T);
+  const drawn = new Uint8Array(T);
+  const e: Vec3[] = new Array(T);
+  const d: Vec3[] = new Array(T);
+  observeSegment(problem, frames, baseline, positions, p, c, L, { h, drawn, e, d });
+
+  const noise = drawingNoise(h, drawn, L);
+  // The drawn length h is smooth in time even where the limb crosses the picture plane (there it
+  // peaks), so it is denoised before depth, whose magnitude has a kink at every crossing.
+  // Averaging depth instead would average a biased quantity: near the plane a noisy h gives
+  // depth 0 (drawn too long) or a large one (the square root of a small difference).
+  // Below NOISE_FLOOR the drawing is taken as exact: smoothing it could only blur true motion.
+  const exact = noise <= NOISE_FLOOR * L;
+  const hSmooth = exact ? Float64Array.from(h) : smoothToNoise(h, drawn, noise);
+  // Proportion errors are judged on the denoised lengths, or noise alone would look like one.
+  const factor = proportionFactor(hSmooth, drawn, L, opts.proportionTolerance, exact ? 1 : 0.95);
+  // Roughly what smoothing leaves of the noise, and the depth acceleration a limb may have.
+  const residual = exact ? 0 : noise / 3;
+  const dt = 1 / opts.fps;
+  const prior = L * opts.angularAcceleration * dt * dt;
+  for (let t = 0; t < T; t++) {
+    if (!drawn[t]) continue;
+    h[t] = hSmooth[t] / factor;
+    half[t] = h[t] < L ? Math.sqrt((L - h[t]) * (L + h[t])) : 0;
+    if (h[t] > L * (1 + 1e-9) + residual) diagnostics[t].drawnTooLong.push(s);
+  }
+  const allowed = new Int8Array(T);
+  for (let t = 0; t < T; t++) {
+    const fixed = frames[t].flips?.[s];
+    if (!fixed || !drawn[t] || half[t] === 0) continue;
+    allowed[t] = signForFlip(problem, positions[t][p], h[t], half[t], e[t], d[t], seg.a === p, fixed);
+  }
+  return {
+    segment: s,
+    parent: p,
+    child: c,
+    length: L,
+    h,
+    half,
+    drawn,
+    e,
+    d,
+    allowed,
+    accScale: Math.sqrt(prior * prior + 20 * residual * residual + (1e-9 * L) ** 2),
+    residual,
+    priors: [],
+    factor,
+  };
+}
+
+/** Places a track's child at its chosen depth in every drawn frame, in the plane of the drawn direction. */
+function placeTrack(track: SegmentTrack, signs: Int8Array, positions: WorldPoint[][]): void {
+  const { h, half, drawn, e, d, length: L } = track;
+  for (let t = 0; t < h.length; t++) {
+    if (!drawn[t]) continue;
+    const depth = signs[t] * half[t];
+    const inPlane = Math.sqrt(Math.max(0, (L - depth) * (L + depth)));
+    const P = positions[t][track.parent];
+    positions[t][track.child] = [
+      P[0] + inPlane * e[t][0] + depth * d[t][0],
+      P[1] + inPlane * e[t][1] + depth * d[t][1],
+      P[2] + inPlane * e[t][2] + depth * d[t][2],
+    ];
+  }
 }
 
 /**
@@ -293,7 +339,7 @@ function observeSegment(
   p: JointId,
   c: JointId,
   L: number,
-  out: SegmentObservations,
+  out: Pick<SegmentTrack, 'h' | 'drawn' | 'e' | 'd'>,
 ): void {
   const { camera } = problem;
   const { h, drawn, e, d } = out;
@@ -322,56 +368,6 @@ function observeSegment(
     e[t] = hl > 1e-12 * L ? [w[0] / hl, w[1] / hl, w[2] / hl] : (lastE ?? anyPerpendicular(dir));
     lastE = e[t];
   }
-}
-
-/**
- * The depth sign of one segment in every frame, by {@link viterbiSigns}. Frames that say nothing
- * about depth stay out of the choice — an undrawn limb, or one drawn longer than it is (its depth
- * is only "small"; taken as a measured 0 it would make a crossing look like two kinks) — and are
- * bridged by divided differences. The first informative frame inherits from the pose before the
- * sequence (the rest pose), as in the thesis; priors add their costs per frame and sign.
- */
-function chooseSigns(
-  problem: SolveProblem,
-  obs: SegmentObservations & { half: Float64Array },
-  allowed: Int8Array,
-  ctx: { parent: JointId; child: JointId; length: number; rest: WorldPoint[]; positions: WorldPoint[][]; priors: PosePrior[]; accScale: number },
-): { signs: Int8Array; margin: Float64Array } {
-  const { h, half, drawn, e, d } = obs;
-  const { parent: p, child: c, length: L } = ctx;
-  const T = h.length;
-  const informative: number[] = [];
-  for (let t = 0; t < T; t++) if (drawn[t] && h[t] <= L * (1 + 1e-9)) informative.push(t);
-  const K = informative.length;
-  const magnitude = new Float64Array(K);
-  const allowedK = new Int8Array(K);
-  const unary = new Float64Array(2 * K);
-  informative.forEach((t, k) => {
-    magnitude[k] = half[t];
-    allowedK[k] = allowed[t];
-  });
-  if (K > 0) {
-    const t0 = informative[0];
-    const restDepth = dot(sub(ctx.rest[c], ctx.rest[p]), d[t0]);
-    unary[0] = ((half[t0] - restDepth) / (0.5 * L)) ** 2;
-    unary[1] = ((-half[t0] - restDepth) / (0.5 * L)) ** 2;
-  }
-  for (const prior of ctx.priors) {
-    informative.forEach((t, k) => {
-      for (const [i, sign] of [[0, 1], [1, -1]] as const) {
-        const dir = normalize(addScaled(scale(e[t], h[t]), d[t], sign * half[t]));
-        unary[2 * k + i] += priorCost(problem.skeleton, prior, p, ctx.positions[t], dir);
-      }
-    });
-  }
-  const chosen = viterbiSigns(magnitude, ctx.accScale, allowedK, unary, informative);
-  const signs = new Int8Array(T).fill(1);
-  const margin = new Float64Array(T);
-  informative.forEach((t, k) => {
-    signs[t] = chosen.signs[k];
-    margin[t] = chosen.margin[k];
-  });
-  return { signs, margin };
 }
 
 /**
@@ -409,13 +405,47 @@ function solveTree(problem: SolveProblem, frames: FrameInput[]) {
   };
 }
 
-/** Joints at or below the child end of each of `segments` in the tree, as flags by joint id. */
-function subtreesBelow(tree: SpanningTree, skeleton: Skeleton, segments: SegmentId[]): Uint8Array {
+/** Children of one joint that move as one rigid body, and the placed joints they keep distances to. */
+interface RigidUnit {
+  members: JointId[];
+  anchors: JointId[];
+}
+
+/**
+ * The rigid groups as the tree walk meets them, by child joint: a group's segments that lead to
+ * children of its joint are chosen together (in chunks of {@link MAX_RIGID_TRACKS}), its segment
+ * from the joint's parent anchors them. A lone child without an anchor is an ordinary limb.
+ */
+function rigidUnits(tree: SpanningTree, skeleton: Skeleton, groups: RigidGroup[]): Map<JointId, RigidUnit> {
+  const units = new Map<JointId, RigidUnit>();
+  for (const { joint, segments } of groups) {
+    const members: JointId[] = [];
+    const anchors: JointId[] = [];
+    for (const s of segments) {
+      const far = otherEnd(skeleton.segments[s], joint);
+      if (tree.parent[far] === joint && tree.parentSegment[far] === s) members.push(far);
+      else if (tree.parentSegment[joint] === s) anchors.push(far);
+    }
+    if (members.length < 2 && !(members.length === 1 && anchors.length)) continue;
+    for (let i = 0; i < members.length; i += MAX_RIGID_TRACKS) {
+      const unit = { members: members.slice(i, i + MAX_RIGID_TRACKS), anchors };
+      for (const m of unit.members) units.set(m, unit);
+    }
+  }
+  return units;
+}
+
+/**
+ * Joints at or below the child end of each of `segments` in the tree, as flags by joint id; a
+ * child chosen together with others (a rigid unit) brings theirs along.
+ */
+function subtreesBelow(tree: SpanningTree, skeleton: Skeleton, segments: SegmentId[], units: Map<JointId, RigidUnit>): Uint8Array {
   const flag = new Uint8Array(skeleton.joints.length);
   const stack: JointId[] = [];
   for (const s of segments) {
     const { a, b } = skeleton.segments[s];
-    stack.push(tree.parent[b] === a ? b : a);
+    const child = tree.parent[b] === a ? b : a;
+    stack.push(...(units.get(child)?.members ?? [child]));
   }
   while (stack.length) {
     const j = stack.pop()!;

@@ -18,32 +18,35 @@ function differenceWeights(times: ArrayLike<number>, start: number, k: number): 
 }
 
 /**
- * Chooses a sign (+1 / -1) per frame for a sequence of two-valued candidates x_t = sign_t · m_t so
- * that the chosen values move smoothly: the exact minimiser of Σ_t (Δ^k x_t / s_t)^2 plus per-frame
- * costs, by dynamic programming over the last k signs (2^k states, O(2^k · T)).
+ * Chooses one of two candidates per frame — a value x_t⁺ or x_t⁻, each a vector of `dims` numbers
+ * (for one limb: its depth ±m_t; for limbs that move as one body: all their depths) — so that the
+ * chosen values move smoothly: the exact minimiser of Σ_t |Δ^k x_t|² plus per-frame costs, by
+ * dynamic programming over the last k choices (2^k states, O(2^k · T · dims)). Callers scale the
+ * values so that one unit of difference costs one.
  *
  * Why order 3 (jerk) by default: a limb crossing the picture plane is smooth, one bouncing off it
  * has a kink in |x|. The kink's k-th difference stays near 2·speed·dt whatever k, while smooth
  * motion's shrinks by a factor ω·dt per order, so higher orders tell the two apart better.
  *
- * `allowed[t]` restricts frame t to one sign (+1 or -1) where the animator fixed it. `unary`
- * (2 per frame: plus, minus) adds per-frame costs: a smooth path and its mirror image cost the
- * same, so something must say which side the motion is on — the state inherited at frame 0, and
- * plausibility (a knee bends one way). `scale` normalises the differences; `times` are the
- * samples' frame times (gaps where a frame says nothing are bridged by divided differences).
+ * `candidates` holds frame t's plus candidate at [2t·dims, (2t+1)·dims) and its minus candidate
+ * right after. `allowed[t]` restricts frame t to one of them (+1 or -1) where the animator fixed
+ * it. `unary` (2 per frame: plus, minus) adds per-frame costs: a smooth path and its mirror image
+ * cost the same, so something must say which side the motion is on — the state inherited at
+ * frame 0, and plausibility (a knee bends one way). `times` are the samples' frame times (gaps
+ * where a frame says nothing are bridged by divided differences).
  *
- * Returns the signs and, per frame, the min-marginal margin: how much more the best path that
- * takes the other sign at t costs (0 means a tie; large means the choice is certain).
+ * Returns the choices (+1 plus, -1 minus) and, per frame, the min-marginal margin: how much more
+ * the best path that takes the other candidate at t costs (0 means a tie; large means certain).
  */
 export function viterbiSigns(
-  magnitude: ArrayLike<number>,
-  scale: number,
+  candidates: Float64Array,
+  dims: number,
   allowed: ArrayLike<number>,
-  unary: Float64Array = new Float64Array(2 * magnitude.length),
-  times: ArrayLike<number> = Float64Array.from({ length: magnitude.length }, (_, i) => i),
+  unary: Float64Array = new Float64Array(candidates.length / dims),
+  times: ArrayLike<number> = Float64Array.from({ length: candidates.length / dims / 2 }, (_, i) => i),
   order = 3,
 ): { signs: Int8Array; margin: Float64Array } {
-  const T = magnitude.length;
+  const T = candidates.length / dims / 2;
   const signs = new Int8Array(T).fill(1);
   const margin = new Float64Array(T);
   const ok = (t: number, bit: number) => allowed[t] === 0 || allowed[t] === (bit ? -1 : 1);
@@ -56,18 +59,16 @@ export function viterbiSigns(
   // weights[t] holds the k+1 weights of the difference ending at sample t, oldest first.
   const weights: number[][] = [];
   for (let t = k; t < T; t++) weights[t] = differenceWeights(times, t - k, k);
-  const vals = new Float64Array(2 * T);
-  for (let t = 0; t < T; t++) {
-    vals[2 * t] = magnitude[t];
-    vals[2 * t + 1] = -magnitude[t];
-  }
   // cost of the difference ending at frame t (covering t-k..t) for state `s` at t
   const diffCost = (t: number, s: number) => {
-    let acc = 0;
     const w = weights[t];
-    for (let i = 0; i <= k; i++) acc += w[k - i] * vals[2 * (t - i) + ((s >> i) & 1)];
-    const r = acc / scale;
-    return r * r;
+    let cost = 0;
+    for (let j = 0; j < dims; j++) {
+      let acc = 0;
+      for (let i = 0; i <= k; i++) acc += w[k - i] * candidates[(2 * (t - i) + ((s >> i) & 1)) * dims + j];
+      cost += acc * acc;
+    }
+    return cost;
   };
   // F[t*S + s]: best cost of frames 0..t with the last k signs `s` (bits for t, t-1, ..., t-k+1).
   const F = new Float64Array(T * S).fill(Infinity);

@@ -1,4 +1,5 @@
 import { distance, length, type WorldPoint } from '../../math/vec3.ts';
+import { rigidGroupsFromPoses, type RigidGroup } from '../../skeleton/rigidGroups.ts';
 import { makeSkeleton, type JointId, type Skeleton } from '../../skeleton/skeleton.ts';
 import { BIPED_JOINTS, BIPED_SEGMENTS, type BipedJoint } from './bipedJoints.ts';
 import { BVH_BIPED_PRESETS } from './bvhBipedPresets.ts';
@@ -61,6 +62,8 @@ export interface BvhSkeletonMapping {
    * a rotating joint (a collar bone between chest and shoulder) is not rigid in the capture.
    */
   segmentLengthRange: [number, number][];
+  /** Segments that move as one rigid body in the whole capture (see {@link rigidGroupsFromPoses}). */
+  rigidGroups: RigidGroup[];
 }
 
 /** `{ ok: true, skeleton, mapping }`, or `{ ok: false, error }` when `majorLimbs` finds no naming preset. */
@@ -150,7 +153,8 @@ export function bvhToSkeleton(clip: BvhClip, options: Partial<BvhSkeletonOptions
     family: match?.family,
     metresPerUnit,
     figureHeight: unitHeight * metresPerUnit,
-    segmentLengthRange: segmentLengthRanges(clip, skeleton, kept, metresPerUnit),
+    segmentLengthRange: segmentLengthRanges(skeleton, capturedPoses(clip, kept, metresPerUnit)),
+    rigidGroups: rigidGroupsFromPoses(skeleton, capturedPoses(clip, kept, metresPerUnit)),
   };
   return { ok: true, skeleton, mapping };
 }
@@ -275,13 +279,19 @@ function point(positions: Float64Array, joint: number, s: number): WorldPoint {
   return [positions[joint * 3] * s, positions[joint * 3 + 1] * s, positions[joint * 3 + 2] * s];
 }
 
-function segmentLengthRanges(clip: BvhClip, skeleton: Skeleton, sourceJoint: number[], metresPerUnit: number): [number, number][] {
-  const ranges = skeleton.segments.map((s): [number, number] => [s.length, s.length]);
+function* capturedPoses(clip: BvhClip, sourceJoint: number[], metresPerUnit: number): Generator<WorldPoint[]> {
   const out = new Float64Array(clip.joints.length * 3);
   for (let f = 0; f < clip.frameCount; f++) {
     bvhPosePositions(clip, clip.values, f * clip.channelCount, out);
+    yield sourceJoint.map((b) => point(out, b, metresPerUnit));
+  }
+}
+
+function segmentLengthRanges(skeleton: Skeleton, poses: Iterable<WorldPoint[]>): [number, number][] {
+  const ranges = skeleton.segments.map((s): [number, number] => [s.length, s.length]);
+  for (const pts of poses) {
     skeleton.segments.forEach((s, i) => {
-      const d = distance(point(out, sourceJoint[s.a], 1), point(out, sourceJoint[s.b], 1)) * metresPerUnit;
+      const d = distance(pts[s.a], pts[s.b]);
       if (d < ranges[i][0]) ranges[i][0] = d;
       if (d > ranges[i][1]) ranges[i][1] = d;
     });

@@ -1,0 +1,55 @@
+import { describe, expect, it } from 'vitest';
+import { MAX_MARGIN, viterbiSigns } from './viterbiSigns.ts';
+
+/** Plus and minus candidates ±m_t per frame, one dimension. */
+const mirrored = (m: number[]) => Float64Array.from(m.flatMap((v) => [v, -v]));
+/** Frame 0 leans to `sign` (cost 1 for the other). */
+const lean = (T: number, sign: 1 | -1) => {
+  const u = new Float64Array(2 * T);
+  u[sign > 0 ? 1 : 0] = 1;
+  return u;
+};
+
+describe('viterbiSigns', () => {
+  const T = 20;
+  const crossing = Array.from({ length: T }, (_, t) => 0.1 * (t - 9.5));
+
+  it('follows a depth that crosses the picture plane at constant speed instead of bouncing it back', () => {
+    const { signs } = viterbiSigns(mirrored(crossing.map(Math.abs)), 1, new Int8Array(T), lean(T, -1));
+    expect([...signs]).toEqual(crossing.map(Math.sign));
+  });
+
+  it('keeps the side of a depth that only comes near the plane and goes back', () => {
+    const touch = Array.from({ length: T }, (_, t) => 0.01 * (t - 10) ** 2 + 0.05);
+    const { signs } = viterbiSigns(mirrored(touch), 1, new Int8Array(T), lean(T, 1));
+    expect([...signs]).toEqual(touch.map(() => 1));
+  });
+
+  it('reports a tie where nothing tells a motion from its mirror image, and certainty where the animator fixed a frame', () => {
+    const free = viterbiSigns(mirrored(crossing.map(Math.abs)), 1, new Int8Array(T));
+    expect([...free.margin].every((m) => m === 0)).toBe(true);
+    const allowed = new Int8Array(T);
+    allowed[15] = -1;
+    const fixed = viterbiSigns(mirrored(crossing.map(Math.abs)), 1, allowed);
+    expect(fixed.signs[15]).toBe(-1);
+    expect(fixed.margin[15]).toBe(MAX_MARGIN);
+    // The rest of the path follows the fixed frame through the crossing: the mirror of the motion.
+    expect([...fixed.signs]).toEqual(crossing.map((x) => -Math.sign(x)));
+  });
+
+  it('scores candidate vectors on all their dimensions: a flat one changes nothing, a second crossing one agrees', () => {
+    const one = viterbiSigns(mirrored(crossing.map(Math.abs)), 1, new Int8Array(T), lean(T, -1));
+    const withFlat = Float64Array.from(crossing.flatMap((x) => [0, Math.abs(x), 0, -Math.abs(x)]));
+    expect([...viterbiSigns(withFlat, 2, new Int8Array(T), lean(T, -1)).signs]).toEqual([...one.signs]);
+    // A body of two limbs that cross together: 2 · the cost of one, the same choice.
+    const both = Float64Array.from(crossing.flatMap((x) => [Math.abs(x), 2 * Math.abs(x), -Math.abs(x), -2 * Math.abs(x)]));
+    expect([...viterbiSigns(both, 2, new Int8Array(T), lean(T, -1)).signs]).toEqual([...one.signs]);
+  });
+
+  it('bridges frames left out with divided differences over the frame times', () => {
+    const times = Float64Array.from({ length: T }, (_, t) => (t < 10 ? t : t + 5));
+    const x = [...times].map((t) => 0.1 * (t - 9.5));
+    const { signs } = viterbiSigns(mirrored(x.map(Math.abs)), 1, new Int8Array(T), lean(T, -1), times);
+    expect([...signs]).toEqual(x.map(Math.sign));
+  });
+});
