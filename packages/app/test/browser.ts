@@ -18,15 +18,16 @@ export interface AppHarness {
   close(): Promise<void>;
 }
 
-/**
- * Starts Vite for packages/app programmatically and opens it in a fresh headless Chromium
- * profile. WebGL runs on SwiftShader (no GPU in CI); networking extras are off so the browser
- * only talks to the local server.
- */
-export async function startApp(): Promise<AppHarness> {
+/** The app served by a Vite dev server on a free localhost port. */
+export interface AppServer {
+  url: string;
+  close(): Promise<void>;
+}
+
+/** Starts Vite for packages/app programmatically on a free localhost port (no HMR, no watcher). */
+export async function serveApp(): Promise<AppServer> {
   const root = fileURLToPath(new URL('..', import.meta.url));
   const cacheDir = mkdtempSync(join(tmpdir(), 'flipbook3d-vite-'));
-  const profile = mkdtempSync(join(tmpdir(), 'flipbook3d-chromium-'));
   const server: ViteDevServer = await createServer({
     root,
     configFile: join(root, 'vite.config.ts'),
@@ -37,8 +38,25 @@ export async function startApp(): Promise<AppHarness> {
   });
   await server.listen();
   const address = server.httpServer?.address();
-  if (!address || typeof address === 'string') throw new Error('startApp: the Vite server has no port');
-  const url = `http://127.0.0.1:${address.port}/`;
+  if (!address || typeof address === 'string') throw new Error('serveApp: the Vite server has no port');
+  return {
+    url: `http://127.0.0.1:${address.port}/`,
+    async close() {
+      await server.close();
+      rmSync(cacheDir, { recursive: true, force: true });
+    },
+  };
+}
+
+/**
+ * Serves the app (see {@link serveApp}) and opens it in a fresh headless Chromium profile.
+ * WebGL runs on SwiftShader (no GPU in CI); networking extras are off so the browser only talks
+ * to the local server.
+ */
+export async function startApp(): Promise<AppHarness> {
+  const server = await serveApp();
+  const url = server.url;
+  const profile = mkdtempSync(join(tmpdir(), 'flipbook3d-chromium-'));
   const context = await chromium.launchPersistentContext(profile, {
     executablePath: CHROMIUM,
     headless: true,
@@ -69,7 +87,6 @@ export async function startApp(): Promise<AppHarness> {
       await context.close();
       await server.close();
       rmSync(profile, { recursive: true, force: true });
-      rmSync(cacheDir, { recursive: true, force: true });
     },
   };
 }

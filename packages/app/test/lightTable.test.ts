@@ -141,6 +141,43 @@ describe('the light table in Chromium', () => {
     await page.keyboard.press('b');
   });
 
+  it('cuts a long two-sample stroke where the pen eraser crosses between its samples', async () => {
+    const { page, cdp } = app;
+    const pl = await placement(page);
+    const a = toClient(pl, 300, 700);
+    const b = toClient(pl, 900, 700);
+    await penStroke(cdp, line(a.x, a.y, b.x, b.y, 1, (u) => 0.2 + 0.6 * u));
+    const long = (await documentOf(page)).frames[1].layers.rough.strokes.at(-1)!;
+    expect(long.points.map((p) => p[0])).toEqual([300, 900]);
+    // CDP has no eraser end to send, so the pen erases with the eraser tool (E).
+    await page.keyboard.press('e');
+    const top = toClient(pl, 600, 650);
+    const bottom = toClient(pl, 600, 750);
+    await penStroke(cdp, line(top.x, top.y, bottom.x, bottom.y, 4, () => 0.5));
+    await page.keyboard.press('b');
+    const strokes = (await documentOf(page)).frames[1].layers.rough.strokes;
+    expect(strokes.length).toBe(5);
+    const [left, right] = strokes.slice(-2);
+    const radius = (await sessionOf(page)).eraserSize / 2 / pl.zoom;
+    const [p0, p1] = long.points;
+    expect(left.points[0]).toEqual(p0);
+    expect(right.points.at(-1)).toEqual(p1);
+    expect(left.points.length).toBe(2);
+    expect(right.points.length).toBe(2);
+    for (const [cut, x] of [[left.points[1], 600 - radius], [right.points[0], 600 + radius]] as const) {
+      expect(cut[0]).toBeCloseTo(x, 0);
+      // On the line, with pressure and time interpolated along it to the cut.
+      const u = (cut[0] - p0[0]) / (p1[0] - p0[0]);
+      expect(cut[1]).toBeCloseTo(p0[1] + (p1[1] - p0[1]) * u, 9);
+      expect(cut[2]).toBeCloseTo(p0[2] + (p1[2] - p0[2]) * u, 9);
+      expect(cut[3]).toBeCloseTo(p0[3] + (p1[3] - p0[3]) * u, 9);
+    }
+    await page.keyboard.press('Control+z');
+    expect((await documentOf(page)).frames[1].layers.rough.strokes.at(-1)).toEqual(long);
+    await page.keyboard.press('Control+z');
+    expect((await documentOf(page)).frames[1].layers.rough.strokes.length).toBe(3);
+  });
+
   it('selects a stroke by clicking it and deletes it', async () => {
     const { page } = app;
     await page.keyboard.press('v');

@@ -440,7 +440,10 @@ export class SheetView {
       const [x, y] = this.toSheet(ev.clientX, ev.clientY);
       const last = g.points.at(-1);
       if (last && Math.hypot(x - last[0], y - last[1]) < MIN_SPACING) continue;
-      const pressure = ev.pointerType === 'mouse' ? 0.5 : Math.min(1, Math.max(0, ev.pressure));
+      // Pressure 0 with the tip down means the device reports none (WebKit's pen does this on
+      // moves), so it draws like a mouse, at the half pressure the Pointer Events spec gives.
+      const unknown = ev.pointerType === 'mouse' || (ev.pressure === 0 && ev.buttons !== 0);
+      const pressure = unknown ? 0.5 : Math.min(1, Math.max(0, ev.pressure));
       g.points.push([round(x, 2), round(y, 2), round(pressure, 3), Math.max(0, Math.round(ev.timeStamp - g.start))]);
     }
     this.overlayDirty = true;
