@@ -11,6 +11,8 @@ export * from './solve/refineFrame.ts';
 export * from './solve/solveSequence.ts';
 export * from './sequence/solveSequence.ts';
 export * from './sequence/solveAuto.ts';
+export * from './sequence/refineSequence.ts';
+export * from './sequence/drawingScale.ts';
 export * from './sequence/posePriors.ts';
 export * from './sequence/viterbiSigns.ts';
 export * from './math/whittakerSmooth.ts';

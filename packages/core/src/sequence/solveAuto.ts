@@ -10,6 +10,7 @@ import { flipTolerance, lengthFloor } from '../solve/greedyFrame.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { refineFrame } from '../solve/refineFrame.ts';
 import { restFrame, solveFrames } from '../solve/solveSequence.ts';
+import { estimateDrawingScale, rescaleDrawing, type DrawingScaleEstimate } from './drawingScale.ts';
 import { refineSequence } from './refineSequence.ts';
 import { chooseSigns, MAX_RIGID_TRACKS, type SegmentTrack } from './chooseSigns.ts';
 import { priorJoints, priorSegment, type PosePrior } from './posePriors.ts';
@@ -50,6 +51,11 @@ export interface AutoOptions {
    * counted in `onProgress`.
    */
   refineSequence: boolean;
+  /**
+   * Estimate each frame's drawing scale over the sequence ({@link estimateDrawingScale}) and, where
+   * the data show it drifting beyond the per-limb noise, solve again with it divided out.
+   */
+  drawingScale: boolean;
 }
 
 /** Defaults for {@link AutoOptions}. */
@@ -62,6 +68,7 @@ export const AUTO_DEFAULTS: AutoOptions = {
   reuse: null,
   onProgress: null,
   refineSequence: false,
+  drawingScale: false,
 };
 
 /** Drawing noise below this fraction of a limb's length counts as an exact drawing. */
@@ -98,6 +105,8 @@ export interface AutoResult {
   frames: FrameSolution[];
   diagnostics: AutoFrameDiagnostics[];
   proportionErrors: ProportionError[];
+  /** With the `drawingScale` option: the estimate, and whether it was applied. */
+  drawingScale?: DrawingScaleEstimate;
 }
 
 /**
@@ -121,6 +130,7 @@ export interface AutoResult {
  */
 export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: Partial<AutoOptions> = {}): AutoResult {
   const opts = { ...AUTO_DEFAULTS, ...options };
+  if (opts.drawingScale) return solveWithDrawingScale(problem, frames, opts);
   const { skeleton, camera } = problem;
   const T = frames.length;
   const reuse = opts.reuse && opts.reuse.result.frames.length === T ? opts.reuse : null;
@@ -506,4 +516,18 @@ function signForFlip(
     if (state === flip) return sign;
   }
   return forward ? (flip === 'toward' ? -1 : 1) : flip === 'toward' ? 1 : -1;
+}
+
+/**
+ * `solveAuto` with the drawing scale estimated from a first solve (its depths convert drawn
+ * pixels to lengths) and, where the estimate is applied, a second solve of the drawings with each
+ * frame's scale divided out. Residuals are reported against the drawings as drawn.
+ */
+function solveWithDrawingScale(problem: SolveProblem, frames: FrameInput[], opts: AutoOptions): AutoResult {
+  const first = solveAuto(problem, frames, { ...opts, drawingScale: false });
+  const estimate = estimateDrawingScale(problem, frames, first.frames.map((f) => f.pose.positions));
+  if (!estimate.applied) return { ...first, drawingScale: estimate };
+  const second = solveAuto(problem, rescaleDrawing(problem, frames, estimate.scale), { ...opts, drawingScale: false, reuse: null });
+  const solved = second.frames.map((s, t) => ({ ...s, residualPx: residualPx(problem.camera, s.pose.positions, frames[t].targets) }));
+  return { ...second, frames: solved, drawingScale: estimate };
 }
