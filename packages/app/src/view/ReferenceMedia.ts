@@ -129,14 +129,14 @@ export class ReferenceMedia {
     this.videoCanvas.getContext('2d')!.drawImage(v, 0, 0);
     this.shownTime = this.requestedTime;
     // Under load Chromium can fire 'seeked' before the new frame is decoded for drawImage, which
-    // would leave the old frame up for good; paint once more shortly after, unless moved on.
+    // would leave the old frame up for good; paint again when the seeked frame is presented
+    // (where that already happened, this one paint was right and the callback never comes).
     const shown = this.shownTime;
-    setTimeout(() => {
+    v.requestVideoFrameCallback(() => {
       if (this.video !== v || this.seeking || this.shownTime !== shown) return;
       this.videoCanvas.getContext('2d')!.drawImage(v, 0, 0);
       this.onUpdate();
-    }, 120);
-    // Scrubbing asks for frames faster than seeks land: go straight to the latest request.
+    });
     if (this.wantedTime !== this.requestedTime) this.seek(this.wantedTime);
     this.onUpdate();
   }
