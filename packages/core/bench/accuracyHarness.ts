@@ -6,7 +6,7 @@ import type { Camera } from '../src/camera/camera.ts';
 import { distance, type WorldPoint } from '../src/math/vec3.ts';
 import type { Flip } from '../src/skeleton/pose.ts';
 import { bipedPriors } from '../src/sequence/posePriors.ts';
-import { solveAuto } from '../src/sequence/solveAuto.ts';
+import { solveAuto, type AutoOptions } from '../src/sequence/solveAuto.ts';
 import { greedyFrame } from '../src/solve/greedyFrame.ts';
 import { makeProblem, type FrameInput, type PreviousFrame } from '../src/solve/problem.ts';
 import { restFrame } from '../src/solve/solveSequence.ts';
@@ -25,11 +25,26 @@ export interface RunScores {
   usPerFrame: number;
 }
 
-export interface RunResult {
-  greedyInherited: RunScores;
-  greedyPressed: RunScores;
-  auto: RunScores;
+/** One line of the table: a mode (greedy, or `auto` with some options) and its scores. */
+export interface RunRow {
+  label: string;
+  scores: RunScores;
 }
+
+/** `auto` run with extra options (stages switched on or off), under its own label. */
+export interface AutoVariant {
+  label: string;
+  options: Partial<AutoOptions>;
+}
+
+/** Which modes {@link runAccuracy} runs: both greedy rows unless `greedy` is false, then each variant. */
+export interface RunPlan {
+  greedy: boolean;
+  variants: AutoVariant[];
+}
+
+/** The bench's default plan: the two greedy rows and `auto` as it is by default. */
+export const DEFAULT_PLAN: RunPlan = { greedy: true, variants: [{ label: 'auto, no presses', options: {} }] };
 
 /** The gap between the two solutions above which a wrong flip counts: 3.4 cm on a 1.7 m figure. */
 const pressGap = (truth: MocapTruth) => 0.034 * (truth.mapping.figureHeight / 1.7);
@@ -42,7 +57,8 @@ function lengthError(truth: MocapTruth, solved: WorldPoint[][]): number {
   return worst;
 }
 
-export function runAccuracy(truth: MocapTruth, camera: Camera, noise: NoiseModel, seed: number): RunResult {
+/** Scores of every mode in `plan` on one clip, camera and noise model (the same drawings for each). */
+export function runAccuracy(truth: MocapTruth, camera: Camera, noise: NoiseModel, seed: number, plan: RunPlan = DEFAULT_PLAN): RunRow[] {
   const problem = makeProblem(truth.skeleton, camera);
   const drawn = drawMocap(truth, camera, noise, seed);
   const flips = trueFlips(truth, camera);
@@ -87,35 +103,40 @@ export function runAccuracy(truth: MocapTruth, camera: Camera, noise: NoiseModel
     };
   };
 
-  const t0 = performance.now();
   const priors = bipedPriors(truth.skeleton, truth.mapping.bipedJoint);
-  const auto = solveAuto(problem, drawn as FrameInput[], { fps: truth.fps, priors });
-  const us = ((performance.now() - t0) * 1000) / T;
-  const solved = auto.frames.map((s) => s.pose.positions);
-  let right = 0;
-  let counted = 0;
-  let presses = 0;
-  const wrongBefore = new Uint8Array(truth.skeleton.segments.length);
-  auto.diagnostics.forEach((d, f) => {
-    for (const fl of d.flips) {
-      if (fl.rootGap <= gap) continue;
-      counted++;
-      const ok = auto.frames[f].pose.flips[fl.segment] === flips[f][fl.segment];
-      if (ok) right++;
-      // One press fixes a run of wrong frames: the flip is a hard constraint and the run re-solves.
-      if (!ok && !wrongBefore[fl.segment]) presses++;
-      wrongBefore[fl.segment] = ok ? 0 : 1;
-    }
-  });
-  return {
-    greedyInherited: greedyRun(false),
-    greedyPressed: greedyRun(true),
-    auto: {
+  const autoRun = (options: Partial<AutoOptions>): RunScores => {
+    const t0 = performance.now();
+    const auto = solveAuto(problem, drawn as FrameInput[], { fps: truth.fps, priors, rigidGroups: truth.mapping.rigidGroups, ...options });
+    const us = ((performance.now() - t0) * 1000) / T;
+    const solved = auto.frames.map((s) => s.pose.positions);
+    let right = 0;
+    let counted = 0;
+    let presses = 0;
+    const wrongBefore = new Uint8Array(truth.skeleton.segments.length);
+    auto.diagnostics.forEach((d, f) => {
+      for (const fl of d.flips) {
+        if (fl.rootGap <= gap) continue;
+        counted++;
+        const ok = auto.frames[f].pose.flips[fl.segment] === flips[f][fl.segment];
+        if (ok) right++;
+        // One press fixes a run of wrong frames: the flip is a hard constraint and the run re-solves.
+        if (!ok && !wrongBefore[fl.segment]) presses++;
+        wrongBefore[fl.segment] = ok ? 0 : 1;
+      }
+    });
+    return {
       mpjpe: mpjpe(truth, solved) * scale,
       flipAccuracy: counted ? right / counted : 1,
       pressesPer100: (presses * 100) / T,
       lengthError: lengthError(truth, solved),
       usPerFrame: us,
-    },
+    };
   };
+  const rows: RunRow[] = [];
+  if (plan.greedy) {
+    rows.push({ label: 'greedy, flips inherited', scores: greedyRun(false) });
+    rows.push({ label: 'greedy, perfect presses', scores: greedyRun(true) });
+  }
+  for (const v of plan.variants) rows.push({ label: v.label, scores: autoRun(v.options) });
+  return rows;
 }

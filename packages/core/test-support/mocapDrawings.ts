@@ -96,11 +96,17 @@ export function seededNormal(seed: number): () => number {
  * scaled by 1 + ε, ε ~ N(0, lengthSigma), independently per frame, from the root outward, plus
  * jitter ~ N(0, jitterPx) on each point. `hand`: see README — errors a person makes, correlated in
  * time: a fixed proportion error per limb, a slowly wandering one, a wandering overall scale.
+ *
+ * `scaleWalk` (any kind): each whole frame is also scaled about the root's drawn point by 1 + η_t,
+ * η a random walk (η_0 = 0, steps ~ N(0, scaleWalk)) — a hand whose drawing size drifts from frame
+ * to frame, for testing per-frame drawing-scale estimation. Absent, no random numbers are drawn for
+ * it, so the other models' drawings stay as they were.
  */
-export type NoiseModel =
+export type NoiseModel = (
   | { kind: 'exact' }
   | { kind: 'white'; lengthSigma: number; jitterPx: number }
-  | { kind: 'hand'; biasSigma: number; driftSigma: number; scaleSigma: number; jitterPx: number };
+  | { kind: 'hand'; biasSigma: number; driftSigma: number; scaleSigma: number; jitterPx: number }
+) & { scaleWalk?: number };
 
 /** Draws every frame of `truth` through `camera` with `noise`; the root is pinned to its true position. */
 export function drawMocap(truth: MocapTruth, camera: Camera, noise: NoiseModel, seed = 1): FrameInput[] {
@@ -113,7 +119,8 @@ export function drawMocap(truth: MocapTruth, camera: Camera, noise: NoiseModel, 
   let scaleDrift = 0;
   if (noise.kind === 'hand') for (let j = 0; j < n; j++) bias[j] = noise.biasSigma * randn();
   const rho = 0.9;
-  return truth.frames.map((pts) => {
+  let walk = 0;
+  return truth.frames.map((pts, f) => {
     const truePx = pts.map((p) => projectPoint(frame, p)) as (PixelPoint | null)[];
     const targets: (PixelPoint | undefined)[] = new Array(n);
     if (noise.kind === 'hand') scaleDrift = rho * scaleDrift + Math.sqrt(1 - rho * rho) * noise.scaleSigma * randn();
@@ -139,6 +146,15 @@ export function drawMocap(truth: MocapTruth, camera: Camera, noise: NoiseModel, 
       for (const j of order) {
         if (j === truth.root || !targets[j]) continue;
         targets[j] = [targets[j]![0] + noise.jitterPx * randn(), targets[j]![1] + noise.jitterPx * randn()];
+      }
+    }
+    const centre = targets[truth.root];
+    if (noise.scaleWalk !== undefined && centre) {
+      if (f > 0) walk += noise.scaleWalk * randn();
+      const k = 1 + walk;
+      for (const j of order) {
+        const t = targets[j];
+        if (j !== truth.root && t) targets[j] = [centre[0] + k * (t[0] - centre[0]), centre[1] + k * (t[1] - centre[1])];
       }
     }
     const pins: (WorldPoint | undefined)[] = new Array(n);
