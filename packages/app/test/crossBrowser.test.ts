@@ -108,6 +108,8 @@ for (const engine of ['firefox', 'webkit'] as const) {
       expect(doc.name).toBe('Jump (demo)');
       expect(doc.frames.length).toBe(19);
       expect(await run(d, () => window.__flipbook3d!.restored)).toBe(false);
+      // Nothing went wrong on the way: no error message, and WebGL came up.
+      expect(await run(d, () => [...document.querySelectorAll('.toast.error')].map((t) => t.textContent))).toEqual([]);
       expect(await run(d, () => !!document.querySelector('.view3d-failed'))).toBe(false);
       await waitInPage(d, 'a 3D render', () => window.__flipbook3d!.app.build.renders > 0);
       await run(d, () => new Promise<void>((r) => requestAnimationFrame(() => requestAnimationFrame(() => r()))));
@@ -173,6 +175,22 @@ for (const engine of ['firefox', 'webkit'] as const) {
       expect(across(450)).toBeGreaterThan(2);
       expect(across(750)).toBeGreaterThan(2);
       if (hasPressure) expect(across(750)).toBeGreaterThan(across(450) + 5);
+    });
+
+    it('sets the pen size by dragging its upright slider with the mouse', async () => {
+      const before = (await run(d, () => window.__flipbook3d!.app.session.state.size));
+      const r = await run(d, () => {
+        const b = document.querySelector('input[data-bind=size]')!.getBoundingClientRect();
+        return { x: b.left + b.width / 2, top: b.top, bottom: b.bottom, width: b.width, height: b.height };
+      });
+      expect(r.height).toBeGreaterThan(r.width * 3);
+      const mid = (r.top + r.bottom) / 2;
+      // Up past the top end is the largest size, down past the bottom the smallest.
+      await penActions(d, [{ x: r.x, y: mid, pressure: 0.5 }, { x: r.x, y: r.top - 30, pressure: 0.5 }], 0, 'mouse');
+      expect(await run(d, () => window.__flipbook3d!.app.session.state.size)).toBe(40);
+      await penActions(d, [{ x: r.x, y: mid, pressure: 0.5 }, { x: r.x, y: r.bottom + 30, pressure: 0.5 }], 0, 'mouse');
+      expect(await run(d, () => window.__flipbook3d!.app.session.state.size)).toBe(1);
+      await setSession(d, { size: before });
     });
 
     it('undoes and redoes the stroke with Ctrl+Z and Shift+Ctrl+Z', async () => {

@@ -178,6 +178,26 @@ describe('the light table in Chromium', () => {
     expect((await documentOf(page)).frames[1].layers.rough.strokes.length).toBe(3);
   });
 
+  it('sets the pen size by dragging its upright slider with the mouse', async () => {
+    const { page } = app;
+    const before = (await sessionOf(page)).size;
+    const r = (await page.locator('input[data-bind=size]').boundingBox())!;
+    expect(r.height).toBeGreaterThan(r.width * 3);
+    const x = r.x + r.width / 2;
+    const mid = r.y + r.height / 2;
+    await page.mouse.move(x, mid);
+    await page.mouse.down();
+    await page.mouse.move(x, r.y - 30, { steps: 4 });
+    await page.mouse.up();
+    expect((await sessionOf(page)).size).toBe(40);
+    await page.mouse.move(x, mid);
+    await page.mouse.down();
+    await page.mouse.move(x, r.y + r.height + 30, { steps: 4 });
+    await page.mouse.up();
+    expect((await sessionOf(page)).size).toBe(1);
+    await setSession(page, { size: before });
+  });
+
   it('selects a stroke by clicking it and deletes it', async () => {
     const { page } = app;
     await page.keyboard.press('v');
