@@ -22,7 +22,7 @@ export interface DrawingScaleOptions {
 }
 
 /** Defaults for {@link DrawingScaleOptions}. */
-export const DRAWING_SCALE_DEFAULTS: DrawingScaleOptions = { significance: 0.05, minimumChange: 0.01, noiseRatio: 2, shifts: 39 };
+export const DRAWING_SCALE_DEFAULTS: DrawingScaleOptions = { significance: 0.05, minimumChange: 0.02, noiseRatio: 2, shifts: 39 };
 
 /** What {@link estimateDrawingScale} found. */
 export interface DrawingScaleEstimate {
@@ -207,27 +207,35 @@ function logLengthRatios(problem: SolveProblem, frames: FrameInput[], depth: Wor
   return rows;
 }
 
-/** Which of each frame's limb residuals is its envelope: the second largest, so one stray limb cannot set it. */
-const ENVELOPE_RANK = 2;
 /** Rounds of refining the limbs' levels and the frames' envelope in turn. */
 const ROUNDS = 3;
 
 /**
- * Per frame, the {@link ENVELOPE_RANK}-th largest limb residual, each limb's series shifted
- * circularly by `offsets[s]` (the permutation test's shuffles; null for the real series).
+ * Per frame, the second-largest limb residual (so one stray limb cannot set it), each limb's
+ * series shifted circularly by `offsets[s]` (the permutation test's shuffles; null for the real
+ * series).
  */
 function upperEnvelope(residuals: { values: Float64Array; present: Uint8Array }[], T: number, offsets: number[] | null): { values: Float64Array; present: Uint8Array } {
   const values = new Float64Array(T);
   const present = new Uint8Array(T);
   for (let t = 0; t < T; t++) {
-    const xs: number[] = [];
-    residuals.forEach((r, s) => {
+    // The two largest in one pass: this runs once per shuffle and frame.
+    let first = -Infinity;
+    let second = -Infinity;
+    let count = 0;
+    for (let s = 0; s < residuals.length; s++) {
+      const r = residuals[s];
       const u = offsets ? (t + offsets[s]) % T : t;
-      if (r.present[u]) xs.push(r.values[u]);
-    });
-    if (xs.length >= 3) {
-      xs.sort((a, b) => b - a);
-      values[t] = xs[ENVELOPE_RANK - 1];
+      if (!r.present[u]) continue;
+      const v = r.values[u];
+      count++;
+      if (v > first) {
+        second = first;
+        first = v;
+      } else if (v > second) second = v;
+    }
+    if (count >= 3) {
+      values[t] = second;
       present[t] = 1;
     }
   }

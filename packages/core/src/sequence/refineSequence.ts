@@ -119,8 +119,8 @@ export function refineSequence(
 
 /**
  * Each joint's drawing noise, pixels: the third-difference noise of its drawn track (x and y
- * pooled), and the median over joints relative to the drawn length of the joint's limb — the
- * figure that decides whether the drawing is exact.
+ * pooled), and the median over the joints not pinned relative to the drawn length of the joint's
+ * limb — the figure that decides whether the drawing is exact.
  */
 function jointNoise(problem: SolveProblem, frames: FrameInput[]): { sigma: number[]; relative: number } {
   const { skeleton } = problem;
@@ -133,7 +133,9 @@ function jointNoise(problem: SolveProblem, frames: FrameInput[]): { sigma: numbe
   const relative: number[] = [];
   for (let j = 0; j < skeleton.joints.length; j++) {
     const lengths: number[] = [];
+    let pinned = 0;
     for (let t = 0; t < T; t++) {
+      if (frames[t].pins?.[j]) pinned++;
       const p = frames[t].targets[j];
       present[t] = p ? 1 : 0;
       xs[t] = p ? p[0] : 0;
@@ -145,7 +147,8 @@ function jointNoise(problem: SolveProblem, frames: FrameInput[]): { sigma: numbe
     const ny = differenceNoise(ys, present);
     const sigma = nx === null || ny === null ? null : Math.sqrt((nx * nx + ny * ny) / 2);
     raw.push(sigma);
-    if (sigma !== null && lengths.length) relative.push(sigma / Math.max(median(lengths), 1e-12));
+    // A joint pinned in most frames is placed, not drawn: its drawing's noise does not matter.
+    if (sigma !== null && lengths.length && 2 * pinned < T) relative.push(sigma / Math.max(median(lengths), 1e-12));
   }
   const known = raw.filter((s): s is number => s !== null);
   const typical = known.length ? median(known) : 1;
@@ -244,5 +247,6 @@ function costTerms(problem: SolveProblem, frames: FrameInput[], positions: World
 
 function median(xs: number[]): number {
   const s = [...xs].sort((a, b) => a - b);
-  return s[Math.floor((s.length - 1) / 2)];
+  const m = s.length >> 1;
+  return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2;
 }

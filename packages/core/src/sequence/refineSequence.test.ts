@@ -1,0 +1,130 @@
+import fc from 'fast-check';
+import { describe, expect, it } from 'vitest';
+import { projectPoint, type Camera } from '../camera/camera.ts';
+import { seededNormal } from '../../test-support/mocapDrawings.ts';
+import { distance, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
+import { makeSkeleton, type Skeleton } from '../skeleton/skeleton.ts';
+import { flipOf } from '../solve/convertLine.ts';
+import { makeProblem, type FrameInput, type FrameSolution, type SolveProblem } from '../solve/problem.ts';
+import { refineSequence } from './refineSequence.ts';
+import { solveAuto } from './solveAuto.ts';
+
+const ortho: Camera = {
+  projection: 'orthographic',
+  position: [0, 1, 10],
+  target: [0, 1, 0],
+  up: [0, 1, 0],
+  viewHeight: 4,
+  width: 1000,
+  height: 1000,
+};
+const persp: Camera = { projection: 'perspective', position: [1, 1.4, 6], target: [0, 1, 0], up: [0, 1, 0], fovY: 40, width: 1280, height: 720 };
+
+// A shoulder–elbow–wrist arm whose shoulder is pinned; the elbow turns about the vertical and the
+// forearm bends, both smoothly, so the true motion has small accelerations.
+const arm = makeSkeleton({
+  joints: [
+    { name: 'shoulder', rest: [0, 1, 0] },
+    { name: 'elbow', rest: [0.3, 1, 0] },
+    { name: 'wrist', rest: [0.6, 1, 0] },
+  ],
+  segments: [
+    ['shoulder', 'elbow'],
+    ['elbow', 'wrist'],
+  ],
+});
+function armAt(t: number): WorldPoint[] {
+  const a = 0.6 + 0.5 * Math.sin(t * 0.08);
+  const b = 0.9 + 0.4 * Math.cos(t * 0.06);
+  const elbow: WorldPoint = [0.3 * Math.cos(a), 1, 0.3 * Math.sin(a)];
+  return [[0, 1, 0], elbow, [elbow[0] + 0.3 * Math.cos(a + b) * 0.8, 1 - 0.3 * 0.6, elbow[2] + 0.3 * Math.sin(a + b) * 0.8]];
+}
+const truth = Array.from({ length: 60 }, (_, t) => armAt(t));
+
+/**
+ * The motion drawn with jitter, shoulder pinned, and the true toward/away states given as the
+ * animator's flips: the start then has every limb on its true side, and what is left to refine
+ * is depth noise.
+ */
+function draw(problem: SolveProblem, motion: WorldPoint[][], jitterPx: number, seed: number): FrameInput[] {
+  const randn = seededNormal(seed);
+  return motion.map((pts) => ({
+    targets: pts.map((p, j) => {
+      const q = projectPoint(problem.camera, p)!;
+      return (j === 0 ? q : [q[0] + jitterPx * randn(), q[1] + jitterPx * randn()]) as PixelPoint;
+    }),
+    pins: [pts[0]],
+    flips: problem.skeleton.segments.map((s) => flipOf(problem.camera, pts[s.a], pts[s.b], 0) ?? undefined),
+  }));
+}
+
+const error = (motion: WorldPoint[][], solved: FrameSolution[]) =>
+  motion.reduce((sum, pts, t) => sum + pts.reduce((s, p, j) => s + distance(p, solved[t].pose.positions[j]), 0), 0) / (motion.length * motion[0].length);
+const worstLength = (skeleton: Skeleton, solved: FrameSolution[]) =>
+  Math.max(...solved.flatMap((f) => skeleton.segments.map((s) => Math.abs(distance(f.pose.positions[s.a], f.pose.positions[s.b]) - s.length) / s.length)));
+
+describe('refineSequence (global refinement over the sequence)', () => {
+  it('leaves an exact drawing exactly as it was', () => {
+    const problem = makeProblem(arm, ortho);
+    const frames = draw(problem, truth, 0, 1);
+    const start = solveAuto(problem, frames, { fps: 30 }).frames;
+    const refined = refineSequence(problem, frames, start, { fps: 30 });
+    expect(refined.sweeps).toBe(0);
+    expect(refined.frames).toEqual(start);
+    expect(refined.cost.end).toBe(refined.cost.start);
+  });
+
+  it('brings a jittery drawing of a smooth motion closer to the truth, with a smaller residual and every length exact', () => {
+    for (const camera of [ortho, persp]) {
+      const problem = makeProblem(arm, camera);
+      const frames = draw(problem, truth, 3, 11);
+      const start = solveAuto(problem, frames, { fps: 30 }).frames;
+      const refined = refineSequence(problem, frames, start, { fps: 30 });
+      expect(refined.sweeps).toBeGreaterThan(0);
+      expect(refined.cost.end).toBeLessThan(refined.cost.start);
+      // Measured: 0.71 (orthographic) and 0.68 (perspective) of the start's error.
+      expect(error(truth, refined.frames)).toBeLessThan(0.8 * error(truth, start));
+      const meanResidual = (fs: FrameSolution[]) => fs.reduce((s, f) => s + f.residualPx, 0) / fs.length;
+      expect(meanResidual(refined.frames)).toBeLessThan(meanResidual(start));
+      expect(worstLength(arm, refined.frames)).toBeLessThan(1e-9);
+      refined.frames.forEach((f, t) => expect(f.pose.positions[0]).toEqual(truth[t][0]));
+    }
+  });
+
+  it('keeps a plane-locked joint on its plane in every frame', () => {
+    const locked = makeSkeleton({
+      joints: [
+        { name: 'shoulder', rest: [0, 1, 0] },
+        { name: 'elbow', rest: [0.3, 1, 0], lock: { point: [0, 1, 0], normal: [0, 1, 0] } },
+        { name: 'wrist', rest: [0.6, 1, 0] },
+      ],
+      segments: [
+        ['shoulder', 'elbow'],
+        ['elbow', 'wrist'],
+      ],
+    });
+    const problem = makeProblem(locked, persp);
+    const frames = draw(problem, truth, 2, 5);
+    const start = solveAuto(problem, frames, { fps: 30 }).frames;
+    const refined = refineSequence(problem, frames, start, { fps: 30 });
+    for (const f of refined.frames) expect(Math.abs(f.pose.positions[1][1] - 1)).toBeLessThan(1e-9);
+    expect(worstLength(locked, refined.frames)).toBeLessThan(1e-9);
+  });
+
+  it('never raises the total cost, keeps every length and pin, over random noise and seeds', () => {
+    fc.assert(
+      fc.property(fc.integer({ min: 1, max: 1e6 }), fc.double({ min: 0.5, max: 8, noNaN: true }), fc.boolean(), (seed, jitter, perspective) => {
+        const problem = makeProblem(arm, perspective ? persp : ortho);
+        const motion = truth.slice(0, 24);
+        const frames = draw(problem, motion, jitter, seed);
+        const start = solveAuto(problem, frames, { fps: 30 }).frames;
+        const refined = refineSequence(problem, frames, start, { fps: 30, sweeps: 2 });
+        expect(refined.cost.end).toBeLessThanOrEqual(refined.cost.start);
+        expect(refined.reprojection + refined.smoothness).toBe(refined.cost.end);
+        expect(worstLength(arm, refined.frames)).toBeLessThan(1e-9);
+        refined.frames.forEach((f, t) => expect(f.pose.positions[0]).toEqual(motion[t][0]));
+      }),
+      { seed: 20261213, numRuns: 40 },
+    );
+  });
+});
