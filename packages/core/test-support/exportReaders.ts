@@ -7,6 +7,7 @@ import validator from 'gltf-validator';
 import { AnimationMixer, Bone, LoopOnce, Object3D, Quaternion, Vector3 } from 'three';
 import { BVHLoader } from 'three/examples/jsm/loaders/BVHLoader.js';
 import { GLTFLoader, type GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { GLTFAnimationPointerExtension } from '@needle-tools/three-animation-pointer';
 import { expect } from 'vitest';
 import { bvhClipPositions, bvhPositionAt } from '../src/formats/bvh/bvhForwardKinematics.ts';
 import { parseBvh } from '../src/formats/bvh/parseBvh.ts';
@@ -87,10 +88,14 @@ export function worstError(a: WorldPoint[][], b: WorldPoint[][]): number {
   return worst;
 }
 
-/** Runs the Khronos validator and expects no errors, warnings, infos or hints. */
-export async function expectGltfValid(data: Uint8Array | string): Promise<void> {
+/**
+ * Runs the Khronos validator and expects no errors, warnings, infos or hints — except infos whose
+ * code is in `allowedInfos` (e.g. `INCOMPLETE_EXTENSION_SUPPORT`, which it reports for every use
+ * of an extension it checks only in part, such as KHR_animation_pointer).
+ */
+export async function expectGltfValid(data: Uint8Array | string, allowedInfos: string[] = []): Promise<void> {
   const report = typeof data === 'string' ? await validator.validateString(data) : await validator.validateBytes(data);
-  const messages = report.issues.messages.map((m) => `${m.code} ${m.pointer ?? ''}: ${m.message}`);
+  const messages = report.issues.messages.filter((m) => !(m.severity === 2 && allowedInfos.includes(m.code))).map((m) => `${m.code} ${m.pointer ?? ''}: ${m.message}`);
   expect(messages).toEqual([]);
 }
 
@@ -109,10 +114,36 @@ g.ProgressEvent ??= class extends Event {
   }
 };
 
-/** Loads with three.js's GLTFLoader, as a browser would (an ArrayBuffer, or the JSON text). */
-export function loadGltfThree(data: Uint8Array | string): Promise<GLTF> {
+// GLTFLoader decodes embedded images as a browser does (a blob: URL, fetch, createImageBitmap).
+// Node has the first two; the stand-in "decodes" PNG and JPEG to their size and keeps the bytes,
+// so a test can check the picture a texture was made from.
+(g as { self?: unknown }).self ??= globalThis;
+const imageGlobals = globalThis as { createImageBitmap?: unknown };
+imageGlobals.createImageBitmap ??= async (blob: Blob) => {
+  const bytes = new Uint8Array(await blob.arrayBuffer());
+  return { ...imageSize(bytes), bytes, close() {} };
+};
+
+/** Width and height of PNG or JPEG bytes (from the IHDR chunk or the first SOF marker). */
+export function imageSize(bytes: Uint8Array): { width: number; height: number } {
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  if (bytes[0] === 0x89 && bytes[1] === 0x50) return { width: view.getUint32(16), height: view.getUint32(20) };
+  for (let at = 2; at + 9 < bytes.length; at += 2 + view.getUint16(at + 2)) {
+    const marker = bytes[at + 1];
+    if (marker >= 0xc0 && marker <= 0xcf && marker !== 0xc4 && marker !== 0xc8 && marker !== 0xcc) return { width: view.getUint16(at + 7), height: view.getUint16(at + 5) };
+  }
+  throw new Error('imageSize: not a PNG or JPEG');
+}
+
+/**
+ * Loads with three.js's GLTFLoader, as a browser would (an ArrayBuffer, or the JSON text); with
+ * `animationPointer` also KHR_animation_pointer channels (the needle-tools plugin three.js points to).
+ */
+export function loadGltfThree(data: Uint8Array | string, options: { animationPointer?: boolean } = {}): Promise<GLTF> {
   const input = typeof data === 'string' ? data : data.slice().buffer;
-  return new Promise((resolve, reject) => new GLTFLoader().parse(input, '', resolve, reject));
+  const loader = new GLTFLoader();
+  if (options.animationPointer) loader.register((parser) => new GLTFAnimationPointerExtension(parser));
+  return new Promise((resolve, reject) => loader.parse(input, '', resolve, reject));
 }
 
 /**

@@ -1,7 +1,7 @@
 import { sceneMotion, type SceneMotion } from '../document/sceneMotion.ts';
 import type { ProjectDocument } from '../document/schema.ts';
 import { writeBvh } from './bvh/writeBvh.ts';
-import { sceneGltfObjects } from './gltf/sceneGltfObjects.ts';
+import { sceneGltfObjects, type GltfPainter } from './gltf/sceneGltfObjects.ts';
 import { writeGlb, writeGltf } from './gltf/writeGltf.ts';
 import type { JointNaming } from './jointNames.ts';
 
@@ -21,10 +21,12 @@ export interface ExportSceneOptions {
   unitScale: number;
   /** BVH only: the file's up axis. */
   upAxis: 'Y' | 'Z';
+  /** glTF only: draws text and cel layers as pictures (the app passes one; without it they are left out and noted). */
+  painter: GltfPainter | null;
 }
 
 /** Defaults for {@link ExportSceneOptions}. */
-export const EXPORT_SCENE_DEFAULTS: ExportSceneOptions = { format: 'glb', fps: undefined, naming: 'skeleton', unitScale: 1, upAxis: 'Y' };
+export const EXPORT_SCENE_DEFAULTS: ExportSceneOptions = { format: 'glb', fps: undefined, naming: 'skeleton', unitScale: 1, upAxis: 'Y', painter: null };
 
 /** An exported file and what the user should be told about it. */
 export interface SceneExport {
@@ -42,6 +44,8 @@ export interface SceneExport {
   stretchedJoints: string[];
   /** The motion written. */
   motion: SceneMotion;
+  /** Sentences about scene objects that were left out of the file (see sceneGltfObjects), to tell the user. */
+  notes: string[];
 }
 
 /** The file, or why the scene cannot be exported (a sentence). */
@@ -67,11 +71,14 @@ export function exportScene(doc: ProjectDocument, options: Partial<ExportSceneOp
   const input = { frames: motion.frames, fps: motion.fps };
   if (o.format === 'bvh') {
     const r = writeBvh(skeleton, input, { naming: o.naming, unitScale: o.unitScale, upAxis: o.upAxis });
-    return { ok: true, value: { data: r.text, extension: 'bvh', mimeType: MIME.bvh, brokenSegments: r.brokenSegments, jointNames: r.jointNames, stretchedJoints: r.stretchedJoints, motion } };
+    const n = doc.scene.objects.length;
+    const notes = n ? [`BVH holds the skeleton's motion only; the ${n} scene object${n === 1 ? ' was' : 's were'} left out (glTF carries them)`] : [];
+    return { ok: true, value: { data: r.text, extension: 'bvh', mimeType: MIME.bvh, brokenSegments: r.brokenSegments, jointNames: r.jointNames, stretchedJoints: r.stretchedJoints, motion, notes } };
   }
   // The costume, props, cameras and lights ride along as their own animated nodes.
-  const gltfOptions = { naming: o.naming, animationName: doc.name || 'flipbook', objects: sceneGltfObjects(doc, motion).objects };
+  const baked = sceneGltfObjects(doc, motion, o.painter);
+  const gltfOptions = { naming: o.naming, animationName: doc.name || 'flipbook', objects: baked.objects };
   const r = o.format === 'glb' ? writeGlb(skeleton, input, gltfOptions) : writeGltf(skeleton, input, gltfOptions);
   const data = 'bytes' in r ? r.bytes : r.text;
-  return { ok: true, value: { data, extension: o.format, mimeType: MIME[o.format], brokenSegments: r.brokenSegments, jointNames: r.jointNames, stretchedJoints: [], motion } };
+  return { ok: true, value: { data, extension: o.format, mimeType: MIME[o.format], brokenSegments: r.brokenSegments, jointNames: r.jointNames, stretchedJoints: [], motion, notes: baked.notes } };
 }

@@ -44,6 +44,34 @@ export function base64Encode(bytes: Uint8Array): string {
   return parts.join('');
 }
 
+const B64_VALUE = new Int8Array(128).fill(-1);
+for (let i = 0; i < 64; i++) B64_VALUE[B64.charCodeAt(i)] = i;
+
+/**
+ * Bytes of standard base64 (RFC 4648; padding optional, whitespace ignored), or null when `text`
+ * holds any other character or a dangling sixth bit group.
+ */
+export function base64Decode(text: string): Uint8Array | null {
+  const clean = text.replace(/[\s=]+$/g, '').replace(/\s+/g, '');
+  if (clean.length % 4 === 1) return null;
+  const out = new Uint8Array(Math.floor((clean.length * 3) / 4));
+  let bits = 0;
+  let value = 0;
+  let at = 0;
+  for (let i = 0; i < clean.length; i++) {
+    const c = clean.charCodeAt(i);
+    const v = c < 128 ? B64_VALUE[c] : -1;
+    if (v < 0) return null;
+    value = ((value << 6) | v) & 0xffff; // only the last few bits are still to be written
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out[at++] = (value >> bits) & 255;
+    }
+  }
+  return out;
+}
+
 const GLB_MAGIC = 0x46546c67; // "glTF"
 const CHUNK_JSON = 0x4e4f534a; // "JSON"
 const CHUNK_BIN = 0x004e4942; // "BIN\0"

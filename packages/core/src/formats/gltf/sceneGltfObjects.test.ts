@@ -48,8 +48,11 @@ describe('glTF export of the costume and detail animation', () => {
     const v = new Vector3();
     const fps = r.value.motion.fps;
     let worst = 0;
-    for (let k = 0; k < r.value.motion.frames.length; k++) {
-      mixer.setTime(k / fps);
+    // At the file's own key times (float32): a STEP track switches exactly there.
+    const times = gltf.animations[0].tracks[0].times;
+    expect(times.length).toBe(r.value.motion.frames.length);
+    for (let k = 0; k < times.length; k++) {
+      mixer.setTime(times[k]);
       gltf.scene.updateMatrixWorld(true);
       const s = sampler.sample((k * doc.scene.fps) / fps);
       for (const [id, name] of [['thigh', 'Thigh'], ['eye', 'Eye'], ['shotcam', 'Shot_camera'], ['rock', 'Rock']] as const) {
@@ -71,7 +74,7 @@ describe('glTF export of the costume and detail animation', () => {
     expect(eye.visible).toEqual([true, true, false]);
     expect(eye.joint).toBe(0); // s1's tip from the knee-rooted tree is the hip
     expect(baked.objects.find((o) => o.name === 'Sun')!.joint).toBeNull();
-    expect(baked.notes).toEqual(['"Title" (text) was left out']);
+    expect(baked.notes).toEqual(['"Title" (text) is an overlay on the shot\'s screen, which glTF has no place for; it was left out']);
   });
 
   it('converts sRGB to linear light with the exact curve', () => {

@@ -29,21 +29,51 @@ export interface GltfWriteOptions {
   objects: GltfObject[];
 }
 
+/** An image embedded in the file (a bufferView), e.g. a texture. */
+export interface GltfImage {
+  bytes: Uint8Array;
+  mimeType: 'image/png' | 'image/jpeg';
+}
+
 /**
  * A scene object baked for export: its world matrix (scene units) and visibility on every motion
  * frame — one entry for a motion with no frames — written as a node with translation, rotation
  * and scale keys. With a `joint` the node hangs under that joint's node (so in Blender a costume
  * piece is parented to its bone) and its keys are relative to it; otherwise under the scene root.
- * A hidden frame is written as scale 0 (core glTF has no visibility). Shear, which only a
- * non-uniformly scaled group with rotated children produces, cannot be written and is dropped.
+ * A hidden frame is written as scale 0, and the scale of an object that is ever hidden is keyed
+ * STEP, so it vanishes on the frame and does not shrink into it: the visibility extension
+ * (KHR_node_visibility) is neither checked by the Khronos validator nor read by three.js, while
+ * scale 0 is shown by every reader. Shear, which only a non-uniformly scaled group with rotated
+ * children produces, cannot be written and is dropped.
  */
 export interface GltfObject {
   name: string;
   joint: JointId | null;
   world: Mat4[];
   visible: boolean[];
-  /** A triangle mesh in the object's own frame, with a linear RGBA colour. */
-  mesh: { positions: number[]; normals: number[]; indices: number[]; color: [number, number, number, number] } | null;
+  /**
+   * A triangle mesh in the object's own frame, with a linear RGBA colour; optionally a base-colour
+   * `texture` (multiplied by the colour) mapped by `uvs` (u, v per vertex, glTF's top-left origin),
+   * `unlit` (KHR_materials_unlit: drawn without lighting, as the editor draws pictures), `blend`
+   * (alpha-blended, for pictures transparent around their content; a colour alpha below 1 blends
+   * too) and `doubleSided` (flat 2D objects).
+   */
+  mesh: {
+    positions: number[];
+    normals: number[];
+    indices: number[];
+    color: [number, number, number, number];
+    uvs?: number[];
+    texture?: GltfImage;
+    unlit?: boolean;
+    blend?: boolean;
+    doubleSided?: boolean;
+  } | null;
+  /**
+   * The colour on every frame, linear RGBA, when it is keyed: written as a KHR_animation_pointer
+   * track of the object's own material's `baseColorFactor` (of its light's `color`, RGB, for a light).
+   */
+  colors?: [number, number, number, number][];
   /** A camera looking down the node's −Z; `aspect` is width / height; `yfov` radians; `ymag` half the view height. */
   camera: { type: 'perspective'; yfov: number; aspect: number; znear: number; zfar: number } | { type: 'orthographic'; ymag: number; aspect: number; znear: number; zfar: number } | null;
   /** A KHR_lights_punctual light shining down the node's −Z; linear RGB colour. */
@@ -102,23 +132,18 @@ class BufferBuilder {
   /** Adds an accessor over `data`; returns its index. */
   add(
     data: Float32Array | Uint8Array | Uint16Array | Uint32Array,
-    type: 'SCALAR' | 'VEC3' | 'VEC4' | 'MAT4',
+    type: 'SCALAR' | 'VEC2' | 'VEC3' | 'VEC4' | 'MAT4',
     target?: number,
     bounds = false,
   ): number {
     const componentType =
       data instanceof Float32Array ? FLOAT : data instanceof Uint8Array ? UNSIGNED_BYTE : data instanceof Uint16Array ? UNSIGNED_SHORT : UNSIGNED_INT;
-    const width = { SCALAR: 1, VEC3: 3, VEC4: 4, MAT4: 16 }[type];
+    const width = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4, MAT4: 16 }[type];
     const bytes = new Uint8Array(data.buffer, data.byteOffset, data.byteLength);
-    const view: Record<string, unknown> = { buffer: 0, byteOffset: this.size, byteLength: bytes.length };
-    if (target !== undefined) view.target = target;
-    this.chunks.push(bytes);
-    const padded = align4(bytes.length);
-    if (padded > bytes.length) this.chunks.push(new Uint8Array(padded - bytes.length));
-    this.size += padded;
-    this.bufferViews.push(view);
+    const view = this.addView(bytes);
+    if (target !== undefined) this.bufferViews[view].target = target;
     const accessor: Record<string, unknown> = {
-      bufferView: this.bufferViews.length - 1,
+      bufferView: view,
       componentType,
       count: data.length / width,
       type,
@@ -135,6 +160,16 @@ class BufferBuilder {
     }
     this.accessors.push(accessor);
     return this.accessors.length - 1;
+  }
+
+  /** Adds a bufferView over `bytes` (an embedded image, or an accessor's data); returns its index. */
+  addView(bytes: Uint8Array): number {
+    this.bufferViews.push({ buffer: 0, byteOffset: this.size, byteLength: bytes.length });
+    this.chunks.push(bytes);
+    const padded = align4(bytes.length);
+    if (padded > bytes.length) this.chunks.push(new Uint8Array(padded - bytes.length));
+    this.size += padded;
+    return this.bufferViews.length - 1;
   }
 
   bytes(): Uint8Array {
@@ -204,13 +239,55 @@ function buildGltf(skeleton: Skeleton, motion: JointMotion, options: Partial<Glt
   const meshes = opts.stickFigure ? [...stickFigure(skeleton, tree, opts.stickWidth * Math.max(figureHeight(skeleton), 1e-6)), ...opts.meshes] : opts.meshes;
   if (meshes.length === 0) throw new Error('writeGltf: nothing to skin — turn on stickFigure or pass meshes');
   const skinIndex = (joint: JointId) => jointNodes.indexOf(joint);
+  const json: Json = { asset: { version: '2.0', generator: 'Flipbook3D' }, scene: 0 };
+  const useExtension = (name: string) => {
+    const used = ((json.extensionsUsed as string[] | undefined) ??= []);
+    if (!used.includes(name)) used.push(name);
+  };
   const materials: Record<string, unknown>[] = [];
   const materialFor = new Map<string, number>();
-  const material = (color: [number, number, number, number]) => {
-    const key = color.join(',');
+  const textureFor = new Map<Uint8Array, number>();
+  const textureOf = (image: GltfImage): number => {
+    let t = textureFor.get(image.bytes);
+    if (t === undefined) {
+      // One sampler for every picture: smooth, clamped at the edges as the editor shows them.
+      json.samplers ??= [{ magFilter: 9729, minFilter: 9987, wrapS: 33071, wrapT: 33071 }];
+      const images = ((json.images as unknown[] | undefined) ??= []);
+      const textures = ((json.textures as unknown[] | undefined) ??= []);
+      images.push({ bufferView: buf.addView(image.bytes), mimeType: image.mimeType });
+      textures.push({ sampler: 0, source: images.length - 1 });
+      t = textures.length - 1;
+      textureFor.set(image.bytes, t);
+    }
+    return t;
+  };
+  const ownNames = new Set<string>();
+  /**
+   * The material for a look. `own` (the name of an object whose colour is animated) gets a
+   * material nobody shares, named uniquely after it: readers bind a pointer track to a material
+   * by its name (three.js's plugin does), and unnamed materials would all look alike.
+   */
+  const material = (color: [number, number, number, number], look: Pick<NonNullable<GltfObject['mesh']>, 'texture' | 'unlit' | 'blend' | 'doubleSided'> = {}, own: string | null = null) => {
+    const pbr: Record<string, unknown> = { baseColorFactor: color, metallicFactor: 0, roughnessFactor: 0.8 };
+    if (look.texture) pbr.baseColorTexture = { index: textureOf(look.texture) };
+    const m: Record<string, unknown> = { pbrMetallicRoughness: pbr };
+    if (look.blend || color[3] < 1) m.alphaMode = 'BLEND';
+    if (look.doubleSided) m.doubleSided = true;
+    if (look.unlit) {
+      useExtension('KHR_materials_unlit');
+      m.extensions = { KHR_materials_unlit: {} };
+    }
+    if (own !== null) {
+      let name = own;
+      for (let i = 2; ownNames.has(name); i++) name = `${own} ${i}`;
+      ownNames.add(name);
+      materials.push({ name, ...m });
+      return materials.length - 1;
+    }
+    const key = JSON.stringify(m);
     if (!materialFor.has(key)) {
       materialFor.set(key, materials.length);
-      materials.push({ pbrMetallicRoughness: { baseColorFactor: color, metallicFactor: 0, roughnessFactor: 0.8 } });
+      materials.push(m);
     }
     return materialFor.get(key)!;
   };
@@ -222,15 +299,7 @@ function buildGltf(skeleton: Skeleton, motion: JointMotion, options: Partial<Glt
   const nodeCount = nodes.length;
   nodes.push({ name: 'skinned mesh', mesh: 0, skin: 0 });
 
-  const json: Json = {
-    asset: { version: '2.0', generator: 'Flipbook3D' },
-    scene: 0,
-    scenes: [{ nodes: [sceneRoot, nodeCount] }],
-    nodes,
-    skins: [skin],
-    meshes: [{ name: 'figure', primitives }],
-    materials,
-  };
+  Object.assign(json, { scenes: [{ nodes: [sceneRoot, nodeCount] }], nodes, skins: [skin], meshes: [{ name: 'figure', primitives }], materials });
   // Scene objects: each frame's transform relative to its parent node — the joint node's world
   // transform is T(position) · R(bone frame), the same as the animation below writes.
   const jointWorld = (f: number, j: JointId): Mat4 => (frames.length ? mat4Compose(frames[f][j], q[f][j], [1, 1, 1]) : mat4Compose(rest[j], quatIdentity(), [1, 1, 1]));
@@ -243,10 +312,14 @@ function buildGltf(skeleton: Skeleton, motion: JointMotion, options: Partial<Glt
       const parent = nodes[o.joint];
       parent.children = [...((parent.children as number[] | undefined) ?? []), index];
     }
+    let color: { pointer: string; values: number[][]; type: 'VEC3' | 'VEC4' } | null = null;
     if (o.mesh) {
       const gltfMeshes = json.meshes as Record<string, unknown>[];
       node.mesh = gltfMeshes.length;
-      gltfMeshes.push({ name: o.name, primitives: [plainPrimitive(o.mesh, buf, k, material)] });
+      const { texture, unlit, blend, doubleSided } = o.mesh;
+      const m = material(o.mesh.color, { texture, unlit, blend, doubleSided }, o.colors ? `${o.name} colour` : null);
+      gltfMeshes.push({ name: o.name, primitives: [plainPrimitive(o.mesh, buf, k, m)] });
+      if (o.colors) color = { pointer: `/materials/${m}/pbrMetallicRoughness/baseColorFactor`, values: o.colors, type: 'VEC4' };
     }
     if (o.camera) {
       const cameras = ((json.cameras as Record<string, unknown>[] | undefined) ??= []);
@@ -259,10 +332,12 @@ function buildGltf(skeleton: Skeleton, motion: JointMotion, options: Partial<Glt
       );
     }
     if (o.light) {
-      json.extensionsUsed = ['KHR_lights_punctual'];
+      useExtension('KHR_lights_punctual');
       const ext = ((json.extensions as { KHR_lights_punctual: { lights: unknown[] } } | undefined) ??= { KHR_lights_punctual: { lights: [] } });
-      node.extensions = { KHR_lights_punctual: { light: ext.KHR_lights_punctual.lights.length } };
+      const light = ext.KHR_lights_punctual.lights.length;
+      node.extensions = { KHR_lights_punctual: { light } };
       ext.KHR_lights_punctual.lights.push({ name: o.name, type: o.light.type, color: o.light.color, intensity: o.light.intensity });
+      if (o.colors) color = { pointer: `/extensions/KHR_lights_punctual/lights/${light}/color`, values: o.colors.map((c) => c.slice(0, 3)), type: 'VEC3' };
     }
     const trs = o.world.map((w, f) => {
       const scaled = [...w];
@@ -277,7 +352,7 @@ function buildGltf(skeleton: Skeleton, motion: JointMotion, options: Partial<Glt
     node.translation = trs[0].translation;
     node.rotation = trs[0].rotation;
     node.scale = trs[0].scale;
-    return { index, trs };
+    return { index, trs, hides: o.visible.includes(false), color };
   });
 
   if (frames.length > 0) {
@@ -304,15 +379,21 @@ function buildGltf(skeleton: Skeleton, motion: JointMotion, options: Partial<Glt
       samplers.push({ input, output: buf.add(r, 'VEC4'), interpolation: 'LINEAR' });
       channels.push({ sampler: samplers.length - 1, target: { node: j, path: 'rotation' } });
     }
-    for (const { index, trs } of objectTracks) {
+    for (const { index, trs, hides, color } of objectTracks) {
       const paths = [
         ['translation', 'VEC3', (x: (typeof trs)[number]) => x.translation],
         ['rotation', 'VEC4', (x: (typeof trs)[number]) => x.rotation],
         ['scale', 'VEC3', (x: (typeof trs)[number]) => x.scale],
       ] as const;
       for (const [path, type, get] of paths) {
-        samplers.push({ input, output: buf.add(new Float32Array(trs.flatMap(get)), type), interpolation: 'LINEAR' });
+        const interpolation = path === 'scale' && hides ? 'STEP' : 'LINEAR';
+        samplers.push({ input, output: buf.add(new Float32Array(trs.flatMap(get)), type), interpolation });
         channels.push({ sampler: samplers.length - 1, target: { node: index, path } });
+      }
+      if (color) {
+        useExtension('KHR_animation_pointer');
+        samplers.push({ input, output: buf.add(new Float32Array(color.values.flat()), color.type), interpolation: 'LINEAR' });
+        channels.push({ sampler: samplers.length - 1, target: { path: 'pointer', extensions: { KHR_animation_pointer: { pointer: color.pointer } } } });
       }
     }
     json.animations = [{ name: opts.animationName, samplers, channels }];
@@ -363,18 +444,15 @@ function primitive(
 }
 
 /** A plain (not skinned) primitive for a scene object's mesh, positions scaled to metres. */
-function plainPrimitive(
-  mesh: NonNullable<GltfObject['mesh']>,
-  buf: BufferBuilder,
-  unitScale: number,
-  material: (c: [number, number, number, number]) => number,
-): Record<string, unknown> {
+function plainPrimitive(mesh: NonNullable<GltfObject['mesh']>, buf: BufferBuilder, unitScale: number, material: number): Record<string, unknown> {
   const positions = new Float32Array(mesh.positions.map((p) => p * unitScale));
   const count = mesh.positions.length / 3;
+  const attributes: Record<string, number> = { POSITION: buf.add(positions, 'VEC3', ARRAY_BUFFER, true), NORMAL: buf.add(new Float32Array(mesh.normals), 'VEC3', ARRAY_BUFFER) };
+  if (mesh.uvs) attributes.TEXCOORD_0 = buf.add(new Float32Array(mesh.uvs), 'VEC2', ARRAY_BUFFER);
   return {
-    attributes: { POSITION: buf.add(positions, 'VEC3', ARRAY_BUFFER, true), NORMAL: buf.add(new Float32Array(mesh.normals), 'VEC3', ARRAY_BUFFER) },
+    attributes,
     indices: buf.add(count <= 65535 ? new Uint16Array(mesh.indices) : new Uint32Array(mesh.indices), 'SCALAR', ELEMENT_ARRAY_BUFFER),
-    material: material(mesh.color),
+    material,
   };
 }
 
@@ -384,7 +462,15 @@ function checkObject(o: GltfObject, i: number, jointCount: number, frameCount: n
   if (o.joint !== null && !(Number.isInteger(o.joint) && o.joint >= 0 && o.joint < jointCount)) throw new Error(`${at}: joint ${o.joint} is not a joint id`);
   if (o.world.length !== frameCount || o.visible.length !== frameCount) throw new Error(`${at}: expected ${frameCount} world matrices and visibilities, one per frame`);
   if (!o.world.every((m) => m.length === 16 && m.every(Number.isFinite))) throw new Error(`${at}: world matrices must be 16 finite numbers`);
-  if (o.mesh) checkMesh({ name: o.name, joint: 0, positions: o.mesh.positions, normals: o.mesh.normals, indices: o.mesh.indices }, i, jointCount);
+  if (o.mesh) {
+    checkMesh({ name: o.name, joint: 0, positions: o.mesh.positions, normals: o.mesh.normals, indices: o.mesh.indices }, i, jointCount);
+    const count = o.mesh.positions.length / 3;
+    if (o.mesh.uvs && (o.mesh.uvs.length !== 2 * count || !o.mesh.uvs.every(Number.isFinite))) throw new Error(`${at}: uvs must be two finite numbers per vertex`);
+    if (o.mesh.texture && !o.mesh.uvs) throw new Error(`${at}: a texture needs uvs`);
+  }
+  if (o.colors && (o.colors.length !== frameCount || !o.colors.every((c) => c.length === 4 && c.every(Number.isFinite)))) {
+    throw new Error(`${at}: colors must be ${frameCount} finite RGBA quadruples, one per frame`);
+  }
 }
 
 /** Throws a sentence naming the first problem in an extra mesh (its fields come from the app). */
