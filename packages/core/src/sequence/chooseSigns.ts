@@ -46,17 +46,19 @@ export interface SignContext {
 export const MAX_RIGID_TRACKS = 8;
 
 /**
- * The depth sign of each track in every frame, by {@link viterbiSigns}. A lone limb has two
- * candidates per frame, ±depth. Limbs that move as one rigid body (a hand's knuckles, a pelvis,
- * a bone with a twist bone beside it) are chosen together: per frame the sign combination that
- * best keeps their rest distances, and the best one with the deepest limb mirrored — the body
- * and its mirror image — scored on the smoothness of all their depths at once, so a body is never
- * torn apart limb by limb. Frames that say nothing about depth (a limb undrawn, or every limb
- * drawn longer than it is) stay out of the choice and are bridged by divided differences; they
- * keep the nearest frame's signs. The first informative frame inherits from the rest pose, as in
- * the thesis; priors add their costs per frame and candidate.
+ * The depth sign of each track in every frame, by {@link viterbiSigns}, and per track and frame
+ * the margin of that choice. A lone limb has two candidates per frame, ±depth. Limbs that move
+ * as one rigid body (a hand's knuckles, a pelvis, a bone with a twist bone beside it) are chosen
+ * in two steps: first the body or its mirror image — per frame the sign combination that best
+ * keeps their rest distances and its mirror (all signs swapped), scored on the smoothness of all
+ * their depths at once, so a body is never torn apart limb by limb — then each limb on its own
+ * with the others held, its rest distances as a soft cost, so a limb whose depth is too small to
+ * be read off the body (noise decides its sign there) follows its own smooth path. Frames that
+ * say nothing about depth (a limb undrawn, or every limb drawn longer than it is) stay out of
+ * the choice, bridged by divided differences, and keep the nearest frame's signs. The first
+ * informative frame inherits from the rest pose, as in the thesis; priors add their costs.
  */
-export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: SignContext): { signs: Int8Array[]; margin: Float64Array } {
+export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: SignContext): { signs: Int8Array[]; margins: Float64Array[] } {
   const n = tracks.length;
   if (n > MAX_RIGID_TRACKS) throw new Error(`chooseSigns: ${n} tracks, at most ${MAX_RIGID_TRACKS} are chosen together`);
   const T = tracks[0].h.length;
@@ -66,73 +68,126 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
   }
   const K = informative.length;
   const pairs = ctx.rigid ? rigidPairs(tracks, ctx.rigid.anchors, ctx.rest) : [];
-  const candidates = new Float64Array(2 * K * n);
-  const chosenCombo = new Int32Array(2 * K);
-  const allowedK = new Int8Array(K);
-  const unary = new Float64Array(2 * K);
-  const child: WorldPoint[][] = tracks.map(() => [
-    [0, 0, 0],
-    [0, 0, 0],
-  ]);
-  const comboCost = new Float64Array(1 << n);
+  // child[((k * n + j) * 2 + bit) * 3 + i]: track j's child at frame informative[k], depth sign bit.
+  const child = new Float64Array(K * n * 6);
   informative.forEach((t, k) => {
     tracks.forEach((track, j) => {
       const P = ctx.positions[t][track.parent];
-      for (const [bit, sign] of [[0, 1], [1, -1]] as const) {
-        for (let i = 0; i < 3; i++) child[j][bit][i] = P[i] + track.h[t] * track.e[t][i] + sign * track.half[t] * track.d[t][i];
+      for (let bit = 0; bit < 2; bit++) {
+        const sign = bit ? -1 : 1;
+        for (let i = 0; i < 3; i++) child[((k * n + j) * 2 + bit) * 3 + i] = P[i] + track.h[t] * track.e[t][i] + sign * track.half[t] * track.d[t][i];
       }
     });
-    // Every sign combination the animator's flips allow, scored by the rigid distances it breaks.
-    let pivot = 0;
-    tracks.forEach((track, j) => track.half[t] > tracks[pivot].half[t] && (pivot = j));
-    let best = -1;
-    for (let combo = 0; combo < 1 << n; combo++) {
-      comboCost[combo] = Infinity;
-      if (tracks.some((track, j) => track.allowed[t] !== 0 && track.allowed[t] !== ((combo >> j) & 1 ? -1 : 1))) continue;
-      let cost = 0;
-      for (const pair of pairs) {
-        const a = child[pair.i][(combo >> pair.i) & 1];
-        const b = pair.j < 0 ? ctx.positions[t][pair.anchor] : child[pair.j][(combo >> pair.j) & 1];
-        cost += ((distance(a, b) - pair.rest) / pair.sigma) ** 2;
-      }
-      comboCost[combo] = cost;
-      if (best < 0 || cost < comboCost[best]) best = combo;
+  });
+  // How far noise may move each child: the smoothed drawing's residual, in the picture and, by
+  // the slope of sqrt(L² - h²), in depth (steep near the picture plane).
+  const spread = new Float64Array(K * n);
+  informative.forEach((t, k) => {
+    tracks.forEach((track, j) => {
+      const slope = track.h[t] / Math.max(track.half[t], 0.05 * track.length);
+      spread[k * n + j] = 3 * track.residual * Math.sqrt(1 + slope * slope);
+    });
+  });
+  const at = (k: number, j: number, combo: number): WorldPoint => {
+    const o = ((k * n + j) * 2 + ((combo >> j) & 1)) * 3;
+    return [child[o], child[o + 1], child[o + 2]];
+  };
+  /** Rigid distances broken by a sign combination (bit j set: track j toward the minus side). */
+  const rigidCost = (k: number, combo: number) => {
+    let cost = 0;
+    for (const pair of pairs) {
+      const b = pair.j < 0 ? ctx.positions[informative[k]][pair.anchor] : at(k, pair.j, combo);
+      const sigma = Math.hypot(spread[k * n + pair.i], pair.j < 0 ? 0 : spread[k * n + pair.j], 0.01 * pair.rest);
+      cost += ((distance(at(k, pair.i, combo), b) - pair.rest) / sigma) ** 2;
     }
-    let mirror = -1;
-    for (let combo = 0; combo < 1 << n; combo++) {
-      if (((combo ^ best) >> pivot) & 1 && comboCost[combo] < (mirror < 0 ? Infinity : comboCost[mirror])) mirror = combo;
+    return cost;
+  };
+  /** Priors and (first frame) the rest pose's side, for track j taking `sign` at frame k. */
+  const limbCost = (k: number, j: number, sign: 1 | -1) => {
+    const track = tracks[j];
+    const t = informative[k];
+    const dir = normalize(addScaled(scale(track.e[t], track.h[t]), track.d[t], sign * track.half[t]));
+    let cost = 0;
+    for (const prior of track.priors) cost += priorCost(problem.skeleton, prior, track.parent, ctx.positions[t], dir);
+    if (k === 0) {
+      const restDepth = dot(sub(ctx.rest[track.child], ctx.rest[track.parent]), track.d[t]);
+      cost += ((sign * track.half[t] - restDepth) / (0.5 * track.length)) ** 2;
+    }
+    return cost;
+  };
+  const allows = (k: number, combo: number) => tracks.every((track, j) => track.allowed[informative[k]] === 0 || track.allowed[informative[k]] === ((combo >> j) & 1 ? -1 : 1));
+
+  // The body or its mirror image.
+  const full = (1 << n) - 1;
+  const candidates = new Float64Array(2 * K * n);
+  const pick = new Int32Array(2 * K);
+  const allowedK = new Int8Array(K);
+  const unary = new Float64Array(2 * K);
+  for (let k = 0; k < K; k++) {
+    let best = -1;
+    let bestCost = Infinity;
+    for (let combo = 0; combo <= full; combo++) {
+      if (!allows(k, combo)) continue;
+      const cost = rigidCost(k, combo);
+      if (best < 0 || cost < bestCost) [best, bestCost] = [combo, cost];
+    }
+    let mirror = best ^ full;
+    if (!allows(k, mirror)) {
+      // The animator fixed some limbs: the best body with the deepest free limb mirrored.
+      let pivot = -1;
+      tracks.forEach((track, j) => track.allowed[informative[k]] === 0 && (pivot < 0 || track.half[informative[k]] > tracks[pivot].half[informative[k]]) && (pivot = j));
+      mirror = -1;
+      for (let combo = 0; pivot >= 0 && combo <= full; combo++) {
+        if (((combo ^ best) >> pivot) & 1 && allows(k, combo) && (mirror < 0 || rigidCost(k, combo) < rigidCost(k, mirror))) mirror = combo;
+      }
     }
     if (mirror < 0) allowedK[k] = 1;
     [best, mirror < 0 ? best : mirror].forEach((combo, bit) => {
-      chosenCombo[2 * k + bit] = combo;
-      unary[2 * k + bit] = comboCost[combo];
+      pick[2 * k + bit] = combo;
+      unary[2 * k + bit] = rigidCost(k, combo);
       tracks.forEach((track, j) => {
         const sign = (combo >> j) & 1 ? -1 : 1;
-        candidates[(2 * k + bit) * n + j] = (sign * track.half[t]) / track.accScale;
-        const dir = normalize(addScaled(scale(track.e[t], track.h[t]), track.d[t], sign * track.half[t]));
-        for (const prior of track.priors) unary[2 * k + bit] += priorCost(problem.skeleton, prior, track.parent, ctx.positions[t], dir);
-        if (k === 0) {
-          const restDepth = dot(sub(ctx.rest[track.child], ctx.rest[track.parent]), track.d[t]);
-          unary[2 * k + bit] += ((sign * track.half[t] - restDepth) / (0.5 * track.length)) ** 2;
-        }
+        candidates[(2 * k + bit) * n + j] = (sign * track.half[informative[k]]) / track.accScale;
+        unary[2 * k + bit] += limbCost(k, j, sign);
       });
     });
-  });
-  const chosen = viterbiSigns(candidates, n, allowedK, unary, informative);
+  }
+  const body = viterbiSigns(candidates, n, allowedK, unary, informative);
+  const combos = Int32Array.from({ length: K }, (_, k) => pick[2 * k + (body.signs[k] > 0 ? 0 : 1)]);
+  const margins = tracks.map(() => new Float64Array(T));
+  informative.forEach((t, k) => margins.forEach((m) => (m[t] = body.margin[k])));
+
+  // Each limb of a body on its own, the others held.
+  if (n > 1) {
+    tracks.forEach((track, j) => {
+      const own = new Float64Array(2 * K);
+      const ownUnary = new Float64Array(2 * K);
+      const ownAllowed = new Int8Array(K);
+      for (let k = 0; k < K; k++) {
+        const t = informative[k];
+        own[2 * k] = track.half[t] / track.accScale;
+        own[2 * k + 1] = -own[2 * k];
+        ownAllowed[k] = track.allowed[t];
+        ownUnary[2 * k] = rigidCost(k, combos[k] & ~(1 << j)) + limbCost(k, j, 1);
+        ownUnary[2 * k + 1] = rigidCost(k, combos[k] | (1 << j)) + limbCost(k, j, -1);
+      }
+      const limb = viterbiSigns(own, 1, ownAllowed, ownUnary, informative);
+      for (let k = 0; k < K; k++) {
+        combos[k] = limb.signs[k] > 0 ? combos[k] & ~(1 << j) : combos[k] | (1 << j);
+        margins[j][informative[k]] = limb.margin[k];
+      }
+    });
+  }
+
   const signs = tracks.map(() => new Int8Array(T));
-  const margin = new Float64Array(T);
-  informative.forEach((t, k) => {
-    const combo = chosenCombo[2 * k + (chosen.signs[k] > 0 ? 0 : 1)];
-    tracks.forEach((_, j) => (signs[j][t] = (combo >> j) & 1 ? -1 : 1));
-    margin[t] = chosen.margin[k];
-  });
+  informative.forEach((t, k) => tracks.forEach((_, j) => (signs[j][t] = (combos[k] >> j) & 1 ? -1 : 1)));
   // Frames left out keep the signs of the informative frame before them (after, at the start).
   let from = informative.length ? informative[0] : -1;
   for (let t = 0; t < T; t++) {
     if (signs[0][t] !== 0) from = t;
     else tracks.forEach((_, j) => (signs[j][t] = from >= 0 ? signs[j][from] : 1));
   }
-  return { signs, margin };
+  return { signs, margins };
 }
 
 /** A distance a rigid body keeps: between two tracks' children, or a child and an anchor (j = -1). */
@@ -141,22 +196,19 @@ interface RigidPair {
   j: number;
   anchor: JointId;
   rest: number;
-  /** Distance error that costs one unit: the drawing noise both ends carry, at least 1% of `rest`. */
-  sigma: number;
 }
 
 function rigidPairs(tracks: SegmentTrack[], anchors: JointId[], rest: WorldPoint[]): RigidPair[] {
   const pairs: RigidPair[] = [];
-  const sigma = (r: number, a: number, b: number) => Math.hypot(3 * a, 3 * b, 0.01 * r);
   tracks.forEach((ti, i) => {
     tracks.forEach((tj, j) => {
       if (j <= i) return;
       const r = distance(rest[ti.child], rest[tj.child]);
-      pairs.push({ i, j, anchor: -1, rest: r, sigma: sigma(r, ti.residual, tj.residual) });
+      pairs.push({ i, j, anchor: -1, rest: r });
     });
     for (const anchor of anchors) {
       const r = distance(rest[ti.child], rest[anchor]);
-      pairs.push({ i, j: -1, anchor, rest: r, sigma: sigma(r, ti.residual, 0) });
+      pairs.push({ i, j: -1, anchor, rest: r });
     }
   });
   return pairs.filter((p) => p.rest > 0);

@@ -52,11 +52,13 @@ export function priorCost(skeleton: Skeleton, prior: PosePrior, parent: JointId,
 /** Canonical biped joints the priors need (see BIPED_JOINTS). */
 type PriorJoint =
   | 'hips' | 'spine' | 'leftHip' | 'leftKnee' | 'leftAnkle' | 'rightHip' | 'rightKnee' | 'rightAnkle'
-  | 'leftShoulder' | 'leftElbow' | 'leftWrist' | 'rightShoulder' | 'rightElbow' | 'rightWrist';
+  | 'leftShoulder' | 'leftElbow' | 'leftWrist' | 'rightShoulder' | 'rightElbow' | 'rightWrist' | 'leftToe' | 'rightToe';
 
 /**
  * The biped's priors: knees bend the foot backwards (bend axis to the figure's left), elbows bend
- * the hand forwards (axis to its right), and thighs reach at most about 35° behind the body. For a
+ * the hand forwards (axis to its right), thighs reach at most about 35° behind the body, and the
+ * feet point forward of its sideways plane (ankle to toe; a foot turned back means the mirror
+ * image was taken — 6.3 vs 7.0 mm median on exact drawings in the accuracy bench). For a
  * figure facing +Z with +Y up, its left is +X. Only priors whose joints and segments exist are made.
  */
 export function bipedPriors(skeleton: Skeleton, joints: Partial<Record<PriorJoint, JointId>>): PosePrior[] {
@@ -82,6 +84,10 @@ export function bipedPriors(skeleton: Skeleton, joints: Partial<Record<PriorJoin
     for (const [hip, knee] of [['leftHip', 'leftKnee'], ['rightHip', 'rightKnee']] as const) {
       const segment = seg(joints[hip], joints[knee]);
       if (segment !== undefined) out.push({ kind: 'facing', segment, lateral: [rightHip, leftHip], up: [hips, spine], minForward: -0.57 });
+    }
+    for (const [ankle, toe] of [['leftAnkle', 'leftToe'], ['rightAnkle', 'rightToe']] as const) {
+      const segment = seg(joints[ankle], joints[toe]);
+      if (segment !== undefined) out.push({ kind: 'facing', segment, lateral: [rightHip, leftHip], up: [hips, spine], minForward: 0 });
     }
   }
   return out;

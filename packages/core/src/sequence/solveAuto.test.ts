@@ -7,7 +7,7 @@ import { solveFrames } from '../solve/solveSequence.ts';
 import { listMocapClips } from '../../test-support/mocapClips.ts';
 import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe, trueFlips } from '../../test-support/mocapDrawings.ts';
 import { expectVecClose } from '../../test-support/closeTo.ts';
-import { bipedPriors, bipedPriorsByName } from './posePriors.ts';
+import { bipedPriors, bipedPriorsByName, priorCost } from './posePriors.ts';
 import { solveAuto } from './solveAuto.ts';
 
 const ortho: Camera = {
@@ -242,5 +242,26 @@ describe('solveAuto (the sequence solve)', () => {
     });
     const priors = bipedPriorsByName(leg);
     expect(priors).toEqual([{ kind: 'hinge', upper: 0, lower: 1, axis: [3, 0] }]);
+  });
+
+  it('makes the feet point forward of the body\'s sideways plane, not behind it', () => {
+    const names = ['hips', 'spine', 'leftHip', 'rightHip', 'leftAnkle', 'leftToe'];
+    // Facing +Z with +Y up: the figure's left is +X.
+    const rest: WorldPoint[] = [[0, 1, 0], [0, 1.3, 0], [0.1, 0.95, 0], [-0.1, 0.95, 0], [0.1, 0.1, 0], [0.1, 0.05, 0.12]];
+    const figure = makeSkeleton({
+      joints: names.map((name, i) => ({ name, rest: rest[i] })),
+      segments: [
+        ['hips', 'spine'],
+        ['hips', 'leftHip'],
+        ['hips', 'rightHip'],
+        ['leftAnkle', 'leftToe'],
+      ],
+    });
+    const [toe] = bipedPriorsByName(figure);
+    expect(toe).toEqual({ kind: 'facing', segment: 3, lateral: [3, 2], up: [0, 1], minForward: 0 });
+    expect(priorCost(figure, toe, 4, rest, [0, -0.3, 0.954])).toBe(0);
+    expect(priorCost(figure, toe, 4, rest, [1, 0, 0])).toBe(0);
+    // Straight back: broken completely, the full prior weight.
+    expect(priorCost(figure, toe, 4, rest, [0, 0, -1])).toBeCloseTo(4, 12);
   });
 });

@@ -185,7 +185,7 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
       tracks.push(track);
     }
     if (!tracks.length) continue;
-    const { signs, margin } = chooseSigns(problem, tracks, { rest, positions, rigid: unit && tracks.length ? { anchors: unit.anchors } : null });
+    const { signs, margins } = chooseSigns(problem, tracks, { rest, positions, rigid: unit && tracks.length ? { anchors: unit.anchors } : null });
     tracks.forEach((track, j) => {
       placeTrack(track, signs[j], positions);
       for (let t = 0; t < T; t++) {
@@ -193,7 +193,7 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
         diagnostics[t].flips.push({
           segment: track.segment,
           automatic: frames[t].flips?.[track.segment] === undefined,
-          confidence: 1 - Math.exp(-margin[t] / 2),
+          confidence: 1 - Math.exp(-margins[j][t] / 2),
           rootGap: 2 * track.half[t],
         });
       }
