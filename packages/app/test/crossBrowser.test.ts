@@ -8,7 +8,7 @@ import type { ProjectDocument } from '@flipbook3d/core';
 import type { SessionState } from '../src/state/Session.ts';
 import { darkRun, serveApp, type AppServer, type Pixels } from './browser.ts';
 import { toClient, type SheetPlacement } from './sheet.ts';
-import { launchEngine, penActions, pressKey, run, screenshot, waitInPage, type Engine, type EngineHarness, type PenPoint } from './webdriver.ts';
+import { launchEngine, penActions, pressKey, run, screenshot, touchActions, waitInPage, wheelAction, type Engine, type EngineHarness, type PenPoint } from './webdriver.ts';
 
 /**
  * How each engine's WebDriver can draw, as measured on Firefox ESR 153 and WebKitGTK 2.50:
@@ -231,6 +231,67 @@ for (const engine of ['firefox', 'webkit'] as const) {
       await pressKey(d, 'z', ['ctrl']);
       expect((await documentOf(d)).frames[1].layers.rough.strokes.slice(-1)).toEqual([long]);
     });
+
+    it('selects a stroke by clicking it with the mouse, and deletes it', async () => {
+      await pressKey(d, 'v');
+      const pl = await placement(d);
+      const p = toClient(pl, 600, 400);
+      await penActions(d, [{ x: p.x, y: p.y, pressure: 0.5 }], 0, 'mouse');
+      // The ramp drawn at y = 400 (the long stroke at y = 250 is the other one on this frame).
+      const strokes = (await documentOf(d)).frames[1].layers.rough.strokes;
+      const ramp = strokes.find((s) => Math.abs(s.points[0][1] - 400) <= 1)!;
+      expect(await run(d, () => [...window.__flipbook3d!.app.session.state.selection])).toEqual([ramp.id]);
+      await pressKey(d, Key.DELETE);
+      expect((await documentOf(d)).frames[1].layers.rough.strokes).toEqual(strokes.filter((s) => s !== ramp));
+      await pressKey(d, 'z', ['ctrl']);
+      expect((await documentOf(d)).frames[1].layers.rough.strokes).toEqual(strokes);
+      await pressKey(d, 'b');
+    });
+
+    it('zooms with the mouse wheel about the pointer', async () => {
+      const view = (await sessionOf(d)).view;
+      const before = await placement(d);
+      const at = { x: 400, y: 300 };
+      const sheetAt = (p: SheetPlacement) => [(at.x - p.left) / p.zoom, (at.y - p.top) / p.zoom];
+      await wheelAction(d, at.x, at.y, 100);
+      await d.wait(async () => (await placement(d)).zoom < before.zoom, 5000, 'the wheel did not zoom');
+      const after = await placement(d);
+      sheetAt(after).forEach((v, i) => expect(v).toBeCloseTo(sheetAt(before)[i], 0));
+      await setSession(d, { view });
+    });
+
+    it('scrubs by dragging the mouse along the frame strip', async () => {
+      await run(d, () => (document.querySelector('.frame-strip')!.scrollLeft = 0));
+      const cell = (i: number) =>
+        run(d, (k) => {
+          // Cells are 96 px wide every 104 px, after an 8 px margin (FrameStrip).
+          const r = document.querySelector('.frame-strip')!.getBoundingClientRect();
+          return { x: r.left + 8 + k * 104 + 48, y: r.top + 40, pressure: 0.5 };
+        }, i);
+      await penActions(d, [await cell(0), await cell(1), await cell(2), await cell(3)], 0, 'mouse');
+      expect((await sessionOf(d)).frame).toBe(3);
+    });
+
+    if (engine === 'firefox') {
+      it('pinch-zooms with two fingers about their midpoint', async () => {
+        const view = (await sessionOf(d)).view;
+        const frame = (await sessionOf(d)).frame;
+        const layers = (await documentOf(d)).frames[frame].layers;
+        const before = await placement(d);
+        const mid = { x: 500, y: 400 };
+        const sheetAt = (p: SheetPlacement) => [(mid.x - p.left) / p.zoom, (mid.y - p.top) / p.zoom];
+        await touchActions(d, [
+          { from: { x: 450, y: 400 }, to: { x: 400, y: 400 } },
+          { from: { x: 550, y: 400 }, to: { x: 600, y: 400 } },
+        ]);
+        const after = await placement(d);
+        expect(after.zoom / before.zoom).toBeCloseTo(2, 2);
+        sheetAt(after).forEach((v, i) => expect(v).toBeCloseTo(sheetAt(before)[i], 0));
+        // Two fingers never draw.
+        expect((await documentOf(d)).frames[frame].layers).toEqual(layers);
+        await setSession(d, { view });
+      });
+    }
 
     it('flips frames with the keys', async () => {
       const frame = async () => (await sessionOf(d)).frame;

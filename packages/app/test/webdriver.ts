@@ -204,6 +204,29 @@ export async function penActions(driver: WebDriver, samples: PenPoint[], button 
   await driver.execute(new Command(Name.ACTIONS).setParameter('actions', [source]));
 }
 
+/** One mouse-wheel notch or swipe through a W3C wheel action at (x, y), viewport CSS pixels. */
+export async function wheelAction(driver: WebDriver, x: number, y: number, deltaY: number): Promise<void> {
+  const source = { type: 'wheel', id: 'wheel', actions: [{ type: 'scroll', origin: 'viewport', x: Math.round(x), y: Math.round(y), deltaX: 0, deltaY, duration: 0 }] };
+  await driver.execute(new Command(Name.ACTIONS).setParameter('actions', [source]));
+}
+
+/**
+ * A multi-finger touch gesture through W3C actions: each finger is a touch pointer source moving
+ * in lockstep from its start to its end in `steps` moves, then lifting.
+ */
+export async function touchActions(driver: WebDriver, fingers: { from: { x: number; y: number }; to: { x: number; y: number } }[], steps = 5): Promise<void> {
+  const sources = fingers.map((f, k) => {
+    const at = (u: number) => ({ type: 'pointerMove', origin: 'viewport', duration: 0, x: Math.round(f.from.x + (f.to.x - f.from.x) * u), y: Math.round(f.from.y + (f.to.y - f.from.y) * u) });
+    return {
+      type: 'pointer',
+      id: `finger${k}`,
+      parameters: { pointerType: 'touch' },
+      actions: [at(0), { type: 'pointerDown', button: 0 }, ...Array.from({ length: steps }, (_, i) => at((i + 1) / steps)), { type: 'pointerUp', button: 0 }],
+    };
+  });
+  await driver.execute(new Command(Name.ACTIONS).setParameter('actions', sources));
+}
+
 /**
  * Presses a key (a character or one of selenium's `Key` values) with the given modifiers held,
  * as real key events through W3C key actions.
