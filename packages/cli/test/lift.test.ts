@@ -85,6 +85,14 @@ describe.concurrent('flipbook3d lift on good input', () => {
     expect(coreText(spec, 'greedy')).not.toBe(coreText(spec));
   });
 
+  it('passes --refine-sequence and --drawing-scale to auto: the file is what the core writes with them', async () => {
+    const out = outPath();
+    expect(await run(['lift', specFile, '--mode', 'auto', '--refine-sequence', '--drawing-scale', '-o', out])).toMatchObject({ code: 0 });
+    const r = liftToPose3d(spec, { mode: 'auto', refineSequence: true, drawingScale: true });
+    if (!r.ok) throw new Error(r.error);
+    expect(readFileSync(out, 'utf8')).toBe([...r.value.chunks].join(''));
+  });
+
   it('prints one summarised warning per joint whose part had no anchor', async () => {
     const doc = {
       format: 'flipbook3d.lift/1',
@@ -137,6 +145,7 @@ describe.concurrent('flipbook3d lift on bad input', () => {
   const usage: [string, string[], string][] = [
     ['an unknown mode', ['lift', 'x.json', '--mode', 'fast'], '--mode: expected greedy, refine, auto, got "fast"'],
     ['no input file', ['lift'], 'expected one input file, got 0 (see flipbook3d lift --help)'],
+    ['--refine-sequence with another mode', ['lift', 'x.json', '--mode', 'refine', '--refine-sequence'], '--refine-sequence: only with --mode auto, got --mode refine'],
     ['two input files', ['lift', 'a.json', 'b.json'], 'expected one input file, got 2 (see flipbook3d lift --help)'],
     ['a missing input file', ['lift', 'no-such-file.json'], 'cannot read no-such-file.json: no such file or directory'],
   ];

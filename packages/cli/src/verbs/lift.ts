@@ -4,7 +4,7 @@ import { readInput } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
 import { writeFileAtomic, writeStdout } from '../writeOutput.ts';
 
-const HELP = `Usage: flipbook3d lift IN.json [-o OUT.json] [--mode greedy|refine|auto]
+const HELP = `Usage: flipbook3d lift IN.json [-o OUT.json] [--mode greedy|refine|auto] [--refine-sequence] [--drawing-scale]
 
 Reads a flipbook3d.lift/1 file (a skeleton, a camera and the 2D drawing of every frame) and
 writes the 3D pose of every frame as flipbook3d.pose3d/1 (see shared/spec/lift-format.md).
@@ -17,6 +17,11 @@ Options:
                            greedy  the thesis' InstantConversion exactly, flips inherited
                            refine  greedy plus a global solve of each frame
                            auto    the best the solver can do over the whole sequence
+  --refine-sequence      auto: finish with a refinement of every joint over the whole
+                         sequence (noise-weighted reprojection + 3D smoothness, lengths
+                         exact); a few millimetres closer on noisy drawings, ~10x slower
+  --drawing-scale        auto: estimate each frame's drawing scale and, where it drifts
+                         beyond the limbs' own noise, divide it out
   -h, --help             show this help
 
 Warnings and progress go to standard error.
@@ -32,6 +37,8 @@ export const liftVerb: Verb = {
   options: {
     output: { type: 'string', short: 'o' },
     mode: { type: 'string' },
+    'refine-sequence': { type: 'boolean' },
+    'drawing-scale': { type: 'boolean' },
   },
   async run({ positionals, values }) {
     if (positionals.length !== 1) {
@@ -42,11 +49,15 @@ export const liftVerb: Verb = {
     if (mode !== undefined && !LIFT_MODES.includes(mode as LiftMode)) {
       throw new CliError(`--mode: expected ${LIFT_MODES.join(', ')}, got ${JSON.stringify(mode)}`);
     }
+    const stages = { refineSequence: values['refine-sequence'] as boolean | undefined, drawingScale: values['drawing-scale'] as boolean | undefined };
+    for (const [flag, on] of [['--refine-sequence', stages.refineSequence], ['--drawing-scale', stages.drawingScale]] as const) {
+      if (on && mode !== undefined && mode !== 'auto') throw new CliError(`${flag}: only with --mode auto, got --mode ${mode}`);
+    }
     const output = values.output as string | undefined;
     if (output === '') throw new CliError('--output: expected a file name');
 
     const text = await readInput(input);
-    const result = liftToPose3d(text, { mode: mode as LiftMode | undefined, onProgress: progressReporter('lift') });
+    const result = liftToPose3d(text, { mode: mode as LiftMode | undefined, onProgress: progressReporter('lift'), ...stages });
     if (!result.ok) throw new CliError(`${input === '-' ? 'standard input' : input}: ${result.error}`);
     for (const notice of result.value.depthKept) process.stderr.write(`${depthKeptWarning(notice)}\n`);
     await (output === undefined ? writeStdout(result.value.chunks) : writeFileAtomic(output, result.value.chunks));

@@ -1,7 +1,7 @@
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { solveFrames, type FrameMode } from '../solve/solveSequence.ts';
 import { bipedPriorsByName } from './posePriors.ts';
-import { solveAuto } from './solveAuto.ts';
+import { solveAuto, type AutoOptions } from './solveAuto.ts';
 
 /** The lift modes: `auto` is the sequence-level solve (automatic flips, stabilising). */
 export type LiftMode = FrameMode | 'auto';
@@ -10,6 +10,10 @@ export interface SolveSequenceOptions {
   mode: LiftMode;
   /** Called now and then with the number of frames done (in `auto`, its share of the work), for progress reports. */
   onProgress?: (done: number, total: number) => void;
+  /** `auto` only: finish with the refinement over the whole sequence (see {@link AutoOptions}). */
+  refineSequence?: boolean;
+  /** `auto` only: estimate and divide out a drifting drawing scale (see {@link AutoOptions}). */
+  drawingScale?: boolean;
 }
 
 /**
@@ -22,7 +26,11 @@ export function solveSequence(problem: SolveProblem, frames: FrameInput[], optio
     const T = frames.length;
     // solveAuto counts passes over frames; scaled here to the frames this option promises.
     const onProgress = report ? (done: number, total: number) => report(total ? Math.floor((done * T) / total) : T, T) : null;
-    return solveAuto(problem, frames, { priors: bipedPriorsByName(problem.skeleton), onProgress }).frames;
+    const stages = {
+      ...(options.refineSequence === undefined ? {} : { refineSequence: options.refineSequence }),
+      ...(options.drawingScale === undefined ? {} : { drawingScale: options.drawingScale }),
+    };
+    return solveAuto(problem, frames, { priors: bipedPriorsByName(problem.skeleton), onProgress, ...stages }).frames;
   }
   const out: FrameSolution[] = [];
   const mode = options.mode;

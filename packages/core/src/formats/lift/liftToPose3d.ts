@@ -10,6 +10,10 @@ export interface LiftOptions {
   mode?: LiftMode;
   /** Called now and then while solving with the number of frames done. */
   onProgress?: (done: number, total: number) => void;
+  /** `auto` only: the sequence refinement stage on or off (default: `auto`'s default). */
+  refineSequence?: boolean;
+  /** `auto` only: the drawing-scale stage on or off (default: `auto`'s default). */
+  drawingScale?: boolean;
 }
 
 /**
@@ -45,7 +49,12 @@ export function liftToPose3d(text: string, options: LiftOptions = {}): ParseResu
   if (!parsed.ok) return parsed;
   const { skeleton, camera, frames } = parsed.value;
   const mode = options.mode ?? parsed.value.mode;
-  const solutions = solveSequence(makeProblem(skeleton, camera), frames, { mode, onProgress: options.onProgress });
+  const solutions = solveSequence(makeProblem(skeleton, camera), frames, {
+    mode,
+    onProgress: options.onProgress,
+    refineSequence: options.refineSequence,
+    drawingScale: options.drawingScale,
+  });
 
   const kept = new Map<number, DepthKeptNotice>();
   solutions.forEach((s, i) => {
