@@ -1,6 +1,10 @@
 /// <reference types="node" />
+/// <reference path="../../core/src/formats/gltf/gltf-validator.d.ts" />
+import { readFileSync } from 'node:fs';
+import type { Mesh, MeshBasicMaterial } from 'three';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { newDocument, serializeDocument, type ProjectDocument, type Stroke } from '@flipbook3d/core';
+import { expectGltfValid, loadGltfThree } from '../../core/test-support/exportReaders.ts';
 import { openApp, settle, startApp, type AppHarness } from './browser.ts';
 import { documentOf } from './sheet.ts';
 
@@ -128,5 +132,41 @@ describe('cel layers', () => {
     await page.locator('[data-action=open-shot]').click();
     expect(isStroke(await shotColour(0, H_BAR))).toBe(false);
     await page.locator('[data-action=shot-close]').click();
+  });
+
+  it('exports a GLB from the app with the cel\'s drawings and a text label as pictures, which the validator passes and three.js reads back', async () => {
+    const { page } = app;
+    const demo = readFileSync(new URL('../../../examples/jump.flipbook3d', import.meta.url), 'utf8');
+    await page.evaluate((text) => window.__flipbook3d!.app.openText(text, 'jump.flipbook3d'), demo);
+    await settle(page);
+    for (const kind of ['cel', 'text']) {
+      await page.locator('select.costume-kind').selectOption(kind);
+      await page.locator('[data-action=add-object]').click();
+    }
+    const doc = await documentOf(page);
+    const [cel, text] = doc.scene.objects.slice(-2);
+    if (await page.locator('.interchange').isHidden()) await page.click('button[aria-label="Import and export"]');
+    await page.selectOption('.interchange select[name=format]', 'glb');
+    const [file] = await Promise.all([page.waitForEvent('download'), page.click('.interchange button.primary')]);
+    const bytes = new Uint8Array(readFileSync(await file.path()));
+    await expectGltfValid(bytes, ['INCOMPLETE_EXTENSION_SUPPORT', 'IMAGE_NPOT_DIMENSIONS']);
+    const gltf = await loadGltfThree(bytes);
+    const pictures = new Map<string, { width: number; height: number }>();
+    gltf.scene.traverse((o) => {
+      const map = ((o as Mesh).material as MeshBasicMaterial | undefined)?.map;
+      if (map) pictures.set(o.name, map.image as { width: number; height: number });
+    });
+    // One picture of the whole 1920 x 1080 sheet per drawing (each has clean strokes), and the label.
+    const celName = cel.name.replace(/\s/g, '_');
+    const sheets = [...pictures].filter(([name]) => name.startsWith(`${celName}_(drawing_`));
+    expect(sheets.length).toBe(doc.frames.length);
+    expect(sheets.every(([, p]) => p.width === 1920 && p.height === 1080)).toBe(true);
+    const label = pictures.get(text.name.replace(/\s/g, '_'))!;
+    expect(label.height).toBe(80); // 64 px text, 1.25 line height
+    expect(label.width).toBeGreaterThan(label.height);
+    // The toast names only what glTF cannot hold: here the demo's ambient fill light.
+    const toast = await page.locator('.toast').last().textContent();
+    expect(toast).toContain('"Fill light" is an ambient light');
+    expect(toast).not.toMatch(/only the app can draw/);
   });
 });

@@ -120,6 +120,18 @@ describe.concurrent('flipbook3d export', () => {
     expect(frames).toHaveLength(48);
   });
 
+  it('says on standard error which scene objects the file could not hold, and still writes a valid file', async () => {
+    const out = path('glb');
+    const v5 = fileURLToPath(new URL('../../core/src/document/fixtures/v5.flipbook3d', import.meta.url));
+    const r = await run(['export', v5, '-o', out]);
+    expect(r).toMatchObject({ code: 0, stdout: '' });
+    expect(r.stderr.split('\n').filter(Boolean)).toEqual([
+      'note: "Clean cel" (cel layer) was left out: only the app can draw its drawings',
+      'note: "Title" (text) is an overlay on the shot\'s screen, which glTF has no place for; it was left out',
+    ]);
+    await expectGltfValid(new Uint8Array(readFileSync(out)));
+  });
+
   it('writes a .gltf (format from the extension) and resamples with --fps', async () => {
     const out = path('gltf');
     expect(await run(['export', scene, '-o', out, '--fps', '12'])).toMatchObject({ code: 0 });

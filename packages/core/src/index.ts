@@ -36,6 +36,7 @@ export * from './formats/jointNames.ts';
 export * from './formats/bvh/writeBvh.ts';
 export * from './formats/gltf/stickFigure.ts';
 export * from './formats/gltf/writeGltf.ts';
+export * from './formats/gltf/sceneGltfObjects.ts';
 export * from './formats/keypoints/keypointLayouts.ts';
 export * from './formats/keypoints/readMediaPipe.ts';
 export * from './formats/keypoints/importKeypoints.ts';

@@ -12,6 +12,7 @@ import {
   type WorldPoint,
 } from '@flipbook3d/core';
 import { paintCel } from './celPicture.ts';
+import { textCanvas, textQuad } from './textPicture.ts';
 
 /** Per object: the three.js object placed each frame, and the material its colour goes to. */
 interface Built {
@@ -44,24 +45,15 @@ export function bufferGeometry(m: { positions: number[]; normals: number[]; indi
   return g;
 }
 
-/** A text label as a transparent texture, `size` metres tall per line. */
+/** A text label as a transparent texture on its quad (see textCanvas). */
 function textPlane(text: string, size: number, material: THREE.MeshBasicMaterial): THREE.Mesh {
-  const c = document.createElement('canvas');
-  const px = 64;
-  const ctx = c.getContext('2d')!;
-  ctx.font = `${px}px sans-serif`;
-  c.width = Math.max(1, Math.ceil(ctx.measureText(text).width) + 8);
-  c.height = Math.ceil(px * 1.25);
-  ctx.font = `${px}px sans-serif`;
-  ctx.fillStyle = '#ffffff';
-  ctx.textBaseline = 'middle';
-  ctx.fillText(text, 4, c.height / 2);
+  const c = textCanvas(text);
   const tex = new THREE.CanvasTexture(c);
   tex.colorSpace = THREE.SRGBColorSpace;
   material.map = tex;
   material.transparent = true;
-  const h = size * 1.25;
-  return new THREE.Mesh(new THREE.PlaneGeometry((h * c.width) / c.height, h), material);
+  const quad = textQuad(c, size);
+  return new THREE.Mesh(new THREE.PlaneGeometry(quad.width, quad.height), material);
 }
 
 /** A small wire pyramid showing a camera object's view direction (down local −Z). */

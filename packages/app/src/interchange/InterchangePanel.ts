@@ -15,6 +15,7 @@ import {
   type ProjectDocument,
   type WorldPoint,
 } from '@flipbook3d/core';
+import { canvasPainter } from '../costume/gltfPainter.ts';
 import type { DocumentStore } from '../state/DocumentStore.ts';
 import { newId } from '../state/newId.ts';
 import type { Session } from '../state/Session.ts';
@@ -191,6 +192,7 @@ export class InterchangePanel {
       naming: f.naming.value as 'skeleton' | 'mixamo',
       unitScale: format === 'bvh' ? Number(f.units.value) : 1,
       upAxis: format === 'bvh' ? (f.up.value as 'Y' | 'Z') : 'Y',
+      painter: canvasPainter(),
     });
     if (!r.ok) {
       this.fail('export', r.error);
@@ -204,6 +206,7 @@ export class InterchangePanel {
     const notes = [
       brokenSegments.length ? `closed loops broken at ${brokenSegments.join(', ')} (every point still moves exactly)` : '',
       motion.filled.length ? `${motion.filled.length} unposed drawing${motion.filled.length === 1 ? '' : 's'} show the nearest posed one` : '',
+      ...r.value.notes,
     ].filter(Boolean);
     this.host.notify(`Exported ${fileName}: ${motion.frames.length} frames at ${+motion.fps.toFixed(3)} fps${notes.length ? `; ${notes.join('; ')}` : ''}.`);
     return true;

@@ -21,8 +21,9 @@ Options:
   -h, --help          show this help
 
 Standard error lists segments left out of the hierarchy to break a closed loop (every point
-still moves exactly), joints given position channels because their segment stretches, and
-drawings without a 3D pose (they show the nearest posed drawing).
+still moves exactly), joints given position channels because their segment stretches,
+drawings without a 3D pose (they show the nearest posed drawing), and scene objects the file
+cannot hold (ambient lights, overlays; text and cel layers, which only the app can draw).
 Exit status: 0 done; 2 bad input or usage (no output is written); 1 the output could not be
 written, or an internal error.
 `;
@@ -60,7 +61,8 @@ export const exportVerb: Verb = {
     if (!loaded.ok) throw new CliError(`${where}: ${loaded.error.message}`);
     const result = exportScene(loaded.document, { format, fps, naming, unitScale, upAxis });
     if (!result.ok) throw new CliError(`${where}: ${result.error}`);
-    const { brokenSegments, stretchedJoints, motion } = result.value;
+    const { brokenSegments, stretchedJoints, motion, notes } = result.value;
+    for (const n of notes) process.stderr.write(`note: ${n}\n`);
     if (brokenSegments.length) process.stderr.write(`note: closed loops broken at ${brokenSegments.join(', ')} (those points still move exactly)\n`);
     if (stretchedJoints.length) process.stderr.write(`note: position channels for stretching segments at ${stretchedJoints.join(', ')}\n`);
     if (motion.filled.length) {
