@@ -111,7 +111,8 @@ export const shapeSchema = z.discriminatedUnion('kind', [
    * shown for its exposure as the flipbook plays, on the sheet's rectangle `width` metres wide (or
    * screen heights as an overlay) and as tall as the drawing camera's aspect makes it, centred on
    * the origin. `offset` shifts it in time: on screen frame t it shows the drawing on screen at
-   * t − `offset`. The strokes keep their own colours, multiplied by the material colour.
+   * t − `offset`. The strokes keep their own colours, multiplied by the material colour. (The
+   * layer names are schema.ts' CEL_LAYERS, spelled out because schema.ts imports this file.)
    */
   z.object({ kind: z.literal('cel'), layer: z.enum(['rough', 'clean']), width: positive, offset: z.number().int(), overlay: z.boolean() }),
 ]);
