@@ -106,7 +106,7 @@ export class App {
       notify: (m) => this.toast.show(m),
       error: (m) => this.error(m),
     });
-    this.commands = [...this.buildCommands(), ...this.build.commands, ...this.pose.commands];
+    this.commands = [...this.buildCommands(), ...this.build.commands, ...this.pose.commands, ...this.costume.commands];
 
     this.fileInput = h('input', { type: 'file', accept: '.flipbook3d,application/json', hidden: true, onchange: () => this.openChosenFile() });
     this.refInput = h('input', { type: 'file', accept: 'image/*,video/*', multiple: true, hidden: true, onchange: () => this.importChosenReference() });

@@ -383,13 +383,16 @@ describe('re-parenting', () => {
     });
     await page.locator('input[data-field=color]').blur();
     const world = () => page.evaluate((oid) => window.__flipbook3d!.app.costume.layer.nodeOf(oid)!.matrix.toArray(), id);
+    // Measured with nothing selected, so no gizmo or outline covers the box.
     const magentaNear = async (p: WorldPoint) => {
+      await page.evaluate(() => window.__flipbook3d!.app.costume.session.set({ selected: null }));
       await rendered(page);
       const at = await viewPixel(page, DRAWING, p);
       const shot = await screenshotPixels(page, 'test-output/costume-reparent.png');
       let n = 0;
-      for (let dy = -4; dy <= 4; dy++) {
-        for (let dx = -4; dx <= 4; dx++) {
+      await page.evaluate((oid) => window.__flipbook3d!.app.costume.session.set({ selected: oid }), id);
+      for (let dy = -6; dy <= 6; dy++) {
+        for (let dx = -6; dx <= 6; dx++) {
           const i = ((Math.round(at.y) + dy) * shot.width + Math.round(at.x) + dx) * 4;
           // The lit magenta box (no other part of the view is this colour).
           if (shot.data[i] > 80 && shot.data[i + 2] > 80 && shot.data[i + 1] < 50) n++;
@@ -423,5 +426,140 @@ describe('re-parenting', () => {
     (await world()).forEach((x, i) => expect(Math.abs(x - onSix[i])).toBeLessThan(1e-9));
     await gotoFrame(12);
     (await world()).forEach((x, i) => expect(Math.abs(x - onSix[i])).toBeLessThan(1e-9));
+  });
+});
+
+/** The page rectangle of 3D viewport `i`. */
+function viewRect(i: number): Promise<{ x: number; y: number; width: number; height: number }> {
+  return app.page.evaluate((k) => {
+    const r = window.__flipbook3d!.app.build.viewports[k].canvas.getBoundingClientRect();
+    return { x: r.left, y: r.top, width: r.width, height: r.height };
+  }, i);
+}
+
+/** Pixels of a screenshot inside viewport `i` that pass `test` (r, g, b). */
+async function countIn(i: number, test: (r: number, g: number, b: number) => boolean, path?: string): Promise<number> {
+  await rendered(app.page);
+  const shot = await screenshotPixels(app.page, path);
+  const r = await viewRect(i);
+  let n = 0;
+  for (let y = Math.ceil(r.y); y < r.y + r.height - 1; y++) {
+    for (let x = Math.ceil(r.x); x < r.x + r.width - 1; x++) {
+      const j = (y * shot.width + x) * 4;
+      if (test(shot.data[j], shot.data[j + 1], shot.data[j + 2])) n++;
+    }
+  }
+  return n;
+}
+
+describe('the shot\'s look in the editor\'s 3D views', () => {
+  it('hides and shows the skeleton (built and posed) with Shift+S and the panel switch, in the drawing camera\'s view and the second view, listed in the help', async () => {
+    const { page } = app;
+    await page.evaluate(() => {
+      const a = window.__flipbook3d!.app;
+      a.build.skel.set({ mode: 'view', layout: '2' });
+      a.build.viewports[0].setKind('front');
+      a.build.viewports[0].frame(a.store.document.scene.skeleton.points.map((p) => p.rest));
+    });
+    await gotoFrame(6);
+    await page.locator('body').click({ position: { x: 5, y: 5 } });
+    // The joints' orange balls (the costume has no such bright orange).
+    const orange = (r: number, g: number, b: number) => r > 235 && g > 140 && g < 185 && b < 110;
+    const on = [await countIn(0, orange), await countIn(1, orange, 'test-output/costume-skeleton-on.png')];
+    await page.keyboard.press('Shift+S');
+    expect(await page.evaluate(() => [window.__flipbook3d!.app.costume.session.state.skeleton, window.__flipbook3d!.app.build.content.armature.visible])).toEqual([false, false]);
+    expect(await page.locator('input[data-toggle=skeleton]').isChecked()).toBe(false);
+    const off = [await countIn(0, orange), await countIn(1, orange, 'test-output/costume-skeleton-off.png')];
+    for (const k of [0, 1]) {
+      expect(on[k]).toBeGreaterThan(40);
+      expect(off[k]).toBeLessThan(on[k] / 10);
+    }
+    await page.locator('input[data-toggle=skeleton]').check();
+    expect(await page.evaluate(() => window.__flipbook3d!.app.build.content.armature.visible)).toBe(true);
+    expect(await countIn(1, orange)).toBeGreaterThan(40);
+    await page.keyboard.press('?');
+    const help = page.getByRole('dialog', { name: 'Keyboard shortcuts' });
+    for (const text of ['Show / hide the skeleton in the 3D views', "Shadows from the scene's lights in the 3D views", 'Tint costume pieces that interpenetrate']) await expect.poll(() => help.textContent()).toContain(text);
+    await page.keyboard.press('Escape');
+  });
+
+  it('casts the scene\'s shadows in the 3D views with Shift+L, as the shot does, and takes them away again', async () => {
+    const { page } = app;
+    await page.evaluate(() => {
+      const a = window.__flipbook3d!.app;
+      a.build.skel.set({ mode: 'view', layout: '2' });
+      a.build.viewports[0].setKind('perspective');
+    });
+    await rendered(page);
+    // On the floor where the key light's ray through the chest lands, the shadow; 0.8 m to the side, lit floor.
+    const [dark, lit] = await page.evaluate(() => {
+      const a = window.__flipbook3d!.app;
+      const m = a.costume.layer.nodeOf('keyLight')!.matrix.elements;
+      const dir = [-m[8], -m[9], -m[10]];
+      const c = a.costume.layer.nodeOf('costume1')!.matrix.elements.slice(12, 15);
+      const t = -c[1] / dir[1];
+      const s = [c[0] + t * dir[0], 0, c[2] + t * dir[2]];
+      const side = [-dir[2], 0, dir[0]].map((x) => (x * 0.8) / Math.hypot(dir[0], dir[2]));
+      return [s, [s[0] + side[0], 0, s[2] + side[2]]] as WorldPoint[];
+    });
+    // Looking down on both floor points from the light's side.
+    await page.evaluate(([d, l]) => {
+      const v = window.__flipbook3d!.app.build.viewports[0];
+      v.orbit.target.set((d[0] + l[0]) / 2, 0, (d[2] + l[2]) / 2);
+      v.camera().position.set(v.orbit.target.x - 1.5, 4, v.orbit.target.z + 1.5);
+      v.orbit.update();
+    }, [dark, lit] as const);
+    const floor = async (path?: string) => {
+      await rendered(page);
+      const shot = await screenshotPixels(page, path);
+      const at = async (p: WorldPoint) => {
+        const q = await viewPixel(page, 0, p);
+        const j = (Math.round(q.y) * shot.width + Math.round(q.x)) * 4;
+        return shot.data[j] + shot.data[j + 1] + shot.data[j + 2];
+      };
+      return [await at(dark), await at(lit)];
+    };
+    expect(await page.evaluate(() => window.__flipbook3d!.app.costume.layer.shadows)).toBe(false);
+    await page.keyboard.press('Shift+L');
+    const state = await page.evaluate(() => {
+      const a = window.__flipbook3d!.app;
+      let casting = 0;
+      a.costume.layer.nodeOf('keyLight')!.traverse((o) => ((o as unknown as { isLight?: boolean }).isLight && o.castShadow ? casting++ : 0));
+      return { on: a.costume.session.state.shadows, layer: a.costume.layer.shadows, maps: a.build.visibleViewports.map((v) => v.shadowMaps), casting };
+    });
+    expect(state).toEqual({ on: true, layer: true, maps: [true, true], casting: 1 });
+    expect(await page.locator('input[data-toggle=shadows]').isChecked()).toBe(true);
+    const [shadowed, lighted] = await floor('test-output/costume-shadows.png');
+    expect(shadowed).toBeLessThan(lighted * 0.75);
+    await page.keyboard.press('Shift+L');
+    // Without shadows the shot's floor goes too: both points show the same dark background.
+    const [a, b] = await floor();
+    expect(Math.abs(a - b)).toBeLessThan(10);
+    expect(a).toBeLessThan(shadowed);
+  });
+
+  it('tints two interpenetrating pieces red in the 3D view, and only while the overlay is on', async () => {
+    const { page } = app;
+    await page.evaluate(() => window.__flipbook3d!.app.build.viewports[0].setKind('front'));
+    const ids: string[] = [];
+    for (const x of [0.75, 0.85]) {
+      await page.locator('select.costume-kind').selectOption('sphere');
+      await page.locator('[data-action=add-object]').click();
+      ids.push(await selectedId());
+      for (const [k, v] of [[0, x], [1, 1.2], [2, 0.8]] as const) {
+        await page.locator(`input[data-field="position.${k}"]`).fill(String(v));
+        await page.locator(`input[data-field="position.${k}"]`).press('Enter');
+        await page.locator(`input[data-field="position.${k}"]`).blur();
+      }
+    }
+    await page.evaluate(() => window.__flipbook3d!.app.costume.session.set({ selected: null }));
+    const red = (r: number, g: number, b: number) => r > 120 && r > g + 70 && r > b + 70;
+    const plain = await countIn(0, red);
+    await page.keyboard.press('Shift+I');
+    expect(await page.evaluate((list) => list.map((id) => window.__flipbook3d!.app.costume.layer.intersecting.has(id)), ids)).toEqual([true, true]);
+    const tinted = await countIn(0, red, 'test-output/costume-intersections.png');
+    expect(tinted - plain).toBeGreaterThan(150);
+    await page.keyboard.press('Shift+I');
+    expect(Math.abs((await countIn(0, red)) - plain)).toBeLessThan(20);
   });
 });

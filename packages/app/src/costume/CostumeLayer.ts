@@ -11,6 +11,7 @@ import {
   type Stroke,
   type WorldPoint,
 } from '@flipbook3d/core';
+import { EDITOR_FLOOR, shadowFloor } from '../render/shadows.ts';
 import { paintCel } from './celPicture.ts';
 import { textCanvas, textQuad } from './textPicture.ts';
 
@@ -83,6 +84,8 @@ export class CostumeLayer {
   private built = new Map<string, Built>();
   private builtFrom: { objects: SceneObject[]; meshes: unknown; camera: unknown } | null = null;
   private defaultLights = new THREE.Group();
+  /** The editor's floor (x-ray layers), shown while shadows are on: the shot's, darker. */
+  private floor: THREE.Mesh | null = null;
   private selection: THREE.BoxHelper | null = null;
   /** Ids of pieces found interpenetrating on the last sync (when the overlay is on). */
   intersecting = new Set<string>();
@@ -99,12 +102,31 @@ export class CostumeLayer {
       clear.renderOrder = COSTUME_ORDER + 0.25;
       clear.onBeforeRender = (renderer) => renderer.clearDepth();
       this.group.add(clear);
+      // Drawn first, before the drawing's sheet (−1): the drawing shows over the floor, and the
+      // costume, depth-tested against it, stands on it.
+      this.floor = shadowFloor(EDITOR_FLOOR);
+      this.floor.renderOrder = COSTUME_ORDER - 1.5;
+      this.floor.visible = options.shadows;
+      this.group.add(this.floor);
     }
     const hemi = new THREE.HemisphereLight(0xffffff, 0x404650, 1.6);
     const key = new THREE.DirectionalLight(0xffffff, 1.4);
     key.position.set(2, 4, 3);
     this.defaultLights.add(hemi, key);
     this.group.add(this.defaultLights);
+  }
+
+  /** Whether lights cast shadows and pieces cast and take them (the shot's look), from the next sync on. */
+  get shadows(): boolean {
+    return this.options.shadows;
+  }
+
+  /** Turns shadows on or off: the pieces and lights are rebuilt on the next {@link sync}. */
+  setShadows(on: boolean): void {
+    if (on === this.options.shadows) return;
+    this.options.shadows = on;
+    this.builtFrom = null;
+    if (this.floor) this.floor.visible = on;
   }
 
   /** The three.js object showing scene object `id`, for gizmos and tests. */
@@ -259,7 +281,9 @@ export class CostumeLayer {
           d.castShadow = this.options.shadows && shape.castShadow;
           d.shadow.mapSize.set(1024, 1024);
           Object.assign(d.shadow.camera, { left: -3, right: 3, top: 3, bottom: -3, near: 0.1, far: 30 });
-          // Shines down the object's −Z: its target rides one metre ahead.
+          // Shines down the object's −Z: it sits at the object's origin (three.js puts a new
+          // directional light one metre up) and its target rides one metre ahead.
+          d.position.set(0, 0, 0);
           d.target.position.set(0, 0, -1);
           node.add(d.target);
           light = d;

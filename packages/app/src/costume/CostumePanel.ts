@@ -90,8 +90,10 @@ export class CostumePanel {
       ),
       h('div', { class: 'row' },
         h('label', { class: 'view3d-check', title: 'The gizmo on the selected object, in the View mode of the 3D views' }, 'Gizmo', gizmo),
-        h('label', { class: 'view3d-check' }, this.checkbox('overlay', () => costume.state.overlay, (v) => costume.set({ overlay: v })), 'Show intersections'),
-        h('label', { class: 'view3d-check', title: 'Perspective views look through the render camera: play to see the shot there' }, this.checkbox('follow', () => costume.state.follow, (v) => costume.set({ follow: v })), 'Views through render camera'),
+        h('label', { class: 'view3d-check', title: 'Show the skeleton in the 3D views (Shift+S)' }, this.checkbox('skeleton', () => costume.state.skeleton, (v) => costume.set({ skeleton: v })), 'Skeleton'),
+        h('label', { class: 'view3d-check', title: "Shadows from the scene's lights in the 3D views, as in the shot (Shift+L)" }, this.checkbox('shadows', () => costume.state.shadows, (v) => costume.set({ shadows: v })), 'Shadows'),
+        h('label', { class: 'view3d-check', title: 'Tint costume pieces that interpenetrate (Shift+I)' }, this.checkbox('overlay', () => costume.state.overlay, (v) => costume.set({ overlay: v })), 'Show intersections'),
+        h('label', { class: 'view3d-check', title: 'Perspective views look through the render camera: play to see the shot there (Shift+C)' }, this.checkbox('follow', () => costume.state.follow, (v) => costume.set({ follow: v })), 'Views through render camera'),
         h('button', { class: 'small', dataset: { action: 'open-shot' }, onclick: () => actions.openShot() }, 'Play / export shot…'),
       ),
       this.body,
@@ -104,6 +106,8 @@ export class CostumePanel {
 
   private checkbox(name: string, get: () => boolean, set: (v: boolean) => void): HTMLInputElement {
     const c = h('input', { type: 'checkbox', checked: get(), dataset: { toggle: name }, onchange: () => set(c.checked) });
+    // Shortcuts flip the same switches.
+    this.costume.subscribe(() => (c.checked = get()));
     return c;
   }
 

@@ -1,7 +1,7 @@
 /**
  * Per-user state of the costume workspace, never saved in the project: the selected object,
  * whether interpenetrating pieces are tinted, the gizmo's handle kind, whether the perspective
- * views follow the render camera.
+ * views follow the render camera, and the 3D views' skeleton and shadow switches.
  */
 export interface CostumeSessionState {
   selected: string | null;
@@ -9,11 +9,15 @@ export interface CostumeSessionState {
   gizmo: 'off' | 'translate' | 'rotate' | 'scale';
   /** Perspective views look through the render camera (so playback there shows the shot). */
   follow: boolean;
+  /** The skeleton (built or posed) shows in the 3D views. */
+  skeleton: boolean;
+  /** The scene's lights cast shadows in the 3D views, as in the shot. */
+  shadows: boolean;
 }
 
 /** A small observable holder for {@link CostumeSessionState}; `set` merges a patch and notifies. */
 export class CostumeSession {
-  private value: CostumeSessionState = { selected: null, overlay: false, gizmo: 'translate', follow: false };
+  private value: CostumeSessionState = { selected: null, overlay: false, gizmo: 'translate', follow: false, skeleton: true, shadows: false };
   private listeners = new Set<(state: CostumeSessionState, changed: ReadonlySet<keyof CostumeSessionState>) => void>();
 
   get state(): CostumeSessionState {

@@ -24,6 +24,7 @@ import { ShotDialog } from '../render/ShotDialog.ts';
 import type { DocumentStore } from '../state/DocumentStore.ts';
 import { newId } from '../state/newId.ts';
 import type { Session } from '../state/Session.ts';
+import type { Command } from '../ui/commands.ts';
 import { h } from '../ui/dom.ts';
 import type { BuildWorkspace } from '../viewport/BuildWorkspace.ts';
 import type { Viewport } from '../viewport/Viewport.ts';
@@ -58,6 +59,8 @@ export class CostumeWorkspace {
   private meshInput: HTMLInputElement;
   private imageInput: HTMLInputElement;
   readonly inputs: HTMLElement;
+  /** The view switches' shortcuts (skeleton, shadows, intersections, render camera), for the key handler and the help. */
+  readonly commands: Command[];
   /** While playing: playback's continuous screen time and the skeleton's pose then (see {@link setPlayback}). */
   private playback: { time: number; pose: WorldPoint[] | null } | null = null;
 
@@ -91,13 +94,39 @@ export class CostumeWorkspace {
       this.sync();
     });
     appSession.subscribe((_, changed) => changed.has('frame') && this.sync());
+    // Before the sync below, so a shadow switch rebuilds the pieces in that same sync.
+    this.session.subscribe(() => this.showView());
     this.session.subscribe(() => this.sync());
     build.skel.subscribe((_, changed) => changed.has('mode') && this.placeGizmo());
     for (const v of build.viewports) {
       v.element.addEventListener('pointerenter', () => this.useGizmoIn(v));
       v.canvas.addEventListener('dblclick', (e) => this.pick(v, e));
     }
+    this.commands = this.buildCommands();
+    this.showView();
     this.sync();
+  }
+
+  /**
+   * The view switches in every 3D viewport, with the shot window's own means: shadows through the
+   * costume layer (lights that cast them, pieces casting and taking them, the floor under them),
+   * and the skeleton — the built one and the posed figure — shown or hidden.
+   */
+  private showView(): void {
+    const { shadows, skeleton } = this.session.state;
+    this.layer.setShadows(shadows);
+    this.build.content.armature.visible = skeleton;
+    this.build.invalidate();
+  }
+
+  private buildCommands(): Command[] {
+    const flip = (key: 'skeleton' | 'shadows' | 'overlay' | 'follow') => () => this.session.set({ [key]: !this.session.state[key] });
+    return [
+      { id: 'viewSkeleton', group: 'View', label: 'Show / hide the skeleton in the 3D views', keys: ['Shift+S'], run: flip('skeleton') },
+      { id: 'viewShadows', group: 'View', label: "Shadows from the scene's lights in the 3D views", keys: ['Shift+L'], run: flip('shadows') },
+      { id: 'viewIntersections', group: 'View', label: 'Tint costume pieces that interpenetrate', keys: ['Shift+I'], run: flip('overlay') },
+      { id: 'viewRenderCamera', group: 'View', label: 'Perspective views look through the render camera', keys: ['Shift+C'], run: flip('follow') },
+    ];
   }
 
   get selected(): string | null {

@@ -55,8 +55,8 @@ export class PoseFigure {
   /** The joint positions the figure shows now (null while hidden), for tests. */
   shown: WorldPoint[] | null = null;
 
-  constructor(scene: THREE.Scene, ghostColours: number[]) {
-    scene.add(this.group);
+  constructor(parent: THREE.Object3D, ghostColours: number[]) {
+    parent.add(this.group);
     for (const colour of ghostColours) {
       const group = new THREE.Group();
       group.userData.colour = colour;

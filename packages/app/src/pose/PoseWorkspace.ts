@@ -136,7 +136,7 @@ export class PoseWorkspace {
   ) {
     this.canvas = h('canvas', { class: 'pose-overlay', hidden: true });
     sheet.element.append(this.canvas);
-    this.figure = new PoseFigure(build.content.scene, [0xe0483e, 0x2e86de]);
+    this.figure = new PoseFigure(build.content.armature, [0xe0483e, 0x2e86de]);
     this.keys = new KeyTrack(store, session, (from, to) => this.retimeKey(from, to));
     this.ui = new PosePanel({
       toggleMode: () => this.setEnabled(!this.state.enabled),

@@ -3,6 +3,7 @@ import { renderCameraAt, type ProjectDocument, type SampledScene } from '@flipbo
 import { fillCel } from '../costume/celPicture.ts';
 import { CostumeLayer, samplerFor } from '../costume/CostumeLayer.ts';
 import { threeCamera } from '../view/SceneBackdrop.ts';
+import { SHOT_FLOOR, shadowFloor, useShadows } from './shadows.ts';
 
 /** Options of one rendered frame of the shot. */
 export interface ShotFrameOptions {
@@ -85,14 +86,10 @@ export class ShotRenderer {
 
   constructor() {
     this.gl = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-    this.gl.shadowMap.enabled = true;
-    this.gl.shadowMap.type = THREE.PCFSoftShadowMap;
+    useShadows(this.gl);
     this.gl.outputColorSpace = THREE.SRGBColorSpace;
     this.scene.background = new THREE.Color(0xdfe4ea);
-    const floor = new THREE.Mesh(new THREE.PlaneGeometry(40, 40), new THREE.MeshStandardMaterial({ color: 0xc9cfd6, roughness: 1 }));
-    floor.rotation.x = -Math.PI / 2;
-    floor.receiveShadow = true;
-    this.scene.add(floor, this.layer.group, this.bones);
+    this.scene.add(shadowFloor(SHOT_FLOOR), this.layer.group, this.bones);
   }
 
   /** Renders screen time `time` (screen frames) and returns the 2D canvas holding it. */

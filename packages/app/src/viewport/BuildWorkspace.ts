@@ -155,7 +155,7 @@ export class BuildWorkspace {
       const helpers = views.map((o) => o.gizmo.getHelper());
       for (const [i, helper] of helpers.entries()) helper.visible = gizmoOn && views[i] === v;
       v.render((camera, rect) => this.content.fitToCamera(camera, rect.height));
-      v.placeLabels(this.content.showRest ? doc.scene.skeleton.points.map((p) => p.rest) : []);
+      v.placeLabels(this.content.showRest && this.content.armature.visible ? doc.scene.skeleton.points.map((p) => p.rest) : []);
     }
     this.renders++;
   }

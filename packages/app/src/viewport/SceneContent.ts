@@ -137,6 +137,11 @@ export class SceneContent {
   private gridFor: Grid | null = null;
   /** Show the skeleton as built (off while the posed figure stands in for it). */
   showRest = true;
+  /**
+   * The skeleton in every view: the built one here and the posed figure (which the pose
+   * workspace hangs in it). Hidden, it leaves the costume and the shot; the tools' highlights stay.
+   */
+  readonly armature = new THREE.Group();
   private skeletonGroup = new THREE.Group();
   private highlightGroup = new THREE.Group();
   private sheet: THREE.Group = new THREE.Group();
@@ -166,7 +171,8 @@ export class SceneContent {
     if (options.paper) this.scene.add(this.grid, this.skeletonGroup);
     else {
       this.scene.background = new THREE.Color(0x15171b);
-      this.scene.add(floor(), this.grid, this.skeletonGroup, this.highlightGroup, this.sheet);
+      this.armature.add(this.skeletonGroup);
+      this.scene.add(floor(), this.grid, this.armature, this.highlightGroup, this.sheet);
     }
     this.highlightGroup.renderOrder = 5;
     this.sheetCanvas.width = 960;

@@ -4,6 +4,7 @@ import { TransformControls } from 'three/examples/jsm/controls/TransformControls
 import type { DocumentCamera, PixelPoint, Ray, WorldPoint } from '@flipbook3d/core';
 import type { ViewKind } from '../skeleton/SkeletonSession.ts';
 import { h } from '../ui/dom.ts';
+import { useShadows } from '../render/shadows.ts';
 import { threeCamera } from '../view/SceneBackdrop.ts';
 import type { SceneContent } from './SceneContent.ts';
 
@@ -41,6 +42,10 @@ export class Viewport {
   /** Show the current frame's drawing on its sheet in this view. */
   showDrawing: boolean;
   private renderer: THREE.WebGLRenderer | null = null;
+  /** Whether this view's renderer draws shadow maps (null before its first render), for tests. */
+  get shadowMaps(): boolean | null {
+    return this.renderer ? this.renderer.shadowMap.enabled : null;
+  }
   private perspective = new THREE.PerspectiveCamera(40, 1, 0.01, 500);
   private ortho = new THREE.OrthographicCamera(-1, 1, 1, -1, -100, 100);
   private drawingCamera: THREE.Camera = new THREE.PerspectiveCamera();
@@ -169,6 +174,8 @@ export class Viewport {
         this.renderer = new THREE.WebGLRenderer({ canvas: this.canvas, antialias: true, preserveDrawingBuffer: true });
         this.renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
         this.renderer.setScissorTest(true);
+        // The shot's shadows, cast once the costume layer's lights do (the Shadows switch).
+        useShadows(this.renderer);
       }
     } catch {
       this.failed = true;
