@@ -8,7 +8,7 @@ import {
   mat4Decompose,
   mat4InvertAffine,
   mat4Multiply,
-  removeObject,
+  removeObjectInPlace,
   renderCameraAt,
   snapToPoint,
   snapToSegment,
@@ -169,7 +169,8 @@ export class CostumeWorkspace {
 
   private remove(): void {
     const id = this.selected;
-    if (id && this.edit('Delete object', (d) => removeObject(d, id))) this.session.set({ selected: null });
+    // Its children hang from its parent after, where they are now.
+    if (id && this.edit('Delete object', (d) => removeObjectInPlace(d, id, this.time))) this.session.set({ selected: null });
   }
 
   /** Places the layer at the current frame (and the following views' cameras), then re-renders the views. */

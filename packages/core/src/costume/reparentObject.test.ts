@@ -4,12 +4,12 @@ import { expectVecClose } from '../../test-support/closeTo.ts';
 import { makeKey } from '../animation/sampleTrack.ts';
 import { sceneSampler } from '../animation/sceneSampler.ts';
 import { emptyFrame, newDocument } from '../document/newDocument.ts';
-import { addObject, makeObject, type ObjectEditResult } from '../document/objectEdits.ts';
+import { addObject, makeObject, removeObject, type ObjectEditResult } from '../document/objectEdits.ts';
 import type { ObjectParent, SceneObject } from '../document/objectSchema.ts';
 import type { ProjectDocument } from '../document/schema.ts';
 import { mat4Compose, mat4Multiply, quatFromEulerXYZ, type Mat4 } from '../math/mat4.ts';
 import type { Vec3, WorldPoint } from '../math/vec3.ts';
-import { localTransformFor, nearestTurns, reparentObject } from './reparentObject.ts';
+import { localTransformFor, nearestTurns, removeObjectInPlace, reparentObject } from './reparentObject.ts';
 
 function must(r: ObjectEditResult): ProjectDocument {
   if (!r.ok) throw new Error(r.message);
@@ -183,5 +183,18 @@ describe('reparentObject', () => {
     expect(reparentObject(doc, 'zz', null, 0)).toEqual({ ok: false, message: 'There is no object "zz".' });
     const flat = must(addObject(doc, { ...makeObject('flat', 'Flat', { kind: 'group' }), transform: { position: [0, 0, 0], rotation: [0, 0, 0], scale: [1, 0, 1] } }));
     expect(reparentObject(flat, 'box', { kind: 'object', id: 'flat' }, 0)).toEqual({ ok: false, message: 'That parent is scaled to zero, so nothing hung from it can stay where it is.' });
+  });
+});
+
+describe('removeObjectInPlace', () => {
+  it('deletes a group on the forearm while its keyed child stays where it is on the current frame (plain removal moves it)', () => {
+    const doc = must(reparentObject(scene({ tracks: { ...makeObject('x', 'x', { kind: 'group' }).tracks, position: [makeKey(0, [1, 0.5, -0.5]), makeKey(5, [0.2, 1, 0])] } }), 'box', { kind: 'object', id: 'g' }, 0));
+    const was = worldOf(doc, 'box', 3);
+    const kept = must(removeObjectInPlace(doc, 'g', 3));
+    expect(kept.scene.objects.map((o) => [o.id, o.parent])).toEqual([['box', { kind: 'segment', id: 'fore' }]]);
+    expectSameMatrix(worldOf(kept, 'box', 3), was, 1e-9, 'in place');
+    const moved = worldOf(must(removeObject(doc, 'g')), 'box', 3);
+    expect(Math.hypot(moved[12] - was[12], moved[13] - was[13], moved[14] - was[14])).toBeGreaterThan(0.1);
+    expect(removeObjectInPlace(doc, 'zz', 0)).toEqual({ ok: false, message: 'There is no object "zz".' });
   });
 });

@@ -1,6 +1,6 @@
 import { makeKey, sampleTrack } from '../animation/sampleTrack.ts';
 import { sceneSampler } from '../animation/sceneSampler.ts';
-import { updateObject, type ObjectEditResult } from '../document/objectEdits.ts';
+import { removeObject, updateObject, type ObjectEditResult } from '../document/objectEdits.ts';
 import type { Key, ObjectParent, ObjectTransform, SceneObject, Track } from '../document/objectSchema.ts';
 import type { ProjectDocument } from '../document/schema.ts';
 import { eulerXYZFromQuat, mat4Decompose, mat4InvertAffine, mat4Multiply, type Mat4 } from '../math/mat4.ts';
@@ -73,6 +73,24 @@ export function reparentObject(doc: ProjectDocument, id: string, parent: ObjectP
   }
   const transform: ObjectTransform = { ...now, rotation: nearestTurns(now.rotation, o.transform.rotation) };
   return updateObject(doc, id, { parent, transform, tracks });
+}
+
+/**
+ * Deletes object `id` as {@link removeObject} does — its children then hang from its parent —
+ * but without moving them: each child is first re-parented there with {@link reparentObject}
+ * at screen time `time`, keys and all.
+ */
+export function removeObjectInPlace(doc: ProjectDocument, id: string, time: number): ObjectEditResult {
+  const gone = doc.scene.objects.find((o) => o.id === id);
+  if (!gone) return { ok: false, message: `There is no object "${id}".` };
+  let d = doc;
+  for (const child of doc.scene.objects) {
+    if (child.parent?.kind !== 'object' || child.parent.id !== id) continue;
+    const r = reparentObject(d, child.id, gone.parent, time);
+    if (!r.ok) return r;
+    d = r.document;
+  }
+  return removeObject(d, id);
 }
 
 /** One placement channel's keys re-expressed at their own times, plus a key at `time` if it had none there. */
