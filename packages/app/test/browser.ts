@@ -51,9 +51,10 @@ export async function serveApp(): Promise<AppServer> {
 /**
  * Serves the app (see {@link serveApp}) and opens it in a fresh headless Chromium profile.
  * WebGL runs on SwiftShader (no GPU in CI); networking extras are off so the browser only talks
- * to the local server.
+ * to the local server. `args` are added to Chromium's switches (the pose benchmark compares
+ * frame-scheduling flags).
  */
-export async function startApp(): Promise<AppHarness> {
+export async function startApp(options: { args?: string[] } = {}): Promise<AppHarness> {
   const server = await serveApp();
   const url = server.url;
   const profile = mkdtempSync(join(tmpdir(), 'flipbook3d-chromium-'));
@@ -74,6 +75,7 @@ export async function startApp(): Promise<AppHarness> {
       // 2D canvases on Skia's CPU rasteriser: SwiftShader is needed for WebGL but rasterises
       // canvas paths five times slower (measured: 728 vs 141 ms per onion-skinned flip).
       '--disable-accelerated-2d-canvas',
+      ...(options.args ?? []),
     ],
   });
   const page = context.pages()[0] ?? (await context.newPage());
@@ -115,8 +117,9 @@ export interface PenSample {
  * press at the first sample, move through the rest holding the tip down (`buttons: 1`, without
  * which Chromium reports pressure 0), release at the last.
  */
-export async function penStroke(cdp: CDPSession, samples: PenSample[], options: { eraser?: boolean } = {}): Promise<void> {
-  const button = options.eraser ? 'right' : 'left';
+export async function penStroke(cdp: CDPSession, samples: PenSample[]): Promise<void> {
+  // CDP has no pen eraser end to send: erasing tests use the eraser tool with the pen.
+  const button = 'left';
   const buttons = 1;
   const [first, ...rest] = samples;
   const base = { pointerType: 'pen' as const, tiltX: 0, tiltY: 0 };
