@@ -117,6 +117,11 @@ describe('glTF export of pictures, colour keys and visibility', () => {
       quad.geometry.computeBoundingBox();
       const size = quad.geometry.boundingBox!.getSize(new Vector3());
       expect([size.x, size.y, size.z].map((v) => +v.toFixed(6))).toEqual([w, h, 0]);
+      // Upright: the quad's top-left corner shows the picture's top-left pixel (glTF's uv origin).
+      const p = quad.geometry.getAttribute('position');
+      const topLeft = [...Array(p.count).keys()].find((i) => p.getX(i) < 0 && p.getY(i) > 0)!;
+      expect([quad.geometry.getAttribute('uv').getX(topLeft), quad.geometry.getAttribute('uv').getY(topLeft)]).toEqual([0, 0]);
+      expect(material.map!.flipY).toBe(false);
     }
   });
 
