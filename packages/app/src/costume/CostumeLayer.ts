@@ -71,10 +71,11 @@ function cameraGlyph(): THREE.LineSegments {
 /**
  * The scene objects as three.js objects: costume pieces and props as lit meshes, 2D polygons as
  * flat meshes, images, text and cel layers as unlit pictures on planes (a cel's picture is
- * repainted when the drawing it shows changes), lights as real lights, cameras as small glyphs (`glyphs`, for the
- * editor's views; the shot leaves them out). `sync` places everything at a screen time from the
- * core sampler — the same world matrices the glTF export writes — and can tint interpenetrating
- * pieces red. A scene without lights gets a soft default rig so pieces are never black.
+ * repainted when the drawing it shows changes), lights as real lights, cameras as small glyphs
+ * (`glyphs`, for the editor's views; the shot leaves them out). `sync` places everything at a
+ * screen time from the core sampler — the same world matrices the glTF export writes — and can
+ * tint interpenetrating pieces red. A scene without lights gets a soft default rig so pieces are
+ * never black.
  *
  * With `xray` (the editor's views) the costume is drawn first and the depth buffer cleared
  * after it, so the skeleton, the posed figure and their handles always show through it — the
