@@ -68,7 +68,9 @@ export function reparentObject(doc: ProjectDocument, id: string, parent: ObjectP
   try {
     now = localAt(time);
     for (const c of PLACEMENT) if (o.tracks[c].length) tracks[c] = reexpressed(o.tracks[c], c, time, now, localAt);
-  } catch {
+  } catch (e) {
+    // mat4InvertAffine's refusal of a singular parent; anything else is a bug to surface.
+    if (!(e instanceof Error && e.message.startsWith('mat4InvertAffine'))) throw e;
     return { ok: false, message: 'That parent is scaled to zero, so nothing hung from it can stay where it is.' };
   }
   const transform: ObjectTransform = { ...now, rotation: nearestTurns(now.rotation, o.transform.rotation) };
