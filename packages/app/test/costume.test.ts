@@ -127,14 +127,20 @@ describe('costume', () => {
     await page.locator('[data-action=open-shot]').click();
     await page.locator('select[data-field=shotSize]').selectOption('0'); // 320 x 180
     await page.locator('select[data-field=shotFormat]').selectOption('webm');
-    const { b64, encoder, progress, status } = await page.evaluate(async () => {
+    const { b64, encoder, progress, status, played } = await page.evaluate(async () => {
       const shot = window.__flipbook3d!.app.costume.shot;
       const r = await shot.runExport();
       if (!r) throw new Error('the export failed');
       let bin = '';
       for (let i = 0; i < r.bytes.length; i += 0x8000) bin += String.fromCharCode(...r.bytes.subarray(i, i + 0x8000));
       const el = shot.element;
-      return { b64: btoa(bin), encoder: r.encoder, progress: el.querySelector('progress')!.value, status: el.querySelector('.shot-status')!.textContent };
+      // The browser's own demuxer reads it as well: its duration and frame size.
+      const video = document.createElement('video');
+      video.src = URL.createObjectURL(new Blob([r.bytes as BlobPart], { type: 'video/webm' }));
+      await new Promise((resolve, reject) => ((video.onloadedmetadata = resolve), (video.onerror = reject)));
+      const played = { duration: video.duration, width: video.videoWidth, height: video.videoHeight };
+      URL.revokeObjectURL(video.src);
+      return { b64: btoa(bin), encoder: r.encoder, progress: el.querySelector('progress')!.value, status: el.querySelector('.shot-status')!.textContent, played };
     });
     const doc: ProjectDocument = await documentOf(page);
     const info = webmInfo(new Uint8Array(Buffer.from(b64, 'base64')));
@@ -152,6 +158,9 @@ describe('costume', () => {
     // The segment lasts the whole shot, to the millisecond it is stored in.
     expect(Math.abs(info.duration! - total * period)).toBeLessThanOrEqual(1);
     expect(info.keyframes[0]).toBe(true);
+    expect(played.width).toBe(320);
+    expect(played.height).toBe(180);
+    expect(Math.abs(played.duration * 1000 - total * period)).toBeLessThanOrEqual(1);
   });
 
   it('falls back to MediaRecorder where WebCodecs is missing, and says its frame times follow the clock', async () => {
