@@ -55,8 +55,9 @@ const MIME: Record<ExportFormat, string> = { glb: 'model/gltf-binary', gltf: 'mo
 
 /**
  * A scene's animation as a glTF 2.0 (binary or text) or BVH file: the skeleton and every screen
- * frame's pose from {@link sceneMotion}. Fails with a sentence when the scene has nothing to
- * export or an option is out of range.
+ * frame's pose from {@link sceneMotion}; in glTF also the scene's objects ({@link sceneGltfObjects},
+ * with `painter` drawing text and cel layers), and `notes` say what the file could not hold.
+ * Fails with a sentence when the scene has nothing to export or an option is out of range.
  */
 export function exportScene(doc: ProjectDocument, options: Partial<ExportSceneOptions> = {}): SceneExportResult {
   // An option given as undefined (a form field left empty) takes its default.
