@@ -3,6 +3,7 @@ import { emptyFrame, newDocument } from '../document/newDocument.ts';
 import type { ProjectDocument } from '../document/schema.ts';
 import { parseBvh } from './bvh/parseBvh.ts';
 import { expectGltfValid } from '../../test-support/exportReaders.ts';
+import { makeObject } from '../document/objectEdits.ts';
 import { exportScene } from './exportScene.ts';
 
 /** A triangle of points (a closed loop) posed in two drawings, the second held for 3 frames. */
@@ -55,5 +56,17 @@ describe('exportScene', () => {
     await expectGltfValid(glb.value.data);
     await expectGltfValid(gltf.value.data);
     expect(JSON.parse(gltf.value.data as string).animations[0].name).toBe('Loop');
+  });
+
+  it('says what a file leaves out of the scene: BVH every object, glTF only what it cannot hold', () => {
+    const doc = triangle();
+    doc.scene.objects = [makeObject('ball', 'Ball', { kind: 'sphere', radius: 0.1 }), makeObject('fill', 'Fill', { kind: 'light', light: 'ambient', intensity: 0.5, castShadow: false })];
+    const bvh = exportScene(doc, { format: 'bvh' });
+    const glb = exportScene(doc, { format: 'glb' });
+    if (!bvh.ok || !glb.ok) throw new Error('refused');
+    expect(bvh.value.notes).toEqual(['BVH holds the skeleton\'s motion only; the 2 scene objects were left out (glTF carries them)']);
+    expect(glb.value.notes).toEqual(['"Fill" is an ambient light, which glTF cannot hold (KHR_lights_punctual has directional, point and spot lights only); it was left out']);
+    const plain = exportScene(triangle(), { format: 'bvh' });
+    expect(plain.ok && plain.value.notes).toEqual([]);
   });
 });
