@@ -21,12 +21,14 @@ export interface SequenceRefineOptions {
   /**
    * A drawing whose estimated noise is below this fraction of its drawn limbs' lengths (median
    * over joints) counts as exact and is returned unchanged: smoothing could only blur true motion.
+   * On the shared clips exact drawings measure at most 0.015 (fast motion at 30 fps) and drawings
+   * with 5% limb noise or our hand model at least 0.043.
    */
   exactBelow: number;
 }
 
 /** Defaults for {@link SequenceRefineOptions}. */
-export const SEQUENCE_REFINE_DEFAULTS: SequenceRefineOptions = { fps: 24, angularAcceleration: 60, sweeps: 4, tolerance: 1e-3, exactBelow: 0.004 };
+export const SEQUENCE_REFINE_DEFAULTS: SequenceRefineOptions = { fps: 24, angularAcceleration: 60, sweeps: 4, tolerance: 1e-3, exactBelow: 0.02 };
 
 /** The result of {@link refineSequence}: the frames and the cost they end at. */
 export interface SequenceRefinement {
@@ -38,6 +40,8 @@ export interface SequenceRefinement {
   smoothness: number;
   /** Passes made (0: the drawing is exact, or too short to smooth). */
   sweeps: number;
+  /** The drawing's noise relative to its limbs' drawn lengths: what `exactBelow` is compared with. */
+  relativeNoise: number;
 }
 
 /**
@@ -85,6 +89,7 @@ export function refineSequence(
     cost: { start: initial.reprojection + initial.smoothness, end: initial.reprojection + initial.smoothness },
     ...initial,
     sweeps: 0,
+    relativeNoise: noise.relative,
   };
   if (T < 3 || noise.relative <= opts.exactBelow) return unchanged;
 
@@ -114,41 +119,41 @@ export function refineSequence(
     if (gain <= opts.tolerance * Math.max(total, 1e-300)) break;
   }
   const end = terms();
-  return { frames: solutions, cost: { start: unchanged.cost.start, end: end.reprojection + end.smoothness }, ...end, sweeps };
+  return { frames: solutions, cost: { start: unchanged.cost.start, end: end.reprojection + end.smoothness }, ...end, sweeps, relativeNoise: noise.relative };
 }
 
 /**
  * Each joint's drawing noise, pixels: the third-difference noise of its drawn track (x and y
- * pooled), and the median over the joints not pinned relative to the drawn length of the joint's
- * limb — the figure that decides whether the drawing is exact.
+ * pooled); and, deciding whether the drawing is exact, the median over the joints not pinned of
+ * the noise of their drawn limbs' lengths relative to those lengths.
  */
 function jointNoise(problem: SolveProblem, frames: FrameInput[]): { sigma: number[]; relative: number } {
   const { skeleton } = problem;
   const tree = spanningTree(skeleton);
   const T = frames.length;
-  const present = new Uint8Array(T);
-  const xs = new Float64Array(T);
-  const ys = new Float64Array(T);
   const raw: (number | null)[] = [];
   const relative: number[] = [];
   for (let j = 0; j < skeleton.joints.length; j++) {
-    const lengths: number[] = [];
+    const p = tree.parent[j];
+    const track = trackNoise(frames, j);
+    raw.push(track);
     let pinned = 0;
+    const lengths = new Float64Array(T);
+    const drawn = new Uint8Array(T);
     for (let t = 0; t < T; t++) {
       if (frames[t].pins?.[j]) pinned++;
-      const p = frames[t].targets[j];
-      present[t] = p ? 1 : 0;
-      xs[t] = p ? p[0] : 0;
-      ys[t] = p ? p[1] : 0;
-      const q = tree.parent[j] >= 0 ? frames[t].targets[tree.parent[j]] : undefined;
-      if (p && q) lengths.push(Math.hypot(p[0] - q[0], p[1] - q[1]));
+      const a = frames[t].targets[j];
+      const b = p >= 0 ? frames[t].targets[p] : undefined;
+      if (!a || !b) continue;
+      lengths[t] = Math.hypot(a[0] - b[0], a[1] - b[1]);
+      drawn[t] = 1;
     }
-    const nx = differenceNoise(xs, present);
-    const ny = differenceNoise(ys, present);
-    const sigma = nx === null || ny === null ? null : Math.sqrt((nx * nx + ny * ny) / 2);
-    raw.push(sigma);
-    // A joint pinned in most frames is placed, not drawn: its drawing's noise does not matter.
-    if (sigma !== null && lengths.length && 2 * pinned < T) relative.push(sigma / Math.max(median(lengths), 1e-12));
+    // Exactness is judged as solveAuto judges it, on the drawn limb's length: smooth under any
+    // true motion (only foreshortening changes it), where the joint's track carries the figure's
+    // travel and swing. A joint pinned in most frames is placed, not drawn.
+    const limb = differenceNoise(lengths, drawn);
+    const typicalLength = median(Array.from(lengths).filter((_, t) => drawn[t]));
+    if (limb !== null && 2 * pinned < T) relative.push(limb / Math.max(typicalLength, 1e-12));
   }
   const known = raw.filter((s): s is number => s !== null);
   const typical = known.length ? median(known) : 1;
@@ -156,6 +161,24 @@ function jointNoise(problem: SolveProblem, frames: FrameInput[]): { sigma: numbe
   // (a zero would make its reprojection a hard constraint and stall the smoothing).
   const floor = Math.max(1e-3 * typical, 1e-6);
   return { sigma: raw.map((s) => Math.max(s ?? typical, floor)), relative: relative.length ? median(relative) : 0 };
+}
+
+/** Third-difference noise of joint j's drawn point, x and y pooled, pixels. */
+function trackNoise(frames: FrameInput[], j: number): number | null {
+  const T = frames.length;
+  const present = new Uint8Array(T);
+  const xs = new Float64Array(T);
+  const ys = new Float64Array(T);
+  for (let t = 0; t < T; t++) {
+    const a = frames[t].targets[j];
+    if (!a) continue;
+    present[t] = 1;
+    xs[t] = a[0];
+    ys[t] = a[1];
+  }
+  const nx = differenceNoise(xs, present);
+  const ny = differenceNoise(ys, present);
+  return nx === null || ny === null ? null : Math.sqrt((nx * nx + ny * ny) / 2);
 }
 
 /**
