@@ -1,10 +1,10 @@
 /// <reference types="node" />
-import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { By, Key, type WebDriver } from 'selenium-webdriver';
-import type { ProjectDocument } from '@flipbook3d/core';
+import { parseDocument, type ProjectDocument } from '@flipbook3d/core';
 import type { SessionState } from '../src/state/Session.ts';
 import { darkRun, serveApp, type AppServer, type Pixels } from './browser.ts';
 import { toClient, type SheetPlacement } from './sheet.ts';
@@ -37,8 +37,12 @@ afterAll(async () => {
   if (scratch) rmSync(scratch, { recursive: true, force: true });
 });
 
-/** The current document (a JSON copy). */
-const documentOf = (d: WebDriver) => run(d, () => window.__flipbook3d!.app.store.document) as Promise<ProjectDocument>;
+/**
+ * The current document (a JSON copy). It crosses the driver as text: geckodriver re-encodes the
+ * numbers in script results and can change their last digit (seen: 0.22292503224178295 arrived
+ * as ...298), which would make exact comparisons with saved files fail for the driver's sake.
+ */
+const documentOf = async (d: WebDriver): Promise<ProjectDocument> => JSON.parse(await run(d, () => JSON.stringify(window.__flipbook3d!.app.store.document)));
 /** The session state the tests read. */
 const sessionOf = (d: WebDriver) =>
   run(d, () => {
@@ -88,13 +92,16 @@ for (const engine of ['firefox', 'webkit'] as const) {
   describe(`the light table in ${engine === 'firefox' ? 'Firefox' : 'WebKit (Safari’s engine)'}`, () => {
     let h: EngineHarness;
     let d: WebDriver;
+    let downloads: string;
     const { pointerType, pressure: hasPressure } = INPUT[engine];
     /** Draws with this engine's drawing pointer (see INPUT). */
     const draw = (samples: PenPoint[]) => penActions(d, samples, 0, pointerType);
 
     beforeAll(async () => {
       // No engine, no pass: launchEngine throws a sentence naming the missing package.
-      h = await launchEngine(engine);
+      downloads = join(scratch, `${engine}-downloads`);
+      mkdirSync(downloads, { recursive: true });
+      h = await launchEngine(engine, { downloads });
       d = h.driver;
     }, 120_000);
     afterAll(async () => {
@@ -333,6 +340,15 @@ for (const engine of ['firefox', 'webkit'] as const) {
       await waitInPage(d, 'the app to mount again', () => !!window.__flipbook3d);
       expect(await run(d, () => window.__flipbook3d!.restored)).toBe(true);
       expect(await documentOf(d)).toEqual(before);
+    });
+
+    it('saves the project with Ctrl+S as a .flipbook3d download that reads back the same', async () => {
+      const before = await documentOf(d);
+      const file = join(downloads, 'Jump_demo.flipbook3d');
+      await pressKey(d, 's', ['ctrl']);
+      await d.wait(async () => existsSync(file) && readFileSync(file, 'utf8').endsWith('}\n'), 10_000, `no ${file} was saved`);
+      const back = parseDocument(readFileSync(file, 'utf8'));
+      expect(back.ok && back.document).toEqual(before);
     });
 
     it('refuses a truncated file chosen in the Open dialog and keeps the work', async () => {

@@ -1,7 +1,7 @@
 /// <reference types="node" />
 import { spawn, type ChildProcess } from 'node:child_process';
 import { existsSync, mkdirSync, writeFileSync } from 'node:fs';
-import { dirname } from 'node:path';
+import { dirname, join } from 'node:path';
 import { createServer } from 'node:net';
 import { Builder, Key, type WebDriver } from 'selenium-webdriver';
 import firefox from 'selenium-webdriver/firefox.js';
@@ -93,7 +93,7 @@ async function waitForHttp(url: string, child: ChildProcess): Promise<void> {
  * under X it renders WebGL on Mesa's llvmpipe). Throws a sentence naming what to install when
  * the engine is not on the machine: these tests fail, never skip.
  */
-export async function launchEngine(engine: Engine): Promise<EngineHarness> {
+export async function launchEngine(engine: Engine, options: { downloads?: string } = {}): Promise<EngineHarness> {
   const missing = [...NEEDS[engine], [XVFB, 'apt-get install xvfb'] as [string, string]].filter(([path]) => !existsSync(path));
   if (missing.length) {
     throw new Error(`Cannot test ${engine}: ${missing.map(([path, how]) => `${path} is missing (${how})`).join('; ')}. .ci/run installs them.`);
@@ -108,7 +108,7 @@ export async function launchEngine(engine: Engine): Promise<EngineHarness> {
   try {
     let driver: WebDriver;
     if (engine === 'firefox') {
-      const options = new firefox.Options()
+      const ff = new firefox.Options()
         .setBinary(FIREFOX)
         .addArguments('--width=1280', '--height=800')
         // No telemetry, updates or first-run pages: the browser only talks to the local server.
@@ -118,10 +118,24 @@ export async function launchEngine(engine: Engine): Promise<EngineHarness> {
         .setPreference('network.captive-portal-service.enabled', false)
         // Firefox blocklists software GL by default; llvmpipe is all a GPU-less machine has.
         .setPreference('webgl.force-enabled', true);
+      if (options.downloads) {
+        // Downloads land in that folder without a dialog.
+        ff.setPreference('browser.download.folderList', 2)
+          .setPreference('browser.download.dir', options.downloads)
+          .setPreference('browser.download.useDownloadDir', true)
+          .setPreference('browser.download.always_ask_before_handling_new_types', false);
+      }
       const service = new firefox.ServiceBuilder(GECKODRIVER).setEnvironment(env);
-      driver = await new Builder().forBrowser('firefox').setFirefoxOptions(options).setFirefoxService(service).build();
+      driver = await new Builder().forBrowser('firefox').setFirefoxOptions(ff).setFirefoxService(service).build();
     } else {
       const port = await freePort();
+      if (options.downloads) {
+        // GLib reads the download folder from XDG_CONFIG_HOME/user-dirs.dirs.
+        const config = join(options.downloads, '.config');
+        mkdirSync(config, { recursive: true });
+        writeFileSync(join(config, 'user-dirs.dirs'), `XDG_DOWNLOAD_DIR="${options.downloads}"\n`);
+        env.XDG_CONFIG_HOME = config;
+      }
       webkitDriver = spawn(WEBKIT_DRIVER, [`--port=${port}`, '--host=127.0.0.1'], { stdio: 'ignore', env });
       await waitForHttp(`http://127.0.0.1:${port}/status`, webkitDriver);
       driver = await new Builder()
