@@ -315,6 +315,28 @@ for (const engine of ['firefox', 'webkit'] as const) {
       expect(await frame()).toBe((await documentOf(d)).frames.length - 1);
     });
 
+    it('plays with Enter at the scene frame rate and stops with Enter', async () => {
+      await pressKey(d, Key.HOME);
+      await pressKey(d, Key.ENTER);
+      await d.wait(async () => (await sessionOf(d)).frame > 2, 10_000, 'playback did not advance');
+      await pressKey(d, Key.ENTER);
+      const stopped = await sessionOf(d);
+      expect(await run(d, () => window.__flipbook3d!.app.session.state.playing)).toBe(false);
+      await settle(d);
+      await settle(d);
+      expect((await sessionOf(d)).frame).toBe(stopped.frame);
+    });
+
+    it('lists the shortcuts in the help panel on ?', async () => {
+      await pressKey(d, '?', ['shift']);
+      const helpShown = () => (document.querySelector('.help')?.getClientRects().length ?? 0) > 0;
+      await waitInPage(d, 'the help panel', helpShown, 5000);
+      const text = await run(d, () => document.querySelector('.help')!.textContent);
+      for (const s of ['Previous drawing', 'Onion skin on / off', 'Undo', 'Eraser']) expect(text).toContain(s);
+      await pressKey(d, Key.ESCAPE);
+      await waitInPage(d, 'the help panel to close', () => (document.querySelector('.help')?.getClientRects().length ?? 0) === 0, 5000);
+    });
+
     it('shows the neighbours in onion-skin colours, and hides them with O', async () => {
       await setSession(d, { frame: 7, onion: { enabled: true, before: 2, after: 2, opacity: 0.5, beforeColor: '#e0483e', afterColor: '#2e86de' } });
       await pressKey(d, '0');
