@@ -79,6 +79,21 @@ interface Drag {
   result: PoseSolve | null;
 }
 
+/**
+ * One drag move as the benchmark sees it: page times (`performance.now()`, ms) of the pointer
+ * event (its `timeStamp`), its handler starting, its solve done, the pose drawn (the end of the
+ * frame callback that draws the overlay, queued after the 3D views' own) and that frame committed
+ * (NaN until then): a message posted from the callback is handled after the browser's rendering
+ * update — style, layout, paint, and the hand-off to the compositor.
+ */
+export interface MoveTiming {
+  event: number;
+  handler: number;
+  solved: number;
+  drawn: number;
+  committed: number;
+}
+
 /** A sequence solve under way in the worker. */
 interface Solving {
   worker: Worker;
@@ -109,19 +124,16 @@ export class PoseWorkspace {
   private notes = new Map<string, FrameNotes>();
   private raf = 0;
   private spaceHeld = false;
-  private pendingEvent: { event: number; handler: number } | null = null;
+  private pendingEvent: Pick<MoveTiming, 'event' | 'handler' | 'solved'> | null = null;
+  private committed = new MessageChannel();
   private keysCache: { doc: ProjectDocument | null; keys: ReturnType<typeof poseKeys> } = { doc: null, keys: [] };
   private sceneWas: boolean | null = null;
   /** Playback's screen time (fractional) while playing, else null: the 3D figure shows the motion at it. */
   private playTime: number | null = null;
-  /** Milliseconds from pointer event (its timeStamp) to the drawn pose (overlay and 3D views), per drag move, for the benchmark. */
-  readonly latencies: number[] = [];
-  /** Milliseconds from the move's handler starting to the drawn pose: the app's own share of {@link latencies}. */
-  readonly handlerLatencies: number[] = [];
-  /** Milliseconds from each drag move's pointer event to its handler starting (the browser's input queue). */
-  readonly inputDelays: number[] = [];
-  /** Milliseconds each drag move's solve took. */
-  readonly solveTimes: number[] = [];
+  /** Every drag move drawn (moves coalesced into one frame count once, as the last of them), for the benchmark. */
+  readonly moveTimes: MoveTiming[] = [];
+  /** Called when a drag move's frame has been committed (the benchmark's closed loop waits for it). */
+  onMoveCommitted: ((timing: MoveTiming) => void) | null = null;
   /** Completed sequence solves, for tests. */
   solves = 0;
   /** Message of the last sequence solve. */
@@ -171,6 +183,11 @@ export class PoseWorkspace {
       this.refresh();
     });
     this.bindPointer();
+    this.committed.port1.onmessage = (e: MessageEvent<number>) => {
+      const timing = this.moveTimes[e.data];
+      timing.committed = performance.now();
+      this.onMoveCommitted?.(timing);
+    };
     window.addEventListener('keydown', (e) => e.code === 'Space' && (this.spaceHeld = true));
     window.addEventListener('keyup', (e) => e.code === 'Space' && (this.spaceHeld = false));
     window.addEventListener('blur', () => (this.spaceHeld = false));
@@ -361,11 +378,9 @@ export class PoseWorkspace {
     const rig = this.rig;
     if (!rig) return;
     const t0 = performance.now();
-    this.inputDelays.push(t0 - e.timeStamp);
     d.cursor = this.sheet.toSheet(e.clientX, e.clientY);
     d.result = dragSolve(rig, d.base, d.joint, d.cursor);
-    this.solveTimes.push(performance.now() - t0);
-    this.pendingEvent = { event: e.timeStamp, handler: t0 };
+    this.pendingEvent = { event: e.timeStamp, handler: t0, solved: performance.now() };
     this.refresh();
   }
 
@@ -569,9 +584,8 @@ export class PoseWorkspace {
       this.raf = 0;
       this.drawOverlay();
       if (this.pendingEvent !== null) {
-        const now = performance.now();
-        this.latencies.push(now - this.pendingEvent.event);
-        this.handlerLatencies.push(now - this.pendingEvent.handler);
+        this.moveTimes.push({ ...this.pendingEvent, drawn: performance.now(), committed: NaN });
+        this.committed.port2.postMessage(this.moveTimes.length - 1);
         this.pendingEvent = null;
       }
     });
