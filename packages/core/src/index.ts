@@ -30,6 +30,7 @@ export * from './formats/bvh/bvhBipedPresets.ts';
 export * from './formats/bvh/bvhToSkeleton.ts';
 export * from './math/quat.ts';
 export * from './skeleton/spanningTree.ts';
+export * from './skeleton/rigidGroups.ts';
 export * from './skeleton/segmentFrames.ts';
 export * from './formats/checkMotion.ts';
 export * from './formats/jointNames.ts';

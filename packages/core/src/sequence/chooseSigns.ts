@@ -42,6 +42,9 @@ export interface SignContext {
   rigid: { anchors: JointId[] } | null;
 }
 
+/** Drawing noise left after smoothing, as a share of a limb's length, up to which rigid bodies are used. */
+const RIGID_NOISE = 0.01;
+
 /** Most limbs a rigid body's joint choice enumerates (2^n combinations per frame). */
 export const MAX_RIGID_TRACKS = 8;
 
@@ -60,6 +63,13 @@ export const MAX_RIGID_TRACKS = 8;
  */
 export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: SignContext): { signs: Int8Array[]; margins: Float64Array[] } {
   const n = tracks.length;
+  // Above RIGID_NOISE the drawn distances between a body's points say less than each limb's own
+  // motion (accuracy bench: 1% drawings 65 → 55 mm with the body, 10% drawings 106 → 114 mm).
+  const rigid = ctx.rigid && tracks.every((track) => track.residual <= RIGID_NOISE * track.length) ? ctx.rigid : null;
+  if (!rigid && n > 1) {
+    const each = tracks.map((track) => chooseSigns(problem, [track], { ...ctx, rigid: null }));
+    return { signs: each.map((c) => c.signs[0]), margins: each.map((c) => c.margins[0]) };
+  }
   if (n > MAX_RIGID_TRACKS) throw new Error(`chooseSigns: ${n} tracks, at most ${MAX_RIGID_TRACKS} are chosen together`);
   const T = tracks[0].h.length;
   const informative: number[] = [];
@@ -67,7 +77,7 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
     if (tracks.every((k) => k.drawn[t]) && tracks.some((k) => k.h[t] <= k.length * (1 + 1e-9))) informative.push(t);
   }
   const K = informative.length;
-  const pairs = ctx.rigid ? rigidPairs(tracks, ctx.rigid.anchors, ctx.rest) : [];
+  const pairs = rigid ? rigidPairs(tracks, rigid.anchors, ctx.rest) : [];
   // child[((k * n + j) * 2 + bit) * 3 + i]: track j's child at frame informative[k], depth sign bit.
   const child = new Float64Array(K * n * 6);
   informative.forEach((t, k) => {
@@ -79,13 +89,19 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
       }
     });
   });
-  // How far noise may move each child: the smoothed drawing's residual, in the picture and, by
-  // the slope of sqrt(L² - h²), in depth (steep near the picture plane).
+  // How far noise may move each child: two standard deviations of the smoothed drawing's residual
+  // in the picture, and the depths those allow (near the picture plane depth is the square root
+  // of a small difference, so a little noise there moves it a lot).
   const spread = new Float64Array(K * n);
+  const depthNoise = new Float64Array(K * n);
   informative.forEach((t, k) => {
     tracks.forEach((track, j) => {
-      const slope = track.h[t] / Math.max(track.half[t], 0.05 * track.length);
-      spread[k * n + j] = 3 * track.residual * Math.sqrt(1 + slope * slope);
+      const { length: L, residual } = track;
+      const depthAt = (h: number) => Math.sqrt(Math.max(0, (L - h) * (L + h)));
+      const h = Math.min(track.h[t], L);
+      const depthSpread = Math.max(Math.abs(depthAt(Math.max(0, h - 2 * residual)) - depthAt(h)), Math.abs(depthAt(h + 2 * residual) - depthAt(h)));
+      spread[k * n + j] = Math.hypot(2 * residual, depthSpread);
+      depthNoise[k * n + j] = depthSpread / 2 / track.accScale;
     });
   });
   const at = (k: number, j: number, combo: number): WorldPoint => {
@@ -152,7 +168,7 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
       });
     });
   }
-  const body = viterbiSigns(candidates, n, allowedK, unary, informative);
+  const body = viterbiSigns(candidates, n, { allowed: allowedK, unary, times: informative, noise: depthNoise });
   const combos = Int32Array.from({ length: K }, (_, k) => pick[2 * k + (body.signs[k] > 0 ? 0 : 1)]);
   const margins = tracks.map(() => new Float64Array(T));
   informative.forEach((t, k) => margins.forEach((m) => (m[t] = body.margin[k])));
@@ -171,7 +187,7 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
         ownUnary[2 * k] = rigidCost(k, combos[k] & ~(1 << j)) + limbCost(k, j, 1);
         ownUnary[2 * k + 1] = rigidCost(k, combos[k] | (1 << j)) + limbCost(k, j, -1);
       }
-      const limb = viterbiSigns(own, 1, ownAllowed, ownUnary, informative);
+      const limb = viterbiSigns(own, 1, { allowed: ownAllowed, unary: ownUnary, times: informative, noise: depthNoise.filter((_, i) => i % n === j) });
       for (let k = 0; k < K; k++) {
         combos[k] = limb.signs[k] > 0 ? combos[k] & ~(1 << j) : combos[k] | (1 << j);
         margins[j][informative[k]] = limb.margin[k];

@@ -156,6 +156,17 @@ describe('solveAuto (the sequence solve)', () => {
     expect(totals.wrongTogether).toBeLessThan(0.7 * totals.wrongApart);
   });
 
+  it('chooses limb by limb where the drawing is too rough to show a rigid body', () => {
+    const clip = listMocapClips().find((c) => c.file.includes('salsa'))!;
+    const truth = loadMocapTruth(clip, 30, 60);
+    const { camera } = benchmarkCameras(truth)[2];
+    const problem = makeProblem(truth.skeleton, camera);
+    const frames = drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.1, jitterPx: 4 }, 11);
+    const priors = bipedPriors(truth.skeleton, truth.mapping.bipedJoint);
+    const apart = solveAuto(problem, frames, { fps: 30, priors });
+    expect(solveAuto(problem, frames, { fps: 30, priors, rigidGroups: truth.mapping.rigidGroups })).toEqual(apart);
+  });
+
   it('re-solves a whole rigid body when the animator flips one of its limbs, as a full solve would', () => {
     const clip = listMocapClips().find((c) => c.file.includes('salsa'))!;
     const truth = loadMocapTruth(clip, 30, 40);
@@ -163,7 +174,7 @@ describe('solveAuto (the sequence solve)', () => {
     const problem = makeProblem(truth.skeleton, camera);
     const rigidGroups = truth.mapping.rigidGroups;
     const hand = rigidGroups.find((g) => truth.skeleton.joints[g.joint].name === 'rHand')!;
-    const frames = drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 5);
+    const frames = drawMocap(truth, camera, { kind: 'exact' });
     const first = solveAuto(problem, frames, { fps: 30, rigidGroups });
     const ring = hand.segments[3];
     const state = first.frames[20].pose.flips[ring] === 'toward' ? 'away' : 'toward';

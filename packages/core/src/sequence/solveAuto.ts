@@ -312,7 +312,7 @@ function trackSegment(
     e,
     d,
     allowed,
-    accScale: Math.sqrt(prior * prior + 20 * residual * residual + (1e-9 * L) ** 2),
+    accScale: Math.sqrt(prior * prior + (1e-9 * L) ** 2),
     residual,
     priors: [],
     factor,

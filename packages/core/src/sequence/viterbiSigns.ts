@@ -29,24 +29,39 @@ function differenceWeights(times: ArrayLike<number>, start: number, k: number): 
  * motion's shrinks by a factor ω·dt per order, so higher orders tell the two apart better.
  *
  * `candidates` holds frame t's plus candidate at [2t·dims, (2t+1)·dims) and its minus candidate
- * right after. `allowed[t]` restricts frame t to one of them (+1 or -1) where the animator fixed
- * it. `unary` (2 per frame: plus, minus) adds per-frame costs: a smooth path and its mirror image
- * cost the same, so something must say which side the motion is on — the state inherited at
- * frame 0, and plausibility (a knee bends one way). `times` are the samples' frame times (gaps
- * where a frame says nothing are bridged by divided differences).
+ * right after. `allowed` restricts frames to one of them where the animator fixed it. `unary`
+ * adds per-frame costs: a smooth path and its mirror image cost the same, so something must say
+ * which side the motion is on — the state inherited at frame 0, and plausibility (a knee bends
+ * one way). See {@link ViterbiOptions}.
  *
  * Returns the choices (+1 plus, -1 minus) and, per frame, the min-marginal margin: how much more
  * the best path that takes the other candidate at t costs (0 means a tie; large means certain).
  */
-export function viterbiSigns(
-  candidates: Float64Array,
-  dims: number,
-  allowed: ArrayLike<number>,
-  unary: Float64Array = new Float64Array(candidates.length / dims),
-  times: ArrayLike<number> = Float64Array.from({ length: candidates.length / dims / 2 }, (_, i) => i),
-  order = 3,
-): { signs: Int8Array; margin: Float64Array } {
+export interface ViterbiOptions {
+  /** Per frame: the candidate the animator fixed (+1 plus, -1 minus), 0 where free. */
+  allowed: ArrayLike<number>;
+  /** Per frame, plus then minus: extra cost of each candidate. */
+  unary: ArrayLike<number>;
+  /** Frame time of each sample (gaps are bridged by divided differences). */
+  times: ArrayLike<number>;
+  /**
+   * Per frame and dimension: the noise of the candidate values, in the same units. A difference
+   * over noisy values costs less (divided by 1 + its noise variance), so frames whose values say
+   * little (a limb near the picture plane, where depth is the square root of a small difference)
+   * do not outvote the ones that are sure.
+   */
+  noise: ArrayLike<number> | null;
+  /** Order of the differences (3: jerk). */
+  order: number;
+}
+
+export function viterbiSigns(candidates: Float64Array, dims: number, options: Partial<ViterbiOptions> = {}): { signs: Int8Array; margin: Float64Array } {
   const T = candidates.length / dims / 2;
+  const allowed = options.allowed ?? new Int8Array(T);
+  const unary = options.unary ?? new Float64Array(2 * T);
+  const times = options.times ?? Float64Array.from({ length: T }, (_, i) => i);
+  const noise = options.noise ?? null;
+  const order = options.order ?? 3;
   const signs = new Int8Array(T).fill(1);
   const margin = new Float64Array(T);
   const ok = (t: number, bit: number) => allowed[t] === 0 || allowed[t] === (bit ? -1 : 1);
@@ -59,6 +74,13 @@ export function viterbiSigns(
   // weights[t] holds the k+1 weights of the difference ending at sample t, oldest first.
   const weights: number[][] = [];
   for (let t = k; t < T; t++) weights[t] = differenceWeights(times, t - k, k);
+  // spread[t*dims + j]: 1 + the noise variance of the difference ending at t in dimension j.
+  const spread = new Float64Array(T * dims).fill(1);
+  for (let t = k; noise && t < T; t++) {
+    for (let j = 0; j < dims; j++) {
+      for (let i = 0; i <= k; i++) spread[t * dims + j] += (weights[t][k - i] * noise[(t - i) * dims + j]) ** 2;
+    }
+  }
   // cost of the difference ending at frame t (covering t-k..t) for state `s` at t
   const diffCost = (t: number, s: number) => {
     const w = weights[t];
@@ -66,7 +88,7 @@ export function viterbiSigns(
     for (let j = 0; j < dims; j++) {
       let acc = 0;
       for (let i = 0; i <= k; i++) acc += w[k - i] * candidates[(2 * (t - i) + ((s >> i) & 1)) * dims + j];
-      cost += acc * acc;
+      cost += (acc * acc) / spread[t * dims + j];
     }
     return cost;
   };
