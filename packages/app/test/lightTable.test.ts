@@ -178,6 +178,26 @@ describe('the light table in Chromium', () => {
     expect((await documentOf(page)).frames[1].layers.rough.strokes.length).toBe(3);
   });
 
+  it('erases along every sample of a fast eraser sweep, not just one point per frame', async () => {
+    const { page, cdp } = app;
+    const pl = await placement(page);
+    const a = toClient(pl, 300, 150);
+    const b = toClient(pl, 900, 150);
+    await penStroke(cdp, line(a.x, a.y, b.x, b.y, 1, () => 0.5));
+    const count = (await documentOf(page)).frames[1].layers.rough.strokes.length;
+    await page.keyboard.press('e');
+    // Down through the line and back up in one burst: the samples arrive coalesced, and the
+    // event they come in ends where the sweep began, above the line.
+    const sweep = [110, 130, 150, 170, 190, 170, 150, 130, 110].map((y) => ({ ...toClient(pl, 600, y), pressure: 0.5 }));
+    await penStroke(cdp, sweep);
+    await page.keyboard.press('b');
+    const strokes = (await documentOf(page)).frames[1].layers.rough.strokes;
+    expect(strokes.length).toBe(count + 1);
+    await page.keyboard.press('Control+z');
+    await page.keyboard.press('Control+z');
+    expect((await documentOf(page)).frames[1].layers.rough.strokes.length).toBe(count - 1);
+  });
+
   it('sets the pen size by dragging its upright slider with the mouse', async () => {
     const { page } = app;
     const before = (await sessionOf(page)).size;

@@ -381,7 +381,7 @@ export class SheetView {
     if (tool === 'eraser') {
       this.store.beginGesture();
       this.gesture = { kind: 'erase', pointerId: e.pointerId, last: [x, y] };
-      this.eraseTo(x, y);
+      this.eraseTo([[x, y]]);
       return;
     }
     this.gesture = {
@@ -433,10 +433,7 @@ export class SheetView {
   private addSample(e: PointerEvent): void {
     const g = this.gesture;
     if (g?.kind !== 'draw') return;
-    // Coalesced events carry every sample the hardware produced since the last frame, so fast
-    // strokes keep their shape instead of becoming polylines.
-    const samples = typeof e.getCoalescedEvents === 'function' ? e.getCoalescedEvents() : [];
-    for (const ev of samples.length ? samples : [e]) {
+    for (const ev of pointerSamples(e)) {
       const [x, y] = this.toSheet(ev.clientX, ev.clientY);
       const last = g.points.at(-1);
       if (last && Math.hypot(x - last[0], y - last[1]) < MIN_SPACING) continue;
@@ -450,14 +447,17 @@ export class SheetView {
     this.schedule();
   }
 
-  private eraseTo(x: number, y: number): void {
+  /** Sweeps the eraser from where it last was through `path` (sheet pixels), one move per sample. */
+  private eraseTo(path: [number, number][]): void {
     const g = this.gesture;
     if (g?.kind !== 'erase') return;
     const s = this.session.state;
-    const from = g.last;
     const radius = s.eraserSize / 2 / s.view.zoom;
-    this.store.preview((doc) => updateStrokes(doc, s.frame, s.layer, (strokes) => eraseAlong(strokes, from, [x, y], radius, newId)));
-    g.last = [x, y];
+    const moves = path.map((to, i) => [i ? path[i - 1] : g.last, to] as const);
+    this.store.preview((doc) =>
+      updateStrokes(doc, s.frame, s.layer, (strokes) => moves.reduce((acc, [from, to]) => eraseAlong(acc, from, to, radius, newId), strokes)),
+    );
+    g.last = path.at(-1) ?? g.last;
   }
 
   private onMove(e: PointerEvent): void {
@@ -488,7 +488,7 @@ export class SheetView {
         this.addSample(e);
         break;
       case 'erase':
-        this.eraseTo(x, y);
+        this.eraseTo(pointerSamples(e).map((ev) => this.toSheet(ev.clientX, ev.clientY)));
         break;
       case 'pan': {
         const v = this.session.state.view;
@@ -579,6 +579,16 @@ export class SheetView {
     this.overlayDirty = true;
     this.schedule();
   }
+}
+
+/**
+ * The pointer samples an event stands for: its coalesced events carry every sample the hardware
+ * produced since the last frame, so fast strokes and eraser sweeps keep their shape instead of
+ * becoming one straight move per frame.
+ */
+function pointerSamples(e: PointerEvent): PointerEvent[] {
+  const samples = typeof e.getCoalescedEvents === 'function' ? e.getCoalescedEvents() : [];
+  return samples.length ? samples : [e];
 }
 
 /** Whether a key event is aimed at a text field (so shortcuts must not fire). */
