@@ -5,13 +5,14 @@ import type { JointId, SegmentId, Skeleton } from '../skeleton/skeleton.ts';
  * What a body can plausibly do, for the sequence solve to choose between a pose and its mirror
  * image through the picture plane (both fit the drawing, and both move equally smoothly).
  * - `hinge`: a joint that bends one way. Where `lower` bends away from `upper`, the bend axis
- *   (upper × lower, both pointing away from the body) points along `axis[1] - axis[0]`.
+ *   (upper × lower, both pointing away from the body) points along `axis[1] - axis[0]`; an
+ *   `aligned` hinge (a knee) also bends about that axis, not more than 30° off it.
  * - `facing`: `segment` (pointing away from the body) keeps a forward component of at least
  *   `minForward` (a cosine), forward being `lateral × up` of the body: a thigh swings far forward
  *   but only a little backward.
  */
 export type PosePrior =
-  | { kind: 'hinge'; upper: SegmentId; lower: SegmentId; axis: [JointId, JointId] }
+  | { kind: 'hinge'; upper: SegmentId; lower: SegmentId; axis: [JointId, JointId]; aligned?: boolean }
   | { kind: 'facing'; segment: SegmentId; lateral: [JointId, JointId]; up: [JointId, JointId]; minForward: number };
 
 /** Cost, in squared normalised accelerations, of a prior broken completely. */
@@ -19,6 +20,9 @@ const PRIOR_WEIGHT = 4;
 
 /** The segment a prior constrains. */
 export const priorSegment = (prior: PosePrior): SegmentId => (prior.kind === 'hinge' ? prior.lower : prior.segment);
+
+/** Cost of a component `c` (a cosine) below its least plausible value `min`. */
+const belowCost = (c: number, min: number) => (c >= min ? 0 : PRIOR_WEIGHT * ((min - c) / (1 + min)) ** 2);
 
 /** Joints that must already be placed for the prior to be evaluated (besides the segment's own parent). */
 export function priorJoints(skeleton: Skeleton, prior: PosePrior, parent: JointId): JointId[] {
@@ -37,16 +41,20 @@ export function priorCost(skeleton: Skeleton, prior: PosePrior, parent: JointId,
     const upperFrom = up.a === parent ? up.b : up.a;
     const u = normalize(sub(pts[parent], pts[upperFrom]));
     const axis = normalize(sub(pts[prior.axis[1]], pts[prior.axis[0]]));
-    const bend = dot(cross(u, direction), axis);
-    return bend < 0 ? PRIOR_WEIGHT * bend * bend : 0;
+    const c = cross(u, direction);
+    const bend = dot(c, axis);
+    let cost = bend < 0 ? PRIOR_WEIGHT * bend * bend : 0;
+    if (prior.aligned) {
+      // A hinge bends about its axis: the bend's sideways share beyond half (30°) is implausible.
+      const sin = Math.hypot(c[0], c[1], c[2]);
+      const sideways = Math.sqrt(Math.max(0, sin * sin - bend * bend));
+      if (sin > 0.2 && sideways > 0.5 * sin) cost += PRIOR_WEIGHT * ((sideways / sin - 0.5) / 0.5) ** 2;
+    }
+    return cost;
   }
   const lateral = sub(pts[prior.lateral[1]], pts[prior.lateral[0]]);
   const upward = sub(pts[prior.up[1]], pts[prior.up[0]]);
-  const forward = normalize(cross(lateral, upward));
-  const f = dot(direction, forward);
-  if (f >= prior.minForward) return 0;
-  const broken = (prior.minForward - f) / (1 + prior.minForward);
-  return PRIOR_WEIGHT * broken * broken;
+  return belowCost(dot(direction, normalize(cross(lateral, upward))), prior.minForward);
 }
 
 /** Canonical biped joints the priors need (see BIPED_JOINTS). */
@@ -55,7 +63,8 @@ type PriorJoint =
   | 'leftShoulder' | 'leftElbow' | 'leftWrist' | 'rightShoulder' | 'rightElbow' | 'rightWrist' | 'leftToe' | 'rightToe';
 
 /**
- * The biped's priors: knees bend the foot backwards (bend axis to the figure's left), elbows bend
+ * The biped's priors: knees bend the foot backwards about the hips' axis (to the figure's left;
+ * exact drawings 6.3 → 5.9 mm median with the alignment in the accuracy bench), elbows bend
  * the hand forwards (axis to its right), thighs reach at most about 35° behind the body, and the
  * feet point forward of its sideways plane (ankle to toe; a foot turned back means the mirror
  * image was taken — 6.3 vs 7.0 mm median on exact drawings in the accuracy bench). For a
@@ -68,15 +77,15 @@ export function bipedPriors(skeleton: Skeleton, joints: Partial<Record<PriorJoin
     return s >= 0 ? s : undefined;
   };
   const out: PosePrior[] = [];
-  const hinge = (top: PriorJoint, mid: PriorJoint, end: PriorJoint, from: PriorJoint, to: PriorJoint) => {
+  const hinge = (top: PriorJoint, mid: PriorJoint, end: PriorJoint, from: PriorJoint, to: PriorJoint, aligned = false) => {
     const upper = seg(joints[top], joints[mid]);
     const lower = seg(joints[mid], joints[end]);
     const a = joints[from];
     const b = joints[to];
-    if (upper !== undefined && lower !== undefined && a !== undefined && b !== undefined) out.push({ kind: 'hinge', upper, lower, axis: [a, b] });
+    if (upper !== undefined && lower !== undefined && a !== undefined && b !== undefined) out.push({ kind: 'hinge', upper, lower, axis: [a, b], ...(aligned ? { aligned } : {}) });
   };
-  hinge('leftHip', 'leftKnee', 'leftAnkle', 'rightHip', 'leftHip');
-  hinge('rightHip', 'rightKnee', 'rightAnkle', 'rightHip', 'leftHip');
+  hinge('leftHip', 'leftKnee', 'leftAnkle', 'rightHip', 'leftHip', true);
+  hinge('rightHip', 'rightKnee', 'rightAnkle', 'rightHip', 'leftHip', true);
   hinge('leftShoulder', 'leftElbow', 'leftWrist', 'leftShoulder', 'rightShoulder');
   hinge('rightShoulder', 'rightElbow', 'rightWrist', 'leftShoulder', 'rightShoulder');
   const { rightHip, leftHip, hips, spine } = joints;

@@ -252,7 +252,17 @@ describe('solveAuto (the sequence solve)', () => {
       ],
     });
     const priors = bipedPriorsByName(leg);
-    expect(priors).toEqual([{ kind: 'hinge', upper: 0, lower: 1, axis: [3, 0] }]);
+    expect(priors).toEqual([{ kind: 'hinge', upper: 0, lower: 1, axis: [3, 0], aligned: true }]);
+    // The thigh straight down; the figure's left (+X) is the knee's axis.
+    const pts: WorldPoint[] = [[0.1, 1, 0], [0.1, 0.55, 0], [0.1, 0.1, 0], [-0.1, 1, 0]];
+    const bent = (angle: number, off: number): [number, number, number] => [Math.sin(angle) * Math.sin(off), -Math.cos(angle), -Math.sin(angle) * Math.cos(off)];
+    // Bent 60° backwards about the axis, or 25° off it: plausible.
+    expect(priorCost(leg, priors[0], 1, pts, bent(Math.PI / 3, 0))).toBe(0);
+    expect(priorCost(leg, priors[0], 1, pts, bent(Math.PI / 3, (25 * Math.PI) / 180))).toBe(0);
+    // 60° off the axis (the shin swung out sideways): its sideways share sin 60° is past the 0.5 allowed.
+    expect(priorCost(leg, priors[0], 1, pts, bent(Math.PI / 3, Math.PI / 3))).toBeCloseTo(4 * ((Math.sin(Math.PI / 3) - 0.5) / 0.5) ** 2, 12);
+    // Bent forwards: the wrong way.
+    expect(priorCost(leg, priors[0], 1, pts, bent(-Math.PI / 3, 0))).toBeGreaterThan(2);
   });
 
   it('makes the feet point forward of the body\'s sideways plane, not behind it', () => {
