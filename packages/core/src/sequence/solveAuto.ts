@@ -524,9 +524,14 @@ function signForFlip(
  * frame's scale divided out. Residuals are reported against the drawings as drawn.
  */
 function solveWithDrawingScale(problem: SolveProblem, frames: FrameInput[], opts: AutoOptions): AutoResult {
-  const first = solveAuto(problem, frames, { ...opts, drawingScale: false });
+  // The first solve only lends its depths, so it skips the refinement; a drawing found unscaled
+  // gets it afterwards, exactly as without this stage.
+  const first = solveAuto(problem, frames, { ...opts, drawingScale: false, refineSequence: false });
   const estimate = estimateDrawingScale(problem, frames, first.frames.map((f) => f.pose.positions));
-  if (!estimate.applied) return { ...first, drawingScale: estimate };
+  if (!estimate.applied) {
+    const refined = opts.refineSequence ? refineSequence(problem, frames, first.frames, { fps: opts.fps, angularAcceleration: opts.angularAcceleration }).frames : first.frames;
+    return { ...first, frames: refined, drawingScale: estimate };
+  }
   const second = solveAuto(problem, rescaleDrawing(problem, frames, estimate.scale), { ...opts, drawingScale: false, reuse: null });
   const solved = second.frames.map((s, t) => ({ ...s, residualPx: residualPx(problem.camera, s.pose.positions, frames[t].targets) }));
   return { ...second, frames: solved, drawingScale: estimate };
