@@ -126,11 +126,13 @@ export class PoseWorkspace {
   private spaceHeld = false;
   private pendingEvent: Pick<MoveTiming, 'event' | 'handler' | 'solved'> | null = null;
   private committed = new MessageChannel();
+  /** Drawn moves whose commit message is on its way, oldest first (messages arrive in order). */
+  private uncommitted: MoveTiming[] = [];
   private keysCache: { doc: ProjectDocument | null; keys: ReturnType<typeof poseKeys> } = { doc: null, keys: [] };
   private sceneWas: boolean | null = null;
   /** Playback's screen time (fractional) while playing, else null: the 3D figure shows the motion at it. */
   private playTime: number | null = null;
-  /** Every drag move drawn (moves coalesced into one frame count once, as the last of them), for the benchmark. */
+  /** Every drag move drawn (moves coalesced into one frame count once, as the last of them), for the benchmark; it may empty it. */
   readonly moveTimes: MoveTiming[] = [];
   /** Called when a drag move's frame has been committed (the benchmark's closed loop waits for it). */
   onMoveCommitted: ((timing: MoveTiming) => void) | null = null;
@@ -183,8 +185,8 @@ export class PoseWorkspace {
       this.refresh();
     });
     this.bindPointer();
-    this.committed.port1.onmessage = (e: MessageEvent<number>) => {
-      const timing = this.moveTimes[e.data];
+    this.committed.port1.onmessage = () => {
+      const timing = this.uncommitted.shift()!;
       timing.committed = performance.now();
       this.onMoveCommitted?.(timing);
     };
@@ -584,8 +586,10 @@ export class PoseWorkspace {
       this.raf = 0;
       this.drawOverlay();
       if (this.pendingEvent !== null) {
-        this.moveTimes.push({ ...this.pendingEvent, drawn: performance.now(), committed: NaN });
-        this.committed.port2.postMessage(this.moveTimes.length - 1);
+        const timing: MoveTiming = { ...this.pendingEvent, drawn: performance.now(), committed: NaN };
+        this.moveTimes.push(timing);
+        this.uncommitted.push(timing);
+        this.committed.port2.postMessage(null);
         this.pendingEvent = null;
       }
     });
