@@ -3,7 +3,7 @@ import { differenceNoise } from '../math/differenceNoise.ts';
 import type { PixelPoint, WorldPoint } from '../math/vec3.ts';
 import { smoothToNoise, whittakerSmooth } from '../math/whittakerSmooth.ts';
 import { spanningTree } from '../skeleton/spanningTree.ts';
-import { lengthFloor } from '../solve/greedyFrame.ts';
+import { lengthFloor } from '../solve/frameDiagnostics.ts';
 import type { FrameInput, SolveProblem } from '../solve/problem.ts';
 
 /** Options for {@link estimateDrawingScale}; every field has a default in {@link DRAWING_SCALE_DEFAULTS}. */

@@ -1,7 +1,7 @@
 import { projectPoint, type CameraFrame } from '../camera/camera.ts';
 import { distance, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
 import type { Skeleton } from '../skeleton/skeleton.ts';
-import type { StrainedSegment } from './problem.ts';
+import type { SolveProblem, StrainedSegment } from './problem.ts';
 
 /** Relative length error above which a segment counts as strained. */
 export const STRAIN_TOLERANCE = 1e-9;
@@ -51,4 +51,20 @@ export function strainedSegments(skeleton: Skeleton, positions: WorldPoint[], fl
     if (Math.abs(l - seg.length) > lengthTolerance(seg.length, a, b, floor)) out.push({ segment: s, length: l });
   });
   return out;
+}
+
+/** A length scale for tolerances: the camera's distance to its target. */
+export function sceneScale(problem: SolveProblem): number {
+  const c = problem.camera.camera;
+  return Math.max(Math.hypot(c.target[0] - c.position[0], c.target[1] - c.position[1], c.target[2] - c.position[2]), 1e-9);
+}
+
+/** Lengths (scene units) below this are zero for the solver: far below any drawable limb. */
+export function lengthFloor(problem: SolveProblem): number {
+  return 1e-12 * sceneScale(problem);
+}
+
+/** Depth (scene units) below which a segment counts as lying in the screen plane, its flip unchanged. */
+export function flipTolerance(problem: SolveProblem): number {
+  return 1e-12 * sceneScale(problem);
 }

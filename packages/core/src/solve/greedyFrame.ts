@@ -4,7 +4,7 @@ import { oppositeFlip, type Flip } from '../skeleton/pose.ts';
 import { projectOntoPlane } from '../skeleton/mirror.ts';
 import { otherEnd, type JointId, type Plane } from '../skeleton/skeleton.ts';
 import { convertLine, flipOf, type ConvertKind } from './convertLine.ts';
-import { residualPx, strainedSegments } from './frameDiagnostics.ts';
+import { flipTolerance, lengthFloor, residualPx, strainedSegments } from './frameDiagnostics.ts';
 import type { FrameInput, FrameSolution, PreviousFrame, SolveProblem } from './problem.ts';
 
 /** Drawn points closer than this (pixels) to the previous frame's count as unmoved. */
@@ -140,20 +140,4 @@ function pointAtDepth(problem: SolveProblem, ray: Ray, reference: WorldPoint): W
   const cos = dot(ray.direction, f);
   const t = cos > 1e-12 ? z / cos : z;
   return [ray.origin[0] + ray.direction[0] * t, ray.origin[1] + ray.direction[1] * t, ray.origin[2] + ray.direction[2] * t];
-}
-
-/** A length scale for tolerances: the camera's distance to its target. */
-export function sceneScale(problem: SolveProblem): number {
-  const c = problem.camera.camera;
-  return Math.max(Math.hypot(c.target[0] - c.position[0], c.target[1] - c.position[1], c.target[2] - c.position[2]), 1e-9);
-}
-
-/** Lengths (scene units) below this are zero for the solver: far below any drawable limb. */
-export function lengthFloor(problem: SolveProblem): number {
-  return 1e-12 * sceneScale(problem);
-}
-
-/** Depth (scene units) below which a segment counts as lying in the screen plane, its flip unchanged. */
-export function flipTolerance(problem: SolveProblem): number {
-  return 1e-12 * sceneScale(problem);
 }

@@ -1,7 +1,6 @@
 import type { WorldPoint } from '../math/vec3.ts';
-import { residualPx, strainedSegments, STRAIN_TOLERANCE } from './frameDiagnostics.ts';
+import { flipTolerance, lengthFloor, residualPx, sceneScale, strainedSegments, STRAIN_TOLERANCE } from './frameDiagnostics.ts';
 import { flipOf } from './convertLine.ts';
-import { flipTolerance, lengthFloor, sceneScale } from './greedyFrame.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from './problem.ts';
 
 /** Iteration caps: explicit, so a pathological frame costs a bounded time. */

@@ -3,7 +3,8 @@ import type { PixelPoint } from '../math/vec3.ts';
 import type { Flip } from '../skeleton/pose.ts';
 import { restPositions } from '../skeleton/skeleton.ts';
 import { flipOf } from './convertLine.ts';
-import { flipTolerance, greedyFrame } from './greedyFrame.ts';
+import { flipTolerance } from './frameDiagnostics.ts';
+import { greedyFrame } from './greedyFrame.ts';
 import type { FrameInput, FrameSolution, PreviousFrame, SolveProblem } from './problem.ts';
 import { refineFrame } from './refineFrame.ts';
 
