@@ -16,6 +16,10 @@ describe('grid picking', () => {
     expect(pickGrid(front, ray([0, 1, 5], [0, 0, 1]))).toEqual({ ok: false, reason: 'behind' });
   });
 
+  it('finds no point for a ray a hair steeper than parallel: it meets the plane far outside the grid', () => {
+    expect(pickGrid(front, ray([0, 1, 5], [0, 1, -1e-10]))).toEqual({ ok: false, reason: 'outside' });
+  });
+
   it('finds no point more than half a cell outside the rectangle, and snaps hits just outside onto the edge', () => {
     expect(pickGrid(front, ray([1.2, 1, 5], [0, 0, -1]))).toEqual({ ok: false, reason: 'outside' });
     const edge = pickGrid(front, ray([1.04, 2.03, 5], [0, 0, -1]));

@@ -1,6 +1,7 @@
 import type { Ray } from '../camera/camera.ts';
 import { quatFromAxisAngle, quatMultiply, quatRotate, type Degrees } from '../math/quat.ts';
 import { dot, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { rayPlane } from './mirror.ts';
 import type { Plane } from './skeleton.ts';
 
 /**
@@ -70,18 +71,16 @@ export type GridMiss = { ok: false; reason: 'parallel' | 'behind' | 'outside' };
 
 /**
  * Casts a screen ray onto the grid and snaps the hit to the nearest intersection of the grid's
- * lines (cells are `width / divisions` by `height / divisions`). A ray within about 1e-9 of
- * parallel to the plane has no hit; so has a ray meeting the plane behind its origin, or one
+ * lines (cells are `width / divisions` by `height / divisions`). A ray parallel to the plane (by
+ * {@link rayPlane}'s measure) has no hit; so has a ray meeting the plane behind its origin, or one
  * landing more than half a cell outside the rectangle (hits just outside snap onto the edge).
  */
 export function pickGrid(grid: ConstructionGrid, ray: Ray, options: { snap?: boolean } = {}): GridHit | GridMiss {
   const frame = gridFrame(grid);
-  const denom = dot(ray.direction, frame.normal);
-  if (Math.abs(denom) < 1e-9) return { ok: false, reason: 'parallel' };
-  const t = dot(sub(frame.origin, ray.origin), frame.normal) / denom;
+  const hit = rayPlane(ray, { point: frame.origin, normal: frame.normal });
+  if (!hit) return { ok: false, reason: 'parallel' };
+  const { point: raw, t } = hit;
   if (t < 0) return { ok: false, reason: 'behind' };
-  const d = ray.direction;
-  const raw: WorldPoint = [ray.origin[0] + d[0] * t, ray.origin[1] + d[1] * t, ray.origin[2] + d[2] * t];
   const [gu, gv] = worldToGrid(frame, raw);
   const cu = grid.width / grid.divisions;
   const cv = grid.height / grid.divisions;

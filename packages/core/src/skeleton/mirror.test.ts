@@ -1,8 +1,8 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { expectVecClose } from '../../test-support/closeTo.ts';
-import { distance, type Vec3 } from '../math/vec3.ts';
-import { mirrorDirection, mirrorPoint, planeDistance, projectOntoPlane } from './mirror.ts';
+import { distance, normalize, type Vec3 } from '../math/vec3.ts';
+import { mirrorDirection, mirrorPoint, planeDistance, projectOntoPlane, rayPlane } from './mirror.ts';
 import type { Plane } from './skeleton.ts';
 
 const coord = fc.double({ min: -10, max: 10, noNaN: true });
@@ -46,6 +46,52 @@ describe('mirroring across a plane', () => {
         expectVecClose(mirrorDirection(pl, d), [b[0] - a[0], b[1] - a[1], b[2] - a[2]], 1e-9);
       }),
       { seed: 55 },
+    );
+  });
+});
+
+describe('where a ray meets a plane', () => {
+  it('meets the floor straight below at the known point and distance, whatever the normal length', () => {
+    const floor: Plane = { point: [4, 0, -2], normal: [0, 2, 0] };
+    expect(rayPlane({ origin: [0.5, 3, 1], direction: [0, -1, 0] }, floor)).toEqual({ point: [0.5, 0, 1], t: 3 });
+  });
+
+  it('meets a wall at 45° at the distance of the diagonal', () => {
+    // From the origin along (1, 1, 0)/√2 to the wall x = 3: t = 3√2, at (3, 3, 0).
+    const hit = rayPlane({ origin: [0, 0, 0], direction: normalize([1, 1, 0]) }, { point: [3, -7, 1], normal: [-1, 0, 0] });
+    expect(hit).not.toBeNull();
+    expectVecClose(hit!.point, [3, 3, 0], 1e-15);
+    expect(hit!.t).toBeCloseTo(3 * Math.SQRT2, 14);
+  });
+
+  it('gives a plane behind the ray a negative distance, and its point', () => {
+    expect(rayPlane({ origin: [0, 1, 5], direction: [0, 0, 1] }, { point: [0, 0, 0], normal: [0, 0, 1] })).toEqual({ point: [0, 1, 0], t: -5 });
+  });
+
+  it('finds nothing for a ray along the plane or within a cosine of 1e-12 of it, measured against the unit normal', () => {
+    const wall: Plane = { point: [0, 0, 0], normal: [0, 0, 1] };
+    expect(rayPlane({ origin: [0, 1, 5], direction: [1, 0, 0] }, wall)).toBeNull();
+    expect(rayPlane({ origin: [0, 1, 5], direction: [1, 0, 0] }, { point: [0, 0, 5], normal: [0, 0, 1] })).toBeNull();
+    expect(rayPlane({ origin: [0, 1, 5], direction: [0, 1, -1e-12] }, wall)).toBeNull();
+    expect(rayPlane({ origin: [0, 1, 5], direction: [0, 1, -1e-12] }, { ...wall, normal: [0, 0, 1000] })).toBeNull();
+    // Just steeper than the threshold: a real, very distant hit.
+    const far = rayPlane({ origin: [0, 1, 5], direction: [0, 1, -2e-12] }, wall);
+    expect(far?.t).toBeCloseTo(2.5e12, 0);
+    expect(far?.point[2]).toBe(0);
+  });
+
+  it('lands on the plane and on the ray for any ray that is not nearly parallel', () => {
+    const dir = vec.filter((d) => Math.hypot(...d) > 0.1).map((d) => normalize(d));
+    fc.assert(
+      fc.property(plane, vec, dir, (pl, origin, direction) => {
+        const n = normalize(pl.normal);
+        fc.pre(Math.abs(n[0] * direction[0] + n[1] * direction[1] + n[2] * direction[2]) > 0.05);
+        const hit = rayPlane({ origin, direction }, pl);
+        expect(hit).not.toBeNull();
+        expect(planeDistance(pl, hit!.point)).toBeCloseTo(0, 9);
+        expectVecClose(hit!.point, [origin[0] + direction[0] * hit!.t, origin[1] + direction[1] * hit!.t, origin[2] + direction[2] * hit!.t], 1e-12);
+      }),
+      { seed: 56 },
     );
   });
 });

@@ -1,3 +1,4 @@
+import type { Ray } from '../camera/camera.ts';
 import { dot, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import type { Plane } from './skeleton.ts';
 
@@ -16,6 +17,32 @@ export function projectOntoPlane(plane: Plane, p: WorldPoint): WorldPoint {
   const n = plane.normal;
   const t = dot(sub(p, plane.point), n) / dot(n, n);
   return [p[0] - t * n[0], p[1] - t * n[1], p[2] - t * n[2]];
+}
+
+/** Where a ray meets a plane: the point and its ray parameter (negative: behind the ray's origin). */
+export interface RayPlaneHit {
+  point: WorldPoint;
+  /** Distance along the ray's unit direction from its origin to `point`, in scene units. */
+  t: number;
+}
+
+/**
+ * Where the line of `ray` meets the plane (`origin + t · direction`, t = n · (q − origin) / n · d),
+ * or null when the ray runs parallel to it: the cosine between direction and normal at most 1e-12.
+ * One threshold for every caller, and the solver's own zero for directions (flipTolerance,
+ * lengthFloor and greedy's depth keep use 1e-12 as well, so plane locks behave as before). Grid
+ * picking used 1e-9; the rays between the two meet the plane at least 1e9 times the ray origin's distance
+ * from it away, so they still miss any grid (as `outside`, no longer `parallel`).
+ * A hit behind the origin (t < 0) is returned too: a plane lock takes it, a grid pick refuses it.
+ * Assumes `ray.direction` is unit length (pixelRay's are); the normal need not be.
+ */
+export function rayPlane(ray: Ray, plane: Plane): RayPlaneHit | null {
+  const n = plane.normal;
+  const d = ray.direction;
+  const nd = dot(n, d);
+  if (!(Math.abs(nd) > 1e-12 * Math.sqrt(dot(n, n)))) return null;
+  const t = dot(n, sub(plane.point, ray.origin)) / nd;
+  return { point: [ray.origin[0] + d[0] * t, ray.origin[1] + d[1] * t, ray.origin[2] + d[2] * t], t };
 }
 
 /**

@@ -1,7 +1,7 @@
 import { pixelRay, toCameraSpace, type Ray } from '../camera/camera.ts';
 import { dot, sub, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
 import { oppositeFlip, type Flip } from '../skeleton/pose.ts';
-import { projectOntoPlane } from '../skeleton/mirror.ts';
+import { projectOntoPlane, rayPlane } from '../skeleton/mirror.ts';
 import { otherEnd, type JointId, type Plane } from '../skeleton/skeleton.ts';
 import { convertLine, flipOf, type ConvertKind } from './convertLine.ts';
 import { flipTolerance, lengthFloor, residualPx, strainedSegments } from './frameDiagnostics.ts';
@@ -119,14 +119,7 @@ function unmoved(now: PixelPoint, before: PixelPoint | undefined): boolean {
 
 /** Where a ray meets a lock plane; a ray parallel to the plane gives the plane point nearest `fallback`. */
 function rayPlaneOrNearest(ray: Ray, plane: Plane, fallback: WorldPoint): WorldPoint {
-  const n = plane.normal;
-  const nn = dot(n, n);
-  const nd = dot(n, ray.direction);
-  if (Math.abs(nd) > 1e-12 * Math.sqrt(nn)) {
-    const t = dot(n, sub(plane.point, ray.origin)) / nd;
-    return [ray.origin[0] + ray.direction[0] * t, ray.origin[1] + ray.direction[1] * t, ray.origin[2] + ray.direction[2] * t];
-  }
-  return projectOntoPlane(plane, fallback);
+  return rayPlane(ray, plane)?.point ?? projectOntoPlane(plane, fallback);
 }
 
 /** The point of `ray` at the camera-space depth of `reference`: keeps a joint's depth as the drawing moves it. */
