@@ -1,21 +1,11 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { distance, type WorldPoint } from '../math/vec3.ts';
-import { makeSkeleton } from '../skeleton/skeleton.ts';
 import { expectVecClose } from '../../test-support/closeTo.ts';
+import { straightArm } from '../../test-support/skeletonFixtures.ts';
 import { easeTiming, inbetweenRig, sampleInbetween, type PoseKey } from './inbetween.ts';
 
-const arm = makeSkeleton({
-  joints: [
-    { name: 'shoulder', rest: [0, 0, 0] },
-    { name: 'elbow', rest: [1, 0, 0] },
-    { name: 'wrist', rest: [2, 0, 0] },
-  ],
-  segments: [
-    ['shoulder', 'elbow'],
-    ['elbow', 'wrist'],
-  ],
-});
+const arm = straightArm();
 const rig = inbetweenRig(arm, 0);
 const at = (deg: number, shift = 0): WorldPoint[] => {
   const r = (deg * Math.PI) / 180;

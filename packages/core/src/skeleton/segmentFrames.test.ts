@@ -2,6 +2,7 @@ import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { expectVecClose } from '../../test-support/closeTo.ts';
 import { listMocapClips, readMocapClip } from '../../test-support/mocapClips.ts';
+import { straightArm } from '../../test-support/skeletonFixtures.ts';
 import { bvhSkeletonPositions, bvhToSkeleton } from '../formats/bvh/bvhToSkeleton.ts';
 import { parseBvh } from '../formats/bvh/parseBvh.ts';
 import { quatDot, quatFromAxisAngle, quatRotate, type Quat } from '../math/quat.ts';
@@ -12,19 +13,6 @@ import { spanningTree } from './spanningTree.ts';
 
 /** Angle in radians between two rotations. */
 const angleBetween = (a: Quat, b: Quat) => 2 * Math.acos(Math.min(1, Math.abs(quatDot(a, b))));
-
-const arm = (): Skeleton =>
-  makeSkeleton({
-    joints: [
-      { name: 'shoulder', rest: [0, 0, 0] },
-      { name: 'elbow', rest: [1, 0, 0] },
-      { name: 'wrist', rest: [2, 0, 0] },
-    ],
-    segments: [
-      ['shoulder', 'elbow'],
-      ['elbow', 'wrist'],
-    ],
-  });
 
 const biped = (): Skeleton =>
   makeSkeleton({
@@ -53,7 +41,7 @@ describe('segmentFrames', () => {
   });
 
   it('does not spin a limb that swings in a plane: every rotation is about the plane normal', () => {
-    const s = arm();
+    const s = straightArm();
     const frames: WorldPoint[][] = [0.3, 1.1, 2.0].map((a) => [
       [0, 0, 0],
       [Math.cos(a), Math.sin(a), 0],
@@ -105,7 +93,7 @@ describe('segmentFrames', () => {
   it('keeps a forearm folding back past its upper arm from flipping its twist in one frame', () => {
     // The wrist sweeps around a path passing 0.5° from straight back along the upper arm,
     // where the swing axis relative to the parent turns half a circle within a few frames.
-    const s = arm();
+    const s = straightArm();
     const frames: WorldPoint[][] = [];
     for (let k = 0; k <= 200; k++) {
       const t = -1 + k / 100;

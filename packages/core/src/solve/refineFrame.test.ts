@@ -3,6 +3,7 @@ import { projectPoint, type Camera } from '../camera/camera.ts';
 import { distance, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
 import { makeSkeleton, type Skeleton } from '../skeleton/skeleton.ts';
 import { expectVecClose } from '../../test-support/closeTo.ts';
+import { closedQuad } from '../../test-support/skeletonFixtures.ts';
 import { flipOf } from './convertLine.ts';
 import { greedyFrame } from './greedyFrame.ts';
 import { makeProblem, type FrameInput, type SolveProblem } from './problem.ts';
@@ -71,20 +72,7 @@ describe('refineFrame (the global solve of one frame)', () => {
   });
 
   it('closes a cycle the greedy pass leaves strained', () => {
-    const quad = makeSkeleton({
-      joints: [
-        { name: 'a', rest: [0, 0, 0] },
-        { name: 'b', rest: [1, 0, 0] },
-        { name: 'c', rest: [1, 1, 0] },
-        { name: 'd', rest: [0, 1, 0] },
-      ],
-      segments: [
-        ['a', 'b'],
-        ['b', 'c'],
-        ['c', 'd'],
-        ['d', 'a'],
-      ],
-    });
+    const quad = closedQuad();
     const problem = makeProblem(quad, { ...persp, target: [0.5, 0.5, 0], position: [1, 1.5, 5] });
     // The square turned 40° about its vertical mid-line, drawn a few pixels off.
     const c = Math.cos((40 * Math.PI) / 180);

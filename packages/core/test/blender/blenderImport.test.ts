@@ -6,6 +6,7 @@ import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { afterAll, describe, expect, it } from 'vitest';
 import { listMocapClips, readMocapClip } from '../../test-support/mocapClips.ts';
+import { closedQuad } from '../../test-support/skeletonFixtures.ts';
 import { bvhSkeletonPositions, bvhToSkeleton } from '../../src/formats/bvh/bvhToSkeleton.ts';
 import { parseBvh } from '../../src/formats/bvh/parseBvh.ts';
 import { writeBvh } from '../../src/formats/bvh/writeBvh.ts';
@@ -13,7 +14,7 @@ import { figureHeight } from '../../src/formats/checkMotion.ts';
 import type { JointNaming } from '../../src/formats/jointNames.ts';
 import { writeGlb } from '../../src/formats/gltf/writeGltf.ts';
 import type { WorldPoint } from '../../src/math/vec3.ts';
-import { makeSkeleton, type Skeleton } from '../../src/skeleton/skeleton.ts';
+import type { Skeleton } from '../../src/skeleton/skeleton.ts';
 
 /**
  * Blender as a third reader of our BVH and glTF. Needs the Debian packages `blender` and
@@ -90,20 +91,7 @@ describe.skipIf(!hasBlender)('Blender 3.4 imports our BVH and glTF with the same
   });
 
   it('on a closed quad exported with one segment broken', () => {
-    const s = makeSkeleton({
-      joints: [
-        { name: 'a', rest: [0, 0, 0] },
-        { name: 'b', rest: [1, 0, 0] },
-        { name: 'c', rest: [1, 1, 0] },
-        { name: 'd', rest: [0, 1, 0] },
-      ],
-      segments: [
-        ['a', 'b'],
-        ['b', 'c'],
-        ['c', 'd'],
-        ['d', 'a'],
-      ],
-    });
+    const s = closedQuad();
     const frames = [0, 1, 2].map((k) => s.joints.map((j): WorldPoint => [j.rest[0] * Math.cos(k) - j.rest[2] * Math.sin(k), j.rest[1] + k, j.rest[0] * Math.sin(k) + j.rest[2] * Math.cos(k)]));
     const { read } = runBlender('quad', s, frames, 24);
     expect(worstError(['a', 'b', 'c', 'd'], frames, read.bvh)).toBeLessThan(1e-4);

@@ -3,6 +3,7 @@ import { Quaternion, Vector3 } from 'three';
 import { describe, expect, it } from 'vitest';
 import { readBvhOurs as readBackOurs, readBvhThree as readBackThree, worstNamedError as worstError } from '../../../test-support/exportReaders.ts';
 import { listMocapClips, readMocapClip } from '../../../test-support/mocapClips.ts';
+import { closedQuad } from '../../../test-support/skeletonFixtures.ts';
 import type { WorldPoint } from '../../math/vec3.ts';
 import { makeSkeleton, type Skeleton } from '../../skeleton/skeleton.ts';
 import { figureHeight } from '../checkMotion.ts';
@@ -28,22 +29,6 @@ function parseOrThrow(text: string): BvhClip {
   if (!r.ok) throw new Error(r.error);
   return r.clip;
 }
-
-const quad = (): Skeleton =>
-  makeSkeleton({
-    joints: [
-      { name: 'a', rest: [0, 0, 0] },
-      { name: 'b', rest: [1, 0, 0] },
-      { name: 'c', rest: [1, 1, 0] },
-      { name: 'd', rest: [0, 1, 0] },
-    ],
-    segments: [
-      ['a', 'b'],
-      ['b', 'c'],
-      ['c', 'd'],
-      ['d', 'a'],
-    ],
-  });
 
 describe('writeBvh', () => {
   it('writes a lone joint as a ROOT with a short End Site, and refuses an empty skeleton or a bad frame', () => {
@@ -93,7 +78,7 @@ describe('writeBvh', () => {
   });
 
   it('breaks a closed quad at one segment, says which, and still puts every corner where it was', () => {
-    const skeleton = quad();
+    const skeleton = closedQuad();
     const frames: WorldPoint[][] = [
       skeleton.joints.map((j) => j.rest),
       // A quarter turn about z and a shift.
@@ -194,7 +179,7 @@ describe('writeBvh', () => {
   });
 
   it('writes Z-up centimetres when asked: file point = 100 × (x, −z, y)', () => {
-    const skeleton = quad();
+    const skeleton = closedQuad();
     const frames = [skeleton.joints.map((j): WorldPoint => [j.rest[0], j.rest[1], j.rest[2] + 0.25])];
     const out = writeBvh(skeleton, { frames, fps: 24 }, { upAxis: 'Z', unitScale: 100 });
     const names = skeleton.joints.map((j) => j.name);

@@ -1,23 +1,13 @@
 import { describe, expect, it } from 'vitest';
 import { expectGltfValid as expectValid, gltfJointPositions as threeJointPositions, loadGltfThree as loadWithThree, worstError } from '../../../test-support/exportReaders.ts';
 import { listMocapClips, readMocapClip } from '../../../test-support/mocapClips.ts';
+import { closedQuad } from '../../../test-support/skeletonFixtures.ts';
 import type { WorldPoint } from '../../math/vec3.ts';
 import { makeSkeleton, type Skeleton } from '../../skeleton/skeleton.ts';
 import { bvhClipPositions, bvhPositionAt } from '../bvh/bvhForwardKinematics.ts';
 import { parseBvh } from '../bvh/parseBvh.ts';
 import { figureHeight } from '../checkMotion.ts';
 import { writeGlb, writeGltf } from './writeGltf.ts';
-
-const quad = (): Skeleton =>
-  makeSkeleton({
-    joints: ['a', 'b', 'c', 'd'].map((name, i) => ({ name, rest: [i % 3 === 0 ? 0 : 1, i < 2 ? 0 : 1, 0] as WorldPoint })),
-    segments: [
-      ['a', 'b'],
-      ['b', 'c'],
-      ['c', 'd'],
-      ['d', 'a'],
-    ],
-  });
 
 /** A real clip as points (every joint and End Site), subsampled. */
 function clipMotion(file: string, step: number): { skeleton: Skeleton; frames: WorldPoint[][]; fps: number } {
@@ -42,13 +32,13 @@ describe('writeGlb / writeGltf', () => {
     const out = writeGlb(lone, { frames, fps: 24 });
     await expectValid(out.bytes);
     expect(worstError(threeJointPositions(await loadWithThree(out.bytes), 1), frames)).toBeLessThan(1e-6);
-    const still = writeGltf(quad(), { frames: [], fps: 24 });
+    const still = writeGltf(closedQuad(), { frames: [], fps: 24 });
     await expectValid(still.text);
     expect(JSON.parse(still.text).animations).toBeUndefined();
   });
 
   it('writes a GLB the Khronos validator passes with no errors, warnings, infos or hints', async () => {
-    const s = quad();
+    const s = closedQuad();
     const frames = [s.joints.map((j) => j.rest), s.joints.map((j): WorldPoint => [j.rest[0] + 1, j.rest[1], j.rest[2]])];
     const out = writeGlb(s, { frames, fps: 24 });
     expect(out.brokenSegments).toEqual(['c>d']);
@@ -56,7 +46,7 @@ describe('writeGlb / writeGltf', () => {
   });
 
   it('writes a .gltf with an embedded buffer that validates and loads to the same joints', async () => {
-    const s = quad();
+    const s = closedQuad();
     const frames = [s.joints.map((j) => j.rest), s.joints.map((j): WorldPoint => [j.rest[1], -j.rest[0], j.rest[2] + 0.5])];
     const out = writeGltf(s, { frames, fps: 10 });
     expect(out.text).toContain('"uri":"data:application/octet-stream;base64,');
@@ -85,7 +75,7 @@ describe('writeGlb / writeGltf', () => {
   });
 
   it('binds extra meshes rigidly to their joint, and refuses a mesh with an out-of-range index', async () => {
-    const s = quad();
+    const s = closedQuad();
     const rest = s.joints.map((j) => j.rest);
     const tri = { name: 'flag', joint: 1, positions: [1, 0, 0, 1.2, 0, 0, 1, 0.2, 0], indices: [0, 1, 2], color: [1, 0, 0, 1] as [number, number, number, number] };
     const out = writeGlb(s, { frames: [rest], fps: 24 }, { meshes: [tri], stickFigure: false });
