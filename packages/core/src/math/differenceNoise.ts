@@ -6,13 +6,15 @@
  * count; `null` when fewer than five such runs exist (too short to tell).
  */
 export function differenceNoise(series: ArrayLike<number>, present: ArrayLike<number>): number | null {
-  const diffs: number[] = [];
+  // A typed array sorts numerically without a comparator: several times faster on long series.
+  const diffs = new Float64Array(Math.max(series.length - 3, 0));
+  let count = 0;
   for (let t = 3; t < series.length; t++) {
     if (present[t] && present[t - 1] && present[t - 2] && present[t - 3]) {
-      diffs.push(Math.abs(series[t] - 3 * series[t - 1] + 3 * series[t - 2] - series[t - 3]));
+      diffs[count++] = Math.abs(series[t] - 3 * series[t - 1] + 3 * series[t - 2] - series[t - 3]);
     }
   }
-  if (diffs.length < 5) return null;
-  diffs.sort((a, b) => a - b);
-  return (1.4826 * diffs[Math.floor(diffs.length / 2)]) / Math.sqrt(20);
+  if (count < 5) return null;
+  const sorted = diffs.subarray(0, count).sort();
+  return (1.4826 * sorted[Math.floor(count / 2)]) / Math.sqrt(20);
 }

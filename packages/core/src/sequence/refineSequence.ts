@@ -1,7 +1,9 @@
-import { projectPoint } from '../camera/camera.ts';
+import { projectPoint, type CameraFrame } from '../camera/camera.ts';
 import { differenceNoise } from '../math/differenceNoise.ts';
 import type { WorldPoint } from '../math/vec3.ts';
-import { spanningTree } from '../skeleton/spanningTree.ts';
+import { spanningTree, type SpanningTree } from '../skeleton/spanningTree.ts';
+import { flipOf } from '../solve/convertLine.ts';
+import { flipTolerance, lengthFloor, residualPx, strainedSegments } from '../solve/frameDiagnostics.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { refineFrame } from '../solve/refineFrame.ts';
 
@@ -93,33 +95,202 @@ export function refineSequence(
   };
   if (T < 3 || noise.relative <= opts.exactBelow) return unchanged;
 
+  const tree = frameTree(problem, frames);
+  // The drawing weighted by each joint's noise: what the frame solves see.
+  const weighted = frames.map((frame): FrameInput => ({ ...frame, weights: frame.targets.map((_, j) => (frame.weights?.[j] ?? 1) * pixelWeight[j]) }));
   const solutions = start.slice();
+  // The anchor of the frame being solved, rewritten for each (the frame solves copy what they use).
+  const buffer = { anchor: accelWeight.map((): WorldPoint => [0, 0, 0]), weights: accelWeight.map(() => 0) };
+  // Frames moved by the tree step, whose solutions are made once at the end.
+  const moved = new Uint8Array(T);
   let total = initial.reprojection + initial.smoothness;
   let sweeps = 0;
   for (let sweep = 0; sweep < opts.sweeps; sweep++) {
     sweeps++;
+    // A frame's share of the cost differs from the total by terms it does not touch, so the total
+    // falls by exactly the sum of what the kept frame steps gained.
+    let gain = 0;
     for (let k = 0; k < T; k++) {
       const t = sweep % 2 === 0 ? k : T - 1 - k;
-      const frame = frames[t];
-      const { anchor, weights } = temporalAnchor(positions, t, accelWeight);
-      const weighted: FrameInput = { ...frame, weights: frame.targets.map((_, j) => (frame.weights?.[j] ?? 1) * pixelWeight[j]) };
-      const local = (pts: WorldPoint[]) => frameCost(problem, weighted, pts, anchor, weights);
-      const before = local(positions[t]);
-      const next = refineFrame(problem, weighted, solutions[t], { anchor: { positions: anchor, weights }, neverWorse: false });
+      const frame = weighted[t];
+      const { anchor, weights } = temporalAnchor(positions, t, accelWeight, buffer);
+      const before = frameCost(problem, frame, positions[t], anchor, weights);
+      if (tree.solvable(frame)) {
+        const pts = treeStep(problem, tree.tree, frame, positions[t], anchor, weights);
+        const after = frameCost(problem, frame, pts, anchor, weights);
+        if (!(after < before)) continue;
+        positions[t] = pts;
+        moved[t] = 1;
+        gain += before - after;
+        continue;
+      }
+      const next = refineFrame(problem, frame, solutions[t], { anchor: { positions: anchor, weights }, neverWorse: false });
       if (next.strained.length > solutions[t].strained.length) continue;
-      if (!(local(next.pose.positions) < before)) continue;
+      const after = frameCost(problem, frame, next.pose.positions, anchor, weights);
+      if (!(after < before)) continue;
       positions[t] = next.pose.positions;
       // refineFrame's residual is unweighted already: the weights only shape the solve.
       solutions[t] = next;
+      moved[t] = 0;
+      gain += before - after;
     }
-    const now = terms();
-    const after = now.reprojection + now.smoothness;
-    const gain = total - after;
-    total = after;
+    total -= gain;
     if (gain <= opts.tolerance * Math.max(total, 1e-300)) break;
+  }
+  const tol = flipTolerance(problem);
+  const floor = lengthFloor(problem);
+  const { skeleton, camera } = problem;
+  for (let t = 0; t < T; t++) {
+    if (!moved[t]) continue;
+    const pts = positions[t];
+    solutions[t] = {
+      pose: { positions: pts, flips: skeleton.segments.map((seg, s) => flipOf(camera, pts[seg.a], pts[seg.b], tol) ?? start[t].pose.flips[s]) },
+      residualPx: residualPx(camera, pts, frames[t].targets),
+      strained: strainedSegments(skeleton, pts, floor),
+      depthKeptAt: start[t].depthKeptAt,
+    };
   }
   const end = terms();
   return { frames: solutions, cost: { start: unchanged.cost.start, end: end.reprojection + end.smoothness }, ...end, sweeps, relativeNoise: noise.relative };
+}
+
+/**
+ * The spanning tree the fast frame step walks (each part rooted at its joint pinned in most
+ * frames), and which frames it can solve alone: no cycle, no plane lock, no pin but at a root.
+ */
+function frameTree(problem: SolveProblem, frames: FrameInput[]): { tree: SpanningTree; solvable(frame: FrameInput): boolean } {
+  const { skeleton, topology } = problem;
+  const pinCount = new Array<number>(skeleton.joints.length).fill(0);
+  for (const f of frames) f.pins?.forEach((p, j) => p && pinCount[j]++);
+  const partRoots = topology.partCenter.map((centre, part) => {
+    let best = centre;
+    for (let j = 0; j < skeleton.joints.length; j++) if (topology.part[j] === part && pinCount[j] > pinCount[best]) best = j;
+    return best;
+  });
+  const tree = spanningTree(skeleton, undefined, partRoots);
+  const roots = new Set(tree.roots);
+  const treeOnly = tree.brokenSegmentIds.length === 0 && !skeleton.joints.some((j) => j.lock);
+  return { tree, solvable: (frame) => treeOnly && !frame.pins?.some((p, j) => p && !roots.has(j)) };
+}
+
+/** Inner Gauss–Newton passes of {@link treeStep}. */
+const TREE_PASSES = 3;
+
+/**
+ * One frame's share of the cost minimised on the tree, fast: each joint's own Gauss–Newton step
+ * (its weighted pixel residual and its pull to the anchor touch it alone, a 3x3 system), then
+ * put back at its segment's length from its already placed parent along the direction to the
+ * stepped point — so every length is exact by construction. Not the exact constrained minimum
+ * that {@link refineFrame} finds, but a descent step the caller keeps only if the cost falls.
+ */
+function treeStep(problem: SolveProblem, tree: SpanningTree, frame: FrameInput, start: WorldPoint[], anchor: WorldPoint[], weights: number[]): WorldPoint[] {
+  const { skeleton, camera } = problem;
+  const pts = start.map((p): WorldPoint => [p[0], p[1], p[2]]);
+  const J = new Float64Array(6);
+  for (let pass = 0; pass < TREE_PASSES; pass++) {
+    for (const j of tree.order) {
+      const p = tree.parent[j];
+      const pin = frame.pins?.[j];
+      if (p < 0 && pin) {
+        pts[j][0] = pin[0];
+        pts[j][1] = pin[1];
+        pts[j][2] = pin[2];
+        continue;
+      }
+      const x = pts[j];
+      const W = weights[j];
+      let h00 = W, h01 = 0, h02 = 0, h11 = W, h12 = 0, h22 = W;
+      let g0 = W * (x[0] - anchor[j][0]), g1 = W * (x[1] - anchor[j][1]), g2 = W * (x[2] - anchor[j][2]);
+      const target = frame.targets[j];
+      const q = target ? projectWithJacobian(camera, x, J) : null;
+      if (target && q) {
+        const w = frame.weights?.[j] ?? 1;
+        const eu = q[0] - target[0];
+        const ev = q[1] - target[1];
+        h00 += w * (J[0] * J[0] + J[3] * J[3]);
+        h01 += w * (J[0] * J[1] + J[3] * J[4]);
+        h02 += w * (J[0] * J[2] + J[3] * J[5]);
+        h11 += w * (J[1] * J[1] + J[4] * J[4]);
+        h12 += w * (J[1] * J[2] + J[4] * J[5]);
+        h22 += w * (J[2] * J[2] + J[5] * J[5]);
+        g0 += w * (J[0] * eu + J[3] * ev);
+        g1 += w * (J[1] * eu + J[4] * ev);
+        g2 += w * (J[2] * eu + J[5] * ev);
+      }
+      const step = solveSymmetric3(h00, h01, h02, h11, h12, h22, g0, g1, g2, STEP);
+      const mx = step ? x[0] - STEP[0] : x[0];
+      const my = step ? x[1] - STEP[1] : x[1];
+      const mz = step ? x[2] - STEP[2] : x[2];
+      const out = pts[j];
+      if (p < 0) {
+        out[0] = mx;
+        out[1] = my;
+        out[2] = mz;
+        continue;
+      }
+      const L = skeleton.segments[tree.parentSegment[j]].length;
+      const P = pts[p];
+      let dx = mx - P[0], dy = my - P[1], dz = mz - P[2];
+      let n = Math.hypot(dx, dy, dz);
+      if (!(n > 1e-12 * L)) {
+        dx = x[0] - P[0];
+        dy = x[1] - P[1];
+        dz = x[2] - P[2];
+        n = Math.hypot(dx, dy, dz);
+      }
+      const k = n > 0 ? L / n : 0;
+      out[0] = P[0] + k * dx;
+      out[1] = P[1] + k * dy;
+      out[2] = P[2] + k * dz;
+    }
+  }
+  return pts;
+}
+
+/** Pixel position of p, filling `J` with its 2x3 Jacobian (row-major); null behind the eye. */
+function projectWithJacobian(frame: CameraFrame, p: WorldPoint, J: Float64Array): [number, number] | null {
+  const { right: r, up: u, forward: f, pixelScale: s } = frame;
+  const c = frame.camera.position;
+  const dx = p[0] - c[0];
+  const dy = p[1] - c[1];
+  const dz = p[2] - c[2];
+  const X = dx * r[0] + dy * r[1] + dz * r[2];
+  const Y = dx * u[0] + dy * u[1] + dz * u[2];
+  const Z = dx * f[0] + dy * f[1] + dz * f[2];
+  const { width, height } = frame.camera;
+  if (frame.camera.projection === 'orthographic') {
+    for (let i = 0; i < 3; i++) {
+      J[i] = s * r[i];
+      J[3 + i] = -s * u[i];
+    }
+    return [width / 2 + s * X, height / 2 - s * Y];
+  }
+  if (!(Z > 0)) return null;
+  const iz = 1 / Z;
+  for (let i = 0; i < 3; i++) {
+    J[i] = s * (r[i] - X * iz * f[i]) * iz;
+    J[3 + i] = -s * (u[i] - Y * iz * f[i]) * iz;
+  }
+  return [width / 2 + s * X * iz, height / 2 - s * Y * iz];
+}
+
+/** Scratch for {@link solveSymmetric3}'s answer: the tree step solves one 3x3 system per joint. */
+const STEP = new Float64Array(3);
+
+/** Solves a symmetric 3x3 system by Cramer's rule into `out`; false if singular. */
+function solveSymmetric3(a: number, b: number, c: number, d: number, e: number, f: number, g0: number, g1: number, g2: number, out: Float64Array): boolean {
+  const A = d * f - e * e;
+  const B = c * e - b * f;
+  const C = b * e - c * d;
+  const det = a * A + b * B + c * C;
+  if (!(Math.abs(det) > 0) || !Number.isFinite(det)) return false;
+  const D = a * f - c * c;
+  const E = b * c - a * e;
+  const F = a * d - b * b;
+  out[0] = (A * g0 + B * g1 + C * g2) / det;
+  out[1] = (B * g0 + D * g1 + E * g2) / det;
+  out[2] = (C * g0 + E * g1 + F * g2) / det;
+  return true;
 }
 
 /**
@@ -203,28 +374,41 @@ function jointAcceleration(problem: SolveProblem, opts: SequenceRefineOptions): 
 /**
  * Frame t's share of the smoothness term as Σ_j W_j |x_tj − m_tj|² (+ a constant): each second
  * difference c·x_t + R it appears in (c = 1, −2 or 1) contributes weight a·c² towards −R/c.
+ * Written into `into` (and returned), which the caller reuses from frame to frame.
  */
-function temporalAnchor(positions: WorldPoint[][], t: number, accelWeight: number[]): { anchor: WorldPoint[]; weights: number[] } {
+function temporalAnchor(
+  positions: WorldPoint[][],
+  t: number,
+  accelWeight: number[],
+  into: { anchor: WorldPoint[]; weights: number[] },
+): { anchor: WorldPoint[]; weights: number[] } {
   const T = positions.length;
   const n = accelWeight.length;
-  const anchor: WorldPoint[] = [];
-  const weights: number[] = [];
+  const { anchor, weights } = into;
+  // The rows centred at t−1, t and t+1, where they exist: x_{t−2} − 2x_{t−1} + x_t (c = 1, towards
+  // 2x_{t−1} − x_{t−2}), x_{t−1} − 2x_t + x_{t+1} (c = −2, weight 4, towards the midpoint) and
+  // x_t − 2x_{t+1} + x_{t+2} (c = 1, towards 2x_{t+1} − x_{t+2}).
+  const before = t >= 2;
+  const centre = t >= 1 && t + 1 < T;
+  const after = t + 2 < T;
+  const w = (before ? 1 : 0) + (centre ? 4 : 0) + (after ? 1 : 0);
   for (let j = 0; j < n; j++) {
-    let w = 0;
-    const m: WorldPoint = [0, 0, 0];
-    for (let centre = t - 1; centre <= t + 1; centre++) {
-      if (centre < 1 || centre > T - 2) continue;
-      const c = centre === t ? -2 : 1;
-      // R: the other two terms of x_{centre−1} − 2 x_centre + x_{centre+1}.
-      for (let i = 0; i < 3; i++) {
-        let R = 0;
-        for (const [frame, coef] of [[centre - 1, 1], [centre, -2], [centre + 1, 1]] as const) if (frame !== t) R += coef * positions[frame][j][i];
-        m[i] += c * c * (-R / c);
-      }
-      w += c * c;
+    const m = anchor[j];
+    if (w === 0) {
+      m[0] = positions[t][j][0];
+      m[1] = positions[t][j][1];
+      m[2] = positions[t][j][2];
+      weights[j] = 0;
+      continue;
     }
-    anchor.push(w > 0 ? [m[0] / w, m[1] / w, m[2] / w] : positions[t][j]);
-    weights.push(w * accelWeight[j]);
+    for (let i = 0; i < 3; i++) {
+      let sum = 0;
+      if (before) sum += 2 * positions[t - 1][j][i] - positions[t - 2][j][i];
+      if (centre) sum += 2 * (positions[t - 1][j][i] + positions[t + 1][j][i]);
+      if (after) sum += 2 * positions[t + 1][j][i] - positions[t + 2][j][i];
+      m[i] = sum / w;
+    }
+    weights[j] = w * accelWeight[j];
   }
   return { anchor, weights };
 }
@@ -233,16 +417,20 @@ function temporalAnchor(positions: WorldPoint[][], t: number, accelWeight: numbe
 function frameCost(problem: SolveProblem, frame: FrameInput, pts: WorldPoint[], anchor: WorldPoint[], weights: number[]): number {
   let f = 0;
   const diag2 = problem.camera.camera.width ** 2 + problem.camera.camera.height ** 2;
-  pts.forEach((p, j) => {
+  for (let j = 0; j < pts.length; j++) {
+    const p = pts[j];
     if (!frame.pins?.[j]) f += weights[j] * ((p[0] - anchor[j][0]) ** 2 + (p[1] - anchor[j][1]) ** 2 + (p[2] - anchor[j][2]) ** 2);
     const target = frame.targets[j];
-    if (!target) return;
-    const q = projectPoint(problem.camera, p);
+    if (!target) continue;
     const w = frame.weights?.[j] ?? 1;
+    const q = projectWithJacobian(problem.camera, p, SCRATCH_J);
     f += q ? w * ((q[0] - target[0]) ** 2 + (q[1] - target[1]) ** 2) : w * diag2;
-  });
+  }
   return f;
 }
+
+/** Scratch Jacobian for projections whose Jacobian is not wanted. */
+const SCRATCH_J = new Float64Array(6);
 
 /** The two parts of the total cost of a whole motion. */
 function costTerms(problem: SolveProblem, frames: FrameInput[], positions: WorldPoint[][], pixelWeight: number[], accelWeight: number[]) {
