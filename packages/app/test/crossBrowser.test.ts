@@ -18,6 +18,11 @@ import { launchEngine, penActions, pressKey, run, screenshot, touchActions, wait
  *   at pressure 1 and moves at 0 whatever was asked, which the app reads as "no pressure" (0.5).
  * Neither driver has the pen's eraser end (button 5 arrives as the tip), so erasing uses the
  * eraser tool (E) with the same pointer.
+ *
+ * The video reference is tested in Chromium only (lightTable.test.ts), which records its own
+ * clip: Firefox's MediaRecorder WebM has no seek index, and Firefox seeking forward in it by more
+ * than a second shows the old frame (the same outside the app, on a bare video element), while
+ * WebKitGTK here records MP4 that it then refuses to play (MEDIA_ERR_SRC_NOT_SUPPORTED).
  */
 const INPUT: Record<Engine, { pointerType: 'pen' | 'touch'; pressure: boolean }> = {
   firefox: { pointerType: 'touch', pressure: true },

@@ -2,6 +2,7 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { strokeWidth } from '../src/drawing/strokeOutline.ts';
 import { darkRun, line, openApp, penStroke, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
 import { documentOf, placement, sessionOf, setSession, toClient, useLightTable } from './sheet.ts';
+import { clipDrawings, recordClip } from './videoClip.ts';
 
 let app: AppHarness;
 
@@ -495,58 +496,8 @@ describe('the light table in Chromium', () => {
 
   it('shows a video reference frame by frame', async () => {
     const { page } = app;
-    // Record a real WebM in the page: red for at least 0.7 s and 12 painted frames, then blue for
-    // at least 0.6 s. A cold encoder may drop the first second or so of a recording, so the
-    // timing is measured and the switch located from the end of the video, which is kept.
-    const timing = await page.evaluate(async () => {
-      const c = document.createElement('canvas');
-      c.width = 160;
-      c.height = 90;
-      const ctx = c.getContext('2d')!;
-      const stream = c.captureStream(30);
-      const record = async (paint: (t: number) => boolean) => {
-        const rec = new MediaRecorder(stream, { mimeType: 'video/webm' });
-        const chunks: Blob[] = [];
-        rec.ondataavailable = (e) => chunks.push(e.data);
-        const stopped = new Promise((r) => (rec.onstop = r));
-        const t0 = performance.now();
-        rec.start();
-        await new Promise<void>((resolve) => {
-          const tick = () => (paint(performance.now() - t0) ? requestAnimationFrame(tick) : resolve());
-          requestAnimationFrame(tick);
-        });
-        rec.stop();
-        await stopped;
-        return chunks;
-      };
-      // Warm the encoder up with a throwaway clip.
-      await record((t) => {
-        ctx.fillStyle = '#808080';
-        ctx.fillRect(0, 0, 160, 90);
-        return t < 300;
-      });
-      let red = 0;
-      let blue = 0;
-      let switched = 0;
-      let end = 0;
-      const chunks = await record((t) => {
-        if (!switched && (t < 700 || red < 12)) {
-          ctx.fillStyle = '#ff0000';
-          red++;
-        } else {
-          if (!switched) switched = t;
-          ctx.fillStyle = '#0000ff';
-          blue++;
-        }
-        ctx.fillRect(0, 0, 160, 90);
-        end = t;
-        return !switched || t < switched + 600 || blue < 12;
-      });
-      const dt = new DataTransfer();
-      dt.items.add(new File(chunks, 'take1.webm', { type: 'video/webm' }));
-      document.querySelector('.app')!.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
-      return { blueSeconds: (end - switched) / 1000 };
-    });
+    // A real WebM recorded in the page (see recordClip), dropped on the window.
+    const timing = await page.evaluate(recordClip, { mimeType: 'video/webm', name: 'take1.webm' });
     await expect.poll(async () => (await documentOf(page)).reference?.kind, { timeout: 10_000 }).toBe('video');
     /** Red minus blue on an empty spot of the sheet, once the seek for `frame` has landed there. */
     const redMinusBlue = async (frame: number, want: 'red' | 'blue') => {
@@ -568,14 +519,9 @@ describe('the light table in Chromium', () => {
         .toBeGreaterThan(80);
       return diff;
     };
-    // Drawing k starts at screen frame 2k (the demo is on twos), (2k + 0.5) / 24 s into the
-    // footage. The video ends with the blue part, so it turned blue at duration - blueSeconds.
     const duration = await page.evaluate(() => window.__flipbook3d!.app.reference.frameCount(24) / 24);
-    const switchAt = duration - timing.blueSeconds;
+    const { switchAt, red: redDrawing, blue: blueDrawing } = clipDrawings(duration, timing.blueSeconds);
     expect(switchAt, 'the recording kept too little of its red part').toBeGreaterThan(0.3);
-    const at = (seconds: number) => Math.round((seconds * 24 - 0.5) / 2);
-    const redDrawing = at(switchAt / 2);
-    const blueDrawing = at(switchAt + timing.blueSeconds / 2);
     expect(blueDrawing, 'the recording is longer than the demo').toBeLessThan(19);
     expect(await redMinusBlue(redDrawing, 'red')).toBeGreaterThan(80);
     expect(await redMinusBlue(blueDrawing, 'blue')).toBeLessThan(-80);
