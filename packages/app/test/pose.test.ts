@@ -16,7 +16,7 @@ import {
   type ProjectDocument,
   type WorldPoint,
 } from '@flipbook3d/core';
-import { poseKeys, poseRig } from '../src/pose/posing.ts';
+import { dragSolve, framePose, poseKeys, poseRig } from '../src/pose/posing.ts';
 import { meanColour, openApp, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
 import { documentOf, placement, toClient } from './sheet.ts';
 import { rendered } from './viewport.ts';
@@ -230,6 +230,40 @@ describe('pose mode', () => {
     const ankle = joint('leftAnkle');
     for (let c = 0; c < 3; c++) expect(p[ankle][c] - p[knee][c]).toBeCloseTo(before.positions[ankle][c] - before.positions[knee][c], 3);
     expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Pose leftKnee');
+  });
+
+  it('draws the 3D view as a cheap draft while a node is dragged and at full quality after, the solve the same as without any view', async () => {
+    await load(unposed(), 0);
+    const { joint } = names(demo);
+    const before = await shown();
+    const knee = joint('leftKnee');
+    await focus(before.targets[knee]!);
+    const look = () =>
+      app.page.evaluate(() => {
+        const b = window.__flipbook3d!.app.build;
+        const v = b.visibleViewports[0];
+        return { interacting: b.interacting, quality: v.lastQuality, buffer: v.canvas.width, css: v.canvas.clientWidth, costume: b.content.context.visible };
+      });
+    await rendered(app.page);
+    const idle = await look();
+    expect(idle).toMatchObject({ interacting: false, quality: 'full', buffer: idle.css, costume: true });
+    const from = await client(before.targets[knee]!);
+    await drag(from, { x: from.x + 25, y: from.y - 10 }, 8, true);
+    await rendered(app.page);
+    const dragging = await look();
+    // A quarter of the pixels (half each way), no costume, no lights or shadows with it.
+    expect(dragging).toMatchObject({ interacting: true, quality: 'draft', buffer: Math.floor(idle.css / 2), costume: false });
+    const live = await shown();
+    await app.page.mouse.up();
+    await rendered(app.page);
+    expect(await look()).toMatchObject({ interacting: false, quality: 'full', buffer: idle.css, costume: true });
+    // The pose kept is the one shown while dragging, and exactly what the solver gives for the
+    // last cursor position with no view at all (here in Node).
+    const kept = positionsOf(demo, await poseOf(0));
+    expect(kept).toEqual(live.positions);
+    const rig = poseRig(unposed())!;
+    const alone = dragSolve(rig, framePose(rig, unposed(), 0), knee, live.targets[knee]!);
+    expect(kept).toEqual(alone.solution.pose.positions);
   });
 
   it('stops a leg drawn too long at its full length and says so while dragging', async () => {

@@ -70,7 +70,8 @@ export class CostumeWorkspace {
     private build: BuildWorkspace,
     private notify: (m: string) => void,
   ) {
-    build.content.scene.add(this.layer.group, this.proxy);
+    build.content.context.add(this.layer.group);
+    build.content.scene.add(this.proxy);
     this.shot = new ShotDialog(store, notify);
     this.meshInput = h('input', { type: 'file', accept: '.obj,.gltf,.glb', hidden: true, onchange: () => void this.importMesh() });
     this.imageInput = h('input', { type: 'file', accept: 'image/*', hidden: true, onchange: () => void this.importImage() });

@@ -351,6 +351,7 @@ export class PoseWorkspace {
     }
     (e.target as Element).setPointerCapture?.(e.pointerId);
     this.onDragStart?.();
+    this.build.setInteracting(true);
     this.drag = { pointerId: e.pointerId, frame: shown.frame, joint, base: shown.pose, cursor: this.sheet.toSheet(e.clientX, e.clientY), result: null };
     this.refresh();
   }
@@ -390,7 +391,7 @@ export class PoseWorkspace {
     const d = this.drag;
     if (!d || e.pointerId !== d.pointerId) return;
     e.stopPropagation();
-    this.drag = null;
+    this.cancelDrag();
     const rig = this.rig;
     if (cancelled || !d.result || !rig) return this.refresh();
     const r = d.result;
@@ -400,6 +401,7 @@ export class PoseWorkspace {
 
   private cancelDrag(): void {
     this.drag = null;
+    this.build.setInteracting(false);
   }
 
   // ---- commands -------------------------------------------------------------

@@ -58,6 +58,7 @@ export class BuildWorkspace {
   hovered: Viewport | null = null;
   private raf = 0;
   private gizmoDragging = false;
+  private draft = false;
   /** Renders done, for tests that wait for the views to catch up. */
   renders = 0;
   /** The light table's underlay: grid and skeleton in paper colours through the drawing camera. */
@@ -125,6 +126,25 @@ export class BuildWorkspace {
     return LAYOUT_VIEWS[this.skel.state.layout].map((i) => this.viewports[i]);
   }
 
+  /** Whether the views draw drafts now (see {@link setInteracting}), for tests. */
+  get interacting(): boolean {
+    return this.draft;
+  }
+
+  /**
+   * Set while the animator drags (pointer down on a node until up): the views then draw drafts —
+   * a quarter of the pixels and no costume, so no lights or shadows (the costume is context, and
+   * it keeps the stored pose until the drag ends anyway) — at most once a display frame, as
+   * always. When it is cleared they draw once at full quality. On SwiftShader the demo's view
+   * took 43 ms a frame at full quality, 8–11 ms as a draft.
+   */
+  setInteracting(on: boolean): void {
+    if (on === this.draft) return;
+    this.draft = on;
+    this.content.context.visible = !on;
+    this.invalidate();
+  }
+
   /** Schedules a render of every visible viewport on the next animation frame. */
   invalidate(): void {
     if (this.raf) return;
@@ -154,7 +174,7 @@ export class BuildWorkspace {
       // Each view shows only its own gizmo, sized for its camera.
       const helpers = views.map((o) => o.gizmo.getHelper());
       for (const [i, helper] of helpers.entries()) helper.visible = gizmoOn && views[i] === v;
-      v.render((camera, rect) => this.content.fitToCamera(camera, rect.height));
+      v.render((camera, rect) => this.content.fitToCamera(camera, rect.height), this.draft);
       v.placeLabels(this.content.showRest && this.content.armature.visible ? doc.scene.skeleton.points.map((p) => p.rest) : []);
     }
     this.renders++;

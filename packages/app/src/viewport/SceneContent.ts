@@ -142,6 +142,11 @@ export class SceneContent {
    * workspace hangs in it). Hidden, it leaves the costume and the shot; the tools' highlights stay.
    */
   readonly armature = new THREE.Group();
+  /**
+   * What the views show as context only — the costume and its lights: left out of the draft
+   * frames drawn while the animator drags (see BuildWorkspace.setInteracting).
+   */
+  readonly context = new THREE.Group();
   private skeletonGroup = new THREE.Group();
   private highlightGroup = new THREE.Group();
   private sheet: THREE.Group = new THREE.Group();
@@ -172,7 +177,7 @@ export class SceneContent {
     else {
       this.scene.background = new THREE.Color(0x15171b);
       this.armature.add(this.skeletonGroup);
-      this.scene.add(floor(), this.grid, this.armature, this.highlightGroup, this.sheet);
+      this.scene.add(floor(), this.grid, this.armature, this.highlightGroup, this.sheet, this.context);
     }
     this.highlightGroup.renderOrder = 5;
     this.sheetCanvas.width = 960;

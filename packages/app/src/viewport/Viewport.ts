@@ -24,6 +24,13 @@ export const VIEW_LABELS: Record<ViewKind, string> = {
   top: 'Top (ortho)',
 };
 
+/**
+ * A draft frame's pixel ratio, as a fraction of the full one: a quarter of the pixels. On
+ * SwiftShader the demo's view (482 × 628 CSS px) drew without its costume in 12 ms at full size,
+ * 8–11 ms at half.
+ */
+const DRAFT_PIXEL_SCALE = 0.5;
+
 /** Where each fixed orthographic view looks from, relative to its target. */
 const ORTHO_FROM: Record<'front' | 'side' | 'top', [number, number, number]> = { front: [0, 0, 10], side: [10, 0, 0], top: [0, 10, 0] };
 
@@ -42,6 +49,8 @@ export class Viewport {
   /** Show the current frame's drawing on its sheet in this view. */
   showDrawing: boolean;
   private renderer: THREE.WebGLRenderer | null = null;
+  /** How the last frame was drawn (null before the first), for tests. */
+  lastQuality: 'full' | 'draft' | null = null;
   /** Whether this view's renderer draws shadow maps (null before its first render), for tests. */
   get shadowMaps(): boolean | null {
     return this.renderer ? this.renderer.shadowMap.enabled : null;
@@ -166,13 +175,19 @@ export class Viewport {
     }
   }
 
-  /** Renders the shared scene through this view's camera; `prepare` runs once the camera fits the image. */
-  render(prepare: (camera: THREE.Camera, rect: ImageRect) => void): void {
+  /**
+   * Renders the shared scene through this view's camera; `prepare` runs once the camera fits the
+   * image. A `draft` frame (while a drag is under way) fills a drawing buffer with a quarter of
+   * the pixels, which the browser stretches over the canvas.
+   */
+  render(prepare: (camera: THREE.Camera, rect: ImageRect) => void, draft = false): void {
     if (this.failed) return;
     try {
       if (!this.renderer) {
-        this.renderer = new THREE.WebGLRenderer({ canvas: this.canvas, antialias: true, preserveDrawingBuffer: true });
-        this.renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
+        // Multisampled: a context cannot drop it for drafts, and a multisampled render target
+        // instead cost 167 ms a frame on SwiftShader against 43 ms. Not preserved: nothing reads
+        // these canvases back (screenshots come from the compositor), and preserving costs a copy.
+        this.renderer = new THREE.WebGLRenderer({ canvas: this.canvas, antialias: true });
         this.renderer.setScissorTest(true);
         // The shot's shadows, cast once the costume layer's lights do (the Shadows switch).
         useShadows(this.renderer);
@@ -186,7 +201,10 @@ export class Viewport {
     const w = this.canvas.clientWidth;
     const hgt = this.canvas.clientHeight;
     if (w === 0 || hgt === 0) return;
+    const ratio = Math.min(2, window.devicePixelRatio || 1) * (draft ? DRAFT_PIXEL_SCALE : 1);
+    if (r.getPixelRatio() !== ratio) r.setPixelRatio(ratio);
     r.setSize(w, hgt, false);
+    this.lastQuality = draft ? 'draft' : 'full';
     const rect = this.imageRect();
     this.fitCameras(rect);
     r.setScissor(0, 0, w, hgt);
