@@ -1,5 +1,5 @@
 import type { Ray } from '../camera/camera.ts';
-import { dot, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { addScaled, dot, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import type { Plane } from './skeleton.ts';
 
 /**
@@ -38,11 +38,10 @@ export interface RayPlaneHit {
  */
 export function rayPlane(ray: Ray, plane: Plane): RayPlaneHit | null {
   const n = plane.normal;
-  const d = ray.direction;
-  const nd = dot(n, d);
+  const nd = dot(n, ray.direction);
   if (!(Math.abs(nd) > 1e-12 * Math.sqrt(dot(n, n)))) return null;
   const t = dot(n, sub(plane.point, ray.origin)) / nd;
-  return { point: [ray.origin[0] + d[0] * t, ray.origin[1] + d[1] * t, ray.origin[2] + d[2] * t], t };
+  return { point: addScaled(ray.origin, ray.direction, t), t };
 }
 
 /**

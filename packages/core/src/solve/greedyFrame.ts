@@ -1,5 +1,5 @@
 import { pixelRay, toCameraSpace, type Ray } from '../camera/camera.ts';
-import { dot, sub, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
+import { add, addScaled, dot, sub, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
 import { oppositeFlip, type Flip } from '../skeleton/pose.ts';
 import { projectOntoPlane, rayPlane } from '../skeleton/mirror.ts';
 import { otherEnd, type JointId, type Plane } from '../skeleton/skeleton.ts';
@@ -75,8 +75,7 @@ export function greedyFrame(problem: SolveProblem, previous: PreviousFrame, fram
       if (placed[o]) continue;
       const ray = rays[o];
       if (!ray) {
-        const off = sub(prevPos[o], prevPos[j]);
-        place(o, [positions[j][0] + off[0], positions[j][1] + off[1], positions[j][2] + off[2]]);
+        place(o, add(positions[j], sub(prevPos[o], prevPos[j])));
         placedBy[s] = 'rigid';
         continue;
       }
@@ -125,12 +124,7 @@ function rayPlaneOrNearest(ray: Ray, plane: Plane, fallback: WorldPoint): WorldP
 /** The point of `ray` at the camera-space depth of `reference`: keeps a joint's depth as the drawing moves it. */
 function pointAtDepth(problem: SolveProblem, ray: Ray, reference: WorldPoint): WorldPoint {
   const z = toCameraSpace(problem.camera, reference)[2];
-  const f = problem.camera.forward;
-  if (problem.camera.camera.projection === 'orthographic') {
-    const t = z;
-    return [ray.origin[0] + ray.direction[0] * t, ray.origin[1] + ray.direction[1] * t, ray.origin[2] + ray.direction[2] * t];
-  }
-  const cos = dot(ray.direction, f);
-  const t = cos > 1e-12 ? z / cos : z;
-  return [ray.origin[0] + ray.direction[0] * t, ray.origin[1] + ray.direction[1] * t, ray.origin[2] + ray.direction[2] * t];
+  if (problem.camera.camera.projection === 'orthographic') return addScaled(ray.origin, ray.direction, z);
+  const cos = dot(ray.direction, problem.camera.forward);
+  return addScaled(ray.origin, ray.direction, cos > 1e-12 ? z / cos : z);
 }
