@@ -1,5 +1,6 @@
 import type { Key, Track } from '../document/objectSchema.ts';
 import { easeTiming } from '../sequence/inbetween.ts';
+import { keySpan } from '../sequence/keySpan.ts';
 import { hermite } from '../math/hermite.ts';
 
 /** A key with every shaping number at its default: linear, no ease, plain Catmull–Rom tangents. */
@@ -24,24 +25,15 @@ export function makeKey(time: number, value: number[], patch: Partial<Omit<Key, 
  */
 export function sampleTrack(track: Track, time: number): number[] | null {
   if (track.length === 0) return null;
-  if (time <= track[0].time || track.length === 1) return [...track[0].value];
-  const last = track[track.length - 1];
-  if (time >= last.time) return [...last.value];
-  // Binary search for the span [i, i + 1] holding time.
-  let lo = 0;
-  let hi = track.length - 1;
-  while (hi - lo > 1) {
-    const mid = (lo + hi) >> 1;
-    if (track[mid].time <= time) lo = mid;
-    else hi = mid;
-  }
-  const a = track[lo];
-  const b = track[lo + 1];
+  const span = keySpan(track, time);
+  if ('at' in span) return [...track[span.at].value];
+  const a = track[span.from];
+  const b = track[span.from + 1];
   if (a.interpolation === 'step') return [...a.value];
-  const u = easeTiming((time - a.time) / (b.time - a.time), a.easeOut, b.easeIn);
+  const u = easeTiming(span.fraction, a.easeOut, b.easeIn);
   if (a.interpolation === 'linear') return a.value.map((v, k) => v + (b.value[k] - v) * u);
-  const outA = tangent(track, lo, 'out');
-  const inB = tangent(track, lo + 1, 'in');
+  const outA = tangent(track, span.from, 'out');
+  const inB = tangent(track, span.from + 1, 'in');
   return hermite(u, a.value, outA, b.value, inB);
 }
 

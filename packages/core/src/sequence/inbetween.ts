@@ -2,6 +2,7 @@ import { hermite } from '../math/hermite.ts';
 import { normalize, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import type { JointId, Skeleton } from '../skeleton/skeleton.ts';
 import { spanningTree, type SpanningTree } from '../skeleton/spanningTree.ts';
+import { keySpan } from './keySpan.ts';
 
 /** A posed key: the whole skeleton at a time (in frames; fractional times are fine). */
 export interface PoseKey {
@@ -42,15 +43,13 @@ export function inbetweenRig(skeleton: Skeleton, root?: JointId): InbetweenRig {
 export function sampleInbetween(rig: InbetweenRig, keys: PoseKey[], time: number): WorldPoint[] {
   if (keys.length === 0) throw new Error('sampleInbetween: no keys');
   const copy = (k: PoseKey) => k.positions.map((p): WorldPoint => [p[0], p[1], p[2]]);
-  if (time <= keys[0].time || keys.length === 1) return copy(keys[0]);
-  const last = keys[keys.length - 1];
-  if (time >= last.time) return copy(last);
-  let i = 0;
-  while (keys[i + 1].time <= time) i++;
+  const span = keySpan(keys, time);
+  if ('at' in span) return copy(keys[span.at]);
+  const i = span.from;
   const a = keys[i];
   const b = keys[i + 1];
   if (a.hold) return copy(a);
-  const u = easeTiming((time - a.time) / (b.time - a.time), a.easeOut ?? 0, b.easeIn ?? 0);
+  const u = easeTiming(span.fraction, a.easeOut ?? 0, b.easeIn ?? 0);
   const k0 = keys[Math.max(0, i - 1)];
   const k3 = keys[Math.min(keys.length - 1, i + 2)];
   const { tree, skeleton } = rig;

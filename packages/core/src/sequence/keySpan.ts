@@ -1,0 +1,30 @@
+/**
+ * Where a time falls among keys: on one key (`at`, its index) or inside the span from key `from`
+ * to key `from + 1`, `fraction` of the way along (0 ≤ fraction < 1; rounding can make it 1).
+ */
+export type KeySpan = { at: number } | { from: number; fraction: number };
+
+/**
+ * The first step of sampling any keyed curve (key tracks, posed keys): which two keys surround
+ * `time` and how far between them it lies; the caller then blends. At or before the first key, or
+ * with a single key, it is `{ at: 0 }`; at or after the last, `{ at: last }`. Keys sharing a time
+ * hand over at that time: the span starts at the later of them. A binary search, O(log n).
+ *
+ * Assumes a non-empty list sorted by time (validated tracks and solver keys are).
+ *
+ * @example keySpan([{ time: 0 }, { time: 8 }, { time: 12 }], 10) // { from: 1, fraction: 0.5 }
+ */
+export function keySpan(keys: readonly { time: number }[], time: number): KeySpan {
+  const last = keys.length - 1;
+  if (time <= keys[0].time || last === 0) return { at: 0 };
+  if (time >= keys[last].time) return { at: last };
+  // Invariant: keys[lo].time <= time < keys[hi].time.
+  let lo = 0;
+  let hi = last;
+  while (hi - lo > 1) {
+    const mid = (lo + hi) >> 1;
+    if (keys[mid].time <= time) lo = mid;
+    else hi = mid;
+  }
+  return { from: lo, fraction: (time - keys[lo].time) / (keys[lo + 1].time - keys[lo].time) };
+}
