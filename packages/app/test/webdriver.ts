@@ -12,7 +12,7 @@ import type { Pixels } from './browser.ts';
 /**
  * The engines the cross-browser tests drive through classic W3C WebDriver (selenium-webdriver):
  * Debian's Firefox ESR through geckodriver, and WebKitGTK (the engine of Safari, with its
- * MiniBrowser) through WebKitWebDriver. .ci/run installs all three programs.
+ * MiniBrowser) through WebKitWebDriver, both on Xvfb. .ci/run installs them all.
  */
 export type Engine = 'firefox' | 'webkit';
 
@@ -30,7 +30,7 @@ export const XVFB = '/usr/bin/Xvfb';
 const NEEDS: Record<Engine, [string, string][]> = {
   firefox: [
     [FIREFOX, 'apt-get install firefox-esr'],
-    [GECKODRIVER, 'cargo install geckodriver --locked'],
+    [GECKODRIVER, 'cargo install geckodriver --version 0.37.1 --locked'],
   ],
   webkit: [
     [WEBKIT_DRIVER, 'apt-get install webkit2gtk-driver'],
