@@ -178,13 +178,13 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
         done(m);
         continue;
       }
-      const track = trackSegment(problem, frames, baseline, positions, p, m, opts, diagnostics);
+      const track = trackSegment(problem, frames, baseline, positions, s, p, m, opts, diagnostics);
       if (track.factor !== 1) proportionErrors.push({ segment: s, factor: track.factor });
       track.priors = (priorsBySegment.get(s) ?? []).filter((prior) => priorJoints(skeleton, prior, p).every((j) => placed[j]));
       tracks.push(track);
     }
     if (!tracks.length) continue;
-    const { signs, margins } = chooseSigns(problem, tracks, { rest, positions, rigid: unit && tracks.length ? { anchors: unit.anchors } : null });
+    const { signs, margins } = chooseSigns(problem, tracks, { rest, positions, rigid: unit ? { anchors: unit.anchors } : null });
     tracks.forEach((track, j) => {
       placeTrack(track, signs[j], positions);
       for (let t = 0; t < T; t++) {
@@ -258,13 +258,13 @@ function trackSegment(
   frames: FrameInput[],
   baseline: FrameSolution[],
   positions: WorldPoint[][],
+  s: SegmentId,
   p: JointId,
   c: JointId,
   opts: AutoOptions,
   diagnostics: AutoFrameDiagnostics[],
 ): SegmentTrack & { factor: number } {
   const T = frames.length;
-  const s = problem.topology.jointSegments[c].find((k) => otherEnd(problem.skeleton.segments[k], c) === p)!;
   const seg = problem.skeleton.segments[s];
   const L = seg.length;
   const h = new Float64Array(T);
