@@ -31,8 +31,9 @@ export interface RayPlaneHit {
  * or null when the ray runs parallel to it: the cosine between direction and normal at most 1e-12.
  * One threshold for every caller, and the solver's own zero for directions (flipTolerance,
  * lengthFloor and greedy's depth keep use 1e-12 as well, so plane locks behave as before). Grid
- * picking used 1e-9; the rays between the two meet the plane at least 1e9 times the ray origin's distance
- * from it away, so they still miss any grid (as `outside`, no longer `parallel`).
+ * picking used 1e-9; a ray between the two meets the plane at least 1e9 times its origin's
+ * distance from the plane away, so unless the eye sits in the grid's plane it still misses the
+ * grid (as `outside` now, not `parallel`).
  * A hit behind the origin (t < 0) is returned too: a plane lock takes it, a grid pick refuses it.
  * Assumes `ray.direction` is unit length (pixelRay's are); the normal need not be.
  */
