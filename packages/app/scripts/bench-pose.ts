@@ -16,9 +16,12 @@
  * Moves go two ways: closed loop (the next move once this one's frame is committed, like a hand
  * that sees each pose before moving on; nothing queues) and open loop at 60 Hz, not waiting (a
  * mouse; moves arriving within one frame are coalesced and the frame counts for the last). Each
- * runs under Chromium's default switches (the compositor on SwiftShader too), with the software
- * compositor (`--disable-gpu-compositing`; WebGL stays on SwiftShader), and with that and frame
- * pacing off (`--disable-gpu-vsync --disable-frame-rate-limit`). The closed
+ * runs first with the software compositor (`--disable-gpu-compositing`; WebGL stays on
+ * SwiftShader) — the headline figures: by default headless Chromium composites on SwiftShader
+ * too, and each swap then takes 140–300 ms even for a blank page, which is this GPU-less
+ * machine, not the app (a real browser composites on its GPU) — then under the default switches,
+ * still reported, and with the software compositor and frame pacing off (`--disable-gpu-vsync
+ * --disable-frame-rate-limit`). The closed
  * loop also runs under a trace, for Chromium's own EventLatency: each event from reaching the
  * browser to its frame being presented, by pipeline stage. A control page in the same browser —
  * one 2D canvas that draws a dot per move, no app — shows what the browser alone costs.
@@ -33,8 +36,8 @@ const MOVES = 80;
 const OPEN_LOOP_MS = 1000 / 60;
 
 const VARIANTS: [string, string[]][] = [
-  ['default switches (compositing on SwiftShader)', []],
   ['--disable-gpu-compositing (software compositor; WebGL still on SwiftShader)', ['--disable-gpu-compositing']],
+  ['default switches (compositing on SwiftShader)', []],
   ['--disable-gpu-compositing --disable-gpu-vsync --disable-frame-rate-limit', ['--disable-gpu-compositing', '--disable-gpu-vsync', '--disable-frame-rate-limit']],
 ];
 const CASES: [string, string, number][] = [
