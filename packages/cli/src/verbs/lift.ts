@@ -19,7 +19,7 @@ Options:
                            auto    the best the solver can do over the whole sequence
   --refine-sequence      auto: finish with a refinement of every joint over the whole
                          sequence (noise-weighted reprojection + 3D smoothness, lengths
-                         exact); a few millimetres closer on noisy drawings, ~10x slower
+                         exact); closer on noisy drawings, about twice auto's time
   --drawing-scale        auto: estimate each frame's drawing scale and, where it drifts
                          beyond the limbs' own noise, divide it out
   -h, --help             show this help

@@ -323,7 +323,7 @@ function jointNoise(problem: SolveProblem, frames: FrameInput[]): { sigma: numbe
     // true motion (only foreshortening changes it), where the joint's track carries the figure's
     // travel and swing. A joint pinned in most frames is placed, not drawn.
     const limb = differenceNoise(lengths, drawn);
-    const typicalLength = median(Array.from(lengths).filter((_, t) => drawn[t]));
+    const typicalLength = median(lengths.filter((_, t) => drawn[t]));
     if (limb !== null && 2 * pinned < T) relative.push(limb / Math.max(typicalLength, 1e-12));
   }
   const known = raw.filter((s): s is number => s !== null);
@@ -456,8 +456,8 @@ function costTerms(problem: SolveProblem, frames: FrameInput[], positions: World
   return { reprojection, smoothness };
 }
 
-function median(xs: number[]): number {
-  const s = [...xs].sort((a, b) => a - b);
+function median(xs: ArrayLike<number>): number {
+  const s = Float64Array.from(xs).sort();
   const m = s.length >> 1;
   return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2;
 }
