@@ -2,10 +2,12 @@ import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { projectPoint, type Camera } from '../camera/camera.ts';
 import { seededNormal } from '../../test-support/mocapDrawings.ts';
+import { arbCamera, arbSkeleton } from '../../test-support/randomScenes.ts';
 import { distance, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
 import { makeSkeleton, type Skeleton } from '../skeleton/skeleton.ts';
 import { flipOf } from '../solve/convertLine.ts';
 import { makeProblem, type FrameInput, type FrameSolution, type SolveProblem } from '../solve/problem.ts';
+import { restFrame, solveFrames } from '../solve/solveSequence.ts';
 import { refineSequence } from './refineSequence.ts';
 import { solveAuto } from './solveAuto.ts';
 
@@ -126,5 +128,36 @@ describe('refineSequence (global refinement over the sequence)', () => {
       }),
       { seed: 20261213, numRuns: 40 },
     );
+  });
+
+  it('on random skeletons (cycles too), cameras and wild drawings: finite, never costlier, no new strain', () => {
+    let refinedRuns = 0;
+    let runs = 0;
+    fc.assert(
+      fc.property(arbSkeleton({ cycles: true, maxJoints: 9 }), arbCamera, fc.integer({ min: 1, max: 1e6 }), (skeleton, camera, seed) => {
+        const problem = makeProblem(skeleton, camera);
+        const n = skeleton.joints.length;
+        const rest = restFrame(problem).targets;
+        const randn = seededNormal(seed);
+        // A drawing that wanders around the rest pose's, with a joint now and then undrawn.
+        const frames: FrameInput[] = Array.from({ length: 30 }, (_, t) => ({
+          targets: rest.map((p, j) => (p && (t + j) % 11 !== 3 ? ([p[0] + 6 * t + 8 * randn(), p[1] + 8 * randn()] as PixelPoint) : undefined)),
+        }));
+        const start: FrameSolution[] = [];
+        solveFrames(problem, frames, 'greedy', (sol) => start.push(sol));
+        const refined = refineSequence(problem, frames, start, { fps: 24, sweeps: 2 });
+        runs++;
+        if (refined.sweeps > 0) refinedRuns++;
+        expect(refined.cost.end).toBeLessThanOrEqual(refined.cost.start);
+        refined.frames.forEach((f, t) => {
+          expect(f.pose.positions.length).toBe(n);
+          expect(f.pose.positions.every((p) => p.every(Number.isFinite))).toBe(true);
+          expect(f.strained.length).toBeLessThanOrEqual(start[t].strained.length);
+        });
+      }),
+      { seed: 7, numRuns: 150 },
+    );
+    // Most of these drawings are noisy enough to be refined, so the property is not vacuous.
+    expect(refinedRuns).toBeGreaterThan(runs / 2);
   });
 });
