@@ -1,5 +1,6 @@
 import { pixelRay, projectPoint, viewDirectionAt } from '../camera/camera.ts';
 import { anyPerpendicular, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { differenceNoise } from '../math/differenceNoise.ts';
 import { smoothToNoise } from '../math/whittakerSmooth.ts';
 import { spanningTree, type SpanningTree } from '../skeleton/spanningTree.ts';
 import type { RigidGroup } from '../skeleton/rigidGroups.ts';
@@ -274,7 +275,8 @@ function trackSegment(
   const d: Vec3[] = new Array(T);
   observeSegment(problem, frames, baseline, positions, p, c, L, { h, drawn, e, d });
 
-  const noise = drawingNoise(h, drawn, L);
+  // Too short a sequence to tell counts as nearly exact; the floor keeps later divisions finite.
+  const noise = Math.max(differenceNoise(h, drawn) ?? 1e-6 * L, 1e-9 * L);
   // The drawn length h is smooth in time even where the limb crosses the picture plane (there it
   // peaks), so it is denoised before depth, whose magnitude has a kink at every crossing.
   // Averaging depth instead would average a biased quantity: near the plane a noisy h gives
@@ -480,22 +482,6 @@ function proportionFactor(h: Float64Array, drawn: Uint8Array, L: number, toleran
   return q > 1 + tolerance ? q : 1;
 }
 
-/**
- * Noise level of the drawn in-picture length, scene units: from third differences, in which smooth
- * motion nearly vanishes at animation frame rates while white noise grows by sqrt(20).
- */
-function drawingNoise(h: Float64Array, drawn: Uint8Array, L: number): number {
-  const diffs: number[] = [];
-  for (let t = 3; t < h.length; t++) {
-    if (drawn[t] && drawn[t - 1] && drawn[t - 2] && drawn[t - 3]) {
-      diffs.push(Math.abs(h[t] - 3 * h[t - 1] + 3 * h[t - 2] - h[t - 3]));
-    }
-  }
-  if (diffs.length < 5) return 1e-6 * L;
-  diffs.sort((a, b) => a - b);
-  const mad = diffs[Math.floor(diffs.length / 2)];
-  return Math.max((1.4826 * mad) / Math.sqrt(20), 1e-9 * L);
-}
 
 /** The depth sign (+1 away along the ray, -1 toward) that realises the animator's flip for this segment. */
 function signForFlip(
