@@ -242,21 +242,34 @@ describe('pose mode', () => {
       app.page.evaluate(() => {
         const b = window.__flipbook3d!.app.build;
         const v = b.visibleViewports[0];
-        return { interacting: b.interacting, quality: v.lastQuality, buffer: v.canvas.width, css: v.canvas.clientWidth, costume: b.content.context.visible };
+        const draft = v.draftCanvas;
+        // getContext hands back the context each canvas already has.
+        const multisampled = (c: HTMLCanvasElement) => c.getContext('webgl2')?.getContextAttributes()?.antialias ?? null;
+        return {
+          interacting: b.interacting,
+          quality: v.lastQuality,
+          full: v.canvas.width,
+          css: v.canvas.clientWidth,
+          multisampled: multisampled(v.canvas),
+          draft: draft.hidden ? null : draft.width,
+          draftMultisampled: draft.hidden ? null : multisampled(draft),
+          costume: b.content.context.visible,
+        };
       });
     await rendered(app.page);
     const idle = await look();
-    expect(idle).toMatchObject({ interacting: false, quality: 'full', buffer: idle.css, costume: true });
+    expect(idle).toMatchObject({ interacting: false, quality: 'full', full: idle.css, multisampled: true, draft: null, costume: true });
     const from = await client(before.targets[knee]!);
     await drag(from, { x: from.x + 25, y: from.y - 10 }, 8, true);
     await rendered(app.page);
     const dragging = await look();
-    // A quarter of the pixels (half each way), no costume, no lights or shadows with it.
-    expect(dragging).toMatchObject({ interacting: true, quality: 'draft', buffer: Math.floor(idle.css / 2), costume: false });
+    // On the draft canvas over the view: a quarter of the pixels (half each way), not
+    // multisampled, no costume, no lights or shadows with it.
+    expect(dragging).toMatchObject({ interacting: true, quality: 'draft', draft: Math.floor(idle.css / 2), draftMultisampled: false, costume: false });
     const live = await shown();
     await app.page.mouse.up();
     await rendered(app.page);
-    expect(await look()).toMatchObject({ interacting: false, quality: 'full', buffer: idle.css, costume: true });
+    expect(await look()).toMatchObject({ interacting: false, quality: 'full', full: idle.css, multisampled: true, draft: null, costume: true });
     // The pose kept is the one shown while dragging, and exactly what the solver gives for the
     // last cursor position with no view at all (here in Node).
     const kept = positionsOf(demo, await poseOf(0));

@@ -133,10 +133,10 @@ export class BuildWorkspace {
 
   /**
    * Set while the animator drags (pointer down on a node until up): the views then draw drafts —
-   * a quarter of the pixels and no costume, so no lights or shadows (the costume is context, and
-   * it keeps the stored pose until the drag ends anyway) — at most once a display frame, as
-   * always. When it is cleared they draw once at full quality. On SwiftShader the demo's view
-   * took 43 ms a frame at full quality, 8–11 ms as a draft.
+   * a quarter of the pixels, not multisampled, and no costume, so no lights or shadows (the
+   * costume is context, and it keeps the stored pose until the drag ends anyway) — at most once a
+   * display frame, as always. When it is cleared they draw once at full quality. On SwiftShader
+   * the demo's view took 40–43 ms a frame at full quality, 3.4 ms as a draft.
    */
   setInteracting(on: boolean): void {
     if (on === this.draft) return;

@@ -26,8 +26,8 @@ export const VIEW_LABELS: Record<ViewKind, string> = {
 
 /**
  * A draft frame's pixel ratio, as a fraction of the full one: a quarter of the pixels. On
- * SwiftShader the demo's view (482 × 628 CSS px) drew without its costume in 12 ms at full size,
- * 8–11 ms at half.
+ * SwiftShader the demo's view (482 × 628 CSS px) drew without its costume in 13.5 ms at full size
+ * multisampled, 7.5 ms at half; without multisampling 4.9 and 3.4 ms.
  */
 const DRAFT_PIXEL_SCALE = 0.5;
 
@@ -49,6 +49,13 @@ export class Viewport {
   /** Show the current frame's drawing on its sheet in this view. */
   showDrawing: boolean;
   private renderer: THREE.WebGLRenderer | null = null;
+  /**
+   * Draws the drafts: a second context, not multisampled (a context fixes that when it is made),
+   * on a canvas over the first and shown only while a draft is on screen. Undefined until the
+   * first draft; null when no second context could be had (the drafts then use the first).
+   */
+  private drafts: THREE.WebGLRenderer | null | undefined;
+  readonly draftCanvas = h('canvas', { class: 'view3d-canvas view3d-draft', hidden: true });
   /** How the last frame was drawn (null before the first), for tests. */
   lastQuality: 'full' | 'draft' | null = null;
   /** Whether this view's renderer draws shadow maps (null before its first render), for tests. */
@@ -88,6 +95,7 @@ export class Viewport {
       'div',
       { class: 'viewport view3d', dataset: { viewport: '3d' } },
       this.canvas,
+      this.draftCanvas,
       this.labels,
       h('div', { class: 'view3d-bar' }, this.select, h('label', { class: 'view3d-check', title: 'Show the current drawing in the drawing camera' }, this.drawingToggle, 'Drawing'), useButton),
     );
@@ -177,16 +185,16 @@ export class Viewport {
 
   /**
    * Renders the shared scene through this view's camera; `prepare` runs once the camera fits the
-   * image. A `draft` frame (while a drag is under way) fills a drawing buffer with a quarter of
-   * the pixels, which the browser stretches over the canvas.
+   * image. A `draft` frame (while a drag is under way) is drawn without multisampling into a
+   * drawing buffer with a quarter of the pixels, which the browser stretches over the canvas.
    */
   render(prepare: (camera: THREE.Camera, rect: ImageRect) => void, draft = false): void {
     if (this.failed) return;
     try {
       if (!this.renderer) {
-        // Multisampled: a context cannot drop it for drafts, and a multisampled render target
-        // instead cost 167 ms a frame on SwiftShader against 43 ms. Not preserved: nothing reads
-        // these canvases back (screenshots come from the compositor), and preserving costs a copy.
+        // Multisampled (the drafts have their own context without: a multisampled render target
+        // here instead cost 167 ms a frame on SwiftShader against 43 ms). Not preserved: nothing
+        // reads these canvases back (screenshots come from the compositor), and preserving costs a copy.
         this.renderer = new THREE.WebGLRenderer({ canvas: this.canvas, antialias: true });
         this.renderer.setScissorTest(true);
         // The shot's shadows, cast once the costume layer's lights do (the Shadows switch).
@@ -197,7 +205,8 @@ export class Viewport {
       this.element.append(h('div', { class: 'view3d-failed' }, 'WebGL is not available in this browser, so the 3D views cannot be shown.'));
       return;
     }
-    const r = this.renderer;
+    const r = draft ? this.draftRenderer() : this.renderer;
+    this.draftCanvas.hidden = r === this.renderer;
     const w = this.canvas.clientWidth;
     const hgt = this.canvas.clientHeight;
     if (w === 0 || hgt === 0) return;
@@ -219,6 +228,19 @@ export class Viewport {
     (this.gizmo as unknown as { viewport: THREE.Vector4 | null }).viewport = this.kind === 'drawing' ? new THREE.Vector4(rect.x, y, rect.width, rect.height) : null;
     prepare(this.camera(), rect);
     r.render(this.content.scene, this.camera());
+  }
+
+  /** The drafts' renderer, made on the first draft; the full one when a second context cannot be had. */
+  private draftRenderer(): THREE.WebGLRenderer {
+    if (this.drafts === undefined) {
+      try {
+        this.drafts = new THREE.WebGLRenderer({ canvas: this.draftCanvas });
+        this.drafts.setScissorTest(true);
+      } catch {
+        this.drafts = null;
+      }
+    }
+    return this.drafts ?? this.renderer!;
   }
 
   /** Places the number labels: `points[i]` gets the label `i + 1`; points behind the camera get none. */
@@ -303,5 +325,6 @@ export class Viewport {
     this.orbit.dispose();
     this.gizmo.dispose();
     this.renderer?.dispose();
+    this.drafts?.dispose();
   }
 }
