@@ -122,9 +122,11 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
   const limbCost = (k: number, j: number, sign: 1 | -1) => {
     const track = tracks[j];
     const t = informative[k];
-    const dir = normalize(addScaled(scale(track.e[t], track.h[t]), track.d[t], sign * track.half[t]));
     let cost = 0;
-    for (const prior of track.priors) cost += priorCost(problem.skeleton, prior, track.parent, ctx.positions[t], dir);
+    if (track.priors.length) {
+      const dir = normalize(addScaled(scale(track.e[t], track.h[t]), track.d[t], sign * track.half[t]));
+      for (const prior of track.priors) cost += priorCost(problem.skeleton, prior, track.parent, ctx.positions[t], dir);
+    }
     if (k === 0) {
       const restDepth = dot(sub(ctx.rest[track.child], ctx.rest[track.parent]), track.d[t]);
       cost += ((sign * track.half[t] - restDepth) / (0.5 * track.length)) ** 2;
