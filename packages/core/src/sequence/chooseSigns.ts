@@ -1,4 +1,4 @@
-import { addScaled, distance, dot, normalize, scale, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { addScaled, cross, distance, dot, normalize, scale, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import type { JointId, SegmentId } from '../skeleton/skeleton.ts';
 import type { SolveProblem } from '../solve/problem.ts';
 import { priorCost, type PosePrior } from './posePriors.ts';
@@ -53,7 +53,7 @@ export const MAX_RIGID_TRACKS = 8;
  * the margin of that choice. A lone limb has two candidates per frame, ±depth. Limbs that move
  * as one rigid body (a hand's knuckles, a pelvis, a bone with a twist bone beside it) are chosen
  * in two steps: first the body or its mirror image — per frame the sign combination that best
- * keeps their rest distances and its mirror (all signs swapped), scored on the smoothness of all
+ * keeps their rest distances and handedness, and its mirror (all signs swapped), scored on the smoothness of all
  * their depths at once, so a body is never torn apart limb by limb — then each limb on its own
  * with the others held, its rest distances as a soft cost, so a limb whose depth is too small to
  * be read off the body (noise decides its sign there) follows its own smooth path. Frames that
@@ -78,6 +78,7 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
   }
   const K = informative.length;
   const pairs = rigid ? rigidPairs(tracks, rigid.anchors, ctx.rest) : [];
+  const triples = rigid ? rigidTriples(tracks, rigid.anchors, ctx.rest) : [];
   // child[((k * n + j) * 2 + bit) * 3 + i]: track j's child at frame informative[k], depth sign bit.
   const child = new Float64Array(K * n * 6);
   informative.forEach((t, k) => {
@@ -115,6 +116,17 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
       const b = pair.j < 0 ? ctx.positions[informative[k]][pair.anchor] : at(k, pair.j, combo);
       const sigma = Math.hypot(spread[k * n + pair.i], pair.j < 0 ? 0 : spread[k * n + pair.j], 0.01 * pair.rest);
       cost += ((distance(at(k, pair.i, combo), b) - pair.rest) / sigma) ** 2;
+    }
+    if (triples.length) {
+      const J = ctx.positions[informative[k]][tracks[0].parent];
+      const point = (p: number): WorldPoint => (p < n ? at(k, p, combo) : ctx.positions[informative[k]][rigid!.anchors[p - n]]);
+      const noiseOf = (p: number) => (p < n ? spread[k * n + p] : 0);
+      for (const tri of triples) {
+        const [a, b, c] = tri.points.map((p) => sub(point(p), J));
+        const [la, lb, lc] = [a, b, c].map((v) => Math.hypot(v[0], v[1], v[2]));
+        const sigma = noiseOf(tri.points[0]) * lb * lc + noiseOf(tri.points[1]) * la * lc + noiseOf(tri.points[2]) * la * lb + 0.01 * la * lb * lc;
+        cost += ((dot(a, cross(b, c)) - tri.rest) / sigma) ** 2;
+      }
     }
     return cost;
   };
@@ -214,6 +226,34 @@ interface RigidPair {
   j: number;
   anchor: JointId;
   rest: number;
+}
+
+/** A handedness a rigid body keeps: the signed volume its joint spans with three of its points. */
+interface RigidTriple {
+  /** Track indices (children), or n + i for anchor i. */
+  points: [number, number, number];
+  rest: number;
+}
+
+/**
+ * Distances cannot tell a body from its mirror image; the signed volume of any three of its points
+ * about its joint can (a rigid motion keeps it, a reflection negates it): a right hand stays right.
+ * Triples nearly flat at rest (volume under 5% of the edge product) carry no handedness.
+ */
+function rigidTriples(tracks: SegmentTrack[], anchors: JointId[], rest: WorldPoint[]): RigidTriple[] {
+  const J = rest[tracks[0].parent];
+  const points = [...tracks.map((t) => t.child), ...anchors].map((j) => sub(rest[j], J));
+  const out: RigidTriple[] = [];
+  for (let a = 0; a < points.length; a++) {
+    for (let b = a + 1; b < points.length; b++) {
+      for (let c = b + 1; c < points.length; c++) {
+        const volume = dot(points[a], cross(points[b], points[c]));
+        const size = Math.hypot(...points[a]) * Math.hypot(...points[b]) * Math.hypot(...points[c]);
+        if (Math.abs(volume) > 0.05 * size) out.push({ points: [a, b, c], rest: volume });
+      }
+    }
+  }
+  return out;
 }
 
 function rigidPairs(tracks: SegmentTrack[], anchors: JointId[], rest: WorldPoint[]): RigidPair[] {

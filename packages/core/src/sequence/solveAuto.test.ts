@@ -156,6 +156,30 @@ describe('solveAuto (the sequence solve)', () => {
     expect(totals.wrongTogether).toBeLessThan(0.7 * totals.wrongApart);
   });
 
+  it('keeps a rigid body right-handed: turned half round from its rest pose, it is not taken for its mirror image', () => {
+    const rest: WorldPoint[] = [[0, 1, 0], [0.1, 1, 0.05], [0, 1.1, -0.05], [-0.08, 0.95, 0.1]];
+    const hand = makeSkeleton({
+      joints: rest.map((p, i) => ({ name: `p${i}`, rest: p })),
+      segments: [
+        ['p0', 'p1'],
+        ['p0', 'p2'],
+        ['p0', 'p3'],
+      ],
+    });
+    // Half a turn about the vertical through the wrist, then turning on: at frame 0 every depth is
+    // the opposite of the rest pose's, which is exactly what the mirror image would show.
+    const turned = (angle: number) => rest.map((p): WorldPoint => [p[0] * Math.cos(angle) + p[2] * Math.sin(angle), p[1], -p[0] * Math.sin(angle) + p[2] * Math.cos(angle)]);
+    const truth = Array.from({ length: 30 }, (_, t) => turned(Math.PI + 0.03 * t));
+    const problem = makeProblem(hand, ortho);
+    const frames = truth.map((pts) => ({ targets: pts.map((p) => projectPoint(problem.camera, p)!) as PixelPoint[], pins: [pts[0]] }));
+    const rigidGroups = [{ joint: 0, segments: [0, 1, 2] }];
+    const solved = solveAuto(problem, frames, { rigidGroups });
+    solved.frames.forEach((f, t) => f.pose.positions.forEach((p, j) => expectVecClose(p, truth[t][j], 1e-6, `frame ${t} joint ${j}`)));
+    // Distances alone cannot tell: limb by limb the rest pose's lean wins and the hand is mirrored.
+    const apart = solveAuto(problem, frames);
+    expect(distance(apart.frames[0].pose.positions[3], truth[0][3])).toBeGreaterThan(0.1);
+  });
+
   it('chooses limb by limb where the drawing is too rough to show a rigid body', () => {
     const clip = listMocapClips().find((c) => c.file.includes('salsa'))!;
     const truth = loadMocapTruth(clip, 30, 60);
