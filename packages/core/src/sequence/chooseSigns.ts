@@ -1,33 +1,9 @@
 import { addScaled, cross, distance, dot, normalize, scale, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
-import type { JointId, SegmentId } from '../skeleton/skeleton.ts';
+import type { JointId } from '../skeleton/skeleton.ts';
 import type { SolveProblem } from '../solve/problem.ts';
-import { priorCost, type PosePrior } from './posePriors.ts';
+import { priorCost } from './posePriors.ts';
+import type { SegmentTrack } from './segmentTrack.ts';
 import { viterbiSigns } from './viterbiSigns.ts';
-
-/** One segment over the whole sequence, measured and denoised, waiting for its depth signs. */
-export interface SegmentTrack {
-  segment: SegmentId;
-  parent: JointId;
-  child: JointId;
-  length: number;
-  /** In-picture length per frame: distance from the placed parent to the child's drawn ray. */
-  h: Float64Array;
-  /** Depth magnitude per frame, sqrt(L² - h²); 0 where drawn too long. */
-  half: Float64Array;
-  drawn: Uint8Array;
-  /** Unit in-picture direction from the parent towards the ray. */
-  e: Vec3[];
-  /** Unit viewing direction at the child: depth is measured along it. */
-  d: Vec3[];
-  /** The sign the animator's flip fixes in each frame (+1 / -1), 0 where free. */
-  allowed: Int8Array;
-  /** The depth change between frames (third difference) that costs one unit of smoothness. */
-  accScale: number;
-  /** Drawing noise left in `h` after smoothing, scene units (0 for an exact drawing). */
-  residual: number;
-  /** Plausibility priors on this segment whose joints are placed. */
-  priors: PosePrior[];
-}
 
 /** What {@link chooseSigns} reads besides the tracks. */
 export interface SignContext {

@@ -1,19 +1,17 @@
-import { pixelRay, projectPoint, viewDirectionAt } from '../camera/camera.ts';
-import { anyPerpendicular, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
-import { differenceNoise } from '../math/differenceNoise.ts';
-import { smoothToNoise } from '../math/whittakerSmooth.ts';
-import { spanningTree, type SpanningTree } from '../skeleton/spanningTree.ts';
+import type { WorldPoint } from '../math/vec3.ts';
 import type { RigidGroup } from '../skeleton/rigidGroups.ts';
-import { otherEnd, type JointId, type SegmentId, type Skeleton } from '../skeleton/skeleton.ts';
+import type { JointId, SegmentId } from '../skeleton/skeleton.ts';
 import { flipOf } from '../solve/convertLine.ts';
 import { flipTolerance, lengthFloor, residualPx, strainedSegments } from '../solve/frameDiagnostics.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { refineFrame } from '../solve/refineFrame.ts';
 import { restFrame, solveFrames } from '../solve/solveSequence.ts';
+import { rigidUnits, solveTree, subtreesBelow } from './solveTree.ts';
+import { chooseSigns } from './chooseSigns.ts';
 import { estimateDrawingScale, rescaleDrawing, type DrawingScaleEstimate } from './drawingScale.ts';
-import { refineSequence } from './refineSequence.ts';
-import { chooseSigns, MAX_RIGID_TRACKS, type SegmentTrack } from './chooseSigns.ts';
 import { priorJoints, priorSegment, type PosePrior } from './posePriors.ts';
+import { refineSequence } from './refineSequence.ts';
+import { placeTrack, trackSegment, type SegmentTrack } from './segmentTrack.ts';
 
 /** Options for {@link solveAuto}; every field has a default in {@link AUTO_DEFAULTS}. */
 export interface AutoOptions {
@@ -70,9 +68,6 @@ export const AUTO_DEFAULTS: AutoOptions = {
   refineSequence: false,
   drawingScale: false,
 };
-
-/** Drawing noise below this fraction of a limb's length counts as an exact drawing. */
-const NOISE_FLOOR = 0.004;
 
 /** How a segment's toward/away state was decided in one frame. */
 export interface FlipDiagnostic {
@@ -179,8 +174,9 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
         done(m);
         continue;
       }
-      const track = trackSegment(problem, frames, baseline, positions, s, p, m, opts, diagnostics);
+      const track = trackSegment(problem, frames, baseline, positions, s, p, m, opts);
       if (track.factor !== 1) proportionErrors.push({ segment: s, factor: track.factor });
+      for (const t of track.tooLong) diagnostics[t].drawnTooLong.push(s);
       track.priors = (priorsBySegment.get(s) ?? []).filter((prior) => priorJoints(skeleton, prior, p).every((j) => placed[j]));
       tracks.push(track);
     }
@@ -246,261 +242,6 @@ function progressCounter(onProgress: ((done: number, total: number) => void) | n
       if (onProgress && reported !== total) onProgress(total, total);
     },
   };
-}
-
-/**
- * One segment over the whole sequence, ready for its sign choice: observed against the drawing
- * (see {@link observeSegment}), its drawn length denoised and any proportion error divided out,
- * the depth magnitudes, the animator's fixed signs. Frames where it is drawn too long are noted
- * in `diagnostics`.
- */
-function trackSegment(
-  problem: SolveProblem,
-  frames: FrameInput[],
-  baseline: FrameSolution[],
-  positions: WorldPoint[][],
-  s: SegmentId,
-  p: JointId,
-  c: JointId,
-  opts: AutoOptions,
-  diagnostics: AutoFrameDiagnostics[],
-): SegmentTrack & { factor: number } {
-  const T = frames.length;
-  const seg = problem.skeleton.segments[s];
-  const L = seg.length;
-  const h = new Float64Array(T);
-  const half = new Float64Array(T);
-  const drawn = new Uint8Array(T);
-  const e: Vec3[] = new Array(T);
-  const d: Vec3[] = new Array(T);
-  observeSegment(problem, frames, baseline, positions, p, c, L, { h, drawn, e, d });
-
-  // Too short a sequence to tell counts as nearly exact; the floor keeps later divisions finite.
-  const noise = Math.max(differenceNoise(h, drawn) ?? 1e-6 * L, 1e-9 * L);
-  // The drawn length h is smooth in time even where the limb crosses the picture plane (there it
-  // peaks), so it is denoised before depth, whose magnitude has a kink at every crossing.
-  // Averaging depth instead would average a biased quantity: near the plane a noisy h gives
-  // depth 0 (drawn too long) or a large one (the square root of a small difference).
-  // Below NOISE_FLOOR the drawing is taken as exact: smoothing it could only blur true motion.
-  const exact = noise <= NOISE_FLOOR * L;
-  const hSmooth = exact ? Float64Array.from(h) : smoothToNoise(h, drawn, noise);
-  // Proportion errors are judged on the denoised lengths, or noise alone would look like one.
-  const factor = proportionFactor(hSmooth, drawn, L, opts.proportionTolerance, exact ? 1 : 0.95);
-  // Roughly what smoothing leaves of the noise, and the depth acceleration a limb may have.
-  const residual = exact ? 0 : noise / 3;
-  const dt = 1 / opts.fps;
-  const prior = L * opts.angularAcceleration * dt * dt;
-  for (let t = 0; t < T; t++) {
-    if (!drawn[t]) continue;
-    h[t] = hSmooth[t] / factor;
-    half[t] = h[t] < L ? Math.sqrt((L - h[t]) * (L + h[t])) : 0;
-    if (h[t] > L * (1 + 1e-9) + residual) diagnostics[t].drawnTooLong.push(s);
-  }
-  const allowed = new Int8Array(T);
-  for (let t = 0; t < T; t++) {
-    const fixed = frames[t].flips?.[s];
-    if (!fixed || !drawn[t] || half[t] === 0) continue;
-    allowed[t] = signForFlip(problem, positions[t][p], h[t], half[t], e[t], d[t], seg.a === p, fixed);
-  }
-  return {
-    segment: s,
-    parent: p,
-    child: c,
-    length: L,
-    h,
-    half,
-    drawn,
-    e,
-    d,
-    allowed,
-    accScale: Math.sqrt(prior * prior + (1e-9 * L) ** 2),
-    residual,
-    priors: [],
-    factor,
-  };
-}
-
-/** Places a track's child at its chosen depth in every drawn frame, in the plane of the drawn direction. */
-function placeTrack(track: SegmentTrack, signs: Int8Array, positions: WorldPoint[][]): void {
-  const { h, half, drawn, e, d, length: L } = track;
-  for (let t = 0; t < h.length; t++) {
-    if (!drawn[t]) continue;
-    const depth = signs[t] * half[t];
-    const inPlane = Math.sqrt(Math.max(0, (L - depth) * (L + depth)));
-    const P = positions[t][track.parent];
-    positions[t][track.child] = [
-      P[0] + inPlane * e[t][0] + depth * d[t][0],
-      P[1] + inPlane * e[t][1] + depth * d[t][1],
-      P[2] + inPlane * e[t][2] + depth * d[t][2],
-    ];
-  }
-}
-
-/**
- * Measures segment parent→child in every frame against its drawing. Each limb is observed as
- * drawn — the vector from its parent's drawn point — hung from where the parent was placed, so a
- * limb drawn out of proportion does not bend the ones below it. An undrawn child is carried
- * rigidly with its parent (the per-frame greedy pose's offset).
- */
-function observeSegment(
-  problem: SolveProblem,
-  frames: FrameInput[],
-  baseline: FrameSolution[],
-  positions: WorldPoint[][],
-  p: JointId,
-  c: JointId,
-  L: number,
-  out: Pick<SegmentTrack, 'h' | 'drawn' | 'e' | 'd'>,
-): void {
-  const { camera } = problem;
-  const { h, drawn, e, d } = out;
-  let lastE: Vec3 | undefined;
-  for (let t = 0; t < frames.length; t++) {
-    const target = frames[t].targets[c];
-    const P = positions[t][p];
-    drawn[t] = target ? 1 : 0;
-    if (!target) {
-      const off = sub(baseline[t].pose.positions[c], baseline[t].pose.positions[p]);
-      d[t] = viewDirectionAt(camera, positions[t][c]);
-      e[t] = lastE ?? anyPerpendicular(d[t]);
-      h[t] = 0;
-      positions[t][c] = [P[0] + off[0], P[1] + off[1], P[2] + off[2]];
-      continue;
-    }
-    const parentDrawn = frames[t].targets[p];
-    const parentPx = parentDrawn ? projectPoint(camera, P) : null;
-    const ray = pixelRay(camera, parentDrawn && parentPx ? [parentPx[0] + target[0] - parentDrawn[0], parentPx[1] + target[1] - parentDrawn[1]] : target);
-    const dir = ray.direction;
-    const tc = (P[0] - ray.origin[0]) * dir[0] + (P[1] - ray.origin[1]) * dir[1] + (P[2] - ray.origin[2]) * dir[2];
-    const w: Vec3 = [ray.origin[0] + dir[0] * tc - P[0], ray.origin[1] + dir[1] * tc - P[1], ray.origin[2] + dir[2] * tc - P[2]];
-    const hl = Math.hypot(w[0], w[1], w[2]);
-    h[t] = hl;
-    d[t] = dir;
-    e[t] = hl > 1e-12 * L ? [w[0] / hl, w[1] / hl, w[2] / hl] : (lastE ?? anyPerpendicular(dir));
-    lastE = e[t];
-  }
-}
-
-/**
- * The spanning tree the solve walks: per part, rooted at the joint pinned in most frames (else a
- * plane-locked joint, else the part's central joint). Segments left out close cycles.
- */
-function solveTree(problem: SolveProblem, frames: FrameInput[]) {
-  const { skeleton, topology } = problem;
-  const n = skeleton.joints.length;
-  const pinCount = new Array<number>(n).fill(0);
-  for (const f of frames) f.pins?.forEach((p, j) => p && pinCount[j]++);
-  const partRoots: JointId[] = topology.partCenter.map((center, part) => {
-    let best = center;
-    let bestScore = 0;
-    for (let j = 0; j < n; j++) {
-      const score = topology.part[j] === part ? pinCount[j] * 2 + (skeleton.joints[j].lock ? 1 : 0) : 0;
-      if (score > bestScore) {
-        best = j;
-        bestScore = score;
-      }
-    }
-    return best;
-  });
-  const tree = spanningTree(skeleton, undefined, partRoots);
-  const rootSet = new Set(tree.roots);
-  const hasCycle = tree.brokenSegmentIds.length > 0;
-  const hasLock = skeleton.joints.some((j, i) => j.lock && !rootSet.has(i));
-  return {
-    tree,
-    /** A frame whose constraints the tree walk alone does not meet. */
-    needsRefine(frame: FrameInput): boolean {
-      if (hasCycle || hasLock) return true;
-      return !!frame.pins?.some((p, j) => p && !rootSet.has(j));
-    },
-  };
-}
-
-/** Children of one joint that move as one rigid body, and the placed joints they keep distances to. */
-interface RigidUnit {
-  members: JointId[];
-  anchors: JointId[];
-}
-
-/**
- * The rigid groups as the tree walk meets them, by child joint: a group's segments that lead to
- * children of its joint are chosen together (in chunks of {@link MAX_RIGID_TRACKS}), its segment
- * from the joint's parent anchors them. A lone child without an anchor is an ordinary limb.
- */
-function rigidUnits(tree: SpanningTree, skeleton: Skeleton, groups: RigidGroup[]): Map<JointId, RigidUnit> {
-  const units = new Map<JointId, RigidUnit>();
-  for (const { joint, segments } of groups) {
-    const members: JointId[] = [];
-    const anchors: JointId[] = [];
-    for (const s of segments) {
-      const far = otherEnd(skeleton.segments[s], joint);
-      if (tree.parent[far] === joint && tree.parentSegment[far] === s) members.push(far);
-      else if (tree.parentSegment[joint] === s) anchors.push(far);
-    }
-    if (members.length < 2 && !(members.length === 1 && anchors.length)) continue;
-    for (let i = 0; i < members.length; i += MAX_RIGID_TRACKS) {
-      const unit = { members: members.slice(i, i + MAX_RIGID_TRACKS), anchors };
-      for (const m of unit.members) units.set(m, unit);
-    }
-  }
-  return units;
-}
-
-/**
- * Joints at or below the child end of each of `segments` in the tree, as flags by joint id; a
- * child chosen together with others (a rigid unit) brings theirs along.
- */
-function subtreesBelow(tree: SpanningTree, skeleton: Skeleton, segments: SegmentId[], units: Map<JointId, RigidUnit>): Uint8Array {
-  const flag = new Uint8Array(skeleton.joints.length);
-  const stack: JointId[] = [];
-  for (const s of segments) {
-    const { a, b } = skeleton.segments[s];
-    const child = tree.parent[b] === a ? b : a;
-    stack.push(...(units.get(child)?.members ?? [child]));
-  }
-  while (stack.length) {
-    const j = stack.pop()!;
-    if (flag[j]) continue;
-    flag[j] = 1;
-    stack.push(...tree.children[j]);
-  }
-  return flag;
-}
-
-/**
- * The proportion factor of a limb: a high quantile of its drawn-to-true length ratio (the maximum
- * for an exact drawing, the 95th percentile for a noisy one) when that exceeds 1 + tolerance — a
- * limb is never longer than itself, so a sequence that keeps drawing it longer has it out of
- * proportion — else 1.
- */
-function proportionFactor(h: Float64Array, drawn: Uint8Array, L: number, tolerance: number, quantile: number): number {
-  const ratios: number[] = [];
-  for (let t = 0; t < h.length; t++) if (drawn[t]) ratios.push(h[t] / L);
-  if (ratios.length < 10) return 1;
-  ratios.sort((a, b) => a - b);
-  const q = ratios[Math.floor(quantile * (ratios.length - 1))];
-  return q > 1 + tolerance ? q : 1;
-}
-
-
-/** The depth sign (+1 away along the ray, -1 toward) that realises the animator's flip for this segment. */
-function signForFlip(
-  problem: SolveProblem,
-  P: WorldPoint,
-  h: number,
-  half: number,
-  e: Vec3,
-  d: Vec3,
-  forward: boolean,
-  flip: 'toward' | 'away',
-): 1 | -1 {
-  const tol = flipTolerance(problem);
-  for (const sign of [1, -1] as const) {
-    const child: WorldPoint = [P[0] + h * e[0] + sign * half * d[0], P[1] + h * e[1] + sign * half * d[1], P[2] + h * e[2] + sign * half * d[2]];
-    const state = forward ? flipOf(problem.camera, P, child, tol) : flipOf(problem.camera, child, P, tol);
-    if (state === flip) return sign;
-  }
-  return forward ? (flip === 'toward' ? -1 : 1) : flip === 'toward' ? 1 : -1;
 }
 
 /**

@@ -1,0 +1,214 @@
+import { pixelRay, projectPoint, viewDirectionAt } from '../camera/camera.ts';
+import { differenceNoise } from '../math/differenceNoise.ts';
+import { anyPerpendicular, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { smoothToNoise } from '../math/whittakerSmooth.ts';
+import type { JointId, SegmentId } from '../skeleton/skeleton.ts';
+import { flipOf } from '../solve/convertLine.ts';
+import { flipTolerance } from '../solve/frameDiagnostics.ts';
+import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
+import type { PosePrior } from './posePriors.ts';
+
+/** One segment over the whole sequence, measured and denoised, waiting for its depth signs. */
+export interface SegmentTrack {
+  segment: SegmentId;
+  parent: JointId;
+  child: JointId;
+  length: number;
+  /** In-picture length per frame: distance from the placed parent to the child's drawn ray. */
+  h: Float64Array;
+  /** Depth magnitude per frame, sqrt(L² - h²); 0 where drawn too long. */
+  half: Float64Array;
+  drawn: Uint8Array;
+  /** Unit in-picture direction from the parent towards the ray. */
+  e: Vec3[];
+  /** Unit viewing direction at the child: depth is measured along it. */
+  d: Vec3[];
+  /** The sign the animator's flip fixes in each frame (+1 / -1), 0 where free. */
+  allowed: Int8Array;
+  /** The depth change between frames (third difference) that costs one unit of smoothness. */
+  accScale: number;
+  /** Drawing noise left in `h` after smoothing, scene units (0 for an exact drawing). */
+  residual: number;
+  /** Plausibility priors on this segment whose joints are placed. */
+  priors: PosePrior[];
+}
+
+/** Drawing noise below this fraction of a limb's length counts as an exact drawing. */
+const NOISE_FLOOR = 0.004;
+
+/** What {@link trackSegment} reads of the sequence solve's options (see `AutoOptions`). */
+export interface TrackOptions {
+  fps: number;
+  angularAcceleration: number;
+  proportionTolerance: number;
+}
+
+/**
+ * One segment over the whole sequence, ready for its sign choice: observed against the drawing
+ * (see {@link observeSegment}), its drawn length denoised and any proportion error divided out,
+ * the depth magnitudes, the animator's fixed signs; `tooLong` lists the frames where it is drawn
+ * longer than it can be.
+ */
+export function trackSegment(
+  problem: SolveProblem,
+  frames: FrameInput[],
+  baseline: FrameSolution[],
+  positions: WorldPoint[][],
+  s: SegmentId,
+  p: JointId,
+  c: JointId,
+  opts: TrackOptions,
+): SegmentTrack & { factor: number; tooLong: number[] } {
+  const T = frames.length;
+  const seg = problem.skeleton.segments[s];
+  const L = seg.length;
+  const h = new Float64Array(T);
+  const half = new Float64Array(T);
+  const drawn = new Uint8Array(T);
+  const e: Vec3[] = new Array(T);
+  const d: Vec3[] = new Array(T);
+  observeSegment(problem, frames, baseline, positions, p, c, L, { h, drawn, e, d });
+
+  // Too short a sequence to tell counts as nearly exact; the floor keeps later divisions finite.
+  const noise = Math.max(differenceNoise(h, drawn) ?? 1e-6 * L, 1e-9 * L);
+  // The drawn length h is smooth in time even where the limb crosses the picture plane (there it
+  // peaks), so it is denoised before depth, whose magnitude has a kink at every crossing.
+  // Averaging depth instead would average a biased quantity: near the plane a noisy h gives
+  // depth 0 (drawn too long) or a large one (the square root of a small difference).
+  // Below NOISE_FLOOR the drawing is taken as exact: smoothing it could only blur true motion.
+  const exact = noise <= NOISE_FLOOR * L;
+  const hSmooth = exact ? Float64Array.from(h) : smoothToNoise(h, drawn, noise);
+  // Proportion errors are judged on the denoised lengths, or noise alone would look like one.
+  const factor = proportionFactor(hSmooth, drawn, L, opts.proportionTolerance, exact ? 1 : 0.95);
+  // Roughly what smoothing leaves of the noise, and the depth acceleration a limb may have.
+  const residual = exact ? 0 : noise / 3;
+  const dt = 1 / opts.fps;
+  const prior = L * opts.angularAcceleration * dt * dt;
+  const tooLong: number[] = [];
+  for (let t = 0; t < T; t++) {
+    if (!drawn[t]) continue;
+    h[t] = hSmooth[t] / factor;
+    half[t] = h[t] < L ? Math.sqrt((L - h[t]) * (L + h[t])) : 0;
+    if (h[t] > L * (1 + 1e-9) + residual) tooLong.push(t);
+  }
+  const allowed = new Int8Array(T);
+  for (let t = 0; t < T; t++) {
+    const fixed = frames[t].flips?.[s];
+    if (!fixed || !drawn[t] || half[t] === 0) continue;
+    allowed[t] = signForFlip(problem, positions[t][p], h[t], half[t], e[t], d[t], seg.a === p, fixed);
+  }
+  return {
+    segment: s,
+    parent: p,
+    child: c,
+    length: L,
+    h,
+    half,
+    drawn,
+    e,
+    d,
+    allowed,
+    accScale: Math.sqrt(prior * prior + (1e-9 * L) ** 2),
+    residual,
+    priors: [],
+    factor,
+    tooLong,
+  };
+}
+
+/** Places a track's child at its chosen depth in every drawn frame, in the plane of the drawn direction. */
+export function placeTrack(track: SegmentTrack, signs: Int8Array, positions: WorldPoint[][]): void {
+  const { h, half, drawn, e, d, length: L } = track;
+  for (let t = 0; t < h.length; t++) {
+    if (!drawn[t]) continue;
+    const depth = signs[t] * half[t];
+    const inPlane = Math.sqrt(Math.max(0, (L - depth) * (L + depth)));
+    const P = positions[t][track.parent];
+    positions[t][track.child] = [
+      P[0] + inPlane * e[t][0] + depth * d[t][0],
+      P[1] + inPlane * e[t][1] + depth * d[t][1],
+      P[2] + inPlane * e[t][2] + depth * d[t][2],
+    ];
+  }
+}
+
+/**
+ * Measures segment parent→child in every frame against its drawing. Each limb is observed as
+ * drawn — the vector from its parent's drawn point — hung from where the parent was placed, so a
+ * limb drawn out of proportion does not bend the ones below it. An undrawn child is carried
+ * rigidly with its parent (the per-frame greedy pose's offset).
+ */
+function observeSegment(
+  problem: SolveProblem,
+  frames: FrameInput[],
+  baseline: FrameSolution[],
+  positions: WorldPoint[][],
+  p: JointId,
+  c: JointId,
+  L: number,
+  out: Pick<SegmentTrack, 'h' | 'drawn' | 'e' | 'd'>,
+): void {
+  const { camera } = problem;
+  const { h, drawn, e, d } = out;
+  let lastE: Vec3 | undefined;
+  for (let t = 0; t < frames.length; t++) {
+    const target = frames[t].targets[c];
+    const P = positions[t][p];
+    drawn[t] = target ? 1 : 0;
+    if (!target) {
+      const off = sub(baseline[t].pose.positions[c], baseline[t].pose.positions[p]);
+      d[t] = viewDirectionAt(camera, positions[t][c]);
+      e[t] = lastE ?? anyPerpendicular(d[t]);
+      h[t] = 0;
+      positions[t][c] = [P[0] + off[0], P[1] + off[1], P[2] + off[2]];
+      continue;
+    }
+    const parentDrawn = frames[t].targets[p];
+    const parentPx = parentDrawn ? projectPoint(camera, P) : null;
+    const ray = pixelRay(camera, parentDrawn && parentPx ? [parentPx[0] + target[0] - parentDrawn[0], parentPx[1] + target[1] - parentDrawn[1]] : target);
+    const dir = ray.direction;
+    const tc = (P[0] - ray.origin[0]) * dir[0] + (P[1] - ray.origin[1]) * dir[1] + (P[2] - ray.origin[2]) * dir[2];
+    const w: Vec3 = [ray.origin[0] + dir[0] * tc - P[0], ray.origin[1] + dir[1] * tc - P[1], ray.origin[2] + dir[2] * tc - P[2]];
+    const hl = Math.hypot(w[0], w[1], w[2]);
+    h[t] = hl;
+    d[t] = dir;
+    e[t] = hl > 1e-12 * L ? [w[0] / hl, w[1] / hl, w[2] / hl] : (lastE ?? anyPerpendicular(dir));
+    lastE = e[t];
+  }
+}
+
+/**
+ * The proportion factor of a limb: a high quantile of its drawn-to-true length ratio (the maximum
+ * for an exact drawing, the 95th percentile for a noisy one) when that exceeds 1 + tolerance — a
+ * limb is never longer than itself, so a sequence that keeps drawing it longer has it out of
+ * proportion — else 1.
+ */
+function proportionFactor(h: Float64Array, drawn: Uint8Array, L: number, tolerance: number, quantile: number): number {
+  const ratios: number[] = [];
+  for (let t = 0; t < h.length; t++) if (drawn[t]) ratios.push(h[t] / L);
+  if (ratios.length < 10) return 1;
+  ratios.sort((a, b) => a - b);
+  const q = ratios[Math.floor(quantile * (ratios.length - 1))];
+  return q > 1 + tolerance ? q : 1;
+}
+
+
+/** The depth sign (+1 away along the ray, -1 toward) that realises the animator's flip for this segment. */
+function signForFlip(
+  problem: SolveProblem,
+  P: WorldPoint,
+  h: number,
+  half: number,
+  e: Vec3,
+  d: Vec3,
+  forward: boolean,
+  flip: 'toward' | 'away',
+): 1 | -1 {
+  const tol = flipTolerance(problem);
+  for (const sign of [1, -1] as const) {
+    const child: WorldPoint = [P[0] + h * e[0] + sign * half * d[0], P[1] + h * e[1] + sign * half * d[1], P[2] + h * e[2] + sign * half * d[2]];
+    const state = forward ? flipOf(problem.camera, P, child, tol) : flipOf(problem.camera, child, P, tol);
+    if (state === flip) return sign;
+  }
+  return forward ? (flip === 'toward' ? -1 : 1) : flip === 'toward' ? 1 : -1;
+}

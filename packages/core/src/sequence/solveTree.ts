@@ -1,0 +1,91 @@
+import type { RigidGroup } from '../skeleton/rigidGroups.ts';
+import { otherEnd, type JointId, type SegmentId, type Skeleton } from '../skeleton/skeleton.ts';
+import { spanningTree, type SpanningTree } from '../skeleton/spanningTree.ts';
+import type { FrameInput, SolveProblem } from '../solve/problem.ts';
+import { MAX_RIGID_TRACKS } from './chooseSigns.ts';
+
+/**
+ * The spanning tree the solve walks: per part, rooted at the joint pinned in most frames (else a
+ * plane-locked joint, else the part's central joint). Segments left out close cycles.
+ */
+export function solveTree(problem: SolveProblem, frames: FrameInput[]) {
+  const { skeleton, topology } = problem;
+  const n = skeleton.joints.length;
+  const pinCount = new Array<number>(n).fill(0);
+  for (const f of frames) f.pins?.forEach((p, j) => p && pinCount[j]++);
+  const partRoots: JointId[] = topology.partCenter.map((center, part) => {
+    let best = center;
+    let bestScore = 0;
+    for (let j = 0; j < n; j++) {
+      const score = topology.part[j] === part ? pinCount[j] * 2 + (skeleton.joints[j].lock ? 1 : 0) : 0;
+      if (score > bestScore) {
+        best = j;
+        bestScore = score;
+      }
+    }
+    return best;
+  });
+  const tree = spanningTree(skeleton, undefined, partRoots);
+  const rootSet = new Set(tree.roots);
+  const hasCycle = tree.brokenSegmentIds.length > 0;
+  const hasLock = skeleton.joints.some((j, i) => j.lock && !rootSet.has(i));
+  return {
+    tree,
+    /** A frame whose constraints the tree walk alone does not meet. */
+    needsRefine(frame: FrameInput): boolean {
+      if (hasCycle || hasLock) return true;
+      return !!frame.pins?.some((p, j) => p && !rootSet.has(j));
+    },
+  };
+}
+
+/** Children of one joint that move as one rigid body, and the placed joints they keep distances to. */
+export interface RigidUnit {
+  members: JointId[];
+  anchors: JointId[];
+}
+
+/**
+ * The rigid groups as the tree walk meets them, by child joint: a group's segments that lead to
+ * children of its joint are chosen together (in chunks of {@link MAX_RIGID_TRACKS}), its segment
+ * from the joint's parent anchors them. A lone child without an anchor is an ordinary limb.
+ */
+export function rigidUnits(tree: SpanningTree, skeleton: Skeleton, groups: RigidGroup[]): Map<JointId, RigidUnit> {
+  const units = new Map<JointId, RigidUnit>();
+  for (const { joint, segments } of groups) {
+    const members: JointId[] = [];
+    const anchors: JointId[] = [];
+    for (const s of segments) {
+      const far = otherEnd(skeleton.segments[s], joint);
+      if (tree.parent[far] === joint && tree.parentSegment[far] === s) members.push(far);
+      else if (tree.parentSegment[joint] === s) anchors.push(far);
+    }
+    if (members.length < 2 && !(members.length === 1 && anchors.length)) continue;
+    for (let i = 0; i < members.length; i += MAX_RIGID_TRACKS) {
+      const unit = { members: members.slice(i, i + MAX_RIGID_TRACKS), anchors };
+      for (const m of unit.members) units.set(m, unit);
+    }
+  }
+  return units;
+}
+
+/**
+ * Joints at or below the child end of each of `segments` in the tree, as flags by joint id; a
+ * child chosen together with others (a rigid unit) brings theirs along.
+ */
+export function subtreesBelow(tree: SpanningTree, skeleton: Skeleton, segments: SegmentId[], units: Map<JointId, RigidUnit>): Uint8Array {
+  const flag = new Uint8Array(skeleton.joints.length);
+  const stack: JointId[] = [];
+  for (const s of segments) {
+    const { a, b } = skeleton.segments[s];
+    const child = tree.parent[b] === a ? b : a;
+    stack.push(...(units.get(child)?.members ?? [child]));
+  }
+  while (stack.length) {
+    const j = stack.pop()!;
+    if (flag[j]) continue;
+    flag[j] = 1;
+    stack.push(...tree.children[j]);
+  }
+  return flag;
+}
