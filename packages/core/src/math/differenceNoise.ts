@@ -1,3 +1,5 @@
+import { selectKth } from './selectKth.ts';
+
 /**
  * White-noise level of a sampled series, robustly, from its third differences: smooth motion
  * nearly vanishes in them at animation frame rates while white noise of standard deviation σ
@@ -6,7 +8,6 @@
  * count; `null` when fewer than five such runs exist (too short to tell).
  */
 export function differenceNoise(series: ArrayLike<number>, present: ArrayLike<number>): number | null {
-  // A typed array sorts numerically without a comparator: several times faster on long series.
   const diffs = new Float64Array(Math.max(series.length - 3, 0));
   let count = 0;
   for (let t = 3; t < series.length; t++) {
@@ -15,6 +16,6 @@ export function differenceNoise(series: ArrayLike<number>, present: ArrayLike<nu
     }
   }
   if (count < 5) return null;
-  const sorted = diffs.subarray(0, count).sort();
-  return (1.4826 * sorted[Math.floor(count / 2)]) / Math.sqrt(20);
+  // Selected, not sorted: the sort was most of the cost on long series.
+  return (1.4826 * selectKth(diffs.subarray(0, count), count >> 1)) / Math.sqrt(20);
 }

@@ -1,5 +1,5 @@
-import { projectPoint, type CameraFrame } from '../camera/camera.ts';
 import { differenceNoise } from '../math/differenceNoise.ts';
+import { selectKth } from '../math/selectKth.ts';
 import type { WorldPoint } from '../math/vec3.ts';
 import { spanningTree, type SpanningTree } from '../skeleton/spanningTree.ts';
 import { flipOf } from '../solve/convertLine.ts';
@@ -79,13 +79,13 @@ export function refineSequence(
 ): SequenceRefinement {
   const opts = { ...SEQUENCE_REFINE_DEFAULTS, ...options };
   const T = frames.length;
-  const noise = jointNoise(problem, frames);
-  const accel = jointAcceleration(problem, opts);
+  const n = problem.skeleton.joints.length;
+  const plain = spanningTree(problem.skeleton);
+  const noise = jointNoise(problem, plain, frames);
+  const accelWeight = Float64Array.from(jointAcceleration(problem, plain, opts), (a) => 1 / (a * a));
   const pixelWeight = noise.sigma.map((s) => 1 / (s * s));
-  const accelWeight = accel.map((a) => 1 / (a * a));
-  const positions = start.map((s) => s.pose.positions);
-  const terms = () => costTerms(problem, frames, positions, pixelWeight, accelWeight);
-  const initial = terms();
+  const motion = packMotion(problem, frames, start, pixelWeight);
+  const initial = costTerms(motion, accelWeight);
   const unchanged: SequenceRefinement = {
     frames: start,
     cost: { start: initial.reprojection + initial.smoothness, end: initial.reprojection + initial.smoothness },
@@ -96,11 +96,18 @@ export function refineSequence(
   if (T < 3 || noise.relative <= opts.exactBelow) return unchanged;
 
   const tree = frameTree(problem, frames);
-  // The drawing weighted by each joint's noise: what the frame solves see.
-  const weighted = frames.map((frame): FrameInput => ({ ...frame, weights: frame.targets.map((_, j) => (frame.weights?.[j] ?? 1) * pixelWeight[j]) }));
+  const { x } = motion;
+  // Each frame's weighted reprojection at its current pose, kept up to date as poses are accepted:
+  // a frame's share of the cost then needs only its smoothness recomputed.
+  const reprojection = new Float64Array(T);
+  for (let t = 0; t < T; t++) reprojection[t] = frameReprojection(motion, t, x, t * n * 3);
   const solutions = start.slice();
-  // The anchor of the frame being solved, rewritten for each (the frame solves copy what they use).
-  const buffer = { anchor: accelWeight.map((): WorldPoint => [0, 0, 0]), weights: accelWeight.map(() => 0) };
+  // The drawing weighted by each joint's noise, as the per-frame refine sees it (made when needed).
+  const weighted: FrameInput[] = [];
+  // Scratch rewritten for every frame: its anchor, the anchor's weights, the candidate pose.
+  const anchor = new Float64Array(n * 3);
+  const weights = new Float64Array(n);
+  const candidate = new Float64Array(n * 3);
   // Frames moved by the tree step, whose solutions are made once at the end.
   const moved = new Uint8Array(T);
   let total = initial.reprojection + initial.smoothness;
@@ -112,23 +119,30 @@ export function refineSequence(
     let gain = 0;
     for (let k = 0; k < T; k++) {
       const t = sweep % 2 === 0 ? k : T - 1 - k;
-      const frame = weighted[t];
-      const { anchor, weights } = temporalAnchor(positions, t, accelWeight, buffer);
-      const before = frameCost(problem, frame, positions[t], anchor, weights);
-      if (tree.solvable(frame)) {
-        const pts = treeStep(problem, tree.tree, frame, positions[t], anchor, weights);
-        const after = frameCost(problem, frame, pts, anchor, weights);
+      const at = t * n * 3;
+      temporalAnchor(motion, t, accelWeight, anchor, weights);
+      const before = frameSmoothness(motion, t, x, at, anchor, weights) + reprojection[t];
+      if (tree.solvable[t]) {
+        treeStep(motion, tree.tree, t, anchor, weights, candidate);
+        const rep = frameReprojection(motion, t, candidate, 0);
+        const after = frameSmoothness(motion, t, candidate, 0, anchor, weights) + rep;
         if (!(after < before)) continue;
-        positions[t] = pts;
+        x.set(candidate, at);
+        reprojection[t] = rep;
         moved[t] = 1;
         gain += before - after;
         continue;
       }
-      const next = refineFrame(problem, frame, solutions[t], { anchor: { positions: anchor, weights }, neverWorse: false });
+      weighted[t] ??= { ...frames[t], weights: frames[t].targets.map((_, j) => (frames[t].weights?.[j] ?? 1) * pixelWeight[j]) };
+      const pull = { positions: Array.from({ length: n }, (_, j): WorldPoint => [anchor[3 * j], anchor[3 * j + 1], anchor[3 * j + 2]]), weights: Array.from(weights) };
+      const next = refineFrame(problem, weighted[t], solutions[t], { anchor: pull, neverWorse: false });
       if (next.strained.length > solutions[t].strained.length) continue;
-      const after = frameCost(problem, frame, next.pose.positions, anchor, weights);
+      next.pose.positions.forEach((p, j) => candidate.set(p, 3 * j));
+      const rep = frameReprojection(motion, t, candidate, 0);
+      const after = frameSmoothness(motion, t, candidate, 0, anchor, weights) + rep;
       if (!(after < before)) continue;
-      positions[t] = next.pose.positions;
+      x.set(candidate, at);
+      reprojection[t] = rep;
       // refineFrame's residual is unweighted already: the weights only shape the solve.
       solutions[t] = next;
       moved[t] = 0;
@@ -142,7 +156,7 @@ export function refineSequence(
   const { skeleton, camera } = problem;
   for (let t = 0; t < T; t++) {
     if (!moved[t]) continue;
-    const pts = positions[t];
+    const pts = Array.from({ length: n }, (_, j): WorldPoint => [x[(t * n + j) * 3], x[(t * n + j) * 3 + 1], x[(t * n + j) * 3 + 2]]);
     solutions[t] = {
       pose: { positions: pts, flips: skeleton.segments.map((seg, s) => flipOf(camera, pts[seg.a], pts[seg.b], tol) ?? start[t].pose.flips[s]) },
       residualPx: residualPx(camera, pts, frames[t].targets),
@@ -150,15 +164,109 @@ export function refineSequence(
       depthKeptAt: start[t].depthKeptAt,
     };
   }
-  const end = terms();
+  const end = costTerms(motion, accelWeight);
   return { frames: solutions, cost: { start: unchanged.cost.start, end: end.reprojection + end.smoothness }, ...end, sweeps, relativeNoise: noise.relative };
+}
+/**
+ * The motion and its drawing as flat arrays, the form the frame loop reads without allocating:
+ * joint j of frame t at index t·n + j (times 3 for points, times 2 for pixels).
+ */
+interface Motion {
+  T: number;
+  n: number;
+  camera: Projector;
+  /** 3D positions, rewritten as frame steps are kept. */
+  x: Float64Array;
+  /** Drawn points, and whether each joint is drawn. */
+  target: Float64Array;
+  drawn: Uint8Array;
+  /** Each drawn point's weight times its joint's noise weight 1/σ². */
+  weight: Float64Array;
+  /** Pins, and whether each joint is pinned. */
+  pin: Float64Array;
+  pinned: Uint8Array;
+}
+
+/** The drawing camera as plain numbers. */
+interface Projector {
+  orthographic: boolean;
+  /** Pixels per unit (orthographic) or focal length in pixels, and the image centre. */
+  s: number;
+  cx: number;
+  cy: number;
+  /** Squared image diagonal: the cost of a point behind the eye. */
+  diag2: number;
+  /** Eye position and the right, up and forward axes. */
+  e: Float64Array;
+  r: Float64Array;
+  u: Float64Array;
+  f: Float64Array;
+}
+
+/** Packs the drawing (its points weighted by their joints' noise) and the start motion. */
+function packMotion(problem: SolveProblem, frames: FrameInput[], start: FrameSolution[], pixelWeight: number[]): Motion {
+  const T = frames.length;
+  const n = problem.skeleton.joints.length;
+  const cam = problem.camera;
+  const { width, height } = cam.camera;
+  const camera: Projector = {
+    orthographic: cam.camera.projection === 'orthographic',
+    s: cam.pixelScale,
+    cx: width / 2,
+    cy: height / 2,
+    diag2: width ** 2 + height ** 2,
+    e: Float64Array.from(cam.camera.position),
+    r: Float64Array.from(cam.right),
+    u: Float64Array.from(cam.up),
+    f: Float64Array.from(cam.forward),
+  };
+  const x = new Float64Array(T * n * 3);
+  const target = new Float64Array(T * n * 2);
+  const drawn = new Uint8Array(T * n);
+  const weight = new Float64Array(T * n);
+  const pin = new Float64Array(T * n * 3);
+  const pinned = new Uint8Array(T * n);
+  for (let t = 0; t < T; t++) {
+    const { targets, weights, pins } = frames[t];
+    const positions = start[t].pose.positions;
+    for (let j = 0; j < n; j++) {
+      const i = t * n + j;
+      const p = positions[j];
+      x[3 * i] = p[0];
+      x[3 * i + 1] = p[1];
+      x[3 * i + 2] = p[2];
+      const q = targets[j];
+      if (q) {
+        target[2 * i] = q[0];
+        target[2 * i + 1] = q[1];
+        drawn[i] = 1;
+        weight[i] = (weights?.[j] ?? 1) * pixelWeight[j];
+      }
+      const fixed = pins?.[j];
+      if (fixed) {
+        pin[3 * i] = fixed[0];
+        pin[3 * i + 1] = fixed[1];
+        pin[3 * i + 2] = fixed[2];
+        pinned[i] = 1;
+      }
+    }
+  }
+  return { T, n, camera, x, target, drawn, weight, pin, pinned };
+}
+
+/** The tree the fast frame step walks, as flat arrays. */
+interface FrameTree {
+  /** Joints, parents first; each joint's parent (−1 at a root) and its segment's length. */
+  order: Int32Array;
+  parent: Int32Array;
+  length: Float64Array;
 }
 
 /**
  * The spanning tree the fast frame step walks (each part rooted at its joint pinned in most
  * frames), and which frames it can solve alone: no cycle, no plane lock, no pin but at a root.
  */
-function frameTree(problem: SolveProblem, frames: FrameInput[]): { tree: SpanningTree; solvable(frame: FrameInput): boolean } {
+function frameTree(problem: SolveProblem, frames: FrameInput[]): { tree: FrameTree; solvable: Uint8Array } {
   const { skeleton, topology } = problem;
   const pinCount = new Array<number>(skeleton.joints.length).fill(0);
   for (const f of frames) f.pins?.forEach((p, j) => p && pinCount[j]++);
@@ -170,7 +278,9 @@ function frameTree(problem: SolveProblem, frames: FrameInput[]): { tree: Spannin
   const tree = spanningTree(skeleton, undefined, partRoots);
   const roots = new Set(tree.roots);
   const treeOnly = tree.brokenSegmentIds.length === 0 && !skeleton.joints.some((j) => j.lock);
-  return { tree, solvable: (frame) => treeOnly && !frame.pins?.some((p, j) => p && !roots.has(j)) };
+  const solvable = Uint8Array.from(frames, (frame) => (treeOnly && !frame.pins?.some((p, j) => p && !roots.has(j)) ? 1 : 0));
+  const length = Float64Array.from(tree.parentSegment, (s) => (s < 0 ? 0 : skeleton.segments[s].length));
+  return { tree: { order: Int32Array.from(tree.order), parent: Int32Array.from(tree.parent), length }, solvable };
 }
 
 /** Inner Gauss–Newton passes of {@link treeStep}. */
@@ -182,97 +292,106 @@ const TREE_PASSES = 3;
  * put back at its segment's length from its already placed parent along the direction to the
  * stepped point — so every length is exact by construction. Not the exact constrained minimum
  * that {@link refineFrame} finds, but a descent step the caller keeps only if the cost falls.
+ * Starts from frame t's pose and writes the result into `out`.
  */
-function treeStep(problem: SolveProblem, tree: SpanningTree, frame: FrameInput, start: WorldPoint[], anchor: WorldPoint[], weights: number[]): WorldPoint[] {
-  const { skeleton, camera } = problem;
-  const pts = start.map((p): WorldPoint => [p[0], p[1], p[2]]);
-  const J = new Float64Array(6);
+function treeStep(motion: Motion, tree: FrameTree, t: number, anchor: Float64Array, weights: Float64Array, out: Float64Array): void {
+  const { n, target, drawn, weight, pin, pinned } = motion;
+  const base = t * n;
+  out.set(motion.x.subarray(3 * base, 3 * (base + n)));
+  const P = PROJECTION;
   for (let pass = 0; pass < TREE_PASSES; pass++) {
-    for (const j of tree.order) {
+    for (let k = 0; k < n; k++) {
+      const j = tree.order[k];
       const p = tree.parent[j];
-      const pin = frame.pins?.[j];
-      if (p < 0 && pin) {
-        pts[j][0] = pin[0];
-        pts[j][1] = pin[1];
-        pts[j][2] = pin[2];
+      const i = base + j;
+      const o = 3 * j;
+      if (p < 0 && pinned[i]) {
+        out[o] = pin[3 * i];
+        out[o + 1] = pin[3 * i + 1];
+        out[o + 2] = pin[3 * i + 2];
         continue;
       }
-      const x = pts[j];
+      const x0 = out[o], x1 = out[o + 1], x2 = out[o + 2];
       const W = weights[j];
       let h00 = W, h01 = 0, h02 = 0, h11 = W, h12 = 0, h22 = W;
-      let g0 = W * (x[0] - anchor[j][0]), g1 = W * (x[1] - anchor[j][1]), g2 = W * (x[2] - anchor[j][2]);
-      const target = frame.targets[j];
-      const q = target ? projectWithJacobian(camera, x, J) : null;
-      if (target && q) {
-        const w = frame.weights?.[j] ?? 1;
-        const eu = q[0] - target[0];
-        const ev = q[1] - target[1];
-        h00 += w * (J[0] * J[0] + J[3] * J[3]);
-        h01 += w * (J[0] * J[1] + J[3] * J[4]);
-        h02 += w * (J[0] * J[2] + J[3] * J[5]);
-        h11 += w * (J[1] * J[1] + J[4] * J[4]);
-        h12 += w * (J[1] * J[2] + J[4] * J[5]);
-        h22 += w * (J[2] * J[2] + J[5] * J[5]);
-        g0 += w * (J[0] * eu + J[3] * ev);
-        g1 += w * (J[1] * eu + J[4] * ev);
-        g2 += w * (J[2] * eu + J[5] * ev);
+      let g0 = W * (x0 - anchor[o]), g1 = W * (x1 - anchor[o + 1]), g2 = W * (x2 - anchor[o + 2]);
+      if (drawn[i] && project(motion.camera, out, o, P)) {
+        const w = weight[i];
+        const eu = P[0] - target[2 * i];
+        const ev = P[1] - target[2 * i + 1];
+        h00 += w * (P[2] * P[2] + P[5] * P[5]);
+        h01 += w * (P[2] * P[3] + P[5] * P[6]);
+        h02 += w * (P[2] * P[4] + P[5] * P[7]);
+        h11 += w * (P[3] * P[3] + P[6] * P[6]);
+        h12 += w * (P[3] * P[4] + P[6] * P[7]);
+        h22 += w * (P[4] * P[4] + P[7] * P[7]);
+        g0 += w * (P[2] * eu + P[5] * ev);
+        g1 += w * (P[3] * eu + P[6] * ev);
+        g2 += w * (P[4] * eu + P[7] * ev);
       }
       const step = solveSymmetric3(h00, h01, h02, h11, h12, h22, g0, g1, g2, STEP);
-      const mx = step ? x[0] - STEP[0] : x[0];
-      const my = step ? x[1] - STEP[1] : x[1];
-      const mz = step ? x[2] - STEP[2] : x[2];
-      const out = pts[j];
+      const mx = step ? x0 - STEP[0] : x0;
+      const my = step ? x1 - STEP[1] : x1;
+      const mz = step ? x2 - STEP[2] : x2;
       if (p < 0) {
-        out[0] = mx;
-        out[1] = my;
-        out[2] = mz;
+        out[o] = mx;
+        out[o + 1] = my;
+        out[o + 2] = mz;
         continue;
       }
-      const L = skeleton.segments[tree.parentSegment[j]].length;
-      const P = pts[p];
-      let dx = mx - P[0], dy = my - P[1], dz = mz - P[2];
-      let n = Math.hypot(dx, dy, dz);
-      if (!(n > 1e-12 * L)) {
-        dx = x[0] - P[0];
-        dy = x[1] - P[1];
-        dz = x[2] - P[2];
-        n = Math.hypot(dx, dy, dz);
+      const L = tree.length[j];
+      const q = 3 * p;
+      let dx = mx - out[q], dy = my - out[q + 1], dz = mz - out[q + 2];
+      // Not Math.hypot: no overflow is possible at scene scale, and it is several times slower.
+      let len = Math.sqrt(dx * dx + dy * dy + dz * dz);
+      if (!(len > 1e-12 * L)) {
+        dx = x0 - out[q];
+        dy = x1 - out[q + 1];
+        dz = x2 - out[q + 2];
+        len = Math.sqrt(dx * dx + dy * dy + dz * dz);
       }
-      const k = n > 0 ? L / n : 0;
-      out[0] = P[0] + k * dx;
-      out[1] = P[1] + k * dy;
-      out[2] = P[2] + k * dz;
+      const scale = len > 0 ? L / len : 0;
+      out[o] = out[q] + scale * dx;
+      out[o + 1] = out[q + 1] + scale * dy;
+      out[o + 2] = out[q + 2] + scale * dz;
     }
   }
-  return pts;
 }
 
-/** Pixel position of p, filling `J` with its 2x3 Jacobian (row-major); null behind the eye. */
-function projectWithJacobian(frame: CameraFrame, p: WorldPoint, J: Float64Array): [number, number] | null {
-  const { right: r, up: u, forward: f, pixelScale: s } = frame;
-  const c = frame.camera.position;
-  const dx = p[0] - c[0];
-  const dy = p[1] - c[1];
-  const dz = p[2] - c[2];
+/**
+ * Projects the point at `pts[o..o+2]`: writes its pixel to `out[0..1]` and its 2x3 Jacobian
+ * (row-major) to `out[2..7]`; false behind the eye.
+ */
+function project(cam: Projector, pts: Float64Array, o: number, out: Float64Array): boolean {
+  const { r, u, f, e, s } = cam;
+  const dx = pts[o] - e[0];
+  const dy = pts[o + 1] - e[1];
+  const dz = pts[o + 2] - e[2];
   const X = dx * r[0] + dy * r[1] + dz * r[2];
   const Y = dx * u[0] + dy * u[1] + dz * u[2];
-  const Z = dx * f[0] + dy * f[1] + dz * f[2];
-  const { width, height } = frame.camera;
-  if (frame.camera.projection === 'orthographic') {
+  if (cam.orthographic) {
     for (let i = 0; i < 3; i++) {
-      J[i] = s * r[i];
-      J[3 + i] = -s * u[i];
+      out[2 + i] = s * r[i];
+      out[5 + i] = -s * u[i];
     }
-    return [width / 2 + s * X, height / 2 - s * Y];
+    out[0] = cam.cx + s * X;
+    out[1] = cam.cy - s * Y;
+    return true;
   }
-  if (!(Z > 0)) return null;
+  const Z = dx * f[0] + dy * f[1] + dz * f[2];
+  if (!(Z > 0)) return false;
   const iz = 1 / Z;
   for (let i = 0; i < 3; i++) {
-    J[i] = s * (r[i] - X * iz * f[i]) * iz;
-    J[3 + i] = -s * (u[i] - Y * iz * f[i]) * iz;
+    out[2 + i] = s * (r[i] - X * iz * f[i]) * iz;
+    out[5 + i] = -s * (u[i] - Y * iz * f[i]) * iz;
   }
-  return [width / 2 + s * X * iz, height / 2 - s * Y * iz];
+  out[0] = cam.cx + s * X * iz;
+  out[1] = cam.cy - s * Y * iz;
+  return true;
 }
+
+/** Scratch for {@link project}'s answer: a pixel and its Jacobian. */
+const PROJECTION = new Float64Array(8);
 
 /** Scratch for {@link solveSymmetric3}'s answer: the tree step solves one 3x3 system per joint. */
 const STEP = new Float64Array(3);
@@ -298,9 +417,8 @@ function solveSymmetric3(a: number, b: number, c: number, d: number, e: number, 
  * pooled); and, deciding whether the drawing is exact, the median over the joints not pinned of
  * the noise of their drawn limbs' lengths relative to those lengths.
  */
-function jointNoise(problem: SolveProblem, frames: FrameInput[]): { sigma: number[]; relative: number } {
+function jointNoise(problem: SolveProblem, tree: SpanningTree, frames: FrameInput[]): { sigma: number[]; relative: number } {
   const { skeleton } = problem;
-  const tree = spanningTree(skeleton);
   const T = frames.length;
   const raw: (number | null)[] = [];
   const relative: number[] = [];
@@ -323,8 +441,7 @@ function jointNoise(problem: SolveProblem, frames: FrameInput[]): { sigma: numbe
     // true motion (only foreshortening changes it), where the joint's track carries the figure's
     // travel and swing. A joint pinned in most frames is placed, not drawn.
     const limb = differenceNoise(lengths, drawn);
-    const typicalLength = median(lengths.filter((_, t) => drawn[t]));
-    if (limb !== null && 2 * pinned < T) relative.push(limb / Math.max(typicalLength, 1e-12));
+    if (limb !== null && 2 * pinned < T) relative.push(limb / Math.max(median(lengths.filter((_, t) => drawn[t])), 1e-12));
   }
   const known = raw.filter((s): s is number => s !== null);
   const typical = known.length ? median(known) : 1;
@@ -357,9 +474,8 @@ function trackNoise(frames: FrameInput[], j: number): number | null {
  * times its lever arm — the length of the tree path from its part's root, plus a quarter of the
  * longest segment so the root itself may move.
  */
-function jointAcceleration(problem: SolveProblem, opts: SequenceRefineOptions): number[] {
+function jointAcceleration(problem: SolveProblem, tree: SpanningTree, opts: SequenceRefineOptions): number[] {
   const { skeleton } = problem;
-  const tree = spanningTree(skeleton);
   const reach = new Float64Array(skeleton.joints.length);
   let longest = 0;
   for (const s of skeleton.segments) longest = Math.max(longest, s.length);
@@ -374,17 +490,10 @@ function jointAcceleration(problem: SolveProblem, opts: SequenceRefineOptions): 
 /**
  * Frame t's share of the smoothness term as Σ_j W_j |x_tj − m_tj|² (+ a constant): each second
  * difference c·x_t + R it appears in (c = 1, −2 or 1) contributes weight a·c² towards −R/c.
- * Written into `into` (and returned), which the caller reuses from frame to frame.
+ * Written into `anchor` (m, 3 per joint) and `weights` (W), which the caller reuses.
  */
-function temporalAnchor(
-  positions: WorldPoint[][],
-  t: number,
-  accelWeight: number[],
-  into: { anchor: WorldPoint[]; weights: number[] },
-): { anchor: WorldPoint[]; weights: number[] } {
-  const T = positions.length;
-  const n = accelWeight.length;
-  const { anchor, weights } = into;
+function temporalAnchor(motion: Motion, t: number, accelWeight: Float64Array, anchor: Float64Array, weights: Float64Array): void {
+  const { T, n, x } = motion;
   // The rows centred at t−1, t and t+1, where they exist: x_{t−2} − 2x_{t−1} + x_t (c = 1, towards
   // 2x_{t−1} − x_{t−2}), x_{t−1} − 2x_t + x_{t+1} (c = −2, weight 4, towards the midpoint) and
   // x_t − 2x_{t+1} + x_{t+2} (c = 1, towards 2x_{t+1} − x_{t+2}).
@@ -392,72 +501,83 @@ function temporalAnchor(
   const centre = t >= 1 && t + 1 < T;
   const after = t + 2 < T;
   const w = (before ? 1 : 0) + (centre ? 4 : 0) + (after ? 1 : 0);
-  for (let j = 0; j < n; j++) {
-    const m = anchor[j];
-    if (w === 0) {
-      m[0] = positions[t][j][0];
-      m[1] = positions[t][j][1];
-      m[2] = positions[t][j][2];
-      weights[j] = 0;
-      continue;
-    }
-    for (let i = 0; i < 3; i++) {
-      let sum = 0;
-      if (before) sum += 2 * positions[t - 1][j][i] - positions[t - 2][j][i];
-      if (centre) sum += 2 * (positions[t - 1][j][i] + positions[t + 1][j][i]);
-      if (after) sum += 2 * positions[t + 1][j][i] - positions[t + 2][j][i];
-      m[i] = sum / w;
-    }
-    weights[j] = w * accelWeight[j];
+  const row = 3 * n;
+  const at = t * row;
+  if (w === 0) {
+    anchor.set(x.subarray(at, at + row));
+    weights.fill(0);
+    return;
   }
-  return { anchor, weights };
+  for (let k = 0; k < row; k++) {
+    let sum = 0;
+    if (before) sum += 2 * x[at - row + k] - x[at - 2 * row + k];
+    if (centre) sum += 2 * (x[at - row + k] + x[at + row + k]);
+    if (after) sum += 2 * x[at + row + k] - x[at + 2 * row + k];
+    anchor[k] = sum / w;
+  }
+  for (let j = 0; j < n; j++) weights[j] = w * accelWeight[j];
 }
 
-/** One frame's share of the cost: weighted reprojection plus its anchored smoothness. */
-function frameCost(problem: SolveProblem, frame: FrameInput, pts: WorldPoint[], anchor: WorldPoint[], weights: number[]): number {
+/** Frame t's anchored smoothness at the pose `pts[o..]`; pinned joints do not move and add nothing. */
+function frameSmoothness(motion: Motion, t: number, pts: Float64Array, o: number, anchor: Float64Array, weights: Float64Array): number {
+  const { n, pinned } = motion;
   let f = 0;
-  const diag2 = problem.camera.camera.width ** 2 + problem.camera.camera.height ** 2;
-  for (let j = 0; j < pts.length; j++) {
-    const p = pts[j];
-    if (!frame.pins?.[j]) f += weights[j] * ((p[0] - anchor[j][0]) ** 2 + (p[1] - anchor[j][1]) ** 2 + (p[2] - anchor[j][2]) ** 2);
-    const target = frame.targets[j];
-    if (!target) continue;
-    const w = frame.weights?.[j] ?? 1;
-    const q = projectWithJacobian(problem.camera, p, SCRATCH_J);
-    f += q ? w * ((q[0] - target[0]) ** 2 + (q[1] - target[1]) ** 2) : w * diag2;
+  for (let j = 0; j < n; j++) {
+    if (pinned[t * n + j]) continue;
+    const d0 = pts[o + 3 * j] - anchor[3 * j];
+    const d1 = pts[o + 3 * j + 1] - anchor[3 * j + 1];
+    const d2 = pts[o + 3 * j + 2] - anchor[3 * j + 2];
+    f += weights[j] * (d0 * d0 + d1 * d1 + d2 * d2);
   }
   return f;
 }
 
-/** Scratch Jacobian for projections whose Jacobian is not wanted. */
-const SCRATCH_J = new Float64Array(6);
+/** Frame t's noise-weighted reprojection at the pose `pts[o..]`. */
+function frameReprojection(motion: Motion, t: number, pts: Float64Array, o: number): number {
+  const { n, drawn, weight, target, camera } = motion;
+  let f = 0;
+  for (let j = 0; j < n; j++) {
+    const i = t * n + j;
+    if (!drawn[i]) continue;
+    if (!project(camera, pts, o + 3 * j, PROJECTION)) {
+      f += weight[i] * camera.diag2;
+      continue;
+    }
+    const du = PROJECTION[0] - target[2 * i];
+    const dv = PROJECTION[1] - target[2 * i + 1];
+    f += weight[i] * (du * du + dv * dv);
+  }
+  return f;
+}
 
-/** The two parts of the total cost of a whole motion. */
-function costTerms(problem: SolveProblem, frames: FrameInput[], positions: WorldPoint[][], pixelWeight: number[], accelWeight: number[]) {
+/** The two parts of the total cost of the whole motion. */
+function costTerms(motion: Motion, accelWeight: Float64Array): { reprojection: number; smoothness: number } {
+  const { T, n, x } = motion;
   let reprojection = 0;
   let smoothness = 0;
-  const diag2 = problem.camera.camera.width ** 2 + problem.camera.camera.height ** 2;
-  positions.forEach((pts, t) => {
-    const frame = frames[t];
-    pts.forEach((p, j) => {
-      const target = frame.targets[j];
-      if (target) {
-        const q = projectPoint(problem.camera, p);
-        const w = (frame.weights?.[j] ?? 1) * pixelWeight[j];
-        reprojection += q ? w * ((q[0] - target[0]) ** 2 + (q[1] - target[1]) ** 2) : w * diag2;
-      }
-      if (t >= 1 && t + 1 < positions.length) {
-        const a = positions[t - 1][j];
-        const b = positions[t + 1][j];
-        smoothness += accelWeight[j] * ((a[0] - 2 * p[0] + b[0]) ** 2 + (a[1] - 2 * p[1] + b[1]) ** 2 + (a[2] - 2 * p[2] + b[2]) ** 2);
-      }
-    });
-  });
+  const row = 3 * n;
+  for (let t = 0; t < T; t++) {
+    reprojection += frameReprojection(motion, t, x, t * row);
+    if (t < 1 || t + 1 >= T) continue;
+    for (let j = 0; j < n; j++) {
+      const k = t * row + 3 * j;
+      const a0 = x[k - row] - 2 * x[k] + x[k + row];
+      const a1 = x[k - row + 1] - 2 * x[k + 1] + x[k + row + 1];
+      const a2 = x[k - row + 2] - 2 * x[k + 2] + x[k + row + 2];
+      smoothness += accelWeight[j] * (a0 * a0 + a1 * a1 + a2 * a2);
+    }
+  }
   return { reprojection, smoothness };
 }
 
+/** Median of a non-empty list. */
 function median(xs: ArrayLike<number>): number {
-  const s = Float64Array.from(xs).sort();
+  const s = Float64Array.from(xs);
   const m = s.length >> 1;
-  return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2;
+  const upper = selectKth(s, m);
+  if (s.length % 2) return upper;
+  // The lower middle value is the largest of those the selection left before m.
+  let lower = s[0];
+  for (let i = 1; i < m; i++) if (s[i] > lower) lower = s[i];
+  return (lower + upper) / 2;
 }
