@@ -5,6 +5,7 @@ import { basename, dirname, join } from 'node:path';
 import { liftToPose3d, parseLift, parsePose3d, pose3dFrames, type LiftMode } from '@flipbook3d/core';
 import { afterAll, describe, expect, it } from 'vitest';
 import { liftSpecInputText } from '../../core/test-support/liftSpecExample.ts';
+import { seededNormal } from '../../core/test-support/mocapDrawings.ts';
 import { toolHelp } from '../src/runCli.ts';
 import { liftVerb } from '../src/verbs/lift.ts';
 import { BIN, REPO, run } from './runBin.ts';
@@ -85,6 +86,24 @@ describe.concurrent('flipbook3d lift on good input', () => {
     expect(coreText(spec, 'greedy')).not.toBe(coreText(spec));
   });
 
+  it('refines the sequence by default, and not with --no-refine-sequence: each file is what the core writes', async () => {
+    // A jittered drawing: an exact one (or one of fewer than three frames) the stage leaves alone.
+    const doc = JSON.parse(syntheticLiftText(40, 7, 'auto')) as { frames: { points: Record<string, [number, number]> }[] };
+    const randn = seededNormal(5);
+    for (const f of doc.frames) for (const p of Object.values(f.points)) p.splice(0, 2, p[0] + 3 * randn(), p[1] + 3 * randn());
+    const text = JSON.stringify(doc);
+    const input = file(text, 'jittered.lift.json');
+    const [on, off] = [outPath(), outPath()];
+    expect(await run(['lift', input, '-o', on])).toMatchObject({ code: 0 });
+    expect(await run(['lift', input, '--no-refine-sequence', '-o', off])).toMatchObject({ code: 0 });
+    const refined = liftToPose3d(text, { refineSequence: true });
+    const plain = liftToPose3d(text, { refineSequence: false });
+    if (!refined.ok || !plain.ok) throw new Error('core lift failed');
+    expect(readFileSync(on, 'utf8')).toBe([...refined.value.chunks].join(''));
+    expect(readFileSync(off, 'utf8')).toBe([...plain.value.chunks].join(''));
+    expect(readFileSync(on, 'utf8')).not.toBe(readFileSync(off, 'utf8'));
+  });
+
   it('passes --refine-sequence and --drawing-scale to auto: the file is what the core writes with them', async () => {
     const out = outPath();
     expect(await run(['lift', specFile, '--mode', 'auto', '--refine-sequence', '--drawing-scale', '-o', out])).toMatchObject({ code: 0 });
@@ -146,6 +165,8 @@ describe.concurrent('flipbook3d lift on bad input', () => {
     ['an unknown mode', ['lift', 'x.json', '--mode', 'fast'], '--mode: expected greedy, refine, auto, got "fast"'],
     ['no input file', ['lift'], 'expected one input file, got 0 (see flipbook3d lift --help)'],
     ['--refine-sequence with another mode', ['lift', 'x.json', '--mode', 'refine', '--refine-sequence'], '--refine-sequence: only with --mode auto, got --mode refine'],
+    ['--no-refine-sequence with another mode', ['lift', 'x.json', '--mode', 'greedy', '--no-refine-sequence'], '--no-refine-sequence: only with --mode auto, got --mode greedy'],
+    ['both --refine-sequence and --no-refine-sequence', ['lift', 'x.json', '--refine-sequence', '--no-refine-sequence'], '--refine-sequence and --no-refine-sequence: give one or the other'],
     ['two input files', ['lift', 'a.json', 'b.json'], 'expected one input file, got 2 (see flipbook3d lift --help)'],
     ['a missing input file', ['lift', 'no-such-file.json'], 'cannot read no-such-file.json: no such file or directory'],
   ];

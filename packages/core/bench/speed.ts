@@ -110,18 +110,18 @@ report('one frame, 200-point synthetic skeleton, 1 px noise', perFrame(big.truth
 const long = drawMocap(longClip, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 4);
 const problem = makeProblem(longClip.skeleton, camera);
 const stages = [
-  { label: '', options: {} },
+  { label: ' (default: with refine-sequence)', options: {} },
+  { label: ' --no-refine-sequence', options: { refineSequence: false } },
   { label: ' + drawing-scale', options: { drawingScale: true } },
-  { label: ' + refine-sequence', options: { refineSequence: true } },
 ];
 for (const { label, options } of stages) {
   const autoRuns: number[] = [];
-  for (let r = 0; r < (label.includes('refine') ? 2 : 5); r++) {
+  for (let r = 0; r < 7; r++) {
     const t0 = performance.now();
     solveAuto(problem, long, { fps: 120, ...options });
     autoRuns.push(performance.now() - t0);
   }
-  console.log(`  auto${label} (sequence solve) of ${long.length} frames: median ${quantile(autoRuns, 0.5).toFixed(0)} ms`);
+  console.log(`  auto${label} (sequence solve) of ${long.length} frames: median ${quantile(autoRuns, 0.5).toFixed(0)} ms, fastest ${Math.min(...autoRuns).toFixed(0)} ms, first ${autoRuns[0].toFixed(0)} ms`);
 }
 const text = liftFile(longClip, long, camera);
 for (const mode of ['greedy', 'refine', 'auto'] as const) {

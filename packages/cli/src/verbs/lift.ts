@@ -4,7 +4,7 @@ import { readInput } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
 import { writeFileAtomic, writeStdout } from '../writeOutput.ts';
 
-const HELP = `Usage: flipbook3d lift IN.json [-o OUT.json] [--mode greedy|refine|auto] [--refine-sequence] [--drawing-scale]
+const HELP = `Usage: flipbook3d lift IN.json [-o OUT.json] [--mode greedy|refine|auto] [--no-refine-sequence] [--drawing-scale]
 
 Reads a flipbook3d.lift/1 file (a skeleton, a camera and the 2D drawing of every frame) and
 writes the 3D pose of every frame as flipbook3d.pose3d/1 (see shared/spec/lift-format.md).
@@ -17,9 +17,11 @@ Options:
                            greedy  the thesis' InstantConversion exactly, flips inherited
                            refine  greedy plus a global solve of each frame
                            auto    the best the solver can do over the whole sequence
-  --refine-sequence      auto: finish with a refinement of every joint over the whole
-                         sequence (noise-weighted reprojection + 3D smoothness, lengths
-                         exact); closer on noisy drawings, about twice auto's time
+  --no-refine-sequence   auto: skip the last stage, a refinement of every joint over the
+                         whole sequence (noise-weighted reprojection + 3D smoothness,
+                         lengths exact), which is on by default: closer on noisy
+                         drawings, about half as much time again as auto without it
+  --refine-sequence      auto: that stage on (the default)
   --drawing-scale        auto: estimate each frame's drawing scale and, where it drifts
                          beyond the limbs' own noise, divide it out
   -h, --help             show this help
@@ -38,6 +40,7 @@ export const liftVerb: Verb = {
     output: { type: 'string', short: 'o' },
     mode: { type: 'string' },
     'refine-sequence': { type: 'boolean' },
+    'no-refine-sequence': { type: 'boolean' },
     'drawing-scale': { type: 'boolean' },
   },
   async run({ positionals, values }) {
@@ -49,8 +52,11 @@ export const liftVerb: Verb = {
     if (mode !== undefined && !LIFT_MODES.includes(mode as LiftMode)) {
       throw new CliError(`--mode: expected ${LIFT_MODES.join(', ')}, got ${JSON.stringify(mode)}`);
     }
-    const stages = { refineSequence: values['refine-sequence'] as boolean | undefined, drawingScale: values['drawing-scale'] as boolean | undefined };
-    for (const [flag, on] of [['--refine-sequence', stages.refineSequence], ['--drawing-scale', stages.drawingScale]] as const) {
+    const refineOn = values['refine-sequence'] === true;
+    const refineOff = values['no-refine-sequence'] === true;
+    if (refineOn && refineOff) throw new CliError('--refine-sequence and --no-refine-sequence: give one or the other');
+    const stages = { refineSequence: refineOn ? true : refineOff ? false : undefined, drawingScale: values['drawing-scale'] as boolean | undefined };
+    for (const [flag, on] of [['--refine-sequence', refineOn], ['--no-refine-sequence', refineOff], ['--drawing-scale', stages.drawingScale]] as const) {
       if (on && mode !== undefined && mode !== 'auto') throw new CliError(`${flag}: only with --mode auto, got --mode ${mode}`);
     }
     const output = values.output as string | undefined;

@@ -13,12 +13,31 @@ const { camera } = benchmarkCameras(truth)[1];
 const problem = makeProblem(truth.skeleton, camera);
 
 describe("solveAuto's optional stages", () => {
-  it('refineSequence: the result is refineSequence applied to auto’s own result', () => {
+  it('refineSequence (on by default): the result is refineSequence applied to auto’s own result, which it keeps', () => {
     const frames = drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 4).slice(0, 100);
-    const plain = solveAuto(problem, frames, { fps: 30, priors });
-    const staged = solveAuto(problem, frames, { fps: 30, priors, refineSequence: true });
+    const plain = solveAuto(problem, frames, { fps: 30, priors, refineSequence: false });
+    const staged = solveAuto(problem, frames, { fps: 30, priors });
     expect(staged.frames).toEqual(refineSequence(problem, frames, plain.frames, { fps: 30 }).frames);
+    expect(staged.frames).not.toEqual(plain.frames);
+    expect(staged.unrefined).toEqual(plain.frames);
     expect(staged.diagnostics).toEqual(plain.diagnostics);
+    expect(plain.unrefined).toBeUndefined();
+  });
+
+  it('refineSequence: re-solving a noisy drawing after a flip (reuse) ends where a full solve does', () => {
+    const frames = drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 4).slice(0, 100);
+    const first = solveAuto(problem, frames, { fps: 30, priors });
+    const names = (s: { a: number; b: number }) => [truth.skeleton.joints[s.a].name, truth.skeleton.joints[s.b].name].sort().join();
+    const shin = truth.skeleton.segments.findIndex((s) => names(s) === 'LeftFoot,LeftLeg');
+    const state = first.frames[40].pose.flips[shin] === 'toward' ? 'away' : 'toward';
+    const flipped = frames.map((f, t) => (t === 40 ? { ...f, flips: Object.assign([], { [shin]: state }) } : f));
+    const full = solveAuto(problem, flipped, { fps: 30, priors });
+    const partial = solveAuto(problem, flipped, { fps: 30, priors, reuse: { result: first, segments: [shin] } });
+    expect(partial.frames).toEqual(full.frames);
+    expect(partial.diagnostics).toEqual(full.diagnostics);
+    // Started from the refined frames instead, the re-solve would refine twice what it kept.
+    const fromRefined = solveAuto(problem, flipped, { fps: 30, priors, reuse: { result: { ...first, unrefined: undefined }, segments: [shin] } });
+    expect(fromRefined.frames).not.toEqual(full.frames);
   });
 
   it('drawingScale: an exact drawing solves exactly as without the stage, and says the scale was not applied', () => {

@@ -69,7 +69,7 @@ describe('refineSequence (global refinement over the sequence)', () => {
   it('leaves an exact drawing exactly as it was', () => {
     const problem = makeProblem(arm, ortho);
     const frames = draw(problem, truth, 0, 1);
-    const start = solveAuto(problem, frames, { fps: 30 }).frames;
+    const start = solveAuto(problem, frames, { fps: 30, refineSequence: false }).frames;
     const refined = refineSequence(problem, frames, start, { fps: 30 });
     expect(refined.sweeps).toBe(0);
     expect(refined.frames).toEqual(start);
@@ -80,7 +80,7 @@ describe('refineSequence (global refinement over the sequence)', () => {
     for (const camera of [ortho, persp]) {
       const problem = makeProblem(arm, camera);
       const frames = draw(problem, truth, 3, 11);
-      const start = solveAuto(problem, frames, { fps: 30 }).frames;
+      const start = solveAuto(problem, frames, { fps: 30, refineSequence: false }).frames;
       const refined = refineSequence(problem, frames, start, { fps: 30 });
       expect(refined.sweeps).toBeGreaterThan(0);
       expect(refined.cost.end).toBeLessThan(refined.cost.start);
@@ -107,7 +107,7 @@ describe('refineSequence (global refinement over the sequence)', () => {
     });
     const problem = makeProblem(locked, persp);
     const frames = draw(problem, truth, 2, 5);
-    const start = solveAuto(problem, frames, { fps: 30 }).frames;
+    const start = solveAuto(problem, frames, { fps: 30, refineSequence: false }).frames;
     const refined = refineSequence(problem, frames, start, { fps: 30 });
     for (const f of refined.frames) expect(Math.abs(f.pose.positions[1][1] - 1)).toBeLessThan(1e-9);
     expect(worstLength(locked, refined.frames)).toBeLessThan(1e-9);
@@ -119,7 +119,7 @@ describe('refineSequence (global refinement over the sequence)', () => {
         const problem = makeProblem(arm, perspective ? persp : ortho);
         const motion = truth.slice(0, 24);
         const frames = draw(problem, motion, jitter, seed);
-        const start = solveAuto(problem, frames, { fps: 30 }).frames;
+        const start = solveAuto(problem, frames, { fps: 30, refineSequence: false }).frames;
         const refined = refineSequence(problem, frames, start, { fps: 30, sweeps: 2 });
         expect(refined.cost.end).toBeLessThanOrEqual(refined.cost.start);
         expect(refined.reprojection + refined.smoothness).toBe(refined.cost.end);

@@ -45,8 +45,9 @@ export interface AutoOptions {
   onProgress: ((done: number, total: number) => void) | null;
   /**
    * Finish with {@link refineSequence}: a refinement of every joint over the whole sequence
-   * (reprojection weighted by the drawing's noise + 3D smoothness, every length exact). Not
-   * counted in `onProgress`.
+   * (reprojection weighted by the drawing's noise + 3D smoothness, every length exact). On by
+   * default: it brings every noisy drawing of the shared clips closer and leaves an exact one
+   * untouched. Not counted in `onProgress`.
    */
   refineSequence: boolean;
   /**
@@ -65,7 +66,7 @@ export const AUTO_DEFAULTS: AutoOptions = {
   rigidGroups: [],
   reuse: null,
   onProgress: null,
-  refineSequence: false,
+  refineSequence: true,
   drawingScale: false,
 };
 
@@ -102,6 +103,11 @@ export interface AutoResult {
   proportionErrors: ProportionError[];
   /** With the `drawingScale` option: the estimate, and whether it was applied. */
   drawingScale?: DrawingScaleEstimate;
+  /**
+   * With the `refineSequence` stage: the frames as they were before it. A `reuse` of this result
+   * starts from these, so a re-solve after a flip ends exactly where a full solve would.
+   */
+  unrefined?: FrameSolution[];
 }
 
 /**
@@ -129,7 +135,7 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
   const { skeleton, camera } = problem;
   const T = frames.length;
   const reuse = opts.reuse && opts.reuse.result.frames.length === T ? opts.reuse : null;
-  const baseline: FrameSolution[] = reuse ? reuse.result.frames : [];
+  const baseline: FrameSolution[] = reuse ? (reuse.result.unrefined ?? reuse.result.frames) : [];
   if (!reuse) solveFrames(problem, frames, 'greedy', (s) => baseline.push(s));
   const positions = baseline.map((s) => s.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]));
   const diagnostics: AutoFrameDiagnostics[] = frames.map(() => ({ flips: [], drawnTooLong: [] }));
@@ -215,10 +221,9 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
     return solution;
   });
   progress.finish();
-  const finished = opts.refineSequence
-    ? refineSequence(problem, frames, solutions, { fps: opts.fps, angularAcceleration: opts.angularAcceleration }).frames
-    : solutions;
-  return { frames: finished, diagnostics, proportionErrors };
+  if (!opts.refineSequence) return { frames: solutions, diagnostics, proportionErrors };
+  const refined = refineSequence(problem, frames, solutions, { fps: opts.fps, angularAcceleration: opts.angularAcceleration }).frames;
+  return { frames: refined, diagnostics, proportionErrors, unrefined: solutions };
 }
 
 /** While frames are finished, progress is reported once per this many. */
@@ -255,8 +260,9 @@ function solveWithDrawingScale(problem: SolveProblem, frames: FrameInput[], opts
   const first = solveAuto(problem, frames, { ...opts, drawingScale: false, refineSequence: false });
   const estimate = estimateDrawingScale(problem, frames, first.frames.map((f) => f.pose.positions));
   if (!estimate.applied) {
-    const refined = opts.refineSequence ? refineSequence(problem, frames, first.frames, { fps: opts.fps, angularAcceleration: opts.angularAcceleration }).frames : first.frames;
-    return { ...first, frames: refined, drawingScale: estimate };
+    if (!opts.refineSequence) return { ...first, drawingScale: estimate };
+    const refined = refineSequence(problem, frames, first.frames, { fps: opts.fps, angularAcceleration: opts.angularAcceleration }).frames;
+    return { ...first, frames: refined, drawingScale: estimate, unrefined: first.frames };
   }
   const second = solveAuto(problem, rescaleDrawing(problem, frames, estimate.scale), { ...opts, drawingScale: false, reuse: null });
   const solved = second.frames.map((s, t) => ({ ...s, residualPx: residualPx(problem.camera, s.pose.positions, frames[t].targets) }));
