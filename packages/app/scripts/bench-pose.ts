@@ -13,10 +13,13 @@
  *   3D view, up to the frame being committed (after the browser's rendering update);
  * - total: send to committed frame.
  *
- * Moves go two ways: closed loop (the next move once this one's frame is committed, like a hand
- * that sees each pose before moving on; nothing queues) and open loop at 60 Hz, not waiting (a
- * mouse; moves arriving within one frame are coalesced and the frame counts for the last). Each
- * runs first with the software compositor (`--disable-gpu-compositing`; WebGL stays on
+ * Moves go three ways: closed loop (the next move once this one's frame is committed, like a hand
+ * that sees each pose before moving on; nothing queues), open loop at 60 Hz, not waiting (a
+ * mouse; moves arriving within one frame are coalesced and the frame counts for the last), and
+ * spaced: closed loop with 100 ms between a commit and the next move, so each move finds the page
+ * idle and Chromium starts its frame at once instead of at the next frame tick — the latency of
+ * the page's own pipeline, without the wait for the frame clock that every drag at display rate
+ * has. Each runs first with the software compositor (`--disable-gpu-compositing`; WebGL stays on
  * SwiftShader) — the headline figures: by default headless Chromium composites on SwiftShader
  * too, and each swap then takes 140–300 ms even for a blank page, which is this GPU-less
  * machine, not the app (a real browser composites on its GPU) — then under the default switches,
@@ -34,6 +37,11 @@ import { openApp, settle, startApp, type AppHarness } from '../test/browser.ts';
 
 const MOVES = 80;
 const OPEN_LOOP_MS = 1000 / 60;
+const SPACED_MS = 100;
+
+/** How moves are paced (see the header). */
+type Pace = 'closed' | 'open' | 'spaced';
+const PACE_LABEL: Record<Pace, string> = { closed: 'closed loop', open: 'open loop at 60 Hz', spaced: `closed loop, ${SPACED_MS} ms apart` };
 
 const VARIANTS: [string, string[]][] = [
   ['--disable-gpu-compositing (software compositor; WebGL still on SwiftShader)', ['--disable-gpu-compositing']],
@@ -106,6 +114,8 @@ async function setUp(h: AppHarness, layout: string, points: number): Promise<{ x
  */
 async function setUpControl(h: AppHarness): Promise<{ x: number; y: number; origin: number; idle: number }> {
   await h.page.goto('about:blank');
+  // The binding added at start-up does not reach this page (without this, every move waited out the 1 s time-out).
+  await h.cdp.send('Runtime.addBinding', { name: '__benchMoveCommitted' });
   return (await h.page.evaluate(`(async () => {
     document.body.style.margin = '0';
     const c = document.createElement('canvas');
@@ -139,7 +149,8 @@ async function setUpControl(h: AppHarness): Promise<{ x: number; y: number; orig
 }
 
 /** Drags round and round the elbow's start, 40 px out (the arm bends and turns through every depth); returns the send times. */
-async function drag(h: AppHarness, start: { x: number; y: number }, closed: boolean, committed: () => Promise<void>): Promise<number[]> {
+async function drag(h: AppHarness, start: { x: number; y: number }, pace: Pace, committed: () => Promise<void>): Promise<number[]> {
+  const closed = pace !== 'open';
   const send = (type: string, x: number, y: number, buttons: number) =>
     h.cdp.send('Input.dispatchMouseEvent', { type: type as 'mouseMoved', x, y, button: 'left', buttons, clickCount: 1 });
   await send('mouseMoved', start.x, start.y, 0);
@@ -158,6 +169,7 @@ async function drag(h: AppHarness, start: { x: number; y: number }, closed: bool
     // would add a round trip to every move and hold the open loop back.
     pending.push(send('mouseMoved', start.x + r * Math.cos(a), start.y + r * Math.sin(a), 1));
     if (drawn) await drawn;
+    if (pace === 'spaced') await new Promise((res) => setTimeout(res, SPACED_MS));
   }
   await Promise.all(pending);
   await settle(h.page);
@@ -166,8 +178,9 @@ async function drag(h: AppHarness, start: { x: number; y: number }, closed: bool
   return sent;
 }
 
-/** Times one drag (closed or open loop) and prints its figures. */
-async function report(h: AppHarness, label: string, start: { x: number; y: number; origin: number }, closed: boolean, committed: () => Promise<void>): Promise<void> {
+/** Times one drag and prints its figures. */
+async function report(h: AppHarness, label: string, start: { x: number; y: number; origin: number }, pace: Pace, committed: () => Promise<void>): Promise<void> {
+  const closed = pace === 'closed';
   const load = loadavg()[0];
   await settle(h.page);
   // The closed loop runs under a trace of the 'input' category alone, for Chromium's own EventLatency.
@@ -177,7 +190,7 @@ async function report(h: AppHarness, label: string, start: { x: number; y: numbe
     h.cdp.on('Tracing.dataCollected', collect);
     await h.cdp.send('Tracing.start', { traceConfig: { includedCategories: ['input'] }, transferMode: 'ReportEvents' });
   }
-  const sent = await drag(h, start, closed, committed);
+  const sent = await drag(h, start, pace, committed);
   if (closed) {
     const complete = new Promise((r) => h.cdp.once('Tracing.tracingComplete', r));
     await h.cdp.send('Tracing.end');
@@ -197,7 +210,7 @@ async function report(h: AppHarness, label: string, start: { x: number; y: numbe
   const total = of(({ d, send }) => epoch(d.committed) - send);
   const p95 = quantile(total, 0.95);
   console.log(
-    `${label}, ${closed ? 'closed loop' : 'open loop at 60 Hz'}: ${MOVES} moves sent, ${rows.length} frames drawn (load average ${load.toFixed(1)})\n` +
+    `${label}, ${PACE_LABEL[pace]}: ${MOVES} moves sent, ${rows.length} frames drawn (load average ${load.toFixed(1)})\n` +
       `  input dispatch (script send -> page handler): ${stat(of(({ d, send }) => epoch(d.handler) - send))}\n` +
       `    of which CDP to the browser (send -> event timeStamp) ${stat(of(({ d, send }) => epoch(d.event) - send))}; ` +
       `the renderer's input queue (timeStamp -> handler) ${stat(of(({ d }) => d.handler - d.event))}\n` +
@@ -235,6 +248,7 @@ function eventLatency(trace: Record<string, unknown>[]): string {
   );
 }
 
+const PACES: Pace[] = ['closed', 'open', 'spaced'];
 for (const [variant, args] of VARIANTS) {
   const h = await startApp({ args });
   try {
@@ -251,11 +265,11 @@ for (const [variant, args] of VARIANTS) {
     const committed = () => new Promise<void>((r) => (waiting.push(r), setTimeout(r, 1000)));
     console.log(`\n== ${variant} ==`);
     for (const [label, layout, points] of CASES) {
-      for (const closed of [true, false]) await report(h, label, await setUp(h, layout, points), closed, committed);
+      for (const pace of PACES) await report(h, label, await setUp(h, layout, points), pace, committed);
     }
-    for (const closed of [true, false]) {
+    for (const pace of PACES) {
       const control = await setUpControl(h);
-      await report(h, `control: a blank page drawing a dot per move (idle frame interval ${control.idle.toFixed(1)} ms)`, control, closed, committed);
+      await report(h, `control: a blank page drawing a dot per move (idle frame interval ${control.idle.toFixed(1)} ms)`, control, pace, committed);
     }
   } finally {
     await h.close();
