@@ -189,6 +189,23 @@ export function meanColour(p: Pixels, x: number, y: number, r: number): [number,
   return [sum[0] / n, sum[1] / n, sum[2] / n];
 }
 
+/** Pixels of the on-screen rectangle [left, left + width] × [top, top + height] (clipped to the image) that match `test`. */
+export function countInRect(p: Pixels, rect: { left: number; top: number; width: number; height: number }, test: (r: number, g: number, b: number) => boolean): number {
+  let n = 0;
+  for (let y = Math.max(0, Math.ceil(rect.top)); y <= Math.min(p.height - 1, Math.floor(rect.top + rect.height)); y++) {
+    for (let x = Math.max(0, Math.ceil(rect.left)); x <= Math.min(p.width - 1, Math.floor(rect.left + rect.width)); x++) {
+      const i = (y * p.width + x) * 4;
+      if (test(p.data[i], p.data[i + 1], p.data[i + 2])) n++;
+    }
+  }
+  return n;
+}
+
+/** Colour tests for {@link countInRect}: pencil ink, and the onion skin's red (before) and blue (after). */
+export const dark = (r: number, g: number, b: number) => r < 90 && g < 90 && b < 90;
+export const reddish = (r: number, g: number, b: number) => r > g + 50 && r > b + 50;
+export const bluish = (r: number, g: number, b: number) => b > r + 40 && b > g + 10;
+
 /** How many pixels along a vertical run through (x, y0..y1) are darker than `threshold`. */
 export function darkRun(p: Pixels, x: number, y0: number, y1: number, threshold = 128): number {
   let n = 0;

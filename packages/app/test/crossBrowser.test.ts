@@ -6,7 +6,7 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { By, Key, type WebDriver } from 'selenium-webdriver';
 import { parseDocument, type ProjectDocument } from '@flipbook3d/core';
 import type { SessionState } from '../src/state/Session.ts';
-import { darkRun, serveApp, type AppServer, type Pixels } from './browser.ts';
+import { bluish, countInRect, dark, darkRun, reddish, serveApp, type AppServer, type Pixels } from './browser.ts';
 import { toClient, type SheetPlacement } from './sheet.ts';
 import { launchEngine, penActions, pressKey, run, screenshot, touchActions, waitInPage, wheelAction, type Engine, type EngineHarness, type PenPoint } from './webdriver.ts';
 
@@ -80,18 +80,8 @@ async function sheetLine(d: WebDriver, from: [number, number], to: [number, numb
 async function countInSheet(d: WebDriver, p: Pixels, test: (r: number, g: number, b: number) => boolean): Promise<number> {
   const pl = await placement(d);
   const cam = (await documentOf(d)).scene.camera;
-  let n = 0;
-  for (let y = Math.max(0, Math.ceil(pl.top)); y <= Math.min(p.height - 1, Math.floor(pl.top + cam.height * pl.zoom)); y++) {
-    for (let x = Math.max(0, Math.ceil(pl.left)); x <= Math.min(p.width - 1, Math.floor(pl.left + cam.width * pl.zoom)); x++) {
-      const i = (y * p.width + x) * 4;
-      if (test(p.data[i], p.data[i + 1], p.data[i + 2])) n++;
-    }
-  }
-  return n;
+  return countInRect(p, { left: pl.left, top: pl.top, width: cam.width * pl.zoom, height: cam.height * pl.zoom }, test);
 }
-const dark = (r: number, g: number, b: number) => r < 90 && g < 90 && b < 90;
-const reddish = (r: number, g: number, b: number) => r > g + 50 && r > b + 50;
-const bluish = (r: number, g: number, b: number) => b > r + 40 && b > g + 10;
 
 for (const engine of ['firefox', 'webkit'] as const) {
   describe(`the light table in ${engine === 'firefox' ? 'Firefox' : 'WebKit (Safari’s engine)'}`, () => {

@@ -1,6 +1,6 @@
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { strokeWidth } from '../src/drawing/strokeOutline.ts';
-import { darkRun, line, openApp, penStroke, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
+import { bluish, countInRect, dark, darkRun, line, openApp, penStroke, reddish, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
 import { documentOf, placement, sessionOf, setSession, toClient, useLightTable } from './sheet.ts';
 import { clipDrawings, recordClip } from './videoClip.ts';
 
@@ -18,23 +18,9 @@ afterAll(async () => {
 /** Pixels inside the sheet's on-screen rectangle that match `test`. */
 async function countInSheet(p: Pixels, test: (r: number, g: number, b: number) => boolean): Promise<number> {
   const pl = await placement(app.page);
-  const doc = await documentOf(app.page);
-  const x0 = Math.max(0, Math.ceil(pl.left));
-  const y0 = Math.max(0, Math.ceil(pl.top));
-  const x1 = Math.min(p.width - 1, Math.floor(pl.left + doc.scene.camera.width * pl.zoom));
-  const y1 = Math.min(p.height - 1, Math.floor(pl.top + doc.scene.camera.height * pl.zoom));
-  let n = 0;
-  for (let y = y0; y <= y1; y++) {
-    for (let x = x0; x <= x1; x++) {
-      const i = (y * p.width + x) * 4;
-      if (test(p.data[i], p.data[i + 1], p.data[i + 2])) n++;
-    }
-  }
-  return n;
+  const cam = (await documentOf(app.page)).scene.camera;
+  return countInRect(p, { left: pl.left, top: pl.top, width: cam.width * pl.zoom, height: cam.height * pl.zoom }, test);
 }
-const dark = (r: number, g: number, b: number) => r < 90 && g < 90 && b < 90;
-const reddish = (r: number, g: number, b: number) => r > g + 50 && r > b + 50;
-const bluish = (r: number, g: number, b: number) => b > r + 40 && b > g + 10;
 
 describe('the light table in Chromium', () => {
   it('opens the demo jump on a first visit and shows its drawing', async () => {
