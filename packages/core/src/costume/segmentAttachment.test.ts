@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { expectVecClose } from '../../test-support/closeTo.ts';
-import { listMocapClips, readMocapClip } from '../../test-support/mocapClips.ts';
+import { listMocapClips, readMocapClip, type MocapClip } from '../../test-support/mocapClips.ts';
 import { bvhSkeletonPositions, bvhToSkeleton } from '../formats/bvh/bvhToSkeleton.ts';
 import { parseBvh } from '../formats/bvh/parseBvh.ts';
 import { mat4TransformPoint, mat4TransformVector } from '../math/mat4.ts';
@@ -24,6 +24,16 @@ function angleAbout(u: Vec3, v: Vec3, n: Vec3): number {
   const pu = sub(u, scale(n, dot(u, n)));
   const pv = sub(v, scale(n, dot(v, n)));
   return Math.atan2(dot(cross(pu, pv), n), dot(pu, pv));
+}
+
+/** A shared clip's major limbs, every captured frame, and their segment motion. */
+function clipMotion(info: MocapClip) {
+  const parsed = parseBvh(readMocapClip(info));
+  if (!parsed.ok) throw new Error(parsed.error);
+  const made = bvhToSkeleton(parsed.clip, { majorLimbs: true });
+  if (!made.ok) throw new Error(made.error);
+  const frames = Array.from({ length: parsed.clip.frameCount }, (_, f) => bvhSkeletonPositions(parsed.clip, made.mapping, f));
+  return { made, frames, m: segmentMotion(made.skeleton, frames) };
 }
 
 describe('segment hookup', () => {
@@ -72,12 +82,7 @@ describe('segment hookup', () => {
 
   it('keeps an object attached in the rest pose fixed to its limb in every frame of every shared mocap clip, to 1e-9', () => {
     for (const info of listMocapClips()) {
-      const parsed = parseBvh(readMocapClip(info));
-      if (!parsed.ok) throw new Error(parsed.error);
-      const made = bvhToSkeleton(parsed.clip, { majorLimbs: true });
-      if (!made.ok) throw new Error(made.error);
-      const frames = Array.from({ length: parsed.clip.frameCount }, (_, f) => bvhSkeletonPositions(parsed.clip, made.mapping, f));
-      const m = segmentMotion(made.skeleton, frames);
+      const { made, frames, m } = clipMotion(info);
       made.skeleton.segments.forEach((_, s) => {
         const a = m.anchor[s];
         const b = m.tip[s];
@@ -109,12 +114,7 @@ describe('segment hookup', () => {
     let measured = 0;
     let glitches = 0;
     for (const info of listMocapClips()) {
-      const parsed = parseBvh(readMocapClip(info));
-      if (!parsed.ok) throw new Error(parsed.error);
-      const made = bvhToSkeleton(parsed.clip, { majorLimbs: true });
-      if (!made.ok) throw new Error(made.error);
-      const frames = Array.from({ length: parsed.clip.frameCount }, (_, f) => bvhSkeletonPositions(parsed.clip, made.mapping, f));
-      const m = segmentMotion(made.skeleton, frames);
+      const { made, frames, m } = clipMotion(info);
       made.skeleton.segments.forEach((_, s) => {
         const side = anyPerpendicular(m.restAxis[s]);
         for (let f = 1; f < frames.length; f++) {
