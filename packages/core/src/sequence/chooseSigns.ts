@@ -129,13 +129,12 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
   const pick = new Int32Array(2 * K);
   const allowedK = new Int8Array(K);
   const unary = new Float64Array(2 * K);
+  const comboCost = new Float64Array(full + 1);
   for (let k = 0; k < K; k++) {
     let best = -1;
-    let bestCost = Infinity;
     for (let combo = 0; combo <= full; combo++) {
-      if (!allows(k, combo)) continue;
-      const cost = rigidCost(k, combo);
-      if (best < 0 || cost < bestCost) [best, bestCost] = [combo, cost];
+      comboCost[combo] = allows(k, combo) ? rigidCost(k, combo) : Infinity;
+      if (comboCost[combo] < Infinity && (best < 0 || comboCost[combo] < comboCost[best])) best = combo;
     }
     let mirror = best ^ full;
     if (!allows(k, mirror)) {
@@ -144,13 +143,13 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
       tracks.forEach((track, j) => track.allowed[informative[k]] === 0 && (pivot < 0 || track.half[informative[k]] > tracks[pivot].half[informative[k]]) && (pivot = j));
       mirror = -1;
       for (let combo = 0; pivot >= 0 && combo <= full; combo++) {
-        if (((combo ^ best) >> pivot) & 1 && allows(k, combo) && (mirror < 0 || rigidCost(k, combo) < rigidCost(k, mirror))) mirror = combo;
+        if (((combo ^ best) >> pivot) & 1 && comboCost[combo] < Infinity && (mirror < 0 || comboCost[combo] < comboCost[mirror])) mirror = combo;
       }
     }
     if (mirror < 0) allowedK[k] = 1;
     [best, mirror < 0 ? best : mirror].forEach((combo, bit) => {
       pick[2 * k + bit] = combo;
-      unary[2 * k + bit] = rigidCost(k, combo);
+      unary[2 * k + bit] = comboCost[combo];
       tracks.forEach((track, j) => {
         const sign = (combo >> j) & 1 ? -1 : 1;
         candidates[(2 * k + bit) * n + j] = (sign * track.half[informative[k]]) / track.accScale;
