@@ -145,6 +145,9 @@ export function bvhToSkeleton(clip: BvhClip, options: Partial<BvhSkeletonOptions
     joints: kept.map((b, k) => ({ name: names[k], rest: point(rest, b, metresPerUnit) })),
     segments,
   });
+  // One pass of forward kinematics over the capture measures both.
+  const segmentLengthRange = skeleton.segments.map((seg): [number, number] => [seg.length, seg.length]);
+  const rigidGroups = rigidGroupsFromPoses(skeleton, widenLengthRanges(skeleton, capturedPoses(clip, kept, metresPerUnit), segmentLengthRange));
   const mapping: BvhSkeletonMapping = {
     sourceJoint: kept,
     jointOf,
@@ -153,8 +156,8 @@ export function bvhToSkeleton(clip: BvhClip, options: Partial<BvhSkeletonOptions
     family: match?.family,
     metresPerUnit,
     figureHeight: unitHeight * metresPerUnit,
-    segmentLengthRange: segmentLengthRanges(skeleton, capturedPoses(clip, kept, metresPerUnit)),
-    rigidGroups: rigidGroupsFromPoses(skeleton, capturedPoses(clip, kept, metresPerUnit)),
+    segmentLengthRange,
+    rigidGroups,
   };
   return { ok: true, skeleton, mapping };
 }
@@ -287,14 +290,14 @@ function* capturedPoses(clip: BvhClip, sourceJoint: number[], metresPerUnit: num
   }
 }
 
-function segmentLengthRanges(skeleton: Skeleton, poses: Iterable<WorldPoint[]>): [number, number][] {
-  const ranges = skeleton.segments.map((s): [number, number] => [s.length, s.length]);
+/** Passes `poses` on, widening each segment's [shortest, longest] length in `ranges` as they go by. */
+function* widenLengthRanges(skeleton: Skeleton, poses: Iterable<WorldPoint[]>, ranges: [number, number][]): Generator<WorldPoint[]> {
   for (const pts of poses) {
     skeleton.segments.forEach((s, i) => {
       const d = distance(pts[s.a], pts[s.b]);
       if (d < ranges[i][0]) ranges[i][0] = d;
       if (d > ranges[i][1]) ranges[i][1] = d;
     });
+    yield pts;
   }
-  return ranges;
 }
