@@ -31,6 +31,10 @@
  *
  * Run: `npm run bench:pose -w @flipbook3d/app` (needs /usr/bin/chromium). The machine's load
  * average is printed with each run: other jobs on the same cores stretch every figure.
+ * `npm run bench:pose -w @flipbook3d/app -- --profile` instead says where a move's time goes: the
+ * 25-point cases (closed loop and 100 ms apart, software compositor) under a devtools.timeline
+ * trace, with the page's pieces (solve, sheet, bands, panel, 3D views) timed in place — each
+ * thread's self time by event, per drawn move.
  */
 import { loadavg } from 'node:os';
 import { openApp, settle, startApp, type AppHarness } from '../test/browser.ts';
@@ -248,8 +252,108 @@ function eventLatency(trace: Record<string, unknown>[]): string {
   );
 }
 
+/**
+ * The page's pieces timed per move: each wrapped in place (instance properties shadow the
+ * prototype's methods, and the app calls them through `this`), summed with call counts. The 3D
+ * views' own render calls are wrapped too, so a view drawing twice a move would show.
+ */
+const SPLITS = `(() => {
+  const app = window.__flipbook3d.app;
+  const splits = (window.__benchSplits = {});
+  const wrap = (label, obj, name) => {
+    const f = obj[name];
+    obj[name] = function (...args) {
+      const t = performance.now();
+      try { return f.apply(this, args); } finally { const s = (splits[label] ??= [0, 0]); s[0] += performance.now() - t; s[1]++; }
+    };
+  };
+  wrap('pose: pointer move (toSheet + solve + refresh)', app.pose, 'move');
+  wrap('pose: display() (the pose on screen, per call)', app.pose, 'display');
+  wrap('pose: sync3d (figure, ghosts)', app.pose, 'sync3d');
+  wrap('pose: key track render', app.pose.keys, 'render');
+  wrap('pose: overlay frame (panel + bands)', app.pose, 'drawOverlay');
+  wrap('pose: panel update', app.pose.ui, 'update');
+  wrap('sheet: base render (drawing, onion, backdrop)', app.sheet, 'renderBase');
+  wrap('sheet: overlay render', app.sheet, 'renderOverlay');
+  wrap('3D: build render (all views)', app.build, 'render');
+  app.build.viewports.forEach((v, i) => wrap('3D: viewport ' + i + ' render', v, 'render'));
+  app.build.viewports.forEach((v, i) => wrap('3D: viewport ' + i + ' labels', v, 'placeLabels'));
+})()`;
+
+/** Self time of each trace event (its duration less its children's), per thread and name. */
+function selfTimes(trace: Record<string, unknown>[]): Map<string, Map<string, number>> {
+  const names = new Map<string, string>();
+  const byThread = new Map<string, { name: string; ts: number; dur: number }[]>();
+  for (const e of trace as { ph?: string; name: string; ts: number; dur?: number; pid: number; tid: number; args?: { name?: string } }[]) {
+    const key = `${e.pid}:${e.tid}`;
+    if (e.ph === 'M' && e.name === 'thread_name') names.set(key, e.args?.name ?? key);
+    if (e.ph !== 'X' || e.dur === undefined) continue;
+    byThread.set(key, [...(byThread.get(key) ?? []), { name: e.name, ts: e.ts, dur: e.dur }]);
+  }
+  const out = new Map<string, Map<string, number>>();
+  for (const [key, events] of byThread) {
+    events.sort((a, b) => a.ts - b.ts || b.dur - a.dur);
+    const self = new Map<string, number>();
+    const stack: { name: string; end: number; child: number; dur: number }[] = [];
+    const close = (upTo: number) => {
+      while (stack.length && stack.at(-1)!.end <= upTo) {
+        const top = stack.pop()!;
+        self.set(top.name, (self.get(top.name) ?? 0) + top.dur - top.child);
+        if (stack.length) stack.at(-1)!.child += top.dur;
+      }
+    };
+    for (const e of events) {
+      close(e.ts);
+      stack.push({ name: e.name, end: e.ts + e.dur, child: 0, dur: e.dur });
+    }
+    close(Infinity);
+    const thread = (names.get(key) ?? key).replace(/\d+$/, '');
+    const merged = out.get(thread) ?? new Map<string, number>();
+    for (const [n, t] of self) merged.set(n, (merged.get(n) ?? 0) + t);
+    out.set(thread, merged);
+  }
+  return out;
+}
+
+/**
+ * Where a move's time goes (`--profile`): the closed-loop drag under a devtools.timeline trace,
+ * with the page's pieces timed in place (SPLITS). Prints, per drawn move, the page splits (mean ms
+ * and calls per move) and each busy thread's heaviest events by self time.
+ */
+async function profile(h: AppHarness, label: string, start: { x: number; y: number; origin: number }, pace: Pace, committed: () => Promise<void>): Promise<void> {
+  await h.page.evaluate(SPLITS);
+  const load = loadavg()[0];
+  await settle(h.page);
+  const trace: Record<string, unknown>[] = [];
+  const collect = (e: { value: Record<string, unknown>[] }) => trace.push(...e.value);
+  h.cdp.on('Tracing.dataCollected', collect);
+  const categories = ['devtools.timeline', 'disabled-by-default-devtools.timeline', 'toplevel', 'cc', 'gpu', 'viz', 'blink', 'v8'];
+  await h.cdp.send('Tracing.start', { traceConfig: { includedCategories: categories }, transferMode: 'ReportEvents' });
+  await h.page.evaluate('window.__benchSplits && Object.keys(window.__benchSplits).forEach((k) => delete window.__benchSplits[k])');
+  await drag(h, start, pace, committed);
+  const complete = new Promise((r) => h.cdp.once('Tracing.tracingComplete', r));
+  await h.cdp.send('Tracing.end');
+  await complete;
+  h.cdp.off('Tracing.dataCollected', collect);
+  const moves = ((await h.page.evaluate('window.__flipbook3d.app.pose.moveTimes.length')) as number) || 1;
+  const splits = (await h.page.evaluate('window.__benchSplits')) as Record<string, [number, number]>;
+  const lines = Object.entries(splits).map(([k, [ms, n]]) => `    ${k}: ${(ms / moves).toFixed(2)} ms, ${(n / moves).toFixed(2)} calls per move`);
+  const threads = [...selfTimes(trace)]
+    .map(([t, m]) => [t, [...m].sort((a, b) => b[1] - a[1]), [...m].reduce((s, [, v]) => s + v, 0)] as const)
+    .filter(([, , total]) => total / moves >= 500)
+    .sort((a, b) => b[2] - a[2]);
+  console.log(
+    `${label}, ${PACE_LABEL[pace]}, profiled: ${moves} moves drawn (load average ${load.toFixed(1)})\n  page splits (performance.now(), per drawn move):\n${lines.join('\n')}\n` +
+      `  trace self time per drawn move, by thread (events of 0.3 ms or more):\n` +
+      threads
+        .map(([t, events, total]) => `    ${t} ${(total / moves / 1000).toFixed(1)} ms: ${events.filter(([, v]) => v / moves >= 300).slice(0, 10).map(([n, v]) => `${n} ${(v / moves / 1000).toFixed(2)}`).join(', ')}`)
+        .join('\n'),
+  );
+}
+
+const PROFILE = process.argv.includes('--profile');
 const PACES: Pace[] = ['closed', 'open', 'spaced'];
-for (const [variant, args] of VARIANTS) {
+for (const [variant, args] of PROFILE ? VARIANTS.slice(0, 1) : VARIANTS) {
   const h = await startApp({ args });
   try {
     await openApp(h);
@@ -264,6 +368,12 @@ for (const [variant, args] of VARIANTS) {
     // Resolves at the next committed move, or after a second (a move may not be drawn at all).
     const committed = () => new Promise<void>((r) => (waiting.push(r), setTimeout(r, 1000)));
     console.log(`\n== ${variant} ==`);
+    if (PROFILE) {
+      for (const [label, layout, points] of CASES.slice(0, 2)) {
+        for (const pace of ['closed', 'spaced'] as const) await profile(h, label, await setUp(h, layout, points), pace, committed);
+      }
+      continue;
+    }
     for (const [label, layout, points] of CASES) {
       for (const pace of PACES) await report(h, label, await setUp(h, layout, points), pace, committed);
     }
