@@ -10,10 +10,13 @@ import type { JointId, SegmentId, Skeleton } from '../skeleton/skeleton.ts';
  * - `facing`: `segment` (pointing away from the body) keeps a forward component of at least
  *   `minForward` (a cosine), forward being `lateral × up` of the body: a thigh swings far forward
  *   but only a little backward.
+ * - `outward`: `segment` keeps a component of at least `minOut` (a cosine) along `lateral[1] -
+ *   lateral[0]`, the body's sideways axis pointing to the segment's own side: feet turn out, not in.
  */
 export type PosePrior =
   | { kind: 'hinge'; upper: SegmentId; lower: SegmentId; axis: [JointId, JointId]; aligned?: boolean }
-  | { kind: 'facing'; segment: SegmentId; lateral: [JointId, JointId]; up: [JointId, JointId]; minForward: number };
+  | { kind: 'facing'; segment: SegmentId; lateral: [JointId, JointId]; up: [JointId, JointId]; minForward: number }
+  | { kind: 'outward'; segment: SegmentId; lateral: [JointId, JointId]; minOut: number };
 
 /** Cost, in squared normalised accelerations, of a prior broken completely. */
 const PRIOR_WEIGHT = 4;
@@ -27,6 +30,7 @@ const belowCost = (c: number, min: number) => (c >= min ? 0 : PRIOR_WEIGHT * ((m
 /** Joints that must already be placed for the prior to be evaluated (besides the segment's own parent). */
 export function priorJoints(skeleton: Skeleton, prior: PosePrior, parent: JointId): JointId[] {
   if (prior.kind === 'facing') return [...prior.lateral, ...prior.up];
+  if (prior.kind === 'outward') return [...prior.lateral];
   const up = skeleton.segments[prior.upper];
   return [up.a === parent ? up.b : up.a, ...prior.axis];
 }
@@ -53,6 +57,7 @@ export function priorCost(skeleton: Skeleton, prior: PosePrior, parent: JointId,
     return cost;
   }
   const lateral = sub(pts[prior.lateral[1]], pts[prior.lateral[0]]);
+  if (prior.kind === 'outward') return belowCost(dot(direction, normalize(lateral)), prior.minOut);
   const upward = sub(pts[prior.up[1]], pts[prior.up[0]]);
   return belowCost(dot(direction, normalize(cross(lateral, upward))), prior.minForward);
 }
@@ -67,7 +72,10 @@ type PriorJoint =
  * exact drawings 6.3 → 5.9 mm median with the alignment in the accuracy bench), elbows bend
  * the hand forwards (axis to its right), thighs reach at most about 35° behind the body, and the
  * feet point forward of its sideways plane (ankle to toe; a foot turned back means the mirror
- * image was taken — 6.3 vs 7.0 mm median on exact drawings in the accuracy bench). For a
+ * image was taken — 6.3 vs 7.0 mm median on exact drawings in the accuracy bench) and turn out
+ * rather than in (ankle to toe at most about 12° towards the other side: a side view cannot tell
+ * a turned-out foot from its mirror image, turned in; exact drawings 5.9 → 5.2 mm median, 5%
+ * drawings unchanged; 5 of the shared clips turn a foot in further in over 5% of their frames). For a
  * figure facing +Z with +Y up, its left is +X. Only priors whose joints and segments exist are made.
  */
 export function bipedPriors(skeleton: Skeleton, joints: Partial<Record<PriorJoint, JointId>>): PosePrior[] {
@@ -96,7 +104,9 @@ export function bipedPriors(skeleton: Skeleton, joints: Partial<Record<PriorJoin
     }
     for (const [ankle, toe] of [['leftAnkle', 'leftToe'], ['rightAnkle', 'rightToe']] as const) {
       const segment = seg(joints[ankle], joints[toe]);
-      if (segment !== undefined) out.push({ kind: 'facing', segment, lateral: [rightHip, leftHip], up: [hips, spine], minForward: 0 });
+      if (segment === undefined) continue;
+      out.push({ kind: 'facing', segment, lateral: [rightHip, leftHip], up: [hips, spine], minForward: 0 });
+      out.push({ kind: 'outward', segment, lateral: ankle === 'leftAnkle' ? [rightHip, leftHip] : [leftHip, rightHip], minOut: -0.2 });
     }
   }
   return out;

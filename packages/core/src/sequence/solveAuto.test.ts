@@ -309,4 +309,32 @@ describe('solveAuto (the sequence solve)', () => {
     // Straight back: broken completely, the full prior weight.
     expect(priorCost(figure, toe, 4, rest, [0, 0, -1])).toBeCloseTo(4, 12);
   });
+
+  it('turns the feet out, not in: the left toe may point at most about 12° towards the right', () => {
+    const names = ['hips', 'spine', 'leftHip', 'rightHip', 'leftAnkle', 'leftToe', 'rightAnkle', 'rightToe'];
+    const rest: WorldPoint[] = [[0, 1, 0], [0, 1.3, 0], [0.1, 0.95, 0], [-0.1, 0.95, 0], [0.1, 0.1, 0], [0.13, 0.05, 0.12], [-0.1, 0.1, 0], [-0.13, 0.05, 0.12]];
+    const figure = makeSkeleton({
+      joints: names.map((name, i) => ({ name, rest: rest[i] })),
+      segments: [
+        ['hips', 'spine'],
+        ['hips', 'leftHip'],
+        ['hips', 'rightHip'],
+        ['leftAnkle', 'leftToe'],
+        ['rightAnkle', 'rightToe'],
+      ],
+    });
+    const out = bipedPriorsByName(figure).filter((p) => p.kind === 'outward');
+    expect(out).toEqual([
+      { kind: 'outward', segment: 3, lateral: [3, 2], minOut: -0.2 },
+      { kind: 'outward', segment: 4, lateral: [2, 3], minOut: -0.2 },
+    ]);
+    const turned = (deg: number): [number, number, number] => [Math.sin((deg * Math.PI) / 180), 0, Math.cos((deg * Math.PI) / 180)];
+    // The left foot turned 15° out (+X), straight ahead, or 10° in: plausible.
+    for (const deg of [15, 0, -10]) expect(priorCost(figure, out[0], 4, rest, turned(deg))).toBe(0);
+    // 30° in: cos below the -0.2 allowed by (0.5 - 0.2) / 0.8, squared, at the prior weight.
+    expect(priorCost(figure, out[0], 4, rest, turned(-30))).toBeCloseTo(4 * (0.3 / 0.8) ** 2, 12);
+    // The right foot mirrors it: turned towards -X is out.
+    expect(priorCost(figure, out[1], 6, rest, turned(-30))).toBe(0);
+    expect(priorCost(figure, out[1], 6, rest, turned(30))).toBeCloseTo(4 * (0.3 / 0.8) ** 2, 12);
+  });
 });
