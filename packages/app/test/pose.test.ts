@@ -19,7 +19,7 @@ import {
 import { dragSolve, framePose, poseKeys, poseRig } from '../src/pose/posing.ts';
 import { meanColour, openApp, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
 import { documentOf, placement, toClient } from './sheet.ts';
-import { rendered } from './viewport.ts';
+import { rendered, viewPixel } from './viewport.ts';
 
 let app: AppHarness;
 let demo: ProjectDocument;
@@ -277,6 +277,63 @@ describe('pose mode', () => {
     const rig = poseRig(unposed())!;
     const alone = dragSolve(rig, framePose(rig, unposed(), 0), knee, live.targets[knee]!);
     expect(kept).toEqual(alone.solution.pose.positions);
+  });
+
+  it('draws the posed figure where its joints project in every kind of view, at full quality and as the draft while dragging: a ball on each joint, a coloured rod along each segment', async () => {
+    await load(demo, 3);
+    const { sk, joint } = names(demo);
+    const s = await shown();
+    const orange = (c: [number, number, number]) => c[0] > 170 && c[0] - c[2] > 90 && hue(c) > 18 && hue(c) < 45;
+    const rodColoured = (c: [number, number, number]) => Math.max(...c) - Math.min(...c) > 50 && !orange(c);
+    /** How many joints show a ball, and segments a rod, in viewport `v` of the page's picture now. */
+    const count = async (v: number, draft: boolean) => {
+      await rendered(app.page);
+      const shot = await screenshotPixels(app.page, `test-output/pose-figure-${v}${draft ? '-draft' : ''}.png`);
+      const px = await Promise.all(s.positions.map((p) => viewPixel(app.page, v, p)));
+      // A ball's colour on the joint's pixel or one beside it (a rod crossing in front may cover the middle).
+      const ball = (q: { x: number; y: number }) => [-1, 0, 1].some((dy) => [-1, 0, 1].some((dx) => orange(meanColour(shot, q.x + dx, q.y + dy, 0))));
+      const balls = px.filter((q, j) => j === selected || ball(q)).length;
+      // A rod's middle (the most saturated pixel near it), on every rod long enough on screen
+      // for its middle to be clear of the balls at its ends.
+      const long = sk.skeleton.segments.filter((seg) => Math.hypot(px[seg.a].x - px[seg.b].x, px[seg.a].y - px[seg.b].y) > 16);
+      const rods = long.filter((seg) => rodColoured(bandColour(shot, (px[seg.a].x + px[seg.b].x) / 2, (px[seg.a].y + px[seg.b].y) / 2))).length;
+      return { balls, rods, of: { balls: s.positions.length, rods: long.length } };
+    };
+    let selected = -1;
+    const everything = (c: { balls: number; rods: number; of: { balls: number; rods: number } }) => {
+      expect(c.of.rods).toBeGreaterThan(sk.skeleton.segments.length / 2);
+      expect({ balls: c.balls, rods: c.rods }).toEqual(c.of);
+    };
+    // A perspective and an orthographic (front) view, two at once, each framed on the figure.
+    await app.page.evaluate(() => {
+      const a = window.__flipbook3d!.app;
+      a.build.skel.set({ layout: '2' });
+      a.build.viewports[1].setKind('perspective');
+      a.build.viewports[0].setKind('front');
+      for (const v of a.build.viewports.slice(0, 2)) v.frame(a.pose.figure.shown!);
+    });
+    everything(await count(1, false));
+    everything(await count(0, false));
+    // A perspective view beside the light table, drawn as the draft while a knee is held mid-drag.
+    await app.page.evaluate(() => {
+      const a = window.__flipbook3d!.app;
+      a.build.skel.set({ layout: 'sheet+3d' });
+      a.build.viewports[0].setKind('perspective');
+      a.build.viewports[0].frame(a.pose.figure.shown!);
+    });
+    const knee = joint('leftKnee');
+    await focus(s.targets[knee]!);
+    const from = await client(s.targets[knee]!);
+    await drag(from, { x: from.x + 12, y: from.y - 6 }, 4, true);
+    selected = knee;
+    const dragging = await shown();
+    s.positions.splice(0, s.positions.length, ...dragging.positions);
+    expect(await app.page.evaluate(() => window.__flipbook3d!.app.build.visibleViewports[0].lastQuality)).toBe('draft');
+    const draft = await count(0, true);
+    // At a quarter of the pixels, stretched, a ball may blur into a rod crossing it.
+    expect(draft.balls).toBeGreaterThanOrEqual(draft.of.balls - 2);
+    expect(draft.rods).toBeGreaterThanOrEqual(draft.of.rods - 2);
+    await app.page.mouse.up();
   });
 
   it('stops a leg drawn too long at its full length and says so while dragging', async () => {

@@ -151,6 +151,7 @@ export class PoseWorkspace {
     this.canvas = h('canvas', { class: 'pose-overlay', hidden: true });
     sheet.element.append(this.canvas);
     this.figure = new PoseFigure(build.content.armature, [0xe0483e, 0x2e86de]);
+    build.content.fitters.push((camera, heightPx) => this.figure.fitToCamera(camera, heightPx));
     this.keys = new KeyTrack(store, session, (from, to) => this.retimeKey(from, to));
     this.ui = new PosePanel({
       toggleMode: () => this.setEnabled(!this.state.enabled),

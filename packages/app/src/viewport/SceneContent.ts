@@ -147,6 +147,11 @@ export class SceneContent {
    * frames drawn while the animator drags (see BuildWorkspace.setInteracting).
    */
   readonly context = new THREE.Group();
+  /**
+   * Further parts sized per view, called at the end of {@link fitToCamera} (the posed figure,
+   * whose instanced rods and balls are placed for each view's camera just before it draws).
+   */
+  readonly fitters: ((camera: THREE.Camera, imageHeightPx: number) => void)[] = [];
   private skeletonGroup = new THREE.Group();
   private highlightGroup = new THREE.Group();
   private sheet: THREE.Group = new THREE.Group();
@@ -258,6 +263,7 @@ export class SceneContent {
         else o.scale.setScalar(r);
       }
     }
+    for (const fit of this.fitters) fit(camera, imageHeightPx);
   }
 
   /**
