@@ -140,7 +140,8 @@ export class PosePanel {
     this.frame = v.frame;
     this.toggle.classList.toggle('on', v.enabled);
     this.ghosts.checked = v.ghosts;
-    this.to.max = this.from.max = String(v.frames);
+    // Attributes set only when they change: setting one, even to its value, restyles the panel.
+    if (this.to.max !== String(v.frames)) this.to.max = this.from.max = String(v.frames);
     const { rig, pose: p } = v;
     if (!rig || !p) {
       this.status.textContent = 'No skeleton yet: build one in the Skeleton panel to pose it.';
@@ -161,15 +162,24 @@ export class PosePanel {
       `Pinned: ${pinned.length ? pinned.join(', ') : 'none'} · Plane-locked: ${locked.length ? locked.join(', ') : 'none'}`,
       v.notes?.uncertain.length ? `Uncertain flips: ${v.notes.uncertain.map((u) => `${segmentName(rig, u.segment)} (${Math.round(u.confidence * 100)}%)`).join(', ')}` : '',
     ];
-    this.status.replaceChildren(...lines.filter(Boolean).map((l) => h('div', {}, l)));
-    this.selection.textContent =
+    // Line by line, and only what changed: a drag updates the residual on every move, and
+    // rebuilding the lines made the browser restyle and lay out new elements each time.
+    const shown = lines.filter(Boolean);
+    while (this.status.children.length > shown.length) this.status.lastElementChild!.remove();
+    while (this.status.children.length < shown.length) this.status.append(h('div', {}));
+    shown.forEach((l, i) => {
+      const line = this.status.children[i];
+      if (line.textContent !== l) line.textContent = l;
+    });
+    const selection =
       v.segment !== null
         ? `Limb ${segmentName(rig, v.segment)}: ${p.flips[v.segment]}`
         : v.point !== null
           ? `Joint ${names[v.point]}${p.pins[v.point] ? ' (pinned)' : ''}`
           : 'Click a node or a band to select it.';
+    if (this.selection.textContent !== selection) this.selection.textContent = selection;
     const e = p.entry;
-    this.keyRow.hidden = !e?.key;
+    if (this.keyRow.hidden !== !e?.key) this.keyRow.hidden = !e?.key;
     if (e) {
       if (String(e.easeIn) !== this.easeIn.value) this.easeIn.value = String(e.easeIn);
       if (String(e.easeOut) !== this.easeOut.value) this.easeOut.value = String(e.easeOut);

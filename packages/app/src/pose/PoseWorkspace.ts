@@ -129,6 +129,8 @@ export class PoseWorkspace {
   /** Drawn moves whose commit message is on its way, oldest first (messages arrive in order). */
   private uncommitted: MoveTiming[] = [];
   private keysCache: { doc: ProjectDocument | null; keys: ReturnType<typeof poseKeys> } = { doc: null, keys: [] };
+  /** The ghosts' poses by frame for one document: a drag moves only the current frame's pose, so its moves reuse them. */
+  private ghostCache: { doc: ProjectDocument | null; poses: Map<number, WorldPoint[]> } = { doc: null, poses: new Map() };
   private sceneWas: boolean | null = null;
   /** Playback's screen time (fractional) while playing, else null: the 3D figure shows the motion at it. */
   private playTime: number | null = null;
@@ -632,10 +634,13 @@ export class PoseWorkspace {
     const moving = at ? { ...shown, pose: { ...shown.pose, positions: at, flips: flipsOf(rig, at, shown.pose.flips) } } : shown;
     this.figure.show(moving.pose.positions, this.looks(rig, moving), pinned, this.state.point);
     const segs = rig.view.skeleton.segments.map((s): [number, number] => [s.a, s.b]);
+    if (this.ghostCache.doc !== doc) this.ghostCache = { doc, poses: new Map() };
+    const ghosts = this.ghostCache.poses;
     [-1, 1].forEach((dir, k) => {
       const i = shown.frame + dir;
       const on = this.state.ghosts && i >= 0 && i < doc.frames.length && !this.session.state.playing;
-      this.figure.ghost(k, on ? framePose(rig, doc, i, keys).positions : null, segs);
+      if (on && !ghosts.has(i)) ghosts.set(i, framePose(rig, doc, i, keys).positions);
+      this.figure.ghost(k, on ? ghosts.get(i)! : null, segs);
     });
     this.build.invalidate();
   }
@@ -662,7 +667,7 @@ export class PoseWorkspace {
       segment: this.state.segment,
       notes: frame && this.notes.get(frame.id),
     });
-    this.canvas.hidden = !this.state.enabled;
+    if (this.canvas.hidden === this.state.enabled) this.canvas.hidden = !this.state.enabled;
     if (!this.state.enabled || !rig || !shown) return;
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     drawBands(ctx, {

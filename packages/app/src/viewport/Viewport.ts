@@ -31,6 +31,8 @@ export const VIEW_LABELS: Record<ViewKind, string> = {
  */
 const DRAFT_PIXEL_SCALE = 0.5;
 
+const SIZE = new THREE.Vector2();
+
 /** Where each fixed orthographic view looks from, relative to its target. */
 const ORTHO_FROM: Record<'front' | 'side' | 'top', [number, number, number]> = { front: [0, 0, 10], side: [10, 0, 0], top: [0, 10, 0] };
 
@@ -212,7 +214,10 @@ export class Viewport {
     if (w === 0 || hgt === 0) return;
     const ratio = Math.min(2, window.devicePixelRatio || 1) * (draft ? DRAFT_PIXEL_SCALE : 1);
     if (r.getPixelRatio() !== ratio) r.setPixelRatio(ratio);
-    r.setSize(w, hgt, false);
+    // Only on a change: setting a canvas's size, even to the size it has, resets its drawing
+    // buffer and makes the browser repaint the element.
+    const size = r.getSize(SIZE);
+    if (size.x !== w || size.y !== hgt) r.setSize(w, hgt, false);
     this.lastQuality = draft ? 'draft' : 'full';
     const rect = this.imageRect();
     this.fitCameras(rect);
