@@ -232,6 +232,45 @@ describe('pose mode', () => {
     expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Pose leftKnee');
   });
 
+  it('keeps the rubber bands on a canvas only as big as they are, which follows a node dragged away: every node on it, every band drawn', async () => {
+    await load(demo, 0);
+    const { sk, joint } = names(demo);
+    /** The bands' canvas on the page, the light table's, and every node's page position now. */
+    const layout = async () => {
+      const s = await shown();
+      const boxes = await app.page.evaluate(() => {
+        const a = window.__flipbook3d!.app;
+        return [a.pose.canvas.getBoundingClientRect().toJSON() as DOMRect, a.sheet.element.getBoundingClientRect().toJSON() as DOMRect];
+      });
+      return { s, canvas: boxes[0], sheet: boxes[1], nodes: await Promise.all(s.positions.map((p) => client(sheetOf(p)))) };
+    };
+    const inside = (q: { x: number; y: number }, r: DOMRect) => q.x >= r.left + 5 && q.x <= r.right - 5 && q.y >= r.top + 5 && q.y <= r.bottom - 5;
+    const bandsDrawn = async (nodes: { x: number; y: number }[]) => {
+      const shot = await screenshotPixels(app.page);
+      return sk.skeleton.segments.filter((seg) => {
+        const c = bandColour(shot, (nodes[seg.a].x + nodes[seg.b].x) / 2, (nodes[seg.a].y + nodes[seg.b].y) / 2);
+        const hh = hue(c);
+        return Math.max(...c) - Math.min(...c) > 60 && (hh < 20 || hh > 340 || (hh > 250 && hh < 300) || (hh > 30 && hh < 50));
+      }).length;
+    };
+    const before = await layout();
+    expect(before.nodes.every((q) => inside(q, before.canvas))).toBe(true);
+    expect(before.canvas.width * before.canvas.height).toBeLessThan((before.sheet.width * before.sheet.height) / 2);
+    expect(await bandsDrawn(before.nodes)).toBeGreaterThanOrEqual(sk.skeleton.segments.length - 2);
+    // A hand pulled far out to the side, held there: the canvas goes with it.
+    const hand = joint('leftWrist');
+    const from = before.nodes[hand];
+    const to = { x: Math.min(before.sheet.right - 20, from.x + 160), y: from.y + 40 };
+    await drag(from, to, 12, true);
+    await settle(app.page);
+    const held = await layout();
+    expect(held.s.targets[hand]).not.toEqual(before.s.targets[hand]);
+    expect(inside(to, held.canvas)).toBe(true);
+    expect(held.nodes.every((q) => inside(q, held.canvas))).toBe(true);
+    expect(await bandsDrawn(held.nodes)).toBeGreaterThanOrEqual(sk.skeleton.segments.length - 2);
+    await app.page.mouse.up();
+  });
+
   it('draws the 3D view as a cheap draft while a node is dragged and at full quality after, the solve the same as without any view', async () => {
     await load(unposed(), 0);
     const { joint } = names(demo);

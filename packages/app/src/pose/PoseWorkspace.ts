@@ -16,7 +16,7 @@ import type { Session } from '../state/Session.ts';
 import type { Command } from '../ui/commands.ts';
 import { h } from '../ui/dom.ts';
 import type { SheetView } from '../view/SheetView.ts';
-import { drawBands } from './drawBands.ts';
+import { bandsBounds, drawBands } from './drawBands.ts';
 import { flipColour, foreshortening } from './flipColour.ts';
 import { KeyTrack } from './KeyTrack.ts';
 import { PosePanel, segmentName } from './PosePanel.ts';
@@ -45,6 +45,9 @@ import {
 } from './posing.ts';
 import type { FrameNotes, SolveProgress, SolveReply, SolveRequest } from './solveWorker.ts';
 import './pose.css';
+
+/** Room (CSS pixels) the overlay canvas keeps beyond the bands when it is reallocated, so small moves do not reallocate it. */
+const CANVAS_SLACK = 64;
 
 /** How near (CSS pixels) the pointer must come to a node to grab it, and to a band to select it. */
 const NODE_PX = 11;
@@ -132,6 +135,8 @@ export class PoseWorkspace {
   /** The ghosts' poses by frame for one document: a drag moves only the current frame's pose, so its moves reuse them. */
   private ghostCache: { doc: ProjectDocument | null; poses: Map<number, WorldPoint[]> } = { doc: null, poses: new Map() };
   private sceneWas: boolean | null = null;
+  /** The light table's size in CSS pixels, as of its last resize. */
+  private sheetSize = { width: 0, height: 0 };
   /** Playback's screen time (fractional) while playing, else null: the 3D figure shows the motion at it. */
   private playTime: number | null = null;
   /** Every drag move drawn (moves coalesced into one frame count once, as the last of them), for the benchmark; it may empty it. */
@@ -571,14 +576,42 @@ export class PoseWorkspace {
   // ---- drawing --------------------------------------------------------------
 
   private resize(): void {
-    const dpr = window.devicePixelRatio || 1;
-    const w = this.sheet.element.clientWidth;
-    const hgt = this.sheet.element.clientHeight;
-    this.canvas.width = Math.max(1, Math.round(w * dpr));
-    this.canvas.height = Math.max(1, Math.round(hgt * dpr));
-    this.canvas.style.width = `${w}px`;
-    this.canvas.style.height = `${hgt}px`;
+    // Read here, where layout has just been done, so drawing the overlay never forces one.
+    this.sheetSize = { width: this.sheet.element.clientWidth, height: this.sheet.element.clientHeight };
     this.refresh();
+  }
+
+  /**
+   * Fits the overlay canvas over `box` (CSS pixels of the light table, clipped to it): the canvas
+   * covers only the bands, not the whole sheet, because the browser copies and composites a
+   * canvas's whole bitmap every frame it changes — for a sheet-sized overlay that was most of a
+   * drag move's cost with the light table alone. It is moved with a transform (no layout) and
+   * reallocated only to grow, or to shrink to under half its area, with a margin each way.
+   * Returns the canvas origin in light-table CSS pixels.
+   */
+  private placeCanvas(box: { minX: number; minY: number; maxX: number; maxY: number }): [number, number] {
+    const { width, height } = this.sheetSize;
+    if (!(box.maxX > box.minX && box.maxY > box.minY)) box = { minX: 0, minY: 0, maxX: 1, maxY: 1 };
+    const x0 = Math.max(0, Math.floor(box.minX));
+    const y0 = Math.max(0, Math.floor(box.minY));
+    const w = Math.max(1, Math.min(width, Math.ceil(box.maxX)) - x0);
+    const h = Math.max(1, Math.min(height, Math.ceil(box.maxY)) - y0);
+    const dpr = window.devicePixelRatio || 1;
+    const c = this.canvas;
+    const cw = c.width / dpr;
+    const ch = c.height / dpr;
+    if (cw < w || ch < h || cw * ch > 2 * (w + CANVAS_SLACK) * (h + CANVAS_SLACK)) {
+      c.width = Math.round((w + CANVAS_SLACK) * dpr);
+      c.height = Math.round((h + CANVAS_SLACK) * dpr);
+      c.style.width = `${c.width / dpr}px`;
+      c.style.height = `${c.height / dpr}px`;
+    }
+    // Kept inside the light table where it can be (it never needs to stick out).
+    const x = Math.max(0, Math.min(x0, width - c.width / dpr));
+    const y = Math.max(0, Math.min(y0, height - c.height / dpr));
+    const transform = `translate(${x}px, ${y}px)`;
+    if (c.style.transform !== transform) c.style.transform = transform;
+    return [x, y];
   }
 
   /** Brings the overlay, the 3D figure, the key track and the panel up to date on the next frame. */
@@ -669,14 +702,16 @@ export class PoseWorkspace {
     });
     if (this.canvas.hidden === this.state.enabled) this.canvas.hidden = !this.state.enabled;
     if (!this.state.enabled || !rig || !shown) return;
-    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    drawBands(ctx, {
+    const picture = {
       nodes: shown.pose.positions.map((p) => this.screenOf(p, rig)),
       drawn: shown.pose.entry || this.drag ? shown.pose.targets.map((t) => this.screenOf(t, rig)) : [],
       looks: this.looks(rig, shown),
       pinned: shown.pose.pins.map((q) => !!q),
       locked: rig.view.skeleton.joints.map((j) => !!j.lock),
       selected: this.state.point,
-    });
+    };
+    const [x, y] = this.placeCanvas(bandsBounds(picture));
+    ctx.setTransform(dpr, 0, 0, dpr, -x * dpr, -y * dpr);
+    drawBands(ctx, picture);
   }
 }

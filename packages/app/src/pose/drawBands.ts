@@ -13,6 +13,25 @@ export interface BandsPicture {
   selected: number | null;
 }
 
+/** How far (CSS pixels) the drawing reaches beyond a node or a drawn point — the selected band's halo, a pinned node's square with its rim, a drawn point's cross — with a pixel for antialiasing. */
+const REACH = 7;
+
+/** The box (CSS pixels) everything {@link drawBands} draws lies in; empty (min above max) for nothing to draw. */
+export function bandsBounds(pic: BandsPicture): { minX: number; minY: number; maxX: number; maxY: number } {
+  let minX = Infinity;
+  let minY = Infinity;
+  let maxX = -Infinity;
+  let maxY = -Infinity;
+  for (const p of [...pic.nodes, ...pic.drawn]) {
+    if (!p) continue;
+    minX = Math.min(minX, p[0]);
+    minY = Math.min(minY, p[1]);
+    maxX = Math.max(maxX, p[0]);
+    maxY = Math.max(maxY, p[1]);
+  }
+  return { minX: minX - REACH, minY: minY - REACH, maxX: maxX + REACH, maxY: maxY + REACH };
+}
+
 function line(ctx: CanvasRenderingContext2D, a: PixelPoint, b: PixelPoint): void {
   ctx.beginPath();
   ctx.moveTo(a[0], a[1]);
