@@ -17,7 +17,7 @@ import {
   type WorldPoint,
 } from '@flipbook3d/core';
 import { dragSolve, framePose, poseKeys, poseRig } from '../src/pose/posing.ts';
-import { meanColour, openApp, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
+import { countInRect, meanColour, openApp, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
 import { documentOf, placement, toClient } from './sheet.ts';
 import { rendered, viewPixel } from './viewport.ts';
 
@@ -234,6 +234,9 @@ describe('pose mode', () => {
 
   it('keeps the rubber bands on a canvas only as big as they are, which follows a node dragged away: every node on it, every band drawn', async () => {
     await load(demo, 0);
+    // The whole sheet in view (an earlier test may have zoomed in).
+    await app.page.evaluate(() => window.__flipbook3d!.app.sheet.fit());
+    await settle(app.page);
     const { sk, joint } = names(demo);
     /** The bands' canvas on the page, the light table's, and every node's page position now. */
     const layout = async () => {
@@ -302,9 +305,16 @@ describe('pose mode', () => {
     await drag(from, { x: from.x + 25, y: from.y - 10 }, 8, true);
     await rendered(app.page);
     const dragging = await look();
-    // On the draft canvas over the view: a quarter of the pixels (half each way), not
-    // multisampled, no costume, no lights or shadows with it.
-    expect(dragging).toMatchObject({ interacting: true, quality: 'draft', draft: Math.floor(idle.css / 2), draftMultisampled: false, costume: false });
+    // Layered: the figure alone on the draft canvas over its box — a quarter of the pixels (half
+    // each way) at most, not multisampled — and the costume still shown, on the view's own canvas
+    // drawn once at full quality when the drag began.
+    expect(dragging).toMatchObject({ interacting: true, quality: 'draft', draftMultisampled: false, costume: true });
+    expect(dragging.draft).toBeGreaterThan(20);
+    expect(dragging.draft).toBeLessThanOrEqual(Math.floor(idle.css / 2));
+    const view = await app.page.evaluate(() => window.__flipbook3d!.app.build.visibleViewports[0].element.getBoundingClientRect().toJSON() as DOMRect);
+    // The costume's skin (no other part of the view is that warm a brown).
+    const skin = (r: number, g: number, b: number) => r > 150 && r - b > 50 && g > 100 && g < r - 25 && g > b + 15;
+    expect(countInRect(await screenshotPixels(app.page), view, skin)).toBeGreaterThan(500);
     const live = await shown();
     await app.page.mouse.up();
     await rendered(app.page);

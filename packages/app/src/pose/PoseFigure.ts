@@ -4,6 +4,8 @@ import type { WorldPoint } from '@flipbook3d/core';
 /** Screen sizes in CSS pixels: a rod's half width, a ball's radius, a ghost rod's half width. */
 const ROD_PX = 2.2;
 const BALL_PX = 4.5;
+/** How far (CSS pixels) the figure is drawn beyond its points: a ball's radius, with a pixel or two to spare for the draft's coarse pixels. */
+export const FIGURE_REACH_PX = BALL_PX + 2.5;
 const GHOST_PX = 1.6;
 /** A ball is a disc of this many sides facing the camera. */
 const SIDES = 10;
@@ -73,6 +75,11 @@ class Sticks {
     const ballsAt = this.capacity.rods * ROD_VERTS;
     if (ballColour) balls.forEach((_, j) => fill(ballsAt + j * BALL_VERTS, BALL_VERTS, ballColour(j)));
     c.needsUpdate = true;
+  }
+
+  /** The rods' ends and the balls' centres. */
+  points(): WorldPoint[] {
+    return [...this.rodEnds.flat(), ...this.centres];
   }
 
   /** Room for `rods` rods and `balls` balls; the buffers are remade only to grow. */
@@ -212,6 +219,12 @@ export class PoseFigure {
   hide(): void {
     this.group.visible = false;
     this.shown = null;
+  }
+
+  /** Every point the figure and its visible ghosts span (rod ends and ball centres), for bounding it on screen. */
+  points(): WorldPoint[] {
+    if (!this.group.visible) return [];
+    return [this.figure, ...this.ghosts.filter((g) => g.group.visible).map((g) => g.sticks)].flatMap((k) => k.points());
   }
 
   /** Writes the figure's and the visible ghosts' vertices for one view (see Sticks.fit); called before each view renders. */

@@ -20,7 +20,7 @@ import { bandsBounds, drawBands } from './drawBands.ts';
 import { flipColour, foreshortening } from './flipColour.ts';
 import { KeyTrack } from './KeyTrack.ts';
 import { PosePanel, segmentName } from './PosePanel.ts';
-import { PoseFigure, type SegmentLook } from './PoseFigure.ts';
+import { FIGURE_REACH_PX, PoseFigure, type SegmentLook } from './PoseFigure.ts';
 import {
   applySequence,
   bakeInbetweens,
@@ -159,6 +159,7 @@ export class PoseWorkspace {
     sheet.element.append(this.canvas);
     this.figure = new PoseFigure(build.content.armature, [0xe0483e, 0x2e86de]);
     build.content.fitters.push((camera, heightPx) => this.figure.fitToCamera(camera, heightPx));
+    build.content.moving = { points: () => this.figure.points(), reachPx: FIGURE_REACH_PX };
     this.keys = new KeyTrack(store, session, (from, to) => this.retimeKey(from, to));
     this.ui = new PosePanel({
       toggleMode: () => this.setEnabled(!this.state.enabled),

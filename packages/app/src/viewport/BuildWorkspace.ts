@@ -132,16 +132,20 @@ export class BuildWorkspace {
   }
 
   /**
-   * Set while the animator drags (pointer down on a node until up): the views then draw drafts —
-   * a quarter of the pixels, not multisampled, and no costume, so no lights or shadows (the
-   * costume is context, and it keeps the stored pose until the drag ends anyway) — at most once a
-   * display frame, as always. When it is cleared they draw once at full quality. On SwiftShader
-   * the demo's view took 40–43 ms a frame at full quality, 3.4 ms as a draft.
+   * Set while the animator drags (pointer down on a node until up): the views then draw drafts
+   * at most once a display frame, as always. With a moving part named (`content.moving`, the
+   * posed figure) a draft is layered: the rest of the picture, the costume included (it keeps the
+   * stored pose until the drag ends), stays on the view's canvas at full quality, drawn once when
+   * the drag starts, and each move redraws only the figure — a quarter of the pixels, not
+   * multisampled — on a transparent canvas over the box it spans. Without one, a draft is the
+   * whole scene at a quarter of the pixels and without the costume (no lights, no shadows). When
+   * it is cleared the views draw once at full quality. On SwiftShader the demo's view took 40–43
+   * ms a frame at full quality, 3.4 ms as a whole-scene draft.
    */
   setInteracting(on: boolean): void {
     if (on === this.draft) return;
     this.draft = on;
-    this.content.context.visible = !on;
+    this.content.context.visible = !on || this.content.moving !== null;
     this.invalidate();
   }
 
@@ -174,7 +178,14 @@ export class BuildWorkspace {
       // Each view shows only its own gizmo, sized for its camera.
       const helpers = views.map((o) => o.gizmo.getHelper());
       for (const [i, helper] of helpers.entries()) helper.visible = gizmoOn && views[i] === v;
-      v.render((camera, rect) => this.content.fitToCamera(camera, rect.height), this.draft);
+      const moving = this.draft ? this.content.moving : null;
+      const layer = moving && {
+        moving: this.content.armature,
+        points: moving.points(),
+        reachPx: moving.reachPx,
+        still: [doc, this.session.state.frame, ...shown, gizmoOn, this.gizmoDragging, v.showDrawing, v.kind, this.content.context.visible],
+      };
+      v.render((camera, rect) => this.content.fitToCamera(camera, rect.height), this.draft, layer ?? undefined);
       v.placeLabels(this.content.showRest && this.content.armature.visible ? doc.scene.skeleton.points.map((p) => p.rest) : []);
     }
     this.renders++;

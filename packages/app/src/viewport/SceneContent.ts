@@ -152,6 +152,13 @@ export class SceneContent {
    * whose instanced rods and balls are placed for each view's camera just before it draws).
    */
   readonly fitters: ((camera: THREE.Camera, imageHeightPx: number) => void)[] = [];
+  /**
+   * What moves in the {@link armature} while a drag is under way: the world points it spans and
+   * how far (CSS pixels) it is drawn beyond them (the posed figure's), so the views' drafts can
+   * redraw the armature alone over the box it covers (see Viewport.render). Null: drafts draw the
+   * whole scene, without the costume.
+   */
+  moving: { points(): readonly WorldPoint[]; reachPx: number } | null = null;
   private skeletonGroup = new THREE.Group();
   private highlightGroup = new THREE.Group();
   private sheet: THREE.Group = new THREE.Group();

@@ -30,8 +30,24 @@ export const VIEW_LABELS: Record<ViewKind, string> = {
  * multisampled, 7.5 ms at half; without multisampling 4.9 and 3.4 ms.
  */
 const DRAFT_PIXEL_SCALE = 0.5;
+/** Room (CSS pixels) the draft canvas keeps beyond what it covers when it is reallocated, so small moves do not reallocate it. */
+const DRAFT_SLACK = 48;
+
+/**
+ * What a draft frame redraws (see {@link Viewport.render}): the moving part of the scene, the
+ * world points it spans and how far (CSS pixels) it is drawn beyond them, and the identities of
+ * what the rest of the picture shows — when one of those (or the camera, or the view's size)
+ * changes, the rest is drawn again.
+ */
+export interface DraftLayer {
+  moving: THREE.Object3D;
+  points: readonly WorldPoint[];
+  reachPx: number;
+  still: readonly unknown[];
+}
 
 const SIZE = new THREE.Vector2();
+const PROJECTED = new THREE.Vector3();
 
 /** Where each fixed orthographic view looks from, relative to its target. */
 const ORTHO_FROM: Record<'front' | 'side' | 'top', [number, number, number]> = { front: [0, 0, 10], side: [10, 0, 0], top: [0, 10, 0] };
@@ -58,6 +74,8 @@ export class Viewport {
    */
   private drafts: THREE.WebGLRenderer | null | undefined;
   readonly draftCanvas = h('canvas', { class: 'view3d-canvas view3d-draft', hidden: true });
+  /** What the view's own canvas shows under a layered draft (null when it shows a whole frame). */
+  private backdropFor: unknown[] | null = null;
   /** How the last frame was drawn (null before the first), for tests. */
   lastQuality: 'full' | 'draft' | null = null;
   /** Whether this view's renderer draws shadow maps (null before its first render), for tests. */
@@ -189,8 +207,15 @@ export class Viewport {
    * Renders the shared scene through this view's camera; `prepare` runs once the camera fits the
    * image. A `draft` frame (while a drag is under way) is drawn without multisampling into a
    * drawing buffer with a quarter of the pixels, which the browser stretches over the canvas.
+   *
+   * With a `layer`, a draft is drawn in two layers instead: the view's own canvas keeps the rest
+   * of the picture at full quality — the costume included — drawn once without the moving part
+   * (again only when what it shows changes), and each draft draws just the moving part on the
+   * transparent draft canvas, which covers only the box the moving part spans on screen. The
+   * browser composites the two. Each draft then costs the moving part's few draw calls in a
+   * small buffer, and the browser copies and composites only that box.
    */
-  render(prepare: (camera: THREE.Camera, rect: ImageRect) => void, draft = false): void {
+  render(prepare: (camera: THREE.Camera, rect: ImageRect) => void, draft = false, layer?: DraftLayer): void {
     if (this.failed) return;
     try {
       if (!this.renderer) {
@@ -207,11 +232,17 @@ export class Viewport {
       this.element.append(h('div', { class: 'view3d-failed' }, 'WebGL is not available in this browser, so the 3D views cannot be shown.'));
       return;
     }
-    const r = draft ? this.draftRenderer() : this.renderer;
-    this.draftCanvas.hidden = r === this.renderer;
     const w = this.canvas.clientWidth;
     const hgt = this.canvas.clientHeight;
+    if (draft && layer && this.draftRenderer() !== this.renderer) {
+      if (w > 0 && hgt > 0) this.renderLayered(prepare, layer, w, hgt);
+      return;
+    }
+    this.backdropFor = null;
+    const r = draft ? this.draftRenderer() : this.renderer;
+    this.setDraftShown(r !== this.renderer);
     if (w === 0 || hgt === 0) return;
+    this.placeDraft(0, 0, w, hgt);
     const ratio = Math.min(2, window.devicePixelRatio || 1) * (draft ? DRAFT_PIXEL_SCALE : 1);
     if (r.getPixelRatio() !== ratio) r.setPixelRatio(ratio);
     // Only on a change: setting a canvas's size, even to the size it has, resets its drawing
@@ -235,11 +266,92 @@ export class Viewport {
     r.render(this.content.scene, this.camera());
   }
 
+  private setDraftShown(on: boolean): void {
+    if (this.draftCanvas.hidden === on) this.draftCanvas.hidden = !on;
+  }
+
+  /** Puts the draft canvas over the view's CSS pixels [x, x + w] × [y, y + h] (moved by a transform, sized only on a change). */
+  private placeDraft(x: number, y: number, w: number, h: number): void {
+    const st = this.draftCanvas.style;
+    const transform = `translate(${x}px, ${y}px)`;
+    if (st.transform !== transform) st.transform = transform;
+    if (st.width !== `${w}px`) st.width = `${w}px`;
+    if (st.height !== `${h}px`) st.height = `${h}px`;
+  }
+
+  /** A layered draft (see {@link render}): the backdrop on the view's canvas when it changed, then the moving part on the draft canvas over its box. */
+  private renderLayered(prepare: (camera: THREE.Camera, rect: ImageRect) => void, layer: DraftLayer, w: number, hgt: number): void {
+    const rect = this.imageRect();
+    this.fitCameras(rect);
+    const camera = this.camera();
+    camera.updateMatrixWorld();
+    const still = [...layer.still, w, hgt, ...camera.matrixWorld.elements, ...(camera as THREE.PerspectiveCamera).projectionMatrix.elements];
+    if (!this.backdropFor || still.length !== this.backdropFor.length || still.some((x, i) => x !== this.backdropFor![i])) {
+      const shown = layer.moving.visible;
+      layer.moving.visible = false;
+      this.render(prepare, false);
+      layer.moving.visible = shown;
+      this.backdropFor = still;
+    }
+    // The box the moving part spans, in the view's CSS pixels, within the camera's image.
+    let minX = Infinity;
+    let minY = Infinity;
+    let maxX = -Infinity;
+    let maxY = -Infinity;
+    for (const p of layer.points) {
+      const v = PROJECTED.set(p[0], p[1], p[2]).project(camera);
+      if (v.z < -1 || v.z > 1) continue;
+      const x = rect.x + ((v.x + 1) / 2) * rect.width;
+      const y = rect.y + ((1 - v.y) / 2) * rect.height;
+      minX = Math.min(minX, x);
+      minY = Math.min(minY, y);
+      maxX = Math.max(maxX, x);
+      maxY = Math.max(maxY, y);
+    }
+    const x0 = Math.max(rect.x, Math.floor(minX - layer.reachPx));
+    const y0 = Math.max(rect.y, Math.floor(minY - layer.reachPx));
+    const bw = Math.min(rect.x + rect.width, Math.ceil(maxX + layer.reachPx)) - x0;
+    const bh = Math.min(rect.y + rect.height, Math.ceil(maxY + layer.reachPx)) - y0;
+    this.lastQuality = 'draft';
+    if (!(bw > 0 && bh > 0)) {
+      this.setDraftShown(false);
+      return;
+    }
+    const r = this.drafts!;
+    const ratio = Math.min(2, window.devicePixelRatio || 1) * DRAFT_PIXEL_SCALE;
+    if (r.getPixelRatio() !== ratio) r.setPixelRatio(ratio);
+    // The buffer grows to the box, or shrinks to under half its area, with a margin each way.
+    const size = r.getSize(SIZE);
+    if (size.x < bw || size.y < bh || size.x * size.y > 2 * (bw + DRAFT_SLACK) * (bh + DRAFT_SLACK)) {
+      r.setSize(Math.min(rect.width, bw + DRAFT_SLACK), Math.min(rect.height, bh + DRAFT_SLACK), false);
+    }
+    const { x: cw, y: ch } = r.getSize(SIZE);
+    // Kept inside the image, so the box it covers is all picture.
+    const x = Math.max(rect.x, Math.min(x0, rect.x + rect.width - cw));
+    const y = Math.max(rect.y, Math.min(y0, rect.y + rect.height - ch));
+    this.placeDraft(x, y, cw, ch);
+    this.setDraftShown(true);
+    r.setScissor(0, 0, cw, ch);
+    r.setViewport(0, 0, cw, ch);
+    r.setClearColor(0x000000, 0);
+    r.clear();
+    const cam = camera as THREE.PerspectiveCamera | THREE.OrthographicCamera;
+    prepare(cam, rect);
+    // The camera's image cut down to the box the canvas covers.
+    cam.setViewOffset(rect.width, rect.height, x - rect.x, y - rect.y, cw, ch);
+    try {
+      r.render(layer.moving, cam);
+    } finally {
+      cam.clearViewOffset();
+    }
+  }
+
   /** The drafts' renderer, made on the first draft; the full one when a second context cannot be had. */
   private draftRenderer(): THREE.WebGLRenderer {
     if (this.drafts === undefined) {
       try {
-        this.drafts = new THREE.WebGLRenderer({ canvas: this.draftCanvas });
+        // With alpha: a layered draft shows the view's own canvas around and under the moving part.
+        this.drafts = new THREE.WebGLRenderer({ canvas: this.draftCanvas, alpha: true });
         this.drafts.setScissorTest(true);
       } catch {
         this.drafts = null;
