@@ -6,7 +6,9 @@ import { flipTolerance, lengthFloor, residualPx, strainedSegments } from '../sol
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { refineFrame } from '../solve/refineFrame.ts';
 import { restFrame, solveFrames } from '../solve/solveSequence.ts';
-import { rigidUnits, solveTree, subtreesBelow } from './solveTree.ts';
+import type { SpanningTree } from '../skeleton/spanningTree.ts';
+import { mirrorCandidates, preferPlausibleMirrors } from './plausibleMirrors.ts';
+import { rigidUnits, solveTree, subtreesBelow, type RigidUnit } from './solveTree.ts';
 import { chooseSigns } from './chooseSigns.ts';
 import { estimateDrawingScale, rescaleDrawing, type DrawingScaleEstimate } from './drawingScale.ts';
 import { priorJoints, priorSegment, type PosePrior } from './posePriors.ts';
@@ -132,6 +134,22 @@ export interface AutoResult {
 export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: Partial<AutoOptions> = {}): AutoResult {
   const opts = { ...AUTO_DEFAULTS, ...options };
   if (opts.drawingScale) return solveWithDrawingScale(problem, frames, opts);
+  const { result, tree, units, affected } = walkSequence(problem, frames, opts);
+  const candidates = mirrorCandidates(opts.priors)
+    .map((segment) => ({ segment, below: subtreesBelow(tree, problem.skeleton, [segment], units) }))
+    // A re-solve checks again only the limbs whose load it changed.
+    .filter(({ below }) => !affected || below.some((flag, j) => flag && affected[j]));
+  const walked = preferPlausibleMirrors(problem, frames, result, tree, opts.priors, candidates, (flipped, reuse) => walkSequence(problem, flipped, { ...opts, reuse, onProgress: null }).result);
+  if (!opts.refineSequence) return walked;
+  const refined = refineSequence(problem, frames, walked.frames, { fps: opts.fps, angularAcceleration: opts.angularAcceleration }).frames;
+  return { ...walked, frames: refined, unrefined: walked.frames };
+}
+
+/**
+ * The tree walk of {@link solveAuto} (steps 1-4 and the finishing refine), with the tree, the
+ * rigid units and, for a `reuse`, the joints it solved again.
+ */
+function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOptions): { result: AutoResult; tree: SpanningTree; units: Map<JointId, RigidUnit>; affected: Uint8Array | null } {
   const { skeleton, camera } = problem;
   const T = frames.length;
   const reuse = opts.reuse && opts.reuse.result.frames.length === T ? opts.reuse : null;
@@ -221,9 +239,7 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
     return solution;
   });
   progress.finish();
-  if (!opts.refineSequence) return { frames: solutions, diagnostics, proportionErrors };
-  const refined = refineSequence(problem, frames, solutions, { fps: opts.fps, angularAcceleration: opts.angularAcceleration }).frames;
-  return { frames: refined, diagnostics, proportionErrors, unrefined: solutions };
+  return { result: { frames: solutions, diagnostics, proportionErrors }, tree: walk.tree, units, affected };
 }
 
 /** While frames are finished, progress is reported once per this many. */
