@@ -60,6 +60,19 @@ function draw(problem: SolveProblem, motion: WorldPoint[][], jitterPx: number, s
   }));
 }
 
+/** Mean pixel distance between the true motion's projection and the drawing (drawn joints only). */
+function trueResidual(problem: SolveProblem, motion: WorldPoint[][], frames: FrameInput[]): number {
+  let sum = 0;
+  motion.forEach((pts, t) =>
+    pts.forEach((p, j) => {
+      const drawn = frames[t].targets[j];
+      const q = projectPoint(problem.camera, p);
+      if (drawn && q) sum += Math.hypot(q[0] - drawn[0], q[1] - drawn[1]);
+    }),
+  );
+  return sum / (motion.length * motion[0].length);
+}
+
 const error = (motion: WorldPoint[][], solved: FrameSolution[]) =>
   motion.reduce((sum, pts, t) => sum + pts.reduce((s, p, j) => s + distance(p, solved[t].pose.positions[j]), 0), 0) / (motion.length * motion[0].length);
 const worstLength = (skeleton: Skeleton, solved: FrameSolution[]) =>
@@ -76,7 +89,7 @@ describe('refineSequence (global refinement over the sequence)', () => {
     expect(refined.cost.end).toBe(refined.cost.start);
   });
 
-  it('brings a jittery drawing of a smooth motion closer to the truth, with a smaller residual and every length exact', () => {
+  it('brings a jittery drawing of a smooth motion closer to the truth, its projection as near the drawing as the truth’s, every length exact', () => {
     for (const camera of [ortho, persp]) {
       const problem = makeProblem(arm, camera);
       const frames = draw(problem, truth, 3, 11);
@@ -84,13 +97,44 @@ describe('refineSequence (global refinement over the sequence)', () => {
       const refined = refineSequence(problem, frames, start, { fps: 30 });
       expect(refined.sweeps).toBeGreaterThan(0);
       expect(refined.cost.end).toBeLessThan(refined.cost.start);
-      // Measured: 0.71 (orthographic) and 0.68 (perspective) of the start's error.
-      expect(error(truth, refined.frames)).toBeLessThan(0.8 * error(truth, start));
+      // Measured: 0.54 (orthographic) and 0.47 (perspective) of the start's error.
+      expect(error(truth, refined.frames)).toBeLessThan(0.6 * error(truth, start));
+      // The projection stays about as close to the drawing as the true motion's own (measured 1.05
+      // and 1.11 times it): the jitter is not drawn into 3D, nor the drawing given up for smoothness.
       const meanResidual = (fs: FrameSolution[]) => fs.reduce((s, f) => s + f.residualPx, 0) / fs.length;
-      expect(meanResidual(refined.frames)).toBeLessThan(meanResidual(start));
+      expect(meanResidual(refined.frames)).toBeLessThan(1.2 * trueResidual(problem, truth, frames));
       expect(worstLength(arm, refined.frames)).toBeLessThan(1e-9);
       refined.frames.forEach((f, t) => expect(f.pose.positions[0]).toEqual(truth[t][0]));
     }
+  });
+
+  it('the segment passes (a segment over the whole sequence at once) end lower and closer to the truth than as many frame passes', () => {
+    const long = Array.from({ length: 240 }, (_, t) => armAt(t));
+    for (const camera of [ortho, persp]) {
+      const problem = makeProblem(arm, camera);
+      const frames = draw(problem, long, 3, 23);
+      const start = solveAuto(problem, frames, { fps: 30, refineSequence: false }).frames;
+      const bySegment = refineSequence(problem, frames, start, { fps: 30, segmentSweeps: 3, sweeps: 0 });
+      const byFrame = refineSequence(problem, frames, start, { fps: 30, segmentSweeps: 0, sweeps: 3 });
+      // Measured: cost 0.36 (orthographic) and 0.21 (perspective) of the frame passes'; error 0.67 both.
+      expect(bySegment.cost.end).toBeLessThan(0.5 * byFrame.cost.end);
+      expect(error(long, bySegment.frames)).toBeLessThan(0.8 * error(long, byFrame.frames));
+      expect(worstLength(arm, bySegment.frames)).toBeLessThan(1e-9);
+      bySegment.frames.forEach((f, t) => expect(f.pose.positions[0]).toEqual(long[t][0]));
+    }
+  });
+
+  it('never moves a limb through the picture plane: every toward/away state stays the start’s', () => {
+    fc.assert(
+      fc.property(fc.integer({ min: 1, max: 1e6 }), fc.double({ min: 2, max: 12, noNaN: true }), fc.boolean(), (seed, jitter, perspective) => {
+        const problem = makeProblem(arm, perspective ? persp : ortho);
+        const frames = draw(problem, truth, jitter, seed);
+        const start = solveAuto(problem, frames, { fps: 30, refineSequence: false }).frames;
+        const refined = refineSequence(problem, frames, start, { fps: 30 });
+        refined.frames.forEach((f, t) => expect(f.pose.flips).toEqual(start[t].pose.flips));
+      }),
+      { seed: 20261214, numRuns: 40 },
+    );
   });
 
   it('keeps a plane-locked joint on its plane in every frame', () => {

@@ -1,3 +1,4 @@
+import { bandedCholesky } from '../math/bandedCholesky.ts';
 import { differenceNoise } from '../math/differenceNoise.ts';
 import { selectKth } from '../math/selectKth.ts';
 import type { WorldPoint } from '../math/vec3.ts';
@@ -13,11 +14,19 @@ export interface SequenceRefineOptions {
   fps: number;
   /**
    * Plausible angular acceleration of a limb, rad/s²: times a joint's distance from its part's
-   * root it is the joint's plausible acceleration, the unit of the smoothness term.
+   * root it is the joint's plausible acceleration, the unit of the smoothness term. The default
+   * (30) measured best on the shared clips' 5% and 10% drawings (true flips given): 60 left
+   * 31.9 / 46.1 mm MPJPE where 30 reaches 28.0 / 42.9, and 22 or 40 do no better.
    */
   angularAcceleration: number;
-  /** Passes over the frames at most (alternately forwards and backwards). */
+  /** Passes over the frames at most (alternately forwards and backwards), after the segment passes. */
   sweeps: number;
+  /**
+   * Passes over the segments at most, before the frame passes: each segment's direction solved
+   * over the whole sequence at once (see {@link refineSequence}). Only where every frame is a
+   * plain tree (no cycle, no plane lock, no pin but at a part's root); elsewhere frame passes alone.
+   */
+  segmentSweeps: number;
   /** Stop when a pass lowers the total cost by less than this fraction. */
   tolerance: number;
   /**
@@ -30,7 +39,7 @@ export interface SequenceRefineOptions {
 }
 
 /** Defaults for {@link SequenceRefineOptions}. */
-export const SEQUENCE_REFINE_DEFAULTS: SequenceRefineOptions = { fps: 24, angularAcceleration: 60, sweeps: 4, tolerance: 1e-3, exactBelow: 0.02 };
+export const SEQUENCE_REFINE_DEFAULTS: SequenceRefineOptions = { fps: 24, angularAcceleration: 30, sweeps: 2, segmentSweeps: 3, tolerance: 1e-3, exactBelow: 0.02 };
 
 /** The result of {@link refineSequence}: the frames and the cost they end at. */
 export interface SequenceRefinement {
@@ -58,18 +67,25 @@ export interface SequenceRefinement {
  * root, per frame²). That is the maximum a-posteriori motion for white drawing noise and a
  * Gaussian acceleration prior.
  *
- * Method: block coordinate descent (Gauss–Seidel over frames). With its neighbours fixed, one
- * frame's share of the cost is its reprojection plus Σ_j W_j |x_tj − m_tj|², where m_tj is the
- * position its neighbours predict and W_j the combined weight of the second differences it
- * appears in — exactly {@link refineFrame}'s problem with an anchor, which keeps every length exact
- * to rounding. A frame's new pose is kept only if its share of the cost falls, so the total never
- * rises; passes alternate direction and stop when they gain less than `tolerance`. Frames are
- * coupled only to their neighbours, so a pass costs one refine per frame.
+ * Method, two kinds of block coordinate descent, each step kept only if the cost falls, so the
+ * total never rises; passes stop when they gain less than `tolerance`:
+ * 1. Segment passes (`segmentSweeps`): one segment's direction in every frame at once, its subtree
+ *    carried along — a block-pentadiagonal least-squares problem over time solved exactly, which
+ *    moves slow errors over long stretches of frames in one pass (see `segmentSweep`).
+ * 2. Frame passes (`sweeps`, Gauss–Seidel over frames, alternately forwards and backwards). With
+ *    its neighbours fixed, one frame's share of the cost is its reprojection plus
+ *    Σ_j W_j |x_tj − m_tj|², where m_tj is the position its neighbours predict and W_j the combined
+ *    weight of the second differences it appears in — exactly {@link refineFrame}'s problem with an
+ *    anchor, which keeps every length exact to rounding (a plain tree takes a cheaper step of
+ *    its own). They polish what the segment passes leave frame by frame.
+ * Lengths are exact by construction in both. Neither moves a limb through the picture plane (a
+ * step that would goes half way to it): the toward/away choices are the start's, since a mirror
+ * image can fit the drawing about as well and the cost, without the pose priors, cannot tell.
  *
  * Starts from `start` (normally `auto`'s result, toward/away choices made) and never ends with a
  * higher total cost; an exact drawing (noise below `exactBelow`) comes back unchanged. The pose
  * priors are not part of the cost: they choose between mirror images, which this continuous
- * refinement never swaps.
+ * refinement never swaps (on plain-tree frames; the general per-frame refine of other frames may).
  */
 export function refineSequence(
   problem: SolveProblem,
@@ -84,7 +100,8 @@ export function refineSequence(
   const noise = jointNoise(problem, plain, frames);
   const accelWeight = Float64Array.from(jointAcceleration(problem, plain, opts), (a) => 1 / (a * a));
   const pixelWeight = noise.sigma.map((s) => 1 / (s * s));
-  const motion = packMotion(problem, frames, start, pixelWeight);
+  const tree = frameTree(problem, frames);
+  const motion = packMotion(problem, frames, start, pixelWeight, tree.tree);
   const initial = costTerms(motion, accelWeight);
   const unchanged: SequenceRefinement = {
     frames: start,
@@ -95,7 +112,6 @@ export function refineSequence(
   };
   if (T < 3 || noise.relative <= opts.exactBelow) return unchanged;
 
-  const tree = frameTree(problem, frames);
   const { x } = motion;
   // Each frame's weighted reprojection at its current pose, kept up to date as poses are accepted:
   // a frame's share of the cost then needs only its smoothness recomputed.
@@ -112,6 +128,15 @@ export function refineSequence(
   const moved = new Uint8Array(T);
   let total = initial.reprojection + initial.smoothness;
   let sweeps = 0;
+  if (tree.solvable.every((ok) => ok === 1)) {
+    const scratch = segmentScratch(T, n);
+    for (let pass = 0; pass < opts.segmentSweeps; pass++) {
+      const gain = segmentSweep(motion, tree.tree, accelWeight, scratch, reprojection, total);
+      if (gain > 0) moved.fill(1);
+      total -= gain;
+      if (gain <= opts.tolerance * Math.max(total, 1e-300)) break;
+    }
+  }
   for (let sweep = 0; sweep < opts.sweeps; sweep++) {
     sweeps++;
     // A frame's share of the cost differs from the total by terms it does not touch, so the total
@@ -185,6 +210,12 @@ interface Motion {
   /** Pins, and whether each joint is pinned. */
   pin: Float64Array;
   pinned: Uint8Array;
+  /**
+   * Per frame and joint, the side of the picture plane its tree segment keeps (its toward/away
+   * state in the start): +1 where the joint lies farther from the eye than its tree parent, −1
+   * nearer, 0 for a root.
+   */
+  side: Int8Array;
 }
 
 /** The drawing camera as plain numbers. */
@@ -204,7 +235,7 @@ interface Projector {
 }
 
 /** Packs the drawing (its points weighted by their joints' noise) and the start motion. */
-function packMotion(problem: SolveProblem, frames: FrameInput[], start: FrameSolution[], pixelWeight: number[]): Motion {
+function packMotion(problem: SolveProblem, frames: FrameInput[], start: FrameSolution[], pixelWeight: number[], tree: FrameTree): Motion {
   const T = frames.length;
   const n = problem.skeleton.joints.length;
   const cam = problem.camera;
@@ -251,7 +282,15 @@ function packMotion(problem: SolveProblem, frames: FrameInput[], start: FrameSol
       }
     }
   }
-  return { T, n, camera, x, target, drawn, weight, pin, pinned };
+  const side = new Int8Array(T * n);
+  for (let j = 0; j < n; j++) {
+    const seg = tree.parentSegment[j];
+    if (seg < 0) continue;
+    // A segment's flip is about its own direction a → b: 'away' means b is the farther end.
+    const sense = problem.skeleton.segments[seg].b === j ? 1 : -1;
+    for (let t = 0; t < T; t++) side[t * n + j] = (start[t].pose.flips[seg] === 'away' ? 1 : -1) * sense;
+  }
+  return { T, n, camera, x, target, drawn, weight, pin, pinned, side };
 }
 
 /** The tree the fast frame step walks, as flat arrays. */
@@ -259,6 +298,8 @@ interface FrameTree {
   /** Joints, parents first; each joint's parent (−1 at a root) and its segment's length. */
   order: Int32Array;
   parent: Int32Array;
+  /** Each joint's tree segment (−1 at a root). */
+  parentSegment: Int32Array;
   length: Float64Array;
 }
 
@@ -280,7 +321,7 @@ function frameTree(problem: SolveProblem, frames: FrameInput[]): { tree: FrameTr
   const treeOnly = tree.brokenSegmentIds.length === 0 && !skeleton.joints.some((j) => j.lock);
   const solvable = Uint8Array.from(frames, (frame) => (treeOnly && !frame.pins?.some((p, j) => p && !roots.has(j)) ? 1 : 0));
   const length = Float64Array.from(tree.parentSegment, (s) => (s < 0 ? 0 : skeleton.segments[s].length));
-  return { tree: { order: Int32Array.from(tree.order), parent: Int32Array.from(tree.parent), length }, solvable };
+  return { tree: { order: Int32Array.from(tree.order), parent: Int32Array.from(tree.parent), parentSegment: Int32Array.from(tree.parentSegment), length }, solvable };
 }
 
 /** Inner Gauss–Newton passes of {@link treeStep}. */
@@ -295,9 +336,9 @@ const TREE_PASSES = 3;
  * Starts from frame t's pose and writes the result into `out`.
  */
 function treeStep(motion: Motion, tree: FrameTree, t: number, anchor: Float64Array, weights: Float64Array, out: Float64Array): void {
-  const { n, target, drawn, weight, pin, pinned } = motion;
+  const { n, target, drawn, weight, pin, pinned, x } = motion;
   const base = t * n;
-  out.set(motion.x.subarray(3 * base, 3 * (base + n)));
+  out.set(x.subarray(3 * base, 3 * (base + n)));
   const P = PROJECTION;
   for (let pass = 0; pass < TREE_PASSES; pass++) {
     for (let k = 0; k < n; k++) {
@@ -350,12 +391,373 @@ function treeStep(motion: Motion, tree: FrameTree, t: number, anchor: Float64Arr
         dz = x2 - out[q + 2];
         len = Math.sqrt(dx * dx + dy * dy + dz * dz);
       }
+      // Never through the picture plane (see segmentSweep).
+      const a = 3 * (base + j);
+      viewAt(motion.camera, x, a, VIEW);
+      const z0 = (x[a] - x[3 * (base + p)]) * VIEW[0] + (x[a + 1] - x[3 * (base + p) + 1]) * VIEW[1] + (x[a + 2] - x[3 * (base + p) + 2]) * VIEW[2];
+      const back = keepSide(motion.side[i], z0, dx * VIEW[0] + dy * VIEW[1] + dz * VIEW[2]);
+      if (back !== 0) {
+        dx += back * VIEW[0];
+        dy += back * VIEW[1];
+        dz += back * VIEW[2];
+        len = Math.sqrt(dx * dx + dy * dy + dz * dz);
+      }
       const scale = len > 0 ? L / len : 0;
       out[o] = out[q] + scale * dx;
       out[o + 1] = out[q + 1] + scale * dy;
       out[o + 2] = out[q + 2] + scale * dz;
     }
   }
+}
+
+/** Scratch for {@link segmentSweep}: per frame and joint, and per frame for the segment being solved. */
+interface SegmentScratch {
+  /** The motion at the pass's start (restored if the pass does not lower the cost). */
+  x0: Float64Array;
+  /**
+   * Per frame and joint, over the joint's subtree at the pass's start: the reprojection's
+   * Gauss–Newton model in 3D, Σ w JᵀJ (6: xx xy xz yy yz zz) and Σ w Jᵀr, and Σ a_k x_k.
+   */
+  hess: Float64Array;
+  grad: Float64Array;
+  moment: Float64Array;
+  /** Per frame and joint: how far the joint has moved in this pass so far. */
+  moved: Float64Array;
+  /** The segment's unit direction and an orthonormal tangent basis (e1, e2) at it, per frame. */
+  dir: Float64Array;
+  basis: Float64Array;
+  /** The subtree's acceleration-weighted mean second difference (frames 1..T−2). */
+  mean: Float64Array;
+  /** The normal equations' lower band (half-bandwidth 5) and right side, then the step. */
+  bands: Float64Array;
+  rhs: Float64Array;
+  /** The candidate displacement of the segment's subtree, per frame. */
+  shift: Float64Array;
+  /** The second-difference operator's DᵀD as three bands (lag 0, 1, 2), per frame. */
+  dd: Float64Array;
+  /** Whether `hess`, `grad` and `moment` are of the motion as it is; each frame's reprojection with them. */
+  fresh: boolean;
+  frame: Float64Array;
+}
+
+/** Half-bandwidth of a segment's normal equations over time: 2 unknowns per frame, coupled to 2 frames either side. */
+const SEGMENT_BAND = 5;
+
+/** Levenberg–Marquardt damping of a segment's solve over time, relative to the normal equations' diagonal. */
+const SEGMENT_DAMPING = 1e-3;
+
+function segmentScratch(T: number, n: number): SegmentScratch {
+  const dd = new Float64Array(3 * T);
+  for (let c = 1; c + 1 < T; c++) {
+    // Row c of D is (1, −2, 1) at frames c−1, c, c+1.
+    dd[3 * (c - 1)] += 1;
+    dd[3 * c] += 4;
+    dd[3 * (c + 1)] += 1;
+    dd[3 * (c - 1) + 1] -= 2;
+    dd[3 * c + 1] -= 2;
+    dd[3 * (c - 1) + 2] += 1;
+  }
+  const f = (k: number) => new Float64Array(k * T);
+  return {
+    x0: f(3 * n),
+    hess: f(6 * n),
+    grad: f(3 * n),
+    moment: f(3 * n),
+    moved: f(3 * n),
+    dir: f(3),
+    basis: f(6),
+    mean: f(3),
+    bands: f(2 * (SEGMENT_BAND + 1)),
+    rhs: f(2),
+    shift: f(3),
+    dd,
+    fresh: false,
+    frame: f(1),
+  };
+}
+
+/**
+ * Every subtree's reprojection model and Σ a_k x_k at the motion's current pose, per frame (for
+ * {@link segmentSweep}): each joint's own terms, then summed from the leaves up. Also writes each
+ * frame's exact reprojection into `perFrame` (the same projections) and returns their sum.
+ */
+function subtreeModel(motion: Motion, tree: FrameTree, accelWeight: Float64Array, s: SegmentScratch, perFrame: Float64Array): number {
+  const { T, n, x, drawn, weight, target, camera } = motion;
+  const { hess, grad, moment } = s;
+  const P = PROJECTION;
+  let total = 0;
+  for (let t = 0; t < T; t++) {
+    let rep = 0;
+    for (let j = 0; j < n; j++) {
+      const i = t * n + j;
+      const h = 6 * i, g = 3 * i;
+      const a = accelWeight[j];
+      moment[g] = a * x[g];
+      moment[g + 1] = a * x[g + 1];
+      moment[g + 2] = a * x[g + 2];
+      const front = drawn[i] && project(camera, x, 3 * i, P);
+      if (!front) {
+        for (let e = 0; e < 6; e++) hess[h + e] = 0;
+        for (let e = 0; e < 3; e++) grad[g + e] = 0;
+        if (drawn[i]) rep += weight[i] * camera.diag2;
+        continue;
+      }
+      const w = weight[i];
+      const ru = P[0] - target[2 * i];
+      const rv = P[1] - target[2 * i + 1];
+      rep += w * (ru * ru + rv * rv);
+      hess[h] = w * (P[2] * P[2] + P[5] * P[5]);
+      hess[h + 1] = w * (P[2] * P[3] + P[5] * P[6]);
+      hess[h + 2] = w * (P[2] * P[4] + P[5] * P[7]);
+      hess[h + 3] = w * (P[3] * P[3] + P[6] * P[6]);
+      hess[h + 4] = w * (P[3] * P[4] + P[6] * P[7]);
+      hess[h + 5] = w * (P[4] * P[4] + P[7] * P[7]);
+      grad[g] = w * (P[2] * ru + P[5] * rv);
+      grad[g + 1] = w * (P[3] * ru + P[6] * rv);
+      grad[g + 2] = w * (P[4] * ru + P[7] * rv);
+    }
+    for (let k = n - 1; k >= 0; k--) {
+      const j = tree.order[k];
+      const p = tree.parent[j];
+      if (p < 0) continue;
+      const hj = 6 * (t * n + j), hp = 6 * (t * n + p);
+      for (let e = 0; e < 6; e++) hess[hp + e] += hess[hj + e];
+      const gj = 3 * (t * n + j), gp = 3 * (t * n + p);
+      for (let e = 0; e < 3; e++) {
+        grad[gp + e] += grad[gj + e];
+        moment[gp + e] += moment[gj + e];
+      }
+    }
+    perFrame[t] = rep;
+    total += rep;
+  }
+  s.fresh = true;
+  return total;
+}
+
+/**
+ * One pass over the segments, parents first: each segment's direction in every frame solved at
+ * once, its subtree carried along (translated: the directions below it are kept), so every length
+ * stays exact by construction. With the rest fixed, the segment's share of the cost is its
+ * subtree's reprojection plus the subtree's accelerations Σ_k a_k |Δ²x_k + Δ²d|² for the common
+ * displacement d = L(u' − u); Gauss–Newton in the tangent plane of each frame's direction makes
+ * it a block-pentadiagonal least-squares problem over time (2 unknowns per frame, coupled two
+ * frames either side), solved exactly by banded Cholesky in O(T). Where the frame-by-frame
+ * Gauss–Seidel needs many passes to move a slow error over a long stretch of frames, this moves
+ * it in one.
+ *
+ * Cheap: every subtree's reprojection model and Σ a_k x_k are summed once per pass, bottom up,
+ * and a subtree moved by its ancestors' steps since is accounted for by the translation alone
+ * (exact for the accelerations; for the reprojection, the model moved along its own gradient).
+ * A segment's step is kept where that model says the cost falls, and the whole pass is kept only
+ * if the exact cost falls: otherwise the motion is put back and the pass gains nothing.
+ * Returns the total cost's decrease; `reprojection` (per frame) is kept up to date.
+ */
+function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array, s: SegmentScratch, reprojection: Float64Array, total: number): number {
+  const { T, n, x, camera } = motion;
+  const { x0, hess, grad, moment, moved, dir, basis, mean, bands, rhs, shift, dd } = s;
+  const row = SEGMENT_BAND + 1;
+  x0.set(x);
+  moved.fill(0);
+  const WS = new Float64Array(n);
+  for (let j = 0; j < n; j++) WS[j] = accelWeight[j];
+  for (let k = n - 1; k >= 0; k--) {
+    const j = tree.order[k];
+    if (tree.parent[j] >= 0) WS[tree.parent[j]] += WS[j];
+  }
+  if (!s.fresh) subtreeModel(motion, tree, accelWeight, s, s.frame);
+  const stride = 3 * n;
+  for (let k = 0; k < n; k++) {
+    const j = tree.order[k];
+    const p = tree.parent[j];
+    const L = tree.length[j];
+    if (p < 0) continue;
+    // The subtree moves with its parent so far: same displacement, same direction.
+    for (let t = 0; t < T; t++) {
+      const o = 3 * (t * n + j), q = 3 * (t * n + p);
+      moved[o] = moved[q];
+      moved[o + 1] = moved[q + 1];
+      moved[o + 2] = moved[q + 2];
+    }
+    if (!(L > 0)) continue;
+    const W = WS[j];
+    for (let t = 0; t < T; t++) {
+      const oj = 3 * (t * n + j);
+      const op = 3 * (t * n + p);
+      let ux = x0[oj] - x0[op], uy = x0[oj + 1] - x0[op + 1], uz = x0[oj + 2] - x0[op + 2];
+      const len = Math.sqrt(ux * ux + uy * uy + uz * uz);
+      ux /= len;
+      uy /= len;
+      uz /= len;
+      dir[3 * t] = ux;
+      dir[3 * t + 1] = uy;
+      dir[3 * t + 2] = uz;
+      // e1 from the axis least along u, e2 = u × e1.
+      const ax = Math.abs(ux) < 0.6 ? 1 : 0;
+      const ay = 1 - ax;
+      const dot = ax * ux + ay * uy;
+      let e0 = ax - dot * ux, e1 = ay - dot * uy, e2 = -dot * uz;
+      const el = Math.sqrt(e0 * e0 + e1 * e1 + e2 * e2);
+      e0 /= el;
+      e1 /= el;
+      e2 /= el;
+      const b = 6 * t;
+      basis[b] = e0;
+      basis[b + 1] = e1;
+      basis[b + 2] = e2;
+      basis[b + 3] = uy * e2 - uz * e1;
+      basis[b + 4] = uz * e0 - ux * e2;
+      basis[b + 5] = ux * e1 - uy * e0;
+    }
+    // mean_c = Δ²(Σ a_k x_k)/W at the pass's start, plus the second difference of how far the
+    // subtree has moved since.
+    mean.fill(0);
+    for (let c = 1; c + 1 < T; c++) {
+      const o = 3 * (c * n + j);
+      for (let e = 0; e < 3; e++) {
+        mean[3 * c + e] = (moment[o - stride + e] - 2 * moment[o + e] + moment[o + stride + e]) / W + (moved[o - stride + e] - 2 * moved[o + e] + moved[o + stride + e]);
+      }
+    }
+    // The normal equations in the tangent coordinates δ_t (Δx_t = L B_t δ_t):
+    // L² [Bᵀ H B on the diagonal blocks + W (DᵀD)_{tt'} B_tᵀ B_t'] δ = −L Bᵀ (G + W Dᵀ mean),
+    // G the subtree's gradient where it is now (the model's, moved by H·moved).
+    const L2 = L * L;
+    for (let t = 0; t < T; t++) {
+      const h = 6 * (t * n + j);
+      const o = 3 * (t * n + j);
+      const H0 = hess[h], H1 = hess[h + 1], H2 = hess[h + 2], H3 = hess[h + 3], H4 = hess[h + 4], H5 = hess[h + 5];
+      const m0 = moved[o], m1 = moved[o + 1], m2 = moved[o + 2];
+      let r0 = grad[o] + H0 * m0 + H1 * m1 + H2 * m2;
+      let r1 = grad[o + 1] + H1 * m0 + H3 * m1 + H4 * m2;
+      let r2 = grad[o + 2] + H2 * m0 + H4 * m1 + H5 * m2;
+      for (let c = t - 1; c <= t + 1; c++) {
+        if (c < 1 || c + 1 >= T) continue;
+        const coef = c === t ? -2 * W : W;
+        r0 += coef * mean[3 * c];
+        r1 += coef * mean[3 * c + 1];
+        r2 += coef * mean[3 * c + 2];
+      }
+      const b = 6 * t;
+      const p0 = basis[b], p1 = basis[b + 1], p2 = basis[b + 2];
+      const q0 = basis[b + 3], q1 = basis[b + 4], q2 = basis[b + 5];
+      rhs[2 * t] = -L * (p0 * r0 + p1 * r1 + p2 * r2);
+      rhs[2 * t + 1] = -L * (q0 * r0 + q1 * r1 + q2 * r2);
+      // Diagonal block Bᵀ H B + W (DᵀD)_tt I; off-diagonal blocks W (DᵀD)_{t,t−lag} B_tᵀ B_{t−lag}.
+      const hp0 = H0 * p0 + H1 * p1 + H2 * p2, hp1 = H1 * p0 + H3 * p1 + H4 * p2, hp2 = H2 * p0 + H4 * p1 + H5 * p2;
+      const hq0 = H0 * q0 + H1 * q1 + H2 * q2, hq1 = H1 * q0 + H3 * q1 + H4 * q2, hq2 = H2 * q0 + H4 * q1 + H5 * q2;
+      const wd = W * dd[3 * t];
+      const i0 = 2 * t * row, i1 = i0 + row;
+      bands[i0] = L2 * (p0 * hp0 + p1 * hp1 + p2 * hp2 + wd);
+      bands[i1] = L2 * (q0 * hq0 + q1 * hq1 + q2 * hq2 + wd);
+      bands[i1 + 1] = L2 * (q0 * hp0 + q1 * hp1 + q2 * hp2);
+      bands[i0 + 5] = 0;
+      for (let lag = 1; lag <= 2; lag++) {
+        const t2 = t - lag;
+        if (t2 < 0) {
+          for (let kk = 2 * lag - 1; kk <= 2 * lag; kk++) bands[i0 + kk] = 0;
+          for (let kk = 2 * lag; kk <= 2 * lag + 1; kk++) bands[i1 + kk] = 0;
+          continue;
+        }
+        const c = L2 * W * dd[3 * t2 + lag];
+        const b2 = 6 * t2;
+        const P0 = basis[b2], P1 = basis[b2 + 1], P2 = basis[b2 + 2];
+        const Q0 = basis[b2 + 3], Q1 = basis[b2 + 4], Q2 = basis[b2 + 5];
+        // Row 2t reaches frame t2's second unknown at kk = 2·lag − 1 and its first at 2·lag; row 2t+1 one further.
+        bands[i0 + 2 * lag - 1] = c * (p0 * Q0 + p1 * Q1 + p2 * Q2);
+        bands[i0 + 2 * lag] = c * (p0 * P0 + p1 * P1 + p2 * P2);
+        bands[i1 + 2 * lag] = c * (q0 * Q0 + q1 * Q1 + q2 * Q2);
+        bands[i1 + 2 * lag + 1] = c * (q0 * P0 + q1 * P1 + q2 * P2);
+      }
+    }
+    for (let i = 0; i < 2 * T; i++) bands[i * row] += SEGMENT_DAMPING * bands[i * row] + 1e-12 * L2 * W;
+    if (!bandedCholesky(bands, SEGMENT_BAND, rhs)) continue;
+    // The step as a displacement, and the model's change of the cost for it.
+    let change = 0;
+    for (let t = 0; t < T; t++) {
+      const b = 6 * t;
+      const d0 = rhs[2 * t], d1 = rhs[2 * t + 1];
+      let v0 = dir[3 * t] + d0 * basis[b] + d1 * basis[b + 3];
+      let v1 = dir[3 * t + 1] + d0 * basis[b + 1] + d1 * basis[b + 4];
+      let v2 = dir[3 * t + 2] + d0 * basis[b + 2] + d1 * basis[b + 5];
+      // Never through the picture plane: the toward/away choice is not this refinement's to
+      // make (a mirror image can fit the drawing as well).
+      viewAt(camera, x0, 3 * (t * n + j), VIEW);
+      const z = dir[3 * t] * VIEW[0] + dir[3 * t + 1] * VIEW[1] + dir[3 * t + 2] * VIEW[2];
+      const k2 = keepSide(motion.side[t * n + j], z, v0 * VIEW[0] + v1 * VIEW[1] + v2 * VIEW[2]);
+      v0 += k2 * VIEW[0];
+      v1 += k2 * VIEW[1];
+      v2 += k2 * VIEW[2];
+      const len = Math.sqrt(v0 * v0 + v1 * v1 + v2 * v2);
+      v0 /= len;
+      v1 /= len;
+      v2 /= len;
+      const s0 = L * (v0 - dir[3 * t]), s1 = L * (v1 - dir[3 * t + 1]), s2 = L * (v2 - dir[3 * t + 2]);
+      shift[3 * t] = s0;
+      shift[3 * t + 1] = s1;
+      shift[3 * t + 2] = s2;
+      const h = 6 * (t * n + j);
+      const o = 3 * (t * n + j);
+      const H0 = hess[h], H1 = hess[h + 1], H2 = hess[h + 2], H3 = hess[h + 3], H4 = hess[h + 4], H5 = hess[h + 5];
+      // At the subtree's current place m, the model's change for a further step s is 2 (G + H m)·s + sᵀ H s.
+      const m0 = moved[o], m1 = moved[o + 1], m2 = moved[o + 2];
+      const g0 = grad[o] + H0 * m0 + H1 * m1 + H2 * m2;
+      const g1 = grad[o + 1] + H1 * m0 + H3 * m1 + H4 * m2;
+      const g2 = grad[o + 2] + H2 * m0 + H4 * m1 + H5 * m2;
+      change += 2 * (g0 * s0 + g1 * s1 + g2 * s2) + s0 * (H0 * s0 + H1 * s1 + H2 * s2) + s1 * (H1 * s0 + H3 * s1 + H4 * s2) + s2 * (H2 * s0 + H4 * s1 + H5 * s2);
+    }
+    // The subtree's acceleration change from the common displacement: Σ_c W (2 e_c·mean_c + |e_c|²).
+    for (let c = 1; c + 1 < T; c++) {
+      const e0 = shift[3 * c - 3] - 2 * shift[3 * c] + shift[3 * c + 3];
+      const e1 = shift[3 * c - 2] - 2 * shift[3 * c + 1] + shift[3 * c + 4];
+      const e2 = shift[3 * c - 1] - 2 * shift[3 * c + 2] + shift[3 * c + 5];
+      change += W * (2 * (e0 * mean[3 * c] + e1 * mean[3 * c + 1] + e2 * mean[3 * c + 2]) + e0 * e0 + e1 * e1 + e2 * e2);
+    }
+    if (!(change < 0)) continue;
+    for (let t = 0; t < T; t++) {
+      const o = 3 * (t * n + j);
+      moved[o] += shift[3 * t];
+      moved[o + 1] += shift[3 * t + 1];
+      moved[o + 2] += shift[3 * t + 2];
+    }
+  }
+  for (let i = 0; i < x.length; i++) x[i] = x0[i] + moved[i];
+  // Kept only if the exact cost fell; its projections are the next pass's model.
+  const end = smoothnessTerm(motion, accelWeight) + subtreeModel(motion, tree, accelWeight, s, s.frame);
+  const gain = total - end;
+  if (!(gain > 0)) {
+    x.set(x0);
+    s.fresh = false;
+    return 0;
+  }
+  reprojection.set(s.frame);
+  return gain;
+}
+
+/**
+ * How much to add along the view direction to a step's new depth `next` (relative to its parent)
+ * so the segment stays on its `side` of the picture plane (+1 far, −1 near, 0 either): none if it
+ * does; otherwise it goes half way from its depth `now` to the plane (to the plane if `now` is
+ * on the wrong side already or in it) — keeping the step's part in the picture.
+ */
+function keepSide(side: number, now: number, next: number): number {
+  if (side === 0 || side * next >= 0) return 0;
+  return (side * now > 0 ? 0.5 * now : 0) - next;
+}
+
+/** Scratch for a view direction. */
+const VIEW = new Float64Array(3);
+
+/** The unit viewing direction at the point `pts[o..o+2]` (the camera's forward axis if orthographic) into `out`. */
+function viewAt(cam: Projector, pts: Float64Array, o: number, out: Float64Array): void {
+  if (cam.orthographic) {
+    out.set(cam.f);
+    return;
+  }
+  const dx = pts[o] - cam.e[0], dy = pts[o + 1] - cam.e[1], dz = pts[o + 2] - cam.e[2];
+  const len = Math.sqrt(dx * dx + dy * dy + dz * dz) || 1;
+  out[0] = dx / len;
+  out[1] = dy / len;
+  out[2] = dz / len;
 }
 
 /**
@@ -552,13 +954,17 @@ function frameReprojection(motion: Motion, t: number, pts: Float64Array, o: numb
 
 /** The two parts of the total cost of the whole motion. */
 function costTerms(motion: Motion, accelWeight: Float64Array): { reprojection: number; smoothness: number } {
-  const { T, n, x } = motion;
   let reprojection = 0;
+  for (let t = 0; t < motion.T; t++) reprojection += frameReprojection(motion, t, motion.x, t * 3 * motion.n);
+  return { reprojection, smoothness: smoothnessTerm(motion, accelWeight) };
+}
+
+/** The smoothness term of the whole motion: every joint's weighted squared second differences. */
+function smoothnessTerm(motion: Motion, accelWeight: Float64Array): number {
+  const { T, n, x } = motion;
   let smoothness = 0;
   const row = 3 * n;
-  for (let t = 0; t < T; t++) {
-    reprojection += frameReprojection(motion, t, x, t * row);
-    if (t < 1 || t + 1 >= T) continue;
+  for (let t = 1; t + 1 < T; t++) {
     for (let j = 0; j < n; j++) {
       const k = t * row + 3 * j;
       const a0 = x[k - row] - 2 * x[k] + x[k + row];
@@ -567,7 +973,7 @@ function costTerms(motion: Motion, accelWeight: Float64Array): { reprojection: n
       smoothness += accelWeight[j] * (a0 * a0 + a1 * a1 + a2 * a2);
     }
   }
-  return { reprojection, smoothness };
+  return smoothness;
 }
 
 /** Median of a non-empty list. */

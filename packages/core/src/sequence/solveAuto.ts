@@ -12,7 +12,7 @@ import { rigidUnits, solveTree, subtreesBelow, type RigidUnit } from './solveTre
 import { chooseSigns } from './chooseSigns.ts';
 import { estimateDrawingScale, rescaleDrawing, type DrawingScaleEstimate } from './drawingScale.ts';
 import { priorJoints, priorSegment, type PosePrior } from './posePriors.ts';
-import { refineSequence } from './refineSequence.ts';
+import { refineSequence, type SequenceRefineOptions } from './refineSequence.ts';
 import { placeTrack, trackSegment, type SegmentTrack } from './segmentTrack.ts';
 
 /** Options for {@link solveAuto}; every field has a default in {@link AUTO_DEFAULTS}. */
@@ -141,7 +141,7 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
     .filter(({ below }) => !affected || below.some((flag, j) => flag && affected[j]));
   const walked = preferPlausibleMirrors(problem, frames, result, tree, opts.priors, candidates, (flipped, reuse) => walkSequence(problem, flipped, { ...opts, reuse, onProgress: null }).result);
   if (!opts.refineSequence) return walked;
-  const refined = refineSequence(problem, frames, walked.frames, { fps: opts.fps, angularAcceleration: opts.angularAcceleration }).frames;
+  const refined = refineSequence(problem, frames, walked.frames, refineOptions(opts)).frames;
   return { ...walked, frames: refined, unrefined: walked.frames };
 }
 
@@ -242,6 +242,15 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
   return { result: { frames: solutions, diagnostics, proportionErrors }, tree: walk.tree, units, affected };
 }
 
+/**
+ * The sequence refinement's options from auto's. Its prior on joint accelerations is half the
+ * tracks' angular acceleration (the refinement's own default at auto's): it weighs every joint's
+ * 3D acceleration against the drawing, where a track smooths one limb's depth. On the shared
+ * clips (5% and 10% drawings, true flips given, every third clip) half measured 28.0 / 42.9 mm
+ * MPJPE against 31.9 / 46.1 at the same prior.
+ */
+const refineOptions = (opts: AutoOptions): Partial<SequenceRefineOptions> => ({ fps: opts.fps, angularAcceleration: opts.angularAcceleration / 2 });
+
 /** While frames are finished, progress is reported once per this many. */
 const PROGRESS_FRAMES = 32;
 
@@ -277,7 +286,7 @@ function solveWithDrawingScale(problem: SolveProblem, frames: FrameInput[], opts
   const estimate = estimateDrawingScale(problem, frames, first.frames.map((f) => f.pose.positions));
   if (!estimate.applied) {
     if (!opts.refineSequence) return { ...first, drawingScale: estimate };
-    const refined = refineSequence(problem, frames, first.frames, { fps: opts.fps, angularAcceleration: opts.angularAcceleration }).frames;
+    const refined = refineSequence(problem, frames, first.frames, refineOptions(opts)).frames;
     return { ...first, frames: refined, drawingScale: estimate, unrefined: first.frames };
   }
   const second = solveAuto(problem, rescaleDrawing(problem, frames, estimate.scale), { ...opts, drawingScale: false, reuse: null });
