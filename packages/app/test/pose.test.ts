@@ -17,7 +17,7 @@ import {
   type WorldPoint,
 } from '@flipbook3d/core';
 import { dragSolve, framePose, poseKeys, poseRig } from '../src/pose/posing.ts';
-import { countInRect, meanColour, openApp, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
+import { countInRect, line, meanColour, openApp, penStroke, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
 import { documentOf, placement, toClient } from './sheet.ts';
 import { rendered, viewPixel } from './viewport.ts';
 
@@ -272,6 +272,46 @@ describe('pose mode', () => {
     expect(held.nodes.every((q) => inside(q, held.canvas))).toBe(true);
     expect(await bandsDrawn(held.nodes)).toBeGreaterThanOrEqual(sk.skeleton.segments.length - 2);
     await app.page.mouse.up();
+  });
+
+  it('redraws only the bands while a node is dragged: the light table\'s drawing layer (sheet, onion skins, strokes) is repainted on no move, but is for another frame, a zoom and a new stroke', async () => {
+    await load(demo, 2);
+    await app.page.evaluate(() => window.__flipbook3d!.app.sheet.fit());
+    await settle(app.page);
+    const { joint } = names(demo);
+    const state = () => app.page.evaluate(() => ({ renders: window.__flipbook3d!.app.sheet.renders, moves: window.__flipbook3d!.app.pose.moveTimes.length, drawn: window.__flipbook3d!.app.sheet.lastDrawn }));
+    const s = await shown();
+    const from = await client(s.targets[joint('leftKnee')]!);
+    const before = await state();
+    await drag(from, { x: from.x + 30, y: from.y - 20 }, 12, true);
+    await settle(app.page);
+    const held = await state();
+    expect(held.moves - before.moves).toBeGreaterThanOrEqual(6);
+    expect(held.renders).toBe(before.renders);
+    await app.page.mouse.up();
+    await settle(app.page);
+    // Another drawing (the next-frame key), a zoom (ctrl + wheel over the sheet), a stroke.
+    const repaints = async (act: () => Promise<void>) => {
+      const r = (await state()).renders;
+      await act();
+      await settle(app.page);
+      return (await state()).renders - r;
+    };
+    expect(await repaints(() => app.page.keyboard.press('.'))).toBeGreaterThan(0);
+    expect(await app.page.evaluate(() => window.__flipbook3d!.app.session.state.frame)).toBe(3);
+    await app.page.mouse.move(from.x, from.y);
+    expect(await repaints(async () => {
+      await app.page.keyboard.down('Control');
+      await app.page.mouse.wheel(0, -120);
+      await app.page.keyboard.up('Control');
+    })).toBeGreaterThan(0);
+    // Strokes are drawn outside pose mode (A leaves it).
+    await app.page.keyboard.press('a');
+    await settle(app.page);
+    const strokes = (await state()).drawn;
+    expect(await repaints(() => penStroke(app.cdp, line(from.x - 40, from.y + 30, from.x + 40, from.y + 30, 12, () => 0.5)))).toBeGreaterThan(0);
+    expect((await state()).drawn).toBe(strokes + 1);
+    await app.page.keyboard.press('a');
   });
 
   it('draws the 3D view as a cheap draft while a node is dragged and at full quality after, the solve the same as without any view', async () => {

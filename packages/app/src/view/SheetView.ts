@@ -67,6 +67,8 @@ export class SheetView {
   lastDrawn = 0;
   /** Milliseconds the last base-canvas render took, for benchmarks. */
   lastRenderMs = 0;
+  /** Base-canvas renders done (the sheet, its underlays, onion skins and strokes), for tests. */
+  renders = 0;
   /** Called when a pen, eraser or selection gesture begins (playback stops so the frame holds still). */
   onGestureStart: (() => void) | null = null;
 
@@ -234,6 +236,7 @@ export class SheetView {
       ctx.setLineDash([]);
     }
     this.lastDrawn = drawn;
+    this.renders++;
     this.lastRenderMs = performance.now() - t0;
   }
 
