@@ -36,10 +36,16 @@ export interface SequenceRefineOptions {
    * with 5% limb noise or our hand model at least 0.043.
    */
   exactBelow: number;
+  /**
+   * Called after each pass with the work done and the total, in passes of one frame: every pass
+   * counted at its most (`(segmentSweeps + sweeps)` times the frames); passes not needed (an exact
+   * drawing, an early stop) count as done where they are skipped. Monotone, ending at the total.
+   */
+  onProgress: ((done: number, total: number) => void) | null;
 }
 
 /** Defaults for {@link SequenceRefineOptions}. */
-export const SEQUENCE_REFINE_DEFAULTS: SequenceRefineOptions = { fps: 24, angularAcceleration: 30, sweeps: 2, segmentSweeps: 3, tolerance: 1e-3, exactBelow: 0.02 };
+export const SEQUENCE_REFINE_DEFAULTS: SequenceRefineOptions = { fps: 24, angularAcceleration: 30, sweeps: 2, segmentSweeps: 3, tolerance: 1e-3, exactBelow: 0.02, onProgress: null };
 
 /** The result of {@link refineSequence}: the frames and the cost they end at. */
 export interface SequenceRefinement {
@@ -110,7 +116,12 @@ export function refineSequence(
     sweeps: 0,
     relativeNoise: noise.relative,
   };
-  if (T < 3 || noise.relative <= opts.exactBelow) return unchanged;
+  const planned = T * (opts.segmentSweeps + opts.sweeps);
+  const report = (done: number) => opts.onProgress?.(done, planned);
+  if (T < 3 || noise.relative <= opts.exactBelow) {
+    report(planned);
+    return unchanged;
+  }
 
   const { x } = motion;
   // Each frame's weighted reprojection at its current pose, kept up to date as poses are accepted:
@@ -135,8 +146,10 @@ export function refineSequence(
       if (gain > 0) moved.fill(1);
       total -= gain;
       if (gain <= opts.tolerance * Math.max(total, 1e-300)) break;
+      if (pass + 1 < opts.segmentSweeps) report(T * (pass + 1));
     }
   }
+  if (opts.segmentSweeps > 0) report(T * opts.segmentSweeps);
   for (let sweep = 0; sweep < opts.sweeps; sweep++) {
     sweeps++;
     // A frame's share of the cost differs from the total by terms it does not touch, so the total
@@ -175,6 +188,7 @@ export function refineSequence(
     }
     total -= gain;
     if (gain <= opts.tolerance * Math.max(total, 1e-300)) break;
+    if (sweep + 1 < opts.sweeps) report(T * (opts.segmentSweeps + sweep + 1));
   }
   const tol = flipTolerance(problem);
   const floor = lengthFloor(problem);
@@ -190,6 +204,7 @@ export function refineSequence(
     };
   }
   const end = costTerms(motion, accelWeight);
+  report(planned);
   return { frames: solutions, cost: { start: unchanged.cost.start, end: end.reprojection + end.smoothness }, ...end, sweeps, relativeNoise: noise.relative };
 }
 /**

@@ -88,14 +88,16 @@ describe('solveAuto (the sequence solve)', () => {
     const frames = drawings(swing, ortho);
     const calls: [number, number][] = [];
     const reported = solveAuto(problem, frames, { onProgress: (done, total) => calls.push([done, total]) });
-    // 40 frames: the greedy start, the two segments each over all frames, then the frames
-    // finished in chunks of 32.
+    // 40 frames: the greedy start, the two segments each over all frames, the frames finished in
+    // chunks of 32, then the refinement's five passes (3 by segment, 2 by frame), all done at
+    // once: the drawing is exact, so it has nothing to do.
     expect(calls).toEqual([
-      [40, 160],
-      [80, 160],
-      [120, 160],
-      [152, 160],
-      [160, 160],
+      [40, 360],
+      [80, 360],
+      [120, 360],
+      [152, 360],
+      [160, 360],
+      [360, 360],
     ]);
     expect(reported).toEqual(solveAuto(problem, frames));
 
@@ -104,10 +106,11 @@ describe('solveAuto (the sequence solve)', () => {
     const again: [number, number][] = [];
     const partial = solveAuto(problem, flipped, { reuse: { result: reported, segments: [1] }, onProgress: (done, total) => again.push([done, total]) });
     expect(again).toEqual([
-      [40, 120],
-      [80, 120],
-      [112, 120],
-      [120, 120],
+      [40, 320],
+      [80, 320],
+      [112, 320],
+      [120, 320],
+      [320, 320],
     ]);
     expect(partial).toEqual(solveAuto(problem, flipped, { reuse: { result: reported, segments: [1] } }));
   });
@@ -121,12 +124,43 @@ describe('solveAuto (the sequence solve)', () => {
     const calls: [number, number][] = [];
     const priors = bipedPriors(truth.skeleton, truth.mapping.bipedJoint);
     const reported = solveAuto(problem, frames, { fps: 30, priors, onProgress: (done, total) => calls.push([done, total]) });
-    const total = frames.length * (truth.skeleton.joints.length + 1);
+    // The walk (greedy start, every segment, the frames finished), then the refinement's 5 passes.
+    const walk = frames.length * (truth.skeleton.joints.length + 1);
+    const total = walk + 5 * frames.length;
     expect(calls.every(([, t]) => t === total)).toBe(true);
     calls.forEach(([done], i) => expect(done).toBeGreaterThan(i ? calls[i - 1][0] : 0));
     expect(calls[calls.length - 1][0]).toBe(total);
     expect(calls.length).toBeGreaterThan(truth.skeleton.segments.length);
+    // The refinement is counted: the drawing is noisy, so its passes report as they go.
+    expect(calls.filter(([done]) => done > walk).length).toBeGreaterThan(2);
     expect(reported).toEqual(solveAuto(problem, frames, { fps: 30, priors }));
+  });
+
+  it('with the drawing scale, progress still runs once to the end: the first solve, then the second solve or the refinement', () => {
+    const clip = listMocapClips().find((c) => c.file.includes('fairmotion'))!;
+    const truth = loadMocapTruth(clip, 30, 60);
+    const { camera } = benchmarkCameras(truth)[0];
+    const problem = makeProblem(truth.skeleton, camera);
+    const priors = bipedPriors(truth.skeleton, truth.mapping.bipedJoint);
+    // A walking scale the estimate applies (a second solve), and plain noise it does not (the refinement).
+    const drawings = [
+      drawMocap(truth, camera, { kind: 'exact', scaleWalk: 0.01 }, 5),
+      drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 6),
+    ];
+    const applied: boolean[] = [];
+    for (const frames of drawings) {
+      const calls: [number, number][] = [];
+      const result = solveAuto(problem, frames, { fps: 30, priors, drawingScale: true, onProgress: (done, total) => calls.push([done, total]) });
+      applied.push(result.drawingScale!.applied);
+      // The first solve's walk, and as much again plus the refinement's 5 passes for what follows.
+      const total = 2 * frames.length * (truth.skeleton.joints.length + 1) + 5 * frames.length;
+      expect(calls.every(([, t]) => t === total)).toBe(true);
+      calls.forEach(([done], i) => expect(done).toBeGreaterThanOrEqual(i ? calls[i - 1][0] : 0));
+      expect(calls[calls.length - 1][0]).toBe(total);
+      // The second half of the bar is reported as it goes, not in one jump.
+      expect(calls.filter(([done]) => done > total / 2 && done < total).length).toBeGreaterThan(2);
+    }
+    expect(applied).toEqual([true, false]);
   });
 
   it('chooses the limbs of a rigid body together: a real capture drawn exactly comes out at least as close on every camera, and 40% closer in all', () => {

@@ -12,7 +12,7 @@ import { rigidUnits, solveTree, subtreesBelow, type RigidUnit } from './solveTre
 import { chooseSigns } from './chooseSigns.ts';
 import { estimateDrawingScale, rescaleDrawing, type DrawingScaleEstimate } from './drawingScale.ts';
 import { priorJoints, priorSegment, type PosePrior } from './posePriors.ts';
-import { refineSequence, type SequenceRefineOptions } from './refineSequence.ts';
+import { refineSequence, SEQUENCE_REFINE_DEFAULTS, type SequenceRefineOptions } from './refineSequence.ts';
 import { placeTrack, trackSegment, type SegmentTrack } from './segmentTrack.ts';
 
 /** Options for {@link solveAuto}; every field has a default in {@link AUTO_DEFAULTS}. */
@@ -42,14 +42,18 @@ export interface AutoOptions {
   /**
    * Called as the solve goes with the work done and the total, in passes of one frame: the
    * per-frame greedy start (one per frame), each segment solved over the whole sequence (one per
-   * frame each), then each frame finished. Monotone, and the last call has done === total.
+   * frame each), each frame finished, then the sequence refinement's passes (one per frame each,
+   * counted at their most; those it does not need count as done when it ends). With
+   * `drawingScale`, the first solve comes first and the rest of the bar is the second solve or,
+   * where the scale is not applied, the refinement. Monotone, covering the whole solve, and the
+   * last call has done === total. (The mirror checks of hinged limbs are not counted.)
    */
   onProgress: ((done: number, total: number) => void) | null;
   /**
    * Finish with {@link refineSequence}: a refinement of every joint over the whole sequence
    * (reprojection weighted by the drawing's noise + 3D smoothness, every length exact). On by
    * default: it brings every noisy drawing of the shared clips closer and leaves an exact one
-   * untouched. Not counted in `onProgress`.
+   * untouched.
    */
   refineSequence: boolean;
   /**
@@ -134,14 +138,20 @@ export interface AutoResult {
 export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: Partial<AutoOptions> = {}): AutoResult {
   const opts = { ...AUTO_DEFAULTS, ...options };
   if (opts.drawingScale) return solveWithDrawingScale(problem, frames, opts);
-  const { result, tree, units, affected } = walkSequence(problem, frames, opts);
+  // The walk reports against the whole solve, whose last part is the refinement's.
+  const report = opts.onProgress;
+  const refining = opts.refineSequence ? refineUnits(frames.length) : 0;
+  let walking = 0;
+  const onWalk = report && ((done: number, total: number) => report(done, (walking = total) + refining));
+  const { result, tree, units, affected } = walkSequence(problem, frames, { ...opts, onProgress: onWalk });
   const candidates = mirrorCandidates(opts.priors)
     .map((segment) => ({ segment, below: subtreesBelow(tree, problem.skeleton, [segment], units) }))
     // A re-solve checks again only the limbs whose load it changed.
     .filter(({ below }) => !affected || below.some((flag, j) => flag && affected[j]));
   const walked = preferPlausibleMirrors(problem, frames, result, tree, opts.priors, candidates, (flipped, reuse) => walkSequence(problem, flipped, { ...opts, reuse, onProgress: null }).result);
   if (!opts.refineSequence) return walked;
-  const refined = refineSequence(problem, frames, walked.frames, refineOptions(opts)).frames;
+  const onRefine = stageProgress(report, walking, refining, walking + refining);
+  const refined = refineSequence(problem, frames, walked.frames, { ...refineOptions(opts), onProgress: onRefine }).frames;
   return { ...walked, frames: refined, unrefined: walked.frames };
 }
 
@@ -251,6 +261,17 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
  */
 const refineOptions = (opts: AutoOptions): Partial<SequenceRefineOptions> => ({ fps: opts.fps, angularAcceleration: opts.angularAcceleration / 2 });
 
+/** The refinement's share of the progress bar, in passes of one frame: all its passes at their most. */
+const refineUnits = (T: number) => T * (SEQUENCE_REFINE_DEFAULTS.segmentSweeps + SEQUENCE_REFINE_DEFAULTS.sweeps);
+
+/**
+ * A stage's progress, reported as the part [from, from + span] of the whole: its own done/total
+ * scaled into the span and rounded to whole units (monotone, and its end is the span's end).
+ */
+function stageProgress(onProgress: ((done: number, total: number) => void) | null, from: number, span: number, whole: number) {
+  return onProgress && ((done: number, total: number) => onProgress(from + (total > 0 ? Math.round((span * done) / total) : span), whole));
+}
+
 /** While frames are finished, progress is reported once per this many. */
 const PROGRESS_FRAMES = 32;
 
@@ -282,14 +303,25 @@ function progressCounter(onProgress: ((done: number, total: number) => void) | n
 function solveWithDrawingScale(problem: SolveProblem, frames: FrameInput[], opts: AutoOptions): AutoResult {
   // The first solve only lends its depths, so it skips the refinement; a drawing found unscaled
   // gets it afterwards, exactly as without this stage.
-  const first = solveAuto(problem, frames, { ...opts, drawingScale: false, refineSequence: false });
+  // Progress: the first solve (its walk, W units), then a second solve or the refinement, given
+  // the span a second solve would take (W + the refinement's share), so the bar runs once.
+  const report = opts.onProgress;
+  const refining = opts.refineSequence ? refineUnits(frames.length) : 0;
+  let walking = 0;
+  const onFirst = report && ((done: number, total: number) => report(done, 2 * (walking = total) + refining));
+  const first = solveAuto(problem, frames, { ...opts, drawingScale: false, refineSequence: false, onProgress: onFirst });
+  const whole = 2 * walking + refining;
+  const rest = stageProgress(report, walking, walking + refining, whole);
   const estimate = estimateDrawingScale(problem, frames, first.frames.map((f) => f.pose.positions));
   if (!estimate.applied) {
-    if (!opts.refineSequence) return { ...first, drawingScale: estimate };
-    const refined = refineSequence(problem, frames, first.frames, refineOptions(opts)).frames;
+    if (!opts.refineSequence) {
+      rest?.(1, 1);
+      return { ...first, drawingScale: estimate };
+    }
+    const refined = refineSequence(problem, frames, first.frames, { ...refineOptions(opts), onProgress: rest }).frames;
     return { ...first, frames: refined, drawingScale: estimate, unrefined: first.frames };
   }
-  const second = solveAuto(problem, rescaleDrawing(problem, frames, estimate.scale), { ...opts, drawingScale: false, reuse: null });
+  const second = solveAuto(problem, rescaleDrawing(problem, frames, estimate.scale), { ...opts, drawingScale: false, reuse: null, onProgress: rest });
   const solved = second.frames.map((s, t) => ({ ...s, residualPx: residualPx(problem.camera, s.pose.positions, frames[t].targets) }));
   return { ...second, frames: solved, drawingScale: estimate };
 }
