@@ -1,4 +1,5 @@
-import { normalize, sub } from '../math/vec3.ts';
+import { viewDirectionAt } from '../camera/camera.ts';
+import { add, dot, normalize, scale, sub, type WorldPoint } from '../math/vec3.ts';
 import { oppositeFlip } from '../skeleton/pose.ts';
 import type { SegmentId } from '../skeleton/skeleton.ts';
 import type { SpanningTree } from '../skeleton/spanningTree.ts';
@@ -10,6 +11,11 @@ import type { AutoResult } from './solveAuto.ts';
 const MIRROR_RATIO = 0.5;
 /** ...and at least this much less (in the priors' units: a prior broken completely costs 4). */
 const MIRROR_GAIN = 1;
+/**
+ * The mirror is solved for only where an estimate of it (see {@link estimatedMirror}) costs at
+ * most this share: most limbs are not mirrored, and a solve costs far more than the estimate.
+ */
+const ESTIMATE_RATIO = 0.8;
 
 /**
  * Re-solves the sequence with `segment`'s toward/away state given in every frame, reusing
@@ -51,15 +57,17 @@ export function preferPlausibleMirrors(
   for (const { segment, below } of candidates) {
     if (frames.some((f) => f.flips?.[segment] !== undefined)) continue;
     const mine = priors.filter((prior) => below[childOf(problem, tree, priorSegment(prior))] === 1);
-    const before = subtreeCost(problem, tree, mine, current);
+    const positions = current.frames.map((f) => f.pose.positions);
+    const before = subtreeCost(problem, tree, mine, positions);
     if (!(before > MIRROR_GAIN)) continue;
+    if (!(subtreeCost(problem, tree, mine, estimatedMirror(problem, tree, segment, below, positions)) <= ESTIMATE_RATIO * before)) continue;
     const flipped = frames.map((f, t) => {
       const flips = problem.skeleton.segments.map((_, s) => f.flips?.[s]);
       flips[segment] = oppositeFlip(current.frames[t].pose.flips[segment]);
       return { ...f, flips };
     });
     const mirror = resolve(flipped, { result: { ...current, unrefined: current.frames }, segments: [segment] });
-    const after = subtreeCost(problem, tree, mine, mirror);
+    const after = subtreeCost(problem, tree, mine, mirror.frames.map((f) => f.pose.positions));
     if (!(after <= MIRROR_RATIO * before && before - after >= MIRROR_GAIN)) continue;
     const kept = current.diagnostics;
     current = {
@@ -80,17 +88,28 @@ function childOf(problem: SolveProblem, tree: SpanningTree, s: SegmentId) {
   return tree.parentSegment[child] === s ? child : -1;
 }
 
-/** The priors' cost summed over every frame of `result`. */
-function subtreeCost(problem: SolveProblem, tree: SpanningTree, priors: PosePrior[], result: AutoResult): number {
+/**
+ * The mirror of `segment` without a solve: its end reflected along its viewing ray (the other
+ * root, where the drawing puts it as well) and everything it carries moved with it, each limb
+ * below keeping its own direction — what a solve gives exactly under an orthographic camera.
+ */
+function estimatedMirror(problem: SolveProblem, tree: SpanningTree, segment: SegmentId, below: Uint8Array, positions: WorldPoint[][]): WorldPoint[][] {
+  const child = childOf(problem, tree, segment);
+  const parent = tree.parent[child];
+  return positions.map((pts) => {
+    const d = viewDirectionAt(problem.camera, pts[child]);
+    const shift = scale(d, -2 * dot(sub(pts[child], pts[parent]), d));
+    return pts.map((p, j) => (below[j] ? add(p, shift) : p));
+  });
+}
+
+/** The priors' cost summed over every frame. */
+function subtreeCost(problem: SolveProblem, tree: SpanningTree, priors: PosePrior[], positions: WorldPoint[][]): number {
   let cost = 0;
   for (const prior of priors) {
-    const s = priorSegment(prior);
-    const child = childOf(problem, tree, s);
+    const child = childOf(problem, tree, priorSegment(prior));
     const parent = tree.parent[child];
-    for (const frame of result.frames) {
-      const pts = frame.pose.positions;
-      cost += priorCost(problem.skeleton, prior, parent, pts, normalize(sub(pts[child], pts[parent])));
-    }
+    for (const pts of positions) cost += priorCost(problem.skeleton, prior, parent, pts, normalize(sub(pts[child], pts[parent])));
   }
   return cost;
 }

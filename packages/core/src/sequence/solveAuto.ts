@@ -179,6 +179,12 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
 
   const units = rigidUnits(walk.tree, skeleton, opts.rigidGroups);
   const affected = reuse ? subtreesBelow(walk.tree, skeleton, reuse.segments, units) : null;
+  // The earlier flip diagnostics by frame and segment, so each kept segment copies its own at once.
+  const earlierFlips = reuse?.result.diagnostics.map((d) => {
+    const bySegment: (FlipDiagnostic | undefined)[] = new Array(skeleton.segments.length);
+    for (const f of d.flips) bySegment[f.segment] = f;
+    return bySegment;
+  });
   const done = (c: JointId) => {
     placed[c] = 1;
     progress.add(T);
@@ -191,7 +197,7 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
       for (const m of members) {
         const s = walk.tree.parentSegment[m];
         reuse.result.diagnostics.forEach((earlier, t) => {
-          const flip = earlier.flips.find((f) => f.segment === s);
+          const flip = earlierFlips![t][s];
           if (flip) diagnostics[t].flips.push(flip);
           if (earlier.drawnTooLong.includes(s)) diagnostics[t].drawnTooLong.push(s);
         });
