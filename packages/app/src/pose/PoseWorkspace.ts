@@ -137,6 +137,8 @@ export class PoseWorkspace {
   private sceneWas: boolean | null = null;
   /** The light table's size in CSS pixels, as of its last resize. */
   private sheetSize = { width: 0, height: 0 };
+  /** Where the overlay canvas's top-left corner is on the light table (CSS pixels). */
+  private canvasAt: [number, number] = [0, 0];
   /** Playback's screen time (fractional) while playing, else null: the 3D figure shows the motion at it. */
   private playTime: number | null = null;
   /** Every drag move drawn (moves coalesced into one frame count once, as the last of them), for the benchmark; it may empty it. */
@@ -586,8 +588,9 @@ export class PoseWorkspace {
    * Fits the overlay canvas over `box` (CSS pixels of the light table, clipped to it): the canvas
    * covers only the bands, not the whole sheet, because the browser copies and composites a
    * canvas's whole bitmap every frame it changes — for a sheet-sized overlay that was most of a
-   * drag move's cost with the light table alone. It is moved with a transform (no layout) and
-   * reallocated only to grow, or to shrink to under half its area, with a margin each way.
+   * drag move's cost with the light table alone. It stays put while the bands fit on it, is
+   * moved with a transform (no layout) when they leave it, and is reallocated only to grow, or to
+   * shrink to under half its area, with a margin each way.
    * Returns the canvas origin in light-table CSS pixels.
    */
   private placeCanvas(box: { minX: number; minY: number; maxX: number; maxY: number }): [number, number] {
@@ -601,17 +604,20 @@ export class PoseWorkspace {
     const c = this.canvas;
     const cw = c.width / dpr;
     const ch = c.height / dpr;
+    const [ax, ay] = this.canvasAt;
+    // Left where it is while the bands stay on it: a move then changes only the canvas's pixels.
+    if (x0 >= ax && y0 >= ay && x0 + w <= ax + cw && y0 + h <= ay + ch && cw * ch <= 2 * (w + CANVAS_SLACK) * (h + CANVAS_SLACK)) return [ax, ay];
     if (cw < w || ch < h || cw * ch > 2 * (w + CANVAS_SLACK) * (h + CANVAS_SLACK)) {
       c.width = Math.round((w + CANVAS_SLACK) * dpr);
       c.height = Math.round((h + CANVAS_SLACK) * dpr);
       c.style.width = `${c.width / dpr}px`;
       c.style.height = `${c.height / dpr}px`;
     }
-    // Kept inside the light table where it can be (it never needs to stick out).
-    const x = Math.max(0, Math.min(x0, width - c.width / dpr));
-    const y = Math.max(0, Math.min(y0, height - c.height / dpr));
-    const transform = `translate(${x}px, ${y}px)`;
-    if (c.style.transform !== transform) c.style.transform = transform;
+    // Centred on the bands, kept inside the light table where it can be (it never needs to stick out).
+    const x = Math.max(0, Math.min(Math.round(x0 - (c.width / dpr - w) / 2), width - c.width / dpr));
+    const y = Math.max(0, Math.min(Math.round(y0 - (c.height / dpr - h) / 2), height - c.height / dpr));
+    c.style.transform = `translate(${x}px, ${y}px)`;
+    this.canvasAt = [x, y];
     return [x, y];
   }
 

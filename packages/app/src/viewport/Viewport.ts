@@ -76,6 +76,8 @@ export class Viewport {
   readonly draftCanvas = h('canvas', { class: 'view3d-canvas view3d-draft', hidden: true });
   /** What the view's own canvas shows under a layered draft (null when it shows a whole frame). */
   private backdropFor: unknown[] | null = null;
+  /** Where the layered draft canvas's top-left corner is in the view (CSS pixels). */
+  private draftAt: [number, number] = [0, 0];
   /** How the last frame was drawn (null before the first), for tests. */
   lastQuality: 'full' | 'draft' | null = null;
   /** Whether this view's renderer draws shadow maps (null before its first render), for tests. */
@@ -286,6 +288,7 @@ export class Viewport {
     const camera = this.camera();
     camera.updateMatrixWorld();
     const still = [...layer.still, w, hgt, ...camera.matrixWorld.elements, ...(camera as THREE.PerspectiveCamera).projectionMatrix.elements];
+    const backdrop = this.backdropFor;
     if (!this.backdropFor || still.length !== this.backdropFor.length || still.some((x, i) => x !== this.backdropFor![i])) {
       const shown = layer.moving.visible;
       layer.moving.visible = false;
@@ -322,13 +325,17 @@ export class Viewport {
     if (r.getPixelRatio() !== ratio) r.setPixelRatio(ratio);
     // The buffer grows to the box, or shrinks to under half its area, with a margin each way.
     const size = r.getSize(SIZE);
-    if (size.x < bw || size.y < bh || size.x * size.y > 2 * (bw + DRAFT_SLACK) * (bh + DRAFT_SLACK)) {
-      r.setSize(Math.min(rect.width, bw + DRAFT_SLACK), Math.min(rect.height, bh + DRAFT_SLACK), false);
-    }
+    const resized = size.x < bw || size.y < bh || size.x * size.y > 2 * (bw + DRAFT_SLACK) * (bh + DRAFT_SLACK) || this.backdropFor !== backdrop;
+    if (resized) r.setSize(Math.min(rect.width, bw + DRAFT_SLACK), Math.min(rect.height, bh + DRAFT_SLACK), false);
     const { x: cw, y: ch } = r.getSize(SIZE);
-    // Kept inside the image, so the box it covers is all picture.
-    const x = Math.max(rect.x, Math.min(x0, rect.x + rect.width - cw));
-    const y = Math.max(rect.y, Math.min(y0, rect.y + rect.height - ch));
+    let [x, y] = this.draftAt;
+    // Left where it is while the box stays on it (a move then changes only its pixels); else
+    // centred on the box, inside the image, so what it covers is all picture.
+    if (resized || x0 < x || y0 < y || x0 + bw > x + cw || y0 + bh > y + ch) {
+      x = Math.max(rect.x, Math.min(Math.round(x0 - (cw - bw) / 2), rect.x + rect.width - cw));
+      y = Math.max(rect.y, Math.min(Math.round(y0 - (ch - bh) / 2), rect.y + rect.height - ch));
+      this.draftAt = [x, y];
+    }
     this.placeDraft(x, y, cw, ch);
     this.setDraftShown(true);
     r.setScissor(0, 0, cw, ch);
