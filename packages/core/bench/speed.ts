@@ -11,6 +11,7 @@ import { greedyFrame } from '../src/solve/greedyFrame.ts';
 import { makeProblem, type FrameInput, type PreviousFrame } from '../src/solve/problem.ts';
 import { refineFrame } from '../src/solve/refineFrame.ts';
 import { solveFrames } from '../src/solve/solveSequence.ts';
+import { bipedPriors } from '../src/sequence/posePriors.ts';
 import { solveAuto } from '../src/sequence/solveAuto.ts';
 import { listMocapClips } from '../test-support/mocapClips.ts';
 import { benchmarkCameras, drawMocap, loadMocapTruth, seededNormal, type MocapTruth } from '../test-support/mocapDrawings.ts';
@@ -114,11 +115,13 @@ const stages = [
   { label: ' --no-refine-sequence', options: { refineSequence: false } },
   { label: ' + drawing-scale', options: { drawingScale: true } },
 ];
+// With the biped's priors, as the app and `lift` solve (they also bring the mirror checks of thighs and upper arms).
+const priors = bipedPriors(longClip.skeleton, longClip.mapping.bipedJoint);
 for (const { label, options } of stages) {
   const autoRuns: number[] = [];
   for (let r = 0; r < 7; r++) {
     const t0 = performance.now();
-    solveAuto(problem, long, { fps: 120, ...options });
+    solveAuto(problem, long, { fps: 120, priors, ...options });
     autoRuns.push(performance.now() - t0);
   }
   console.log(`  auto${label} (sequence solve) of ${long.length} frames: median ${quantile(autoRuns, 0.5).toFixed(0)} ms, fastest ${Math.min(...autoRuns).toFixed(0)} ms, first ${autoRuns[0].toFixed(0)} ms`);
