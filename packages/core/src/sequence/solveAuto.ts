@@ -133,7 +133,9 @@ export interface AutoResult {
  * 4. the child placed at that depth in the plane of the drawn direction, so its projection stays
  *    on the drawn line and every length is exact.
  * Frames with cycles, locks or extra pins are then finished by a refine that starts from the
- * result and keeps close to it.
+ * result and keeps close to it. The limbs a hinge hangs from are then checked against their mirror
+ * image over the whole sequence ({@link preferPlausibleMirrors}), and the result refined over the
+ * sequence ({@link refineSequence}) unless that is turned off.
  */
 export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: Partial<AutoOptions> = {}): AutoResult {
   const opts = { ...AUTO_DEFAULTS, ...options };
