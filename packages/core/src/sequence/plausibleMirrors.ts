@@ -55,7 +55,8 @@ export function preferPlausibleMirrors(
 ): AutoResult {
   let current = result;
   for (const { segment, below } of candidates) {
-    if (frames.some((f) => f.flips?.[segment] !== undefined)) continue;
+    // A limb that closes a cycle has no end of its own to mirror; one the animator fixed stays.
+    if (childOf(problem, tree, segment) < 0 || frames.some((f) => f.flips?.[segment] !== undefined)) continue;
     const mine = priors.filter((prior) => below[childOf(problem, tree, priorSegment(prior))] === 1);
     const positions = current.frames.map((f) => f.pose.positions);
     const before = subtreeCost(problem, tree, mine, positions);
