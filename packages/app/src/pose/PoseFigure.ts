@@ -16,7 +16,7 @@ const STRAINED = '#ffb000';
 const BALL_COLOUR = 0xffa24c;
 const PIN_COLOUR = 0x3fd0ff;
 
-// Scratch values, so placing a figure for a view allocates nothing.
+// Scratch values, so placing a figure for a view allocates nothing per rod or ball.
 const eye = new THREE.Vector3();
 const forward = new THREE.Vector3();
 const right = new THREE.Vector3();
@@ -142,7 +142,8 @@ class Sticks {
       side.crossVectors(axis, toward);
       if (side.lengthSq() < 1e-20) side.copy(right);
       side.normalize();
-      for (const end of [a, b]) {
+      for (let k = 0; k < 2; k++) {
+        const end = k ? b : a;
         p.set(end[0], end[1], end[2]);
         const r = this.rodPx * perPx(p);
         put(p.addScaledVector(side, r));
