@@ -5,7 +5,7 @@ import { listMocapClips } from '../../test-support/mocapClips.ts';
 import { benchmarkCameras, drawMocap, loadMocapTruth } from '../../test-support/mocapDrawings.ts';
 import { bipedPriors } from './posePriors.ts';
 import { refineSequence } from './refineSequence.ts';
-import { AUTO_DEFAULTS, solveAuto } from './solveAuto.ts';
+import { solveAuto } from './solveAuto.ts';
 
 const truth = loadMocapTruth(listMocapClips()[0], 30, 200);
 const priors = bipedPriors(truth.skeleton, truth.mapping.bipedJoint);
@@ -17,7 +17,7 @@ describe("solveAuto's optional stages", () => {
     const frames = drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 4).slice(0, 100);
     const plain = solveAuto(problem, frames, { fps: 30, priors, refineSequence: false });
     const staged = solveAuto(problem, frames, { fps: 30, priors });
-    expect(staged.frames).toEqual(refineSequence(problem, frames, plain.frames, { fps: 30, angularAcceleration: AUTO_DEFAULTS.angularAcceleration / 2 }).frames);
+    expect(staged.frames).toEqual(refineSequence(problem, frames, plain.frames, { fps: 30 }).frames);
     expect(staged.frames).not.toEqual(plain.frames);
     expect(staged.unrefined).toEqual(plain.frames);
     expect(staged.diagnostics).toEqual(plain.diagnostics);

@@ -97,10 +97,10 @@ describe('refineSequence (global refinement over the sequence)', () => {
       const refined = refineSequence(problem, frames, start, { fps: 30 });
       expect(refined.sweeps).toBeGreaterThan(0);
       expect(refined.cost.end).toBeLessThan(refined.cost.start);
-      // Measured: 0.54 (orthographic) and 0.47 (perspective) of the start's error.
+      // Measured: 0.51 (orthographic) and 0.48 (perspective) of the start's error.
       expect(error(truth, refined.frames)).toBeLessThan(0.6 * error(truth, start));
-      // The projection stays about as close to the drawing as the true motion's own (measured 1.05
-      // and 1.11 times it): the jitter is not drawn into 3D, nor the drawing given up for smoothness.
+      // The projection stays about as close to the drawing as the true motion's own (measured 1.11
+      // and 1.12 times it): the jitter is not drawn into 3D, nor the drawing given up for smoothness.
       const meanResidual = (fs: FrameSolution[]) => fs.reduce((s, f) => s + f.residualPx, 0) / fs.length;
       expect(meanResidual(refined.frames)).toBeLessThan(1.2 * trueResidual(problem, truth, frames));
       expect(worstLength(arm, refined.frames)).toBeLessThan(1e-9);
@@ -116,11 +116,39 @@ describe('refineSequence (global refinement over the sequence)', () => {
       const start = solveAuto(problem, frames, { fps: 30, refineSequence: false }).frames;
       const bySegment = refineSequence(problem, frames, start, { fps: 30, segmentSweeps: 3, sweeps: 0 });
       const byFrame = refineSequence(problem, frames, start, { fps: 30, segmentSweeps: 0, sweeps: 3 });
-      // Measured: cost 0.36 (orthographic) and 0.21 (perspective) of the frame passes'; error 0.67 both.
+      // Measured: cost 0.31 (orthographic) and 0.28 (perspective) of the frame passes'; error 0.59 both.
       expect(bySegment.cost.end).toBeLessThan(0.5 * byFrame.cost.end);
       expect(error(long, bySegment.frames)).toBeLessThan(0.8 * error(long, byFrame.frames));
       expect(worstLength(arm, bySegment.frames)).toBeLessThan(1e-9);
       bySegment.frames.forEach((f, t) => expect(f.pose.positions[0]).toEqual(long[t][0]));
+    }
+  });
+
+  it('on a motion with a sudden swing, the Cauchy loss on accelerations ends closer to the truth than the best quadratic', () => {
+    // The elbow swings at a steady rate and turns back at once at frame 40 (a kick), otherwise smooth.
+    const kick = Array.from({ length: 80 }, (_, t) => {
+      const a = 0.3 + 0.03 * (40 - Math.abs(t - 40));
+      const elbow: WorldPoint = [0.3 * Math.cos(a), 1, 0.3 * Math.sin(a)];
+      return [[0, 1, 0], elbow, [elbow[0] + 0.24 * Math.cos(a + 1), 0.82, elbow[2] + 0.24 * Math.sin(a + 1)]] as WorldPoint[];
+    });
+    for (const camera of [ortho, persp]) {
+      const problem = makeProblem(arm, camera);
+      let robust = 0;
+      let quadratic = 0;
+      for (let seed = 1; seed <= 8; seed++) {
+        const frames = draw(problem, kick, 2, seed);
+        const start = solveAuto(problem, frames, { fps: 30, refineSequence: false }).frames;
+        const cauchy = refineSequence(problem, frames, start, { fps: 30 });
+        // The quadratic at its own best prior on the shared clips (30 rad/s²).
+        const plain = refineSequence(problem, frames, start, { fps: 30, robustScale: Infinity, angularAcceleration: 30 });
+        robust += error(kick, cauchy.frames);
+        quadratic += error(kick, plain.frames);
+        expect(cauchy.cost.end).toBeLessThanOrEqual(cauchy.cost.start);
+        expect(worstLength(arm, cauchy.frames)).toBeLessThan(1e-9);
+      }
+      // Measured: 0.90 (orthographic) and 0.94 (perspective) of the quadratic's error. (Near the
+      // kick itself it is 0.93 and 1.10: the gain is not only there.)
+      expect(robust).toBeLessThan(0.97 * quadratic);
     }
   });
 

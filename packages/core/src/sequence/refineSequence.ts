@@ -15,8 +15,9 @@ export interface SequenceRefineOptions {
   /**
    * Plausible angular acceleration of a limb, rad/s²: times a joint's distance from its part's
    * root it is the joint's plausible acceleration, the unit of the smoothness term. The default
-   * (30) measured best on the shared clips' 5% and 10% drawings (true flips given): 60 left
-   * 31.9 / 46.1 mm MPJPE where 30 reaches 28.0 / 42.9, and 22 or 40 do no better.
+   * (15, with `robustScale` 3) measured best on the shared clips' 5% and 10% drawings (true flips
+   * given, every third clip): 27.6 / 42.6 mm MPJPE, where the quadratic loss did best at 30
+   * (29.0 / 43.8; at 60, 31.9 / 46.1).
    */
   angularAcceleration: number;
   /** Passes over the frames at most (alternately forwards and backwards), after the segment passes. */
@@ -27,6 +28,14 @@ export interface SequenceRefineOptions {
    * plain tree (no cycle, no plane lock, no pin but at a part's root); elsewhere frame passes alone.
    */
   segmentSweeps: number;
+  /**
+   * Scale of the acceleration term's Cauchy loss, in plausible accelerations: a joint's term is
+   * κ² log(1 + (|Δ²x| / a)² / κ²), quadratic for accelerations well under κ·a and growing only
+   * logarithmically beyond, so sudden moves (a kick, a foot planted) are not smoothed like noise.
+   * Infinity: the plain quadratic. Real motion is mostly smooth with bursts, which a quadratic can
+   * only allow for by smoothing everything less.
+   */
+  robustScale: number;
   /** Stop when a pass lowers the total cost by less than this fraction. */
   tolerance: number;
   /**
@@ -45,7 +54,7 @@ export interface SequenceRefineOptions {
 }
 
 /** Defaults for {@link SequenceRefineOptions}. */
-export const SEQUENCE_REFINE_DEFAULTS: SequenceRefineOptions = { fps: 24, angularAcceleration: 30, sweeps: 2, segmentSweeps: 3, tolerance: 1e-3, exactBelow: 0.02, onProgress: null };
+export const SEQUENCE_REFINE_DEFAULTS: SequenceRefineOptions = { fps: 24, angularAcceleration: 15, sweeps: 2, segmentSweeps: 3, robustScale: 3, tolerance: 1e-3, exactBelow: 0.02, onProgress: null };
 
 /** The result of {@link refineSequence}: the frames and the cost they end at. */
 export interface SequenceRefinement {
@@ -108,6 +117,7 @@ export function refineSequence(
   const pixelWeight = noise.sigma.map((s) => 1 / (s * s));
   const tree = frameTree(problem, frames);
   const motion = packMotion(problem, frames, start, pixelWeight, tree.tree);
+  motion.kappa2 = opts.robustScale * opts.robustScale;
   const initial = costTerms(motion, accelWeight);
   const unchanged: SequenceRefinement = {
     frames: start,
@@ -231,6 +241,13 @@ interface Motion {
    * nearer, 0 for a root.
    */
   side: Int8Array;
+  /**
+   * Per joint, whether its tree segment's flip is judged at it (the segment's b end, 1) or at its
+   * parent (0): where the view ray is taken, which moves the plane's boundary (see keepSide).
+   */
+  atChild: Uint8Array;
+  /** κ² of the acceleration term's Cauchy loss (Infinity: quadratic). */
+  kappa2: number;
 }
 
 /** The drawing camera as plain numbers. */
@@ -305,7 +322,8 @@ function packMotion(problem: SolveProblem, frames: FrameInput[], start: FrameSol
     const sense = problem.skeleton.segments[seg].b === j ? 1 : -1;
     for (let t = 0; t < T; t++) side[t * n + j] = (start[t].pose.flips[seg] === 'away' ? 1 : -1) * sense;
   }
-  return { T, n, camera, x, target, drawn, weight, pin, pinned, side };
+  const atChild = Uint8Array.from(tree.parentSegment, (seg, j) => (seg >= 0 && problem.skeleton.segments[seg].b === j ? 1 : 0));
+  return { T, n, camera, x, target, drawn, weight, pin, pinned, side, atChild, kappa2: Infinity };
 }
 
 /** The tree the fast frame step walks, as flat arrays. */
@@ -351,7 +369,7 @@ const TREE_PASSES = 3;
  * Starts from frame t's pose and writes the result into `out`.
  */
 function treeStep(motion: Motion, tree: FrameTree, t: number, anchor: Float64Array, weights: Float64Array, out: Float64Array): void {
-  const { n, target, drawn, weight, pin, pinned, x } = motion;
+  const { n, target, drawn, weight, pin, pinned, x, camera } = motion;
   const base = t * n;
   out.set(x.subarray(3 * base, 3 * (base + n)));
   const P = PROJECTION;
@@ -406,16 +424,25 @@ function treeStep(motion: Motion, tree: FrameTree, t: number, anchor: Float64Arr
         dz = x2 - out[q + 2];
         len = Math.sqrt(dx * dx + dy * dy + dz * dz);
       }
-      // Never through the picture plane (see segmentSweep).
-      const a = 3 * (base + j);
-      viewAt(motion.camera, x, a, VIEW);
-      const z0 = (x[a] - x[3 * (base + p)]) * VIEW[0] + (x[a + 1] - x[3 * (base + p) + 1]) * VIEW[1] + (x[a + 2] - x[3 * (base + p) + 2]) * VIEW[2];
-      const back = keepSide(motion.side[i], z0, dx * VIEW[0] + dy * VIEW[1] + dz * VIEW[2]);
-      if (back !== 0) {
-        dx += back * VIEW[0];
-        dy += back * VIEW[1];
-        dz += back * VIEW[2];
-        len = Math.sqrt(dx * dx + dy * dy + dz * dz);
+      // Never through the picture plane (see segmentSweep): the side now is that of the
+      // accepted pose, the new one is judged from the parent where it is placed.
+      if (motion.side[i] !== 0 && len > 0) {
+        const a = 3 * (base + j), b = 3 * (base + p);
+        const atChild = motion.atChild[j];
+        const from = viewAt(camera, x, b, VIEW);
+        const lift = atChild ? L / from : 0;
+        const now = ((x[a] - x[b]) * VIEW[0] + (x[a + 1] - x[b + 1]) * VIEW[1] + (x[a + 2] - x[b + 2]) * VIEW[2]) / L + lift;
+        UNIT[0] = dx / len;
+        UNIT[1] = dy / len;
+        UNIT[2] = dz / len;
+        const placed = viewAt(camera, out, q, VIEW);
+        const placedLift = atChild ? L / placed : 0;
+        if (keepSide(motion.side[i], now, UNIT, VIEW, placedLift)) {
+          dx = UNIT[0];
+          dy = UNIT[1];
+          dz = UNIT[2];
+          len = 1;
+        }
       }
       const scale = len > 0 ? L / len : 0;
       out[o] = out[q] + scale * dx;
@@ -431,11 +458,14 @@ interface SegmentScratch {
   x0: Float64Array;
   /**
    * Per frame and joint, over the joint's subtree at the pass's start: the reprojection's
-   * Gauss–Newton model in 3D, Σ w JᵀJ (6: xx xy xz yy yz zz) and Σ w Jᵀr, and Σ a_k x_k.
+   * Gauss–Newton model in 3D, Σ w JᵀJ (6: xx xy xz yy yz zz) and Σ w Jᵀr; and, for the second
+   * difference centred at that frame, Σ ω_k Δ²x_k and Σ ω_k (ω the acceleration term's weights,
+   * the loss's slope times a_k).
    */
   hess: Float64Array;
   grad: Float64Array;
-  moment: Float64Array;
+  accel: Float64Array;
+  rowWeight: Float64Array;
   /** Per frame and joint: how far the joint has moved in this pass so far. */
   moved: Float64Array;
   /** The segment's unit direction and an orthonormal tangent basis (e1, e2) at it, per frame. */
@@ -448,9 +478,9 @@ interface SegmentScratch {
   rhs: Float64Array;
   /** The candidate displacement of the segment's subtree, per frame. */
   shift: Float64Array;
-  /** The second-difference operator's DᵀD as three bands (lag 0, 1, 2), per frame. */
+  /** The segment's weighted second-difference operator DᵀWD as three bands (lag 0, 1, 2), per frame. */
   dd: Float64Array;
-  /** Whether `hess`, `grad` and `moment` are of the motion as it is; each frame's reprojection with them. */
+  /** Whether the subtree sums are of the motion as it is; each frame's reprojection with them. */
   fresh: boolean;
   frame: Float64Array;
 }
@@ -462,22 +492,13 @@ const SEGMENT_BAND = 5;
 const SEGMENT_DAMPING = 1e-3;
 
 function segmentScratch(T: number, n: number): SegmentScratch {
-  const dd = new Float64Array(3 * T);
-  for (let c = 1; c + 1 < T; c++) {
-    // Row c of D is (1, −2, 1) at frames c−1, c, c+1.
-    dd[3 * (c - 1)] += 1;
-    dd[3 * c] += 4;
-    dd[3 * (c + 1)] += 1;
-    dd[3 * (c - 1) + 1] -= 2;
-    dd[3 * c + 1] -= 2;
-    dd[3 * (c - 1) + 2] += 1;
-  }
   const f = (k: number) => new Float64Array(k * T);
   return {
     x0: f(3 * n),
     hess: f(6 * n),
     grad: f(3 * n),
-    moment: f(3 * n),
+    accel: f(3 * n),
+    rowWeight: f(n),
     moved: f(3 * n),
     dir: f(3),
     basis: f(6),
@@ -485,7 +506,7 @@ function segmentScratch(T: number, n: number): SegmentScratch {
     bands: f(2 * (SEGMENT_BAND + 1)),
     rhs: f(2),
     shift: f(3),
-    dd,
+    dd: f(3),
     fresh: false,
     frame: f(1),
   };
@@ -498,7 +519,9 @@ function segmentScratch(T: number, n: number): SegmentScratch {
  */
 function subtreeModel(motion: Motion, tree: FrameTree, accelWeight: Float64Array, s: SegmentScratch, perFrame: Float64Array): number {
   const { T, n, x, drawn, weight, target, camera } = motion;
-  const { hess, grad, moment } = s;
+  const { hess, grad, accel, rowWeight } = s;
+  const { kappa2 } = motion;
+  const stride = 3 * n;
   const P = PROJECTION;
   let total = 0;
   for (let t = 0; t < T; t++) {
@@ -506,10 +529,20 @@ function subtreeModel(motion: Motion, tree: FrameTree, accelWeight: Float64Array
     for (let j = 0; j < n; j++) {
       const i = t * n + j;
       const h = 6 * i, g = 3 * i;
-      const a = accelWeight[j];
-      moment[g] = a * x[g];
-      moment[g + 1] = a * x[g + 1];
-      moment[g + 2] = a * x[g + 2];
+      if (t >= 1 && t + 1 < T) {
+        const q0 = x[g - stride] - 2 * x[g] + x[g + stride];
+        const q1 = x[g - stride + 1] - 2 * x[g + 1] + x[g + stride + 1];
+        const q2 = x[g - stride + 2] - 2 * x[g + 2] + x[g + stride + 2];
+        const a = accelWeight[j];
+        const w = a * accelSlope(a * (q0 * q0 + q1 * q1 + q2 * q2), kappa2);
+        rowWeight[i] = w;
+        accel[g] = w * q0;
+        accel[g + 1] = w * q1;
+        accel[g + 2] = w * q2;
+      } else {
+        rowWeight[i] = 0;
+        accel[g] = accel[g + 1] = accel[g + 2] = 0;
+      }
       const front = drawn[i] && project(camera, x, 3 * i, P);
       if (!front) {
         for (let e = 0; e < 6; e++) hess[h + e] = 0;
@@ -540,8 +573,9 @@ function subtreeModel(motion: Motion, tree: FrameTree, accelWeight: Float64Array
       const gj = 3 * (t * n + j), gp = 3 * (t * n + p);
       for (let e = 0; e < 3; e++) {
         grad[gp + e] += grad[gj + e];
-        moment[gp + e] += moment[gj + e];
+        accel[gp + e] += accel[gj + e];
       }
+      rowWeight[t * n + p] += rowWeight[t * n + j];
     }
     perFrame[t] = rep;
     total += rep;
@@ -570,16 +604,10 @@ function subtreeModel(motion: Motion, tree: FrameTree, accelWeight: Float64Array
  */
 function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array, s: SegmentScratch, reprojection: Float64Array, total: number): number {
   const { T, n, x, camera } = motion;
-  const { x0, hess, grad, moment, moved, dir, basis, mean, bands, rhs, shift, dd } = s;
+  const { x0, hess, grad, accel, rowWeight, moved, dir, basis, mean, bands, rhs, shift, dd } = s;
   const row = SEGMENT_BAND + 1;
   x0.set(x);
   moved.fill(0);
-  const WS = new Float64Array(n);
-  for (let j = 0; j < n; j++) WS[j] = accelWeight[j];
-  for (let k = n - 1; k >= 0; k--) {
-    const j = tree.order[k];
-    if (tree.parent[j] >= 0) WS[tree.parent[j]] += WS[j];
-  }
   if (!s.fresh) subtreeModel(motion, tree, accelWeight, s, s.frame);
   const stride = 3 * n;
   for (let k = 0; k < n; k++) {
@@ -595,7 +623,20 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
       moved[o + 2] = moved[q + 2];
     }
     if (!(L > 0)) continue;
-    const W = WS[j];
+    // The weighted DᵀWD of the subtree's second differences (row c of D is (1, −2, 1) at frames c−1, c, c+1).
+    dd.fill(0);
+    let scale = 0;
+    for (let c = 1; c + 1 < T; c++) {
+      const w = rowWeight[c * n + j];
+      scale += w;
+      dd[3 * (c - 1)] += w;
+      dd[3 * c] += 4 * w;
+      dd[3 * (c + 1)] += w;
+      dd[3 * (c - 1) + 1] -= 2 * w;
+      dd[3 * c + 1] -= 2 * w;
+      dd[3 * (c - 1) + 2] += w;
+    }
+    scale /= T;
     for (let t = 0; t < T; t++) {
       const oj = 3 * (t * n + j);
       const op = 3 * (t * n + p);
@@ -624,17 +665,18 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
       basis[b + 4] = uz * e0 - ux * e2;
       basis[b + 5] = ux * e1 - uy * e0;
     }
-    // mean_c = Δ²(Σ a_k x_k)/W at the pass's start, plus the second difference of how far the
-    // subtree has moved since.
+    // mean_c = Σ ω_k Δ²x_k / Σ ω_k at the pass's start, plus the second difference of how far
+    // the subtree has moved since (the same for all of it).
     mean.fill(0);
     for (let c = 1; c + 1 < T; c++) {
       const o = 3 * (c * n + j);
+      const w = rowWeight[c * n + j];
       for (let e = 0; e < 3; e++) {
-        mean[3 * c + e] = (moment[o - stride + e] - 2 * moment[o + e] + moment[o + stride + e]) / W + (moved[o - stride + e] - 2 * moved[o + e] + moved[o + stride + e]);
+        mean[3 * c + e] = (w > 0 ? accel[o + e] / w : 0) + (moved[o - stride + e] - 2 * moved[o + e] + moved[o + stride + e]);
       }
     }
     // The normal equations in the tangent coordinates δ_t (Δx_t = L B_t δ_t):
-    // L² [Bᵀ H B on the diagonal blocks + W (DᵀD)_{tt'} B_tᵀ B_t'] δ = −L Bᵀ (G + W Dᵀ mean),
+    // L² [Bᵀ H B on the diagonal blocks + (DᵀWD)_{tt'} B_tᵀ B_t'] δ = −L Bᵀ (G + DᵀW mean),
     // G the subtree's gradient where it is now (the model's, moved by H·moved).
     const L2 = L * L;
     for (let t = 0; t < T; t++) {
@@ -647,7 +689,7 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
       let r2 = grad[o + 2] + H2 * m0 + H4 * m1 + H5 * m2;
       for (let c = t - 1; c <= t + 1; c++) {
         if (c < 1 || c + 1 >= T) continue;
-        const coef = c === t ? -2 * W : W;
+        const coef = (c === t ? -2 : 1) * rowWeight[c * n + j];
         r0 += coef * mean[3 * c];
         r1 += coef * mean[3 * c + 1];
         r2 += coef * mean[3 * c + 2];
@@ -657,10 +699,10 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
       const q0 = basis[b + 3], q1 = basis[b + 4], q2 = basis[b + 5];
       rhs[2 * t] = -L * (p0 * r0 + p1 * r1 + p2 * r2);
       rhs[2 * t + 1] = -L * (q0 * r0 + q1 * r1 + q2 * r2);
-      // Diagonal block Bᵀ H B + W (DᵀD)_tt I; off-diagonal blocks W (DᵀD)_{t,t−lag} B_tᵀ B_{t−lag}.
+      // Diagonal block Bᵀ H B + (DᵀWD)_tt I; off-diagonal blocks (DᵀWD)_{t,t−lag} B_tᵀ B_{t−lag}.
       const hp0 = H0 * p0 + H1 * p1 + H2 * p2, hp1 = H1 * p0 + H3 * p1 + H4 * p2, hp2 = H2 * p0 + H4 * p1 + H5 * p2;
       const hq0 = H0 * q0 + H1 * q1 + H2 * q2, hq1 = H1 * q0 + H3 * q1 + H4 * q2, hq2 = H2 * q0 + H4 * q1 + H5 * q2;
-      const wd = W * dd[3 * t];
+      const wd = dd[3 * t];
       const i0 = 2 * t * row, i1 = i0 + row;
       bands[i0] = L2 * (p0 * hp0 + p1 * hp1 + p2 * hp2 + wd);
       bands[i1] = L2 * (q0 * hq0 + q1 * hq1 + q2 * hq2 + wd);
@@ -673,7 +715,7 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
           for (let kk = 2 * lag; kk <= 2 * lag + 1; kk++) bands[i1 + kk] = 0;
           continue;
         }
-        const c = L2 * W * dd[3 * t2 + lag];
+        const c = L2 * dd[3 * t2 + lag];
         const b2 = 6 * t2;
         const P0 = basis[b2], P1 = basis[b2 + 1], P2 = basis[b2 + 2];
         const Q0 = basis[b2 + 3], Q1 = basis[b2 + 4], Q2 = basis[b2 + 5];
@@ -684,7 +726,7 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
         bands[i1 + 2 * lag + 1] = c * (q0 * P0 + q1 * P1 + q2 * P2);
       }
     }
-    for (let i = 0; i < 2 * T; i++) bands[i * row] += SEGMENT_DAMPING * bands[i * row] + 1e-12 * L2 * W;
+    for (let i = 0; i < 2 * T; i++) bands[i * row] += SEGMENT_DAMPING * bands[i * row] + 1e-12 * L2 * scale;
     if (!bandedCholesky(bands, SEGMENT_BAND, rhs)) continue;
     // The step as a displacement, and the model's change of the cost for it.
     let change = 0;
@@ -694,18 +736,31 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
       let v0 = dir[3 * t] + d0 * basis[b] + d1 * basis[b + 3];
       let v1 = dir[3 * t + 1] + d0 * basis[b + 1] + d1 * basis[b + 4];
       let v2 = dir[3 * t + 2] + d0 * basis[b + 2] + d1 * basis[b + 5];
-      // Never through the picture plane: the toward/away choice is not this refinement's to
-      // make (a mirror image can fit the drawing as well).
-      viewAt(camera, x0, 3 * (t * n + j), VIEW);
-      const z = dir[3 * t] * VIEW[0] + dir[3 * t + 1] * VIEW[1] + dir[3 * t + 2] * VIEW[2];
-      const k2 = keepSide(motion.side[t * n + j], z, v0 * VIEW[0] + v1 * VIEW[1] + v2 * VIEW[2]);
-      v0 += k2 * VIEW[0];
-      v1 += k2 * VIEW[1];
-      v2 += k2 * VIEW[2];
       const len = Math.sqrt(v0 * v0 + v1 * v1 + v2 * v2);
       v0 /= len;
       v1 /= len;
       v2 /= len;
+      // Never through the picture plane: the toward/away choice is not this refinement's to
+      // make (a mirror image can fit the drawing as well). Judged from the parent where it is
+      // now: its own step is final, as the subtree only moved with it.
+      const side = motion.side[t * n + j];
+      if (side !== 0) {
+        const q = 3 * (t * n + p);
+        PARENT[0] = x0[q] + moved[q];
+        PARENT[1] = x0[q + 1] + moved[q + 1];
+        PARENT[2] = x0[q + 2] + moved[q + 2];
+        const from = viewAt(camera, PARENT, 0, VIEW);
+        const lift = motion.atChild[j] ? L / from : 0;
+        UNIT[0] = v0;
+        UNIT[1] = v1;
+        UNIT[2] = v2;
+        const now = dir[3 * t] * VIEW[0] + dir[3 * t + 1] * VIEW[1] + dir[3 * t + 2] * VIEW[2] + lift;
+        if (keepSide(side, now, UNIT, VIEW, lift)) {
+          v0 = UNIT[0];
+          v1 = UNIT[1];
+          v2 = UNIT[2];
+        }
+      }
       const s0 = L * (v0 - dir[3 * t]), s1 = L * (v1 - dir[3 * t + 1]), s2 = L * (v2 - dir[3 * t + 2]);
       shift[3 * t] = s0;
       shift[3 * t + 1] = s1;
@@ -720,12 +775,12 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
       const g2 = grad[o + 2] + H2 * m0 + H4 * m1 + H5 * m2;
       change += 2 * (g0 * s0 + g1 * s1 + g2 * s2) + s0 * (H0 * s0 + H1 * s1 + H2 * s2) + s1 * (H1 * s0 + H3 * s1 + H4 * s2) + s2 * (H2 * s0 + H4 * s1 + H5 * s2);
     }
-    // The subtree's acceleration change from the common displacement: Σ_c W (2 e_c·mean_c + |e_c|²).
+    // The subtree's (majorising) acceleration change from the common displacement: Σ_c W_c (2 e_c·mean_c + |e_c|²).
     for (let c = 1; c + 1 < T; c++) {
       const e0 = shift[3 * c - 3] - 2 * shift[3 * c] + shift[3 * c + 3];
       const e1 = shift[3 * c - 2] - 2 * shift[3 * c + 1] + shift[3 * c + 4];
       const e2 = shift[3 * c - 1] - 2 * shift[3 * c + 2] + shift[3 * c + 5];
-      change += W * (2 * (e0 * mean[3 * c] + e1 * mean[3 * c + 1] + e2 * mean[3 * c + 2]) + e0 * e0 + e1 * e1 + e2 * e2);
+      change += rowWeight[c * n + j] * (2 * (e0 * mean[3 * c] + e1 * mean[3 * c + 1] + e2 * mean[3 * c + 2]) + e0 * e0 + e1 * e1 + e2 * e2);
     }
     if (!(change < 0)) continue;
     for (let t = 0; t < T; t++) {
@@ -749,30 +804,53 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
 }
 
 /**
- * How much to add along the view direction to a step's new depth `next` (relative to its parent)
- * so the segment stays on its `side` of the picture plane (+1 far, −1 near, 0 either): none if it
- * does; otherwise it goes half way from its depth `now` to the plane (to the plane if `now` is
- * on the wrong side already or in it) — keeping the step's part in the picture.
+ * Puts a tree segment's new unit direction `u` (parent a to child b = a + L·u, rewritten in place)
+ * back on its `side` of the picture plane (+1: b farther, −1: nearer) if it left it; true if it
+ * did. Judged at b (the segment's own b end): (b − a)·(b − e) = L·D·(u·w + L/D) (e the eye, w the
+ * unit view direction at a, D its distance), so `lift` = L/D; judged at a: (a − b)·(a − e) =
+ * −L·D·u·w, `lift` 0 (and 0 orthographic). Either way the side is the sign of u·w + lift, linear
+ * in u. A direction that crossed keeps its part across w and takes the
+ * depth half way from `now` (the current u·w + lift) to the boundary — or the boundary itself if
+ * `now` is not on the side.
  */
-function keepSide(side: number, now: number, next: number): number {
-  if (side === 0 || side * next >= 0) return 0;
-  return (side * now > 0 ? 0.5 * now : 0) - next;
+function keepSide(side: number, now: number, u: Float64Array, w: Float64Array, lift: number): boolean {
+  const depth = u[0] * w[0] + u[1] * w[1] + u[2] * w[2];
+  if (side * (depth + lift) >= 0) return false;
+  const c = Math.max(-1, Math.min(1, (side * now > 0 ? 0.5 * now : 0) - lift));
+  let t0 = u[0] - depth * w[0], t1 = u[1] - depth * w[1], t2 = u[2] - depth * w[2];
+  const across = Math.sqrt(t0 * t0 + t1 * t1 + t2 * t2);
+  // Along the view ray there is no across part to keep: leave the step as it is, the cost decides.
+  if (!(across > 1e-12)) return false;
+  const k = Math.sqrt(1 - c * c) / across;
+  t0 *= k;
+  t1 *= k;
+  t2 *= k;
+  u[0] = c * w[0] + t0;
+  u[1] = c * w[1] + t1;
+  u[2] = c * w[2] + t2;
+  return true;
 }
 
-/** Scratch for a view direction. */
+/** Scratch: a view direction, a unit direction, a parent's position. */
 const VIEW = new Float64Array(3);
+const UNIT = new Float64Array(3);
+const PARENT = new Float64Array(3);
 
-/** The unit viewing direction at the point `pts[o..o+2]` (the camera's forward axis if orthographic) into `out`. */
-function viewAt(cam: Projector, pts: Float64Array, o: number, out: Float64Array): void {
+/**
+ * The unit viewing direction at the point `pts[o..o+2]` (the camera's forward axis if
+ * orthographic) into `out`; returns the point's distance from the eye (Infinity if orthographic).
+ */
+function viewAt(cam: Projector, pts: Float64Array, o: number, out: Float64Array): number {
   if (cam.orthographic) {
     out.set(cam.f);
-    return;
+    return Infinity;
   }
   const dx = pts[o] - cam.e[0], dy = pts[o + 1] - cam.e[1], dz = pts[o + 2] - cam.e[2];
   const len = Math.sqrt(dx * dx + dy * dy + dz * dz) || 1;
   out[0] = dx / len;
   out[1] = dy / len;
   out[2] = dz / len;
+  return len;
 }
 
 /**
@@ -910,29 +988,46 @@ function jointAcceleration(problem: SolveProblem, tree: SpanningTree, opts: Sequ
  * Written into `anchor` (m, 3 per joint) and `weights` (W), which the caller reuses.
  */
 function temporalAnchor(motion: Motion, t: number, accelWeight: Float64Array, anchor: Float64Array, weights: Float64Array): void {
-  const { T, n, x } = motion;
+  const { T, n, x, kappa2 } = motion;
   // The rows centred at t−1, t and t+1, where they exist: x_{t−2} − 2x_{t−1} + x_t (c = 1, towards
   // 2x_{t−1} − x_{t−2}), x_{t−1} − 2x_t + x_{t+1} (c = −2, weight 4, towards the midpoint) and
-  // x_t − 2x_{t+1} + x_{t+2} (c = 1, towards 2x_{t+1} − x_{t+2}).
+  // x_t − 2x_{t+1} + x_{t+2} (c = 1, towards 2x_{t+1} − x_{t+2}); each row weighted by the loss's
+  // slope where it is now.
   const before = t >= 2;
   const centre = t >= 1 && t + 1 < T;
   const after = t + 2 < T;
-  const w = (before ? 1 : 0) + (centre ? 4 : 0) + (after ? 1 : 0);
   const row = 3 * n;
   const at = t * row;
-  if (w === 0) {
+  if (!before && !centre && !after) {
     anchor.set(x.subarray(at, at + row));
     weights.fill(0);
     return;
   }
-  for (let k = 0; k < row; k++) {
-    let sum = 0;
-    if (before) sum += 2 * x[at - row + k] - x[at - 2 * row + k];
-    if (centre) sum += 2 * (x[at - row + k] + x[at + row + k]);
-    if (after) sum += 2 * x[at + row + k] - x[at + 2 * row + k];
-    anchor[k] = sum / w;
+  const slope = (c: number, o: number, a: number) => {
+    if (kappa2 === Infinity) return a;
+    const k = c * row + o;
+    const q0 = x[k - row] - 2 * x[k] + x[k + row];
+    const q1 = x[k - row + 1] - 2 * x[k + 1] + x[k + row + 1];
+    const q2 = x[k - row + 2] - 2 * x[k + 2] + x[k + row + 2];
+    return a * accelSlope(a * (q0 * q0 + q1 * q1 + q2 * q2), kappa2);
+  };
+  for (let j = 0; j < n; j++) {
+    const o = 3 * j;
+    const a = accelWeight[j];
+    const wb = before ? slope(t - 1, o, a) : 0;
+    const wc = centre ? 4 * slope(t, o, a) : 0;
+    const wa = after ? slope(t + 1, o, a) : 0;
+    const w = wb + wc + wa;
+    weights[j] = w;
+    for (let e = 0; e < 3; e++) {
+      const k = at + o + e;
+      let sum = 0;
+      if (before) sum += wb * (2 * x[k - row] - x[k - 2 * row]);
+      if (centre) sum += wc * 0.5 * (x[k - row] + x[k + row]);
+      if (after) sum += wa * (2 * x[k + row] - x[k + 2 * row]);
+      anchor[o + e] = w > 0 ? sum / w : x[k];
+    }
   }
-  for (let j = 0; j < n; j++) weights[j] = w * accelWeight[j];
 }
 
 /** Frame t's anchored smoothness at the pose `pts[o..]`; pinned joints do not move and add nothing. */
@@ -974,9 +1069,9 @@ function costTerms(motion: Motion, accelWeight: Float64Array): { reprojection: n
   return { reprojection, smoothness: smoothnessTerm(motion, accelWeight) };
 }
 
-/** The smoothness term of the whole motion: every joint's weighted squared second differences. */
+/** The smoothness term of the whole motion: every joint's loss of its weighted squared second differences. */
 function smoothnessTerm(motion: Motion, accelWeight: Float64Array): number {
-  const { T, n, x } = motion;
+  const { T, n, x, kappa2 } = motion;
   let smoothness = 0;
   const row = 3 * n;
   for (let t = 1; t + 1 < T; t++) {
@@ -985,11 +1080,21 @@ function smoothnessTerm(motion: Motion, accelWeight: Float64Array): number {
       const a0 = x[k - row] - 2 * x[k] + x[k + row];
       const a1 = x[k - row + 1] - 2 * x[k + 1] + x[k + row + 1];
       const a2 = x[k - row + 2] - 2 * x[k + 2] + x[k + row + 2];
-      smoothness += accelWeight[j] * (a0 * a0 + a1 * a1 + a2 * a2);
+      smoothness += accelLoss(accelWeight[j] * (a0 * a0 + a1 * a1 + a2 * a2), kappa2);
     }
   }
   return smoothness;
 }
+
+/** The acceleration term's loss of a normalised squared acceleration u: κ² log(1 + u/κ²), or u. */
+const accelLoss = (u: number, kappa2: number) => (kappa2 === Infinity ? u : kappa2 * Math.log1p(u / kappa2));
+
+/**
+ * The loss's slope at u, 1 / (1 + u/κ²): the weight of the quadratic that touches it there and
+ * lies above it everywhere (the loss is concave in u), so lowering that quadratic lowers the loss —
+ * how both kinds of passes handle the Cauchy loss (majorise–minimise).
+ */
+const accelSlope = (u: number, kappa2: number) => (kappa2 === Infinity ? 1 : 1 / (1 + u / kappa2));
 
 /** Median of a non-empty list. */
 function median(xs: ArrayLike<number>): number {

@@ -261,13 +261,15 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
 }
 
 /**
- * The sequence refinement's options from auto's. Its prior on joint accelerations is half the
- * tracks' angular acceleration (the refinement's own default at auto's): it weighs every joint's
- * 3D acceleration against the drawing, where a track smooths one limb's depth. On the shared
- * clips (5% and 10% drawings, true flips given, every third clip) half measured 28.0 / 42.9 mm
- * MPJPE against 31.9 / 46.1 at the same prior.
+ * The sequence refinement's options from auto's: its prior on joint accelerations scales with the
+ * tracks' angular acceleration, at the ratio of the two defaults (15 to 60: the refinement weighs
+ * every joint's 3D acceleration against the drawing with a Cauchy loss, where a track smooths one
+ * limb's depth; see {@link SequenceRefineOptions}).
  */
-const refineOptions = (opts: AutoOptions): Partial<SequenceRefineOptions> => ({ fps: opts.fps, angularAcceleration: opts.angularAcceleration / 2 });
+const refineOptions = (opts: AutoOptions): Partial<SequenceRefineOptions> => ({
+  fps: opts.fps,
+  angularAcceleration: opts.angularAcceleration * (SEQUENCE_REFINE_DEFAULTS.angularAcceleration / AUTO_DEFAULTS.angularAcceleration),
+});
 
 /** The refinement's share of the progress bar, in passes of one frame: all its passes at their most. */
 const refineUnits = (T: number) => T * (SEQUENCE_REFINE_DEFAULTS.segmentSweeps + SEQUENCE_REFINE_DEFAULTS.sweeps);
