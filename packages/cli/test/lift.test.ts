@@ -196,9 +196,11 @@ describe('flipbook3d lift writing to a pipe', () => {
     // Stop reading after the first chunk, as `| head -c 100` would; the output is far larger than a pipe buffer.
     child.stdout.once('data', () => child.stdout.destroy());
     const code = await new Promise((resolve) => child.on('close', resolve));
-    expect({ code, stderr: Buffer.concat(err).toString('utf8') }).toEqual({
+    // A solve that takes over a second (a loaded machine) also prints progress lines first.
+    const lines = Buffer.concat(err).toString('utf8').split('\n');
+    expect({ code, lines: lines.filter((line) => !/^lift: \d+\/300 frames$/.test(line)) }).toEqual({
       code: 1,
-      stderr: 'flipbook3d lift: cannot write standard output: the reader closed the pipe\n',
+      lines: ['flipbook3d lift: cannot write standard output: the reader closed the pipe', ''],
     });
   });
 });
