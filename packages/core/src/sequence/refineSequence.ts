@@ -357,8 +357,12 @@ function frameTree(problem: SolveProblem, frames: FrameInput[]): { tree: FrameTr
   return { tree: { order: Int32Array.from(tree.order), parent: Int32Array.from(tree.parent), parentSegment: Int32Array.from(tree.parentSegment), length }, solvable };
 }
 
-/** Inner Gauss–Newton passes of {@link treeStep}. */
-const TREE_PASSES = 3;
+/**
+ * Inner Gauss–Newton passes of {@link treeStep}: a third (the earlier choice) changed no median
+ * on the shared clips (5% and 10% drawings, true flips given, every third clip) and cost 6 ms on
+ * the speed bench's 1,000 frames.
+ */
+const TREE_PASSES = 2;
 
 /**
  * One frame's share of the cost minimised on the tree, fast: each joint's own Gauss–Newton step
