@@ -99,8 +99,8 @@ describe('refineSequence (global refinement over the sequence)', () => {
       expect(refined.cost.end).toBeLessThan(refined.cost.start);
       // Measured: 0.51 (orthographic) and 0.48 (perspective) of the start's error.
       expect(error(truth, refined.frames)).toBeLessThan(0.6 * error(truth, start));
-      // The projection stays about as close to the drawing as the true motion's own (measured 1.11
-      // and 1.12 times it): the jitter is not drawn into 3D, nor the drawing given up for smoothness.
+      // The projection stays about as close to the drawing as the true motion's own (measured 1.10
+      // and 1.11 times it): the jitter is not drawn into 3D, nor the drawing given up for smoothness.
       const meanResidual = (fs: FrameSolution[]) => fs.reduce((s, f) => s + f.residualPx, 0) / fs.length;
       expect(meanResidual(refined.frames)).toBeLessThan(1.2 * trueResidual(problem, truth, frames));
       expect(worstLength(arm, refined.frames)).toBeLessThan(1e-9);

@@ -54,7 +54,7 @@ export interface SequenceRefineOptions {
 }
 
 /** Defaults for {@link SequenceRefineOptions}. */
-export const SEQUENCE_REFINE_DEFAULTS: SequenceRefineOptions = { fps: 24, angularAcceleration: 15, sweeps: 2, segmentSweeps: 3, robustScale: 3, tolerance: 1e-3, exactBelow: 0.02, onProgress: null };
+export const SEQUENCE_REFINE_DEFAULTS: SequenceRefineOptions = { fps: 24, angularAcceleration: 15, sweeps: 1, segmentSweeps: 3, robustScale: 3, tolerance: 1e-3, exactBelow: 0.02, onProgress: null };
 
 /** The result of {@link refineSequence}: the frames and the cost they end at. */
 export interface SequenceRefinement {

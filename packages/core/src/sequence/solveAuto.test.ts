@@ -89,15 +89,15 @@ describe('solveAuto (the sequence solve)', () => {
     const calls: [number, number][] = [];
     const reported = solveAuto(problem, frames, { onProgress: (done, total) => calls.push([done, total]) });
     // 40 frames: the greedy start, the two segments each over all frames, the frames finished in
-    // chunks of 32, then the refinement's five passes (3 by segment, 2 by frame), all done at
+    // chunks of 32, then the refinement's four passes (3 by segment, 1 by frame), all done at
     // once: the drawing is exact, so it has nothing to do.
     expect(calls).toEqual([
-      [40, 360],
-      [80, 360],
-      [120, 360],
-      [152, 360],
-      [160, 360],
-      [360, 360],
+      [40, 320],
+      [80, 320],
+      [120, 320],
+      [152, 320],
+      [160, 320],
+      [320, 320],
     ]);
     expect(reported).toEqual(solveAuto(problem, frames));
 
@@ -106,11 +106,11 @@ describe('solveAuto (the sequence solve)', () => {
     const again: [number, number][] = [];
     const partial = solveAuto(problem, flipped, { reuse: { result: reported, segments: [1] }, onProgress: (done, total) => again.push([done, total]) });
     expect(again).toEqual([
-      [40, 320],
-      [80, 320],
-      [112, 320],
-      [120, 320],
-      [320, 320],
+      [40, 280],
+      [80, 280],
+      [112, 280],
+      [120, 280],
+      [280, 280],
     ]);
     expect(partial).toEqual(solveAuto(problem, flipped, { reuse: { result: reported, segments: [1] } }));
   });
@@ -124,9 +124,9 @@ describe('solveAuto (the sequence solve)', () => {
     const calls: [number, number][] = [];
     const priors = bipedPriors(truth.skeleton, truth.mapping.bipedJoint);
     const reported = solveAuto(problem, frames, { fps: 30, priors, onProgress: (done, total) => calls.push([done, total]) });
-    // The walk (greedy start, every segment, the frames finished), then the refinement's 5 passes.
+    // The walk (greedy start, every segment, the frames finished), then the refinement's 4 passes.
     const walk = frames.length * (truth.skeleton.joints.length + 1);
-    const total = walk + 5 * frames.length;
+    const total = walk + 4 * frames.length;
     expect(calls.every(([, t]) => t === total)).toBe(true);
     calls.forEach(([done], i) => expect(done).toBeGreaterThan(i ? calls[i - 1][0] : 0));
     expect(calls[calls.length - 1][0]).toBe(total);
@@ -152,8 +152,8 @@ describe('solveAuto (the sequence solve)', () => {
       const calls: [number, number][] = [];
       const result = solveAuto(problem, frames, { fps: 30, priors, drawingScale: true, onProgress: (done, total) => calls.push([done, total]) });
       applied.push(result.drawingScale!.applied);
-      // The first solve's walk, and as much again plus the refinement's 5 passes for what follows.
-      const total = 2 * frames.length * (truth.skeleton.joints.length + 1) + 5 * frames.length;
+      // The first solve's walk, and as much again plus the refinement's 4 passes for what follows.
+      const total = 2 * frames.length * (truth.skeleton.joints.length + 1) + 4 * frames.length;
       expect(calls.every(([, t]) => t === total)).toBe(true);
       calls.forEach(([done], i) => expect(done).toBeGreaterThanOrEqual(i ? calls[i - 1][0] : 0));
       expect(calls[calls.length - 1][0]).toBe(total);
