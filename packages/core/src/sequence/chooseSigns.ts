@@ -1,4 +1,5 @@
-import { addScaled, cross, distance, dot, normalize, scale, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { pixelRay } from '../camera/camera.ts';
+import { addScaled, cross, distance, dot, normalize, scale, sub, type PixelPoint, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import type { JointId } from '../skeleton/skeleton.ts';
 import type { SolveProblem } from '../solve/problem.ts';
 import { priorCost } from './posePriors.ts';
@@ -16,10 +17,25 @@ export interface SignContext {
    * body keeps its distances to (the far end of the segment leading into the joint).
    */
   rigid: { anchors: JointId[] } | null;
+  /**
+   * Per track, the limbs its child carries (the child's children in the tree and their lengths),
+   * and the drawing's targets by frame. On an exact drawing under a perspective camera the two
+   * depths of a joint are not mirror images for what hangs below it: the wrong one can leave a
+   * limb it carries drawn longer than that limb is, which the true pose never does.
+   */
+  carried: { limbs: { joint: JointId; length: number }[][]; targets: (PixelPoint | undefined)[][] } | null;
 }
 
 /** Drawing noise left after smoothing, as a share of a limb's length, up to which rigid bodies are used. */
 const RIGID_NOISE = 0.01;
+
+/**
+ * A carried limb drawn longer than it is by this share of its length from a candidate costs
+ * {@link CARRIED_WEIGHT} (less in proportion below it): exact drawings meet lengths to rounding.
+ */
+const CARRIED_SLACK = 0.005;
+/** A quarter of a plausibility prior broken completely (accuracy bench, exact drawings: 1 of 0.25-4 best). */
+const CARRIED_WEIGHT = 1;
 
 /** Most limbs a rigid body's joint choice enumerates (2^n combinations per frame). */
 export const MAX_RIGID_TRACKS = 8;
@@ -43,7 +59,7 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
   // motion (accuracy bench: 1% drawings 65 → 55 mm with the body, 10% drawings 106 → 114 mm).
   const rigid = ctx.rigid && tracks.every((track) => track.residual <= RIGID_NOISE * track.length) ? ctx.rigid : null;
   if (!rigid && n > 1) {
-    const each = tracks.map((track) => chooseSigns(problem, [track], { ...ctx, rigid: null }));
+    const each = tracks.map((track, j) => chooseSigns(problem, [track], { ...ctx, rigid: null, carried: ctx.carried && { ...ctx.carried, limbs: [ctx.carried.limbs[j]] } }));
     return { signs: each.map((c) => c.signs[0]), margins: each.map((c) => c.margins[0]) };
   }
   if (n > MAX_RIGID_TRACKS) throw new Error(`chooseSigns: ${n} tracks, at most ${MAX_RIGID_TRACKS} are chosen together`);
@@ -114,6 +130,9 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
     if (track.priors.length) {
       const dir = normalize(addScaled(scale(track.e[t], track.h[t]), track.d[t], sign * track.half[t]));
       for (const prior of track.priors) cost += priorCost(problem.skeleton, prior, track.parent, ctx.positions[t], dir);
+    }
+    if (ctx.carried && track.residual === 0) {
+      cost += carriedTooLong(problem, at(k, j, sign > 0 ? 0 : 1 << j), ctx.carried.limbs[j], ctx.carried.targets[t]);
     }
     if (k === 0) {
       const restDepth = dot(sub(ctx.rest[track.child], ctx.rest[track.parent]), track.d[t]);
@@ -193,6 +212,25 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
     else tracks.forEach((_, j) => (signs[j][t] = from >= 0 ? signs[j][from] : 1));
   }
   return { signs, margins };
+}
+
+/**
+ * How far the limbs a joint at `child` carries are drawn beyond their length from there (their
+ * in-picture distance: from `child` to the viewing ray through their drawn end), in units of
+ * {@link CARRIED_WEIGHT}, each saturating at {@link CARRIED_SLACK} of its length.
+ */
+function carriedTooLong(problem: SolveProblem, child: WorldPoint, limbs: { joint: JointId; length: number }[], targets: (PixelPoint | undefined)[]): number {
+  let cost = 0;
+  for (const { joint, length } of limbs) {
+    const target = targets[joint];
+    if (!target) continue;
+    const ray = pixelRay(problem.camera, target);
+    const w = sub(child, ray.origin);
+    const along = dot(w, ray.direction);
+    const h = Math.sqrt(Math.max(0, dot(w, w) - along * along));
+    if (h > length) cost += CARRIED_WEIGHT * Math.min(1, (h - length) / (CARRIED_SLACK * length));
+  }
+  return cost;
 }
 
 /** A distance a rigid body keeps: between two tracks' children, or a child and an anchor (j = -1). */

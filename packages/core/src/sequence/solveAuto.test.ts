@@ -190,6 +190,18 @@ describe('solveAuto (the sequence solve)', () => {
     expect(totals.wrongTogether).toBeLessThan(0.7 * totals.wrongApart);
   });
 
+  it('does not take a joint depth that leaves a limb below it drawn longer than it is: a real walk drawn exactly in perspective comes out within 0.1 mm', () => {
+    // Under a perspective camera a joint's two depths are not mirror images for what hangs below
+    // it; without this check the walk's front view came out 20 mm off, an upper arm mirrored.
+    const clip = listMocapClips().find((c) => c.file.endsWith('cmu_03_01_walk_uneven_terrain_cc.bvh'))!;
+    const truth = loadMocapTruth(clip, 30, 400);
+    const { camera } = benchmarkCameras(truth).find((c) => c.name === 'front')!;
+    const problem = makeProblem(truth.skeleton, camera);
+    const frames = drawMocap(truth, camera, { kind: 'exact' });
+    const auto = solveAuto(problem, frames, { fps: truth.fps, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups });
+    expect(mpjpe(truth, auto.frames.map((f) => f.pose.positions)) * (1.7 / truth.mapping.figureHeight)).toBeLessThan(1e-4);
+  });
+
   it('keeps a rigid body right-handed: turned half round from its rest pose, it is not taken for its mirror image', () => {
     const rest: WorldPoint[] = [[0, 1, 0], [0.1, 1, 0.05], [0, 1.1, -0.05], [-0.08, 0.95, 0.1]];
     const hand = makeSkeleton({

@@ -174,6 +174,7 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
   const rest = restFrame(problem).pose.positions;
   const priorsBySegment = new Map<SegmentId, PosePrior[]>();
   for (const prior of opts.priors) priorsBySegment.set(priorSegment(prior), [...(priorsBySegment.get(priorSegment(prior)) ?? []), prior]);
+  const targets = frames.map((f) => f.targets);
   const placed = new Uint8Array(skeleton.joints.length);
   for (const r of walk.tree.roots) placed[r] = 1;
   const progress = progressCounter(opts.onProgress, T * ((reuse ? 0 : 1) + skeleton.joints.length - walk.tree.roots.length + 1));
@@ -223,7 +224,8 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
       tracks.push(track);
     }
     if (!tracks.length) continue;
-    const { signs, margins } = chooseSigns(problem, tracks, { rest, positions, rigid: unit ? { anchors: unit.anchors } : null });
+    const limbs = tracks.map((track) => walk.tree.children[track.child].map((joint) => ({ joint, length: skeleton.segments[walk.tree.parentSegment[joint]].length })));
+    const { signs, margins } = chooseSigns(problem, tracks, { rest, positions, rigid: unit ? { anchors: unit.anchors } : null, carried: { limbs, targets } });
     tracks.forEach((track, j) => {
       placeTrack(track, signs[j], positions);
       for (let t = 0; t < T; t++) {
