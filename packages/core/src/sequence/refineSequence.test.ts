@@ -89,6 +89,25 @@ describe('refineSequence (global refinement over the sequence)', () => {
     expect(refined.cost.end).toBe(refined.cost.start);
   });
 
+  it('returns a sequence too short to measure its noise as it is, and refines the shortest that can be (8 frames) without NaN', () => {
+    for (const camera of [ortho, persp]) {
+      const problem = makeProblem(arm, camera);
+      const tiny = draw(problem, truth.slice(0, 4), 12, 3);
+      const tinyStart = solveAuto(problem, tiny, { fps: 30, refineSequence: false }).frames;
+      expect(refineSequence(problem, tiny, tinyStart, { fps: 30 }).frames).toEqual(tinyStart);
+      for (const T of [8, 9]) {
+        const motion = truth.slice(0, T);
+        const frames = draw(problem, motion, 12, 3 + T);
+        const start = solveAuto(problem, frames, { fps: 30, refineSequence: false }).frames;
+        const refined = refineSequence(problem, frames, start, { fps: 30 });
+        expect(refined.sweeps).toBeGreaterThan(0);
+        expect(refined.cost.end).toBeLessThan(refined.cost.start);
+        refined.frames.forEach((f) => expect(f.pose.positions.flat().every(Number.isFinite)).toBe(true));
+        expect(worstLength(arm, refined.frames)).toBeLessThan(1e-9);
+      }
+    }
+  });
+
   it('brings a jittery drawing of a smooth motion closer to the truth, its projection as near the drawing as the truth’s, every length exact', () => {
     for (const camera of [ortho, persp]) {
       const problem = makeProblem(arm, camera);
