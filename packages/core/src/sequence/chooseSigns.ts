@@ -1,6 +1,7 @@
 import { pixelRay } from '../camera/camera.ts';
 import { addScaled, cross, distance, dot, normalize, scale, sub, type PixelPoint, type Vec3, type WorldPoint } from '../math/vec3.ts';
-import type { JointId } from '../skeleton/skeleton.ts';
+import type { JointId, Skeleton } from '../skeleton/skeleton.ts';
+import type { SpanningTree } from '../skeleton/spanningTree.ts';
 import type { SolveProblem } from '../solve/problem.ts';
 import { priorCost } from './posePriors.ts';
 import type { SegmentTrack } from './segmentTrack.ts';
@@ -18,12 +19,20 @@ export interface SignContext {
    */
   rigid: { anchors: JointId[] } | null;
   /**
-   * Per track, the limbs its child carries (the child's children in the tree and their lengths),
-   * and the drawing's targets by frame. On an exact drawing under a perspective camera the two
-   * depths of a joint are not mirror images for what hangs below it: the wrong one can leave a
-   * limb it carries drawn longer than that limb is, which the true pose never does.
+   * Per track, the limbs its child carries ({@link carriedLimbs}), and the drawing's targets by
+   * frame. On an exact drawing under a perspective camera the two depths of a joint are not
+   * mirror images for what hangs below it: the wrong one can leave a limb it carries, or one
+   * further down, drawn longer than it can reach, which the true pose never does.
    */
-  carried: { limbs: { joint: JointId; length: number }[][]; targets: (PixelPoint | undefined)[][] } | null;
+  carried: { limbs: CarriedLimb[][]; targets: (PixelPoint | undefined)[][] } | null;
+}
+
+/** A limb below a track's child, with those it carries in turn ({@link carriedLimbs}). */
+export interface CarriedLimb {
+  /** Its far end. */
+  joint: JointId;
+  length: number;
+  carried: CarriedLimb[];
 }
 
 /** Drawing noise left after smoothing, as a share of a limb's length, up to which rigid bodies are used. */
@@ -36,6 +45,17 @@ const RIGID_NOISE = 0.01;
 const CARRIED_SLACK = 0.005;
 /** A quarter of a plausibility prior broken completely (accuracy bench, exact drawings: 1 of 0.25-4 best). */
 const CARRIED_WEIGHT = 1;
+/**
+ * How many levels of carried limbs are checked: exact drawings' median 2.1 mm with one, 2.0 with
+ * two, 1.9 with three (12 runs better by over 1 mm, 3 worse).
+ */
+const CARRIED_DEPTH = 3;
+
+/** The limbs below `joint` in the tree, {@link CARRIED_DEPTH} levels deep. */
+export function carriedLimbs(tree: SpanningTree, skeleton: Skeleton, joint: JointId, depth = CARRIED_DEPTH): CarriedLimb[] {
+  if (depth === 0) return [];
+  return tree.children[joint].map((c) => ({ joint: c, length: skeleton.segments[tree.parentSegment[c]].length, carried: carriedLimbs(tree, skeleton, c, depth - 1) }));
+}
 
 /** Most limbs a rigid body's joint choice enumerates (2^n combinations per frame). */
 export const MAX_RIGID_TRACKS = 8;
@@ -215,20 +235,25 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
 }
 
 /**
- * How far the limbs a joint at `child` carries are drawn beyond their length from there (their
- * in-picture distance: from `child` to the viewing ray through their drawn end), in units of
- * {@link CARRIED_WEIGHT}, each saturating at {@link CARRIED_SLACK} of its length.
+ * How far the limbs a joint at `at` carries are drawn beyond their reach (their in-picture
+ * distance: from `at` to the viewing ray through their drawn end), in units of
+ * {@link CARRIED_WEIGHT}, each saturating at {@link CARRIED_SLACK} of its length; for a limb within
+ * reach, what its own carried limbs cost from the better of its two depths.
  */
-function carriedTooLong(problem: SolveProblem, child: WorldPoint, limbs: { joint: JointId; length: number }[], targets: (PixelPoint | undefined)[]): number {
+function carriedTooLong(problem: SolveProblem, at: WorldPoint, limbs: CarriedLimb[], targets: (PixelPoint | undefined)[]): number {
   let cost = 0;
-  for (const { joint, length } of limbs) {
+  for (const { joint, length, carried } of limbs) {
     const target = targets[joint];
     if (!target) continue;
     const ray = pixelRay(problem.camera, target);
-    const w = sub(child, ray.origin);
+    const w = sub(at, ray.origin);
     const along = dot(w, ray.direction);
     const h = Math.sqrt(Math.max(0, dot(w, w) - along * along));
     if (h > length) cost += CARRIED_WEIGHT * Math.min(1, (h - length) / (CARRIED_SLACK * length));
+    else if (carried.length) {
+      const half = Math.sqrt((length - h) * (length + h));
+      cost += Math.min(carriedTooLong(problem, addScaled(ray.origin, ray.direction, along + half), carried, targets), carriedTooLong(problem, addScaled(ray.origin, ray.direction, along - half), carried, targets));
+    }
   }
   return cost;
 }

@@ -9,7 +9,7 @@ import { restFrame, solveFrames } from '../solve/solveSequence.ts';
 import type { SpanningTree } from '../skeleton/spanningTree.ts';
 import { mirrorCandidates, preferPlausibleMirrors } from './plausibleMirrors.ts';
 import { rigidUnits, solveTree, subtreesBelow, type RigidUnit } from './solveTree.ts';
-import { chooseSigns } from './chooseSigns.ts';
+import { carriedLimbs, chooseSigns } from './chooseSigns.ts';
 import { estimateDrawingScale, rescaleDrawing, type DrawingScaleEstimate } from './drawingScale.ts';
 import { priorJoints, priorSegment, type PosePrior } from './posePriors.ts';
 import { refineSequence, SEQUENCE_REFINE_DEFAULTS, type SequenceRefineOptions } from './refineSequence.ts';
@@ -224,7 +224,7 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
       tracks.push(track);
     }
     if (!tracks.length) continue;
-    const limbs = tracks.map((track) => walk.tree.children[track.child].map((joint) => ({ joint, length: skeleton.segments[walk.tree.parentSegment[joint]].length })));
+    const limbs = tracks.map((track) => carriedLimbs(walk.tree, skeleton, track.child));
     const { signs, margins } = chooseSigns(problem, tracks, { rest, positions, rigid: unit ? { anchors: unit.anchors } : null, carried: { limbs, targets } });
     tracks.forEach((track, j) => {
       placeTrack(track, signs[j], positions);
