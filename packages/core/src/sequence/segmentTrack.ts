@@ -1,5 +1,6 @@
 import { pixelRay, projectPoint, viewDirectionAt } from '../camera/camera.ts';
 import { differenceNoise } from '../math/differenceNoise.ts';
+import { selectKth } from '../math/selectKth.ts';
 import { anyPerpendicular, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import { smoothToNoise } from '../math/whittakerSmooth.ts';
 import type { JointId, SegmentId } from '../skeleton/skeleton.ts';
@@ -184,11 +185,11 @@ function observeSegment(
  * proportion — else 1.
  */
 function proportionFactor(h: Float64Array, drawn: Uint8Array, L: number, tolerance: number, quantile: number): number {
-  const ratios: number[] = [];
-  for (let t = 0; t < h.length; t++) if (drawn[t]) ratios.push(h[t] / L);
-  if (ratios.length < 10) return 1;
-  ratios.sort((a, b) => a - b);
-  const q = ratios[Math.floor(quantile * (ratios.length - 1))];
+  const ratios = new Float64Array(h.length);
+  let count = 0;
+  for (let t = 0; t < h.length; t++) if (drawn[t]) ratios[count++] = h[t] / L;
+  if (count < 10) return 1;
+  const q = selectKth(ratios.subarray(0, count), Math.floor(quantile * (count - 1)));
   return q > 1 + tolerance ? q : 1;
 }
 

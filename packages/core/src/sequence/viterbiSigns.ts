@@ -81,17 +81,23 @@ export function viterbiSigns(candidates: Float64Array, dims: number, options: Pa
       for (let i = 0; i <= k; i++) spread[t * dims + j] += (weights[t][k - i] * noise[(t - i) * dims + j]) ** 2;
     }
   }
-  // cost of the difference ending at frame t (covering t-k..t) for state `s` at t
-  const diffCost = (t: number, s: number) => {
+  // Cost of the difference ending at frame t (covering t-k..t) for each of its 2^(k+1) sign
+  // patterns, worked out once: the forward and backward passes both read it.
+  const W = 2 * S;
+  const diff = new Float64Array(T * W);
+  for (let t = k; t < T; t++) {
     const w = weights[t];
-    let cost = 0;
-    for (let j = 0; j < dims; j++) {
-      let acc = 0;
-      for (let i = 0; i <= k; i++) acc += w[k - i] * candidates[(2 * (t - i) + ((s >> i) & 1)) * dims + j];
-      cost += (acc * acc) / spread[t * dims + j];
+    for (let full = 0; full < W; full++) {
+      let cost = 0;
+      for (let j = 0; j < dims; j++) {
+        let acc = 0;
+        for (let i = 0; i <= k; i++) acc += w[k - i] * candidates[(2 * (t - i) + ((full >> i) & 1)) * dims + j];
+        cost += (acc * acc) / spread[t * dims + j];
+      }
+      diff[t * W + full] = cost;
     }
-    return cost;
-  };
+  }
+  const diffCost = (t: number, full: number) => diff[t * W + full];
   // F[t*S + s]: best cost of frames 0..t with the last k signs `s` (bits for t, t-1, ..., t-k+1).
   const F = new Float64Array(T * S).fill(Infinity);
   const arg = new Uint8Array(T * S);
