@@ -2,20 +2,22 @@
 export const MAX_MARGIN = 1e9;
 
 /**
- * Weights of the k-th difference over samples at `times` (k+1 of them): k! times the divided
- * difference, so uniform unit spacing gives the ordinary (1, -3, 3, -1)-style differences.
+ * Weights of the k-th difference over samples at `times` (k+1 of them, from `start`) into
+ * `out[at..at+k]`: k! times the divided difference, so uniform unit spacing gives the ordinary
+ * (1, -3, 3, -1)-style differences.
  */
-function differenceWeights(times: ArrayLike<number>, start: number, k: number): number[] {
+function differenceWeights(times: ArrayLike<number>, start: number, k: number, out: Float64Array, at: number): void {
   let factorial = 1;
   for (let i = 2; i <= k; i++) factorial *= i;
-  const w: number[] = [];
   for (let i = 0; i <= k; i++) {
     let denom = 1;
     for (let j = 0; j <= k; j++) if (j !== i) denom *= times[start + i] - times[start + j];
-    w.push(factorial / denom);
+    out[at + i] = factorial / denom;
   }
-  return w;
 }
+
+/** Whether frame t may take the candidate `bit` (0 plus, 1 minus) under the animator's `allowed`. */
+const isAllowed = (allowed: ArrayLike<number>, t: number, bit: number) => allowed[t] === 0 || allowed[t] === (bit ? -1 : 1);
 
 /**
  * Chooses one of two candidates per frame — a value x_t⁺ or x_t⁻, each a vector of `dims` numbers
@@ -64,40 +66,46 @@ export function viterbiSigns(candidates: Float64Array, dims: number, options: Pa
   const order = options.order ?? 3;
   const signs = new Int8Array(T).fill(1);
   const margin = new Float64Array(T);
-  const ok = (t: number, bit: number) => allowed[t] === 0 || allowed[t] === (bit ? -1 : 1);
   if (T <= order) {
-    for (let t = 0; t < T; t++) signs[t] = ok(t, 0) && (!ok(t, 1) || unary[2 * t] <= unary[2 * t + 1]) ? 1 : -1;
+    for (let t = 0; t < T; t++) signs[t] = isAllowed(allowed, t, 0) && (!isAllowed(allowed, t, 1) || unary[2 * t] <= unary[2 * t + 1]) ? 1 : -1;
     return { signs, margin };
   }
   const k = order;
   const S = 1 << k; // state: bit i = sign bit of frame (t - i), 1 meaning minus
-  // weights[t] holds the k+1 weights of the difference ending at sample t, oldest first.
-  const weights: number[][] = [];
-  for (let t = k; t < T; t++) weights[t] = differenceWeights(times, t - k, k);
+  // weights[t(k+1) ..]: the k+1 weights of the difference ending at sample t, oldest first.
+  const K1 = k + 1;
+  const weights = new Float64Array(T * K1);
+  for (let t = k; t < T; t++) differenceWeights(times, t - k, k, weights, t * K1);
   // spread[t*dims + j]: 1 + the noise variance of the difference ending at t in dimension j.
   const spread = new Float64Array(T * dims).fill(1);
   for (let t = k; noise && t < T; t++) {
     for (let j = 0; j < dims; j++) {
-      for (let i = 0; i <= k; i++) spread[t * dims + j] += (weights[t][k - i] * noise[(t - i) * dims + j]) ** 2;
+      for (let i = 0; i <= k; i++) spread[t * dims + j] += (weights[t * K1 + k - i] * noise[(t - i) * dims + j]) ** 2;
     }
   }
   // Cost of the difference ending at frame t (covering t-k..t) for each of its 2^(k+1) sign
-  // patterns, worked out once: the forward and backward passes both read it.
+  // patterns, worked out once: the forward and backward passes both read it. The pattern's sum
+  // over frames t, t-1, ..., t-k is built up a frame at a time (bit i: frame t-i), so the
+  // patterns share their partial sums — the same additions, in the same order, as one by one.
   const W = 2 * S;
   const diff = new Float64Array(T * W);
+  const acc = new Float64Array(W);
   for (let t = k; t < T; t++) {
-    const w = weights[t];
-    for (let full = 0; full < W; full++) {
-      let cost = 0;
-      for (let j = 0; j < dims; j++) {
-        let acc = 0;
-        for (let i = 0; i <= k; i++) acc += w[k - i] * candidates[(2 * (t - i) + ((full >> i) & 1)) * dims + j];
-        cost += (acc * acc) / spread[t * dims + j];
+    const w = t * K1;
+    for (let j = 0; j < dims; j++) {
+      acc[0] = 0;
+      for (let i = 0, size = 1; i <= k; i++, size <<= 1) {
+        const plus = weights[w + k - i] * candidates[2 * (t - i) * dims + j];
+        const minus = weights[w + k - i] * candidates[(2 * (t - i) + 1) * dims + j];
+        for (let q = 0; q < size; q++) {
+          const v = acc[q];
+          acc[q] = v + plus;
+          acc[q + size] = v + minus;
+        }
       }
-      diff[t * W + full] = cost;
+      for (let full = 0; full < W; full++) diff[t * W + full] += (acc[full] * acc[full]) / spread[t * dims + j];
     }
   }
-  const diffCost = (t: number, full: number) => diff[t * W + full];
   // F[t*S + s]: best cost of frames 0..t with the last k signs `s` (bits for t, t-1, ..., t-k+1).
   const F = new Float64Array(T * S).fill(Infinity);
   const arg = new Uint8Array(T * S);
@@ -107,7 +115,7 @@ export function viterbiSigns(candidates: Float64Array, dims: number, options: Pa
     let feasible = true;
     for (let i = 0; i < k; i++) {
       const bit = (s >> i) & 1;
-      if (!ok(t0 - i, bit)) feasible = false;
+      if (!isAllowed(allowed, t0 - i, bit)) feasible = false;
       c += unary[2 * (t0 - i) + bit];
     }
     if (feasible) F[t0 * S + s] = c;
@@ -115,13 +123,13 @@ export function viterbiSigns(candidates: Float64Array, dims: number, options: Pa
   const mask = S - 1;
   for (let t = t0 + 1; t < T; t++) {
     for (let bit = 0; bit < 2; bit++) {
-      if (!ok(t, bit)) continue;
+      if (!isAllowed(allowed, t, bit)) continue;
       for (let prev = 0; prev < S; prev++) {
         const f = F[(t - 1) * S + prev];
         if (f === Infinity) continue;
         const full = (prev << 1) | bit; // k+1 bits: t, t-1, ..., t-k
         const s = full & mask;
-        const v = f + diffCost(t, full) + unary[2 * t + bit];
+        const v = f + diff[t * W + full] + unary[2 * t + bit];
         if (v < F[t * S + s]) {
           F[t * S + s] = v;
           arg[t * S + s] = full >> k; // the bit of frame t-k that dropped out
@@ -135,9 +143,9 @@ export function viterbiSigns(candidates: Float64Array, dims: number, options: Pa
     for (let s = 0; s < S; s++) {
       let best = Infinity;
       for (let bit = 0; bit < 2; bit++) {
-        if (!ok(t + 1, bit)) continue;
+        if (!isAllowed(allowed, t + 1, bit)) continue;
         const full = (s << 1) | bit;
-        best = Math.min(best, diffCost(t + 1, full) + unary[2 * (t + 1) + bit] + B[(t + 1) * S + (full & mask)]);
+        best = Math.min(best, diff[(t + 1) * W + full] + unary[2 * (t + 1) + bit] + B[(t + 1) * S + (full & mask)]);
       }
       B[t * S + s] = best;
     }
@@ -154,9 +162,13 @@ export function viterbiSigns(candidates: Float64Array, dims: number, options: Pa
     state = (state >> 1) | (dropped << (k - 1));
   }
   for (let t = t0; t < T; t++) {
-    const m = [Infinity, Infinity];
-    for (let s = 0; s < S; s++) m[s & 1] = Math.min(m[s & 1], F[t * S + s] + B[t * S + s]);
-    margin[t] = Math.min(Math.abs(m[0] - m[1]), MAX_MARGIN);
+    let plus = Infinity;
+    let minus = Infinity;
+    for (let s = 0; s < S; s++) {
+      if (s & 1) minus = Math.min(minus, F[t * S + s] + B[t * S + s]);
+      else plus = Math.min(plus, F[t * S + s] + B[t * S + s]);
+    }
+    margin[t] = Math.min(Math.abs(plus - minus), MAX_MARGIN);
   }
   for (let t = 0; t < t0; t++) margin[t] = margin[t0];
   return { signs, margin };
