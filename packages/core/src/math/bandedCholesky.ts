@@ -11,27 +11,33 @@ export function bandedCholesky(bands: Float64Array, w: number, b: Float64Array):
   const n = b.length;
   const row = w + 1;
   for (let i = 0; i < n; i++) {
-    const first = Math.max(0, i - w);
+    const first = i > w ? i - w : 0;
+    // Row i of L is bands[ri + i − j] for columns j = first..i; row j's band starts at rj + j.
+    const ri = i * row + i;
     for (let j = first; j <= i; j++) {
-      // L[i][j] = (A[i][j] − Σ_{m<j} L[i][m] L[j][m]) / L[j][j], both rows within the band.
-      let sum = bands[i * row + (i - j)];
-      for (let m = Math.max(first, j - w); m < j; m++) sum -= bands[i * row + (i - m)] * bands[j * row + (j - m)];
+      // L[i][j] = (A[i][j] − Σ_{m<j} L[i][m] L[j][m]) / L[j][j], both rows within the band
+      // (row j reaches back to j − w ≤ first).
+      const rj = j * row + j;
+      let sum = bands[ri - j];
+      for (let m = first; m < j; m++) sum -= bands[ri - m] * bands[rj - m];
       if (j === i) {
         if (!(sum > 0) || !Number.isFinite(sum)) return false;
         bands[i * row] = Math.sqrt(sum);
       } else {
-        bands[i * row + (i - j)] = sum / bands[j * row];
+        bands[ri - j] = sum / bands[j * row];
       }
     }
   }
   for (let i = 0; i < n; i++) {
+    const ri = i * row + i;
     let sum = b[i];
-    for (let m = Math.max(0, i - w); m < i; m++) sum -= bands[i * row + (i - m)] * b[m];
+    for (let m = i > w ? i - w : 0; m < i; m++) sum -= bands[ri - m] * b[m];
     b[i] = sum / bands[i * row];
   }
   for (let i = n - 1; i >= 0; i--) {
     let sum = b[i];
-    for (let m = i + 1; m <= Math.min(n - 1, i + w); m++) sum -= bands[m * row + (m - i)] * b[m];
+    const last = i + w < n - 1 ? i + w : n - 1;
+    for (let m = i + 1; m <= last; m++) sum -= bands[m * row + (m - i)] * b[m];
     b[i] = sum / bands[i * row];
   }
   return true;
