@@ -85,38 +85,40 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
   if (n > MAX_RIGID_TRACKS) throw new Error(`chooseSigns: ${n} tracks, at most ${MAX_RIGID_TRACKS} are chosen together`);
   const T = tracks[0].h.length;
   const informative: number[] = [];
-  for (let t = 0; t < T; t++) {
-    if (tracks.every((k) => k.drawn[t]) && tracks.some((k) => k.h[t] <= k.length * (1 + 1e-9))) informative.push(t);
-  }
+  for (let t = 0; t < T; t++) if (informativeAt(tracks, t)) informative.push(t);
   const K = informative.length;
   const pairs = rigid ? rigidPairs(tracks, rigid.anchors, ctx.rest) : [];
   const triples = rigid ? rigidTriples(tracks, rigid.anchors, ctx.rest) : [];
   // child[((k * n + j) * 2 + bit) * 3 + i]: track j's child at frame informative[k], depth sign bit.
   const child = new Float64Array(K * n * 6);
-  informative.forEach((t, k) => {
-    tracks.forEach((track, j) => {
+  for (let k = 0; k < K; k++) {
+    const t = informative[k];
+    for (let j = 0; j < n; j++) {
+      const track = tracks[j];
       const P = ctx.positions[t][track.parent];
+      const e = track.e[t], d = track.d[t], h = track.h[t], half = track.half[t];
       for (let bit = 0; bit < 2; bit++) {
         const sign = bit ? -1 : 1;
-        for (let i = 0; i < 3; i++) child[((k * n + j) * 2 + bit) * 3 + i] = P[i] + track.h[t] * track.e[t][i] + sign * track.half[t] * track.d[t][i];
+        for (let i = 0; i < 3; i++) child[((k * n + j) * 2 + bit) * 3 + i] = P[i] + h * e[i] + sign * half * d[i];
       }
-    });
-  });
+    }
+  }
   // How far noise may move each child: two standard deviations of the smoothed drawing's residual
   // in the picture, and the depths those allow (near the picture plane depth is the square root
   // of a small difference, so a little noise there moves it a lot).
   const spread = new Float64Array(K * n);
   const depthNoise = new Float64Array(K * n);
-  informative.forEach((t, k) => {
-    tracks.forEach((track, j) => {
+  for (let k = 0; k < K; k++) {
+    const t = informative[k];
+    for (let j = 0; j < n; j++) {
+      const track = tracks[j];
       const { length: L, residual } = track;
-      const depthAt = (h: number) => Math.sqrt(Math.max(0, (L - h) * (L + h)));
       const h = Math.min(track.h[t], L);
-      const depthSpread = Math.max(Math.abs(depthAt(Math.max(0, h - 2 * residual)) - depthAt(h)), Math.abs(depthAt(h + 2 * residual) - depthAt(h)));
+      const depthSpread = Math.max(Math.abs(depthAt(L, Math.max(0, h - 2 * residual)) - depthAt(L, h)), Math.abs(depthAt(L, h + 2 * residual) - depthAt(L, h)));
       spread[k * n + j] = Math.hypot(2 * residual, depthSpread);
       depthNoise[k * n + j] = depthSpread / 2 / track.accScale;
-    });
-  });
+    }
+  }
   const at = (k: number, j: number, combo: number): WorldPoint => {
     const o = ((k * n + j) * 2 + ((combo >> j) & 1)) * 3;
     return [child[o], child[o + 1], child[o + 2]];
@@ -160,7 +162,14 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
     }
     return cost;
   };
-  const allows = (k: number, combo: number) => tracks.every((track, j) => track.allowed[informative[k]] === 0 || track.allowed[informative[k]] === ((combo >> j) & 1 ? -1 : 1));
+  const allows = (k: number, combo: number) => {
+    const t = informative[k];
+    for (let j = 0; j < n; j++) {
+      const fixed = tracks[j].allowed[t];
+      if (fixed !== 0 && fixed !== ((combo >> j) & 1 ? -1 : 1)) return false;
+    }
+    return true;
+  };
 
   // The body or its mirror image.
   const full = (1 << n) - 1;
@@ -186,20 +195,22 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
       }
     }
     if (mirror < 0) allowedK[k] = 1;
-    [best, mirror < 0 ? best : mirror].forEach((combo, bit) => {
+    for (let bit = 0; bit < 2; bit++) {
+      const combo = bit === 0 || mirror < 0 ? best : mirror;
       pick[2 * k + bit] = combo;
       unary[2 * k + bit] = comboCost[combo];
-      tracks.forEach((track, j) => {
+      for (let j = 0; j < n; j++) {
+        const track = tracks[j];
         const sign = (combo >> j) & 1 ? -1 : 1;
         candidates[(2 * k + bit) * n + j] = (sign * track.half[informative[k]]) / track.accScale;
         unary[2 * k + bit] += limbCost(k, j, sign);
-      });
-    });
+      }
+    }
   }
   const body = viterbiSigns(candidates, n, { allowed: allowedK, unary, times: informative, noise: depthNoise });
   const combos = Int32Array.from({ length: K }, (_, k) => pick[2 * k + (body.signs[k] > 0 ? 0 : 1)]);
   const margins = tracks.map(() => new Float64Array(T));
-  informative.forEach((t, k) => margins.forEach((m) => (m[t] = body.margin[k])));
+  for (let k = 0; k < K; k++) for (const m of margins) m[informative[k]] = body.margin[k];
 
   // Each limb of a body on its own, the others held.
   if (n > 1) {
@@ -224,15 +235,28 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
   }
 
   const signs = tracks.map(() => new Int8Array(T));
-  informative.forEach((t, k) => tracks.forEach((_, j) => (signs[j][t] = (combos[k] >> j) & 1 ? -1 : 1)));
+  for (let k = 0; k < K; k++) for (let j = 0; j < n; j++) signs[j][informative[k]] = (combos[k] >> j) & 1 ? -1 : 1;
   // Frames left out keep the signs of the informative frame before them (after, at the start).
   let from = informative.length ? informative[0] : -1;
   for (let t = 0; t < T; t++) {
     if (signs[0][t] !== 0) from = t;
-    else tracks.forEach((_, j) => (signs[j][t] = from >= 0 ? signs[j][from] : 1));
+    else for (let j = 0; j < n; j++) signs[j][t] = from >= 0 ? signs[j][from] : 1;
   }
   return { signs, margins };
 }
+
+/** Whether frame t says something about depth: every limb drawn, and one not longer than it is. */
+function informativeAt(tracks: SegmentTrack[], t: number): boolean {
+  let within = false;
+  for (const track of tracks) {
+    if (!track.drawn[t]) return false;
+    if (track.h[t] <= track.length * (1 + 1e-9)) within = true;
+  }
+  return within;
+}
+
+/** A limb's depth magnitude at in-picture length h (0 beyond its length L). */
+const depthAt = (L: number, h: number) => Math.sqrt(Math.max(0, (L - h) * (L + h)));
 
 /**
  * How far the limbs a joint at `at` carries are drawn beyond their reach (their in-picture
