@@ -407,7 +407,16 @@ function treeStep(motion: Motion, tree: FrameTree, t: number, anchor: Float64Arr
         g1 += w * (P[3] * eu + P[6] * ev);
         g2 += w * (P[4] * eu + P[7] * ev);
       }
-      const step = solveSymmetric3(h00, h01, h02, h11, h12, h22, g0, g1, g2, STEP);
+      SYSTEM[0] = h00;
+      SYSTEM[1] = h01;
+      SYSTEM[2] = h02;
+      SYSTEM[3] = h11;
+      SYSTEM[4] = h12;
+      SYSTEM[5] = h22;
+      SYSTEM[6] = g0;
+      SYSTEM[7] = g1;
+      SYSTEM[8] = g2;
+      const step = solveSymmetric3(SYSTEM, STEP);
       const mx = step ? x0 - STEP[0] : x0;
       const my = step ? x1 - STEP[1] : x1;
       const mz = step ? x2 - STEP[2] : x2;
@@ -433,13 +442,15 @@ function treeStep(motion: Motion, tree: FrameTree, t: number, anchor: Float64Arr
       if (motion.side[i] !== 0 && len > 0) {
         const a = 3 * (base + j), b = 3 * (base + p);
         const atChild = motion.atChild[j];
-        const from = viewAt(camera, x, b, VIEW);
+        viewAt(camera, x, b, VIEW);
+        const from = VIEW[3];
         const lift = atChild ? L / from : 0;
         const now = ((x[a] - x[b]) * VIEW[0] + (x[a + 1] - x[b + 1]) * VIEW[1] + (x[a + 2] - x[b + 2]) * VIEW[2]) / L + lift;
         UNIT[0] = dx / len;
         UNIT[1] = dy / len;
         UNIT[2] = dz / len;
-        const placed = viewAt(camera, out, q, VIEW);
+        viewAt(camera, out, q, VIEW);
+        const placed = VIEW[3];
         const placedLift = atChild ? L / placed : 0;
         if (keepSide(motion.side[i], now, UNIT, VIEW, placedLift)) {
           dx = UNIT[0];
@@ -753,7 +764,8 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
         PARENT[0] = x0[q] + moved[q];
         PARENT[1] = x0[q + 1] + moved[q + 1];
         PARENT[2] = x0[q + 2] + moved[q + 2];
-        const from = viewAt(camera, PARENT, 0, VIEW);
+        viewAt(camera, PARENT, 0, VIEW);
+        const from = VIEW[3];
         const lift = motion.atChild[j] ? L / from : 0;
         UNIT[0] = v0;
         UNIT[1] = v1;
@@ -835,26 +847,29 @@ function keepSide(side: number, now: number, u: Float64Array, w: Float64Array, l
   return true;
 }
 
-/** Scratch: a view direction, a unit direction, a parent's position. */
-const VIEW = new Float64Array(3);
+/** Scratch: a view direction and its point's distance (see {@link viewAt}), a unit direction, a parent's position. */
+const VIEW = new Float64Array(4);
 const UNIT = new Float64Array(3);
 const PARENT = new Float64Array(3);
 
 /**
  * The unit viewing direction at the point `pts[o..o+2]` (the camera's forward axis if
- * orthographic) into `out`; returns the point's distance from the eye (Infinity if orthographic).
+ * orthographic) into `out[0..2]`, and the point's distance from the eye into `out[3]` (Infinity
+ * if orthographic) — written, not returned, as a returned number would be boxed where the call
+ * is not inlined.
  */
-function viewAt(cam: Projector, pts: Float64Array, o: number, out: Float64Array): number {
+function viewAt(cam: Projector, pts: Float64Array, o: number, out: Float64Array): void {
   if (cam.orthographic) {
     out.set(cam.f);
-    return Infinity;
+    out[3] = Infinity;
+    return;
   }
   const dx = pts[o] - cam.e[0], dy = pts[o + 1] - cam.e[1], dz = pts[o + 2] - cam.e[2];
   const len = Math.sqrt(dx * dx + dy * dy + dz * dz) || 1;
   out[0] = dx / len;
   out[1] = dy / len;
   out[2] = dz / len;
-  return len;
+  out[3] = len;
 }
 
 /**
@@ -895,8 +910,18 @@ const PROJECTION = new Float64Array(8);
 /** Scratch for {@link solveSymmetric3}'s answer: the tree step solves one 3x3 system per joint. */
 const STEP = new Float64Array(3);
 
-/** Solves a symmetric 3x3 system by Cramer's rule into `out`; false if singular. */
-function solveSymmetric3(a: number, b: number, c: number, d: number, e: number, f: number, g0: number, g1: number, g2: number, out: Float64Array): boolean {
+/**
+ * Scratch for {@link solveSymmetric3}'s system: a typed array rather than nine number arguments,
+ * which a call that is not inlined would box, one heap number each, for every joint and frame.
+ */
+const SYSTEM = new Float64Array(9);
+
+/**
+ * Solves a symmetric 3x3 system by Cramer's rule into `out`; false if singular. `m` holds the
+ * matrix's upper triangle row by row (a b c / d e / f) and then the right side g0 g1 g2.
+ */
+function solveSymmetric3(m: Float64Array, out: Float64Array): boolean {
+  const a = m[0], b = m[1], c = m[2], d = m[3], e = m[4], f = m[5], g0 = m[6], g1 = m[7], g2 = m[8];
   const A = d * f - e * e;
   const B = c * e - b * f;
   const C = b * e - c * d;
