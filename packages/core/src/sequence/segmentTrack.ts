@@ -34,8 +34,14 @@ export interface SegmentTrack {
   priors: PosePrior[];
 }
 
-/** Drawing noise below this fraction of a limb's length counts as an exact drawing. */
-const NOISE_FLOOR = 0.004;
+/**
+ * Drawing noise below this fraction of a limb's length counts as an exact drawing. The noise is
+ * read off third differences, which a fast true motion has too: a foot striking the ground,
+ * drawn exactly, measures up to about 0.5%, and smoothing it then blurred the very crossing of the
+ * picture plane its depth sign is read from (exact drawings: 0.4% → 0.8% took the median from 1.9
+ * to 0.9 mm; every noisy model of the accuracy bench measures far above it and is unchanged).
+ */
+const NOISE_FLOOR = 0.008;
 
 /** What {@link trackSegment} reads of the sequence solve's options (see `AutoOptions`). */
 export interface TrackOptions {
