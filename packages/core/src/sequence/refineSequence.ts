@@ -472,7 +472,9 @@ interface SegmentScratch {
   /** The motion at the pass's start (restored if the pass does not lower the cost). */
   x0: Float64Array;
   /**
-   * Per frame and joint, over the joint's subtree at the pass's start: the reprojection's
+   * Per joint and frame — joint-major, joint j of frame t at j·T + t (times 6 or 3), so that a
+   * segment's solve over time reads its run in order rather than a cache line per frame —
+   * over the joint's subtree at the pass's start: the reprojection's
    * Gauss–Newton model in 3D, Σ w JᵀJ (6: xx xy xz yy yz zz) and Σ w Jᵀr; and, for the second
    * difference centred at that frame, Σ ω_k Δ²x_k and Σ ω_k (ω the acceleration term's weights,
    * the loss's slope times a_k).
@@ -481,7 +483,7 @@ interface SegmentScratch {
   grad: Float64Array;
   accel: Float64Array;
   rowWeight: Float64Array;
-  /** Per frame and joint: how far the joint has moved in this pass so far. */
+  /** Per joint and frame (joint-major, as above): how far the joint has moved in this pass so far. */
   moved: Float64Array;
   /** The segment's unit direction and an orthonormal tangent basis (e1, e2) at it, per frame. */
   dir: Float64Array;
@@ -543,22 +545,24 @@ function subtreeModel(motion: Motion, tree: FrameTree, accelWeight: Float64Array
     let rep = 0;
     for (let j = 0; j < n; j++) {
       const i = t * n + j;
-      const h = 6 * i, g = 3 * i;
+      // x is frame-major (i), the sums joint-major (m: see SegmentScratch).
+      const m = j * T + t;
+      const h = 6 * m, g = 3 * m, xi = 3 * i;
       if (t >= 1 && t + 1 < T) {
-        const q0 = x[g - stride] - 2 * x[g] + x[g + stride];
-        const q1 = x[g - stride + 1] - 2 * x[g + 1] + x[g + stride + 1];
-        const q2 = x[g - stride + 2] - 2 * x[g + 2] + x[g + stride + 2];
+        const q0 = x[xi - stride] - 2 * x[xi] + x[xi + stride];
+        const q1 = x[xi - stride + 1] - 2 * x[xi + 1] + x[xi + stride + 1];
+        const q2 = x[xi - stride + 2] - 2 * x[xi + 2] + x[xi + stride + 2];
         const a = accelWeight[j];
         const w = a * accelSlope(a * (q0 * q0 + q1 * q1 + q2 * q2), kappa2);
-        rowWeight[i] = w;
+        rowWeight[m] = w;
         accel[g] = w * q0;
         accel[g + 1] = w * q1;
         accel[g + 2] = w * q2;
       } else {
-        rowWeight[i] = 0;
+        rowWeight[m] = 0;
         accel[g] = accel[g + 1] = accel[g + 2] = 0;
       }
-      const front = drawn[i] && project(camera, x, 3 * i, P);
+      const front = drawn[i] && project(camera, x, xi, P);
       if (!front) {
         for (let e = 0; e < 6; e++) hess[h + e] = 0;
         for (let e = 0; e < 3; e++) grad[g + e] = 0;
@@ -579,21 +583,22 @@ function subtreeModel(motion: Motion, tree: FrameTree, accelWeight: Float64Array
       grad[g + 1] = w * (P[3] * ru + P[6] * rv);
       grad[g + 2] = w * (P[4] * ru + P[7] * rv);
     }
-    for (let k = n - 1; k >= 0; k--) {
-      const j = tree.order[k];
-      const p = tree.parent[j];
-      if (p < 0) continue;
-      const hj = 6 * (t * n + j), hp = 6 * (t * n + p);
-      for (let e = 0; e < 6; e++) hess[hp + e] += hess[hj + e];
-      const gj = 3 * (t * n + j), gp = 3 * (t * n + p);
-      for (let e = 0; e < 3; e++) {
-        grad[gp + e] += grad[gj + e];
-        accel[gp + e] += accel[gj + e];
-      }
-      rowWeight[t * n + p] += rowWeight[t * n + j];
-    }
     perFrame[t] = rep;
     total += rep;
+  }
+  // Summed from the leaves up, a joint's whole run of frames at a time (each frame's sums are
+  // independent of the others', so this adds the same terms in the same order as frame by frame).
+  for (let k = n - 1; k >= 0; k--) {
+    const j = tree.order[k];
+    const p = tree.parent[j];
+    if (p < 0) continue;
+    const mj = j * T, mp = p * T;
+    for (let e = 0; e < 6 * T; e++) hess[6 * mp + e] += hess[6 * mj + e];
+    for (let e = 0; e < 3 * T; e++) {
+      grad[3 * mp + e] += grad[3 * mj + e];
+      accel[3 * mp + e] += accel[3 * mj + e];
+    }
+    for (let t = 0; t < T; t++) rowWeight[mp + t] += rowWeight[mj + t];
   }
   s.fresh = true;
   return total;
@@ -624,7 +629,6 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
   x0.set(x);
   moved.fill(0);
   if (!s.fresh) subtreeModel(motion, tree, accelWeight, s, s.frame);
-  const stride = 3 * n;
   for (let k = 0; k < n; k++) {
     const j = tree.order[k];
     const p = tree.parent[j];
@@ -632,7 +636,7 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
     if (p < 0) continue;
     // The subtree moves with its parent so far: same displacement, same direction.
     for (let t = 0; t < T; t++) {
-      const o = 3 * (t * n + j), q = 3 * (t * n + p);
+      const o = 3 * (j * T + t), q = 3 * (p * T + t);
       moved[o] = moved[q];
       moved[o + 1] = moved[q + 1];
       moved[o + 2] = moved[q + 2];
@@ -642,7 +646,7 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
     dd.fill(0);
     let scale = 0;
     for (let c = 1; c + 1 < T; c++) {
-      const w = rowWeight[c * n + j];
+      const w = rowWeight[j * T + c];
       scale += w;
       dd[3 * (c - 1)] += w;
       dd[3 * c] += 4 * w;
@@ -684,10 +688,10 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
     // the subtree has moved since (the same for all of it).
     mean.fill(0);
     for (let c = 1; c + 1 < T; c++) {
-      const o = 3 * (c * n + j);
-      const w = rowWeight[c * n + j];
+      const o = 3 * (j * T + c);
+      const w = rowWeight[j * T + c];
       for (let e = 0; e < 3; e++) {
-        mean[3 * c + e] = (w > 0 ? accel[o + e] / w : 0) + (moved[o - stride + e] - 2 * moved[o + e] + moved[o + stride + e]);
+        mean[3 * c + e] = (w > 0 ? accel[o + e] / w : 0) + (moved[o - 3 + e] - 2 * moved[o + e] + moved[o + 3 + e]);
       }
     }
     // The normal equations in the tangent coordinates δ_t (Δx_t = L B_t δ_t):
@@ -695,8 +699,8 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
     // G the subtree's gradient where it is now (the model's, moved by H·moved).
     const L2 = L * L;
     for (let t = 0; t < T; t++) {
-      const h = 6 * (t * n + j);
-      const o = 3 * (t * n + j);
+      const h = 6 * (j * T + t);
+      const o = 3 * (j * T + t);
       const H0 = hess[h], H1 = hess[h + 1], H2 = hess[h + 2], H3 = hess[h + 3], H4 = hess[h + 4], H5 = hess[h + 5];
       const m0 = moved[o], m1 = moved[o + 1], m2 = moved[o + 2];
       let r0 = grad[o] + H0 * m0 + H1 * m1 + H2 * m2;
@@ -704,7 +708,7 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
       let r2 = grad[o + 2] + H2 * m0 + H4 * m1 + H5 * m2;
       for (let c = t - 1; c <= t + 1; c++) {
         if (c < 1 || c + 1 >= T) continue;
-        const coef = (c === t ? -2 : 1) * rowWeight[c * n + j];
+        const coef = (c === t ? -2 : 1) * rowWeight[j * T + c];
         r0 += coef * mean[3 * c];
         r1 += coef * mean[3 * c + 1];
         r2 += coef * mean[3 * c + 2];
@@ -760,10 +764,10 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
       // now: its own step is final, as the subtree only moved with it.
       const side = motion.side[t * n + j];
       if (side !== 0) {
-        const q = 3 * (t * n + p);
-        PARENT[0] = x0[q] + moved[q];
-        PARENT[1] = x0[q + 1] + moved[q + 1];
-        PARENT[2] = x0[q + 2] + moved[q + 2];
+        const q = 3 * (t * n + p), mq = 3 * (p * T + t);
+        PARENT[0] = x0[q] + moved[mq];
+        PARENT[1] = x0[q + 1] + moved[mq + 1];
+        PARENT[2] = x0[q + 2] + moved[mq + 2];
         viewAt(camera, PARENT, 0, VIEW);
         const from = VIEW[3];
         const lift = motion.atChild[j] ? L / from : 0;
@@ -781,8 +785,8 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
       shift[3 * t] = s0;
       shift[3 * t + 1] = s1;
       shift[3 * t + 2] = s2;
-      const h = 6 * (t * n + j);
-      const o = 3 * (t * n + j);
+      const h = 6 * (j * T + t);
+      const o = 3 * (j * T + t);
       const H0 = hess[h], H1 = hess[h + 1], H2 = hess[h + 2], H3 = hess[h + 3], H4 = hess[h + 4], H5 = hess[h + 5];
       // At the subtree's current place m, the model's change for a further step s is 2 (G + H m)·s + sᵀ H s.
       const m0 = moved[o], m1 = moved[o + 1], m2 = moved[o + 2];
@@ -796,17 +800,24 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
       const e0 = shift[3 * c - 3] - 2 * shift[3 * c] + shift[3 * c + 3];
       const e1 = shift[3 * c - 2] - 2 * shift[3 * c + 1] + shift[3 * c + 4];
       const e2 = shift[3 * c - 1] - 2 * shift[3 * c + 2] + shift[3 * c + 5];
-      change += rowWeight[c * n + j] * (2 * (e0 * mean[3 * c] + e1 * mean[3 * c + 1] + e2 * mean[3 * c + 2]) + e0 * e0 + e1 * e1 + e2 * e2);
+      change += rowWeight[j * T + c] * (2 * (e0 * mean[3 * c] + e1 * mean[3 * c + 1] + e2 * mean[3 * c + 2]) + e0 * e0 + e1 * e1 + e2 * e2);
     }
     if (!(change < 0)) continue;
     for (let t = 0; t < T; t++) {
-      const o = 3 * (t * n + j);
+      const o = 3 * (j * T + t);
       moved[o] += shift[3 * t];
       moved[o + 1] += shift[3 * t + 1];
       moved[o + 2] += shift[3 * t + 2];
     }
   }
-  for (let i = 0; i < x.length; i++) x[i] = x0[i] + moved[i];
+  for (let j = 0; j < n; j++) {
+    for (let t = 0; t < T; t++) {
+      const i = 3 * (t * n + j), m = 3 * (j * T + t);
+      x[i] = x0[i] + moved[m];
+      x[i + 1] = x0[i + 1] + moved[m + 1];
+      x[i + 2] = x0[i + 2] + moved[m + 2];
+    }
+  }
   // Kept only if the exact cost fell; its projections are the next pass's model.
   const end = smoothnessTerm(motion, accelWeight) + subtreeModel(motion, tree, accelWeight, s, s.frame);
   const gain = total - end;
