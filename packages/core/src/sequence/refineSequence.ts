@@ -112,11 +112,12 @@ export function refineSequence(
   const T = frames.length;
   const n = problem.skeleton.joints.length;
   const plain = spanningTree(problem.skeleton);
-  const noise = jointNoise(problem, plain, frames);
+  const drawing = packDrawing(frames, n);
+  const noise = jointNoise(problem, plain, drawing, T);
   const accelWeight = Float64Array.from(jointAcceleration(problem, plain, opts), (a) => 1 / (a * a));
   const pixelWeight = noise.sigma.map((s) => 1 / (s * s));
   const tree = frameTree(problem, frames);
-  const motion = packMotion(problem, frames, start, pixelWeight, tree.tree);
+  const motion = packMotion(problem, frames, start, pixelWeight, tree.tree, drawing);
   motion.kappa2 = opts.robustScale * opts.robustScale;
   const initial = costTerms(motion, accelWeight);
   const unchanged: SequenceRefinement = {
@@ -266,8 +267,40 @@ interface Projector {
   f: Float64Array;
 }
 
-/** Packs the drawing (its points weighted by their joints' noise) and the start motion. */
-function packMotion(problem: SolveProblem, frames: FrameInput[], start: FrameSolution[], pixelWeight: number[], tree: FrameTree): Motion {
+/** The drawn points and pins as flat arrays (joint j of frame t at t·n + j, as in {@link Motion}). */
+type Drawing = Pick<Motion, 'target' | 'drawn' | 'pin' | 'pinned'>;
+
+/** Packs the drawing once: the noise estimate and the motion both read it, a joint at a time or a frame at a time. */
+function packDrawing(frames: FrameInput[], n: number): Drawing {
+  const T = frames.length;
+  const target = new Float64Array(T * n * 2);
+  const drawn = new Uint8Array(T * n);
+  const pin = new Float64Array(T * n * 3);
+  const pinned = new Uint8Array(T * n);
+  for (let t = 0; t < T; t++) {
+    const { targets, pins } = frames[t];
+    for (let j = 0; j < n; j++) {
+      const i = t * n + j;
+      const q = targets[j];
+      if (q) {
+        target[2 * i] = q[0];
+        target[2 * i + 1] = q[1];
+        drawn[i] = 1;
+      }
+      const fixed = pins?.[j];
+      if (fixed) {
+        pin[3 * i] = fixed[0];
+        pin[3 * i + 1] = fixed[1];
+        pin[3 * i + 2] = fixed[2];
+        pinned[i] = 1;
+      }
+    }
+  }
+  return { target, drawn, pin, pinned };
+}
+
+/** Packs the start motion and the drawing's weights (its points' times their joints' noise weights). */
+function packMotion(problem: SolveProblem, frames: FrameInput[], start: FrameSolution[], pixelWeight: number[], tree: FrameTree, drawing: Drawing): Motion {
   const T = frames.length;
   const n = problem.skeleton.joints.length;
   const cam = problem.camera;
@@ -283,44 +316,26 @@ function packMotion(problem: SolveProblem, frames: FrameInput[], start: FrameSol
     u: Float64Array.from(cam.up),
     f: Float64Array.from(cam.forward),
   };
+  const { target, drawn, pin, pinned } = drawing;
   const x = new Float64Array(T * n * 3);
-  const target = new Float64Array(T * n * 2);
-  const drawn = new Uint8Array(T * n);
   const weight = new Float64Array(T * n);
-  const pin = new Float64Array(T * n * 3);
-  const pinned = new Uint8Array(T * n);
+  const side = new Int8Array(T * n);
   for (let t = 0; t < T; t++) {
-    const { targets, weights, pins } = frames[t];
-    const positions = start[t].pose.positions;
+    const { weights } = frames[t];
+    const { positions, flips } = start[t].pose;
     for (let j = 0; j < n; j++) {
       const i = t * n + j;
       const p = positions[j];
       x[3 * i] = p[0];
       x[3 * i + 1] = p[1];
       x[3 * i + 2] = p[2];
-      const q = targets[j];
-      if (q) {
-        target[2 * i] = q[0];
-        target[2 * i + 1] = q[1];
-        drawn[i] = 1;
-        weight[i] = (weights?.[j] ?? 1) * pixelWeight[j];
-      }
-      const fixed = pins?.[j];
-      if (fixed) {
-        pin[3 * i] = fixed[0];
-        pin[3 * i + 1] = fixed[1];
-        pin[3 * i + 2] = fixed[2];
-        pinned[i] = 1;
-      }
+      if (drawn[i]) weight[i] = (weights?.[j] ?? 1) * pixelWeight[j];
+      const seg = tree.parentSegment[j];
+      if (seg < 0) continue;
+      // A segment's flip is about its own direction a → b: 'away' means b is the farther end.
+      const sense = problem.skeleton.segments[seg].b === j ? 1 : -1;
+      side[i] = (flips[seg] === 'away' ? 1 : -1) * sense;
     }
-  }
-  const side = new Int8Array(T * n);
-  for (let j = 0; j < n; j++) {
-    const seg = tree.parentSegment[j];
-    if (seg < 0) continue;
-    // A segment's flip is about its own direction a → b: 'away' means b is the farther end.
-    const sense = problem.skeleton.segments[seg].b === j ? 1 : -1;
-    for (let t = 0; t < T; t++) side[t * n + j] = (start[t].pose.flips[seg] === 'away' ? 1 : -1) * sense;
   }
   const atChild = Uint8Array.from(tree.parentSegment, (seg, j) => (seg >= 0 && problem.skeleton.segments[seg].b === j ? 1 : 0));
   return { T, n, camera, x, target, drawn, weight, pin, pinned, side, atChild, kappa2: Infinity };
@@ -952,24 +967,27 @@ function solveSymmetric3(m: Float64Array, out: Float64Array): boolean {
  * pooled); and, deciding whether the drawing is exact, the median over the joints not pinned of
  * the noise of their drawn limbs' lengths relative to those lengths.
  */
-function jointNoise(problem: SolveProblem, tree: SpanningTree, frames: FrameInput[]): { sigma: number[]; relative: number } {
+function jointNoise(problem: SolveProblem, tree: SpanningTree, drawing: Drawing, T: number): { sigma: number[]; relative: number } {
   const { skeleton } = problem;
-  const T = frames.length;
+  const n = skeleton.joints.length;
+  const { target, drawn: isDrawn, pinned: isPinned } = drawing;
   const raw: (number | null)[] = [];
   const relative: number[] = [];
-  for (let j = 0; j < skeleton.joints.length; j++) {
+  const lengths = new Float64Array(T);
+  const drawn = new Uint8Array(T);
+  for (let j = 0; j < n; j++) {
     const p = tree.parent[j];
-    const track = trackNoise(frames, j);
+    const track = trackNoise(drawing, T, n, j);
     raw.push(track);
     let pinned = 0;
-    const lengths = new Float64Array(T);
-    const drawn = new Uint8Array(T);
+    lengths.fill(0);
+    drawn.fill(0);
     for (let t = 0; t < T; t++) {
-      if (frames[t].pins?.[j]) pinned++;
-      const a = frames[t].targets[j];
-      const b = p >= 0 ? frames[t].targets[p] : undefined;
-      if (!a || !b) continue;
-      lengths[t] = Math.hypot(a[0] - b[0], a[1] - b[1]);
+      const a = t * n + j;
+      if (isPinned[a]) pinned++;
+      const b = t * n + p;
+      if (!isDrawn[a] || p < 0 || !isDrawn[b]) continue;
+      lengths[t] = Math.hypot(target[2 * a] - target[2 * b], target[2 * a + 1] - target[2 * b + 1]);
       drawn[t] = 1;
     }
     // Exactness is judged as solveAuto judges it, on the drawn limb's length: smooth under any
@@ -987,17 +1005,16 @@ function jointNoise(problem: SolveProblem, tree: SpanningTree, frames: FrameInpu
 }
 
 /** Third-difference noise of joint j's drawn point, x and y pooled, pixels. */
-function trackNoise(frames: FrameInput[], j: number): number | null {
-  const T = frames.length;
+function trackNoise(drawing: Drawing, T: number, n: number, j: number): number | null {
   const present = new Uint8Array(T);
   const xs = new Float64Array(T);
   const ys = new Float64Array(T);
   for (let t = 0; t < T; t++) {
-    const a = frames[t].targets[j];
-    if (!a) continue;
+    const i = t * n + j;
+    if (!drawing.drawn[i]) continue;
     present[t] = 1;
-    xs[t] = a[0];
-    ys[t] = a[1];
+    xs[t] = drawing.target[2 * i];
+    ys[t] = drawing.target[2 * i + 1];
   }
   const nx = differenceNoise(xs, present);
   const ny = differenceNoise(ys, present);
