@@ -4,7 +4,7 @@ import type { JointId, Skeleton } from '../skeleton/skeleton.ts';
 import type { SpanningTree } from '../skeleton/spanningTree.ts';
 import type { SolveProblem } from '../solve/problem.ts';
 import { priorCost } from './posePriors.ts';
-import type { SegmentTrack } from './segmentTrack.ts';
+import { vecAt, type SegmentTrack } from './segmentTrack.ts';
 import { viterbiSigns } from './viterbiSigns.ts';
 
 /** What {@link chooseSigns} reads besides the tracks. */
@@ -96,10 +96,11 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
     for (let j = 0; j < n; j++) {
       const track = tracks[j];
       const P = ctx.positions[t][track.parent];
-      const e = track.e[t], d = track.d[t], h = track.h[t], half = track.half[t];
+      const { e, d } = track;
+      const h = track.h[t], half = track.half[t];
       for (let bit = 0; bit < 2; bit++) {
         const sign = bit ? -1 : 1;
-        for (let i = 0; i < 3; i++) child[((k * n + j) * 2 + bit) * 3 + i] = P[i] + h * e[i] + sign * half * d[i];
+        for (let i = 0; i < 3; i++) child[((k * n + j) * 2 + bit) * 3 + i] = P[i] + h * e[3 * t + i] + sign * half * d[3 * t + i];
       }
     }
   }
@@ -150,14 +151,14 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
     const t = informative[k];
     let cost = 0;
     if (track.priors.length) {
-      const dir = normalize(addScaled(scale(track.e[t], track.h[t]), track.d[t], sign * track.half[t]));
+      const dir = normalize(addScaled(scale(vecAt(track.e, t), track.h[t]), vecAt(track.d, t), sign * track.half[t]));
       for (const prior of track.priors) cost += priorCost(problem.skeleton, prior, track.parent, ctx.positions[t], dir);
     }
     if (ctx.carried && track.residual === 0) {
       cost += carriedTooLong(problem, at(k, j, sign > 0 ? 0 : 1 << j), ctx.carried.limbs[j], ctx.carried.targets[t]);
     }
     if (k === 0) {
-      const restDepth = dot(sub(ctx.rest[track.child], ctx.rest[track.parent]), track.d[t]);
+      const restDepth = dot(sub(ctx.rest[track.child], ctx.rest[track.parent]), vecAt(track.d, t));
       cost += ((sign * track.half[t] - restDepth) / (0.5 * track.length)) ** 2;
     }
     return cost;

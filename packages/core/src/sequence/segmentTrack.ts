@@ -20,10 +20,10 @@ export interface SegmentTrack {
   /** Depth magnitude per frame, sqrt(L² - h²); 0 where drawn too long. */
   half: Float64Array;
   drawn: Uint8Array;
-  /** Unit in-picture direction from the parent towards the ray. */
-  e: Vec3[];
-  /** Unit viewing direction at the child: depth is measured along it. */
-  d: Vec3[];
+  /** Unit in-picture direction from the parent towards the ray, frame t's at 3t..3t+2. */
+  e: Float64Array;
+  /** Unit viewing direction at the child, frame t's at 3t..3t+2: depth is measured along it. */
+  d: Float64Array;
   /** The sign the animator's flip fixes in each frame (+1 / -1), 0 where free. */
   allowed: Int8Array;
   /** The depth change between frames (third difference) that costs one unit of smoothness. */
@@ -72,8 +72,10 @@ export function trackSegment(
   const h = new Float64Array(T);
   const half = new Float64Array(T);
   const drawn = new Uint8Array(T);
-  const e: Vec3[] = new Array(T);
-  const d: Vec3[] = new Array(T);
+  // Flat, not a tuple per frame: they live through the whole walk, and so many small survivors
+  // made the young-generation collections copy them again and again.
+  const e = new Float64Array(3 * T);
+  const d = new Float64Array(3 * T);
   observeSegment(problem, frames, baseline, positions, p, c, L, { h, drawn, e, d });
 
   // Too short a sequence to tell counts as nearly exact; the floor keeps later divisions finite.
@@ -102,7 +104,7 @@ export function trackSegment(
   for (let t = 0; t < T; t++) {
     const fixed = frames[t].flips?.[s];
     if (!fixed || !drawn[t] || half[t] === 0) continue;
-    allowed[t] = signForFlip(problem, positions[t][p], h[t], half[t], e[t], d[t], seg.a === p, fixed);
+    allowed[t] = signForFlip(problem, positions[t][p], h[t], half[t], vecAt(e, t), vecAt(d, t), seg.a === p, fixed);
   }
   return {
     segment: s,
@@ -132,9 +134,9 @@ export function placeTrack(track: SegmentTrack, signs: Int8Array, positions: Wor
     const inPlane = Math.sqrt(Math.max(0, (L - depth) * (L + depth)));
     const P = positions[t][track.parent];
     positions[t][track.child] = [
-      P[0] + inPlane * e[t][0] + depth * d[t][0],
-      P[1] + inPlane * e[t][1] + depth * d[t][1],
-      P[2] + inPlane * e[t][2] + depth * d[t][2],
+      P[0] + inPlane * e[3 * t] + depth * d[3 * t],
+      P[1] + inPlane * e[3 * t + 1] + depth * d[3 * t + 1],
+      P[2] + inPlane * e[3 * t + 2] + depth * d[3 * t + 2],
     ];
   }
 }
@@ -157,15 +159,18 @@ function observeSegment(
 ): void {
   const { camera } = problem;
   const { h, drawn, e, d } = out;
-  let lastE: Vec3 | undefined;
+  // The last drawn frame's in-picture direction (-1: none yet), which undrawn frames keep.
+  let lastE = -1;
   for (let t = 0; t < frames.length; t++) {
     const target = frames[t].targets[c];
     const P = positions[t][p];
     drawn[t] = target ? 1 : 0;
     if (!target) {
       const off = sub(baseline[t].pose.positions[c], baseline[t].pose.positions[p]);
-      d[t] = viewDirectionAt(camera, positions[t][c]);
-      e[t] = lastE ?? anyPerpendicular(d[t]);
+      const view = viewDirectionAt(camera, positions[t][c]);
+      d.set(view, 3 * t);
+      if (lastE >= 0) e.copyWithin(3 * t, 3 * lastE, 3 * lastE + 3);
+      else e.set(anyPerpendicular(view), 3 * t);
       h[t] = 0;
       positions[t][c] = [P[0] + off[0], P[1] + off[1], P[2] + off[2]];
       continue;
@@ -178,11 +183,19 @@ function observeSegment(
     const w: Vec3 = [ray.origin[0] + dir[0] * tc - P[0], ray.origin[1] + dir[1] * tc - P[1], ray.origin[2] + dir[2] * tc - P[2]];
     const hl = Math.hypot(w[0], w[1], w[2]);
     h[t] = hl;
-    d[t] = dir;
-    e[t] = hl > 1e-12 * L ? [w[0] / hl, w[1] / hl, w[2] / hl] : (lastE ?? anyPerpendicular(dir));
-    lastE = e[t];
+    d.set(dir, 3 * t);
+    if (hl > 1e-12 * L) {
+      e[3 * t] = w[0] / hl;
+      e[3 * t + 1] = w[1] / hl;
+      e[3 * t + 2] = w[2] / hl;
+    } else if (lastE >= 0) e.copyWithin(3 * t, 3 * lastE, 3 * lastE + 3);
+    else e.set(anyPerpendicular(dir), 3 * t);
+    lastE = t;
   }
 }
+
+/** Frame t's vector of a track's flat per-frame directions ({@link SegmentTrack} e or d). */
+export const vecAt = (v: Float64Array, t: number): Vec3 => [v[3 * t], v[3 * t + 1], v[3 * t + 2]];
 
 /**
  * The proportion factor of a limb: a high quantile of its drawn-to-true length ratio (the maximum
