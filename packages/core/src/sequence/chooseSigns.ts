@@ -209,7 +209,8 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
     }
   }
   const body = viterbiSigns(candidates, n, { allowed: allowedK, unary, times: informative, noise: depthNoise });
-  const combos = Int32Array.from({ length: K }, (_, k) => pick[2 * k + (body.signs[k] > 0 ? 0 : 1)]);
+  const combos = new Int32Array(K);
+  for (let k = 0; k < K; k++) combos[k] = pick[2 * k + (body.signs[k] > 0 ? 0 : 1)];
   const margins = tracks.map(() => new Float64Array(T));
   for (let k = 0; k < K; k++) for (const m of margins) m[informative[k]] = body.margin[k];
 

@@ -206,7 +206,8 @@ export function refineSequence(
   const { skeleton, camera } = problem;
   for (let t = 0; t < T; t++) {
     if (!moved[t]) continue;
-    const pts = Array.from({ length: n }, (_, j): WorldPoint => [x[(t * n + j) * 3], x[(t * n + j) * 3 + 1], x[(t * n + j) * 3 + 2]]);
+    const pts: WorldPoint[] = [];
+    for (let j = 0; j < n; j++) pts.push([x[(t * n + j) * 3], x[(t * n + j) * 3 + 1], x[(t * n + j) * 3 + 2]]);
     solutions[t] = {
       pose: { positions: pts, flips: skeleton.segments.map((seg, s) => flipOf(camera, pts[seg.a], pts[seg.b], tol) ?? start[t].pose.flips[s]) },
       residualPx: residualPx(camera, pts, frames[t].targets),

@@ -180,14 +180,14 @@ function observeSegment(
     const ray = pixelRay(camera, parentDrawn && parentPx ? [parentPx[0] + target[0] - parentDrawn[0], parentPx[1] + target[1] - parentDrawn[1]] : target);
     const dir = ray.direction;
     const tc = (P[0] - ray.origin[0]) * dir[0] + (P[1] - ray.origin[1]) * dir[1] + (P[2] - ray.origin[2]) * dir[2];
-    const w: Vec3 = [ray.origin[0] + dir[0] * tc - P[0], ray.origin[1] + dir[1] * tc - P[1], ray.origin[2] + dir[2] * tc - P[2]];
-    const hl = Math.hypot(w[0], w[1], w[2]);
+    const w0 = ray.origin[0] + dir[0] * tc - P[0], w1 = ray.origin[1] + dir[1] * tc - P[1], w2 = ray.origin[2] + dir[2] * tc - P[2];
+    const hl = Math.hypot(w0, w1, w2);
     h[t] = hl;
     d.set(dir, 3 * t);
     if (hl > 1e-12 * L) {
-      e[3 * t] = w[0] / hl;
-      e[3 * t + 1] = w[1] / hl;
-      e[3 * t + 2] = w[2] / hl;
+      e[3 * t] = w0 / hl;
+      e[3 * t + 1] = w1 / hl;
+      e[3 * t + 2] = w2 / hl;
     } else if (lastE >= 0) e.copyWithin(3 * t, 3 * lastE, 3 * lastE + 3);
     else e.set(anyPerpendicular(dir), 3 * t);
     lastE = t;
