@@ -335,19 +335,15 @@ describe('solveAuto (the sequence solve)', () => {
     expect(priorCost(leg, priors[0], 1, pts, bent(-Math.PI / 3, 0))).toBeGreaterThan(2);
   });
 
+  /** A hips-and-feet figure facing +Z with +Y up (its left is +X): the joints' rest positions, and the skeleton. */
+  const feetFigure = (joints: [string, WorldPoint][], feet: [string, string][]) => ({
+    rest: joints.map(([, p]) => p),
+    figure: makeSkeleton({ joints: joints.map(([name, p]) => ({ name, rest: p })), segments: [['hips', 'spine'], ['hips', 'leftHip'], ['hips', 'rightHip'], ...feet] }),
+  });
+  const hips: [string, WorldPoint][] = [['hips', [0, 1, 0]], ['spine', [0, 1.3, 0]], ['leftHip', [0.1, 0.95, 0]], ['rightHip', [-0.1, 0.95, 0]]];
+
   it('makes the feet point forward of the body\'s sideways plane, not behind it', () => {
-    const names = ['hips', 'spine', 'leftHip', 'rightHip', 'leftAnkle', 'leftToe'];
-    // Facing +Z with +Y up: the figure's left is +X.
-    const rest: WorldPoint[] = [[0, 1, 0], [0, 1.3, 0], [0.1, 0.95, 0], [-0.1, 0.95, 0], [0.1, 0.1, 0], [0.1, 0.05, 0.12]];
-    const figure = makeSkeleton({
-      joints: names.map((name, i) => ({ name, rest: rest[i] })),
-      segments: [
-        ['hips', 'spine'],
-        ['hips', 'leftHip'],
-        ['hips', 'rightHip'],
-        ['leftAnkle', 'leftToe'],
-      ],
-    });
+    const { rest, figure } = feetFigure([...hips, ['leftAnkle', [0.1, 0.1, 0]], ['leftToe', [0.1, 0.05, 0.12]]], [['leftAnkle', 'leftToe']]);
     const [toe] = bipedPriorsByName(figure);
     expect(toe).toEqual({ kind: 'facing', segment: 3, lateral: [3, 2], up: [0, 1], minForward: 0 });
     expect(priorCost(figure, toe, 4, rest, [0, -0.3, 0.954])).toBe(0);
@@ -357,18 +353,10 @@ describe('solveAuto (the sequence solve)', () => {
   });
 
   it('turns the feet out, not in: the left toe may point at most about 12° towards the right', () => {
-    const names = ['hips', 'spine', 'leftHip', 'rightHip', 'leftAnkle', 'leftToe', 'rightAnkle', 'rightToe'];
-    const rest: WorldPoint[] = [[0, 1, 0], [0, 1.3, 0], [0.1, 0.95, 0], [-0.1, 0.95, 0], [0.1, 0.1, 0], [0.13, 0.05, 0.12], [-0.1, 0.1, 0], [-0.13, 0.05, 0.12]];
-    const figure = makeSkeleton({
-      joints: names.map((name, i) => ({ name, rest: rest[i] })),
-      segments: [
-        ['hips', 'spine'],
-        ['hips', 'leftHip'],
-        ['hips', 'rightHip'],
-        ['leftAnkle', 'leftToe'],
-        ['rightAnkle', 'rightToe'],
-      ],
-    });
+    const { rest, figure } = feetFigure(
+      [...hips, ['leftAnkle', [0.1, 0.1, 0]], ['leftToe', [0.13, 0.05, 0.12]], ['rightAnkle', [-0.1, 0.1, 0]], ['rightToe', [-0.13, 0.05, 0.12]]],
+      [['leftAnkle', 'leftToe'], ['rightAnkle', 'rightToe']],
+    );
     const out = bipedPriorsByName(figure).filter((p) => p.kind === 'outward');
     expect(out).toEqual([
       { kind: 'outward', segment: 3, lateral: [3, 2], minOut: -0.2 },
