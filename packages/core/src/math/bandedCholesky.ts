@@ -8,7 +8,17 @@
  * Source: Golub & Van Loan, Matrix Computations, 4th ed., Algorithm 4.3.5 (band Cholesky).
  */
 export function bandedCholesky(bands: Float64Array, w: number, b: Float64Array): boolean {
-  const n = b.length;
+  if (!factorBands(bands, w, b.length)) return false;
+  substituteBands(bands, w, b);
+  return true;
+}
+
+/**
+ * The factorisation A = L Lᵀ in place; false at a pivot ≤ 0 or not finite. Its own function, as is
+ * the substitution: the optimiser compiles a long first loop while it runs (on-stack replacement),
+ * and code after it that has not run yet made that compiled code bail out again on every call.
+ */
+function factorBands(bands: Float64Array, w: number, n: number): boolean {
   const row = w + 1;
   for (let i = 0; i < n; i++) {
     const first = i > w ? i - w : 0;
@@ -28,6 +38,13 @@ export function bandedCholesky(bands: Float64Array, w: number, b: Float64Array):
       }
     }
   }
+  return true;
+}
+
+/** Solves L Lᵀ z = b in place of `b`, L as {@link factorBands} left it. */
+function substituteBands(bands: Float64Array, w: number, b: Float64Array): void {
+  const n = b.length;
+  const row = w + 1;
   for (let i = 0; i < n; i++) {
     const ri = i * row + i;
     let sum = b[i];
@@ -40,5 +57,4 @@ export function bandedCholesky(bands: Float64Array, w: number, b: Float64Array):
     for (let m = i + 1; m <= last; m++) sum -= bands[m * row + (m - i)] * b[m];
     b[i] = sum / bands[i * row];
   }
-  return true;
 }

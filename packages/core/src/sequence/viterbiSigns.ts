@@ -72,6 +72,43 @@ export function viterbiSigns(candidates: Float64Array, dims: number, options: Pa
   }
   const k = order;
   const S = 1 << k; // state: bit i = sign bit of frame (t - i), 1 meaning minus
+  const t0 = k - 1;
+  // Each pass its own function: the optimiser compiles a long loop while it runs, and code after
+  // it that had not run yet made that compiled code bail out again on later calls.
+  const diff = differenceCosts(candidates, dims, T, k, times, noise);
+  const { F, arg } = forwardPass(diff, unary, allowed, T, k);
+  const B = backwardPass(diff, unary, allowed, T, k);
+  let state = 0;
+  for (let s = 1; s < S; s++) if (F[(T - 1) * S + s] < F[(T - 1) * S + state]) state = s;
+  for (let t = T - 1; t >= t0; t--) {
+    signs[t] = state & 1 ? -1 : 1;
+    if (t === t0) {
+      for (let i = 1; i < k; i++) signs[t0 - i] = (state >> i) & 1 ? -1 : 1;
+      break;
+    }
+    const dropped = arg[t * S + state];
+    state = (state >> 1) | (dropped << (k - 1));
+  }
+  for (let t = t0; t < T; t++) {
+    let plus = Infinity;
+    let minus = Infinity;
+    for (let s = 0; s < S; s++) {
+      if (s & 1) minus = Math.min(minus, F[t * S + s] + B[t * S + s]);
+      else plus = Math.min(plus, F[t * S + s] + B[t * S + s]);
+    }
+    margin[t] = Math.min(Math.abs(plus - minus), MAX_MARGIN);
+  }
+  for (let t = 0; t < t0; t++) margin[t] = margin[t0];
+  return { signs, margin };
+}
+
+/**
+ * Cost of the difference ending at frame t (covering t-k..t) for each of its 2^(k+1) sign
+ * patterns, at diff[t·2^(k+1) + pattern] (bit i: frame t-i minus), worked out once: the forward
+ * and backward passes both read it.
+ */
+function differenceCosts(candidates: Float64Array, dims: number, T: number, k: number, times: ArrayLike<number>, noise: ArrayLike<number> | null): Float64Array {
+  const W = 2 << k;
   // weights[t(k+1) ..]: the k+1 weights of the difference ending at sample t, oldest first.
   const K1 = k + 1;
   const weights = new Float64Array(T * K1);
@@ -83,11 +120,9 @@ export function viterbiSigns(candidates: Float64Array, dims: number, options: Pa
       for (let i = 0; i <= k; i++) spread[t * dims + j] += (weights[t * K1 + k - i] * noise[(t - i) * dims + j]) ** 2;
     }
   }
-  // Cost of the difference ending at frame t (covering t-k..t) for each of its 2^(k+1) sign
-  // patterns, worked out once: the forward and backward passes both read it. The pattern's sum
-  // over frames t, t-1, ..., t-k is built up a frame at a time (bit i: frame t-i), so the
-  // patterns share their partial sums — the same additions, in the same order, as one by one.
-  const W = 2 * S;
+  // A pattern's sum over frames t, t-1, ..., t-k is built up a frame at a time (bit i: frame
+  // t-i), so the patterns share their partial sums — the same additions, in the same order, as
+  // one by one.
   const diff = new Float64Array(T * W);
   const acc = new Float64Array(W);
   for (let t = k; t < T; t++) {
@@ -106,7 +141,16 @@ export function viterbiSigns(candidates: Float64Array, dims: number, options: Pa
       for (let full = 0; full < W; full++) diff[t * W + full] += (acc[full] * acc[full]) / spread[t * dims + j];
     }
   }
-  // F[t*S + s]: best cost of frames 0..t with the last k signs `s` (bits for t, t-1, ..., t-k+1).
+  return diff;
+}
+
+/**
+ * The forward pass: F[t·2^k + s], the best cost of frames 0..t with the last k signs `s` (bits
+ * for t, t-1, ..., t-k+1), and in `arg` the bit of frame t-k that path dropped.
+ */
+function forwardPass(diff: Float64Array, unary: ArrayLike<number>, allowed: ArrayLike<number>, T: number, k: number): { F: Float64Array; arg: Uint8Array } {
+  const S = 1 << k;
+  const W = 2 * S;
   const F = new Float64Array(T * S).fill(Infinity);
   const arg = new Uint8Array(T * S);
   const t0 = k - 1;
@@ -137,7 +181,15 @@ export function viterbiSigns(candidates: Float64Array, dims: number, options: Pa
       }
     }
   }
-  // Backward: B[t*S + s] = best cost of frames after t given the last k signs `s` at t.
+  return { F, arg };
+}
+
+/** The backward pass: B[t·2^k + s], the best cost of frames after t given the last k signs `s` at t. */
+function backwardPass(diff: Float64Array, unary: ArrayLike<number>, allowed: ArrayLike<number>, T: number, k: number): Float64Array {
+  const S = 1 << k;
+  const W = 2 * S;
+  const t0 = k - 1;
+  const mask = S - 1;
   const B = new Float64Array(T * S);
   for (let t = T - 2; t >= t0; t--) {
     for (let s = 0; s < S; s++) {
@@ -150,26 +202,5 @@ export function viterbiSigns(candidates: Float64Array, dims: number, options: Pa
       B[t * S + s] = best;
     }
   }
-  let state = 0;
-  for (let s = 1; s < S; s++) if (F[(T - 1) * S + s] < F[(T - 1) * S + state]) state = s;
-  for (let t = T - 1; t >= t0; t--) {
-    signs[t] = state & 1 ? -1 : 1;
-    if (t === t0) {
-      for (let i = 1; i < k; i++) signs[t0 - i] = (state >> i) & 1 ? -1 : 1;
-      break;
-    }
-    const dropped = arg[t * S + state];
-    state = (state >> 1) | (dropped << (k - 1));
-  }
-  for (let t = t0; t < T; t++) {
-    let plus = Infinity;
-    let minus = Infinity;
-    for (let s = 0; s < S; s++) {
-      if (s & 1) minus = Math.min(minus, F[t * S + s] + B[t * S + s]);
-      else plus = Math.min(plus, F[t * S + s] + B[t * S + s]);
-    }
-    margin[t] = Math.min(Math.abs(plus - minus), MAX_MARGIN);
-  }
-  for (let t = 0; t < t0; t++) margin[t] = margin[t0];
-  return { signs, margin };
+  return B;
 }
