@@ -119,7 +119,13 @@ export function refineSequence(
   const tree = frameTree(problem, frames);
   const motion = packMotion(problem, frames, start, pixelWeight, tree.tree, drawing);
   motion.kappa2 = opts.robustScale * opts.robustScale;
-  const initial = costTerms(motion, accelWeight);
+  const { x } = motion;
+  // Each frame's weighted reprojection at its current pose, kept up to date as poses are accepted:
+  // a frame's share of the cost then needs only its smoothness recomputed, and the total's
+  // reprojection is their sum.
+  const reprojection = new Float64Array(T);
+  for (let t = 0; t < T; t++) reprojection[t] = frameReprojection(motion, t, x, t * n * 3);
+  const initial = costTerms(motion, accelWeight, reprojection);
   const unchanged: SequenceRefinement = {
     frames: start,
     cost: { start: initial.reprojection + initial.smoothness, end: initial.reprojection + initial.smoothness },
@@ -134,11 +140,6 @@ export function refineSequence(
     return unchanged;
   }
 
-  const { x } = motion;
-  // Each frame's weighted reprojection at its current pose, kept up to date as poses are accepted:
-  // a frame's share of the cost then needs only its smoothness recomputed.
-  const reprojection = new Float64Array(T);
-  for (let t = 0; t < T; t++) reprojection[t] = frameReprojection(motion, t, x, t * n * 3);
   const solutions = start.slice();
   // The drawing weighted by each joint's noise, as the per-frame refine sees it (made when needed).
   const weighted: FrameInput[] = [];
@@ -215,7 +216,7 @@ export function refineSequence(
       depthKeptAt: start[t].depthKeptAt,
     };
   }
-  const end = costTerms(motion, accelWeight);
+  const end = costTerms(motion, accelWeight, reprojection);
   report(planned);
   return { frames: solutions, cost: { start: unchanged.cost.start, end: end.reprojection + end.smoothness }, ...end, sweeps, relativeNoise: noise.relative };
 }
@@ -1120,10 +1121,10 @@ function frameReprojection(motion: Motion, t: number, pts: Float64Array, o: numb
   return f;
 }
 
-/** The two parts of the total cost of the whole motion. */
-function costTerms(motion: Motion, accelWeight: Float64Array): { reprojection: number; smoothness: number } {
+/** The two parts of the total cost of the whole motion, given each frame's reprojection at it. */
+function costTerms(motion: Motion, accelWeight: Float64Array, perFrame: Float64Array): { reprojection: number; smoothness: number } {
   let reprojection = 0;
-  for (let t = 0; t < motion.T; t++) reprojection += frameReprojection(motion, t, motion.x, t * 3 * motion.n);
+  for (let t = 0; t < motion.T; t++) reprojection += perFrame[t];
   return { reprojection, smoothness: smoothnessTerm(motion, accelWeight) };
 }
 
