@@ -154,7 +154,7 @@ export function refineSequence(
   if (tree.solvable.every((ok) => ok === 1)) {
     const scratch = segmentScratch(T, n);
     for (let pass = 0; pass < opts.segmentSweeps; pass++) {
-      const gain = segmentSweep(motion, tree.tree, accelWeight, scratch, reprojection, total);
+      const gain = segmentSweep(motion, tree.tree, accelWeight, scratch, reprojection, total, pass + 1 < opts.segmentSweeps);
       if (gain > 0) moved.fill(1);
       total -= gain;
       if (gain <= opts.tolerance * Math.max(total, 1e-300)) break;
@@ -621,6 +621,17 @@ function subtreeModel(motion: Motion, tree: FrameTree, accelWeight: Float64Array
   return total;
 }
 
+/** Each frame's reprojection into `s.frame`, and their sum, without the subtree model (which is then stale). */
+function reprojectionOnly(motion: Motion, s: SegmentScratch): number {
+  let total = 0;
+  for (let t = 0; t < motion.T; t++) {
+    s.frame[t] = frameReprojection(motion, t, motion.x, 3 * t * motion.n);
+    total += s.frame[t];
+  }
+  s.fresh = false;
+  return total;
+}
+
 /**
  * One pass over the segments, parents first: each segment's direction in every frame solved at
  * once, its subtree carried along (translated: the directions below it are kept), so every length
@@ -637,9 +648,10 @@ function subtreeModel(motion: Motion, tree: FrameTree, accelWeight: Float64Array
  * (exact for the accelerations; for the reprojection, the model moved along its own gradient).
  * A segment's step is kept where that model says the cost falls, and the whole pass is kept only
  * if the exact cost falls: otherwise the motion is put back and the pass gains nothing.
- * Returns the total cost's decrease; `reprojection` (per frame) is kept up to date.
+ * Returns the total cost's decrease; `reprojection` (per frame) is kept up to date. `another`: whether
+ * a further pass may follow, which needs the model at the result (the last pass skips it).
  */
-function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array, s: SegmentScratch, reprojection: Float64Array, total: number): number {
+function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array, s: SegmentScratch, reprojection: Float64Array, total: number, another: boolean): number {
   const { T, n, x, camera } = motion;
   const { x0, hess, grad, accel, rowWeight, moved, dir, basis, mean, bands, rhs, shift, dd } = s;
   const row = SEGMENT_BAND + 1;
@@ -835,8 +847,9 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
       x[i + 2] = x0[i + 2] + moved[m + 2];
     }
   }
-  // Kept only if the exact cost fell; its projections are the next pass's model.
-  const end = smoothnessTerm(motion, accelWeight) + subtreeModel(motion, tree, accelWeight, s, s.frame);
+  // Kept only if the exact cost fell; its projections are the next pass's model, if `another`
+  // pass may follow (else the reprojection alone: the same per-frame sums).
+  const end = smoothnessTerm(motion, accelWeight) + (another ? subtreeModel(motion, tree, accelWeight, s, s.frame) : reprojectionOnly(motion, s));
   const gain = total - end;
   if (!(gain > 0)) {
     x.set(x0);
