@@ -652,9 +652,8 @@ function reprojectionOnly(motion: Motion, s: SegmentScratch): number {
  * a further pass may follow, which needs the model at the result (the last pass skips it).
  */
 function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array, s: SegmentScratch, reprojection: Float64Array, total: number, another: boolean): number {
-  const { T, n, x, camera } = motion;
-  const { x0, hess, grad, accel, rowWeight, moved, dir, basis, mean, bands, rhs, shift, dd } = s;
-  const row = SEGMENT_BAND + 1;
+  const { T, n, x } = motion;
+  const { x0, moved } = s;
   x0.set(x);
   moved.fill(0);
   if (!s.fresh) subtreeModel(motion, tree, accelWeight, s, s.frame);
@@ -671,173 +670,7 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
       moved[o + 2] = moved[q + 2];
     }
     if (!(L > 0)) continue;
-    // The weighted DᵀWD of the subtree's second differences (row c of D is (1, −2, 1) at frames c−1, c, c+1).
-    dd.fill(0);
-    let scale = 0;
-    for (let c = 1; c + 1 < T; c++) {
-      const w = rowWeight[j * T + c];
-      scale += w;
-      dd[3 * (c - 1)] += w;
-      dd[3 * c] += 4 * w;
-      dd[3 * (c + 1)] += w;
-      dd[3 * (c - 1) + 1] -= 2 * w;
-      dd[3 * c + 1] -= 2 * w;
-      dd[3 * (c - 1) + 2] += w;
-    }
-    scale /= T;
-    for (let t = 0; t < T; t++) {
-      const oj = 3 * (t * n + j);
-      const op = 3 * (t * n + p);
-      let ux = x0[oj] - x0[op], uy = x0[oj + 1] - x0[op + 1], uz = x0[oj + 2] - x0[op + 2];
-      const len = Math.sqrt(ux * ux + uy * uy + uz * uz);
-      ux /= len;
-      uy /= len;
-      uz /= len;
-      dir[3 * t] = ux;
-      dir[3 * t + 1] = uy;
-      dir[3 * t + 2] = uz;
-      // e1 from the axis least along u, e2 = u × e1.
-      const ax = Math.abs(ux) < 0.6 ? 1 : 0;
-      const ay = 1 - ax;
-      const dot = ax * ux + ay * uy;
-      let e0 = ax - dot * ux, e1 = ay - dot * uy, e2 = -dot * uz;
-      const el = Math.sqrt(e0 * e0 + e1 * e1 + e2 * e2);
-      e0 /= el;
-      e1 /= el;
-      e2 /= el;
-      const b = 6 * t;
-      basis[b] = e0;
-      basis[b + 1] = e1;
-      basis[b + 2] = e2;
-      basis[b + 3] = uy * e2 - uz * e1;
-      basis[b + 4] = uz * e0 - ux * e2;
-      basis[b + 5] = ux * e1 - uy * e0;
-    }
-    // mean_c = Σ ω_k Δ²x_k / Σ ω_k at the pass's start, plus the second difference of how far
-    // the subtree has moved since (the same for all of it).
-    mean.fill(0);
-    for (let c = 1; c + 1 < T; c++) {
-      const o = 3 * (j * T + c);
-      const w = rowWeight[j * T + c];
-      for (let e = 0; e < 3; e++) {
-        mean[3 * c + e] = (w > 0 ? accel[o + e] / w : 0) + (moved[o - 3 + e] - 2 * moved[o + e] + moved[o + 3 + e]);
-      }
-    }
-    // The normal equations in the tangent coordinates δ_t (Δx_t = L B_t δ_t):
-    // L² [Bᵀ H B on the diagonal blocks + (DᵀWD)_{tt'} B_tᵀ B_t'] δ = −L Bᵀ (G + DᵀW mean),
-    // G the subtree's gradient where it is now (the model's, moved by H·moved).
-    const L2 = L * L;
-    for (let t = 0; t < T; t++) {
-      const h = 6 * (j * T + t);
-      const o = 3 * (j * T + t);
-      const H0 = hess[h], H1 = hess[h + 1], H2 = hess[h + 2], H3 = hess[h + 3], H4 = hess[h + 4], H5 = hess[h + 5];
-      const m0 = moved[o], m1 = moved[o + 1], m2 = moved[o + 2];
-      let r0 = grad[o] + H0 * m0 + H1 * m1 + H2 * m2;
-      let r1 = grad[o + 1] + H1 * m0 + H3 * m1 + H4 * m2;
-      let r2 = grad[o + 2] + H2 * m0 + H4 * m1 + H5 * m2;
-      for (let c = t - 1; c <= t + 1; c++) {
-        if (c < 1 || c + 1 >= T) continue;
-        const coef = (c === t ? -2 : 1) * rowWeight[j * T + c];
-        r0 += coef * mean[3 * c];
-        r1 += coef * mean[3 * c + 1];
-        r2 += coef * mean[3 * c + 2];
-      }
-      const b = 6 * t;
-      const p0 = basis[b], p1 = basis[b + 1], p2 = basis[b + 2];
-      const q0 = basis[b + 3], q1 = basis[b + 4], q2 = basis[b + 5];
-      rhs[2 * t] = -L * (p0 * r0 + p1 * r1 + p2 * r2);
-      rhs[2 * t + 1] = -L * (q0 * r0 + q1 * r1 + q2 * r2);
-      // Diagonal block Bᵀ H B + (DᵀWD)_tt I; off-diagonal blocks (DᵀWD)_{t,t−lag} B_tᵀ B_{t−lag}.
-      const hp0 = H0 * p0 + H1 * p1 + H2 * p2, hp1 = H1 * p0 + H3 * p1 + H4 * p2, hp2 = H2 * p0 + H4 * p1 + H5 * p2;
-      const hq0 = H0 * q0 + H1 * q1 + H2 * q2, hq1 = H1 * q0 + H3 * q1 + H4 * q2, hq2 = H2 * q0 + H4 * q1 + H5 * q2;
-      const wd = dd[3 * t];
-      const i0 = 2 * t * row, i1 = i0 + row;
-      bands[i0] = L2 * (p0 * hp0 + p1 * hp1 + p2 * hp2 + wd);
-      bands[i1] = L2 * (q0 * hq0 + q1 * hq1 + q2 * hq2 + wd);
-      bands[i1 + 1] = L2 * (q0 * hp0 + q1 * hp1 + q2 * hp2);
-      bands[i0 + 5] = 0;
-      for (let lag = 1; lag <= 2; lag++) {
-        const t2 = t - lag;
-        if (t2 < 0) {
-          for (let kk = 2 * lag - 1; kk <= 2 * lag; kk++) bands[i0 + kk] = 0;
-          for (let kk = 2 * lag; kk <= 2 * lag + 1; kk++) bands[i1 + kk] = 0;
-          continue;
-        }
-        const c = L2 * dd[3 * t2 + lag];
-        const b2 = 6 * t2;
-        const P0 = basis[b2], P1 = basis[b2 + 1], P2 = basis[b2 + 2];
-        const Q0 = basis[b2 + 3], Q1 = basis[b2 + 4], Q2 = basis[b2 + 5];
-        // Row 2t reaches frame t2's second unknown at kk = 2·lag − 1 and its first at 2·lag; row 2t+1 one further.
-        bands[i0 + 2 * lag - 1] = c * (p0 * Q0 + p1 * Q1 + p2 * Q2);
-        bands[i0 + 2 * lag] = c * (p0 * P0 + p1 * P1 + p2 * P2);
-        bands[i1 + 2 * lag] = c * (q0 * Q0 + q1 * Q1 + q2 * Q2);
-        bands[i1 + 2 * lag + 1] = c * (q0 * P0 + q1 * P1 + q2 * P2);
-      }
-    }
-    for (let i = 0; i < 2 * T; i++) bands[i * row] += SEGMENT_DAMPING * bands[i * row] + 1e-12 * L2 * scale;
-    if (!bandedCholesky(bands, SEGMENT_BAND, rhs)) continue;
-    // The step as a displacement, and the model's change of the cost for it.
-    let change = 0;
-    for (let t = 0; t < T; t++) {
-      const b = 6 * t;
-      const d0 = rhs[2 * t], d1 = rhs[2 * t + 1];
-      let v0 = dir[3 * t] + d0 * basis[b] + d1 * basis[b + 3];
-      let v1 = dir[3 * t + 1] + d0 * basis[b + 1] + d1 * basis[b + 4];
-      let v2 = dir[3 * t + 2] + d0 * basis[b + 2] + d1 * basis[b + 5];
-      const len = Math.sqrt(v0 * v0 + v1 * v1 + v2 * v2);
-      v0 /= len;
-      v1 /= len;
-      v2 /= len;
-      // Never through the picture plane: the toward/away choice is not this refinement's to
-      // make (a mirror image can fit the drawing as well). Judged from the parent where it is
-      // now: its own step is final, as the subtree only moved with it.
-      const side = motion.side[t * n + j];
-      if (side !== 0) {
-        const q = 3 * (t * n + p), mq = 3 * (p * T + t);
-        PARENT[0] = x0[q] + moved[mq];
-        PARENT[1] = x0[q + 1] + moved[mq + 1];
-        PARENT[2] = x0[q + 2] + moved[mq + 2];
-        viewAt(camera, PARENT, 0, VIEW);
-        const from = VIEW[3];
-        const lift = motion.atChild[j] ? L / from : 0;
-        UNIT[0] = v0;
-        UNIT[1] = v1;
-        UNIT[2] = v2;
-        const now = dir[3 * t] * VIEW[0] + dir[3 * t + 1] * VIEW[1] + dir[3 * t + 2] * VIEW[2] + lift;
-        if (keepSide(side, now, UNIT, VIEW, lift)) {
-          v0 = UNIT[0];
-          v1 = UNIT[1];
-          v2 = UNIT[2];
-        }
-      }
-      const s0 = L * (v0 - dir[3 * t]), s1 = L * (v1 - dir[3 * t + 1]), s2 = L * (v2 - dir[3 * t + 2]);
-      shift[3 * t] = s0;
-      shift[3 * t + 1] = s1;
-      shift[3 * t + 2] = s2;
-      const h = 6 * (j * T + t);
-      const o = 3 * (j * T + t);
-      const H0 = hess[h], H1 = hess[h + 1], H2 = hess[h + 2], H3 = hess[h + 3], H4 = hess[h + 4], H5 = hess[h + 5];
-      // At the subtree's current place m, the model's change for a further step s is 2 (G + H m)·s + sᵀ H s.
-      const m0 = moved[o], m1 = moved[o + 1], m2 = moved[o + 2];
-      const g0 = grad[o] + H0 * m0 + H1 * m1 + H2 * m2;
-      const g1 = grad[o + 1] + H1 * m0 + H3 * m1 + H4 * m2;
-      const g2 = grad[o + 2] + H2 * m0 + H4 * m1 + H5 * m2;
-      change += 2 * (g0 * s0 + g1 * s1 + g2 * s2) + s0 * (H0 * s0 + H1 * s1 + H2 * s2) + s1 * (H1 * s0 + H3 * s1 + H4 * s2) + s2 * (H2 * s0 + H4 * s1 + H5 * s2);
-    }
-    // The subtree's (majorising) acceleration change from the common displacement: Σ_c W_c (2 e_c·mean_c + |e_c|²).
-    for (let c = 1; c + 1 < T; c++) {
-      const e0 = shift[3 * c - 3] - 2 * shift[3 * c] + shift[3 * c + 3];
-      const e1 = shift[3 * c - 2] - 2 * shift[3 * c + 1] + shift[3 * c + 4];
-      const e2 = shift[3 * c - 1] - 2 * shift[3 * c + 2] + shift[3 * c + 5];
-      change += rowWeight[j * T + c] * (2 * (e0 * mean[3 * c] + e1 * mean[3 * c + 1] + e2 * mean[3 * c + 2]) + e0 * e0 + e1 * e1 + e2 * e2);
-    }
-    if (!(change < 0)) continue;
-    for (let t = 0; t < T; t++) {
-      const o = 3 * (j * T + t);
-      moved[o] += shift[3 * t];
-      moved[o + 1] += shift[3 * t + 1];
-      moved[o + 2] += shift[3 * t + 2];
-    }
+    segmentStep(motion, s, j, p, L);
   }
   for (let j = 0; j < n; j++) {
     for (let t = 0; t < T; t++) {
@@ -858,6 +691,185 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
   }
   reprojection.set(s.frame);
   return gain;
+}
+
+/**
+ * One segment's step in {@link segmentSweep}: segment parent p → joint j (length L > 0) solved
+ * over every frame at once, its subtree's displacement added to `s.moved` where the model says
+ * the cost falls. A function of its own, so that the optimiser compiles it (and the pass around
+ * it) as smaller units, without bailing out at branches a first long run had not reached yet.
+ */
+function segmentStep(motion: Motion, s: SegmentScratch, j: number, p: number, L: number): void {
+  const { T, n, camera } = motion;
+  const { x0, hess, grad, accel, rowWeight, moved, dir, basis, mean, bands, rhs, shift, dd } = s;
+  const row = SEGMENT_BAND + 1;
+  // The weighted DᵀWD of the subtree's second differences (row c of D is (1, −2, 1) at frames c−1, c, c+1).
+  dd.fill(0);
+  let scale = 0;
+  for (let c = 1; c + 1 < T; c++) {
+    const w = rowWeight[j * T + c];
+    scale += w;
+    dd[3 * (c - 1)] += w;
+    dd[3 * c] += 4 * w;
+    dd[3 * (c + 1)] += w;
+    dd[3 * (c - 1) + 1] -= 2 * w;
+    dd[3 * c + 1] -= 2 * w;
+    dd[3 * (c - 1) + 2] += w;
+  }
+  scale /= T;
+  for (let t = 0; t < T; t++) {
+    const oj = 3 * (t * n + j);
+    const op = 3 * (t * n + p);
+    let ux = x0[oj] - x0[op], uy = x0[oj + 1] - x0[op + 1], uz = x0[oj + 2] - x0[op + 2];
+    const len = Math.sqrt(ux * ux + uy * uy + uz * uz);
+    ux /= len;
+    uy /= len;
+    uz /= len;
+    dir[3 * t] = ux;
+    dir[3 * t + 1] = uy;
+    dir[3 * t + 2] = uz;
+    // e1 from the axis least along u, e2 = u × e1.
+    const ax = Math.abs(ux) < 0.6 ? 1 : 0;
+    const ay = 1 - ax;
+    const dot = ax * ux + ay * uy;
+    let e0 = ax - dot * ux, e1 = ay - dot * uy, e2 = -dot * uz;
+    const el = Math.sqrt(e0 * e0 + e1 * e1 + e2 * e2);
+    e0 /= el;
+    e1 /= el;
+    e2 /= el;
+    const b = 6 * t;
+    basis[b] = e0;
+    basis[b + 1] = e1;
+    basis[b + 2] = e2;
+    basis[b + 3] = uy * e2 - uz * e1;
+    basis[b + 4] = uz * e0 - ux * e2;
+    basis[b + 5] = ux * e1 - uy * e0;
+  }
+  // mean_c = Σ ω_k Δ²x_k / Σ ω_k at the pass's start, plus the second difference of how far
+  // the subtree has moved since (the same for all of it).
+  mean.fill(0);
+  for (let c = 1; c + 1 < T; c++) {
+    const o = 3 * (j * T + c);
+    const w = rowWeight[j * T + c];
+    for (let e = 0; e < 3; e++) {
+      mean[3 * c + e] = (w > 0 ? accel[o + e] / w : 0) + (moved[o - 3 + e] - 2 * moved[o + e] + moved[o + 3 + e]);
+    }
+  }
+  // The normal equations in the tangent coordinates δ_t (Δx_t = L B_t δ_t):
+  // L² [Bᵀ H B on the diagonal blocks + (DᵀWD)_{tt'} B_tᵀ B_t'] δ = −L Bᵀ (G + DᵀW mean),
+  // G the subtree's gradient where it is now (the model's, moved by H·moved).
+  const L2 = L * L;
+  for (let t = 0; t < T; t++) {
+    const h = 6 * (j * T + t);
+    const o = 3 * (j * T + t);
+    const H0 = hess[h], H1 = hess[h + 1], H2 = hess[h + 2], H3 = hess[h + 3], H4 = hess[h + 4], H5 = hess[h + 5];
+    const m0 = moved[o], m1 = moved[o + 1], m2 = moved[o + 2];
+    let r0 = grad[o] + H0 * m0 + H1 * m1 + H2 * m2;
+    let r1 = grad[o + 1] + H1 * m0 + H3 * m1 + H4 * m2;
+    let r2 = grad[o + 2] + H2 * m0 + H4 * m1 + H5 * m2;
+    for (let c = t - 1; c <= t + 1; c++) {
+      if (c < 1 || c + 1 >= T) continue;
+      const coef = (c === t ? -2 : 1) * rowWeight[j * T + c];
+      r0 += coef * mean[3 * c];
+      r1 += coef * mean[3 * c + 1];
+      r2 += coef * mean[3 * c + 2];
+    }
+    const b = 6 * t;
+    const p0 = basis[b], p1 = basis[b + 1], p2 = basis[b + 2];
+    const q0 = basis[b + 3], q1 = basis[b + 4], q2 = basis[b + 5];
+    rhs[2 * t] = -L * (p0 * r0 + p1 * r1 + p2 * r2);
+    rhs[2 * t + 1] = -L * (q0 * r0 + q1 * r1 + q2 * r2);
+    // Diagonal block Bᵀ H B + (DᵀWD)_tt I; off-diagonal blocks (DᵀWD)_{t,t−lag} B_tᵀ B_{t−lag}.
+    const hp0 = H0 * p0 + H1 * p1 + H2 * p2, hp1 = H1 * p0 + H3 * p1 + H4 * p2, hp2 = H2 * p0 + H4 * p1 + H5 * p2;
+    const hq0 = H0 * q0 + H1 * q1 + H2 * q2, hq1 = H1 * q0 + H3 * q1 + H4 * q2, hq2 = H2 * q0 + H4 * q1 + H5 * q2;
+    const wd = dd[3 * t];
+    const i0 = 2 * t * row, i1 = i0 + row;
+    bands[i0] = L2 * (p0 * hp0 + p1 * hp1 + p2 * hp2 + wd);
+    bands[i1] = L2 * (q0 * hq0 + q1 * hq1 + q2 * hq2 + wd);
+    bands[i1 + 1] = L2 * (q0 * hp0 + q1 * hp1 + q2 * hp2);
+    bands[i0 + 5] = 0;
+    for (let lag = 1; lag <= 2; lag++) {
+      const t2 = t - lag;
+      if (t2 < 0) {
+        for (let kk = 2 * lag - 1; kk <= 2 * lag; kk++) bands[i0 + kk] = 0;
+        for (let kk = 2 * lag; kk <= 2 * lag + 1; kk++) bands[i1 + kk] = 0;
+        continue;
+      }
+      const c = L2 * dd[3 * t2 + lag];
+      const b2 = 6 * t2;
+      const P0 = basis[b2], P1 = basis[b2 + 1], P2 = basis[b2 + 2];
+      const Q0 = basis[b2 + 3], Q1 = basis[b2 + 4], Q2 = basis[b2 + 5];
+      // Row 2t reaches frame t2's second unknown at kk = 2·lag − 1 and its first at 2·lag; row 2t+1 one further.
+      bands[i0 + 2 * lag - 1] = c * (p0 * Q0 + p1 * Q1 + p2 * Q2);
+      bands[i0 + 2 * lag] = c * (p0 * P0 + p1 * P1 + p2 * P2);
+      bands[i1 + 2 * lag] = c * (q0 * Q0 + q1 * Q1 + q2 * Q2);
+      bands[i1 + 2 * lag + 1] = c * (q0 * P0 + q1 * P1 + q2 * P2);
+    }
+  }
+  for (let i = 0; i < 2 * T; i++) bands[i * row] += SEGMENT_DAMPING * bands[i * row] + 1e-12 * L2 * scale;
+  if (!bandedCholesky(bands, SEGMENT_BAND, rhs)) return;
+  // The step as a displacement, and the model's change of the cost for it.
+  let change = 0;
+  for (let t = 0; t < T; t++) {
+    const b = 6 * t;
+    const d0 = rhs[2 * t], d1 = rhs[2 * t + 1];
+    let v0 = dir[3 * t] + d0 * basis[b] + d1 * basis[b + 3];
+    let v1 = dir[3 * t + 1] + d0 * basis[b + 1] + d1 * basis[b + 4];
+    let v2 = dir[3 * t + 2] + d0 * basis[b + 2] + d1 * basis[b + 5];
+    const len = Math.sqrt(v0 * v0 + v1 * v1 + v2 * v2);
+    v0 /= len;
+    v1 /= len;
+    v2 /= len;
+    // Never through the picture plane: the toward/away choice is not this refinement's to
+    // make (a mirror image can fit the drawing as well). Judged from the parent where it is
+    // now: its own step is final, as the subtree only moved with it.
+    const side = motion.side[t * n + j];
+    if (side !== 0) {
+      const q = 3 * (t * n + p), mq = 3 * (p * T + t);
+      PARENT[0] = x0[q] + moved[mq];
+      PARENT[1] = x0[q + 1] + moved[mq + 1];
+      PARENT[2] = x0[q + 2] + moved[mq + 2];
+      viewAt(camera, PARENT, 0, VIEW);
+      const from = VIEW[3];
+      const lift = motion.atChild[j] ? L / from : 0;
+      UNIT[0] = v0;
+      UNIT[1] = v1;
+      UNIT[2] = v2;
+      const now = dir[3 * t] * VIEW[0] + dir[3 * t + 1] * VIEW[1] + dir[3 * t + 2] * VIEW[2] + lift;
+      if (keepSide(side, now, UNIT, VIEW, lift)) {
+        v0 = UNIT[0];
+        v1 = UNIT[1];
+        v2 = UNIT[2];
+      }
+    }
+    const s0 = L * (v0 - dir[3 * t]), s1 = L * (v1 - dir[3 * t + 1]), s2 = L * (v2 - dir[3 * t + 2]);
+    shift[3 * t] = s0;
+    shift[3 * t + 1] = s1;
+    shift[3 * t + 2] = s2;
+    const h = 6 * (j * T + t);
+    const o = 3 * (j * T + t);
+    const H0 = hess[h], H1 = hess[h + 1], H2 = hess[h + 2], H3 = hess[h + 3], H4 = hess[h + 4], H5 = hess[h + 5];
+    // At the subtree's current place m, the model's change for a further step s is 2 (G + H m)·s + sᵀ H s.
+    const m0 = moved[o], m1 = moved[o + 1], m2 = moved[o + 2];
+    const g0 = grad[o] + H0 * m0 + H1 * m1 + H2 * m2;
+    const g1 = grad[o + 1] + H1 * m0 + H3 * m1 + H4 * m2;
+    const g2 = grad[o + 2] + H2 * m0 + H4 * m1 + H5 * m2;
+    change += 2 * (g0 * s0 + g1 * s1 + g2 * s2) + s0 * (H0 * s0 + H1 * s1 + H2 * s2) + s1 * (H1 * s0 + H3 * s1 + H4 * s2) + s2 * (H2 * s0 + H4 * s1 + H5 * s2);
+  }
+  // The subtree's (majorising) acceleration change from the common displacement: Σ_c W_c (2 e_c·mean_c + |e_c|²).
+  for (let c = 1; c + 1 < T; c++) {
+    const e0 = shift[3 * c - 3] - 2 * shift[3 * c] + shift[3 * c + 3];
+    const e1 = shift[3 * c - 2] - 2 * shift[3 * c + 1] + shift[3 * c + 4];
+    const e2 = shift[3 * c - 1] - 2 * shift[3 * c + 2] + shift[3 * c + 5];
+    change += rowWeight[j * T + c] * (2 * (e0 * mean[3 * c] + e1 * mean[3 * c + 1] + e2 * mean[3 * c + 2]) + e0 * e0 + e1 * e1 + e2 * e2);
+  }
+  if (!(change < 0)) return;
+  for (let t = 0; t < T; t++) {
+    const o = 3 * (j * T + t);
+    moved[o] += shift[3 * t];
+    moved[o + 1] += shift[3 * t + 1];
+    moved[o + 2] += shift[3 * t + 2];
+  }
 }
 
 /**
