@@ -76,7 +76,9 @@ export function viterbiSigns(candidates: Float64Array, dims: number, options: Pa
   // Each pass its own function: the optimiser compiles a long loop while it runs, and code after
   // it that had not run yet made that compiled code bail out again on later calls.
   const diff = differenceCosts(candidates, dims, T, k, times, noise);
-  const { F, arg } = forwardPass(diff, unary, allowed, T, k);
+  const F = new Float64Array(T * S).fill(Infinity);
+  const arg = new Uint8Array(T * S);
+  forwardPass(diff, unary, allowed, T, k, F, arg);
   const B = backwardPass(diff, unary, allowed, T, k);
   let state = 0;
   for (let s = 1; s < S; s++) if (F[(T - 1) * S + s] < F[(T - 1) * S + state]) state = s;
@@ -145,14 +147,15 @@ function differenceCosts(candidates: Float64Array, dims: number, T: number, k: n
 }
 
 /**
- * The forward pass: F[t·2^k + s], the best cost of frames 0..t with the last k signs `s` (bits
- * for t, t-1, ..., t-k+1), and in `arg` the bit of frame t-k that path dropped.
+ * The forward pass into `F` (all Infinity on entry) and `arg`: F[t·2^k + s], the best cost of
+ * frames 0..t with the last k signs `s` (bits for t, t-1, ..., t-k+1), and in `arg` the bit of
+ * frame t-k that path dropped. Written into the caller's arrays rather than returned in an
+ * object: code compiled while the first long loop ran had no feedback for making that object,
+ * and bailed out there on every call.
  */
-function forwardPass(diff: Float64Array, unary: ArrayLike<number>, allowed: ArrayLike<number>, T: number, k: number): { F: Float64Array; arg: Uint8Array } {
+function forwardPass(diff: Float64Array, unary: ArrayLike<number>, allowed: ArrayLike<number>, T: number, k: number, F: Float64Array, arg: Uint8Array): void {
   const S = 1 << k;
   const W = 2 * S;
-  const F = new Float64Array(T * S).fill(Infinity);
-  const arg = new Uint8Array(T * S);
   const t0 = k - 1;
   for (let s = 0; s < S; s++) {
     let c = 0;
@@ -181,7 +184,6 @@ function forwardPass(diff: Float64Array, unary: ArrayLike<number>, allowed: Arra
       }
     }
   }
-  return { F, arg };
 }
 
 /** The backward pass: B[t·2^k + s], the best cost of frames after t given the last k signs `s` at t. */
