@@ -9,13 +9,23 @@ import { selectKth } from './selectKth.ts';
  */
 export function differenceNoise(series: ArrayLike<number>, present: ArrayLike<number>): number | null {
   const diffs = new Float64Array(Math.max(series.length - 3, 0));
-  let count = 0;
-  for (let t = 3; t < series.length; t++) {
-    if (present[t] && present[t - 1] && present[t - 2] && present[t - 3]) {
-      diffs[count++] = Math.abs(series[t] - 3 * series[t - 1] + 3 * series[t - 2] - series[t - 3]);
-    }
-  }
+  const count = thirdDifferences(series, present, diffs);
   if (count < 5) return null;
   // Selected, not sorted: the sort was most of the cost on long series.
   return (1.4826 * selectKth(diffs.subarray(0, count), count >> 1)) / Math.sqrt(20);
+}
+
+/**
+ * The absolute third differences over runs of four present samples into `out`; returns how many.
+ * A function of its own: code compiled while this long loop first ran bailed out at the lines
+ * after it, not reached yet, again and again.
+ */
+function thirdDifferences(series: ArrayLike<number>, present: ArrayLike<number>, out: Float64Array): number {
+  let count = 0;
+  for (let t = 3; t < series.length; t++) {
+    if (present[t] && present[t - 1] && present[t - 2] && present[t - 3]) {
+      out[count++] = Math.abs(series[t] - 3 * series[t - 1] + 3 * series[t - 2] - series[t - 3]);
+    }
+  }
+  return count;
 }
