@@ -25,6 +25,15 @@ describe('viterbiSigns', () => {
     expect([...signs]).toEqual(touch.map(() => 1));
   });
 
+  it('lets a run of plausible frames outvote one jolt: a limb that strikes the plane and bounces (a foot on the ground) keeps its side', () => {
+    // |t - 20| · 10: two third differences of 20 at the bounce, 400 each uncapped (800 in all) and
+    // 100 each capped; the other side costs 15 a frame on every frame but the touch (285 for the
+    // cheaper crossing), so only with the cap does the bounce win.
+    const bounce = Array.from({ length: 41 }, (_, t) => 10 * Math.abs(t - 20));
+    const unary = Float64Array.from({ length: 2 * 41 }, (_, i) => (i % 2 && i >> 1 !== 20 ? 15 : 0));
+    expect([...viterbiSigns(mirrored(bounce), 1, { unary }).signs]).toEqual(bounce.map(() => 1));
+  });
+
   it('reports a tie where nothing tells a motion from its mirror image, and certainty where the animator fixed a frame', () => {
     const free = viterbiSigns(mirrored(crossing.map(Math.abs)), 1);
     expect([...free.margin].every((m) => m === 0)).toBe(true);

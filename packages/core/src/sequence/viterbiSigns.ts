@@ -1,3 +1,12 @@
+/**
+ * One difference in one dimension costs at most this much. The true motion has jolts of its own
+ * (a foot striking the ground), and one of them must not outvote a whole run's priors; a wrong
+ * sign's kink at a plane crossing still costs up to this. Accuracy bench, exact drawings: presses
+ * 755 → 724 in all at 100 (25: 794, 50: 730, 200: 733, 400: 747), the median unchanged; the noisy
+ * models' costs, divided by their noise, stay far below it and are unchanged.
+ */
+const DIFFERENCE_CAP = 100;
+
 /** Margin reported where one sign is forbidden: certain, but finite so it survives JSON. */
 export const MAX_MARGIN = 1e9;
 
@@ -22,7 +31,7 @@ const isAllowed = (allowed: ArrayLike<number>, t: number, bit: number) => allowe
 /**
  * Chooses one of two candidates per frame — a value x_t⁺ or x_t⁻, each a vector of `dims` numbers
  * (for one limb: its depth ±m_t; for limbs that move as one body: all their depths) — so that the
- * chosen values move smoothly: the exact minimiser of Σ_t |Δ^k x_t|² plus per-frame costs, by
+ * chosen values move smoothly: the exact minimiser of Σ_t min(cap, |Δ^k x_t|²) plus per-frame costs, by
  * dynamic programming over the last k choices (2^k states, O(2^k · T · dims)). Callers scale the
  * values so that one unit of difference costs one.
  *
@@ -140,7 +149,7 @@ function differenceCosts(candidates: Float64Array, dims: number, T: number, k: n
           acc[q + size] = v + minus;
         }
       }
-      for (let full = 0; full < W; full++) diff[t * W + full] += (acc[full] * acc[full]) / spread[t * dims + j];
+      for (let full = 0; full < W; full++) diff[t * W + full] += Math.min(DIFFERENCE_CAP, (acc[full] * acc[full]) / spread[t * dims + j]);
     }
   }
   return diff;
