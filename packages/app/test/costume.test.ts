@@ -566,9 +566,11 @@ describe('the shot\'s look in the editor\'s 3D views', () => {
     const plain = await countIn(0, red);
     await page.keyboard.press('Shift+I');
     expect(await page.evaluate((list) => list.map((id) => window.__flipbook3d!.app.costume.layer.intersecting.has(id)), ids)).toEqual([true, true]);
-    const tinted = await countIn(0, red, 'test-output/costume-intersections.png');
-    expect(tinted - plain).toBeGreaterThan(150);
+    // The switch re-syncs the costume at once and the view redraws on the next frame, but under
+    // load a screenshot once still showed the frame before (the tint, with the switch off): the
+    // view's new frame was not on screen yet. So the pixels are read until they settle.
+    await expect.poll(async () => (await countIn(0, red, 'test-output/costume-intersections.png')) - plain, { timeout: 5000 }).toBeGreaterThan(150);
     await page.keyboard.press('Shift+I');
-    expect(Math.abs((await countIn(0, red)) - plain)).toBeLessThan(20);
+    await expect.poll(async () => Math.abs((await countIn(0, red)) - plain), { timeout: 5000 }).toBeLessThan(20);
   });
 });
