@@ -578,8 +578,12 @@ describe('the shot\'s look in the editor\'s 3D views', () => {
         return { overlay: costume.session.state.overlay, intersecting: costume.layer.intersecting.size, tinted: [...built.values()].filter((b) => (b.material?.emissive?.getHex() ?? 0) !== 0).length };
       });
     expect(await tinted()).toEqual({ overlay: false, intersecting: 0, tinted: 0 });
+    // On again: every piece listed as interpenetrating (the two spheres, and the demo costume's own) is tinted.
     await page.keyboard.press('Shift+I');
-    expect(await tinted()).toEqual({ overlay: true, intersecting: 2, tinted: 2 });
+    const on = await tinted();
+    expect(on.overlay).toBe(true);
+    expect(on.intersecting).toBeGreaterThanOrEqual(2);
+    expect(on.tinted).toBe(on.intersecting);
     await page.keyboard.press('Shift+I');
   });
 });
