@@ -570,7 +570,7 @@ describe('the shot\'s look in the editor\'s 3D views', () => {
     await page.keyboard.press('Shift+I');
     // Off again, no piece is tinted in the scene the views draw. (This was a pixel count; in two of
     // four full fresh-clone runs its screenshots kept showing the tinted frame for 5 s while the
-    // scene had no tint and the views kept rendering — see the session 3 closing note.)
+    // views kept rendering, for a reason not found — see the session 3 closing note.)
     const tinted = () =>
       page.evaluate(() => {
         const { costume } = window.__flipbook3d!.app;
