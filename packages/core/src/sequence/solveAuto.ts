@@ -224,8 +224,9 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
       tracks.push(track);
     }
     if (!tracks.length) continue;
-    const limbs = tracks.map((track) => carriedLimbs(walk.tree, skeleton, track.child));
-    const { signs, margins } = chooseSigns(problem, tracks, { rest, positions, rigid: unit ? { anchors: unit.anchors } : null, carried: { limbs, targets } });
+    // Only exact tracks read what their children carry (see chooseSigns).
+    const carried = tracks.some((track) => track.residual === 0) ? { limbs: tracks.map((track) => carriedLimbs(walk.tree, skeleton, track.child)), targets } : null;
+    const { signs, margins } = chooseSigns(problem, tracks, { rest, positions, rigid: unit ? { anchors: unit.anchors } : null, carried });
     tracks.forEach((track, j) => {
       placeTrack(track, signs[j], positions);
       for (let t = 0; t < T; t++) {
