@@ -4,7 +4,7 @@ import type { JointId, Skeleton } from '../skeleton/skeleton.ts';
 import type { SpanningTree } from '../skeleton/spanningTree.ts';
 import type { SolveProblem } from '../solve/problem.ts';
 import { priorCost } from './posePriors.ts';
-import { vecAt, type SegmentTrack } from './segmentTrack.ts';
+import { limbRay, vecAt, type SegmentTrack } from './segmentTrack.ts';
 import { viterbiSigns } from './viterbiSigns.ts';
 
 /** What {@link chooseSigns} reads besides the tracks. */
@@ -19,12 +19,14 @@ export interface SignContext {
    */
   rigid: { anchors: JointId[] } | null;
   /**
-   * Per track, the limbs its child carries ({@link carriedLimbs}), and the drawing's targets by
-   * frame. On an exact drawing under a perspective camera the two depths of a joint are not
-   * mirror images for what hangs below it: the wrong one can leave a limb it carries, or one
-   * further down, drawn longer than it can reach, which the true pose never does.
+   * Per track, the limbs its child carries ({@link carriedLimbs}). On an exact drawing under a
+   * perspective camera the two depths of a joint are not mirror images for what hangs below it:
+   * the wrong one can leave a limb it carries, or one further down, drawn longer than it can
+   * reach, which the true pose never does.
    */
-  carried: { limbs: CarriedLimb[][]; targets: (PixelPoint | undefined)[][] } | null;
+  carried: CarriedLimb[][] | null;
+  /** The drawing's targets by frame and joint. */
+  targets: (PixelPoint | undefined)[][];
 }
 
 /** A limb below a track's child, with those it carries in turn ({@link carriedLimbs}). */
@@ -57,6 +59,14 @@ export function carriedLimbs(tree: SpanningTree, skeleton: Skeleton, joint: Join
   return tree.children[joint].map((c) => ({ joint: c, length: skeleton.segments[tree.parentSegment[c]].length, carried: carriedLimbs(tree, skeleton, c, depth - 1) }));
 }
 
+/**
+ * The weight of the hinges below a track ({@link hingesBelowCost}) against its own priors. Accuracy
+ * bench, all 116 runs, medians: exact drawings 0.9 → 0.7 mm, 5% 73.6 → 69.5, 10% 90.7 → 84.8, the
+ * hand model 93.3 → 92.0. Other weights, 5% drawings on every third clip (mean 74.8 mm without):
+ * 0.1 70.7, 0.3 69.4 (16 runs better by over 1 mm, 5 worse), 1 70.2 (10 worse), 3 70.0 (12 worse).
+ */
+const HINGE_LOOKAHEAD_WEIGHT = 0.3;
+
 /** Most limbs a rigid body's joint choice enumerates (2^n combinations per frame). */
 export const MAX_RIGID_TRACKS = 8;
 
@@ -79,7 +89,7 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
   // motion (accuracy bench: 1% drawings 65 → 55 mm with the body, 10% drawings 106 → 114 mm).
   const rigid = ctx.rigid && tracks.every((track) => track.residual <= RIGID_NOISE * track.length) ? ctx.rigid : null;
   if (!rigid && n > 1) {
-    const each = tracks.map((track, j) => chooseSigns(problem, [track], { ...ctx, rigid: null, carried: ctx.carried && { ...ctx.carried, limbs: [ctx.carried.limbs[j]] } }));
+    const each = tracks.map((track, j) => chooseSigns(problem, [track], { ...ctx, rigid: null, carried: ctx.carried && [ctx.carried[j]] }));
     return { signs: each.map((c) => c.signs[0]), margins: each.map((c) => c.margins[0]) };
   }
   if (n > MAX_RIGID_TRACKS) throw new Error(`chooseSigns: ${n} tracks, at most ${MAX_RIGID_TRACKS} are chosen together`);
@@ -154,9 +164,9 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
       const dir = normalize(addScaled(scale(vecAt(track.e, t), track.h[t]), vecAt(track.d, t), sign * track.half[t]));
       for (const prior of track.priors) cost += priorCost(problem.skeleton, prior, track.parent, ctx.positions[t], dir);
     }
-    if (ctx.carried && track.residual === 0) {
-      cost += carriedTooLong(problem, at(k, j, sign > 0 ? 0 : 1 << j), ctx.carried.limbs[j], ctx.carried.targets[t]);
-    }
+    const child = track.hingesBelow.length || (ctx.carried && track.residual === 0) ? at(k, j, sign > 0 ? 0 : 1 << j) : null;
+    if (child && ctx.carried && track.residual === 0) cost += carriedTooLong(problem, child, ctx.carried[j], ctx.targets[t]);
+    if (child && track.hingesBelow.length) cost += HINGE_LOOKAHEAD_WEIGHT * hingesBelowCost(problem, track, child, ctx.positions[t], ctx.targets[t]);
     if (k === 0) {
       const restDepth = dot(sub(ctx.rest[track.child], ctx.rest[track.parent]), vecAt(track.d, t));
       cost += ((sign * track.half[t] - restDepth) / (0.5 * track.length)) ** 2;
@@ -280,6 +290,33 @@ function carriedTooLong(problem: SolveProblem, at: WorldPoint, limbs: CarriedLim
       const half = Math.sqrt((length - h) * (length + h));
       cost += Math.min(carriedTooLong(problem, addScaled(ray.origin, ray.direction, along + half), carried, targets), carriedTooLong(problem, addScaled(ray.origin, ray.direction, along - half), carried, targets));
     }
+  }
+  return cost;
+}
+
+/**
+ * What the hinges at a track's child cost with the child at `at`: for each, the lower limb hung
+ * from there towards its drawn end ({@link limbRay}), at the better of its two depths. A thigh
+ * (or upper arm) alone fits its drawing as well on either side of the picture plane, and its
+ * priors say little; the knee below it can only bend backwards from one of them. Its fixed flips
+ * are not read, so an animator's flip of the lower limb re-solves only what hangs below it.
+ */
+function hingesBelowCost(problem: SolveProblem, track: SegmentTrack, at: WorldPoint, placed: WorldPoint[], targets: (PixelPoint | undefined)[]): number {
+  const drawnAt = targets[track.child];
+  if (!drawnAt) return 0;
+  const pts = placed.slice();
+  pts[track.child] = at;
+  let cost = 0;
+  for (const { prior, joint, length } of track.hingesBelow) {
+    const target = targets[joint];
+    if (!target) continue;
+    const ray = limbRay(problem.camera, at, drawnAt, target);
+    const along = dot(sub(at, ray.origin), ray.direction);
+    const foot = addScaled(ray.origin, ray.direction, along);
+    const h = distance(at, foot);
+    const half = h < length ? Math.sqrt((length - h) * (length + h)) : 0;
+    const bent = (depth: number) => priorCost(problem.skeleton, prior, track.child, pts, normalize(sub(addScaled(foot, ray.direction, depth), at)));
+    cost += Math.min(bent(half), bent(-half));
   }
   return cost;
 }

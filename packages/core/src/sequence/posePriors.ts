@@ -62,6 +62,27 @@ export function priorCost(skeleton: Skeleton, prior: PosePrior, parent: JointId,
   return belowCost(dot(direction, normalize(cross(lateral, upward))), prior.minForward);
 }
 
+/** A hinge at a limb's far end: its prior, the lower limb's far end and that limb's length. */
+export interface HingeBelow {
+  prior: PosePrior;
+  joint: JointId;
+  length: number;
+}
+
+/**
+ * The hinges among `priors` whose upper limb is segment `upper`, bending at its end `bend`, with
+ * their axis joints `placed` (flags by joint id).
+ */
+export function hingesBelow(skeleton: Skeleton, priors: PosePrior[], upper: SegmentId, bend: JointId, placed: ArrayLike<number>): HingeBelow[] {
+  const out: HingeBelow[] = [];
+  for (const prior of priors) {
+    if (prior.kind !== 'hinge' || prior.upper !== upper || !prior.axis.every((a) => placed[a])) continue;
+    const lower = skeleton.segments[prior.lower];
+    if (lower.a === bend || lower.b === bend) out.push({ prior, joint: lower.a === bend ? lower.b : lower.a, length: lower.length });
+  }
+  return out;
+}
+
 /** Canonical biped joints the priors need (see BIPED_JOINTS). */
 type PriorJoint =
   | 'hips' | 'spine' | 'leftHip' | 'leftKnee' | 'leftAnkle' | 'rightHip' | 'rightKnee' | 'rightAnkle'

@@ -1,13 +1,13 @@
-import { pixelRay, projectPoint, viewDirectionAt } from '../camera/camera.ts';
+import { pixelRay, projectPoint, viewDirectionAt, type CameraFrame, type Ray } from '../camera/camera.ts';
 import { differenceNoise } from '../math/differenceNoise.ts';
 import { selectKth } from '../math/selectKth.ts';
-import { anyPerpendicular, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { anyPerpendicular, sub, type PixelPoint, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import { smoothToNoise } from '../math/whittakerSmooth.ts';
 import type { JointId, SegmentId } from '../skeleton/skeleton.ts';
 import { flipOf } from '../solve/convertLine.ts';
 import { flipTolerance } from '../solve/frameDiagnostics.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
-import type { PosePrior } from './posePriors.ts';
+import type { HingeBelow, PosePrior } from './posePriors.ts';
 
 /** One segment over the whole sequence, measured and denoised, waiting for its depth signs. */
 export interface SegmentTrack {
@@ -32,7 +32,10 @@ export interface SegmentTrack {
   residual: number;
   /** Plausibility priors on this segment whose joints are placed. */
   priors: PosePrior[];
+  /** Hinges this segment is the upper limb of, whose axis joints are placed (see `chooseSigns`). */
+  hingesBelow: HingeBelow[];
 }
+
 
 /**
  * Drawing noise below this fraction of a limb's length counts as an exact drawing. The noise is
@@ -120,6 +123,7 @@ export function trackSegment(
     accScale: Math.sqrt(prior * prior + (1e-9 * L) ** 2),
     residual,
     priors: [],
+    hingesBelow: [],
     factor,
     tooLong,
   };
@@ -175,9 +179,7 @@ function observeSegment(
       positions[t][c] = [P[0] + off[0], P[1] + off[1], P[2] + off[2]];
       continue;
     }
-    const parentDrawn = frames[t].targets[p];
-    const parentPx = parentDrawn ? projectPoint(camera, P) : null;
-    const ray = pixelRay(camera, parentDrawn && parentPx ? [parentPx[0] + target[0] - parentDrawn[0], parentPx[1] + target[1] - parentDrawn[1]] : target);
+    const ray = limbRay(camera, P, frames[t].targets[p], target);
     const dir = ray.direction;
     const tc = (P[0] - ray.origin[0]) * dir[0] + (P[1] - ray.origin[1]) * dir[1] + (P[2] - ray.origin[2]) * dir[2];
     const w0 = ray.origin[0] + dir[0] * tc - P[0], w1 = ray.origin[1] + dir[1] * tc - P[1], w2 = ray.origin[2] + dir[2] * tc - P[2];
@@ -192,6 +194,17 @@ function observeSegment(
     else e.set(anyPerpendicular(dir), 3 * t);
     lastE = t;
   }
+}
+
+/**
+ * The viewing ray a limb's far end is looked for on, the limb hung from its parent placed at `P`:
+ * through `P`'s projection plus the drawn limb vector (from the parent's drawn point
+ * `parentDrawn` to `target`), or through `target` itself where the parent is undrawn or `P` out
+ * of view.
+ */
+export function limbRay(camera: CameraFrame, P: WorldPoint, parentDrawn: PixelPoint | undefined, target: PixelPoint): Ray {
+  const parentPx = parentDrawn ? projectPoint(camera, P) : null;
+  return pixelRay(camera, parentDrawn && parentPx ? [parentPx[0] + target[0] - parentDrawn[0], parentPx[1] + target[1] - parentDrawn[1]] : target);
 }
 
 /** Frame t's vector of a track's flat per-frame directions ({@link SegmentTrack} e or d). */

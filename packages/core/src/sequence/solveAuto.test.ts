@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
-import { projectPoint, type Camera } from '../camera/camera.ts';
-import { distance, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
+import { projectPoint, viewDirectionAt, type Camera } from '../camera/camera.ts';
+import { distance, dot, sub, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
 import { makeSkeleton } from '../skeleton/skeleton.ts';
 import { makeProblem, type FrameInput } from '../solve/problem.ts';
 import { solveFrames } from '../solve/solveSequence.ts';
@@ -200,6 +200,30 @@ describe('solveAuto (the sequence solve)', () => {
     const frames = drawMocap(truth, camera, { kind: 'exact' });
     const auto = solveAuto(problem, frames, { fps: truth.fps, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups });
     expect(mpjpe(truth, auto.frames.map((f) => f.pose.positions)) * (1.7 / truth.mapping.figureHeight)).toBeLessThan(1e-4);
+  });
+
+  it('takes a thigh\'s side from the knee below it: in a noisy front view of a walk, a stride the thigh alone put behind the body comes out in front', () => {
+    // A thigh swung forward and its mirror image, swung back, fit a rough drawing equally well;
+    // only the knee tells them apart, bending backwards from one of them. Frames 138-210 of this
+    // drawing: the right thigh 0.2-0.3 m in front of the hip; chosen by the thigh alone, behind.
+    const clip = listMocapClips().find((c) => c.file.endsWith('cmu_131_02_start_walk_stop.bvh'))!;
+    const truth = loadMocapTruth(clip, 30, 400);
+    const { camera } = benchmarkCameras(truth).find((c) => c.name === 'front')!;
+    const problem = makeProblem(truth.skeleton, camera);
+    const frames = drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 1);
+    const auto = solveAuto(problem, frames, { fps: truth.fps, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups });
+    const { rightHip: hip, rightKnee: knee } = truth.mapping.bipedJoint;
+    const depth = (pts: WorldPoint[]) => dot(sub(pts[knee!], pts[hip!]), viewDirectionAt(problem.camera, pts[knee!]));
+    let far = 0;
+    let right = 0;
+    for (let t = 138; t <= 210; t++) {
+      const truthDepth = depth(truth.frames[t]);
+      if (Math.abs(truthDepth) < 0.1) continue;
+      far++;
+      if (Math.sign(depth(auto.frames[t].pose.positions)) === Math.sign(truthDepth)) right++;
+    }
+    expect(far).toBe(47);
+    expect(right).toBe(far);
   });
 
   it('keeps a rigid body right-handed: turned half round from its rest pose, it is not taken for its mirror image', () => {

@@ -11,7 +11,7 @@ import { mirrorCandidates, preferPlausibleMirrors } from './plausibleMirrors.ts'
 import { rigidUnits, solveTree, subtreesBelow, type RigidUnit } from './solveTree.ts';
 import { carriedLimbs, chooseSigns } from './chooseSigns.ts';
 import { estimateDrawingScale, rescaleDrawing, type DrawingScaleEstimate } from './drawingScale.ts';
-import { priorJoints, priorSegment, type PosePrior } from './posePriors.ts';
+import { hingesBelow, priorJoints, priorSegment, type PosePrior } from './posePriors.ts';
 import { refineSequence, SEQUENCE_REFINE_DEFAULTS, type SequenceRefineOptions } from './refineSequence.ts';
 import { placeTrack, trackSegment, type SegmentTrack } from './segmentTrack.ts';
 
@@ -221,12 +221,13 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
       if (track.factor !== 1) proportionErrors.push({ segment: s, factor: track.factor });
       for (const t of track.tooLong) diagnostics[t].drawnTooLong.push(s);
       track.priors = (priorsBySegment.get(s) ?? []).filter((prior) => priorJoints(skeleton, prior, p).every((j) => placed[j]));
+      track.hingesBelow = hingesBelow(skeleton, opts.priors, s, m, placed);
       tracks.push(track);
     }
     if (!tracks.length) continue;
     // Only exact tracks read what their children carry (see chooseSigns).
-    const carried = tracks.some((track) => track.residual === 0) ? { limbs: tracks.map((track) => carriedLimbs(walk.tree, skeleton, track.child)), targets } : null;
-    const { signs, margins } = chooseSigns(problem, tracks, { rest, positions, rigid: unit ? { anchors: unit.anchors } : null, carried });
+    const carried = tracks.some((track) => track.residual === 0) ? tracks.map((track) => carriedLimbs(walk.tree, skeleton, track.child)) : null;
+    const { signs, margins } = chooseSigns(problem, tracks, { rest, positions, rigid: unit ? { anchors: unit.anchors } : null, carried, targets });
     tracks.forEach((track, j) => {
       placeTrack(track, signs[j], positions);
       for (let t = 0; t < T; t++) {
