@@ -67,12 +67,20 @@ export function carriedLimbs(tree: SpanningTree, skeleton: Skeleton, joint: Join
  */
 const HINGE_LOOKAHEAD_WEIGHT = 0.3;
 
+/**
+ * The weight of an appendage's smoothness in its body's frame against its depth's ({@link
+ * inBodyFrame}). Accuracy bench, exact drawings, every third clip: presses 248 → 196 at 0.3, 198
+ * at 1, 217 at 3, 289 at 10, every run's error unchanged.
+ */
+const BODY_FRAME_WEIGHT = 0.5;
+
 /** Most limbs a rigid body's joint choice enumerates (2^n combinations per frame). */
 export const MAX_RIGID_TRACKS = 8;
 
 /**
  * The depth sign of each track in every frame, by {@link viterbiSigns}, and per track and frame
- * the margin of that choice. A lone limb has two candidates per frame, ±depth. Limbs that move
+ * the margin of that choice. A lone limb has two candidates per frame, ±depth (an appendage of a
+ * rigid body, such as a finger bone, with its direction in the body's frame too). Limbs that move
  * as one rigid body (a hand's knuckles, a pelvis, a bone with a twist bone beside it) are chosen
  * in two steps: first the body or its mirror image — per frame the sign combination that best
  * keeps their rest distances and handedness, and its mirror (all signs swapped), scored on the smoothness of all
@@ -218,7 +226,9 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
       }
     }
   }
-  const body = viterbiSigns(candidates, n, { allowed: allowedK, unary, times: informative, noise: depthNoise });
+  // Like a rigid body, the body's frame is only read off drawings close to exact.
+  const inFrame = n === 1 && tracks[0].bodyFrame && tracks[0].residual <= RIGID_NOISE * tracks[0].length ? inBodyFrame(tracks[0], tracks[0].bodyFrame, candidates, depthNoise, informative, ctx.positions) : null;
+  const body = inFrame ? viterbiSigns(inFrame.candidates, 4, { allowed: allowedK, unary, times: informative, noise: inFrame.noise }) : viterbiSigns(candidates, n, { allowed: allowedK, unary, times: informative, noise: depthNoise });
   const combos = new Int32Array(K);
   for (let k = 0; k < K; k++) combos[k] = pick[2 * k + (body.signs[k] > 0 ? 0 : 1)];
   const margins = tracks.map(() => new Float64Array(T));
@@ -255,6 +265,43 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
     else for (let j = 0; j < n; j++) signs[j][t] = from >= 0 ? signs[j][from] : 1;
   }
   return { signs, margins };
+}
+
+/**
+ * An appendage's candidates with its direction in its body's frame beside its depth: per frame
+ * and candidate, the depth (as given) and then the limb's offset from its parent along the body's
+ * three axes (from the body's joint towards the parent; towards the frame's second point, made
+ * perpendicular; their cross product), scaled like the depth and weighted by
+ * {@link BODY_FRAME_WEIGHT}. Rigs hold fingers nearly still on the hand, while the mirror image
+ * of a finger swings about in it as the hand turns. The noise of the new values is taken as the
+ * depth's.
+ */
+function inBodyFrame(track: SegmentTrack, [joint, second]: [JointId, JointId], depths: Float64Array, depthNoise: Float64Array, informative: number[], positions: WorldPoint[][]) {
+  const K = informative.length;
+  const candidates = new Float64Array(8 * K);
+  const noise = new Float64Array(4 * K);
+  const w = BODY_FRAME_WEIGHT / track.accScale;
+  for (let k = 0; k < K; k++) {
+    const t = informative[k];
+    const P = positions[t];
+    const a = normalize(sub(P[track.parent], P[joint]));
+    const toSecond = sub(P[second], P[joint]);
+    const b = normalize(addScaled(toSecond, a, -dot(toSecond, a)));
+    const c = cross(a, b);
+    const { e, d } = track;
+    for (let bit = 0; bit < 2; bit++) {
+      const depth = (bit ? -1 : 1) * track.half[t];
+      const u: Vec3 = [track.h[t] * e[3 * t] + depth * d[3 * t], track.h[t] * e[3 * t + 1] + depth * d[3 * t + 1], track.h[t] * e[3 * t + 2] + depth * d[3 * t + 2]];
+      const o = 4 * (2 * k + bit);
+      candidates[o] = depths[2 * k + bit];
+      candidates[o + 1] = w * dot(u, a);
+      candidates[o + 2] = w * dot(u, b);
+      candidates[o + 3] = w * dot(u, c);
+    }
+    noise[4 * k] = depthNoise[k];
+    for (let i = 1; i < 4; i++) noise[4 * k + i] = BODY_FRAME_WEIGHT * depthNoise[k];
+  }
+  return { candidates, noise };
 }
 
 /** Whether frame t says something about depth: every limb drawn, and one not longer than it is. */

@@ -34,6 +34,11 @@ export interface SegmentTrack {
   priors: PosePrior[];
   /** Hinges this segment is the upper limb of, whose axis joints are placed (see `chooseSigns`). */
   hingesBelow: HingeBelow[];
+  /**
+   * For an appendage of a rigid body (a finger bone off a hand's knuckle; `appendageFrame`): the
+   * body's joint and a second point of it, which with the parent span the body's frame.
+   */
+  bodyFrame: [JointId, JointId] | null;
 }
 
 
@@ -124,6 +129,7 @@ export function trackSegment(
     residual,
     priors: [],
     hingesBelow: [],
+    bodyFrame: null,
     factor,
     tooLong,
   };

@@ -169,7 +169,7 @@ describe('solveAuto (the sequence solve)', () => {
     const priors = bipedPriors(truth.skeleton, truth.mapping.bipedJoint);
     const totals = { together: 0, apart: 0, wrongTogether: 0, wrongApart: 0 };
     const wrong = (auto: ReturnType<typeof solveAuto>, flips: ReturnType<typeof trueFlips>) =>
-      auto.diagnostics.reduce((n, d, t) => n + d.flips.filter((f) => f.rootGap > 0.034 && auto.frames[t].pose.flips[f.segment] !== flips[t][f.segment]).length, 0);
+      auto.diagnostics.reduce((n, d, t) => n + d.flips.filter((f) => f.rootGap > 0.034 * (truth.mapping.figureHeight / 1.7) && auto.frames[t].pose.flips[f.segment] !== flips[t][f.segment]).length, 0);
     for (const { name, camera } of benchmarkCameras(truth)) {
       const problem = makeProblem(truth.skeleton, camera);
       const frames = drawMocap(truth, camera, { kind: 'exact' });
@@ -224,6 +224,24 @@ describe('solveAuto (the sequence solve)', () => {
     }
     expect(far).toBe(47);
     expect(right).toBe(far);
+  });
+
+  it('keeps a finger on its side of the hand: a real walk drawn exactly in front view takes no finger bone for its mirror image', () => {
+    // A finger bone alone moves as smoothly as its mirror image; in the hand's own frame it
+    // hardly moves, and the mirror swings as the hand turns. Without that, 5 of its bones here.
+    const clip = listMocapClips().find((c) => c.file.endsWith('cmu_02_01_walk_cc.bvh'))!;
+    const truth = loadMocapTruth(clip, 30, 400);
+    const { camera } = benchmarkCameras(truth).find((c) => c.name === 'front')!;
+    const problem = makeProblem(truth.skeleton, camera);
+    const auto = solveAuto(problem, drawMocap(truth, camera, { kind: 'exact' }), { fps: truth.fps, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups });
+    const flips = trueFlips(truth, camera);
+    const fingerBones = truth.skeleton.segments.flatMap((seg, s) => (/(Index|Mid|Ring|Pinky|Thumb)[23]$/.test(truth.skeleton.joints[seg.b].name) ? [s] : []));
+    expect(fingerBones.length).toBe(20);
+    const wrong = new Set<string>();
+    auto.diagnostics.forEach((d, t) => {
+      for (const f of d.flips) if (fingerBones.includes(f.segment) && f.rootGap > 0.034 * (truth.mapping.figureHeight / 1.7) && auto.frames[t].pose.flips[f.segment] !== flips[t][f.segment]) wrong.add(truth.skeleton.joints[truth.skeleton.segments[f.segment].b].name);
+    });
+    expect([...wrong]).toEqual([]);
   });
 
   it('keeps a rigid body right-handed: turned half round from its rest pose, it is not taken for its mirror image', () => {

@@ -8,7 +8,7 @@ import { refineFrame } from '../solve/refineFrame.ts';
 import { restFrame, solveFrames } from '../solve/solveSequence.ts';
 import type { SpanningTree } from '../skeleton/spanningTree.ts';
 import { mirrorCandidates, preferPlausibleMirrors } from './plausibleMirrors.ts';
-import { rigidUnits, solveTree, subtreesBelow, type RigidUnit } from './solveTree.ts';
+import { appendageFrame, rigidUnits, solveTree, subtreesBelow, type RigidUnit } from './solveTree.ts';
 import { carriedLimbs, chooseSigns } from './chooseSigns.ts';
 import { estimateDrawingScale, rescaleDrawing, type DrawingScaleEstimate } from './drawingScale.ts';
 import { hingesBelow, priorJoints, priorSegment, type PosePrior } from './posePriors.ts';
@@ -222,6 +222,7 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
       for (const t of track.tooLong) diagnostics[t].drawnTooLong.push(s);
       track.priors = (priorsBySegment.get(s) ?? []).filter((prior) => priorJoints(skeleton, prior, p).every((j) => placed[j]));
       track.hingesBelow = hingesBelow(skeleton, opts.priors, s, m, placed);
+      track.bodyFrame = appendageFrame(walk.tree, skeleton, units, rest, p, m);
       tracks.push(track);
     }
     if (!tracks.length) continue;

@@ -1,3 +1,4 @@
+import { cross, length, sub, type WorldPoint } from '../math/vec3.ts';
 import type { RigidGroup } from '../skeleton/rigidGroups.ts';
 import { otherEnd, type JointId, type SegmentId, type Skeleton } from '../skeleton/skeleton.ts';
 import { spanningTree, type SpanningTree } from '../skeleton/spanningTree.ts';
@@ -88,4 +89,25 @@ export function subtreesBelow(tree: SpanningTree, skeleton: Skeleton, segments: 
     stack.push(...tree.children[j]);
   }
   return flag;
+}
+
+/**
+ * For the limb from `p` to `c` where `p` is a point of a rigid body (a unit's member) and the limb
+ * with all it carries is shorter than the body's own segment to `p` — a finger bone hanging off a
+ * hand's knuckle: the body's joint and a second point of it, out of line with the joint and `p` at
+ * rest, so that with `p` they span the body's frame. Null for any other limb.
+ */
+export function appendageFrame(tree: SpanningTree, skeleton: Skeleton, units: Map<JointId, RigidUnit>, rest: WorldPoint[], p: JointId, c: JointId): [JointId, JointId] | null {
+  const unit = units.get(p);
+  const g = tree.parent[p];
+  if (!unit || g < 0) return null;
+  const reach = (j: JointId): number => tree.children[j].reduce((sum, k) => sum + skeleton.segments[tree.parentSegment[k]].length + reach(k), 0);
+  if (skeleton.segments[tree.parentSegment[c]].length + reach(c) >= skeleton.segments[tree.parentSegment[p]].length) return null;
+  const along = sub(rest[p], rest[g]);
+  // Out of line: at least 0.3 of the largest cross product two such offsets can have.
+  const second = unit.members.find((m) => {
+    const other = sub(rest[m], rest[g]);
+    return m !== p && length(cross(along, other)) > 0.3 * length(along) * length(other);
+  });
+  return second === undefined ? null : [g, second];
 }
