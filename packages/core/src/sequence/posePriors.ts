@@ -11,7 +11,8 @@ import type { JointId, SegmentId, Skeleton } from '../skeleton/skeleton.ts';
  *   `minForward` (a cosine), forward being `lateral × up` of the body: a thigh swings far forward
  *   but only a little backward.
  * - `outward`: `segment` keeps a component of at least `minOut` (a cosine) along `lateral[1] -
- *   lateral[0]`, the body's sideways axis pointing to the segment's own side: feet turn out, not in.
+ *   lateral[0]`, the body's sideways axis pointing to the segment's own side: feet turn out, not in;
+ *   upper arms do not point into the chest.
  */
 export type PosePrior =
   | { kind: 'hinge'; upper: SegmentId; lower: SegmentId; axis: [JointId, JointId]; aligned?: boolean }
@@ -96,8 +97,13 @@ type PriorJoint =
  * image was taken — 6.3 vs 7.0 mm median on exact drawings in the accuracy bench) and turn out
  * rather than in (ankle to toe at most about 12° towards the other side: a side view cannot tell
  * a turned-out foot from its mirror image, turned in; exact drawings 5.9 → 5.2 mm median, 5%
- * drawings unchanged; 5 of the shared clips turn a foot in further in over 5% of their frames). For a
- * figure facing +Z with +Y up, its left is +X. Only priors whose joints and segments exist are made.
+ * drawings unchanged; 5 of the shared clips turn a foot in further in over 5% of their frames), and
+ * the upper arms do not point into the body: at most 30° from square to the shoulders' line towards
+ * the other shoulder (a cosine of −0.5; the shared clips' arms pass it in one frame in a thousand,
+ * down to −0.6 in a pirouette; the mirror image of an arm by the side, in a side view, points
+ * through the chest — exact drawings: presses 584 → 558 in all, a side view of a jump 24.6 → 9.3
+ * mm; noisy drawings unchanged).
+ * For a figure facing +Z with +Y up, its left is +X. Only priors whose joints and segments exist are made.
  */
 export function bipedPriors(skeleton: Skeleton, joints: Partial<Record<PriorJoint, JointId>>): PosePrior[] {
   const seg = (a: JointId | undefined, b: JointId | undefined): SegmentId | undefined => {
@@ -117,6 +123,12 @@ export function bipedPriors(skeleton: Skeleton, joints: Partial<Record<PriorJoin
   hinge('rightHip', 'rightKnee', 'rightAnkle', 'rightHip', 'leftHip', true);
   hinge('leftShoulder', 'leftElbow', 'leftWrist', 'leftShoulder', 'rightShoulder');
   hinge('rightShoulder', 'rightElbow', 'rightWrist', 'leftShoulder', 'rightShoulder');
+  for (const [shoulder, elbow, other] of [['leftShoulder', 'leftElbow', 'rightShoulder'], ['rightShoulder', 'rightElbow', 'leftShoulder']] as const) {
+    const segment = seg(joints[shoulder], joints[elbow]);
+    const inward = joints[other];
+    const outward = joints[shoulder];
+    if (segment !== undefined && inward !== undefined && outward !== undefined) out.push({ kind: 'outward', segment, lateral: [inward, outward], minOut: -0.5 });
+  }
   const { rightHip, leftHip, hips, spine } = joints;
   if (rightHip !== undefined && leftHip !== undefined && hips !== undefined && spine !== undefined) {
     for (const [hip, knee] of [['leftHip', 'leftKnee'], ['rightHip', 'rightKnee']] as const) {

@@ -413,4 +413,18 @@ describe('solveAuto (the sequence solve)', () => {
     expect(priorCost(figure, out[1], 6, rest, turned(-30))).toBe(0);
     expect(priorCost(figure, out[1], 6, rest, turned(30))).toBeCloseTo(4 * (0.3 / 0.8) ** 2, 12);
   });
+  it('keeps the upper arms out of the chest: pointing at the other shoulder costs, reaching across it up to 30° does not', () => {
+    const { rest, figure } = feetFigure(
+      [...hips, ['chest', [0, 1.4, 0]], ['leftShoulder', [0.2, 1.45, 0]], ['leftElbow', [0.22, 1.15, 0]], ['rightShoulder', [-0.2, 1.45, 0]]],
+      [['hips', 'chest'], ['chest', 'leftShoulder'], ['chest', 'rightShoulder'], ['leftShoulder', 'leftElbow']],
+    );
+    const arm = bipedPriorsByName(figure).filter((p) => p.kind === 'outward');
+    expect(arm).toEqual([{ kind: 'outward', segment: 6, lateral: [7, 5], minOut: -0.5 }]);
+    const inward = (deg: number): [number, number, number] => [-Math.sin((deg * Math.PI) / 180), 0, Math.cos((deg * Math.PI) / 180)];
+    // Hanging down, reaching straight forward, or forward and 30° across the chest: plausible.
+    expect(priorCost(figure, arm[0], 5, rest, [0, -1, 0])).toBe(0);
+    for (const deg of [0, 30]) expect(priorCost(figure, arm[0], 5, rest, inward(deg))).toBe(0);
+    // Straight at the other shoulder, through the chest: cos -1, below the -0.5 allowed by 0.5 / 0.5.
+    expect(priorCost(figure, arm[0], 5, rest, [-1, 0, 0])).toBeCloseTo(4, 12);
+  });
 });
