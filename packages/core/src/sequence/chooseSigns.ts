@@ -14,10 +14,11 @@ export interface SignContext {
   /** Every frame's joints as placed so far (the tracks' parents are). */
   positions: WorldPoint[][];
   /**
-   * Whether the tracks move as one rigid body (they leave one joint), and the placed joints that
-   * body keeps its distances to (the far end of the segment leading into the joint).
+   * Whether the tracks move as one rigid body (they leave one joint), the placed joints that
+   * body keeps its distances to (the far end of the segment leading into the joint), and whether
+   * that joint is the root of the walk (see {@link chooseSigns} for what that changes).
    */
-  rigid: { anchors: JointId[] } | null;
+  rigid: { anchors: JointId[]; atRoot: boolean } | null;
   /**
    * Per track, the limbs its child carries ({@link carriedLimbs}). On an exact drawing under a
    * perspective camera the two depths of a joint are not mirror images for what hangs below it:
@@ -37,7 +38,10 @@ export interface CarriedLimb {
   carried: CarriedLimb[];
 }
 
-/** Drawing noise left after smoothing, as a share of a limb's length, up to which rigid bodies are used. */
+/**
+ * Drawing noise left after smoothing, as a share of a limb's length, up to which every rigid body
+ * is used (beyond it only those of several limbs away from the root: see {@link chooseSigns}).
+ */
 const RIGID_NOISE = 0.01;
 
 /**
@@ -93,9 +97,16 @@ export const MAX_RIGID_TRACKS = 8;
  */
 export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: SignContext): { signs: Int8Array[]; margins: Float64Array[] } {
   const n = tracks.length;
-  // Above RIGID_NOISE the drawn distances between a body's points say less than each limb's own
-  // motion (accuracy bench: 1% drawings 65 → 55 mm with the body, 10% drawings 106 → 114 mm).
-  const rigid = ctx.rigid && tracks.every((track) => track.residual <= RIGID_NOISE * track.length) ? ctx.rigid : null;
+  // Above RIGID_NOISE the drawn distances between a lone limb and its anchors, or between the
+  // limbs at the root (a pelvis), say less than each limb's own motion. A body of several limbs
+  // further out (a chest with its neck and collar bones, a hand's knuckles, a bone and its twist
+  // bone) is chosen as one whatever the noise: its limbs' depths read together outvote the noise
+  // of each. Accuracy bench, all clips: 5% 73.6 → 71.0 mm, 10% 90.7 → 85.9, hand model 93.3 →
+  // 87.8 (exact unchanged). Every third clip, also the root's body: 5% 64.2 → 62.7 mm but whole
+  // runs swung both ways by up to 90 mm (mean 74.8 → 77.8, hand model 97.1 → 99.8); also the
+  // collar bones, each a lone limb with its anchor: hand model 82.2 → 90.0 mm.
+  const exact = tracks.every((track) => track.residual <= RIGID_NOISE * track.length);
+  const rigid = ctx.rigid && (exact || (n > 1 && !ctx.rigid.atRoot)) ? ctx.rigid : null;
   if (!rigid && n > 1) {
     const each = tracks.map((track, j) => chooseSigns(problem, [track], { ...ctx, rigid: null, carried: ctx.carried && [ctx.carried[j]] }));
     return { signs: each.map((c) => c.signs[0]), margins: each.map((c) => c.margins[0]) };
@@ -142,25 +153,49 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
     const o = ((k * n + j) * 2 + ((combo >> j) & 1)) * 3;
     return [child[o], child[o + 1], child[o + 2]];
   };
-  /** Rigid distances broken by a sign combination (bit j set: track j toward the minus side). */
+  /** A rigid distance's cost at frame k under a sign combination (bit j set: track j toward the minus side). */
+  const pairTerm = (k: number, pair: RigidPair, combo: number) => {
+    const b = pair.j < 0 ? ctx.positions[informative[k]][pair.anchor] : at(k, pair.j, combo);
+    const sigma = Math.hypot(spread[k * n + pair.i], pair.j < 0 ? 0 : spread[k * n + pair.j], 0.01 * pair.rest);
+    return ((distance(at(k, pair.i, combo), b) - pair.rest) / sigma) ** 2;
+  };
+  /** A handedness's cost at frame k under a sign combination. */
+  const tripleTerm = (k: number, tri: RigidTriple, combo: number) => {
+    const pts = ctx.positions[informative[k]];
+    const J = pts[tracks[0].parent];
+    const [p0, p1, p2] = tri.points;
+    const a = sub(p0 < n ? at(k, p0, combo) : pts[rigid!.anchors[p0 - n]], J);
+    const b = sub(p1 < n ? at(k, p1, combo) : pts[rigid!.anchors[p1 - n]], J);
+    const c = sub(p2 < n ? at(k, p2, combo) : pts[rigid!.anchors[p2 - n]], J);
+    const la = Math.hypot(a[0], a[1], a[2]);
+    const lb = Math.hypot(b[0], b[1], b[2]);
+    const lc = Math.hypot(c[0], c[1], c[2]);
+    const noise0 = p0 < n ? spread[k * n + p0] : 0;
+    const noise1 = p1 < n ? spread[k * n + p1] : 0;
+    const noise2 = p2 < n ? spread[k * n + p2] : 0;
+    const sigma = noise0 * lb * lc + noise1 * la * lc + noise2 * la * lb + 0.01 * la * lb * lc;
+    return ((dot(a, cross(b, c)) - tri.rest) / sigma) ** 2;
+  };
+  // Each pair's and triple's cost depends on the signs of at most three tracks: worked out once
+  // per frame for each of their sign patterns (bit m: the pattern's m-th point toward the minus
+  // side), rather than once for each of a body's 2^n combinations.
+  const pairPoints = pairs.map((pair) => (pair.j < 0 ? [pair.i] : [pair.i, pair.j]));
+  const triplePoints = triples.map((tri) => tri.points.filter((p) => p < n));
+  const pairCosts = new Float64Array(K * pairs.length * 4);
+  const tripleCosts = new Float64Array(K * triples.length * 8);
+  for (let k = 0; k < K; k++) {
+    for (let q = 0; q < pairs.length; q++) {
+      for (let pattern = 0; pattern < 1 << pairPoints[q].length; pattern++) pairCosts[(k * pairs.length + q) * 4 + pattern] = pairTerm(k, pairs[q], patternCombo(pairPoints[q], pattern));
+    }
+    for (let q = 0; q < triples.length; q++) {
+      for (let pattern = 0; pattern < 1 << triplePoints[q].length; pattern++) tripleCosts[(k * triples.length + q) * 8 + pattern] = tripleTerm(k, triples[q], patternCombo(triplePoints[q], pattern));
+    }
+  }
+  /** Rigid distances and handedness broken by a sign combination (bit j set: track j toward the minus side). */
   const rigidCost = (k: number, combo: number) => {
     let cost = 0;
-    for (const pair of pairs) {
-      const b = pair.j < 0 ? ctx.positions[informative[k]][pair.anchor] : at(k, pair.j, combo);
-      const sigma = Math.hypot(spread[k * n + pair.i], pair.j < 0 ? 0 : spread[k * n + pair.j], 0.01 * pair.rest);
-      cost += ((distance(at(k, pair.i, combo), b) - pair.rest) / sigma) ** 2;
-    }
-    if (triples.length) {
-      const J = ctx.positions[informative[k]][tracks[0].parent];
-      const point = (p: number): WorldPoint => (p < n ? at(k, p, combo) : ctx.positions[informative[k]][rigid!.anchors[p - n]]);
-      const noiseOf = (p: number) => (p < n ? spread[k * n + p] : 0);
-      for (const tri of triples) {
-        const [a, b, c] = tri.points.map((p) => sub(point(p), J));
-        const [la, lb, lc] = [a, b, c].map((v) => Math.hypot(v[0], v[1], v[2]));
-        const sigma = noiseOf(tri.points[0]) * lb * lc + noiseOf(tri.points[1]) * la * lc + noiseOf(tri.points[2]) * la * lb + 0.01 * la * lb * lc;
-        cost += ((dot(a, cross(b, c)) - tri.rest) / sigma) ** 2;
-      }
-    }
+    for (let q = 0; q < pairs.length; q++) cost += pairCosts[(k * pairs.length + q) * 4 + comboPattern(pairPoints[q], combo)];
+    for (let q = 0; q < triples.length; q++) cost += tripleCosts[(k * triples.length + q) * 8 + comboPattern(triplePoints[q], combo)];
     return cost;
   };
   /** Priors and (first frame) the rest pose's side, for track j taking `sign` at frame k. */
@@ -302,6 +337,20 @@ function inBodyFrame(track: SegmentTrack, [joint, second]: [JointId, JointId], d
     for (let i = 1; i < 4; i++) noise[4 * k + i] = BODY_FRAME_WEIGHT * depthNoise[k];
   }
   return { candidates, noise };
+}
+
+/** The sign combination (bit j: track j) in which the tracks `points` take the bits of `pattern` (bit m: points[m]), the others plus. */
+function patternCombo(points: number[], pattern: number): number {
+  let combo = 0;
+  for (let m = 0; m < points.length; m++) combo |= ((pattern >> m) & 1) << points[m];
+  return combo;
+}
+
+/** The bits that the tracks `points` take in sign combination `combo`, as a pattern (see {@link patternCombo}). */
+function comboPattern(points: number[], combo: number): number {
+  let pattern = 0;
+  for (let m = 0; m < points.length; m++) pattern |= ((combo >> points[m]) & 1) << m;
+  return pattern;
 }
 
 /** Whether frame t says something about depth: every limb drawn, and one not longer than it is. */

@@ -1,7 +1,9 @@
 import { describe, expect, it } from 'vitest';
 import { projectPoint, viewDirectionAt, type Camera } from '../camera/camera.ts';
 import { distance, dot, sub, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
-import { makeSkeleton } from '../skeleton/skeleton.ts';
+import type { RigidGroup } from '../skeleton/rigidGroups.ts';
+import { makeSkeleton, otherEnd } from '../skeleton/skeleton.ts';
+import { spanningTree } from '../skeleton/spanningTree.ts';
 import { makeProblem, type FrameInput } from '../solve/problem.ts';
 import { solveFrames } from '../solve/solveSequence.ts';
 import { listMocapClips } from '../../test-support/mocapClips.ts';
@@ -268,15 +270,42 @@ describe('solveAuto (the sequence solve)', () => {
     expect(distance(apart.frames[0].pose.positions[3], truth[0][3])).toBeGreaterThan(0.1);
   });
 
-  it('chooses limb by limb where the drawing is too rough to show a rigid body', () => {
+  it('chooses limb by limb where the drawing is too rough to show the rigid body at the root or a lone limb with its anchor', () => {
     const clip = listMocapClips().find((c) => c.file.includes('salsa'))!;
     const truth = loadMocapTruth(clip, 30, 60);
     const { camera } = benchmarkCameras(truth)[2];
     const problem = makeProblem(truth.skeleton, camera);
     const frames = drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.1, jitterPx: 4 }, 11);
     const priors = bipedPriors(truth.skeleton, truth.mapping.bipedJoint);
+    const tree = spanningTree(truth.skeleton, truth.root);
+    const leaving = (g: RigidGroup) => g.segments.filter((s) => tree.parent[otherEnd(truth.skeleton.segments[s], g.joint)] === g.joint).length;
+    const rootOrLone = truth.mapping.rigidGroups.filter((g) => g.joint === truth.root || leaving(g) === 1);
+    // The pelvis at the root; the collar bones, buttocks and finger joints, each a lone limb with its anchor.
+    const names = rootOrLone.map((g) => truth.skeleton.joints[g.joint].name);
+    expect(names).toEqual(expect.arrayContaining(['hip', 'lButtock', 'lCollar', 'rButtock', 'rCollar', 'rThumb1', 'lPinky1']));
+    expect(names).toHaveLength(15);
     const apart = solveAuto(problem, frames, { fps: 30, priors });
-    expect(solveAuto(problem, frames, { fps: 30, priors, rigidGroups: truth.mapping.rigidGroups })).toEqual(apart);
+    expect(solveAuto(problem, frames, { fps: 30, priors, rigidGroups: rootOrLone })).toEqual(apart);
+  });
+
+  it('chooses a body of several limbs away from the root as one even on a rough drawing: a real dance drawn with 5% noise comes out closer on every camera', () => {
+    const clip = listMocapClips().find((c) => c.file.includes('salsa'))!;
+    const truth = loadMocapTruth(clip, 30, 60);
+    const error = (problem: ReturnType<typeof makeProblem>, frames: FrameInput[], rigidGroups: RigidGroup[]) =>
+      mpjpe(truth, solveAuto(problem, frames, { fps: 30, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups }).frames.map((f) => f.pose.positions));
+    let apartSum = 0;
+    let togetherSum = 0;
+    for (const { camera } of benchmarkCameras(truth)) {
+      const problem = makeProblem(truth.skeleton, camera);
+      const frames = drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 11);
+      const apart = error(problem, frames, []);
+      const together = error(problem, frames, truth.mapping.rigidGroups);
+      expect(together).toBeLessThan(apart);
+      apartSum += apart;
+      togetherSum += together;
+    }
+    // 323 → 275 mm summed over the four cameras (scaled to a 1.7 m figure).
+    expect(togetherSum).toBeLessThan(0.9 * apartSum);
   });
 
   it('re-solves a whole rigid body when the animator flips one of its limbs, as a full solve would', () => {

@@ -228,7 +228,8 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
     if (!tracks.length) continue;
     // Only exact tracks read what their children carry (see chooseSigns).
     const carried = tracks.some((track) => track.residual === 0) ? tracks.map((track) => carriedLimbs(walk.tree, skeleton, track.child)) : null;
-    const { signs, margins } = chooseSigns(problem, tracks, { rest, positions, rigid: unit ? { anchors: unit.anchors } : null, carried, targets });
+    const rigid = unit ? { anchors: unit.anchors, atRoot: walk.tree.parent[tracks[0].parent] < 0 } : null;
+    const { signs, margins } = chooseSigns(problem, tracks, { rest, positions, rigid, carried, targets });
     tracks.forEach((track, j) => {
       placeTrack(track, signs[j], positions);
       for (let t = 0; t < T; t++) {
