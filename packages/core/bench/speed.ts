@@ -1,7 +1,8 @@
 /**
  * `npm run bench` (speed): one frame's conversion in greedy and refine for a 25-point stick figure
- * from a mocap clip and a 200-point synthetic skeleton, and whole-run times of lift on a
- * 1,000-frame clip. Prints median and 95th percentile per frame.
+ * from a mocap clip and a 200-point synthetic skeleton, `auto` on 1,000 frames of the clip (with
+ * the biped priors and the capture's rigid groups), and whole-run times of lift on them. Prints
+ * median and 95th percentile per frame.
  */
 import { projectPoint } from '../src/camera/camera.ts';
 import { liftToPose3d } from '../src/formats/lift/liftToPose3d.ts';
@@ -115,16 +116,21 @@ const stages = [
   { label: ' --no-refine-sequence', options: { refineSequence: false } },
   { label: ' + drawing-scale', options: { drawingScale: true } },
 ];
-// With the biped's priors, as the app and `lift` solve (they also bring the mirror checks of thighs and upper arms).
+// With the biped's priors and the capture's rigid groups, as the app and `lift` solve a project
+// made from a capture (they also bring the mirror checks of thighs and upper arms).
 const priors = bipedPriors(longClip.skeleton, longClip.mapping.bipedJoint);
+const rigidGroups = longClip.mapping.rigidGroups;
 for (const { label, options } of stages) {
-  const autoRuns: number[] = [];
-  for (let r = 0; r < 7; r++) {
+  // The first call is timed on its own (the JIT compiles as it goes); the median and fastest are
+  // of the 7 calls after it, as an animator's repeated solves in one session run.
+  const timed = () => {
     const t0 = performance.now();
-    solveAuto(problem, long, { fps: 120, priors, ...options });
-    autoRuns.push(performance.now() - t0);
-  }
-  console.log(`  auto${label} (sequence solve) of ${long.length} frames: median ${quantile(autoRuns, 0.5).toFixed(0)} ms, fastest ${Math.min(...autoRuns).toFixed(0)} ms, first ${autoRuns[0].toFixed(0)} ms`);
+    solveAuto(problem, long, { fps: 120, priors, rigidGroups, ...options });
+    return performance.now() - t0;
+  };
+  const first = timed();
+  const autoRuns = Array.from({ length: 7 }, timed);
+  console.log(`  auto${label} (sequence solve) of ${long.length} frames: median ${quantile(autoRuns, 0.5).toFixed(0)} ms, fastest ${Math.min(...autoRuns).toFixed(0)} ms, first ${first.toFixed(0)} ms`);
 }
 const text = liftFile(longClip, long, camera);
 for (const mode of ['greedy', 'refine', 'auto'] as const) {
