@@ -41,7 +41,6 @@ export interface SegmentTrack {
   bodyFrame: [JointId, JointId] | null;
 }
 
-
 /**
  * Drawing noise below this fraction of a limb's length counts as an exact drawing. The noise is
  * read off third differences, which a fast true motion has too: a foot striking the ground,
