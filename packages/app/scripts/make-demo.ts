@@ -24,6 +24,7 @@ import {
   type BuiltPose,
   type DocumentSkeleton,
   type Frame,
+  type RigidGroup,
   type Skeleton,
   bvhToSkeleton,
   flipbookFromMotion,
@@ -69,14 +70,14 @@ const GRID: Grid = { origin: [0, 1.1, 0], rotation: [0, -90, 0], width: 2.4, hei
  * solve from the skeleton alone — automatic flips and all — so the 3D figure is the solver's
  * work, not the capture's. Every drawing is a key, as in the thesis' frame-by-frame workflow.
  */
-function demoPoses(skeleton: Skeleton, doc: DocumentSkeleton, frames: Frame[], world: WorldPoint[][]): Record<string, BuiltPose> {
+function demoPoses(skeleton: Skeleton, rigidGroups: RigidGroup[], doc: DocumentSkeleton, frames: Frame[], world: WorldPoint[][]): Record<string, BuiltPose> {
   const camera = cameraFrame(CAMERA);
   const targets = world.map((pts) => pts.map((p) => {
     const px = projectPoint(camera, p);
     if (!px) throw new Error('make-demo: a joint is behind the drawing camera');
     return px.map((v) => Math.round(v * 100) / 100) as [number, number];
   }));
-  const solved = solveAuto(makeProblem(skeleton, CAMERA), targets.map((t) => ({ targets: t })), { fps: FPS / HOLD, priors: bipedPriorsByName(skeleton) });
+  const solved = solveAuto(makeProblem(skeleton, CAMERA), targets.map((t) => ({ targets: t })), { fps: FPS / HOLD, priors: bipedPriorsByName(skeleton), rigidGroups });
   const ids = doc.points.map((p) => p.id);
   return Object.fromEntries(frames.map((f, k) => [f.id, {
     targets: Object.fromEntries(ids.map((id, j) => [id, targets[k][j]])),
@@ -98,13 +99,15 @@ function main(): void {
   }
   // The skeleton is built in the first drawing's standing pose, where the animator starts.
   const round = (v: number) => Math.round(v * 1e4) / 1e4;
+  // With the rigid bodies the capture shows, which the app's Solve sequence chooses together.
   const skeleton = skeletonToDocument({
     joints: made.skeleton.joints.map((j, i) => ({ name: j.name, rest: world[0][i].map(round) as WorldPoint })),
     segments: made.skeleton.segments,
-  });
+  }, '', made.mapping.rigidGroups);
   const frames = flipbookFromMotion(made.skeleton, world, CAMERA, { seed: 19910501, hold: HOLD, idPrefix: 'jump', floorY: 0 });
-  // Posed against the skeleton as the app sees it (lengths from the rounded rest pose).
-  const poses = demoPoses(documentSkeleton(skeleton).skeleton, skeleton, frames, world);
+  // Posed against the skeleton as the app sees it (lengths from the rounded rest pose, its rigid groups).
+  const view = documentSkeleton(skeleton);
+  const poses = demoPoses(view.skeleton, view.rigidGroups, skeleton, frames, world);
   const built = builtDocument({ name: 'Jump (demo)', fps: FPS, camera: CAMERA, grid: GRID, skeleton, poses, frames });
   if (!built.ok) throw new Error(`make-demo: the generated document does not load: ${built.error}`);
   // The finished shot: costume, lights and a moving render camera (see demoShot.ts).

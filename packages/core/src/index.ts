@@ -23,6 +23,7 @@ export * from './formats/lift/parseLift.ts';
 export * from './formats/lift/pose3dChunks.ts';
 export * from './formats/lift/parsePose3d.ts';
 export * from './formats/lift/liftToPose3d.ts';
+export * from './formats/lift/liftFromProject.ts';
 export * from './formats/bvh/parseBvh.ts';
 export * from './formats/bvh/bvhForwardKinematics.ts';
 export * from './formats/bvh/bipedJoints.ts';

@@ -228,7 +228,7 @@ export class InterchangePanel {
       const rest = made.skeleton.joints.map((j) => j.rest);
       const [dx, dy, dz] = standAt(rest, [0, 0, 0]);
       const placed = { ...made.skeleton, joints: made.skeleton.joints.map((j) => ({ ...j, rest: [j.rest[0] + dx, j.rest[1] + dy, j.rest[2] + dz] as WorldPoint })) };
-      const applied = this.host.build.edit(`Import skeleton ${file.name}`, (d) => replaceSkeleton(d, skeletonToDocument(placed, `${newId()}-`)));
+      const applied = this.host.build.edit(`Import skeleton ${file.name}`, (d) => replaceSkeleton(d, skeletonToDocument(placed, `${newId()}-`, made.mapping.rigidGroups)));
       if (!applied) return 'the skeleton was refused (see the message)';
       for (const v of this.host.build.viewports) v.frame(this.host.store.document.scene.skeleton.points.map((p) => p.rest));
       this.host.notify(`Imported the ${placed.joints.length}-point skeleton of ${file.name}${made.mapping.family ? ` (${made.mapping.family} rig)` : ''}. Undo brings back the previous skeleton.`);

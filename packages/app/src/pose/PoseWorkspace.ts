@@ -512,7 +512,8 @@ export class PoseWorkspace {
     const solving: Solving = { worker, frameIds: indices.map((i) => doc.frames[i].id), skeleton: doc.scene.skeleton, camera: doc.scene.camera };
     this.solving = solving;
     this.ui.showProgress('running', `Solving ${indices.length} frames…`, null);
-    const request: SolveRequest = { skeleton: documentSkeleton(doc.scene.skeleton).skeleton, camera: doc.scene.camera, frames, fps: doc.scene.fps };
+    const view = documentSkeleton(doc.scene.skeleton);
+    const request: SolveRequest = { skeleton: view.skeleton, camera: doc.scene.camera, frames, fps: doc.scene.fps, rigidGroups: view.rigidGroups };
     return new Promise((resolve) => {
       const finish = (message: string, state: 'done' | 'failed') => {
         worker.terminate();

@@ -1,4 +1,5 @@
 import {
+  documentSequence,
   documentSkeleton,
   drawingAtTime,
   drawingStart,
@@ -332,19 +333,7 @@ function clearBaked(doc: ProjectDocument): ProjectDocument {
 
 /** The frames a sequence solve works on, in `[from, to]`: those with drawn targets, with their inputs. */
 export function sequenceInput(rig: PoseRig, doc: ProjectDocument, from: number, to: number): { indices: number[]; frames: FrameInput[] } {
-  const indices: number[] = [];
-  const frames: FrameInput[] = [];
-  for (let i = Math.max(0, from); i <= Math.min(to, doc.frames.length - 1); i++) {
-    const e = poseEntry(doc, i);
-    if (!e || !Object.keys(e.targets).length) continue;
-    indices.push(i);
-    frames.push({
-      targets: rig.view.pointIds.map((id) => e.targets[id]),
-      pins: rig.view.pointIds.map((id) => e.pins[id]),
-      flips: rig.view.segmentIds.map((id) => e.flips[id]),
-    });
-  }
-  return { indices, frames };
+  return documentSequence(doc, rig.view, from, to);
 }
 
 /** Writes a sequence solve's poses back onto the frames it solved, keeping everything else of each pose. */

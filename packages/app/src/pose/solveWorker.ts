@@ -1,5 +1,5 @@
 /// <reference lib="webworker" />
-import { bipedPriorsByName, makeProblem, solveAuto, type Camera, type FrameInput, type Skeleton, type WorldPoint } from '@flipbook3d/core';
+import { bipedPriorsByName, makeProblem, solveAuto, type Camera, type FrameInput, type RigidGroup, type Skeleton, type WorldPoint } from '@flipbook3d/core';
 
 /** What the app asks the worker to solve: one sequence of posed drawings. */
 export interface SolveRequest {
@@ -7,6 +7,8 @@ export interface SolveRequest {
   camera: Camera;
   frames: FrameInput[];
   fps: number;
+  /** The skeleton's rigid bodies, stored in the project (`documentSkeleton(...).rigidGroups`). */
+  rigidGroups: RigidGroup[];
 }
 
 /** Per frame: automatic flips the solve was unsure of (confidence < 0.5) and limbs drawn too long. */
@@ -33,7 +35,7 @@ const PROGRESS_MS = 50;
  * reports it (limb by limb, then frames in chunks), then one {@link SolveReply}.
  */
 self.onmessage = (e: MessageEvent<SolveRequest>) => {
-  const { skeleton, camera, frames, fps } = e.data;
+  const { skeleton, camera, frames, fps, rigidGroups } = e.data;
   try {
     const problem = makeProblem(skeleton, camera);
     let last = -Infinity;
@@ -43,7 +45,7 @@ self.onmessage = (e: MessageEvent<SolveRequest>) => {
       last = now;
       postMessage({ progress: { done, total } } satisfies SolveProgress);
     };
-    const r = solveAuto(problem, frames, { fps, priors: bipedPriorsByName(skeleton), onProgress });
+    const r = solveAuto(problem, frames, { fps, priors: bipedPriorsByName(skeleton), rigidGroups, onProgress });
     const reply: SolveReply = {
       ok: true,
       positions: r.frames.map((f) => f.pose.positions),

@@ -1,10 +1,11 @@
+import { z } from 'zod';
 import { loadDocument } from './loadDocument.ts';
-import type { DocumentCamera, DocumentPose, DocumentSkeleton, Frame, Grid, ProjectDocument } from './schema.ts';
+import { rigidGroupSchema, type DocumentCamera, type DocumentPose, type DocumentSkeleton, type Frame, type Grid, type ProjectDocument } from './schema.ts';
 
 /** The pose fields an importer fills; later versions' extra pose fields take their defaults. */
 export type BuiltPose = Pick<DocumentPose, 'targets' | 'pins' | 'flips' | 'key' | 'positions'>;
 
-/** What an importer makes: a version-3 scene (camera, grid, skeleton, poses) and its drawings. */
+/** What an importer makes: a version-3 scene (camera, grid, skeleton, poses) and its drawings, plus the skeleton's rigid groups (version 6). */
 export interface BuiltScene {
   name: string;
   fps: number;
@@ -19,7 +20,8 @@ export interface BuiltScene {
  * A current-version document from an importer's scene. The scene is written as a version-3
  * file and loaded like one, so the migrations add whatever later versions hold (costume,
  * keyframe easing) with their defaults, and the result is validated: a problem in what the
- * importer made is reported as a sentence naming the path, not saved.
+ * importer made is reported as a sentence naming the path, not saved. The skeleton's rigid groups,
+ * which version 3 had no place for, are validated and put back after the migrations.
  */
 export function builtDocument(scene: BuiltScene): { ok: true; document: ProjectDocument } | { ok: false; error: string } {
   const loaded = loadDocument({
@@ -31,5 +33,14 @@ export function builtDocument(scene: BuiltScene): { ok: true; document: ProjectD
     reference: null,
     frames: scene.frames,
   });
-  return loaded.ok ? { ok: true, document: loaded.document } : { ok: false, error: loaded.error.message };
+  if (!loaded.ok) return { ok: false, error: loaded.error.message };
+  const groups = scene.skeleton.rigidGroups;
+  if (!groups?.length) return { ok: true, document: loaded.document };
+  const checked = z.array(rigidGroupSchema).safeParse(groups);
+  if (!checked.success) {
+    const issue = checked.error.issues[0];
+    return { ok: false, error: `The project is damaged: ${['scene', 'skeleton', 'rigidGroups', ...issue.path].join('.')}: ${issue.message}.` };
+  }
+  const doc = loaded.document;
+  return { ok: true, document: { ...doc, scene: { ...doc.scene, skeleton: { ...doc.scene.skeleton, rigidGroups: checked.data } } } };
 }

@@ -3,6 +3,9 @@ import { describe, expect, it } from 'vitest';
 import { makeSkeleton } from '../skeleton/skeleton.ts';
 import { documentSkeleton, skeletonToDocument } from './documentSkeleton.ts';
 import { parseDocument } from './loadDocument.ts';
+import type { ProjectDocument } from './schema.ts';
+import { serializeDocument } from './serializeDocument.ts';
+import { addSegment, deletePoints, deleteSegments, renamePoint, type SkeletonEditResult } from './skeletonEdits.ts';
 
 const v3 = () => {
   const r = parseDocument(readFileSync(new URL('./fixtures/v3.flipbook3d', import.meta.url), 'utf8'));
@@ -42,5 +45,65 @@ describe('the document skeleton as a core skeleton', () => {
 
   it('throws on a segment naming an unknown point, which validation never lets through', () => {
     expect(() => documentSkeleton({ points: [], segments: [{ id: 's', a: 'x', b: 'y' }] })).toThrow('documentSkeleton: segment names unknown point id "x"');
+  });
+});
+
+describe('the document skeleton\'s rigid groups', () => {
+  const v6 = () => {
+    const r = parseDocument(readFileSync(new URL('./fixtures/v6.flipbook3d', import.meta.url), 'utf8'));
+    if (!r.ok) throw new Error(r.error.message);
+    return r.document;
+  };
+  const edited = (r: SkeletonEditResult) => {
+    if (!r.ok) throw new Error(r.message);
+    // Saved and opened again, as a user would: the edited file must still load.
+    const again = parseDocument(serializeDocument(r.document));
+    if (!again.ok) throw new Error(again.error.message);
+    return again.document;
+  };
+  const groupsOf = (doc: ProjectDocument) => documentSkeleton(doc.scene.skeleton).rigidGroups;
+
+  it('resolve to joint and segment indices, a segment found by its end points in either order', () => {
+    // Points c n l r e are joints 0-4; segments sn sl sr(r-c) se are 0-3.
+    expect(groupsOf(v6())).toEqual([{ joint: 0, segments: [0, 1, 2] }]);
+  });
+
+  it('are none for a skeleton that stores none', () => {
+    expect(documentSkeleton(v3().scene.skeleton).rigidGroups).toEqual([]);
+  });
+
+  it('drop a segment deleted by a skeleton edit, then the whole group once fewer than two are left, without failing to load', () => {
+    const one = edited(deleteSegments(v6(), new Set(['sl'])));
+    expect(groupsOf(one)).toEqual([{ joint: 0, segments: [0, 1] }]);
+    const two = edited(deleteSegments(one, new Set(['sn'])));
+    expect(groupsOf(two)).toEqual([]);
+    expect(documentSkeleton(two.scene.skeleton).skeleton.segments).toHaveLength(2);
+  });
+
+  it('drop the segments of a deleted point, and the group of a deleted joint', () => {
+    const shoulder = edited(deletePoints(v6(), new Set(['r'])));
+    expect(groupsOf(shoulder)).toEqual([{ joint: 0, segments: [0, 1] }]);
+    expect(groupsOf(edited(deletePoints(v6(), new Set(['c']))))).toEqual([]);
+  });
+
+  it('keep a segment deleted and drawn again between the same points, and survive renaming a point', () => {
+    const gone = edited(deleteSegments(v6(), new Set(['sn'])));
+    const back = edited(addSegment(gone, { id: 'sn2', a: 'n', b: 'c' }));
+    expect(groupsOf(back)).toEqual([{ joint: 0, segments: [3, 0, 1] }]);
+    expect(groupsOf(edited(renamePoint(v6(), 'c', 'upper chest')))).toEqual(groupsOf(v6()));
+  });
+
+  it('ignore a segment that does not touch the group\'s joint, or is listed twice', () => {
+    const doc = v6();
+    doc.scene.skeleton.rigidGroups = [{ joint: 'c', segments: [['c', 'n'], ['n', 'c'], ['l', 'e']] }];
+    expect(groupsOf(doc)).toEqual([]);
+  });
+
+  it('round-trip core rigid groups through the document form', () => {
+    const view = documentSkeleton(v6().scene.skeleton);
+    const doc = skeletonToDocument(view.skeleton, 'x-', view.rigidGroups);
+    expect(doc.rigidGroups).toEqual([{ joint: 'x-p0', segments: [['x-p0', 'x-p1'], ['x-p0', 'x-p2'], ['x-p0', 'x-p3']] }]);
+    expect(documentSkeleton(doc).rigidGroups).toEqual(view.rigidGroups);
+    expect(skeletonToDocument(view.skeleton)).not.toHaveProperty('rigidGroups');
   });
 });

@@ -7,6 +7,7 @@ export * from './edits.ts';
 export * from './timeline.ts';
 export * from './sceneProblems.ts';
 export * from './documentSkeleton.ts';
+export * from './documentSequence.ts';
 export * from './skeletonEdits.ts';
 export * from './sceneEdits.ts';
 export * from './objectSchema.ts';

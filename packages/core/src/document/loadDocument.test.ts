@@ -33,7 +33,7 @@ describe('migrations', () => {
 
   it('cel-layers-and-scene turns a version 1 file into exactly this version 2 document', () => {
     const r = mustLoad(fixture('v1.flipbook3d'));
-    expect(r.migrated).toEqual(['cel-layers-and-scene', 'skeleton-and-poses', 'costume-and-animation', 'cel-layer-objects']);
+    expect(r.migrated).toEqual(['cel-layers-and-scene', 'skeleton-and-poses', 'costume-and-animation', 'cel-layer-objects', 'rigid-groups']);
     const [celLayers] = MIGRATIONS;
     expect(celLayers.migrate(celLayers.schema.parse(JSON.parse(fixture('v1.flipbook3d'))) as never)).toEqual({
       format: 'flipbook3d',
@@ -61,7 +61,7 @@ describe('migrations', () => {
 
   it('skeleton-and-poses turns the version 2 fixture into exactly this version 3 document', () => {
     const r = mustLoad(fixture('v2.flipbook3d'));
-    expect(r.migrated).toEqual(['skeleton-and-poses', 'costume-and-animation', 'cel-layer-objects']);
+    expect(r.migrated).toEqual(['skeleton-and-poses', 'costume-and-animation', 'cel-layer-objects', 'rigid-groups']);
     const skeletonAndPoses = MIGRATIONS[1];
     expect(skeletonAndPoses.migrate(skeletonAndPoses.schema.parse(JSON.parse(fixture('v2.flipbook3d'))) as never)).toEqual({
       format: 'flipbook3d',
@@ -92,7 +92,7 @@ describe('migrations', () => {
 
   it('costume-and-animation turns the version 3 fixture into exactly this version 4 document', () => {
     const r = mustLoad(fixture('v3.flipbook3d'));
-    expect(r.migrated).toEqual(['costume-and-animation', 'cel-layer-objects']);
+    expect(r.migrated).toEqual(['costume-and-animation', 'cel-layer-objects', 'rigid-groups']);
     const v3 = JSON.parse(fixture('v3.flipbook3d'));
     const costumeAndAnimation = MIGRATIONS[2];
     expect(costumeAndAnimation.migrate(costumeAndAnimation.schema.parse(v3) as never)).toEqual({
@@ -110,8 +110,8 @@ describe('migrations', () => {
 
   it('cel-layer-objects turns the version 4 fixture into exactly the same document at version 5', () => {
     const r = mustLoad(fixture('v4.flipbook3d'));
-    expect(r.migrated).toEqual(['cel-layer-objects']);
-    expect(r.document).toEqual({ ...JSON.parse(fixture('v4.flipbook3d')), version: 5 });
+    expect(r.migrated).toEqual(['cel-layer-objects', 'rigid-groups']);
+    expect(r.document).toEqual({ ...JSON.parse(fixture('v4.flipbook3d')), version: 6 });
   });
 
   it('cel-layer-objects keeps every drawing, pose and object of the real version 4 demo file', () => {
@@ -119,9 +119,22 @@ describe('migrations', () => {
     expect(v4.version).toBe(4);
     const r = loadDocument(v4);
     if (!r.ok) throw new Error(r.error.message);
-    expect(r.migrated).toEqual(['cel-layer-objects']);
-    expect(r.document).toEqual({ ...v4, version: 5 });
+    expect(r.migrated).toEqual(['cel-layer-objects', 'rigid-groups']);
+    expect(r.document).toEqual({ ...v4, version: 6 });
     expect(r.document.scene.objects.length).toBeGreaterThan(0);
+  });
+
+  it('rigid-groups turns the version 5 fixture into exactly the same document at version 6, with no rigid groups', () => {
+    const r = mustLoad(fixture('v5.flipbook3d'));
+    expect(r.migrated).toEqual(['rigid-groups']);
+    expect(r.document).toEqual({ ...JSON.parse(fixture('v5.flipbook3d')), version: 6 });
+    expect(r.document.scene.skeleton.rigidGroups).toBeUndefined();
+  });
+
+  it('drops rigid groups written into a version 5 file, which had no place for them, like any unknown field', () => {
+    const v5 = JSON.parse(fixture('v5.flipbook3d'));
+    v5.scene.skeleton.rigidGroups = [{ joint: 'p2', segments: [['p2', 'p1'], ['p2', 'p3']] }];
+    expect(mustLoad(JSON.stringify(v5)).document.scene.skeleton.rigidGroups).toBeUndefined();
   });
 
   it('refuses a version 4 file holding a cel layer, naming the path in the file as written', () => {
@@ -142,9 +155,25 @@ describe('migrations', () => {
 });
 
 describe('loading a file of every version', () => {
-  it('reads the version 5 fixture without migrating and keeps its cel layer', () => {
-    const r = mustLoad(fixture('v5.flipbook3d'));
+  it('reads the version 6 fixture without migrating, keeps its rigid groups and writes them back', () => {
+    const r = mustLoad(fixture('v6.flipbook3d'));
     expect(r.migrated).toEqual([]);
+    expect(r.document.scene.skeleton.rigidGroups).toEqual([{ joint: 'c', segments: [['c', 'n'], ['c', 'l'], ['c', 'r']] }]);
+    const again = mustLoad(serializeDocument(r.document)).document;
+    expect(again).toEqual(r.document);
+  });
+
+  it('names the path of a rigid group segment that is not a pair of point ids', () => {
+    const v6 = JSON.parse(fixture('v6.flipbook3d'));
+    v6.scene.skeleton.rigidGroups[0].segments[1] = ['c'];
+    expect(mustFail(v6).path).toBe('scene.skeleton.rigidGroups.0.segments.1');
+    v6.scene.skeleton.rigidGroups[0].segments[1] = ['c', ''];
+    expect(mustFail(v6).path).toBe('scene.skeleton.rigidGroups.0.segments.1.1');
+  });
+
+  it('reads the version 5 fixture and keeps its cel layer', () => {
+    const r = mustLoad(fixture('v5.flipbook3d'));
+    expect(r.migrated).toEqual(['rigid-groups']);
     const cel = r.document.scene.objects.find((o) => o.id === 'cel')!;
     expect(cel.shape).toEqual({ kind: 'cel', layer: 'clean', width: 1.6, offset: 1, overlay: false });
     expect(cel.tracks.color.map((k) => k.value)).toEqual([[1, 1, 1], [1, 0, 0]]);
@@ -163,7 +192,7 @@ describe('loading a file of every version', () => {
 
   it('reads the version 4 fixture and keeps its objects, meshes and render camera', () => {
     const r = mustLoad(fixture('v4.flipbook3d'));
-    expect(r.migrated).toEqual(['cel-layer-objects']);
+    expect(r.migrated).toEqual(['cel-layer-objects', 'rigid-groups']);
     const { objects, meshes, renderCamera } = r.document.scene;
     expect(objects.map((o) => `${o.id}:${o.shape.kind}`)).toEqual(['thigh:cylinder', 'eye:sphere', 'shotcam:camera', 'sun:light', 'rock:mesh', 'title:text']);
     expect(objects[0].parent).toEqual({ kind: 'segment', id: 's1' });

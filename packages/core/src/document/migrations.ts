@@ -2,6 +2,7 @@ import { z } from 'zod';
 import { v2Schema, type V2Document } from './frozen/v2Schema.ts';
 import { v3Schema, type V3Document } from './frozen/v3Schema.ts';
 import { v4Schema, type V4Document } from './frozen/v4Schema.ts';
+import { v5Schema, type V5Document } from './frozen/v5Schema.ts';
 import { CURRENT_VERSION } from './schema.ts';
 
 /**
@@ -133,8 +134,22 @@ const celLayerObjects: Migration = {
   migrate: (doc: V4Document) => ({ ...doc, version: 5 }),
 };
 
+/**
+ * Version 5 -> 6: the skeleton may carry rigid groups (`skeleton.rigidGroups`: segments that move
+ * as one body, which the sequence solve chooses together; absent means none). A version 5 file
+ * never recorded them, so it is kept as it was — solved limb by limb as before, until the capture
+ * is imported again; the version rises so that an older app refuses a file holding them rather
+ * than dropping them unseen on its next save.
+ */
+const rigidGroups: Migration = {
+  name: 'rigid-groups',
+  from: 5,
+  schema: v5Schema,
+  migrate: (doc: V5Document) => ({ ...doc, version: 6 }),
+};
+
 /** Every migration, oldest first: `MIGRATIONS[i]` upgrades version `i + 1`. */
-export const MIGRATIONS: readonly Migration[] = [celLayersAndScene, skeletonAndPoses, costumeAndAnimation, celLayerObjects];
+export const MIGRATIONS: readonly Migration[] = [celLayersAndScene, skeletonAndPoses, costumeAndAnimation, celLayerObjects, rigidGroups];
 
 /**
  * Checks that migrations form one unbroken chain from version 1 up to `current`. A broken chain

@@ -14,7 +14,7 @@ import { sceneProblems } from './sceneProblems.ts';
  */
 export const DOCUMENT_FORMAT = 'flipbook3d';
 /** The version this code writes. Files with a higher version are refused, never mangled. */
-export const CURRENT_VERSION = 5;
+export const CURRENT_VERSION = 6;
 
 const finite = z.number().refine(Number.isFinite, { message: 'expected a finite number' });
 const vec3 = z.tuple([finite, finite, finite]);
@@ -112,13 +112,30 @@ export const skeletonPointSchema = z.object({
 export const skeletonSegmentSchema = z.object({ id, a: id, b: id });
 
 /**
+ * Segments meeting at point `joint` that move as one rigid body with it (a chest with its neck
+ * and collar bones, a hand with its knuckles), as core's `RigidGroup`: the sequence solve
+ * chooses their toward/away states together. Each segment is named by its two end points' ids
+ * (either order), not by its segment id, so deleting and redrawing a segment between the same
+ * points keeps it in the group. What no longer resolves — a deleted point or segment — is
+ * dropped when the skeleton is built (`documentSkeleton`), never refused: a group is a hint to
+ * the solver, and a skeleton edit must not make the file invalid.
+ */
+export const rigidGroupSchema = z.object({
+  joint: id,
+  segments: z.array(z.tuple([id, id])),
+});
+
+/**
  * The skeleton as built: a point-and-segment graph (branches, cycles and several parts are all
  * allowed). Core's solver form is derived by `documentSkeleton`. Every segment has a rest length
- * of at least {@link MIN_SEGMENT_LENGTH}; ids and names are unique.
+ * of at least {@link MIN_SEGMENT_LENGTH}; ids and names are unique. `rigidGroups` (since version
+ * 6) are the rigid bodies a motion capture showed (empty for a skeleton drawn by hand).
  */
 export const skeletonSchema = z.object({
   points: z.array(skeletonPointSchema),
   segments: z.array(skeletonSegmentSchema),
+  /** Optional, as no groups: a skeleton built by hand, or with a template, has none. */
+  rigidGroups: z.array(rigidGroupSchema).optional(),
 });
 
 /**
@@ -214,6 +231,7 @@ export type DocumentPlane = z.infer<typeof planeSchema>;
 export type SkeletonPoint = z.infer<typeof skeletonPointSchema>;
 export type SkeletonSegment = z.infer<typeof skeletonSegmentSchema>;
 export type DocumentSkeleton = z.infer<typeof skeletonSchema>;
+export type DocumentRigidGroup = z.infer<typeof rigidGroupSchema>;
 export type Grid = z.infer<typeof gridSchema>;
 export type DocumentPose = z.infer<typeof poseSchema>;
 /** A validated project document of the current version. */

@@ -145,7 +145,8 @@ export function deletePoints(doc: ProjectDocument, ids: ReadonlySet<string>): Sk
   const segments = skeleton.segments.filter((s) => !(ids.has(s.a) || ids.has(s.b)));
   return commit(
     doc,
-    { points: skeleton.points.filter((p) => !ids.has(p.id)), segments },
+    // Rigid groups are kept as they are: what no longer resolves is dropped when the skeleton is built.
+    { ...skeleton, points: skeleton.points.filter((p) => !ids.has(p.id)), segments },
     prunePoses(doc.scene.poses, ids, new Set(gone.map((s) => s.id))),
   );
 }
@@ -227,7 +228,7 @@ export function mirrorPoints(doc: ProjectDocument, ids: ReadonlySet<string>, pla
   const copies = skeleton.segments
     .filter((s) => image.has(s.a) && image.has(s.b) && (image.get(s.a) !== s.a || image.get(s.b) !== s.b))
     .map((s) => ({ id: newId(), a: image.get(s.a)!, b: image.get(s.b)! }));
-  return commit(doc, { points: [...skeleton.points, ...added], segments: [...skeleton.segments, ...copies] });
+  return commit(doc, { ...skeleton, points: [...skeleton.points, ...added], segments: [...skeleton.segments, ...copies] });
 }
 
 /**

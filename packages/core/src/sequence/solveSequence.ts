@@ -1,3 +1,4 @@
+import type { RigidGroup } from '../skeleton/rigidGroups.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { solveFrames, type FrameMode } from '../solve/solveSequence.ts';
 import { bipedPriorsByName } from './posePriors.ts';
@@ -14,6 +15,10 @@ export interface SolveSequenceOptions {
   refineSequence?: boolean;
   /** `auto` only: estimate and divide out a drifting drawing scale (see {@link AutoOptions}). */
   drawingScale?: boolean;
+  /** `auto` only: segments that move as one rigid body (see {@link AutoOptions}); a project from a capture stores them. */
+  rigidGroups?: RigidGroup[];
+  /** `auto` only: the drawings' frame rate (see {@link AutoOptions}); a project knows it. */
+  fps?: number;
 }
 
 /**
@@ -29,6 +34,8 @@ export function solveSequence(problem: SolveProblem, frames: FrameInput[], optio
     const stages = {
       ...(options.refineSequence === undefined ? {} : { refineSequence: options.refineSequence }),
       ...(options.drawingScale === undefined ? {} : { drawingScale: options.drawingScale }),
+      ...(options.rigidGroups === undefined ? {} : { rigidGroups: options.rigidGroups }),
+      ...(options.fps === undefined ? {} : { fps: options.fps }),
     };
     return solveAuto(problem, frames, { priors: bipedPriorsByName(problem.skeleton), onProgress, ...stages }).frames;
   }

@@ -87,10 +87,11 @@ export type BvhSceneResult = { ok: true; value: BvhScene } | { ok: false; error:
 
 /**
  * A complete project from a BVH clip: its skeleton (the biped when a rig preset matches, else
- * every joint; built in the first used frame's pose), one stick-figure drawing per `step`
- * capture frames seen through the drawing camera, and each drawing's pose — targets (the
- * points' projections), flips read off the capture, and the captured 3D positions. Never
- * throws on bad input: a damaged file or an option out of range gives `{ ok: false, error }`.
+ * every joint; built in the first used frame's pose, with the rigid groups the capture shows),
+ * one stick-figure drawing per `step` capture frames seen through the drawing camera, and each
+ * drawing's pose — targets (the points' projections), flips read off the capture, and the
+ * captured 3D positions. Never throws on bad input: a damaged file or an option out of range
+ * gives `{ ok: false, error }`.
  */
 export function bvhToScene(text: string, options: Partial<BvhSceneOptions> = {}): BvhSceneResult {
   const o = { ...BVH_SCENE_DEFAULTS, ...options };
@@ -145,7 +146,7 @@ export function bvhToScene(text: string, options: Partial<BvhSceneOptions> = {})
   const camera = o.camera ?? fitCamera(world, o.view);
   const grid = fitGrid(world, o.view);
   const frames = flipbookFromMotion(skeleton, world, camera, { ...o.flipbook, hold });
-  const docSkeleton = skeletonToDocument({ joints: skeleton.joints.map((j, i) => ({ ...j, rest: world[0][i] })), segments: skeleton.segments });
+  const docSkeleton = skeletonToDocument({ joints: skeleton.joints.map((j, i) => ({ ...j, rest: world[0][i] })), segments: skeleton.segments }, '', mapping.rigidGroups);
   const view = cameraFrame(camera);
   const tolerance = 1e-9 * (figureHeight(skeleton) || 1);
   const poses: Record<string, BuiltPose> = {};

@@ -1,7 +1,8 @@
 import { makeProblem } from '../../solve/problem.ts';
 import { solveSequence, type LiftMode } from '../../sequence/solveSequence.ts';
-import { parseLift } from './parseLift.ts';
-import type { ParseResult } from './parseJson.ts';
+import { isProjectJson, liftFromProject } from './liftFromProject.ts';
+import { liftFromJson } from './parseLift.ts';
+import { parseJson, type ParseResult } from './parseJson.ts';
 import { pose3dChunks } from './pose3dChunks.ts';
 
 /** Options for {@link liftToPose3d}; every field is optional. */
@@ -40,20 +41,26 @@ export interface LiftOutput {
 }
 
 /**
- * `flipbook3d lift` as one function: reads a `flipbook3d.lift/1` text, solves every frame and
- * returns the `flipbook3d.pose3d/1` output as lazy chunks plus what the solver has to say. Bad
- * input comes back as `{ ok: false, error }` naming the field (see {@link parseLift}).
+ * `flipbook3d lift` as one function: reads a `flipbook3d.lift/1` text — or a `.flipbook3d`
+ * project, whose posed drawings are lifted with its frame rate and rigid groups (see
+ * {@link liftFromProject}) — solves every frame and returns the `flipbook3d.pose3d/1` output as
+ * lazy chunks plus what the solver has to say. Bad input comes back as `{ ok: false, error }`
+ * naming the field (see {@link parseLift}).
  */
 export function liftToPose3d(text: string, options: LiftOptions = {}): ParseResult<LiftOutput> {
-  const parsed = parseLift(text);
+  const json = parseJson(text);
+  if (!json.ok) return json;
+  const parsed = isProjectJson(json.value) ? liftFromProject(json.value) : liftFromJson(json.value);
   if (!parsed.ok) return parsed;
-  const { skeleton, camera, frames } = parsed.value;
+  const { skeleton, camera, frames, fps, rigidGroups } = parsed.value;
   const mode = options.mode ?? parsed.value.mode;
   const solutions = solveSequence(makeProblem(skeleton, camera), frames, {
     mode,
     onProgress: options.onProgress,
     refineSequence: options.refineSequence,
     drawingScale: options.drawingScale,
+    fps,
+    rigidGroups,
   });
 
   const kept = new Map<number, DepthKeptNotice>();

@@ -1,6 +1,7 @@
 import { cameraProblem, type Camera } from '../../camera/camera.ts';
 import type { PixelPoint, Vec3, WorldPoint } from '../../math/vec3.ts';
 import type { Flip } from '../../skeleton/pose.ts';
+import type { RigidGroup } from '../../skeleton/rigidGroups.ts';
 import { makeSkeleton, type Joint, type JointId, type SegmentId, type Skeleton } from '../../skeleton/skeleton.ts';
 import type { FrameInput } from '../../solve/problem.ts';
 import type { LiftMode } from '../../sequence/solveSequence.ts';
@@ -16,6 +17,10 @@ export interface LiftInput {
   frames: FrameInput[];
   /** `options.mode`, `auto` when the file does not say. */
   mode: LiftMode;
+  /** A project's frame rate (`auto`'s smoothness prior); a lift file has none, and `auto`'s default applies. */
+  fps?: number;
+  /** A project's rigid groups (see {@link liftFromProject}); a lift file has none. */
+  rigidGroups?: RigidGroup[];
 }
 
 /**

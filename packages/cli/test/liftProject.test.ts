@@ -1,0 +1,90 @@
+import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import {
+  bipedPriorsByName,
+  bvhToSkeleton,
+  documentSequence,
+  documentSkeleton,
+  liftFromProject,
+  liftToPose3d,
+  makeProblem,
+  parseBvh,
+  parseDocument,
+  parsePose3d,
+  pose3dChunks,
+  serializeDocument,
+  solveAuto,
+  type ProjectDocument,
+} from '@flipbook3d/core';
+import { afterAll, describe, expect, it } from 'vitest';
+import { listMocapClips, readMocapClip } from '../../core/test-support/mocapClips.ts';
+import { run } from './runBin.ts';
+
+const dir = mkdtempSync(join(tmpdir(), 'flipbook3d-lift-project-'));
+afterAll(() => rmSync(dir, { recursive: true, force: true }));
+
+/** A Daz rig with hands and twist bones: its full skeleton has rigid bodies (knuckles, chest, twist bones) the capture shows. */
+const kata = listMocapClips().find((c) => c.file.endsWith('martial_03_kata.bvh'))!;
+/** 60 drawings, every 4th capture frame: enough for the sequence solve, small enough to stay quick. */
+const STEP = 4;
+const LAST = 59 * STEP;
+
+const load = (path: string): ProjectDocument => {
+  const r = parseDocument(readFileSync(path, 'utf8'));
+  if (!r.ok) throw new Error(r.error.message);
+  return r.document;
+};
+
+describe('flipbook3d lift of a project made from motion capture', () => {
+  const project = join(dir, 'kata.flipbook3d');
+  const converted = run(['from-bvh', kata.path, '-o', project, '--skeleton', 'full', '--capture-fps', String(kata.trueFps), '--step', String(STEP), '--last', String(LAST)]);
+  const parsed = parseBvh(readMocapClip(kata));
+  if (!parsed.ok) throw new Error(parsed.error);
+  const made = bvhToSkeleton(parsed.clip, { majorLimbs: false, names: 'biped', restFrame: 0 });
+  if (!made.ok) throw new Error(made.error);
+
+  it('stores the rigid groups bvhToSkeleton reads off the clip, in the project file', async () => {
+    expect((await converted).code).toBe(0);
+    const doc = load(project);
+    expect(doc.frames).toHaveLength(60);
+    expect(made.mapping.rigidGroups.length).toBeGreaterThan(20);
+    expect(doc.scene.skeleton.rigidGroups).toHaveLength(made.mapping.rigidGroups.length);
+    expect(documentSkeleton(doc.scene.skeleton).rigidGroups).toEqual(made.mapping.rigidGroups);
+  });
+
+  it('--mode auto gives exactly the poses of solveAuto called with those rigid groups and the project\'s frame rate', async () => {
+    expect((await converted).code).toBe(0);
+    const out = join(dir, 'kata.pose3d.json');
+    const r = await run(['lift', project, '--mode', 'auto', '-o', out]);
+    expect(r.code).toBe(0);
+    const doc = load(project);
+    const view = documentSkeleton(doc.scene.skeleton);
+    const { frames } = documentSequence(doc, view);
+    const solved = solveAuto(makeProblem(view.skeleton, doc.scene.camera), frames, {
+      fps: doc.scene.fps,
+      priors: bipedPriorsByName(view.skeleton),
+      rigidGroups: made.mapping.rigidGroups,
+    });
+    const text = readFileSync(out, 'utf8');
+    expect(text).toBe([...pose3dChunks(view.skeleton, solved.frames)].join(''));
+    expect(parsePose3d(text).ok).toBe(true);
+  });
+
+  it('hands the solver the project\'s rigid groups and frame rate on the way', async () => {
+    expect((await converted).code).toBe(0);
+    const doc = load(project);
+    const input = liftFromProject(JSON.parse(readFileSync(project, 'utf8')));
+    if (!input.ok) throw new Error(input.error);
+    expect(input.value.rigidGroups).toEqual(made.mapping.rigidGroups);
+    expect(input.value.fps).toBe(doc.scene.fps);
+    expect(input.value.frames).toHaveLength(60);
+  });
+
+  it('refuses a project with nothing posed, naming why', async () => {
+    expect((await converted).code).toBe(0);
+    const doc = load(project);
+    const blank = serializeDocument({ ...doc, scene: { ...doc.scene, poses: {} } });
+    expect(liftToPose3d(blank)).toEqual({ ok: false, error: 'scene.poses: no drawing has drawn targets, so there is nothing to lift' });
+  });
+});
