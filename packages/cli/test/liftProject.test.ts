@@ -1,8 +1,9 @@
-import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import {
   bipedPriorsByName,
+  bvhToScene,
   bvhToSkeleton,
   documentSequence,
   documentSkeleton,
@@ -19,6 +20,7 @@ import {
 } from '@flipbook3d/core';
 import { afterAll, describe, expect, it } from 'vitest';
 import { listMocapClips, readMocapClip } from '../../core/test-support/mocapClips.ts';
+import { benchmarkCameras, loadMocapTruth } from '../../core/test-support/mocapDrawings.ts';
 import { run } from './runBin.ts';
 
 const dir = mkdtempSync(join(tmpdir(), 'flipbook3d-lift-project-'));
@@ -86,5 +88,58 @@ describe('flipbook3d lift of a project made from motion capture', () => {
     const doc = load(project);
     const blank = serializeDocument({ ...doc, scene: { ...doc.scene, poses: {} } });
     expect(liftToPose3d(blank)).toEqual({ ok: false, error: 'scene.poses: no drawing has drawn targets, so there is nothing to lift' });
+  });
+});
+
+describe('flipbook3d lift of a project: what the stored rigid groups are worth', () => {
+  /** An iClone rig turning as it dribbles, seen from the front: the chest and hands are rigid bodies whose mirror images the drawing cannot tell apart limb by limb. */
+  const dribble = listMocapClips().find((c) => c.file.endsWith('cmu_06_10_basketball_dribble_left_turns_cc.bvh'))!;
+  // The accuracy bench's skeleton (every joint, no End Sites) and its front camera, over the first 2 s at 30 fps.
+  const truth = loadMocapTruth(dribble, 30, 60);
+  const front = benchmarkCameras(truth).find((c) => c.name === 'front')!.camera;
+  const step = dribble.trueFps / 30;
+
+  /**
+   * The project `from-bvh` would make with these options, its hips pinned where they are (as the
+   * bench pins them) and without the flips it reads off the capture, which would tell the solver
+   * every answer: an animator's drawings of the clip, not yet corrected.
+   */
+  const pinnedProject = (): ProjectDocument => {
+    const r = bvhToScene(readMocapClip(dribble), { skeleton: 'full', names: 'bvh', endSites: false, camera: front, captureFps: dribble.trueFps, step, lastFrame: 59 * step });
+    if (!r.ok) throw new Error(r.error);
+    const doc = r.value.document;
+    const hips = doc.scene.skeleton.points[truth.root].id;
+    const poses = Object.fromEntries(Object.entries(doc.scene.poses).map(([id, p]) => [id, { ...p, pins: { [hips]: p.positions[hips] }, flips: {} }]));
+    return { ...doc, scene: { ...doc.scene, poses } };
+  };
+  /** Mean distance (mm) between `lift --mode auto`'s joints and the capture's, for the project written to a file. */
+  const liftError = async (doc: ProjectDocument, name: string): Promise<number> => {
+    const input = join(dir, `${name}.flipbook3d`);
+    writeFileSync(input, serializeDocument(doc));
+    const r = await run(['lift', input, '--mode', 'auto']);
+    expect(r.code).toBe(0);
+    const poses = parsePose3d(r.stdout);
+    if (!poses.ok) throw new Error(poses.error);
+    let sum = 0;
+    let n = 0;
+    doc.frames.forEach((f, k) => {
+      for (const p of doc.scene.skeleton.points) {
+        const a = doc.scene.poses[f.id].positions[p.id];
+        const b = poses.value.frames[k].joints[p.name];
+        sum += Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+        n++;
+      }
+    });
+    return (sum / n) * 1000;
+  };
+
+  it('lifts exact drawings of the clip to within a millimetre of the capture with them, and over 5 mm off without', async () => {
+    const doc = pinnedProject();
+    expect(doc.scene.skeleton.rigidGroups?.length).toBeGreaterThan(20);
+    const without = { ...doc, scene: { ...doc.scene, skeleton: { ...doc.scene.skeleton, rigidGroups: undefined } } };
+    const [withGroups, withoutGroups] = await Promise.all([liftError(doc, 'dribble'), liftError(without, 'dribble-without')]);
+    // Measured: 0.69 mm with the groups, 8.9 mm without (every joint, fingers too, averaged over 60 drawings).
+    expect(withGroups).toBeLessThan(1.5);
+    expect(withoutGroups).toBeGreaterThan(5);
   });
 });
