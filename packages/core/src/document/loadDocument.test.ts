@@ -161,6 +161,9 @@ describe('loading a file of every version', () => {
     expect(r.document.scene.skeleton.rigidGroups).toEqual([{ joint: 'c', segments: [['c', 'n'], ['c', 'l'], ['c', 'r']] }]);
     const again = mustLoad(serializeDocument(r.document)).document;
     expect(again).toEqual(r.document);
+    // Byte for byte, with each group's segments on one line.
+    expect(serializeDocument(again)).toBe(fixture('v6.flipbook3d'));
+    expect(fixture('v6.flipbook3d')).toContain('"segments": [["c","n"],["c","l"],["c","r"]]');
   });
 
   it('names the path of a rigid group segment that is not a pair of point ids', () => {
