@@ -39,10 +39,12 @@ export interface CarriedLimb {
 }
 
 /**
- * Drawing noise left after smoothing, as a share of a limb's length, up to which every rigid body
- * is used (beyond it only those of several limbs away from the root: see {@link chooseSigns}).
+ * Drawing noise left after smoothing, as a share of a limb's length, up to which a drawing counts
+ * as near exact: every rigid body is used (beyond it only those of several limbs away from the
+ * root: see {@link chooseSigns}), appendages are also kept smooth in their body's frame, and the
+ * priors for rough drawings (`rough`, see {@link PosePrior}) are left out.
  */
-const RIGID_NOISE = 0.01;
+const NEAR_EXACT_NOISE = 0.01;
 
 /**
  * A carried limb drawn longer than it is by this share of its length from a candidate costs
@@ -97,7 +99,7 @@ export const MAX_RIGID_TRACKS = 8;
  */
 export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: SignContext): { signs: Int8Array[]; margins: Float64Array[] } {
   const n = tracks.length;
-  // Above RIGID_NOISE the drawn distances between a lone limb and its anchors, or between the
+  // Above NEAR_EXACT_NOISE the drawn distances between a lone limb and its anchors, or between the
   // limbs at the root (a pelvis), say less than each limb's own motion. A body of several limbs
   // further out (a chest with its neck and collar bones, a hand's knuckles, a bone and its twist
   // bone) is chosen as one whatever the noise: its limbs' depths read together outvote the noise
@@ -105,7 +107,7 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
   // 87.8 (exact unchanged). Every third clip, also the root's body: 5% 64.2 → 62.7 mm but whole
   // runs swung both ways by up to 90 mm (mean 74.8 → 77.8, hand model 97.1 → 99.8); also the
   // collar bones, each a lone limb with its anchor: hand model 82.2 → 90.0 mm.
-  const exact = tracks.every((track) => track.residual <= RIGID_NOISE * track.length);
+  const exact = tracks.every((track) => track.residual <= NEAR_EXACT_NOISE * track.length);
   const rigid = ctx.rigid && (exact || (n > 1 && !ctx.rigid.atRoot)) ? ctx.rigid : null;
   if (!rigid && n > 1) {
     const each = tracks.map((track, j) => chooseSigns(problem, [track], { ...ctx, rigid: null, carried: ctx.carried && [ctx.carried[j]] }));
@@ -205,7 +207,8 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
     let cost = 0;
     if (track.priors.length) {
       const dir = normalize(addScaled(scale(vecAt(track.e, t), track.h[t]), vecAt(track.d, t), sign * track.half[t]));
-      for (const prior of track.priors) cost += priorCost(problem.skeleton, prior, track.parent, ctx.positions[t], dir);
+      const rough = track.residual > NEAR_EXACT_NOISE * track.length;
+      for (const prior of track.priors) if (rough || !prior.rough) cost += priorCost(problem.skeleton, prior, track.parent, ctx.positions[t], dir);
     }
     const child = track.hingesBelow.length || (ctx.carried && track.residual === 0) ? at(k, j, sign > 0 ? 0 : 1 << j) : null;
     if (child && ctx.carried && track.residual === 0) cost += carriedTooLong(problem, child, ctx.carried[j], ctx.targets[t]);
@@ -262,7 +265,7 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
     }
   }
   // Like a rigid body, the body's frame is only read off drawings close to exact.
-  const inFrame = n === 1 && tracks[0].bodyFrame && tracks[0].residual <= RIGID_NOISE * tracks[0].length ? inBodyFrame(tracks[0], tracks[0].bodyFrame, candidates, depthNoise, informative, ctx.positions) : null;
+  const inFrame = n === 1 && tracks[0].bodyFrame && tracks[0].residual <= NEAR_EXACT_NOISE * tracks[0].length ? inBodyFrame(tracks[0], tracks[0].bodyFrame, candidates, depthNoise, informative, ctx.positions) : null;
   const body = inFrame ? viterbiSigns(inFrame.candidates, 4, { allowed: allowedK, unary, times: informative, noise: inFrame.noise }) : viterbiSigns(candidates, n, { allowed: allowedK, unary, times: informative, noise: depthNoise });
   const combos = new Int32Array(K);
   for (let k = 0; k < K; k++) combos[k] = pick[2 * k + (body.signs[k] > 0 ? 0 : 1)];

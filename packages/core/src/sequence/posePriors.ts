@@ -1,5 +1,6 @@
 import { cross, dot, normalize, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import type { JointId, SegmentId, Skeleton } from '../skeleton/skeleton.ts';
+import { spanningTree } from '../skeleton/spanningTree.ts';
 
 /**
  * What a body can plausibly do, for the sequence solve to choose between a pose and its mirror
@@ -13,11 +14,16 @@ import type { JointId, SegmentId, Skeleton } from '../skeleton/skeleton.ts';
  * - `outward`: `segment` keeps a component of at least `minOut` (a cosine) along `lateral[1] -
  *   lateral[0]`, the body's sideways axis pointing to the segment's own side: feet turn out, not in;
  *   upper arms do not point into the chest.
+ *
+ * A `rough` prior counts only where the drawing is rough (the sequence solve's tracks measure
+ * its noise): one that true poses break now and then can still settle what a rough drawing
+ * leaves open, while on a near-exact drawing the drawing itself is the better judge.
  */
-export type PosePrior =
+export type PosePrior = (
   | { kind: 'hinge'; upper: SegmentId; lower: SegmentId; axis: [JointId, JointId]; aligned?: boolean }
   | { kind: 'facing'; segment: SegmentId; lateral: [JointId, JointId]; up: [JointId, JointId]; minForward: number }
-  | { kind: 'outward'; segment: SegmentId; lateral: [JointId, JointId]; minOut: number };
+  | { kind: 'outward'; segment: SegmentId; lateral: [JointId, JointId]; minOut: number }
+) & { rough?: boolean };
 
 /** Cost, in squared normalised accelerations, of a prior broken completely. */
 const PRIOR_WEIGHT = 4;
@@ -86,6 +92,7 @@ export function hingesBelow(skeleton: Skeleton, priors: PosePrior[], upper: Segm
 
 /** Canonical biped joints the priors need (see BIPED_JOINTS). */
 type PriorJoint =
+  | 'chest' | 'neck'
   | 'hips' | 'spine' | 'leftHip' | 'leftKnee' | 'leftAnkle' | 'rightHip' | 'rightKnee' | 'rightAnkle'
   | 'leftShoulder' | 'leftElbow' | 'leftWrist' | 'rightShoulder' | 'rightElbow' | 'rightWrist' | 'leftToe' | 'rightToe';
 
@@ -102,7 +109,11 @@ type PriorJoint =
  * the other shoulder (a cosine of −0.5; the shared clips' arms pass it in one frame in a thousand,
  * down to −0.6 in a pirouette; the mirror image of an arm by the side, in a side view, points
  * through the chest — exact drawings: presses 584 → 558 in all, a side view of a jump 24.6 → 9.3
- * mm; noisy drawings unchanged).
+ * mm; noisy drawings unchanged). On rough drawings only, the neck leans back at most 30° (a
+ * forward cosine of −0.5; every third clip of the accuracy bench: 5% mean 63.1 → 62.5 mm, 4 runs
+ * better by over 1 mm and none worse; 10% 85.7 → 84.8, 9 better and 3 worse; the hand model's
+ * median 83.1 → 81.7, 8 and 1; on exact drawings it raised the presses 262 → 344, a bend far back
+ * being read off the drawing there).
  * For a figure facing +Z with +Y up, its left is +X. Only priors whose joints and segments exist are made.
  */
 export function bipedPriors(skeleton: Skeleton, joints: Partial<Record<PriorJoint, JointId>>): PosePrior[] {
@@ -135,6 +146,10 @@ export function bipedPriors(skeleton: Skeleton, joints: Partial<Record<PriorJoin
       const segment = seg(joints[hip], joints[knee]);
       if (segment !== undefined) out.push({ kind: 'facing', segment, lateral: [rightHip, leftHip], up: [hips, spine], minForward: -0.57 });
     }
+    // The neck (the segment reaching it from the chest) leans back at most 30°.
+    const { chest, neck } = joints;
+    const neckSegment = chest !== undefined && neck !== undefined && neck !== chest ? spanningTree(skeleton, chest).parentSegment[neck] : -1;
+    if (neckSegment >= 0) out.push({ kind: 'facing', segment: neckSegment, lateral: [rightHip, leftHip], up: [hips, spine], minForward: -0.5, rough: true });
     for (const [ankle, toe] of [['leftAnkle', 'leftToe'], ['rightAnkle', 'rightToe']] as const) {
       const segment = seg(joints[ankle], joints[toe]);
       if (segment === undefined) continue;
