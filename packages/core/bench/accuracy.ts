@@ -1,9 +1,10 @@
 /**
  * `bench:accuracy`: the thesis' algorithm against `auto` on every shared clip, four cameras, three
  * noise models from the sequence issue plus our own hand-drawing model. Prints medians.
- * Usage: tsx bench/accuracy.ts [--quick] [--every N] [--frames N] [--noise a,b] [--no-greedy] [--variants a,b]
+ * Usage: tsx bench/accuracy.ts [--quick] [--every N] [--frames N] [--fps N] [--noise a,b] [--no-greedy] [--variants a,b]
  * --quick: every third clip, 150 frames. --every N: every Nth clip. --frames N: at most N frames per
- * clip (default 400). --noise: only the noise models whose name contains one of the words.
+ * clip (default 400). --fps N: the drawings' frame rate (default 30, the issue's; a flipbook drawn
+ * on twos at 24 fps has 12 drawings a second). --noise: only the noise models whose name contains one of the words.
  * --no-greedy: skip the two greedy rows. --variants: auto rows to run, from `default` (auto as it
  * is), `refine-sequence`, `drawing-scale`, `both` (both stages on), `none` (both stages off).
  */
@@ -19,6 +20,7 @@ const flag = (name: string) => {
 const quick = argv.includes('--quick');
 const every = Number(flag('--every') ?? (quick ? 3 : 1));
 const maxFrames = Number(flag('--frames') ?? (quick ? 150 : 400));
+const fps = Number(flag('--fps') ?? 30);
 const noiseWords = flag('--noise')?.split(',');
 const VARIANTS: Record<string, AutoVariant> = {
   default: DEFAULT_PLAN.variants[0],
@@ -51,8 +53,8 @@ const median = (xs: number[]) => {
 };
 
 const clips = listMocapClips().filter((_, i) => i % every === 0);
-const truths = clips.map((c) => loadMocapTruth(c, 30, maxFrames));
-console.log(`bench:accuracy — ${truths.length} clips (every ${every}) × 4 cameras, 30 fps, ≤ ${maxFrames} frames; medians over runs; MPJPE on a 1.7 m figure`);
+const truths = clips.map((c) => loadMocapTruth(c, fps, maxFrames));
+console.log(`bench:accuracy — ${truths.length} clips (every ${every}) × 4 cameras, ${fps} fps, ≤ ${maxFrames} frames; medians over runs; MPJPE on a 1.7 m figure`);
 for (const { name, noise } of noises) {
   const runs: RunRow[][] = [];
   let seed = 1;

@@ -42,13 +42,25 @@ export interface SegmentTrack {
 }
 
 /**
- * Drawing noise below this fraction of a limb's length counts as an exact drawing. The noise is
- * read off third differences, which a fast true motion has too: a foot striking the ground,
- * drawn exactly, measures up to about 0.5%, and smoothing it then blurred the very crossing of the
- * picture plane its depth sign is read from (exact drawings: 0.4% → 0.8% took the median from 1.9
- * to 0.9 mm; every noisy model of the accuracy bench measures far above it and is unchanged).
+ * Drawing noise below this fraction of a limb's length (at {@link NOISE_FLOOR_FPS} drawings a
+ * second) counts as an exact drawing. The noise is read off third differences, which a fast true
+ * motion has too: a foot striking the ground, drawn exactly, measures up to about 0.5%, and
+ * smoothing it then blurred the very crossing of the picture plane its depth sign is read from
+ * (exact drawings: 0.4% → 0.8% took the median from 1.9 to 0.9 mm; every noisy model of the
+ * accuracy bench measures far above it and is unchanged).
  */
 const NOISE_FLOOR = 0.008;
+
+/**
+ * The frame rate {@link NOISE_FLOOR} was measured at. A jolt (a velocity that changes within one
+ * frame) has a third difference of its change times the frame interval, so the floor grows with
+ * the interval. At 12 drawings a second (a flipbook on twos), accuracy bench, every third clip, 160
+ * frames: exact drawings 12.0 → 8.8 mm (presses 25.7 → 14.3 per 100 frames) with the floor scaled
+ * so; 5% unchanged, 10% unchanged, hand model 85.2 → 85.9 mm. Scaled with the interval to the 1.5th
+ * power exact went to 6.8 mm, to the 2nd 5.7 but 5% drawings from 71.0 to 77.9 mm (some then read
+ * as exact).
+ */
+const NOISE_FLOOR_FPS = 30;
 
 /** What {@link trackSegment} reads of the sequence solve's options (see `AutoOptions`). */
 export interface TrackOptions {
@@ -92,7 +104,7 @@ export function trackSegment(
   // Averaging depth instead would average a biased quantity: near the plane a noisy h gives
   // depth 0 (drawn too long) or a large one (the square root of a small difference).
   // Below NOISE_FLOOR the drawing is taken as exact: smoothing it could only blur true motion.
-  const exact = noise <= NOISE_FLOOR * L;
+  const exact = noise <= NOISE_FLOOR * (NOISE_FLOOR_FPS / opts.fps) * L;
   const hSmooth = exact ? Float64Array.from(h) : smoothToNoise(h, drawn, noise);
   // Proportion errors are judged on the denoised lengths, or noise alone would look like one.
   const factor = proportionFactor(hSmooth, drawn, L, opts.proportionTolerance, exact ? 1 : 0.95);
