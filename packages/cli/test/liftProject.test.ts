@@ -62,9 +62,9 @@ describe('flipbook3d lift of a project made from motion capture', () => {
     expect(r.code).toBe(0);
     const doc = load(project);
     const view = documentSkeleton(doc.scene.skeleton);
-    const { frames } = documentSequence(doc, view);
+    const { frames, fps } = documentSequence(doc, view);
     const solved = solveAuto(makeProblem(view.skeleton, doc.scene.camera), frames, {
-      fps: doc.scene.fps,
+      fps,
       priors: bipedPriorsByName(view.skeleton),
       rigidGroups: made.mapping.rigidGroups,
     });

@@ -502,7 +502,7 @@ export class PoseWorkspace {
     if (!rig) return Promise.resolve('No skeleton to solve.');
     if (this.solving) return Promise.resolve('A sequence solve is already running.');
     const doc = this.store.document;
-    const { indices, frames } = sequenceInput(rig, doc, from, to);
+    const { indices, frames, fps } = sequenceInput(rig, doc, from, to);
     if (indices.length < 1) {
       const m = 'Pose at least one drawing in the range first: drag the nodes onto it.';
       this.notify(m);
@@ -513,7 +513,7 @@ export class PoseWorkspace {
     this.solving = solving;
     this.ui.showProgress('running', `Solving ${indices.length} frames…`, null);
     const view = documentSkeleton(doc.scene.skeleton);
-    const request: SolveRequest = { skeleton: view.skeleton, camera: doc.scene.camera, frames, fps: doc.scene.fps, rigidGroups: view.rigidGroups };
+    const request: SolveRequest = { skeleton: view.skeleton, camera: doc.scene.camera, frames, fps, rigidGroups: view.rigidGroups };
     return new Promise((resolve) => {
       const finish = (message: string, state: 'done' | 'failed') => {
         worker.terminate();

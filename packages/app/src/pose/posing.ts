@@ -1,5 +1,6 @@
 import {
   documentSequence,
+  type DocumentSequence,
   documentSkeleton,
   drawingAtTime,
   drawingStart,
@@ -332,7 +333,7 @@ function clearBaked(doc: ProjectDocument): ProjectDocument {
 }
 
 /** The frames a sequence solve works on, in `[from, to]`: those with drawn targets, with their inputs. */
-export function sequenceInput(rig: PoseRig, doc: ProjectDocument, from: number, to: number): { indices: number[]; frames: FrameInput[] } {
+export function sequenceInput(rig: PoseRig, doc: ProjectDocument, from: number, to: number): DocumentSequence {
   return documentSequence(doc, rig.view, from, to);
 }
 

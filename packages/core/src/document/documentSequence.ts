@@ -8,6 +8,12 @@ export interface DocumentSequence {
   indices: number[];
   /** One per solved drawing: its drawn targets, pins and explicit flips, indexed like `view`. */
   frames: FrameInput[];
+  /**
+   * Solved drawings per second: the scene's frame rate over the mean number of screen frames
+   * from one solved drawing to the next (each drawing shows for its `hold`). A flipbook on twos
+   * at 24 fps has 12; the solve's motion priors are per second of motion.
+   */
+  fps: number;
 }
 
 /**
@@ -19,6 +25,9 @@ export interface DocumentSequence {
 export function documentSequence(doc: ProjectDocument, view: SkeletonView, from = 0, to = doc.frames.length - 1): DocumentSequence {
   const indices: number[] = [];
   const frames: FrameInput[] = [];
+  // Screen frame each drawing starts at.
+  const start: number[] = [];
+  for (let i = 0, at = 0; i < doc.frames.length; at += doc.frames[i].hold, i++) start.push(at);
   for (let i = Math.max(0, from); i <= Math.min(to, doc.frames.length - 1); i++) {
     const e = doc.scene.poses[doc.frames[i].id];
     if (!e || !Object.keys(e.targets).length) continue;
@@ -29,5 +38,6 @@ export function documentSequence(doc: ProjectDocument, view: SkeletonView, from 
       flips: view.segmentIds.map((id) => e.flips[id]),
     });
   }
-  return { indices, frames };
+  const span = indices.length > 1 ? start[indices[indices.length - 1]] - start[indices[0]] : 0;
+  return { indices, frames, fps: span > 0 ? (doc.scene.fps * (indices.length - 1)) / span : doc.scene.fps };
 }

@@ -13,7 +13,7 @@ export function isProjectJson(value: unknown): boolean {
 
 /**
  * A `.flipbook3d` project as lift input: its skeleton (with the rigid groups it stores), its
- * drawing camera, its frame rate and the drawn targets, pins and explicit flips of every posed
+ * drawing camera, its drawings' rate (see `documentSequence`) and the drawn targets, pins and explicit flips of every posed
  * drawing, in order — exactly what the app's "Solve sequence" solves over the whole project.
  * Drawings without drawn targets are left out. Never throws on bad input: a file that does not
  * load, a degenerate camera or a project with nothing posed comes back as a sentence.
@@ -25,7 +25,7 @@ export function liftFromProject(value: unknown): ParseResult<LiftInput> {
   const problem = cameraProblem(doc.scene.camera);
   if (problem) return { ok: false, error: `scene.camera: the drawing camera is degenerate (${problem})` };
   const view = documentSkeleton(doc.scene.skeleton);
-  const { frames } = documentSequence(doc, view);
+  const { frames, fps } = documentSequence(doc, view);
   if (!frames.length) return { ok: false, error: 'scene.poses: no drawing has drawn targets, so there is nothing to lift' };
-  return { ok: true, value: { skeleton: view.skeleton, camera: doc.scene.camera, frames, mode: 'auto', fps: doc.scene.fps, rigidGroups: view.rigidGroups } };
+  return { ok: true, value: { skeleton: view.skeleton, camera: doc.scene.camera, frames, mode: 'auto', fps, rigidGroups: view.rigidGroups } };
 }
