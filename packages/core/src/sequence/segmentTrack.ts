@@ -62,6 +62,23 @@ const NOISE_FLOOR = 0.008;
  */
 const NOISE_FLOOR_FPS = 30;
 
+/**
+ * A limb never drawn longer than itself by more than this share of its length, though it comes
+ * within {@link NEAR_PLANE} of it in at least {@link NEAR_FRAMES} frames, is drawn exactly,
+ * whatever its third differences say: a rough drawing overshoots a limb's length in about every
+ * other frame near the picture plane, while fast true motion drawn on few frames a second reads
+ * as noise in third differences. At 12 drawings a second, accuracy bench, every third clip, exact
+ * drawings 8.8 → 7.6 mm median (mean 12.3 → 9.4, 8 runs better by over 1 mm, none worse; presses
+ * 14.3 → 12.9 per 100 frames; 8 frames instead of 5: 7.8 mm); the 5% and 10% models identical;
+ * at 30 fps exact unchanged and the hand model 81.7 → 80.7 mm (some of its limbs drawn a little
+ * short by a steady hand now count as exact).
+ */
+const EXACT_OVERSHOOT = 0.005;
+/** A drawn length within this share of the limb's length is near the picture plane (see {@link EXACT_OVERSHOOT}). */
+const NEAR_PLANE = 0.02;
+/** How many frames near the picture plane a limb must show without overshooting to count as exact. */
+const NEAR_FRAMES = 5;
+
 /** What {@link trackSegment} reads of the sequence solve's options (see `AutoOptions`). */
 export interface TrackOptions {
   fps: number;
@@ -104,7 +121,7 @@ export function trackSegment(
   // Averaging depth instead would average a biased quantity: near the plane a noisy h gives
   // depth 0 (drawn too long) or a large one (the square root of a small difference).
   // Below NOISE_FLOOR the drawing is taken as exact: smoothing it could only blur true motion.
-  const exact = noise <= NOISE_FLOOR * (NOISE_FLOOR_FPS / opts.fps) * L;
+  const exact = noise <= NOISE_FLOOR * (NOISE_FLOOR_FPS / opts.fps) * L || neverOvershoots(h, drawn, L);
   const hSmooth = exact ? Float64Array.from(h) : smoothToNoise(h, drawn, noise);
   // Proportion errors are judged on the denoised lengths, or noise alone would look like one.
   const factor = proportionFactor(hSmooth, drawn, L, opts.proportionTolerance, exact ? 1 : 0.95);
@@ -226,6 +243,17 @@ export function limbRay(camera: CameraFrame, P: WorldPoint, parentDrawn: PixelPo
 
 /** Frame t's vector of a track's flat per-frame directions ({@link SegmentTrack} e or d). */
 export const vecAt = (v: Float64Array, t: number): Vec3 => [v[3 * t], v[3 * t + 1], v[3 * t + 2]];
+
+/** Whether a limb's drawn lengths `h` stay within its length `L` though many come near it (see {@link EXACT_OVERSHOOT}). */
+function neverOvershoots(h: Float64Array, drawn: Uint8Array, L: number): boolean {
+  let near = 0;
+  for (let t = 0; t < h.length; t++) {
+    if (!drawn[t]) continue;
+    if (h[t] > (1 + EXACT_OVERSHOOT) * L) return false;
+    if (h[t] >= (1 - NEAR_PLANE) * L) near++;
+  }
+  return near >= NEAR_FRAMES;
+}
 
 /**
  * The proportion factor of a limb: a high quantile of its drawn-to-true length ratio (the maximum
