@@ -67,17 +67,16 @@ const NOISE_FLOOR_FPS = 30;
  * within {@link NEAR_PLANE} of it in at least {@link NEAR_FRAMES} frames, is drawn exactly,
  * whatever its third differences say: a rough drawing overshoots a limb's length in about every
  * other frame near the picture plane, while fast true motion drawn on few frames a second reads
- * as noise in third differences. At 12 drawings a second, accuracy bench, every third clip, exact
- * drawings 8.8 → 7.6 mm median (mean 12.3 → 9.4, 8 runs better by over 1 mm, none worse; presses
- * 14.3 → 12.9 per 100 frames; 8 frames instead of 5: 7.8 mm); the 5% and 10% models identical;
- * at 30 fps exact unchanged and the hand model 81.7 → 80.7 mm (some of its limbs drawn a little
- * short by a steady hand now count as exact).
+ * as noise in third differences. Accuracy bench, all 116 runs: at 12 drawings a second exact
+ * drawings 6.3 → 5.4 mm median (presses 16.0 → 14.2 per 100 frames), at 30 fps 0.6 → 0.4 mm; the
+ * noisy models unchanged. With 5 frames instead of 8 the presses at 12 fps fell to 12.1, but one
+ * run of the 10% model (a jump, orthographic) was read as exact and went 76.4 → 87.6 mm.
  */
 const EXACT_OVERSHOOT = 0.005;
 /** A drawn length within this share of the limb's length is near the picture plane (see {@link EXACT_OVERSHOOT}). */
 const NEAR_PLANE = 0.02;
 /** How many frames near the picture plane a limb must show without overshooting to count as exact. */
-const NEAR_FRAMES = 5;
+const NEAR_FRAMES = 8;
 
 /** What {@link trackSegment} reads of the sequence solve's options (see `AutoOptions`). */
 export interface TrackOptions {

@@ -272,14 +272,14 @@ describe('solveAuto (the sequence solve)', () => {
     expect(solve(rough, priors)).not.toEqual(solve(rough, without));
   });
 
-  it('reads a sparse flipbook drawn exactly as exact: a real dance at 12 drawings a second, front view, comes out within 10 mm', () => {
-    // Its fast limbs' third differences look like a rough drawing's noise at this rate (21 mm
+  it('reads a sparse flipbook drawn exactly as exact: a real dance at 12 drawings a second, orthographic view, comes out within 6 mm', () => {
+    // Its fast limbs' third differences look like a rough drawing's noise at this rate (11.6 mm
     // when they were read so); none of them is ever drawn longer than it is.
     const clip = listMocapClips().find((c) => c.file.endsWith('indian_dance_13.bvh'))!;
     const truth = loadMocapTruth(clip, 12, 160);
-    const { camera } = benchmarkCameras(truth).find((c) => c.name === 'front')!;
+    const { camera } = benchmarkCameras(truth).find((c) => c.name === 'orthographic')!;
     const auto = solveAuto(makeProblem(truth.skeleton, camera), drawMocap(truth, camera, { kind: 'exact' }), { fps: truth.fps, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups });
-    expect(mpjpe(truth, auto.frames.map((f) => f.pose.positions)) * (1.7 / truth.mapping.figureHeight)).toBeLessThan(0.01);
+    expect(mpjpe(truth, auto.frames.map((f) => f.pose.positions)) * (1.7 / truth.mapping.figureHeight)).toBeLessThan(0.006);
   });
 
   it('keeps a rigid body right-handed: turned half round from its rest pose, it is not taken for its mirror image', () => {
