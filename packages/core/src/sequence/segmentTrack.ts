@@ -119,7 +119,8 @@ export function trackSegment(
   // peaks), so it is denoised before depth, whose magnitude has a kink at every crossing.
   // Averaging depth instead would average a biased quantity: near the plane a noisy h gives
   // depth 0 (drawn too long) or a large one (the square root of a small difference).
-  // Below NOISE_FLOOR the drawing is taken as exact: smoothing it could only blur true motion.
+  // Below the noise floor, or never drawn too long (see EXACT_OVERSHOOT), the drawing is taken as
+  // exact: smoothing it could only blur true motion.
   const exact = noise <= NOISE_FLOOR * (NOISE_FLOOR_FPS / opts.fps) * L || neverOvershoots(h, drawn, L);
   const hSmooth = exact ? Float64Array.from(h) : smoothToNoise(h, drawn, noise);
   // Proportion errors are judged on the denoised lengths, or noise alone would look like one.
