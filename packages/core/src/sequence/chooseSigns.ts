@@ -1,7 +1,9 @@
 import { pixelRay } from '../camera/camera.ts';
 import { addScaled, cross, distance, dot, normalize, scale, sub, type PixelPoint, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import type { Flip } from '../skeleton/pose.ts';
 import type { JointId, Skeleton } from '../skeleton/skeleton.ts';
 import type { SpanningTree } from '../skeleton/spanningTree.ts';
+import { convertLine } from '../solve/convertLine.ts';
 import type { SolveProblem } from '../solve/problem.ts';
 import { priorCost } from './posePriors.ts';
 import { limbRay, vecAt, type SegmentTrack } from './segmentTrack.ts';
@@ -395,10 +397,11 @@ function carriedTooLong(problem: SolveProblem, at: WorldPoint, limbs: CarriedLim
 
 /**
  * What the hinges at a track's child cost with the child at `at`: for each, the lower limb hung
- * from there towards its drawn end ({@link limbRay}), at the better of its two depths. A thigh
- * (or upper arm) alone fits its drawing as well on either side of the picture plane, and its
- * priors say little; the knee below it can only bend backwards from one of them. Its fixed flips
- * are not read, so an animator's flip of the lower limb re-solves only what hangs below it.
+ * from there towards its drawn end ({@link limbRay}, {@link convertLine}), at the better of its
+ * two depths. A thigh (or upper arm) alone fits its drawing as well on either side of the picture
+ * plane, and its priors say little; the knee below it can only bend backwards from one of them.
+ * Its fixed flips are not read, so an animator's flip of the lower limb re-solves only what hangs
+ * below it.
  */
 function hingesBelowCost(problem: SolveProblem, track: SegmentTrack, at: WorldPoint, placed: WorldPoint[], targets: (PixelPoint | undefined)[]): number {
   const drawnAt = targets[track.child];
@@ -410,12 +413,9 @@ function hingesBelowCost(problem: SolveProblem, track: SegmentTrack, at: WorldPo
     const target = targets[joint];
     if (!target) continue;
     const ray = limbRay(problem.camera, at, drawnAt, target);
-    const along = dot(sub(at, ray.origin), ray.direction);
-    const foot = addScaled(ray.origin, ray.direction, along);
-    const h = distance(at, foot);
-    const half = h < length ? Math.sqrt((length - h) * (length + h)) : 0;
-    const bent = (depth: number) => priorCost(problem.skeleton, prior, track.child, pts, normalize(sub(addScaled(foot, ray.direction, depth), at)));
-    cost += Math.min(bent(half), bent(-half));
+    // Drawn too long, both flips give the one end pointing at the drawn one.
+    const bent = (flip: Flip) => priorCost(problem.skeleton, prior, track.child, pts, normalize(sub(convertLine(at, ray, length, flip).point, at)));
+    cost += Math.min(bent('toward'), bent('away'));
   }
   return cost;
 }
