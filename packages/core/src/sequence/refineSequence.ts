@@ -124,7 +124,7 @@ export function refineSequence(
   // a frame's share of the cost then needs only its smoothness recomputed, and the total's
   // reprojection is their sum.
   const reprojection = new Float64Array(T);
-  for (let t = 0; t < T; t++) reprojection[t] = frameReprojection(motion, t, x, t * n * 3);
+  reprojectAll(motion, reprojection);
   const initial = costTerms(motion, accelWeight, reprojection);
   const unchanged: SequenceRefinement = {
     frames: start,
@@ -510,6 +510,8 @@ interface SegmentScratch {
   /** The normal equations' lower band (half-bandwidth 5) and right side, then the step. */
   bands: Float64Array;
   rhs: Float64Array;
+  /** The subtree's model gradient where it is now, G + H·moved, per frame. */
+  gradNow: Float64Array;
   /** The candidate displacement of the segment's subtree, per frame. */
   shift: Float64Array;
   /** The segment's weighted second-difference operator DᵀWD as three bands (lag 0, 1, 2), per frame. */
@@ -539,6 +541,7 @@ function segmentScratch(T: number, n: number): SegmentScratch {
     mean: f(3),
     bands: f(2 * (SEGMENT_BAND + 1)),
     rhs: f(2),
+    gradNow: f(3),
     shift: f(3),
     dd: f(3),
     fresh: false,
@@ -623,12 +626,17 @@ function subtreeModel(motion: Motion, tree: FrameTree, accelWeight: Float64Array
 
 /** Each frame's reprojection into `s.frame`, and their sum, without the subtree model (which is then stale). */
 function reprojectionOnly(motion: Motion, s: SegmentScratch): number {
+  s.fresh = false;
+  return reprojectAll(motion, s.frame);
+}
+
+/** Each frame's weighted reprojection at the motion's current pose into `out`; returns their sum. */
+function reprojectAll(motion: Motion, out: Float64Array): number {
   let total = 0;
   for (let t = 0; t < motion.T; t++) {
-    s.frame[t] = frameReprojection(motion, t, motion.x, 3 * t * motion.n);
-    total += s.frame[t];
+    out[t] = frameReprojection(motion, t, motion.x, 3 * t * motion.n);
+    total += out[t];
   }
-  s.fresh = false;
   return total;
 }
 
@@ -701,7 +709,7 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
  */
 function segmentStep(motion: Motion, s: SegmentScratch, j: number, p: number, L: number): void {
   const { T, n, camera } = motion;
-  const { x0, hess, grad, accel, rowWeight, moved, dir, basis, mean, bands, rhs, shift, dd } = s;
+  const { x0, hess, grad, accel, rowWeight, moved, dir, basis, mean, bands, rhs, gradNow, shift, dd } = s;
   const row = SEGMENT_BAND + 1;
   // The weighted DᵀWD of the subtree's second differences (row c of D is (1, −2, 1) at frames c−1, c, c+1).
   dd.fill(0);
@@ -764,9 +772,14 @@ function segmentStep(motion: Motion, s: SegmentScratch, j: number, p: number, L:
     const o = 3 * (j * T + t);
     const H0 = hess[h], H1 = hess[h + 1], H2 = hess[h + 2], H3 = hess[h + 3], H4 = hess[h + 4], H5 = hess[h + 5];
     const m0 = moved[o], m1 = moved[o + 1], m2 = moved[o + 2];
-    let r0 = grad[o] + H0 * m0 + H1 * m1 + H2 * m2;
-    let r1 = grad[o + 1] + H1 * m0 + H3 * m1 + H4 * m2;
-    let r2 = grad[o + 2] + H2 * m0 + H4 * m1 + H5 * m2;
+    const g0 = grad[o] + H0 * m0 + H1 * m1 + H2 * m2;
+    const g1 = grad[o + 1] + H1 * m0 + H3 * m1 + H4 * m2;
+    const g2 = grad[o + 2] + H2 * m0 + H4 * m1 + H5 * m2;
+    // Kept for the model's change below: nothing moves the subtree before then.
+    gradNow[3 * t] = g0;
+    gradNow[3 * t + 1] = g1;
+    gradNow[3 * t + 2] = g2;
+    let r0 = g0, r1 = g1, r2 = g2;
     for (let c = t - 1; c <= t + 1; c++) {
       if (c < 1 || c + 1 >= T) continue;
       const coef = (c === t ? -2 : 1) * rowWeight[j * T + c];
@@ -847,13 +860,9 @@ function segmentStep(motion: Motion, s: SegmentScratch, j: number, p: number, L:
     shift[3 * t + 1] = s1;
     shift[3 * t + 2] = s2;
     const h = 6 * (j * T + t);
-    const o = 3 * (j * T + t);
     const H0 = hess[h], H1 = hess[h + 1], H2 = hess[h + 2], H3 = hess[h + 3], H4 = hess[h + 4], H5 = hess[h + 5];
     // At the subtree's current place m, the model's change for a further step s is 2 (G + H m)·s + sᵀ H s.
-    const m0 = moved[o], m1 = moved[o + 1], m2 = moved[o + 2];
-    const g0 = grad[o] + H0 * m0 + H1 * m1 + H2 * m2;
-    const g1 = grad[o + 1] + H1 * m0 + H3 * m1 + H4 * m2;
-    const g2 = grad[o + 2] + H2 * m0 + H4 * m1 + H5 * m2;
+    const g0 = gradNow[3 * t], g1 = gradNow[3 * t + 1], g2 = gradNow[3 * t + 2];
     change += 2 * (g0 * s0 + g1 * s1 + g2 * s2) + s0 * (H0 * s0 + H1 * s1 + H2 * s2) + s1 * (H1 * s0 + H3 * s1 + H4 * s2) + s2 * (H2 * s0 + H4 * s1 + H5 * s2);
   }
   // The subtree's (majorising) acceleration change from the common displacement: Σ_c W_c (2 e_c·mean_c + |e_c|²).
