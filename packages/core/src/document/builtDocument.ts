@@ -1,5 +1,5 @@
 import { z } from 'zod';
-import { loadDocument } from './loadDocument.ts';
+import { damagedMessage, loadDocument } from './loadDocument.ts';
 import { rigidGroupSchema, type DocumentCamera, type DocumentPose, type DocumentSkeleton, type Frame, type Grid, type ProjectDocument } from './schema.ts';
 
 /** The pose fields an importer fills; later versions' extra pose fields take their defaults. */
@@ -39,7 +39,7 @@ export function builtDocument(scene: BuiltScene): { ok: true; document: ProjectD
   const checked = z.array(rigidGroupSchema).safeParse(groups);
   if (!checked.success) {
     const issue = checked.error.issues[0];
-    return { ok: false, error: `The project is damaged: ${['scene', 'skeleton', 'rigidGroups', ...issue.path].join('.')}: ${issue.message}.` };
+    return { ok: false, error: damagedMessage(['scene', 'skeleton', 'rigidGroups', ...issue.path].join('.'), issue.message) };
   }
   const doc = loaded.document;
   return { ok: true, document: { ...doc, scene: { ...doc.scene, skeleton: { ...doc.scene.skeleton, rigidGroups: checked.data } } } };

@@ -72,8 +72,11 @@ export function loadDocument(value: unknown, migrations: readonly Migration[] = 
   return { ok: true, document: checked.data, migrated };
 }
 
+/** The sentence a damaged project is refused with: the path of what is wrong, and what. */
+export const damagedMessage = (path: string, detail: string): string => `The project is damaged: ${path}: ${detail}.`;
+
 function invalid(path: string, detail: string): LoadResult {
-  return { ok: false, error: { kind: 'invalid', path, message: `The project is damaged: ${path}: ${detail}.` } };
+  return { ok: false, error: { kind: 'invalid', path, message: damagedMessage(path, detail) } };
 }
 
 function fromIssues(issues: z.core.$ZodIssue[], version: number): LoadResult {
