@@ -13,8 +13,9 @@ export function isProjectJson(value: unknown): boolean {
 
 /**
  * A `.flipbook3d` project as lift input: its skeleton (with the rigid groups it stores), its
- * drawing camera, its drawings' rate (see `documentSequence`) and the drawn targets, pins and explicit flips of every posed
- * drawing, in order — exactly what the app's "Solve sequence" solves over the whole project.
+ * drawing camera, its drawings' rate (see `documentSequence`) and the drawn targets, pins and
+ * explicit flips of every posed drawing, in order — exactly what the app's "Solve sequence"
+ * solves over the whole project.
  * Drawings without drawn targets are left out. Never throws on bad input: a file that does not
  * load, a degenerate camera or a project with nothing posed comes back as a sentence.
  */

@@ -42,7 +42,7 @@ export interface LiftOutput {
 
 /**
  * `flipbook3d lift` as one function: reads a `flipbook3d.lift/1` text — or a `.flipbook3d`
- * project, whose posed drawings are lifted with its frame rate and rigid groups (see
+ * project, whose posed drawings are lifted at their rate and with its rigid groups (see
  * {@link liftFromProject}) — solves every frame and returns the `flipbook3d.pose3d/1` output as
  * lazy chunks plus what the solver has to say. Bad input comes back as `{ ok: false, error }`
  * naming the field (see {@link parseLift}).

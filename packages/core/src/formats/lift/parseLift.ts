@@ -17,7 +17,7 @@ export interface LiftInput {
   frames: FrameInput[];
   /** `options.mode`, `auto` when the file does not say. */
   mode: LiftMode;
-  /** A project's frame rate (`auto`'s smoothness prior); a lift file has none, and `auto`'s default applies. */
+  /** A project's drawings per second (`auto`'s motion priors); a lift file has none, and `auto`'s default applies. */
   fps?: number;
   /** A project's rigid groups (see {@link liftFromProject}); a lift file has none. */
   rigidGroups?: RigidGroup[];
