@@ -348,6 +348,43 @@ describe('solveAuto (the sequence solve)', () => {
     expect(togetherSum).toBeLessThan(0.9 * apartSum);
   });
 
+  it('keeps a twist bone on its bone: a real walk drawn exactly in orthographic view takes no twist bone for its mirror image', () => {
+    // The rig's twist bones lie halfway along their bones, 0.03-1.5% off the line. Chosen on
+    // their own, 52 of their frames here took the other side.
+    const clip = listMocapClips().find((c) => c.file.endsWith('cmu_02_01_walk_cc.bvh'))!;
+    const truth = loadMocapTruth(clip, 30, 400);
+    const { camera } = benchmarkCameras(truth).find((c) => c.name === 'orthographic')!;
+    const problem = makeProblem(truth.skeleton, camera);
+    const auto = solveAuto(problem, drawMocap(truth, camera, { kind: 'exact' }), { fps: truth.fps, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups });
+    const flips = trueFlips(truth, camera);
+    const twists = truth.skeleton.segments.flatMap((seg, s) => (/Twist0\d$/.test(truth.skeleton.joints[seg.b].name) ? [s] : []));
+    expect(twists.length).toBe(10);
+    let wrong = 0;
+    auto.diagnostics.forEach((d, t) => {
+      for (const f of d.flips) if (twists.includes(f.segment) && f.rootGap > 0.034 * (truth.mapping.figureHeight / 1.7) && auto.frames[t].pose.flips[f.segment] !== flips[t][f.segment]) wrong++;
+    });
+    expect(wrong).toBe(0);
+  });
+
+  it('re-solves a twist bone with its bone when the animator flips the bone, as a full solve would', () => {
+    const clip = listMocapClips().find((c) => c.file.endsWith('cmu_02_01_walk_cc.bvh'))!;
+    const truth = loadMocapTruth(clip, 30, 40);
+    const { camera } = benchmarkCameras(truth).find((c) => c.name === 'orthographic')!;
+    const problem = makeProblem(truth.skeleton, camera);
+    const { rigidGroups } = truth.mapping;
+    const bone = truth.skeleton.segments.findIndex((seg) => truth.skeleton.joints[seg.a].name === 'CC_Base_L_Upperarm' && truth.skeleton.joints[seg.b].name === 'CC_Base_L_Forearm');
+    const twist = truth.skeleton.segments.findIndex((seg) => truth.skeleton.joints[seg.b].name === 'CC_Base_L_UpperarmTwist02');
+    const frames = drawMocap(truth, camera, { kind: 'exact' });
+    const first = solveAuto(problem, frames, { fps: 30, rigidGroups });
+    const state = first.frames[20].pose.flips[bone] === 'toward' ? 'away' : 'toward';
+    const flipped = frames.map((f, t) => (t === 20 ? { ...f, flips: Object.assign([], { [bone]: state }) } : f));
+    const full = solveAuto(problem, flipped, { fps: 30, rigidGroups });
+    const partial = solveAuto(problem, flipped, { fps: 30, rigidGroups, reuse: { result: first, segments: [bone] } });
+    expect(full.frames[20].pose.flips[twist]).toBe(state);
+    expect(partial.frames.map((f) => f.pose.positions)).toEqual(full.frames.map((f) => f.pose.positions));
+    expect(partial.diagnostics).toEqual(full.diagnostics);
+  });
+
   it('re-solves a whole rigid body when the animator flips one of its limbs, as a full solve would', () => {
     const clip = listMocapClips().find((c) => c.file.includes('salsa'))!;
     const truth = loadMocapTruth(clip, 30, 40);

@@ -9,6 +9,7 @@ import { restFrame, solveFrames } from '../solve/solveSequence.ts';
 import type { SpanningTree } from '../skeleton/spanningTree.ts';
 import { mirrorCandidates, preferPlausibleMirrors } from './plausibleMirrors.ts';
 import { appendageFrame, rigidUnits, solveTree, subtreesBelow, type RigidUnit } from './solveTree.ts';
+import { boneFollowers, followerOrder, followSigns, withFollowers } from './boneFollowers.ts';
 import { carriedLimbs, chooseSigns } from './chooseSigns.ts';
 import { estimateDrawingScale, rescaleDrawing, type DrawingScaleEstimate } from './drawingScale.ts';
 import { hingesBelow, priorJoints, priorSegment, type PosePrior } from './posePriors.ts';
@@ -181,7 +182,8 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
   if (!reuse) progress.add(T);
 
   const units = rigidUnits(walk.tree, skeleton, opts.rigidGroups);
-  const affected = reuse ? subtreesBelow(walk.tree, skeleton, reuse.segments, units) : null;
+  const followers = boneFollowers(walk.tree, skeleton, units, rest);
+  const affected = reuse ? withFollowers(walk.tree, subtreesBelow(walk.tree, skeleton, reuse.segments, units), followers) : null;
   // The earlier flip diagnostics by frame and segment, so each kept segment copies its own at once.
   const earlierFlips = reuse?.result.diagnostics.map((d) => {
     const bySegment: (FlipDiagnostic | undefined)[] = new Array(skeleton.segments.length);
@@ -192,7 +194,7 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
     placed[c] = 1;
     progress.add(T);
   };
-  for (const c of walk.tree.order) {
+  for (const c of followerOrder(walk.tree.order, followers)) {
     if (walk.tree.parent[c] < 0 || placed[c]) continue;
     const unit = units.get(c);
     const members = unit?.members ?? [c];
@@ -229,7 +231,9 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
     // Only exact tracks read what their children carry (see chooseSigns).
     const carried = tracks.some((track) => track.residual === 0) ? tracks.map((track) => carriedLimbs(walk.tree, skeleton, track.child)) : null;
     const rigid = unit ? { anchors: unit.anchors, atRoot: walk.tree.parent[tracks[0].parent] < 0 } : null;
-    const { signs, margins } = chooseSigns(problem, tracks, { rest, positions, rigid, carried, targets });
+    const leader = followers.get(c);
+    const { signs, margins } =
+      leader !== undefined ? followSigns(tracks[0], leader, positions) : chooseSigns(problem, tracks, { rest, positions, rigid, carried, targets });
     tracks.forEach((track, j) => {
       placeTrack(track, signs[j], positions);
       for (let t = 0; t < T; t++) {
