@@ -330,7 +330,9 @@ function inBodyFrame(track: SegmentTrack, [joint, second]: [JointId, JointId], d
     const c = cross(a, b);
     const { e, d } = track;
     for (let bit = 0; bit < 2; bit++) {
-      const depth = (bit ? -1 : 1) * track.half[t];
+      // The candidate's own depth: a body's first candidate is its best sign pattern, which for
+      // a limb with an anchor can be the minus side.
+      const depth = depths[2 * k + bit] * track.accScale;
       const u: Vec3 = [track.h[t] * e[3 * t] + depth * d[3 * t], track.h[t] * e[3 * t + 1] + depth * d[3 * t + 1], track.h[t] * e[3 * t + 2] + depth * d[3 * t + 2]];
       const o = 4 * (2 * k + bit);
       candidates[o] = depths[2 * k + bit];

@@ -348,6 +348,25 @@ describe('solveAuto (the sequence solve)', () => {
     expect(togetherSum).toBeLessThan(0.9 * apartSum);
   });
 
+  it('keeps an appendage on its side of its body where its better candidate is the minus side: a real jump drawn exactly in three-quarter view takes no breast bone for its mirror image', () => {
+    // A breast bone hangs off the ribs with the chest as its anchor, so its first candidate is
+    // whichever depth keeps the distance to the anchor better; its direction in the chest's frame
+    // was once worked out for the plus side whatever the candidate, and frame 166 took the mirror.
+    const clip = listMocapClips().find((c) => c.file.endsWith('cmu_01_01_playground_forward_jumps_cc.bvh'))!;
+    const truth = loadMocapTruth(clip, 30, 400);
+    const { camera } = benchmarkCameras(truth).find((c) => c.name === 'three-quarter')!;
+    const problem = makeProblem(truth.skeleton, camera);
+    const auto = solveAuto(problem, drawMocap(truth, camera, { kind: 'exact' }), { fps: truth.fps, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups });
+    const flips = trueFlips(truth, camera);
+    const breasts = truth.skeleton.segments.flatMap((seg, s) => (/Breast$/.test(truth.skeleton.joints[seg.b].name) ? [s] : []));
+    expect(breasts.length).toBe(2);
+    const wrong: number[] = [];
+    auto.diagnostics.forEach((d, t) => {
+      for (const f of d.flips) if (breasts.includes(f.segment) && f.rootGap > 0.034 * (truth.mapping.figureHeight / 1.7) && auto.frames[t].pose.flips[f.segment] !== flips[t][f.segment]) wrong.push(t);
+    });
+    expect(wrong).toEqual([]);
+  });
+
   it('keeps a twist bone on its bone: a real walk drawn exactly in orthographic view takes no twist bone for its mirror image', () => {
     // The rig's twist bones lie halfway along their bones, 0.03-1.5% off the line. Chosen on
     // their own, 52 of their frames here took the other side.
