@@ -1,7 +1,8 @@
 import { describe, expect, it } from 'vitest';
 import { makeSkeleton } from '../skeleton/skeleton.ts';
 import { spanningTree } from '../skeleton/spanningTree.ts';
-import { boneFollowers, followerOrder } from './boneFollowers.ts';
+import { boneFollowers, followerOrder, followSigns } from './boneFollowers.ts';
+import type { SegmentTrack } from './segmentTrack.ts';
 
 // An upper arm with a twist bone 0.3% off its line halfway along, a duplicate of the forearm's
 // end, and a sleeve point off at 30°.
@@ -49,5 +50,44 @@ describe('boneFollowers', () => {
     expect(order.indexOf(id('elbowCopy'))).toBeGreaterThan(order.indexOf(id('elbow')));
     const others = order.filter((j) => !followers.has(j));
     expect(others).toEqual(tree.order.filter((j) => !followers.has(j)));
+  });
+});
+
+/** A twist bone's track from a parent at the origin, one frame: in-picture length h along x, depth half along the view (z). */
+const twistTrack = (h: number, half: number, allowed = 0): SegmentTrack => ({
+  segment: 0,
+  parent: 0,
+  child: 1,
+  length: Math.hypot(h, half),
+  h: Float64Array.of(h),
+  half: Float64Array.of(half),
+  drawn: Uint8Array.of(1),
+  e: Float64Array.of(1, 0, 0),
+  d: Float64Array.of(0, 0, 1),
+  allowed: Int8Array.of(allowed),
+  accScale: 1,
+  residual: 0,
+  priors: [],
+  hingesBelow: [],
+  bodyFrame: null,
+});
+
+describe('followSigns', () => {
+  it('puts a twist bone on its bone\'s side of the picture plane', () => {
+    const track = twistTrack(0.15, 0.05);
+    expect(followSigns(track, 2, [[[0, 0, 0], [0, 0, 0], [0.3, 0, 0.1]]]).signs[0][0]).toBe(1);
+    expect(followSigns(track, 2, [[[0, 0, 0], [0, 0, 0], [0.3, 0, -0.1]]]).signs[0][0]).toBe(-1);
+  });
+
+  it('tells the sides apart where the bone points along the viewing ray and its mirror lies on the same line', () => {
+    const track = twistTrack(0.001, 0.11);
+    expect(followSigns(track, 2, [[[0, 0, 0], [0, 0, 0], [0.002, 0, 0.22]]]).signs[0][0]).toBe(1);
+    expect(followSigns(track, 2, [[[0, 0, 0], [0, 0, 0], [0.002, 0, -0.22]]]).signs[0][0]).toBe(-1);
+  });
+
+  it('keeps the animator\'s flip', () => {
+    const { signs, margins } = followSigns(twistTrack(0.15, 0.05, -1), 2, [[[0, 0, 0], [0, 0, 0], [0.3, 0, 0.1]]]);
+    expect(signs[0][0]).toBe(-1);
+    expect(margins[0][0]).toBeGreaterThan(1e6);
   });
 });

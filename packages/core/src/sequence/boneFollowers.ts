@@ -77,8 +77,8 @@ export function withFollowers(tree: SpanningTree, affected: Uint8Array, follower
 
 /**
  * A follower's depth sign in every frame, in `chooseSigns`' shape (one track): the one that
- * puts its child nearer the line through its parent and its leader's child as placed (the
- * animator's fixed signs kept), and the margin of that choice in units of {@link
+ * puts its child nearer its bone — the half-line from its parent through its leader's child as
+ * placed — (the animator's fixed signs kept), and the margin of that choice in units of {@link
  * FOLLOW_TOLERANCE} of its length.
  */
 export function followSigns(track: SegmentTrack, leader: JointId, positions: WorldPoint[][]): { signs: Int8Array[]; margins: Float64Array[] } {
@@ -92,7 +92,9 @@ export function followSigns(track: SegmentTrack, leader: JointId, positions: Wor
     const P = positions[t][parent];
     const axis = sub(positions[t][leader], P);
     const len = Math.hypot(axis[0], axis[1], axis[2]);
-    // Squared distance of the child's offset from the parent, at depth sign `sign`, to the axis.
+    // Squared distance of the child's offset from the parent, at depth sign `sign`, to the bone:
+    // the half-line from the parent through the leader's child, since a bone pointing along the
+    // viewing ray has its mirror image on the same line, behind the parent.
     const offLine = (sign: number) => {
       let sq = 0;
       let along = 0;
@@ -101,7 +103,7 @@ export function followSigns(track: SegmentTrack, leader: JointId, positions: Wor
         sq += v * v;
         along += len > 0 ? (v * axis[i]) / len : 0;
       }
-      return Math.max(0, sq - along * along);
+      return along > 0 ? Math.max(0, sq - along * along) : sq;
     };
     const plus = offLine(1);
     const minus = offLine(-1);
