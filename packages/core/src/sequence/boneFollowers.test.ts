@@ -81,8 +81,8 @@ describe('followSigns', () => {
 
   it('tells the sides apart where the bone points along the viewing ray and its mirror lies on the same line', () => {
     const track = twistTrack(0.001, 0.11);
-    expect(followSigns(track, 2, [[[0, 0, 0], [0, 0, 0], [0.002, 0, 0.22]]]).signs[0][0]).toBe(1);
-    expect(followSigns(track, 2, [[[0, 0, 0], [0, 0, 0], [0.002, 0, -0.22]]]).signs[0][0]).toBe(-1);
+    expect(followSigns(track, 2, [[[0, 0, 0], [0, 0, 0], [-0.002, 0, 0.22]]]).signs[0][0]).toBe(1);
+    expect(followSigns(track, 2, [[[0, 0, 0], [0, 0, 0], [-0.002, 0, -0.22]]]).signs[0][0]).toBe(-1);
   });
 
   it('keeps the animator\'s flip', () => {
