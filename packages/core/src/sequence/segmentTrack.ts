@@ -85,6 +85,38 @@ export interface TrackOptions {
   proportionTolerance: number;
 }
 
+/** The noise an exact drawing's limb may show at `fps` drawings a second, as a share of its length (see {@link NOISE_FLOOR}). */
+const noiseFloor = (fps: number) => NOISE_FLOOR * (NOISE_FLOOR_FPS / fps);
+
+/**
+ * Whether the drawing as a whole is exact: its limbs' drawn lengths, in pixels, show a median
+ * noise (read off third differences, as a share of each limb's longest drawn length) within the
+ * noise floor. A limb's own third differences cannot tell fast true motion from noise — a punch's
+ * forearm, a jump's feet — but exactness is a property of how the drawing was made: it holds for
+ * every limb or none. Limbs too short or drawn too seldom to measure are left out.
+ */
+export function drawnExactly(problem: SolveProblem, frames: FrameInput[], fps: number): boolean {
+  const noises: number[] = [];
+  const T = frames.length;
+  const drawnLength = new Float64Array(T);
+  const present = new Uint8Array(T);
+  for (const { a, b } of problem.skeleton.segments) {
+    let longest = 0;
+    for (let t = 0; t < T; t++) {
+      const pa = frames[t].targets[a];
+      const pb = frames[t].targets[b];
+      present[t] = pa && pb ? 1 : 0;
+      drawnLength[t] = pa && pb ? Math.hypot(pb[0] - pa[0], pb[1] - pa[1]) : 0;
+      longest = Math.max(longest, drawnLength[t]);
+    }
+    const noise = differenceNoise(drawnLength, present);
+    if (noise !== null && longest > 0) noises.push(noise / longest);
+  }
+  if (!noises.length) return false;
+  noises.sort((x, y) => x - y);
+  return noises[noises.length >> 1] <= noiseFloor(fps);
+}
+
 /**
  * One segment over the whole sequence, ready for its sign choice: observed against the drawing
  * (see {@link observeSegment}), its drawn length denoised and any proportion error divided out,
@@ -100,6 +132,7 @@ export function trackSegment(
   p: JointId,
   c: JointId,
   opts: TrackOptions,
+  drawingExact: boolean,
 ): SegmentTrack & { factor: number; tooLong: number[] } {
   const T = frames.length;
   const seg = problem.skeleton.segments[s];
@@ -119,9 +152,9 @@ export function trackSegment(
   // peaks), so it is denoised before depth, whose magnitude has a kink at every crossing.
   // Averaging depth instead would average a biased quantity: near the plane a noisy h gives
   // depth 0 (drawn too long) or a large one (the square root of a small difference).
-  // Below the noise floor, or never drawn too long (see EXACT_OVERSHOOT), the drawing is taken as
-  // exact: smoothing it could only blur true motion.
-  const exact = noise <= NOISE_FLOOR * (NOISE_FLOOR_FPS / opts.fps) * L || neverOvershoots(h, drawn, L);
+  // In an exact drawing (see drawnExactly), below the noise floor, or never drawn too long (see
+  // EXACT_OVERSHOOT), the limb is taken as exact: smoothing it could only blur true motion.
+  const exact = drawingExact || noise <= noiseFloor(opts.fps) * L || neverOvershoots(h, drawn, L);
   const hSmooth = exact ? Float64Array.from(h) : smoothToNoise(h, drawn, noise);
   // Proportion errors are judged on the denoised lengths, or noise alone would look like one.
   const factor = proportionFactor(hSmooth, drawn, L, opts.proportionTolerance, exact ? 1 : 0.95);

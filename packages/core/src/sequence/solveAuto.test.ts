@@ -272,6 +272,17 @@ describe('solveAuto (the sequence solve)', () => {
     expect(solve(rough, priors)).not.toEqual(solve(rough, without));
   });
 
+  it('reads a drawing that is exact as a whole as exact in every limb: a real jog drawn exactly in side view comes within 10 mm', () => {
+    // Its feet move fast enough that their own third differences pass the noise floor; judged one
+    // by one, they were smoothed as noisy and the jog came out 30 mm off.
+    const clip = listMocapClips().find((c) => c.file.endsWith('cmu_02_03_run_jog_makehuman.bvh'))!;
+    const truth = loadMocapTruth(clip, 30, 400);
+    const { camera } = benchmarkCameras(truth).find((c) => c.name === 'side')!;
+    const problem = makeProblem(truth.skeleton, camera);
+    const auto = solveAuto(problem, drawMocap(truth, camera, { kind: 'exact' }), { fps: truth.fps, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups });
+    expect((mpjpe(truth, auto.frames.map((f) => f.pose.positions)) * 1.7) / truth.mapping.figureHeight).toBeLessThan(0.01);
+  });
+
   it('reads a sparse flipbook drawn exactly as exact: a real dance at 12 drawings a second, orthographic view, comes out within 6 mm', () => {
     // Its fast limbs' third differences look like a rough drawing's noise at this rate (11.6 mm
     // when they were read so); none of them is ever drawn longer than it is.

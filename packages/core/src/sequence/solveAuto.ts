@@ -14,7 +14,7 @@ import { carriedLimbs, chooseSigns } from './chooseSigns.ts';
 import { estimateDrawingScale, rescaleDrawing, type DrawingScaleEstimate } from './drawingScale.ts';
 import { hingesBelow, priorJoints, priorSegment, type PosePrior } from './posePriors.ts';
 import { refineSequence, SEQUENCE_REFINE_DEFAULTS, type SequenceRefineOptions } from './refineSequence.ts';
-import { placeTrack, trackSegment, type SegmentTrack } from './segmentTrack.ts';
+import { drawnExactly, placeTrack, trackSegment, type SegmentTrack } from './segmentTrack.ts';
 
 /** Options for {@link solveAuto}; every field has a default in {@link AUTO_DEFAULTS}. */
 export interface AutoOptions {
@@ -182,6 +182,7 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
   if (!reuse) progress.add(T);
 
   const units = rigidUnits(walk.tree, skeleton, opts.rigidGroups);
+  const drawingExact = drawnExactly(problem, frames, opts.fps);
   const followers = boneFollowers(walk.tree, skeleton, units, rest);
   const affected = reuse ? withFollowers(walk.tree, subtreesBelow(walk.tree, skeleton, reuse.segments, units), followers) : null;
   // The earlier flip diagnostics by frame and segment, so each kept segment copies its own at once.
@@ -219,7 +220,7 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
         done(m);
         continue;
       }
-      const track = trackSegment(problem, frames, baseline, positions, s, p, m, opts);
+      const track = trackSegment(problem, frames, baseline, positions, s, p, m, opts, drawingExact);
       if (track.factor !== 1) proportionErrors.push({ segment: s, factor: track.factor });
       for (const t of track.tooLong) diagnostics[t].drawnTooLong.push(s);
       track.priors = (priorsBySegment.get(s) ?? []).filter((prior) => priorJoints(skeleton, prior, p).every((j) => placed[j]));
