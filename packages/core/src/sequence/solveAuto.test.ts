@@ -6,7 +6,9 @@ import { makeSkeleton, otherEnd } from '../skeleton/skeleton.ts';
 import { spanningTree } from '../skeleton/spanningTree.ts';
 import { makeProblem, type FrameInput } from '../solve/problem.ts';
 import { solveFrames } from '../solve/solveSequence.ts';
-import { listMocapClips } from '../../test-support/mocapClips.ts';
+import { bvhSkeletonPositions, bvhToSkeleton } from '../formats/bvh/bvhToSkeleton.ts';
+import { parseBvh } from '../formats/bvh/parseBvh.ts';
+import { listMocapClips, readMocapClip } from '../../test-support/mocapClips.ts';
 import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe, trueFlips } from '../../test-support/mocapDrawings.ts';
 import { expectVecClose } from '../../test-support/closeTo.ts';
 import { bipedPriors, bipedPriorsByName, priorCost } from './posePriors.ts';
@@ -281,6 +283,31 @@ describe('solveAuto (the sequence solve)', () => {
     const problem = makeProblem(truth.skeleton, camera);
     const auto = solveAuto(problem, drawMocap(truth, camera, { kind: 'exact' }), { fps: truth.fps, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups });
     expect((mpjpe(truth, auto.frames.map((f) => f.pose.positions)) * 1.7) / truth.mapping.figureHeight).toBeLessThan(0.01);
+  });
+
+  it('reads what a joint carries only where the drawing\'s scale is known: the demo\'s jump, drawn exactly with its root free, comes within 20 mm', () => {
+    // The demo: 19 drawings of a standing jump, 12 a second, through a perspective camera 4 m
+    // away, the skeleton built in the first drawing's pose, no pins. The free root's depth is
+    // carried from frame to frame, a few centimetres off as the figure moves, which under
+    // perspective reads some limbs as out of reach by more than the check's half a per cent:
+    // with the check the jump came out 34 mm off (and worse than the poses stored in the demo).
+    const parsed = parseBvh(readMocapClip(listMocapClips().find((c) => c.file.endsWith('fairmotion/cmu_01_01_playground_forward_jumps.bvh'))!));
+    if (!parsed.ok) throw new Error(parsed.error);
+    const made = bvhToSkeleton(parsed.clip, { majorLimbs: true, names: 'biped' });
+    if (!made.ok) throw new Error(made.error);
+    const world: WorldPoint[][] = [];
+    for (let f = 20; f <= 200; f += 10) world.push(bvhSkeletonPositions(parsed.clip, made.mapping, f).map((p): WorldPoint => [p[0] - 0.57, p[1], p[2] + 0.74]));
+    const skeleton = makeSkeleton({
+      joints: made.skeleton.joints.map((j, i) => ({ name: j.name, rest: world[0][i] })),
+      segments: made.skeleton.segments.map((seg) => [made.skeleton.joints[seg.a].name, made.skeleton.joints[seg.b].name]),
+    });
+    const camera: Camera = { projection: 'perspective', position: [-4, 1.2, 0], target: [0, 1, 0], up: [0, 1, 0], fovY: 35, width: 1920, height: 1080 };
+    const problem = makeProblem(skeleton, camera);
+    const frames = world.map((pts) => ({ targets: pts.map((p) => projectPoint(problem.camera, p)!) as PixelPoint[] }));
+    const solved = solveAuto(problem, frames, { fps: 12, priors: bipedPriorsByName(skeleton), rigidGroups: made.mapping.rigidGroups });
+    let sum = 0;
+    solved.frames.forEach((f, k) => f.pose.positions.forEach((p, j) => (sum += distance(p, world[k][j]))));
+    expect(sum / (world.length * skeleton.joints.length)).toBeLessThan(0.02);
   });
 
   it('reads a sparse flipbook drawn exactly as exact: a real dance at 12 drawings a second, orthographic view, comes out within 6 mm', () => {
