@@ -270,7 +270,7 @@ describe.concurrent('flipbook3d import-keypoints', () => {
     expectNoOutput(out);
   });
 
-  it('lifts onto another skeleton with --skeleton SCENE and an edited --mapping', async () => {
+  it('lifts onto another skeleton with --skeleton SCENE, its rigid groups kept, and an edited --mapping', async () => {
     const stick = bvhToScene(readFileSync(jump.path, 'utf8'), { lastFrame: 0 });
     if (!stick.ok) throw new Error(stick.error);
     const doc = structuredClone(stick.value.document);
@@ -281,6 +281,7 @@ describe.concurrent('flipbook3d import-keypoints', () => {
         { id: 'c', name: 'nose', rest: [0, 1.6, 0.1], lock: null },
       ],
       segments: [{ id: 's', a: 'a', b: 'b' }, { id: 't', a: 'b', b: 'c' }],
+      rigidGroups: [{ joint: 'b', segments: [['a', 'b'], ['b', 'c']] }],
     };
     doc.scene.poses = {};
     const scene = file(serializeDocument(doc), 'flipbook3d');
@@ -291,6 +292,8 @@ describe.concurrent('flipbook3d import-keypoints', () => {
     expect(r.code).toBe(0);
     const made = load(out);
     expect(made.scene.skeleton.points.map((p) => p.name)).toEqual(['pelvis', 'neck', 'nose']);
+    // The scene's rigid body comes along, for the solve.
+    expect(made.scene.skeleton.rigidGroups).toEqual([{ joint: 'p1', segments: [['p0', 'p1'], ['p1', 'p2']] }]);
     const want = importKeypoints([{ name: basename(input), text: readFileSync(input, 'utf8') }], 'openpose', { mapping });
     if (!want.ok) throw new Error(want.error);
     const [pelvis, neck, nose] = want.value.frames[0].points;

@@ -1,6 +1,6 @@
 import { readdir, readFile, stat } from 'node:fs/promises';
 import { join } from 'node:path';
-import { documentSkeleton, KEYPOINT_IMPORT_DEFAULTS, keypointFilesToScene, parseDocument, parseJson, serializeDocument, type KeypointFile, type KeypointFormat, type KeypointMapping, type Skeleton } from '@flipbook3d/core';
+import { documentSkeleton, KEYPOINT_IMPORT_DEFAULTS, keypointFilesToScene, parseDocument, parseJson, serializeDocument, type KeypointFile, type KeypointFormat, type KeypointMapping, type RigidGroup, type Skeleton } from '@flipbook3d/core';
 import { choiceOption, numberOption, oneInput, outputOption } from '../options.ts';
 import { progressReporter } from '../progress.ts';
 import { readInput, systemReason } from '../readInput.ts';
@@ -71,14 +71,15 @@ async function readKeypointFiles(path: string): Promise<KeypointFile[]> {
   return files;
 }
 
-/** `--skeleton`: undefined for the biped, else the skeleton of the named scene file. */
-async function skeletonOption(raw: string | boolean | undefined): Promise<Skeleton | undefined> {
+/** `--skeleton`: undefined for the biped, else the skeleton of the named scene file, with its rigid groups. */
+async function skeletonOption(raw: string | boolean | undefined): Promise<{ skeleton: Skeleton; rigidGroups: RigidGroup[] } | undefined> {
   if (raw === undefined || raw === 'biped') return undefined;
   if (typeof raw !== 'string' || raw === '') throw new CliError('--skeleton: expected biped or a .flipbook3d scene file');
   const loaded = parseDocument(await readInput(raw));
   if (!loaded.ok) throw new CliError(`--skeleton: ${raw}: ${loaded.error.message}`);
   if (loaded.document.scene.skeleton.points.length === 0) throw new CliError(`--skeleton: ${raw}: the scene has no skeleton`);
-  return documentSkeleton(loaded.document.scene.skeleton).skeleton;
+  const { skeleton, rigidGroups } = documentSkeleton(loaded.document.scene.skeleton);
+  return { skeleton, rigidGroups };
 }
 
 /** `--mapping FILE.json`: the JSON object (checked against the keypoint layout by the import). */
@@ -120,7 +121,7 @@ export const importKeypointsVerb: Verb = {
     const output = outputOption(values, 'import-keypoints');
     const format = choiceOption<KeypointFormat>(values, 'format', ['openpose', 'coco', 'mediapipe']);
     if (!format) throw new CliError('--format: expected openpose, coco or mediapipe (see flipbook3d import-keypoints --help)');
-    const skeleton = await skeletonOption(values.skeleton);
+    const rig = await skeletonOption(values.skeleton);
     const mapping = await mappingOption(values.mapping);
     const threshold = numberOption(values, 'threshold', 0, 1);
     const size = imageSize(values['image-size']);
@@ -128,7 +129,7 @@ export const importKeypointsVerb: Verb = {
     const files = await readKeypointFiles(input);
     const result = keypointFilesToScene(files, format, {
       read: { ...(threshold !== undefined ? { threshold } : {}), ...(size ? { imageSize: size } : {}), ...(mapping ? { mapping } : {}) },
-      scene: { ...(fps !== undefined ? { fps } : {}), ...(skeleton ? { skeleton } : {}), name: input.replace(/[\\/]+$/, '').replace(/^.*[\\/]/, '') || 'Keypoints' },
+      scene: { ...(fps !== undefined ? { fps } : {}), ...(rig ?? {}), name: input.replace(/[\\/]+$/, '').replace(/^.*[\\/]/, '') || 'Keypoints' },
     });
     if (!result.ok) throw new CliError(`${input}: ${result.error}`);
     const imp = result.imported!;

@@ -1,5 +1,6 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
+import { documentSkeleton } from './documentSkeleton.ts';
 import { expectVecClose } from '../../test-support/closeTo.ts';
 import { distance, type WorldPoint } from '../math/vec3.ts';
 import { newDocument } from './newDocument.ts';
@@ -142,6 +143,26 @@ describe('skeleton edits', () => {
     const again = ok(mirrorPoints(mirrored, new Set(['ls']), { point: [0, 0, 0], normal: [1, 0, 0] }, () => `z${n++}`));
     expect(again.scene.skeleton.points.at(-1)!.name).toBe('rightShoulder 2');
     expect(mirrorPoints(doc, new Set(['chest']), { point: [0, 0, 0], normal: [1, 0, 0] }, () => 'x')).toMatchObject({ ok: false, reason: 'nothing to mirror' });
+  });
+
+  it('mirror a hand with its rigid body: the copy moves as one too, while a body across the plane with one side unselected is not copied', () => {
+    let doc = newDocument('f');
+    doc = ok(drawSegment(doc, { at: [0, 1.4, 0], id: 'chest', name: 'chest' }, { at: [0.2, 1.4, 0], id: 'lw', name: 'leftWrist' }, 'a'));
+    doc = ok(drawSegment(doc, { point: 'lw' }, { at: [0.3, 1.4, 0.02], id: 'li', name: 'leftIndex' }, 'b'));
+    doc = ok(drawSegment(doc, { point: 'lw' }, { at: [0.29, 1.4, -0.03], id: 'lp', name: 'leftPinky' }, 'c'));
+    doc = ok(drawSegment(doc, { point: 'chest' }, { at: [-0.2, 1.4, 0], id: 'rw', name: 'rightWrist' }, 'd'));
+    const hand = { joint: 'lw', segments: [['lw', 'li'], ['lw', 'lp']] as [string, string][] };
+    const shoulders = { joint: 'chest', segments: [['chest', 'lw'], ['chest', 'rw']] as [string, string][] };
+    doc = { ...doc, scene: { ...doc.scene, skeleton: { ...doc.scene.skeleton, rigidGroups: [hand, shoulders] } } };
+    let n = 0;
+    const mirrored = ok(mirrorPoints(doc, new Set(['lw', 'li', 'lp']), { point: [0, 0, 0], normal: [1, 0, 0] }, () => `m${n++}`));
+    const names = new Map(mirrored.scene.skeleton.points.map((p) => [p.id, p.name]));
+    expect(mirrored.scene.skeleton.rigidGroups!.map((g) => [names.get(g.joint), g.segments.map(([a, b]) => `${names.get(a)}-${names.get(b)}`)])).toEqual([
+      ['leftWrist', ['leftWrist-leftIndex', 'leftWrist-leftPinky']],
+      ['chest', ['chest-leftWrist', 'chest-rightWrist']],
+      ['rightWrist 2', ['rightWrist 2-rightIndex', 'rightWrist 2-rightPinky']],
+    ]);
+    expect(documentSkeleton(mirrored.scene.skeleton).rigidGroups).toHaveLength(3);
   });
 
   it('replace the whole skeleton, dropping poses, and refuse an invalid one', () => {

@@ -2,7 +2,7 @@ import { distance, isFiniteVec, type WorldPoint } from '../math/vec3.ts';
 import { mirrorDirection, mirrorPoint, planeDistance, projectOntoPlane } from '../skeleton/mirror.ts';
 import type { Plane } from '../skeleton/skeleton.ts';
 import { skeletonProblems, type SkeletonProblemReason } from './sceneProblems.ts';
-import type { DocumentPose, DocumentSkeleton, ProjectDocument, SkeletonPoint } from './schema.ts';
+import type { DocumentPose, DocumentRigidGroup, DocumentSkeleton, ProjectDocument, SkeletonPoint } from './schema.ts';
 
 /*
  * Pure skeleton edits. Each returns a new document, or a refusal naming why — never a document
@@ -202,7 +202,8 @@ export function mirroredName(name: string): string | null {
  * Mirrors a selection across a plane, for symmetry: each selected point off the plane gets a
  * mirrored copy (side words swapped in its name, its lock mirrored too); points on the plane
  * are shared, not copied. Segments from a selected point to a selected or on-plane point are
- * copied between the images. `newId` supplies ids for the copies.
+ * copied between the images, and so are rigid groups all of whose points have one. `newId`
+ * supplies ids for the copies.
  */
 export function mirrorPoints(doc: ProjectDocument, ids: ReadonlySet<string>, plane: Plane, newId: () => string): SkeletonEditResult {
   const skeleton = doc.scene.skeleton;
@@ -228,7 +229,17 @@ export function mirrorPoints(doc: ProjectDocument, ids: ReadonlySet<string>, pla
   const copies = skeleton.segments
     .filter((s) => image.has(s.a) && image.has(s.b) && (image.get(s.a) !== s.a || image.get(s.b) !== s.b))
     .map((s) => ({ id: newId(), a: image.get(s.a)!, b: image.get(s.b)! }));
-  return commit(doc, { ...skeleton, points: [...skeleton.points, ...added], segments: [...skeleton.segments, ...copies] });
+  // A rigid body whose points all have images, one of them new, moves as one on the other side too.
+  const pointsOf = (g: DocumentRigidGroup) => [g.joint, ...g.segments.flat()];
+  const bodies = (skeleton.rigidGroups ?? [])
+    .filter((g) => pointsOf(g).every((id) => image.has(id)) && pointsOf(g).some((id) => image.get(id) !== id))
+    .map((g) => ({ joint: image.get(g.joint)!, segments: g.segments.map(([a, b]): [string, string] => [image.get(a)!, image.get(b)!]) }));
+  return commit(doc, {
+    ...skeleton,
+    points: [...skeleton.points, ...added],
+    segments: [...skeleton.segments, ...copies],
+    ...(bodies.length ? { rigidGroups: [...(skeleton.rigidGroups ?? []), ...bodies] } : {}),
+  });
 }
 
 /**
