@@ -293,7 +293,7 @@ describe.concurrent('flipbook3d import-keypoints', () => {
     const made = load(out);
     expect(made.scene.skeleton.points.map((p) => p.name)).toEqual(['pelvis', 'neck', 'nose']);
     // The scene's rigid body comes along, for the solve.
-    expect(made.scene.skeleton.rigidGroups).toEqual([{ joint: 'p1', segments: [['p0', 'p1'], ['p1', 'p2']] }]);
+    expect(made.scene.skeleton.rigidGroups).toEqual([{ joint: 'p1', segments: [['p1', 'p0'], ['p1', 'p2']] }]);
     const want = importKeypoints([{ name: basename(input), text: readFileSync(input, 'utf8') }], 'openpose', { mapping });
     if (!want.ok) throw new Error(want.error);
     const [pelvis, neck, nose] = want.value.frames[0].points;
