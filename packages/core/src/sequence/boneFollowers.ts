@@ -44,7 +44,7 @@ export function boneFollowers(tree: SpanningTree, skeleton: Skeleton, units: Map
   return followers;
 }
 
-/** The walk's order with every follower moved to just after its leader (itself placed first if it follows too). */
+/** The walk's order with every follower moved to just after its leader (placed after its own leader if it follows one too). */
 export function followerOrder(order: JointId[], followers: Map<JointId, JointId>): JointId[] {
   const out: JointId[] = [];
   const placed = new Set<JointId>();
@@ -56,9 +56,9 @@ export function followerOrder(order: JointId[], followers: Map<JointId, JointId>
     out.push(j);
     for (const c of trailing.get(j) ?? []) put(c);
   };
+  // Leaders are siblings and a longer one leads, so every chain of followers starts at a limb
+  // that follows none.
   for (const j of order) if (!followers.has(j)) put(j);
-  // A follower whose leader the order never reaches (another part) keeps its place at the end.
-  for (const j of order) put(j);
   return out;
 }
 

@@ -121,7 +121,8 @@ export function drawnExactly(problem: SolveProblem, frames: FrameInput[], fps: n
  * One segment over the whole sequence, ready for its sign choice: observed against the drawing
  * (see {@link observeSegment}), its drawn length denoised and any proportion error divided out,
  * the depth magnitudes, the animator's fixed signs; `tooLong` lists the frames where it is drawn
- * longer than it can be.
+ * longer than it can be. With `drawingExact` (the whole drawing is: {@link drawnExactly}) the limb
+ * is taken as exact too.
  */
 export function trackSegment(
   problem: SolveProblem,

@@ -278,15 +278,15 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
   return { result: { frames: solutions, diagnostics, proportionErrors }, tree: walk.tree, units, affected };
 }
 
+/** The root of the tree part `j` is in. */
+const partRoot = (tree: SpanningTree, j: JointId): JointId => (tree.parent[j] < 0 ? j : partRoot(tree, tree.parent[j]));
+
 /**
  * The sequence refinement's options from auto's: its prior on joint accelerations scales with the
  * tracks' angular acceleration, at the ratio of the two defaults (15 to 60: the refinement weighs
  * every joint's 3D acceleration against the drawing with a Cauchy loss, where a track smooths one
  * limb's depth; see {@link SequenceRefineOptions}).
  */
-/** The root of the tree part `j` is in. */
-const partRoot = (tree: SpanningTree, j: JointId): JointId => (tree.parent[j] < 0 ? j : partRoot(tree, tree.parent[j]));
-
 const refineOptions = (opts: AutoOptions): Partial<SequenceRefineOptions> => ({
   fps: opts.fps,
   angularAcceleration: opts.angularAcceleration * (SEQUENCE_REFINE_DEFAULTS.angularAcceleration / AUTO_DEFAULTS.angularAcceleration),
