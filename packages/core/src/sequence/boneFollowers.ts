@@ -3,7 +3,7 @@ import type { JointId, Skeleton } from '../skeleton/skeleton.ts';
 import type { SpanningTree } from '../skeleton/spanningTree.ts';
 import { MAX_MARGIN } from './viterbiSigns.ts';
 import type { SegmentTrack } from './segmentTrack.ts';
-import type { RigidUnit } from './solveTree.ts';
+import { flagSubtrees, type RigidUnit } from './solveTree.ts';
 
 /**
  * How far off its sibling's line, as a share of its own length, a limb's far end may lie at rest
@@ -64,15 +64,7 @@ export function followerOrder(order: JointId[], followers: Map<JointId, JointId>
 
 /** `affected` (flags by joint) with the subtree of every follower whose leader it flags: a re-solved bone takes its followers along. */
 export function withFollowers(tree: SpanningTree, affected: Uint8Array, followers: Map<JointId, JointId>): Uint8Array {
-  const stack: JointId[] = [];
-  for (const [c, leader] of followers) if (affected[leader] && !affected[c]) stack.push(c);
-  while (stack.length) {
-    const j = stack.pop()!;
-    if (affected[j]) continue;
-    affected[j] = 1;
-    stack.push(...tree.children[j]);
-  }
-  return affected;
+  return flagSubtrees(tree, [...followers].flatMap(([c, leader]) => (affected[leader] ? [c] : [])), affected);
 }
 
 /**

@@ -52,6 +52,41 @@ function drawings(truth: WorldPoint[][], camera: Camera): FrameInput[] {
   }));
 }
 
+/**
+ * A shared clip drawn exactly through one benchmark camera and solved with the biped priors and
+ * its rigid groups: how many segments have a far end whose name matches `end`, and where those
+ * come out on the wrong side (as `name@frame`), counted as the accuracy bench counts presses —
+ * only where the two solutions are more than 3.4 cm apart on a 1.7 m figure.
+ */
+function mirroredExactly(clipFile: string, cameraName: string, end: RegExp): { segments: number; wrong: string[] } {
+  const truth = loadMocapTruth(listMocapClips().find((c) => c.file.endsWith(clipFile))!, 30, 400);
+  const { camera } = benchmarkCameras(truth).find((c) => c.name === cameraName)!;
+  const auto = solveAuto(makeProblem(truth.skeleton, camera), drawMocap(truth, camera, { kind: 'exact' }), { fps: truth.fps, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups });
+  const flips = trueFlips(truth, camera);
+  const name = (s: number) => truth.skeleton.joints[truth.skeleton.segments[s].b].name;
+  const picked = truth.skeleton.segments.flatMap((_, s) => (end.test(name(s)) ? [s] : []));
+  const wrong: string[] = [];
+  auto.diagnostics.forEach((d, t) => {
+    for (const f of d.flips) if (picked.includes(f.segment) && f.rootGap > 0.034 * (truth.mapping.figureHeight / 1.7) && auto.frames[t].pose.flips[f.segment] !== flips[t][f.segment]) wrong.push(`${name(f.segment)}@${t}`);
+  });
+  return { segments: picked.length, wrong };
+}
+
+/**
+ * The animator flips `segment` at frame 20 of `frames`, from the state a first solve gave it: the
+ * state flipped to, a full solve, and a re-solve reusing the first (`reuse`), which must agree.
+ */
+function flipAtFrame20(problem: ReturnType<typeof makeProblem>, frames: FrameInput[], rigidGroups: RigidGroup[], segment: number) {
+  const first = solveAuto(problem, frames, { fps: 30, rigidGroups });
+  const state = first.frames[20].pose.flips[segment] === 'toward' ? 'away' : 'toward';
+  const flipped = frames.map((f, t) => (t === 20 ? { ...f, flips: Object.assign([], { [segment]: state }) } : f));
+  return {
+    state,
+    full: solveAuto(problem, flipped, { fps: 30, rigidGroups }),
+    partial: solveAuto(problem, flipped, { fps: 30, rigidGroups, reuse: { result: first, segments: [segment] } }),
+  };
+}
+
 describe('solveAuto (the sequence solve)', () => {
   it('follows a limb through the picture plane where the thesis bounces it back', () => {
     const problem = makeProblem(arm, ortho);
@@ -233,19 +268,7 @@ describe('solveAuto (the sequence solve)', () => {
   it('keeps a finger on its side of the hand: a real walk drawn exactly in front view takes no finger bone for its mirror image', () => {
     // A finger bone alone moves as smoothly as its mirror image; in the hand's own frame it
     // hardly moves, and the mirror swings as the hand turns. Without that, 5 of its bones here.
-    const clip = listMocapClips().find((c) => c.file.endsWith('cmu_02_01_walk_cc.bvh'))!;
-    const truth = loadMocapTruth(clip, 30, 400);
-    const { camera } = benchmarkCameras(truth).find((c) => c.name === 'front')!;
-    const problem = makeProblem(truth.skeleton, camera);
-    const auto = solveAuto(problem, drawMocap(truth, camera, { kind: 'exact' }), { fps: truth.fps, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups });
-    const flips = trueFlips(truth, camera);
-    const fingerBones = truth.skeleton.segments.flatMap((seg, s) => (/(Index|Mid|Ring|Pinky|Thumb)[23]$/.test(truth.skeleton.joints[seg.b].name) ? [s] : []));
-    expect(fingerBones.length).toBe(20);
-    const wrong = new Set<string>();
-    auto.diagnostics.forEach((d, t) => {
-      for (const f of d.flips) if (fingerBones.includes(f.segment) && f.rootGap > 0.034 * (truth.mapping.figureHeight / 1.7) && auto.frames[t].pose.flips[f.segment] !== flips[t][f.segment]) wrong.add(truth.skeleton.joints[truth.skeleton.segments[f.segment].b].name);
-    });
-    expect([...wrong]).toEqual([]);
+    expect(mirroredExactly('cmu_02_01_walk_cc.bvh', 'front', /(Index|Mid|Ring|Pinky|Thumb)[23]$/)).toEqual({ segments: 20, wrong: [] });
   });
 
   it('reads the priors for rough drawings on rough drawings only: the neck leans back at most 30°', () => {
@@ -390,37 +413,13 @@ describe('solveAuto (the sequence solve)', () => {
     // A breast bone hangs off the ribs with the chest as its anchor, so its first candidate is
     // whichever depth keeps the distance to the anchor better; its direction in the chest's frame
     // was once worked out for the plus side whatever the candidate, and frame 166 took the mirror.
-    const clip = listMocapClips().find((c) => c.file.endsWith('cmu_01_01_playground_forward_jumps_cc.bvh'))!;
-    const truth = loadMocapTruth(clip, 30, 400);
-    const { camera } = benchmarkCameras(truth).find((c) => c.name === 'three-quarter')!;
-    const problem = makeProblem(truth.skeleton, camera);
-    const auto = solveAuto(problem, drawMocap(truth, camera, { kind: 'exact' }), { fps: truth.fps, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups });
-    const flips = trueFlips(truth, camera);
-    const breasts = truth.skeleton.segments.flatMap((seg, s) => (/Breast$/.test(truth.skeleton.joints[seg.b].name) ? [s] : []));
-    expect(breasts.length).toBe(2);
-    const wrong: number[] = [];
-    auto.diagnostics.forEach((d, t) => {
-      for (const f of d.flips) if (breasts.includes(f.segment) && f.rootGap > 0.034 * (truth.mapping.figureHeight / 1.7) && auto.frames[t].pose.flips[f.segment] !== flips[t][f.segment]) wrong.push(t);
-    });
-    expect(wrong).toEqual([]);
+    expect(mirroredExactly('cmu_01_01_playground_forward_jumps_cc.bvh', 'three-quarter', /Breast$/)).toEqual({ segments: 2, wrong: [] });
   });
 
   it('keeps a twist bone on its bone: a real walk drawn exactly in orthographic view takes no twist bone for its mirror image', () => {
     // The rig's twist bones lie halfway along their bones, 0.03-1.5% off the line. Chosen on
     // their own, 52 of their frames here took the other side.
-    const clip = listMocapClips().find((c) => c.file.endsWith('cmu_02_01_walk_cc.bvh'))!;
-    const truth = loadMocapTruth(clip, 30, 400);
-    const { camera } = benchmarkCameras(truth).find((c) => c.name === 'orthographic')!;
-    const problem = makeProblem(truth.skeleton, camera);
-    const auto = solveAuto(problem, drawMocap(truth, camera, { kind: 'exact' }), { fps: truth.fps, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups });
-    const flips = trueFlips(truth, camera);
-    const twists = truth.skeleton.segments.flatMap((seg, s) => (/Twist0\d$/.test(truth.skeleton.joints[seg.b].name) ? [s] : []));
-    expect(twists.length).toBe(10);
-    let wrong = 0;
-    auto.diagnostics.forEach((d, t) => {
-      for (const f of d.flips) if (twists.includes(f.segment) && f.rootGap > 0.034 * (truth.mapping.figureHeight / 1.7) && auto.frames[t].pose.flips[f.segment] !== flips[t][f.segment]) wrong++;
-    });
-    expect(wrong).toBe(0);
+    expect(mirroredExactly('cmu_02_01_walk_cc.bvh', 'orthographic', /Twist0\d$/)).toEqual({ segments: 10, wrong: [] });
   });
 
   it('re-solves a twist bone with its bone when the animator flips the bone, as a full solve would', () => {
@@ -431,12 +430,7 @@ describe('solveAuto (the sequence solve)', () => {
     const { rigidGroups } = truth.mapping;
     const bone = truth.skeleton.segments.findIndex((seg) => truth.skeleton.joints[seg.a].name === 'CC_Base_L_Upperarm' && truth.skeleton.joints[seg.b].name === 'CC_Base_L_Forearm');
     const twist = truth.skeleton.segments.findIndex((seg) => truth.skeleton.joints[seg.b].name === 'CC_Base_L_UpperarmTwist02');
-    const frames = drawMocap(truth, camera, { kind: 'exact' });
-    const first = solveAuto(problem, frames, { fps: 30, rigidGroups });
-    const state = first.frames[20].pose.flips[bone] === 'toward' ? 'away' : 'toward';
-    const flipped = frames.map((f, t) => (t === 20 ? { ...f, flips: Object.assign([], { [bone]: state }) } : f));
-    const full = solveAuto(problem, flipped, { fps: 30, rigidGroups });
-    const partial = solveAuto(problem, flipped, { fps: 30, rigidGroups, reuse: { result: first, segments: [bone] } });
+    const { state, full, partial } = flipAtFrame20(problem, drawMocap(truth, camera, { kind: 'exact' }), rigidGroups, bone);
     expect(full.frames[20].pose.flips[twist]).toBe(state);
     expect(partial.frames.map((f) => f.pose.positions)).toEqual(full.frames.map((f) => f.pose.positions));
     expect(partial.diagnostics).toEqual(full.diagnostics);
@@ -449,13 +443,8 @@ describe('solveAuto (the sequence solve)', () => {
     const problem = makeProblem(truth.skeleton, camera);
     const rigidGroups = truth.mapping.rigidGroups;
     const hand = rigidGroups.find((g) => truth.skeleton.joints[g.joint].name === 'rHand')!;
-    const frames = drawMocap(truth, camera, { kind: 'exact' });
-    const first = solveAuto(problem, frames, { fps: 30, rigidGroups });
     const ring = hand.segments[3];
-    const state = first.frames[20].pose.flips[ring] === 'toward' ? 'away' : 'toward';
-    const flipped = frames.map((f, t) => (t === 20 ? { ...f, flips: Object.assign([], { [ring]: state }) } : f));
-    const full = solveAuto(problem, flipped, { fps: 30, rigidGroups });
-    const partial = solveAuto(problem, flipped, { fps: 30, rigidGroups, reuse: { result: first, segments: [ring] } });
+    const { state, full, partial } = flipAtFrame20(problem, drawMocap(truth, camera, { kind: 'exact' }), rigidGroups, ring);
     expect(full.frames[20].pose.flips[ring]).toBe(state);
     expect(partial.frames.map((f) => f.pose.positions)).toEqual(full.frames.map((f) => f.pose.positions));
     expect(partial.diagnostics).toEqual(full.diagnostics);

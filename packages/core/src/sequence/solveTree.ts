@@ -75,13 +75,18 @@ export function rigidUnits(tree: SpanningTree, skeleton: Skeleton, groups: Rigid
  * child chosen together with others (a rigid unit) brings theirs along.
  */
 export function subtreesBelow(tree: SpanningTree, skeleton: Skeleton, segments: SegmentId[], units: Map<JointId, RigidUnit>): Uint8Array {
-  const flag = new Uint8Array(skeleton.joints.length);
-  const stack: JointId[] = [];
+  const from: JointId[] = [];
   for (const s of segments) {
     const { a, b } = skeleton.segments[s];
     const child = tree.parent[b] === a ? b : a;
-    stack.push(...(units.get(child)?.members ?? [child]));
+    from.push(...(units.get(child)?.members ?? [child]));
   }
+  return flagSubtrees(tree, from, new Uint8Array(skeleton.joints.length));
+}
+
+/** `flag` (by joint) with every joint at or below each of `from` in the tree set. */
+export function flagSubtrees(tree: SpanningTree, from: JointId[], flag: Uint8Array): Uint8Array {
+  const stack = [...from];
   while (stack.length) {
     const j = stack.pop()!;
     if (flag[j]) continue;
