@@ -82,6 +82,19 @@ const HINGE_LOOKAHEAD_WEIGHT = 0.3;
  */
 const BODY_FRAME_WEIGHT = 0.5;
 
+/**
+ * Fewest limbs a rigid body away from the root needs to be chosen as one on a rough drawing. Two
+ * limbs (a chest with both shoulders, a bone with its twist bone, a toe with a rig's copy of it)
+ * keep only their distance, which a rough drawing's proportions bend as much as it tells ++ from
+ * +−; three or more also keep a handedness. Accuracy bench, all 116 runs, 3 against 2: mean
+ * 71.3 → 69.8 mm at 5% (21 runs better by over 1 mm, 13 worse), 86.9 → 86.3 at 10% (19 / 11), the
+ * hand model 93.1 → 90.6 (28 / 12, median 87.0 → 86.1); at 12 drawings a second about even (5%
+ * mean 80.2 → 80.0, 20 / 21, median 72.7 → 73.6; 10% mean 97.6 → 96.6, 16 / 13). The biped template's bodies (two limbs each) on the shared clips
+ * converted to it, hand model: with 2 the median went 87.0 → 92.5 mm against no bodies at all;
+ * with 3, 87.2. Exact drawings use every body.
+ */
+const MIN_ROUGH_BODY = 3;
+
 /** Most limbs a rigid body's joint choice enumerates (2^n combinations per frame). */
 export const MAX_RIGID_TRACKS = 8;
 
@@ -103,14 +116,14 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
   const n = tracks.length;
   // Above NEAR_EXACT_NOISE the drawn distances between a lone limb and its anchors, or between the
   // limbs at the root (a pelvis), say less than each limb's own motion. A body of several limbs
-  // further out (a chest with its neck and collar bones, a hand's knuckles, a bone and its twist
-  // bone) is chosen as one whatever the noise: its limbs' depths read together outvote the noise
-  // of each. Accuracy bench, all clips: 5% 73.6 → 71.0 mm, 10% 90.7 → 85.9, hand model 93.3 →
-  // 87.8 (exact unchanged). Every third clip, also the root's body: 5% 64.2 → 62.7 mm but whole
-  // runs swung both ways by up to 90 mm (mean 74.8 → 77.8, hand model 97.1 → 99.8); also the
-  // collar bones, each a lone limb with its anchor: hand model 82.2 → 90.0 mm.
+  // further out (a chest with its neck and collar bones, a hand's knuckles) is chosen as one
+  // whatever the noise: its limbs' depths read together outvote the noise of each. Accuracy bench,
+  // all clips: 5% 73.6 → 71.0 mm, 10% 90.7 → 85.9, hand model 93.3 → 87.8 (exact unchanged).
+  // Every third clip, also the root's body: 5% 64.2 → 62.7 mm but whole runs swung both ways by up
+  // to 90 mm (mean 74.8 → 77.8, hand model 97.1 → 99.8); also the collar bones, each a lone limb
+  // with its anchor: hand model 82.2 → 90.0 mm. See MIN_ROUGH_BODY for how many limbs that takes.
   const exact = tracks.every((track) => track.residual <= NEAR_EXACT_NOISE * track.length);
-  const rigid = ctx.rigid && (exact || (n > 1 && !ctx.rigid.atRoot)) ? ctx.rigid : null;
+  const rigid = ctx.rigid && (exact || (n >= MIN_ROUGH_BODY && !ctx.rigid.atRoot)) ? ctx.rigid : null;
   if (!rigid && n > 1) {
     const each = tracks.map((track, j) => chooseSigns(problem, [track], { ...ctx, rigid: null, carried: ctx.carried && [ctx.carried[j]] }));
     return { signs: each.map((c) => c.signs[0]), margins: each.map((c) => c.margins[0]) };

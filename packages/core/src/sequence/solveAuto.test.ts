@@ -436,6 +436,20 @@ describe('solveAuto (the sequence solve)', () => {
     expect(partial.diagnostics).toEqual(full.diagnostics);
   });
 
+  it('chooses a body of two limbs limb by limb on a rough drawing, but as one on an exact drawing: a real jump\'s chest with both shoulders', () => {
+    // Two limbs keep only their distance, which a rough drawing's proportions bend as much as it
+    // tells one pattern from another (see MIN_ROUGH_BODY).
+    const truth = loadMocapTruth(listMocapClips().find((c) => c.file.endsWith('fairmotion/cmu_01_01_playground_forward_jumps.bvh'))!, 30, 120);
+    const chest = truth.mapping.rigidGroups.filter((g) => g.joint !== truth.root);
+    expect(chest.map((g) => [truth.skeleton.joints[g.joint].name, g.segments.length])).toEqual([['Spine1', 2]]);
+    const { camera } = benchmarkCameras(truth)[2];
+    const problem = makeProblem(truth.skeleton, camera);
+    const solved = (noise: Parameters<typeof drawMocap>[2], rigidGroups: RigidGroup[]) => solveAuto(problem, drawMocap(truth, camera, noise, 3), { fps: 30, rigidGroups }).frames.map((f) => f.pose.positions);
+    const rough = { kind: 'white', lengthSigma: 0.05, jitterPx: 2 } as const;
+    expect(solved(rough, chest)).toEqual(solved(rough, []));
+    expect(solved({ kind: 'exact' }, chest)).not.toEqual(solved({ kind: 'exact' }, []));
+  });
+
   it('re-solves a whole rigid body when the animator flips one of its limbs, as a full solve would', () => {
     const clip = listMocapClips().find((c) => c.file.includes('salsa'))!;
     const truth = loadMocapTruth(clip, 30, 40);
