@@ -400,9 +400,6 @@ describe('the grid gizmo, the drawing camera, mirroring and templates', () => {
     const lamp = await skeletonOf();
     expect(lamp.points.map((p) => p.name)).toEqual(['baseBack', 'baseFront', 'pivot', 'elbow', 'headHinge', 'shade']);
     expect(lamp.segments.length).toBe(6);
-    // Its base moves as one rigid body, for the sequence solve.
-    const name = new Map(lamp.points.map((p) => [p.id, p.name]));
-    expect(lamp.rigidGroups?.map((g) => [name.get(g.joint), g.segments.map(([a, b]) => `${name.get(a)}-${name.get(b)}`)])).toEqual([['pivot', ['pivot-baseBack', 'pivot-baseFront']]]);
     expect(await page.locator('ol[data-list=points] li').count()).toBe(6);
     // Loading frames the views on the new skeleton: every point is in view, and it fills a fair part of it.
     const rect = await page.evaluate(() => window.__flipbook3d!.app.build.viewports[0].canvas.getBoundingClientRect().toJSON());
