@@ -7,7 +7,6 @@ import {
   mirrorPoints,
   renamePoint,
   replaceSkeleton,
-  rigidGroupsByName,
   setDrawingCamera,
   setGrid,
   skeletonToDocument,
@@ -307,8 +306,7 @@ export class BuildWorkspace {
     const doc = this.store.document;
     if (doc.scene.skeleton.points.length && !window.confirm(`Replace the skeleton (${doc.scene.skeleton.points.length} points) with the ${t.label.toLowerCase()}? Undo brings it back.`)) return;
     const prefix = `${newId()}-`;
-    const skeleton = t.build();
-    if (this.edit(`Load ${t.label}`, (d) => replaceSkeleton(d, skeletonToDocument(skeleton, prefix, rigidGroupsByName(skeleton, t.rigidBodies))))) {
+    if (this.edit(`Load ${t.label}`, (d) => replaceSkeleton(d, skeletonToDocument(t.build(), prefix)))) {
       this.skel.set({ points: new Set(), segments: new Set() });
       for (const v of this.viewports) v.frame(this.store.document.scene.skeleton.points.map((p) => p.rest));
     }

@@ -54,27 +54,3 @@ export function rigidGroupsFromPoses(skeleton: Skeleton, poses: Iterable<WorldPo
   });
   return groups;
 }
-
-/** A rigid body by point name: its joint, and the far ends of the joint's segments in it. */
-export type RigidBodyNames = readonly [joint: string, ends: readonly string[]];
-
-/**
- * Rigid groups from bodies named by point (a template's): each body's segments from its joint to
- * the named ends. Names the skeleton lacks, or ends it does not join to the joint, are left out,
- * as is a body left with fewer than two segments — so a template edited or renamed keeps what
- * still holds.
- */
-export function rigidGroupsByName(skeleton: Skeleton, bodies: readonly RigidBodyNames[]): RigidGroup[] {
-  const id = new Map(skeleton.joints.map((j, i) => [j.name, i]));
-  const groups: RigidGroup[] = [];
-  for (const [jointName, ends] of bodies) {
-    const joint = id.get(jointName);
-    if (joint === undefined) continue;
-    const segments = ends.flatMap((end) => {
-      const s = skeleton.segments.findIndex((seg) => (seg.a === joint && seg.b === id.get(end)) || (seg.b === joint && seg.a === id.get(end)));
-      return s >= 0 ? [s] : [];
-    });
-    if (segments.length > 1) groups.push({ joint, segments });
-  }
-  return groups;
-}

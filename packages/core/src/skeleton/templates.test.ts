@@ -7,10 +7,6 @@ import { mirroredName } from '../document/skeletonEdits.ts';
 import { mirrorPoint } from './mirror.ts';
 import { skeletonTopology } from './skeleton.ts';
 import { bipedTemplate, SKELETON_TEMPLATES } from './templates.ts';
-import { rigidGroupsByName } from './rigidGroups.ts';
-import { parseBvh } from '../formats/bvh/parseBvh.ts';
-import { bvhToSkeleton } from '../formats/bvh/bvhToSkeleton.ts';
-import { listMocapClips, readMocapClip } from '../../test-support/mocapClips.ts';
 
 describe('skeleton templates', () => {
   it('are each one connected, valid skeleton with every point above the floor', () => {
@@ -45,27 +41,5 @@ describe('skeleton templates', () => {
     }
     // The figure's left is at +x: it faces +z, toward the default camera.
     expect(at.get('leftShoulder')![0]).toBeGreaterThan(0);
-  });
-
-  it('name rigid bodies that are there: every body resolves to its joint and two segments', () => {
-    for (const t of SKELETON_TEMPLATES) {
-      const s = t.build();
-      const groups = rigidGroupsByName(s, t.rigidBodies);
-      expect(groups.map((g) => [s.joints[g.joint].name, g.segments.length]), t.id).toEqual(t.rigidBodies.map(([joint]) => [joint, 2]));
-    }
-  });
-
-  it('give the biped the rigid bodies real captures converted to it show', () => {
-    const biped = SKELETON_TEMPLATES.find((t) => t.id === 'biped')!;
-    const named = (s: ReturnType<typeof bipedTemplate>, groups: { joint: number; segments: number[] }[]) =>
-      groups.map((g) => [s.joints[g.joint].name, g.segments.map((i) => s.joints[s.segments[i].a === g.joint ? s.segments[i].b : s.segments[i].a].name).sort()]);
-    for (const file of ['fairmotion/cmu_01_01_playground_forward_jumps.bvh', 'bvh11/cmu_131_01_start_walk_stop.bvh', 'cmu_102_01_right_wide_turn_asfnames.bvh']) {
-      const parsed = parseBvh(readMocapClip(listMocapClips().find((c) => c.file.endsWith(file))!));
-      if (!parsed.ok) throw new Error(parsed.error);
-      const made = bvhToSkeleton(parsed.clip, { majorLimbs: true, names: 'biped' });
-      if (!made.ok) throw new Error(made.error);
-      // The import reads the groups off the clip's motion (rigidGroupsFromPoses).
-      expect(named(made.skeleton, made.mapping.rigidGroups), file).toEqual(named(made.skeleton, rigidGroupsByName(made.skeleton, biped.rigidBodies)));
-    }
   });
 });

@@ -1,6 +1,5 @@
 import { BIPED_JOINTS, BIPED_SEGMENTS, type BipedJoint } from '../formats/bvh/bipedJoints.ts';
 import type { WorldPoint } from '../math/vec3.ts';
-import type { RigidBodyNames } from './rigidGroups.ts';
 import { makeSkeleton, type Skeleton } from './skeleton.ts';
 
 /**
@@ -11,22 +10,7 @@ export interface SkeletonTemplate {
   id: 'biped' | 'quadruped' | 'lamp';
   label: string;
   build: () => Skeleton;
-  /**
-   * Its rigid bodies by point name: a joint and the far ends of its segments that move with it as
-   * one (see `rigidGroupsByName`), so the sequence solve chooses them together.
-   */
-  rigidBodies: readonly RigidBodyNames[];
 }
-
-/**
- * The biped's rigid bodies: the pelvis with both hip points and the chest with both shoulders —
- * what the shared clips' captures show for every rig converted to the biped (`bvhToSkeleton`
- * with `majorLimbs`, read off the motion by `rigidGroupsFromPoses`).
- */
-export const BIPED_RIGID_BODIES: readonly RigidBodyNames[] = [
-  ['hips', ['leftHip', 'rightHip']],
-  ['chest', ['leftShoulder', 'rightShoulder']],
-];
 
 /**
  * The biped's rest pose: a 1.7 m adult standing relaxed on the floor (y = 0) at the origin,
@@ -137,15 +121,7 @@ export function lampTemplate(): Skeleton {
 
 /** Every built-in template, in the order the app lists them. */
 export const SKELETON_TEMPLATES: readonly SkeletonTemplate[] = [
-  { id: 'biped', label: 'Human biped', build: bipedTemplate, rigidBodies: BIPED_RIGID_BODIES },
-  {
-    id: 'quadruped',
-    label: 'Four-legged animal',
-    build: quadrupedTemplate,
-    rigidBodies: [
-      ['pelvis', ['backLeftHip', 'backRightHip']],
-      ['withers', ['frontLeftShoulder', 'frontRightShoulder']],
-    ],
-  },
-  { id: 'lamp', label: 'Desk lamp', build: lampTemplate, rigidBodies: [['pivot', ['baseBack', 'baseFront']]] },
+  { id: 'biped', label: 'Human biped', build: bipedTemplate },
+  { id: 'quadruped', label: 'Four-legged animal', build: quadrupedTemplate },
+  { id: 'lamp', label: 'Desk lamp', build: lampTemplate },
 ];
