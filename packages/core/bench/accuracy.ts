@@ -1,12 +1,14 @@
 /**
  * `bench:accuracy`: the thesis' algorithm against `auto` on every shared clip, four cameras, three
  * noise models from the sequence issue plus our own hand-drawing model. Prints medians.
- * Usage: tsx bench/accuracy.ts [--quick] [--every N] [--frames N] [--fps N] [--noise a,b] [--no-greedy] [--variants a,b]
+ * Usage: tsx bench/accuracy.ts [--quick] [--every N] [--frames N] [--fps N] [--noise a,b] [--no-greedy] [--variants a,b] [--biped]
  * --quick: every third clip, 150 frames. --every N: every Nth clip. --frames N: at most N frames per
  * clip (default 400). --fps N: the drawings' frame rate (default 30, the issue's; a flipbook drawn
  * on twos at 24 fps has 12 drawings a second). --noise: only the noise models whose name contains one of the words.
  * --no-greedy: skip the two greedy rows. --variants: auto rows to run, from `default` (auto as it
  * is), `refine-sequence`, `drawing-scale`, `both` (both stages on), `none` (both stages off).
+ * --biped: the clips as the 19-point biped (the skeleton a template user poses) instead of their
+ * full rigs, whose fingers, twist bones and rigid hands give the solver far more to read.
  */
 import { listMocapClips } from '../test-support/mocapClips.ts';
 import { benchmarkCameras, loadMocapTruth, type NoiseModel } from '../test-support/mocapDrawings.ts';
@@ -22,6 +24,7 @@ const every = Number(flag('--every') ?? (quick ? 3 : 1));
 const maxFrames = Number(flag('--frames') ?? (quick ? 150 : 400));
 const fps = Number(flag('--fps') ?? 30);
 const noiseWords = flag('--noise')?.split(',');
+const biped = argv.includes('--biped');
 const VARIANTS: Record<string, AutoVariant> = {
   default: DEFAULT_PLAN.variants[0],
   none: { label: 'auto, no stages', options: { refineSequence: false, drawingScale: false } },
@@ -53,8 +56,8 @@ const median = (xs: number[]) => {
 };
 
 const clips = listMocapClips().filter((_, i) => i % every === 0);
-const truths = clips.map((c) => loadMocapTruth(c, fps, maxFrames));
-console.log(`bench:accuracy — ${truths.length} clips (every ${every}) × 4 cameras, ${fps} fps, ≤ ${maxFrames} frames; medians over runs; MPJPE on a 1.7 m figure`);
+const truths = clips.map((c) => loadMocapTruth(c, fps, maxFrames, { biped }));
+console.log(`bench:accuracy — ${truths.length} clips (every ${every}) × 4 cameras, ${fps} fps, ≤ ${maxFrames} frames${biped ? ', as the 19-point biped' : ''}; medians over runs; MPJPE on a 1.7 m figure`);
 for (const { name, noise } of noises) {
   const runs: RunRow[][] = [];
   let seed = 1;

@@ -30,12 +30,14 @@ export interface MocapTruth {
 
 /**
  * Loads a clip as a full point skeleton (every BVH joint, zero-length links merged, End Sites only
- * if asked: every link is rigid), resampled to `fps` by taking the nearest captured frame.
+ * if asked: every link is rigid), resampled to `fps` by taking the nearest captured frame. With
+ * `biped`, as the 19-point biped instead (the major limbs under canonical names, as `from-bvh
+ * --skeleton major-limbs` and the app's biped template have it).
  */
-export function loadMocapTruth(clip: MocapClip, fps = 30, maxFrames = Infinity, options: { endSites?: boolean } = {}): MocapTruth {
+export function loadMocapTruth(clip: MocapClip, fps = 30, maxFrames = Infinity, options: { endSites?: boolean; biped?: boolean } = {}): MocapTruth {
   const parsed = parseBvh(readMocapClip(clip));
   if (!parsed.ok) throw new Error(`${clip.file}: ${parsed.error}`);
-  const made = bvhToSkeleton(parsed.clip, { endSites: options.endSites ?? false, names: 'bvh' });
+  const made = bvhToSkeleton(parsed.clip, options.biped ? { majorLimbs: true, names: 'biped' } : { endSites: options.endSites ?? false, names: 'bvh' });
   if (!made.ok) throw new Error(`${clip.file}: ${made.error}`);
   const step = clip.trueFps / fps;
   const frames: WorldPoint[][] = [];
