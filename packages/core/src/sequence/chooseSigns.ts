@@ -89,9 +89,9 @@ const BODY_FRAME_WEIGHT = 0.5;
  * +−; three or more also keep a handedness. Accuracy bench, all 116 runs, 3 against 2: mean
  * 71.3 → 69.8 mm at 5% (21 runs better by over 1 mm, 13 worse), 86.9 → 86.3 at 10% (19 / 11), the
  * hand model 93.1 → 90.6 (28 / 12, median 87.0 → 86.1); at 12 drawings a second about even (5%
- * mean 80.2 → 80.0, 20 / 21, median 72.7 → 73.6; 10% mean 97.6 → 96.6, 16 / 13). The biped template's bodies (two limbs each) on the shared clips
- * converted to it, hand model: with 2 the median went 87.0 → 92.5 mm against no bodies at all;
- * with 3, 87.2. Exact drawings use every body.
+ * mean 80.2 → 80.0, 20 / 21, median 72.7 → 73.6; 10% mean 97.6 → 96.6, 16 / 13). The shared clips
+ * as the 19-point biped with a pelvis and a chest of two limbs each, hand model: with 2 the median
+ * went 87.0 → 92.5 mm against no bodies at all, with 3 87.2. Exact drawings use every body.
  */
 const MIN_ROUGH_BODY = 3;
 
