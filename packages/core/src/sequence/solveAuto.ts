@@ -185,8 +185,8 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
   // Where a part's root is pinned or plane-locked in every frame its depth, and with it the
   // drawing's scale under perspective, is known; a free root's depth is carried over from frame
   // to frame.
-  const scaleKnown = new Uint8Array(skeleton.joints.length);
-  for (const r of walk.tree.roots) scaleKnown[r] = frames.every((f) => f.pins?.[r] || skeleton.joints[r].lock) ? 1 : 0;
+  const scaleKnown = new Uint8Array(problem.topology.partCount);
+  for (const r of walk.tree.roots) scaleKnown[problem.topology.part[r]] = frames.every((f) => f.pins?.[r] || skeleton.joints[r].lock) ? 1 : 0;
   const drawingExact = drawnExactly(problem, frames, opts.fps);
   const followers = boneFollowers(walk.tree, skeleton, units, rest);
   const affected = reuse ? withFollowers(walk.tree, subtreesBelow(walk.tree, skeleton, reuse.segments, units), followers) : null;
@@ -237,7 +237,7 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
     // Only exact tracks read what their children carry (see chooseSigns), and only where the
     // drawing's scale is known: the check reads a limb out of reach by half a per cent, and a free
     // root's depth a few per cent off puts limbs out of reach in every frame.
-    const carried = tracks.some((track) => track.residual === 0) && scaleKnown[partRoot(walk.tree, c)] ? tracks.map((track) => carriedLimbs(walk.tree, skeleton, track.child)) : null;
+    const carried = tracks.some((track) => track.residual === 0) && scaleKnown[problem.topology.part[c]] ? tracks.map((track) => carriedLimbs(walk.tree, skeleton, track.child)) : null;
     const rigid = unit ? { anchors: unit.anchors, atRoot: walk.tree.parent[tracks[0].parent] < 0 } : null;
     const leader = followers.get(c);
     const { signs, margins } =
@@ -277,9 +277,6 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
   progress.finish();
   return { result: { frames: solutions, diagnostics, proportionErrors }, tree: walk.tree, units, affected };
 }
-
-/** The root of the tree part `j` is in. */
-const partRoot = (tree: SpanningTree, j: JointId): JointId => (tree.parent[j] < 0 ? j : partRoot(tree, tree.parent[j]));
 
 /**
  * The sequence refinement's options from auto's: its prior on joint accelerations scales with the
