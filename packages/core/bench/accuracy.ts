@@ -1,12 +1,15 @@
 /**
  * `bench:accuracy`: the thesis' algorithm against `auto` on every shared clip, four cameras, three
  * noise models from the sequence issue plus our own hand-drawing model. Prints medians.
- * Usage: tsx bench/accuracy.ts [--quick] [--every N] [--frames N] [--fps N] [--noise a,b] [--no-greedy] [--variants a,b] [--biped]
+ * Usage: tsx bench/accuracy.ts [--quick] [--every N] [--frames N] [--fps N] [--noise a,b] [--no-greedy] [--variants a,b] [--presses] [--biped]
  * --quick: every third clip, 150 frames. --every N: every Nth clip. --frames N: at most N frames per
  * clip (default 400). --fps N: the drawings' frame rate (default 30, the issue's; a flipbook drawn
  * on twos at 24 fps has 12 drawings a second). --noise: only the noise models whose name contains one of the words.
  * --no-greedy: skip the two greedy rows. --variants: auto rows to run, from `default` (auto as it
  * is), `refine-sequence`, `drawing-scale`, `both` (both stages on), `none` (both stages off).
+ * --presses: after each auto row, the same with a perfect user pressing flips one frame at a time,
+ * solving again after each, until every choice that matters is right (test-support/perfectUser.ts):
+ * the presses that takes and the error after them. Slow on rough drawings (minutes per noise model).
  * --biped: the clips as the 19-point biped (the skeleton a template user poses) instead of their
  * full rigs, whose fingers, twist bones and rigid hands give the solver far more to read.
  */
@@ -34,6 +37,7 @@ const VARIANTS: Record<string, AutoVariant> = {
 };
 const plan: RunPlan = {
   greedy: !argv.includes('--no-greedy'),
+  presses: argv.includes('--presses'),
   variants: (flag('--variants')?.split(',') ?? ['default']).map((v) => {
     const variant = VARIANTS[v];
     if (!variant) throw new Error(`--variants: unknown variant "${v}" (known: ${Object.keys(VARIANTS).join(', ')})`);

@@ -1,23 +1,29 @@
 /**
  * The accuracy benchmark's measurements on one clip and camera: the thesis' greedy conversion with
- * flips inherited, the same with a perfect user pressing every flip that matters, and `auto`.
+ * flips inherited, the same with a perfect user pressing every flip that matters, `auto`, and
+ * optionally `auto` with a perfect user too.
  */
 import type { Camera } from '../src/camera/camera.ts';
 import { distance, type WorldPoint } from '../src/math/vec3.ts';
 import type { Flip } from '../src/skeleton/pose.ts';
 import { bipedPriors } from '../src/sequence/posePriors.ts';
-import { solveAuto, type AutoOptions } from '../src/sequence/solveAuto.ts';
+import { solveAuto, type AutoOptions, type AutoResult } from '../src/sequence/solveAuto.ts';
 import { greedyFrame } from '../src/solve/greedyFrame.ts';
 import { makeProblem, type FrameInput, type PreviousFrame } from '../src/solve/problem.ts';
 import { restFrame } from '../src/solve/solveSequence.ts';
 import { drawMocap, mpjpe, trueFlips, type MocapTruth, type NoiseModel } from '../test-support/mocapDrawings.ts';
+import { pressUntilRight } from '../test-support/perfectUser.ts';
 
 export interface RunScores {
   /** Metres, figure scaled to 1.7 m. */
   mpjpe: number;
   /** Share of (frame, segment) choices that matter (solutions > 3.4 cm apart) made right. */
   flipAccuracy: number;
-  /** Presses per 100 frames a perfect user still needs. */
+  /**
+   * Presses per 100 frames a perfect user still needs. For `auto` without presses, its wrong runs:
+   * the presses if each fixed a whole run of wrong frames (frames that do not matter do not end a
+   * run); the `perfect presses` rows count the presses made.
+   */
   pressesPer100: number;
   /** Largest relative segment-length error over all frames. */
   lengthError: number;
@@ -37,14 +43,19 @@ export interface AutoVariant {
   options: Partial<AutoOptions>;
 }
 
-/** Which modes {@link runAccuracy} runs: both greedy rows unless `greedy` is false, then each variant. */
+/**
+ * Which modes {@link runAccuracy} runs: both greedy rows unless `greedy` is false, then each
+ * variant, each followed by the same with a perfect user pressing flips ({@link pressUntilRight})
+ * if `presses`.
+ */
 export interface RunPlan {
   greedy: boolean;
   variants: AutoVariant[];
+  presses: boolean;
 }
 
 /** The bench's default plan: the two greedy rows and `auto` as it is by default. */
-export const DEFAULT_PLAN: RunPlan = { greedy: true, variants: [{ label: 'auto, no presses', options: {} }] };
+export const DEFAULT_PLAN: RunPlan = { greedy: true, variants: [{ label: 'auto, no presses', options: {} }], presses: false };
 
 /** The gap between the two solutions above which a wrong flip counts: 3.4 cm on a 1.7 m figure. */
 const pressGap = (truth: MocapTruth) => 0.034 * (truth.mapping.figureHeight / 1.7);
@@ -104,14 +115,13 @@ export function runAccuracy(truth: MocapTruth, camera: Camera, noise: NoiseModel
   };
 
   const priors = bipedPriors(truth.skeleton, truth.mapping.bipedJoint);
-  const autoRun = (options: Partial<AutoOptions>): RunScores => {
-    const t0 = performance.now();
-    const auto = solveAuto(problem, drawn as FrameInput[], { fps: truth.fps, priors, rigidGroups: truth.mapping.rigidGroups, ...options });
-    const us = ((performance.now() - t0) * 1000) / T;
+  const autoOptions = (options: Partial<AutoOptions>): Partial<AutoOptions> => ({ fps: truth.fps, priors, rigidGroups: truth.mapping.rigidGroups, ...options });
+  /** Scores of an `auto` result: with `presses` made, or (null) counting its wrong runs. */
+  const autoScores = (auto: AutoResult, pressesMade: number | null, us: number): RunScores => {
     const solved = auto.frames.map((s) => s.pose.positions);
     let right = 0;
     let counted = 0;
-    let presses = 0;
+    let wrongRuns = 0;
     const wrongBefore = new Uint8Array(truth.skeleton.segments.length);
     auto.diagnostics.forEach((d, f) => {
       for (const fl of d.flips) {
@@ -119,24 +129,37 @@ export function runAccuracy(truth: MocapTruth, camera: Camera, noise: NoiseModel
         counted++;
         const ok = auto.frames[f].pose.flips[fl.segment] === flips[f][fl.segment];
         if (ok) right++;
-        // One press fixes a run of wrong frames: the flip is a hard constraint and the run re-solves.
-        if (!ok && !wrongBefore[fl.segment]) presses++;
+        if (!ok && !wrongBefore[fl.segment]) wrongRuns++;
         wrongBefore[fl.segment] = ok ? 0 : 1;
       }
     });
     return {
       mpjpe: mpjpe(truth, solved) * scale,
       flipAccuracy: counted ? right / counted : 1,
-      pressesPer100: (presses * 100) / T,
+      pressesPer100: ((pressesMade ?? wrongRuns) * 100) / T,
       lengthError: lengthError(truth, solved),
       usPerFrame: us,
     };
+  };
+  const autoRun = (options: Partial<AutoOptions>): RunScores => {
+    const t0 = performance.now();
+    const auto = solveAuto(problem, drawn as FrameInput[], autoOptions(options));
+    const us = ((performance.now() - t0) * 1000) / T;
+    return autoScores(auto, null, us);
+  };
+  const pressedRun = (options: Partial<AutoOptions>): RunScores => {
+    const t0 = performance.now();
+    const { presses, result } = pressUntilRight(problem, drawn as FrameInput[], flips, gap, truth.root, autoOptions(options));
+    return autoScores(result, presses, ((performance.now() - t0) * 1000) / T);
   };
   const rows: RunRow[] = [];
   if (plan.greedy) {
     rows.push({ label: 'greedy, flips inherited', scores: greedyRun(false) });
     rows.push({ label: 'greedy, perfect presses', scores: greedyRun(true) });
   }
-  for (const v of plan.variants) rows.push({ label: v.label, scores: autoRun(v.options) });
+  for (const v of plan.variants) {
+    rows.push({ label: v.label, scores: autoRun(v.options) });
+    if (plan.presses) rows.push({ label: `${v.label.replace(/, no presses$/, '')}, perfect presses`, scores: pressedRun(v.options) });
+  }
   return rows;
 }
