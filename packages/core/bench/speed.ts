@@ -1,6 +1,7 @@
 /**
  * `npm run bench` (speed): one frame's conversion in greedy and refine for a 25-point stick figure
- * from a mocap clip and a 200-point synthetic skeleton, `auto` on 1,000 frames of the clip (with
+ * from a mocap clip, a capture rig with fingers and twist bones (86 points) and a 200-point
+ * synthetic skeleton, `auto` on 1,000 frames of the clip (with
  * the biped priors and the capture's rigid groups), and whole-run times of lift on them. Prints
  * median and 95th percentile per frame.
  */
@@ -105,6 +106,11 @@ const { camera } = benchmarkCameras(figure)[1];
 const noisy = drawMocap(figure, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 3);
 console.log(`bench (speed) — ${figure.skeleton.joints.length}-point figure from ${clip.file}, ${figure.frames.length} frames at 30 fps`);
 report(`one frame, ${figure.skeleton.joints.length}-point figure, drawing with 5% / 2 px noise`, perFrame(figure, noisy.slice(0, 200), camera, 10));
+// A rig as imported from a capture, to pose in the app: every finger and twist bone of an iClone walk.
+const rigClip = listMocapClips().find((c) => c.file.includes('cmu_02_01_walk_cc.bvh'))!;
+const rig = loadMocapTruth(rigClip, 30, 60);
+const rigCamera = benchmarkCameras(rig)[1].camera;
+report(`one frame, ${rig.skeleton.joints.length}-point capture rig (${rigClip.file}), drawing with 1% / 1 px noise`, perFrame(rig, drawMocap(rig, rigCamera, { kind: 'white', lengthSigma: 0.01, jitterPx: 1 }, 3), rigCamera, 5));
 const big = synthetic(200);
 report('one frame, 200-point synthetic skeleton, 1 px noise', perFrame(big.truth, big.frames, big.camera, 3));
 

@@ -1,6 +1,7 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { bandedCholesky } from './bandedCholesky.ts';
+import { denseSolve } from '../../test-support/denseSolve.ts';
 
 /** The lower band of a dense symmetric matrix, in bandedCholesky's layout. */
 function lowerBand(A: number[][], w: number): Float64Array {
@@ -8,28 +9,6 @@ function lowerBand(A: number[][], w: number): Float64Array {
   const bands = new Float64Array(n * (w + 1));
   for (let i = 0; i < n; i++) for (let k = 0; k <= w && k <= i; k++) bands[i * (w + 1) + k] = A[i][i - k];
   return bands;
-}
-
-/** Dense Gaussian elimination with partial pivoting: the independent reference. */
-function denseSolve(A: number[][], b: number[]): number[] {
-  const n = b.length;
-  const M = A.map((row, i) => [...row, b[i]]);
-  for (let c = 0; c < n; c++) {
-    let pivot = c;
-    for (let r = c + 1; r < n; r++) if (Math.abs(M[r][c]) > Math.abs(M[pivot][c])) pivot = r;
-    [M[c], M[pivot]] = [M[pivot], M[c]];
-    for (let r = c + 1; r < n; r++) {
-      const f = M[r][c] / M[c][c];
-      for (let k = c; k <= n; k++) M[r][k] -= f * M[c][k];
-    }
-  }
-  const z = new Array<number>(n).fill(0);
-  for (let r = n - 1; r >= 0; r--) {
-    let sum = M[r][n];
-    for (let k = r + 1; k < n; k++) sum -= M[r][k] * z[k];
-    z[r] = sum / M[r][r];
-  }
-  return z;
 }
 
 describe('bandedCholesky (symmetric positive-definite banded solve)', () => {

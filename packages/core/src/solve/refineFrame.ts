@@ -1,6 +1,7 @@
 import type { WorldPoint } from '../math/vec3.ts';
 import { flipTolerance, lengthFloor, residualPx, sceneScale, strainedSegments, STRAIN_TOLERANCE } from './frameDiagnostics.ts';
 import { flipOf } from './convertLine.ts';
+import { planElimination, solvePlanned, type EliminationPlan } from '../math/sparseCholesky.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from './problem.ts';
 
 /** Iteration caps: explicit, so a pathological frame costs a bounded time. */
@@ -18,7 +19,9 @@ const CONVERGED = 1e-3;
  * Method: sequential quadratic programming with a Gauss–Newton model, Levenberg–Marquardt damping
  * and an l1 merit function (objective + ρ·|constraint violation|). Each pixel residual touches
  * one joint, so the Hessian is block-diagonal (3x3 per joint) and the KKT system reduces to the
- * small Schur complement S = J H^-1 J^T over the constraints. A tiny proximal term towards `start`
+ * small Schur complement S = J H^-1 J^T over the constraints — sparse, since two rows meet only at
+ * a joint they share, and factorised in an order planned once per frame ({@link planElimination}):
+ * on a tree, in time linear in its size. A tiny proximal term towards `start`
  * fixes the directions the camera cannot see (depth of an unanchored orthographic figure, undrawn
  * joints). A final Newton projection puts every length back to rounding error.
  *
@@ -118,6 +121,8 @@ interface System {
   curvature: number;
   scale: number;
   toPositions(x: Float64Array): WorldPoint[];
+  /** The sparse Schur complement's plan, made at the first step that needs one. */
+  schur?: SchurPlan;
 }
 
 function buildSystem(problem: SolveProblem, frame: FrameInput, start: WorldPoint[], options: RefineOptions): System {
@@ -398,21 +403,9 @@ function sqpStep(sys: System, x: Float64Array, rows: Rows, mode: { objective: bo
     }
     rhs[r] = acc;
   }
-  // S is sparse (rows meet only at shared joints) but small; a dense m x m fill is cheapest here.
-  const S = new Float64Array(m * m);
-  for (let r = 0; r < m; r++) {
-    for (let q = r; q < m; q++) {
-      let s = 0;
-      const ra = rows.va[r], rb = rows.vb[r], qa = rows.va[q], qb = rows.vb[q];
-      if (ra >= 0 && ra === qa) s += dot3(rows.ga, 3 * q, ya, 3 * r);
-      if (ra >= 0 && ra === qb) s += dot3(rows.gb, 3 * q, ya, 3 * r);
-      if (rb >= 0 && rb === qa) s += dot3(rows.ga, 3 * q, yb, 3 * r);
-      if (rb >= 0 && rb === qb) s += dot3(rows.gb, 3 * q, yb, 3 * r);
-      S[r * m + q] = s;
-      S[q * m + r] = s;
-    }
-  }
-  const lambda = solveSpdSkippingDependent(S, rhs, m);
+  // S is sparse: rows meet only at the joints they share.
+  sys.schur ??= schurPlan(sys, rows);
+  const lambda = solvePlanned(sys.schur.plan, sparseSchur(sys.schur, rows, ya, yb), rhs);
   const dx = new Float64Array(3 * k);
   for (let i = 0; i < 3 * k; i++) dx[i] = -hg[i];
   let maxLambda = 0;
@@ -433,6 +426,40 @@ function sqpStep(sys: System, x: Float64Array, rows: Rows, mode: { objective: bo
     maxStep = Math.max(maxStep, Math.abs(dx[i]));
   }
   return { dx, maxLambda, maxStep };
+}
+
+/** The sparse Schur complement's plan for one frame's constraint rows, whose pattern does not change from step to step. */
+interface SchurPlan {
+  plan: EliminationPlan;
+  /** S's terms, four numbers each: rows r ≤ q, the joint they share, and their entry's slot. */
+  terms: Int32Array;
+}
+
+function schurPlan(sys: System, rows: Rows): SchurPlan {
+  const touching: number[][] = Array.from({ length: sys.jointOf.length }, () => []);
+  for (let r = 0; r < rows.count; r++) {
+    if (rows.va[r] >= 0) touching[rows.va[r]].push(r);
+    if (rows.vb[r] >= 0) touching[rows.vb[r]].push(r);
+  }
+  const edges: [number, number][] = [];
+  for (const at of touching) for (let a = 0; a < at.length; a++) for (let b = a + 1; b < at.length; b++) edges.push([at[a], at[b]]);
+  const plan = planElimination(rows.count, edges);
+  const terms: number[] = [];
+  touching.forEach((at, v) => {
+    for (let a = 0; a < at.length; a++) for (let b = a; b < at.length; b++) terms.push(at[a], at[b], v, plan.slotOf(at[a], at[b]));
+  });
+  return { plan, terms: Int32Array.from(terms) };
+}
+
+/** S = J H⁻¹ Jᵀ in `schur`'s slots, summed joint by joint over the pairs of rows that touch it. */
+function sparseSchur(schur: SchurPlan, rows: Rows, ya: Float64Array, yb: Float64Array): Float64Array {
+  const values = new Float64Array(schur.plan.slots);
+  const t = schur.terms;
+  for (let i = 0; i < t.length; i += 4) {
+    const r = t[i], q = t[i + 1], v = t[i + 2];
+    values[t[i + 3]] += dot3(rows.va[q] === v ? rows.ga : rows.gb, 3 * q, rows.va[r] === v ? ya : yb, 3 * r);
+  }
+  return values;
 }
 
 /**
@@ -493,45 +520,4 @@ function invertSymmetric3(a: number, b: number, c: number, d: number, e: number,
   out[o + 6] = C * id;
   out[o + 7] = E;
   out[o + 8] = F;
-}
-
-/**
- * Solves S λ = b for symmetric positive semi-definite S by Cholesky, treating rows whose pivot
- * collapses (redundant constraints: a rigid loop, a segment between two locked joints moving in
- * the lock plane) as absent, so they get λ = 0 instead of a blow-up. S is overwritten.
- */
-function solveSpdSkippingDependent(S: Float64Array, b: Float64Array, m: number): Float64Array {
-  let maxDiag = 0;
-  for (let i = 0; i < m; i++) maxDiag = Math.max(maxDiag, S[i * m + i]);
-  const eps = 1e-12 * maxDiag;
-  const skip = new Uint8Array(m);
-  for (let j = 0; j < m; j++) {
-    let d = S[j * m + j];
-    for (let k = 0; k < j; k++) if (!skip[k]) d -= S[j * m + k] * S[j * m + k];
-    if (!(d > eps)) {
-      skip[j] = 1;
-      continue;
-    }
-    const l = Math.sqrt(d);
-    S[j * m + j] = l;
-    for (let i = j + 1; i < m; i++) {
-      let s = S[i * m + j];
-      for (let k = 0; k < j; k++) if (!skip[k]) s -= S[i * m + k] * S[j * m + k];
-      S[i * m + j] = s / l;
-    }
-  }
-  const y = new Float64Array(m);
-  for (let i = 0; i < m; i++) {
-    if (skip[i]) continue;
-    let s = b[i];
-    for (let k = 0; k < i; k++) if (!skip[k]) s -= S[i * m + k] * y[k];
-    y[i] = s / S[i * m + i];
-  }
-  for (let i = m - 1; i >= 0; i--) {
-    if (skip[i]) continue;
-    let s = y[i];
-    for (let k = i + 1; k < m; k++) if (!skip[k]) s -= S[k * m + i] * y[k];
-    y[i] = s / S[i * m + i];
-  }
-  return y;
 }
