@@ -1,4 +1,4 @@
-/** Dense Gaussian elimination with partial pivoting: the independent reference for the sparse and banded solvers' tests. */
+/** Dense Gaussian elimination with partial pivoting: the independent reference for the banded, sparse and Whittaker solvers' tests. */
 export function denseSolve(A: number[][], b: number[]): number[] {
   const n = b.length;
   const M = A.map((row, i) => [...row, b[i]]);

@@ -1,32 +1,18 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { whittakerSmooth } from './whittakerSmooth.ts';
+import { denseSolve } from '../../test-support/denseSolve.ts';
 
 /** Dense reference: solves (W + λ DᵀD) z = W y by Gaussian elimination. */
 function dense(y: number[], w: number[], lambda: number): number[] {
   const n = y.length;
-  const A = Array.from({ length: n }, () => new Array<number>(n + 1).fill(0));
-  for (let i = 0; i < n; i++) {
-    A[i][i] += w[i];
-    A[i][n] = w[i] * y[i];
-  }
+  const A = Array.from({ length: n }, () => new Array<number>(n).fill(0));
+  for (let i = 0; i < n; i++) A[i][i] += w[i];
   for (let k = 0; k + 2 < n; k++) {
     const c = [1, -2, 1];
     for (let a = 0; a < 3; a++) for (let b = 0; b < 3; b++) A[k + a][k + b] += lambda * c[a] * c[b];
   }
-  for (let i = 0; i < n; i++) {
-    for (let r = i + 1; r < n; r++) {
-      const f = A[r][i] / A[i][i];
-      for (let c = i; c <= n; c++) A[r][c] -= f * A[i][c];
-    }
-  }
-  const z = new Array<number>(n).fill(0);
-  for (let i = n - 1; i >= 0; i--) {
-    let s = A[i][n];
-    for (let c = i + 1; c < n; c++) s -= A[i][c] * z[c];
-    z[i] = s / A[i][i];
-  }
-  return z;
+  return denseSolve(A, y.map((v, i) => w[i] * v));
 }
 
 describe('whittakerSmooth', () => {
