@@ -391,7 +391,7 @@ describe('the grid gizmo, the drawing camera, mirroring and templates', () => {
     expect(after.segments.length).toBe(sk.segments.length + onPlane.length);
   });
 
-  it('loads the desk lamp template, replacing the skeleton after asking, and undo brings the old one back', async () => {
+  it('loads the desk lamp template, replacing the skeleton after asking, then the biped with its pelvis as one rigid body, and undo brings the old one back', async () => {
     const { page } = app;
     const before = await skeletonOf();
     page.once('dialog', (d) => void d.accept());
@@ -413,6 +413,15 @@ describe('the grid gizmo, the drawing camera, mirroring and templates', () => {
       xs.push(px.x);
     }
     expect(Math.max(...xs) - Math.min(...xs)).toBeGreaterThan(rect.width / 6);
+    expect(lamp.rigidGroups ?? []).toEqual([]);
+    // The human biped comes with its pelvis as one rigid body, for the sequence solve.
+    page.once('dialog', (d) => void d.accept());
+    await page.locator('select[aria-label="Skeleton template"]').selectOption('biped');
+    await page.getByRole('button', { name: 'Load', exact: true }).click();
+    const biped = await skeletonOf();
+    const id = (name: string) => biped.points.find((p) => p.name === name)!.id;
+    expect(biped.rigidGroups).toEqual([{ joint: id('hips'), segments: [[id('hips'), id('leftHip')], [id('hips'), id('rightHip')]] }]);
+    await page.keyboard.press('Control+z');
     await page.keyboard.press('Control+z');
     expect(await skeletonOf()).toEqual(before);
   });

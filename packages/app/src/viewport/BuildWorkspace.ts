@@ -306,7 +306,8 @@ export class BuildWorkspace {
     const doc = this.store.document;
     if (doc.scene.skeleton.points.length && !window.confirm(`Replace the skeleton (${doc.scene.skeleton.points.length} points) with the ${t.label.toLowerCase()}? Undo brings it back.`)) return;
     const prefix = `${newId()}-`;
-    if (this.edit(`Load ${t.label}`, (d) => replaceSkeleton(d, skeletonToDocument(t.build(), prefix)))) {
+    const skeleton = t.build();
+    if (this.edit(`Load ${t.label}`, (d) => replaceSkeleton(d, skeletonToDocument(skeleton, prefix, t.rigidGroups?.(skeleton))))) {
       this.skel.set({ points: new Set(), segments: new Set() });
       for (const v of this.viewports) v.frame(this.store.document.scene.skeleton.points.map((p) => p.rest));
     }

@@ -6,7 +6,9 @@ import { distance } from '../math/vec3.ts';
 import { mirroredName } from '../document/skeletonEdits.ts';
 import { mirrorPoint } from './mirror.ts';
 import { skeletonTopology } from './skeleton.ts';
-import { bipedTemplate, SKELETON_TEMPLATES } from './templates.ts';
+import { listMocapClips } from '../../test-support/mocapClips.ts';
+import { loadMocapTruth } from '../../test-support/mocapDrawings.ts';
+import { bipedRigidGroups, bipedTemplate, SKELETON_TEMPLATES } from './templates.ts';
 
 describe('skeleton templates', () => {
   it('are each one connected, valid skeleton with every point above the floor', () => {
@@ -41,5 +43,22 @@ describe('skeleton templates', () => {
     }
     // The figure's left is at +x: it faces +z, toward the default camera.
     expect(at.get('leftShoulder')![0]).toBeGreaterThan(0);
+  });
+
+  it('give the biped its pelvis as one rigid body, as the shared captures have it', () => {
+    const s = bipedTemplate();
+    const named = (g: { joint: number; segments: number[] }) => ({ joint: s.joints[g.joint].name, segments: g.segments.map((k) => [s.joints[s.segments[k].a].name, s.joints[s.segments[k].b].name]) });
+    expect(bipedRigidGroups(s).map(named)).toEqual([{ joint: 'hips', segments: [['hips', 'leftHip'], ['hips', 'rightHip']] }]);
+    expect(SKELETON_TEMPLATES.find((t) => t.id === 'biped')!.rigidGroups).toBe(bipedRigidGroups);
+    // The clips as the biped: every capture's own rigid bodies but one hold both hip segments in
+    // one. The exception is a rig whose hip points move against each other (by 5.6%).
+    const without = listMocapClips().filter((clip) => {
+      const truth = loadMocapTruth(clip, 30, 400, { biped: true });
+      const hip = (side: string) => truth.skeleton.segments.findIndex((seg) => truth.skeleton.joints[seg.b].name === side && truth.skeleton.joints[seg.a].name === 'hips');
+      return !truth.mapping.rigidGroups.some((g) => g.segments.includes(hip('leftHip')) && g.segments.includes(hip('rightHip')));
+    });
+    expect(without.map((c) => c.file)).toEqual(['TMoCo__InverseKinematics/cmu_02_01_walk.bvh']);
+    // A skeleton without the biped's hips has none.
+    expect(bipedRigidGroups(SKELETON_TEMPLATES.find((t) => t.id === 'lamp')!.build())).toEqual([]);
   });
 });

@@ -1,5 +1,6 @@
 import { BIPED_JOINTS, BIPED_SEGMENTS, type BipedJoint } from '../formats/bvh/bipedJoints.ts';
 import type { WorldPoint } from '../math/vec3.ts';
+import type { RigidGroup } from './rigidGroups.ts';
 import { makeSkeleton, type Skeleton } from './skeleton.ts';
 
 /**
@@ -10,6 +11,8 @@ export interface SkeletonTemplate {
   id: 'biped' | 'quadruped' | 'lamp';
   label: string;
   build: () => Skeleton;
+  /** The segments of the built skeleton that move as one rigid body (none if absent). */
+  rigidGroups?: (skeleton: Skeleton) => RigidGroup[];
 }
 
 /**
@@ -46,6 +49,23 @@ export function bipedTemplate(): Skeleton {
     joints: BIPED_JOINTS.map((name) => ({ name, rest: [...BIPED_REST[name]] })),
     segments: BIPED_SEGMENTS.map(([a, b]) => [a, b]),
   });
+}
+
+/**
+ * The biped's rigid body: the pelvis, one bone carrying the hip joints, so `hips`, `leftHip` and
+ * `rightHip` keep their distances (28 of the shared clips' 29 captures find it so). The sequence
+ * solve then chooses the two hip segments as one body on near-exact drawings. The shared clips
+ * drawn exactly, as the biped without their captures' other bodies: 15.3 → 12.5 mm (8 runs better
+ * by over 1 mm, 1 worse; presses 974 → 955). Rough drawings are unchanged, since a body at the
+ * root is read limb by limb there. The collar bones are not one body: a shrug moves the shoulders
+ * apart.
+ */
+export function bipedRigidGroups(skeleton: Skeleton): RigidGroup[] {
+  const joint = (name: string) => skeleton.joints.findIndex((j) => j.name === name);
+  const segment = (a: string, b: string) => skeleton.segments.findIndex((s) => (s.a === joint(a) && s.b === joint(b)) || (s.a === joint(b) && s.b === joint(a)));
+  const hips = joint('hips');
+  const segments = [segment('hips', 'leftHip'), segment('hips', 'rightHip')];
+  return hips >= 0 && segments.every((s) => s >= 0) ? [{ joint: hips, segments }] : [];
 }
 
 /**
@@ -121,7 +141,7 @@ export function lampTemplate(): Skeleton {
 
 /** Every built-in template, in the order the app lists them. */
 export const SKELETON_TEMPLATES: readonly SkeletonTemplate[] = [
-  { id: 'biped', label: 'Human biped', build: bipedTemplate },
+  { id: 'biped', label: 'Human biped', build: bipedTemplate, rigidGroups: bipedRigidGroups },
   { id: 'quadruped', label: 'Four-legged animal', build: quadrupedTemplate },
   { id: 'lamp', label: 'Desk lamp', build: lampTemplate },
 ];

@@ -33,6 +33,8 @@ describe('keypointsToScene', () => {
       expect(pose.positions).toEqual({});
       expect(pose.key).toBe(true);
     });
+    // The biped template brings its pelvis as one rigid body, for the solve.
+    expect(doc.scene.skeleton.rigidGroups).toEqual([{ joint: idOf.get('hips'), segments: [[idOf.get('hips'), idOf.get('leftHip')], [idOf.get('hips'), idOf.get('rightHip')]] }]);
   });
 
   it('sizes the drawing camera to the footage and traces the keypoints on the rough layer only', () => {

@@ -8,14 +8,14 @@ import type { PixelPoint } from '../../math/vec3.ts';
 import type { RigidGroup } from '../../skeleton/rigidGroups.ts';
 import type { Skeleton } from '../../skeleton/skeleton.ts';
 import { strokeChains } from '../../skeleton/strokeChains.ts';
-import { bipedTemplate } from '../../skeleton/templates.ts';
+import { bipedRigidGroups, bipedTemplate } from '../../skeleton/templates.ts';
 import { importKeypoints, type KeypointFile, type KeypointFormat, type KeypointImport, type KeypointImportOptions } from './importKeypoints.ts';
 
 /** Options of {@link keypointsToScene}; defaults in {@link KEYPOINTS_SCENE_DEFAULTS}. */
 export interface KeypointsSceneOptions {
   /** The skeleton to lift onto; its point names must include every mapped keypoint name. Default the biped template. */
   skeleton: Skeleton | undefined;
-  /** The skeleton's rigid bodies (a capture's, kept with a scene's skeleton), stored with it for the solve. */
+  /** The given skeleton's rigid bodies (a capture's, kept with a scene's skeleton), stored with it for the solve; the biped template brings its own pelvis. */
   rigidGroups: RigidGroup[];
   /** Frame rate of the footage the keypoints came from. */
   fps: number;
@@ -54,7 +54,7 @@ export function keypointsToScene(imported: KeypointImport, options: Partial<Keyp
   if (!(Number.isFinite(o.fps) && o.fps >= 1 && o.fps <= 120)) return { ok: false, error: `fps: expected a frame rate from 1 to 120, got ${o.fps}` };
   if (imported.frames.length === 0) return { ok: false, error: 'the keypoints hold no frames' };
   const skeleton = o.skeleton ?? bipedTemplate();
-  const doc = skeletonToDocument(skeleton, '', o.skeleton ? o.rigidGroups : []);
+  const doc = skeletonToDocument(skeleton, '', o.skeleton ? o.rigidGroups : bipedRigidGroups(skeleton));
   const byName = new Map(doc.points.map((p, j) => [p.name, j]));
   const jointOf: number[] = [];
   for (const name of imported.joints) {
