@@ -5,8 +5,8 @@ import { planElimination, solvePlanned, type EliminationPlan } from './sparseCho
 
 /**
  * S = J Jᵀ for constraint-like rows: row r touches joints `touches[r]` (one or two of them) with a
- * random 3-vector each, as a skeleton's length rows touch a segment's two ends. Returned dense and
- * sparse (only entries of rows sharing a joint).
+ * random 3-vector each, as a skeleton's length rows touch a segment's two ends. Returned dense, and
+ * as a plan with its values (an entry for each pair of rows sharing a joint).
  */
 function constraintGram(touches: number[][], grads: number[][][]): { dense: number[][]; plan: EliminationPlan; values: Float64Array } {
   const m = touches.length;
@@ -50,7 +50,7 @@ describe('planElimination and solvePlanned (sparse LDLᵀ in minimum-degree orde
       fc.property(
         fc.integer({ min: 2, max: 40 }).chain((n) => fc.tuple(tree(n), fc.array(fc.tuple(vec3, vec3), { minLength: n - 1, maxLength: n - 1 }), fc.array(fc.double({ min: -10, max: 10, noNaN: true }), { minLength: n - 1, maxLength: n - 1 }))),
         ([segments, grads, b]) => {
-          // Each segment's direction plus a small regularisation keeps J Jᵀ well conditioned.
+          // A push along x keeps every gradient clear of zero, so J Jᵀ is well conditioned.
           const { dense, plan, values } = constraintGram(segments, grads.map(([u, v]) => [u, v].map((g) => g.map((x, i) => x + (i === 0 ? 1.5 : 0)))));
           const x = solvePlanned(plan, values, Float64Array.from(b));
           const want = denseSolve(dense, b);

@@ -105,8 +105,9 @@ export function planElimination(size: number, edges: Iterable<readonly [number, 
 /**
  * Solves S x = b for a symmetric positive semi-definite S of `plan`'s pattern (`values` in its
  * slots, overwritten by the factor) by LDLᵀ elimination. A row whose pivot collapses to 1e-12 of
- * the largest diagonal or less (a redundant constraint) is taken as absent: its x is 0 and it
- * takes no part in the rest.
+ * the largest diagonal or less (a redundant constraint: a rigid loop, a segment between two locked
+ * joints moving in the lock plane) is taken as absent: its x is 0, not a blow-up, and it takes no
+ * part in the rest.
  */
 export function solvePlanned(plan: EliminationPlan, values: Float64Array, b: Float64Array): Float64Array {
   const { size, order, columnStart, columnRow, columnSlot, updateStart, updateTarget, updateA, updateB } = plan;

@@ -21,9 +21,9 @@ const CONVERGED = 1e-3;
  * one joint, so the Hessian is block-diagonal (3x3 per joint) and the KKT system reduces to the
  * small Schur complement S = J H^-1 J^T over the constraints — sparse, since two rows meet only at
  * a joint they share, and factorised in an order planned once per frame ({@link planElimination}):
- * on a tree, in time linear in its size. A tiny proximal term towards `start`
- * fixes the directions the camera cannot see (depth of an unanchored orthographic figure, undrawn
- * joints). A final Newton projection puts every length back to rounding error.
+ * on a tree, in time linear in its size. A tiny proximal term towards `start` fixes the directions
+ * the camera cannot see (depth of an unanchored orthographic figure, undrawn joints). A final
+ * Newton projection puts every length back to rounding error.
  *
  * Never returns a larger residual than an unstrained `start`: if it cannot improve, `start` comes back.
  */
