@@ -499,6 +499,57 @@ describe('pose mode', () => {
     expect((await poseOf(0)).flips[demo.scene.skeleton.segments[s].id]).toBe(after.flips[s]);
   });
 
+  it('flips the selected limb over a range of frames with Shift+R: each posed frame there flips, held as the animator\'s flip, in one undo step', async () => {
+    await load(structuredClone(demo), 0);
+    const { sk, segment } = names(demo);
+    const s = segment('leftElbow', 'leftWrist');
+    const seg = sk.skeleton.segments[s];
+    const sid = demo.scene.skeleton.segments[s].id;
+    /** Toward / away of the limb in frame i of `doc`, from its stored pose. */
+    const side = (doc: ProjectDocument, i: number) => {
+      const p = positionsOf(doc, doc.scene.poses[doc.frames[i].id]);
+      const d = [0, 1, 2].map((c) => p[seg.b][c] - p[seg.a][c]);
+      const v = [0, 1, 2].map((c) => p[seg.b][c] - doc.scene.camera.position[c]);
+      return d[0] * v[0] + d[1] * v[1] + d[2] * v[2] < 0 ? 'toward' : 'away';
+    };
+    const before = await shown();
+    const mid: PixelPoint = [(before.targets[seg.a]![0] + before.targets[seg.b]![0]) / 2, (before.targets[seg.a]![1] + before.targets[seg.b]![1]) / 2];
+    await focus(mid);
+    const m = await client(mid);
+    await app.page.mouse.click(m.x, m.y);
+    expect(await app.page.evaluate(() => window.__flipbook3d!.app.pose.state.segment)).toBe(s);
+    const [from, to] = await app.page.locator('.pose-range').all();
+    await from.fill('3');
+    await to.fill('6');
+    await app.page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
+    await app.page.keyboard.press('Shift+R');
+    await settle(app.page);
+    const after = await documentOf(app.page);
+    for (let i = 0; i < demo.frames.length; i++) {
+      const id = demo.frames[i].id;
+      if (i < 2 || i > 5) {
+        expect(after.scene.poses[id]).toEqual(demo.scene.poses[id]);
+        continue;
+      }
+      expect(side(after, i)).not.toBe(side(demo, i));
+      expect(after.scene.poses[id].flips[sid]).toBe(side(after, i));
+      expect(lengthsKept(demo, positionsOf(demo, after.scene.poses[id]))).toBe(true);
+    }
+    expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Flip leftElbow–leftWrist over frames 3–6');
+    expect(await app.page.locator('.toast').last().textContent()).toContain('in 4 posed frames');
+    await app.page.keyboard.press('Control+z');
+    await settle(app.page);
+    expect((await documentOf(app.page)).scene.poses).toEqual(demo.scene.poses);
+    // The panel's button does the same.
+    await app.page.getByRole('button', { name: 'Flip over frames (Shift+R)' }).click();
+    await settle(app.page);
+    expect(side(await documentOf(app.page), 4)).not.toBe(side(demo, 4));
+    // Back to the whole sequence, as the other tests expect the panel.
+    await from.fill('1');
+    await to.fill('');
+    await app.page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
+  });
+
   it('gives a new frame the pose and flips of the frame before it', async () => {
     await load(unposed(), 0);
     const { joint } = names(demo);

@@ -1,7 +1,7 @@
 /**
  * `bench:accuracy`: the thesis' algorithm against `auto` on every shared clip, four cameras, three
  * noise models from the sequence issue plus our own hand-drawing model. Prints medians.
- * Usage: tsx bench/accuracy.ts [--quick] [--every N] [--frames N] [--fps N] [--noise a,b] [--no-greedy] [--variants a,b] [--presses] [--biped]
+ * Usage: tsx bench/accuracy.ts [--quick] [--every N] [--frames N] [--fps N] [--noise a,b] [--no-greedy] [--variants a,b] [--presses] [--range-presses] [--biped]
  * --quick: every third clip, 150 frames. --every N: every Nth clip. --frames N: at most N frames per
  * clip (default 400). --fps N: the drawings' frame rate (default 30, the issue's; a flipbook drawn
  * on twos at 24 fps has 12 drawings a second). --noise: only the noise models whose name contains one of the words.
@@ -10,6 +10,8 @@
  * --presses: after each auto row, the same with a perfect user pressing flips one frame at a time,
  * solving again after each, until every choice that matters is right (test-support/perfectUser.ts):
  * the presses that takes and the error after them. Slow on rough drawings (minutes per noise model).
+ * --range-presses: the same with each press flipping the limb over its whole wrong run (the pose
+ * panel's "Flip over frames"), not one frame.
  * --biped: the clips as the 19-point biped (the skeleton a template user poses) instead of their
  * full rigs, whose fingers, twist bones and rigid hands give the solver far more to read.
  */
@@ -38,6 +40,7 @@ const VARIANTS: Record<string, AutoVariant> = {
 const plan: RunPlan = {
   greedy: !argv.includes('--no-greedy'),
   presses: argv.includes('--presses'),
+  rangePresses: argv.includes('--range-presses'),
   variants: (flag('--variants')?.split(',') ?? ['default']).map((v) => {
     const variant = VARIANTS[v];
     if (!variant) throw new Error(`--variants: unknown variant "${v}" (known: ${Object.keys(VARIANTS).join(', ')})`);

@@ -12,7 +12,7 @@ import { greedyFrame } from '../src/solve/greedyFrame.ts';
 import { makeProblem, type FrameInput, type PreviousFrame } from '../src/solve/problem.ts';
 import { restFrame } from '../src/solve/solveSequence.ts';
 import { drawMocap, mpjpe, trueFlips, type MocapTruth, type NoiseModel } from '../test-support/mocapDrawings.ts';
-import { pressUntilRight } from '../test-support/perfectUser.ts';
+import { pressUntilRight, type PressReach } from '../test-support/perfectUser.ts';
 
 export interface RunScores {
   /** Metres, figure scaled to 1.7 m. */
@@ -52,10 +52,12 @@ export interface RunPlan {
   greedy: boolean;
   variants: AutoVariant[];
   presses: boolean;
+  /** Also a perfect user flipping a limb over a whole wrong run at a time ({@link PressReach} `run`). */
+  rangePresses: boolean;
 }
 
 /** The bench's default plan: the two greedy rows and `auto` as it is by default. */
-export const DEFAULT_PLAN: RunPlan = { greedy: true, variants: [{ label: 'auto, no presses', options: {} }], presses: false };
+export const DEFAULT_PLAN: RunPlan = { greedy: true, variants: [{ label: 'auto, no presses', options: {} }], presses: false, rangePresses: false };
 
 /** The gap between the two solutions above which a wrong flip counts: 3.4 cm on a 1.7 m figure. */
 const pressGap = (truth: MocapTruth) => 0.034 * (truth.mapping.figureHeight / 1.7);
@@ -147,9 +149,9 @@ export function runAccuracy(truth: MocapTruth, camera: Camera, noise: NoiseModel
     const us = ((performance.now() - t0) * 1000) / T;
     return autoScores(auto, null, us);
   };
-  const pressedRun = (options: Partial<AutoOptions>): RunScores => {
+  const pressedRun = (options: Partial<AutoOptions>, reach: PressReach): RunScores => {
     const t0 = performance.now();
-    const { presses, result } = pressUntilRight(problem, drawn as FrameInput[], flips, gap, truth.root, autoOptions(options));
+    const { presses, result } = pressUntilRight(problem, drawn as FrameInput[], flips, gap, truth.root, autoOptions(options), reach);
     return autoScores(result, presses, ((performance.now() - t0) * 1000) / T);
   };
   const rows: RunRow[] = [];
@@ -159,7 +161,9 @@ export function runAccuracy(truth: MocapTruth, camera: Camera, noise: NoiseModel
   }
   for (const v of plan.variants) {
     rows.push({ label: v.label, scores: autoRun(v.options) });
-    if (plan.presses) rows.push({ label: `${v.label.replace(/, no presses$/, '')}, perfect presses`, scores: pressedRun(v.options) });
+    const name = v.label.replace(/, no presses$/, '');
+    if (plan.presses) rows.push({ label: `${name}, perfect presses`, scores: pressedRun(v.options, 'frame') });
+    if (plan.rangePresses) rows.push({ label: `${name}, range presses`, scores: pressedRun(v.options, 'run') });
   }
   return rows;
 }

@@ -1,13 +1,22 @@
 /**
  * A perfect animator fixing `auto`'s toward/away choices the way the app lets one: a press fixes
- * one limb's flip in one frame (a hard constraint), and the sequence is solved again around it
- * (`reuse`), until no choice that matters is wrong.
+ * one limb's flip in one frame (R), or over a range of frames (the pose panel's "Flip over
+ * frames", Shift+R), as a hard constraint, and the sequence is solved again around it (`reuse`),
+ * until no choice that matters is wrong.
  */
-import type { Flip } from '../src/skeleton/pose.ts';
+import { oppositeFlip, type Flip } from '../src/skeleton/pose.ts';
 import type { JointId, SegmentId } from '../src/skeleton/skeleton.ts';
 import { spanningTree } from '../src/skeleton/spanningTree.ts';
 import { solveAuto, type AutoOptions, type AutoResult } from '../src/sequence/solveAuto.ts';
 import type { FrameInput, SolveProblem } from '../src/solve/problem.ts';
+
+/**
+ * What one press fixes: the limb in one frame (`frame`: where its first wrong run is farthest out
+ * of the picture plane, set to the truth), or over that whole run (`run`: from its first wrong
+ * frame to its last, each frame set to the other side of where the solve put it — what the app's
+ * range flip does; frames within the run whose choice does not matter flip too).
+ */
+export type PressReach = 'frame' | 'run';
 
 /** What {@link pressUntilRight} did: the presses, and the solve after the last of them. */
 export interface PerfectPresses {
@@ -19,13 +28,14 @@ export interface PerfectPresses {
  * Presses flips as a perfect animator would until every choice whose two solutions lie more than
  * `gap` apart (the segment's child end, as `auto`'s diagnostics measure it) agrees with `truth`:
  * the wrong limb nearest `root` first (the longer of siblings first, so a bone goes before its
- * twist bone), in the frame of its first wrong run where it is farthest out of the picture plane.
+ * twist bone), at its first wrong run, over the `reach` of one press ({@link PressReach}).
  * Each press is followed by a re-solve that reuses the last result, as the app's is. The presses
  * are chosen without the sequence refinement, which never moves a limb through the picture plane
  * and so leaves every choice as it was; the final result has it if `options` ask for it.
- * A pressed frame is right and fixed, so the presses end after at most one per frame and segment.
+ * Every press fixes at least one wrong frame, right, so the presses end after at most one per
+ * frame and segment.
  */
-export function pressUntilRight(problem: SolveProblem, drawn: FrameInput[], truth: Flip[][], gap: number, root: JointId, options: Partial<AutoOptions>): PerfectPresses {
+export function pressUntilRight(problem: SolveProblem, drawn: FrameInput[], truth: Flip[][], gap: number, root: JointId, options: Partial<AutoOptions>, reach: PressReach = 'frame'): PerfectPresses {
   const { skeleton } = problem;
   const frames = drawn.map((f) => ({ ...f, flips: f.flips?.slice() ?? new Array<Flip | undefined>(skeleton.segments.length) }));
   const order = pressOrder(problem, root);
@@ -35,8 +45,9 @@ export function pressUntilRight(problem: SolveProblem, drawn: FrameInput[], trut
   for (;;) {
     const segment = firstWrong(result, frames, truth, gap, order);
     if (segment === null) break;
-    const frame = worstFrameOfFirstRun(result, frames, truth, gap, segment);
-    frames[frame].flips[segment] = truth[frame][segment];
+    const run = firstWrongRun(result, frames, truth, gap, segment);
+    if (reach === 'frame') frames[run.worst].flips[segment] = truth[run.worst][segment];
+    else for (let t = run.from; t <= run.to; t++) frames[t].flips[segment] ??= oppositeFlip(result.frames[t].pose.flips[segment]);
     presses++;
     result = solveAuto(problem, frames, { ...choosing, reuse: { result, segments: [segment] } });
   }
@@ -74,16 +85,23 @@ function firstWrong(result: AutoResult, frames: FrameInput[], truth: Flip[][], g
   return best;
 }
 
-/** The frame of segment s's first run of wrong choices (frames that do not matter do not end it) where its gap is largest. */
-function worstFrameOfFirstRun(result: AutoResult, frames: FrameInput[], truth: Flip[][], gap: number, s: SegmentId): number {
+/**
+ * Segment s's first run of wrong choices (frames that do not matter do not end it): its first and
+ * last wrong frames, and the frame between where its gap is largest.
+ */
+function firstWrongRun(result: AutoResult, frames: FrameInput[], truth: Flip[][], gap: number, s: SegmentId): { from: number; to: number; worst: number } {
+  let from = -1;
+  let to = -1;
   let worst = -1;
   let widest = 0;
   for (let t = 0; t < frames.length; t++) {
     const rootGap = result.diagnostics[t].flips.find((f) => f.segment === s)?.rootGap ?? 0;
     if (rootGap <= gap) continue;
     if (wrongAt(result, frames, truth, gap, t, s, rootGap)) {
+      if (from < 0) from = t;
+      to = t;
       if (rootGap > widest) [worst, widest] = [t, rootGap];
-    } else if (worst >= 0) break;
+    } else if (from >= 0) break;
   }
-  return worst;
+  return { from, to, worst };
 }

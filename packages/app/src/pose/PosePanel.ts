@@ -7,6 +7,8 @@ import type { FrameNotes } from './solveWorker.ts';
 export interface PosePanelActions {
   toggleMode(): void;
   flip(): void;
+  /** Flip the selected limb in frames `from`..`to`, 1-based and inclusive, as the animator typed them. */
+  flipOverFrames(from: number, to: number): void;
   pin(): void;
   toggleKey(): void;
   clear(): void;
@@ -106,17 +108,31 @@ export class PosePanel {
       h('div', { class: 'row' }, button('Make inbetweens (Shift+K)', 'Store the inbetweens between the keys', () => actions.makeInbetweens())),
       h('label', { class: 'check' }, this.ghosts, 'Ghosts of the neighbouring frames in 3D (J)'),
       h('div', { class: 'row' }, h('span', {}, 'Frames'), this.from, h('span', {}, 'to'), this.to),
-      h('div', { class: 'row' }, this.solveButton, this.cancel),
+      h('div', { class: 'row' },
+        this.solveButton,
+        this.cancel,
+        button('Flip over frames (Shift+R)', 'Flip the selected limb toward / away in every posed frame of the range', () => this.flipOverRange()),
+      ),
       this.progressRow,
       this.message,
     );
   }
 
-  /** Solves the range typed in the panel (all frames by default). */
-  solveRange(): void {
+  /** The range typed in the panel, 1-based and inclusive, clamped to the frames (all of them by default). */
+  private range(): [number, number] {
     const n = Number(this.to.max) || 1;
     const from = Math.max(1, Math.min(n, Number(this.from.value) || 1));
-    this.actions.solve(from, Math.max(from, Math.min(n, Number(this.to.value) || n)));
+    return [from, Math.max(from, Math.min(n, Number(this.to.value) || n))];
+  }
+
+  /** Solves the range typed in the panel. */
+  solveRange(): void {
+    this.actions.solve(...this.range());
+  }
+
+  /** Flips the selected limb over the range typed in the panel. */
+  flipOverRange(): void {
+    this.actions.flipOverFrames(...this.range());
   }
 
   /**

@@ -7,6 +7,7 @@ import {
   strainedSegments,
   type PixelPoint,
   type ProjectDocument,
+  type SegmentId,
   type StrainedSegment,
   type WorldPoint,
 } from '@flipbook3d/core';
@@ -26,6 +27,7 @@ import {
   bakeInbetweens,
   childEnd,
   dragSolve,
+  flipOverFrames,
   flipSolve,
   flipsOf,
   framePose,
@@ -166,6 +168,7 @@ export class PoseWorkspace {
     this.ui = new PosePanel({
       toggleMode: () => this.setEnabled(!this.state.enabled),
       flip: () => this.flipSelected(),
+      flipOverFrames: (from, to) => this.flipSelectedOverFrames(from - 1, to - 1),
       pin: () => this.pinSelected(),
       toggleKey: () => this.toggleKey(),
       clear: () => this.clearPose(),
@@ -427,12 +430,17 @@ export class PoseWorkspace {
     this.store.apply(label, (doc) => setPose(doc, shown.frame, toEntry(rig, { ...r, positions: r.solution.pose.positions }, shown.pose.entry)));
   }
 
-  /** Flips the selected limb (the selected segment, or the one the selected joint hangs from). */
+  /** The selected limb (the selected segment, or the one the selected joint hangs from), or -1. */
+  private selectedLimb(rig: PoseRig): SegmentId | -1 {
+    return this.state.segment ?? (this.state.point !== null ? rig.tree.parentSegment[this.state.point] : -1);
+  }
+
+  /** Flips the selected limb. */
   flipSelected(): void {
     const rig = this.rig;
     if (!rig) return;
-    const s = this.state.segment ?? (this.state.point !== null ? rig.tree.parentSegment[this.state.point] : -1);
-    if (s === null || s < 0) return this.notify('Select a limb to flip: click its band, or a node below it.');
+    const s = this.selectedLimb(rig);
+    if (s < 0) return this.notify('Select a limb to flip: click its band, or a node below it.');
     let still = false;
     this.resolve(`Flip ${segmentName(rig, s)}`, (r, base) => {
       const out = flipSolve(r, base, s);
@@ -441,6 +449,29 @@ export class PoseWorkspace {
       return out;
     });
     if (still) this.notify('That limb lies in the picture plane here: toward and away put it in the same place.');
+  }
+
+  /**
+   * Flips the selected limb in every posed drawing of frames `from`..`to` (0-based, inclusive),
+   * each to its other side there, as one undo step: a stretch the sequence solve put on the wrong
+   * side, fixed at once (see {@link flipOverFrames}).
+   */
+  flipSelectedOverFrames(from: number, to: number): void {
+    const rig = this.rig;
+    if (!rig || this.drag) return;
+    const s = this.selectedLimb(rig);
+    if (s < 0) return this.notify('Select a limb to flip: click its band, or a node below it.');
+    let flipped: number[] = [];
+    this.store.apply(`Flip ${segmentName(rig, s)} over frames ${from + 1}–${to + 1}`, (doc) => {
+      const r = flipOverFrames(rig, doc, s, from, to);
+      flipped = r.frames;
+      return r.doc;
+    });
+    this.notify(
+      flipped.length
+        ? `Flipped ${segmentName(rig, s)} in ${flipped.length} posed frame${flipped.length > 1 ? 's' : ''} (${from + 1}–${to + 1}). Solve the sequence to carry it through the frames around them.`
+        : `No posed drawings in frames ${from + 1}–${to + 1}: pose them first.`,
+    );
   }
 
   /** Pins (or unpins) the selected joint in 3D for this frame. */
@@ -564,6 +595,7 @@ export class PoseWorkspace {
     return [
       { id: 'poseMode', group: 'Pose', label: 'Pose mode: drag the skeleton’s nodes onto the drawing', keys: ['A'], run: () => this.setEnabled(!this.state.enabled) },
       { id: 'poseFlip', group: 'Pose', label: 'Flip the selected limb toward / away (what hangs off it follows)', keys: ['R'], run: () => this.flipSelected() },
+      { id: 'poseFlipFrames', group: 'Pose', label: 'Flip the selected limb in every posed frame of the panel’s frame range', keys: ['Shift+R'], run: () => this.ui.flipOverRange() },
       { id: 'posePin', group: 'Pose', label: 'Pin / unpin the selected joint in 3D for this frame', keys: ['I'], run: () => this.pinSelected() },
       { id: 'poseKey', group: 'Pose', label: 'Make this frame a key / not a key', keys: ['K'], run: () => this.toggleKey() },
       { id: 'poseInbetween', group: 'Pose', label: 'Make inbetweens between the keys', keys: ['Shift+K'], run: () => this.makeInbetweens() },

@@ -8,6 +8,7 @@ import {
   bakeInbetweens,
   childEnd,
   dragSolve,
+  flipOverFrames,
   flipSolve,
   framePose,
   keyFrames,
@@ -24,11 +25,17 @@ import {
   type PoseRig,
 } from './posing.ts';
 
-function demo(): ProjectDocument {
+/** The demo as shipped: every drawing posed. */
+function demoPosed(): ProjectDocument {
   const r = parseDocument(readFileSync(new URL('../../../../examples/jump.flipbook3d', import.meta.url), 'utf8'));
   if (!r.ok) throw new Error(r.error.message);
-  // Start from the unposed skeleton over the drawings, as a new user's project would.
-  return { ...r.document, scene: { ...r.document.scene, poses: {} } };
+  return r.document;
+}
+
+/** The unposed skeleton over the demo's drawings, as a new user's project would start. */
+function demo(): ProjectDocument {
+  const d = demoPosed();
+  return { ...d, scene: { ...d.scene, poses: {} } };
 }
 
 const doc0 = demo();
@@ -111,6 +118,34 @@ describe('posing the skeleton over a drawing', () => {
     }
     // The other leg does not move.
     expect(distance(p[joint('rightKnee')], base.positions[joint('rightKnee')])).toBeLessThan(1e-9);
+  });
+
+  it('flips a limb over a range of posed frames: each flips there, as the animator\'s flip, and nothing else changes', () => {
+    const posed = demoPosed();
+    const s = segment('leftHip', 'leftKnee');
+    const knee = joint('leftKnee');
+    const { doc, frames } = flipOverFrames(rig, posed, s, 2, 6);
+    expect(frames).toEqual([2, 3, 4, 5, 6]);
+    for (let i = 0; i < posed.frames.length; i++) {
+      const before = framePose(rig, posed, i);
+      const after = framePose(rig, doc, i);
+      if (!frames.includes(i)) {
+        expect(doc.scene.poses[doc.frames[i].id]).toBe(posed.scene.poses[posed.frames[i].id]);
+        continue;
+      }
+      expect(after.flips[s]).not.toBe(before.flips[s]);
+      expect(after.explicitFlips[s]).toBe(after.flips[s]);
+      expect(lengthsKept(after.positions)).toBe(true);
+      expect(distance(after.positions[knee], before.positions[knee])).toBeGreaterThan(1e-3);
+      // The drawing stays where it was drawn; the key and its eases too.
+      expect(after.targets).toEqual(before.targets);
+      expect(after.entry!.key).toBe(before.entry!.key);
+    }
+    // Flipping the same frames again puts the limb back on its first side.
+    const again = flipOverFrames(rig, doc, s, 2, 6).doc;
+    for (const i of frames) expect(framePose(rig, again, i).flips[s]).toBe(framePose(rig, posed, i).flips[s]);
+    // Drawings without a pose are not posed by it.
+    expect(flipOverFrames(rig, doc0, s, 0, doc0.frames.length - 1)).toEqual({ doc: doc0, frames: [] });
   });
 
   it('pins a joint in 3D and keeps it there through the next drag', () => {

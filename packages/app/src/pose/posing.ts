@@ -228,6 +228,24 @@ export function flipSolve(rig: PoseRig, base: FramePose, s: SegmentId): PoseSolv
   return { solution, placedBy, targets: base.targets, explicitFlips, pins: base.pins };
 }
 
+/**
+ * Flips segment `s` in every posed drawing from frame `from` to `to` (0-based, inclusive: the
+ * drawings the sequence solve reads, a pose with drawn targets), each to the other side of where
+ * it is in that frame, as {@link flipSolve} does in one — for a stretch the animator sees
+ * mirrored, one action instead of a press per frame. The flips are the animator's and held by
+ * the next sequence solve. Returns the document and the frames flipped.
+ */
+export function flipOverFrames(rig: PoseRig, doc: ProjectDocument, s: SegmentId, from: number, to: number): { doc: ProjectDocument; frames: number[] } {
+  const { indices } = sequenceInput(rig, doc, from, to);
+  let out = doc;
+  for (const i of indices) {
+    const base = framePose(rig, doc, i, []);
+    const r = flipSolve(rig, base, s);
+    out = setPose(out, i, toEntry(rig, { ...r, positions: r.solution.pose.positions }, base.entry));
+  }
+  return { doc: out, frames: indices };
+}
+
 /** Pins joint `j` where it is now (or unpins it) and re-solves the frame with the pin. */
 export function pinSolve(rig: PoseRig, base: FramePose, j: JointId): PoseSolve {
   const pins = base.pins.slice();

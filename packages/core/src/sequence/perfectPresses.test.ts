@@ -34,4 +34,13 @@ describe('a perfect animator pressing flips (the accuracy bench\'s perfect press
     // The presses are the animator's flips: the drawing handed in is left as it was.
     expect(drawn.every((f) => f.flips === undefined)).toBe(true);
   });
+
+  it('flipping a limb over a whole wrong run at a time ends as right, in no more presses', () => {
+    const single = pressUntilRight(problem, drawn, flips, gap, truth.root, options);
+    const ranged = pressUntilRight(problem, drawn, flips, gap, truth.root, options, 'run');
+    expect(wrongChoices(ranged.result)).toEqual([]);
+    expect(ranged.presses).toBeGreaterThan(0);
+    expect(ranged.presses).toBeLessThanOrEqual(single.presses);
+    expect(mpjpe(truth, ranged.result.frames.map((s) => s.pose.positions)) * (1.7 / truth.mapping.figureHeight)).toBeLessThan(0.001);
+  });
 });
