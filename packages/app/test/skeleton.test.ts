@@ -426,6 +426,41 @@ describe('the grid gizmo, the drawing camera, mirroring and templates', () => {
     expect(await skeletonOf()).toEqual(before);
   });
 
+  it('lists the rigid bodies, makes one of segments meeting at a point, removes one, each an undo step', async () => {
+    const { page } = app;
+    page.once('dialog', (d) => void d.accept());
+    await page.locator('select[aria-label="Skeleton template"]').selectOption('biped');
+    await page.getByRole('button', { name: 'Load', exact: true }).click();
+    const biped = await skeletonOf();
+    const id = (name: string) => biped.points.find((p) => p.name === name)!.id;
+    const seg = (a: string, b: string) => biped.segments.find((x) => (x.a === id(a) && x.b === id(b)) || (x.a === id(b) && x.b === id(a)))!.id;
+    const rows = page.locator('ol[data-list=bodies] li');
+    await expect.poll(() => rows.count()).toBe(1);
+    expect(await rows.first().textContent()).toContain('at hips:');
+    // A row selects its body's segments.
+    await rows.first().click();
+    expect(await page.locator('ol[data-list=segments] li.selected').count()).toBe(2);
+    // Both collar bones, meeting at the chest, become a body.
+    await page.locator(`li[data-segment="${seg('chest', 'leftShoulder')}"]`).click();
+    await page.locator(`li[data-segment="${seg('chest', 'rightShoulder')}"]`).click({ modifiers: ['Shift'] });
+    await page.locator('button[data-action=rigid-body]').click();
+    const made = await skeletonOf();
+    expect(made.rigidGroups?.[1]).toEqual({ joint: id('chest'), segments: [[id('chest'), id('leftShoulder')], [id('chest'), id('rightShoulder')]] });
+    await expect.poll(() => rows.count()).toBe(2);
+    expect(await page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Make rigid body');
+    // A shin and a forearm do not meet: refused, with a message, and nothing changes.
+    await page.locator(`li[data-segment="${seg('leftKnee', 'leftAnkle')}"]`).click();
+    await page.locator(`li[data-segment="${seg('leftElbow', 'leftWrist')}"]`).click({ modifiers: ['Shift'] });
+    await page.locator('button[data-action=rigid-body]').click();
+    expect(await toastText()).toContain('Select two or more segments that meet at one point');
+    expect(await skeletonOf()).toEqual(made);
+    await page.getByRole('button', { name: 'Remove rigid body 1' }).click();
+    expect((await skeletonOf()).rigidGroups).toEqual([made.rigidGroups![1]]);
+    await expect.poll(() => rows.count()).toBe(1);
+    await page.keyboard.press('Control+z');
+    expect(await skeletonOf()).toEqual(made);
+  });
+
   it('shows the skeleton behind the drawing on the light table, through the drawing camera', async () => {
     const { page } = app;
     await page.getByRole('button', { name: 'Light table' }).click();

@@ -1,4 +1,5 @@
 import {
+  resolveRigidGroups,
   segmentRestLength,
   SKELETON_TEMPLATES,
   type Grid,
@@ -17,6 +18,10 @@ export interface SkeletonPanelActions {
   lockSelection(): void;
   unlockSelection(): void;
   mirrorSelection(plane: MirrorPlane): void;
+  /** Make the selected segments one rigid body (they meet at one point). */
+  makeRigidBody(): void;
+  /** Remove rigid body `index` of the skeleton's list. */
+  removeRigidBody(index: number): void;
   /** The list row under the pointer, to highlight its point or segment in the views. */
   hover(point: string | null, segment: string | null): void;
   notify(message: string): void;
@@ -47,9 +52,9 @@ function section(title: string, ...children: Node[]): HTMLElement {
 }
 
 /**
- * The skeleton panel: layout and mode, templates, the numbered lists of points and segments
- * with the selection's operations (rename, delete, plane-lock, unlock, mirror), the grid's
- * numeric fields with snap-to-axes buttons, and the drawing camera's lens.
+ * The skeleton panel: layout and mode, templates, the numbered lists of points, segments and
+ * rigid bodies with the selection's operations (rename, delete, plane-lock, unlock, mirror, make
+ * a rigid body), the grid's numeric fields with snap-to-axes buttons, and the drawing camera's lens.
  */
 export class SkeletonPanel {
   readonly element: HTMLElement;
@@ -103,6 +108,14 @@ export class SkeletonPanel {
         mirrorPlane,
       ),
     );
+    const makeBody = h('button', {
+      class: 'small',
+      dataset: { action: 'rigid-body' },
+      title: 'The selected segments meet at one point and move as one body: the sequence solve flips them together',
+      onclick: () => actions.makeRigidBody(),
+    }, 'Make rigid body');
+    selectionTools.append(h('div', { class: 'row' }, makeBody));
+    const bodyList = h('ol', { class: 'skel-list', dataset: { list: 'bodies' } });
     const selectionLabel = h('div', { class: 'muted' });
 
     const num = (label: string, get: (g: Grid) => number, patch: (g: Grid, v: number) => Partial<Grid>, step: string) => {
@@ -152,6 +165,8 @@ export class SkeletonPanel {
         pointList,
         h('h3', {}, 'Segments'),
         segmentList,
+        h('h3', { title: 'Segments at one point that move as one body (a pelvis, a hand): the sequence solve chooses their toward / away states together' }, 'Rigid bodies'),
+        bodyList,
         selectionLabel,
         selectionTools,
       ),
@@ -221,6 +236,32 @@ export class SkeletonPanel {
             }, h('span', { class: 'num' }, String(i + 1)), `${number.get(seg.a)}–${number.get(seg.b)}`, h('span', { class: 'muted' }, ` ${fmt(segmentRestLength(sk, seg.id))} m`)),
           ),
         );
+        const nameOf = new Map(sk.points.map((p) => [p.id, p.name]));
+        const segmentIds = (pairs: [string, string][]) =>
+          pairs.flatMap(([a, b]) => sk.segments.filter((x) => (x.a === a && x.b === b) || (x.a === b && x.b === a)).map((x) => x.id));
+        bodyList.replaceChildren(
+          ...(sk.rigidGroups ?? []).map((g, i) => {
+            const ids = segmentIds(g.segments);
+            // A body left with fewer than two of its segments (an edit removed them) is not solved as one.
+            const active = resolveRigidGroups({ ...sk, rigidGroups: [g] }).length === 1;
+            return h('li', {
+              class: ids.length && ids.every((id) => s.segments.has(id)) ? 'selected' : '',
+              dataset: { body: String(i) },
+              title: 'Click to select its segments',
+              onclick: () => skel.set({ points: new Set(), segments: new Set(ids) }),
+            },
+              h('span', { class: 'num' }, String(i + 1)),
+              `at ${nameOf.get(g.joint) ?? '?'}: ${g.segments.map(([a, b]) => `${number.get(a) ?? '?'}–${number.get(b) ?? '?'}`).join(', ')}`,
+              active ? null : h('span', { class: 'badge muted', title: 'Fewer than two of its segments are left: not solved as one' }, 'inactive'),
+              h('button', {
+                class: 'small remove',
+                'aria-label': `Remove rigid body ${i + 1}`,
+                title: 'Remove this rigid body (its segments stay)',
+                onclick: (e: MouseEvent) => (e.stopPropagation(), actions.removeRigidBody(i)),
+              }, '×'),
+            );
+          }),
+        );
       }
       projection.value = s.camera.projection;
       lens.value = String(s.camera.lensMm);
@@ -231,6 +272,7 @@ export class SkeletonPanel {
       selectionLabel.textContent = n ? `Selected: ${s.points.size} point(s), ${s.segments.size} segment(s)` : 'Click a point or segment (here or in a view) to select it; Shift adds.';
       selectionTools.hidden = n === 0;
       renameRow.hidden = s.points.size !== 1;
+      makeBody.hidden = s.segments.size < 2;
       const [only] = s.points;
       const point = sk.points.find((p) => p.id === only);
       if (point && document.activeElement !== nameInput) nameInput.value = point.name;

@@ -4,7 +4,9 @@ import {
   deleteSegments,
   gridPlane,
   lockPoints,
+  makeRigidGroup,
   mirrorPoints,
+  removeRigidGroup,
   renamePoint,
   replaceSkeleton,
   setDrawingCamera,
@@ -96,6 +98,8 @@ export class BuildWorkspace {
       lockSelection: () => this.lockSelection(),
       unlockSelection: () => this.edit('Unlock points', (d) => unlockPoints(d, this.skel.state.points)),
       mirrorSelection: (plane) => this.mirrorSelection(plane),
+      makeRigidBody: () => this.edit('Make rigid body', (d) => makeRigidGroup(d, this.skel.state.segments)),
+      removeRigidBody: (index) => this.edit('Remove rigid body', (d) => removeRigidGroup(d, index)),
       hover: (point, segment) => this.tool.showHover(point, segment),
       notify,
     });

@@ -12,9 +12,11 @@ import {
   deleteSegments,
   drawSegment,
   lockPoints,
+  makeRigidGroup,
   mirroredName,
   mirrorPoints,
   movePoint,
+  removeRigidGroup,
   renamePoint,
   replaceSkeleton,
   unlockPoints,
@@ -165,6 +167,31 @@ describe('skeleton edits', () => {
     expect(documentSkeleton(mirrored.scene.skeleton).rigidGroups).toHaveLength(3);
   });
 
+  it('make segments meeting at a point one rigid body, grow it by merging, and remove it', () => {
+    let doc = newDocument('f');
+    doc = ok(drawSegment(doc, { at: [0, 1, 0], id: 'w', name: 'wrist' }, { at: [0.1, 1, 0], id: 'i', name: 'index' }, 'si'));
+    doc = ok(drawSegment(doc, { point: 'w' }, { at: [0.1, 1, 0.03], id: 'm', name: 'middle' }, 'sm'));
+    doc = ok(drawSegment(doc, { point: 'w' }, { at: [0.1, 1, -0.03], id: 'p', name: 'pinky' }, 'sp'));
+    doc = ok(drawSegment(doc, { point: 'w' }, { at: [0, 0.7, 0], id: 'e', name: 'elbow' }, 'se'));
+    doc = ok(drawSegment(doc, { point: 'i' }, { at: [0.15, 1, 0], id: 't', name: 'tip' }, 'st'));
+    const two = ok(makeRigidGroup(doc, new Set(['si', 'sm'])));
+    expect(two.scene.skeleton.rigidGroups).toEqual([{ joint: 'w', segments: [['w', 'i'], ['w', 'm']] }]);
+    expect(documentSkeleton(two.scene.skeleton).rigidGroups).toEqual([{ joint: 0, segments: [0, 1] }]);
+    // A knuckle added with one already in the body grows that body rather than making another.
+    const three = ok(makeRigidGroup(two, new Set(['sm', 'sp'])));
+    expect(three.scene.skeleton.rigidGroups).toEqual([{ joint: 'w', segments: [['w', 'm'], ['w', 'p'], ['w', 'i']] }]);
+    // A body at the index point is another body; segments that do not meet at one point, a lone
+    // segment and an unknown one are refused.
+    expect(ok(makeRigidGroup(three, new Set(['si', 'st']))).scene.skeleton.rigidGroups).toHaveLength(2);
+    expect(makeRigidGroup(three, new Set(['sm', 'st']))).toMatchObject({ ok: false, reason: 'not a rigid body' });
+    expect(makeRigidGroup(three, new Set(['sm']))).toMatchObject({ ok: false, reason: 'not a rigid body' });
+    expect(makeRigidGroup(three, new Set(['sm', 'nope']))).toMatchObject({ ok: false, reason: 'unknown segment' });
+    const removed = ok(removeRigidGroup(three, 0));
+    expect(removed.scene.skeleton.rigidGroups).toBeUndefined();
+    expect(removeRigidGroup(three, 1)).toMatchObject({ ok: false, reason: 'not a rigid body' });
+    expect(documentSchema.safeParse(three).success).toBe(true);
+  });
+
   it('replace the whole skeleton, dropping poses, and refuse an invalid one', () => {
     const doc = ok(replaceSkeleton(leg(), { points: [{ id: 'a', name: 'a', rest: [0, 0, 0], lock: null }], segments: [] }));
     expect(doc.scene.poses).toEqual({});
@@ -183,6 +210,8 @@ describe('skeleton edits', () => {
       fc.record({ kind: fc.constant('lock' as const), point: fc.nat(20), normal: fc.constantFrom<WorldPoint>([0, 1, 0], [1, 0, 0], [0, 0, 1]) }),
       fc.record({ kind: fc.constant('mirror' as const), point: fc.nat(20) }),
       fc.record({ kind: fc.constant('rename' as const), point: fc.nat(20), name: fc.constantFrom('a', 'b', 'leftA', ' ') }),
+      fc.record({ kind: fc.constant('body' as const), segments: fc.array(fc.nat(20), { minLength: 1, maxLength: 4 }) }),
+      fc.record({ kind: fc.constant('unbody' as const), index: fc.nat(3) }),
     );
     fc.assert(
       fc.property(fc.array(op, { maxLength: 25 }), (ops) => {
@@ -200,6 +229,8 @@ describe('skeleton edits', () => {
           else if (o.kind === 'deleteSegment') r = deleteSegments(doc, new Set([segments[o.segment % Math.max(1, segments.length)]?.id ?? 'none']));
           else if (o.kind === 'lock') r = lockPoints(doc, new Set([pt(o.point)]), { point: [0.05, 0.05, 0.05], normal: o.normal });
           else if (o.kind === 'mirror') r = mirrorPoints(doc, new Set([pt(o.point)]), { point: [0, 0, 0], normal: [1, 0, 0] }, id);
+          else if (o.kind === 'body') r = makeRigidGroup(doc, new Set(o.segments.map((k) => segments[k % Math.max(1, segments.length)]?.id ?? 'none')));
+          else if (o.kind === 'unbody') r = removeRigidGroup(doc, o.index);
           else r = renamePoint(doc, pt(o.point), o.name);
           if (!r.ok) {
             expect(r.message.length).toBeGreaterThan(0);

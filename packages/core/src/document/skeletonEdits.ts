@@ -10,7 +10,7 @@ import type { DocumentPose, DocumentRigidGroup, DocumentSkeleton, ProjectDocumen
  */
 
 /** Why an edit was refused: a skeleton problem it would cause, or a bad request. */
-export type SkeletonEditReason = SkeletonProblemReason | 'empty name' | 'non-finite position' | 'nothing to mirror';
+export type SkeletonEditReason = SkeletonProblemReason | 'empty name' | 'non-finite position' | 'nothing to mirror' | 'not a rigid body';
 
 /** An edit's outcome. `message` is a sentence fit for a toast. */
 export type SkeletonEditResult =
@@ -240,6 +240,41 @@ export function mirrorPoints(doc: ProjectDocument, ids: ReadonlySet<string>, pla
     segments: [...skeleton.segments, ...copies],
     ...(bodies.length ? { rigidGroups: [...(skeleton.rigidGroups ?? []), ...bodies] } : {}),
   });
+}
+
+/**
+ * Makes segments one rigid body (see {@link DocumentRigidGroup}): the sequence solve then chooses
+ * their toward/away states together. They must be two or more and meet at one point; a body
+ * already at that point that shares one of them is merged into the new one, so a hand can be
+ * grown a knuckle at a time.
+ */
+export function makeRigidGroup(doc: ProjectDocument, segmentIds: ReadonlySet<string>): SkeletonEditResult {
+  const skeleton = doc.scene.skeleton;
+  const unknown = [...segmentIds].find((id) => !skeleton.segments.some((s) => s.id === id));
+  if (unknown !== undefined) return refuse('unknown segment', `There is no segment "${unknown}".`);
+  const segments = skeleton.segments.filter((s) => segmentIds.has(s.id));
+  const shared = segments.length > 1 ? [segments[0].a, segments[0].b].filter((p) => segments.every((s) => s.a === p || s.b === p)) : [];
+  if (shared.length !== 1) return refuse('not a rigid body', 'Select two or more segments that meet at one point to make them a rigid body.');
+  const joint = shared[0];
+  const far = new Set(segments.map((s) => (s.a === joint ? s.b : s.a)));
+  const others: DocumentRigidGroup[] = [];
+  for (const g of skeleton.rigidGroups ?? []) {
+    if (g.joint === joint && g.segments.some((pair) => pair.some((p) => p !== joint && far.has(p)))) {
+      for (const pair of g.segments) for (const p of pair) if (p !== joint) far.add(p);
+    } else others.push(g);
+  }
+  const body: DocumentRigidGroup = { joint, segments: [...far].map((p): [string, string] => [joint, p]) };
+  return commit(doc, { ...skeleton, rigidGroups: [...others, body] });
+}
+
+/** Removes rigid body `index` of `skeleton.rigidGroups`: its segments are solved one by one again. */
+export function removeRigidGroup(doc: ProjectDocument, index: number): SkeletonEditResult {
+  const skeleton = doc.scene.skeleton;
+  const groups = skeleton.rigidGroups ?? [];
+  if (!(index >= 0 && index < groups.length)) return refuse('not a rigid body', `There is no rigid body ${index + 1}.`);
+  const rest = groups.filter((_, i) => i !== index);
+  const { rigidGroups: _, ...without } = skeleton;
+  return commit(doc, rest.length ? { ...skeleton, rigidGroups: rest } : without);
 }
 
 /**
