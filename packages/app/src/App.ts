@@ -90,7 +90,7 @@ export class App {
     this.build = new BuildWorkspace(this.store, this.session, () => this.root.querySelector<HTMLElement>('[data-viewport=sheet]'), (m) => this.toast.show(m));
     this.pose = new PoseWorkspace(this.store, this.session, this.sheet, this.build, (m) => this.toast.show(m));
     this.pose.onDragStart = () => this.player.stop();
-    this.strip.element.append(this.pose.keys.element);
+    this.strip.element.append(this.pose.keys.element, this.pose.limbs.element);
     this.costume = new CostumeWorkspace(this.store, this.session, this.build, (m) => this.toast.show(m));
     this.strip.element.append(this.costume.keys.element);
     // Playback moves the 3D figure and its costume between screen frames, at the display's rate.

@@ -499,7 +499,7 @@ describe('pose mode', () => {
     expect((await poseOf(0)).flips[demo.scene.skeleton.segments[s].id]).toBe(after.flips[s]);
   });
 
-  it('flips the selected limb over a range of frames with Shift+R: each posed frame there flips, held as the animator\'s flip, in one undo step', async () => {
+  it('flips the selected limb over a range of frames with Shift+R: each posed frame there flips, held as the animator\'s flip, in one undo step, and the strip shows its side in every frame', async () => {
     await load(structuredClone(demo), 0);
     const { sk, segment } = names(demo);
     const s = segment('leftElbow', 'leftWrist');
@@ -518,6 +518,9 @@ describe('pose mode', () => {
     const m = await client(mid);
     await app.page.mouse.click(m.x, m.y);
     expect(await app.page.evaluate(() => window.__flipbook3d!.app.pose.state.segment)).toBe(s);
+    // The strip shows the selected limb's side in every posed frame.
+    const barSides = () => app.page.locator('.limb-bar').evaluateAll((bars) => bars.map((b) => [Number((b as HTMLElement).dataset.frame), (b as HTMLElement).dataset.flip]));
+    expect(await barSides()).toEqual(demo.frames.map((_, i) => [i, side(demo, i)]));
     const [from, to] = await app.page.locator('.pose-range').all();
     await from.fill('3');
     await to.fill('6');
@@ -537,6 +540,7 @@ describe('pose mode', () => {
     }
     expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Flip leftElbow–leftWrist over frames 3–6');
     expect(await app.page.locator('.toast').last().textContent()).toContain('in 4 posed frames');
+    expect(await barSides()).toEqual(demo.frames.map((_, i) => [i, side(after, i)]));
     await app.page.keyboard.press('Control+z');
     await settle(app.page);
     expect((await documentOf(app.page)).scene.poses).toEqual(demo.scene.poses);

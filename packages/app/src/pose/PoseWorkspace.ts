@@ -20,6 +20,7 @@ import type { SheetView } from '../view/SheetView.ts';
 import { bandsBounds, drawBands } from './drawBands.ts';
 import { flipColour, foreshortening } from './flipColour.ts';
 import { KeyTrack } from './KeyTrack.ts';
+import { LimbTrack } from './LimbTrack.ts';
 import { PosePanel, segmentName } from './PosePanel.ts';
 import { FIGURE_REACH_PX, PoseFigure, type SegmentLook } from './PoseFigure.ts';
 import {
@@ -122,11 +123,13 @@ export class PoseWorkspace {
   readonly panel: HTMLElement;
   private ui: PosePanel;
   readonly keys: KeyTrack;
+  readonly limbs = new LimbTrack();
   readonly commands: Command[];
   readonly figure: PoseFigure;
   private drag: Drag | null = null;
   private solving: Solving | null = null;
-  private notes = new Map<string, FrameNotes>();
+  /** The last sequence solves' notes by frame id: a new map after each solve. */
+  private notes: ReadonlyMap<string, FrameNotes> = new Map();
   private raf = 0;
   private spaceHeld = false;
   private pendingEvent: Pick<MoveTiming, 'event' | 'handler' | 'solved'> | null = null;
@@ -571,8 +574,9 @@ export class PoseWorkspace {
         }
         const at = new Map(now.frames.map((f, i) => [f.id, i]));
         const keep = solving.frameIds.flatMap((id, k) => (at.has(id) && now.scene.poses[id] ? [k] : []));
+        // The notes first: applying the poses redraws the panel and the limb track, which read them.
+        this.notes = new Map([...this.notes, ...solving.frameIds.map((id, k) => [id, reply.notes[k]] as const)]);
         this.store.apply('Solve sequence', (d) => applySequence(rig, d, keep.map((k) => at.get(solving.frameIds[k])!), keep.map((k) => reply.positions[k])));
-        solving.frameIds.forEach((id, k) => this.notes.set(id, reply.notes[k]));
         const uncertain = reply.notes.reduce((n, f) => n + f.uncertain.length, 0);
         const tooLong = reply.notes.reduce((n, f) => n + f.drawnTooLong.length, 0);
         const props = reply.proportionErrors.map((p) => `${segmentName(rig, p.segment)} ×${p.factor.toFixed(2)}`).join(', ');
@@ -654,10 +658,12 @@ export class PoseWorkspace {
     return [x, y];
   }
 
-  /** Brings the overlay, the 3D figure, the key track and the panel up to date on the next frame. */
+  /** Brings the overlay, the 3D figure, the key and limb tracks and the panel up to date on the next frame. */
   refresh(): void {
     this.sync3d();
     this.keys.render();
+    const limb = this.rig && this.state.enabled ? this.selectedLimb(this.rig) : -1;
+    this.limbs.render(this.store.document, this.rig, limb < 0 ? null : limb, this.notes);
     // Re-queued behind the 3D views' own frame callback, so the latency sample covers both.
     cancelAnimationFrame(this.raf);
     this.raf = requestAnimationFrame(() => {
