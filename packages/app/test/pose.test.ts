@@ -626,7 +626,11 @@ describe('pose mode', () => {
     }
     expect((await shown()).flips[s]).toBe(wanted);
     expect(await app.page.evaluate(() => (document.querySelector('.pose-progress') as HTMLProgressElement).value)).toBe(1);
-    expect(await app.page.locator('.pose-message').textContent()).toContain(`Solved ${out.frames.length} frames`);
+    expect(await app.page.locator('.pose-message').textContent()).toMatch(new RegExp(`^Solved ${out.frames.length} frames\\. \\d+ flips to check`));
+    // The panel names the riskiest three of this frame's, and counts the rest.
+    const check = (await app.page.locator('.pose-status').textContent())!.match(/Check the flip of (.*?)(?: and (\d+) more)?$/m);
+    expect(check).not.toBeNull();
+    expect(check![1].split('% sure)').length - 1).toBeLessThanOrEqual(3);
     expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Solve sequence');
     await app.page.evaluate(() => window.__flipbook3d!.app.store.undo());
     expect(positionsOf(demo, await poseOf(3))).toEqual(demo.scene.skeleton.points.map((p) => p.rest));

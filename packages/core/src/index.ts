@@ -11,6 +11,7 @@ export * from './solve/refineFrame.ts';
 export * from './solve/solveSequence.ts';
 export * from './sequence/solveSequence.ts';
 export * from './sequence/solveAuto.ts';
+export * from './sequence/flipsToCheck.ts';
 export * from './sequence/refineSequence.ts';
 export * from './sequence/drawingScale.ts';
 export * from './sequence/posePriors.ts';

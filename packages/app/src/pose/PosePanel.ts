@@ -42,9 +42,18 @@ export function segmentName(rig: PoseRig, s: number): string {
   return `${rig.view.skeleton.joints[seg.a].name}–${rig.view.skeleton.joints[seg.b].name}`;
 }
 
+/** Flips the panel names at most; the rest are counted. */
+const LISTED_FLIPS = 3;
+
+/** "a–b (12% sure), c–d (40% sure) and 2 more", riskiest first as the solve ranks them. */
+function uncertainList(rig: PoseRig, flips: FrameNotes['uncertain']): string {
+  const named = flips.slice(0, LISTED_FLIPS).map((u) => `${segmentName(rig, u.segment)} (${Math.round(u.confidence * 100)}% sure)`).join(', ');
+  return flips.length > LISTED_FLIPS ? `${named} and ${flips.length - LISTED_FLIPS} more` : named;
+}
+
 /**
  * The Pose section of the side panel: the mode switch, the current frame's state in words (key,
- * residual, strained and too-long segments, pins, plane locks, uncertain flips), the selection,
+ * residual, strained and too-long segments, pins, plane locks, the flips to check), the selection,
  * flip / pin / key buttons, the key's slow-in, slow-out and hold, inbetweens, ghosts, and the
  * sequence solve with its range, progress bar and result.
  */
@@ -176,7 +185,7 @@ export class PosePanel {
         : 'No strained segments',
       v.tooLong.length ? `Drawn too long: ${v.tooLong.map((s) => segmentName(rig, s)).join(', ')}` : '',
       `Pinned: ${pinned.length ? pinned.join(', ') : 'none'} · Plane-locked: ${locked.length ? locked.join(', ') : 'none'}`,
-      v.notes?.uncertain.length ? `Uncertain flips: ${v.notes.uncertain.map((u) => `${segmentName(rig, u.segment)} (${Math.round(u.confidence * 100)}%)`).join(', ')}` : '',
+      v.notes?.uncertain.length ? `Check the flip of ${uncertainList(rig, v.notes.uncertain)}` : '',
     ];
     // Line by line, and only what changed: a drag updates the residual on every move, and
     // rebuilding the lines made the browser restyle and lay out new elements each time.

@@ -581,7 +581,7 @@ export class PoseWorkspace {
         const tooLong = reply.notes.reduce((n, f) => n + f.drawnTooLong.length, 0);
         const props = reply.proportionErrors.map((p) => `${segmentName(rig, p.segment)} ×${p.factor.toFixed(2)}`).join(', ');
         finish(
-          `Solved ${keep.length} frames. ${uncertain ? `${uncertain} uncertain flip${uncertain > 1 ? 's' : ''}` : 'Every flip confident'}` +
+          `Solved ${keep.length} frames. ${uncertain ? `${uncertain} flip${uncertain > 1 ? 's' : ''} to check` : 'No flip to check'}` +
             `${tooLong ? `, ${tooLong} limb${tooLong > 1 ? 's' : ''} drawn too long` : ''}${props ? `; drawn long throughout: ${props}` : ''}.`,
           'done',
         );

@@ -1,5 +1,5 @@
 /// <reference lib="webworker" />
-import { bipedPriorsByName, makeProblem, solveAuto, type Camera, type FrameInput, type RigidGroup, type Skeleton, type WorldPoint } from '@flipbook3d/core';
+import { bipedPriorsByName, flipsToCheck, makeProblem, solveAuto, type Camera, type FrameInput, type RigidGroup, type Skeleton, type WorldPoint } from '@flipbook3d/core';
 
 /** What the app asks the worker to solve: one sequence of posed drawings. */
 export interface SolveRequest {
@@ -11,7 +11,7 @@ export interface SolveRequest {
   rigidGroups: RigidGroup[];
 }
 
-/** Per frame: automatic flips the solve was unsure of (confidence < 0.5) and limbs drawn too long. */
+/** Per frame: automatic flips worth a look, riskiest first (see `flipsToCheck`), and limbs drawn too long. */
 export interface FrameNotes {
   uncertain: { segment: number; confidence: number }[];
   drawnTooLong: number[];
@@ -49,9 +49,9 @@ self.onmessage = (e: MessageEvent<SolveRequest>) => {
     const reply: SolveReply = {
       ok: true,
       positions: r.frames.map((f) => f.pose.positions),
-      notes: r.diagnostics.map((d) => ({
-        uncertain: d.flips.filter((f) => f.automatic && f.confidence < 0.5).map((f) => ({ segment: f.segment, confidence: f.confidence })),
-        drawnTooLong: d.drawnTooLong,
+      notes: flipsToCheck(skeleton, r.diagnostics).map((check, t) => ({
+        uncertain: check.map(({ segment, confidence }) => ({ segment, confidence })),
+        drawnTooLong: r.diagnostics[t].drawnTooLong,
       })),
       proportionErrors: r.proportionErrors,
     };
