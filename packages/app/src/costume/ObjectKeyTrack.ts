@@ -2,11 +2,8 @@ import { CHANNEL_NAMES, drawingAtTime, drawingStart } from '@flipbook3d/core';
 import type { DocumentStore } from '../state/DocumentStore.ts';
 import type { Session } from '../state/Session.ts';
 import { h } from '../ui/dom.ts';
-import { CELL } from '../ui/FrameStrip.ts';
+import { CELL, STRIP_MARGIN } from '../ui/FrameStrip.ts';
 import type { CostumeSession } from './CostumeSession.ts';
-
-/** Left margin of the strip's first cell (CSS pixels), as the strip lays them out. */
-const MARGIN = 8;
 
 /**
  * The selected object's keys on the timeline: a small diamond per key time (all channels),
@@ -40,7 +37,7 @@ export class ObjectKeyTrack {
         dataset: { time: String(t) },
         onclick: () => this.session.set({ frame: i }),
       });
-      el.style.left = `${MARGIN + i * CELL + 6 + into * (CELL - 16)}px`;
+      el.style.left = `${STRIP_MARGIN + i * CELL + 6 + into * (CELL - 16)}px`;
       return el;
     });
     this.element.replaceChildren(...marks);

@@ -1,10 +1,7 @@
 import type { DocumentStore } from '../state/DocumentStore.ts';
 import type { Session } from '../state/Session.ts';
 import { h } from '../ui/dom.ts';
-import { CELL } from '../ui/FrameStrip.ts';
-
-/** Left margin of the strip's first cell (CSS pixels), as the strip lays them out. */
-const MARGIN = 8;
+import { CELL, STRIP_MARGIN } from '../ui/FrameStrip.ts';
 
 /**
  * The keys on the timeline: a diamond on each key frame's cell (and a dot on other posed frames),
@@ -32,12 +29,12 @@ export class KeyTrack {
   frameAt(clientX: number): number {
     const strip = this.element.parentElement;
     const r = (strip ?? this.element).getBoundingClientRect();
-    const i = Math.floor((clientX - r.left + (strip?.scrollLeft ?? 0) - MARGIN) / CELL);
+    const i = Math.floor((clientX - r.left + (strip?.scrollLeft ?? 0) - STRIP_MARGIN) / CELL);
     return Math.max(0, Math.min(this.store.document.frames.length - 1, i));
   }
 
   private left(i: number): string {
-    return `${MARGIN + i * CELL + CELL - 22}px`;
+    return `${STRIP_MARGIN + i * CELL + CELL - 22}px`;
   }
 
   /** Redraws the marks if the document changed since the last time (or `force`). */

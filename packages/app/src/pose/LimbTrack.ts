@@ -1,12 +1,9 @@
 import type { ProjectDocument } from '@flipbook3d/core';
 import { h } from '../ui/dom.ts';
-import { CELL } from '../ui/FrameStrip.ts';
+import { CELL, STRIP_MARGIN } from '../ui/FrameStrip.ts';
 import { flipColour, foreshortening } from './flipColour.ts';
 import { framePose, sequenceInput, type PoseRig } from './posing.ts';
 import type { FrameNotes } from './solveWorker.ts';
-
-/** Left margin of the strip's first cell (CSS pixels), as the strip lays them out. */
-const MARGIN = 8;
 
 /**
  * The selected limb along the timeline: over each posed drawing's cell, a bar in the limb's
@@ -37,7 +34,7 @@ export class LimbTrack {
         dataset: { frame: String(i), flip },
         title: `Frame ${i + 1}: ${flip}${unsure ? ` (the solve was ${Math.round(unsure.confidence * 100)}% sure)` : ''}`,
       });
-      bar.style.left = `${MARGIN + i * CELL + 6}px`;
+      bar.style.left = `${STRIP_MARGIN + i * CELL + 6}px`;
       bar.style.backgroundColor = flipColour(flip, foreshortening(rig.problem.camera, p.positions[seg.a], p.positions[seg.b], seg.length));
       return bar;
     });

@@ -4,8 +4,10 @@ import type { Session } from '../state/Session.ts';
 import { fillStrokes } from '../view/strokePaths.ts';
 import { h } from './dom.ts';
 
-/** Width of one frame cell in the strip (CSS pixels), after an 8 px left margin. */
+/** Width of one frame cell in the strip (CSS pixels), after a margin of {@link STRIP_MARGIN}. */
 export const CELL = 104;
+/** The strip's margin before the first cell and after the last (CSS pixels). */
+export const STRIP_MARGIN = 8;
 const THUMB_W = 92;
 const THUMB_H = 52;
 
@@ -73,7 +75,7 @@ export class FrameStrip {
 
   private frameAt(clientX: number): number {
     const r = this.element.getBoundingClientRect();
-    const i = Math.floor((clientX - r.left + this.element.scrollLeft - 8) / CELL);
+    const i = Math.floor((clientX - r.left + this.element.scrollLeft - STRIP_MARGIN) / CELL);
     return Math.max(0, Math.min(this.store.document.frames.length - 1, i));
   }
 
@@ -92,7 +94,7 @@ export class FrameStrip {
     if (d.reorderFrom === null) this.session.set({ frame: d.target });
     else {
       this.dropMarker.hidden = false;
-      this.dropMarker.style.left = `${8 + d.target * CELL - this.element.scrollLeft}px`;
+      this.dropMarker.style.left = `${STRIP_MARGIN + d.target * CELL - this.element.scrollLeft}px`;
     }
   }
 
@@ -113,18 +115,18 @@ export class FrameStrip {
   }
 
   private scrollIntoView(): void {
-    const x = 8 + this.session.state.frame * CELL;
+    const x = STRIP_MARGIN + this.session.state.frame * CELL;
     const el = this.element;
-    if (x < el.scrollLeft) el.scrollLeft = x - 8;
-    else if (x + CELL > el.scrollLeft + el.clientWidth) el.scrollLeft = x + CELL - el.clientWidth + 8;
+    if (x < el.scrollLeft) el.scrollLeft = x - STRIP_MARGIN;
+    else if (x + CELL > el.scrollLeft + el.clientWidth) el.scrollLeft = x + CELL - el.clientWidth + STRIP_MARGIN;
   }
 
   /** Creates, updates and drops cells so exactly those in view exist. */
   render(): void {
     const doc = this.store.document;
     const n = doc.frames.length;
-    this.track.style.width = `${16 + n * CELL}px`;
-    const first = Math.max(0, Math.floor((this.element.scrollLeft - 8) / CELL) - 1);
+    this.track.style.width = `${2 * STRIP_MARGIN + n * CELL}px`;
+    const first = Math.max(0, Math.floor((this.element.scrollLeft - STRIP_MARGIN) / CELL) - 1);
     const last = Math.min(n - 1, Math.ceil((this.element.scrollLeft + this.element.clientWidth) / CELL) + 1);
     for (const [i, cell] of this.cells) {
       if (i < first || i > last) {
@@ -138,7 +140,7 @@ export class FrameStrip {
       let cell = this.cells.get(i);
       if (!cell) {
         cell = h('div', { class: 'strip-cell', role: 'option' });
-        cell.style.left = `${8 + i * CELL}px`;
+        cell.style.left = `${STRIP_MARGIN + i * CELL}px`;
         this.track.append(cell);
         this.cells.set(i, cell);
       }
