@@ -7,7 +7,7 @@ import { afterAll, describe, expect, it } from 'vitest';
 import { liftSpecInputText } from '../../core/test-support/liftSpecExample.ts';
 import { seededNormal } from '../../core/test-support/mocapDrawings.ts';
 import { toolHelp } from '../src/runCli.ts';
-import { liftVerb } from '../src/verbs/lift.ts';
+import { flipsToCheckNote, liftVerb } from '../src/verbs/lift.ts';
 import { BIN, REPO, run } from './runBin.ts';
 import { syntheticLiftText } from './syntheticLift.ts';
 
@@ -120,11 +120,34 @@ describe.concurrent('flipbook3d lift on good input', () => {
       frames: [0, 1, 2, 3].map((f) => ({ points: { a: [100 + f, 100], b: [140 + f, 100], c: [180 + f, 100] } })),
     };
     const r = await run(['lift', file(JSON.stringify(doc)), '-o', outPath()]);
+    // Nothing pins the part's depth, so which way each limb leans is a guess: noted.
     expect(r).toEqual({
       code: 0,
       stdout: '',
-      stderr: 'warning: no anchor for the part containing "b" in 3 frames (first frames[1]); kept its depth from the previous frame\n',
+      stderr:
+        'warning: no anchor for the part containing "b" in 3 frames (first frames[1]); kept its depth from the previous frame\n' +
+        'note: 8 flips to check (under 50% sure, sides far enough apart to matter); riskiest: frames[1] "a>b" (0% sure), frames[2] "a>b" (0% sure), frames[2] "b>c" (0% sure)\n',
     });
+  });
+
+  it('writes the flips to check with --flips-to-check, as the core lists them, and refuses it in the frame modes', async () => {
+    const doc = {
+      format: 'flipbook3d.lift/1',
+      camera: { projection: 'orthographic', position: [0, 0, 10], target: [0, 0, 0], up: [0, 1, 0], viewHeight: 2, width: 200, height: 200 },
+      skeleton: { joints: [{ name: 'a', rest: [0, 0, 0], lock: { point: [0, 0, 0], normal: [0, 0, 1] } }, { name: 'b', rest: [0.5, 0, 0] }, { name: 'c', rest: [1, 0, 0] }], segments: [['a', 'b'], ['b', 'c']] },
+      frames: [0, 1, 2, 3].map((f) => ({ points: { a: [100, 100], b: [140 + f, 100], c: [180 + 2 * f, 100] } })),
+    };
+    const input = file(JSON.stringify(doc));
+    const check = outPath();
+    const r = await run(['lift', input, '-o', outPath(), '--flips-to-check', check]);
+    expect(r).toMatchObject({ code: 0, stdout: '' });
+    const core = liftToPose3d(JSON.stringify(doc));
+    if (!core.ok) throw new Error(core.error);
+    expect(core.value.flipsToCheck.length).toBeGreaterThan(0);
+    expect(JSON.parse(readFileSync(check, 'utf8'))).toEqual({ flipsToCheck: core.value.flipsToCheck });
+    // The note's wording is pinned by the test above.
+    expect(r.stderr).toBe(`${flipsToCheckNote(core.value.flipsToCheck)}\n`);
+    expect(await run(['lift', input, '--mode', 'greedy', '--flips-to-check', outPath()])).toEqual({ code: 2, stdout: '', stderr: 'flipbook3d lift: --flips-to-check: only with --mode auto, got --mode greedy\n' });
   });
 });
 

@@ -8,7 +8,7 @@
 import { projectPoint } from '../src/camera/camera.ts';
 import { liftToPose3d } from '../src/formats/lift/liftToPose3d.ts';
 import type { PixelPoint, WorldPoint } from '../src/math/vec3.ts';
-import { makeSkeleton, segmentKey, type Skeleton } from '../src/skeleton/skeleton.ts';
+import { makeSkeleton, type Skeleton } from '../src/skeleton/skeleton.ts';
 import { greedyFrame } from '../src/solve/greedyFrame.ts';
 import { makeProblem, type FrameInput, type PreviousFrame } from '../src/solve/problem.ts';
 import { refineFrame } from '../src/solve/refineFrame.ts';
@@ -16,7 +16,8 @@ import { solveFrames } from '../src/solve/solveSequence.ts';
 import { bipedPriors } from '../src/sequence/posePriors.ts';
 import { solveAuto } from '../src/sequence/solveAuto.ts';
 import { listMocapClips } from '../test-support/mocapClips.ts';
-import { benchmarkCameras, drawMocap, loadMocapTruth, seededNormal, type MocapTruth } from '../test-support/mocapDrawings.ts';
+import { benchmarkCameras, drawMocap, loadMocapTruth, seededNormal } from '../test-support/mocapDrawings.ts';
+import { mocapLiftText } from '../test-support/mocapLift.ts';
 
 const quantile = (xs: number[], q: number) => {
   const s = [...xs].sort((a, b) => a - b);
@@ -83,22 +84,6 @@ function synthetic(points: number): { truth: { skeleton: Skeleton }; frames: Fra
   return { truth: { skeleton }, frames, camera };
 }
 
-function liftFile(truth: MocapTruth, frames: FrameInput[], camera: object): string {
-  const names = truth.skeleton.joints.map((j) => j.name);
-  return JSON.stringify({
-    format: 'flipbook3d.lift/1',
-    camera,
-    skeleton: {
-      joints: truth.skeleton.joints.map((j) => ({ name: j.name, rest: j.rest })),
-      segments: truth.skeleton.segments.map((_, s) => segmentKey(truth.skeleton, s).split('>')),
-    },
-    frames: frames.map((f) => ({
-      points: Object.fromEntries(f.targets.flatMap((t, j) => (t ? [[names[j], t]] : []))),
-      pins: { [names[truth.root]]: f.pins![truth.root] },
-    })),
-  });
-}
-
 const clip = listMocapClips().find((c) => c.file.includes('cmu_01_01_playground_forward_jumps.bvh'))!;
 const figure = loadMocapTruth(clip, 30, 1000, { endSites: true });
 const longClip = loadMocapTruth(clip, 120, 1000, { endSites: true });
@@ -138,7 +123,7 @@ for (const { label, options } of stages) {
   const autoRuns = Array.from({ length: 7 }, timed);
   console.log(`  auto${label} (sequence solve) of ${long.length} frames: median ${quantile(autoRuns, 0.5).toFixed(0)} ms, fastest ${Math.min(...autoRuns).toFixed(0)} ms, first ${first.toFixed(0)} ms`);
 }
-const text = liftFile(longClip, long, camera);
+const text = mocapLiftText(longClip, long, camera);
 for (const mode of ['greedy', 'refine', 'auto'] as const) {
   const t0 = performance.now();
   const out = liftToPose3d(text, { mode });

@@ -1,10 +1,10 @@
-import { LIFT_MODES, liftToPose3d, type DepthKeptNotice, type LiftMode } from '@flipbook3d/core';
+import { LIFT_MODES, liftToPose3d, type DepthKeptNotice, type LiftFlipToCheck, type LiftMode } from '@flipbook3d/core';
 import { progressReporter } from '../progress.ts';
 import { readInput } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
 import { writeFileAtomic, writeStdout } from '../writeOutput.ts';
 
-const HELP = `Usage: flipbook3d lift IN.json [-o OUT.json] [--mode greedy|refine|auto] [--no-refine-sequence] [--drawing-scale]
+const HELP = `Usage: flipbook3d lift IN.json [-o OUT.json] [--mode greedy|refine|auto] [--no-refine-sequence] [--drawing-scale] [--flips-to-check CHECK.json]
 
 Reads a flipbook3d.lift/1 file (a skeleton, a camera and the 2D drawing of every frame) and
 writes the 3D pose of every frame as flipbook3d.pose3d/1 (see shared/spec/lift-format.md).
@@ -27,9 +27,17 @@ Options:
   --refine-sequence      auto: that stage on (the default)
   --drawing-scale        auto: estimate each frame's drawing scale and, where it drifts
                          beyond the limbs' own noise, divide it out
+  --flips-to-check CHECK.json
+                         auto: write the toward/away choices worth a look to CHECK.json,
+                         {"flipsToCheck": [{"frame", "segment": "a>b", "confidence",
+                         "risk"}, ...]}: those the solve was under 50% sure of whose two
+                         sides lie over 2% of the figure's size apart, frame by frame,
+                         riskiest first ((1 - confidence) x that gap, scene units). Give
+                         a frame "flips": {"a>b": "toward" | "away"} and lift again.
   -h, --help             show this help
 
-Warnings and progress go to standard error.
+Warnings, progress and, in auto, a one-line count of the flips to check with the three
+riskiest go to standard error.
 Exit status: 0 done; 2 bad input or usage, with a message naming the field (no output is
 written); 1 the output could not be written, or an internal error.
 `;
@@ -45,6 +53,7 @@ export const liftVerb: Verb = {
     'refine-sequence': { type: 'boolean' },
     'no-refine-sequence': { type: 'boolean' },
     'drawing-scale': { type: 'boolean' },
+    'flips-to-check': { type: 'string' },
   },
   async run({ positionals, values }) {
     if (positionals.length !== 1) {
@@ -64,14 +73,27 @@ export const liftVerb: Verb = {
     }
     const output = values.output as string | undefined;
     if (output === '') throw new CliError('--output: expected a file name');
+    const checkFile = values['flips-to-check'] as string | undefined;
+    if (checkFile === '') throw new CliError('--flips-to-check: expected a file name');
+    if (checkFile !== undefined && mode !== undefined && mode !== 'auto') throw new CliError(`--flips-to-check: only with --mode auto, got --mode ${mode}`);
 
     const text = await readInput(input);
     const result = liftToPose3d(text, { mode: mode as LiftMode | undefined, onProgress: progressReporter('lift'), ...stages });
     if (!result.ok) throw new CliError(`${input === '-' ? 'standard input' : input}: ${result.error}`);
     for (const notice of result.value.depthKept) process.stderr.write(`${depthKeptWarning(notice)}\n`);
+    const checks = result.value.flipsToCheck;
+    if (checks.length) process.stderr.write(`${flipsToCheckNote(checks)}\n`);
     await (output === undefined ? writeStdout(result.value.chunks) : writeFileAtomic(output, result.value.chunks));
+    if (checkFile !== undefined) await writeFileAtomic(checkFile, [`${JSON.stringify({ flipsToCheck: checks }, null, 1)}\n`]);
   },
 };
+
+/** The count of the flips to check and the three riskiest, in one line. */
+export function flipsToCheckNote(checks: readonly LiftFlipToCheck[]): string {
+  const riskiest = [...checks].sort((a, b) => b.risk - a.risk).slice(0, 3);
+  const named = riskiest.map((c) => `frames[${c.frame}] ${JSON.stringify(c.segment)} (${Math.round(c.confidence * 100)}% sure)`).join(', ');
+  return `note: ${checks.length} flip${checks.length > 1 ? 's' : ''} to check (under 50% sure, sides far enough apart to matter); riskiest: ${named}`;
+}
 
 /** One summarised line per joint whose part had no anchor, however many frames it affected. */
 export function depthKeptWarning(n: DepthKeptNotice): string {

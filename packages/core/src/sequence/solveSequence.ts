@@ -2,7 +2,7 @@ import type { RigidGroup } from '../skeleton/rigidGroups.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { solveFrames, type FrameMode } from '../solve/solveSequence.ts';
 import { bipedPriorsByName } from './posePriors.ts';
-import { solveAuto, type AutoOptions } from './solveAuto.ts';
+import { solveAuto, type AutoFrameDiagnostics, type AutoOptions } from './solveAuto.ts';
 
 /** The lift modes: `auto` is the sequence-level solve (automatic flips, stabilising). */
 export type LiftMode = FrameMode | 'auto';
@@ -21,11 +21,17 @@ export interface SolveSequenceOptions {
   fps?: number;
 }
 
+/** A solved sequence: one solution per input frame, in order; `auto`'s per-frame diagnostics (null in the other modes). */
+export interface SequenceSolve {
+  frames: FrameSolution[];
+  diagnostics: AutoFrameDiagnostics[] | null;
+}
+
 /**
- * Solves a whole drawn sequence in the given mode; one solution per input frame, in order. `auto`
- * is {@link solveAuto}, with the biped's plausibility priors where the joints carry biped names.
+ * Solves a whole drawn sequence in the given mode. `auto` is {@link solveAuto}, with the biped's
+ * plausibility priors where the joints carry biped names.
  */
-export function solveSequence(problem: SolveProblem, frames: FrameInput[], options: SolveSequenceOptions): FrameSolution[] {
+export function solveSequence(problem: SolveProblem, frames: FrameInput[], options: SolveSequenceOptions): SequenceSolve {
   if (options.mode === 'auto') {
     const report = options.onProgress;
     const T = frames.length;
@@ -37,7 +43,8 @@ export function solveSequence(problem: SolveProblem, frames: FrameInput[], optio
       ...(options.rigidGroups === undefined ? {} : { rigidGroups: options.rigidGroups }),
       ...(options.fps === undefined ? {} : { fps: options.fps }),
     };
-    return solveAuto(problem, frames, { priors: bipedPriorsByName(problem.skeleton), onProgress, ...stages }).frames;
+    const { frames: solved, diagnostics } = solveAuto(problem, frames, { priors: bipedPriorsByName(problem.skeleton), onProgress, ...stages });
+    return { frames: solved, diagnostics };
   }
   const out: FrameSolution[] = [];
   const mode = options.mode;
@@ -45,5 +52,5 @@ export function solveSequence(problem: SolveProblem, frames: FrameInput[], optio
     out.push(s);
     if (options.onProgress && (i % 256 === 255 || i === frames.length - 1)) options.onProgress(i + 1, frames.length);
   });
-  return out;
+  return { frames: out, diagnostics: null };
 }

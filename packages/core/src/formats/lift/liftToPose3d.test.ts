@@ -1,5 +1,8 @@
 import { describe, expect, it } from 'vitest';
 import { liftSpecInputText } from '../../../test-support/liftSpecExample.ts';
+import { listMocapClips } from '../../../test-support/mocapClips.ts';
+import { benchmarkCameras, drawMocap, loadMocapTruth } from '../../../test-support/mocapDrawings.ts';
+import { mocapLiftText } from '../../../test-support/mocapLift.ts';
 import { cameraFrame, projectPoint, type Camera } from '../../camera/camera.ts';
 import { distance, type PixelPoint } from '../../math/vec3.ts';
 import type { LiftMode } from '../../sequence/solveSequence.ts';
@@ -104,6 +107,29 @@ describe('liftToPose3d', () => {
       ok: false,
       error: 'frames[0].points.ankle: expected [u, v], got an array of 1',
     });
+  });
+
+  it('lists the automatic choices worth a look in auto mode, frame by frame and riskiest first, and none in the frame modes', () => {
+    // A jog drawn with 5% limb noise: the solve is unsure of several limbs that matter.
+    const truth = loadMocapTruth(listMocapClips().find((c) => c.file.endsWith('cmu_02_03_run_jog_makehuman.bvh'))!, 30, 400, { biped: true });
+    const { camera } = benchmarkCameras(truth).find((c) => c.name === 'orthographic')!;
+    const text = mocapLiftText(truth, drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 1), camera);
+    const auto = liftToPose3d(text, { mode: 'auto' });
+    if (!auto.ok) throw new Error(auto.error);
+    const checks = auto.value.flipsToCheck;
+    expect(checks.length).toBeGreaterThan(10);
+    const keys = new Set(truth.skeleton.segments.map((sg) => `${truth.skeleton.joints[sg.a].name}>${truth.skeleton.joints[sg.b].name}`));
+    checks.forEach((c, i) => {
+      expect(keys.has(c.segment)).toBe(true);
+      expect(c.confidence).toBeLessThan(0.5);
+      expect(c.risk).toBeGreaterThan(0);
+      const next = checks[i + 1];
+      if (next) expect(next.frame > c.frame || (next.frame === c.frame && next.risk <= c.risk)).toBe(true);
+    });
+    for (const mode of ['greedy', 'refine'] as const) {
+      const r = liftToPose3d(text, { mode });
+      expect(r.ok && r.value.flipsToCheck).toEqual([]);
+    }
   });
 
   it('summarises, per joint, the frames where a part had no anchor', () => {

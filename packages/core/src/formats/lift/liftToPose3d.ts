@@ -1,4 +1,6 @@
+import { segmentKey } from '../../skeleton/skeleton.ts';
 import { makeProblem } from '../../solve/problem.ts';
+import { flipsToCheck } from '../../sequence/flipsToCheck.ts';
 import { solveSequence, type LiftMode } from '../../sequence/solveSequence.ts';
 import { isProjectJson, liftFromProject } from './liftFromProject.ts';
 import { liftFromJson } from './parseLift.ts';
@@ -29,6 +31,15 @@ export interface DepthKeptNotice {
   firstFrame: number;
 }
 
+/** An automatic toward/away choice worth a look (see {@link flipsToCheck}), by frame index and segment key (`"a>b"`). */
+export interface LiftFlipToCheck {
+  frame: number;
+  segment: string;
+  confidence: number;
+  /** (1 − confidence) × the gap between its two sides, scene units. */
+  risk: number;
+}
+
 /** A solved lift, ready to write. */
 export interface LiftOutput {
   /** The mode actually used. */
@@ -38,6 +49,8 @@ export interface LiftOutput {
   depthKept: DepthKeptNotice[];
   /** The `flipbook3d.pose3d/1` text, in chunks; see {@link pose3dChunks}. */
   chunks: Iterable<string>;
+  /** `auto`: the choices worth a look, frame by frame, riskiest first in each; empty in the other modes. */
+  flipsToCheck: LiftFlipToCheck[];
 }
 
 /**
@@ -54,7 +67,7 @@ export function liftToPose3d(text: string, options: LiftOptions = {}): ParseResu
   if (!parsed.ok) return parsed;
   const { skeleton, camera, frames, fps, rigidGroups } = parsed.value;
   const mode = options.mode ?? parsed.value.mode;
-  const solutions = solveSequence(makeProblem(skeleton, camera), frames, {
+  const { frames: solutions, diagnostics } = solveSequence(makeProblem(skeleton, camera), frames, {
     mode,
     onProgress: options.onProgress,
     refineSequence: options.refineSequence,
@@ -72,5 +85,6 @@ export function liftToPose3d(text: string, options: LiftOptions = {}): ParseResu
     }
   });
   const depthKept = [...kept.entries()].sort((a, b) => a[0] - b[0]).map(([, n]) => n);
-  return { ok: true, value: { mode, frameCount: frames.length, depthKept, chunks: pose3dChunks(skeleton, solutions) } };
+  const checks = diagnostics ? flipsToCheck(skeleton, diagnostics).flatMap((c, frame) => c.map((f) => ({ frame, segment: segmentKey(skeleton, f.segment), confidence: f.confidence, risk: f.risk }))) : [];
+  return { ok: true, value: { mode, frameCount: frames.length, depthKept, chunks: pose3dChunks(skeleton, solutions), flipsToCheck: checks } };
 }
