@@ -627,10 +627,16 @@ describe('pose mode', () => {
     expect((await shown()).flips[s]).toBe(wanted);
     expect(await app.page.evaluate(() => (document.querySelector('.pose-progress') as HTMLProgressElement).value)).toBe(1);
     expect(await app.page.locator('.pose-message').textContent()).toMatch(new RegExp(`^Solved ${out.frames.length} frames\\. \\d+ flips to check`));
-    // The panel names the riskiest three of this frame's, and counts the rest.
-    const check = (await app.page.locator('.pose-status').textContent())!.match(/Check the flip of (.*?)(?: and (\d+) more)?$/m);
+    // The panel names the riskiest three of this frame's, and counts the rest; a name selects its limb.
+    const check = (await app.page.locator('.pose-checks').textContent())!.match(/^Check the flip of (.*?)(?: and (\d+) more)?$/);
     expect(check).not.toBeNull();
-    expect(check![1].split('% sure)').length - 1).toBeLessThanOrEqual(3);
+    const named = app.page.locator('.pose-checks button');
+    expect(await named.count()).toBeGreaterThan(0);
+    expect(await named.count()).toBeLessThanOrEqual(3);
+    const first = Number(await named.first().getAttribute('data-segment'));
+    await named.first().click();
+    expect(await app.page.evaluate(() => window.__flipbook3d!.app.pose.state.segment)).toBe(first);
+    expect(await app.page.locator('.pose-selection').textContent()).toContain(`Limb ${await named.first().textContent()}`);
     expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Solve sequence');
     await app.page.evaluate(() => window.__flipbook3d!.app.store.undo());
     expect(positionsOf(demo, await poseOf(3))).toEqual(demo.scene.skeleton.points.map((p) => p.rest));

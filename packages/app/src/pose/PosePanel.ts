@@ -17,6 +17,8 @@ export interface PosePanelActions {
   /** Solve frames `from`..`to`, 1-based and inclusive, as the animator typed them. */
   solve(from: number, to: number): void;
   cancelSolve(): void;
+  /** Select limb `segment` (a flip to check the panel names). */
+  selectLimb(segment: number): void;
   setEase(patch: Partial<Pick<DocumentPose, 'easeIn' | 'easeOut' | 'hold'>>, coalesce?: string): void;
 }
 
@@ -45,11 +47,6 @@ export function segmentName(rig: PoseRig, s: number): string {
 /** Flips the panel names at most; the rest are counted. */
 const LISTED_FLIPS = 3;
 
-/** "a–b (12% sure), c–d (40% sure) and 2 more", riskiest first as the solve ranks them. */
-function uncertainList(rig: PoseRig, flips: FrameNotes['uncertain']): string {
-  const named = flips.slice(0, LISTED_FLIPS).map((u) => `${segmentName(rig, u.segment)} (${Math.round(u.confidence * 100)}% sure)`).join(', ');
-  return flips.length > LISTED_FLIPS ? `${named} and ${flips.length - LISTED_FLIPS} more` : named;
-}
 
 /**
  * The Pose section of the side panel: the mode switch, the current frame's state in words (key,
@@ -62,6 +59,9 @@ export class PosePanel {
   private toggle: HTMLButtonElement;
   private status = h('div', { class: 'pose-status' });
   private selection = h('div', { class: 'pose-selection muted' });
+  /** "Check the flip of a–b (12% sure), c–d (40% sure) and 2 more": each name selects its limb. */
+  private checks = h('div', { class: 'pose-checks' });
+  private checksShown = '';
   private easeIn: HTMLInputElement;
   private easeOut: HTMLInputElement;
   private hold: HTMLInputElement;
@@ -106,6 +106,7 @@ export class PosePanel {
       h('h2', {}, 'Pose'),
       h('div', { class: 'row' }, this.toggle),
       this.status,
+      this.checks,
       this.selection,
       h('div', { class: 'row' },
         button('Flip (R)', 'Flip the selected limb toward / away', () => actions.flip()),
@@ -161,6 +162,24 @@ export class PosePanel {
     this.message.textContent = message;
   }
 
+  /** The flips to check, riskiest first as the solve ranks them: three by name (buttons), the rest counted. */
+  private showChecks(rig: PoseRig, flips: FrameNotes['uncertain']): void {
+    const key = flips.map((u) => `${u.segment}:${u.confidence}`).join(' ');
+    if (key === this.checksShown) return;
+    this.checksShown = key;
+    if (!flips.length) {
+      this.checks.replaceChildren();
+      return;
+    }
+    const named = flips.slice(0, LISTED_FLIPS).flatMap((u, i) => [
+      i ? ', ' : '',
+      h('button', { class: 'link', title: 'Select this limb', dataset: { segment: String(u.segment) }, onclick: () => this.actions.selectLimb(u.segment) }, segmentName(rig, u.segment)),
+      ` (${Math.round(u.confidence * 100)}% sure)`,
+    ]);
+    const more = flips.length > LISTED_FLIPS ? ` and ${flips.length - LISTED_FLIPS} more` : '';
+    this.checks.replaceChildren('Check the flip of ', ...named, more);
+  }
+
   update(v: PosePanelView): void {
     this.frame = v.frame;
     this.toggle.classList.toggle('on', v.enabled);
@@ -171,6 +190,8 @@ export class PosePanel {
     if (!rig || !p) {
       this.status.textContent = 'No skeleton yet: build one in the Skeleton panel to pose it.';
       this.keyRow.hidden = true;
+      this.checks.replaceChildren();
+      this.checksShown = '';
       return;
     }
     const names = rig.view.skeleton.joints.map((j) => j.name);
@@ -185,7 +206,6 @@ export class PosePanel {
         : 'No strained segments',
       v.tooLong.length ? `Drawn too long: ${v.tooLong.map((s) => segmentName(rig, s)).join(', ')}` : '',
       `Pinned: ${pinned.length ? pinned.join(', ') : 'none'} · Plane-locked: ${locked.length ? locked.join(', ') : 'none'}`,
-      v.notes?.uncertain.length ? `Check the flip of ${uncertainList(rig, v.notes.uncertain)}` : '',
     ];
     // Line by line, and only what changed: a drag updates the residual on every move, and
     // rebuilding the lines made the browser restyle and lay out new elements each time.
@@ -196,6 +216,7 @@ export class PosePanel {
       const line = this.status.children[i];
       if (line.textContent !== l) line.textContent = l;
     });
+    this.showChecks(rig, v.notes?.uncertain ?? []);
     const selection =
       v.segment !== null
         ? `Limb ${segmentName(rig, v.segment)}: ${p.flips[v.segment]}`

@@ -179,6 +179,10 @@ export class PoseWorkspace {
       setGhosts: (on) => this.setGhosts(on),
       solve: (from, to) => void this.solveSequence(from - 1, to - 1),
       cancelSolve: () => this.cancelSolve(),
+      selectLimb: (segment) => {
+        this.select(null, segment);
+        this.refresh();
+      },
       setEase: (patch, coalesce) => {
         const i = this.session.state.frame;
         this.store.apply(patch.hold === undefined ? (patch.easeIn === undefined ? 'Slow out' : 'Slow in') : 'Hold key', (d) => setEase(d, i, patch), coalesce);
