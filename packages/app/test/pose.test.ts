@@ -636,7 +636,9 @@ describe('pose mode', () => {
     const first = Number(await named.first().getAttribute('data-segment'));
     await named.first().click();
     expect(await app.page.evaluate(() => window.__flipbook3d!.app.pose.state.segment)).toBe(first);
-    expect(await app.page.locator('.pose-selection').textContent()).toContain(`Limb ${await named.first().textContent()}`);
+    // The panel redraws on the next frame.
+    const name = await named.first().textContent();
+    await expect.poll(() => app.page.locator('.pose-selection').textContent()).toContain(`Limb ${name}`);
     expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Solve sequence');
     await app.page.evaluate(() => window.__flipbook3d!.app.store.undo());
     expect(positionsOf(demo, await poseOf(3))).toEqual(demo.scene.skeleton.points.map((p) => p.rest));
