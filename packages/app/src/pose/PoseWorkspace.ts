@@ -100,6 +100,9 @@ export interface MoveTiming {
   committed: number;
 }
 
+/** What a flip without a selected limb says. */
+const SELECT_A_LIMB = 'Select a limb to flip: click its band, or a node below it.';
+
 /** A sequence solve under way in the worker. */
 interface Solving {
   worker: Worker;
@@ -447,7 +450,7 @@ export class PoseWorkspace {
     const rig = this.rig;
     if (!rig) return;
     const s = this.selectedLimb(rig);
-    if (s < 0) return this.notify('Select a limb to flip: click its band, or a node below it.');
+    if (s < 0) return this.notify(SELECT_A_LIMB);
     let still = false;
     this.resolve(`Flip ${segmentName(rig, s)}`, (r, base) => {
       const out = flipSolve(r, base, s);
@@ -467,7 +470,7 @@ export class PoseWorkspace {
     const rig = this.rig;
     if (!rig || this.drag) return;
     const s = this.selectedLimb(rig);
-    if (s < 0) return this.notify('Select a limb to flip: click its band, or a node below it.');
+    if (s < 0) return this.notify(SELECT_A_LIMB);
     let flipped: number[] = [];
     this.store.apply(`Flip ${segmentName(rig, s)} over frames ${from + 1}–${to + 1}`, (doc) => {
       const r = flipOverFrames(rig, doc, s, from, to);

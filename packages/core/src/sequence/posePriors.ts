@@ -1,5 +1,5 @@
 import { cross, dot, normalize, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
-import type { JointId, SegmentId, Skeleton } from '../skeleton/skeleton.ts';
+import { segmentBetween, type JointId, type SegmentId, type Skeleton } from '../skeleton/skeleton.ts';
 import { spanningTree } from '../skeleton/spanningTree.ts';
 
 /**
@@ -119,7 +119,7 @@ type PriorJoint =
 export function bipedPriors(skeleton: Skeleton, joints: Partial<Record<PriorJoint, JointId>>): PosePrior[] {
   const seg = (a: JointId | undefined, b: JointId | undefined): SegmentId | undefined => {
     if (a === undefined || b === undefined) return undefined;
-    const s = skeleton.segments.findIndex((x) => (x.a === a && x.b === b) || (x.a === b && x.b === a));
+    const s = segmentBetween(skeleton, a, b);
     return s >= 0 ? s : undefined;
   };
   const out: PosePrior[] = [];

@@ -83,6 +83,11 @@ export function segmentKey(skeleton: Skeleton, s: SegmentId): string {
   return `${skeleton.joints[seg.a].name}>${skeleton.joints[seg.b].name}`;
 }
 
+/** The segment joining joints `a` and `b` (either way round), or -1 if none does. */
+export function segmentBetween(skeleton: Skeleton, a: JointId, b: JointId): SegmentId {
+  return skeleton.segments.findIndex((s) => (s.a === a && s.b === b) || (s.a === b && s.b === a));
+}
+
 /** The joint at the other end of segment `s` from joint `j`. */
 export function otherEnd(seg: Segment, j: JointId): JointId {
   return seg.a === j ? seg.b : seg.a;

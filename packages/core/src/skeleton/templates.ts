@@ -1,7 +1,7 @@
 import { BIPED_JOINTS, BIPED_SEGMENTS, type BipedJoint } from '../formats/bvh/bipedJoints.ts';
 import type { WorldPoint } from '../math/vec3.ts';
 import type { RigidGroup } from './rigidGroups.ts';
-import { makeSkeleton, type Skeleton } from './skeleton.ts';
+import { makeSkeleton, segmentBetween, type Skeleton } from './skeleton.ts';
 
 /**
  * A skeleton to start from. Templates are core {@link Skeleton}s, the same form a BVH import
@@ -62,9 +62,8 @@ export function bipedTemplate(): Skeleton {
  */
 export function bipedRigidGroups(skeleton: Skeleton): RigidGroup[] {
   const joint = (name: string) => skeleton.joints.findIndex((j) => j.name === name);
-  const segment = (a: string, b: string) => skeleton.segments.findIndex((s) => (s.a === joint(a) && s.b === joint(b)) || (s.a === joint(b) && s.b === joint(a)));
   const hips = joint('hips');
-  const segments = [segment('hips', 'leftHip'), segment('hips', 'rightHip')];
+  const segments = [segmentBetween(skeleton, hips, joint('leftHip')), segmentBetween(skeleton, hips, joint('rightHip'))];
   return hips >= 0 && segments.every((s) => s >= 0) ? [{ joint: hips, segments }] : [];
 }
 
