@@ -626,7 +626,15 @@ describe('pose mode', () => {
     }
     expect((await shown()).flips[s]).toBe(wanted);
     expect(await app.page.evaluate(() => (document.querySelector('.pose-progress') as HTMLProgressElement).value)).toBe(1);
-    expect(await app.page.locator('.pose-message').textContent()).toMatch(new RegExp(`^Solved ${out.frames.length} frames\\. \\d+ flips to check`));
+    const message = (await app.page.locator('.pose-message').textContent())!;
+    expect(message).toMatch(new RegExp(`^Solved ${out.frames.length} frames\\. \\d+ flips to check`));
+    // Limbs drawn too long are counted as limbs and frames, from the solve's notes.
+    const tooLong = await app.page.evaluate(() => {
+      const notes = [...(window.__flipbook3d!.app.pose as unknown as { notes: Map<string, { drawnTooLong: number[] }> }).notes.values()];
+      return { limbs: new Set(notes.flatMap((n) => n.drawnTooLong)).size, frames: notes.filter((n) => n.drawnTooLong.length).length };
+    });
+    expect(tooLong.limbs).toBeLessThanOrEqual(out.scene.skeleton.segments.length);
+    expect(message.match(/(\d+) limbs? drawn too long in (\d+) frames?/)?.slice(1).map(Number) ?? [0, 0]).toEqual([tooLong.limbs, tooLong.frames]);
     // The panel names the riskiest three of this frame's, and counts the rest; a name selects its limb.
     const check = (await app.page.locator('.pose-checks').textContent())!.match(/^Check the flip of (.*?)(?: and (\d+) more)?$/);
     expect(check).not.toBeNull();

@@ -585,11 +585,13 @@ export class PoseWorkspace {
         this.notes = new Map([...this.notes, ...solving.frameIds.map((id, k) => [id, reply.notes[k]] as const)]);
         this.store.apply('Solve sequence', (d) => applySequence(rig, d, keep.map((k) => at.get(solving.frameIds[k])!), keep.map((k) => reply.positions[k])));
         const uncertain = reply.notes.reduce((n, f) => n + f.uncertain.length, 0);
-        const tooLong = reply.notes.reduce((n, f) => n + f.drawnTooLong.length, 0);
+        // Limbs and frames, not limb-frames: a count above the figure's limbs reads as nonsense.
+        const tooLong = new Set(reply.notes.flatMap((f) => f.drawnTooLong)).size;
+        const tooLongFrames = reply.notes.filter((f) => f.drawnTooLong.length).length;
         const props = reply.proportionErrors.map((p) => `${segmentName(rig, p.segment)} ×${p.factor.toFixed(2)}`).join(', ');
         finish(
           `Solved ${keep.length} frames. ${uncertain ? `${uncertain} flip${uncertain > 1 ? 's' : ''} to check` : 'No flip to check'}` +
-            `${tooLong ? `, ${tooLong} limb${tooLong > 1 ? 's' : ''} drawn too long` : ''}${props ? `; drawn long throughout: ${props}` : ''}.`,
+            `${tooLong ? `, ${tooLong} limb${tooLong > 1 ? 's' : ''} drawn too long in ${tooLongFrames} frame${tooLongFrames > 1 ? 's' : ''}` : ''}${props ? `; drawn long throughout: ${props}` : ''}.`,
           'done',
         );
       };
