@@ -1,8 +1,8 @@
-import type { ProjectDocument } from '@flipbook3d/core';
+import { posedDrawings, type ProjectDocument } from '@flipbook3d/core';
 import { h } from '../ui/dom.ts';
 import { CELL, STRIP_MARGIN } from '../ui/FrameStrip.ts';
 import { flipColour, foreshortening } from './flipColour.ts';
-import { framePose, sequenceInput, type PoseRig } from './posing.ts';
+import { framePose, type PoseRig } from './posing.ts';
 import type { FrameNotes } from './solveWorker.ts';
 
 /**
@@ -25,7 +25,7 @@ export class LimbTrack {
       return;
     }
     const seg = rig.view.skeleton.segments[segment];
-    const bars = sequenceInput(rig, doc, 0, doc.frames.length - 1).indices.map((i) => {
+    const bars = posedDrawings(doc).map((i) => {
       const p = framePose(rig, doc, i, []);
       const flip = p.flips[segment];
       const unsure = notes.get(doc.frames[i].id)?.uncertain.find((u) => u.segment === segment);

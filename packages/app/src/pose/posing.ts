@@ -10,6 +10,7 @@ import {
   inbetweenRig,
   makeProblem,
   oppositeFlip,
+  posedDrawings,
   projectPoint,
   refineFrame,
   restFrame,
@@ -236,7 +237,7 @@ export function flipSolve(rig: PoseRig, base: FramePose, s: SegmentId): PoseSolv
  * the next sequence solve. Returns the document and the frames flipped.
  */
 export function flipOverFrames(rig: PoseRig, doc: ProjectDocument, s: SegmentId, from: number, to: number): { doc: ProjectDocument; frames: number[] } {
-  const { indices } = sequenceInput(rig, doc, from, to);
+  const indices = posedDrawings(doc, from, to);
   let out = doc;
   for (const i of indices) {
     const base = framePose(rig, doc, i, []);

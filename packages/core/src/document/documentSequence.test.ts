@@ -1,6 +1,6 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { documentSequence } from './documentSequence.ts';
+import { documentSequence, posedDrawings } from './documentSequence.ts';
 import { documentSkeleton } from './documentSkeleton.ts';
 import { loadDocument } from './loadDocument.ts';
 
@@ -28,6 +28,8 @@ describe('documentSequence (the posed drawings as the sequence solve sees them)'
     const seq = documentSequence({ ...doc, frames: held, scene: { ...doc.scene, poses } }, documentSkeleton(doc.scene.skeleton));
     const n = doc.frames.length;
     expect(seq.indices).not.toContain(3);
+    expect(posedDrawings({ ...doc, scene: { ...doc.scene, poses } })).toEqual(seq.indices);
+    expect(posedDrawings({ ...doc, scene: { ...doc.scene, poses } }, 2, 4)).toEqual([2, 4]);
     expect(seq.frames).toHaveLength(n - 1);
     // n - 2 steps over 6 + 2 (n - 2) screen frames.
     expect(seq.fps).toBeCloseTo((24 * (n - 2)) / (6 + 2 * (n - 2)), 12);

@@ -17,27 +17,37 @@ export interface DocumentSequence {
 }
 
 /**
- * The drawings from `from` to `to` (0-based, inclusive; clamped to the document) that have a pose
- * with at least one drawn target, as {@link FrameInput}s in `view`'s joint and segment order —
- * what the app's "Solve sequence" and `flipbook3d lift` of a project hand the solver. Drawings
- * without targets are left out (nothing to lift), so `indices` says where each input came from.
+ * Indices of the drawings from `from` to `to` (0-based, inclusive; clamped to the document) that
+ * have a pose with at least one drawn target: the drawings a sequence solve reads.
  */
-export function documentSequence(doc: ProjectDocument, view: SkeletonView, from = 0, to = doc.frames.length - 1): DocumentSequence {
+export function posedDrawings(doc: ProjectDocument, from = 0, to = doc.frames.length - 1): number[] {
   const indices: number[] = [];
-  const frames: FrameInput[] = [];
-  // Screen frame each drawing starts at.
-  const start: number[] = [];
-  for (let i = 0, at = 0; i < doc.frames.length; at += doc.frames[i].hold, i++) start.push(at);
   for (let i = Math.max(0, from); i <= Math.min(to, doc.frames.length - 1); i++) {
     const e = doc.scene.poses[doc.frames[i].id];
-    if (!e || !Object.keys(e.targets).length) continue;
-    indices.push(i);
-    frames.push({
+    if (e && Object.keys(e.targets).length) indices.push(i);
+  }
+  return indices;
+}
+
+/**
+ * The {@link posedDrawings} from `from` to `to` as {@link FrameInput}s in `view`'s joint and
+ * segment order — what the app's "Solve sequence" and `flipbook3d lift` of a project hand the
+ * solver. Drawings without targets are left out (nothing to lift), so `indices` says where each
+ * input came from.
+ */
+export function documentSequence(doc: ProjectDocument, view: SkeletonView, from = 0, to = doc.frames.length - 1): DocumentSequence {
+  const indices = posedDrawings(doc, from, to);
+  const frames = indices.map((i): FrameInput => {
+    const e = doc.scene.poses[doc.frames[i].id];
+    return {
       targets: view.pointIds.map((id) => e.targets[id]),
       pins: view.pointIds.map((id) => e.pins[id]),
       flips: view.segmentIds.map((id) => e.flips[id]),
-    });
-  }
+    };
+  });
+  // Screen frame each drawing starts at.
+  const start: number[] = [];
+  for (let i = 0, at = 0; i < doc.frames.length; at += doc.frames[i].hold, i++) start.push(at);
   const span = indices.length > 1 ? start[indices[indices.length - 1]] - start[indices[0]] : 0;
   return { indices, frames, fps: span > 0 ? (doc.scene.fps * (indices.length - 1)) / span : doc.scene.fps };
 }
