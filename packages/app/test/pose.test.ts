@@ -1,15 +1,19 @@
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import {
+  bipedPriorsByName,
   cameraFrame,
   distance,
+  documentSequence,
   documentSkeleton,
   drawingAtTime,
   localMatrix,
+  makeProblem,
   mat4InvertAffine,
   mat4Multiply,
   mat4TransformPoint,
   projectPoint,
   sampleInbetween,
+  solveAuto,
   type DocumentPose,
   type Mat4,
   type PixelPoint,
@@ -650,6 +654,66 @@ describe('pose mode', () => {
     expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Solve sequence');
     await app.page.evaluate(() => window.__flipbook3d!.app.store.undo());
     expect(positionsOf(demo, await poseOf(3))).toEqual(demo.scene.skeleton.points.map((p) => p.rest));
+  });
+
+  it('carries a flip made after a sequence solve through the frames around it: the solve runs again at once, reusing the last for that limb, and ends where a full solve with the flip does', async () => {
+    await load(structuredClone(demo), 9);
+    const { sk, segment } = names(demo);
+    const solves = () => app.page.evaluate(() => window.__flipbook3d!.app.pose.solves);
+    // What each solve hands the worker to reuse: the limbs solved again, or null for a full solve.
+    await app.page.evaluate(() => {
+      const w = window as unknown as { __reused: (number[] | null)[]; __post: typeof Worker.prototype.postMessage };
+      w.__reused = [];
+      w.__post = Worker.prototype.postMessage;
+      Worker.prototype.postMessage = function (this: Worker, m: { reuse?: { segments: number[] } | null }, ...rest: unknown[]) {
+        if (m && 'reuse' in m) w.__reused.push(m.reuse ? m.reuse.segments : null);
+        return (w.__post as (...a: unknown[]) => void).call(this, m, ...rest);
+      } as typeof Worker.prototype.postMessage;
+    });
+    const n = await solves();
+    await app.page.evaluate(() => window.__flipbook3d!.app.pose.solveSequence());
+    const before = await shown();
+    const camera = cameraFrame(demo.scene.camera);
+    // The most foreshortened arm or leg segment in this frame, where a flip moves the most.
+    const limbs = [['leftHip', 'leftKnee'], ['leftKnee', 'leftAnkle'], ['leftShoulder', 'leftElbow'], ['leftElbow', 'leftWrist'], ['rightHip', 'rightKnee'], ['rightShoulder', 'rightElbow']].map(([a, b]) => segment(a, b));
+    const depth = (q: number) => {
+      const seg = sk.skeleton.segments[q];
+      return Math.abs([0, 1, 2].reduce((sum, c) => sum + (before.positions[seg.b][c] - before.positions[seg.a][c]) * camera.forward[c], 0));
+    };
+    const s = limbs.reduce((best, x) => (depth(x) > depth(best) ? x : best));
+    const seg = sk.skeleton.segments[s];
+    const mid: PixelPoint = [(before.targets[seg.a]![0] + before.targets[seg.b]![0]) / 2, (before.targets[seg.a]![1] + before.targets[seg.b]![1]) / 2];
+    await focus(mid);
+    const m = await client(mid);
+    await app.page.mouse.click(m.x, m.y);
+    expect(await app.page.evaluate(() => window.__flipbook3d!.app.pose.state.segment)).toBe(s);
+    await app.page.keyboard.press('r');
+    await app.page.waitForFunction((k) => window.__flipbook3d!.app.pose.solves === k, n + 2, { timeout: 60_000 });
+    const reused = await app.page.evaluate(() => {
+      const w = window as unknown as { __reused: (number[] | null)[]; __post: typeof Worker.prototype.postMessage };
+      Worker.prototype.postMessage = w.__post;
+      return w.__reused;
+    });
+    expect(reused).toEqual([null, [s]]);
+    const name = `${sk.skeleton.joints[seg.a].name}–${sk.skeleton.joints[seg.b].name}`;
+    expect(await app.page.locator('.pose-message').textContent()).toMatch(new RegExp(`^Carried the flip of ${name} through frames 1–${demo.frames.length}\\. Solved ${demo.frames.length} frames\\.`));
+    const doc = await documentOf(app.page);
+    const flip = doc.scene.poses[doc.frames[9].id].flips[doc.scene.skeleton.segments[s].id];
+    expect(flip).toBe(before.flips[s] === 'toward' ? 'away' : 'toward');
+    expect((await shown()).flips[s]).toBe(flip);
+    // A full solve of the flipped project, here in Node, lands on the same poses.
+    const view = documentSkeleton(doc.scene.skeleton);
+    const seq = documentSequence(doc, view);
+    const full = solveAuto(makeProblem(view.skeleton, doc.scene.camera), seq.frames, { fps: seq.fps, priors: bipedPriorsByName(view.skeleton), rigidGroups: view.rigidGroups });
+    seq.indices.forEach((i, k) => {
+      const p = positionsOf(doc, doc.scene.poses[doc.frames[i].id]);
+      full.frames[k].pose.positions.forEach((q, j) => expect(distance(q, p[j])).toBeLessThan(1e-9));
+    });
+    // Undo takes back the re-solve, then the flip.
+    expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Solve sequence');
+    await app.page.keyboard.press('Control+z');
+    await settle(app.page);
+    expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe(`Flip ${name}`);
   });
 
   it('cancels a sequence solve, leaving the project as it was', async () => {

@@ -2,13 +2,14 @@
  * `npm run bench` (speed): one frame's conversion in greedy and refine for a 25-point stick figure
  * from a mocap clip, a capture rig with fingers and twist bones (86 points) and a 200-point
  * synthetic skeleton, `auto` on 1,000 frames of the clip (with
- * the biped priors and the capture's rigid groups), and whole-run times of lift on them. Prints
+ * the biped priors and the capture's rigid groups) and its re-solve after a flip, and whole-run
+ * times of lift on them. Prints
  * median and 95th percentile per frame.
  */
 import { projectPoint } from '../src/camera/camera.ts';
 import { liftToPose3d } from '../src/formats/lift/liftToPose3d.ts';
 import type { PixelPoint, WorldPoint } from '../src/math/vec3.ts';
-import { makeSkeleton, type Skeleton } from '../src/skeleton/skeleton.ts';
+import { makeSkeleton, segmentBetween, type Skeleton } from '../src/skeleton/skeleton.ts';
 import { greedyFrame } from '../src/solve/greedyFrame.ts';
 import { makeProblem, type FrameInput, type PreviousFrame } from '../src/solve/problem.ts';
 import { refineFrame } from '../src/solve/refineFrame.ts';
@@ -122,6 +123,23 @@ for (const { label, options } of stages) {
   const first = timed();
   const autoRuns = Array.from({ length: 7 }, timed);
   console.log(`  auto${label} (sequence solve) of ${long.length} frames: median ${quantile(autoRuns, 0.5).toFixed(0)} ms, fastest ${Math.min(...autoRuns).toFixed(0)} ms, first ${first.toFixed(0)} ms`);
+}
+// What an animator's flip costs after a solve: the flipped limb (and what hangs off it) solved
+// again reusing the last result (`reuse`, as the app does), against a whole solve of the same.
+const solved = solveAuto(problem, long, { fps: 120, priors, rigidGroups });
+const J = longClip.mapping.bipedJoint;
+for (const [a, b] of [['leftElbow', 'leftWrist'], ['leftHip', 'leftKnee']] as const) {
+  const segment = segmentBetween(longClip.skeleton, J[a]!, J[b]!);
+  const state = solved.frames[500].pose.flips[segment] === 'toward' ? 'away' : 'toward';
+  const flipped = long.map((f, t) => (t === 500 ? { ...f, flips: Object.assign([], { [segment]: state }) } : f));
+  const time = (reuse: boolean) => () => {
+    const t0 = performance.now();
+    solveAuto(problem, flipped, { fps: 120, priors, rigidGroups, reuse: reuse ? { result: solved, segments: [segment] } : null });
+    return performance.now() - t0;
+  };
+  const again = Array.from({ length: 7 }, time(true));
+  const whole = Array.from({ length: 7 }, time(false));
+  console.log(`  auto after flipping ${a}–${b} in one frame of ${long.length}: re-solve reusing the last ${quantile(again, 0.5).toFixed(0)} ms median, whole solve ${quantile(whole, 0.5).toFixed(0)} ms`);
 }
 const text = mocapLiftText(longClip, long, camera);
 for (const mode of ['greedy', 'refine', 'auto'] as const) {

@@ -5,6 +5,8 @@ import {
   projectPoint,
   residualPx,
   strainedSegments,
+  type AutoResult,
+  type FrameInput,
   type PixelPoint,
   type ProjectDocument,
   type SegmentId,
@@ -106,11 +108,24 @@ const SELECT_A_LIMB = 'Select a limb to flip: click its band, or a node below it
 /** A sequence solve under way in the worker. */
 interface Solving {
   worker: Worker;
+  /** The frame range asked for (0-based, inclusive), the posed drawings in it and their inputs. */
+  from: number;
+  to: number;
   frameIds: string[];
+  frames: FrameInput[];
   skeleton: unknown;
   camera: unknown;
   cancel?: () => void;
 }
+
+/** The last sequence solve, applied to every drawing it solved: what a re-solve after a flip starts from. */
+interface SolvedSequence extends Omit<Solving, 'worker' | 'cancel'> {
+  result: AutoResult;
+}
+
+/** Whether two lists of points (drawn targets, or pins) are the same, point by point. */
+const samePoints = (a: readonly (readonly number[] | undefined)[], b: readonly (readonly number[] | undefined)[]) =>
+  a.length === b.length && a.every((p, j) => (p && b[j] ? p.every((v, i) => v === b[j]![i]) : p === b[j]));
 
 /**
  * Pose mode: the skeleton's projection over the current drawing as rubber bands with grabbable
@@ -131,6 +146,7 @@ export class PoseWorkspace {
   readonly figure: PoseFigure;
   private drag: Drag | null = null;
   private solving: Solving | null = null;
+  private solved: SolvedSequence | null = null;
   /** The last sequence solves' notes by frame id: a new map after each solve. */
   private notes: ReadonlyMap<string, FrameNotes> = new Map();
   private raf = 0;
@@ -459,6 +475,44 @@ export class PoseWorkspace {
       return out;
     });
     if (still) this.notify('That limb lies in the picture plane here: toward and away put it in the same place.');
+    else this.carryFlip(s);
+  }
+
+  /**
+   * After a flip of segment `s`: if the last sequence solve covered the flipped frames and nothing
+   * but flips changed since, solves that range again reusing it, so the flip carries through the
+   * frames around (only `s` and what hangs off it are solved again). Returns whether it did.
+   */
+  private carryFlip(s: SegmentId): boolean {
+    const last = this.solved;
+    const doc = this.store.document;
+    const rig = this.rig;
+    if (!last || !rig || this.solving) return false;
+    const { indices, frames } = sequenceInput(rig, doc, last.from, last.to);
+    const reuse = this.reusable(doc, indices, frames);
+    if (!reuse?.segments.includes(s)) return false;
+    void this.solveSequence(last.from, last.to, `Carried the flip of ${segmentName(rig, s)} through frames ${last.from + 1}–${last.to + 1}. `);
+    return true;
+  }
+
+  /**
+   * The last sequence solve and the limbs whose flips changed since, for solving `indices` (with
+   * inputs `frames`) again: only where nothing else changed — the same skeleton, camera and posed
+   * drawings, with the same targets and pins. Otherwise null: a full solve.
+   */
+  private reusable(doc: ProjectDocument, indices: number[], frames: FrameInput[]): SolveRequest['reuse'] {
+    const last = this.solved;
+    if (!last || last.skeleton !== doc.scene.skeleton || last.camera !== doc.scene.camera) return null;
+    if (last.frameIds.length !== indices.length || indices.some((i, k) => doc.frames[i].id !== last.frameIds[k])) return null;
+    const segments = new Set<SegmentId>();
+    for (let k = 0; k < frames.length; k++) {
+      const before = last.frames[k];
+      const now = frames[k];
+      if (!samePoints(before.targets, now.targets) || !samePoints(before.pins ?? [], now.pins ?? [])) return null;
+      const count = Math.max(before.flips?.length ?? 0, now.flips?.length ?? 0);
+      for (let seg = 0; seg < count; seg++) if (before.flips?.[seg] !== now.flips?.[seg]) segments.add(seg);
+    }
+    return { result: last.result, segments: [...segments] };
   }
 
   /**
@@ -477,6 +531,7 @@ export class PoseWorkspace {
       flipped = r.frames;
       return r.doc;
     });
+    if (flipped.length && this.carryFlip(s)) return;
     this.notify(
       flipped.length
         ? `Flipped ${segmentName(rig, s)} in ${flipped.length} posed frame${flipped.length > 1 ? 's' : ''} (${from + 1}–${to + 1}). Solve the sequence to carry it through the frames around them.`
@@ -536,9 +591,11 @@ export class PoseWorkspace {
   /**
    * Runs the sequence solve over frames `from`..`to` (0-based, inclusive) in a worker: automatic
    * flips and stabilising over the whole range, the animator's own flips and pins kept fixed.
-   * Resolves when it has been applied (one undo step), refused or cancelled.
+   * Resolves when it has been applied (one undo step), refused or cancelled. Where only flips
+   * changed since the last solve of the same drawings, it reuses that one (see {@link reusable}).
+   * `lead` starts the message it ends with.
    */
-  solveSequence(from = 0, to = this.store.document.frames.length - 1): Promise<string> {
+  solveSequence(from = 0, to = this.store.document.frames.length - 1, lead = ''): Promise<string> {
     const rig = this.rig;
     if (!rig) return Promise.resolve('No skeleton to solve.');
     if (this.solving) return Promise.resolve('A sequence solve is already running.');
@@ -550,11 +607,11 @@ export class PoseWorkspace {
       return Promise.resolve(m);
     }
     const worker = new Worker(new URL('./solveWorker.ts', import.meta.url), { type: 'module' });
-    const solving: Solving = { worker, frameIds: indices.map((i) => doc.frames[i].id), skeleton: doc.scene.skeleton, camera: doc.scene.camera };
+    const solving: Solving = { worker, from, to, frameIds: indices.map((i) => doc.frames[i].id), frames, skeleton: doc.scene.skeleton, camera: doc.scene.camera };
     this.solving = solving;
     this.ui.showProgress('running', `Solving ${indices.length} frames…`, null);
     const view = documentSkeleton(doc.scene.skeleton);
-    const request: SolveRequest = { skeleton: view.skeleton, camera: doc.scene.camera, frames, fps, rigidGroups: view.rigidGroups };
+    const request: SolveRequest = { skeleton: view.skeleton, camera: doc.scene.camera, frames, fps, rigidGroups: view.rigidGroups, reuse: this.reusable(doc, indices, frames) };
     return new Promise((resolve) => {
       const finish = (message: string, state: 'done' | 'failed') => {
         worker.terminate();
@@ -583,14 +640,18 @@ export class PoseWorkspace {
         const keep = solving.frameIds.flatMap((id, k) => (at.has(id) && now.scene.poses[id] ? [k] : []));
         // The notes first: applying the poses redraws the panel and the limb track, which read them.
         this.notes = new Map([...this.notes, ...solving.frameIds.map((id, k) => [id, reply.notes[k]] as const)]);
-        this.store.apply('Solve sequence', (d) => applySequence(rig, d, keep.map((k) => at.get(solving.frameIds[k])!), keep.map((k) => reply.positions[k])));
+        const { result } = reply;
+        this.store.apply('Solve sequence', (d) => applySequence(rig, d, keep.map((k) => at.get(solving.frameIds[k])!), keep.map((k) => result.frames[k].pose.positions)));
+        // A later flip re-solves from this only if it is what every drawing it solved now shows.
+        const { from, to, frameIds, frames, skeleton, camera } = solving;
+        this.solved = keep.length === frameIds.length ? { from, to, frameIds, frames, skeleton, camera, result } : null;
         const uncertain = reply.notes.reduce((n, f) => n + f.uncertain.length, 0);
         // Limbs and frames, not limb-frames: a count above the figure's limbs reads as nonsense.
         const tooLong = new Set(reply.notes.flatMap((f) => f.drawnTooLong)).size;
         const tooLongFrames = reply.notes.filter((f) => f.drawnTooLong.length).length;
-        const props = reply.proportionErrors.map((p) => `${segmentName(rig, p.segment)} ×${p.factor.toFixed(2)}`).join(', ');
+        const props = result.proportionErrors.map((p) => `${segmentName(rig, p.segment)} ×${p.factor.toFixed(2)}`).join(', ');
         finish(
-          `Solved ${keep.length} frames. ${uncertain ? `${uncertain} flip${uncertain > 1 ? 's' : ''} to check` : 'No flip to check'}` +
+          `${lead}Solved ${keep.length} frames. ${uncertain ? `${uncertain} flip${uncertain > 1 ? 's' : ''} to check` : 'No flip to check'}` +
             `${tooLong ? `, ${tooLong} limb${tooLong > 1 ? 's' : ''} drawn too long in ${tooLongFrames} frame${tooLongFrames > 1 ? 's' : ''}` : ''}${props ? `; drawn long throughout: ${props}` : ''}.`,
           'done',
         );

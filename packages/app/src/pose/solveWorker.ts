@@ -1,5 +1,5 @@
 /// <reference lib="webworker" />
-import { bipedPriorsByName, flipsToCheck, makeProblem, solveAuto, type Camera, type FrameInput, type RigidGroup, type Skeleton, type WorldPoint } from '@flipbook3d/core';
+import { bipedPriorsByName, flipsToCheck, makeProblem, solveAuto, type AutoResult, type Camera, type FrameInput, type RigidGroup, type SegmentId, type Skeleton } from '@flipbook3d/core';
 
 /** What the app asks the worker to solve: one sequence of posed drawings. */
 export interface SolveRequest {
@@ -9,6 +9,11 @@ export interface SolveRequest {
   fps: number;
   /** The skeleton's rigid bodies, stored in the project (`documentSkeleton(...).rigidGroups`). */
   rigidGroups: RigidGroup[];
+  /**
+   * The last solve of the same drawings and the limbs whose flips the animator changed since: only
+   * those and what hangs off them are solved again (`AutoOptions.reuse`).
+   */
+  reuse: { result: AutoResult; segments: SegmentId[] } | null;
 }
 
 /** Per frame: automatic flips worth a look, riskiest first (see `flipsToCheck`), and limbs drawn too long. */
@@ -23,7 +28,7 @@ export interface SolveProgress {
 }
 
 export type SolveReply =
-  | { ok: true; positions: WorldPoint[][]; notes: FrameNotes[]; proportionErrors: { segment: number; factor: number }[] }
+  | { ok: true; result: AutoResult; notes: FrameNotes[] }
   | { ok: false; message: string };
 
 /** Progress is posted at most this often (ms), and always at the end, so a long solve does not flood the page with messages. */
@@ -31,11 +36,11 @@ const PROGRESS_MS = 50;
 
 /**
  * The sequence solve off the main thread, so the editor stays responsive and the solve can be
- * cancelled (by terminating the worker). While it runs it posts {@link SolveProgress} as the core
+ * cancelled (by terminating the worker). The whole result comes back, for the next solve to reuse. While it runs it posts {@link SolveProgress} as the core
  * reports it (limb by limb, then frames in chunks), then one {@link SolveReply}.
  */
 self.onmessage = (e: MessageEvent<SolveRequest>) => {
-  const { skeleton, camera, frames, fps, rigidGroups } = e.data;
+  const { skeleton, camera, frames, fps, rigidGroups, reuse } = e.data;
   try {
     const problem = makeProblem(skeleton, camera);
     let last = -Infinity;
@@ -45,15 +50,14 @@ self.onmessage = (e: MessageEvent<SolveRequest>) => {
       last = now;
       postMessage({ progress: { done, total } } satisfies SolveProgress);
     };
-    const r = solveAuto(problem, frames, { fps, priors: bipedPriorsByName(skeleton), rigidGroups, onProgress });
+    const r = solveAuto(problem, frames, { fps, priors: bipedPriorsByName(skeleton), rigidGroups, onProgress, reuse });
     const reply: SolveReply = {
       ok: true,
-      positions: r.frames.map((f) => f.pose.positions),
+      result: r,
       notes: flipsToCheck(skeleton, r.diagnostics).map((check, t) => ({
         uncertain: check.map(({ segment, confidence }) => ({ segment, confidence })),
         drawnTooLong: r.diagnostics[t].drawnTooLong,
       })),
-      proportionErrors: r.proportionErrors,
     };
     postMessage(reply);
   } catch (err) {
