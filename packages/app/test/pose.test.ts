@@ -714,6 +714,44 @@ describe('pose mode', () => {
     await app.page.keyboard.press('Control+z');
     await settle(app.page);
     expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe(`Flip ${name}`);
+    // With the re-solve undone, a flip is just a flip: nothing solves the sequence behind the animator's back.
+    await app.page.keyboard.press('r');
+    expect(await app.page.evaluate(() => (window.__flipbook3d!.app.pose as unknown as { solving: unknown }).solving)).toBeNull();
+    expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe(`Flip ${name}`);
+    expect(await solves()).toBe(n + 2);
+  });
+
+  it('carries a flip made while that re-solve runs once it ends: every flip held, the end a full solve with both', async () => {
+    await load(structuredClone(demo), 9);
+    const { segment } = names(demo);
+    const s = segment('leftKnee', 'leftAnkle');
+    const n = await app.page.evaluate(() => window.__flipbook3d!.app.pose.solves);
+    await app.page.evaluate(() => window.__flipbook3d!.app.pose.solveSequence());
+    // Two flips in one go, so the second certainly lands while the first one's re-solve runs.
+    const sides = await app.page.evaluate((seg) => {
+      const a = window.__flipbook3d!.app;
+      a.pose.state = { ...a.pose.state, segment: seg, point: null };
+      const flipped: string[] = [];
+      for (const frame of [9, 12]) {
+        a.session.set({ frame });
+        a.pose.flipSelected();
+        flipped.push(a.pose.display()!.pose.flips[seg]);
+      }
+      return flipped;
+    }, s);
+    await app.page.waitForFunction((k) => window.__flipbook3d!.app.pose.solves === k, n + 3, { timeout: 60_000 });
+    expect(await app.page.locator('.pose-message').textContent()).toMatch(/^Carried the flips made while solving\. Solved /);
+    const doc = await documentOf(app.page);
+    const sid = doc.scene.skeleton.segments[s].id;
+    expect([9, 12].map((i) => doc.scene.poses[doc.frames[i].id].flips[sid])).toEqual(sides);
+    const view = documentSkeleton(doc.scene.skeleton);
+    const seq = documentSequence(doc, view);
+    const full = solveAuto(makeProblem(view.skeleton, doc.scene.camera), seq.frames, { fps: seq.fps, priors: bipedPriorsByName(view.skeleton), rigidGroups: view.rigidGroups });
+    expect([9, 12].map((i) => full.frames[seq.indices.indexOf(i)].pose.flips[s])).toEqual(sides);
+    seq.indices.forEach((i, k) => {
+      const p = positionsOf(doc, doc.scene.poses[doc.frames[i].id]);
+      full.frames[k].pose.positions.forEach((q, j) => expect(distance(q, p[j])).toBeLessThan(1e-9));
+    });
   });
 
   it('cancels a sequence solve, leaving the project as it was', async () => {

@@ -121,6 +121,8 @@ interface Solving {
 /** The last sequence solve, applied to every drawing it solved: what a re-solve after a flip starts from. */
 interface SolvedSequence extends Omit<Solving, 'worker' | 'cancel'> {
   result: AutoResult;
+  /** The project as the solve left it: a flip carries through only from there (not after an undo of it, or a drag). */
+  applied: ProjectDocument;
 }
 
 /** Whether two lists of points (drawn targets, or pins) are the same, point by point. */
@@ -467,6 +469,7 @@ export class PoseWorkspace {
     if (!rig) return;
     const s = this.selectedLimb(rig);
     if (s < 0) return this.notify(SELECT_A_LIMB);
+    const before = this.store.document;
     let still = false;
     this.resolve(`Flip ${segmentName(rig, s)}`, (r, base) => {
       const out = flipSolve(r, base, s);
@@ -475,23 +478,22 @@ export class PoseWorkspace {
       return out;
     });
     if (still) this.notify('That limb lies in the picture plane here: toward and away put it in the same place.');
-    else this.carryFlip(s);
+    else if (this.solved?.applied === before) this.carryFlips(`Carried the flip of ${segmentName(rig, s)} through frames ${this.solved.from + 1}–${this.solved.to + 1}. `);
   }
 
   /**
-   * After a flip of segment `s`: if the last sequence solve covered the flipped frames and nothing
-   * but flips changed since, solves that range again reusing it, so the flip carries through the
-   * frames around (only `s` and what hangs off it are solved again). Returns whether it did.
+   * Solves the last sequence solve's range again if, since it, only flips in it changed (R,
+   * Shift+R): reusing it, so only those limbs and what hangs off them are solved again, and the
+   * flips carry through the frames around. `lead` starts the message. Returns whether it did.
    */
-  private carryFlip(s: SegmentId): boolean {
+  private carryFlips(lead: string): boolean {
     const last = this.solved;
-    const doc = this.store.document;
     const rig = this.rig;
     if (!last || !rig || this.solving) return false;
+    const doc = this.store.document;
     const { indices, frames } = sequenceInput(rig, doc, last.from, last.to);
-    const reuse = this.reusable(doc, indices, frames);
-    if (!reuse?.segments.includes(s)) return false;
-    void this.solveSequence(last.from, last.to, `Carried the flip of ${segmentName(rig, s)} through frames ${last.from + 1}–${last.to + 1}. `);
+    if (!this.reusable(doc, indices, frames)?.segments.length) return false;
+    void this.solveSequence(last.from, last.to, lead);
     return true;
   }
 
@@ -525,13 +527,15 @@ export class PoseWorkspace {
     if (!rig || this.drag) return;
     const s = this.selectedLimb(rig);
     if (s < 0) return this.notify(SELECT_A_LIMB);
+    const before = this.store.document;
     let flipped: number[] = [];
     this.store.apply(`Flip ${segmentName(rig, s)} over frames ${from + 1}–${to + 1}`, (doc) => {
       const r = flipOverFrames(rig, doc, s, from, to);
       flipped = r.frames;
       return r.doc;
     });
-    if (flipped.length && this.carryFlip(s)) return;
+    const last = this.solved;
+    if (flipped.length && last?.applied === before && this.carryFlips(`Carried the flip of ${segmentName(rig, s)} through frames ${last.from + 1}–${last.to + 1}. `)) return;
     this.notify(
       flipped.length
         ? `Flipped ${segmentName(rig, s)} in ${flipped.length} posed frame${flipped.length > 1 ? 's' : ''} (${from + 1}–${to + 1}). Solve the sequence to carry it through the frames around them.`
@@ -644,7 +648,7 @@ export class PoseWorkspace {
         this.store.apply('Solve sequence', (d) => applySequence(rig, d, keep.map((k) => at.get(solving.frameIds[k])!), keep.map((k) => result.frames[k].pose.positions)));
         // A later flip re-solves from this only if it is what every drawing it solved now shows.
         const { from, to, frameIds, frames, skeleton, camera } = solving;
-        this.solved = keep.length === frameIds.length ? { from, to, frameIds, frames, skeleton, camera, result } : null;
+        this.solved = keep.length === frameIds.length ? { from, to, frameIds, frames, skeleton, camera, result, applied: this.store.document } : null;
         const uncertain = reply.notes.reduce((n, f) => n + f.uncertain.length, 0);
         // Limbs and frames, not limb-frames: a count above the figure's limbs reads as nonsense.
         const tooLong = new Set(reply.notes.flatMap((f) => f.drawnTooLong)).size;
@@ -655,6 +659,8 @@ export class PoseWorkspace {
             `${tooLong ? `, ${tooLong} limb${tooLong > 1 ? 's' : ''} drawn too long in ${tooLongFrames} frame${tooLongFrames > 1 ? 's' : ''}` : ''}${props ? `; drawn long throughout: ${props}` : ''}.`,
           'done',
         );
+        // Flips made while it ran carry through in turn.
+        this.carryFlips('Carried the flips made while solving. ');
       };
       worker.postMessage(request);
     });
