@@ -656,6 +656,21 @@ describe('pose mode', () => {
     expect(positionsOf(demo, await poseOf(3))).toEqual(demo.scene.skeleton.points.map((p) => p.rest));
   });
 
+  /**
+   * Expects `doc`'s posed drawings to hold the poses a whole sequence solve of it gives (here in
+   * Node, with the options the app's worker uses); returns that solve's frames by drawing index.
+   */
+  function expectWholeSolve(doc: ProjectDocument) {
+    const view = documentSkeleton(doc.scene.skeleton);
+    const seq = documentSequence(doc, view);
+    const full = solveAuto(makeProblem(view.skeleton, doc.scene.camera), seq.frames, { fps: seq.fps, priors: bipedPriorsByName(view.skeleton), rigidGroups: view.rigidGroups });
+    seq.indices.forEach((i, k) => {
+      const p = positionsOf(doc, doc.scene.poses[doc.frames[i].id]);
+      full.frames[k].pose.positions.forEach((q, j) => expect(distance(q, p[j])).toBeLessThan(1e-9));
+    });
+    return Object.fromEntries(seq.indices.map((i, k) => [i, full.frames[k]]));
+  }
+
   it('carries a flip made after a sequence solve through the frames around it: the solve runs again at once, reusing the last for that limb, and ends where a full solve with the flip does', async () => {
     await load(structuredClone(demo), 9);
     const { sk, segment } = names(demo);
@@ -702,13 +717,7 @@ describe('pose mode', () => {
     expect(flip).toBe(before.flips[s] === 'toward' ? 'away' : 'toward');
     expect((await shown()).flips[s]).toBe(flip);
     // A full solve of the flipped project, here in Node, lands on the same poses.
-    const view = documentSkeleton(doc.scene.skeleton);
-    const seq = documentSequence(doc, view);
-    const full = solveAuto(makeProblem(view.skeleton, doc.scene.camera), seq.frames, { fps: seq.fps, priors: bipedPriorsByName(view.skeleton), rigidGroups: view.rigidGroups });
-    seq.indices.forEach((i, k) => {
-      const p = positionsOf(doc, doc.scene.poses[doc.frames[i].id]);
-      full.frames[k].pose.positions.forEach((q, j) => expect(distance(q, p[j])).toBeLessThan(1e-9));
-    });
+    expectWholeSolve(doc);
     // Undo takes back the re-solve, then the flip.
     expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Solve sequence');
     await app.page.keyboard.press('Control+z');
@@ -740,18 +749,31 @@ describe('pose mode', () => {
       return flipped;
     }, s);
     await app.page.waitForFunction((k) => window.__flipbook3d!.app.pose.solves === k, n + 3, { timeout: 60_000 });
-    expect(await app.page.locator('.pose-message').textContent()).toMatch(/^Carried the flips made while solving\. Solved /);
+    expect(await app.page.locator('.pose-message').textContent()).toMatch(/^Carried what was flipped or pinned while solving\. Solved /);
     const doc = await documentOf(app.page);
     const sid = doc.scene.skeleton.segments[s].id;
     expect([9, 12].map((i) => doc.scene.poses[doc.frames[i].id].flips[sid])).toEqual(sides);
-    const view = documentSkeleton(doc.scene.skeleton);
-    const seq = documentSequence(doc, view);
-    const full = solveAuto(makeProblem(view.skeleton, doc.scene.camera), seq.frames, { fps: seq.fps, priors: bipedPriorsByName(view.skeleton), rigidGroups: view.rigidGroups });
-    expect([9, 12].map((i) => full.frames[seq.indices.indexOf(i)].pose.flips[s])).toEqual(sides);
-    seq.indices.forEach((i, k) => {
-      const p = positionsOf(doc, doc.scene.poses[doc.frames[i].id]);
-      full.frames[k].pose.positions.forEach((q, j) => expect(distance(q, p[j])).toBeLessThan(1e-9));
-    });
+    const full = expectWholeSolve(doc);
+    expect([9, 12].map((i) => full[i].pose.flips[s])).toEqual(sides);
+  });
+
+  it('carries a pin made after a sequence solve through the sequence: it is solved again, in full, with the pin', async () => {
+    await load(structuredClone(demo), 9);
+    const { joint } = names(demo);
+    const knee = joint('leftKnee');
+    const n = await app.page.evaluate(() => window.__flipbook3d!.app.pose.solves);
+    await app.page.evaluate(() => window.__flipbook3d!.app.pose.solveSequence());
+    const at = (await shown()).positions[knee];
+    await app.page.evaluate((j) => {
+      const p = window.__flipbook3d!.app.pose;
+      p.state = { ...p.state, point: j, segment: null };
+      p.pinSelected();
+    }, knee);
+    await app.page.waitForFunction((k) => window.__flipbook3d!.app.pose.solves === k, n + 2, { timeout: 60_000 });
+    expect(await app.page.locator('.pose-message').textContent()).toMatch(new RegExp(`^Carried the pin of leftKnee through frames 1–${demo.frames.length}\\. Solved `));
+    const doc = await documentOf(app.page);
+    expect(doc.scene.poses[doc.frames[9].id].pins[doc.scene.skeleton.points[knee].id]).toEqual(at);
+    expect(expectWholeSolve(doc)[9].pose.positions[knee]).toEqual(at);
   });
 
   it('cancels a sequence solve, leaving the project as it was', async () => {

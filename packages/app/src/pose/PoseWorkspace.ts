@@ -121,7 +121,7 @@ interface Solving {
 /** The last sequence solve, applied to every drawing it solved: what a re-solve after a flip starts from. */
 interface SolvedSequence extends Omit<Solving, 'worker' | 'cancel'> {
   result: AutoResult;
-  /** The project as the solve left it: a flip carries through only from there (not after an undo of it, or a drag). */
+  /** The project as the solve left it: a flip or pin carries through only from there (not after an undo of it, or a drag). */
   applied: ProjectDocument;
 }
 
@@ -463,7 +463,7 @@ export class PoseWorkspace {
     return this.state.segment ?? (this.state.point !== null ? rig.tree.parentSegment[this.state.point] : -1);
   }
 
-  /** Flips the selected limb. */
+  /** Flips the selected limb; after a sequence solve, carries the flip through (see {@link carryConstraints}). */
   flipSelected(): void {
     const rig = this.rig;
     if (!rig) return;
@@ -478,43 +478,57 @@ export class PoseWorkspace {
       return out;
     });
     if (still) this.notify('That limb lies in the picture plane here: toward and away put it in the same place.');
-    else if (this.solved?.applied === before) this.carryFlips(`Carried the flip of ${segmentName(rig, s)} through frames ${this.solved.from + 1}–${this.solved.to + 1}. `);
+    else if (this.solved?.applied === before) this.carryConstraints(`Carried the flip of ${segmentName(rig, s)} through frames ${this.solved.from + 1}–${this.solved.to + 1}. `);
   }
 
   /**
-   * Solves the last sequence solve's range again if, since it, only flips in it changed (R,
-   * Shift+R): reusing it, so only those limbs and what hangs off them are solved again, and the
-   * flips carry through the frames around. `lead` starts the message. Returns whether it did.
+   * Solves the last sequence solve's range again if, since it, only flips (R, Shift+R) or pins (I)
+   * in it changed, so they carry through the frames around: reusing it where only flips changed,
+   * so only those limbs and what hangs off them are solved again. `lead` starts the message.
+   * Returns whether it did.
    */
-  private carryFlips(lead: string): boolean {
+  private carryConstraints(lead: string): boolean {
     const last = this.solved;
     const rig = this.rig;
     if (!last || !rig || this.solving) return false;
     const doc = this.store.document;
     const { indices, frames } = sequenceInput(rig, doc, last.from, last.to);
-    if (!this.reusable(doc, indices, frames)?.segments.length) return false;
+    const changed = this.changesSince(doc, indices, frames);
+    if (!changed || (!changed.segments.length && !changed.pins)) return false;
     void this.solveSequence(last.from, last.to, lead);
     return true;
   }
 
   /**
-   * The last sequence solve and the limbs whose flips changed since, for solving `indices` (with
-   * inputs `frames`) again: only where nothing else changed — the same skeleton, camera and posed
-   * drawings, with the same targets and pins. Otherwise null: a full solve.
+   * What changed in the posed drawings `indices` (with inputs `frames`) since the last sequence
+   * solve: the limbs whose flips did and whether any pin did. Null where anything else did — the
+   * skeleton, the camera, which drawings are posed or what is drawn on them.
    */
-  private reusable(doc: ProjectDocument, indices: number[], frames: FrameInput[]): SolveRequest['reuse'] {
+  private changesSince(doc: ProjectDocument, indices: number[], frames: FrameInput[]): { segments: SegmentId[]; pins: boolean } | null {
     const last = this.solved;
     if (!last || last.skeleton !== doc.scene.skeleton || last.camera !== doc.scene.camera) return null;
     if (last.frameIds.length !== indices.length || indices.some((i, k) => doc.frames[i].id !== last.frameIds[k])) return null;
     const segments = new Set<SegmentId>();
+    let pins = false;
     for (let k = 0; k < frames.length; k++) {
       const before = last.frames[k];
       const now = frames[k];
-      if (!samePoints(before.targets, now.targets) || !samePoints(before.pins ?? [], now.pins ?? [])) return null;
+      if (!samePoints(before.targets, now.targets)) return null;
+      if (!samePoints(before.pins ?? [], now.pins ?? [])) pins = true;
       const count = Math.max(before.flips?.length ?? 0, now.flips?.length ?? 0);
       for (let seg = 0; seg < count; seg++) if (before.flips?.[seg] !== now.flips?.[seg]) segments.add(seg);
     }
-    return { result: last.result, segments: [...segments] };
+    return { segments: [...segments], pins };
+  }
+
+  /**
+   * The last sequence solve and the limbs to solve again, where only flips changed since it (see
+   * {@link changesSince}). A pin can change the tree the solve walks (it roots at the joint pinned
+   * most), so after one the whole sequence is solved again.
+   */
+  private reusable(doc: ProjectDocument, indices: number[], frames: FrameInput[]): SolveRequest['reuse'] {
+    const changed = this.changesSince(doc, indices, frames);
+    return changed && !changed.pins && this.solved ? { result: this.solved.result, segments: changed.segments } : null;
   }
 
   /**
@@ -535,7 +549,7 @@ export class PoseWorkspace {
       return r.doc;
     });
     const last = this.solved;
-    if (flipped.length && last?.applied === before && this.carryFlips(`Carried the flip of ${segmentName(rig, s)} through frames ${last.from + 1}–${last.to + 1}. `)) return;
+    if (flipped.length && last?.applied === before && this.carryConstraints(`Carried the flip of ${segmentName(rig, s)} through frames ${last.from + 1}–${last.to + 1}. `)) return;
     this.notify(
       flipped.length
         ? `Flipped ${segmentName(rig, s)} in ${flipped.length} posed frame${flipped.length > 1 ? 's' : ''} (${from + 1}–${to + 1}). Solve the sequence to carry it through the frames around them.`
@@ -543,14 +557,18 @@ export class PoseWorkspace {
     );
   }
 
-  /** Pins (or unpins) the selected joint in 3D for this frame. */
+  /** Pins (or unpins) the selected joint in 3D for this frame; after a sequence solve, solves it again with the pin. */
   pinSelected(): void {
     const j = this.state.point;
     const rig = this.rig;
     if (!rig) return;
     if (j === null) return this.notify('Select a joint to pin: click its node.');
     const pinned = !!this.display()?.pose.pins[j];
-    this.resolve(`${pinned ? 'Unpin' : 'Pin'} ${rig.view.skeleton.joints[j].name}`, (r, base) => pinSolve(r, base, j));
+    const before = this.store.document;
+    const name = rig.view.skeleton.joints[j].name;
+    this.resolve(`${pinned ? 'Unpin' : 'Pin'} ${name}`, (r, base) => pinSolve(r, base, j));
+    const last = this.solved;
+    if (last?.applied === before) this.carryConstraints(`Carried the ${pinned ? 'unpinning' : 'pin'} of ${name} through frames ${last.from + 1}–${last.to + 1}. `);
   }
 
   /** Makes the current frame a key, or not. */
@@ -659,8 +677,8 @@ export class PoseWorkspace {
             `${tooLong ? `, ${tooLong} limb${tooLong > 1 ? 's' : ''} drawn too long in ${tooLongFrames} frame${tooLongFrames > 1 ? 's' : ''}` : ''}${props ? `; drawn long throughout: ${props}` : ''}.`,
           'done',
         );
-        // Flips made while it ran carry through in turn.
-        this.carryFlips('Carried the flips made while solving. ');
+        // Flips and pins made while it ran carry through in turn.
+        this.carryConstraints('Carried what was flipped or pinned while solving. ');
       };
       worker.postMessage(request);
     });
