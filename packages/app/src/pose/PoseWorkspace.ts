@@ -118,7 +118,7 @@ interface Solving {
   cancel?: () => void;
 }
 
-/** The last sequence solve, applied to every drawing it solved: what a re-solve after a flip starts from. */
+/** The last sequence solve, applied to every drawing it solved: what a re-solve after a flip or pin starts from. */
 interface SolvedSequence extends Omit<Solving, 'worker' | 'cancel'> {
   result: AutoResult;
   /** The project as the solve left it: a flip or pin carries through only from there (not after an undo of it, or a drag). */
@@ -478,7 +478,16 @@ export class PoseWorkspace {
       return out;
     });
     if (still) this.notify('That limb lies in the picture plane here: toward and away put it in the same place.');
-    else if (this.solved?.applied === before) this.carryConstraints(`Carried the flip of ${segmentName(rig, s)} through frames ${this.solved.from + 1}–${this.solved.to + 1}. `);
+    else this.carryFrom(before, `flip of ${segmentName(rig, s)}`);
+  }
+
+  /**
+   * After a flip or pin made on the project `before` as the last sequence solve left it: carries
+   * it through that solve's range ({@link carryConstraints}), the message saying `what` was.
+   */
+  private carryFrom(before: ProjectDocument, what: string): boolean {
+    const last = this.solved;
+    return last?.applied === before && this.carryConstraints(`Carried the ${what} through frames ${last.from + 1}–${last.to + 1}. `);
   }
 
   /**
@@ -548,8 +557,7 @@ export class PoseWorkspace {
       flipped = r.frames;
       return r.doc;
     });
-    const last = this.solved;
-    if (flipped.length && last?.applied === before && this.carryConstraints(`Carried the flip of ${segmentName(rig, s)} through frames ${last.from + 1}–${last.to + 1}. `)) return;
+    if (flipped.length && this.carryFrom(before, `flip of ${segmentName(rig, s)}`)) return;
     this.notify(
       flipped.length
         ? `Flipped ${segmentName(rig, s)} in ${flipped.length} posed frame${flipped.length > 1 ? 's' : ''} (${from + 1}–${to + 1}). Solve the sequence to carry it through the frames around them.`
@@ -567,8 +575,7 @@ export class PoseWorkspace {
     const before = this.store.document;
     const name = rig.view.skeleton.joints[j].name;
     this.resolve(`${pinned ? 'Unpin' : 'Pin'} ${name}`, (r, base) => pinSolve(r, base, j));
-    const last = this.solved;
-    if (last?.applied === before) this.carryConstraints(`Carried the ${pinned ? 'unpinning' : 'pin'} of ${name} through frames ${last.from + 1}–${last.to + 1}. `);
+    this.carryFrom(before, `${pinned ? 'unpinning' : 'pin'} of ${name}`);
   }
 
   /** Makes the current frame a key, or not. */
