@@ -148,6 +148,11 @@ export class PoseWorkspace {
   readonly figure: PoseFigure;
   private drag: Drag | null = null;
   private solving: Solving | null = null;
+  /**
+   * The solve's worker, kept from one solve to the next: a new one loads the core again, which
+   * took 0.3–0.4 s of the demo's 0.35–0.45 s solves in the dev server. A cancel or failure ends it.
+   */
+  private worker: Worker | null = null;
   private solved: SolvedSequence | null = null;
   /** The last sequence solves' notes by frame id: a new map after each solve. */
   private notes: ReadonlyMap<string, FrameNotes> = new Map();
@@ -635,7 +640,7 @@ export class PoseWorkspace {
       this.notify(m);
       return Promise.resolve(m);
     }
-    const worker = new Worker(new URL('./solveWorker.ts', import.meta.url), { type: 'module' });
+    const worker = (this.worker ??= new Worker(new URL('./solveWorker.ts', import.meta.url), { type: 'module' }));
     const solving: Solving = { worker, from, to, frameIds: indices.map((i) => doc.frames[i].id), frames, skeleton: doc.scene.skeleton, camera: doc.scene.camera };
     this.solving = solving;
     this.ui.showProgress('running', `Solving ${indices.length} frames…`, null);
@@ -643,7 +648,10 @@ export class PoseWorkspace {
     const request: SolveRequest = { skeleton: view.skeleton, camera: doc.scene.camera, frames, fps, rigidGroups: view.rigidGroups, reuse: this.reusable(doc, indices, frames) };
     return new Promise((resolve) => {
       const finish = (message: string, state: 'done' | 'failed') => {
-        worker.terminate();
+        if (state === 'failed') {
+          worker.terminate();
+          if (this.worker === worker) this.worker = null;
+        }
         if (this.solving === solving) this.solving = null;
         this.lastSolve = message;
         this.ui.showProgress(state, message);
