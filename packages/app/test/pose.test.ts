@@ -907,9 +907,12 @@ describe('pose mode', () => {
       });
     }, riders);
     await page.keyboard.press('Enter');
+    // Until the loop has wrapped and three display frames fell between screen frames: on a loaded
+    // machine SwiftShader's frames are slow and few, and can land near whole screen frames.
     await page.waitForFunction(() => {
       const s = (window as unknown as { __played: { time: number }[] }).__played;
-      return s.length >= 8 && s.some((x, i) => i > 0 && x.time < s[i - 1].time);
+      const between = s.filter((x) => x.time % 1 > 0.1 && x.time % 1 < 0.9).length;
+      return s.length >= 8 && between >= 3 && s.some((x, i) => i > 0 && x.time < s[i - 1].time);
     }, null, { timeout: 60_000 });
     await page.keyboard.press('Enter');
     const played = await page.evaluate(() => (window as unknown as { __played: { time: number; figure: WorldPoint[]; costume: { time: number; drawing: number; pose: WorldPoint[] }; worlds: Mat4[] }[] }).__played);
