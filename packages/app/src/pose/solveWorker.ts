@@ -36,8 +36,9 @@ const PROGRESS_MS = 50;
 
 /**
  * The sequence solve off the main thread, so the editor stays responsive and the solve can be
- * cancelled (by terminating the worker). The whole result comes back, for the next solve to reuse. While it runs it posts {@link SolveProgress} as the core
- * reports it (limb by limb, then frames in chunks), then one {@link SolveReply}.
+ * cancelled (by terminating the worker; otherwise the app keeps it for the next solve). For each
+ * request it posts {@link SolveProgress} as the core reports it (limb by limb, then frames in
+ * chunks), then one {@link SolveReply} with the whole result, for the next solve to reuse.
  */
 self.onmessage = (e: MessageEvent<SolveRequest>) => {
   const { skeleton, camera, frames, fps, rigidGroups, reuse } = e.data;
