@@ -3,6 +3,7 @@ import { describe, expect, it } from 'vitest';
 import { projectPoint, type Camera } from '../camera/camera.ts';
 import { seededNormal } from '../../test-support/mocapDrawings.ts';
 import { arbCamera, arbSkeleton } from '../../test-support/randomScenes.ts';
+import { FRONT_ORTHO as ortho } from '../../test-support/cameraFixtures.ts';
 import { distance, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
 import { makeSkeleton, type Skeleton } from '../skeleton/skeleton.ts';
 import { flipOf } from '../solve/convertLine.ts';
@@ -11,15 +12,6 @@ import { restFrame, solveFrames } from '../solve/solveSequence.ts';
 import { refineSequence } from './refineSequence.ts';
 import { solveAuto } from './solveAuto.ts';
 
-const ortho: Camera = {
-  projection: 'orthographic',
-  position: [0, 1, 10],
-  target: [0, 1, 0],
-  up: [0, 1, 0],
-  viewHeight: 4,
-  width: 1000,
-  height: 1000,
-};
 const persp: Camera = { projection: 'perspective', position: [1, 1.4, 6], target: [0, 1, 0], up: [0, 1, 0], fovY: 40, width: 1280, height: 720 };
 
 // A shoulder–elbow–wrist arm whose shoulder is pinned; the elbow turns about the vertical and the

@@ -11,18 +11,10 @@ import { parseBvh } from '../formats/bvh/parseBvh.ts';
 import { listMocapClips, readMocapClip } from '../../test-support/mocapClips.ts';
 import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe, trueFlips } from '../../test-support/mocapDrawings.ts';
 import { expectVecClose } from '../../test-support/closeTo.ts';
+import { FRONT_ORTHO as ortho } from '../../test-support/cameraFixtures.ts';
 import { bipedPriors, bipedPriorsByName, priorCost } from './posePriors.ts';
 import { solveAuto } from './solveAuto.ts';
 
-const ortho: Camera = {
-  projection: 'orthographic',
-  position: [0, 1, 10],
-  target: [0, 1, 0],
-  up: [0, 1, 0],
-  viewHeight: 4,
-  width: 1000,
-  height: 1000,
-};
 
 // A two-segment arm turning about the vertical axis through its shoulder: both limbs swing
 // through the picture plane once, at constant speed.
