@@ -11,7 +11,7 @@ import { solveAuto, type AutoOptions, type AutoResult } from '../src/sequence/so
 import { greedyFrame } from '../src/solve/greedyFrame.ts';
 import { makeProblem, type FrameInput, type PreviousFrame } from '../src/solve/problem.ts';
 import { restFrame } from '../src/solve/solveSequence.ts';
-import { drawMocap, mpjpe, trueFlips, type MocapTruth, type NoiseModel } from '../test-support/mocapDrawings.ts';
+import { drawMocap, mpjpe, pressGap, trueFlips, type MocapTruth, type NoiseModel } from '../test-support/mocapDrawings.ts';
 import { pressUntilRight, type PressReach } from '../test-support/perfectUser.ts';
 
 export interface RunScores {
@@ -58,9 +58,6 @@ export interface RunPlan {
 
 /** The bench's default plan: the two greedy rows and `auto` as it is by default. */
 export const DEFAULT_PLAN: RunPlan = { greedy: true, variants: [{ label: 'auto, no presses', options: {} }], presses: false, rangePresses: false };
-
-/** The gap between the two solutions above which a wrong flip counts: 3.4 cm on a 1.7 m figure. */
-const pressGap = (truth: MocapTruth) => 0.034 * (truth.mapping.figureHeight / 1.7);
 
 function lengthError(truth: MocapTruth, solved: WorldPoint[][]): number {
   let worst = 0;

@@ -165,6 +165,9 @@ export function drawMocap(truth: MocapTruth, camera: Camera, noise: NoiseModel, 
   });
 }
 
+/** The gap between a choice's two solutions above which a wrong one counts (a press, a wrong run): 3.4 cm on a 1.7 m figure, as the issue counts them. */
+export const pressGap = (truth: MocapTruth): number => 0.034 * (truth.mapping.figureHeight / 1.7);
+
 /** Every segment's true toward/away state per frame (`toward` where a limb lies in the screen plane). */
 export function trueFlips(truth: MocapTruth, camera: Camera): Flip[][] {
   const frame = cameraFrame(camera);

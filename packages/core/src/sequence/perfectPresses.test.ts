@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { makeProblem } from '../solve/problem.ts';
 import { listMocapClips } from '../../test-support/mocapClips.ts';
-import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe, trueFlips } from '../../test-support/mocapDrawings.ts';
+import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe, pressGap, trueFlips } from '../../test-support/mocapDrawings.ts';
 import { pressUntilRight } from '../../test-support/perfectUser.ts';
 import { bipedPriors } from './posePriors.ts';
 import { solveAuto, type AutoResult } from './solveAuto.ts';
@@ -14,7 +14,7 @@ const { camera } = benchmarkCameras(truth).find((c) => c.name === 'orthographic'
 const problem = makeProblem(truth.skeleton, camera);
 const drawn = drawMocap(truth, camera, { kind: 'exact' });
 const flips = trueFlips(truth, camera);
-const gap = 0.034 * (truth.mapping.figureHeight / 1.7);
+const gap = pressGap(truth);
 const options = { fps: truth.fps, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups };
 
 /** The (frame, segment) choices whose two solutions lie more than `gap` apart and that are wrong. */

@@ -9,7 +9,7 @@ import { solveFrames } from '../solve/solveSequence.ts';
 import { bvhSkeletonPositions, bvhToSkeleton } from '../formats/bvh/bvhToSkeleton.ts';
 import { parseBvh } from '../formats/bvh/parseBvh.ts';
 import { listMocapClips, readMocapClip } from '../../test-support/mocapClips.ts';
-import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe, trueFlips } from '../../test-support/mocapDrawings.ts';
+import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe, pressGap, trueFlips } from '../../test-support/mocapDrawings.ts';
 import { expectVecClose } from '../../test-support/closeTo.ts';
 import { FRONT_ORTHO as ortho } from '../../test-support/cameraFixtures.ts';
 import { bipedPriors, bipedPriorsByName, priorCost } from './posePriors.ts';
@@ -59,7 +59,7 @@ function mirroredExactly(clipFile: string, cameraName: string, end: RegExp): { s
   const picked = truth.skeleton.segments.flatMap((_, s) => (end.test(name(s)) ? [s] : []));
   const wrong: string[] = [];
   auto.diagnostics.forEach((d, t) => {
-    for (const f of d.flips) if (picked.includes(f.segment) && f.rootGap > 0.034 * (truth.mapping.figureHeight / 1.7) && auto.frames[t].pose.flips[f.segment] !== flips[t][f.segment]) wrong.push(`${name(f.segment)}@${t}`);
+    for (const f of d.flips) if (picked.includes(f.segment) && f.rootGap > pressGap(truth) && auto.frames[t].pose.flips[f.segment] !== flips[t][f.segment]) wrong.push(`${name(f.segment)}@${t}`);
   });
   return { segments: picked.length, wrong };
 }
@@ -200,7 +200,7 @@ describe('solveAuto (the sequence solve)', () => {
     const priors = bipedPriors(truth.skeleton, truth.mapping.bipedJoint);
     const totals = { together: 0, apart: 0, wrongTogether: 0, wrongApart: 0 };
     const wrong = (auto: ReturnType<typeof solveAuto>, flips: ReturnType<typeof trueFlips>) =>
-      auto.diagnostics.reduce((n, d, t) => n + d.flips.filter((f) => f.rootGap > 0.034 * (truth.mapping.figureHeight / 1.7) && auto.frames[t].pose.flips[f.segment] !== flips[t][f.segment]).length, 0);
+      auto.diagnostics.reduce((n, d, t) => n + d.flips.filter((f) => f.rootGap > pressGap(truth) && auto.frames[t].pose.flips[f.segment] !== flips[t][f.segment]).length, 0);
     for (const { name, camera } of benchmarkCameras(truth)) {
       const problem = makeProblem(truth.skeleton, camera);
       const frames = drawMocap(truth, camera, { kind: 'exact' });
