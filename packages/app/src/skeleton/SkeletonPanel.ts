@@ -1,5 +1,6 @@
 import {
   resolveRigidGroups,
+  segmentByEnds,
   segmentRestLength,
   SKELETON_TEMPLATES,
   type Grid,
@@ -237,8 +238,12 @@ export class SkeletonPanel {
           ),
         );
         const nameOf = new Map(sk.points.map((p) => [p.id, p.name]));
+        const segmentOf = segmentByEnds(sk);
         const segmentIds = (pairs: [string, string][]) =>
-          pairs.flatMap(([a, b]) => sk.segments.filter((x) => (x.a === a && x.b === b) || (x.a === b && x.b === a)).map((x) => x.id));
+          pairs.flatMap(([a, b]) => {
+            const index = segmentOf(a, b);
+            return index === undefined ? [] : [sk.segments[index].id];
+          });
         bodyList.replaceChildren(
           ...(sk.rigidGroups ?? []).map((g, i) => {
             const ids = segmentIds(g.segments);

@@ -1,7 +1,7 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { makeSkeleton } from '../skeleton/skeleton.ts';
-import { documentSkeleton, skeletonToDocument } from './documentSkeleton.ts';
+import { documentSkeleton, segmentByEnds, skeletonToDocument } from './documentSkeleton.ts';
 import { parseDocument } from './loadDocument.ts';
 import type { ProjectDocument } from './schema.ts';
 import { serializeDocument } from './serializeDocument.ts';
@@ -41,6 +41,15 @@ describe('the document skeleton as a core skeleton', () => {
     expect(doc.points.map((p) => p.id)).toEqual(['bvh-p0', 'bvh-p1', 'bvh-p2']);
     expect(doc.segments).toEqual([{ id: 'bvh-s0', a: 'bvh-p0', b: 'bvh-p1' }, { id: 'bvh-s1', a: 'bvh-p1', b: 'bvh-p2' }]);
     expect(documentSkeleton(doc).skeleton).toEqual(core);
+  });
+
+  it('finds a segment by its two end points in either order, and none between points it does not join', () => {
+    const find = segmentByEnds(v3().scene.skeleton);
+    expect([find('p1', 'p2'), find('p2', 'p1'), find('p3', 'p2')]).toEqual([0, 0, 1]);
+    expect([find('p1', 'p3'), find('p1', 'p1'), find('p1', 'nowhere')]).toEqual([undefined, undefined, undefined]);
+    // Ids are free text: a pair of ids is not confused with another pair that reads the same run together.
+    const spaced = segmentByEnds({ points: [], segments: [{ id: 's', a: 'a b', b: 'c' }] });
+    expect([spaced('a b', 'c'), spaced('a', 'b c')]).toEqual([0, undefined]);
   });
 
   it('throws on a segment naming an unknown point, which validation never lets through', () => {

@@ -53,6 +53,16 @@ export function documentSkeleton(skeleton: DocumentSkeleton): SkeletonView {
 }
 
 /**
+ * A lookup of the document skeleton's segments by their two end points' ids, in either order: the
+ * segment's index, or undefined (a valid project joins two points by one segment at most).
+ */
+export function segmentByEnds(skeleton: DocumentSkeleton): (a: string, b: string) => SegmentId | undefined {
+  const key = (a: string, b: string) => JSON.stringify(a < b ? [a, b] : [b, a]);
+  const byEnds = new Map(skeleton.segments.map((s, i) => [key(s.a, s.b), i]));
+  return (a, b) => byEnds.get(key(a, b));
+}
+
+/**
  * The document skeleton's rigid groups in core's indices, robust to skeleton edits made since
  * they were recorded: a segment is found by its two end points (either order) and must touch the
  * group's point; a segment that no longer exists, or is listed twice, is dropped, and so is a
@@ -60,15 +70,14 @@ export function documentSkeleton(skeleton: DocumentSkeleton): SkeletonView {
  */
 export function resolveRigidGroups(skeleton: DocumentSkeleton): RigidGroup[] {
   const jointOf = new Map(skeleton.points.map((p, i) => [p.id, i]));
-  const pair = (a: string, b: string) => JSON.stringify(a < b ? [a, b] : [b, a]);
-  const segmentOf = new Map(skeleton.segments.map((s, i) => [pair(s.a, s.b), i]));
+  const segmentOf = segmentByEnds(skeleton);
   const groups: RigidGroup[] = [];
   for (const g of skeleton.rigidGroups ?? []) {
     const joint = jointOf.get(g.joint);
     if (joint === undefined) continue;
     const found = new Set<SegmentId>();
     for (const [a, b] of g.segments) {
-      const s = segmentOf.get(pair(a, b));
+      const s = segmentOf(a, b);
       if (s !== undefined && (a === g.joint || b === g.joint)) found.add(s);
     }
     if (found.size >= 2) groups.push({ joint, segments: [...found] });
