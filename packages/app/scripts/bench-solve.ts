@@ -34,7 +34,7 @@ try {
       t0 = performance.now();
       pose.flipSelected();
       // A limb in the picture plane here has no other side to carry: no solve starts.
-      if (!(pose as unknown as { solving: unknown }).solving) continue;
+      if (!(pose as unknown as { solver: { running: boolean } }).solver.running) continue;
       while (pose.solves === solves) await new Promise((r) => setTimeout(r, 0));
       if (round > 0) out.carry.push(performance.now() - t0);
     }

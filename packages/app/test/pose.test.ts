@@ -725,7 +725,7 @@ describe('pose mode', () => {
     expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe(`Flip ${name}`);
     // With the re-solve undone, a flip is just a flip: nothing solves the sequence behind the animator's back.
     await app.page.keyboard.press('r');
-    expect(await app.page.evaluate(() => (window.__flipbook3d!.app.pose as unknown as { solving: unknown }).solving)).toBeNull();
+    expect(await app.page.evaluate(() => (window.__flipbook3d!.app.pose as unknown as { solver: { running: boolean } }).solver.running)).toBe(false);
     expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe(`Flip ${name}`);
     expect(await solves()).toBe(n + 2);
   });

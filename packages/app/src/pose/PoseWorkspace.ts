@@ -5,8 +5,6 @@ import {
   projectPoint,
   residualPx,
   strainedSegments,
-  type AutoResult,
-  type FrameInput,
   type PixelPoint,
   type ProjectDocument,
   type SegmentId,
@@ -48,7 +46,9 @@ import {
   type PoseRig,
   type PoseSolve,
 } from './posing.ts';
-import type { FrameNotes, SolveProgress, SolveReply, SolveRequest } from './solveWorker.ts';
+import { changesSince, reuseOf, type SequenceInputs, type SolvedSequence } from './solvedSequence.ts';
+import { SolveRunner } from './solveRunner.ts';
+import type { FrameNotes, SolveRequest } from './solveWorker.ts';
 import './pose.css';
 
 /** Room (CSS pixels) the overlay canvas keeps beyond the bands when it is reallocated, so small moves do not reallocate it. */
@@ -105,30 +105,6 @@ export interface MoveTiming {
 /** What a flip without a selected limb says. */
 const SELECT_A_LIMB = 'Select a limb to flip: click its band, or a node below it.';
 
-/** A sequence solve under way in the worker. */
-interface Solving {
-  worker: Worker;
-  /** The frame range asked for (0-based, inclusive), the posed drawings in it and their inputs. */
-  from: number;
-  to: number;
-  frameIds: string[];
-  frames: FrameInput[];
-  skeleton: unknown;
-  camera: unknown;
-  cancel?: () => void;
-}
-
-/** The last sequence solve, applied to every drawing it solved: what a re-solve after a flip or pin starts from. */
-interface SolvedSequence extends Omit<Solving, 'worker' | 'cancel'> {
-  result: AutoResult;
-  /** The project as the solve left it: a flip or pin carries through only from there (not after an undo of it, or a drag). */
-  applied: ProjectDocument;
-}
-
-/** Whether two lists of points (drawn targets, or pins) are the same, point by point. */
-const samePoints = (a: readonly (readonly number[] | undefined)[], b: readonly (readonly number[] | undefined)[]) =>
-  a.length === b.length && a.every((p, j) => (p && b[j] ? p.every((v, i) => v === b[j]![i]) : p === b[j]));
-
 /**
  * Pose mode: the skeleton's projection over the current drawing as rubber bands with grabbable
  * nodes, coloured by toward/away; dragging a node re-poses the 3D skeleton on every pointer move
@@ -147,12 +123,7 @@ export class PoseWorkspace {
   readonly commands: Command[];
   readonly figure: PoseFigure;
   private drag: Drag | null = null;
-  private solving: Solving | null = null;
-  /**
-   * The solve's worker, kept from one solve to the next: a new one loads the core again, which
-   * took 0.3–0.4 s of the demo's 0.35–0.45 s solves in the dev server. A cancel or failure ends it.
-   */
-  private worker: Worker | null = null;
+  private solver = new SolveRunner();
   private solved: SolvedSequence | null = null;
   /** The last sequence solves' notes by frame id: a new map after each solve. */
   private notes: ReadonlyMap<string, FrameNotes> = new Map();
@@ -504,45 +475,13 @@ export class PoseWorkspace {
   private carryConstraints(lead: string): boolean {
     const last = this.solved;
     const rig = this.rig;
-    if (!last || !rig || this.solving) return false;
+    if (!last || !rig || this.solver.running) return false;
     const doc = this.store.document;
     const { indices, frames } = sequenceInput(rig, doc, last.from, last.to);
-    const changed = this.changesSince(doc, indices, frames);
+    const changed = changesSince(last, doc, indices, frames);
     if (!changed || (!changed.segments.length && !changed.pins)) return false;
     void this.solveSequence(last.from, last.to, lead);
     return true;
-  }
-
-  /**
-   * What changed in the posed drawings `indices` (with inputs `frames`) since the last sequence
-   * solve: the limbs whose flips did and whether any pin did. Null where anything else did — the
-   * skeleton, the camera, which drawings are posed or what is drawn on them.
-   */
-  private changesSince(doc: ProjectDocument, indices: number[], frames: FrameInput[]): { segments: SegmentId[]; pins: boolean } | null {
-    const last = this.solved;
-    if (!last || last.skeleton !== doc.scene.skeleton || last.camera !== doc.scene.camera) return null;
-    if (last.frameIds.length !== indices.length || indices.some((i, k) => doc.frames[i].id !== last.frameIds[k])) return null;
-    const segments = new Set<SegmentId>();
-    let pins = false;
-    for (let k = 0; k < frames.length; k++) {
-      const before = last.frames[k];
-      const now = frames[k];
-      if (!samePoints(before.targets, now.targets)) return null;
-      if (!samePoints(before.pins ?? [], now.pins ?? [])) pins = true;
-      const count = Math.max(before.flips?.length ?? 0, now.flips?.length ?? 0);
-      for (let seg = 0; seg < count; seg++) if (before.flips?.[seg] !== now.flips?.[seg]) segments.add(seg);
-    }
-    return { segments: [...segments], pins };
-  }
-
-  /**
-   * The last sequence solve and the limbs to solve again, where only flips changed since it (see
-   * {@link changesSince}). A pin can change the tree the solve walks (it roots at the joint pinned
-   * most), so after one the whole sequence is solved again.
-   */
-  private reusable(doc: ProjectDocument, indices: number[], frames: FrameInput[]): SolveRequest['reuse'] {
-    const changed = this.changesSince(doc, indices, frames);
-    return changed && !changed.pins && this.solved ? { result: this.solved.result, segments: changed.segments } : null;
   }
 
   /**
@@ -629,79 +568,59 @@ export class PoseWorkspace {
    * changed since the last solve of the same drawings, it reuses that one (see {@link reusable}).
    * `lead` starts the message it ends with.
    */
-  solveSequence(from = 0, to = this.store.document.frames.length - 1, lead = ''): Promise<string> {
+  async solveSequence(from = 0, to = this.store.document.frames.length - 1, lead = ''): Promise<string> {
     const rig = this.rig;
-    if (!rig) return Promise.resolve('No skeleton to solve.');
-    if (this.solving) return Promise.resolve('A sequence solve is already running.');
+    if (!rig) return 'No skeleton to solve.';
+    if (this.solver.running) return 'A sequence solve is already running.';
     const doc = this.store.document;
     const { indices, frames, fps } = sequenceInput(rig, doc, from, to);
     if (indices.length < 1) {
       const m = 'Pose at least one drawing in the range first: drag the nodes onto it.';
       this.notify(m);
-      return Promise.resolve(m);
+      return m;
     }
-    const worker = (this.worker ??= new Worker(new URL('./solveWorker.ts', import.meta.url), { type: 'module' }));
-    const solving: Solving = { worker, from, to, frameIds: indices.map((i) => doc.frames[i].id), frames, skeleton: doc.scene.skeleton, camera: doc.scene.camera };
-    this.solving = solving;
-    this.ui.showProgress('running', `Solving ${indices.length} frames…`, null);
+    const inputs: SequenceInputs = { from, to, frameIds: indices.map((i) => doc.frames[i].id), frames, skeleton: doc.scene.skeleton, camera: doc.scene.camera };
+    const running = `Solving ${indices.length} frames…`;
+    this.ui.showProgress('running', running, null);
     const view = documentSkeleton(doc.scene.skeleton);
-    const request: SolveRequest = { skeleton: view.skeleton, camera: doc.scene.camera, frames, fps, rigidGroups: view.rigidGroups, reuse: this.reusable(doc, indices, frames) };
-    return new Promise((resolve) => {
-      const finish = (message: string, state: 'done' | 'failed') => {
-        if (state === 'failed') {
-          worker.terminate();
-          if (this.worker === worker) this.worker = null;
-        }
-        if (this.solving === solving) this.solving = null;
-        this.lastSolve = message;
-        this.ui.showProgress(state, message);
-        this.solves++;
-        resolve(message);
-      };
-      solving.cancel = () => finish('Sequence solve cancelled; nothing changed.', 'failed');
-      worker.onerror = (e) => finish(`The sequence solve failed: ${e.message}`, 'failed');
-      const running = `Solving ${indices.length} frames…`;
-      worker.onmessage = (e: MessageEvent<SolveReply | SolveProgress>) => {
-        if ('progress' in e.data) {
-          const { done, total } = e.data.progress;
-          if (this.solving === solving) this.ui.showProgress('running', running, total > 0 ? done / total : 1);
-          return;
-        }
-        const reply = e.data;
-        if (!reply.ok) return finish(`The sequence solve failed: ${reply.message}`, 'failed');
-        const now = this.store.document;
-        if (now.scene.skeleton !== solving.skeleton || now.scene.camera !== solving.camera) {
-          return finish('The skeleton or camera changed while solving; solve again.', 'failed');
-        }
-        const at = new Map(now.frames.map((f, i) => [f.id, i]));
-        const keep = solving.frameIds.flatMap((id, k) => (at.has(id) && now.scene.poses[id] ? [k] : []));
-        // The notes first: applying the poses redraws the panel and the limb track, which read them.
-        this.notes = new Map([...this.notes, ...solving.frameIds.map((id, k) => [id, reply.notes[k]] as const)]);
-        const { result } = reply;
-        this.store.apply('Solve sequence', (d) => applySequence(rig, d, keep.map((k) => at.get(solving.frameIds[k])!), keep.map((k) => result.frames[k].pose.positions)));
-        // A later flip re-solves from this only if it is what every drawing it solved now shows.
-        const { from, to, frameIds, frames, skeleton, camera } = solving;
-        this.solved = keep.length === frameIds.length ? { from, to, frameIds, frames, skeleton, camera, result, applied: this.store.document } : null;
-        const uncertain = reply.notes.reduce((n, f) => n + f.uncertain.length, 0);
-        // Limbs and frames, not limb-frames: a count above the figure's limbs reads as nonsense.
-        const tooLong = new Set(reply.notes.flatMap((f) => f.drawnTooLong)).size;
-        const tooLongFrames = reply.notes.filter((f) => f.drawnTooLong.length).length;
-        const props = result.proportionErrors.map((p) => `${segmentName(rig, p.segment)} ×${p.factor.toFixed(2)}`).join(', ');
-        finish(
-          `${lead}Solved ${keep.length} frames. ${uncertain ? `${uncertain} flip${uncertain > 1 ? 's' : ''} to check` : 'No flip to check'}` +
-            `${tooLong ? `, ${tooLong} limb${tooLong > 1 ? 's' : ''} drawn too long in ${tooLongFrames} frame${tooLongFrames > 1 ? 's' : ''}` : ''}${props ? `; drawn long throughout: ${props}` : ''}.`,
-          'done',
-        );
-        // Flips and pins made while it ran carry through in turn.
-        this.carryConstraints('Carried what was flipped or pinned while solving. ');
-      };
-      worker.postMessage(request);
-    });
+    const reuse = this.solved ? reuseOf(this.solved, changesSince(this.solved, doc, indices, frames)) : null;
+    const request: SolveRequest = { skeleton: view.skeleton, camera: doc.scene.camera, frames, fps, rigidGroups: view.rigidGroups, reuse };
+    const reply = await this.solver.run(request, (fraction) => this.ui.showProgress('running', running, fraction));
+    const finish = (message: string, state: 'done' | 'failed') => {
+      this.lastSolve = message;
+      this.ui.showProgress(state, message);
+      this.solves++;
+      return message;
+    };
+    if (!reply.ok) return finish(reply.message, 'failed');
+    const now = this.store.document;
+    if (now.scene.skeleton !== inputs.skeleton || now.scene.camera !== inputs.camera) return finish('The skeleton or camera changed while solving; solve again.', 'failed');
+    const at = new Map(now.frames.map((f, i) => [f.id, i]));
+    const keep = inputs.frameIds.flatMap((id, k) => (at.has(id) && now.scene.poses[id] ? [k] : []));
+    // The notes first: applying the poses redraws the panel and the limb track, which read them.
+    this.notes = new Map([...this.notes, ...inputs.frameIds.map((id, k) => [id, reply.notes[k]] as const)]);
+    const { result } = reply;
+    this.store.apply('Solve sequence', (d) => applySequence(rig, d, keep.map((k) => at.get(inputs.frameIds[k])!), keep.map((k) => result.frames[k].pose.positions)));
+    // A later flip re-solves from this only if it is what every drawing it solved now shows.
+    this.solved = keep.length === inputs.frameIds.length ? { ...inputs, result, applied: this.store.document } : null;
+    const uncertain = reply.notes.reduce((n, f) => n + f.uncertain.length, 0);
+    // Limbs and frames, not limb-frames: a count above the figure's limbs reads as nonsense.
+    const tooLong = new Set(reply.notes.flatMap((f) => f.drawnTooLong)).size;
+    const tooLongFrames = reply.notes.filter((f) => f.drawnTooLong.length).length;
+    const props = result.proportionErrors.map((p) => `${segmentName(rig, p.segment)} ×${p.factor.toFixed(2)}`).join(', ');
+    const message = finish(
+      `${lead}Solved ${keep.length} frames. ${uncertain ? `${uncertain} flip${uncertain > 1 ? 's' : ''} to check` : 'No flip to check'}` +
+        `${tooLong ? `, ${tooLong} limb${tooLong > 1 ? 's' : ''} drawn too long in ${tooLongFrames} frame${tooLongFrames > 1 ? 's' : ''}` : ''}${props ? `; drawn long throughout: ${props}` : ''}.`,
+      'done',
+    );
+    // Flips and pins made while it ran carry through in turn.
+    this.carryConstraints('Carried what was flipped or pinned while solving. ');
+    return message;
   }
 
   /** Stops a running sequence solve. */
   cancelSolve(): void {
-    this.solving?.cancel?.();
+    this.solver.cancel();
   }
 
   private buildCommands(): Command[] {
