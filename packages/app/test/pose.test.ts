@@ -634,7 +634,7 @@ describe('pose mode', () => {
     expect(message).toMatch(new RegExp(`^Solved ${out.frames.length} frames\\. \\d+ flips to check`));
     // Limbs drawn too long are counted as limbs and frames, from the solve's notes.
     const tooLong = await app.page.evaluate(() => {
-      const notes = [...(window.__flipbook3d!.app.pose as unknown as { notes: Map<string, { drawnTooLong: number[] }> }).notes.values()];
+      const notes = [...(window.__flipbook3d!.app.pose as unknown as { notes(): Map<string, { drawnTooLong: number[] }> }).notes().values()];
       return { limbs: new Set(notes.flatMap((n) => n.drawnTooLong)).size, frames: notes.filter((n) => n.drawnTooLong.length).length };
     });
     expect(tooLong.limbs).toBeLessThanOrEqual(out.scene.skeleton.segments.length);
@@ -786,6 +786,64 @@ describe('pose mode', () => {
     });
     expect(message).toBe('Sequence solve cancelled; nothing changed.');
     expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.canUndo)).toBe(false);
+  });
+
+  it('keeps a drawing redrawn while the solve runs as the animator left it, and solves the rest', async () => {
+    // Frame 1's stored pose nudged off its solution, so the solve visibly rewrites it.
+    const nudged = structuredClone(demo);
+    const firstPose = nudged.scene.poses[nudged.frames[0].id];
+    for (const p of Object.values(firstPose.positions)) p[0] += 0.01;
+    await load(nudged, 9);
+    const { joint } = names(demo);
+    const wrist = joint('leftWrist');
+    // The worker's request is held until the drag is done, so the drag certainly lands mid-solve.
+    await app.page.evaluate(() => {
+      const w = window as unknown as { __release: () => void; __done: Promise<string> };
+      const post = Worker.prototype.postMessage;
+      Worker.prototype.postMessage = function (this: Worker, ...args: unknown[]) {
+        Worker.prototype.postMessage = post;
+        w.__release = () => (post as (...a: unknown[]) => void).apply(this, args);
+      } as typeof Worker.prototype.postMessage;
+      w.__done = window.__flipbook3d!.app.pose.solveSequence();
+    });
+    const before = await documentOf(app.page);
+    const s = await shown();
+    await focus(s.targets[wrist]!);
+    const from = await client(s.targets[wrist]!);
+    await drag(from, { x: from.x + 25, y: from.y - 15 });
+    const dragged = await documentOf(app.page);
+    const id = dragged.frames[9].id;
+    expect(dragged.scene.poses[id]).not.toEqual(before.scene.poses[id]);
+    const message = await app.page.evaluate(() => {
+      const w = window as unknown as { __release: () => void; __done: Promise<string> };
+      w.__release();
+      return w.__done;
+    });
+    expect(message).toMatch(/^Solved 18 frames\. .* 1 drawing changed while solving kept its pose\.$/);
+    const after = await documentOf(app.page);
+    expect(after.scene.poses[id]).toEqual(dragged.scene.poses[id]);
+    // The others took the solve's poses: the nudged first frame, for one, moved.
+    const first = after.frames[0].id;
+    expect(after.scene.poses[first].positions).not.toEqual(firstPose.positions);
+    expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Solve sequence');
+  });
+
+  it('shows a solve\'s flips to check only while the frame shows the solve\'s pose on the same skeleton: not after an undo or a skeleton edit', async () => {
+    await load(structuredClone(demo), 9);
+    await app.page.evaluate(() => window.__flipbook3d!.app.pose.solveSequence());
+    const checks = app.page.locator('.pose-checks');
+    await expect.poll(() => checks.textContent()).toMatch(/^Check the flip of /);
+    // A new skeleton (as any skeleton edit makes) says nothing of the notes' limbs: they go, and come back with the undo.
+    await app.page.evaluate(() => {
+      const a = window.__flipbook3d!.app;
+      a.store.apply('Edit skeleton', (d) => ({ ...d, scene: { ...d.scene, skeleton: { ...d.scene.skeleton } } }));
+    });
+    await expect.poll(() => checks.textContent()).toBe('');
+    await app.page.keyboard.press('Control+z');
+    await expect.poll(() => checks.textContent()).toMatch(/^Check the flip of /);
+    // Undoing the solve takes its notes away with its poses.
+    await app.page.keyboard.press('Control+z');
+    await expect.poll(() => checks.textContent()).toBe('');
   });
 
   it('makes inbetweens between two keys, eases them, retimes a key by dragging it on the timeline, and plays the 3D motion in every view', async () => {

@@ -20,6 +20,7 @@ import type { DocumentStore } from '../state/DocumentStore.ts';
 import { newId } from '../state/newId.ts';
 import type { Session } from '../state/Session.ts';
 import { h, icon } from '../ui/dom.ts';
+import { plural } from '../ui/plural.ts';
 import type { BuildWorkspace } from '../viewport/BuildWorkspace.ts';
 import { download, fileStem } from './download.ts';
 import { readTextFiles } from './readFiles.ts';
@@ -205,7 +206,7 @@ export class InterchangePanel {
     this.lastError = null;
     const notes = [
       brokenSegments.length ? `closed loops broken at ${brokenSegments.join(', ')} (every point still moves exactly)` : '',
-      motion.filled.length ? `${motion.filled.length} unposed drawing${motion.filled.length === 1 ? '' : 's'} show the nearest posed one` : '',
+      motion.filled.length ? `${plural(motion.filled.length, 'unposed drawing')} show${motion.filled.length === 1 ? 's' : ''} the nearest posed one` : '',
       ...r.value.notes,
     ].filter(Boolean);
     this.host.notify(`Exported ${fileName}: ${motion.frames.length} frames at ${+motion.fps.toFixed(3)} fps${notes.length ? `; ${notes.join('; ')}` : ''}.`);

@@ -16,6 +16,7 @@ import type { DocumentStore } from '../state/DocumentStore.ts';
 import type { Session } from '../state/Session.ts';
 import type { Command } from '../ui/commands.ts';
 import { h } from '../ui/dom.ts';
+import { plural } from '../ui/plural.ts';
 import type { SheetView } from '../view/SheetView.ts';
 import { bandsBounds, drawBands } from './drawBands.ts';
 import { flipColour, foreshortening } from './flipColour.ts';
@@ -32,6 +33,7 @@ import {
   flipSolve,
   flipsOf,
   framePose,
+  keyFrames,
   motionAt,
   moveKey,
   pinSolve,
@@ -46,7 +48,7 @@ import {
   type PoseRig,
   type PoseSolve,
 } from './posing.ts';
-import { changesSince, reuseOf, type SequenceInputs, type SolvedSequence } from './solvedSequence.ts';
+import { changesSince, reuseOf, sameDrawing, type SequenceInputs, type SolvedSequence } from './solvedSequence.ts';
 import { SolveRunner } from './solveRunner.ts';
 import type { FrameNotes, SolveRequest } from './solveWorker.ts';
 import './pose.css';
@@ -125,8 +127,13 @@ export class PoseWorkspace {
   private drag: Drag | null = null;
   private solver = new SolveRunner();
   private solved: SolvedSequence | null = null;
-  /** The last sequence solves' notes by frame id: a new map after each solve. */
-  private notes: ReadonlyMap<string, FrameNotes> = new Map();
+  /**
+   * The sequence solves' notes by frame id, each with the pose the solve wrote there and the
+   * skeleton it ran on: they describe that pose only, so they show while both are what the project
+   * has (not after an undo of the solve, a drag, a flip or a skeleton edit; see {@link notes}).
+   */
+  private noted = new Map<string, { entry: unknown; skeleton: unknown; notes: FrameNotes }>();
+  private notesShown: { doc: ProjectDocument | null; notes: ReadonlyMap<string, FrameNotes> } = { doc: null, notes: new Map() };
   private raf = 0;
   private spaceHeld = false;
   private pendingEvent: Pick<MoveTiming, 'event' | 'handler' | 'solved'> | null = null;
@@ -504,7 +511,8 @@ export class PoseWorkspace {
     if (flipped.length && this.carryFrom(before, `flip of ${segmentName(rig, s)}`)) return;
     this.notify(
       flipped.length
-        ? `Flipped ${segmentName(rig, s)} in ${flipped.length} posed frame${flipped.length > 1 ? 's' : ''} (${from + 1}–${to + 1}). Solve the sequence to carry it through the frames around them.`
+        ? `Flipped ${segmentName(rig, s)} in ${plural(flipped.length, 'posed frame')} (${from + 1}–${to + 1}). ` +
+            (this.solver.running ? 'It carries through the frames around them when the running solve ends.' : 'Solve the sequence to carry it through the frames around them.')
         : `No posed drawings in frames ${from + 1}–${to + 1}: pose them first.`,
     );
   }
@@ -542,7 +550,8 @@ export class PoseWorkspace {
     if (!rig) return;
     const before = this.store.document;
     this.store.apply('Make inbetweens', (doc) => bakeInbetweens(rig, doc));
-    if (this.store.document === before) this.notify('Make at least two keys first (K on a posed frame).');
+    if (this.store.document !== before) return;
+    this.notify(keyFrames(before).length < 2 ? 'Make at least two keys first (K on a posed frame).' : 'Every frame between the keys has a pose of its own: no inbetween to write.');
   }
 
   private retimeKey(from: number, to: number): void {
@@ -595,22 +604,33 @@ export class PoseWorkspace {
     if (!reply.ok) return finish(reply.message, 'failed');
     const now = this.store.document;
     if (now.scene.skeleton !== inputs.skeleton || now.scene.camera !== inputs.camera) return finish('The skeleton or camera changed while solving; solve again.', 'failed');
+    // A drawing redrawn (a drag) or taken back (an undo) while the solve ran keeps its pose: the
+    // solve's is for the drawing as it was. One whose flips or pins changed takes it, and the
+    // carry below solves again with them.
+    const current = sequenceInput(rig, now, inputs.from, inputs.to);
+    const drawnNow = new Map(current.indices.map((i, k) => [now.frames[i].id, current.frames[k]]));
+    const keep = inputs.frameIds.flatMap((id, k) => {
+      const frame = drawnNow.get(id);
+      return frame && sameDrawing(frame, inputs.frames[k]) ? [k] : [];
+    });
     const at = new Map(now.frames.map((f, i) => [f.id, i]));
-    const keep = inputs.frameIds.flatMap((id, k) => (at.has(id) && now.scene.poses[id] ? [k] : []));
-    // The notes first: applying the poses redraws the panel and the limb track, which read them.
-    this.notes = new Map([...this.notes, ...inputs.frameIds.map((id, k) => [id, reply.notes[k]] as const)]);
     const { result } = reply;
-    this.store.apply('Solve sequence', (d) => applySequence(rig, d, keep.map((k) => at.get(inputs.frameIds[k])!), keep.map((k) => result.frames[k].pose.positions)));
+    const next = applySequence(rig, now, keep.map((k) => at.get(inputs.frameIds[k])!), keep.map((k) => result.frames[k].pose.positions));
+    // The notes first: applying the poses redraws the panel and the limb track, which read them.
+    for (const k of keep) this.noted.set(inputs.frameIds[k], { entry: next.scene.poses[inputs.frameIds[k]], skeleton: next.scene.skeleton, notes: reply.notes[k] });
+    this.store.apply('Solve sequence', () => next);
     // A later flip re-solves from this only if it is what every drawing it solved now shows.
     this.solved = keep.length === inputs.frameIds.length ? { ...inputs, result, applied: this.store.document } : null;
+    const redrawn = inputs.frameIds.length - keep.length;
     const uncertain = reply.notes.reduce((n, f) => n + f.uncertain.length, 0);
     // Limbs and frames, not limb-frames: a count above the figure's limbs reads as nonsense.
     const tooLong = new Set(reply.notes.flatMap((f) => f.drawnTooLong)).size;
     const tooLongFrames = reply.notes.filter((f) => f.drawnTooLong.length).length;
     const props = result.proportionErrors.map((p) => `${segmentName(rig, p.segment)} ×${p.factor.toFixed(2)}`).join(', ');
     const message = finish(
-      `${lead}Solved ${keep.length} frames. ${uncertain ? `${uncertain} flip${uncertain > 1 ? 's' : ''} to check` : 'No flip to check'}` +
-        `${tooLong ? `, ${tooLong} limb${tooLong > 1 ? 's' : ''} drawn too long in ${tooLongFrames} frame${tooLongFrames > 1 ? 's' : ''}` : ''}${props ? `; drawn long throughout: ${props}` : ''}.`,
+      `${lead}Solved ${plural(keep.length, 'frame')}. ${uncertain ? `${plural(uncertain, 'flip')} to check` : 'No flip to check'}` +
+        `${tooLong ? `, ${plural(tooLong, 'limb')} drawn too long in ${plural(tooLongFrames, 'frame')}` : ''}${props ? `; drawn long throughout: ${props}` : ''}.` +
+        (redrawn ? ` ${plural(redrawn, 'drawing')} changed while solving kept ${redrawn > 1 ? 'their' : 'its'} pose.` : ''),
       'done',
     );
     // Flips and pins made while it ran carry through in turn.
@@ -686,12 +706,26 @@ export class PoseWorkspace {
     return [x, y];
   }
 
+  /**
+   * The sequence solves' notes on the drawings that still show the pose a solve wrote there, by
+   * frame id: one map per project state, so the limb track redraws only when it changes.
+   */
+  private notes(): ReadonlyMap<string, FrameNotes> {
+    const doc = this.store.document;
+    if (this.notesShown.doc !== doc) {
+      const notes = new Map<string, FrameNotes>();
+      for (const [id, n] of this.noted) if (doc.scene.poses[id] === n.entry && doc.scene.skeleton === n.skeleton) notes.set(id, n.notes);
+      this.notesShown = { doc, notes };
+    }
+    return this.notesShown.notes;
+  }
+
   /** Brings the overlay, the 3D figure, the key and limb tracks and the panel up to date on the next frame. */
   refresh(): void {
     this.sync3d();
     this.keys.render();
     const limb = this.rig && this.state.enabled ? this.selectedLimb(this.rig) : -1;
-    this.limbs.render(this.store.document, this.rig, limb < 0 ? null : limb, this.notes);
+    this.limbs.render(this.store.document, this.rig, limb < 0 ? null : limb, this.notes());
     // Re-queued behind the 3D views' own frame callback, so the latency sample covers both.
     cancelAnimationFrame(this.raf);
     this.raf = requestAnimationFrame(() => {
@@ -772,7 +806,7 @@ export class PoseWorkspace {
       tooLong: shown?.tooLong ?? [],
       point: this.state.point,
       segment: this.state.segment,
-      notes: frame && this.notes.get(frame.id),
+      notes: frame && this.notes().get(frame.id),
     });
     if (this.canvas.hidden === this.state.enabled) this.canvas.hidden = !this.state.enabled;
     if (!this.state.enabled || !rig || !shown) return;

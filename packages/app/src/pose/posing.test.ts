@@ -201,6 +201,11 @@ describe('frames, keys and inbetweens', () => {
       expect(framePose(rig, baked, i).positions).toEqual(framePose(rig, doc, i).positions);
     }
     expect(baked.scene.poses[baked.frames[7].id]).toBeUndefined();
+    // With a pose of its own in every frame between the keys (the demo, all drawn) there is nothing to write: no edit, so no undo step.
+    const allPosed = demoPosed();
+    expect(keyFrames(allPosed).length).toBeGreaterThan(1);
+    expect(bakeInbetweens(rig, allPosed)).toBe(allPosed);
+    expect(bakeInbetweens(rig, doc0)).toBe(doc0);
   });
 
   it('plays the motion between screen frames: moving through a drawing held on twos, exact at each drawing, every length kept', () => {

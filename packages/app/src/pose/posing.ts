@@ -11,6 +11,7 @@ import {
   makeProblem,
   oppositeFlip,
   posedDrawings,
+  posePositions,
   projectPoint,
   refineFrame,
   restFrame,
@@ -99,10 +100,7 @@ export function keyFrames(doc: ProjectDocument): number[] {
 }
 
 function entryPositions(rig: PoseRig, entry: DocumentPose): WorldPoint[] {
-  return rig.view.pointIds.map((id, j) => {
-    const p = entry.positions[id] ?? rig.rest.pose.positions[j];
-    return [p[0], p[1], p[2]];
-  });
+  return posePositions(rig.view, entry.positions) ?? rig.rest.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]);
 }
 
 /** Every segment's toward/away state in `positions`; a segment in the picture plane keeps its `fallback` state. */
@@ -307,21 +305,26 @@ export function setEase(doc: ProjectDocument, index: number, patch: Partial<Pick
 /**
  * Stores the inbetweens: every frame between the first and last key that is not itself posed gets
  * the keys' inbetween at its time (not a key), so exporters and the animator see it; frames that
- * held an older stored inbetween are recomputed. Posed drawings are left alone.
+ * held an older stored inbetween are recomputed. Posed drawings are left alone. Where there is
+ * nothing to write (fewer than two keys, or no frame between them without a pose of its own),
+ * `doc` itself comes back.
  */
 export function bakeInbetweens(rig: PoseRig, doc: ProjectDocument): ProjectDocument {
   const keys = keyFrames(doc);
   if (keys.length < 2) return doc;
   const spline = poseKeys(rig, doc);
   const poses = { ...doc.scene.poses };
+  let written = 0;
   for (let i = keys[0] + 1; i < keys[keys.length - 1]; i++) {
     const id = doc.frames[i].id;
     const old = poses[id];
     if (old && !isBaked(old)) continue;
     const positions = sampleInbetween(rig.rig, spline, drawingStart(doc, i));
     poses[id] = { ...toEntry(rig, { positions, targets: [], pins: [], explicitFlips: [] }, null), key: false };
+    written++;
   }
-  return { ...doc, scene: { ...doc.scene, poses } };
+  // Nothing to write (every frame between the keys has a pose of its own) is no edit at all.
+  return written ? { ...doc, scene: { ...doc.scene, poses } } : doc;
 }
 
 /** A stored inbetween: not a key, with nothing the animator chose (no targets, pins or flips). */

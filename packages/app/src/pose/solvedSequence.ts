@@ -27,6 +27,9 @@ export interface SequenceChanges {
 const samePoints = (a: readonly (readonly number[] | undefined)[], b: readonly (readonly number[] | undefined)[]) =>
   a.length === b.length && a.every((p, j) => (p && b[j] ? p.every((v, i) => v === b[j]![i]) : p === b[j]));
 
+/** Whether two sequence inputs have the same drawn points: the same drawing, whatever its flips and pins. */
+export const sameDrawing = (a: FrameInput, b: FrameInput): boolean => samePoints(a.targets, b.targets);
+
 /**
  * What changed in the posed drawings `indices` of `doc` (with sequence inputs `frames`) since the
  * solve `last`: the limbs whose flips did and whether any pin did. Null where anything else did —
@@ -41,7 +44,7 @@ export function changesSince(last: SolvedSequence, doc: ProjectDocument, indices
   for (let k = 0; k < frames.length; k++) {
     const before = last.frames[k];
     const now = frames[k];
-    if (!samePoints(before.targets, now.targets)) return null;
+    if (!sameDrawing(before, now)) return null;
     if (!samePoints(before.pins ?? [], now.pins ?? [])) pins = true;
     const count = Math.max(before.flips?.length ?? 0, now.flips?.length ?? 0);
     for (let seg = 0; seg < count; seg++) if (before.flips?.[seg] !== now.flips?.[seg]) segments.add(seg);

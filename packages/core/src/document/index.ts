@@ -8,6 +8,7 @@ export * from './timeline.ts';
 export * from './sceneProblems.ts';
 export * from './documentSkeleton.ts';
 export * from './documentSequence.ts';
+export * from './posePositions.ts';
 export * from './skeletonEdits.ts';
 export * from './sceneEdits.ts';
 export * from './objectSchema.ts';

@@ -48,13 +48,14 @@ describe('sceneMotion', () => {
     expect(r.value.filled).toEqual([0, 2, 3]);
   });
 
-  it('counts a pose missing a point as unposed', () => {
+  it('completes a pose missing a point added since, as the editor shows it, rather than dropping the drawing', () => {
     const doc = scene([1, 1], [true, true]);
     delete doc.scene.poses.d1.positions.p1;
     const r = sceneMotion(doc);
     if (!r.ok) throw new Error(r.error);
-    expect(r.value.filled).toEqual([1]);
-    expect(xs(r.value.frames)).toEqual([0, 0]);
+    expect(r.value.filled).toEqual([]);
+    // The head hangs from the posed foot at its rest offset.
+    expect(r.value.frames[1]).toEqual([[1, 0, 0], [1, 1, 0]]);
   });
 
   it('resamples to another frame rate by showing what is on screen at each time', () => {

@@ -1,6 +1,7 @@
 import type { WorldPoint } from '../math/vec3.ts';
 import type { Skeleton } from '../skeleton/skeleton.ts';
 import { documentSkeleton } from './documentSkeleton.ts';
+import { posePositions } from './posePositions.ts';
 import type { ProjectDocument } from './schema.ts';
 
 /** Options of {@link sceneMotion}. */
@@ -20,8 +21,9 @@ export interface SceneMotion {
   /** Per output frame, the index of the drawing on screen (see `filled` for where its pose came from). */
   drawing: number[];
   /**
-   * Drawings (by index) with no complete 3D pose — unposed, or missing some point — whose screen
-   * time shows the nearest posed drawing instead (the earlier one on a tie).
+   * Drawings (by index) with no 3D pose whose screen time shows the nearest posed drawing instead
+   * (the earlier one on a tie). A pose that lacks points added to the skeleton since is no gap: it
+   * is completed as the editor shows it ({@link posePositions}).
    */
   filled: number[];
 }
@@ -41,14 +43,7 @@ export function sceneMotion(doc: ProjectDocument, options: Partial<SceneMotionOp
   if (view.pointIds.length === 0) return { ok: false, error: 'the scene has no skeleton to export (build or import one first)' };
   const posed = doc.frames.map((f) => {
     const positions = doc.scene.poses[f.id]?.positions;
-    if (!positions) return null;
-    const out: WorldPoint[] = [];
-    for (const id of view.pointIds) {
-      const p = positions[id];
-      if (!p) return null;
-      out.push([p[0], p[1], p[2]]);
-    }
-    return out;
+    return positions ? posePositions(view, positions) : null;
   });
   const posedIndices = posed.flatMap((p, i) => (p ? [i] : []));
   if (posedIndices.length === 0) return { ok: false, error: 'no drawing has a 3D pose yet (lift or pose the drawings first)' };
