@@ -22,7 +22,7 @@ import {
 } from '@flipbook3d/core';
 import { dragSolve, framePose, poseKeys, poseRig } from '../src/pose/posing.ts';
 import { countInRect, line, meanColour, openApp, penStroke, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
-import { documentOf, placement, toClient } from './sheet.ts';
+import { documentOf, placement, sessionOf, toClient } from './sheet.ts';
 import { rendered, viewPixel } from './viewport.ts';
 
 let app: AppHarness;
@@ -1045,5 +1045,44 @@ describe('pose mode', () => {
     expect((await shown()).positions[hips]).toEqual(before.positions[hips]);
     await page.keyboard.press('i');
     expect((await poseOf(0)).pins).toEqual({});
+  });
+  it('poses a node with one finger, pans with a finger elsewhere and never draws in pose mode; once a pen is used, fingers only navigate', async () => {
+    // A fresh page: no pen has touched its sheet yet.
+    await openApp(app);
+    await load(structuredClone(demo), 9);
+    const { page, cdp } = app;
+    const { joint } = names(demo);
+    const wrist = joint('leftWrist');
+    const strokes = async () => (await documentOf(page)).frames[9].layers.rough.strokes.length;
+    const before = await strokes();
+    const touchDrag = async (from: { x: number; y: number }, dx: number, dy: number) => {
+      await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x: from.x, y: from.y }] });
+      for (let i = 1; i <= 6; i++) await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: [{ x: from.x + (i * dx) / 6, y: from.y + (i * dy) / 6 }] });
+      await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+      await settle(page);
+    };
+    const s = await shown();
+    await focus(s.targets[wrist]!);
+    const node = await client(s.targets[wrist]!);
+    await touchDrag(node, 30, -20);
+    expect(await page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Pose leftWrist');
+    const moved = (await shown()).targets[wrist]!;
+    const at = await client(moved);
+    expect(Math.hypot(at.x - node.x - 30, at.y - node.y + 20)).toBeLessThan(2);
+    // Off the nodes a finger pans the sheet.
+    const view = (await sessionOf(page)).view;
+    await touchDrag({ x: node.x + 150, y: node.y + 150 }, 40, 10);
+    const panned = (await sessionOf(page)).view;
+    expect([panned.panX - view.panX, panned.panY - view.panY]).toEqual([expect.closeTo(40, 0), expect.closeTo(10, 0)]);
+    expect(await strokes()).toBe(before);
+    // A pen on the sheet (here a pen press on a node, which poses) leaves fingers to navigate: a finger on a node pans.
+    const p = await client((await shown()).targets[wrist]!);
+    await penStroke(cdp, [{ x: p.x, y: p.y, pressure: 0.5 }, { x: p.x + 5, y: p.y, pressure: 0.5 }]);
+    const posed = await documentOf(page);
+    const v2 = (await sessionOf(page)).view;
+    await touchDrag(await client((await shown()).targets[wrist]!), 20, 0);
+    expect((await documentOf(page)).scene.poses).toEqual(posed.scene.poses);
+    expect((await sessionOf(page)).view.panX - v2.panX).toBeCloseTo(20, 0);
+    expect(await strokes()).toBe(before);
   });
 });

@@ -82,6 +82,8 @@ export interface PoseDisplay {
 
 interface Drag {
   pointerId: number;
+  /** Made with a finger. */
+  touch: boolean;
   frame: number;
   joint: number;
   base: FramePose;
@@ -233,6 +235,7 @@ export class PoseWorkspace {
       return;
     }
     this.state = { ...this.state, enabled };
+    this.sheet.fingersPan = enabled;
     if (enabled) {
       this.build.skel.set({ mode: 'view', ...(this.build.skel.state.layout === 'sheet' ? { layout: 'sheet+3d' as const } : {}) });
       // The backdrop's as-built skeleton would sit under the posed one: hide the 3D scene while posing.
@@ -355,13 +358,25 @@ export class PoseWorkspace {
   }
 
   private down(e: PointerEvent): void {
-    if (!this.state.enabled || this.drag) return;
-    // Panning (Space, middle button), the other buttons, touch gestures and the pen's eraser go on to the light table.
-    if (e.button !== 0 || this.spaceHeld || e.pointerType === 'touch' || (e.buttons & 32) !== 0) return;
-    e.stopPropagation();
-    e.preventDefault();
+    if (!this.state.enabled) return;
+    if (this.drag) {
+      // A second finger during a finger's drag means a gesture, not a pose: the drag is dropped.
+      if (e.pointerType === 'touch' && this.drag.touch) {
+        e.stopPropagation();
+        this.cancelDrag();
+        this.refresh();
+      }
+      return;
+    }
+    // Panning (Space, middle button), the other buttons and the pen's eraser go on to the light table.
+    if (e.button !== 0 || this.spaceHeld || (e.buttons & 32) !== 0) return;
     const [x, y] = this.local(e);
     const joint = this.nodeAt(x, y);
+    // One finger on a node poses it; elsewhere, or once a pen is in use (fingers then only
+    // navigate), a finger goes on to the light table, which pans with it in pose mode.
+    if (e.pointerType === 'touch' && (joint === null || this.sheet.penSeen)) return;
+    e.stopPropagation();
+    e.preventDefault();
     const shown = this.display();
     if (joint === null || !shown) {
       this.select(null, this.segmentAt(x, y));
@@ -377,7 +392,7 @@ export class PoseWorkspace {
     (e.target as Element).setPointerCapture?.(e.pointerId);
     this.onDragStart?.();
     this.build.setInteracting(true);
-    this.drag = { pointerId: e.pointerId, frame: shown.frame, joint, base: shown.pose, cursor: this.sheet.toSheet(e.clientX, e.clientY), result: null };
+    this.drag = { pointerId: e.pointerId, touch: e.pointerType === 'touch', frame: shown.frame, joint, base: shown.pose, cursor: this.sheet.toSheet(e.clientX, e.clientY), result: null };
     this.refresh();
   }
 

@@ -59,6 +59,8 @@ export class SheetView {
   private pinchStart: { dist: number; cx: number; cy: number; view: ViewTransform } | null = null;
   private penDown = false;
   private sawPen = false;
+  /** While set (pose mode), one finger pans the sheet instead of using the drawing tool. */
+  fingersPan = false;
   private spaceHeld = false;
   private cursor: { x: number; y: number } | null = null;
   private userMovedView = false;
@@ -113,6 +115,11 @@ export class SheetView {
     const h = this.element.clientHeight || 600;
     const zoom = Math.min((w - 48) / width, (h - 48) / height);
     this.session.set({ view: { zoom, panX: (w - width * zoom) / 2, panY: (h - height * zoom) / 2 } });
+  }
+
+  /** Whether a pen has touched the sheet: from then on fingers only navigate (palm rejection). */
+  get penSeen(): boolean {
+    return this.sawPen;
   }
 
   /** Converts a client (page) position to sheet pixels. */
@@ -309,6 +316,8 @@ export class SheetView {
     el.addEventListener('contextmenu', (e) => e.preventDefault());
     el.addEventListener('wheel', (e) => this.onWheel(e), { passive: false });
     el.addEventListener('pointerdown', (e) => this.onDown(e));
+    // Seen on the way down, so a pen used in pose mode (whose handler stops the event above the overlay) counts too.
+    this.element.addEventListener('pointerdown', (e) => e.pointerType === 'pen' && (this.sawPen = true), { capture: true });
     el.addEventListener('pointermove', (e) => this.onMove(e));
     el.addEventListener('pointerup', (e) => this.onUp(e, false));
     el.addEventListener('pointercancel', (e) => this.onUp(e, true));
@@ -340,7 +349,6 @@ export class SheetView {
   private onDown(e: PointerEvent): void {
     if (e.pointerType === 'pen') {
       this.penDown = true;
-      this.sawPen = true;
       // Palm rejection: a pen landing ends whatever a resting palm had started.
       if (this.gesture && (this.gesture.kind === 'pinch' || this.gesture.pointerId !== e.pointerId)) this.abortGesture();
       this.touches.clear();
@@ -361,7 +369,7 @@ export class SheetView {
     const [x, y] = this.toSheet(e.clientX, e.clientY);
     const s = this.session.state;
     const middle = e.button === 1;
-    const fingerPans = e.pointerType === 'touch' && this.sawPen;
+    const fingerPans = e.pointerType === 'touch' && (this.sawPen || this.fingersPan);
     if (this.spaceHeld || middle || fingerPans) {
       this.gesture = { kind: 'pan', pointerId: e.pointerId, lastX: e.clientX, lastY: e.clientY };
       this.overlay.style.cursor = 'grabbing';
