@@ -1,21 +1,21 @@
-import { spawnSync } from 'node:child_process';
-import { mkdtempSync, readdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { execFileSync, spawn, spawnSync } from 'node:child_process';
+import { mkdirSync, mkdtempSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { afterAll, describe, expect, it } from 'vitest';
 import { CliError } from './verb.ts';
-import { writeFileAtomic } from './writeOutput.ts';
+import { writeOutputs } from './writeOutput.ts';
 
 const dir = mkdtempSync(join(tmpdir(), 'flipbook3d-write-'));
 afterAll(() => rmSync(dir, { recursive: true, force: true }));
 const entries = () => readdirSync(dir).sort();
 
-describe('writeFileAtomic', () => {
+describe('writeOutputs', () => {
   it('writes every chunk in order and replaces an existing file', async () => {
     const out = join(dir, 'a.json');
     writeFileSync(out, 'old');
-    await writeFileAtomic(out, ['{"a":', '[1,2]', '}']);
+    await writeOutputs([{ path: out, chunks: ['{"a":', '[1,2]', '}'] }], []);
     expect(readFileSync(out, 'utf8')).toBe('{"a":[1,2]}');
     expect(entries()).toEqual(['a.json']);
   });
@@ -27,16 +27,61 @@ describe('writeFileAtomic', () => {
       yield 'half a file';
       throw new Error('solver exploded');
     }
-    await expect(writeFileAtomic(out, failing())).rejects.toThrow('solver exploded');
+    await expect(writeOutputs([{ path: out, chunks: failing() }], [])).rejects.toThrow('solver exploded');
     expect(readFileSync(out, 'utf8')).toBe('keep');
     expect(entries()).toEqual(['a.json', 'b.json']);
   });
 
   it('reports a missing folder as a plain sentence with exit status 1', async () => {
     const out = join(dir, 'missing', 'c.json');
-    const failure = await writeFileAtomic(out, ['x']).catch((e: unknown) => e);
+    const failure = await writeOutputs([{ path: out, chunks: ['x'] }], []).catch((e: unknown) => e);
     expect(failure).toBeInstanceOf(CliError);
     expect(failure).toMatchObject({ message: `cannot write ${out}: no such file or directory`, exitCode: 1 });
+  });
+
+  it('leaves every output as it was when one of them cannot be written, and renames none before all are written', async () => {
+    const poses = join(dir, 'poses.json');
+    writeFileSync(poses, 'old poses');
+    const failure = await writeOutputs([{ path: poses, chunks: ['new poses'] }, { path: join(dir, 'missing', 'check.json'), chunks: ['[]'] }], []).catch((e: unknown) => e);
+    expect(failure).toMatchObject({ exitCode: 1 });
+    expect(readFileSync(poses, 'utf8')).toBe('old poses');
+    expect(entries().filter((n) => n.endsWith('.tmp'))).toEqual([]);
+  });
+
+  it('refuses, before writing anything, an output that is an input (by any name) or two outputs to one file', async () => {
+    const input = join(dir, 'scene.flipbook3d');
+    writeFileSync(input, 'the project');
+    const other = join(dir, 'other.json');
+    writeFileSync(other, 'other');
+    mkdirSync(join(dir, 'sub'));
+    for (const [outputs, message] of [
+      [[{ path: `${dir}/./scene.flipbook3d`, chunks: ['glTF'] }], 'that is the input file'],
+      [[{ path: other, chunks: ['a'] }, { path: `${dir}/sub/../other.json`, chunks: ['b'] }], `the same file as ${other} for two outputs`],
+      [[{ path: '-', chunks: ['a'] }, { path: '-', chunks: ['b'] }], '-: given for two outputs'],
+    ] as const) {
+      const failure = await writeOutputs([...outputs], [input, '-']).catch((e: unknown) => e);
+      expect(failure).toBeInstanceOf(CliError);
+      expect(failure).toMatchObject({ exitCode: 2 });
+      expect((failure as Error).message).toContain(message);
+    }
+    expect(readFileSync(input, 'utf8')).toBe('the project');
+    expect(readFileSync(other, 'utf8')).toBe('other');
+  });
+
+  it('writes into a device or a named pipe rather than replacing it with a file', async () => {
+    await writeOutputs([{ path: '/dev/null', chunks: ['discarded'] }], []);
+    expect(statSync('/dev/null').isCharacterDevice()).toBe(true);
+    const fifo = join(dir, 'pipe');
+    execFileSync('mkfifo', [fifo]);
+    const reader = spawn('cat', [fifo]);
+    let read = '';
+    reader.stdout.on('data', (d: Buffer) => (read += d.toString()));
+    const closed = new Promise((done) => reader.on('close', done));
+    await writeOutputs([{ path: fifo, chunks: ['through ', 'the pipe'] }], []);
+    await closed;
+    expect(read).toBe('through the pipe');
+    expect(statSync(fifo).isFIFO()).toBe(true);
+    rmSync(fifo);
   });
 
   it('removes the temporary file and writes nothing when interrupted with Ctrl-C', () => {

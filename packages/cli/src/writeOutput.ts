@@ -1,51 +1,114 @@
 import { randomBytes } from 'node:crypto';
 import { once } from 'node:events';
 import { rmSync } from 'node:fs';
-import { open, rename, rm } from 'node:fs/promises';
-import { basename, dirname, join } from 'node:path';
+import { open, rename, stat } from 'node:fs/promises';
+import { basename, dirname, join, resolve } from 'node:path';
 import { systemReason } from './readInput.ts';
 import { CliError, EXIT_FAILURE } from './verb.ts';
 
+/** One file a verb writes: where (`-`: standard output), and its content as chunks (text as UTF-8, or bytes). */
+export interface Output {
+  path: string;
+  chunks: Iterable<string | Uint8Array>;
+}
+
 /**
- * Writes chunks (text as UTF-8, or bytes) to `path` atomically: into a temporary file beside it, flushed to disk, then
- * renamed over `path`. On any failure, including Ctrl-C during the write, the temporary file is
- * removed, so `path` is either untouched or complete.
+ * Writes a verb's outputs so that each is complete or untouched. A regular file goes through a
+ * temporary file beside it; every output is written and flushed before any is renamed into place,
+ * so a failure anywhere, including Ctrl-C, removes the temporary files and leaves every output as
+ * it was. `-` is standard output. A device, FIFO or socket (`/dev/null`, a named pipe) is written
+ * straight into: renaming over it would replace it with a file. Refused with exit status 2 before
+ * anything is written: an output that is one of the `inputs` (it would destroy it), or two outputs
+ * to one file.
  */
-export async function writeFileAtomic(path: string, chunks: Iterable<string | Uint8Array>): Promise<void> {
-  const temp = join(dirname(path), `.${basename(path)}.${process.pid}.${randomBytes(4).toString('hex')}.tmp`);
-  let file;
-  try {
-    file = await open(temp, 'wx');
-  } catch (e) {
-    throw new CliError(`cannot write ${path}: ${systemReason(e)}`, EXIT_FAILURE);
-  }
-  // Synchronous, so the process cannot go on to rename the file after the signal.
+export async function writeOutputs(outputs: Output[], inputs: string[]): Promise<void> {
+  const kinds = await Promise.all(outputs.map((o) => (o.path === '-' ? 'stdout' : kindOf(o.path))));
+  await refuseClashes(outputs, inputs);
+  const temps: { temp: string; path: string }[] = [];
+  const removeTemps = () => {
+    for (const { temp } of temps) rmSync(temp, { force: true });
+  };
+  // Synchronous, so the process cannot go on to rename a file after the signal.
   const interrupted = (signal: NodeJS.Signals) => {
-    rmSync(temp, { force: true });
+    removeTemps();
     process.exit(128 + (signal === 'SIGINT' ? 2 : 15));
   };
   process.once('SIGINT', interrupted);
   process.once('SIGTERM', interrupted);
   try {
-    for (const chunk of chunks) await (typeof chunk === 'string' ? file.write(chunk) : file.write(chunk));
-    await file.sync();
-    await file.close();
-    file = undefined;
-    await rename(temp, path);
-  } catch (e) {
-    await file?.close().catch(() => undefined);
-    await rm(temp, { force: true });
-    // A chunk that failed to generate is a bug (exit 1 with its stack); a failed write is reported plainly.
-    if ((e as NodeJS.ErrnoException).syscall) throw new CliError(`cannot write ${path}: ${systemReason(e)}`, EXIT_FAILURE);
-    throw e;
+    for (const [i, { path, chunks }] of outputs.entries()) {
+      if (kinds[i] !== 'file') continue;
+      const temp = join(dirname(path), `.${basename(path)}.${process.pid}.${randomBytes(4).toString('hex')}.tmp`);
+      await writeChunks(path, temp, 'wx', chunks, () => temps.push({ temp, path }));
+    }
+    for (const [i, { path, chunks }] of outputs.entries()) {
+      if (kinds[i] === 'stdout') await writeStdout(chunks);
+      else if (kinds[i] === 'special') await writeChunks(path, path, 'w', chunks, () => undefined);
+    }
+    for (const { temp, path } of temps) {
+      try {
+        await rename(temp, path);
+      } catch (e) {
+        throw new CliError(`cannot write ${path}: ${systemReason(e)}`, EXIT_FAILURE);
+      }
+    }
+    temps.length = 0;
   } finally {
+    removeTemps();
     process.off('SIGINT', interrupted);
     process.off('SIGTERM', interrupted);
   }
 }
 
+/** What `path` is now: a regular file or nothing yet ('file'), or a device, FIFO or socket ('special'). */
+async function kindOf(path: string): Promise<'file' | 'special'> {
+  const st = await stat(path).catch(() => null);
+  return st && !st.isFile() && !st.isDirectory() ? 'special' : 'file';
+}
+
+/** Refuses an output that is one of the inputs, or two outputs to one file (exit status 2). */
+async function refuseClashes(outputs: Output[], inputs: string[]): Promise<void> {
+  const identity = async (path: string) => {
+    const st = await stat(path).catch(() => null);
+    return st ? `${st.dev}:${st.ino}` : resolve(path);
+  };
+  const given = await Promise.all(inputs.filter((p) => p !== '-').map(async (p) => ({ p, id: await identity(p) })));
+  const seen = new Map<string, string>();
+  for (const { path } of outputs) {
+    // Standard output is no file; writing it twice is still a clash.
+    const id = path === '-' ? '-' : await identity(path);
+    const input = given.find((g) => g.id === id);
+    if (input) throw new CliError(`${path}: that is the input file; writing it would destroy it (choose another output)`);
+    const twice = seen.get(id);
+    if (twice !== undefined) throw new CliError(`${path}: ${twice === path ? 'given' : `the same file as ${twice}`} for two outputs`);
+    seen.set(id, path);
+  }
+}
+
+/** Writes chunks into `target` (opened with `flags`), flushed, reporting a failed write as a plain sentence about `path`. */
+async function writeChunks(path: string, target: string, flags: 'wx' | 'w', chunks: Iterable<string | Uint8Array>, opened: () => void): Promise<void> {
+  let file;
+  try {
+    file = await open(target, flags);
+  } catch (e) {
+    throw new CliError(`cannot write ${path}: ${systemReason(e)}`, EXIT_FAILURE);
+  }
+  opened();
+  try {
+    for (const chunk of chunks) await (typeof chunk === 'string' ? file.write(chunk) : file.write(chunk));
+    // A device or pipe need not support flushing to disk.
+    if (flags === 'wx') await file.sync();
+    await file.close();
+  } catch (e) {
+    await file.close().catch(() => undefined);
+    // A chunk that failed to generate is a bug (exit 1 with its stack); a failed write is reported plainly.
+    if ((e as NodeJS.ErrnoException).syscall) throw new CliError(`cannot write ${path}: ${systemReason(e)}`, EXIT_FAILURE);
+    throw e;
+  }
+}
+
 /** Writes chunks to standard output, waiting whenever the reader is slower than we are. */
-export async function writeStdout(chunks: Iterable<string>): Promise<void> {
+export async function writeStdout(chunks: Iterable<string | Uint8Array>): Promise<void> {
   const out = process.stdout;
   // Errors on a pipe arrive as events, possibly after write() has returned true.
   let failure: Error | undefined;

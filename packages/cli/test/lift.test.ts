@@ -1,5 +1,5 @@
 import { spawn } from 'node:child_process';
-import { mkdtempSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { basename, dirname, join } from 'node:path';
 import { liftToPose3d, parseLift, parsePose3d, pose3dFrames, type LiftMode } from '@flipbook3d/core';
@@ -148,6 +148,30 @@ describe.concurrent('flipbook3d lift on good input', () => {
     // The note's wording is pinned by the test above.
     expect(r.stderr).toBe(`${flipsToCheckNote(core.value.flipsToCheck)}\n`);
     expect(await run(['lift', input, '--mode', 'greedy', '--flips-to-check', outPath()])).toEqual({ code: 2, stdout: '', stderr: 'flipbook3d lift: --flips-to-check: only with --mode auto, got --mode greedy\n' });
+    // A file that asks for greedy itself is refused the same way, rather than an empty list written as if nothing needed a look.
+    const greedy = file(JSON.stringify({ ...doc, options: { mode: 'greedy' } }));
+    const unwritten = outPath();
+    expect(await run(['lift', greedy, '-o', outPath(), '--flips-to-check', unwritten])).toEqual({
+      code: 2,
+      stdout: '',
+      stderr: `flipbook3d lift: --flips-to-check: only in auto mode, and ${greedy} asks for options.mode "greedy" (give --mode auto to override it)\n`,
+    });
+    expect(existsSync(unwritten)).toBe(false);
+  });
+
+  it('writes the poses and the flips to check together or not at all, never over its input, and to standard output with -o -', async () => {
+    const poses = outPath();
+    writeFileSync(poses, 'SENTINEL');
+    const r = await run(['lift', specFile, '-o', poses, '--flips-to-check', join(dir, 'no-such-folder', 'check.json')]);
+    expect(r.code).toBe(1);
+    expect(readFileSync(poses, 'utf8')).toBe('SENTINEL');
+    expect(await run(['lift', specFile, '-o', poses, '--flips-to-check', poses])).toMatchObject({ code: 2, stderr: `flipbook3d lift: ${poses}: given for two outputs\n` });
+    expect(await run(['lift', specFile, '-o', specFile])).toMatchObject({ code: 2, stderr: `flipbook3d lift: ${specFile}: that is the input file; writing it would destroy it (choose another output)\n` });
+    expect(readFileSync(specFile, 'utf8')).toBe(spec);
+    const piped = await run(['lift', specFile, '-o', '-']);
+    expect(piped.code).toBe(0);
+    expect(piped.stdout).toBe(coreText(spec));
+    expect(existsSync('-')).toBe(false);
   });
 });
 

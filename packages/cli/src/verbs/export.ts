@@ -2,7 +2,7 @@ import { EXPORT_FORMATS, exportScene, parseDocument, type ExportFormat } from '@
 import { choiceOption, numberOption, oneInput, outputOption } from '../options.ts';
 import { readInput } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
-import { writeFileAtomic } from '../writeOutput.ts';
+import { writeOutputs } from '../writeOutput.ts';
 
 const HELP = `Usage: flipbook3d export SCENE.flipbook3d --format glb|gltf|bvh -o FILE [--fps N] [--names mixamo]
 
@@ -12,8 +12,10 @@ skeleton point, with a stick-figure mesh — or BVH. SCENE may be - for standard
 
 Options:
   --format FORMAT     glb, gltf or bvh (default: from the output's extension)
-  -o, --output FILE   the file to write (atomically: it is complete or untouched)
-  --fps N             frame rate of the animation (default the scene's, 1 to 1000)
+  -o, --output FILE   the file to write, - for standard output (atomically: it is
+                      complete or untouched; never the input file)
+  --fps N             frame rate of the animation (default the scene's; above 0, at
+                      most 1000)
   --names NAMING      skeleton: the points' own names (default); mixamo: Mixamo names
                       (mixamorig:Hips...) for the biped's points, rooted at the hips
   --unit-scale N      BVH only: file units per metre (default 1; 100 writes centimetres)
@@ -69,6 +71,6 @@ export const exportVerb: Verb = {
       const ids = motion.filled.map((i) => loaded.document.frames[i].id);
       process.stderr.write(`warning: ${ids.length} drawing${ids.length === 1 ? ' has' : 's have'} no 3D pose and show${ids.length === 1 ? 's' : ''} the nearest posed one: ${ids.slice(0, 10).join(', ')}${ids.length > 10 ? ', ...' : ''}\n`);
     }
-    await writeFileAtomic(output, [result.value.data]);
+    await writeOutputs([{ path: output, chunks: [result.value.data] }], [input]);
   },
 };

@@ -3,7 +3,7 @@ import { choiceOption, numberOption, oneInput, outputOption } from '../options.t
 import { progressReporter } from '../progress.ts';
 import { readInput } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
-import { writeFileAtomic } from '../writeOutput.ts';
+import { writeOutputs } from '../writeOutput.ts';
 
 const HELP = `Usage: flipbook3d from-bvh FILE.bvh -o SCENE.flipbook3d [options]
 
@@ -13,7 +13,8 @@ drawing's pose (the points' 2D targets and their captured 3D positions). FILE ma
 standard input.
 
 Options:
-  -o, --output SCENE      the scene to write (atomically: it is complete or untouched)
+  -o, --output SCENE      the scene to write, - for standard output (atomically: it is
+                          complete or untouched; never the input file)
   --skeleton KIND         auto: the 19-point biped when the rig's names are known, else every
                           joint (default); major-limbs: the biped or fail; full: every joint
   --names NAMES           biped: biped point names where known (default); bvh: the file's names
@@ -80,6 +81,6 @@ export const fromBvhVerb: Verb = {
       `${document.frames.length} drawings at ${+document.scene.fps.toFixed(3)} fps from capture frames ${captureFrames[0]}-${captureFrames[captureFrames.length - 1]}; ` +
         `${document.scene.skeleton.points.length}-point ${majorLimbs ? 'biped' : 'skeleton'}${family ? ` (${family} rig)` : ''}\n`,
     );
-    await writeFileAtomic(output, [serializeDocument(document)]);
+    await writeOutputs([{ path: output, chunks: [serializeDocument(document)] }], [input]);
   },
 };

@@ -5,7 +5,7 @@ import { choiceOption, numberOption, oneInput, outputOption } from '../options.t
 import { progressReporter } from '../progress.ts';
 import { readInput, systemReason } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
-import { writeFileAtomic } from '../writeOutput.ts';
+import { writeOutputs } from '../writeOutput.ts';
 
 const HELP = `Usage: flipbook3d import-keypoints DIR_OR_FILE --format openpose|coco|mediapipe -o SCENE.flipbook3d [options]
 
@@ -19,7 +19,8 @@ Options:
   --format FORMAT       openpose: OpenPose JSON, BODY_25 or COCO-18, one file per frame;
                         coco: COCO keypoint results (17 joints); mediapipe: MediaPipe Pose
                         landmarks (33), needs --image-size
-  -o, --output SCENE    the scene to write (atomically: it is complete or untouched)
+  -o, --output SCENE    the scene to write, - for standard output (atomically: it is
+                        complete or untouched)
   --skeleton SKELETON   the skeleton to lift onto: biped (default), or a .flipbook3d scene
                         whose skeleton to use (give --mapping onto its point names)
   --mapping FILE.json   which keypoints place each skeleton point, e.g.
@@ -138,6 +139,6 @@ export const importKeypointsVerb: Verb = {
       `${imp.frames.length} frames of ${imp.layout} keypoints on a ${imp.imageSize.width}x${imp.imageSize.height} sheet${imp.imageSizeEstimated ? ' (estimated from the points; give --image-size)' : ''}` +
         `${missing ? `; ${missing} with nobody detected` : ''}\n`,
     );
-    await writeFileAtomic(output, [serializeDocument(result.document)]);
+    await writeOutputs([{ path: output, chunks: [serializeDocument(result.document)] }], [input]);
   },
 };

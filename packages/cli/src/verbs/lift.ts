@@ -2,7 +2,7 @@ import { LIFT_MODES, liftToPose3d, type DepthKeptNotice, type LiftFlipToCheck, t
 import { progressReporter } from '../progress.ts';
 import { readInput } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
-import { writeFileAtomic, writeStdout } from '../writeOutput.ts';
+import { writeOutputs, type Output } from '../writeOutput.ts';
 
 const HELP = `Usage: flipbook3d lift IN.json [-o OUT.json] [--mode greedy|refine|auto] [--no-refine-sequence] [--drawing-scale] [--flips-to-check CHECK.json]
 
@@ -14,8 +14,8 @@ they come (the frame rate over their holds) and with the rigid bodies its skelet
 project made from motion capture has them), one output frame per posed drawing.
 
 Options:
-  -o, --output OUT.json  write the poses to OUT.json (atomically: it is complete or untouched)
-                         instead of standard output
+  -o, --output OUT.json  write the poses to OUT.json (atomically: it is complete or untouched;
+                         never the input file) instead of standard output
   --mode MODE            overrides the file's options.mode (default auto):
                            greedy  the thesis' InstantConversion exactly, flips inherited
                            refine  greedy plus a global solve of each frame
@@ -80,11 +80,18 @@ export const liftVerb: Verb = {
     const text = await readInput(input);
     const result = liftToPose3d(text, { mode: mode as LiftMode | undefined, onProgress: progressReporter('lift'), ...stages });
     if (!result.ok) throw new CliError(`${input === '-' ? 'standard input' : input}: ${result.error}`);
+    // The file's own options.mode decides where --mode does not: the auto-only flags need auto.
+    if (result.value.mode !== 'auto') {
+      const given = [['--flips-to-check', checkFile !== undefined], ['--refine-sequence', refineOn], ['--no-refine-sequence', refineOff], ['--drawing-scale', stages.drawingScale]] as const;
+      const flag = given.find(([, on]) => on)?.[0];
+      if (flag) throw new CliError(`${flag}: only in auto mode, and ${input === '-' ? 'standard input' : input} asks for options.mode ${JSON.stringify(result.value.mode)} (give --mode auto to override it)`);
+    }
     for (const notice of result.value.depthKept) process.stderr.write(`${depthKeptWarning(notice)}\n`);
     const checks = result.value.flipsToCheck;
     if (checks.length) process.stderr.write(`${flipsToCheckNote(checks)}\n`);
-    await (output === undefined ? writeStdout(result.value.chunks) : writeFileAtomic(output, result.value.chunks));
-    if (checkFile !== undefined) await writeFileAtomic(checkFile, [`${JSON.stringify({ flipsToCheck: checks }, null, 1)}\n`]);
+    const outputs: Output[] = [{ path: output ?? '-', chunks: result.value.chunks }];
+    if (checkFile !== undefined) outputs.push({ path: checkFile, chunks: [`${JSON.stringify({ flipsToCheck: checks }, null, 1)}\n`] });
+    await writeOutputs(outputs, [input]);
   },
 };
 
