@@ -86,7 +86,7 @@ export const liftVerb: Verb = {
       const flag = given.find(([, on]) => on)?.[0];
       if (flag) throw new CliError(`${flag}: only in auto mode, and ${input === '-' ? 'standard input' : input} asks for options.mode ${JSON.stringify(result.value.mode)} (give --mode auto to override it)`);
     }
-    for (const notice of result.value.depthKept) process.stderr.write(`${depthKeptWarning(notice)}\n`);
+    for (const notice of result.value.depthKept) process.stderr.write(`${depthKeptWarning(notice, result.value.mode)}\n`);
     const checks = result.value.flipsToCheck;
     if (checks.length) process.stderr.write(`${flipsToCheckNote(checks)}\n`);
     const outputs: Output[] = [{ path: output ?? '-', chunks: result.value.chunks }];
@@ -102,8 +102,14 @@ export function flipsToCheckNote(checks: readonly LiftFlipToCheck[]): string {
   return `note: ${checks.length} flip${checks.length > 1 ? 's' : ''} to check (under 50% sure, sides far enough apart to matter); riskiest: ${named}`;
 }
 
-/** One summarised line per joint whose part had no anchor, however many frames it affected. */
-export function depthKeptWarning(n: DepthKeptNotice): string {
+/**
+ * One summarised line per joint whose part had no anchor, however many frames it affected. The
+ * thesis' conversion (greedy) keeps its depth from the previous frame; refine and auto fit it to
+ * the drawing, which under perspective its drawn size tells and under an orthographic camera
+ * nothing does.
+ */
+export function depthKeptWarning(n: DepthKeptNotice, mode: LiftMode): string {
   const frames = n.frames === 1 ? `frames[${n.firstFrame}]` : `${n.frames} frames (first frames[${n.firstFrame}])`;
-  return `warning: no anchor for the part containing ${JSON.stringify(n.joint)} in ${frames}; kept its depth from the previous frame`;
+  const depth = mode === 'greedy' ? 'kept its depth from the previous frame' : 'its depth is fitted to the drawn size alone (kept from the previous frame under an orthographic camera)';
+  return `warning: no anchor for the part containing ${JSON.stringify(n.joint)} in ${frames}; ${depth}`;
 }

@@ -8,6 +8,9 @@ import { makeProblem, type FrameInput } from '../solve/problem.ts';
 import { solveFrames } from '../solve/solveSequence.ts';
 import { bvhSkeletonPositions, bvhToSkeleton } from '../formats/bvh/bvhToSkeleton.ts';
 import { parseBvh } from '../formats/bvh/parseBvh.ts';
+import { bvhToScene } from '../formats/bvh/bvhToScene.ts';
+import { documentSequence } from '../document/documentSequence.ts';
+import { documentSkeleton } from '../document/documentSkeleton.ts';
 import { listMocapClips, readMocapClip } from '../../test-support/mocapClips.ts';
 import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe, pressGap, trueFlips } from '../../test-support/mocapDrawings.ts';
 import { expectVecClose } from '../../test-support/closeTo.ts';
@@ -300,12 +303,13 @@ describe('solveAuto (the sequence solve)', () => {
     expect((mpjpe(truth, auto.frames.map((f) => f.pose.positions)) * 1.7) / truth.mapping.figureHeight).toBeLessThan(0.01);
   });
 
-  it('reads what a joint carries only where the drawing\'s scale is known: the demo\'s jump, drawn exactly with its root free, comes within 20 mm', () => {
+  it('reads what a joint carries only where the drawing\'s scale is known: the demo\'s jump, drawn exactly with its root free, comes within 15 mm', () => {
     // The demo: 19 drawings of a standing jump, 12 a second, through a perspective camera 4 m
     // away, the skeleton built in the first drawing's pose, no pins. The free root's depth is
-    // carried from frame to frame, a few centimetres off as the figure moves, which under
-    // perspective reads some limbs as out of reach by more than the check's half a per cent:
-    // with the check the jump came out 34 mm off (and worse than the poses stored in the demo).
+    // fitted frame by frame, a few centimetres off as the figure moves, which under perspective
+    // reads some limbs as out of reach by more than the check's half a per cent: with the check
+    // the jump came out 34 mm off (and worse than the poses stored in the demo). Measured 11.6 mm
+    // (17.7 when the root kept the first frame's depth).
     const parsed = parseBvh(readMocapClip(listMocapClips().find((c) => c.file.endsWith('fairmotion/cmu_01_01_playground_forward_jumps.bvh'))!));
     if (!parsed.ok) throw new Error(parsed.error);
     const made = bvhToSkeleton(parsed.clip, { majorLimbs: true, names: 'biped' });
@@ -322,7 +326,29 @@ describe('solveAuto (the sequence solve)', () => {
     const solved = solveAuto(problem, frames, { fps: 12, priors: bipedPriorsByName(skeleton), rigidGroups: made.mapping.rigidGroups });
     let sum = 0;
     solved.frames.forEach((f, k) => f.pose.positions.forEach((p, j) => (sum += distance(p, world[k][j]))));
-    expect(sum / (world.length * skeleton.joints.length)).toBeLessThan(0.02);
+    expect(sum / (world.length * skeleton.joints.length)).toBeLessThan(0.015);
+  });
+
+  it('follows a free root towards the camera: a walk drawn exactly under perspective, nothing pinned, the flips given, comes within 8 cm', () => {
+    // What from-bvh makes of a walk towards its camera (every drawing posed, with the capture's
+    // flips). Nothing tells the hips' depth but the drawing's size; when the root kept the first
+    // frame's depth, the figure grew in the picture as limbs drawn too long: 2.1 m off, every frame
+    // 68–151 px from its drawing. Measured 52 mm, max residual 2.7 px.
+    const clip = listMocapClips().find((c) => c.file.endsWith('TMoCo__InverseKinematics/cmu_02_01_walk.bvh'))!;
+    const made = bvhToScene(readMocapClip(clip), { captureFps: clip.trueFps });
+    if (!made.ok) throw new Error(made.error);
+    const doc = made.value.document;
+    const unpinned = { ...doc, scene: { ...doc.scene, poses: Object.fromEntries(Object.entries(doc.scene.poses).map(([id, p]) => [id, { ...p, pins: {} }])) } };
+    const view = documentSkeleton(unpinned.scene.skeleton);
+    const { indices, frames, fps } = documentSequence(unpinned, view);
+    const problem = makeProblem(view.skeleton, unpinned.scene.camera);
+    const solved = solveAuto(problem, frames, { fps, priors: bipedPriorsByName(view.skeleton), rigidGroups: view.rigidGroups });
+    let sum = 0;
+    indices.forEach((i, k) => view.pointIds.forEach((id, j) => (sum += distance(solved.frames[k].pose.positions[j], doc.scene.poses[doc.frames[i].id].positions[id]))));
+    expect(sum / (indices.length * view.pointIds.length)).toBeLessThan(0.08);
+    expect(Math.max(...solved.frames.map((f) => f.residualPx))).toBeLessThan(5);
+    // The fitted depths are a little off still: one limb reads 3.4% long (a proportion error).
+    expect(Math.max(1, ...solved.proportionErrors.map((e) => e.factor))).toBeLessThan(1.05);
   });
 
   it('reads a sparse flipbook drawn exactly as exact: a real dance at 12 drawings a second, orthographic view, comes out within 6 mm', () => {

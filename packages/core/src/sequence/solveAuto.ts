@@ -37,7 +37,9 @@ export interface AutoOptions {
   /**
    * An earlier result for the same drawings and the segments whose constraints changed since (an
    * animator's flip or pin): only those segments and what hangs off them are solved again, the
-   * rest is taken from `result` — what makes a flip in the app re-solve at once.
+   * rest is taken from `result` — what makes a flip in the app re-solve at once. Ignored where a
+   * part's root is free (neither pinned nor plane-locked in every frame): its start fits each
+   * frame with the animator's flips, so everything is solved again.
    */
   reuse: { result: AutoResult; segments: SegmentId[] } | null;
   /**
@@ -165,13 +167,18 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
 function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOptions): { result: AutoResult; tree: SpanningTree; units: Map<JointId, RigidUnit>; affected: Uint8Array | null } {
   const { skeleton, camera } = problem;
   const T = frames.length;
-  const reuse = opts.reuse && opts.reuse.result.frames.length === T ? opts.reuse : null;
+  const walk = solveTree(problem, frames);
+  // The walk places every joint but the parts' roots, which stay where the start has them. A
+  // root pinned or plane-locked throughout is placed by that; a free one needs each frame's own
+  // fit (refine), or it keeps the first frame's depth while the figure walks towards the camera.
+  // That fit reads the animator's flips, so a re-solve after a flip cannot keep the last one.
+  const freeRoot = walk.tree.roots.some((r) => !skeleton.joints[r].lock && !frames.every((f) => f.pins?.[r]));
+  const reuse = opts.reuse && opts.reuse.result.frames.length === T && !freeRoot ? opts.reuse : null;
   const baseline: FrameSolution[] = reuse ? (reuse.result.unrefined ?? reuse.result.frames) : [];
-  if (!reuse) solveFrames(problem, frames, 'greedy', (s) => baseline.push(s));
+  if (!reuse) solveFrames(problem, frames, freeRoot ? 'refine' : 'greedy', (s) => baseline.push(s));
   const positions = baseline.map((s) => s.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]));
   const diagnostics: AutoFrameDiagnostics[] = frames.map(() => ({ flips: [], drawnTooLong: [] }));
   const proportionErrors: ProportionError[] = [];
-  const walk = solveTree(problem, frames);
   const rest = restFrame(problem).pose.positions;
   const priorsBySegment = new Map<SegmentId, PosePrior[]>();
   for (const prior of opts.priors) priorsBySegment.set(priorSegment(prior), [...(priorsBySegment.get(priorSegment(prior)) ?? []), prior]);
