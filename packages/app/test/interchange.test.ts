@@ -111,6 +111,22 @@ describe('import and export in Chromium', () => {
       expect((await toasts()).at(-1)).toMatch(message);
       expect(await documentOf(page)).toEqual(before);
     }
+    // The messages stand clear of the open dialog's buttons, which they used to cover, and Escape closes it.
+    await openDialog();
+    expect(await page.locator('.interchange').isVisible()).toBe(true);
+    const covered = await page.evaluate(() =>
+      [...document.querySelectorAll('.interchange button')].some((b) => {
+        const r = b.getBoundingClientRect();
+        return [...document.querySelectorAll('.toast')].some((t) => {
+          const q = t.getBoundingClientRect();
+          return q.left < r.right && q.right > r.left && q.top < r.bottom && q.bottom > r.top;
+        });
+      }),
+    );
+    expect(covered).toBe(false);
+    await page.click('.interchange h2');
+    await page.keyboard.press('Escape');
+    expect(await page.locator('.interchange').isHidden()).toBe(true);
     // Error messages stay until dismissed, as a user would.
     await page.evaluate(() => document.querySelectorAll<HTMLButtonElement>('.toast.error .toast-close').forEach((b) => b.click()));
   });

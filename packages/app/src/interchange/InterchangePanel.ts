@@ -64,6 +64,7 @@ export class InterchangePanel {
   readonly element: HTMLElement;
   /** The topbar button that opens the dialog. */
   readonly button: HTMLButtonElement;
+  private card: HTMLElement;
   /** Hidden file inputs; the app adds them to the page. */
   readonly inputs: HTMLInputElement[];
   readonly reference = new ReferenceMotion();
@@ -125,7 +126,7 @@ export class InterchangePanel {
     );
     const card = h(
       'div',
-      { class: 'interchange-card' },
+      { class: 'interchange-card', tabIndex: -1 },
       h('h2', {}, 'Import and export'),
       h('h3', {}, 'Export the animation'),
       h('div', { class: 'row' }, label('Format', f.format), label('Frame rate', f.fps), label('Joint names', f.naming)),
@@ -149,7 +150,19 @@ export class InterchangePanel {
       h('div', { class: 'row' }, action('Files…', () => keypointFiles.click()), action('A folder…', () => keypointFolder.click())),
       h('div', { class: 'row' }, h('span', { class: 'muted' }, 'Every import replaces what it changes as one step: Undo brings your work back.'), h('span', { style: 'flex:1' }), action('Close', () => this.close())),
     );
-    this.element = h('div', { class: 'interchange', role: 'dialog', 'aria-label': 'Import and export', hidden: true, onclick: (e: Event) => e.target === this.element && this.close() }, card);
+    this.element = h('div', {
+      class: 'interchange',
+      role: 'dialog',
+      'aria-label': 'Import and export',
+      hidden: true,
+      onclick: (e: Event) => e.target === this.element && this.close(),
+      onkeydown: (e: KeyboardEvent) => {
+        if (e.key !== 'Escape') return;
+        e.stopPropagation();
+        this.close();
+      },
+    }, card);
+    this.card = card;
     this.button = h('button', { class: 'icon-button', title: 'Import and export…', 'aria-label': 'Import and export', onclick: () => this.open() }, icon(INTERCHANGE_ICON));
 
     host.build.content.scene.add(this.reference.group);
@@ -164,6 +177,8 @@ export class InterchangePanel {
 
   open(): void {
     this.element.hidden = false;
+    // Focus inside, so the keyboard (Tab, Escape to close) works the dialog rather than the page behind it.
+    this.card.focus();
   }
 
   close(): void {
