@@ -181,6 +181,9 @@ describe.concurrent('flipbook3d lift on bad input', () => {
     ['an unknown joint', spec.replace('"ankle": [985, 850]', '"ankel": [985, 850]'), 'frames[1].points.ankel: no joint of that name in skeleton.joints'],
     ['a non-finite number', spec.replace('"pins":  { "hips": [0.1, 1.02, 0.0] }', '"pins":  { "hips": [0.1, 1e999, 0.0] }'), 'frames[1].pins.hips[1]: expected a finite number, got Infinity (a number too large for a double)'],
     ['a degenerate camera', spec.replace('"target": [0, 1, 0]', '"target": [0, 1, 6]'), 'camera.target: equals camera.position, so the camera looks nowhere'],
+    ['a position too far to square', spec.replace('"pins":  { "hips": [0.1, 1.02, 0.0] }', '"pins":  { "hips": [0.1, 1e200, 0.0] }'), 'frames[1].pins.hips[1]: expected a coordinate of at most 1e9 in size, got 1e+200'],
+    ['a vanishing field of view', spec.replace('"fovY": 35', '"fovY": 1e-300'), 'camera.fovY: expected at least 0.01 degrees, got 1e-300'],
+    ['an image too large to hold', spec.replace('"width": 1920', '"width": 1e300'), 'camera.width: expected at most 1e9 pixels, got 1e+300'],
     ['a point that is not [u, v]', spec.replace('"knee": [975, 700]', '"knee": [975, 700, 1]'), 'frames[0].points.knee: expected [u, v], got an array of 3'],
   ];
 

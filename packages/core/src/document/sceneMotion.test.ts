@@ -58,6 +58,18 @@ describe('sceneMotion', () => {
     expect(r.value.frames[1]).toEqual([[1, 0, 0], [1, 1, 0]]);
   });
 
+  it('refuses a hold that would make more frames than an export can hold, naming it, before making any', () => {
+    const doc = scene([1, 1e9, 1], [true, true, true]);
+    expect(sceneMotion(doc)).toEqual({ ok: false, error: 'the animation would run 1000000002 frames, more than the 1000000 an export can hold (the longest hold: frames[1].hold, 1000000000)' });
+    expect(sceneMotion(scene([1, 999_998, 1], [true, true, true])).ok).toBe(true);
+  });
+
+  it('refuses a position too far from the origin to write (a glTF float would be Infinity), naming it', () => {
+    const doc = scene([1, 1], [true, true]);
+    doc.scene.poses.d1.positions.p1 = [0, 1e308, 0];
+    expect(sceneMotion(doc)).toEqual({ ok: false, error: 'scene.poses["d1"].positions["p1"]: lies beyond 1000000000 m of the origin, too far to export (0, 1e+308, 0)' });
+  });
+
   it('resamples to another frame rate by showing what is on screen at each time', () => {
     // 24 fps, drawings on twos: 8 screen frames = 1/3 s.
     const doc = scene([2, 2, 2, 2], [true, true, true, true]);

@@ -1,4 +1,4 @@
-import type { WorldPoint } from '../math/vec3.ts';
+import { COORDINATE_LIMIT, type WorldPoint } from '../math/vec3.ts';
 import type { Skeleton } from '../skeleton/skeleton.ts';
 import { documentSkeleton } from './documentSkeleton.ts';
 import { posePositions } from './posePositions.ts';
@@ -28,6 +28,9 @@ export interface SceneMotion {
   filled: number[];
 }
 
+/** Most frames an exported motion may have: over eleven hours at 24 fps, far past any shot. */
+export const MAX_MOTION_FRAMES = 1_000_000;
+
 /** The motion, or why there is none to export (a sentence). */
 export type SceneMotionResult = { ok: true; value: SceneMotion } | { ok: false; error: string };
 
@@ -45,6 +48,10 @@ export function sceneMotion(doc: ProjectDocument, options: Partial<SceneMotionOp
     const positions = doc.scene.poses[f.id]?.positions;
     return positions ? posePositions(view, positions) : null;
   });
+  for (const [i, pose] of posed.entries()) {
+    const j = pose?.findIndex((q) => q.some((v) => !(Math.abs(v) <= COORDINATE_LIMIT))) ?? -1;
+    if (j >= 0) return { ok: false, error: `scene.poses["${doc.frames[i].id}"].positions["${view.pointIds[j]}"]: lies beyond ${COORDINATE_LIMIT} m of the origin, too far to export (${pose![j].join(', ')})` };
+  }
   const posedIndices = posed.flatMap((p, i) => (p ? [i] : []));
   if (posedIndices.length === 0) return { ok: false, error: 'no drawing has a 3D pose yet (lift or pose the drawings first)' };
   const filled: number[] = [];
@@ -56,6 +63,13 @@ export function sceneMotion(doc: ProjectDocument, options: Partial<SceneMotionOp
     return best;
   });
 
+  // A hold the schema allows (any whole number) can still ask for more frames than memory holds.
+  const screenFrames = doc.frames.reduce((n, f) => n + f.hold, 0);
+  const outputFrames = fps === doc.scene.fps ? screenFrames : Math.round((screenFrames * fps) / doc.scene.fps);
+  if (outputFrames > MAX_MOTION_FRAMES) {
+    const longest = doc.frames.reduce((best, f, i) => (f.hold > doc.frames[best].hold ? i : best), 0);
+    return { ok: false, error: `the animation would run ${outputFrames} frames, more than the ${MAX_MOTION_FRAMES} an export can hold (the longest hold: frames[${longest}].hold, ${doc.frames[longest].hold})` };
+  }
   // Screen frame → drawing, then output frame k at time k / fps shows the screen frame on at that time.
   const screen: number[] = [];
   doc.frames.forEach((f, i) => {

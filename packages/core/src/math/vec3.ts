@@ -51,3 +51,10 @@ export const lerp = (a: Vec3, b: Vec3, t: number): Vec3 => [
 /** Any unit vector perpendicular to the unit vector `a`. */
 export const anyPerpendicular = (a: Vec3): Vec3 =>
   normalize(Math.abs(a[0]) < 0.9 ? cross(a, [1, 0, 0]) : cross(a, [0, 1, 0]));
+
+/**
+ * Largest size of a coordinate (metres, or pixels) the solver and the exporters accept: a billion
+ * is far beyond any scene or image, while squaring a number near 1e155 overflows a double, as
+ * distances do on the way.
+ */
+export const COORDINATE_LIMIT = 1e9;

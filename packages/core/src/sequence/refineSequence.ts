@@ -36,6 +36,15 @@ export interface SequenceRefineOptions {
    * only allow for by smoothing everything less.
    */
   robustScale: number;
+  /**
+   * Weight of the planted-foot term, in units of a joint's acceleration term: a joint drawn near
+   * the drawing's lowest point and holding still there over five frames either side pays for
+   * moving in 3D from one frame to the next, |x_{t+1} − x_t|² / a² times this (see `stillWeights`).
+   * A foot on the ground is still, but the drawing does not show its depth, which the rest of the
+   * cost would leave free to drift. 0 turns it off. The default measured best of 1, 3.3 and 11 on
+   * the shared clips (every third clip, 5% / 2 px and 10% / 4 px).
+   */
+  stillWeight: number;
   /** Stop when a pass lowers the total cost by less than this fraction. */
   tolerance: number;
   /**
@@ -54,7 +63,7 @@ export interface SequenceRefineOptions {
 }
 
 /** Defaults for {@link SequenceRefineOptions}. */
-export const SEQUENCE_REFINE_DEFAULTS: SequenceRefineOptions = { fps: 24, angularAcceleration: 15, sweeps: 1, segmentSweeps: 3, robustScale: 3, tolerance: 1e-3, exactBelow: 0.02, onProgress: null };
+export const SEQUENCE_REFINE_DEFAULTS: SequenceRefineOptions = { fps: 24, angularAcceleration: 15, sweeps: 1, segmentSweeps: 3, robustScale: 3, stillWeight: 3.3, tolerance: 1e-3, exactBelow: 0.02, onProgress: null };
 
 /** The result of {@link refineSequence}: the frames and the cost they end at. */
 export interface SequenceRefinement {
@@ -75,12 +84,15 @@ export interface SequenceRefinement {
  *
  * Minimises, over every joint's 3D position in every frame,
  *   Σ_t Σ_j w_tj |π(x_tj) − drawn_tj|² / σ_j²  +  Σ_t Σ_j |x_{t−1,j} − 2 x_tj + x_{t+1,j}|² / a_j²
+ *     + Σ_t Σ_j s_tj |x_{t+1,j} − x_tj|² / a_j²
  * subject to every segment length, plane lock and pin in every frame: the reprojection to the
  * drawing from the drawing camera, weighted by each joint's drawing noise σ_j (pixels, read off the
  * drawn track's third differences), plus the joints' accelerations in 3D, weighted by a plausible
  * acceleration a_j (the angular-acceleration prior times the joint's lever arm from its part's
  * root, per frame²). That is the maximum a-posteriori motion for white drawing noise and a
- * Gaussian acceleration prior.
+ * Gaussian acceleration prior. The last term holds a planted foot still: s_tj is `stillWeight`
+ * where joint j is drawn on the ground and still in the picture around frame t, fading to 0 as it
+ * lifts or moves (see `stillWeights`).
  *
  * Method, two kinds of block coordinate descent, each step kept only if the cost falls, so the
  * total never rises; passes stop when they gain less than `tolerance`:
@@ -119,6 +131,7 @@ export function refineSequence(
   const tree = frameTree(problem, frames);
   const motion = packMotion(problem, frames, start, pixelWeight, tree.tree, drawing);
   motion.kappa2 = opts.robustScale * opts.robustScale;
+  stillWeights(drawing, noise.sigma, accelWeight, opts.stillWeight, motion.still, T, n);
   const { x } = motion;
   // Each frame's weighted reprojection at its current pose, kept up to date as poses are accepted:
   // a frame's share of the cost then needs only its smoothness recomputed, and the total's
@@ -251,6 +264,8 @@ interface Motion {
   atChild: Uint8Array;
   /** κ² of the acceleration term's Cauchy loss (Infinity: quadratic). */
   kappa2: number;
+  /** Per frame t and joint j (t·n + j): the planted-foot term's weight s_tj on the step t → t+1 (0 off the ground, moving in the picture, and at the last frame). */
+  still: Float64Array;
 }
 
 /** The drawing camera as plain numbers. */
@@ -340,7 +355,7 @@ function packMotion(problem: SolveProblem, frames: FrameInput[], start: FrameSol
     }
   }
   const atChild = Uint8Array.from(tree.parentSegment, (seg, j) => (seg >= 0 && problem.skeleton.segments[seg].b === j ? 1 : 0));
-  return { T, n, camera, x, target, drawn, weight, pin, pinned, side, atChild, kappa2: Infinity };
+  return { T, n, camera, x, target, drawn, weight, pin, pinned, side, atChild, kappa2: Infinity, still: new Float64Array(T * n) };
 }
 
 /** The tree the fast frame step walks, as flat arrays. */
@@ -500,6 +515,9 @@ interface SegmentScratch {
   grad: Float64Array;
   accel: Float64Array;
   rowWeight: Float64Array;
+  /** The same for the planted-foot term's step from that frame to the next: Σ s_k (x_k,t+1 − x_k,t) and Σ s_k. */
+  vel: Float64Array;
+  velWeight: Float64Array;
   /** Per joint and frame (joint-major, as above): how far the joint has moved in this pass so far. */
   moved: Float64Array;
   /** The segment's unit direction and an orthonormal tangent basis (e1, e2) at it, per frame. */
@@ -507,6 +525,8 @@ interface SegmentScratch {
   basis: Float64Array;
   /** The subtree's acceleration-weighted mean second difference (frames 1..T−2). */
   mean: Float64Array;
+  /** The subtree's planted-foot-weighted mean first difference (steps 0..T−2), plus how far it has moved since. */
+  meanVel: Float64Array;
   /** The normal equations' lower band (half-bandwidth 5) and right side, then the step. */
   bands: Float64Array;
   rhs: Float64Array;
@@ -535,10 +555,13 @@ function segmentScratch(T: number, n: number): SegmentScratch {
     grad: f(3 * n),
     accel: f(3 * n),
     rowWeight: f(n),
+    vel: f(3 * n),
+    velWeight: f(n),
     moved: f(3 * n),
     dir: f(3),
     basis: f(6),
     mean: f(3),
+    meanVel: f(3),
     bands: f(2 * (SEGMENT_BAND + 1)),
     rhs: f(2),
     gradNow: f(3),
@@ -556,8 +579,8 @@ function segmentScratch(T: number, n: number): SegmentScratch {
  */
 function subtreeModel(motion: Motion, tree: FrameTree, accelWeight: Float64Array, s: SegmentScratch, perFrame: Float64Array): number {
   const { T, n, x, drawn, weight, target, camera } = motion;
-  const { hess, grad, accel, rowWeight } = s;
-  const { kappa2 } = motion;
+  const { hess, grad, accel, rowWeight, vel, velWeight } = s;
+  const { kappa2, still } = motion;
   const stride = 3 * n;
   const P = PROJECTION;
   let total = 0;
@@ -582,6 +605,11 @@ function subtreeModel(motion: Motion, tree: FrameTree, accelWeight: Float64Array
         rowWeight[m] = 0;
         accel[g] = accel[g + 1] = accel[g + 2] = 0;
       }
+      const sv = t + 1 < T ? still[i] : 0;
+      velWeight[m] = sv;
+      vel[g] = sv === 0 ? 0 : sv * (x[xi + stride] - x[xi]);
+      vel[g + 1] = sv === 0 ? 0 : sv * (x[xi + stride + 1] - x[xi + 1]);
+      vel[g + 2] = sv === 0 ? 0 : sv * (x[xi + stride + 2] - x[xi + 2]);
       const front = drawn[i] && project(camera, x, xi, P);
       if (!front) {
         for (let e = 0; e < 6; e++) hess[h + e] = 0;
@@ -617,8 +645,12 @@ function subtreeModel(motion: Motion, tree: FrameTree, accelWeight: Float64Array
     for (let e = 0; e < 3 * T; e++) {
       grad[3 * mp + e] += grad[3 * mj + e];
       accel[3 * mp + e] += accel[3 * mj + e];
+      vel[3 * mp + e] += vel[3 * mj + e];
     }
-    for (let t = 0; t < T; t++) rowWeight[mp + t] += rowWeight[mj + t];
+    for (let t = 0; t < T; t++) {
+      rowWeight[mp + t] += rowWeight[mj + t];
+      velWeight[mp + t] += velWeight[mj + t];
+    }
   }
   s.fresh = true;
   return total;
@@ -709,7 +741,7 @@ function segmentSweep(motion: Motion, tree: FrameTree, accelWeight: Float64Array
  */
 function segmentStep(motion: Motion, s: SegmentScratch, j: number, p: number, L: number): void {
   const { T, n, camera } = motion;
-  const { x0, hess, grad, accel, rowWeight, moved, dir, basis, mean, bands, rhs, gradNow, shift, dd } = s;
+  const { x0, hess, grad, accel, rowWeight, vel, velWeight, moved, dir, basis, mean, meanVel, bands, rhs, gradNow, shift, dd } = s;
   const row = SEGMENT_BAND + 1;
   // The weighted DᵀWD of the subtree's second differences (row c of D is (1, −2, 1) at frames c−1, c, c+1).
   dd.fill(0);
@@ -723,6 +755,15 @@ function segmentStep(motion: Motion, s: SegmentScratch, j: number, p: number, L:
     dd[3 * (c - 1) + 1] -= 2 * w;
     dd[3 * c + 1] -= 2 * w;
     dd[3 * (c - 1) + 2] += w;
+  }
+  // The planted-foot term's first differences (row c of D is (−1, 1) at frames c, c+1).
+  for (let c = 0; c + 1 < T; c++) {
+    const w = velWeight[j * T + c];
+    if (w === 0) continue;
+    scale += w;
+    dd[3 * c] += w;
+    dd[3 * (c + 1)] += w;
+    dd[3 * c + 1] -= w;
   }
   scale /= T;
   for (let t = 0; t < T; t++) {
@@ -763,6 +804,13 @@ function segmentStep(motion: Motion, s: SegmentScratch, j: number, p: number, L:
       mean[3 * c + e] = (w > 0 ? accel[o + e] / w : 0) + (moved[o - 3 + e] - 2 * moved[o + e] + moved[o + 3 + e]);
     }
   }
+  meanVel.fill(0);
+  for (let c = 0; c + 1 < T; c++) {
+    const o = 3 * (j * T + c);
+    const w = velWeight[j * T + c];
+    if (w === 0) continue;
+    for (let e = 0; e < 3; e++) meanVel[3 * c + e] = vel[o + e] / w + (moved[o + 3 + e] - moved[o + e]);
+  }
   // The normal equations in the tangent coordinates δ_t (Δx_t = L B_t δ_t):
   // L² [Bᵀ H B on the diagonal blocks + (DᵀWD)_{tt'} B_tᵀ B_t'] δ = −L Bᵀ (G + DᵀW mean),
   // G the subtree's gradient where it is now (the model's, moved by H·moved).
@@ -786,6 +834,15 @@ function segmentStep(motion: Motion, s: SegmentScratch, j: number, p: number, L:
       r0 += coef * mean[3 * c];
       r1 += coef * mean[3 * c + 1];
       r2 += coef * mean[3 * c + 2];
+    }
+    for (let c = t - 1; c <= t; c++) {
+      if (c < 0 || c + 1 >= T) continue;
+      const w = velWeight[j * T + c];
+      if (w === 0) continue;
+      const coef = c === t ? -w : w;
+      r0 += coef * meanVel[3 * c];
+      r1 += coef * meanVel[3 * c + 1];
+      r2 += coef * meanVel[3 * c + 2];
     }
     const b = 6 * t;
     const p0 = basis[b], p1 = basis[b + 1], p2 = basis[b + 2];
@@ -871,6 +928,13 @@ function segmentStep(motion: Motion, s: SegmentScratch, j: number, p: number, L:
     const e1 = shift[3 * c - 2] - 2 * shift[3 * c + 1] + shift[3 * c + 4];
     const e2 = shift[3 * c - 1] - 2 * shift[3 * c + 2] + shift[3 * c + 5];
     change += rowWeight[j * T + c] * (2 * (e0 * mean[3 * c] + e1 * mean[3 * c + 1] + e2 * mean[3 * c + 2]) + e0 * e0 + e1 * e1 + e2 * e2);
+  }
+  // And the planted-foot term's (exact: it is quadratic): Σ_c s_c (2 e_c·meanVel_c + |e_c|²).
+  for (let c = 0; c + 1 < T; c++) {
+    const w = velWeight[j * T + c];
+    if (w === 0) continue;
+    const e0 = shift[3 * c + 3] - shift[3 * c], e1 = shift[3 * c + 4] - shift[3 * c + 1], e2 = shift[3 * c + 5] - shift[3 * c + 2];
+    change += w * (2 * (e0 * meanVel[3 * c] + e1 * meanVel[3 * c + 1] + e2 * meanVel[3 * c + 2]) + e0 * e0 + e1 * e1 + e2 * e2);
   }
   if (!(change < 0)) return;
   for (let t = 0; t < T; t++) {
@@ -1057,6 +1121,65 @@ function trackNoise(drawing: Drawing, T: number, n: number, j: number): number |
   return nx === null || ny === null ? null : Math.sqrt((nx * nx + ny * ny) / 2);
 }
 
+/** Frames either side over which a drawn point's mean position must hold still for the planted-foot term. */
+const STILL_WINDOW = 5;
+/** Speed (drawing noise per frame) at which a drawn point's mean has moved a step's worth from still: e^−1 of the weight. */
+const STILL_SPEED = 0.25;
+/** Height (a share of the drawing's) above its lowest drawn point within which a point may stand on the ground. */
+const GROUND_SHARE = 0.1;
+
+/**
+ * The planted-foot term's weights (see {@link SequenceRefineOptions.stillWeight}) into `out`, per
+ * frame and joint, for the step to the next frame: `stillWeight` times the joint's acceleration
+ * weight `accelWeight`, times how near the ground its drawn point is (1 at the drawing's lowest
+ * point, 0 from {@link GROUND_SHARE} of its height above) and how still it holds (e^−(v/v₀)², v the
+ * speed between its means over {@link STILL_WINDOW} frames before the step and after, v₀
+ * {@link STILL_SPEED} of its drawing noise `sigma` a frame). Pixels grow downwards.
+ */
+function stillWeights(drawing: Drawing, sigma: number[], accelWeight: Float64Array, stillWeight: number, out: Float64Array, T: number, n: number): void {
+  if (!(stillWeight > 0)) return;
+  const { target, drawn } = drawing;
+  const ground = new Float64Array(T).fill(-Infinity);
+  const top = new Float64Array(T).fill(Infinity);
+  for (let t = 0; t < T; t++) {
+    for (let j = 0; j < n; j++) {
+      const i = t * n + j;
+      if (!drawn[i]) continue;
+      ground[t] = Math.max(ground[t], target[2 * i + 1]);
+      top[t] = Math.min(top[t], target[2 * i + 1]);
+    }
+  }
+  for (let j = 0; j < n; j++) {
+    for (let t = 0; t + 1 < T; t++) {
+      const i = t * n + j;
+      const height = ground[t] - top[t];
+      if (!drawn[i] || !(height > 0)) continue;
+      const low = 1 - (ground[t] - target[2 * i + 1]) / (GROUND_SHARE * height);
+      if (low <= 0) continue;
+      let bx = 0, by = 0, nb = 0, ax = 0, ay = 0, na = 0;
+      for (let k = Math.max(0, t - STILL_WINDOW + 1); k <= t; k++) {
+        const q = k * n + j;
+        if (!drawn[q]) continue;
+        bx += target[2 * q];
+        by += target[2 * q + 1];
+        nb++;
+      }
+      for (let k = t + 1; k <= Math.min(T - 1, t + STILL_WINDOW); k++) {
+        const q = k * n + j;
+        if (!drawn[q]) continue;
+        ax += target[2 * q];
+        ay += target[2 * q + 1];
+        na++;
+      }
+      if (!nb || !na) continue;
+      // The two means sit (nb + na) / 2 frames apart.
+      const speed = Math.hypot(ax / na - bx / nb, ay / na - by / nb) / ((nb + na) / 2);
+      const r = speed / (STILL_SPEED * sigma[j]);
+      out[i] = stillWeight * accelWeight[j] * Math.min(1, low) * Math.exp(-r * r);
+    }
+  }
+}
+
 /**
  * Each joint's plausible acceleration per frame², scene units: the angular-acceleration prior
  * times its lever arm — the length of the tree path from its part's root, plus a quarter of the
@@ -1077,7 +1200,8 @@ function jointAcceleration(problem: SolveProblem, tree: SpanningTree, opts: Sequ
 
 /**
  * Frame t's share of the smoothness term as Σ_j W_j |x_tj − m_tj|² (+ a constant): each second
- * difference c·x_t + R it appears in (c = 1, −2 or 1) contributes weight a·c² towards −R/c.
+ * difference c·x_t + R it appears in (c = 1, −2 or 1) contributes weight a·c² towards −R/c, and
+ * each planted-foot step into or out of t its weight towards the neighbouring frame.
  * Written into `anchor` (m, 3 per joint) and `weights` (W), which the caller reuses.
  */
 function temporalAnchor(motion: Motion, t: number, accelWeight: Float64Array, anchor: Float64Array, weights: Float64Array): void {
@@ -1104,13 +1228,17 @@ function temporalAnchor(motion: Motion, t: number, accelWeight: Float64Array, an
     const q2 = x[k - row + 2] - 2 * x[k + 2] + x[k + row + 2];
     return a * accelSlope(a * (q0 * q0 + q1 * q1 + q2 * q2), kappa2);
   };
+  const { still } = motion;
   for (let j = 0; j < n; j++) {
     const o = 3 * j;
     const a = accelWeight[j];
     const wb = before ? slope(t - 1, o, a) : 0;
     const wc = centre ? 4 * slope(t, o, a) : 0;
     const wa = after ? slope(t + 1, o, a) : 0;
-    const w = wb + wc + wa;
+    // The planted-foot steps into and out of t pull towards the frame before and after.
+    const vb = t >= 1 ? still[(t - 1) * n + j] : 0;
+    const va = t + 1 < T ? still[t * n + j] : 0;
+    const w = wb + wc + wa + vb + va;
     weights[j] = w;
     for (let e = 0; e < 3; e++) {
       const k = at + o + e;
@@ -1118,6 +1246,8 @@ function temporalAnchor(motion: Motion, t: number, accelWeight: Float64Array, an
       if (before) sum += wb * (2 * x[k - row] - x[k - 2 * row]);
       if (centre) sum += wc * 0.5 * (x[k - row] + x[k + row]);
       if (after) sum += wa * (2 * x[k + row] - x[k + 2 * row]);
+      if (vb) sum += vb * x[k - row];
+      if (va) sum += va * x[k + row];
       anchor[o + e] = w > 0 ? sum / w : x[k];
     }
   }
@@ -1162,7 +1292,7 @@ function costTerms(motion: Motion, accelWeight: Float64Array, perFrame: Float64A
   return { reprojection, smoothness: smoothnessTerm(motion, accelWeight) };
 }
 
-/** The smoothness term of the whole motion: every joint's loss of its weighted squared second differences. */
+/** The smoothness term of the whole motion: every joint's loss of its weighted squared second differences, and the planted-foot term. */
 function smoothnessTerm(motion: Motion, accelWeight: Float64Array): number {
   const { T, n, x, kappa2 } = motion;
   let smoothness = 0;
@@ -1174,6 +1304,16 @@ function smoothnessTerm(motion: Motion, accelWeight: Float64Array): number {
       const a1 = x[k - row + 1] - 2 * x[k + 1] + x[k + row + 1];
       const a2 = x[k - row + 2] - 2 * x[k + 2] + x[k + row + 2];
       smoothness += accelLoss(accelWeight[j] * (a0 * a0 + a1 * a1 + a2 * a2), kappa2);
+    }
+  }
+  const { still } = motion;
+  for (let t = 0; t + 1 < T; t++) {
+    for (let j = 0; j < n; j++) {
+      const w = still[t * n + j];
+      if (w === 0) continue;
+      const k = t * row + 3 * j;
+      const v0 = x[k + row] - x[k], v1 = x[k + row + 1] - x[k + 1], v2 = x[k + row + 2] - x[k + 2];
+      smoothness += w * (v0 * v0 + v1 * v1 + v2 * v2);
     }
   }
   return smoothness;

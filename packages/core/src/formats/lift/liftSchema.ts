@@ -1,4 +1,5 @@
 import { z } from 'zod';
+import { COORDINATE_LIMIT } from '../../math/vec3.ts';
 import type { LiftMode } from '../../sequence/solveSequence.ts';
 
 /**
@@ -21,25 +22,30 @@ export const LIFT_MODES: readonly LiftMode[] = ['greedy', 'refine', 'auto'];
 // zod v4's number() refuses ±Infinity, which is what JSON.parse makes of an overflowing
 // literal such as 1e999, so one schema covers "a number" and "finite".
 const finite = z.number();
+const coordinate = finite.refine((x) => Math.abs(x) <= COORDINATE_LIMIT, { error: (issue) => `expected a coordinate of at most 1e9 in size, got ${issue.input}` });
 const shaped = (shape: string) => ({ error: (issue: { input?: unknown }) => expectation(shape, issue.input) });
-const pixel = z.tuple([finite, finite], shaped('[u, v]'));
-const vec3 = z.tuple([finite, finite, finite], shaped('[x, y, z]'));
+const pixel = z.tuple([coordinate, coordinate], shaped('[u, v]'));
+const vec3 = z.tuple([coordinate, coordinate, coordinate], shaped('[x, y, z]'));
+// A direction is normalised before use, so its size does not matter.
+const direction = z.tuple([finite, finite, finite], shaped('[x, y, z]'));
 const flip = z.enum(['toward', 'away']);
 
 const cameraBase = {
   position: vec3,
   target: vec3,
-  up: vec3,
-  width: finite,
-  height: finite,
+  up: direction,
+  width: finite.refine((x) => x <= COORDINATE_LIMIT, { error: (issue) => `expected at most 1e9 pixels, got ${issue.input}` }),
+  height: finite.refine((x) => x <= COORDINATE_LIMIT, { error: (issue) => `expected at most 1e9 pixels, got ${issue.input}` }),
 };
 
 /** `camera`: a look-at perspective or orthographic camera. */
 export const liftCameraSchema = z.discriminatedUnion(
   'projection',
   [
-    z.strictObject({ projection: z.literal('perspective'), ...cameraBase, fovY: finite }),
-    z.strictObject({ projection: z.literal('orthographic'), ...cameraBase, viewHeight: finite }),
+    // Under a hundredth of a degree, or a view a billionth of a metre high, magnifies a scene's
+    // rounding errors past any pixel: no camera a drawing comes from.
+    z.strictObject({ projection: z.literal('perspective'), ...cameraBase, fovY: finite.refine((f) => !(f > 0 && f < 0.01), { error: (issue) => `expected at least 0.01 degrees, got ${issue.input}` }) }),
+    z.strictObject({ projection: z.literal('orthographic'), ...cameraBase, viewHeight: coordinate.refine((v) => !(v > 0 && v < 1e-9), { error: (issue) => `expected at least 1e-9, got ${issue.input}` }) }),
   ],
   {
     error: (issue) =>
@@ -55,7 +61,7 @@ export const liftSkeletonSchema = z.strictObject({
     z.strictObject({
       name: z.string().min(1),
       rest: vec3,
-      lock: z.strictObject({ point: vec3, normal: vec3 }).optional(),
+      lock: z.strictObject({ point: vec3, normal: direction }).optional(),
     }),
   ),
   segments: z.array(z.tuple([z.string(), z.string()], shaped('["a", "b"] (two joint names)'))),
