@@ -1,7 +1,8 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { projectPoint, type Camera } from '../camera/camera.ts';
-import { seededNormal } from '../../test-support/mocapDrawings.ts';
+import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe, seededNormal } from '../../test-support/mocapDrawings.ts';
+import { listMocapClips } from '../../test-support/mocapClips.ts';
 import { arbCamera, arbSkeleton } from '../../test-support/randomScenes.ts';
 import { FRONT_ORTHO as ortho } from '../../test-support/cameraFixtures.ts';
 import { distance, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
@@ -9,7 +10,8 @@ import { makeSkeleton, type Skeleton } from '../skeleton/skeleton.ts';
 import { flipOf } from '../solve/convertLine.ts';
 import { makeProblem, type FrameInput, type FrameSolution, type SolveProblem } from '../solve/problem.ts';
 import { restFrame, solveFrames } from '../solve/solveSequence.ts';
-import { refineSequence } from './refineSequence.ts';
+import { bipedPriors } from './posePriors.ts';
+import { refineSequence, SEQUENCE_REFINE_DEFAULTS } from './refineSequence.ts';
 import { solveAuto } from './solveAuto.ts';
 
 const persp: Camera = { projection: 'perspective', position: [1, 1.4, 6], target: [0, 1, 0], up: [0, 1, 0], fovY: 40, width: 1280, height: 720 };
@@ -108,14 +110,50 @@ describe('refineSequence (global refinement over the sequence)', () => {
       const refined = refineSequence(problem, frames, start, { fps: 30 });
       expect(refined.sweeps).toBeGreaterThan(0);
       expect(refined.cost.end).toBeLessThan(refined.cost.start);
-      // Measured: 0.51 (orthographic) and 0.48 (perspective) of the start's error.
-      expect(error(truth, refined.frames)).toBeLessThan(0.6 * error(truth, start));
+      // Measured: 0.63 (orthographic) and 0.62 (perspective) of the start's error; 0.51 and 0.48
+      // without the planted-foot term, for which the wrist, the drawing's lowest point and slow
+      // in the picture, passes as a foot on the ground at times (its known false alarm).
+      expect(error(truth, refined.frames)).toBeLessThan(0.7 * error(truth, start));
+      expect(error(truth, refineSequence(problem, frames, start, { fps: 30, stillWeight: 0 }).frames)).toBeLessThan(0.55 * error(truth, start));
       // The projection stays about as close to the drawing as the true motion's own (measured 1.10
       // and 1.11 times it): the jitter is not drawn into 3D, nor the drawing given up for smoothness.
       const meanResidual = (fs: FrameSolution[]) => fs.reduce((s, f) => s + f.residualPx, 0) / fs.length;
       expect(meanResidual(refined.frames)).toBeLessThan(1.2 * trueResidual(problem, truth, frames));
       expect(worstLength(arm, refined.frames)).toBeLessThan(1e-9);
       refined.frames.forEach((f, t) => expect(f.pose.positions[0]).toEqual(truth[t][0]));
+    }
+  });
+
+  it('holds a planted foot still: on a real walk drawn roughly, the ankles drift less where the capture holds them still, and the motion ends closer to it', () => {
+    const clip = listMocapClips().find((c) => c.file.endsWith('cmu_02_01_walk_cc.bvh'))!;
+    const walk = loadMocapTruth(clip, 30, 200);
+    const scale = 1.7 / walk.mapping.figureHeight;
+    const ankles = [walk.mapping.bipedJoint.leftAnkle!, walk.mapping.bipedJoint.rightAnkle!];
+    for (const { name, camera } of benchmarkCameras(walk)) {
+      const problem = makeProblem(walk.skeleton, camera);
+      const frames = drawMocap(walk, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 7);
+      const start = solveAuto(problem, frames, { fps: 30, priors: bipedPriors(walk.skeleton, walk.mapping.bipedJoint), rigidGroups: walk.mapping.rigidGroups, refineSequence: false }).frames;
+      /** MPJPE (1.7 m figure) and the ankles' mean speed (m/s) in the frames where the capture's ankle moves under 0.2 m/s. */
+      const measure = (stillWeight: number) => {
+        const out = refineSequence(problem, frames, start, { fps: 30, stillWeight }).frames;
+        let drift = 0;
+        let n = 0;
+        for (const j of ankles) {
+          for (let t = 1; t < walk.frames.length; t++) {
+            if (distance(walk.frames[t][j], walk.frames[t - 1][j]) * scale * 30 > 0.2) continue;
+            drift += distance(out[t].pose.positions[j], out[t - 1].pose.positions[j]) * scale * 30;
+            n++;
+          }
+        }
+        return { error: mpjpe(walk, out.map((f) => f.pose.positions)) * scale, drift: drift / n };
+      };
+      const off = measure(0);
+      const on = measure(SEQUENCE_REFINE_DEFAULTS.stillWeight);
+      // Measured (side, three-quarter, front, orthographic): drift 0.30 / 0.59 / 0.64 / 0.75 m/s
+      // without the term, 0.21 / 0.37 / 0.46 / 0.45 with it (the capture's: under 0.2);
+      // error 28.0 / 52.5 / 52.7 / 64.0 mm without, 27.2 / 48.6 / 48.8 / 60.8 with.
+      expect(on.drift, name).toBeLessThan(0.8 * off.drift);
+      expect(on.error, name).toBeLessThan(off.error);
     }
   });
 
