@@ -47,6 +47,26 @@ describe('exportScene', () => {
     expect(r.value.jointNames).toEqual(['a', 'b', 'c']);
   });
 
+  it('keeps a BVH in small units as precise as one in metres: the decimals grow as the unit shrinks', () => {
+    // One point 1.0001234567 m from the other, a stretch, so its position is written as channels.
+    const doc = newDocument('d0', 'Stick');
+    doc.scene.skeleton = {
+      points: [
+        { id: 'a', name: 'a', rest: [0, 0, 0], lock: null },
+        { id: 'b', name: 'b', rest: [1, 0, 0], lock: null },
+      ],
+      segments: [{ id: 's0', a: 'a', b: 'b' }],
+    };
+    doc.scene.poses.d0 = { ...doc.scene.poses.d0, targets: {}, pins: {}, flips: {}, key: true, positions: { a: [0, 0, 0], b: [1.0001234567, 0, 0] } } as ProjectDocument['scene']['poses'][string];
+    for (const unitScale of [1, 0.001, 1e-6]) {
+      const r = exportScene(doc, { format: 'bvh', unitScale });
+      if (!r.ok) throw new Error(r.error);
+      const values = (r.value.data as string).trim().split('\n').at(-1)!.split(' ').map(Number);
+      // The root's six channels, then b's: its x position first. Six decimals of a millimetre-sized unit would keep 1.000 m.
+      expect(values[6] / unitScale).toBeCloseTo(1.0001234567, 6);
+    }
+  });
+
   it('writes a valid GLB and glTF named after the project, with the given frame rate', async () => {
     const glb = exportScene(triangle(), { format: 'glb', fps: 12 });
     const gltf = exportScene(triangle(), { format: 'gltf' });

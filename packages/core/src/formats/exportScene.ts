@@ -1,6 +1,6 @@
 import { sceneMotion, type SceneMotion } from '../document/sceneMotion.ts';
 import type { ProjectDocument } from '../document/schema.ts';
-import { writeBvh } from './bvh/writeBvh.ts';
+import { BVH_WRITE_DEFAULTS, writeBvh } from './bvh/writeBvh.ts';
 import { sceneGltfObjects, type GltfPainter } from './gltf/sceneGltfObjects.ts';
 import { writeGlb, writeGltf } from './gltf/writeGltf.ts';
 import type { JointNaming } from './jointNames.ts';
@@ -71,7 +71,9 @@ export function exportScene(doc: ProjectDocument, options: Partial<ExportSceneOp
   const { skeleton } = motion;
   const input = { frames: motion.frames, fps: motion.fps };
   if (o.format === 'bvh') {
-    const r = writeBvh(skeleton, input, { naming: o.naming, unitScale: o.unitScale, upAxis: o.upAxis });
+    // Six decimals of a metre is a micrometre; in millimetres or smaller units the same precision needs more.
+    const decimals = Math.min(15, BVH_WRITE_DEFAULTS.decimals + Math.max(0, Math.ceil(-Math.log10(o.unitScale))));
+    const r = writeBvh(skeleton, input, { naming: o.naming, unitScale: o.unitScale, upAxis: o.upAxis, decimals });
     const n = doc.scene.objects.length;
     const notes = n ? [`BVH holds the skeleton's motion only; the ${n} scene object${n === 1 ? ' was' : 's were'} left out (glTF carries them)`] : [];
     return { ok: true, value: { data: r.text, extension: 'bvh', mimeType: MIME.bvh, brokenSegments: r.brokenSegments, jointNames: r.jointNames, stretchedJoints: r.stretchedJoints, motion, notes } };

@@ -138,6 +138,18 @@ describe('importKeypoints', () => {
     expect(bad).toEqual({ ok: false, error: 'mapping.head[0].from[1]: "Forehead" is not a openpose-body25 keypoint' });
   });
 
+  it('refuses a point more than a frame outside the image, naming it (the scene drawn through it would not fit in memory)', () => {
+    const file = fixture('openpose_body25_000000000000_keypoints.json');
+    const json = JSON.parse(file.text);
+    // MidHip is BODY_25 keypoint 8: (x, y, confidence) at 24..26.
+    json.people[0].pose_keypoints_2d[24] = 1e6;
+    const far = { name: 'far.json', text: JSON.stringify(json) };
+    expect(importKeypoints([far], 'openpose', { imageSize: { width: 1920, height: 1080 } })).toEqual({ ok: false, error: 'far.json: hips at (1000000, 270) lies more than a frame outside the 1920x1080 image' });
+    // Just off the frame is what detectors do: kept.
+    json.people[0].pose_keypoints_2d[24] = -40;
+    expect(importKeypoints([{ name: 'near.json', text: JSON.stringify(json) }], 'openpose', { imageSize: { width: 1920, height: 1080 } }).ok).toBe(true);
+  });
+
   it('never throws or hangs on arbitrary text, arbitrary JSON, or damaged real files (fuzz)', () => {
     const real = [
       ['openpose', fixture('openpose_body25_000000000000_keypoints.json').text],

@@ -122,6 +122,17 @@ export function importKeypoints(files: KeypointFile[], format: KeypointFormat, o
     points: joints.map((j) => (f.keypoints ? place(mapping[j], f.keypoints, index, opts.threshold) : null)),
   }));
   const imageSize = opts.imageSize ?? estimateSize(frames);
+  // A detector's points stray just off the frame, never a whole frame away: such a point is a
+  // damaged file or the wrong --image-size, and the scene's drawing would grow with it.
+  for (const f of frames) {
+    const k = f.points.findIndex((p) => p && (p[0] < -imageSize.width || p[0] > 2 * imageSize.width || p[1] < -imageSize.height || p[1] > 2 * imageSize.height));
+    if (k < 0) continue;
+    const [u, v] = f.points[k]!;
+    return {
+      ok: false,
+      error: `${f.source}: ${joints[k]} at (${u}, ${v}) lies more than a frame outside the ${imageSize.width}x${imageSize.height} image${opts.imageSize ? '' : ' (its size estimated from the points: give the image size)'}`,
+    };
+  }
   return { ok: true, value: { layout, joints, imageSize, imageSizeEstimated: !opts.imageSize, frames } };
 }
 
