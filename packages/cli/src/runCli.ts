@@ -30,7 +30,12 @@ export async function runCli(argv: string[], verbs: readonly Verb[] = VERBS): Pr
     return EXIT_BAD_INPUT;
   }
   if (name === '-h' || name === '--help' || name === 'help') {
-    const verb = name === 'help' && rest[0] !== undefined ? verbs.find((v) => v.name === rest[0]) : undefined;
+    const asked = name === 'help' ? rest[0] : undefined;
+    const verb = asked !== undefined ? verbs.find((v) => v.name === asked) : undefined;
+    if (asked !== undefined && !verb) {
+      process.stderr.write(`flipbook3d help: unknown verb ${JSON.stringify(asked)} (verbs: ${verbs.map((v) => v.name).join(', ')})\n`);
+      return EXIT_BAD_INPUT;
+    }
     process.stdout.write(verb ? verb.help : toolHelp(verbs));
     return 0;
   }

@@ -41,6 +41,7 @@ describe.concurrent('flipbook3d help', () => {
   it('prints the verb help for lift --help and for help lift', async () => {
     expect(await run(['lift', '--help'])).toEqual({ code: 0, stdout: liftVerb.help, stderr: '' });
     expect(await run(['help', 'lift'])).toEqual({ code: 0, stdout: liftVerb.help, stderr: '' });
+    expect(await run(['help', 'nosuch'])).toEqual({ code: 2, stdout: '', stderr: 'flipbook3d help: unknown verb "nosuch" (verbs: lift, export, from-bvh, import-keypoints)\n' });
   });
 
   it('runs through npx from the repository root with no build step', async () => {

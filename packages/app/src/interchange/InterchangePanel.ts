@@ -6,6 +6,7 @@ import {
   exportScene,
   keypointFilesToScene,
   parseBvh,
+  plural,
   replaceSkeleton,
   skeletonToDocument,
   standAt,
@@ -20,7 +21,6 @@ import type { DocumentStore } from '../state/DocumentStore.ts';
 import { newId } from '../state/newId.ts';
 import type { Session } from '../state/Session.ts';
 import { h, icon } from '../ui/dom.ts';
-import { plural } from '../ui/plural.ts';
 import type { BuildWorkspace } from '../viewport/BuildWorkspace.ts';
 import { download, fileStem } from './download.ts';
 import { readTextFiles } from './readFiles.ts';

@@ -1,6 +1,7 @@
 import {
   distance,
   documentSkeleton,
+  plural,
   lengthFloor,
   projectPoint,
   residualPx,
@@ -16,7 +17,6 @@ import type { DocumentStore } from '../state/DocumentStore.ts';
 import type { Session } from '../state/Session.ts';
 import type { Command } from '../ui/commands.ts';
 import { h } from '../ui/dom.ts';
-import { plural } from '../ui/plural.ts';
 import type { SheetView } from '../view/SheetView.ts';
 import { bandsBounds, drawBands } from './drawBands.ts';
 import { flipColour, foreshortening } from './flipColour.ts';

@@ -4,7 +4,7 @@ import { readInput } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
 import { writeOutputs } from '../writeOutput.ts';
 
-const HELP = `Usage: flipbook3d export SCENE.flipbook3d --format glb|gltf|bvh -o FILE [--fps N] [--names mixamo]
+const HELP = `Usage: flipbook3d export SCENE.flipbook3d -o FILE [--format glb|gltf|bvh] [--fps N] [--names mixamo]
 
 Exports a scene's skeleton and the 3D pose of every screen frame (each drawing held for its
 exposure) as an animation: glTF 2.0 binary (.glb) or text (.gltf) — a skin of one joint per

@@ -19,7 +19,8 @@ Options:
                           joint (default); major-limbs: the biped or fail; full: every joint
   --names NAMES           biped: biped point names where known (default); bvh: the file's names
   --capture-fps N         the real capture rate (default from the file's Frame Time)
-  --step N                capture frames per drawing (default: about 24 drawings a second)
+  --step N                capture frames per drawing (default: about 24 screen frames a
+                          second, so 24 drawings a second, 12 with --hold 2)
   --hold N                screen frames each drawing is held (default 1; 2 = on twos)
   --fps N                 the scene's frame rate (default real time: capture rate x hold / step)
   --first N, --last N     capture frames to use, inclusive (default the whole clip)

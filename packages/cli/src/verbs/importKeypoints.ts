@@ -1,6 +1,6 @@
 import { readdir, readFile, stat } from 'node:fs/promises';
 import { join } from 'node:path';
-import { documentSkeleton, KEYPOINT_IMPORT_DEFAULTS, keypointFilesToScene, parseDocument, parseJson, serializeDocument, type KeypointFile, type KeypointFormat, type KeypointMapping, type RigidGroup, type Skeleton } from '@flipbook3d/core';
+import { documentSkeleton, KEYPOINT_IMPORT_DEFAULTS, keypointFilesToScene, parseDocument, parseJson, plural, serializeDocument, type KeypointFile, type KeypointFormat, type KeypointMapping, type RigidGroup, type Skeleton } from '@flipbook3d/core';
 import { choiceOption, numberOption, oneInput, outputOption } from '../options.ts';
 import { progressReporter } from '../progress.ts';
 import { readInput, systemReason } from '../readInput.ts';
@@ -136,7 +136,7 @@ export const importKeypointsVerb: Verb = {
     const imp = result.imported!;
     const missing = imp.frames.filter((f) => f.points.every((p) => p === null)).length;
     process.stderr.write(
-      `${imp.frames.length} frames of ${imp.layout} keypoints on a ${imp.imageSize.width}x${imp.imageSize.height} sheet${imp.imageSizeEstimated ? ' (estimated from the points; give --image-size)' : ''}` +
+      `${plural(imp.frames.length, 'frame')} of ${imp.layout} keypoints on a ${imp.imageSize.width}x${imp.imageSize.height} sheet${imp.imageSizeEstimated ? ' (estimated from the points; give --image-size)' : ''}` +
         `${missing ? `; ${missing} with nobody detected` : ''}\n`,
     );
     await writeOutputs([{ path: output, chunks: [serializeDocument(result.document)] }], [input]);

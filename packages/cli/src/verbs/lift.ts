@@ -1,4 +1,4 @@
-import { LIFT_MODES, liftToPose3d, type DepthKeptNotice, type LiftFlipToCheck, type LiftMode } from '@flipbook3d/core';
+import { LIFT_MODES, liftToPose3d, plural, type DepthKeptNotice, type LiftFlipToCheck, type LiftMode } from '@flipbook3d/core';
 import { progressReporter } from '../progress.ts';
 import { readInput } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
@@ -99,7 +99,7 @@ export const liftVerb: Verb = {
 export function flipsToCheckNote(checks: readonly LiftFlipToCheck[]): string {
   const riskiest = [...checks].sort((a, b) => b.risk - a.risk).slice(0, 3);
   const named = riskiest.map((c) => `frames[${c.frame}] ${JSON.stringify(c.segment)} (${Math.round(c.confidence * 100)}% sure)`).join(', ');
-  return `note: ${checks.length} flip${checks.length > 1 ? 's' : ''} to check (under 50% sure, sides far enough apart to matter); riskiest: ${named}`;
+  return `note: ${plural(checks.length, 'flip')} to check (under 50% sure, sides far enough apart to matter); riskiest: ${named}`;
 }
 
 /**

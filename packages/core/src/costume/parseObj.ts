@@ -1,4 +1,5 @@
 import { MAX_MESH_VERTICES } from '../document/objectProblems.ts';
+import { plural } from '../text/plural.ts';
 import type { TriangleMesh } from './primitiveMesh.ts';
 
 /** Limits that keep a hostile or huge OBJ file from exhausting memory. */
@@ -86,7 +87,7 @@ export function parseObj(text: string, limits: Partial<ObjLimits> = {}): ObjResu
     }
   }
   if (out.indices.length === 0) return { ok: false, error: 'the file has no faces' };
-  const warnings = [...skipped].map(([tag, n]) => `skipped ${n} "${tag}" line${n > 1 ? 's' : ''}`);
+  const warnings = [...skipped].map(([tag, n]) => `skipped ${plural(n, `"${tag}" line`)}`);
   if (!allNormals) {
     computeNormals(out.positions, out.indices, out.normals);
     if (vn.length > 0) warnings.push('some corners had no normal, so all normals were computed');
