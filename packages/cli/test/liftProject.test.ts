@@ -83,6 +83,35 @@ describe('flipbook3d lift of a project made from motion capture', () => {
     expect(input.value.frames).toHaveLength(60);
   });
 
+  it('writes the project back with --project, every lifted drawing holding its pose, for export to read', async () => {
+    expect((await converted).code).toBe(0);
+    const poses = join(dir, 'kata-back.pose3d.json');
+    const back = join(dir, 'kata-back.flipbook3d');
+    // The capture's poses taken out, as a project fresh from keypoints has none to show.
+    const doc = load(project);
+    const blank = join(dir, 'kata-blank.flipbook3d');
+    writeFileSync(blank, serializeDocument({ ...doc, scene: { ...doc.scene, poses: Object.fromEntries(Object.entries(doc.scene.poses).map(([id, p]) => [id, { ...p, positions: {} }])) } }));
+    expect(await run(['lift', blank, '-o', poses, '--project', back])).toMatchObject({ code: 0 });
+    const lifted = parsePose3d(readFileSync(poses, 'utf8'));
+    if (!lifted.ok) throw new Error(lifted.error);
+    const written = load(back);
+    expect(written.frames).toEqual(doc.frames);
+    written.frames.forEach((f, k) => {
+      const pose = written.scene.poses[f.id];
+      expect(pose.targets).toEqual(doc.scene.poses[f.id].targets);
+      for (const p of written.scene.skeleton.points) expect(pose.positions[p.id]).toEqual(lifted.value.frames[k].joints[p.name]);
+    });
+    expect(await run(['export', back, '-o', join(dir, 'kata-back.glb')])).toMatchObject({ code: 0 });
+    // A lift file has no project to write.
+    const liftFile = join(dir, 'kata.lift.json');
+    writeFileSync(liftFile, readFileSync(new URL('../../../../shared/spec/lift-format.md', import.meta.url), 'utf8').split('```json')[1].split('```')[0]);
+    expect(await run(['lift', liftFile, '--project', join(dir, 'nothing.flipbook3d')])).toEqual({
+      code: 2,
+      stdout: '',
+      stderr: `flipbook3d lift: --project: only when lifting a project (.flipbook3d); ${liftFile} is a lift file\n`,
+    });
+  });
+
   it('refuses a project with nothing posed, naming why', async () => {
     expect((await converted).code).toBe(0);
     const doc = load(project);

@@ -11,6 +11,7 @@ import {
   type SegmentId,
   type StrainedSegment,
   type WorldPoint,
+  withSequencePoses,
 } from '@flipbook3d/core';
 import type { BuildWorkspace } from '../viewport/BuildWorkspace.ts';
 import type { DocumentStore } from '../state/DocumentStore.ts';
@@ -25,7 +26,6 @@ import { LimbTrack } from './LimbTrack.ts';
 import { PosePanel, segmentName } from './PosePanel.ts';
 import { FIGURE_REACH_PX, PoseFigure, type SegmentLook } from './PoseFigure.ts';
 import {
-  applySequence,
   bakeInbetweens,
   childEnd,
   dragSolve,
@@ -630,7 +630,7 @@ export class PoseWorkspace {
     });
     const at = new Map(now.frames.map((f, i) => [f.id, i]));
     const { result } = reply;
-    const next = applySequence(rig, now, keep.map((k) => at.get(inputs.frameIds[k])!), keep.map((k) => result.frames[k].pose.positions));
+    const next = withSequencePoses(now, rig.view, keep.map((k) => at.get(inputs.frameIds[k])!), keep.map((k) => result.frames[k].pose.positions));
     // The notes first: applying the poses redraws the panel and the limb track, which read them.
     for (const k of keep) this.noted.set(inputs.frameIds[k], { entry: next.scene.poses[inputs.frameIds[k]], skeleton: next.scene.skeleton, notes: reply.notes[k] });
     this.store.apply('Solve sequence', () => next);

@@ -2,9 +2,8 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
-import { distance, drawingStart, parseDocument, projectPoint, serializeDocument, type PixelPoint, type ProjectDocument } from '@flipbook3d/core';
+import { distance, drawingStart, parseDocument, projectPoint, serializeDocument, withSequencePoses, type PixelPoint, type ProjectDocument } from '@flipbook3d/core';
 import {
-  applySequence,
   bakeInbetweens,
   childEnd,
   dragSolve,
@@ -270,7 +269,7 @@ describe('frames, keys and inbetweens', () => {
     expect(indices).toEqual([2, 5]);
     expect(frames[0].targets).toEqual(framePose(rig, doc, 2).targets);
     const moved = framePose(rig, doc, 1).positions;
-    const out = applySequence(rig, doc, indices, [moved, moved]);
+    const out = withSequencePoses(doc, rig.view, indices, [moved, moved]);
     expect(framePose(rig, out, 5).positions).toEqual(moved);
     expect(out.scene.poses[out.frames[5].id].targets).toEqual(doc.scene.poses[doc.frames[5].id].targets);
   });

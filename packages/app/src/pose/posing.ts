@@ -359,13 +359,3 @@ export function sequenceInput(rig: PoseRig, doc: ProjectDocument, from: number, 
   return documentSequence(doc, rig.view, from, to);
 }
 
-/** Writes a sequence solve's poses back onto the frames it solved, keeping everything else of each pose. */
-export function applySequence(rig: PoseRig, doc: ProjectDocument, indices: number[], positions: WorldPoint[][]): ProjectDocument {
-  const poses = { ...doc.scene.poses };
-  indices.forEach((i, k) => {
-    const id = doc.frames[i].id;
-    const old = poses[id];
-    poses[id] = { ...old, positions: Object.fromEntries(rig.view.pointIds.map((pid, j) => [pid, positions[k][j]])) };
-  });
-  return { ...doc, scene: { ...doc.scene, poses } };
-}

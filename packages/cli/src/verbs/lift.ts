@@ -1,10 +1,10 @@
-import { LIFT_MODES, liftToPose3d, plural, type DepthKeptNotice, type LiftFlipToCheck, type LiftMode } from '@flipbook3d/core';
+import { LIFT_MODES, liftToPose3d, plural, serializeDocument, type DepthKeptNotice, type LiftFlipToCheck, type LiftMode } from '@flipbook3d/core';
 import { progressReporter } from '../progress.ts';
 import { readInput } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
 import { writeOutputs, type Output } from '../writeOutput.ts';
 
-const HELP = `Usage: flipbook3d lift IN.json [-o OUT.json] [--mode greedy|refine|auto] [--no-refine-sequence] [--drawing-scale] [--flips-to-check CHECK.json]
+const HELP = `Usage: flipbook3d lift IN.json [-o OUT.json] [--mode greedy|refine|auto] [--no-refine-sequence] [--drawing-scale] [--flips-to-check CHECK.json] [--project OUT.flipbook3d]
 
 Reads a flipbook3d.lift/1 file (a skeleton, a camera and the 2D drawing of every frame) and
 writes the 3D pose of every frame as flipbook3d.pose3d/1 (see shared/spec/lift-format.md).
@@ -27,6 +27,9 @@ Options:
   --refine-sequence      auto: that stage on (the default)
   --drawing-scale        auto: estimate each frame's drawing scale and, where it drifts
                          beyond the limbs' own noise, divide it out
+  --project OUT.flipbook3d
+                         IN is a project: also write it with every lifted drawing's 3D pose
+                         (as the app's Solve sequence does), ready to open or to export
   --flips-to-check CHECK.json
                          auto: write the toward/away choices worth a look to CHECK.json,
                          {"flipsToCheck": [{"frame", "segment": "a>b", "confidence",
@@ -54,6 +57,7 @@ export const liftVerb: Verb = {
     'no-refine-sequence': { type: 'boolean' },
     'drawing-scale': { type: 'boolean' },
     'flips-to-check': { type: 'string' },
+    project: { type: 'string' },
   },
   async run({ positionals, values }) {
     if (positionals.length !== 1) {
@@ -76,6 +80,8 @@ export const liftVerb: Verb = {
     const checkFile = values['flips-to-check'] as string | undefined;
     if (checkFile === '') throw new CliError('--flips-to-check: expected a file name');
     if (checkFile !== undefined && mode !== undefined && mode !== 'auto') throw new CliError(`--flips-to-check: only with --mode auto, got --mode ${mode}`);
+    const projectFile = values.project as string | undefined;
+    if (projectFile === '') throw new CliError('--project: expected a file name');
 
     const text = await readInput(input);
     const result = liftToPose3d(text, { mode: mode as LiftMode | undefined, onProgress: progressReporter('lift'), ...stages });
@@ -91,6 +97,11 @@ export const liftVerb: Verb = {
     if (checks.length) process.stderr.write(`${flipsToCheckNote(checks)}\n`);
     const outputs: Output[] = [{ path: output ?? '-', chunks: result.value.chunks }];
     if (checkFile !== undefined) outputs.push({ path: checkFile, chunks: [`${JSON.stringify({ flipsToCheck: checks }, null, 1)}\n`] });
+    if (projectFile !== undefined) {
+      const project = result.value.project;
+      if (!project) throw new CliError(`--project: only when lifting a project (.flipbook3d); ${input === '-' ? 'standard input' : input} is a lift file`);
+      outputs.push({ path: projectFile, chunks: [serializeDocument(project())] });
+    }
     await writeOutputs(outputs, [input]);
   },
 };

@@ -1,3 +1,4 @@
+import type { WorldPoint } from '../math/vec3.ts';
 import type { FrameInput } from '../solve/problem.ts';
 import type { SkeletonView } from './documentSkeleton.ts';
 import type { ProjectDocument } from './schema.ts';
@@ -50,4 +51,19 @@ export function documentSequence(doc: ProjectDocument, view: SkeletonView, from 
   for (let i = 0, at = 0; i < doc.frames.length; at += doc.frames[i].hold, i++) start.push(at);
   const span = indices.length > 1 ? start[indices[indices.length - 1]] - start[indices[0]] : 0;
   return { indices, frames, fps: span > 0 ? (doc.scene.fps * (indices.length - 1)) / span : doc.scene.fps };
+}
+
+/**
+ * `doc` with the 3D poses a sequence solve found written into drawings `indices` (as
+ * {@link documentSequence} gave them; `positions` in `view`'s joint order, one per index): each
+ * drawing keeps its targets, pins, flips, key and eases. What the app's Solve sequence and `lift
+ * --project` write.
+ */
+export function withSequencePoses(doc: ProjectDocument, view: SkeletonView, indices: readonly number[], positions: readonly WorldPoint[][]): ProjectDocument {
+  const poses = { ...doc.scene.poses };
+  indices.forEach((i, k) => {
+    const id = doc.frames[i].id;
+    poses[id] = { ...poses[id], positions: Object.fromEntries(view.pointIds.map((pid, j) => [pid, positions[k][j]])) };
+  });
+  return { ...doc, scene: { ...doc.scene, poses } };
 }

@@ -26,7 +26,7 @@ export function liftFromProject(value: unknown): ParseResult<LiftInput> {
   const problem = cameraProblem(doc.scene.camera);
   if (problem) return { ok: false, error: `scene.camera: the drawing camera is degenerate (${problem})` };
   const view = documentSkeleton(doc.scene.skeleton);
-  const { frames, fps } = documentSequence(doc, view);
+  const { indices, frames, fps } = documentSequence(doc, view);
   if (!frames.length) return { ok: false, error: 'scene.poses: no drawing has drawn targets, so there is nothing to lift' };
-  return { ok: true, value: { skeleton: view.skeleton, camera: doc.scene.camera, frames, mode: 'auto', fps, rigidGroups: view.rigidGroups } };
+  return { ok: true, value: { skeleton: view.skeleton, camera: doc.scene.camera, frames, mode: 'auto', fps, rigidGroups: view.rigidGroups, project: { doc, view, indices } } };
 }

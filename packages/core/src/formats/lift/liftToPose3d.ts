@@ -1,3 +1,5 @@
+import { withSequencePoses } from '../../document/documentSequence.ts';
+import type { ProjectDocument } from '../../document/schema.ts';
 import { segmentKey } from '../../skeleton/skeleton.ts';
 import { makeProblem } from '../../solve/problem.ts';
 import { flipsToCheck } from '../../sequence/flipsToCheck.ts';
@@ -51,6 +53,11 @@ export interface LiftOutput {
   chunks: Iterable<string>;
   /** `auto`: the choices worth a look, frame by frame, riskiest first in each; empty in the other modes. */
   flipsToCheck: LiftFlipToCheck[];
+  /**
+   * For a project input: the project with each lifted drawing's pose written in (as the app's
+   * Solve sequence writes it), ready to open or export; null for a lift file.
+   */
+  project: (() => ProjectDocument) | null;
 }
 
 /**
@@ -65,7 +72,7 @@ export function liftToPose3d(text: string, options: LiftOptions = {}): ParseResu
   if (!json.ok) return json;
   const parsed = isProjectJson(json.value) ? liftFromProject(json.value) : liftFromJson(json.value);
   if (!parsed.ok) return parsed;
-  const { skeleton, camera, frames, fps, rigidGroups } = parsed.value;
+  const { skeleton, camera, frames, fps, rigidGroups, project } = parsed.value;
   const mode = options.mode ?? parsed.value.mode;
   const { frames: solutions, diagnostics } = solveSequence(makeProblem(skeleton, camera), frames, {
     mode,
@@ -86,5 +93,6 @@ export function liftToPose3d(text: string, options: LiftOptions = {}): ParseResu
   });
   const depthKept = [...kept.entries()].sort((a, b) => a[0] - b[0]).map(([, n]) => n);
   const checks = diagnostics ? flipsToCheck(skeleton, diagnostics).flatMap((c, frame) => c.map((f) => ({ frame, segment: segmentKey(skeleton, f.segment), confidence: f.confidence, risk: f.risk }))) : [];
-  return { ok: true, value: { mode, frameCount: frames.length, depthKept, chunks: pose3dChunks(skeleton, solutions), flipsToCheck: checks } };
+  const withPoses = project && (() => withSequencePoses(project.doc, project.view, project.indices, solutions.map((s) => s.pose.positions)));
+  return { ok: true, value: { mode, frameCount: frames.length, depthKept, chunks: pose3dChunks(skeleton, solutions), flipsToCheck: checks, project: withPoses ?? null } };
 }

@@ -4,6 +4,8 @@ import type { Flip } from '../../skeleton/pose.ts';
 import type { RigidGroup } from '../../skeleton/rigidGroups.ts';
 import { makeSkeleton, type Joint, type JointId, type SegmentId, type Skeleton } from '../../skeleton/skeleton.ts';
 import type { FrameInput } from '../../solve/problem.ts';
+import type { SkeletonView } from '../../document/documentSkeleton.ts';
+import type { ProjectDocument } from '../../document/schema.ts';
 import type { LiftMode } from '../../sequence/solveSequence.ts';
 import { fieldError, formatPath, issueMessage } from './issueMessage.ts';
 import { liftSchema, type LiftFile } from './liftSchema.ts';
@@ -21,6 +23,8 @@ export interface LiftInput {
   fps?: number;
   /** A project's rigid groups (see {@link liftFromProject}); a lift file has none. */
   rigidGroups?: RigidGroup[];
+  /** A project input itself, to write the solved poses back into (see `LiftOutput.project`). */
+  project?: { doc: ProjectDocument; view: SkeletonView; indices: number[] };
 }
 
 /**
