@@ -303,13 +303,12 @@ describe('solveAuto (the sequence solve)', () => {
     expect((mpjpe(truth, auto.frames.map((f) => f.pose.positions)) * 1.7) / truth.mapping.figureHeight).toBeLessThan(0.01);
   });
 
-  it('reads what a joint carries only where the drawing\'s scale is known: the demo\'s jump, drawn exactly with its root free, comes within 15 mm', () => {
-    // The demo: 19 drawings of a standing jump, 12 a second, through a perspective camera 4 m
-    // away, the skeleton built in the first drawing's pose, no pins. The free root's depth is
-    // fitted frame by frame, a few centimetres off as the figure moves, which under perspective
-    // reads some limbs as out of reach by more than the check's half a per cent: with the check
-    // the jump came out 34 mm off (and worse than the poses stored in the demo). Measured 11.6 mm
-    // (17.7 when the root kept the first frame's depth).
+  /**
+   * The demo's jump: 19 drawings of a standing jump, 12 a second, drawn exactly through a
+   * perspective camera 4 m away, no pins; the skeleton built in the first drawing's pose, moved
+   * `shift` metres along x (away from the camera), and the mean joint error (m) of `auto`.
+   */
+  function demoJump(shift: number): { error: number; residual: number } {
     const parsed = parseBvh(readMocapClip(listMocapClips().find((c) => c.file.endsWith('fairmotion/cmu_01_01_playground_forward_jumps.bvh'))!));
     if (!parsed.ok) throw new Error(parsed.error);
     const made = bvhToSkeleton(parsed.clip, { majorLimbs: true, names: 'biped' });
@@ -317,7 +316,7 @@ describe('solveAuto (the sequence solve)', () => {
     const world: WorldPoint[][] = [];
     for (let f = 20; f <= 200; f += 10) world.push(bvhSkeletonPositions(parsed.clip, made.mapping, f).map((p): WorldPoint => [p[0] - 0.57, p[1], p[2] + 0.74]));
     const skeleton = makeSkeleton({
-      joints: made.skeleton.joints.map((j, i) => ({ name: j.name, rest: world[0][i] })),
+      joints: made.skeleton.joints.map((j, i) => ({ name: j.name, rest: [world[0][i][0] + shift, world[0][i][1], world[0][i][2]] as WorldPoint })),
       segments: made.skeleton.segments.map((seg) => [made.skeleton.joints[seg.a].name, made.skeleton.joints[seg.b].name]),
     });
     const camera: Camera = { projection: 'perspective', position: [-4, 1.2, 0], target: [0, 1, 0], up: [0, 1, 0], fovY: 35, width: 1920, height: 1080 };
@@ -326,7 +325,26 @@ describe('solveAuto (the sequence solve)', () => {
     const solved = solveAuto(problem, frames, { fps: 12, priors: bipedPriorsByName(skeleton), rigidGroups: made.mapping.rigidGroups });
     let sum = 0;
     solved.frames.forEach((f, k) => f.pose.positions.forEach((p, j) => (sum += distance(p, world[k][j]))));
-    expect(sum / (world.length * skeleton.joints.length)).toBeLessThan(0.015);
+    return { error: sum / (world.length * skeleton.joints.length), residual: Math.max(...solved.frames.map((f) => f.residualPx)) };
+  }
+
+  it('reads what a joint carries only where the drawing\'s scale is known: the demo\'s jump, drawn exactly with its root free, comes within 15 mm', () => {
+    // The free root's depth is fitted frame by frame, a few centimetres off as the figure moves,
+    // which under perspective reads some limbs as out of reach by more than the check's half a
+    // per cent: with the check the jump came out 34 mm off (and worse than the poses stored in
+    // the demo). Measured 11.6 mm (17.7 when the root kept the first frame's depth).
+    expect(demoJump(0).error).toBeLessThan(0.015);
+  });
+
+  it('starts a free root where the first drawing\'s size puts it: the jump drawn twice as large, or half, as its skeleton was built comes within 7 cm', () => {
+    // Built 2 m nearer the camera than drawn (drawn at half its size) or 4 m farther (twice):
+    // 1.7 and 3.3 m off, up to 109 px from the drawing, when the solve started from the rest
+    // pose. Measured 10.6 and 59 mm, at most 2.7 px.
+    for (const shift of [-2, 4]) {
+      const { error, residual } = demoJump(shift);
+      expect(error).toBeLessThan(0.07);
+      expect(residual).toBeLessThan(5);
+    }
   });
 
   it('follows a free root towards the camera: a walk drawn exactly under perspective, nothing pinned, the flips given, comes within 8 cm', () => {

@@ -8,6 +8,7 @@ import { refineFrame } from '../solve/refineFrame.ts';
 import { restFrame, solveFrames } from '../solve/solveSequence.ts';
 import type { SpanningTree } from '../skeleton/spanningTree.ts';
 import { mirrorCandidates, preferPlausibleMirrors } from './plausibleMirrors.ts';
+import { freeRootStart } from './freeRootStart.ts';
 import { appendageFrame, rigidUnits, solveTree, subtreesBelow, type RigidUnit } from './solveTree.ts';
 import { boneFollowers, followerOrder, followSigns, withFollowers } from './boneFollowers.ts';
 import { carriedLimbs, chooseSigns } from './chooseSigns.ts';
@@ -170,12 +171,13 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
   const walk = solveTree(problem, frames);
   // The walk places every joint but the parts' roots, which stay where the start has them. A
   // root pinned or plane-locked throughout is placed by that; a free one needs each frame's own
-  // fit (refine), or it keeps the first frame's depth while the figure walks towards the camera.
+  // fit (refine), or it keeps the first frame's depth while the figure walks towards the camera,
+  // and a first frame at the depth the drawing's size says, not the rest pose's.
   // That fit reads the animator's flips, so a re-solve after a flip cannot keep the last one.
   const freeRoot = walk.tree.roots.some((r) => !skeleton.joints[r].lock && !frames.every((f) => f.pins?.[r]));
   const reuse = opts.reuse && opts.reuse.result.frames.length === T && !freeRoot ? opts.reuse : null;
   const baseline: FrameSolution[] = reuse ? (reuse.result.unrefined ?? reuse.result.frames) : [];
-  if (!reuse) solveFrames(problem, frames, freeRoot ? 'refine' : 'greedy', (s) => baseline.push(s));
+  if (!reuse) solveFrames(problem, frames, freeRoot ? 'refine' : 'greedy', (s) => baseline.push(s), freeRoot && frames.length ? freeRootStart(problem, frames[0], walk.tree.roots) : undefined);
   const positions = baseline.map((s) => s.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]));
   const diagnostics: AutoFrameDiagnostics[] = frames.map(() => ({ flips: [], drawnTooLong: [] }));
   const proportionErrors: ProportionError[] = [];
