@@ -1,7 +1,9 @@
 import type { RigidGroup } from '../skeleton/rigidGroups.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { solveFrames, type FrameMode } from '../solve/solveSequence.ts';
+import { freeRootStart } from './freeRootStart.ts';
 import { bipedPriorsByName } from './posePriors.ts';
+import { solveTree } from './solveTree.ts';
 import { solveAuto, type AutoFrameDiagnostics, type AutoOptions } from './solveAuto.ts';
 
 /** The lift modes: `auto` is the sequence-level solve (automatic flips, stabilising). */
@@ -48,9 +50,12 @@ export function solveSequence(problem: SolveProblem, frames: FrameInput[], optio
   }
   const out: FrameSolution[] = [];
   const mode = options.mode;
+  // Greedy is the thesis' conversion exactly, from the rest pose; refine starts a free part where
+  // the first drawing's size puts it, as auto does.
+  const start = mode === 'refine' && frames.length ? freeRootStart(problem, frames[0], solveTree(problem, frames).tree.roots) : undefined;
   solveFrames(problem, frames, mode, (s, i) => {
     out.push(s);
     if (options.onProgress && (i % 256 === 255 || i === frames.length - 1)) options.onProgress(i + 1, frames.length);
-  });
+  }, start);
   return { frames: out, diagnostics: null };
 }
