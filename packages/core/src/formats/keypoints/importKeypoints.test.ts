@@ -115,6 +115,7 @@ describe('importKeypoints', () => {
     [[{ name: 'a.json', text: `{"people": [{"pose_keypoints_2d": [${'1,'.repeat(53)}"abc"]}]}` }], 'openpose', {}, 'a.json: people[0].pose_keypoints_2d[53]: expected a number, got a string ("abc")'],
     [[{ name: 'a.json', text: '{"people": {}}' }], 'openpose', {}, 'a.json: people: expected an array, got an object'],
     [[{ name: 'a.json', text: '{"people": []}' }], 'openpose', {}, 'no person was detected in any file, so the keypoint layout is unknown'],
+    [[{ name: 'a.json', text: '{"people": [{"pose_keypoints_2d": []}]}' }], 'openpose', {}, 'no person was detected in any file, so the keypoint layout is unknown'],
     [[{ name: 'c.json', text: '[{"image_id": 1, "keypoints": [1, 2, 3]}]' }], 'coco', {}, 'c.json: [0].keypoints: has 3 numbers, expected 51 (17 keypoints × x, y, v)'],
     [[{ name: 'c.json', text: '[{"image_id": null, "keypoints": []}]' }], 'coco', {}, 'c.json: [0].image_id: expected a number or a string, got null'],
     [[{ name: 'c.json', text: '{"images": []}' }], 'coco', {}, 'c.json: (top level): expected a list of keypoint results or an object with "annotations", got an object'],
