@@ -552,6 +552,14 @@ describe('pose mode', () => {
     await app.page.getByRole('button', { name: 'Flip over frames (Shift+R)' }).click();
     await settle(app.page);
     expect(side(await documentOf(app.page), 4)).not.toBe(side(demo, 4));
+    // A range typed backwards is read the right way round, and shown so.
+    await app.page.keyboard.press('Control+z');
+    await from.fill('6');
+    await to.fill('3');
+    await app.page.getByRole('button', { name: 'Flip over frames (Shift+R)' }).click();
+    await settle(app.page);
+    expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Flip leftElbow–leftWrist over frames 3–6');
+    expect([await from.inputValue(), await to.inputValue()]).toEqual(['3', '6']);
     // Back to the whole sequence, as the other tests expect the panel.
     await from.fill('1');
     await to.fill('');

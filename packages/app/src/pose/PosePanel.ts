@@ -128,11 +128,21 @@ export class PosePanel {
     );
   }
 
-  /** The range typed in the panel, 1-based and inclusive, clamped to the frames (all of them by default). */
+  /**
+   * The range typed in the panel, 1-based and inclusive, clamped to the frames (all of them by
+   * default) and read either way round; a field typed in shows what it was read as, so a range
+   * typed backwards or past the last frame says what it stands for (an empty one stays "to the
+   * end").
+   */
   private range(): [number, number] {
     const n = Number(this.to.max) || 1;
-    const from = Math.max(1, Math.min(n, Number(this.from.value) || 1));
-    return [from, Math.max(from, Math.min(n, Number(this.to.value) || n))];
+    const clamp = (typed: string, otherwise: number) => Math.max(1, Math.min(n, Math.round(Number(typed)) || otherwise));
+    const a = clamp(this.from.value, 1);
+    const b = clamp(this.to.value, n);
+    const range: [number, number] = [Math.min(a, b), Math.max(a, b)];
+    if (this.from.value !== '') this.from.value = String(range[0]);
+    if (this.to.value !== '') this.to.value = String(range[1]);
+    return range;
   }
 
   /** Solves the range typed in the panel. */
