@@ -1,17 +1,17 @@
 import {
   distance,
   documentSkeleton,
-  plural,
   lengthFloor,
+  plural,
   projectPoint,
   residualPx,
   strainedSegments,
+  withSequencePoses,
   type PixelPoint,
   type ProjectDocument,
   type SegmentId,
   type StrainedSegment,
   type WorldPoint,
-  withSequencePoses,
 } from '@flipbook3d/core';
 import type { BuildWorkspace } from '../viewport/BuildWorkspace.ts';
 import type { DocumentStore } from '../state/DocumentStore.ts';
@@ -589,7 +589,7 @@ export class PoseWorkspace {
    * Runs the sequence solve over frames `from`..`to` (0-based, inclusive) in a worker: automatic
    * flips and stabilising over the whole range, the animator's own flips and pins kept fixed.
    * Resolves when it has been applied (one undo step), refused or cancelled. Where only flips
-   * changed since the last solve of the same drawings, it reuses that one (see {@link reusable}).
+   * changed since the last solve of the same drawings, it reuses that one (see {@link reuseOf}).
    * `lead` starts the message it ends with.
    */
   async solveSequence(from = 0, to = this.store.document.frames.length - 1, lead = ''): Promise<string> {
