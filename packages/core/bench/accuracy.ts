@@ -1,7 +1,7 @@
 /**
  * `bench:accuracy`: the thesis' algorithm against `auto` on every shared clip, four cameras, three
  * noise models from the sequence issue plus our own hand-drawing model. Prints medians.
- * Usage: tsx bench/accuracy.ts [--quick] [--every N] [--frames N] [--fps N] [--noise a,b] [--no-greedy] [--variants a,b] [--presses] [--range-presses] [--biped]
+ * Usage: tsx bench/accuracy.ts [--quick] [--every N] [--frames N] [--fps N] [--noise a,b] [--no-greedy] [--variants a,b] [--presses] [--range-presses] [--biped] [--free-root]
  * --quick: every third clip, 150 frames. --every N: every Nth clip. --frames N: at most N frames per
  * clip (default 400). --fps N: the drawings' frame rate (default 30, the issue's; a flipbook drawn
  * on twos at 24 fps has 12 drawings a second). --noise: only the noise models whose name contains one of the words.
@@ -14,6 +14,8 @@
  * panel's "Flip over frames"), not one frame.
  * --biped: the clips as the 19-point biped (the skeleton a template user poses) instead of their
  * full rigs, whose fingers, twist bones and rigid hands give the solver far more to read.
+ * --free-root: nothing pinned (the issue's runs pin the root to its true position), so the root's
+ * depth is the solver's to find from the drawing, as for a pose estimator's keypoints.
  */
 import { listMocapClips } from '../test-support/mocapClips.ts';
 import { benchmarkCameras, loadMocapTruth, type NoiseModel } from '../test-support/mocapDrawings.ts';
@@ -41,6 +43,7 @@ const plan: RunPlan = {
   greedy: !argv.includes('--no-greedy'),
   presses: argv.includes('--presses'),
   rangePresses: argv.includes('--range-presses'),
+  freeRoot: argv.includes('--free-root'),
   variants: (flag('--variants')?.split(',') ?? ['default']).map((v) => {
     const variant = VARIANTS[v];
     if (!variant) throw new Error(`--variants: unknown variant "${v}" (known: ${Object.keys(VARIANTS).join(', ')})`);

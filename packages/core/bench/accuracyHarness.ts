@@ -54,10 +54,12 @@ export interface RunPlan {
   presses: boolean;
   /** Also a perfect user flipping a limb over a whole wrong run at a time ({@link PressReach} `run`). */
   rangePresses: boolean;
+  /** The root left unpinned, as in a drawing with nothing pinned (its depth is then the solver's to find). */
+  freeRoot: boolean;
 }
 
 /** The bench's default plan: the two greedy rows and `auto` as it is by default. */
-export const DEFAULT_PLAN: RunPlan = { greedy: true, variants: [{ label: 'auto, no presses', options: {} }], presses: false, rangePresses: false };
+export const DEFAULT_PLAN: RunPlan = { greedy: true, variants: [{ label: 'auto, no presses', options: {} }], presses: false, rangePresses: false, freeRoot: false };
 
 function lengthError(truth: MocapTruth, solved: WorldPoint[][]): number {
   let worst = 0;
@@ -70,7 +72,8 @@ function lengthError(truth: MocapTruth, solved: WorldPoint[][]): number {
 /** Scores of every mode in `plan` on one clip, camera and noise model (the same drawings for each). */
 export function runAccuracy(truth: MocapTruth, camera: Camera, noise: NoiseModel, seed: number, plan: RunPlan = DEFAULT_PLAN): RunRow[] {
   const problem = makeProblem(truth.skeleton, camera);
-  const drawn = drawMocap(truth, camera, noise, seed);
+  const pinned = drawMocap(truth, camera, noise, seed);
+  const drawn = plan.freeRoot ? pinned.map((f) => ({ targets: f.targets })) : pinned;
   const flips = trueFlips(truth, camera);
   const gap = pressGap(truth);
   const scale = 1.7 / truth.mapping.figureHeight;

@@ -7,7 +7,9 @@ import type { FrameInput, PreviousFrame, SolveProblem } from '../solve/problem.t
 import { restFrame } from '../solve/solveSequence.ts';
 
 /** How far (a ratio) the first drawing's size may be from the rest pose's before a free part is moved to match it. */
-const SIZE_TOLERANCE = 1.15;
+const SIZE_TOLERANCE = 1.3;
+/** Shortest drawn length (pixels) of a limb read for the size. */
+const MIN_DRAWN_PX = 40;
 
 /**
  * Where a sequence solve starts when parts' roots are free (`roots`, neither pinned nor
@@ -16,7 +18,8 @@ const SIZE_TOLERANCE = 1.15;
  * figure drawn twice as large stands at half the distance, which the rest pose (a template at
  * the origin, say) knows nothing of. A limb drawn shorter than it is may be foreshortened, never
  * longer, so the size is read off the limbs drawn longest: the second largest of drawn pixels
- * per unit of length, against the rest pose's own projection. A part already within
+ * per unit of length over limbs drawn at least {@link MIN_DRAWN_PX} long, against the rest pose's
+ * own projection. A part already within
  * {@link SIZE_TOLERANCE} of it stays where it was built (the app builds the skeleton over the
  * first drawing); so does every part under an orthographic camera, which shows no depth.
  */
@@ -34,7 +37,11 @@ export function freeRootStart(problem: SolveProblem, frame: FrameInput, roots: r
     const atRest: number[] = [];
     for (const s of skeleton.segments) {
       if (topology.part[s.a] !== part || !(s.length > 0)) continue;
-      const size = (a: PixelPoint | undefined, b: PixelPoint | undefined) => (a && b ? Math.hypot(b[0] - a[0], b[1] - a[1]) / s.length : null);
+      // A bone drawn a few pixels long (a finger's, a twist bone's) is as much jitter as length.
+      const size = (a: PixelPoint | undefined, b: PixelPoint | undefined) => {
+        const px = a && b ? Math.hypot(b[0] - a[0], b[1] - a[1]) : 0;
+        return px >= MIN_DRAWN_PX ? px / s.length : null;
+      };
       const d = size(frame.targets[s.a], frame.targets[s.b]);
       const q = size(rest.targets[s.a], rest.targets[s.b]);
       if (d !== null) drawn.push(d);

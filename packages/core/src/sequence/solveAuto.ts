@@ -39,8 +39,8 @@ export interface AutoOptions {
    * An earlier result for the same drawings and the segments whose constraints changed since (an
    * animator's flip or pin): only those segments and what hangs off them are solved again, the
    * rest is taken from `result` — what makes a flip in the app re-solve at once. Ignored where a
-   * part's root is free (neither pinned nor plane-locked in every frame): its start fits each
-   * frame with the animator's flips, so everything is solved again.
+   * part's root is free (neither pinned nor plane-locked in every frame) on an exact drawing: its
+   * start fits each frame with the animator's flips, so everything is solved again.
    */
   reuse: { result: AutoResult; segments: SegmentId[] } | null;
   /**
@@ -169,15 +169,19 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
   const { skeleton, camera } = problem;
   const T = frames.length;
   const walk = solveTree(problem, frames);
+  const drawingExact = drawnExactly(problem, frames, opts.fps);
   // The walk places every joint but the parts' roots, which stay where the start has them. A
-  // root pinned or plane-locked throughout is placed by that; a free one needs each frame's own
-  // fit (refine), or it keeps the first frame's depth while the figure walks towards the camera,
-  // and a first frame at the depth the drawing's size says, not the rest pose's.
+  // root pinned or plane-locked throughout is placed by that. A free one starts at the depth the
+  // first drawing's size says, not the rest pose's; on an exact drawing each frame then fits it
+  // (refine), or it would keep the first frame's depth while the figure walks towards the
+  // camera. A rough drawing's frames cannot: their fitted depth wanders off by metres (every third
+  // clip at 5%, the root free: 1.5 m against 0.6 with the depth kept), so it is kept.
   // That fit reads the animator's flips, so a re-solve after a flip cannot keep the last one.
   const freeRoot = walk.tree.roots.some((r) => !skeleton.joints[r].lock && !frames.every((f) => f.pins?.[r]));
-  const reuse = opts.reuse && opts.reuse.result.frames.length === T && !freeRoot ? opts.reuse : null;
+  const fitRoot = freeRoot && drawingExact;
+  const reuse = opts.reuse && opts.reuse.result.frames.length === T && !fitRoot ? opts.reuse : null;
   const baseline: FrameSolution[] = reuse ? (reuse.result.unrefined ?? reuse.result.frames) : [];
-  if (!reuse) solveFrames(problem, frames, freeRoot ? 'refine' : 'greedy', (s) => baseline.push(s), freeRoot && frames.length ? freeRootStart(problem, frames[0], walk.tree.roots) : undefined);
+  if (!reuse) solveFrames(problem, frames, fitRoot ? 'refine' : 'greedy', (s) => baseline.push(s), freeRoot && frames.length ? freeRootStart(problem, frames[0], walk.tree.roots) : undefined);
   const positions = baseline.map((s) => s.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]));
   const diagnostics: AutoFrameDiagnostics[] = frames.map(() => ({ flips: [], drawnTooLong: [] }));
   const proportionErrors: ProportionError[] = [];
@@ -196,7 +200,6 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
   // to frame.
   const scaleKnown = new Uint8Array(problem.topology.partCount);
   for (const r of walk.tree.roots) scaleKnown[problem.topology.part[r]] = frames.every((f) => f.pins?.[r] || skeleton.joints[r].lock) ? 1 : 0;
-  const drawingExact = drawnExactly(problem, frames, opts.fps);
   const followers = boneFollowers(walk.tree, skeleton, units, rest);
   const affected = reuse ? withFollowers(walk.tree, subtreesBelow(walk.tree, skeleton, reuse.segments, units), followers) : null;
   // The earlier flip diagnostics by frame and segment, so each kept segment copies its own at once.
