@@ -15,6 +15,7 @@ import {
   projectPoint,
   refineFrame,
   restFrame,
+  restPositions,
   sampleInbetween,
   spanningTree,
   type DocumentPose,
@@ -100,7 +101,7 @@ export function keyFrames(doc: ProjectDocument): number[] {
 }
 
 function entryPositions(rig: PoseRig, entry: DocumentPose): WorldPoint[] {
-  return posePositions(rig.view, entry.positions) ?? rig.rest.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]);
+  return posePositions(rig.view, entry.positions) ?? restPositions(rig.view.skeleton);
 }
 
 /** Every segment's toward/away state in `positions`; a segment in the picture plane keeps its `fallback` state. */
@@ -149,7 +150,7 @@ export function framePose(rig: PoseRig, doc: ProjectDocument, index: number, key
       entry,
     };
   }
-  const positions = keys.length ? sampleInbetween(rig.rig, keys, drawingStart(doc, index)) : rig.rest.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]);
+  const positions = keys.length ? sampleInbetween(rig.rig, keys, drawingStart(doc, index)) : restPositions(rig.view.skeleton);
   return { positions, flips: flipsOf(rig, positions, rig.rest.pose.flips), targets: projections(rig, positions), ...none, source: keys.length ? 'inbetween' : 'rest', entry: null };
 }
 
@@ -164,7 +165,7 @@ export function motionAt(rig: PoseRig, doc: ProjectDocument, time: number, keys:
   const entry = poseEntry(doc, drawingAtTime(doc, Math.floor(time)));
   if (entry && !entry.key && !isBaked(entry)) return entryPositions(rig, entry);
   if (keys.length) return sampleInbetween(rig.rig, keys, time);
-  return entry ? entryPositions(rig, entry) : rig.rest.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]);
+  return entry ? entryPositions(rig, entry) : restPositions(rig.view.skeleton);
 }
 
 /** Joint `j` and every joint hanging off it in the spanning tree (for the root: the whole part). */

@@ -1,4 +1,5 @@
 import type { Vec3, WorldPoint } from '../math/vec3.ts';
+import { restPositions, type JointId } from '../skeleton/skeleton.ts';
 import type { SkeletonView } from './documentSkeleton.ts';
 
 /**
@@ -16,18 +17,25 @@ export function posePositions(view: SkeletonView, positions: Readonly<Record<str
   });
   const queue = out.flatMap((p, j) => (p ? [j] : []));
   if (!queue.length) return null;
+  // Every export and every shown frame reads a pose: the usual complete one costs no search.
+  if (queue.length === out.length) return out as WorldPoint[];
+  const neighbours: JointId[][] = joints.map(() => []);
+  for (const s of segments) {
+    neighbours[s.a].push(s.b);
+    neighbours[s.b].push(s.a);
+  }
   // Breadth first from the posed points, so a new point hangs from the nearest one.
   for (let k = 0; k < queue.length; k++) {
     const j = queue[k];
     const at = out[j]!;
-    for (const s of segments) {
-      const other = s.a === j ? s.b : s.b === j ? s.a : -1;
-      if (other < 0 || out[other]) continue;
+    for (const other of neighbours[j]) {
+      if (out[other]) continue;
       const from = joints[j].rest;
       const to = joints[other].rest;
       out[other] = [at[0] + to[0] - from[0], at[1] + to[1] - from[1], at[2] + to[2] - from[2]];
       queue.push(other);
     }
   }
-  return out.map((p, j) => p ?? [joints[j].rest[0], joints[j].rest[1], joints[j].rest[2]]);
+  const rest = restPositions(view.skeleton);
+  return out.map((p, j) => p ?? rest[j]);
 }
