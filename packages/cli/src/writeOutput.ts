@@ -22,8 +22,9 @@ export interface Output {
  * to one file.
  */
 export async function writeOutputs(outputs: Output[], inputs: string[]): Promise<void> {
-  const kinds = await Promise.all(outputs.map((o) => (o.path === '-' ? 'stdout' : kindOf(o.path))));
-  await refuseClashes(outputs, inputs);
+  const targets = await Promise.all(outputs.map((o) => targetOf(o.path)));
+  refuseClashes(outputs, targets, await Promise.all(inputs.filter((p) => p !== '-').map(targetOf)));
+  const kinds = targets.map((t) => t.kind);
   const temps: { temp: string; path: string }[] = [];
   const removeTemps = () => {
     for (const { temp } of temps) rmSync(temp, { force: true });
@@ -60,29 +61,27 @@ export async function writeOutputs(outputs: Output[], inputs: string[]): Promise
   }
 }
 
-/** What `path` is now: a regular file or nothing yet ('file'), or a device, FIFO or socket ('special'). */
-async function kindOf(path: string): Promise<'file' | 'special'> {
+/**
+ * What `path` names now: standard output (`-`), a regular file or nothing yet ('file'), or a
+ * device, FIFO or socket ('special'); and what identifies it, so two names of one file (a link, a
+ * `..`) compare equal: its device and inode where it exists, else its absolute path.
+ */
+async function targetOf(path: string): Promise<{ kind: 'stdout' | 'file' | 'special'; id: string }> {
+  if (path === '-') return { kind: 'stdout', id: '-' };
   const st = await stat(path).catch(() => null);
-  return st && !st.isFile() && !st.isDirectory() ? 'special' : 'file';
+  return { kind: st && !st.isFile() && !st.isDirectory() ? 'special' : 'file', id: st ? `${st.dev}:${st.ino}` : resolve(path) };
 }
 
-/** Refuses an output that is one of the inputs, or two outputs to one file (exit status 2). */
-async function refuseClashes(outputs: Output[], inputs: string[]): Promise<void> {
-  const identity = async (path: string) => {
-    const st = await stat(path).catch(() => null);
-    return st ? `${st.dev}:${st.ino}` : resolve(path);
-  };
-  const given = await Promise.all(inputs.filter((p) => p !== '-').map(async (p) => ({ p, id: await identity(p) })));
+/** Refuses an output that is one of the inputs, or two outputs to one file (exit status 2); standard output twice is a clash too. */
+function refuseClashes(outputs: Output[], targets: { id: string }[], inputs: { id: string }[]): void {
   const seen = new Map<string, string>();
-  for (const { path } of outputs) {
-    // Standard output is no file; writing it twice is still a clash.
-    const id = path === '-' ? '-' : await identity(path);
-    const input = given.find((g) => g.id === id);
-    if (input) throw new CliError(`${path}: that is the input file; writing it would destroy it (choose another output)`);
+  outputs.forEach(({ path }, i) => {
+    const { id } = targets[i];
+    if (inputs.some((input) => input.id === id)) throw new CliError(`${path}: that is the input file; writing it would destroy it (choose another output)`);
     const twice = seen.get(id);
     if (twice !== undefined) throw new CliError(`${path}: ${twice === path ? 'given' : `the same file as ${twice}`} for two outputs`);
     seen.set(id, path);
-  }
+  });
 }
 
 /** Writes chunks into `target` (opened with `flags`), flushed, reporting a failed write as a plain sentence about `path`. */
