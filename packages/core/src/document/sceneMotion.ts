@@ -75,7 +75,7 @@ export function sceneMotion(doc: ProjectDocument, options: Partial<SceneMotionOp
   doc.frames.forEach((f, i) => {
     for (let h = 0; h < f.hold; h++) screen.push(i);
   });
-  const count = fps === doc.scene.fps ? screen.length : Math.max(1, Math.round((screen.length * fps) / doc.scene.fps));
+  const count = Math.max(1, outputFrames);
   const drawing: number[] = [];
   const frames: WorldPoint[][] = [];
   for (let k = 0; k < count; k++) {
