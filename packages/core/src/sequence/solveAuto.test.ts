@@ -533,6 +533,28 @@ describe('solveAuto (the sequence solve)', () => {
     for (const d of auto.diagnostics) for (const f of d.flips) expect(f.confidence).toBeGreaterThanOrEqual(0), expect(f.confidence).toBeLessThanOrEqual(1);
   });
 
+  it('holds a held drawing: a real clip\'s noisy drawing repeated for six frames comes out as one pose, as the drawing solved once and held', () => {
+    const clip = listMocapClips().find((c) => c.file.includes('fairmotion'))!;
+    const truth = loadMocapTruth(clip, 30, 60);
+    const { camera } = benchmarkCameras(truth)[2];
+    const problem = makeProblem(truth.skeleton, camera);
+    const drawn = drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 11);
+    const frames = drawn.map((f, t) => (t >= 20 && t < 26 ? drawn[20] : f));
+    const options = { fps: 30, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint) };
+    const auto = solveAuto(problem, frames, options);
+    for (let t = 21; t < 26; t++) expect(auto.frames[t].pose.positions).toEqual(auto.frames[20].pose.positions);
+    expect(auto.diagnostics[25]).toEqual(auto.diagnostics[20]);
+    // The same as the distinct drawings at their mean rate, each frame given its drawing's pose.
+    const once = solveAuto(problem, frames.filter((_, t) => t <= 20 || t >= 26), { ...options, fps: (30 * 55) / 60 });
+    expect(auto.frames.map((f) => f.pose.positions)).toEqual(frames.map((_, t) => once.frames[t <= 20 ? t : Math.max(20, t - 5)].pose.positions));
+    // A flip re-solved from the last result ends where a full solve does.
+    const thigh = truth.skeleton.segments.findIndex((s) => s.b === truth.mapping.bipedJoint.leftKnee);
+    const flipped = frames.map((f, t) => (t === 40 ? { ...f, flips: truth.skeleton.segments.map((_, s) => (s === thigh ? auto.frames[40].pose.flips[s] === 'toward' ? 'away' as const : 'toward' as const : undefined)) } : f));
+    const full = solveAuto(problem, flipped, options);
+    const partial = solveAuto(problem, flipped, { ...options, reuse: { result: auto, segments: [thigh] } });
+    expect(partial.frames.map((f) => f.pose.positions)).toEqual(full.frames.map((f) => f.pose.positions));
+  });
+
   it('closes cycles and keeps plane locks through the refine pass', () => {
     const looped = makeSkeleton({
       joints: [

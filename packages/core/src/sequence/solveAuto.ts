@@ -3,6 +3,7 @@ import type { RigidGroup } from '../skeleton/rigidGroups.ts';
 import type { JointId, SegmentId } from '../skeleton/skeleton.ts';
 import { flipOf } from '../solve/convertLine.ts';
 import { flipTolerance, lengthFloor, residualPx, strainedSegments } from '../solve/frameDiagnostics.ts';
+import { findHolds, heldCopy, type Holds } from '../solve/holds.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { refineFrame } from '../solve/refineFrame.ts';
 import { restFrame, solveFrames } from '../solve/solveSequence.ts';
@@ -143,6 +144,8 @@ export interface AutoResult {
  */
 export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: Partial<AutoOptions> = {}): AutoResult {
   const opts = { ...AUTO_DEFAULTS, ...options };
+  const holds = findHolds(frames);
+  if (holds.keys.length < frames.length) return solveHeld(problem, frames, holds, opts);
   if (opts.drawingScale) return solveWithDrawingScale(problem, frames, opts);
   // The walk reports against the whole solve, whose last part is the refinement's.
   const report = opts.onProgress;
@@ -159,6 +162,31 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
   const onRefine = stageProgress(report, walking, refining, walking + refining);
   const refined = refineSequence(problem, frames, walked.frames, { ...refineOptions(opts), onProgress: onRefine }).frames;
   return { ...walked, frames: refined, unrefined: walked.frames };
+}
+
+/**
+ * A drawing held over several frames, solved once: each run of repeated frames ({@link findHolds})
+ * is one drawing, held, and every frame of the run gets its pose. Solved frame by frame, the
+ * smoothing across the run pulled each copy a different way and the sign choice could flip a limb
+ * within it. One drawing held over frames is what the app's exposures are, so the drawing rate
+ * drops with the runs as the app's mean drawing rate does.
+ */
+function solveHeld(problem: SolveProblem, frames: FrameInput[], { keys, keyOf }: Holds, opts: AutoOptions): AutoResult {
+  const reuse = opts.reuse && opts.reuse.result.frames.length === frames.length ? { ...opts.reuse, result: reindexResult(opts.reuse.result, keys) } : null;
+  const solved = solveAuto(problem, keys.map((t) => frames[t]), { ...opts, fps: (opts.fps * keys.length) / frames.length, reuse });
+  return reindexResult(solved, keyOf);
+}
+
+/** `result` with frame t taken from its frame `from[t]`: the held runs collapsed, or expanded again. */
+function reindexResult(result: AutoResult, from: ArrayLike<number>): AutoResult {
+  const pick = <T>(list: T[]) => Array.from(from, (t) => list[t]);
+  return {
+    ...result,
+    frames: pick(result.frames).map(heldCopy),
+    diagnostics: pick(result.diagnostics),
+    ...(result.unrefined ? { unrefined: pick(result.unrefined) } : {}),
+    ...(result.drawingScale ? { drawingScale: { ...result.drawingScale, scale: Float64Array.from(from, (t) => result.drawingScale!.scale[t]) } } : {}),
+  };
 }
 
 /**

@@ -112,7 +112,8 @@ function reverseConvert(problem: SolveProblem, b: WorldPoint, rayA: Ray, length:
   return flipOf(problem.camera, second.point, b, tol) === flip ? second : first;
 }
 
-function unmoved(now: PixelPoint, before: PixelPoint | undefined): boolean {
+/** Whether a drawn point sits where it was drawn in the previous frame (within {@link UNMOVED_PX}). */
+export function unmoved(now: PixelPoint, before: PixelPoint | undefined): boolean {
   return !!before && Math.abs(now[0] - before[0]) <= UNMOVED_PX && Math.abs(now[1] - before[1]) <= UNMOVED_PX;
 }
 

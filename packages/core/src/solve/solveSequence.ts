@@ -5,6 +5,7 @@ import { restPositions } from '../skeleton/skeleton.ts';
 import { flipOf } from './convertLine.ts';
 import { flipTolerance } from './frameDiagnostics.ts';
 import { greedyFrame } from './greedyFrame.ts';
+import { heldCopy, repeatsFrame } from './holds.ts';
 import type { FrameInput, FrameSolution, PreviousFrame, SolveProblem } from './problem.ts';
 import { refineFrame } from './refineFrame.ts';
 
@@ -45,10 +46,14 @@ export function solveFrames(
   start: PreviousFrame = restFrame(problem),
 ): void {
   let previous = start;
+  let last: { frame: FrameInput; solution: FrameSolution } | null = null;
   let i = 0;
   for (const frame of frames) {
-    const solution = solveFrame(problem, previous, frame, mode);
+    // A held drawing keeps its pose: every point unmoved keeps its 3D position. A refine started
+    // from that pose would still move it, a little less each frame, as it converged further.
+    const solution: FrameSolution = last && repeatsFrame(last.frame, frame) ? heldCopy(last.solution) : solveFrame(problem, previous, frame, mode);
     onFrame(solution, i++);
     previous = { pose: solution.pose, targets: frame.targets };
+    last = { frame, solution };
   }
 }

@@ -1,0 +1,41 @@
+import { describe, expect, it } from 'vitest';
+import { listMocapClips } from '../../test-support/mocapClips.ts';
+import { benchmarkCameras, drawMocap, loadMocapTruth } from '../../test-support/mocapDrawings.ts';
+import { findHolds, repeatsFrame } from './holds.ts';
+import { makeProblem, type FrameInput } from './problem.ts';
+import { solveFrames } from './solveSequence.ts';
+
+const frame = (x: number, extra: Partial<FrameInput> = {}): FrameInput => ({ targets: [[x, 10], undefined, [5, 5]], ...extra });
+
+describe('held drawings', () => {
+  it('finds the runs of frames that repeat the one before', () => {
+    const frames = [frame(1), frame(1), frame(1 + 1e-7), frame(2), frame(1), frame(1)];
+    expect(findHolds(frames)).toEqual({ keys: [0, 3, 4], keyOf: Int32Array.from([0, 0, 0, 1, 2, 2]) });
+    expect(findHolds([])).toEqual({ keys: [], keyOf: new Int32Array(0) });
+  });
+
+  it('counts a frame as held only with the same points drawn, pins, flips and weights', () => {
+    expect(repeatsFrame(frame(1), frame(1 + 1e-3))).toBe(false);
+    expect(repeatsFrame(frame(1), { targets: [[1, 10], [0, 0], [5, 5]] })).toBe(false);
+    expect(repeatsFrame(frame(1), { targets: [[1, 10]] })).toBe(false);
+    expect(repeatsFrame(frame(1), frame(1, { pins: [[0, 1, 0]] }))).toBe(false);
+    expect(repeatsFrame(frame(1, { pins: [[0, 1, 0]] }), frame(1, { pins: [[0, 1, 0.5]] }))).toBe(false);
+    expect(repeatsFrame(frame(1, { flips: ['toward'] }), frame(1, { flips: ['away'] }))).toBe(false);
+    expect(repeatsFrame(frame(1, { weights: [1, 1, 1] }), frame(1, { weights: [4, 1, 1] }))).toBe(false);
+    // Lists given with nothing in them say what absent lists say.
+    expect(repeatsFrame(frame(1, { pins: [], flips: [undefined, undefined] }), frame(1, { pins: [undefined] }))).toBe(true);
+    expect(repeatsFrame(frame(1, { flips: ['toward'], pins: [undefined, [0, 1, 0]] }), frame(1, { flips: ['toward'], pins: [undefined, [0, 1, 0]] }))).toBe(true);
+  });
+
+  it('keeps a held drawing\'s pose in refine mode: a real clip\'s noisy drawing held for ten frames comes out as one pose', () => {
+    const truth = loadMocapTruth(listMocapClips().find((c) => c.file.includes('fairmotion'))!, 30, 12);
+    const { camera } = benchmarkCameras(truth)[1];
+    const drawn = drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 3);
+    const frames = [drawn[0], ...Array.from({ length: 10 }, () => drawn[1])];
+    for (const mode of ['greedy', 'refine'] as const) {
+      const poses: number[][][] = [];
+      solveFrames(makeProblem(truth.skeleton, camera), frames, mode, (s) => poses.push(s.pose.positions));
+      for (let t = 2; t < frames.length; t++) expect(poses[t]).toEqual(poses[1]);
+    }
+  });
+});
