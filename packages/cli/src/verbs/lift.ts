@@ -1,4 +1,4 @@
-import { LIFT_MODES, liftToPose3d, plural, serializeDocument, type DepthKeptNotice, type LiftFlipToCheck, type LiftMode } from '@flipbook3d/core';
+import { LIFT_MODES, plural, readLiftInput, solveLift, serializeDocument, type DepthKeptNotice, type LiftFlipToCheck, type LiftMode } from '@flipbook3d/core';
 import { progressReporter } from '../progress.ts';
 import { readInput } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
@@ -45,7 +45,7 @@ Exit status: 0 done; 2 bad input or usage, with a message naming the field (no o
 written); 1 the output could not be written, or an internal error.
 `;
 
-/** `flipbook3d lift`: parse arguments, call {@link liftToPose3d}, write the chunks. */
+/** `flipbook3d lift`: parse arguments, read the input, check the flags against it, solve, write the chunks. */
 export const liftVerb: Verb = {
   name: 'lift',
   summary: 'solve a flipbook3d.lift/1 file or a project (2D drawings) into flipbook3d.pose3d/1 (3D poses)',
@@ -84,24 +84,26 @@ export const liftVerb: Verb = {
     if (projectFile === '') throw new CliError('--project: expected a file name');
 
     const text = await readInput(input);
-    const result = liftToPose3d(text, { mode: mode as LiftMode | undefined, onProgress: progressReporter('lift'), ...stages });
-    if (!result.ok) throw new CliError(`${input === '-' ? 'standard input' : input}: ${result.error}`);
-    // The file's own options.mode decides where --mode does not: the auto-only flags need auto.
-    if (result.value.mode !== 'auto') {
+    const read = readLiftInput(text);
+    const source = input === '-' ? 'standard input' : input;
+    if (!read.ok) throw new CliError(`${source}: ${read.error}`);
+    // Checked before solving, which can take minutes. The file's own options.mode decides where
+    // --mode does not: the auto-only flags need auto.
+    const usedMode = (mode as LiftMode | undefined) ?? read.value.mode;
+    if (usedMode !== 'auto') {
       const given = [['--flips-to-check', checkFile !== undefined], ['--refine-sequence', refineOn], ['--no-refine-sequence', refineOff], ['--drawing-scale', stages.drawingScale]] as const;
       const flag = given.find(([, on]) => on)?.[0];
-      if (flag) throw new CliError(`${flag}: only in auto mode, and ${input === '-' ? 'standard input' : input} asks for options.mode ${JSON.stringify(result.value.mode)} (give --mode auto to override it)`);
+      if (flag) throw new CliError(`${flag}: only in auto mode, and ${source} asks for options.mode ${JSON.stringify(usedMode)} (give --mode auto to override it)`);
     }
-    for (const notice of result.value.depthKept) process.stderr.write(`${depthKeptWarning(notice, result.value.mode)}\n`);
-    const checks = result.value.flipsToCheck;
+    if (projectFile !== undefined && !read.value.project) throw new CliError(`--project: only when lifting a project (.flipbook3d); ${source} is a lift file`);
+    const lifted = solveLift(read.value, { mode: mode as LiftMode | undefined, onProgress: progressReporter('lift'), ...stages });
+    for (const notice of lifted.depthKept) process.stderr.write(`${depthKeptWarning(notice, lifted.mode)}\n`);
+    const checks = lifted.flipsToCheck;
     if (checks.length) process.stderr.write(`${flipsToCheckNote(checks)}\n`);
-    const outputs: Output[] = [{ path: output ?? '-', chunks: result.value.chunks }];
+    const outputs: Output[] = [{ path: output ?? '-', chunks: lifted.chunks }];
     if (checkFile !== undefined) outputs.push({ path: checkFile, chunks: [`${JSON.stringify({ flipsToCheck: checks }, null, 1)}\n`] });
-    if (projectFile !== undefined) {
-      const project = result.value.project;
-      if (!project) throw new CliError(`--project: only when lifting a project (.flipbook3d); ${input === '-' ? 'standard input' : input} is a lift file`);
-      outputs.push({ path: projectFile, chunks: [serializeDocument(project())] });
-    }
+    const project = lifted.project;
+    if (projectFile !== undefined && project) outputs.push({ path: projectFile, chunks: [serializeDocument(project())] });
     await writeOutputs(outputs, [input]);
   },
 };

@@ -5,7 +5,7 @@ import { makeProblem } from '../../solve/problem.ts';
 import { flipsToCheck } from '../../sequence/flipsToCheck.ts';
 import { solveSequence, type LiftMode } from '../../sequence/solveSequence.ts';
 import { isProjectJson, liftFromProject } from './liftFromProject.ts';
-import { liftFromJson } from './parseLift.ts';
+import { liftFromJson, type LiftInput } from './parseLift.ts';
 import { parseJson, type ParseResult } from './parseJson.ts';
 import { pose3dChunks } from './pose3dChunks.ts';
 
@@ -68,12 +68,21 @@ export interface LiftOutput {
  * naming the field (see {@link parseLift}).
  */
 export function liftToPose3d(text: string, options: LiftOptions = {}): ParseResult<LiftOutput> {
+  const input = readLiftInput(text);
+  return input.ok ? { ok: true, value: solveLift(input.value, options) } : input;
+}
+
+/** The first half of {@link liftToPose3d}: a lift file or a project read, not yet solved, so a caller can check what it asks for first. */
+export function readLiftInput(text: string): ParseResult<LiftInput> {
   const json = parseJson(text);
   if (!json.ok) return json;
-  const parsed = isProjectJson(json.value) ? liftFromProject(json.value) : liftFromJson(json.value);
-  if (!parsed.ok) return parsed;
-  const { skeleton, camera, frames, fps, rigidGroups, project } = parsed.value;
-  const mode = options.mode ?? parsed.value.mode;
+  return isProjectJson(json.value) ? liftFromProject(json.value) : liftFromJson(json.value);
+}
+
+/** The second half of {@link liftToPose3d}: solves what {@link readLiftInput} read. */
+export function solveLift(input: LiftInput, options: LiftOptions = {}): LiftOutput {
+  const { skeleton, camera, frames, fps, rigidGroups, project } = input;
+  const mode = options.mode ?? input.mode;
   const { frames: solutions, diagnostics } = solveSequence(makeProblem(skeleton, camera), frames, {
     mode,
     onProgress: options.onProgress,
@@ -94,5 +103,5 @@ export function liftToPose3d(text: string, options: LiftOptions = {}): ParseResu
   const depthKept = [...kept.entries()].sort((a, b) => a[0] - b[0]).map(([, n]) => n);
   const checks = diagnostics ? flipsToCheck(skeleton, diagnostics).flatMap((c, frame) => c.map((f) => ({ frame, segment: segmentKey(skeleton, f.segment), confidence: f.confidence, risk: f.risk }))) : [];
   const withPoses = project && (() => withSequencePoses(project.doc, project.view, project.indices, solutions.map((s) => s.pose.positions)));
-  return { ok: true, value: { mode, frameCount: frames.length, depthKept, chunks: pose3dChunks(skeleton, solutions), flipsToCheck: checks, project: withPoses ?? null } };
+  return { mode, frameCount: frames.length, depthKept, chunks: pose3dChunks(skeleton, solutions), flipsToCheck: checks, project: withPoses ?? null };
 }
