@@ -828,6 +828,9 @@ describe('pose mode', () => {
       return w.__done;
     });
     expect(message).toMatch(/^Solved 18 frames\. .* 1 drawing changed while solving kept its pose\.$/);
+    // Its flips to check went with its pose: the message counts those the panel lists.
+    const listed = await app.page.evaluate(() => [...(window.__flipbook3d!.app.pose as unknown as { notes(): Map<string, { uncertain: unknown[] }> }).notes().values()].reduce((n, f) => n + f.uncertain.length, 0));
+    expect(message).toContain(listed ? `Solved 18 frames. ${listed} flip${listed === 1 ? '' : 's'} to check` : 'No flip to check');
     const after = await documentOf(app.page);
     expect(after.scene.poses[id]).toEqual(dragged.scene.poses[id]);
     // The others took the solve's poses: the nudged first frame, for one, moved.

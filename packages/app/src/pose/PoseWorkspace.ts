@@ -637,10 +637,12 @@ export class PoseWorkspace {
     // A later flip re-solves from this only if it is what every drawing it solved now shows.
     this.solved = keep.length === inputs.frameIds.length ? { ...inputs, result, applied: this.store.document } : null;
     const redrawn = inputs.frameIds.length - keep.length;
-    const uncertain = reply.notes.reduce((n, f) => n + f.uncertain.length, 0);
+    // What the kept drawings show: a redrawn one's notes went with its pose.
+    const notes = keep.map((k) => reply.notes[k]);
+    const uncertain = notes.reduce((n, f) => n + f.uncertain.length, 0);
     // Limbs and frames, not limb-frames: a count above the figure's limbs reads as nonsense.
-    const tooLong = new Set(reply.notes.flatMap((f) => f.drawnTooLong)).size;
-    const tooLongFrames = reply.notes.filter((f) => f.drawnTooLong.length).length;
+    const tooLong = new Set(notes.flatMap((f) => f.drawnTooLong)).size;
+    const tooLongFrames = notes.filter((f) => f.drawnTooLong.length).length;
     const props = result.proportionErrors.map((p) => `${segmentName(rig, p.segment)} ×${p.factor.toFixed(2)}`).join(', ');
     const message = finish(
       `${lead}Solved ${plural(keep.length, 'frame')}. ${uncertain ? `${plural(uncertain, 'flip')} to check` : 'No flip to check'}` +
