@@ -332,14 +332,15 @@ describe('solveAuto (the sequence solve)', () => {
     // The free root's depth is fitted frame by frame, a few centimetres off as the figure moves,
     // which under perspective reads some limbs as out of reach by more than the check's half a
     // per cent: with the check the jump came out 34 mm off (and worse than the poses stored in
-    // the demo). Measured 11.6 mm (17.7 when the root kept the first frame's depth).
+    // the demo). Measured 8.4 mm (11.6 with each frame's fit started at the depth of the frame
+    // before, not the drawing's size; 17.7 when the root kept the first frame's depth).
     expect(demoJump(0).error).toBeLessThan(0.015);
   });
 
   it('starts a free root where the first drawing\'s size puts it: the jump drawn twice as large, or half, as its skeleton was built comes within 7 cm', () => {
     // Built 2 m nearer the camera than drawn (drawn at half its size) or 4 m farther (twice):
     // 1.7 and 3.3 m off, up to 109 px from the drawing, when the solve started from the rest
-    // pose. Measured 10.6 and 59 mm, at most 2.7 px.
+    // pose. Measured 21 and 64 mm, at most 2.7 px.
     for (const shift of [-2, 4]) {
       const { error, residual } = demoJump(shift);
       expect(error).toBeLessThan(0.07);
@@ -351,7 +352,9 @@ describe('solveAuto (the sequence solve)', () => {
     // What from-bvh makes of a walk towards its camera (every drawing posed, with the capture's
     // flips). Nothing tells the hips' depth but the drawing's size; when the root kept the first
     // frame's depth, the figure grew in the picture as limbs drawn too long: 2.1 m off, every frame
-    // 68–151 px from its drawing. Measured 52 mm, max residual 2.7 px.
+    // 68–151 px from its drawing. Measured 78 mm, max residual 2.5 px (52 mm when each frame's fit
+    // started at the depth of the frame before; the shared clips drawn exactly with the root free
+    // come out better the other way, median 267 → 145 mm).
     const clip = listMocapClips().find((c) => c.file.endsWith('TMoCo__InverseKinematics/cmu_02_01_walk.bvh'))!;
     const made = bvhToScene(readMocapClip(clip), { captureFps: clip.trueFps });
     if (!made.ok) throw new Error(made.error);
@@ -367,6 +370,22 @@ describe('solveAuto (the sequence solve)', () => {
     expect(Math.max(...solved.frames.map((f) => f.residualPx))).toBeLessThan(5);
     // The fitted depths are a little off still: one limb reads 3.4% long (a proportion error).
     expect(Math.max(1, ...solved.proportionErrors.map((e) => e.factor))).toBeLessThan(1.05);
+  });
+
+  it('follows a free root towards the camera on a rough drawing by its drawn size: a real walk drawn with 5% / 2 px, nothing pinned, comes within 20 cm in front view and as before in side view', () => {
+    // Keeping the first frame's depth, the front view came out 1.7 m off (the three-quarter view
+    // 1.2 m). Measured: front 170 mm, three-quarter 144, side 38 (as before: a figure that stays
+    // at one depth keeps it).
+    const truth = loadMocapTruth(listMocapClips().find((c) => c.file.endsWith('cmu_02_01_walk_cc.bvh'))!, 30, 400);
+    const error = (name: string) => {
+      const { camera } = benchmarkCameras(truth).find((c) => c.name === name)!;
+      const drawn = drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 5).map((f) => ({ targets: f.targets }));
+      const auto = solveAuto(makeProblem(truth.skeleton, camera), drawn, { fps: 30, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups });
+      return (mpjpe(truth, auto.frames.map((f) => f.pose.positions)) * 1.7) / truth.mapping.figureHeight;
+    };
+    expect(error('front')).toBeLessThan(0.2);
+    expect(error('three-quarter')).toBeLessThan(0.2);
+    expect(error('side')).toBeLessThan(0.045);
   });
 
   it('reads a sparse flipbook drawn exactly as exact: a real dance at 12 drawings a second, orthographic view, comes out within 6 mm', () => {

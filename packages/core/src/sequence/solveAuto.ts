@@ -9,7 +9,7 @@ import { refineFrame } from '../solve/refineFrame.ts';
 import { restFrame, solveFrames } from '../solve/solveSequence.ts';
 import type { SpanningTree } from '../skeleton/spanningTree.ts';
 import { mirrorCandidates, preferPlausibleMirrors } from './plausibleMirrors.ts';
-import { freeRootStart } from './freeRootStart.ts';
+import { fitFreeRoots, freeRootDepths, freeRootStart, placeFreeRoots } from './freeRoot.ts';
 import { appendageFrame, rigidUnits, solveTree, subtreesBelow, type RigidUnit } from './solveTree.ts';
 import { boneFollowers, followerOrder, followSigns, withFollowers } from './boneFollowers.ts';
 import { carriedLimbs, chooseSigns } from './chooseSigns.ts';
@@ -200,17 +200,24 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
   const drawingExact = drawnExactly(problem, frames, opts.fps);
   // The walk places every joint but the parts' roots, which stay where the start has them. A
   // root pinned or plane-locked throughout is placed by that. A free one starts at the depth the
-  // first drawing's size says, not the rest pose's; on an exact drawing each frame then fits it
-  // (refine), or it would keep the first frame's depth while the figure walks towards the
-  // camera. A rough drawing's frames cannot: their fitted depth wanders off by metres (every third
-  // clip at 5%, the root free: 1.5 m against 0.6 with the depth kept), so it is kept.
-  // That fit reads the animator's flips, so a re-solve after a flip cannot keep the last one.
-  const freeRoot = walk.tree.roots.some((r) => !skeleton.joints[r].lock && !frames.every((f) => f.pins?.[r]));
+  // first drawing's size says, not the rest pose's, and in the other frames moves with the
+  // drawing's size, or it would keep the first frame's depth while the figure walks towards the
+  // camera (see freeRoot.ts). On an exact drawing each frame then fits it (refine). A rough
+  // drawing's frames cannot: their fitted depth wanders off (every third clip at 5%, the root
+  // free, medians: 211 mm against 134 with the size's depth alone). That fit reads the animator's
+  // flips, so a re-solve after a flip cannot keep the last one.
+  const roots = walk.tree.roots;
+  const freeRoot = roots.some((r) => !skeleton.joints[r].lock && !frames.every((f) => f.pins?.[r]));
   const fitRoot = freeRoot && drawingExact;
   const reuse = opts.reuse && opts.reuse.result.frames.length === T && !fitRoot ? opts.reuse : null;
-  const baseline: FrameSolution[] = reuse ? (reuse.result.unrefined ?? reuse.result.frames) : [];
-  if (!reuse) solveFrames(problem, frames, fitRoot ? 'refine' : 'greedy', (s) => baseline.push(s), freeRoot && frames.length ? freeRootStart(problem, frames[0], walk.tree.roots) : undefined);
+  const start = freeRoot && T ? freeRootStart(problem, frames[0], roots) : undefined;
+  const baseline: FrameSolution[] = reuse ? (reuse.result.unrefined ?? reuse.result.frames) : fitRoot ? fitFreeRoots(problem, frames, roots, start!, opts.fps) : [];
+  if (!reuse && !fitRoot) solveFrames(problem, frames, 'greedy', (s) => baseline.push(s), start);
   const positions = baseline.map((s) => s.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]));
+  if (start && !fitRoot) {
+    const depths = freeRootDepths(problem, frames, roots, start.pose.positions, opts.fps, false);
+    positions.forEach((pts, t) => placeFreeRoots(problem, roots, depths, pts, frames[t], t));
+  }
   const diagnostics: AutoFrameDiagnostics[] = frames.map(() => ({ flips: [], drawnTooLong: [] }));
   const proportionErrors: ProportionError[] = [];
   const rest = restFrame(problem).pose.positions;

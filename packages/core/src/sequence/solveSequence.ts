@@ -1,7 +1,7 @@
 import type { RigidGroup } from '../skeleton/rigidGroups.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { solveFrames, type FrameMode } from '../solve/solveSequence.ts';
-import { freeRootStart } from './freeRootStart.ts';
+import { freeRootStart } from './freeRoot.ts';
 import { bipedPriorsByName } from './posePriors.ts';
 import { solveTree } from './solveTree.ts';
 import { solveAuto, type AutoFrameDiagnostics, type AutoOptions } from './solveAuto.ts';

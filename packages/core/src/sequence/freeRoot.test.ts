@@ -1,0 +1,43 @@
+import { describe, expect, it } from 'vitest';
+import { toCameraSpace } from '../camera/camera.ts';
+import { makeProblem } from '../solve/problem.ts';
+import { listMocapClips } from '../../test-support/mocapClips.ts';
+import { benchmarkCameras, drawMocap, loadMocapTruth } from '../../test-support/mocapDrawings.ts';
+import { freeRootDepths } from './freeRoot.ts';
+
+const truth = loadMocapTruth(listMocapClips().find((c) => c.file.endsWith('cmu_02_01_walk_cc.bvh'))!, 30, 400);
+const hips = truth.mapping.bipedJoint.hips!;
+const rough = { kind: 'white', lengthSigma: 0.05, jitterPx: 2 } as const;
+
+/** The hips' depth by {@link freeRootDepths} and the truth's, from the named benchmark camera. */
+function depths(cameraName: string, noise: Parameters<typeof drawMocap>[2], exact: boolean) {
+  const { camera } = benchmarkCameras(truth).find((c) => c.name === cameraName)!;
+  const problem = makeProblem(truth.skeleton, camera);
+  const frames = drawMocap(truth, camera, noise, 3).map((f) => ({ targets: f.targets }));
+  return { problem, frames, found: freeRootDepths(problem, frames, [hips], truth.frames[0], 30, exact)[0], true: truth.frames.map((pts) => toCameraSpace(problem.camera, pts[hips])[2]) };
+}
+
+const worstRatio = (a: Float64Array, b: number[]) => Math.max(...b.map((v, t) => Math.abs(Math.log(a[t] / v))));
+
+describe('freeRootDepths (a free root\'s depth from the drawing\'s size)', () => {
+  it('follows a walk towards the camera, drawn exactly or roughly', () => {
+    // The front view's walk comes from 7.7 m to 4.4 m over 86 frames. Measured at worst 4.0% off
+    // drawn exactly, 8.1% roughly (the depth kept, 43%).
+    const exact = depths('front', { kind: 'exact' }, true);
+    expect(exact.true[0] / exact.true[exact.true.length - 1]).toBeGreaterThan(1.7);
+    expect(worstRatio(exact.found!, exact.true)).toBeLessThan(0.05);
+    const noisy = depths('front', rough, false);
+    expect(worstRatio(noisy.found!, noisy.true)).toBeLessThan(0.1);
+  });
+
+  it('leaves a figure that stays at one depth where it is: the walk seen from the side', () => {
+    expect(depths('side', rough, false).found).toBeNull();
+  });
+
+  it('reads nothing under an orthographic camera, or where the root is pinned in a frame', () => {
+    expect(depths('orthographic', rough, false).found).toBeNull();
+    const { problem, frames } = depths('front', rough, false);
+    const pinned = frames.map((f, t) => (t === 40 ? { ...f, pins: Object.assign([], { [hips]: truth.frames[40][hips] }) } : f));
+    expect(freeRootDepths(problem, pinned, [hips], truth.frames[0], 30, false)[0]).toBeNull();
+  });
+});
