@@ -3,7 +3,7 @@ import { existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, truncateSyn
 import { tmpdir } from 'node:os';
 import { basename, dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { bvhToScene, exportJointNames, importKeypoints, parseDocument, sceneMotion, serializeDocument, keypointFilesToScene, type ProjectDocument } from '@flipbook3d/core';
+import { bipedTemplate, bvhToScene, exportJointNames, importKeypoints, parseDocument, sceneMotion, serializeDocument, keypointFilesToScene, type ProjectDocument } from '@flipbook3d/core';
 import { afterAll, describe, expect, it } from 'vitest';
 import { expectGltfValid, gltfJointPositions, loadGltfThree, readBvhOurs, readBvhThree, worstError, worstNamedError } from '../../core/test-support/exportReaders.ts';
 import { listMocapClips } from '../../core/test-support/mocapClips.ts';
@@ -218,6 +218,22 @@ describe.concurrent('flipbook3d import-keypoints', () => {
     const doc = load(out);
     expect([doc.scene.camera.width, doc.scene.camera.height]).toEqual([640, 480]);
     expect(Object.keys(doc.scene.poses[doc.frames[0].id].targets).length).toBeGreaterThan(5);
+  });
+
+  it('fits the biped\'s limb lengths to footage long enough to read them, and keeps them with --proportions keep', async () => {
+    const long = join(dir, `long${count++}`);
+    mkdirSync(long);
+    const seen = readdirSync(folder).find((name) => readFileSync(join(folder, name), 'utf8').includes('pose_keypoints_2d": [')) ?? readdirSync(folder)[0];
+    for (let k = 0; k < 12; k++) copyFileSync(join(folder, seen), join(long, `f_${k}_keypoints.json`));
+    const fitted = path('flipbook3d');
+    const r = await run(['import-keypoints', long, '--format', 'openpose', '-o', fitted, '--image-size', '640x480']);
+    expect(r).toMatchObject({ code: 0, stderr: "12 frames of openpose-coco18 keypoints on a 640x480 sheet; limb lengths fitted to them (--proportions keep for the skeleton's own)\n" });
+    const kept = path('flipbook3d');
+    expect(await run(['import-keypoints', long, '--format', 'openpose', '-o', kept, '--image-size', '640x480', '--proportions', 'keep'])).toMatchObject({ code: 0, stderr: '12 frames of openpose-coco18 keypoints on a 640x480 sheet\n' });
+    const rests = (file: string) => load(file).scene.skeleton.points.map((p) => p.rest);
+    expect(rests(kept)).toEqual(bipedTemplate().joints.map((j) => j.rest));
+    expect(rests(fitted)).not.toEqual(rests(kept));
+    expect(await run(['import-keypoints', long, '--format', 'openpose', '-o', path('flipbook3d'), '--proportions', 'maybe'])).toEqual({ code: 2, stdout: '', stderr: 'flipbook3d import-keypoints: --proportions: expected fit, keep, got "maybe"\n' });
   });
 
   it('reads one COCO results file, and one MediaPipe file given the image size', async () => {

@@ -47,6 +47,7 @@ export * from './skeleton/mirror.ts';
 export * from './skeleton/gridPicking.ts';
 export * from './skeleton/pointGravity.ts';
 export * from './skeleton/templates.ts';
+export * from './skeleton/fitProportions.ts';
 export * from './sequence/inbetween.ts';
 export * from './math/seededRandom.ts';
 export * from './skeleton/strokeChains.ts';

@@ -26,6 +26,10 @@ Options:
   --mapping FILE.json   which keypoints place each skeleton point, e.g.
                         {"head": [{"from": ["LEar", "REar"]}, {"from": ["Nose"]}]}
                         (default: the biped mapping for the files' model)
+  --proportions fit|keep
+                        fit the skeleton's limb lengths to the keypoints, its overall size
+                        kept (the default for the biped: the person filmed is not the
+                        template), or keep them (the default for a --skeleton scene)
   --threshold N         keypoints less confident than N (0 to 1) are missing (default ${KEYPOINT_IMPORT_DEFAULTS.threshold})
   --image-size WxH      the footage's size in pixels, e.g. 1920x1080 (default: the points' extent)
   --fps N               the footage's frame rate (default 30)
@@ -116,6 +120,7 @@ export const importKeypointsVerb: Verb = {
     'image-size': { type: 'string' },
     fps: { type: 'string' },
     mapping: { type: 'string' },
+    proportions: { type: 'string' },
   },
   async run({ positionals, values }) {
     const input = oneInput(positionals, 'import-keypoints', 'file or folder');
@@ -127,17 +132,18 @@ export const importKeypointsVerb: Verb = {
     const threshold = numberOption(values, 'threshold', 0, 1);
     const size = imageSize(values['image-size']);
     const fps = numberOption(values, 'fps', 1, 120);
+    const proportions = choiceOption(values, 'proportions', ['fit', 'keep']);
     const files = await readKeypointFiles(input);
     const result = keypointFilesToScene(files, format, {
       read: { ...(threshold !== undefined ? { threshold } : {}), ...(size ? { imageSize: size } : {}), ...(mapping ? { mapping } : {}) },
-      scene: { ...(fps !== undefined ? { fps } : {}), ...(rig ?? {}), name: input.replace(/[\\/]+$/, '').replace(/^.*[\\/]/, '') || 'Keypoints' },
+      scene: { ...(fps !== undefined ? { fps } : {}), ...(rig ?? {}), ...(proportions ? { fitProportions: proportions === 'fit' } : {}), name: input.replace(/[\\/]+$/, '').replace(/^.*[\\/]/, '') || 'Keypoints' },
     });
     if (!result.ok) throw new CliError(`${input}: ${result.error}`);
     const imp = result.imported!;
     const missing = imp.frames.filter((f) => f.points.every((p) => p === null)).length;
     process.stderr.write(
       `${plural(imp.frames.length, 'frame')} of ${imp.layout} keypoints on a ${imp.imageSize.width}x${imp.imageSize.height} sheet${imp.imageSizeEstimated ? ' (estimated from the points; give --image-size)' : ''}` +
-        `${missing ? `; ${missing} with nobody detected` : ''}\n`,
+        `${missing ? `; ${missing} with nobody detected` : ''}${result.proportionsFitted ? "; limb lengths fitted to them (--proportions keep for the skeleton's own)" : ''}\n`,
     );
     await writeOutputs([{ path: output, chunks: [serializeDocument(result.document)] }], [input]);
   },

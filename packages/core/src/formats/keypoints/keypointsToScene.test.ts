@@ -6,6 +6,7 @@ import { describe, expect, it } from 'vitest';
 import { parseDocument } from '../../document/loadDocument.ts';
 import { serializeDocument } from '../../document/serializeDocument.ts';
 import { makeSkeleton } from '../../skeleton/skeleton.ts';
+import { bipedTemplate } from '../../skeleton/templates.ts';
 import { importKeypoints, type KeypointImport } from './importKeypoints.ts';
 import { keypointsToScene } from './keypointsToScene.ts';
 
@@ -55,6 +56,30 @@ describe('keypointsToScene', () => {
     const untraced = keypointsToScene(imp, { trace: false });
     if (!untraced.ok) throw new Error(untraced.error);
     expect(untraced.document.frames.every((f) => f.layers.rough.strokes.length === 0)).toBe(true);
+  });
+
+  it('fits the template\'s limb lengths to the keypoints, unless told not to or given a skeleton of its own', () => {
+    const imp = imported();
+    const seen = imp.frames.find((f) => f.points.filter(Boolean).length > 10)!;
+    const long = { ...imp, frames: Array.from({ length: 12 }, () => seen) };
+    const lengths = (r: ReturnType<typeof keypointsToScene>) => {
+      if (!r.ok) throw new Error(r.error);
+      const { points, segments } = r.document.scene.skeleton;
+      const at = new Map(points.map((p) => [p.id, p.rest]));
+      return segments.map(({ a, b }) => Math.hypot(...at.get(a)!.map((v, i) => v - at.get(b)![i]) as [number, number, number]));
+    };
+    const template = lengths(keypointsToScene(long, { fitProportions: false }));
+    const fitted = keypointsToScene(long);
+    expect(fitted.ok && fitted.proportionsFitted).toBe(true);
+    expect(lengths(fitted)).not.toEqual(template);
+    // The overall size stays the template's.
+    expect(lengths(fitted).reduce((a, b) => a + b)).toBeCloseTo(template.reduce((a, b) => a + b), 9);
+    // Three frames are too few to read; a skeleton of the caller's keeps its lengths.
+    const short = keypointsToScene(imp);
+    expect(short.ok && short.proportionsFitted).toBe(false);
+    const own = keypointsToScene(long, { skeleton: bipedTemplate() });
+    expect(own.ok && own.proportionsFitted).toBe(false);
+    expect(lengths(own)).toEqual(template);
   });
 
   it('saves and reloads unchanged', () => {

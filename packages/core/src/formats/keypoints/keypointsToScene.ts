@@ -7,6 +7,7 @@ import { seededRandom } from '../../math/seededRandom.ts';
 import type { PixelPoint } from '../../math/vec3.ts';
 import type { RigidGroup } from '../../skeleton/rigidGroups.ts';
 import type { Skeleton } from '../../skeleton/skeleton.ts';
+import { fitProportions } from '../../skeleton/fitProportions.ts';
 import { strokeChains } from '../../skeleton/strokeChains.ts';
 import { bipedRigidGroups, bipedTemplate } from '../../skeleton/templates.ts';
 import { importKeypoints, type KeypointFile, type KeypointFormat, type KeypointImport, type KeypointImportOptions } from './importKeypoints.ts';
@@ -21,6 +22,12 @@ export interface KeypointsSceneOptions {
   fps: number;
   /** Frame ids are this prefix and the frame number. */
   idPrefix: string;
+  /**
+   * Fit the skeleton's limb lengths to the keypoints ({@link fitProportions}): the person filmed
+   * is not the template. Undefined: for the biped template, not for a given skeleton (a capture's
+   * or a scene's, whose lengths are meant).
+   */
+  fitProportions: boolean | undefined;
   /** Trace the keypoints as a stick figure on the rough layer, to see them and draw over them. */
   trace: boolean;
   /** Seed of the trace's hand wobble. */
@@ -32,6 +39,7 @@ export interface KeypointsSceneOptions {
 export const KEYPOINTS_SCENE_DEFAULTS: KeypointsSceneOptions = {
   skeleton: undefined,
   rigidGroups: [],
+  fitProportions: undefined,
   fps: 30,
   idPrefix: 'k',
   trace: true,
@@ -39,29 +47,37 @@ export const KEYPOINTS_SCENE_DEFAULTS: KeypointsSceneOptions = {
   name: 'Keypoints',
 };
 
-/** The project, or why it could not be made (a sentence). */
-export type KeypointsSceneResult = { ok: true; document: ProjectDocument } | { ok: false; error: string };
+/** The project (and whether its limb lengths were fitted to the keypoints), or why it could not be made (a sentence). */
+export type KeypointsSceneResult = { ok: true; document: ProjectDocument; proportionsFitted: boolean } | { ok: false; error: string };
 
 /**
  * A project ready to lift from imported 2D keypoints: one frame per keypoint frame, whose pose
  * holds the keypoints as targets (no 3D positions yet), the biped template (or the given
- * skeleton) as the skeleton, and a drawing camera whose sheet is the footage's image size. A
- * point below the confidence threshold simply has no target in that frame. With `trace`, the
- * rough layer shows the keypoints as a pencil stick figure.
+ * skeleton) as the skeleton, its limb lengths fitted to the keypoints (see `fitProportions`),
+ * and a drawing camera whose sheet is the footage's image size. A point below the confidence
+ * threshold simply has no target in that frame. With `trace`, the rough layer shows the
+ * keypoints as a pencil stick figure.
  */
 export function keypointsToScene(imported: KeypointImport, options: Partial<KeypointsSceneOptions> = {}): KeypointsSceneResult {
   const o = { ...KEYPOINTS_SCENE_DEFAULTS, ...options };
   if (!(Number.isFinite(o.fps) && o.fps >= 1 && o.fps <= 120)) return { ok: false, error: `fps: expected a frame rate from 1 to 120, got ${o.fps}` };
   if (imported.frames.length === 0) return { ok: false, error: 'the keypoints hold no frames' };
-  const skeleton = o.skeleton ?? bipedTemplate();
-  const doc = skeletonToDocument(skeleton, '', o.skeleton ? o.rigidGroups : bipedRigidGroups(skeleton));
-  const byName = new Map(doc.points.map((p, j) => [p.name, j]));
+  const given = o.skeleton ?? bipedTemplate();
+  const byName = new Map(given.joints.map((p, j) => [p.name, j]));
   const jointOf: number[] = [];
   for (const name of imported.joints) {
     const j = byName.get(name);
-    if (j === undefined) return { ok: false, error: `mapping: "${name}" is not a point of the skeleton (points: ${doc.points.map((p) => p.name).join(', ')})` };
+    if (j === undefined) return { ok: false, error: `mapping: "${name}" is not a point of the skeleton (points: ${given.joints.map((p) => p.name).join(', ')})` };
     jointOf.push(j);
   }
+  const pixels = imported.frames.map((f) => {
+    const at: (PixelPoint | undefined)[] = given.joints.map(() => undefined);
+    f.points.forEach((p, i) => p && (at[jointOf[i]] = p));
+    return at;
+  });
+  const fit = (o.fitProportions ?? !o.skeleton) ? fitProportions(given, pixels) : null;
+  const skeleton = fit?.skeleton ?? given;
+  const doc = skeletonToDocument(skeleton, '', o.skeleton ? o.rigidGroups : bipedRigidGroups(skeleton));
   const width = Math.max(1, Math.ceil(imported.imageSize.width));
   const height = Math.max(1, Math.ceil(imported.imageSize.height));
   if (!(width <= 100_000 && height <= 100_000)) return { ok: false, error: `imageSize: ${width}×${height} pixels is larger than 100000 on a side` };
@@ -70,21 +86,16 @@ export function keypointsToScene(imported: KeypointImport, options: Partial<Keyp
   const weight = skeleton.joints.map(() => 1);
   const frames: Frame[] = [];
   const poses: Record<string, BuiltPose> = {};
-  imported.frames.forEach((f, k) => {
+  pixels.forEach((at, k) => {
     const id = `${o.idPrefix}${drawingNumber(k, imported.frames.length)}`;
-    const pixels: (PixelPoint | null)[] = skeleton.joints.map(() => null);
     const targets: DocumentPose['targets'] = {};
-    f.points.forEach((p, i) => {
-      if (!p) return;
-      pixels[jointOf[i]] = p;
-      targets[doc.points[jointOf[i]].id] = [p[0], p[1]];
-    });
-    const rough = o.trace ? stickFigureStrokes(skeleton, chains, pixels, weight, random, { color: '#8a8f99', lineWidth: 3, wobble: 0.6, idPrefix: `${id}r` }) : [];
+    at.forEach((p, j) => p && (targets[doc.points[j].id] = [p[0], p[1]]));
+    const rough = o.trace ? stickFigureStrokes(skeleton, chains, at.map((p) => p ?? null), weight, random, { color: '#8a8f99', lineWidth: 3, wobble: 0.6, idPrefix: `${id}r` }) : [];
     frames.push({ id, hold: 1, layers: { rough: { strokes: rough }, clean: { strokes: [] } } });
     poses[id] = { targets, pins: {}, flips: {}, key: true, positions: {} };
   });
-  return builtDocument({ name: o.name, fps: o.fps, camera: { ...defaultCamera(), width, height }, grid: defaultGrid(), skeleton: doc, poses, frames });
-
+  const built = builtDocument({ name: o.name, fps: o.fps, camera: { ...defaultCamera(), width, height }, grid: defaultGrid(), skeleton: doc, poses, frames });
+  return built.ok ? { ...built, proportionsFitted: fit !== null } : built;
 }
 
 /**
