@@ -236,6 +236,15 @@ describe.concurrent('flipbook3d import-keypoints', () => {
     expect(await run(['import-keypoints', long, '--format', 'openpose', '-o', path('flipbook3d'), '--proportions', 'maybe'])).toEqual({ code: 2, stdout: '', stderr: 'flipbook3d import-keypoints: --proportions: expected fit, keep, got "maybe"\n' });
   });
 
+  it('says in how many frames it followed one of several people', async () => {
+    const crowd = join(dir, `crowd${count++}`);
+    mkdirSync(crowd);
+    const flat = (x: number) => Array.from({ length: 18 }, (_, i) => [x + 100 * (i % 2), 100 + 300 * (i / 17), 0.9]).flat();
+    for (let k = 0; k < 2; k++) writeFileSync(join(crowd, `f_${k}_keypoints.json`), JSON.stringify({ people: [{ pose_keypoints_2d: flat(100) }, { pose_keypoints_2d: flat(400) }] }));
+    const r = await run(['import-keypoints', crowd, '--format', 'openpose', '-o', path('flipbook3d'), '--image-size', '640x480']);
+    expect(r).toMatchObject({ code: 0, stderr: '2 frames of openpose-coco18 keypoints on a 640x480 sheet; 2 with several people, one followed through them\n' });
+  });
+
   it('reads one COCO results file, and one MediaPipe file given the image size', async () => {
     const coco = path('flipbook3d');
     expect(await run(['import-keypoints', join(fixtures, 'coco_person_keypoints_results.json'), '--format', 'coco', '-o', coco])).toMatchObject({ code: 0 });

@@ -11,7 +11,8 @@ const HELP = `Usage: flipbook3d import-keypoints DIR_OR_FILE --format openpose|c
 
 Makes a scene ready to lift from a 2D pose estimator's output: one frame per detected frame,
 whose pose holds the keypoints as 2D targets on the biped skeleton, a drawing camera the size
-of the footage, and the keypoints traced as a pencil stick figure on the rough layer.
+of the footage, and the keypoints traced as a pencil stick figure on the rough layer. Where the
+estimator saw several people, the largest in the first frame is followed from frame to frame.
 DIR_OR_FILE is one JSON file, or a folder whose .json files are taken in natural name order
 (frame_2 before frame_10).
 
@@ -143,7 +144,7 @@ export const importKeypointsVerb: Verb = {
     const missing = imp.frames.filter((f) => f.points.every((p) => p === null)).length;
     process.stderr.write(
       `${plural(imp.frames.length, 'frame')} of ${imp.layout} keypoints on a ${imp.imageSize.width}x${imp.imageSize.height} sheet${imp.imageSizeEstimated ? ' (estimated from the points; give --image-size)' : ''}` +
-        `${missing ? `; ${missing} with nobody detected` : ''}${result.proportionsFitted ? "; limb lengths fitted to them (--proportions keep for the skeleton's own)" : ''}\n`,
+        `${missing ? `; ${missing} with nobody detected` : ''}${imp.crowded ? `; ${imp.crowded} with several people, one followed through them` : ''}${result.proportionsFitted ? "; limb lengths fitted to them (--proportions keep for the skeleton's own)" : ''}\n`,
     );
     await writeOutputs([{ path: output, chunks: [serializeDocument(result.document)] }], [input]);
   },

@@ -132,6 +132,27 @@ describe('importKeypoints', () => {
     if (!r.ok) expect(r.error).toContain(message);
   });
 
+  it('follows one person through OpenPose frames that list two in changing order, and COCO images with two detections', () => {
+    // The subject walks right 10 px a frame; a smaller bystander stands still. Files list them in either order.
+    const flat = (x: number, size: number) => Array.from({ length: 18 }, (_, i) => [x + size * 100 * (i % 2), 100 + size * 300 * (i / 17), 0.9]).flat();
+    const files = Array.from({ length: 6 }, (_, t) => {
+      const people = [{ pose_keypoints_2d: flat(100 + 10 * t, 1) }, { pose_keypoints_2d: flat(600, 0.5) }];
+      return { name: `f_${t}_keypoints.json`, text: JSON.stringify({ people: t % 2 ? people.reverse() : people }) };
+    });
+    const imp = ok(importKeypoints(files, 'openpose'));
+    expect(imp.crowded).toBe(6);
+    imp.frames.forEach((f, t) => f.points.forEach((p, k) => p && expect(p[0] - imp.frames[0].points[k]![0]).toBeCloseTo(10 * t, 9)));
+    const coco = files.flatMap((_, t) => [
+      { image_id: t, category_id: 1, score: t % 2 ? 0.9 : 0.5, keypoints: flat(100 + 10 * t, 1).map((v, i) => (i % 3 === 2 ? 2 : v)).slice(0, 51) },
+      { image_id: t, category_id: 1, score: t % 2 ? 0.5 : 0.9, keypoints: flat(600, 0.5).map((v, i) => (i % 3 === 2 ? 2 : v)).slice(0, 51) },
+    ]);
+    const fromCoco = ok(importKeypoints([{ name: 'results.json', text: JSON.stringify(coco) }], 'coco'));
+    fromCoco.frames.forEach((f, t) => f.points.forEach((p, k) => p && expect(p[0] - fromCoco.frames[0].points[k]![0]).toBeCloseTo(10 * t, 9)));
+    // Two models in one file are refused, naming the person.
+    const mixed = { name: 'mixed.json', text: JSON.stringify({ people: [{ pose_keypoints_2d: flat(0, 1) }, { pose_keypoints_2d: [...flat(0, 1), ...flat(0, 1)].slice(0, 75) }] }) };
+    expect(importKeypoints([mixed], 'openpose')).toEqual({ ok: false, error: "mixed.json: people[1].pose_keypoints_2d: has 75 numbers, but an earlier person's has 54; one model per file" });
+  });
+
   it('refuses a folder mixing BODY_25 and COCO-18 files, and a mapping naming an unknown keypoint', () => {
     const mixed = importKeypoints([fixture('openpose_body25_000000000000_keypoints.json'), ...folder('openpose_coco18')], 'openpose');
     expect(mixed).toEqual({ ok: false, error: 'walk_1_keypoints.json: holds openpose-coco18 keypoints but openpose_body25_000000000000_keypoints.json holds openpose-body25; use one model per import' });

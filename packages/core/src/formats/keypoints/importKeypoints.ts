@@ -2,6 +2,7 @@ import type { PixelPoint } from '../../math/vec3.ts';
 import { parseJson } from '../lift/parseJson.ts';
 import { BIPED_KEYPOINT_MAPPINGS, KEYPOINT_NAMES, type KeypointLayout, type KeypointMapping } from './keypointLayouts.ts';
 import { KeypointFileError, type RawKeypointFrame } from './keypointJson.ts';
+import { followPerson } from './followPerson.ts';
 import { naturalCompare } from './naturalCompare.ts';
 import { cocoFrames, readCocoResults, type CocoDetection } from './readCocoResults.ts';
 import { readMediaPipe, type KeypointImageSize } from './readMediaPipe.ts';
@@ -49,6 +50,8 @@ export interface KeypointImport {
   imageSize: KeypointImageSize;
   /** True when no size was given and it was taken from the points' extent (a lower bound). */
   imageSizeEstimated: boolean;
+  /** Frames with more than one person detected: one was followed through them (see {@link followPerson}). */
+  crowded: number;
   frames: {
     /** File name, `file#index`, or COCO image id. */
     source: string;
@@ -63,7 +66,8 @@ export type KeypointImportResult = { ok: true; value: KeypointImport } | { ok: f
  * Reads 2D pose-estimator output into per-frame points of a target skeleton (the biped by
  * default). `files` are one file or a folder's files, taken in natural name order
  * (`frame_2` before `frame_10`): OpenPose writes one file per frame, a COCO results file holds
- * every image, a MediaPipe file one frame or a list of them. Never throws on bad input: a
+ * every image, a MediaPipe file one frame or a list of them. Where several people were seen,
+ * one is followed through the frames ({@link followPerson}). Never throws on bad input: a
  * truncated, oversized or wrong-typed file gives `{ ok: false, error }` naming the file and the
  * line or field, e.g. `f_0003.json: people[0].pose_keypoints_2d[7]: expected a number, got a
  * string ("abc")`.
@@ -117,10 +121,11 @@ export function importKeypoints(files: KeypointFile[], format: KeypointFormat, o
   if (mappingProblem) return { ok: false, error: mappingProblem };
   const joints = Object.keys(mapping);
   const index = new Map(KEYPOINT_NAMES[layout].map((n, i) => [n, i]));
-  const frames = raw.map((f) => ({
-    source: f.source,
-    points: joints.map((j) => (f.keypoints ? place(mapping[j], f.keypoints, index, opts.threshold) : null)),
-  }));
+  const followed = followPerson(raw, opts.threshold);
+  const frames = raw.map((f, t) => {
+    const keypoints = followed.keypoints[t];
+    return { source: f.source, points: joints.map((j) => (keypoints ? place(mapping[j], keypoints, index, opts.threshold) : null)) };
+  });
   const imageSize = opts.imageSize ?? estimateSize(frames);
   // A detector's points stray just off the frame, never a whole frame away: such a point is a
   // damaged file or the wrong --image-size, and the scene's drawing would grow with it.
@@ -133,7 +138,7 @@ export function importKeypoints(files: KeypointFile[], format: KeypointFormat, o
       error: `${f.source}: ${joints[k]} at (${u}, ${v}) lies more than a frame outside the ${imageSize.width}x${imageSize.height} image${opts.imageSize ? '' : ' (its size estimated from the points: give the image size)'}`,
     };
   }
-  return { ok: true, value: { layout, joints, imageSize, imageSizeEstimated: !opts.imageSize, frames } };
+  return { ok: true, value: { layout, joints, imageSize, imageSizeEstimated: !opts.imageSize, frames, crowded: followed.crowded } };
 }
 
 /** The first alternative whose sources are all confident, as their weighted mean; else null. */

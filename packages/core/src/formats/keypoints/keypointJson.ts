@@ -3,12 +3,12 @@
 /** A keypoint as read: pixel x, y and the estimator's confidence. */
 export type RawKeypoint = [x: number, y: number, confidence: number];
 
-/** One frame as read from a file, before mapping: the keypoints of its chosen person, if any. */
+/** One frame as read from a file, before one person is followed through the frames and mapped. */
 export interface RawKeypointFrame {
   /** Where the frame came from: the file name, `name#index` within a file, or a COCO image id. */
   source: string;
-  /** In the layout's order; `null` when nobody was detected in that frame. */
-  keypoints: RawKeypoint[] | null;
+  /** Each person detected, their keypoints in the layout's order; empty when nobody was. */
+  people: RawKeypoint[][];
 }
 
 /** A reader's expected failure: a sentence naming the field. */

@@ -7,21 +7,22 @@ import {
   isRecord,
   KeypointFileError,
   readTriples,
+  type RawKeypoint,
   type RawKeypointFrame,
 } from './keypointJson.ts';
 
-/** A detection read from a COCO file, before choosing one per image. */
+/** A detection read from a COCO file, before the detections are grouped by image. */
 export interface CocoDetection {
   imageId: number | string;
   rank: number;
-  frame: RawKeypointFrame;
+  keypoints: RawKeypoint[];
 }
 
 /**
  * COCO keypoint results — a list of `{image_id, category_id, keypoints: [x, y, v] × 17, score}`
  * — or a COCO annotation file's `annotations` list. Each image becomes one frame (in image-id
- * order: numeric when every id is a number, else natural string order) holding its best person:
- * highest `score`, or most `num_keypoints` in annotations. Entries whose `category_id` is not 1
+ * order: numeric when every id is a number, else natural string order) holding its people, best
+ * first: highest `score`, or most `num_keypoints` in annotations. Entries whose `category_id` is not 1
  * (person) are ignored. The third number per keypoint is used as the confidence (a score in
  * results; 0/1/2 visibility in annotations, so unlabelled points drop out).
  * `entries` collects every entry, for callers that merge several files.
@@ -52,20 +53,21 @@ export function readCocoResults(json: unknown, entries: CocoDetection[] = []): C
         : entry.num_keypoints !== undefined
           ? expectNumber(entry.num_keypoints, `${path}.num_keypoints`)
           : 0;
-    entries.push({ imageId, rank, frame: { source: String(imageId), keypoints: readTriples(flat, `${path}.keypoints`) } });
+    entries.push({ imageId, rank, keypoints: readTriples(flat, `${path}.keypoints`) });
   });
   return entries;
 }
 
-/** One frame per image id, its best-ranked person, in image-id order. */
+/** One frame per image id, its people best-ranked first, in image-id order. */
 export function cocoFrames(entries: CocoDetection[]): RawKeypointFrame[] {
-  const best = new Map<number | string, CocoDetection>();
+  const byImage = new Map<number | string, CocoDetection[]>();
   for (const e of entries) {
-    const seen = best.get(e.imageId);
-    if (!seen || e.rank > seen.rank) best.set(e.imageId, e);
+    const list = byImage.get(e.imageId);
+    if (list) list.push(e);
+    else byImage.set(e.imageId, [e]);
   }
-  const ids = [...best.keys()];
+  const ids = [...byImage.keys()];
   const numeric = ids.every((id) => typeof id === 'number');
   ids.sort((a, b) => (numeric ? (a as number) - (b as number) : naturalCompare(String(a), String(b))));
-  return ids.map((id) => best.get(id)!.frame);
+  return ids.map((id) => ({ source: String(id), people: byImage.get(id)!.sort((a, b) => b.rank - a.rank).map((e) => e.keypoints) }));
 }

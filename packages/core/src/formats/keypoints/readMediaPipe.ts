@@ -26,19 +26,19 @@ export interface KeypointImageSize {
  */
 export function readMediaPipe(json: unknown, source: string, imageSize: KeypointImageSize): RawKeypointFrame[] {
   if (isRecord(json) && Array.isArray(json.frames)) {
-    return json.frames.map((f, i) => ({ source: `${source}#${i}`, keypoints: pose(f, `frames[${i}]`, imageSize) }));
+    return json.frames.map((f, i) => ({ source: `${source}#${i}`, people: pose(f, `frames[${i}]`, imageSize) }));
   }
   if (Array.isArray(json) && json.length > 0 && !looksLikeLandmark(json[0])) {
-    return json.map((f, i) => ({ source: `${source}#${i}`, keypoints: pose(f, `[${i}]`, imageSize) }));
+    return json.map((f, i) => ({ source: `${source}#${i}`, people: pose(f, `[${i}]`, imageSize) }));
   }
-  return [{ source, keypoints: pose(json, '(top level)', imageSize) }];
+  return [{ source, people: pose(json, '(top level)', imageSize) }];
 }
 
 const looksLikeLandmark = (v: unknown): boolean => isRecord(v) && 'x' in v;
 const WRAPPERS = ['landmarks', 'pose_landmarks', 'poseLandmarks', 'landmark'] as const;
 
-/** One frame's 33 landmarks in pixels, or null when the frame holds no pose. */
-function pose(v: unknown, path: string, size: KeypointImageSize): RawKeypoint[] | null {
+/** One frame's pose as its 33 landmarks in pixels (none when the frame holds no pose). */
+function pose(v: unknown, path: string, size: KeypointImageSize): RawKeypoint[][] {
   let list: unknown = v;
   let at = path;
   // Unwrap at most a few levels: {pose_landmarks: {landmark: [...]}}, {landmarks: [[...]]}.
@@ -55,9 +55,9 @@ function pose(v: unknown, path: string, size: KeypointImageSize): RawKeypoint[] 
     } else break;
   }
   const landmarks = expectArray(list, at);
-  if (landmarks.length === 0) return null;
+  if (landmarks.length === 0) return [];
   if (landmarks.length !== 33) throw new KeypointFileError(`${at}: has ${landmarks.length} landmarks, expected 33 (MediaPipe Pose)`);
-  return landmarks.map((item, i): RawKeypoint => {
+  return [landmarks.map((item, i): RawKeypoint => {
     const p = `${at}[${i}]`;
     const l = expectRecord(item, p);
     const x = expectNumber(l.x, `${p}.x`);
@@ -65,5 +65,5 @@ function pose(v: unknown, path: string, size: KeypointImageSize): RawKeypoint[] 
     const c = l.visibility !== undefined ? l.visibility : l.presence !== undefined ? l.presence : 1;
     if (typeof c !== 'number' || !Number.isFinite(c)) throw new KeypointFileError(`${p}.visibility: expected a number, got ${describeJson(c)}`);
     return [x * size.width, y * size.height, c];
-  });
+  })];
 }

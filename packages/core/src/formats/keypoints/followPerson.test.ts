@@ -1,0 +1,37 @@
+import { describe, expect, it } from 'vitest';
+import { followPerson } from './followPerson.ts';
+import type { RawKeypoint } from './keypointJson.ts';
+
+/** A person as 18 keypoints: a 100 × 300 px figure whose top left corner is at (x, y). */
+const person = (x: number, y: number, size = 1, confidence = 0.9): RawKeypoint[] =>
+  Array.from({ length: 18 }, (_, i): RawKeypoint => [x + size * 100 * (i % 2), y + size * 300 * (i / 17), confidence]);
+const frame = (...people: RawKeypoint[][]) => ({ source: '', people });
+
+describe('followPerson (one person through a pose estimator\'s frames)', () => {
+  it('starts with the largest person and follows them, whatever order the estimator lists people in', () => {
+    // The subject (large, walking right) and a bystander (small, still), listed in changing order.
+    const frames = Array.from({ length: 8 }, (_, t) => (t % 3 ? frame(person(500, 100, 0.5), person(100 + 10 * t, 100)) : frame(person(100 + 10 * t, 100), person(500, 100, 0.5))));
+    const { keypoints, crowded } = followPerson(frames, 0.3);
+    expect(crowded).toBe(8);
+    keypoints.forEach((k, t) => expect(k![0][0]).toBe(100 + 10 * t));
+  });
+
+  it('takes nobody while the subject is out of view and someone else is, and the largest again after ten frames without them', () => {
+    const subject = (t: number) => person(100 + 5 * t, 100);
+    const other = person(900, 100, 0.8);
+    const frames = [frame(subject(0), other), frame(subject(1), other), ...Array.from({ length: 12 }, () => frame(other)), frame(subject(14), other)];
+    const { keypoints } = followPerson(frames, 0.3);
+    expect(keypoints[1]![0][0]).toBe(105);
+    // Missed in ten frames (2–11), the other person is taken from the twelfth on, and then followed.
+    expect(keypoints.slice(2, 12).every((k) => k === null)).toBe(true);
+    expect(keypoints[12]).toBe(other);
+    expect(keypoints[14]).toBe(other);
+  });
+
+  it('reads only keypoints confident enough, and takes nobody from a frame of people with none', () => {
+    const faint = person(0, 0, 3, 0.1);
+    const { keypoints } = followPerson([frame(faint, person(400, 100)), frame(person(0, 0, 3, 0.1))], 0.3);
+    expect(keypoints[0]![0][0]).toBe(400);
+    expect(keypoints[1]).toBeNull();
+  });
+});

@@ -1,0 +1,78 @@
+import type { RawKeypoint, RawKeypointFrame } from './keypointJson.ts';
+
+/** One person's keypoints in every frame (null where they were not found), and how many frames held more than one person. */
+export interface FollowedPerson {
+  keypoints: (RawKeypoint[] | null)[];
+  crowded: number;
+}
+
+/** Fewest keypoints confident in both frames for a person to be matched to the one followed. */
+const MIN_SHARED = 3;
+/** Farthest a person may be from the one followed (mean keypoint distance, in that one's sizes) and still be them. */
+const MAX_STEP = 0.5;
+
+/** Frames the followed person may go unmatched before the largest person in view is taken instead. */
+const MAX_MISSED = 10;
+
+/**
+ * The person a pose estimator saw, followed through the frames: estimators list the people of
+ * each frame in no lasting order, so taking the first one in each swaps subjects whenever two are
+ * in view. The first frame with anyone in it starts with the largest (the extent of their
+ * keypoints at least `threshold` confident); each later frame takes the person nearest the one
+ * last taken — mean distance over the keypoints both have confident, in units of the last one's
+ * size — and nobody where no one is within {@link MAX_STEP} of a size (the subject out of view, or
+ * hidden while someone else is seen). After {@link MAX_MISSED} frames without them, the largest
+ * person in view is taken again, as at the start.
+ */
+export function followPerson(frames: RawKeypointFrame[], threshold: number): FollowedPerson {
+  let last: RawKeypoint[] | null = null;
+  let missed = 0;
+  let crowded = 0;
+  const keypoints = frames.map(({ people }) => {
+    if (people.length > 1) crowded++;
+    let chosen: RawKeypoint[] | null = null;
+    const size = last ? extent(last, threshold) : 0;
+    if (!(size > 0) || missed >= MAX_MISSED) {
+      let largest = 0;
+      for (const person of people) {
+        const size = extent(person, threshold);
+        if (size > largest) [largest, chosen] = [size, person];
+      }
+    } else {
+      let nearest = MAX_STEP;
+      for (const person of people) {
+        const d = meanDistance(last!, person, threshold);
+        if (d !== null && d / size <= nearest) [nearest, chosen] = [d / size, person];
+      }
+    }
+    if (chosen) [last, missed] = [chosen, 0];
+    else missed++;
+    return chosen;
+  });
+  return { keypoints, crowded };
+}
+
+/** The diagonal of the box around a person's confident keypoints (0 with fewer than two). */
+function extent(person: RawKeypoint[], threshold: number): number {
+  let minX = Infinity, minY = Infinity, maxX = -Infinity, maxY = -Infinity, n = 0;
+  for (const [x, y, c] of person) {
+    if (!(c >= threshold)) continue;
+    n++;
+    minX = Math.min(minX, x);
+    minY = Math.min(minY, y);
+    maxX = Math.max(maxX, x);
+    maxY = Math.max(maxY, y);
+  }
+  return n >= 2 ? Math.hypot(maxX - minX, maxY - minY) : 0;
+}
+
+/** Mean distance between two people's keypoints confident in both, or null with fewer than {@link MIN_SHARED}. */
+function meanDistance(a: RawKeypoint[], b: RawKeypoint[], threshold: number): number | null {
+  let sum = 0, n = 0;
+  for (let i = 0; i < Math.min(a.length, b.length); i++) {
+    if (!(a[i][2] >= threshold && b[i][2] >= threshold)) continue;
+    sum += Math.hypot(a[i][0] - b[i][0], a[i][1] - b[i][1]);
+    n++;
+  }
+  return n >= MIN_SHARED ? sum / n : null;
+}
