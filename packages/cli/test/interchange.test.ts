@@ -211,7 +211,7 @@ describe.concurrent('flipbook3d import-keypoints', () => {
     const out = path('flipbook3d');
     const r = await run(['import-keypoints', folder, '--format', 'openpose', '--skeleton', 'biped', '-o', out, '--image-size', '640x480']);
     expect(r.code).toBe(0);
-    expect(r.stderr).toBe('3 frames of openpose-coco18 keypoints on a 640x480 sheet; 1 with nobody detected\n');
+    expect(r.stderr).toBe('3 frames of openpose-coco18 keypoints on a 640x480 sheet; 1 with nobody detected; limb lengths kept (fitting them takes 10 frames or more)\n');
     const want = keypointFilesToScene(folderFiles, 'openpose', { read: { imageSize: { width: 640, height: 480 } }, scene: { name: 'openpose_coco18' } });
     if (!want.ok) throw new Error(want.error);
     expect(readFileSync(out, 'utf8')).toBe(serializeDocument(want.document));
@@ -236,13 +236,19 @@ describe.concurrent('flipbook3d import-keypoints', () => {
     expect(await run(['import-keypoints', long, '--format', 'openpose', '-o', path('flipbook3d'), '--proportions', 'maybe'])).toEqual({ code: 2, stdout: '', stderr: 'flipbook3d import-keypoints: --proportions: expected fit, keep, got "maybe"\n' });
   });
 
+  it('names a single broken file once, by its path', async () => {
+    const broken = join(dir, `broken${count++}.json`);
+    writeFileSync(broken, '[{"image_id": 1, "keypoints": [1, 2]}]');
+    expect(await run(['import-keypoints', broken, '--format', 'coco', '-o', path('flipbook3d')])).toEqual({ code: 2, stdout: '', stderr: `flipbook3d import-keypoints: ${broken}: [0].keypoints: has 2 numbers, expected 51 (17 keypoints × x, y, v)\n` });
+  });
+
   it('says in how many frames it followed one of several people', async () => {
     const crowd = join(dir, `crowd${count++}`);
     mkdirSync(crowd);
     const flat = (x: number) => Array.from({ length: 18 }, (_, i) => [x + 100 * (i % 2), 100 + 300 * (i / 17), 0.9]).flat();
     for (let k = 0; k < 2; k++) writeFileSync(join(crowd, `f_${k}_keypoints.json`), JSON.stringify({ people: [{ pose_keypoints_2d: flat(100) }, { pose_keypoints_2d: flat(400) }] }));
     const r = await run(['import-keypoints', crowd, '--format', 'openpose', '-o', path('flipbook3d'), '--image-size', '640x480']);
-    expect(r).toMatchObject({ code: 0, stderr: '2 frames of openpose-coco18 keypoints on a 640x480 sheet; 2 with several people, one followed through them\n' });
+    expect(r).toMatchObject({ code: 0, stderr: '2 frames of openpose-coco18 keypoints on a 640x480 sheet; 2 with several people, one followed through them; limb lengths kept (fitting them takes 10 frames or more)\n' });
   });
 
   it('reads one COCO results file, and one MediaPipe file given the image size', async () => {
@@ -281,7 +287,7 @@ describe.concurrent('flipbook3d import-keypoints', () => {
   });
 
   it.each([
-    [['--format', 'mediapipe'], 'mediapipe_pose_landmarks.json', 'MediaPipe landmarks are fractions of the image size; give the image size in pixels (imageSize)'],
+    [['--format', 'mediapipe'], 'mediapipe_pose_landmarks.json', '--image-size: MediaPipe landmarks are fractions of the image size; give it in pixels, e.g. --image-size 1920x1080'],
     [['--format', 'openpose', '--skeleton', 'quadruped'], 'openpose_body25_000000000000_keypoints.json', 'cannot read quadruped: no such file or directory'],
     [['--format', 'openpose', '--threshold', '2'], 'openpose_body25_000000000000_keypoints.json', '--threshold: expected a number from 0 to 1, got "2"'],
     [['--format', 'openpose', '--image-size', 'big'], 'openpose_body25_000000000000_keypoints.json', '--image-size: expected WIDTHxHEIGHT in pixels (1 to 100000), e.g. 1920x1080, got "big"'],

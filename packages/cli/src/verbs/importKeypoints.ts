@@ -12,7 +12,9 @@ const HELP = `Usage: flipbook3d import-keypoints DIR_OR_FILE --format openpose|c
 Makes a scene ready to lift from a 2D pose estimator's output: one frame per detected frame,
 whose pose holds the keypoints as 2D targets on the biped skeleton, a drawing camera the size
 of the footage, and the keypoints traced as a pencil stick figure on the rough layer. Where the
-estimator saw several people, the largest in the first frame is followed from frame to frame.
+estimator saw several people, one is followed: the largest in the first frame, then in each
+frame the one nearest where they were (nobody where no one is within half their size; after 10
+frames without them, the largest in view again).
 DIR_OR_FILE is one JSON file, or a folder whose .json files are taken in natural name order
 (frame_2 before frame_10).
 
@@ -30,7 +32,8 @@ Options:
   --proportions fit|keep
                         fit the skeleton's limb lengths to the keypoints, its overall size
                         kept (the default for the biped: the person filmed is not the
-                        template), or keep them (the default for a --skeleton scene)
+                        template; it takes 10 frames or more), or keep them (the default
+                        for a --skeleton scene)
   --threshold N         keypoints less confident than N (0 to 1) are missing (default ${KEYPOINT_IMPORT_DEFAULTS.threshold})
   --image-size WxH      the footage's size in pixels, e.g. 1920x1080 (default: the points' extent)
   --fps N               the footage's frame rate (default 30)
@@ -134,18 +137,23 @@ export const importKeypointsVerb: Verb = {
     const size = imageSize(values['image-size']);
     const fps = numberOption(values, 'fps', 1, 120);
     const proportions = choiceOption(values, 'proportions', ['fit', 'keep']);
+    if (format === 'mediapipe' && !size) throw new CliError('--image-size: MediaPipe landmarks are fractions of the image size; give it in pixels, e.g. --image-size 1920x1080');
     const files = await readKeypointFiles(input);
     const result = keypointFilesToScene(files, format, {
       read: { ...(threshold !== undefined ? { threshold } : {}), ...(size ? { imageSize: size } : {}), ...(mapping ? { mapping } : {}) },
       scene: { ...(fps !== undefined ? { fps } : {}), ...(rig ?? {}), ...(proportions ? { fitProportions: proportions === 'fit' } : {}), name: input.replace(/[\\/]+$/, '').replace(/^.*[\\/]/, '') || 'Keypoints' },
     });
-    if (!result.ok) throw new CliError(`${input}: ${result.error}`);
+    // An error names the file it is in: one file given is named once, by its path.
+    const named = files.length === 1 && files[0].name !== input && !result.ok && result.error.startsWith(`${files[0].name}: `);
+    if (!result.ok) throw new CliError(named ? `${input}${result.error.slice(files[0].name.length)}` : `${input}: ${result.error}`);
     const imp = result.imported!;
     const missing = imp.frames.filter((f) => f.points.every((p) => p === null)).length;
+    const fitWanted = proportions === 'fit' || (proportions === undefined && !rig);
+    const lengths = result.proportionsFitted ? "; limb lengths fitted to them (--proportions keep for the skeleton's own)" : fitWanted ? '; limb lengths kept (fitting them takes 10 frames or more)' : '';
+    await writeOutputs([{ path: output, chunks: [serializeDocument(result.document)] }], [input]);
     process.stderr.write(
       `${plural(imp.frames.length, 'frame')} of ${imp.layout} keypoints on a ${imp.imageSize.width}x${imp.imageSize.height} sheet${imp.imageSizeEstimated ? ' (estimated from the points; give --image-size)' : ''}` +
-        `${missing ? `; ${missing} with nobody detected` : ''}${imp.crowded ? `; ${imp.crowded} with several people, one followed through them` : ''}${result.proportionsFitted ? "; limb lengths fitted to them (--proportions keep for the skeleton's own)" : ''}\n`,
+        `${missing ? `; ${missing} ${imp.crowded ? 'without the person followed' : 'with nobody detected'}` : ''}${imp.crowded ? `; ${imp.crowded} with several people, one followed through them` : ''}${lengths}\n`,
     );
-    await writeOutputs([{ path: output, chunks: [serializeDocument(result.document)] }], [input]);
   },
 };

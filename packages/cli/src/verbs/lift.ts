@@ -13,6 +13,12 @@ IN.json may be - for standard input. IN may also be a .flipbook3d project: its p
 they come (the frame rate over their holds) and with the rigid bodies its skeleton stores (a
 project made from motion capture has them), one output frame per posed drawing.
 
+Frames whose drawing repeats the one before (every point, pin and flip the same) are a hold and
+come out as one pose. Where nothing pins or plane-locks a part's root, refine and auto read its
+depth off how large the part is drawn under a perspective camera (a figure drawn half as large
+stands twice as far; frames where the root is pinned are met); greedy, and every mode under an
+orthographic camera, keep it from the frame before.
+
 Options:
   -o, --output OUT.json  write the poses to OUT.json (atomically: it is complete or untouched;
                          never the input file) instead of standard output
@@ -123,6 +129,6 @@ export function flipsToCheckNote(checks: readonly LiftFlipToCheck[]): string {
  */
 export function depthKeptWarning(n: DepthKeptNotice, mode: LiftMode): string {
   const frames = n.frames === 1 ? `frames[${n.firstFrame}]` : `${n.frames} frames (first frames[${n.firstFrame}])`;
-  const depth = mode === 'greedy' ? 'kept its depth from the previous frame' : 'its depth is fitted to the drawn size alone (kept from the previous frame under an orthographic camera)';
+  const depth = mode === 'greedy' ? 'kept its depth from the previous frame' : 'its depth follows the drawn size alone (kept where the size hardly changes, and under an orthographic camera)';
   return `warning: no anchor for the part containing ${JSON.stringify(n.joint)} in ${frames}; ${depth}`;
 }

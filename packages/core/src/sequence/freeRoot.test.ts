@@ -21,8 +21,8 @@ const worstRatio = (a: Float64Array, b: number[]) => Math.max(...b.map((v, t) =>
 
 describe('freeRootDepths (a free root\'s depth from the drawing\'s size)', () => {
   it('follows a walk towards the camera, drawn exactly or roughly', () => {
-    // The front view's walk comes from 7.7 m to 4.4 m over 86 frames. Measured at worst 4.0% off
-    // drawn exactly, 8.1% roughly (the depth kept, 43%).
+    // The front view's walk comes from 7.7 m to 4.4 m over 86 frames. Measured at worst 4.1% off
+    // drawn exactly, 6.1% roughly (the depth kept, 43%).
     const exact = depths('front', { kind: 'exact' }, true);
     expect(exact.true[0] / exact.true[exact.true.length - 1]).toBeGreaterThan(1.7);
     expect(worstRatio(exact.found!, exact.true)).toBeLessThan(0.05);
@@ -34,10 +34,18 @@ describe('freeRootDepths (a free root\'s depth from the drawing\'s size)', () =>
     expect(depths('side', rough, false).found).toBeNull();
   });
 
-  it('reads nothing under an orthographic camera, or where the root is pinned in a frame', () => {
+  it('reads nothing under an orthographic camera', () => {
     expect(depths('orthographic', rough, false).found).toBeNull();
-    const { problem, frames } = depths('front', rough, false);
-    const pinned = frames.map((f, t) => (t === 40 ? { ...f, pins: Object.assign([], { [hips]: truth.frames[40][hips] }) } : f));
-    expect(freeRootDepths(problem, pinned, [hips], truth.frames[0], 30, false)[0]).toBeNull();
+  });
+
+  it('meets the frames where the root is pinned and follows the drawn size between and beyond them', () => {
+    // One pin used to turn the size off altogether: the walk then kept its first depth, 1.9 m off.
+    const { problem, frames, true: depth } = depths('front', rough, false);
+    const pinAt = (ts: number[]) => frames.map((f, t) => (ts.includes(t) ? { ...f, pins: Object.assign([], { [hips]: truth.frames[t][hips] }) } : f));
+    for (const ts of [[40], [0, 85]]) {
+      const found = freeRootDepths(problem, pinAt(ts), [hips], truth.frames[0], 30, false)[0]!;
+      for (const t of ts) expect(found[t]).toBeCloseTo(depth[t], 9);
+      expect(worstRatio(found, depth)).toBeLessThan(0.1);
+    }
   });
 });

@@ -63,18 +63,41 @@ function movePartTo(problem: SolveProblem, positions: WorldPoint[], r: JointId, 
   });
 }
 
-/** Drawn pixels per unit of length of each limb of part `part` drawn at least {@link MIN_DRAWN_PX} long in `targets`. */
-function limbSizes(problem: SolveProblem, targets: readonly (PixelPoint | undefined)[], part: number): number[] {
+/**
+ * Drawn pixels per unit of length of the limbs of part `part` in `targets`: those flagged in
+ * `read`, else each drawn at least {@link MIN_DRAWN_PX} long there.
+ */
+function limbSizes(problem: SolveProblem, targets: readonly (PixelPoint | undefined)[], part: number, read?: boolean[]): number[] {
   const out: number[] = [];
-  for (const s of problem.skeleton.segments) {
-    if (problem.topology.part[s.a] !== part || !(s.length > 0)) continue;
+  problem.skeleton.segments.forEach((s, i) => {
+    if (problem.topology.part[s.a] !== part || !(s.length > 0) || (read && !read[i])) return;
     const a = targets[s.a], b = targets[s.b];
-    if (!a || !b) continue;
+    if (!a || !b) return;
     // A bone drawn a few pixels long (a finger's, a twist bone's) is as much jitter as length.
     const px = Math.hypot(b[0] - a[0], b[1] - a[1]);
-    if (px >= MIN_DRAWN_PX) out.push(px / s.length);
-  }
+    if (read || px >= MIN_DRAWN_PX) out.push(px / s.length);
+  });
   return out;
+}
+
+/**
+ * The limbs to read a sequence's size off: those drawn at least {@link MIN_DRAWN_PX} long in half
+ * the frames they are drawn in, chosen once for every frame, so that the quantile is always of
+ * the same limbs. With the trend taken out of the pooled frames ({@link pooledLogSizes}), every
+ * third clip with the root free, medians: 5% 134 → 125 mm, 10% 173 → 167 (with the trend alone,
+ * each frame reading its own long limbs: 149 and 180).
+ */
+function limbsToRead(problem: SolveProblem, frames: FrameInput[]): boolean[] {
+  return problem.skeleton.segments.map((s) => {
+    let drawn = 0, long = 0;
+    for (const f of frames) {
+      const a = f.targets[s.a], b = f.targets[s.b];
+      if (!a || !b) continue;
+      drawn++;
+      if (Math.hypot(b[0] - a[0], b[1] - a[1]) >= MIN_DRAWN_PX) long++;
+    }
+    return s.length > 0 && drawn > 0 && 2 * long >= drawn;
+  });
 }
 
 /**
@@ -92,7 +115,7 @@ const SIZE_WINDOW_S = 0.5;
  * The share of the pooled sizes below the one read as the part's size: the limbs drawn largest
  * are the least foreshortened, but the very largest are the noisiest. Every third clip with the
  * root free, 5% / 2 px, medians: 0.6 → 145 mm, 0.8 → 134, 0.95 → 148; the second largest of each
- * frame's own limbs, 227.
+ * frame's own limbs, 227 (before the limbs read were fixed and the trend taken out).
  */
 const SIZE_QUANTILE = 0.8;
 /**
@@ -117,26 +140,37 @@ const MIN_SIZE_CHANGE = 0.08;
  * which most limbs cross the picture plane) as their {@link SIZE_QUANTILE} quantile: one frame's
  * few largest limbs are mostly noise there. The log size is then denoised over the sequence
  * (Whittaker, to the noise its third differences show). Read as ratios: whatever the estimate's
- * bias, it is much the same from frame to frame. Null for a root pinned or plane-locked in any
- * frame, one whose size cannot be read or changes by less than {@link MIN_SIZE_CHANGE}, and every
- * root under an orthographic camera, which shows no depth.
+ * bias, it is much the same from frame to frame. A size that changes by less than {@link
+ * MIN_SIZE_CHANGE} keeps the first depth. Frames where the root is pinned correct the rest
+ * ({@link pinnedAt}). Null for a plane-locked root, one whose size cannot be read, one whose depth
+ * comes out the same in every frame, and every root under an orthographic camera, which shows no
+ * depth.
  */
 export function freeRootDepths(problem: SolveProblem, frames: FrameInput[], roots: readonly JointId[], first: readonly WorldPoint[], fps: number, exact: boolean): (Float64Array | null)[] {
   const { skeleton, camera, topology } = problem;
   const T = frames.length;
+  const read = limbsToRead(problem, frames);
+  const w = Math.max(1, Math.round(SIZE_WINDOW_S * fps));
   return roots.map((r) => {
-    if (camera.camera.projection === 'orthographic' || skeleton.joints[r].lock || frames.some((f) => f.pins?.[r])) return null;
+    if (camera.camera.projection === 'orthographic' || skeleton.joints[r].lock) return null;
     const logSize = new Float64Array(T);
     const present = new Uint8Array(T);
+    const part = topology.part[r];
     if (exact) {
       for (let t = 0; t < T; t++) {
-        const size = Math.max(...limbSizes(problem, frames[t].targets, topology.part[r]));
+        const size = Math.max(...limbSizes(problem, frames[t].targets, part, read));
         if (size > 0) (logSize[t] = Math.log(size)), (present[t] = 1);
       }
-    } else pooledLogSizes(problem, frames, topology.part[r], Math.max(1, Math.round(SIZE_WINDOW_S * fps)), logSize, present);
-    const noise = differenceNoise(logSize, present);
+    } else pooledLogSizes(problem, frames, part, read, w, null, logSize, present);
+    let noise = differenceNoise(logSize, present);
     if (noise === null || !present[0]) return null;
-    const smooth = smoothToNoise(logSize, present, noise);
+    let smooth = smoothToNoise(logSize, present, noise);
+    if (!exact) {
+      // Once more with the trend the first reading found taken out of each window.
+      pooledLogSizes(problem, frames, part, read, w, smooth, logSize, present);
+      noise = differenceNoise(logSize, present) ?? noise;
+      smooth = smoothToNoise(logSize, present, noise);
+    }
     // A frame whose size cannot be read keeps the last one read: the smoother's bridge runs on as
     // a straight line past the last reading, and its exponential went to millions of metres.
     let lo = Infinity, hi = -Infinity;
@@ -144,19 +178,46 @@ export function freeRootDepths(problem: SolveProblem, frames: FrameInput[], root
       if (!present[t]) smooth[t] = smooth[t - 1];
       else (lo = Math.min(lo, smooth[t])), (hi = Math.max(hi, smooth[t]));
     }
-    if (hi - lo < MIN_SIZE_CHANGE) return null;
     const depth0 = toCameraSpace(camera, first[r])[2];
-    return Float64Array.from(smooth, (v) => depth0 * Math.exp(smooth[0] - v));
+    const depths = Float64Array.from(smooth, (v) => (hi - lo < MIN_SIZE_CHANGE ? depth0 : depth0 * Math.exp(smooth[0] - v)));
+    return pinnedAt(problem, frames, r, depths);
+  });
+}
+
+/**
+ * `depths` (a root's, by frame) made to meet the frames where the root is pinned: each pinned
+ * frame's log ratio of pinned to estimated depth, interpolated between pinned frames and held
+ * beyond them, corrects the estimate. Null where nothing is pinned and the estimate is constant.
+ */
+function pinnedAt(problem: SolveProblem, frames: FrameInput[], r: JointId, depths: Float64Array): Float64Array | null {
+  const T = frames.length;
+  const at: number[] = [];
+  const ratio: number[] = [];
+  for (let t = 0; t < T; t++) {
+    const pin = frames[t].pins?.[r];
+    if (!pin) continue;
+    at.push(t);
+    ratio.push(Math.log(toCameraSpace(problem.camera, pin)[2] / depths[t]));
+  }
+  if (!at.length) return depths.every((d) => d === depths[0]) ? null : depths;
+  let k = 0;
+  return depths.map((d, t) => {
+    while (k + 1 < at.length && at[k + 1] <= t) k++;
+    const c = t <= at[0] ? ratio[0] : k + 1 >= at.length ? ratio[k] : ratio[k] + ((ratio[k + 1] - ratio[k]) * (t - at[k])) / (at[k + 1] - at[k]);
+    return d * Math.exp(c);
   });
 }
 
 /**
  * The log of part `part`'s drawn size in every frame into `out` (`present` set where read), read
- * over `w` frames either side: the {@link SIZE_QUANTILE} quantile of its {@link limbSizes} there.
+ * over `w` frames either side: the {@link SIZE_QUANTILE} quantile of the drawn pixels per unit of
+ * length of the limbs in `read` there, each frame's moved to frame t's scale by `trend` (a log
+ * size by frame) where given: a figure coming nearer is drawn larger in the frames after than in
+ * those before, and at the sequence's ends, where only one side is there, that would bias it.
  */
-function pooledLogSizes(problem: SolveProblem, frames: FrameInput[], part: number, w: number, out: Float64Array, present: Uint8Array): void {
+function pooledLogSizes(problem: SolveProblem, frames: FrameInput[], part: number, read: boolean[], w: number, trend: Float64Array | null, out: Float64Array, present: Uint8Array): void {
   const T = frames.length;
-  const sizes = frames.map((f) => limbSizes(problem, f.targets, part));
+  const sizes = frames.map((f) => limbSizes(problem, f.targets, part, read));
   for (let t = 0; t < T; t++) {
     const from = Math.max(0, t - w), to = Math.min(T - 1, t + w);
     let count = 0;
@@ -164,8 +225,8 @@ function pooledLogSizes(problem: SolveProblem, frames: FrameInput[], part: numbe
     if (count < 3) continue;
     const pool = new Float64Array(count);
     count = 0;
-    for (let u = from; u <= to; u++) for (const v of sizes[u]) pool[count++] = v;
-    out[t] = Math.log(selectKth(pool, Math.floor(SIZE_QUANTILE * (count - 1))));
+    for (let u = from; u <= to; u++) for (const v of sizes[u]) pool[count++] = Math.log(v) + (trend ? trend[t] - trend[u] : 0);
+    out[t] = selectKth(pool, Math.floor(SIZE_QUANTILE * (count - 1)));
     present[t] = 1;
   }
 }
@@ -174,7 +235,8 @@ function pooledLogSizes(problem: SolveProblem, frames: FrameInput[], part: numbe
 export function placeFreeRoots(problem: SolveProblem, roots: readonly JointId[], depths: (Float64Array | null)[], positions: WorldPoint[], frame: FrameInput, t: number): void {
   roots.forEach((r, i) => {
     const drawn = frame.targets[r];
-    if (depths[i] && drawn) movePartTo(problem, positions, r, drawn, depths[i]![t]);
+    // A pinned frame's root is where its pin puts it.
+    if (depths[i] && drawn && !frame.pins?.[r]) movePartTo(problem, positions, r, drawn, depths[i]![t]);
   });
 }
 

@@ -144,9 +144,11 @@ export interface AutoResult {
  */
 export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: Partial<AutoOptions> = {}): AutoResult {
   const opts = { ...AUTO_DEFAULTS, ...options };
-  const holds = findHolds(frames);
-  if (holds.keys.length < frames.length) return solveHeld(problem, frames, holds, opts);
-  if (opts.drawingScale) return solveWithDrawingScale(problem, frames, opts);
+  return heldPoses(opts.drawingScale ? solveWithDrawingScale(problem, frames, opts) : solveDrawings(problem, frames, opts), findHolds(frames));
+}
+
+/** {@link solveAuto} but for its holds. */
+function solveDrawings(problem: SolveProblem, frames: FrameInput[], opts: AutoOptions): AutoResult {
   // The walk reports against the whole solve, whose last part is the refinement's.
   const report = opts.onProgress;
   const refining = opts.refineSequence ? refineUnits(frames.length) : 0;
@@ -165,27 +167,20 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
 }
 
 /**
- * A drawing held over several frames, solved once: each run of repeated frames ({@link findHolds})
- * is one drawing, held, and every frame of the run gets its pose. Solved frame by frame, the
- * smoothing across the run pulled each copy a different way and the sign choice could flip a limb
- * within it. One drawing held over frames is what the app's exposures are, so the drawing rate
- * drops with the runs as the app's mean drawing rate does.
+ * `result` with every frame of a held run ({@link findHolds}) given the pose and diagnostics of
+ * the run's first frame: a drawing held is a pose held. The run is solved as drawn, frame by
+ * frame in time, and the smoothing across it pulled each copy its own way (the sign choice could
+ * even flip a limb within it). Solving each run once, as one drawing, squeezed the time around it
+ * instead and cost the frames that are not held: a walk with four held runs in 69 frames came out
+ * 0.22 m off there against 0.09. `unrefined` stays as solved, so a re-solve reusing the result
+ * ends where a whole solve does.
  */
-function solveHeld(problem: SolveProblem, frames: FrameInput[], { keys, keyOf }: Holds, opts: AutoOptions): AutoResult {
-  const reuse = opts.reuse && opts.reuse.result.frames.length === frames.length ? { ...opts.reuse, result: reindexResult(opts.reuse.result, keys) } : null;
-  const solved = solveAuto(problem, keys.map((t) => frames[t]), { ...opts, fps: (opts.fps * keys.length) / frames.length, reuse });
-  return reindexResult(solved, keyOf);
-}
-
-/** `result` with frame t taken from its frame `from[t]`: the held runs collapsed, or expanded again. */
-function reindexResult(result: AutoResult, from: ArrayLike<number>): AutoResult {
-  const pick = <T>(list: T[]) => Array.from(from, (t) => list[t]);
+function heldPoses(result: AutoResult, { keys, keyOf }: Holds): AutoResult {
+  if (keys.length === result.frames.length) return result;
   return {
     ...result,
-    frames: pick(result.frames).map(heldCopy),
-    diagnostics: pick(result.diagnostics),
-    ...(result.unrefined ? { unrefined: pick(result.unrefined) } : {}),
-    ...(result.drawingScale ? { drawingScale: { ...result.drawingScale, scale: Float64Array.from(from, (t) => result.drawingScale!.scale[t]) } } : {}),
+    frames: Array.from(keyOf, (k) => heldCopy(result.frames[keys[k]])),
+    diagnostics: Array.from(keyOf, (k) => result.diagnostics[keys[k]]),
   };
 }
 
@@ -384,7 +379,7 @@ function solveWithDrawingScale(problem: SolveProblem, frames: FrameInput[], opts
   const refining = opts.refineSequence ? refineUnits(frames.length) : 0;
   let walking = 0;
   const onFirst = report && ((done: number, total: number) => report(done, 2 * (walking = total) + refining));
-  const first = solveAuto(problem, frames, { ...opts, drawingScale: false, refineSequence: false, onProgress: onFirst });
+  const first = solveDrawings(problem, frames, { ...opts, drawingScale: false, refineSequence: false, onProgress: onFirst });
   const whole = 2 * walking + refining;
   const rest = stageProgress(report, walking, walking + refining, whole);
   const estimate = estimateDrawingScale(problem, frames, first.frames.map((f) => f.pose.positions));
@@ -396,7 +391,7 @@ function solveWithDrawingScale(problem: SolveProblem, frames: FrameInput[], opts
     const refined = refineSequence(problem, frames, first.frames, { ...refineOptions(opts), onProgress: rest }).frames;
     return { ...first, frames: refined, drawingScale: estimate, unrefined: first.frames };
   }
-  const second = solveAuto(problem, rescaleDrawing(problem, frames, estimate.scale), { ...opts, drawingScale: false, reuse: null, onProgress: rest });
+  const second = solveDrawings(problem, rescaleDrawing(problem, frames, estimate.scale), { ...opts, drawingScale: false, reuse: null, onProgress: rest });
   const solved = second.frames.map((s, t) => ({ ...s, residualPx: residualPx(problem.camera, s.pose.positions, frames[t].targets) }));
   return { ...second, frames: solved, drawingScale: estimate };
 }

@@ -46,14 +46,15 @@ export function solveFrames(
   start: PreviousFrame = restFrame(problem),
 ): void {
   let previous = start;
-  let last: { frame: FrameInput; solution: FrameSolution } | null = null;
+  let held: { frame: FrameInput; solution: FrameSolution } | null = null;
   let i = 0;
   for (const frame of frames) {
+    const solution = solveFrame(problem, previous, frame, mode);
     // A held drawing keeps its pose: every point unmoved keeps its 3D position. A refine started
-    // from that pose would still move it, a little less each frame, as it converged further.
-    const solution: FrameSolution = last && repeatsFrame(last.frame, frame) ? heldCopy(last.solution) : solveFrame(problem, previous, frame, mode);
-    onFrame(solution, i++);
+    // from that pose still moves it, a little less each frame, as it converges further; the
+    // frames after the hold go on from there, as they would without it.
+    if (!held || !repeatsFrame(held.frame, frame)) held = { frame, solution };
+    onFrame(held.solution === solution ? solution : heldCopy(held.solution), i++);
     previous = { pose: solution.pose, targets: frame.targets };
-    last = { frame, solution };
   }
 }
