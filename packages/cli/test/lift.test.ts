@@ -126,7 +126,7 @@ describe.concurrent('flipbook3d lift on good input', () => {
       code: 0,
       stdout: '',
       stderr:
-        'warning: no anchor for the part containing "b" in 3 frames (first frames[1]); its depth is fitted to the drawn size alone (kept from the previous frame under an orthographic camera)\n' +
+        'warning: no anchor for the part containing "b" in 3 frames (first frames[1]); its depth follows the drawn size alone (kept where the size hardly changes, and under an orthographic camera)\n' +
         'note: 8 flips to check (under 50% sure, sides far enough apart to matter); riskiest: frames[1] "a>b" (0% sure), frames[2] "a>b" (0% sure), frames[2] "b>c" (0% sure)\n',
     });
   });
