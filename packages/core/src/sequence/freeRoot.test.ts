@@ -10,40 +10,41 @@ const hips = truth.mapping.bipedJoint.hips!;
 const rough = { kind: 'white', lengthSigma: 0.05, jitterPx: 2 } as const;
 
 /** The hips' depth by {@link freeRootDepths} and the truth's, from the named benchmark camera. */
-function depths(cameraName: string, noise: Parameters<typeof drawMocap>[2], exact: boolean) {
+function depths(cameraName: string, noise: Parameters<typeof drawMocap>[2]) {
   const { camera } = benchmarkCameras(truth).find((c) => c.name === cameraName)!;
   const problem = makeProblem(truth.skeleton, camera);
   const frames = drawMocap(truth, camera, noise, 3).map((f) => ({ targets: f.targets }));
-  return { problem, frames, found: freeRootDepths(problem, frames, [hips], truth.frames[0], 30, exact)[0], true: truth.frames.map((pts) => toCameraSpace(problem.camera, pts[hips])[2]) };
+  return { problem, frames, found: freeRootDepths(problem, frames, [hips], truth.frames[0], 30)[0], true: truth.frames.map((pts) => toCameraSpace(problem.camera, pts[hips])[2]) };
 }
 
 const worstRatio = (a: Float64Array, b: number[]) => Math.max(...b.map((v, t) => Math.abs(Math.log(a[t] / v))));
 
 describe('freeRootDepths (a free root\'s depth from the drawing\'s size)', () => {
   it('follows a walk towards the camera, drawn exactly or roughly', () => {
-    // The front view's walk comes from 7.7 m to 4.4 m over 86 frames. Measured at worst 4.1% off
-    // drawn exactly, 6.1% roughly (the depth kept, 43%).
-    const exact = depths('front', { kind: 'exact' }, true);
+    // The front view's walk comes from 7.7 m to 4.4 m over 86 frames. Measured at worst 6.3% off
+    // drawn exactly, 6.1% roughly (the depth kept, 43%); on an exact drawing each frame's fit
+    // starts there.
+    const exact = depths('front', { kind: 'exact' });
     expect(exact.true[0] / exact.true[exact.true.length - 1]).toBeGreaterThan(1.7);
-    expect(worstRatio(exact.found!, exact.true)).toBeLessThan(0.05);
-    const noisy = depths('front', rough, false);
+    expect(worstRatio(exact.found!, exact.true)).toBeLessThan(0.08);
+    const noisy = depths('front', rough);
     expect(worstRatio(noisy.found!, noisy.true)).toBeLessThan(0.1);
   });
 
   it('leaves a figure that stays at one depth where it is: the walk seen from the side', () => {
-    expect(depths('side', rough, false).found).toBeNull();
+    expect(depths('side', rough).found).toBeNull();
   });
 
   it('reads nothing under an orthographic camera', () => {
-    expect(depths('orthographic', rough, false).found).toBeNull();
+    expect(depths('orthographic', rough).found).toBeNull();
   });
 
   it('meets the frames where the root is pinned and follows the drawn size between and beyond them', () => {
     // One pin used to turn the size off altogether: the walk then kept its first depth, 1.9 m off.
-    const { problem, frames, true: depth } = depths('front', rough, false);
+    const { problem, frames, true: depth } = depths('front', rough);
     const pinAt = (ts: number[]) => frames.map((f, t) => (ts.includes(t) ? { ...f, pins: Object.assign([], { [hips]: truth.frames[t][hips] }) } : f));
     for (const ts of [[40], [0, 85]]) {
-      const found = freeRootDepths(problem, pinAt(ts), [hips], truth.frames[0], 30, false)[0]!;
+      const found = freeRootDepths(problem, pinAt(ts), [hips], truth.frames[0], 30)[0]!;
       for (const t of ts) expect(found[t]).toBeCloseTo(depth[t], 9);
       expect(worstRatio(found, depth)).toBeLessThan(0.1);
     }

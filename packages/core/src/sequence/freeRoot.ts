@@ -132,21 +132,21 @@ const MIN_SIZE_CHANGE = 0.08;
  * positions) in the first frame, and in the others that depth scaled by how much smaller its part
  * is drawn there — under perspective a figure drawn half as large stands twice as far. A limb
  * drawn shorter than it is may be foreshortened, never longer, so the size is read off the limbs
- * drawn largest. On an `exact` drawing, each frame's largest {@link limbSizes}: never more than the
- * true size, so the depth comes out at or beyond the true one, where a refine of the frame finds
- * it — at a nearer depth the limbs reach the drawing as well, tilted more (all 116 runs of the
- * shared clips drawn exactly with the root free, median 145 mm; 181 with the second largest). On a rough
- * drawing, pooled over the frames around ({@link SIZE_WINDOW_S} either side at `fps`, within
+ * drawn largest, pooled over the frames around ({@link SIZE_WINDOW_S} either side at `fps`, within
  * which most limbs cross the picture plane) as their {@link SIZE_QUANTILE} quantile: one frame's
- * few largest limbs are mostly noise there. The log size is then denoised over the sequence
- * (Whittaker, to the noise its third differences show). Read as ratios: whatever the estimate's
- * bias, it is much the same from frame to frame. A size that changes by less than {@link
- * MIN_SIZE_CHANGE} keeps the first depth. Frames where the root is pinned correct the rest
- * ({@link pinnedAt}). Null for a plane-locked root, one whose size cannot be read, one whose depth
- * comes out the same in every frame, and every root under an orthographic camera, which shows no
- * depth.
+ * few largest limbs are mostly noise on a rough drawing, and on an exact one they change as the
+ * limb drawn longest does (each frame's largest limb as its size: all 116 runs of the shared
+ * clips drawn exactly with the root free, median 141 mm against 135, and a walk towards the
+ * camera without its flips 0.23 m off against 0.13, its root jumping by up to 0.45 m). The log
+ * size is read twice, the second time with the first reading's trend taken out of each window
+ * ({@link pooledLogSizes}), and denoised over the sequence (Whittaker, to the noise its third
+ * differences show). Read as ratios: whatever the estimate's bias, it is much the same from frame
+ * to frame. A size that changes by less than {@link MIN_SIZE_CHANGE} keeps the first depth. Frames
+ * where the root is pinned correct the rest ({@link pinnedAt}). Null for a plane-locked root, one
+ * whose size cannot be read, one whose depth comes out the same in every frame, and every root
+ * under an orthographic camera, which shows no depth.
  */
-export function freeRootDepths(problem: SolveProblem, frames: FrameInput[], roots: readonly JointId[], first: readonly WorldPoint[], fps: number, exact: boolean): (Float64Array | null)[] {
+export function freeRootDepths(problem: SolveProblem, frames: FrameInput[], roots: readonly JointId[], first: readonly WorldPoint[], fps: number): (Float64Array | null)[] {
   const { skeleton, camera, topology } = problem;
   const T = frames.length;
   const read = limbsToRead(problem, frames);
@@ -156,21 +156,13 @@ export function freeRootDepths(problem: SolveProblem, frames: FrameInput[], root
     const logSize = new Float64Array(T);
     const present = new Uint8Array(T);
     const part = topology.part[r];
-    if (exact) {
-      for (let t = 0; t < T; t++) {
-        const size = Math.max(...limbSizes(problem, frames[t].targets, part, read));
-        if (size > 0) (logSize[t] = Math.log(size)), (present[t] = 1);
-      }
-    } else pooledLogSizes(problem, frames, part, read, w, null, logSize, present);
+    pooledLogSizes(problem, frames, part, read, w, null, logSize, present);
     let noise = differenceNoise(logSize, present);
     if (noise === null || !present[0]) return null;
-    let smooth = smoothToNoise(logSize, present, noise);
-    if (!exact) {
-      // Once more with the trend the first reading found taken out of each window.
-      pooledLogSizes(problem, frames, part, read, w, smooth, logSize, present);
-      noise = differenceNoise(logSize, present) ?? noise;
-      smooth = smoothToNoise(logSize, present, noise);
-    }
+    // Once more with the trend the first reading found taken out of each window.
+    pooledLogSizes(problem, frames, part, read, w, smoothToNoise(logSize, present, noise), logSize, present);
+    noise = differenceNoise(logSize, present) ?? noise;
+    const smooth = smoothToNoise(logSize, present, noise);
     // A frame whose size cannot be read keeps the last one read: the smoother's bridge runs on as
     // a straight line past the last reading, and its exponential went to millions of metres.
     let lo = Infinity, hi = -Infinity;
@@ -246,7 +238,7 @@ export function placeFreeRoots(problem: SolveProblem, roots: readonly JointId[],
  * frame before with the roots moved to the depths the drawing's size says ({@link
  * freeRootDepths}, read against the first frame as solved). Started from the frame before alone,
  * the fit drifted as the figure moved (every third clip drawn exactly with the root free: 233 mm
- * against 168, median).
+ * against 128, median).
  */
 export function fitFreeRoots(problem: SolveProblem, frames: FrameInput[], roots: readonly JointId[], start: PreviousFrame, fps: number): FrameSolution[] {
   const out: FrameSolution[] = [];
@@ -256,7 +248,7 @@ export function fitFreeRoots(problem: SolveProblem, frames: FrameInput[], roots:
     const positions = previous.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]);
     if (t > 0) placeFreeRoots(problem, roots, depths, positions, frame, t);
     const solution = solveFrame(problem, { ...previous, pose: { ...previous.pose, positions } }, frame, 'refine');
-    if (t === 0) depths = freeRootDepths(problem, frames, roots, solution.pose.positions, fps, true);
+    if (t === 0) depths = freeRootDepths(problem, frames, roots, solution.pose.positions, fps);
     out.push(solution);
     previous = { pose: solution.pose, targets: frame.targets };
   });

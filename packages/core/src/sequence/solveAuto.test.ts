@@ -332,15 +332,15 @@ describe('solveAuto (the sequence solve)', () => {
     // The free root's depth is fitted frame by frame, a few centimetres off as the figure moves,
     // which under perspective reads some limbs as out of reach by more than the check's half a
     // per cent: with the check the jump came out 34 mm off (and worse than the poses stored in
-    // the demo). Measured 8.4 mm (11.6 with each frame's fit started at the depth of the frame
-    // before, not the drawing's size; 17.7 when the root kept the first frame's depth).
+    // the demo). Measured 11.6 mm (17.7 when the root kept the first frame's depth; its drawn size
+    // changes by under 8%, so each frame's fit starts at the depth of the frame before).
     expect(demoJump(0).error).toBeLessThan(0.015);
   });
 
   it('starts a free root where the first drawing\'s size puts it: the jump drawn twice as large, or half, as its skeleton was built comes within 7 cm', () => {
     // Built 2 m nearer the camera than drawn (drawn at half its size) or 4 m farther (twice):
     // 1.7 and 3.3 m off, up to 109 px from the drawing, when the solve started from the rest
-    // pose. Measured 21 and 64 mm, at most 2.7 px.
+    // pose. Measured 10.6 and 59 mm, at most 2.7 px.
     for (const shift of [-2, 4]) {
       const { error, residual } = demoJump(shift);
       expect(error).toBeLessThan(0.07);
@@ -348,13 +348,12 @@ describe('solveAuto (the sequence solve)', () => {
     }
   });
 
-  it('follows a free root towards the camera: a walk drawn exactly under perspective, nothing pinned, the flips given, comes within 8 cm', () => {
+  it('follows a free root towards the camera: a walk drawn exactly under perspective, nothing pinned, the flips given, comes within 4 cm', () => {
     // What from-bvh makes of a walk towards its camera (every drawing posed, with the capture's
     // flips). Nothing tells the hips' depth but the drawing's size; when the root kept the first
     // frame's depth, the figure grew in the picture as limbs drawn too long: 2.1 m off, every frame
-    // 68–151 px from its drawing. Measured 78 mm, max residual 2.5 px (52 mm when each frame's fit
-    // started at the depth of the frame before; the shared clips drawn exactly with the root free
-    // come out better the other way, median 267 → 145 mm).
+    // 68–151 px from its drawing. Measured 32 mm, max residual 5.1 px (52 mm and 2.7 px when each
+    // frame's fit started at the depth of the frame before).
     const clip = listMocapClips().find((c) => c.file.endsWith('TMoCo__InverseKinematics/cmu_02_01_walk.bvh'))!;
     const made = bvhToScene(readMocapClip(clip), { captureFps: clip.trueFps });
     if (!made.ok) throw new Error(made.error);
@@ -366,8 +365,8 @@ describe('solveAuto (the sequence solve)', () => {
     const solved = solveAuto(problem, frames, { fps, priors: bipedPriorsByName(view.skeleton), rigidGroups: view.rigidGroups });
     let sum = 0;
     indices.forEach((i, k) => view.pointIds.forEach((id, j) => (sum += distance(solved.frames[k].pose.positions[j], doc.scene.poses[doc.frames[i].id].positions[id]))));
-    expect(sum / (indices.length * view.pointIds.length)).toBeLessThan(0.08);
-    expect(Math.max(...solved.frames.map((f) => f.residualPx))).toBeLessThan(5);
+    expect(sum / (indices.length * view.pointIds.length)).toBeLessThan(0.04);
+    expect(Math.max(...solved.frames.map((f) => f.residualPx))).toBeLessThan(6);
     // The fitted depths are a little off still: one limb reads 3.4% long (a proportion error).
     expect(Math.max(1, ...solved.proportionErrors.map((e) => e.factor))).toBeLessThan(1.05);
   });

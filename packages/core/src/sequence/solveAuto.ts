@@ -210,7 +210,7 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
   if (!reuse && !fitRoot) solveFrames(problem, frames, 'greedy', (s) => baseline.push(s), start);
   const positions = baseline.map((s) => s.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]));
   if (start && !fitRoot) {
-    const depths = freeRootDepths(problem, frames, roots, start.pose.positions, opts.fps, false);
+    const depths = freeRootDepths(problem, frames, roots, start.pose.positions, opts.fps);
     positions.forEach((pts, t) => placeFreeRoots(problem, roots, depths, pts, frames[t], t));
   }
   const diagnostics: AutoFrameDiagnostics[] = frames.map(() => ({ flips: [], drawnTooLong: [] }));
