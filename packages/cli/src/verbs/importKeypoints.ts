@@ -13,8 +13,8 @@ Makes a scene ready to lift from a 2D pose estimator's output: one frame per det
 whose pose holds the keypoints as 2D targets on the biped skeleton, a drawing camera the size
 of the footage, and the keypoints traced as a pencil stick figure on the rough layer. Where the
 estimator saw several people, one is followed: the largest in the first frame, then in each
-frame the one nearest where they were (nobody where no one is within half their size; after 10
-frames without them, the largest in view again).
+frame the one nearest where they should be, moving on as they were (nobody where no one is
+within half their size; after 10 frames without them, the largest in view again).
 DIR_OR_FILE is one JSON file, or a folder whose .json files are taken in natural name order
 (frame_2 before frame_10).
 

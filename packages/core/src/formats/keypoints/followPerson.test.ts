@@ -16,6 +16,17 @@ describe('followPerson (one person through a pose estimator\'s frames)', () => {
     keypoints.forEach((k, t) => expect(k![0][0]).toBe(100 + 10 * t));
   });
 
+  it('tells two people of a size apart by where they are going as they cross', () => {
+    // The subject walks right, the other left, 10 px a frame each, one size: in frame 11 the other
+    // is nearer where the subject was (5 px) than the subject is (10 px). Listed in either order.
+    const frames = Array.from({ length: 20 }, (_, t) => {
+      const a = person(100 + 10 * t, 100), b = person(305 - 10 * t, 100);
+      return t % 2 ? frame(b, a) : frame(a, b);
+    });
+    // The first frame's largest: the same size, so the first listed.
+    followPerson(frames, 0.3).keypoints.forEach((k, t) => expect(k![0][0]).toBe(100 + 10 * t));
+  });
+
   it('takes nobody while the subject is out of view and someone else is, and the largest again after ten frames without them', () => {
     const subject = (t: number) => person(100 + 5 * t, 100);
     const other = person(900, 100, 0.8);

@@ -18,14 +18,16 @@ const MAX_MISSED = 10;
  * The person a pose estimator saw, followed through the frames: estimators list the people of
  * each frame in no lasting order, so taking the first one in each swaps subjects whenever two are
  * in view. The first frame with anyone in it starts with the largest (the extent of their
- * keypoints at least `threshold` confident); each later frame takes the person nearest the one
- * last taken — mean distance over the keypoints both have confident, in units of the last one's
- * size — and nobody where no one is within {@link MAX_STEP} of a size (the subject out of view, or
- * hidden while someone else is seen). After {@link MAX_MISSED} frames without them, the largest
+ * keypoints at least `threshold` confident); each later frame takes the person nearest where the
+ * one last taken should be by now, moving on as they were moving ({@link predicted}) — mean
+ * distance over the keypoints both have confident, in units of the last one's size — and nobody
+ * where no one is within {@link MAX_STEP} of a size (the subject out of view, or hidden while
+ * someone else is seen). After {@link MAX_MISSED} frames without them, the largest
  * person in view is taken again, as at the start.
  */
 export function followPerson(frames: RawKeypointFrame[], threshold: number): FollowedPerson {
   let last: RawKeypoint[] | null = null;
+  let before: RawKeypoint[] | null = null;
   let missed = 0;
   let crowded = 0;
   const keypoints = frames.map(({ people }) => {
@@ -38,18 +40,32 @@ export function followPerson(frames: RawKeypointFrame[], threshold: number): Fol
         const size = extent(person, threshold);
         if (size > largest) [largest, chosen] = [size, person];
       }
+      before = null;
     } else {
+      const expected = before ? predicted(before, last!, missed + 1, threshold) : last!;
       let nearest = MAX_STEP;
       for (const person of people) {
-        const d = meanDistance(last!, person, threshold);
+        const d = meanDistance(expected, person, threshold);
         if (d !== null && d / size <= nearest) [nearest, chosen] = [d / size, person];
       }
     }
-    if (chosen) [last, missed] = [chosen, 0];
+    if (chosen) [before, last, missed] = [missed === 0 ? last : null, chosen, 0];
     else missed++;
     return chosen;
   });
   return { keypoints, crowded };
+}
+
+/**
+ * Where a person seen at `before` and then at `last` (one frame apart) should be `ahead` frames
+ * after `last`, keypoint by keypoint, at the same speed: two people of a size crossing are told
+ * apart by where they are going. A keypoint not confident in both stays where it was last.
+ */
+function predicted(before: RawKeypoint[], last: RawKeypoint[], ahead: number, threshold: number): RawKeypoint[] {
+  return last.map((k, i): RawKeypoint => {
+    const b = before[i];
+    return b && b[2] >= threshold && k[2] >= threshold ? [k[0] + ahead * (k[0] - b[0]), k[1] + ahead * (k[1] - b[1]), k[2]] : k;
+  });
 }
 
 /** The diagonal of the box around a person's confident keypoints (0 with fewer than two). */
