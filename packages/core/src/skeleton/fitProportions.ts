@@ -17,7 +17,7 @@ const FRAME_QUANTILE = 0.8;
 const LENGTH_QUANTILE = 0.9;
 /** Rounds of the alternation between frame scales and lengths. */
 const ROUNDS = 5;
-/** Most a segment's length may change by (a factor either way): beyond it, the drawing is wrong, not the template. */
+/** Most a segment's factor may differ from the median factor (a ratio either way): beyond it, the drawing is wrong, not the template. */
 const MAX_FACTOR = 2;
 
 /**
