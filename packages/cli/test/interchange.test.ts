@@ -249,6 +249,12 @@ describe.concurrent('flipbook3d import-keypoints', () => {
     for (let k = 0; k < 2; k++) writeFileSync(join(crowd, `f_${k}_keypoints.json`), JSON.stringify({ people: [{ pose_keypoints_2d: flat(100) }, { pose_keypoints_2d: flat(400) }] }));
     const r = await run(['import-keypoints', crowd, '--format', 'openpose', '-o', path('flipbook3d'), '--image-size', '640x480']);
     expect(r).toMatchObject({ code: 0, stderr: '2 frames of openpose-coco18 keypoints on a 640x480 sheet; 2 with several people, one followed through them; limb lengths kept (fitting them takes 10 frames or more)\n' });
+    // The subject gone for ten frames while someone else stays: the other is taken, and it says so.
+    const gone = join(dir, `gone${count++}`);
+    mkdirSync(gone);
+    for (let k = 0; k < 14; k++) writeFileSync(join(gone, `f_${k}_keypoints.json`), JSON.stringify({ people: k < 2 ? [{ pose_keypoints_2d: flat(100) }, { pose_keypoints_2d: flat(450) }] : [{ pose_keypoints_2d: flat(450) }] }));
+    const r2 = await run(['import-keypoints', gone, '--format', 'openpose', '-o', path('flipbook3d'), '--image-size', '640x480', '--proportions', 'keep']);
+    expect(r2).toMatchObject({ code: 0, stderr: '14 frames of openpose-coco18 keypoints on a 640x480 sheet; 10 without the person followed; 2 with several people, one followed through them; the person followed lost, the largest in view taken instead at 1 frame (first f_12_keypoints.json)\n' });
   });
 
   it('reads one COCO results file, and one MediaPipe file given the image size', async () => {

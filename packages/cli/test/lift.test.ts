@@ -129,6 +129,9 @@ describe.concurrent('flipbook3d lift on good input', () => {
         'warning: no anchor for the part containing "b" in 3 frames (first frames[1]); its depth follows the drawn size alone (kept where the size hardly changes, and under an orthographic camera)\n' +
         'note: 8 flips to check (under 50% sure, sides far enough apart to matter); riskiest: frames[1] "a>b" (0% sure), frames[2] "a>b" (0% sure), frames[2] "b>c" (0% sure)\n',
     });
+    // The drawing scale has nothing to divide out where the drawn size is the depth.
+    const scaled = await run(['lift', file(JSON.stringify(doc)), '-o', outPath(), '--drawing-scale']);
+    expect(scaled.stderr).toContain('note: --drawing-scale: where nothing anchors a part, its drawn size is read as its depth, so no drawing scale is divided out there\n');
   });
 
   it('writes the flips to check with --flips-to-check, as the core lists them, and refuses it in the frame modes', async () => {

@@ -104,6 +104,7 @@ export const liftVerb: Verb = {
     if (projectFile !== undefined && !read.value.project) throw new CliError(`--project: only when lifting a project (.flipbook3d); ${source} is a lift file`);
     const lifted = solveLift(read.value, { mode: mode as LiftMode | undefined, onProgress: progressReporter('lift'), ...stages });
     for (const notice of lifted.depthKept) process.stderr.write(`${depthKeptWarning(notice, lifted.mode)}\n`);
+    if (stages.drawingScale && lifted.depthKept.length) process.stderr.write('note: --drawing-scale: where nothing anchors a part, its drawn size is read as its depth, so no drawing scale is divided out there\n');
     const checks = lifted.flipsToCheck;
     if (checks.length) process.stderr.write(`${flipsToCheckNote(checks)}\n`);
     const outputs: Output[] = [{ path: output ?? '-', chunks: lifted.chunks }];

@@ -31,8 +31,9 @@ describe('followPerson (one person through a pose estimator\'s frames)', () => {
     const subject = (t: number) => person(100 + 5 * t, 100);
     const other = person(900, 100, 0.8);
     const frames = [frame(subject(0), other), frame(subject(1), other), ...Array.from({ length: 12 }, () => frame(other)), frame(subject(14), other)];
-    const { keypoints } = followPerson(frames, 0.3);
+    const { keypoints, retaken } = followPerson(frames, 0.3);
     expect(keypoints[1]![0][0]).toBe(105);
+    expect(retaken).toEqual([12]);
     // Missed in ten frames (2–11), the other person is taken from the twelfth on, and then followed.
     expect(keypoints.slice(2, 12).every((k) => k === null)).toBe(true);
     expect(keypoints[12]).toBe(other);

@@ -4,6 +4,8 @@ import type { RawKeypoint, RawKeypointFrame } from './keypointJson.ts';
 export interface FollowedPerson {
   keypoints: (RawKeypoint[] | null)[];
   crowded: number;
+  /** Frames where, the person followed lost, the largest in view was taken instead: maybe someone else. */
+  retaken: number[];
 }
 
 /** Fewest keypoints confident in both frames for a person to be matched to the one followed. */
@@ -30,7 +32,8 @@ export function followPerson(frames: RawKeypointFrame[], threshold: number): Fol
   let before: RawKeypoint[] | null = null;
   let missed = 0;
   let crowded = 0;
-  const keypoints = frames.map(({ people }) => {
+  const retaken: number[] = [];
+  const keypoints = frames.map(({ people }, t) => {
     if (people.length > 1) crowded++;
     let chosen: RawKeypoint[] | null = null;
     const size = last ? extent(last, threshold) : 0;
@@ -40,6 +43,7 @@ export function followPerson(frames: RawKeypointFrame[], threshold: number): Fol
         const size = extent(person, threshold);
         if (size > largest) [largest, chosen] = [size, person];
       }
+      if (chosen && last) retaken.push(t);
       before = null;
     } else {
       const expected = before ? predicted(before, last!, missed + 1, threshold) : last!;
@@ -53,7 +57,7 @@ export function followPerson(frames: RawKeypointFrame[], threshold: number): Fol
     else missed++;
     return chosen;
   });
-  return { keypoints, crowded };
+  return { keypoints, crowded, retaken };
 }
 
 /**

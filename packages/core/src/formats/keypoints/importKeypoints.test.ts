@@ -148,6 +148,9 @@ describe('importKeypoints', () => {
     ]);
     const fromCoco = ok(importKeypoints([{ name: 'results.json', text: JSON.stringify(coco) }], 'coco'));
     fromCoco.frames.forEach((f, t) => f.points.forEach((p, k) => p && expect(p[0] - fromCoco.frames[0].points[k]![0]).toBeCloseTo(10 * t, 9)));
+    // Keypoints none of which is confident enough leave nobody to lift.
+    const faint = files.map((f) => ({ ...f, text: f.text.replace(/0\.9/g, '0.1') }));
+    expect(importKeypoints(faint, 'openpose')).toEqual({ ok: false, error: 'no keypoint the mapping reads is 0.3 confident or more in any frame: nobody to lift (a lower threshold?)' });
     // Two models in one file are refused, naming the person.
     const mixed = { name: 'mixed.json', text: JSON.stringify({ people: [{ pose_keypoints_2d: flat(0, 1) }, { pose_keypoints_2d: [...flat(0, 1), ...flat(0, 1)].slice(0, 75) }] }) };
     expect(importKeypoints([mixed], 'openpose')).toEqual({ ok: false, error: "mixed.json: people[1].pose_keypoints_2d: has 75 numbers, but an earlier person's has 54; one model per file" });

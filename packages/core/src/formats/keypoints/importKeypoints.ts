@@ -52,6 +52,8 @@ export interface KeypointImport {
   imageSizeEstimated: boolean;
   /** Frames with more than one person detected: one was followed through them (see {@link followPerson}). */
   crowded: number;
+  /** Frames where the person followed had been lost and the largest in view was taken instead. */
+  retaken: number[];
   frames: {
     /** File name, `file#index`, or COCO image id. */
     source: string;
@@ -126,6 +128,9 @@ export function importKeypoints(files: KeypointFile[], format: KeypointFormat, o
     const keypoints = followed.keypoints[t];
     return { source: f.source, points: joints.map((j) => (keypoints ? place(mapping[j], keypoints, index, opts.threshold) : null)) };
   });
+  if (frames.every((f) => f.points.every((p) => p === null))) {
+    return { ok: false, error: `no keypoint the mapping reads is ${opts.threshold} confident or more in any frame: nobody to lift (a lower threshold?)` };
+  }
   const imageSize = opts.imageSize ?? estimateSize(frames);
   // A detector's points stray just off the frame, never a whole frame away: such a point is a
   // damaged file or the wrong --image-size, and the scene's drawing would grow with it.
@@ -138,7 +143,7 @@ export function importKeypoints(files: KeypointFile[], format: KeypointFormat, o
       error: `${f.source}: ${joints[k]} at (${u}, ${v}) lies more than a frame outside the ${imageSize.width}x${imageSize.height} image${opts.imageSize ? '' : ' (its size estimated from the points: give the image size)'}`,
     };
   }
-  return { ok: true, value: { layout, joints, imageSize, imageSizeEstimated: !opts.imageSize, frames, crowded: followed.crowded } };
+  return { ok: true, value: { layout, joints, imageSize, imageSizeEstimated: !opts.imageSize, frames, crowded: followed.crowded, retaken: followed.retaken } };
 }
 
 /** The first alternative whose sources are all confident, as their weighted mean; else null. */
