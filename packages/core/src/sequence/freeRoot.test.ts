@@ -48,5 +48,12 @@ describe('freeRootDepths (a free root\'s depth from the drawing\'s size)', () =>
       for (const t of ts) expect(found[t]).toBeCloseTo(depth[t], 9);
       expect(worstRatio(found, depth)).toBeLessThan(0.1);
     }
+    // A pin behind the camera has no depth to correct by.
+    const back: [number, number, number] = [0, 0, 0];
+    const forward = problem.camera.forward;
+    for (let i = 0; i < 3; i++) back[i] = problem.camera.camera.position[i] - 5 * forward[i];
+    expect(toCameraSpace(problem.camera, back)[2]).toBeLessThan(0);
+    const behind = frames.map((f, t) => (t === 40 ? { ...f, pins: Object.assign([], { [hips]: back }) } : f));
+    expect(freeRootDepths(problem, behind, [hips], truth.frames[0], 30)).toEqual(freeRootDepths(problem, frames, [hips], truth.frames[0], 30));
   });
 });

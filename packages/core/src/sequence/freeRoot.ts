@@ -171,6 +171,8 @@ export function freeRootDepths(problem: SolveProblem, frames: FrameInput[], root
       else (lo = Math.min(lo, smooth[t])), (hi = Math.max(hi, smooth[t]));
     }
     const depth0 = toCameraSpace(camera, first[r])[2];
+    // A start behind the camera has no size to scale.
+    if (!(depth0 > 0)) return null;
     const depths = Float64Array.from(smooth, (v) => (hi - lo < MIN_SIZE_CHANGE ? depth0 : depth0 * Math.exp(smooth[0] - v)));
     return pinnedAt(problem, frames, r, depths);
   });
@@ -187,9 +189,11 @@ function pinnedAt(problem: SolveProblem, frames: FrameInput[], r: JointId, depth
   const ratio: number[] = [];
   for (let t = 0; t < T; t++) {
     const pin = frames[t].pins?.[r];
-    if (!pin) continue;
+    const depth = pin ? toCameraSpace(problem.camera, pin)[2] : 0;
+    // A pin behind the camera corrects nothing (the frame itself is placed by it).
+    if (!(depth > 0)) continue;
     at.push(t);
-    ratio.push(Math.log(toCameraSpace(problem.camera, pin)[2] / depths[t]));
+    ratio.push(Math.log(depth / depths[t]));
   }
   if (!at.length) return depths.every((d) => d === depths[0]) ? null : depths;
   let k = 0;
