@@ -155,12 +155,12 @@ export function freeRootDepths(problem: SolveProblem, frames: FrameInput[], root
     if (camera.camera.projection === 'orthographic' || skeleton.joints[r].lock) return null;
     const logSize = new Float64Array(T);
     const present = new Uint8Array(T);
-    const part = topology.part[r];
-    pooledLogSizes(problem, frames, part, read, w, null, logSize, present);
+    const sizes = frames.map((f) => limbSizes(problem, f.targets, topology.part[r], read).map(Math.log));
+    pooledLogSizes(sizes, w, null, logSize, present);
     let noise = differenceNoise(logSize, present);
     if (noise === null || !present[0]) return null;
     // Once more with the trend the first reading found taken out of each window.
-    pooledLogSizes(problem, frames, part, read, w, smoothToNoise(logSize, present, noise), logSize, present);
+    pooledLogSizes(sizes, w, smoothToNoise(logSize, present, noise), logSize, present);
     noise = differenceNoise(logSize, present) ?? noise;
     const smooth = smoothToNoise(logSize, present, noise);
     // A frame whose size cannot be read keeps the last one read: the smoother's bridge runs on as
@@ -173,15 +173,17 @@ export function freeRootDepths(problem: SolveProblem, frames: FrameInput[], root
     const depth0 = toCameraSpace(camera, first[r])[2];
     // A start behind the camera has no size to scale.
     if (!(depth0 > 0)) return null;
-    const depths = Float64Array.from(smooth, (v) => (hi - lo < MIN_SIZE_CHANGE ? depth0 : depth0 * Math.exp(smooth[0] - v)));
-    return pinnedAt(problem, frames, r, depths);
+    const changes = hi - lo >= MIN_SIZE_CHANGE;
+    const depths = Float64Array.from(smooth, (v) => (changes ? depth0 * Math.exp(smooth[0] - v) : depth0));
+    return pinnedAt(problem, frames, r, depths) ?? (changes ? depths : null);
   });
 }
 
 /**
  * `depths` (a root's, by frame) made to meet the frames where the root is pinned: each pinned
  * frame's log ratio of pinned to estimated depth, interpolated between pinned frames and held
- * beyond them, corrects the estimate. Null where nothing is pinned and the estimate is constant.
+ * beyond them, corrects the estimate. Null where the root is pinned in front of the camera
+ * nowhere.
  */
 function pinnedAt(problem: SolveProblem, frames: FrameInput[], r: JointId, depths: Float64Array): Float64Array | null {
   const T = frames.length;
@@ -195,7 +197,7 @@ function pinnedAt(problem: SolveProblem, frames: FrameInput[], r: JointId, depth
     at.push(t);
     ratio.push(Math.log(depth / depths[t]));
   }
-  if (!at.length) return depths.every((d) => d === depths[0]) ? null : depths;
+  if (!at.length) return null;
   let k = 0;
   return depths.map((d, t) => {
     while (k + 1 < at.length && at[k + 1] <= t) k++;
@@ -205,23 +207,23 @@ function pinnedAt(problem: SolveProblem, frames: FrameInput[], r: JointId, depth
 }
 
 /**
- * The log of part `part`'s drawn size in every frame into `out` (`present` set where read), read
- * over `w` frames either side: the {@link SIZE_QUANTILE} quantile of the drawn pixels per unit of
- * length of the limbs in `read` there, each frame's moved to frame t's scale by `trend` (a log
- * size by frame) where given: a figure coming nearer is drawn larger in the frames after than in
- * those before, and at the sequence's ends, where only one side is there, that would bias it.
+ * The log of a part's drawn size in every frame into `out` (`present` set where read), from the
+ * log drawn sizes of its limbs by frame (`logSizes`, pixels per unit of length) over `w` frames
+ * either side: their {@link SIZE_QUANTILE} quantile, each frame's moved to frame t's scale by
+ * `trend` (a log size by frame) where given: a figure coming nearer is drawn larger in the frames
+ * after than in those before, and at the sequence's ends, where only one side is there, that
+ * would bias it.
  */
-function pooledLogSizes(problem: SolveProblem, frames: FrameInput[], part: number, read: boolean[], w: number, trend: Float64Array | null, out: Float64Array, present: Uint8Array): void {
-  const T = frames.length;
-  const sizes = frames.map((f) => limbSizes(problem, f.targets, part, read));
+function pooledLogSizes(logSizes: number[][], w: number, trend: Float64Array | null, out: Float64Array, present: Uint8Array): void {
+  const T = logSizes.length;
   for (let t = 0; t < T; t++) {
     const from = Math.max(0, t - w), to = Math.min(T - 1, t + w);
     let count = 0;
-    for (let u = from; u <= to; u++) count += sizes[u].length;
+    for (let u = from; u <= to; u++) count += logSizes[u].length;
     if (count < 3) continue;
     const pool = new Float64Array(count);
     count = 0;
-    for (let u = from; u <= to; u++) for (const v of sizes[u]) pool[count++] = Math.log(v) + (trend ? trend[t] - trend[u] : 0);
+    for (let u = from; u <= to; u++) for (const v of logSizes[u]) pool[count++] = v + (trend ? trend[t] - trend[u] : 0);
     out[t] = selectKth(pool, Math.floor(SIZE_QUANTILE * (count - 1)));
     present[t] = 1;
   }
