@@ -1,6 +1,6 @@
 import { selectKth } from '../math/selectKth.ts';
 import type { PixelPoint, WorldPoint } from '../math/vec3.ts';
-import { makeSkeleton, type Skeleton } from './skeleton.ts';
+import { makeSkeleton, segmentBetween, skeletonTopology, type JointId, type Skeleton } from './skeleton.ts';
 import { spanningTree } from './spanningTree.ts';
 
 /** A skeleton refitted to a drawing's proportions, and each segment's new length over its old. */
@@ -79,16 +79,15 @@ export function fitProportions(skeleton: Skeleton, targets: readonly (readonly (
 
 /** For each segment, the one that mirrors it (its ends' names with `left` and `right` swapped), or -1. */
 function mirrorSegments(skeleton: Skeleton): number[] {
-  const swap = (name: string) => (name.startsWith('left') ? `right${name.slice(4)}` : name.startsWith('right') ? `left${name.slice(5)}` : name);
-  const key = (a: string, b: string) => `${a}\u0000${b}`;
-  const index = new Map<string, number>();
-  skeleton.segments.forEach((seg, s) => {
-    index.set(key(skeleton.joints[seg.a].name, skeleton.joints[seg.b].name), s);
-    index.set(key(skeleton.joints[seg.b].name, skeleton.joints[seg.a].name), s);
-  });
+  const { byName } = skeletonTopology(skeleton);
+  const mirrorOf = (j: JointId) => {
+    const name = skeleton.joints[j].name;
+    return byName.get(name.startsWith('left') ? `right${name.slice(4)}` : name.startsWith('right') ? `left${name.slice(5)}` : name);
+  };
   return skeleton.segments.map((seg, s) => {
-    const m = index.get(key(swap(skeleton.joints[seg.a].name), swap(skeleton.joints[seg.b].name)));
-    return m === undefined || m === s ? -1 : m;
+    const a = mirrorOf(seg.a), b = mirrorOf(seg.b);
+    const m = a === undefined || b === undefined ? -1 : segmentBetween(skeleton, a, b);
+    return m === s ? -1 : m;
   });
 }
 
