@@ -325,7 +325,7 @@ export class InterchangePanel {
       this.host.store.apply('Import keypoints', () => made);
       this.host.session.set({ frame: 0 });
       const estimated = r.imported?.imageSizeEstimated ? ' (the image size was estimated from the points; give it for an exact camera)' : '';
-      const fitted = r.proportionsFitted ? ', its limb lengths fitted to them' : '';
+      const fitted = r.proportions === 'fitted' ? ', its limb lengths fitted to them' : '';
       this.host.notify(`Imported ${made.frames.length} frames of keypoints as targets on the ${own ? 'project’s skeleton' : 'biped'}${fitted}, ready to lift${estimated}. Undo brings your work back.`);
       return null;
     });

@@ -148,8 +148,7 @@ export const importKeypointsVerb: Verb = {
     if (!result.ok) throw new CliError(named ? `${input}${result.error.slice(files[0].name.length)}` : `${input}: ${result.error}`);
     const imp = result.imported!;
     const missing = imp.frames.filter((f) => f.points.every((p) => p === null)).length;
-    const fitWanted = proportions === 'fit' || (proportions === undefined && !rig);
-    const lengths = result.proportionsFitted ? "; limb lengths fitted to them (--proportions keep for the skeleton's own)" : fitWanted ? '; limb lengths kept (fitting them takes 10 frames or more)' : '';
+    const lengths = { fitted: "; limb lengths fitted to them (--proportions keep for the skeleton's own)", 'too few frames': '; limb lengths kept (fitting them takes 10 frames or more)', kept: '' }[result.proportions];
     await writeOutputs([{ path: output, chunks: [serializeDocument(result.document)] }], [input]);
     process.stderr.write(
       `${plural(imp.frames.length, 'frame')} of ${imp.layout} keypoints on a ${imp.imageSize.width}x${imp.imageSize.height} sheet${imp.imageSizeEstimated ? ' (estimated from the points; give --image-size)' : ''}` +

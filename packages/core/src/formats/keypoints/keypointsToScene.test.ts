@@ -70,15 +70,15 @@ describe('keypointsToScene', () => {
     };
     const template = lengths(keypointsToScene(long, { fitProportions: false }));
     const fitted = keypointsToScene(long);
-    expect(fitted.ok && fitted.proportionsFitted).toBe(true);
+    expect(fitted.ok && fitted.proportions).toBe('fitted');
     expect(lengths(fitted)).not.toEqual(template);
     // The overall size stays the template's.
     expect(lengths(fitted).reduce((a, b) => a + b)).toBeCloseTo(template.reduce((a, b) => a + b), 9);
     // Three frames are too few to read; a skeleton of the caller's keeps its lengths.
     const short = keypointsToScene(imp);
-    expect(short.ok && short.proportionsFitted).toBe(false);
+    expect(short.ok && short.proportions).toBe('too few frames');
     const own = keypointsToScene(long, { skeleton: bipedTemplate() });
-    expect(own.ok && own.proportionsFitted).toBe(false);
+    expect(own.ok && own.proportions).toBe('kept');
     expect(lengths(own)).toEqual(template);
   });
 

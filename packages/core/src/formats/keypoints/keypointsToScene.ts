@@ -47,8 +47,15 @@ export const KEYPOINTS_SCENE_DEFAULTS: KeypointsSceneOptions = {
   name: 'Keypoints',
 };
 
-/** The project (and whether its limb lengths were fitted to the keypoints), or why it could not be made (a sentence). */
-export type KeypointsSceneResult = { ok: true; document: ProjectDocument; proportionsFitted: boolean } | { ok: false; error: string };
+/**
+ * What became of the skeleton's limb lengths: fitted to the keypoints, kept as asked (or as a
+ * given skeleton's default), or kept because fitting was wanted but the keypoints were too few
+ * to read them (see `fitProportions`).
+ */
+export type KeypointProportions = 'fitted' | 'kept' | 'too few frames';
+
+/** The project and what became of its limb lengths, or why it could not be made (a sentence). */
+export type KeypointsSceneResult = { ok: true; document: ProjectDocument; proportions: KeypointProportions } | { ok: false; error: string };
 
 /**
  * A project ready to lift from imported 2D keypoints: one frame per keypoint frame, whose pose
@@ -75,7 +82,8 @@ export function keypointsToScene(imported: KeypointImport, options: Partial<Keyp
     f.points.forEach((p, i) => p && (at[jointOf[i]] = p));
     return at;
   });
-  const fit = (o.fitProportions ?? !o.skeleton) ? fitProportions(given, pixels) : null;
+  const wanted = o.fitProportions ?? !o.skeleton;
+  const fit = wanted ? fitProportions(given, pixels) : null;
   const skeleton = fit?.skeleton ?? given;
   const doc = skeletonToDocument(skeleton, '', o.skeleton ? o.rigidGroups : bipedRigidGroups(skeleton));
   const width = Math.max(1, Math.ceil(imported.imageSize.width));
@@ -95,7 +103,7 @@ export function keypointsToScene(imported: KeypointImport, options: Partial<Keyp
     poses[id] = { targets, pins: {}, flips: {}, key: true, positions: {} };
   });
   const built = builtDocument({ name: o.name, fps: o.fps, camera: { ...defaultCamera(), width, height }, grid: defaultGrid(), skeleton: doc, poses, frames });
-  return built.ok ? { ...built, proportionsFitted: fit !== null } : built;
+  return built.ok ? { ...built, proportions: fit ? 'fitted' : wanted ? 'too few frames' : 'kept' } : built;
 }
 
 /**
