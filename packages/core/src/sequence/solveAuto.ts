@@ -202,7 +202,12 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
   // free, medians: 211 mm against 134 with the size's depth alone). That fit reads the animator's
   // flips, so a re-solve after a flip cannot keep the last one.
   const roots = walk.tree.roots;
-  const freeRoot = roots.some((r) => !skeleton.joints[r].lock && !frames.every((f) => f.pins?.[r]));
+  // Where a part's root is pinned or plane-locked in every frame its depth, and with it the
+  // drawing's scale under perspective, is known; a free root's depth is read off the drawing's
+  // size, a few per cent off at best.
+  const scaleKnown = new Uint8Array(problem.topology.partCount);
+  for (const r of roots) scaleKnown[problem.topology.part[r]] = frames.every((f) => f.pins?.[r] || skeleton.joints[r].lock) ? 1 : 0;
+  const freeRoot = roots.some((r) => !scaleKnown[problem.topology.part[r]]);
   const fitRoot = freeRoot && drawingExact;
   const reuse = opts.reuse && opts.reuse.result.frames.length === T && !fitRoot ? opts.reuse : null;
   const start = freeRoot && T ? freeRootStart(problem, frames[0], roots) : undefined;
@@ -225,11 +230,6 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
   if (!reuse) progress.add(T);
 
   const units = rigidUnits(walk.tree, skeleton, opts.rigidGroups);
-  // Where a part's root is pinned or plane-locked in every frame its depth, and with it the
-  // drawing's scale under perspective, is known; a free root's depth is carried over from frame
-  // to frame.
-  const scaleKnown = new Uint8Array(problem.topology.partCount);
-  for (const r of walk.tree.roots) scaleKnown[problem.topology.part[r]] = frames.every((f) => f.pins?.[r] || skeleton.joints[r].lock) ? 1 : 0;
   const followers = boneFollowers(walk.tree, skeleton, units, rest);
   const affected = reuse ? withFollowers(walk.tree, subtreesBelow(walk.tree, skeleton, reuse.segments, units), followers) : null;
   // The earlier flip diagnostics by frame and segment, so each kept segment copies its own at once.
