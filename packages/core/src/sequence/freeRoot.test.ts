@@ -3,7 +3,7 @@ import { toCameraSpace } from '../camera/camera.ts';
 import { makeProblem } from '../solve/problem.ts';
 import { listMocapClips } from '../../test-support/mocapClips.ts';
 import { benchmarkCameras, drawMocap, loadMocapTruth } from '../../test-support/mocapDrawings.ts';
-import { freeRootDepths } from './freeRoot.ts';
+import { fitFreeRoots, freeRootDepths, freeRootStart } from './freeRoot.ts';
 
 const truth = loadMocapTruth(listMocapClips().find((c) => c.file.endsWith('cmu_02_01_walk_cc.bvh'))!, 30, 400);
 const hips = truth.mapping.bipedJoint.hips!;
@@ -55,5 +55,16 @@ describe('freeRootDepths (a free root\'s depth from the drawing\'s size)', () =>
     expect(toCameraSpace(problem.camera, back)[2]).toBeLessThan(0);
     const behind = frames.map((f, t) => (t === 40 ? { ...f, pins: Object.assign([], { [hips]: back }) } : f));
     expect(freeRootDepths(problem, behind, [hips], truth.frames[0], 30)).toEqual(freeRootDepths(problem, frames, [hips], truth.frames[0], 30));
+  });
+
+  it('fits an exact drawing\'s frames at the figure\'s own depth: the farthest at which every limb still reaches', () => {
+    // Any depth nearer fits an exact drawing too, its limbs tilted further out of the picture; a
+    // fit started there stayed there. The walk from the side, each frame's fit: measured at worst
+    // 0.18% from the true depth (1.2% before the move out to the farthest fit), within 0.01 px.
+    const { problem, frames, true: depth } = depths('side', { kind: 'exact' });
+    const fit = fitFreeRoots(problem, frames, [hips], freeRootStart(problem, frames[0], [hips]), 30);
+    const found = Float64Array.from(fit, (f) => toCameraSpace(problem.camera, f.pose.positions[hips])[2]);
+    expect(worstRatio(found, depth)).toBeLessThan(0.004);
+    expect(Math.max(...fit.map((f) => f.residualPx))).toBeLessThan(0.01);
   });
 });

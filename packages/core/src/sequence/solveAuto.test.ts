@@ -348,12 +348,13 @@ describe('solveAuto (the sequence solve)', () => {
     }
   });
 
-  it('follows a free root towards the camera: a walk drawn exactly under perspective, nothing pinned, the flips given, comes within 4 cm', () => {
+  it('follows a free root towards the camera: a walk drawn exactly under perspective, nothing pinned, the flips given, comes within 3 cm and 2 px of its drawing', () => {
     // What from-bvh makes of a walk towards its camera (every drawing posed, with the capture's
     // flips). Nothing tells the hips' depth but the drawing's size; when the root kept the first
     // frame's depth, the figure grew in the picture as limbs drawn too long: 2.1 m off, every frame
-    // 68–151 px from its drawing. Measured 32 mm, max residual 5.1 px (52 mm and 2.7 px when each
-    // frame's fit started at the depth of the frame before).
+    // 68–151 px from its drawing. Measured 22 mm, max residual 1.6 px (32 mm and 5.1 px before each
+    // frame was moved out to its farthest fit and refitted where the walk left it off the
+    // drawing; 52 mm and 2.7 px when each frame's fit started at the depth of the frame before).
     const clip = listMocapClips().find((c) => c.file.endsWith('TMoCo__InverseKinematics/cmu_02_01_walk.bvh'))!;
     const made = bvhToScene(readMocapClip(clip), { captureFps: clip.trueFps });
     if (!made.ok) throw new Error(made.error);
@@ -365,10 +366,10 @@ describe('solveAuto (the sequence solve)', () => {
     const solved = solveAuto(problem, frames, { fps, priors: bipedPriorsByName(view.skeleton), rigidGroups: view.rigidGroups });
     let sum = 0;
     indices.forEach((i, k) => view.pointIds.forEach((id, j) => (sum += distance(solved.frames[k].pose.positions[j], doc.scene.poses[doc.frames[i].id].positions[id]))));
-    expect(sum / (indices.length * view.pointIds.length)).toBeLessThan(0.04);
-    expect(Math.max(...solved.frames.map((f) => f.residualPx))).toBeLessThan(6);
-    // The fitted depths are a little off still: one limb reads 3.4% long (a proportion error).
-    expect(Math.max(1, ...solved.proportionErrors.map((e) => e.factor))).toBeLessThan(1.05);
+    expect(sum / (indices.length * view.pointIds.length)).toBeLessThan(0.03);
+    expect(Math.max(...solved.frames.map((f) => f.residualPx))).toBeLessThan(2);
+    // The fitted depths are a little off still: a shin reads 5.7% long (a proportion error).
+    expect(Math.max(1, ...solved.proportionErrors.map((e) => e.factor))).toBeLessThan(1.06);
   });
 
   it('follows a free root towards the camera on a rough drawing by its drawn size: a real walk drawn with 5% / 2 px, nothing pinned, comes within 25 cm in front view and as before in side view', () => {

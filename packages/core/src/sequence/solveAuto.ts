@@ -310,7 +310,11 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
       strained: strainedSegments(skeleton, pts, floor),
       depthKeptAt: baseline[t].depthKeptAt,
     };
-    if (solution.strained.length || walk.needsRefine(frame)) {
+    // An exact drawing's frame fitted with a free root fits; the walk's own signs may not fit at
+    // the depth that fit found (a limb out of reach: 5 px on a walk), so such a frame is fitted
+    // again from where the walk put it.
+    const offDrawing = fitRoot && solution.residualPx > baseline[t].residualPx + REFIT_PX;
+    if (solution.strained.length || walk.needsRefine(frame) || offDrawing) {
       solution = refineFrame(problem, frame, solution, { proximal: 1e-2, neverWorse: false });
     }
     progress.add(1, t % PROGRESS_FRAMES !== PROGRESS_FRAMES - 1 && t !== T - 1);
@@ -341,6 +345,9 @@ const refineUnits = (T: number) => T * (SEQUENCE_REFINE_DEFAULTS.segmentSweeps +
 function stageProgress(onProgress: ((done: number, total: number) => void) | null, from: number, span: number, whole: number) {
   return onProgress && ((done: number, total: number) => onProgress(from + (total > 0 ? Math.round((span * done) / total) : span), whole));
 }
+
+/** Pixels (RMS) by which a frame walked on an exact drawing may miss the drawing more than its free root's fit before it is refined. */
+const REFIT_PX = 0.1;
 
 /** While frames are finished, progress is reported once per this many. */
 const PROGRESS_FRAMES = 32;
