@@ -271,15 +271,16 @@ const FARTHEST_RATIO = 1.5;
 const FIT_SLACK_PX = 1e-3;
 
 /**
- * `solution` (an exact drawing's frame, fitted) with each free root's part moved out along the
- * viewing rays to the farthest depth at which the drawing still fits. A figure drawn exactly fits
- * at every depth nearer than its own, its limbs tilted further out of the picture, and at none
- * farther, where the limb drawn least foreshortened no longer reaches: so the farthest fit is the
- * figure's depth, to the foreshortening of that limb, while a fit started nearer stays nearer.
- * Each trial places the frame with the thesis' conversion (greedy) from the root, with the fit's
- * flips; a fit that greedy does not reproduce is kept as it is.
+ * `solution` (a frame of an exact drawing) with each free root's part moved out along the viewing
+ * rays to the farthest depth at which the drawing still fits, to within `fitPx` (RMS pixels, by
+ * default its own residual). A figure drawn exactly fits at every depth nearer than its own, its
+ * limbs tilted further out of the picture, and at none farther, where the limb drawn least
+ * foreshortened no longer reaches: so the farthest fit is the figure's depth, to the
+ * foreshortening of that limb, while a fit started nearer stays nearer. Each trial places the
+ * frame with the thesis' conversion (greedy) from the root, with the frame's flips; a frame that
+ * does not fit so where it is stays as it is.
  */
-function farthestFit(problem: SolveProblem, roots: readonly JointId[], solution: FrameSolution, frame: FrameInput): FrameSolution {
+export function farthestFit(problem: SolveProblem, roots: readonly JointId[], solution: FrameSolution, frame: FrameInput, fitPx = solution.residualPx): FrameSolution {
   if (problem.camera.camera.projection === 'orthographic') return solution;
   const eye = problem.camera.camera.position;
   const previous: PreviousFrame = { pose: solution.pose, targets: [] };
@@ -288,19 +289,20 @@ function farthestFit(problem: SolveProblem, roots: readonly JointId[], solution:
     if (!frame.targets[r] || frame.pins?.[r] || problem.skeleton.joints[r].lock) continue;
     const from = best.pose.positions;
     const pins = from.map((p, j): WorldPoint | undefined => frame.pins?.[j] ?? (roots.includes(j) ? p : undefined));
-    const limit = best.residualPx + FIT_SLACK_PX;
+    const strained = best.strained.length;
     const place = (s: number) => {
       const p = from[r];
       pins[r] = [eye[0] + s * (p[0] - eye[0]), eye[1] + s * (p[1] - eye[1]), eye[2] + s * (p[2] - eye[2])];
-      return greedyFrame(problem, previous, { ...frame, pins, flips: best.pose.flips });
+      const trial = greedyFrame(problem, previous, { ...frame, pins, flips: best.pose.flips });
+      return trial.residualPx <= fitPx + FIT_SLACK_PX && trial.strained.length <= strained ? trial : null;
     };
     let fits = place(1);
-    if (!(fits.residualPx <= limit) || fits.strained.length > best.strained.length) continue;
+    if (!fits) continue;
     let lo = 1, hi = FARTHEST_RATIO;
     for (let i = 0; i < FARTHEST_STEPS; i++) {
       const mid = (lo + hi) / 2;
       const trial = place(mid);
-      if (trial.residualPx <= limit && trial.strained.length <= best.strained.length) (lo = mid), (fits = trial);
+      if (trial) (lo = mid), (fits = trial);
       else hi = mid;
     }
     best = { pose: fits.pose, residualPx: fits.residualPx, strained: fits.strained, depthKeptAt: solution.depthKeptAt };

@@ -352,7 +352,7 @@ describe('solveAuto (the sequence solve)', () => {
     // What from-bvh makes of a walk towards its camera (every drawing posed, with the capture's
     // flips). Nothing tells the hips' depth but the drawing's size; when the root kept the first
     // frame's depth, the figure grew in the picture as limbs drawn too long: 2.1 m off, every frame
-    // 68–151 px from its drawing. Measured 22 mm, max residual 1.6 px (32 mm and 5.1 px before each
+    // 68–151 px from its drawing. Measured 20 mm, max residual 1.7 px (32 mm and 5.1 px before each
     // frame was moved out to its farthest fit and refitted where the walk left it off the
     // drawing; 52 mm and 2.7 px when each frame's fit started at the depth of the frame before).
     const clip = listMocapClips().find((c) => c.file.endsWith('TMoCo__InverseKinematics/cmu_02_01_walk.bvh'))!;

@@ -9,7 +9,7 @@ import { refineFrame } from '../solve/refineFrame.ts';
 import { restFrame, solveFrames } from '../solve/solveSequence.ts';
 import type { SpanningTree } from '../skeleton/spanningTree.ts';
 import { mirrorCandidates, preferPlausibleMirrors } from './plausibleMirrors.ts';
-import { fitFreeRoots, freeRootDepths, freeRootStart, placeFreeRoots } from './freeRoot.ts';
+import { farthestFit, fitFreeRoots, freeRootDepths, freeRootStart, placeFreeRoots } from './freeRoot.ts';
 import { appendageFrame, rigidUnits, solveTree, subtreesBelow, type RigidUnit } from './solveTree.ts';
 import { boneFollowers, followerOrder, followSigns, withFollowers } from './boneFollowers.ts';
 import { carriedLimbs, chooseSigns } from './chooseSigns.ts';
@@ -310,10 +310,12 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
       strained: strainedSegments(skeleton, pts, floor),
       depthKeptAt: baseline[t].depthKeptAt,
     };
-    // An exact drawing's frame fitted with a free root fits; the walk's own signs may not fit at
-    // the depth that fit found (a limb out of reach: 5 px on a walk), so such a frame is fitted
-    // again from where the walk put it.
-    const offDrawing = fitRoot && solution.residualPx > baseline[t].residualPx + REFIT_PX;
+    // An exact drawing's frame fitted with a free root fits at the farthest depth its fit's flips
+    // allow; with the walk's own signs it may fit farther still (moved out there: all 116 exact
+    // runs with the root free, median 89 → 81 mm), or not at all (a limb out of reach: 5 px on a
+    // walk), and is then fitted again from where the walk put it.
+    if (fitRoot) solution = farthestFit(problem, roots, solution, frame, Math.min(solution.residualPx, baseline[t].residualPx));
+    const offDrawing = fitRoot && solution.residualPx > REFIT_PX;
     if (solution.strained.length || walk.needsRefine(frame) || offDrawing) {
       solution = refineFrame(problem, frame, solution, { proximal: 1e-2, neverWorse: false });
     }
@@ -346,7 +348,7 @@ function stageProgress(onProgress: ((done: number, total: number) => void) | nul
   return onProgress && ((done: number, total: number) => onProgress(from + (total > 0 ? Math.round((span * done) / total) : span), whole));
 }
 
-/** Pixels (RMS) by which a frame walked on an exact drawing may miss the drawing more than its free root's fit before it is refined. */
+/** Pixels (RMS) by which a frame of an exact drawing with a free root may miss the drawing before it is refined. */
 const REFIT_PX = 0.1;
 
 /** While frames are finished, progress is reported once per this many. */
