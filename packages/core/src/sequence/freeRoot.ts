@@ -34,7 +34,8 @@ export function freeRootStart(problem: SolveProblem, frame: FrameInput, roots: r
   const positions = rest.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]);
   let moved = false;
   for (const r of roots) {
-    const drawnRoot = frame.targets[r];
+    // An undrawn root moves along its own ray.
+    const drawnRoot = frame.targets[r] ?? rest.targets[r];
     if (!drawnRoot || frame.pins?.[r] || skeleton.joints[r].lock) continue;
     const ratio = drawnSize(problem, frame.targets, topology.part[r]) / drawnSize(problem, rest.targets, topology.part[r]);
     if (!(ratio > 0) || Math.abs(Math.log(ratio)) < Math.log(SIZE_TOLERANCE)) continue;
@@ -49,10 +50,10 @@ export function freeRootStart(problem: SolveProblem, frame: FrameInput, roots: r
   };
 }
 
-/** Moves the part of root `r` in `positions` so that the root sits on the ray through `drawnRoot` at camera depth `depth`. */
-function movePartTo(problem: SolveProblem, positions: WorldPoint[], r: JointId, drawnRoot: PixelPoint, depth: number): void {
+/** Moves the part of root `r` in `positions` so that the root sits on the ray through `pixel` (where it is drawn, or seen) at camera depth `depth`. */
+function movePartTo(problem: SolveProblem, positions: WorldPoint[], r: JointId, pixel: PixelPoint, depth: number): void {
   const { camera, topology } = problem;
-  const ray = pixelRay(camera, drawnRoot);
+  const ray = pixelRay(camera, pixel);
   // The ray runs from the eye; its points' depth grows by direction · forward per unit along it.
   const along = depth / dot(ray.direction, camera.forward);
   const by = [ray.origin[0] + along * ray.direction[0] - positions[r][0], ray.origin[1] + along * ray.direction[1] - positions[r][1], ray.origin[2] + along * ray.direction[2] - positions[r][2]];
@@ -233,9 +234,12 @@ function pooledLogSizes(logSizes: number[][], w: number, trend: Float64Array | n
 /** Moves each free root's part in `positions`, one frame's, to that frame's depth in `depths` ({@link freeRootDepths}, by root). */
 export function placeFreeRoots(problem: SolveProblem, roots: readonly JointId[], depths: (Float64Array | null)[], positions: WorldPoint[], frame: FrameInput, t: number): void {
   roots.forEach((r, i) => {
-    const drawn = frame.targets[r];
-    // A pinned frame's root is where its pin puts it.
-    if (depths[i] && drawn && !frame.pins?.[r]) movePartTo(problem, positions, r, drawn, depths[i]![t]);
+    // A pinned frame's root is where its pin puts it. An undrawn one moves along its own ray: left
+    // where the frame before had it, a walk towards the camera with only an arm drawn kept its
+    // first depth, 2.1 m off.
+    if (!depths[i] || frame.pins?.[r]) return;
+    const drawn = frame.targets[r] ?? projectPoint(problem.camera, positions[r]);
+    if (drawn) movePartTo(problem, positions, r, drawn, depths[i]![t]);
   });
 }
 

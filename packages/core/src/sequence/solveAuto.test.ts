@@ -12,7 +12,7 @@ import { bvhToScene } from '../formats/bvh/bvhToScene.ts';
 import { documentSequence } from '../document/documentSequence.ts';
 import { documentSkeleton } from '../document/documentSkeleton.ts';
 import { listMocapClips, readMocapClip } from '../../test-support/mocapClips.ts';
-import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe, pressGap, trueFlips } from '../../test-support/mocapDrawings.ts';
+import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe, pressGap, seededNormal, trueFlips } from '../../test-support/mocapDrawings.ts';
 import { expectVecClose } from '../../test-support/closeTo.ts';
 import { FRONT_ORTHO as ortho } from '../../test-support/cameraFixtures.ts';
 import { bipedPriors, bipedPriorsByName, priorCost } from './posePriors.ts';
@@ -370,6 +370,27 @@ describe('solveAuto (the sequence solve)', () => {
     expect(Math.max(...solved.frames.map((f) => f.residualPx))).toBeLessThan(2);
     // The fitted depths are a little off still: a shin reads 5.7% long (a proportion error).
     expect(Math.max(1, ...solved.proportionErrors.map((e) => e.factor))).toBeLessThan(1.06);
+  });
+
+  it('moves a free root that is not drawn with the drawn size: a walk towards the camera with only its left arm drawn (2 px) follows within 35 cm', () => {
+    // Only a drawn root used to be moved to the size's depth: undrawn, the figure kept its first
+    // depth (7.2 m) while the walk came to 3.3 m, the arm 2.1 m off and up to 116 px from its
+    // drawing. Measured 0.27 m; the arm is still drawn 14 px from where it ends up on average
+    // (up to 58: the walk carries the undrawn joints between the root and the arm rigidly).
+    const clip = listMocapClips().find((c) => c.file.endsWith('TMoCo__InverseKinematics/cmu_02_01_walk.bvh'))!;
+    const made = bvhToScene(readMocapClip(clip), { captureFps: clip.trueFps });
+    if (!made.ok) throw new Error(made.error);
+    const doc = made.value.document;
+    const view = documentSkeleton(doc.scene.skeleton);
+    const { indices, frames, fps } = documentSequence(doc, view);
+    const problem = makeProblem(view.skeleton, doc.scene.camera);
+    const armJoints = ['leftShoulder', 'leftElbow', 'leftWrist'].map((name) => view.skeleton.joints.findIndex((j) => j.name === name));
+    const noise = seededNormal(5);
+    const armOnly = frames.map((f) => ({ targets: f.targets.map((p, j): PixelPoint | undefined => (p && armJoints.includes(j) ? [p[0] + 2 * noise(), p[1] + 2 * noise()] : undefined)) }));
+    const solved = solveAuto(problem, armOnly, { fps });
+    let sum = 0;
+    indices.forEach((i, k) => armJoints.forEach((j) => (sum += distance(solved.frames[k].pose.positions[j], doc.scene.poses[doc.frames[i].id].positions[view.pointIds[j]]))));
+    expect(sum / (indices.length * armJoints.length)).toBeLessThan(0.35);
   });
 
   it('follows a free root towards the camera on a rough drawing by its drawn size: a real walk drawn with 5% / 2 px, nothing pinned, comes within 25 cm in front view and as before in side view', () => {
