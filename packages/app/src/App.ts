@@ -86,7 +86,10 @@ export class App {
     );
     this.sheet.onGestureStart = () => this.player.stop();
     this.strip = new FrameStrip(this.store, this.session);
-    this.autosave = new Autosave(db, this.store, (m) => this.error(m));
+    this.autosave = new Autosave(db, this.store, (m) => {
+      this.error(m);
+      this.refreshChrome();
+    });
     this.build = new BuildWorkspace(this.store, this.session, () => this.root.querySelector<HTMLElement>('[data-viewport=sheet]'), (m) => this.toast.show(m));
     this.pose = new PoseWorkspace(this.store, this.session, this.sheet, this.build, (m) => this.toast.show(m));
     this.pose.onDragStart = () => this.player.stop();
@@ -180,6 +183,11 @@ export class App {
     });
     this.bindKeys();
     this.bindDrop();
+    // A picked menu keeps the focus, and with it the shortcuts: → after choosing a 3D view's
+    // camera changed the camera again instead of the frame.
+    this.root.addEventListener('change', (e) => {
+      if (e.target instanceof HTMLSelectElement) e.target.blur();
+    });
   }
 
   /** Mounts the UI into `parent` and restores reference footage named by the document. */
@@ -267,7 +275,19 @@ export class App {
 
   private selectAll(): void {
     const f = this.store.document.frames[this.session.state.frame];
-    this.session.set({ tool: 'select', selection: new Set([...f.layers.rough.strokes, ...f.layers.clean.strokes].map((s) => s.id)) });
+    this.chooseTool('select');
+    this.session.set({ selection: new Set([...f.layers.rough.strokes, ...f.layers.clean.strokes].map((s) => s.id)) });
+  }
+
+  /**
+   * Picks a light-table tool. In pose mode the pen on the sheet poses nodes and draws nothing, so
+   * picking a tool leaves pose mode: the tool showed as chosen while the pen silently did nothing.
+   */
+  private chooseTool(tool: 'pen' | 'eraser' | 'select'): void {
+    this.session.set({ tool });
+    if (!this.pose.state.enabled) return;
+    this.pose.setEnabled(false);
+    this.toast.show('Pose mode is off, so the pen draws again; A goes back to posing.');
   }
 
   // ---- files --------------------------------------------------------------
@@ -339,11 +359,12 @@ export class App {
     }
   }
 
+  /** Starts a blank project as an edit, so Undo brings the one before back (it was gone at one click). */
   private newProject(): void {
     this.player.stop();
-    this.store.replace(newDocument(newId()), 'New project');
+    this.store.apply('New project', () => newDocument(newId()));
     this.sheet.fit();
-    this.toast.show('New project. The previous one is gone from this tab; save projects to files to keep them.');
+    this.toast.show('New project. Undo brings the previous one back.');
   }
 
   private bindDrop(): void {
@@ -384,7 +405,8 @@ export class App {
     if (document.activeElement !== this.nameInput) this.nameInput.value = d.name;
     const f = d.frames[s.frame];
     const strokes = f ? f.layers.rough.strokes.length + f.layers.clean.strokes.length : 0;
-    this.status.textContent = `Frame ${s.frame + 1} / ${d.frames.length}${f && f.hold > 1 ? ` · ×${f.hold}` : ''} · ${strokes} strokes · ${d.scene.fps} fps`;
+    const unsaved = this.autosave.stale ? ' · not autosaved: another tab saved newer work' : '';
+    this.status.textContent = `Frame ${s.frame + 1} / ${d.frames.length}${f && f.hold > 1 ? ` · ×${f.hold}` : ''} · ${strokes} strokes · ${d.scene.fps} fps${unsaved}`;
     for (const el of this.root.querySelectorAll<HTMLElement>('[data-tool]')) el.classList.toggle('active', el.dataset.tool === s.tool);
     for (const el of this.root.querySelectorAll<HTMLElement>('[data-swatch]')) el.classList.toggle('active', el.dataset.swatch === s.color);
     for (const el of this.root.querySelectorAll<HTMLInputElement>('input[data-bind]')) {
@@ -401,7 +423,7 @@ export class App {
 
   private buildToolRail(): HTMLElement {
     const tool = (id: 'pen' | 'eraser' | 'select', label: string, d: string) => {
-      const b = this.button(label, d, () => this.session.set({ tool: id }));
+      const b = this.button(label, d, () => this.chooseTool(id));
       b.dataset.tool = id;
       return b;
     };
@@ -504,9 +526,9 @@ export class App {
       { id: 'moveRight', group: 'Frames', label: 'Move frame later', keys: ['Alt+ArrowRight', 'Alt+.'], run: () => this.shiftFrame(1) },
       { id: 'holdMore', group: 'Frames', label: 'Hold one frame longer (exposure +1)', keys: ['H'], run: () => this.changeHold(1) },
       { id: 'holdLess', group: 'Frames', label: 'Hold one frame shorter (exposure −1)', keys: ['Shift+H'], run: () => this.changeHold(-1) },
-      { id: 'pen', group: 'Draw', label: 'Pen', keys: ['B', 'P'], run: () => this.session.set({ tool: 'pen' }) },
-      { id: 'eraser', group: 'Draw', label: 'Eraser', keys: ['E'], run: () => this.session.set({ tool: 'eraser' }) },
-      { id: 'select', group: 'Draw', label: 'Select and move strokes', keys: ['V'], run: () => this.session.set({ tool: 'select' }) },
+      { id: 'pen', group: 'Draw', label: 'Pen', keys: ['B', 'P'], run: () => this.chooseTool('pen') },
+      { id: 'eraser', group: 'Draw', label: 'Eraser', keys: ['E'], run: () => this.chooseTool('eraser') },
+      { id: 'select', group: 'Draw', label: 'Select and move strokes', keys: ['V'], run: () => this.chooseTool('select') },
       { id: 'rough', group: 'Draw', label: 'Draw on the rough layer', keys: ['1'], run: () => this.session.set({ layer: 'rough' }) },
       { id: 'clean', group: 'Draw', label: 'Draw on the clean layer', keys: ['2'], run: () => this.session.set({ layer: 'clean' }) },
       { id: 'thinner', group: 'Draw', label: 'Thinner pen', keys: ['['], run: () => this.session.set({ size: Math.max(1, s().size - 1) }) },

@@ -23,13 +23,17 @@ async function start(): Promise<void> {
   const problems: string[] = [];
   let doc: ProjectDocument | null = null;
   let restoredAt: number | null = null;
+  let unreadableAt: number | null = null;
   let demo = false;
   try {
     const saved = await restoreAutosave(db);
     if (saved?.result.ok) {
       doc = saved.result.document;
       restoredAt = saved.savedAt;
-    } else if (saved && !saved.result.ok) problems.push(`The autosaved project could not be restored: ${saved.result.error.message}`);
+    } else if (saved && !saved.result.ok) {
+      unreadableAt = saved.savedAt;
+      problems.push(`The autosaved project could not be restored: ${saved.result.error.message}`);
+    }
   } catch (e) {
     problems.push(`The browser's storage could not be read (${e instanceof Error ? e.message : String(e)}).`);
   }
@@ -46,6 +50,7 @@ async function start(): Promise<void> {
   }
   const app = new App(doc ?? newDocument(newId()), db);
   if (restoredAt !== null) app.autosave.markSaved(app.store.document, restoredAt);
+  else if (unreadableAt !== null) app.autosave.adoptStoredSave(unreadableAt);
   rememberSession(app.session);
   app.mount(document.body);
   // A new user first sees the thesis' Extended Figure 1: the drawings posed, and the motion from the front.

@@ -34,6 +34,7 @@ async function choose(kind: string, files: { name: string; buffer: Buffer }[]): 
 /** The interchange dialog's last refusal message. */
 const lastError = () => app.page.evaluate(() => window.__flipbook3d!.app.interchange.lastError);
 const toasts = () => app.page.evaluate(() => [...document.querySelectorAll('.toast.error .toast-text')].map((t) => t.textContent));
+const infoToasts = () => app.page.evaluate(() => [...document.querySelectorAll('.toast.info .toast-text')].map((t) => t.textContent).join(' | '));
 /** Opens the Import and export dialog from the topbar, unless it is open already. */
 async function openDialog(): Promise<void> {
   if (await app.page.locator('.interchange').isHidden()) await app.page.click('button[aria-label="Import and export"]');
@@ -87,8 +88,43 @@ describe('import and export in Chromium', () => {
     // Standing on the floor at the origin, like a template.
     expect(Math.min(...after.scene.skeleton.points.map((p) => p.rest[1]))).toBeCloseTo(0, 9);
     expect(after.frames).toEqual(before.frames);
+    // The demo's poses belong to the old skeleton's points, and go with it: said, not silent.
+    expect(Object.keys(after.scene.poses)).toHaveLength(0);
+    expect(await infoToasts()).toContain('The 19 posed drawings lost their poses with it. Undo brings back the previous skeleton and poses.');
     await page.evaluate(() => window.__flipbook3d!.app.store.undo());
     expect(await documentOf(page)).toEqual(before);
+  });
+
+  it('reads its own BVH export back as the skeleton it was written from', async () => {
+    const { page } = app;
+    const before = await documentOf(page);
+    await openDialog();
+    await page.selectOption('.interchange select[name=format]', 'bvh');
+    await page.selectOption('.interchange select[name=naming]', 'skeleton');
+    const [file] = await Promise.all([page.waitForEvent('download'), page.click('.interchange button.primary')]);
+    await page.click('.interchange button:text("Close")');
+    // It used to come back as 24 points, each renamed (`hips_bvh`), five of them End Sites.
+    await choose('bvh-skeleton', [{ name: 'demo.bvh', buffer: readFileSync(await file.path()) }]);
+    await page.waitForFunction(() => window.__flipbook3d!.app.store.undoLabel === 'Import skeleton demo.bvh');
+    const names = (d: ProjectDocument) => d.scene.skeleton.points.map((p) => p.name).sort();
+    expect(names(await documentOf(page))).toEqual(names(before));
+    await page.evaluate(() => window.__flipbook3d!.app.store.undo());
+  });
+
+  it('refuses a flipbook of more drawings than it makes, naming what the app can change', async () => {
+    const { page } = app;
+    // 5,001 frames at 24 fps: one drawing each at the demo's 24 fps, one over the limit.
+    const frames = Array.from({ length: 5001 }, (_, i) => `0 ${1 + 0.001 * i} 0 0 0 0 0 0 0`).join('\n');
+    const bvh = `HIERARCHY\nROOT hips\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n\tJOINT knee\n\t{\n\t\tOFFSET 0 -0.5 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 -0.5 0\n\t\t}\n\t}\n}\nMOTION\nFrames: 5001\nFrame Time: 0.0416667\n${frames}\n`;
+    const before = await documentOf(page);
+    await page.evaluate(() => (window.__flipbook3d!.app.interchange.lastError = null));
+    await choose('bvh-flipbook', [{ name: 'long.bvh', buffer: Buffer.from(bvh) }]);
+    await page.waitForFunction(() => window.__flipbook3d!.app.interchange.lastError !== null);
+    expect(await lastError()).toBe(
+      "Could not make a flipbook from long.bvh: at 24 fps the clip would make 5001 drawings, more than the limit of 5000; lower the scene's frame rate, or start later in the clip (Start at); the clip stays loaded as the reference motion. Your current work is unchanged.",
+    );
+    expect(await documentOf(page)).toEqual(before);
+    await page.evaluate(() => document.querySelectorAll<HTMLButtonElement>('.toast.error .toast-close').forEach((b) => b.click()));
   });
 
   it('refuses a corrupt BVH, a truncated one and a damaged keypoint folder with a message, keeping the work', async () => {

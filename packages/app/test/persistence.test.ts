@@ -79,27 +79,27 @@ describe('documents and data safety in Chromium', () => {
     expect(await page.evaluate(() => window.__flipbook3d!.app.autosave.lastWrites)).toBe(1);
   });
 
-  it('keeps a consistent autosave when two tabs edit in turn (the last to save wins)', async () => {
+  it('keeps a tab left open on an older save from overwriting another tab\'s newer work, and says so', async () => {
     const { page, context, url } = app;
     const other = await context.newPage();
     try {
       await other.goto(url);
       await other.waitForFunction(() => !!window.__flipbook3d);
-      const frames = async (p: typeof page) => (await documentOf(p)).frames.map((f) => f.id);
       const flush = (p: typeof page) => p.evaluate(() => window.__flipbook3d!.app.autosave.flush());
       await page.keyboard.press('n');
       await flush(page);
-      // The other tab never saw that frame; it deletes its first frame, which this tab still
-      // has, and its save replaces the project wholesale.
+      // The other tab still shows the project as it was before that frame. Its edit, and the save
+      // when it is closed (pagehide), used to replace this tab's work wholesale.
       await other.keyboard.press('Home');
       await other.keyboard.press('Shift+Delete');
       await flush(other);
-      expect(await other.evaluate(() => window.__flipbook3d!.app.autosave.lastWrites)).toBe((await frames(other)).length);
-      // Closing a tab saves it once more (pagehide); that must happen before this tab's save.
+      expect(await other.evaluate(() => window.__flipbook3d!.app.autosave.stale)).toBe(true);
+      expect(await other.evaluate(() => document.querySelector('.toasts')?.textContent ?? '')).toContain('Another tab has saved this project since this tab opened it');
+      expect(await other.evaluate(() => document.querySelector('.status')?.textContent ?? '')).toContain('not autosaved');
       await other.close();
-      // This tab now changes only its new frame, yet must write back the one the other deleted.
       await page.keyboard.press('h');
       await flush(page);
+      expect(await page.evaluate(() => window.__flipbook3d!.app.autosave.stale)).toBe(false);
       const expected = await documentOf(page);
       await page.reload();
       await page.waitForFunction(() => !!window.__flipbook3d);

@@ -68,8 +68,8 @@ describe('building a skeleton in the 3D viewports', () => {
   it('builds a small skeleton by dragging grid point to grid point, point gravity joining the segments', async () => {
     const { page } = app;
     await page.getByRole('button', { name: 'New project' }).click();
-    // Building happens outside pose mode (which the posed demo may have left on), so the views show the skeleton as built.
-    await page.evaluate(() => (window.__flipbook3d!.app as unknown as { pose?: { setEnabled(on: boolean): void } }).pose?.setEnabled(false));
+    // Building happens outside pose mode, which a new project (nothing to pose) leaves, so the views show the skeleton as built.
+    expect(await page.evaluate(() => window.__flipbook3d!.app.pose.state.enabled)).toBe(false);
     await rendered(page);
     expect((await skeletonOf()).points).toEqual([]);
     // The default grid: the world XY plane, 2 m square around (0, 1, 0), 10 cm cells, facing the drawing camera.

@@ -1,4 +1,5 @@
 import {
+  BVH_SCENE_DEFAULTS,
   bvhToScene,
   bvhToSkeleton,
   documentSkeleton,
@@ -244,10 +245,14 @@ export class InterchangePanel {
       const rest = made.skeleton.joints.map((j) => j.rest);
       const [dx, dy, dz] = standAt(rest, [0, 0, 0]);
       const placed = { ...made.skeleton, joints: made.skeleton.joints.map((j) => ({ ...j, rest: [j.rest[0] + dx, j.rest[1] + dy, j.rest[2] + dz] as WorldPoint })) };
+      const posedBefore = Object.keys(this.host.store.document.scene.poses).length;
       const applied = this.host.build.edit(`Import skeleton ${file.name}`, (d) => replaceSkeleton(d, skeletonToDocument(placed, `${newId()}-`, made.mapping.rigidGroups)));
       if (!applied) return 'the skeleton was refused (see the message)';
       for (const v of this.host.build.viewports) v.frame(this.host.store.document.scene.skeleton.points.map((p) => p.rest));
-      this.host.notify(`Imported the ${placed.joints.length}-point skeleton of ${file.name}${made.mapping.family ? ` (${made.mapping.family} rig)` : ''}. Undo brings back the previous skeleton.`);
+      // The poses belong to the old skeleton's points; saying nothing of them looked like a loss.
+      const dropped = posedBefore - Object.keys(this.host.store.document.scene.poses).length;
+      const poses = dropped > 0 ? ` The ${plural(dropped, 'posed drawing')} lost ${dropped === 1 ? 'its pose' : 'their poses'} with it.` : '';
+      this.host.notify(`Imported the ${placed.joints.length}-point skeleton of ${file.name}${made.mapping.family ? ` (${made.mapping.family} rig)` : ''}.${poses} Undo brings back the previous skeleton${dropped > 0 ? ' and poses' : ''}.`);
       return null;
     });
   }
@@ -278,6 +283,14 @@ export class InterchangePanel {
     const doc = this.host.store.document;
     const step = Math.max(1, Math.round(m.captureFps / doc.scene.fps));
     const first = Math.max(0, Math.min(m.clip.frameCount - 1, Math.round(this.reference.timeOffset * m.captureFps)));
+    // The core's refusal names its `step`, which the app sets from the scene's frame rate.
+    const drawings = Math.ceil((m.clip.frameCount - first) / step);
+    if (drawings > BVH_SCENE_DEFAULTS.maxDrawings) {
+      return this.fail(
+        `make a flipbook from ${m.name}`,
+        `at ${doc.scene.fps} fps the clip would make ${drawings} drawings, more than the limit of ${BVH_SCENE_DEFAULTS.maxDrawings}; lower the scene's frame rate, or start later in the clip (Start at); the clip stays loaded as the reference motion`,
+      );
+    }
     const r = bvhToScene(m.text, {
       camera: doc.scene.camera,
       offset: m.offset,

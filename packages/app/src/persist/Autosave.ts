@@ -16,6 +16,9 @@ const HEAD_KEY = 'current';
  * whose objects changed since the last save — structural sharing makes "changed" an identity
  * check — so a drawing edit in a 1,000-frame project writes one frame record, not the project.
  * Head and frames go in one transaction, so a crash leaves either the old save or the new one.
+ * Every tab of the app shares the one record: a tab that finds it saved by another since its own
+ * last save or load stops autosaving ({@link stale}) rather than overwrite newer work with what it
+ * still shows.
  */
 export class Autosave {
   private saved = new Map<string, Frame>();
@@ -25,6 +28,11 @@ export class Autosave {
   lastSavedAt = 0;
   /** Frame records written by the last save, for the status bar and tests. */
   lastWrites = 0;
+  /**
+   * Another tab saved over this tab's last save (or over the save this tab was loaded from):
+   * nothing more is autosaved from this tab, whose project is now the older one.
+   */
+  stale = false;
 
   constructor(
     private db: IDBDatabase,
@@ -52,12 +60,22 @@ export class Autosave {
     this.lastSavedAt = savedAt;
   }
 
+  /**
+   * Records that the database holds a save stamped `savedAt` that this tab did not load (it could
+   * not be read back): this tab may overwrite it, writing every frame.
+   */
+  adoptStoredSave(savedAt: number): void {
+    this.saved.clear();
+    this.lastSavedAt = savedAt;
+  }
+
   /** Whether a save is pending or running. */
   get pending(): boolean {
     return this.timer !== null;
   }
 
   schedule(): void {
+    if (this.stale) return;
     if (this.timer) clearTimeout(this.timer);
     this.timer = setTimeout(() => void this.flush(), this.delayMs);
   }
@@ -66,7 +84,7 @@ export class Autosave {
   flush(): Promise<void> {
     if (this.timer) clearTimeout(this.timer);
     this.timer = null;
-    this.running = this.running.then(() => this.save(this.store.document)).catch((e: unknown) => {
+    this.running = this.running.then(() => (this.stale ? undefined : this.save(this.store.document))).catch((e: unknown) => {
       this.onError(`Autosave failed: ${e instanceof Error ? e.message : String(e)}. Save the project to a file to be safe.`);
     });
     return this.running;
@@ -79,13 +97,19 @@ export class Autosave {
     const { frames: list, ...rest } = doc;
     const head: Head = { document: rest, frameIds: list.map((f) => f.id), savedAt: Math.max(Date.now(), this.lastSavedAt + 1) };
     let writes = 0;
+    let superseded = false;
     const read = meta.get(HEAD_KEY);
     read.onsuccess = () => {
-      // Another tab saved since we last did: what the database holds is not what we think, so
-      // write every frame (the check and the writes share one transaction, so no tab can slip
-      // in between).
+      // Another tab saved since this one last did (or loaded): its work is newer than what this
+      // tab shows, so write nothing (the check and the writes share one transaction, so no tab
+      // can slip in between). The last tab to save used to win: a tab left open on the old
+      // project overwrote an hour's work in another when it was closed.
       const stored = read.result as Head | undefined;
-      if (stored && stored.savedAt !== this.lastSavedAt) this.saved.clear();
+      if (stored && stored.savedAt !== this.lastSavedAt) {
+        superseded = true;
+        tx.abort();
+        return;
+      }
       meta.put(head, HEAD_KEY);
       const keep = new Set(head.frameIds);
       for (const f of list) {
@@ -102,7 +126,17 @@ export class Autosave {
         };
       } else for (const id of this.saved.keys()) if (!keep.has(id)) frames.delete(id);
     };
-    await transactionDone(tx);
+    try {
+      await transactionDone(tx);
+    } catch (e) {
+      if (!superseded) throw e;
+      this.stale = true;
+      this.onError(
+        'Another tab has saved this project since this tab opened it, so this tab no longer autosaves: its project is the older one. ' +
+          'Reload to go on with the newer work, or save this tab\'s project to a file to keep it.',
+      );
+      return;
+    }
     this.saved = new Map(list.map((f) => [f.id, f]));
     this.lastSavedAt = head.savedAt;
     this.lastWrites = writes;

@@ -198,7 +198,9 @@ export class PosePanel {
     if (this.to.max !== String(v.frames)) this.to.max = this.from.max = String(v.frames);
     const { rig, pose: p } = v;
     if (!rig || !p) {
-      this.status.textContent = 'No skeleton yet: build one in the Skeleton panel to pose it.';
+      // A line of its own, like the pose's lines below, which replace it: text set on the status
+      // itself stayed above them once a skeleton came.
+      this.status.replaceChildren(h('div', {}, 'No skeleton yet: build one in the Skeleton panel to pose it.'));
       this.keyRow.hidden = true;
       this.checks.replaceChildren();
       this.checksShown = '';

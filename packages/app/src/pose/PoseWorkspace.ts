@@ -199,6 +199,9 @@ export class PoseWorkspace {
     new ResizeObserver(() => this.resize()).observe(sheet.element);
     store.subscribe((change) => {
       if (change.cause === 'replace') this.select(null, null);
+      // A project without a skeleton (a new one, or a template undone) has nothing to pose, and
+      // pose mode would keep the pen from drawing.
+      if (this.state.enabled && !this.rig) this.setEnabled(false);
       this.refresh();
     });
     session.subscribe((_, changed) => {

@@ -129,6 +129,8 @@ export class SkeletonPanel {
           return;
         }
         actions.setGrid(patch(store.document.scene.grid, v), 'Edit grid');
+        // The grid in force, which a refused value (0 divisions) left as it was.
+        input.value = fmt(get(store.document.scene.grid));
       });
       return { input, get };
     };

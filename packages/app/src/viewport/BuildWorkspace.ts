@@ -350,7 +350,13 @@ export class BuildWorkspace {
     const base = { position: pose.position.map((x) => round(x)), target: pose.target.map((x) => round(x)), up: pose.up.map((x) => round(x, 6)), width: old.width, height: old.height } as Omit<DocumentCamera, 'projection' | 'fovY' | 'viewHeight'>;
     const camera: DocumentCamera =
       projection === 'perspective' ? { ...base, projection, fovY: round(lensFovY(lensMm), 3) } : { ...base, projection, viewHeight: round(pose.viewHeight) };
-    if (this.edit('Set drawing camera', (d) => setDrawingCamera(d, camera))) this.notify('The drawing camera now looks from this view.');
+    // Poses are 3D: seen from a new drawing camera they no longer sit on the drawings they were
+    // posed over (the demo's 0.02 px became 167), which nothing said.
+    const posed = Object.values(this.store.document.scene.poses).filter((p) => p.positions && Object.keys(p.positions).length).length;
+    if (posed && !window.confirm(`${posed} drawing(s) are posed through the current drawing camera; seen from this view, their poses will no longer sit on the drawings. Make this view the drawing camera? Undo brings the old one back.`)) return;
+    if (this.edit('Set drawing camera', (d) => setDrawingCamera(d, camera))) {
+      this.notify(`The drawing camera now looks from this view.${posed ? ` The ${posed} posed drawing(s) no longer line up with their poses until they are posed again (or Undo).` : ''}`);
+    }
   }
 
   /** Keys that act on the 3D view under the pointer (Delete, Escape, F) before the light table sees them. */

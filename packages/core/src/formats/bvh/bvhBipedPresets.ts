@@ -24,6 +24,9 @@ type Limbs = (s: Side) => {
   Toe: string;
 };
 
+/** The family of {@link BVH_BIPED_PRESETS} that Flipbook3D's own export of a biped matches. */
+export const FLIPBOOK3D_FAMILY = 'flipbook3d';
+
 const LEFT: Side = { Side: 'Left', S: 'L' };
 const RIGHT: Side = { Side: 'Right', S: 'R' };
 
@@ -89,5 +92,10 @@ export const BVH_BIPED_PRESETS: readonly BvhBipedPreset[] = [
   preset('asf-names', { hips: 'hip', spine: 'abdomen', chest: 'chest', neck: 'neck1', head: 'head' }, (s) => ({
     Shoulder: `${s.S}shoulder`, Elbow: `${s.S}elbow`, Wrist: `${s.S}hand`,
     Hip: `${s.S}hip`, Knee: `${s.S}knee`, Ankle: `${s.S}foot`, Toe: `${s.Side}toebase`,
+  })),
+  // Flipbook3D's own BVH export of a biped with its points' own names: the canonical names.
+  preset(FLIPBOOK3D_FAMILY, { hips: 'hips', spine: 'spine', chest: 'chest', neck: 'neck', head: 'head' }, (s) => ({
+    Shoulder: `${s.Side.toLowerCase()}Shoulder`, Elbow: `${s.Side.toLowerCase()}Elbow`, Wrist: `${s.Side.toLowerCase()}Wrist`,
+    Hip: `${s.Side.toLowerCase()}Hip`, Knee: `${s.Side.toLowerCase()}Knee`, Ankle: `${s.Side.toLowerCase()}Ankle`, Toe: `${s.Side.toLowerCase()}Toe`,
   })),
 ];

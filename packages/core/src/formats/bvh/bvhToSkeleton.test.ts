@@ -5,6 +5,7 @@ import { BIPED_JOINTS, BIPED_SEGMENTS, type BipedJoint } from './bipedJoints.ts'
 import { bvhFramePositions } from './bvhForwardKinematics.ts';
 import { bvhSkeletonPositions, bvhToSkeleton, type BvhSkeletonOptions, type BvhSkeletonResult } from './bvhToSkeleton.ts';
 import { parseBvh, type BvhClip } from './parseBvh.ts';
+import { bipedTemplate } from '../../skeleton/templates.ts';
 import { writeBvh } from './writeBvh.ts';
 
 const clips = listMocapClips();
@@ -175,7 +176,7 @@ describe('bvhToSkeleton majorLimbs', () => {
     if (!r.ok) throw new Error(r.error);
     const result = bvhToSkeleton(r.clip, { majorLimbs: true });
     expect(result.ok).toBe(false);
-    expect(!result.ok && result.error).toMatch(/^no biped naming preset matches this rig \(tried cgspeed-motionbuilder, .*asf-names\)$/);
+    expect(!result.ok && result.error).toMatch(/^no biped naming preset matches this rig \(tried cgspeed-motionbuilder, .*asf-names, flipbook3d\)$/);
     const full = made(bvhToSkeleton(r.clip));
     expect(full.mapping.family).toBeUndefined();
     expect(full.skeleton.joints.map((j) => j.name)).toEqual(['Body', 'Arm', 'Arm_End']);
@@ -276,3 +277,26 @@ describe('bvhToSkeleton rest pose and per-frame positions', () => {
     expect(() => bvhToSkeleton(clip, { metresPerUnit: 0 })).toThrow("bvhToSkeleton: metresPerUnit must be a positive number or 'guess', got 0");
   });
 });
+
+describe('bvhToSkeleton of Flipbook3D\'s own export', () => {
+  it('gives back the biped it was written from: the same 19 points and segments, no End Sites, lengths to the printed precision', () => {
+    // Before, its canonical names matched no rig family: every point came back renamed
+    // (`hips_bvh`…) with five more at the End Sites (`leftWrist_End`…).
+    const biped = bipedTemplate();
+    const { text } = writeBvh(biped, { frames: [biped.joints.map((j) => j.rest)], fps: 24 }, { unitScale: 100, upAxis: 'Z' });
+    const back = made(bvhToSkeleton(parseOrThrow(text), { names: 'biped', metresPerUnit: 0.01 }));
+    expect(back.mapping.family).toBe('flipbook3d');
+    expect(back.skeleton.joints.map((j) => j.name).sort()).toEqual(biped.joints.map((j) => j.name).sort());
+    const segmentNames = (s: typeof biped) => s.segments.map((g) => [s.joints[g.a].name, s.joints[g.b].name].sort().join('-')).sort();
+    expect(segmentNames(back.skeleton)).toEqual(segmentNames(biped));
+    const lengthOf = (s: typeof biped) => new Map(s.segments.map((g) => [[s.joints[g.a].name, s.joints[g.b].name].sort().join('-'), g.length]));
+    const before = lengthOf(biped);
+    for (const [key, length] of lengthOf(back.skeleton)) expect(length).toBeCloseTo(before.get(key)!, 5);
+  });
+});
+
+function parseOrThrow(text: string): BvhClip {
+  const r = parseBvh(text);
+  if (!r.ok) throw new Error(r.error);
+  return r.clip;
+}

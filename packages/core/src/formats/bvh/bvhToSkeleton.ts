@@ -2,7 +2,7 @@ import { distance, length, type WorldPoint } from '../../math/vec3.ts';
 import { rigidGroupsFromPoses, type RigidGroup } from '../../skeleton/rigidGroups.ts';
 import { makeSkeleton, type JointId, type Skeleton } from '../../skeleton/skeleton.ts';
 import { BIPED_JOINTS, BIPED_SEGMENTS, type BipedJoint } from './bipedJoints.ts';
-import { BVH_BIPED_PRESETS } from './bvhBipedPresets.ts';
+import { BVH_BIPED_PRESETS, FLIPBOOK3D_FAMILY } from './bvhBipedPresets.ts';
 import { bvhFramePositions, bvhOffsetPositions, bvhPosePositions } from './bvhForwardKinematics.ts';
 import type { BvhClip } from './parseBvh.ts';
 
@@ -104,7 +104,10 @@ export function bvhToSkeleton(clip: BvhClip, options: Partial<BvhSkeletonOptions
     const wanted = new Set(BIPED_JOINTS.map((b) => match.joints[b]));
     joints.forEach((_, i) => wanted.has(i) && kept.push(i));
   } else {
-    joints.forEach((j, i) => representative[i] === i && (o.endSites || !j.endSite) && kept.push(i));
+    // Flipbook3D's own export gives each leaf an End Site a quarter of its segment beyond it, for
+    // viewers to draw the leaf's bone: no point of the skeleton it was written from.
+    const endSites = o.endSites && match?.family !== FLIPBOOK3D_FAMILY;
+    joints.forEach((j, i) => representative[i] === i && (endSites || !j.endSite) && kept.push(i));
   }
   const pointOf = new Map(kept.map((b, k) => [b, k]));
   const jointOf = joints.map(() => -1);

@@ -1,0 +1,111 @@
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { line, openApp, penStroke, startApp, type AppHarness } from './browser.ts';
+import { documentOf, placement, sessionOf, toClient } from './sheet.ts';
+
+let app: AppHarness;
+
+beforeAll(async () => {
+  app = await startApp();
+  await openApp(app);
+});
+afterAll(async () => {
+  await app?.close();
+});
+
+const toasts = () => app.page.evaluate(() => [...document.querySelectorAll('.toast-text')].map((t) => t.textContent).join(' | '));
+const posing = () => app.page.evaluate(() => window.__flipbook3d!.app.pose.state.enabled);
+const strokes = async () => {
+  const doc = await documentOf(app.page);
+  const f = doc.frames[(await sessionOf(app.page)).frame];
+  return f.layers.rough.strokes.length + f.layers.clean.strokes.length;
+};
+
+async function drawAcross(): Promise<void> {
+  const pl = await placement(app.page);
+  const a = toClient(pl, 200, 200);
+  const b = toClient(pl, 700, 260);
+  await penStroke(app.cdp, line(a.x, a.y, b.x, b.y, 16, () => 0.6));
+}
+
+describe('the editor\'s controls in Chromium, as an animator meets them in the first hour', () => {
+  it('hands the keys back once a 3D view\'s camera is picked: → flips the page, not the view again', async () => {
+    const { page } = app;
+    // The demo opens posed beside one 3D view.
+    const picker = page.locator('.view3d-kind').first();
+    await picker.focus();
+    await picker.selectOption('front');
+    const before = (await sessionOf(page)).frame;
+    await page.keyboard.press('ArrowRight');
+    expect((await sessionOf(page)).frame).toBe(before + 1);
+    expect(await picker.inputValue()).toBe('front');
+    await page.keyboard.press('ArrowLeft');
+  });
+
+  it('asks before a 3D view becomes the drawing camera over posed drawings, and says what it did', async () => {
+    const { page } = app;
+    const camera = (await documentOf(page)).scene.camera;
+    const use = page.locator('.view3d').first().getByRole('button', { name: 'Use as drawing camera' });
+    let asked = '';
+    page.once('dialog', (d) => {
+      asked = d.message();
+      void d.dismiss();
+    });
+    await use.click();
+    expect(asked).toContain('19 drawing(s) are posed through the current drawing camera');
+    expect((await documentOf(page)).scene.camera).toEqual(camera);
+    page.once('dialog', (d) => void d.accept());
+    await use.click();
+    expect((await documentOf(page)).scene.camera).not.toEqual(camera);
+    expect(await toasts()).toContain('The 19 posed drawing(s) no longer line up with their poses');
+    await page.keyboard.press('Control+z');
+    expect((await documentOf(page)).scene.camera).toEqual(camera);
+  });
+
+  it('shows the frame rate in force after refusing one', async () => {
+    const { page } = app;
+    const field = page.locator('.side-panel label.field', { hasText: 'Frame rate' }).locator('input');
+    await field.fill('0');
+    await field.press('Tab');
+    expect(await toasts()).toContain('The frame rate must be from 1 to 120 fps.');
+    expect(await field.inputValue()).toBe(String((await documentOf(page)).scene.fps));
+  });
+
+  it('leaves pose mode when a drawing tool is picked, so the pen draws again', async () => {
+    const { page } = app;
+    expect(await posing()).toBe(true);
+    const before = await strokes();
+    // Drawn in pose mode, the pen only poses: nothing is drawn.
+    await drawAcross();
+    expect(await strokes()).toBe(before);
+    await page.keyboard.press('b');
+    expect(await posing()).toBe(false);
+    expect(await toasts()).toContain('Pose mode is off, so the pen draws again');
+    await drawAcross();
+    expect(await strokes()).toBe(before + 1);
+    await page.keyboard.press('Control+z');
+  });
+
+  it('starts a new project as one undo step, out of pose mode, and its pose panel follows the skeleton that comes', async () => {
+    const { page } = app;
+    await page.keyboard.press('a');
+    expect(await posing()).toBe(true);
+    await page.getByRole('button', { name: 'New project' }).click();
+    expect((await documentOf(page)).frames.length).toBe(1);
+    // Nothing to pose in a blank project, and pose mode kept the pen from drawing.
+    expect(await posing()).toBe(false);
+    expect(await toasts()).toContain('Undo brings the previous one back');
+    const status = page.locator('.pose-panel');
+    await expect.poll(() => status.textContent()).toContain('No skeleton yet');
+    await page.locator('select[aria-label="Skeleton template"]').selectOption('biped');
+    await page.getByRole('button', { name: 'Load', exact: true }).click();
+    await page.keyboard.press('a');
+    expect(await posing()).toBe(true);
+    await expect.poll(() => status.textContent()).toContain('Frame 1:');
+    expect(await status.textContent()).not.toContain('No skeleton yet');
+    // Undo: the template, then the new project, which brings the demo back.
+    await page.keyboard.press('Control+z');
+    await page.keyboard.press('Control+z');
+    const doc = await documentOf(page);
+    expect([doc.name, doc.frames.length]).toEqual(['Jump (demo)', 19]);
+  });
+});
