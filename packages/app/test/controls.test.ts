@@ -70,6 +70,16 @@ describe('the editor\'s controls in Chromium, as an animator meets them in the f
     expect(await field.inputValue()).toBe(String((await documentOf(page)).scene.fps));
   });
 
+  it('shows the construction grid in force after refusing a size for it', async () => {
+    const { page } = app;
+    const field = page.locator('input[data-grid="divisions"]');
+    await field.fill('0');
+    await field.press('Tab');
+    // Refused: a grid needs at least one division.
+    expect((await documentOf(page)).scene.grid.divisions).toBeGreaterThan(0);
+    expect(await field.inputValue()).toBe(String((await documentOf(page)).scene.grid.divisions));
+  });
+
   it('leaves pose mode when a drawing tool is picked, so the pen draws again', async () => {
     const { page } = app;
     expect(await posing()).toBe(true);
