@@ -533,7 +533,8 @@ export class App {
       { id: 'clean', group: 'Draw', label: 'Draw on the clean layer', keys: ['2'], run: () => this.session.set({ layer: 'clean' }) },
       { id: 'thinner', group: 'Draw', label: 'Thinner pen', keys: ['['], run: () => this.session.set({ size: Math.max(1, s().size - 1) }) },
       { id: 'thicker', group: 'Draw', label: 'Thicker pen', keys: [']'], run: () => this.session.set({ size: Math.min(40, s().size + 1) }) },
-      { id: 'undo', group: 'Edit', label: 'Undo', keys: ['Mod+Z'], run: () => this.store.undo() },
+      // During a node drag, Undo drops the drag: undoing the edit before it, the drag's release put it back.
+      { id: 'undo', group: 'Edit', label: 'Undo', keys: ['Mod+Z'], run: () => this.pose.abandonDrag() || this.store.undo() },
       { id: 'redo', group: 'Edit', label: 'Redo', keys: ['Mod+Shift+Z', 'Mod+Y'], run: () => this.store.redo() },
       { id: 'selectAll', group: 'Edit', label: 'Select all strokes in the frame', keys: ['Mod+A'], run: () => this.selectAll() },
       { id: 'deleteStrokes', group: 'Edit', label: 'Delete selected strokes', keys: ['Delete', 'Backspace'], run: () => this.deleteSelection() },

@@ -852,9 +852,10 @@ describe('pose mode', () => {
     await expect.poll(() => checks.textContent()).toBe('');
     await app.page.keyboard.press('Control+z');
     await expect.poll(() => checks.textContent()).toMatch(/^Check the flip of /);
-    // Undoing the solve takes its notes away with its poses.
+    // Undoing the solve takes its notes away with its poses, and its message with them.
     await app.page.keyboard.press('Control+z');
     await expect.poll(() => checks.textContent()).toBe('');
+    expect(await app.page.locator('.pose-message').textContent()).toBe('The sequence solve was undone.');
   });
 
   it('makes inbetweens between two keys, eases them, retimes a key by dragging it on the timeline, and plays the 3D motion in every view', async () => {
@@ -1024,6 +1025,40 @@ describe('pose mode', () => {
         for (const j of [seg.a, seg.b]) expect(distance(mat4TransformPoint(carry, skeleton.joints[j].rest), figure[j])).toBeLessThan(1e-6);
       });
     }
+  });
+
+  it('selects a limb by the middle of its band however short it is drawn, and drops a drag on Ctrl+Z, undoing nothing else', async () => {
+    const { page } = app;
+    await load(demo, 4);
+    const { sk } = names(demo);
+    const s = await shown();
+    // Zoomed out with the wheel until the figure is small on screen.
+    const centre = await client(s.targets[0]!);
+    await page.mouse.move(centre.x, centre.y);
+    for (let i = 0; i < 3; i++) await page.mouse.wheel(0, 240);
+    await settle(page);
+    const zoom = (await placement(page)).zoom;
+    // The shortest band on screen, a few nodes' width long: its middle used to grab an end.
+    const drawnLength = (i: number) => {
+      const a = s.targets[sk.skeleton.segments[i].a], b = s.targets[sk.skeleton.segments[i].b];
+      return a && b ? Math.hypot(b[0] - a[0], b[1] - a[1]) * zoom : Infinity;
+    };
+    const shortest = sk.skeleton.segments.map((_, i) => i).sort((i, j) => drawnLength(i) - drawnLength(j))[0];
+    expect(drawnLength(shortest)).toBeLessThan(22);
+    const { a, b } = sk.skeleton.segments[shortest];
+    const middle = await client([(s.targets[a]![0] + s.targets[b]![0]) / 2, (s.targets[a]![1] + s.targets[b]![1]) / 2]);
+    await page.mouse.click(middle.x, middle.y);
+    expect(await page.evaluate(() => window.__flipbook3d!.app.pose.state)).toMatchObject({ point: null, segment: shortest });
+    // A drag under way, then Ctrl+Z: the drag is gone and the edit before it stays.
+    await page.keyboard.press('k');
+    const before = await documentOf(page);
+    const lastEdit = await page.evaluate(() => window.__flipbook3d!.app.store.undoLabel);
+    const node = await client(s.targets[a]!);
+    await drag(node, { x: node.x + 40, y: node.y + 30 }, 8, true);
+    await page.keyboard.press('Control+z');
+    await page.mouse.up();
+    expect(await documentOf(page)).toEqual(before);
+    expect(await page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe(lastEdit);
   });
 
   it('pins a joint in 3D for this frame with I: it stays put while the rest is dragged, and shows as pinned', async () => {

@@ -59,6 +59,8 @@ const CANVAS_SLACK = 64;
 /** How near (CSS pixels) the pointer must come to a node to grab it, and to a band to select it. */
 const NODE_PX = 11;
 const BAND_PX = 6;
+/** A node's grabbing range at most, as a share of the shortest band at it on screen (see `nodeAt`). */
+const NODE_SHARE = 0.3;
 
 /** Per-user posing state (never saved in the project). */
 export interface PoseState {
@@ -199,6 +201,8 @@ export class PoseWorkspace {
     new ResizeObserver(() => this.resize()).observe(sheet.element);
     store.subscribe((change) => {
       if (change.cause === 'replace') this.select(null, null);
+      // Its "Solved n frames, k flips to check" would stay over poses it no longer made.
+      if (change.cause === 'undo' && change.label === 'Solve sequence') this.ui.showProgress('done', 'The sequence solve was undone.');
       // A project without a skeleton (a new one, or a template undone) has nothing to pose, and
       // pose mode would keep the pen from drawing.
       if (this.state.enabled && !this.rig) this.setEnabled(false);
@@ -320,19 +324,40 @@ export class PoseWorkspace {
     return [px[0] * zoom + panX, px[1] * zoom + panY];
   }
 
-  /** The node nearest (x, y) (element CSS pixels) within grabbing range, or null. */
+  /**
+   * The node nearest (x, y) (element CSS pixels) within grabbing range, or null. The range shrinks
+   * to {@link NODE_SHARE} of the shortest band at the node as drawn, so a short band's middle
+   * selects the band: at the full range, half the bands of a new biped at the default zoom picked a
+   * joint instead, and R then flipped another limb.
+   */
   nodeAt(x: number, y: number): number | null {
     const rig = this.rig;
     const shown = this.display();
     if (!rig || !shown) return null;
+    const screen = shown.pose.positions.map((p) => this.screenOf(p, rig));
+    const reach = screen.map(() => NODE_PX);
+    for (const seg of rig.view.skeleton.segments) {
+      const a = screen[seg.a], b = screen[seg.b];
+      if (!a || !b) continue;
+      const share = NODE_SHARE * Math.hypot(b[0] - a[0], b[1] - a[1]);
+      reach[seg.a] = Math.min(reach[seg.a], share);
+      reach[seg.b] = Math.min(reach[seg.b], share);
+    }
     let best: number | null = null;
-    let bestD = NODE_PX;
-    shown.pose.positions.forEach((p, j) => {
-      const s = this.screenOf(p, rig);
+    let bestD = Infinity;
+    screen.forEach((s, j) => {
       const d = s ? Math.hypot(s[0] - x, s[1] - y) : Infinity;
-      if (d <= bestD) (best = j), (bestD = d);
+      if (d <= reach[j] && d < bestD) (best = j), (bestD = d);
     });
     return best;
+  }
+
+  /** Drops a node drag under way, as if it never happened; whether there was one. */
+  abandonDrag(): boolean {
+    if (!this.drag) return false;
+    this.cancelDrag();
+    this.refresh();
+    return true;
   }
 
   private segmentAt(x: number, y: number): number | null {
