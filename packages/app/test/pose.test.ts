@@ -429,7 +429,7 @@ describe('pose mode', () => {
     await app.page.mouse.up();
   });
 
-  it('stops a leg drawn too long at its full length and says so while dragging', async () => {
+  it('stops a leg drawn too long at its full length and says so while dragging and after', async () => {
     await load(unposed(), 0);
     const { joint, segment } = names(demo);
     const before = await shown();
@@ -445,6 +445,8 @@ describe('pose mode', () => {
     expect(live.tooLong).toContain(segment('leftHip', 'leftKnee'));
     expect(await app.page.locator('.pose-status').textContent()).toContain('Drawn too long: leftHip–leftKnee');
     await app.page.mouse.up();
+    await settle(app.page);
+    expect(await app.page.locator('.pose-status').textContent()).toContain('Drawn too long: leftHip–leftKnee');
     const p = positionsOf(demo, await poseOf(0));
     expect(lengthsKept(demo, p)).toBe(true);
     const at = sheetOf(p[knee]);

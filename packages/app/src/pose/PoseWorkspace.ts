@@ -6,6 +6,7 @@ import {
   projectPoint,
   residualPx,
   strainedSegments,
+  drawnTooLong,
   withSequencePoses,
   type PixelPoint,
   type ProjectDocument,
@@ -297,7 +298,8 @@ export class PoseWorkspace {
       pose,
       residualPx: residualPx(rig.problem.camera, pose.positions, drawn),
       strained: strainedSegments(rig.view.skeleton, pose.positions, lengthFloor(rig.problem)),
-      tooLong: [],
+      // Said of the stored pose too: after the drag only its residual was left, with no reason.
+      tooLong: pose.entry ? drawnTooLong(rig.problem, pose.positions, drawn) : [],
     };
   }
 

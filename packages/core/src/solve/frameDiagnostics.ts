@@ -1,6 +1,6 @@
-import { projectPoint, type CameraFrame } from '../camera/camera.ts';
-import { distance, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
-import type { Skeleton } from '../skeleton/skeleton.ts';
+import { pixelRay, projectPoint, type CameraFrame } from '../camera/camera.ts';
+import { distance, dot, sub, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
+import type { SegmentId, Skeleton } from '../skeleton/skeleton.ts';
 import type { SolveProblem, StrainedSegment } from './problem.ts';
 
 /** Relative length error above which a segment counts as strained. */
@@ -49,6 +49,31 @@ export function strainedSegments(skeleton: Skeleton, positions: WorldPoint[], fl
     const b = positions[seg.b];
     const l = distance(a, b);
     if (Math.abs(l - seg.length) > lengthTolerance(seg.length, a, b, floor)) out.push({ segment: s, length: l });
+  });
+  return out;
+}
+
+/** How much (a share of its length) further than its length a segment's drawn end may pass from its other end before it counts as drawn too long. */
+const TOO_LONG_SLACK = 1e-3;
+
+/**
+ * Segments drawn longer than they can be seen from where `positions` puts them: the viewing ray
+ * through one end's drawn point passes the other end, as posed, farther off than the segment is
+ * long, so no pose of that end reaches its drawing. What a stored pose says of its drawing, as the
+ * conversion's `too-long` does while a node is dragged.
+ */
+export function drawnTooLong(problem: SolveProblem, positions: WorldPoint[], targets: (PixelPoint | undefined)[]): SegmentId[] {
+  const out: SegmentId[] = [];
+  problem.skeleton.segments.forEach((seg, s) => {
+    const reach = seg.length * (1 + TOO_LONG_SLACK);
+    const misses = (from: WorldPoint, drawn: PixelPoint | undefined) => {
+      if (!drawn) return false;
+      const ray = pixelRay(problem.camera, drawn);
+      const v = sub(from, ray.origin);
+      const along = dot(v, ray.direction);
+      return Math.sqrt(Math.max(0, dot(v, v) - along * along)) > reach;
+    };
+    if (misses(positions[seg.a], targets[seg.b]) || misses(positions[seg.b], targets[seg.a])) out.push(s);
   });
   return out;
 }

@@ -3,6 +3,7 @@ import { projectPoint, type Camera } from '../camera/camera.ts';
 import { distance, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
 import { makeSkeleton } from '../skeleton/skeleton.ts';
 import { expectVecClose } from '../../test-support/closeTo.ts';
+import { drawnTooLong } from './frameDiagnostics.ts';
 import { greedyFrame } from './greedyFrame.ts';
 import { makeProblem, type FrameInput } from './problem.ts';
 import { refineFrame } from './refineFrame.ts';
@@ -101,6 +102,9 @@ describe('greedyFrame (the thesis InstantConversion)', () => {
     expect(sol.placedBy[2]).toBe('too-long');
     expectVecClose(sol.pose.positions[3], [1.5, 1, 0], 1e-12, 'c stops');
     expect(sol.residualPx).toBeGreaterThan(0);
+    // The stored pose says the same of its drawing later, without the conversion's record.
+    expect(drawnTooLong(problem, sol.pose.positions, targets)).toEqual([2]);
+    expect(drawnTooLong(problem, truth, project(problem, truth))).toEqual([]);
   });
 
   it('carries an undrawn joint rigidly with its placed neighbour', () => {
