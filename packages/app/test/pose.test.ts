@@ -729,7 +729,7 @@ describe('pose mode', () => {
     // A full solve of the flipped project, here in Node, lands on the same poses.
     expectWholeSolve(doc);
     // Undo takes back the re-solve, then the flip.
-    expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('Solve sequence');
+    expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe(`Carry the flip of ${name}`);
     await app.page.keyboard.press('Control+z');
     await settle(app.page);
     expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe(`Flip ${name}`);

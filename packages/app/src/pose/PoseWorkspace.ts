@@ -122,6 +122,8 @@ const SELECT_A_LIMB = 'Select a limb to flip: click its band, or a node below it
  */
 export class PoseWorkspace {
   state: PoseState = { enabled: false, point: null, segment: null, ghosts: true };
+  /** Undo labels of the steps sequence solves applied, so undoing one retires its message. */
+  private solveLabels = new Set<string>();
   readonly canvas: HTMLCanvasElement;
   readonly panel: HTMLElement;
   private ui: PosePanel;
@@ -203,7 +205,7 @@ export class PoseWorkspace {
     store.subscribe((change) => {
       if (change.cause === 'replace') this.select(null, null);
       // Its "Solved n frames, k flips to check" would stay over poses it no longer made.
-      if (change.cause === 'undo' && change.label === 'Solve sequence') this.ui.showProgress('done', 'The sequence solve was undone.');
+      if (change.cause === 'undo' && this.solveLabels.has(change.label)) this.ui.showProgress('done', 'The sequence solve was undone.');
       // A project without a skeleton (a new one, or a template undone) has nothing to pose, and
       // pose mode would keep the pen from drawing.
       if (this.state.enabled && !this.rig) this.setEnabled(false);
@@ -515,7 +517,7 @@ export class PoseWorkspace {
    */
   private carryFrom(before: ProjectDocument, what: string): boolean {
     const last = this.solved;
-    return last?.applied === before && this.carryConstraints(`Carried the ${what} through frames ${last.from + 1}–${last.to + 1}. `);
+    return last?.applied === before && this.carryConstraints(`Carried the ${what} through frames ${last.from + 1}–${last.to + 1}. `, `Carry the ${what}`);
   }
 
   /**
@@ -524,7 +526,7 @@ export class PoseWorkspace {
    * so only those limbs and what hangs off them are solved again. `lead` starts the message.
    * Returns whether it did.
    */
-  private carryConstraints(lead: string): boolean {
+  private carryConstraints(lead: string, label: string): boolean {
     const last = this.solved;
     const rig = this.rig;
     if (!last || !rig || this.solver.running) return false;
@@ -532,7 +534,7 @@ export class PoseWorkspace {
     const { indices, frames } = sequenceInput(rig, doc, last.from, last.to);
     const changed = changesSince(last, doc, indices, frames);
     if (!changed || (!changed.segments.length && !changed.pins)) return false;
-    void this.solveSequence(last.from, last.to, lead);
+    void this.solveSequence(last.from, last.to, lead, label);
     return true;
   }
 
@@ -620,9 +622,9 @@ export class PoseWorkspace {
    * flips and stabilising over the whole range, the animator's own flips and pins kept fixed.
    * Resolves when it has been applied (one undo step), refused or cancelled. Where only flips
    * changed since the last solve of the same drawings, it reuses that one (see {@link reuseOf}).
-   * `lead` starts the message it ends with.
+   * `lead` starts the message it ends with; `label` names its undo step (a carried flip's says so).
    */
-  async solveSequence(from = 0, to = this.store.document.frames.length - 1, lead = ''): Promise<string> {
+  async solveSequence(from = 0, to = this.store.document.frames.length - 1, lead = '', label = 'Solve sequence'): Promise<string> {
     const rig = this.rig;
     if (!rig) return 'No skeleton to solve.';
     if (this.solver.running) return 'A sequence solve is already running.';
@@ -663,7 +665,8 @@ export class PoseWorkspace {
     const next = withSequencePoses(now, rig.view, keep.map((k) => at.get(inputs.frameIds[k])!), keep.map((k) => result.frames[k].pose.positions));
     // The notes first: applying the poses redraws the panel and the limb track, which read them.
     for (const k of keep) this.noted.set(inputs.frameIds[k], { entry: next.scene.poses[inputs.frameIds[k]], skeleton: next.scene.skeleton, notes: reply.notes[k] });
-    this.store.apply('Solve sequence', () => next);
+    this.solveLabels.add(label);
+    this.store.apply(label, () => next);
     // A later flip re-solves from this only if it is what every drawing it solved now shows.
     this.solved = keep.length === inputs.frameIds.length ? { ...inputs, result, applied: this.store.document } : null;
     const redrawn = inputs.frameIds.length - keep.length;
@@ -681,7 +684,7 @@ export class PoseWorkspace {
       'done',
     );
     // Flips and pins made while it ran carry through in turn.
-    this.carryConstraints('Carried what was flipped or pinned while solving. ');
+    this.carryConstraints('Carried what was flipped or pinned while solving. ', 'Carry what was flipped or pinned while solving');
     return message;
   }
 
