@@ -153,7 +153,8 @@ export const importKeypointsVerb: Verb = {
     process.stderr.write(
       `${plural(imp.frames.length, 'frame')} of ${imp.layout} keypoints on a ${imp.imageSize.width}x${imp.imageSize.height} sheet${imp.imageSizeEstimated ? ' (estimated from the points; give --image-size)' : ''}` +
         `${missing ? `; ${missing} ${imp.crowded ? 'without the person followed' : 'with nobody detected'}` : ''}${imp.crowded ? `; ${imp.crowded} with several people, one followed through them` : ''}` +
-        `${imp.retaken.length ? `; the person followed lost, the largest in view taken instead at ${plural(imp.retaken.length, 'frame')} (first ${imp.frames[imp.retaken[0]].source})` : ''}${lengths}\n`,
+        `${imp.retaken.length ? `; the person followed lost, the largest in view taken instead at ${plural(imp.retaken.length, 'frame')} (first ${imp.frames[imp.retaken[0]].source})` : ''}` +
+        `${imp.resumed.length ? `; the person followed found again after frames unseen at ${plural(imp.resumed.length, 'frame')} (first ${imp.frames[imp.resumed[0]].source}): check it is the same person` : ''}${lengths}\n`,
     );
   },
 };

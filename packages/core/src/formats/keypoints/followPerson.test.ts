@@ -40,6 +40,20 @@ describe('followPerson (one person through a pose estimator\'s frames)', () => {
     expect(keypoints[14]).toBe(other);
   });
 
+  it('says where it found the person again after a few frames unseen: who stands there may be someone else', () => {
+    // The subject walks right and leaves the picture for six frames; a bystander of a size stands
+    // where the subject would be by then, and is taken (keypoints cannot tell them apart), but now
+    // the frame is reported. A frame or two unseen, as estimators drop people, is not.
+    const subject = (t: number) => person(100 + 10 * t, 100);
+    const bystander = person(100 + 10 * 10, 100);
+    const frames = [...Array.from({ length: 4 }, (_, t) => frame(subject(t))), ...Array.from({ length: 6 }, () => frame()), frame(bystander), frame(bystander)];
+    const { keypoints, resumed, retaken } = followPerson(frames, 0.3);
+    expect(keypoints[10]).toBe(bystander);
+    expect([resumed, retaken]).toEqual([[10], []]);
+    const blink = [frame(subject(0)), frame(subject(1)), frame(), frame(), frame(subject(4))];
+    expect(followPerson(blink, 0.3).resumed).toEqual([]);
+  });
+
   it('reads only keypoints confident enough, and takes nobody from a frame of people with none', () => {
     const faint = person(0, 0, 3, 0.1);
     const { keypoints } = followPerson([frame(faint, person(400, 100)), frame(person(0, 0, 3, 0.1))], 0.3);

@@ -6,6 +6,12 @@ export interface FollowedPerson {
   crowded: number;
   /** Frames where, the person followed lost, the largest in view was taken instead: maybe someone else. */
   retaken: number[];
+  /**
+   * Frames where the person followed was found again after {@link RESUME_GAP} frames or more
+   * unseen: the nearest person where they should be by then, who may be someone else (a bystander
+   * standing where the subject left the picture).
+   */
+  resumed: number[];
 }
 
 /** Fewest keypoints confident in both frames for a person to be matched to the one followed. */
@@ -15,6 +21,8 @@ const MAX_STEP = 0.5;
 
 /** Frames the followed person may go unmatched before the largest person in view is taken instead. */
 const MAX_MISSED = 10;
+/** Frames unseen after which finding the person again is reported: estimators drop a frame or two of anyone now and then. */
+const RESUME_GAP = 3;
 
 /**
  * The person a pose estimator saw, followed through the frames: estimators list the people of
@@ -25,7 +33,8 @@ const MAX_MISSED = 10;
  * distance over the keypoints both have confident, in units of the last one's size — and nobody
  * where no one is within {@link MAX_STEP} of a size (the subject out of view, or hidden while
  * someone else is seen). After {@link MAX_MISSED} frames without them, the largest
- * person in view is taken again, as at the start.
+ * person in view is taken again, as at the start. Both a retake and a person found again after a
+ * few frames unseen are reported: keypoints alone cannot tell who is who.
  */
 export function followPerson(frames: RawKeypointFrame[], threshold: number): FollowedPerson {
   let last: RawKeypoint[] | null = null;
@@ -33,6 +42,7 @@ export function followPerson(frames: RawKeypointFrame[], threshold: number): Fol
   let missed = 0;
   let crowded = 0;
   const retaken: number[] = [];
+  const resumed: number[] = [];
   const keypoints = frames.map(({ people }, t) => {
     if (people.length > 1) crowded++;
     let chosen: RawKeypoint[] | null = null;
@@ -52,12 +62,13 @@ export function followPerson(frames: RawKeypointFrame[], threshold: number): Fol
         const d = meanDistance(expected, person, threshold);
         if (d !== null && d / size <= nearest) [nearest, chosen] = [d / size, person];
       }
+      if (chosen && missed >= RESUME_GAP) resumed.push(t);
     }
     if (chosen) [before, last, missed] = [missed === 0 ? last : null, chosen, 0];
     else missed++;
     return chosen;
   });
-  return { keypoints, crowded, retaken };
+  return { keypoints, crowded, retaken, resumed };
 }
 
 /**
