@@ -340,8 +340,8 @@ export class InterchangePanel {
       const estimated = r.imported?.imageSizeEstimated ? ' (the image size was estimated from the points; give it for an exact camera)' : '';
       const fitted = r.proportions === 'fitted' ? ', its limb lengths fitted to them' : '';
       // Keypoints cannot tell people apart: where the person followed changed hands, say where.
-      const switched = r.imported ? [...r.imported.retaken, ...r.imported.resumed].sort((a, b) => a - b) : [];
-      const check = switched.length ? ` Check frame${switched.length > 1 ? 's' : ''} ${switched.map((t) => t + 1).join(', ')}: the person followed was lost just before, and whoever was taken there may be someone else.` : '';
+      const switched = r.imported ? [...r.imported.retaken, ...r.imported.doubtful].sort((a, b) => a - b) : [];
+      const check = switched.length ? ` Check frame${switched.length > 1 ? 's' : ''} ${switched.map((t) => t + 1).join(', ')}: the person taken there may be someone else than the one followed before.` : '';
       this.host.notify(`Imported ${made.frames.length} frames of keypoints as targets on the ${own ? 'project’s skeleton' : 'biped'}${fitted}, ready to lift${estimated}.${check} Undo brings your work back.`);
       return null;
     });

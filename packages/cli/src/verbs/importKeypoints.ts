@@ -154,7 +154,7 @@ export const importKeypointsVerb: Verb = {
       `${plural(imp.frames.length, 'frame')} of ${imp.layout} keypoints on a ${imp.imageSize.width}x${imp.imageSize.height} sheet${imp.imageSizeEstimated ? ' (estimated from the points; give --image-size)' : ''}` +
         `${missing ? `; ${missing} ${imp.crowded ? 'without the person followed' : 'with nobody detected'}` : ''}${imp.crowded ? `; ${imp.crowded} with several people, one followed through them` : ''}` +
         `${imp.retaken.length ? `; the person followed lost, the largest in view taken instead at ${plural(imp.retaken.length, 'frame')} (first ${imp.frames[imp.retaken[0]].source})` : ''}` +
-        `${imp.resumed.length ? `; the person followed found again after frames unseen at ${plural(imp.resumed.length, 'frame')} (first ${imp.frames[imp.resumed[0]].source}): check it is the same person` : ''}${lengths}\n`,
+        `${imp.doubtful.length ? `; the person taken may be someone else at ${plural(imp.doubtful.length, 'frame')} (first ${imp.frames[imp.doubtful[0]].source}: found after frames unseen, or far from where the one followed should be)` : ''}${lengths}\n`,
     );
   },
 };

@@ -40,18 +40,22 @@ describe('followPerson (one person through a pose estimator\'s frames)', () => {
     expect(keypoints[14]).toBe(other);
   });
 
-  it('says where it found the person again after a few frames unseen: who stands there may be someone else', () => {
+  it('says where the person it takes may be someone else: found again after a few frames unseen, or half a size from where they should be', () => {
     // The subject walks right and leaves the picture for six frames; a bystander of a size stands
     // where the subject would be by then, and is taken (keypoints cannot tell them apart), but now
     // the frame is reported. A frame or two unseen, as estimators drop people, is not.
     const subject = (t: number) => person(100 + 10 * t, 100);
     const bystander = person(100 + 10 * 10, 100);
     const frames = [...Array.from({ length: 4 }, (_, t) => frame(subject(t))), ...Array.from({ length: 6 }, () => frame()), frame(bystander), frame(bystander)];
-    const { keypoints, resumed, retaken } = followPerson(frames, 0.3);
+    const { keypoints, doubtful, retaken } = followPerson(frames, 0.3);
     expect(keypoints[10]).toBe(bystander);
-    expect([resumed, retaken]).toEqual([[10], []]);
+    expect([doubtful, retaken]).toEqual([[10], []]);
     const blink = [frame(subject(0)), frame(subject(1)), frame(), frame(), frame(subject(4))];
-    expect(followPerson(blink, 0.3).resumed).toEqual([]);
+    expect(followPerson(blink, 0.3).doubtful).toEqual([]);
+    // The subject gone in frame 4 with nobody missed: the one taken stands half a size (157 of
+    // 316 px) from where the subject should be.
+    const swapped = [...Array.from({ length: 4 }, (_, t) => frame(subject(t), person(170 + 127, 100))), frame(person(170 + 127, 100))];
+    expect(followPerson(swapped, 0.3).doubtful).toEqual([4]);
   });
 
   it('reads only keypoints confident enough, and takes nobody from a frame of people with none', () => {

@@ -7,11 +7,11 @@ export interface FollowedPerson {
   /** Frames where, the person followed lost, the largest in view was taken instead: maybe someone else. */
   retaken: number[];
   /**
-   * Frames where the person followed was found again after {@link RESUME_GAP} frames or more
-   * unseen: the nearest person where they should be by then, who may be someone else (a bystander
-   * standing where the subject left the picture).
+   * Frames where the person taken, the nearest to where the one followed should be, may be someone
+   * else: found after {@link RESUME_GAP} frames or more unseen, or {@link JUMP_STEP} of a size or
+   * more from where they should be (a bystander standing where the subject left the picture).
    */
-  resumed: number[];
+  doubtful: number[];
 }
 
 /** Fewest keypoints confident in both frames for a person to be matched to the one followed. */
@@ -23,6 +23,8 @@ const MAX_STEP = 0.5;
 const MAX_MISSED = 10;
 /** Frames unseen after which finding the person again is reported: estimators drop a frame or two of anyone now and then. */
 const RESUME_GAP = 3;
+/** A match this far (in sizes) from where the person should be is reported: people move a few hundredths of their size a frame. */
+const JUMP_STEP = 0.25;
 
 /**
  * The person a pose estimator saw, followed through the frames: estimators list the people of
@@ -33,8 +35,8 @@ const RESUME_GAP = 3;
  * distance over the keypoints both have confident, in units of the last one's size — and nobody
  * where no one is within {@link MAX_STEP} of a size (the subject out of view, or hidden while
  * someone else is seen). After {@link MAX_MISSED} frames without them, the largest
- * person in view is taken again, as at the start. Both a retake and a person found again after a
- * few frames unseen are reported: keypoints alone cannot tell who is who.
+ * person in view is taken again, as at the start. Both a retake and a match that may be someone
+ * else ({@link FollowedPerson.doubtful}) are reported: keypoints alone cannot tell who is who.
  */
 export function followPerson(frames: RawKeypointFrame[], threshold: number): FollowedPerson {
   let last: RawKeypoint[] | null = null;
@@ -42,7 +44,7 @@ export function followPerson(frames: RawKeypointFrame[], threshold: number): Fol
   let missed = 0;
   let crowded = 0;
   const retaken: number[] = [];
-  const resumed: number[] = [];
+  const doubtful: number[] = [];
   const keypoints = frames.map(({ people }, t) => {
     if (people.length > 1) crowded++;
     let chosen: RawKeypoint[] | null = null;
@@ -62,13 +64,13 @@ export function followPerson(frames: RawKeypointFrame[], threshold: number): Fol
         const d = meanDistance(expected, person, threshold);
         if (d !== null && d / size <= nearest) [nearest, chosen] = [d / size, person];
       }
-      if (chosen && missed >= RESUME_GAP) resumed.push(t);
+      if (chosen && (missed >= RESUME_GAP || nearest >= JUMP_STEP)) doubtful.push(t);
     }
     if (chosen) [before, last, missed] = [missed === 0 ? last : null, chosen, 0];
     else missed++;
     return chosen;
   });
-  return { keypoints, crowded, retaken, resumed };
+  return { keypoints, crowded, retaken, doubtful };
 }
 
 /**

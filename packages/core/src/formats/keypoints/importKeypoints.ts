@@ -54,8 +54,8 @@ export interface KeypointImport {
   crowded: number;
   /** Frames where the person followed had been lost and the largest in view was taken instead. */
   retaken: number[];
-  /** Frames where the person followed was found again after a few frames unseen (see {@link followPerson}). */
-  resumed: number[];
+  /** Frames where the person taken may not be the one followed before (see {@link followPerson}). */
+  doubtful: number[];
   frames: {
     /** File name, `file#index`, or COCO image id. */
     source: string;
@@ -145,7 +145,7 @@ export function importKeypoints(files: KeypointFile[], format: KeypointFormat, o
       error: `${f.source}: ${joints[k]} at (${u}, ${v}) lies more than a frame outside the ${imageSize.width}x${imageSize.height} image${opts.imageSize ? '' : ' (its size estimated from the points: give the image size)'}`,
     };
   }
-  return { ok: true, value: { layout, joints, imageSize, imageSizeEstimated: !opts.imageSize, frames, crowded: followed.crowded, retaken: followed.retaken, resumed: followed.resumed } };
+  return { ok: true, value: { layout, joints, imageSize, imageSizeEstimated: !opts.imageSize, frames, crowded: followed.crowded, retaken: followed.retaken, doubtful: followed.doubtful } };
 }
 
 /** The first alternative whose sources are all confident, as their weighted mean; else null. */
