@@ -1040,17 +1040,32 @@ describe('pose mode', () => {
     for (let i = 0; i < 3; i++) await page.mouse.wheel(0, 240);
     await settle(page);
     const zoom = (await placement(page)).zoom;
-    // The shortest band on screen, a few nodes' width long: its middle used to grab an end.
+    // The shortest band on screen at least 10 px long, under two nodes' grabbing range: its
+    // middle used to grab an end. (On a shorter one a press is within 4 px of a node, which wins.)
     const drawnLength = (i: number) => {
       const a = s.targets[sk.skeleton.segments[i].a], b = s.targets[sk.skeleton.segments[i].b];
       return a && b ? Math.hypot(b[0] - a[0], b[1] - a[1]) * zoom : Infinity;
     };
-    const shortest = sk.skeleton.segments.map((_, i) => i).sort((i, j) => drawnLength(i) - drawnLength(j))[0];
+    const mid = (i: number): PixelPoint => {
+      const a = s.targets[sk.skeleton.segments[i].a]!, b = s.targets[sk.skeleton.segments[i].b]!;
+      return [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2];
+    };
+    // …and with no other node drawn over its middle.
+    const clear = (i: number) => s.targets.every((t) => !t || Math.hypot(t[0] - mid(i)[0], t[1] - mid(i)[1]) * zoom > 4);
+    const shortest = sk.skeleton.segments.map((_, i) => i).filter((i) => drawnLength(i) >= 10 && clear(i)).sort((i, j) => drawnLength(i) - drawnLength(j))[0];
     expect(drawnLength(shortest)).toBeLessThan(22);
     const { a, b } = sk.skeleton.segments[shortest];
-    const middle = await client([(s.targets[a]![0] + s.targets[b]![0]) / 2, (s.targets[a]![1] + s.targets[b]![1]) / 2]);
+    const middle = await client(mid(shortest));
     await page.mouse.click(middle.x, middle.y);
     expect(await page.evaluate(() => window.__flipbook3d!.app.pose.state)).toMatchObject({ point: null, segment: shortest });
+    // Its ends are still easy to grab: 7 px off a node, square to the band, takes the node (a
+    // range shrunk with the band left 1.6 px at a new biped's ankles).
+    const end = await client(s.targets[a]!);
+    const other = await client(s.targets[b]!);
+    const across = [-(other.y - end.y), other.x - end.x];
+    const n = Math.hypot(across[0], across[1]);
+    await page.mouse.click(end.x + (7 * across[0]) / n, end.y + (7 * across[1]) / n);
+    expect(await page.evaluate(() => window.__flipbook3d!.app.pose.state)).toMatchObject({ point: a, segment: null });
     // A drag under way, then Ctrl+Z: the drag is gone and the edit before it stays.
     await page.keyboard.press('k');
     const before = await documentOf(page);

@@ -60,8 +60,8 @@ const CANVAS_SLACK = 64;
 /** How near (CSS pixels) the pointer must come to a node to grab it, and to a band to select it. */
 const NODE_PX = 11;
 const BAND_PX = 6;
-/** A node's grabbing range at most, as a share of the shortest band at it on screen (see `nodeAt`). */
-const NODE_SHARE = 0.3;
+/** A press this near a node (CSS pixels) grabs it even on a band's middle (see `pickAt`). */
+const NODE_CORE_PX = 4;
 
 /** Per-user posing state (never saved in the project). */
 export interface PoseState {
@@ -328,30 +328,17 @@ export class PoseWorkspace {
     return [px[0] * zoom + panX, px[1] * zoom + panY];
   }
 
-  /**
-   * The node nearest (x, y) (element CSS pixels) within grabbing range, or null. The range shrinks
-   * to {@link NODE_SHARE} of the shortest band at the node as drawn, so a short band's middle
-   * selects the band: at the full range, half the bands of a new biped at the default zoom picked a
-   * joint instead, and R then flipped another limb.
-   */
+  /** The node nearest (x, y) (element CSS pixels) within grabbing range, or null. */
   nodeAt(x: number, y: number): number | null {
     const rig = this.rig;
     const shown = this.display();
     if (!rig || !shown) return null;
-    const screen = shown.pose.positions.map((p) => this.screenOf(p, rig));
-    const reach = screen.map(() => NODE_PX);
-    for (const seg of rig.view.skeleton.segments) {
-      const a = screen[seg.a], b = screen[seg.b];
-      if (!a || !b) continue;
-      const share = NODE_SHARE * Math.hypot(b[0] - a[0], b[1] - a[1]);
-      reach[seg.a] = Math.min(reach[seg.a], share);
-      reach[seg.b] = Math.min(reach[seg.b], share);
-    }
     let best: number | null = null;
-    let bestD = Infinity;
-    screen.forEach((s, j) => {
+    let bestD = NODE_PX;
+    shown.pose.positions.forEach((p, j) => {
+      const s = this.screenOf(p, rig);
       const d = s ? Math.hypot(s[0] - x, s[1] - y) : Infinity;
-      if (d <= reach[j] && d < bestD) (best = j), (bestD = d);
+      if (d <= bestD) (best = j), (bestD = d);
     });
     return best;
   }
@@ -364,11 +351,12 @@ export class PoseWorkspace {
     return true;
   }
 
-  private segmentAt(x: number, y: number): number | null {
+  /** The band nearest (x, y) within selecting range, and where along it (0 at its first end, 1 at its second), or null. */
+  private bandAt(x: number, y: number): { segment: number; along: number } | null {
     const rig = this.rig;
     const shown = this.display();
     if (!rig || !shown) return null;
-    let best: number | null = null;
+    let best: { segment: number; along: number } | null = null;
     let bestD = BAND_PX;
     rig.view.skeleton.segments.forEach((seg, i) => {
       const a = this.screenOf(shown.pose.positions[seg.a], rig);
@@ -379,9 +367,26 @@ export class PoseWorkspace {
       const l2 = dx * dx + dy * dy || 1;
       const t = Math.max(0, Math.min(1, ((x - a[0]) * dx + (y - a[1]) * dy) / l2));
       const d = Math.hypot(x - a[0] - t * dx, y - a[1] - t * dy);
-      if (d <= bestD) (best = i), (bestD = d);
+      if (d <= bestD) (best = { segment: i, along: t }), (bestD = d);
     });
     return best;
+  }
+
+  /**
+   * What a press at (x, y) takes: the node within grabbing range, unless the press is on the
+   * middle half of a band and not right on the node — a band shorter than two grabbing ranges on
+   * screen is otherwise all node, and half a new biped's bands at the default zoom picked a joint
+   * (R then flipped another limb). Shrinking the nodes' range instead made them hard to grab
+   * (1.6 px at a new biped's ankles).
+   */
+  private pickAt(x: number, y: number): { joint: number | null; segment: number | null } {
+    const joint = this.nodeAt(x, y);
+    const band = this.bandAt(x, y);
+    if (joint === null) return { joint, segment: band?.segment ?? null };
+    const rig = this.rig!;
+    const at = this.screenOf(this.display()!.pose.positions[joint], rig)!;
+    const onMiddle = band && band.along > 0.25 && band.along < 0.75 && Math.hypot(at[0] - x, at[1] - y) > NODE_CORE_PX;
+    return onMiddle ? { joint: null, segment: band.segment } : { joint, segment: null };
   }
 
   private local(e: PointerEvent): [number, number] {
@@ -403,7 +408,7 @@ export class PoseWorkspace {
     // Panning (Space, middle button), the other buttons and the pen's eraser go on to the light table.
     if (e.button !== 0 || this.spaceHeld || (e.buttons & 32) !== 0) return;
     const [x, y] = this.local(e);
-    const joint = this.nodeAt(x, y);
+    const { joint, segment } = this.pickAt(x, y);
     // One finger on a node poses it; elsewhere, or once a pen is in use (fingers then only
     // navigate), a finger goes on to the light table, which pans with it in pose mode.
     if (e.pointerType === 'touch' && (joint === null || this.sheet.penSeen)) return;
@@ -411,7 +416,7 @@ export class PoseWorkspace {
     e.preventDefault();
     const shown = this.display();
     if (joint === null || !shown) {
-      this.select(null, this.segmentAt(x, y));
+      this.select(null, segment);
       this.refresh();
       return;
     }
