@@ -183,10 +183,14 @@ export class App {
     });
     this.bindKeys();
     this.bindDrop();
-    // A picked menu keeps the focus, and with it the shortcuts: → after choosing a 3D view's
-    // camera changed the camera again instead of the frame.
+    // A menu picked with the pointer keeps the focus, and with it the shortcuts: → after choosing
+    // a 3D view's camera changed the camera again instead of the frame. One worked from the
+    // keyboard keeps it, so the arrows step on through its options.
+    let pressed: EventTarget | null = null;
+    this.root.addEventListener('pointerdown', (e) => (pressed = e.target instanceof HTMLSelectElement ? e.target : null), true);
     this.root.addEventListener('change', (e) => {
-      if (e.target instanceof HTMLSelectElement) e.target.blur();
+      if (e.target instanceof HTMLSelectElement && e.target === pressed) e.target.blur();
+      pressed = null;
     });
   }
 
@@ -277,6 +281,16 @@ export class App {
     const f = this.store.document.frames[this.session.state.frame];
     this.chooseTool('select');
     this.session.set({ selection: new Set([...f.layers.rough.strokes, ...f.layers.clean.strokes].map((s) => s.id)) });
+  }
+
+  /**
+   * Whether an erase, a stroke move or another drag-long edit is under way, saying so: undone
+   * halfway, its half-edit became an undo step of its own and every later move of it threw.
+   */
+  private midGesture(): boolean {
+    if (!this.store.inGesture) return false;
+    this.toast.show('Let go first: Undo then takes back the whole drag.');
+    return true;
   }
 
   /**
@@ -475,6 +489,19 @@ export class App {
     this.session.set({ onion: { ...this.session.state.onion, enabled: !this.session.state.onion.enabled } });
   }
 
+  /** The dialog in front, if any. */
+  private openDialog(): 'shot' | 'interchange' | 'help' | null {
+    if (!this.costume.shot.element.hidden) return 'shot';
+    if (!this.interchange.element.hidden) return 'interchange';
+    return this.session.state.helpOpen ? 'help' : null;
+  }
+
+  private closeDialog(dialog: 'shot' | 'interchange' | 'help'): void {
+    if (dialog === 'shot') this.costume.shot.close();
+    else if (dialog === 'interchange') this.interchange.close();
+    else this.session.set({ helpOpen: false });
+  }
+
   private toggleHelp(): void {
     this.session.set({ helpOpen: !this.session.state.helpOpen });
   }
@@ -534,8 +561,8 @@ export class App {
       { id: 'thinner', group: 'Draw', label: 'Thinner pen', keys: ['['], run: () => this.session.set({ size: Math.max(1, s().size - 1) }) },
       { id: 'thicker', group: 'Draw', label: 'Thicker pen', keys: [']'], run: () => this.session.set({ size: Math.min(40, s().size + 1) }) },
       // During a node drag, Undo drops the drag: undoing the edit before it, the drag's release put it back.
-      { id: 'undo', group: 'Edit', label: 'Undo', keys: ['Mod+Z'], run: () => this.pose.abandonDrag() || this.store.undo() },
-      { id: 'redo', group: 'Edit', label: 'Redo', keys: ['Mod+Shift+Z', 'Mod+Y'], run: () => this.store.redo() },
+      { id: 'undo', group: 'Edit', label: 'Undo', keys: ['Mod+Z'], run: () => this.pose.abandonDrag() || (this.midGesture() ? undefined : this.store.undo()) },
+      { id: 'redo', group: 'Edit', label: 'Redo', keys: ['Mod+Shift+Z', 'Mod+Y'], run: () => this.midGesture() || this.store.redo() },
       { id: 'selectAll', group: 'Edit', label: 'Select all strokes in the frame', keys: ['Mod+A'], run: () => this.selectAll() },
       { id: 'deleteStrokes', group: 'Edit', label: 'Delete selected strokes', keys: ['Delete', 'Backspace'], run: () => this.deleteSelection() },
       { id: 'deselect', group: 'Edit', label: 'Deselect / close help', keys: ['Escape'], run: () => this.session.set({ selection: new Set(), helpOpen: false }) },
@@ -558,6 +585,16 @@ export class App {
     window.addEventListener('keydown', (e) => {
       if (isTyping(e)) return;
       const cmd = this.commands.find((c) => c.keys.some((k) => matches(k, e)));
+      // An open dialog keeps the shortcuts from the project behind it (N added frames under the
+      // Shot dialog): Escape closes it, and the help's own key closes the help.
+      const dialog = this.openDialog();
+      if (dialog) {
+        if (e.key === 'Escape' || (dialog === 'help' && cmd?.id === 'help')) {
+          e.preventDefault();
+          this.closeDialog(dialog);
+        }
+        return;
+      }
       if (!cmd) return;
       e.preventDefault();
       // Auto-repeat is ignored: held flip keys scan at the scene's frame rate, not the OS rate.

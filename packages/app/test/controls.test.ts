@@ -32,13 +32,26 @@ describe('the editor\'s controls in Chromium, as an animator meets them in the f
     const { page } = app;
     // The demo opens posed beside one 3D view.
     const picker = page.locator('.view3d-kind').first();
-    await picker.focus();
+    // Pressed, then an option picked (headless Chromium's popup takes no clicks, so the pick is
+    // made as a script would).
+    const box = (await picker.boundingBox())!;
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    await page.mouse.down();
+    await page.mouse.up();
+    await page.keyboard.press('Escape');
     await picker.selectOption('front');
     const before = (await sessionOf(page)).frame;
     await page.keyboard.press('ArrowRight');
     expect((await sessionOf(page)).frame).toBe(before + 1);
     expect(await picker.inputValue()).toBe('front');
     await page.keyboard.press('ArrowLeft');
+    // Worked from the keyboard it keeps the focus, and the arrows step on through its options.
+    await picker.focus();
+    await page.keyboard.press('ArrowDown');
+    const once = await picker.inputValue();
+    await page.keyboard.press('ArrowDown');
+    expect(await picker.inputValue()).not.toBe(once);
+    expect((await sessionOf(page)).frame).toBe(before);
   });
 
   it('asks before a 3D view becomes the drawing camera over posed drawings, and says what it did', async () => {
@@ -93,6 +106,53 @@ describe('the editor\'s controls in Chromium, as an animator meets them in the f
     await drawAcross();
     expect(await strokes()).toBe(before + 1);
     await page.keyboard.press('Control+z');
+  });
+
+  it('keeps the shortcuts from the project behind an open dialog, and Escape closes each', async () => {
+    const { page } = app;
+    const frames = async () => (await documentOf(page)).frames.length;
+    const n = await frames();
+    const dialogs: [string, () => Promise<void>][] = [
+      ['.shot-dialog', () => page.locator('button[data-action="open-shot"]').click()],
+      ['.interchange', () => page.click('button[aria-label="Import and export"]')],
+      ['.help', () => page.keyboard.press('?')],
+    ];
+    for (const [selector, open] of dialogs) {
+      await open();
+      expect(await page.locator(selector).isVisible()).toBe(true);
+      // N used to add a frame under the Shot dialog.
+      await page.keyboard.press('n');
+      expect(await frames()).toBe(n);
+      await page.keyboard.press('Escape');
+      expect(await page.locator(selector).isHidden()).toBe(true);
+    }
+  });
+
+  it('refuses Ctrl+Z halfway through an erase, and the erase ends as one undo step', async () => {
+    const { page } = app;
+    const errors: string[] = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    await page.keyboard.press('b');
+    await drawAcross();
+    const drawn = await strokes();
+    await page.keyboard.press('e');
+    const pl = await placement(page);
+    const a = toClient(pl, 450, 120), b = toClient(pl, 450, 340);
+    await page.mouse.move(a.x, a.y);
+    await page.mouse.down();
+    await page.mouse.move((a.x + b.x) / 2, (a.y + b.y) / 2, { steps: 4 });
+    await page.keyboard.press('Control+z');
+    expect(await toasts()).toContain('Let go first');
+    await page.mouse.move(b.x, b.y, { steps: 4 });
+    await page.mouse.up();
+    // Cut in two by the eraser, the half-erase never an undo step of its own, and nothing thrown.
+    expect(await strokes()).toBe(drawn + 1);
+    expect(errors).toEqual([]);
+    await page.keyboard.press('Control+z');
+    expect(await strokes()).toBe(drawn);
+    await page.keyboard.press('Control+z');
+    expect(await strokes()).toBe(drawn - 1);
+    await page.keyboard.press('b');
   });
 
   it('starts a new project as one undo step, out of pose mode, and its pose panel follows the skeleton that comes', async () => {

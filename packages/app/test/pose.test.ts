@@ -857,7 +857,10 @@ describe('pose mode', () => {
     // Undoing the solve takes its notes away with its poses, and its message with them.
     await app.page.keyboard.press('Control+z');
     await expect.poll(() => checks.textContent()).toBe('');
-    expect(await app.page.locator('.pose-message').textContent()).toBe('The sequence solve was undone.');
+    expect(await app.page.locator('.pose-message').textContent()).toBe('Undid “Solve sequence”.');
+    await app.page.keyboard.press('Control+Shift+z');
+    expect(await app.page.locator('.pose-message').textContent()).toBe('Redid “Solve sequence”.');
+    await expect.poll(() => checks.textContent()).toMatch(/^Check the flip of /);
   });
 
   it('makes inbetweens between two keys, eases them, retimes a key by dragging it on the timeline, and plays the 3D motion in every view', async () => {

@@ -205,7 +205,9 @@ export class PoseWorkspace {
     store.subscribe((change) => {
       if (change.cause === 'replace') this.select(null, null);
       // Its "Solved n frames, k flips to check" would stay over poses it no longer made.
-      if (change.cause === 'undo' && this.solveLabels.has(change.label)) this.ui.showProgress('done', 'The sequence solve was undone.');
+      if ((change.cause === 'undo' || change.cause === 'redo') && this.solveLabels.has(change.label)) {
+        this.ui.showProgress('done', `${change.cause === 'undo' ? 'Undid' : 'Redid'} “${change.label}”.`);
+      }
       // A project without a skeleton (a new one, or a template undone) has nothing to pose, and
       // pose mode would keep the pen from drawing.
       if (this.state.enabled && !this.rig) this.setEnabled(false);

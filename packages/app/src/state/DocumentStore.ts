@@ -99,6 +99,11 @@ export class DocumentStore {
     this.emit('gesture', 'cancel');
   }
 
+  /** Whether a gesture (a drag-long edit) is under way. */
+  get inGesture(): boolean {
+    return this.gestureBase !== null;
+  }
+
   get canUndo(): boolean {
     return this.undoStack.length > 0;
   }
