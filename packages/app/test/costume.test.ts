@@ -122,6 +122,34 @@ describe('costume', () => {
     expect(await page.locator('.object-key').count()).toBe(3);
   });
 
+  it('keeps each key field committed with Enter: ease in, ease out and tension one after another, and keys what was typed', async () => {
+    const { page } = app;
+    await gotoFrame(0);
+    await page.locator('select.costume-kind').selectOption('sphere');
+    await page.locator('[data-action=add-object]').click();
+    const id = await selectedId();
+    await page.locator('[data-key=position]').click();
+    // Each used to put the one before back: the editor's other fields still held the key as it was.
+    for (const [field, value] of [['easeIn', '0.5'], ['easeOut', '0.7'], ['tension', '0.3']]) {
+      const input = page.locator(`input[data-field=${field}]`);
+      await input.fill(value);
+      await input.press('Enter');
+    }
+    const key = () => documentOf(page).then((d) => d.scene.objects.find((o) => o.id === id)!.tracks.position[0]);
+    expect(await key()).toMatchObject({ easeIn: 0.5, easeOut: 0.7, tension: 0.3 });
+    // Two drawings on (the field let go of first, as a click elsewhere would), y typed with Enter
+    // keys the position there, and the key button says so at once.
+    await page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
+    await gotoFrame(2);
+    const y = page.locator('input[data-field="position.1"]');
+    await y.fill('2');
+    await y.press('Enter');
+    await expect.poll(() => page.locator('[data-key=position]').textContent()).toBe('◆ position');
+    const track = (await documentOf(page)).scene.objects.find((o) => o.id === id)!.tracks.position;
+    expect(track.map((k) => k.value[1])).toEqual([expect.any(Number), 2]);
+    expect(await y.evaluate((el) => el === document.activeElement)).toBe(true);
+  });
+
   it('exports the shot as WebM through WebCodecs: its own metadata gives the frame size, every screen frame, and each frame\'s exact time at the scene\'s rate', async () => {
     const { page } = app;
     await page.locator('[data-action=open-shot]').click();

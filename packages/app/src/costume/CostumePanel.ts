@@ -101,6 +101,28 @@ export class CostumePanel {
     store.subscribe(() => this.refresh());
     session.subscribe((_, changed) => changed.has('frame') && this.refresh());
     costume.subscribe(() => this.refresh());
+    // A field committed with Enter keeps the focus, and refresh leaves a focused field alone, so
+    // the editor went on showing the object as it was (a key button ◇ over a key just made).
+    // After a field's change that edited the project, once the focus has settled, the editor is
+    // rebuilt and the focus put back where it is — if it is on a field (Enter keeps it, Tab moves
+    // it on): not under a press on a button, which the rebuild would take away before its click.
+    // (Caught before the field's own handler, to see whether that edits; a field that only holds
+    // a value for a button, such as the snap radius, keeps what was typed.)
+    this.body.addEventListener(
+      'change',
+      (e) => {
+        if (!(e.target instanceof HTMLInputElement)) return;
+        const before = this.store.document;
+        setTimeout(() => {
+          const now = document.activeElement;
+          if (this.store.document === before || !(now instanceof HTMLInputElement) || !this.body.contains(now) || !now.dataset.field) return;
+          const field = now.dataset.field;
+          this.refresh(true);
+          this.body.querySelector<HTMLElement>(`[data-field="${field}"]`)?.focus();
+        });
+      },
+      true,
+    );
     this.refresh();
   }
 
@@ -115,10 +137,10 @@ export class CostumePanel {
     return drawingStart(this.store.document, this.session.state.frame);
   }
 
-  /** Rebuilds the list and editor, unless the user is typing in them. */
-  refresh(): void {
+  /** Rebuilds the list and editor, unless the user is typing in them (and not `force`d). */
+  refresh(force = false): void {
     const focused = document.activeElement;
-    if (focused instanceof HTMLInputElement && this.body.contains(focused) && (focused.type === 'text' || focused.type === 'number')) return;
+    if (!force && focused instanceof HTMLInputElement && this.body.contains(focused) && (focused.type === 'text' || focused.type === 'number')) return;
     const doc = this.store.document;
     const sel = doc.scene.objects.find((o) => o.id === this.costume.state.selected) ?? null;
     const list = h(
@@ -144,6 +166,10 @@ export class CostumePanel {
   private editor(doc: ProjectDocument, o: SceneObject): HTMLElement {
     const t = this.time;
     const id = o.id;
+    // The object as it is now, for what a control writes: the editor is not rebuilt while a field
+    // has focus (a field committed with Enter keeps it), and writing from `o` put back what the
+    // edits since had changed (ease in set, then ease out set, put ease in back).
+    const cur = () => this.store.document.scene.objects.find((x) => x.id === id) ?? o;
     const edit = (label: string, patch: Partial<SceneObject>) => this.actions.edit(label, (d) => updateObject(d, id, patch), `${label}:${id}`);
     const text = (field: string, value: string, onchange: (v: string) => void) => {
       const input = h('input', { type: 'text', value, dataset: { field }, onchange: () => onchange(input.value) });
@@ -171,11 +197,14 @@ export class CostumePanel {
           class: `small${has ? ' on' : ''}`,
           dataset: { key: channel },
           title: has ? `Delete the ${channel} key at this frame` : `Key ${channel} at this frame`,
+          // As labelled: ◆ deletes the key, ◇ keys the value now (over a key made since, by typing).
           onclick: () => {
-            if (has) edit(`Delete ${channel} key`, { tracks: { ...o.tracks, [channel]: o.tracks[channel].filter((k) => Math.abs(k.time - t) >= 1e-6) } });
+            const { tracks } = cur();
+            const others = tracks[channel].filter((k) => Math.abs(k.time - t) >= 1e-6);
+            if (has) edit(`Delete ${channel} key`, { tracks: { ...tracks, [channel]: others } });
             else {
-              const key = makeKey(t, channelValue(o, channel, t), { interpolation: channel === 'visible' ? 'step' : 'smooth' });
-              edit(`Key ${channel}`, { tracks: { ...o.tracks, [channel]: [...o.tracks[channel], key].sort((a, b) => a.time - b.time) } });
+              const key = makeKey(t, channelValue(cur(), channel, t), { interpolation: channel === 'visible' ? 'step' : 'smooth' });
+              edit(`Key ${channel}`, { tracks: { ...tracks, [channel]: [...others, key].sort((a, b) => a.time - b.time) } });
             }
           },
         }, `${has ? '◆' : '◇'} ${channel}`);
@@ -185,7 +214,7 @@ export class CostumePanel {
     // The keys at this frame: one set of interpolation controls applies to all of them.
     const here = (Object.keys(CHANNELS) as Channel[]).flatMap((c) => o.tracks[c].filter((k) => Math.abs(k.time - t) < 1e-6).map((k) => ({ c, k })));
     const shapeKeys = (patch: Partial<Key>) => {
-      const tracks = { ...o.tracks };
+      const tracks = { ...cur().tracks };
       for (const c of Object.keys(CHANNELS) as Channel[]) tracks[c] = tracks[c].map((k) => (Math.abs(k.time - t) < 1e-6 ? { ...k, ...patch, interpolation: c === 'visible' ? 'step' : (patch.interpolation ?? k.interpolation) } : k));
       edit('Shape keys', { tracks });
     };
@@ -230,7 +259,7 @@ export class CostumePanel {
       row('Parent', parent),
       segSelect.options.length ? row('Snap onto', segSelect, snapRadius, h('button', { class: 'small', dataset: { action: 'snap-segment' }, onclick: () => this.actions.snapToSegment(segSelect.value, snapRadius.value === '' ? undefined : Number(snapRadius.value)) }, 'Segment')) : null,
       pointSelect.options.length ? row('Snap onto', pointSelect, h('button', { class: 'small', dataset: { action: 'snap-point' }, onclick: () => this.actions.snapToPoint(pointSelect.value) }, 'Point')) : null,
-      this.shapeFields(o, num, row, (shape) => edit('Change shape', { shape })),
+      this.shapeFields(o, num, row, (patch) => edit('Change shape', { shape: { ...cur().shape, ...patch } as SceneObject['shape'] }), () => cur().shape),
       vecRow('position', 'Position (m)'),
       vecRow('rotation', 'Rotation (°)'),
       vecRow('scale', 'Scale'),
@@ -250,47 +279,50 @@ export class CostumePanel {
     o: SceneObject,
     num: (field: string, value: number, onchange: (v: number) => void, step?: string) => HTMLInputElement,
     row: (label: string, ...inputs: Node[]) => HTMLElement,
-    set: (shape: SceneObject['shape']) => void,
+    /** Merges `patch` into the shape as it is now. */
+    set: (patch: Partial<Record<string, unknown>>) => void,
+    /** The shape as it is now. */
+    now: () => SceneObject['shape'],
   ): HTMLElement | null {
     const s = o.shape;
     const pos = (v: number) => Math.max(1e-4, v);
     switch (s.kind) {
       case 'sphere':
-        return row('Radius', num('radius', s.radius, (v) => set({ ...s, radius: pos(v) })));
+        return row('Radius', num('radius', s.radius, (v) => set({ radius: pos(v) })));
       case 'cylinder':
       case 'capsule':
       case 'cone':
-        return row('Radius, length', num('radius', s.radius, (v) => set({ ...s, radius: pos(v) })), num('length', s.length, (v) => set({ ...s, length: pos(v) })));
+        return row('Radius, length', num('radius', s.radius, (v) => set({ radius: pos(v) })), num('length', s.length, (v) => set({ length: pos(v) })));
       case 'box':
-        return row('Size', ...s.size.map((x, k) => num(`size.${k}`, x, (v) => set({ ...s, size: s.size.map((y, m) => (m === k ? pos(v) : y)) as Vec3 }))));
+        return row('Size', ...s.size.map((x, k) => num(`size.${k}`, x, (v) => set({ size: (now() as typeof s).size.map((y, m) => (m === k ? pos(v) : y)) as Vec3 }))));
       case 'camera': {
-        const proj = h('select', { dataset: { field: 'projection' }, onchange: () => set({ ...s, projection: proj.value as 'perspective' | 'orthographic' }) }, h('option', { value: 'perspective' }, 'Perspective'), h('option', { value: 'orthographic' }, 'Orthographic'));
+        const proj = h('select', { dataset: { field: 'projection' }, onchange: () => set({ projection: proj.value as 'perspective' | 'orthographic' }) }, h('option', { value: 'perspective' }, 'Perspective'), h('option', { value: 'orthographic' }, 'Orthographic'));
         proj.value = s.projection;
-        return h('div', {}, row('Projection', proj), row('FOV° / view height', num('fovY', s.fovY, (v) => set({ ...s, fovY: clamp(v, 1, 170) }), '1'), num('viewHeight', s.viewHeight, (v) => set({ ...s, viewHeight: pos(v) }))));
+        return h('div', {}, row('Projection', proj), row('FOV° / view height', num('fovY', s.fovY, (v) => set({ fovY: clamp(v, 1, 170) }), '1'), num('viewHeight', s.viewHeight, (v) => set({ viewHeight: pos(v) }))));
       }
       case 'light': {
-        const kind = h('select', { dataset: { field: 'light' }, onchange: () => set({ ...s, light: kind.value as 'directional' | 'point' | 'ambient' }) }, ...['directional', 'point', 'ambient'].map((k) => h('option', { value: k }, k)));
+        const kind = h('select', { dataset: { field: 'light' }, onchange: () => set({ light: kind.value as 'directional' | 'point' | 'ambient' }) }, ...['directional', 'point', 'ambient'].map((k) => h('option', { value: k }, k)));
         kind.value = s.light;
-        const shadow = h('input', { type: 'checkbox', checked: s.castShadow, dataset: { field: 'castShadow' }, onchange: () => set({ ...s, castShadow: shadow.checked }) });
-        return h('div', {}, row('Light', kind, shadow, h('span', {}, 'shadows')), row('Intensity', num('intensity', s.intensity, (v) => set({ ...s, intensity: Math.max(0, v) }), '0.1')));
+        const shadow = h('input', { type: 'checkbox', checked: s.castShadow, dataset: { field: 'castShadow' }, onchange: () => set({ castShadow: shadow.checked }) });
+        return h('div', {}, row('Light', kind, shadow, h('span', {}, 'shadows')), row('Intensity', num('intensity', s.intensity, (v) => set({ intensity: Math.max(0, v) }), '0.1')));
       }
       case 'text': {
-        const input = h('input', { type: 'text', value: s.text, dataset: { field: 'text' }, onchange: () => set({ ...s, text: input.value }) });
-        const overlay = h('input', { type: 'checkbox', checked: s.overlay, dataset: { field: 'overlay' }, onchange: () => set({ ...s, overlay: overlay.checked }) });
-        return h('div', {}, row('Text', input), row('Size, overlay', num('size', s.size, (v) => set({ ...s, size: pos(v) })), overlay));
+        const input = h('input', { type: 'text', value: s.text, dataset: { field: 'text' }, onchange: () => set({ text: input.value }) });
+        const overlay = h('input', { type: 'checkbox', checked: s.overlay, dataset: { field: 'overlay' }, onchange: () => set({ overlay: overlay.checked }) });
+        return h('div', {}, row('Text', input), row('Size, overlay', num('size', s.size, (v) => set({ size: pos(v) })), overlay));
       }
       case 'cel': {
-        const layer = h('select', { dataset: { field: 'celLayer' }, onchange: () => set({ ...s, layer: layer.value as 'rough' | 'clean' }) }, h('option', { value: 'clean' }, 'clean'), h('option', { value: 'rough' }, 'rough'));
+        const layer = h('select', { dataset: { field: 'celLayer' }, onchange: () => set({ layer: layer.value as 'rough' | 'clean' }) }, h('option', { value: 'clean' }, 'clean'), h('option', { value: 'rough' }, 'rough'));
         layer.value = s.layer;
-        const overlay = h('input', { type: 'checkbox', checked: s.overlay, dataset: { field: 'overlay' }, onchange: () => set({ ...s, overlay: overlay.checked }) });
+        const overlay = h('input', { type: 'checkbox', checked: s.overlay, dataset: { field: 'overlay' }, onchange: () => set({ overlay: overlay.checked }) });
         return h('div', {},
           row('Drawing layer', layer),
-          row(s.overlay ? 'Width (screen heights)' : 'Width (m)', num('celWidth', s.width, (v) => set({ ...s, width: pos(v) }))),
-          row('Offset (frames), overlay', num('celOffset', s.offset, (v) => set({ ...s, offset: Math.round(v) }), '1'), overlay));
+          row(s.overlay ? 'Width (screen heights)' : 'Width (m)', num('celWidth', s.width, (v) => set({ width: pos(v) }))),
+          row('Offset (frames), overlay', num('celOffset', s.offset, (v) => set({ offset: Math.round(v) }), '1'), overlay));
       }
       case 'image':
       case 'polygon': {
-        const overlay = h('input', { type: 'checkbox', checked: s.overlay, dataset: { field: 'overlay' }, onchange: () => set({ ...s, overlay: overlay.checked }) });
+        const overlay = h('input', { type: 'checkbox', checked: s.overlay, dataset: { field: 'overlay' }, onchange: () => set({ overlay: overlay.checked }) });
         return row('Overlay on the shot', overlay);
       }
       default:
