@@ -175,6 +175,9 @@ export class App {
         if (kept.length !== this.session.state.selection.size) patch.selection = new Set(kept);
       }
       this.session.set(patch);
+      // Undo or redo can bring back a project that shows other footage than the one loaded.
+      const ref = change.document.reference;
+      if (ref && ref.name !== this.reference.loaded && ref.name !== this.referenceSought) void this.restoreReference(change.document);
       this.refreshChrome();
     });
     this.session.subscribe((_, changed) => {
@@ -201,9 +204,13 @@ export class App {
     void this.restoreReference(this.store.document);
   }
 
+  /** The footage last looked for in the browser: one it does not have is looked for (and reported) once. */
+  private referenceSought: string | null = null;
+
   /** Loads the footage the project's reference layer names, or says it has to be imported again. */
   private async restoreReference(doc: ProjectDocument): Promise<void> {
     if (!doc.reference) return;
+    this.referenceSought = doc.reference.name;
     try {
       if (await this.reference.restore(doc.reference)) return;
     } catch {

@@ -513,6 +513,12 @@ describe('the light table in Chromium', () => {
     expect(await redMinusBlue(blueDrawing, 'blue')).toBeLessThan(-80);
     // And back again: seeking backwards works too.
     expect(await redMinusBlue(redDrawing, 'red')).toBeGreaterThan(80);
+    // Undo brings back the image sequence this video replaced, and its pictures: the browser kept
+    // only the last footage imported, so the project named one it could no longer show.
+    await page.keyboard.press('Control+z');
+    await expect.poll(() => page.evaluate(() => window.__flipbook3d!.app.reference.loaded)).toBe('ref_1.png (+2)');
+    await page.keyboard.press('Control+Shift+z');
+    await expect.poll(() => page.evaluate(() => window.__flipbook3d!.app.reference.loaded)).toBe('take1.webm');
   });
 
   it('keeps a 1,000-frame project light: few strip cells, culled strokes, one frame per autosave', async () => {

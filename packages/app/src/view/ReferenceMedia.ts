@@ -6,9 +6,17 @@ interface StoredMedia {
   kind: Reference['kind'];
   name: string;
   files: Blob[];
+  /** `Date.now()` at import (absent in records from before footage had a record each). */
+  importedAt?: number;
 }
 
-const MEDIA_KEY = 'reference';
+/** How many footages the browser keeps, the most recently imported: undo can go back to any of them. */
+const KEPT_MEDIA = 5;
+
+/** Where each footage is kept, by the name the document gives it. */
+const mediaKey = (name: string) => `reference:${name}`;
+/** Where the one footage was kept before each had its own record. */
+const LEGACY_KEY = 'reference';
 
 /**
  * The reference (rotoscope) footage: an image sequence or a video, shown one footage frame per
@@ -38,21 +46,36 @@ export class ReferenceMedia {
     const videos = files.filter((f) => f.type.startsWith('video/'));
     const images = files.filter((f) => f.type.startsWith('image/')).sort((a, b) => a.name.localeCompare(b.name, undefined, { numeric: true }));
     let media: StoredMedia;
-    if (videos.length) media = { kind: 'video', name: videos[0].name, files: [videos[0]] };
-    else if (images.length) media = { kind: 'images', name: images.length > 1 ? `${images[0].name} (+${images.length - 1})` : images[0].name, files: images };
+    if (videos.length) media = { kind: 'video', name: videos[0].name, files: [videos[0]], importedAt: Date.now() };
+    else if (images.length) media = { kind: 'images', name: images.length > 1 ? `${images[0].name} (+${images.length - 1})` : images[0].name, files: images, importedAt: Date.now() };
     else throw new Error('Choose a video file or one or more image files for the reference layer.');
     await this.load(media);
+    // Each footage in a record of its own: an undo back to a project that showed other footage
+    // (an import replaced, a new project undone) finds it again; with one record it was gone.
     const tx = this.db.transaction('media', 'readwrite');
-    tx.objectStore('media').put(media, MEDIA_KEY);
+    const store = tx.objectStore('media');
+    store.put(media, mediaKey(media.name));
+    // The oldest beyond the few kept go, so footage imported again and again does not fill the disk.
+    const keys = (await requestResult(store.getAllKeys())).map(String).filter((k) => k.startsWith('reference:'));
+    if (keys.length > KEPT_MEDIA) {
+      const stamps = await Promise.all(keys.map(async (k) => [k, ((await requestResult(store.get(k))) as StoredMedia).importedAt ?? 0] as const));
+      stamps.sort((a, b) => b[1] - a[1]).slice(KEPT_MEDIA).forEach(([k]) => store.delete(k));
+    }
     await transactionDone(tx);
     return { kind: media.kind, name: media.name, offset: 0, opacity: 0.5, visible: true };
+  }
+
+  /** The name of the footage loaded, if any. */
+  get loaded(): string | null {
+    return this.name;
   }
 
   /** Loads the stored footage if it is the one the document names. */
   async restore(reference: Reference | null): Promise<boolean> {
     if (!reference) return false;
     const tx = this.db.transaction('media', 'readonly');
-    const media = (await requestResult(tx.objectStore('media').get(MEDIA_KEY))) as StoredMedia | undefined;
+    const store = tx.objectStore('media');
+    const media = ((await requestResult(store.get(mediaKey(reference.name)))) ?? (await requestResult(store.get(LEGACY_KEY)))) as StoredMedia | undefined;
     if (!media || media.name !== reference.name) return false;
     await this.load(media);
     return true;
