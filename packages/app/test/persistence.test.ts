@@ -96,7 +96,16 @@ describe('documents and data safety in Chromium', () => {
       expect(await other.evaluate(() => window.__flipbook3d!.app.autosave.stale)).toBe(true);
       expect(await other.evaluate(() => document.querySelector('.toasts')?.textContent ?? '')).toContain('Another tab has saved this project since this tab opened it');
       expect(await other.evaluate(() => document.querySelector('.status')?.textContent ?? '')).toContain('not autosaved');
-      await other.close();
+      // Work done there since is in no autosave: closing the tab asks first.
+      await other.keyboard.press('h');
+      let asked = '';
+      other.once('dialog', (d) => {
+        asked = d.type();
+        void d.accept();
+      });
+      await other.close({ runBeforeUnload: true });
+      await expect.poll(() => other.isClosed()).toBe(true);
+      expect(asked).toBe('beforeunload');
       await page.keyboard.press('h');
       await flush(page);
       expect(await page.evaluate(() => window.__flipbook3d!.app.autosave.stale)).toBe(false);

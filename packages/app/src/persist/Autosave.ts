@@ -33,6 +33,8 @@ export class Autosave {
    * nothing more is autosaved from this tab, whose project is now the older one.
    */
   stale = false;
+  /** Edits made in this tab since it went {@link stale}, which no autosave holds. */
+  unsaved = false;
 
   constructor(
     private db: IDBDatabase,
@@ -46,6 +48,10 @@ export class Autosave {
     });
     // A tab being hidden may be the last chance before it is discarded or killed.
     window.addEventListener('pagehide', () => void this.flush());
+    // Closing a stale tab would throw away what was done in it since: the browser asks first.
+    window.addEventListener('beforeunload', (e) => {
+      if (this.unsaved) e.preventDefault();
+    });
     document.addEventListener('visibilitychange', () => {
       if (document.visibilityState === 'hidden') void this.flush();
     });
@@ -75,7 +81,10 @@ export class Autosave {
   }
 
   schedule(): void {
-    if (this.stale) return;
+    if (this.stale) {
+      this.unsaved = true;
+      return;
+    }
     if (this.timer) clearTimeout(this.timer);
     this.timer = setTimeout(() => void this.flush(), this.delayMs);
   }
