@@ -150,6 +150,46 @@ describe('costume', () => {
     expect(await y.evaluate((el) => el === document.activeElement)).toBe(true);
   });
 
+  it('drags a key on the curves: it stays under the pointer even as the highest value, and never past the shot\'s end', async () => {
+    const { page } = app;
+    await gotoFrame(0);
+    await page.locator('select.costume-kind').selectOption('sphere');
+    await page.locator('[data-action=add-object]').click();
+    const id = await selectedId();
+    await page.locator('[data-key=position]').click();
+    await page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
+    await gotoFrame(2);
+    const y = page.locator('input[data-field="position.1"]');
+    await y.fill('3');
+    await y.press('Enter');
+    await page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
+    await page.locator('select[data-field=curveChannel]').selectOption('position');
+    /** Where the editor draws key `k`'s y (CSS pixels on the page), through the mapping it uses now. */
+    const handle = (k: number) =>
+      page.evaluate(([oid, k]) => {
+        const curves = window.__flipbook3d!.app.costume.curves as unknown as { canvas: HTMLCanvasElement; frame(o: unknown, c: string): { x(t: number): number; y(v: number): number } };
+        const o = window.__flipbook3d!.app.store.document.scene.objects.find((x) => x.id === oid)!;
+        const key = o.tracks.position[k as number];
+        const f = curves.frame(o, 'position');
+        const r = curves.canvas.getBoundingClientRect();
+        return { x: r.left + (f.x(key.time) * r.width) / curves.canvas.width, y: r.top + (f.y(key.value[1]) * r.height) / curves.canvas.height, time: key.time, value: key.value[1] };
+      }, [id, k] as const);
+    const start = await handle(1);
+    await page.mouse.move(start.x, start.y);
+    await page.mouse.down();
+    await page.mouse.move(start.x, start.y - 20, { steps: 5 });
+    // The highest value: the scale used to follow it, and the key ran off (2 → 6.3 for 20 px).
+    const held = await handle(1);
+    expect(held.value).toBeGreaterThan(3);
+    expect(Math.abs(held.y - (start.y - 20))).toBeLessThan(1.5);
+    // Far to the right: the last key stops at the shot's last frame.
+    await page.mouse.move(start.x + 2000, start.y - 20, { steps: 5 });
+    await page.mouse.up();
+    const last = (await documentOf(page)).scene.objects.find((o) => o.id === id)!.tracks.position.at(-1)!;
+    const shotLength = await page.evaluate(() => window.__flipbook3d!.app.store.document.frames.reduce((n, f) => n + f.hold, 0));
+    expect(last.time).toBe(shotLength - 1);
+  });
+
   it('exports the shot as WebM through WebCodecs: its own metadata gives the frame size, every screen frame, and each frame\'s exact time at the scene\'s rate', async () => {
     const { page } = app;
     await page.locator('[data-action=open-shot]').click();

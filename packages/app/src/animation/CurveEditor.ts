@@ -17,7 +17,8 @@ export class CurveEditor {
   readonly element: HTMLElement;
   readonly canvas: HTMLCanvasElement;
   private channel: HTMLSelectElement;
-  private drag: { key: number; component: number; pointerId: number; moved: boolean } | null = null;
+  /** A key being dragged, with the view's mapping as it was when the drag began (see `frame`). */
+  private drag: { key: number; component: number; pointerId: number; moved: boolean; view: ReturnType<CurveEditor['frame']> } | null = null;
 
   constructor(
     private store: DocumentStore,
@@ -47,8 +48,13 @@ export class CurveEditor {
     this.draw();
   }
 
-  /** The view's mapping: time and value ranges onto the canvas. */
+  /**
+   * The view's mapping: time and value ranges onto the canvas. Held while a key is dragged: fitted
+   * to the values anew, it moved under a key that was the highest or lowest, which then ran away
+   * from the pointer.
+   */
   private frame(o: SceneObject, channel: Channel): { t1: number; lo: number; hi: number; x: (t: number) => number; y: (v: number) => number; t: (x: number) => number; v: (y: number) => number } {
+    if (this.drag) return this.drag.view;
     const t1 = Math.max(1, screenLength(this.store.document) - 1, ...o.tracks[channel].map((k) => k.time));
     let lo = Infinity;
     let hi = -Infinity;
@@ -130,7 +136,7 @@ export class CurveEditor {
     const hit = this.hit(e);
     if (!hit) return;
     this.canvas.setPointerCapture(e.pointerId);
-    this.drag = { ...hit, pointerId: e.pointerId, moved: false };
+    this.drag = { ...hit, pointerId: e.pointerId, moved: false, view: this.frame(this.object!, this.channel.value as Channel) };
     this.store.beginGesture();
   }
 
@@ -148,7 +154,8 @@ export class CurveEditor {
       const bo = base.scene.objects.find((q) => q.id === o.id)!;
       const keys = bo.tracks[channel];
       const lo = d.key > 0 ? keys[d.key - 1].time + 1 : 0;
-      const hi = d.key < keys.length - 1 ? keys[d.key + 1].time - 1 : Infinity;
+      // The last key no later than the shot's last frame (or where it already was), which the frame strip shows.
+      const hi = d.key < keys.length - 1 ? keys[d.key + 1].time - 1 : Math.max(screenLength(base) - 1, keys[d.key].time);
       const time = Math.max(lo, Math.min(hi, Math.round(f.t(x))));
       const raw = f.v(y);
       const value = channel === 'visible' ? (raw >= 0.5 ? 1 : 0) : channel === 'color' ? Math.max(0, Math.min(1, raw)) : Math.round(raw * 1e4) / 1e4;
