@@ -64,12 +64,12 @@ describe('the editor\'s controls in Chromium, as an animator meets them in the f
       void d.dismiss();
     });
     await use.click();
-    expect(asked).toContain('19 drawing(s) are posed through the current drawing camera');
+    expect(asked).toContain('19 drawings are posed through the current drawing camera');
     expect((await documentOf(page)).scene.camera).toEqual(camera);
     page.once('dialog', (d) => void d.accept());
     await use.click();
     expect((await documentOf(page)).scene.camera).not.toEqual(camera);
-    expect(await toasts()).toContain('The 19 posed drawing(s) no longer line up with their poses');
+    expect(await toasts()).toContain('The 19 posed drawings no longer line up with their poses');
     await page.keyboard.press('Control+z');
     expect((await documentOf(page)).scene.camera).toEqual(camera);
   });

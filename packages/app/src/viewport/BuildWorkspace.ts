@@ -6,6 +6,7 @@ import {
   lockPoints,
   makeRigidGroup,
   mirrorPoints,
+  plural,
   removeRigidGroup,
   renamePoint,
   replaceSkeleton,
@@ -353,9 +354,10 @@ export class BuildWorkspace {
     // Poses are 3D: seen from a new drawing camera they no longer sit on the drawings they were
     // posed over (the demo's 0.02 px became 167), which nothing said.
     const posed = Object.values(this.store.document.scene.poses).filter((p) => p.positions && Object.keys(p.positions).length).length;
-    if (posed && !window.confirm(`${posed} drawing(s) are posed through the current drawing camera; seen from this view, their poses will no longer sit on the drawings. Make this view the drawing camera? Undo brings the old one back.`)) return;
+    const drawings = plural(posed, 'drawing');
+    if (posed && !window.confirm(`${drawings} ${posed === 1 ? 'is' : 'are'} posed through the current drawing camera; seen from this view, their poses will no longer sit on the drawings. Make this view the drawing camera? Undo brings the old one back.`)) return;
     if (this.edit('Set drawing camera', (d) => setDrawingCamera(d, camera))) {
-      this.notify(`The drawing camera now looks from this view.${posed ? ` The ${posed} posed drawing(s) no longer line up with their poses until they are posed again (or Undo).` : ''}`);
+      this.notify(`The drawing camera now looks from this view.${posed ? ` The ${plural(posed, 'posed drawing')} no longer ${posed === 1 ? 'lines up with its pose' : 'line up with their poses'} until posed again (or Undo).` : ''}`);
     }
   }
 
