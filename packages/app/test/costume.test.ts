@@ -122,47 +122,47 @@ describe('costume', () => {
     expect(await page.locator('.object-key').count()).toBe(3);
   });
 
+  /** A new sphere with a position key on the first drawing; its id. */
+  async function keyedSphere(): Promise<string> {
+    await gotoFrame(0);
+    await app.page.locator('select.costume-kind').selectOption('sphere');
+    await app.page.locator('[data-action=add-object]').click();
+    await app.page.locator('[data-key=position]').click();
+    return selectedId();
+  }
+  /** Types `value` into the editor's field and commits it with Enter, which keeps the focus there. */
+  async function enter(field: string, value: string): Promise<void> {
+    const input = app.page.locator(`input[data-field="${field}"]`);
+    await input.fill(value);
+    await input.press('Enter');
+  }
+  /** Lets go of the focused field, as a click elsewhere would. */
+  const letGo = () => app.page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
+
   it('keeps each key field committed with Enter: ease in, ease out and tension one after another, and keys what was typed', async () => {
     const { page } = app;
-    await gotoFrame(0);
-    await page.locator('select.costume-kind').selectOption('sphere');
-    await page.locator('[data-action=add-object]').click();
-    const id = await selectedId();
-    await page.locator('[data-key=position]').click();
+    const id = await keyedSphere();
     // Each used to put the one before back: the editor's other fields still held the key as it was.
-    for (const [field, value] of [['easeIn', '0.5'], ['easeOut', '0.7'], ['tension', '0.3']]) {
-      const input = page.locator(`input[data-field=${field}]`);
-      await input.fill(value);
-      await input.press('Enter');
-    }
+    for (const [field, value] of [['easeIn', '0.5'], ['easeOut', '0.7'], ['tension', '0.3']]) await enter(field, value);
     const key = () => documentOf(page).then((d) => d.scene.objects.find((o) => o.id === id)!.tracks.position[0]);
     expect(await key()).toMatchObject({ easeIn: 0.5, easeOut: 0.7, tension: 0.3 });
-    // Two drawings on (the field let go of first, as a click elsewhere would), y typed with Enter
-    // keys the position there, and the key button says so at once.
-    await page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
+    // Two drawings on, y typed with Enter keys the position there, and the key button says so at once.
+    await letGo();
     await gotoFrame(2);
-    const y = page.locator('input[data-field="position.1"]');
-    await y.fill('2');
-    await y.press('Enter');
+    await enter('position.1', '2');
     await expect.poll(() => page.locator('[data-key=position]').textContent()).toBe('◆ position');
     const track = (await documentOf(page)).scene.objects.find((o) => o.id === id)!.tracks.position;
     expect(track.map((k) => k.value[1])).toEqual([expect.any(Number), 2]);
-    expect(await y.evaluate((el) => el === document.activeElement)).toBe(true);
+    expect(await page.locator('input[data-field="position.1"]').evaluate((el) => el === document.activeElement)).toBe(true);
   });
 
   it('drags a key on the curves: it stays under the pointer even as the highest value, and never past the shot\'s end', async () => {
     const { page } = app;
-    await gotoFrame(0);
-    await page.locator('select.costume-kind').selectOption('sphere');
-    await page.locator('[data-action=add-object]').click();
-    const id = await selectedId();
-    await page.locator('[data-key=position]').click();
-    await page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
+    const id = await keyedSphere();
+    await letGo();
     await gotoFrame(2);
-    const y = page.locator('input[data-field="position.1"]');
-    await y.fill('3');
-    await y.press('Enter');
-    await page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
+    await enter('position.1', '3');
+    await letGo();
     await page.locator('select[data-field=curveChannel]').selectOption('position');
     /** Where the editor draws key `k`'s y (CSS pixels on the page), through the mapping it uses now. */
     const handle = (k: number) =>
