@@ -33,7 +33,7 @@ export class Autosave {
    * nothing more is autosaved from this tab, whose project is now the older one.
    */
   stale = false;
-  /** Edits made in this tab since it went {@link stale}, which no autosave holds. */
+  /** Edits made in this tab that no autosave holds once it is {@link stale}. */
   unsaved = false;
 
   constructor(
@@ -140,6 +140,8 @@ export class Autosave {
     } catch (e) {
       if (!superseded) throw e;
       this.stale = true;
+      // What this tab did is in no autosave now (what it saved, the other tab saved over).
+      this.unsaved = this.store.canUndo;
       this.onError(
         'Another tab has saved this project since this tab opened it, so this tab no longer autosaves: its project is the older one. ' +
           'Reload to go on with the newer work, or save this tab\'s project to a file to keep it.',
