@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { toCameraSpace } from '../camera/camera.ts';
+import type { PixelPoint } from '../math/vec3.ts';
 import { makeProblem } from '../solve/problem.ts';
 import { listMocapClips } from '../../test-support/mocapClips.ts';
 import { benchmarkCameras, drawMocap, loadMocapTruth } from '../../test-support/mocapDrawings.ts';
@@ -29,6 +30,20 @@ describe('freeRootDepths (a free root\'s depth from the drawing\'s size)', () =>
     expect(worstRatio(exact.found!, exact.true)).toBeLessThan(0.08);
     const noisy = depths('front', rough);
     expect(worstRatio(noisy.found!, noisy.true)).toBeLessThan(0.1);
+  });
+
+  it('follows a figure drawn small too, every limb under 40 px: the walk towards the camera drawn a sixth of its size', () => {
+    // Drawn smaller about the picture's centre, as through a lens a sixth as long: the same depths
+    // in proportion. Reading only limbs drawn 40 px or longer, it read none and kept the first
+    // depth. Measured at worst 4.5% off (the longest limb 35 px).
+    const { problem, frames, true: depth } = depths('front', { kind: 'exact' });
+    const { width, height } = problem.camera.camera;
+    const small = frames.map((f) => ({ targets: f.targets.map((p): PixelPoint | undefined => p && [width / 2 + (p[0] - width / 2) / 6, height / 2 + (p[1] - height / 2) / 6]) }));
+    const longest = Math.max(...small.flatMap((f) => truth.skeleton.segments.map(({ a, b }) => (f.targets[a] && f.targets[b] ? Math.hypot(f.targets[b]![0] - f.targets[a]![0], f.targets[b]![1] - f.targets[a]![1]) : 0))));
+    expect(longest).toBeLessThan(40);
+    const found = freeRootDepths(problem, small, [hips], truth.frames[0], 30)[0];
+    expect(found).not.toBeNull();
+    expect(worstRatio(found!, depth)).toBeLessThan(0.1);
   });
 
   it('leaves a figure that stays at one depth where it is: the walk seen from the side', () => {

@@ -12,8 +12,26 @@ import { restFrame, solveFrame } from '../solve/solveSequence.ts';
 
 /** How far (a ratio) the first drawing's size may be from the rest pose's before a free part is moved to match it. */
 const SIZE_TOLERANCE = 1.3;
-/** Shortest drawn length (pixels) of a limb read for the size. */
+/** Shortest drawn length (pixels) of a limb read for the size, in a figure drawn large enough (see {@link leastReadPx}). */
 const MIN_DRAWN_PX = 40;
+/** In a figure drawn small, limbs this share of the longest drawn are read instead. */
+const SMALL_FIGURE_SHARE = 0.5;
+
+/**
+ * The shortest limb (drawn pixels) read for the size in these drawings: {@link MIN_DRAWN_PX}, or
+ * {@link SMALL_FIGURE_SHARE} of the longest limb drawn where that is less. A figure drawn far off,
+ * its longest limb under 40 px, read nothing and kept its first depth (1.9 m off, 15 m back).
+ */
+function leastReadPx(problem: SolveProblem, drawings: readonly (readonly (PixelPoint | undefined)[])[]): number {
+  let longest = 0;
+  for (const targets of drawings) {
+    for (const { a, b } of problem.skeleton.segments) {
+      const p = targets[a], q = targets[b];
+      if (p && q) longest = Math.max(longest, Math.hypot(q[0] - p[0], q[1] - p[1]));
+    }
+  }
+  return Math.min(MIN_DRAWN_PX, SMALL_FIGURE_SHARE * longest);
+}
 
 /**
  * Where a sequence solve starts when parts' roots are free (`roots`, neither pinned nor
@@ -22,7 +40,7 @@ const MIN_DRAWN_PX = 40;
  * figure drawn twice as large stands at half the distance, which the rest pose (a template at
  * the origin, say) knows nothing of. A limb drawn shorter than it is may be foreshortened, never
  * longer, so the size is read off the limbs drawn longest: the second largest of drawn pixels
- * per unit of length over limbs drawn at least {@link MIN_DRAWN_PX} long, against the rest pose's
+ * per unit of length over limbs drawn at least {@link leastReadPx} long, against the rest pose's
  * own projection. A part already within
  * {@link SIZE_TOLERANCE} of it stays where it was built (the app builds the skeleton over the
  * first drawing); so does every part under an orthographic camera, which shows no depth.
@@ -67,36 +85,38 @@ function movePartTo(problem: SolveProblem, positions: WorldPoint[], r: JointId, 
 
 /**
  * Drawn pixels per unit of length of the limbs of part `part` in `targets`: those flagged in
- * `read`, else each drawn at least {@link MIN_DRAWN_PX} long there.
+ * `read`, else each drawn at least {@link leastReadPx} long there.
  */
 function limbSizes(problem: SolveProblem, targets: readonly (PixelPoint | undefined)[], part: number, read?: boolean[]): number[] {
   const out: number[] = [];
+  const least = read ? 0 : leastReadPx(problem, [targets]);
   problem.skeleton.segments.forEach((s, i) => {
     if (problem.topology.part[s.a] !== part || !(s.length > 0) || (read && !read[i])) return;
     const a = targets[s.a], b = targets[s.b];
     if (!a || !b) return;
     // A bone drawn a few pixels long (a finger's, a twist bone's) is as much jitter as length.
     const px = Math.hypot(b[0] - a[0], b[1] - a[1]);
-    if (read || px >= MIN_DRAWN_PX) out.push(px / s.length);
+    if (read || px >= least) out.push(px / s.length);
   });
   return out;
 }
 
 /**
- * The limbs to read a sequence's size off: those drawn at least {@link MIN_DRAWN_PX} long in half
+ * The limbs to read a sequence's size off: those drawn at least {@link leastReadPx} long in half
  * the frames they are drawn in, chosen once for every frame, so that the quantile is always of
  * the same limbs. With the trend taken out of the pooled frames ({@link pooledLogSizes}), every
  * third clip with the root free, medians: 5% 134 → 125 mm, 10% 173 → 167 (with the trend alone,
  * each frame reading its own long limbs: 149 and 180).
  */
 function limbsToRead(problem: SolveProblem, frames: FrameInput[]): boolean[] {
+  const least = leastReadPx(problem, frames.map((f) => f.targets));
   return problem.skeleton.segments.map((s) => {
     let drawn = 0, long = 0;
     for (const f of frames) {
       const a = f.targets[s.a], b = f.targets[s.b];
       if (!a || !b) continue;
       drawn++;
-      if (Math.hypot(b[0] - a[0], b[1] - a[1]) >= MIN_DRAWN_PX) long++;
+      if (Math.hypot(b[0] - a[0], b[1] - a[1]) >= least) long++;
     }
     return s.length > 0 && drawn > 0 && 2 * long >= drawn;
   });
