@@ -284,7 +284,9 @@ describe('bvhToSkeleton of Flipbook3D\'s own export', () => {
     // (`hips_bvh`…) with five more at the End Sites (`leftWrist_End`…).
     const biped = bipedTemplate();
     const { text } = writeBvh(biped, { frames: [biped.joints.map((j) => j.rest)], fps: 24 }, { unitScale: 100, upAxis: 'Z' });
-    const back = made(bvhToSkeleton(parseOrThrow(text), { names: 'biped', metresPerUnit: 0.01 }));
+    // Its unit guessed, as for any file: centimetres here, so the biped keeps its height.
+    const back = made(bvhToSkeleton(parseOrThrow(text), { names: 'biped' }));
+    expect(back.mapping.metresPerUnit).toBe(0.01);
     expect(back.mapping.family).toBe('flipbook3d');
     expect(back.skeleton.joints.map((j) => j.name).sort()).toEqual(biped.joints.map((j) => j.name).sort());
     const segmentNames = (s: typeof biped) => s.segments.map((g) => [s.joints[g.a].name, s.joints[g.b].name].sort().join('-')).sort();
@@ -292,6 +294,10 @@ describe('bvhToSkeleton of Flipbook3D\'s own export', () => {
     const lengthOf = (s: typeof biped) => new Map(s.segments.map((g) => [[s.joints[g.a].name, s.joints[g.b].name].sort().join('-'), g.length]));
     const before = lengthOf(biped);
     for (const [key, length] of lengthOf(back.skeleton)) expect(length).toBeCloseTo(before.get(key)!, 5);
+    // A child-sized biped written in metres keeps its size too (it used to be scaled to 1.7 m).
+    const child = { ...biped, joints: biped.joints.map((j) => ({ ...j, rest: j.rest.map((v) => 0.7 * v) as WorldPoint })) };
+    const small = writeBvh(child, { frames: [child.joints.map((j) => j.rest)], fps: 24 });
+    expect(made(bvhToSkeleton(parseOrThrow(small.text), { names: 'biped' })).mapping.metresPerUnit).toBe(1);
   });
 });
 

@@ -129,7 +129,7 @@ export function bvhToSkeleton(clip: BvhClip, options: Partial<BvhSkeletonOptions
   }
 
   const unitHeight = bvhFigureHeight(clip, match?.joints);
-  const metresPerUnit = o.metresPerUnit === 'guess' ? o.targetHeight / unitHeight : o.metresPerUnit;
+  const metresPerUnit = o.metresPerUnit === 'guess' ? guessMetresPerUnit(unitHeight, match?.family, o.targetHeight) : o.metresPerUnit;
   const rest = o.restFrame === 'offsets' || clip.frameCount === 0 ? bvhOffsetPositions(clip) : bvhFramePositions(clip, o.restFrame);
   const names = pointNames(clip, kept, biped, o.names);
 
@@ -262,6 +262,23 @@ function matchBipedPreset(clip: BvhClip, representative: number[]): { family: st
     if (ok) return { family: preset.family, joints: found as Record<BipedJoint, number> };
   }
   return undefined;
+}
+
+/** Figure heights (metres) that a unit guessed for Flipbook3D's own export may give. */
+const PLAUSIBLE_HEIGHT: [number, number] = [0.3, 3];
+
+/**
+ * A file's unit, guessed: the one that makes the figure `targetHeight` tall — except for
+ * Flipbook3D's own export, written in metres or centimetres from a figure of any height (a
+ * child, a 1.3 m biped made from a capture), where it is whichever of the two gives a plausible
+ * height. Scaled to 1.7 m, a 1.3 m biped came back 1.47 times its size.
+ */
+function guessMetresPerUnit(unitHeight: number, family: string | undefined, targetHeight: number): number {
+  if (family === FLIPBOOK3D_FAMILY) {
+    const fits = [1, 0.01].filter((m) => unitHeight * m >= PLAUSIBLE_HEIGHT[0] && unitHeight * m <= PLAUSIBLE_HEIGHT[1]);
+    if (fits.length === 1) return fits[0];
+  }
+  return targetHeight / unitHeight;
 }
 
 /** Case-insensitive, without a namespace prefix such as Mixamo's `mixamorig:`. */
