@@ -134,6 +134,22 @@ describe.concurrent('flipbook3d lift on good input', () => {
     expect(scaled.stderr).toContain('note: --drawing-scale: where nothing anchors a part, its drawn size is read as its depth, so no drawing scale is divided out there\n');
   });
 
+  it('says so when the input has no frames, or draws no point in any: the output is written all the same', async () => {
+    const doc = {
+      format: 'flipbook3d.lift/1',
+      camera: { projection: 'orthographic', position: [0, 0, 10], target: [0, 0, 0], up: [0, 1, 0], viewHeight: 2, width: 200, height: 200 },
+      skeleton: { joints: [{ name: 'a', rest: [0, 0, 0] }, { name: 'b', rest: [0.5, 0, 0] }], segments: [['a', 'b']] },
+      frames: [] as { points: Record<string, number[]> }[],
+    };
+    const none = file(JSON.stringify(doc), 'none.json');
+    const r = await run(['lift', none, '-o', outPath()]);
+    expect([r.code, r.stderr]).toEqual([0, `warning: ${none} has no frames; the output has none\n`]);
+    const empty = file(JSON.stringify({ ...doc, frames: [{ points: {} }, { points: {} }] }), 'empty.json');
+    const e = await run(['lift', empty, '-o', outPath()]);
+    expect(e.code).toBe(0);
+    expect(e.stderr.split('\n')[0]).toBe(`warning: ${empty} draws no point in any frame; every output frame is the rest pose`);
+  });
+
   it('writes the flips to check with --flips-to-check, as the core lists them, and refuses it in the frame modes', async () => {
     const doc = {
       format: 'flipbook3d.lift/1',

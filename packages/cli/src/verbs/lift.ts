@@ -42,7 +42,9 @@ Options:
                          "risk"}, ...]}: those the solve was under 50% sure of whose two
                          sides lie over 2% of the figure's size apart, frame by frame,
                          riskiest first ((1 - confidence) x that gap, scene units). Give
-                         a frame "flips": {"a>b": "toward" | "away"} and lift again.
+                         a frame "flips": {"a>b": "toward" | "away"} and lift again. A
+                         held drawing's choice is listed once, at the hold's first frame,
+                         with "heldThrough": its last (flip each of them to keep the hold).
   -h, --help             show this help
 
 Warnings, progress and, in auto, a one-line count of the flips to check with the three
@@ -102,6 +104,11 @@ export const liftVerb: Verb = {
       if (flag) throw new CliError(`${flag}: only in auto mode, and ${source} asks for options.mode ${JSON.stringify(usedMode)} (give --mode auto to override it)`);
     }
     if (projectFile !== undefined && !read.value.project) throw new CliError(`--project: only when lifting a project (.flipbook3d); ${source} is a lift file`);
+    // Written all the same (one output frame per input frame), but said: an empty input was
+    // written without a word, as the rest pose.
+    const { frames } = read.value;
+    if (!frames.length) process.stderr.write(`warning: ${source} has no frames; the output has none\n`);
+    else if (frames.every((f) => f.targets.every((p) => !p))) process.stderr.write(`warning: ${source} draws no point in any frame; every output frame is the rest pose\n`);
     const lifted = solveLift(read.value, { mode: mode as LiftMode | undefined, onProgress: progressReporter('lift'), ...stages });
     for (const notice of lifted.depthKept) process.stderr.write(`${depthKeptWarning(notice, lifted.mode)}\n`);
     if (stages.drawingScale && lifted.depthKept.length) process.stderr.write('note: --drawing-scale: where nothing anchors a part, its drawn size is read as its depth, so no drawing scale is divided out there\n');

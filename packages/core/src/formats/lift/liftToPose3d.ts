@@ -40,6 +40,12 @@ export interface LiftFlipToCheck {
   confidence: number;
   /** (1 − confidence) × the gap between its two sides, scene units. */
   risk: number;
+  /**
+   * For a held drawing (frames repeating it, see `findHolds`): the last frame of the hold, which
+   * shares this choice. It is listed once, at the hold's first frame; a flip given to that frame
+   * alone ends the hold there.
+   */
+  heldThrough?: number;
 }
 
 /** A solved lift, ready to write. */
@@ -101,7 +107,16 @@ export function solveLift(input: LiftInput, options: LiftOptions = {}): LiftOutp
     }
   });
   const depthKept = [...kept.entries()].sort((a, b) => a[0] - b[0]).map(([, n]) => n);
-  const checks = diagnostics ? flipsToCheck(skeleton, diagnostics).flatMap((c, frame) => c.map((f) => ({ frame, segment: segmentKey(skeleton, f.segment), confidence: f.confidence, risk: f.risk }))) : [];
+  // A hold's frames share one diagnostics record: its choices are listed once (a 30-frame hold
+  // listed each of them 30 times).
+  const checks = diagnostics
+    ? flipsToCheck(skeleton, diagnostics).flatMap((c, frame) => {
+        if (frame > 0 && diagnostics[frame] === diagnostics[frame - 1]) return [];
+        let last = frame;
+        while (last + 1 < diagnostics.length && diagnostics[last + 1] === diagnostics[frame]) last++;
+        return c.map((f) => ({ frame, segment: segmentKey(skeleton, f.segment), confidence: f.confidence, risk: f.risk, ...(last > frame ? { heldThrough: last } : {}) }));
+      })
+    : [];
   const withPoses = project && (() => withSequencePoses(project.doc, project.view, project.indices, solutions.map((s) => s.pose.positions)));
   return { mode, frameCount: frames.length, depthKept, chunks: pose3dChunks(skeleton, solutions), flipsToCheck: checks, project: withPoses ?? null };
 }
