@@ -67,4 +67,5 @@ export * from './costume/segmentAttachment.ts';
 export * from './costume/costumeIntersections.ts';
 export * from './costume/celLayer.ts';
 export * from './costume/reparentObject.ts';
+export * from './text/frameRanges.ts';
 export * from './text/plural.ts';

@@ -4,6 +4,7 @@ import {
   bvhToSkeleton,
   documentSkeleton,
   EXPORT_FORMATS,
+  frameRanges,
   exportScene,
   keypointFilesToScene,
   parseBvh,
@@ -341,7 +342,7 @@ export class InterchangePanel {
       const fitted = r.proportions === 'fitted' ? ', its limb lengths fitted to them' : '';
       // Keypoints cannot tell people apart: where the person followed changed hands, say where.
       const switched = r.imported ? [...r.imported.retaken, ...r.imported.doubtful].sort((a, b) => a - b) : [];
-      const check = switched.length ? ` Check frame${switched.length > 1 ? 's' : ''} ${switched.map((t) => t + 1).join(', ')}: the person taken there may be someone else than the one followed before.` : '';
+      const check = switched.length ? ` Check frame${switched.length > 1 ? 's' : ''} ${frameRanges(switched)}: the person taken there may be someone else than the one followed before.` : '';
       this.host.notify(`Imported ${made.frames.length} frames of keypoints as targets on the ${own ? 'project’s skeleton' : 'biped'}${fitted}, ready to lift${estimated}.${check} Undo brings your work back.`);
       return null;
     });
@@ -417,3 +418,4 @@ export class InterchangePanel {
     return false;
   }
 }
+

@@ -24,7 +24,12 @@ describe('followPerson (one person through a pose estimator\'s frames)', () => {
       return t % 2 ? frame(b, a) : frame(a, b);
     });
     // The first frame's largest: the same size, so the first listed.
-    followPerson(frames, 0.3).keypoints.forEach((k, t) => expect(k![0][0]).toBe(100 + 10 * t));
+    const { keypoints, doubtful } = followPerson(frames, 0.3);
+    keypoints.forEach((k, t) => expect(k![0][0]).toBe(100 + 10 * t));
+    // Right as they pass each other both are within a quarter of a size of where the subject
+    // should be: those frames are reported, the rest are not.
+    // (205 - 20t px apart, a quarter of a size 79 px: frames 7 to 14.)
+    expect(doubtful).toEqual([7, 8, 9, 10, 11, 12, 13, 14]);
   });
 
   it('takes nobody while the subject is out of view and someone else is, and the largest again after ten frames without them', () => {

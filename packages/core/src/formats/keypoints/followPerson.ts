@@ -8,8 +8,9 @@ export interface FollowedPerson {
   retaken: number[];
   /**
    * Frames where the person taken, the nearest to where the one followed should be, may be someone
-   * else: found after {@link RESUME_GAP} frames or more unseen, or {@link JUMP_STEP} of a size or
-   * more from where they should be (a bystander standing where the subject left the picture).
+   * else: found after {@link RESUME_GAP} frames or more unseen, {@link JUMP_STEP} of a size or more
+   * from where they should be (a bystander standing where the subject left the picture), or with
+   * someone else within reach of that place too (a person crossing in front).
    */
   doubtful: number[];
 }
@@ -60,11 +61,15 @@ export function followPerson(frames: RawKeypointFrame[], threshold: number): Fol
     } else {
       const expected = before ? predicted(before, last!, missed + 1, threshold) : last!;
       let nearest = MAX_STEP;
+      let within = 0;
       for (const person of people) {
         const d = meanDistance(expected, person, threshold);
+        if (d !== null && d / size <= JUMP_STEP) within++;
         if (d !== null && d / size <= nearest) [nearest, chosen] = [d / size, person];
       }
-      if (chosen && (missed >= RESUME_GAP || nearest >= JUMP_STEP)) doubtful.push(t);
+      // Two people where the one followed should be: the nearer is taken, but that may be someone
+      // crossing in front (who then went on being followed after the subject was hidden).
+      if (chosen && (missed >= RESUME_GAP || nearest >= JUMP_STEP || within > 1)) doubtful.push(t);
     }
     if (chosen) [before, last, missed] = [missed === 0 ? last : null, chosen, 0];
     else missed++;
