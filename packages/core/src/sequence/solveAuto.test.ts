@@ -348,11 +348,11 @@ describe('solveAuto (the sequence solve)', () => {
     }
   });
 
-  it('follows a free root towards the camera: a walk drawn exactly under perspective, nothing pinned, the flips given, comes within 3 cm and 2 px of its drawing', () => {
+  it('follows a free root towards the camera: a walk drawn exactly under perspective, nothing pinned, the flips given, comes within 2 cm and half a pixel of its drawing', () => {
     // What from-bvh makes of a walk towards its camera (every drawing posed, with the capture's
     // flips). Nothing tells the hips' depth but the drawing's size; when the root kept the first
     // frame's depth, the figure grew in the picture as limbs drawn too long: 2.1 m off, every frame
-    // 68–151 px from its drawing. Measured 20 mm, max residual 1.7 px (32 mm and 5.1 px before each
+    // 68–151 px from its drawing. Measured 14 mm, max residual 0.27 px (32 mm and 5.1 px before each
     // frame was moved out to its farthest fit and refitted where the walk left it off the
     // drawing; 52 mm and 2.7 px when each frame's fit started at the depth of the frame before).
     const clip = listMocapClips().find((c) => c.file.endsWith('TMoCo__InverseKinematics/cmu_02_01_walk.bvh'))!;
@@ -366,8 +366,8 @@ describe('solveAuto (the sequence solve)', () => {
     const solved = solveAuto(problem, frames, { fps, priors: bipedPriorsByName(view.skeleton), rigidGroups: view.rigidGroups });
     let sum = 0;
     indices.forEach((i, k) => view.pointIds.forEach((id, j) => (sum += distance(solved.frames[k].pose.positions[j], doc.scene.poses[doc.frames[i].id].positions[id]))));
-    expect(sum / (indices.length * view.pointIds.length)).toBeLessThan(0.03);
-    expect(Math.max(...solved.frames.map((f) => f.residualPx))).toBeLessThan(2);
+    expect(sum / (indices.length * view.pointIds.length)).toBeLessThan(0.02);
+    expect(Math.max(...solved.frames.map((f) => f.residualPx))).toBeLessThan(0.5);
     // The fitted depths are a little off still: a shin reads 5.7% long (a proportion error).
     expect(Math.max(1, ...solved.proportionErrors.map((e) => e.factor))).toBeLessThan(1.06);
   });

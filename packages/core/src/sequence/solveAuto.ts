@@ -317,7 +317,7 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
     if (fitRoot) solution = farthestFit(problem, roots, solution, frame, Math.min(solution.residualPx, baseline[t].residualPx));
     const offDrawing = fitRoot && solution.residualPx > REFIT_PX;
     if (solution.strained.length || walk.needsRefine(frame) || offDrawing) {
-      solution = refineFrame(problem, frame, solution, { proximal: 1e-2, neverWorse: false });
+      solution = refineFrame(problem, frame, solution, { proximal: offDrawing ? REFIT_PROXIMAL : 1e-2, neverWorse: false });
     }
     progress.add(1, t % PROGRESS_FRAMES !== PROGRESS_FRAMES - 1 && t !== T - 1);
     return solution;
@@ -350,6 +350,13 @@ function stageProgress(onProgress: ((done: number, total: number) => void) | nul
 
 /** Pixels (RMS) by which a frame of an exact drawing with a free root may miss the drawing before it is refined. */
 const REFIT_PX = 0.1;
+/**
+ * The refine's pull towards where the walk put such a frame: weak, since the drawing is exact and
+ * the fit should land on it. At 1e-2, as for the other frames refined, frames stayed up to 3 px
+ * off; all 116 exact runs with the root free, median 79.5 → 76.0 mm (51 runs better by over 1 mm,
+ * 9 worse), the QA walk without flips worst frame 3.1 → 0.65 px.
+ */
+const REFIT_PROXIMAL = 1e-4;
 
 /** While frames are finished, progress is reported once per this many. */
 const PROGRESS_FRAMES = 32;
