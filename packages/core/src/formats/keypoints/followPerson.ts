@@ -10,7 +10,7 @@ export interface FollowedPerson {
    * Frames where the person taken, the nearest to where the one followed should be, may be someone
    * else: found after {@link RESUME_GAP} frames or more unseen, {@link JUMP_STEP} of a size or more
    * from where they should be (a bystander standing where the subject left the picture), or with
-   * someone else within reach of that place too (a person crossing in front).
+   * someone else within {@link JUMP_STEP} of a size of that place too (a person crossing in front).
    */
   doubtful: number[];
 }
