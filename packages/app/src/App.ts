@@ -113,8 +113,8 @@ export class App {
 
     this.fileInput = h('input', { type: 'file', accept: '.flipbook3d,application/json', hidden: true, onchange: () => this.openChosenFile() });
     this.refInput = h('input', { type: 'file', accept: 'image/*,video/*', multiple: true, hidden: true, onchange: () => this.importChosenReference() });
-    this.undoButton = this.button('Undo', ICONS.undo, () => this.store.undo());
-    this.redoButton = this.button('Redo', ICONS.redo, () => this.store.redo());
+    this.undoButton = this.button('Undo', ICONS.undo, () => this.undo());
+    this.redoButton = this.button('Redo', ICONS.redo, () => this.redo());
     this.nameInput = h('input', {
       class: 'doc-name', 'aria-label': 'Project name',
       onchange: () => this.store.apply('Rename project', (d) => ({ ...d, name: this.nameInput.value.trim() || 'Untitled' })),
@@ -291,9 +291,21 @@ export class App {
   }
 
   /**
-   * Whether an erase, a stroke move or another drag-long edit is under way, saying so: undone
-   * halfway, its half-edit became an undo step of its own and every later move of it threw.
+   * Undo, from the key or the button. During a node drag it drops the drag: undoing the edit
+   * before it, the drag's release put that back. During an erase, a stroke move or another
+   * drag-long edit it waits: undone halfway, the half-edit became an undo step of its own and
+   * every later move of it threw.
    */
+  private undo(): void {
+    if (!this.pose.abandonDrag() && !this.midGesture()) this.store.undo();
+  }
+
+  /** Redo, from the key or the button; not halfway through a drag-long edit (see {@link undo}). */
+  private redo(): void {
+    if (!this.midGesture()) this.store.redo();
+  }
+
+  /** Whether a drag-long edit is under way, saying so. */
   private midGesture(): boolean {
     if (!this.store.inGesture) return false;
     this.toast.show('Let go first: Undo then takes back the whole drag.');
@@ -567,9 +579,8 @@ export class App {
       { id: 'clean', group: 'Draw', label: 'Draw on the clean layer', keys: ['2'], run: () => this.session.set({ layer: 'clean' }) },
       { id: 'thinner', group: 'Draw', label: 'Thinner pen', keys: ['['], run: () => this.session.set({ size: Math.max(1, s().size - 1) }) },
       { id: 'thicker', group: 'Draw', label: 'Thicker pen', keys: [']'], run: () => this.session.set({ size: Math.min(40, s().size + 1) }) },
-      // During a node drag, Undo drops the drag: undoing the edit before it, the drag's release put it back.
-      { id: 'undo', group: 'Edit', label: 'Undo', keys: ['Mod+Z'], run: () => this.pose.abandonDrag() || (this.midGesture() ? undefined : this.store.undo()) },
-      { id: 'redo', group: 'Edit', label: 'Redo', keys: ['Mod+Shift+Z', 'Mod+Y'], run: () => this.midGesture() || this.store.redo() },
+      { id: 'undo', group: 'Edit', label: 'Undo', keys: ['Mod+Z'], run: () => this.undo() },
+      { id: 'redo', group: 'Edit', label: 'Redo', keys: ['Mod+Shift+Z', 'Mod+Y'], run: () => this.redo() },
       { id: 'selectAll', group: 'Edit', label: 'Select all strokes in the frame', keys: ['Mod+A'], run: () => this.selectAll() },
       { id: 'deleteStrokes', group: 'Edit', label: 'Delete selected strokes', keys: ['Delete', 'Backspace'], run: () => this.deleteSelection() },
       { id: 'deselect', group: 'Edit', label: 'Deselect / close help', keys: ['Escape'], run: () => this.session.set({ selection: new Set(), helpOpen: false }) },
