@@ -12,19 +12,8 @@ function section(title: string, ...children: Node[]): HTMLElement {
   return h('section', { class: 'panel' }, h('h2', {}, title), ...children);
 }
 
-/**
- * A labelled number input: `onchange` gets what was typed, then the field shows `current()`, the
- * value now in force — a refused entry (0 fps) used to stay in the field over the one in use.
- */
-function numberField(label: string, attrs: Record<string, unknown>, onchange: (v: number) => void, current: () => number): { row: HTMLElement; input: HTMLInputElement } {
-  const input = h('input', {
-    type: 'number',
-    ...attrs,
-    onchange: () => {
-      onchange(Number(input.value));
-      input.value = String(current());
-    },
-  });
+function numberField(label: string, attrs: Record<string, unknown>, onchange: (v: number) => void): { row: HTMLElement; input: HTMLInputElement } {
+  const input = h('input', { type: 'number', ...attrs, onchange: () => onchange(Number(input.value)) });
   return { row: h('label', { class: 'field' }, h('span', {}, label), input), input };
 }
 
@@ -65,11 +54,8 @@ export class SidePanel {
       type: 'range', min: '0', max: '1', step: '0.05', title: 'Reference opacity',
       oninput: () => store.apply('Reference opacity', (d) => (d.reference ? setReference(d, { ...d.reference, opacity: Number(refOpacity.value) }) : d), 'ref-opacity'),
     });
-    const refOffset = numberField(
-      'Offset',
-      { step: '1', title: 'Footage frame shown on frame 1' },
-      (v) => store.apply('Reference offset', (d) => (d.reference && Number.isInteger(v) ? setReference(d, { ...d.reference, offset: v }) : d)),
-      () => store.document.reference?.offset ?? 0,
+    const refOffset = numberField('Offset', { step: '1', title: 'Footage frame shown on frame 1' }, (v) =>
+      store.apply('Reference offset', (d) => (d.reference && Number.isInteger(v) ? setReference(d, { ...d.reference, offset: v }) : d)),
     );
     const refClear = h('button', { class: 'small', onclick: () => store.apply('Remove reference', (d) => setReference(d, null)) }, 'Remove');
     const refControls = h('div', { class: 'ref-controls' }, refFile, h('label', { class: 'field' }, h('span', {}, 'Opacity'), refOpacity), refOffset.row, refClear);
@@ -80,15 +66,10 @@ export class SidePanel {
 
     const onionOn = h('input', { type: 'checkbox', onchange: () => session.set({ onion: { ...session.state.onion, enabled: onionOn.checked } }) });
     const onionField = (key: 'before' | 'after', label: string) =>
-      numberField(
-        label,
-        { min: '0', max: '8', step: '1' },
-        (v) => {
-          if (Number.isInteger(v) && v >= 0 && v <= 8) session.set({ onion: { ...session.state.onion, [key]: v } });
-          else actions.notify('The onion skin shows from 0 to 8 drawings each way.');
-        },
-        () => session.state.onion[key],
-      );
+      numberField(label, { min: '0', max: '8', step: '1' }, (v) => {
+        if (Number.isInteger(v) && v >= 0 && v <= 8) session.set({ onion: { ...session.state.onion, [key]: v } });
+        else actions.notify('The onion skin shows from 0 to 8 drawings each way.');
+      });
     const before = onionField('before', 'Before');
     const after = onionField('after', 'After');
     const opacity = h('input', {
@@ -102,24 +83,14 @@ export class SidePanel {
     const beforeColor = colour('beforeColor');
     const afterColor = colour('afterColor');
 
-    const hold = numberField(
-      'Exposure',
-      { min: '1', max: '99', step: '1', title: 'Frames of screen time this drawing is held' },
-      (v) => {
-        if (Number.isInteger(v) && v >= 1) store.apply('Set exposure', (d) => setHold(d, session.state.frame, v));
-        else actions.notify('Exposure is a whole number of frames, at least 1.');
-      },
-      () => store.document.frames[session.state.frame]?.hold ?? 1,
-    );
-    const fps = numberField(
-      'Frame rate',
-      { min: '1', max: '120', step: '1' },
-      (v) => {
-        if (v >= 1 && v <= 120) store.apply('Set frame rate', (d) => setFps(d, v));
-        else actions.notify('The frame rate must be from 1 to 120 fps.');
-      },
-      () => store.document.scene.fps,
-    );
+    const hold = numberField('Exposure', { min: '1', max: '99', step: '1', title: 'Frames of screen time this drawing is held' }, (v) => {
+      if (Number.isInteger(v) && v >= 1) store.apply('Set exposure', (d) => setHold(d, session.state.frame, v));
+      else actions.notify('Exposure is a whole number of frames, at least 1.');
+    });
+    const fps = numberField('Frame rate', { min: '1', max: '120', step: '1' }, (v) => {
+      if (v >= 1 && v <= 120) store.apply('Set frame rate', (d) => setFps(d, v));
+      else actions.notify('The frame rate must be from 1 to 120 fps.');
+    });
     const loop = h('input', { type: 'checkbox', onchange: () => session.set({ loop: loop.checked }) });
 
     this.element = h(
@@ -137,8 +108,11 @@ export class SidePanel {
       section('Timing', hold.row, fps.row, h('label', { class: 'field' }, h('span', {}, 'Loop'), loop)),
     );
 
+    // A field being typed in keeps what is typed, until it is committed: then it shows the value in
+    // force (a refused entry, 0 fps, used to stay in the field over the one in use).
+    let committed: EventTarget | null = null;
     const setValue = (input: HTMLInputElement, v: string) => {
-      if (document.activeElement !== input && input.value !== v) input.value = v;
+      if ((document.activeElement !== input || input === committed) && input.value !== v) input.value = v;
     };
     this.update = () => {
       const d = store.document;
@@ -170,6 +144,12 @@ export class SidePanel {
     };
     store.subscribe(() => this.update());
     session.subscribe(() => this.update());
+    // After the field's own handler, which has made (or refused) the edit.
+    this.element.addEventListener('change', (e) => {
+      committed = e.target;
+      this.update();
+      committed = null;
+    });
     this.update();
   }
 }
