@@ -1,6 +1,7 @@
 import { withSequencePoses } from '../../document/documentSequence.ts';
 import type { ProjectDocument } from '../../document/schema.ts';
 import { segmentKey } from '../../skeleton/skeleton.ts';
+import { findHolds } from '../../solve/holds.ts';
 import { makeProblem } from '../../solve/problem.ts';
 import { flipsToCheck } from '../../sequence/flipsToCheck.ts';
 import { solveSequence, type LiftMode } from '../../sequence/solveSequence.ts';
@@ -107,13 +108,12 @@ export function solveLift(input: LiftInput, options: LiftOptions = {}): LiftOutp
     }
   });
   const depthKept = [...kept.entries()].sort((a, b) => a[0] - b[0]).map(([, n]) => n);
-  // A hold's frames share one diagnostics record: its choices are listed once (a 30-frame hold
-  // listed each of them 30 times).
+  // A hold's choices are its first frame's: listed once (a 30-frame hold listed each 30 times).
+  const { keys } = findHolds(frames);
   const checks = diagnostics
-    ? flipsToCheck(skeleton, diagnostics).flatMap((c, frame) => {
-        if (frame > 0 && diagnostics[frame] === diagnostics[frame - 1]) return [];
-        let last = frame;
-        while (last + 1 < diagnostics.length && diagnostics[last + 1] === diagnostics[frame]) last++;
+    ? flipsToCheck(skeleton, keys.map((t) => diagnostics[t])).flatMap((c, k) => {
+        const frame = keys[k];
+        const last = (keys[k + 1] ?? frames.length) - 1;
         return c.map((f) => ({ frame, segment: segmentKey(skeleton, f.segment), confidence: f.confidence, risk: f.risk, ...(last > frame ? { heldThrough: last } : {}) }));
       })
     : [];
