@@ -1,6 +1,6 @@
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { line, openApp, penStroke, startApp, type AppHarness } from './browser.ts';
-import { documentOf, placement, sessionOf, toClient } from './sheet.ts';
+import { documentOf, placement, sessionOf, toastTexts, toClient } from './sheet.ts';
 
 let app: AppHarness;
 
@@ -12,7 +12,7 @@ afterAll(async () => {
   await app?.close();
 });
 
-const toasts = () => app.page.evaluate(() => [...document.querySelectorAll('.toast-text')].map((t) => t.textContent).join(' | '));
+const toasts = () => toastTexts(app.page);
 const posing = () => app.page.evaluate(() => window.__flipbook3d!.app.pose.state.enabled);
 const strokes = async () => {
   const doc = await documentOf(app.page);

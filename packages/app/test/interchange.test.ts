@@ -6,7 +6,7 @@ import { parseDocument, sceneMotion, type ProjectDocument } from '@flipbook3d/co
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { expectGltfValid, gltfJointPositions, loadGltfThree, worstError } from '../../core/test-support/exportReaders.ts';
 import { openApp, settle, startApp, type AppHarness } from './browser.ts';
-import { documentOf } from './sheet.ts';
+import { documentOf, toastTexts } from './sheet.ts';
 
 let app: AppHarness;
 const demoText = readFileSync(new URL('../../../examples/jump.flipbook3d', import.meta.url), 'utf8');
@@ -34,7 +34,7 @@ async function choose(kind: string, files: { name: string; buffer: Buffer }[]): 
 /** The interchange dialog's last refusal message. */
 const lastError = () => app.page.evaluate(() => window.__flipbook3d!.app.interchange.lastError);
 const toasts = () => app.page.evaluate(() => [...document.querySelectorAll('.toast.error .toast-text')].map((t) => t.textContent));
-const infoToasts = () => app.page.evaluate(() => [...document.querySelectorAll('.toast.info .toast-text')].map((t) => t.textContent).join(' | '));
+const infoToasts = () => toastTexts(app.page, 'info');
 /** Opens the Import and export dialog from the topbar, unless it is open already. */
 async function openDialog(): Promise<void> {
   if (await app.page.locator('.interchange').isHidden()) await app.page.click('button[aria-label="Import and export"]');

@@ -29,6 +29,11 @@ export function documentOf(page: Page): Promise<ProjectDocument> {
   return page.evaluate(() => window.__flipbook3d!.app.store.document);
 }
 
+/** The messages on screen (only those of `kind`, if given), their texts joined by " | ". */
+export function toastTexts(page: Page, kind?: 'info' | 'error'): Promise<string> {
+  return page.evaluate((k) => [...document.querySelectorAll(k ? `.toast.${k} .toast-text` : '.toast-text')].map((t) => t.textContent).join(' | '), kind);
+}
+
 /** The session state fields that serialize (selection as an array). */
 export function sessionOf(page: Page): Promise<Omit<SessionState, 'selection'> & { selection: string[] }> {
   return page.evaluate(() => {

@@ -1,7 +1,7 @@
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { BIPED_JOINTS, BIPED_SEGMENTS, cameraFrame, gridFrame, planeDistance, projectPoint, worldToGrid, type ProjectDocument, type WorldPoint } from '@flipbook3d/core';
 import { openApp, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
-import { documentOf, placement, setSession, toClient } from './sheet.ts';
+import { documentOf, placement, setSession, toastTexts, toClient } from './sheet.ts';
 import { mouseClick, mouseDrag, rendered, touchGesture, viewPixel } from './viewport.ts';
 
 let app: AppHarness;
@@ -36,9 +36,7 @@ function countIn(p: Pixels, box: { x: number; y: number; w: number; h: number },
   return n;
 }
 
-async function toastText(): Promise<string> {
-  return app.page.evaluate(() => [...document.querySelectorAll('.toast-text')].map((t) => t.textContent).join(' | '));
-}
+const toastText = () => toastTexts(app.page);
 
 async function setField(name: string, value: number): Promise<void> {
   const input = app.page.locator(`input[data-grid="${name}"]`);
