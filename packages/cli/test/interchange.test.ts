@@ -3,7 +3,7 @@ import { existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, truncateSyn
 import { tmpdir } from 'node:os';
 import { basename, dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { bipedTemplate, bvhToScene, exportJointNames, importKeypoints, parseDocument, sceneMotion, serializeDocument, keypointFilesToScene, type ProjectDocument } from '@flipbook3d/core';
+import { bipedTemplate, bvhToScene, exportJointNames, importKeypoints, parseDocument, sceneMotion, serializeDocument, keypointFilesToScene, sub, type ProjectDocument, type WorldPoint } from '@flipbook3d/core';
 import { afterAll, describe, expect, it } from 'vitest';
 import { expectGltfValid, gltfJointPositions, loadGltfThree, readBvhOurs, readBvhThree, worstError, worstNamedError } from '../../core/test-support/exportReaders.ts';
 import { listMocapClips } from '../../core/test-support/mocapClips.ts';
@@ -89,6 +89,7 @@ describe.concurrent('flipbook3d from-bvh', () => {
   it.each([
     [['--step', '0'], '--step: expected a whole number from 1 to 1000000000, got "0"'],
     [['--view', 'top'], '--view: expected front, side, got "top"'],
+    [['--up', 'X'], '--up: expected Y, Z, got "X"'],
     [['--first', '999999'], `${jump.path}: firstFrame: expected a frame from 0 to ${jump.frames - 1}, got 999999`],
     [['--step', '1', '--hold', '2'], `${jump.path}: fps: the scene would play at 240 frames per second; expected 1 to 120 (set fps, or change step)`],
   ])('exits 2 on bad options %j naming the option', async (args, message) => {
@@ -162,6 +163,36 @@ describe.concurrent('flipbook3d export', () => {
     expect(hips[5][0]).toBeCloseTo(100 * x, 3);
     expect(hips[5][1]).toBeCloseTo(-100 * z, 3);
     expect(hips[5][2]).toBeCloseTo(100 * y, 3);
+  });
+
+  it('comes back standing through from-bvh --up Z from a Z-up export, and lying down without it', async () => {
+    const zUp = path('bvh');
+    expect(await run(['export', scene, '-o', zUp, '--up', 'Z'])).toMatchObject({ code: 0 });
+    const yUp = path('bvh');
+    expect(await run(['export', scene, '-o', yUp])).toMatchObject({ code: 0 });
+    // --step 1: one drawing per frame of the file, so frame k is the scene's screen frame k.
+    const read = async (bvh: string, ...args: string[]): Promise<Map<string, WorldPoint[]>> => {
+      const out = path('flipbook3d');
+      expect(await run(['from-bvh', bvh, '-o', out, '--step', '1', ...args])).toMatchObject({ code: 0 });
+      const m = sceneMotion(load(out));
+      if (!m.ok) throw new Error(m.error);
+      return new Map(m.value.skeleton.joints.map((j, k) => [j.name, m.value.frames.map((pos) => pos[k])]));
+    };
+    const [upright, lying, viaY] = await Promise.all([read(zUp, '--up', 'Z'), read(zUp), read(yUp, '--up', 'Y')]);
+    const names = skeleton.joints.map((j) => j.name);
+    // The file holds six decimals of a metre (offsets and angles), which chains of joints add up
+    // to 1.8 µm at worst here; from-bvh then keeps 0.1 µm. The turn itself is exact: a Z-up file
+    // gives what a Y-up one does, but for a coordinate rounded to the other side of that 0.1 µm.
+    expect(worstNamedError(names, frames, upright)).toBeLessThan(5e-6);
+    expect(worstNamedError(names, frames, viaY)).toBeLessThan(5e-6);
+    const viaYFrames = names.map((n) => viaY.get(n)!);
+    expect(worstNamedError(names, frames.map((_, f) => viaYFrames.map((track) => track[f])), upright)).toBeLessThan(2e-7);
+    // Read as Y up, the file's up (+Z) is the scene's depth: the figure lies down.
+    expect(worstNamedError(names, frames, lying)).toBeGreaterThan(1);
+    const rise = (tracks: Map<string, WorldPoint[]>) => sub(tracks.get('head')![0], tracks.get('leftAnkle')![0]);
+    expect(rise(upright)[1]).toBeGreaterThan(1.2);
+    expect(Math.abs(rise(lying)[1])).toBeLessThan(0.3);
+    expect(rise(lying)[2]).toBeGreaterThan(1.2);
   });
 
   it('warns about unposed drawings, still exporting them as the nearest posed one', async () => {

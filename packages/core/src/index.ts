@@ -30,6 +30,7 @@ export * from './formats/bvh/bvhForwardKinematics.ts';
 export * from './formats/bvh/bipedJoints.ts';
 export * from './formats/bvh/bvhBipedPresets.ts';
 export * from './formats/bvh/bvhToSkeleton.ts';
+export * from './formats/bvh/bvhUpAxis.ts';
 export * from './math/quat.ts';
 export * from './skeleton/spanningTree.ts';
 export * from './skeleton/rigidGroups.ts';

@@ -1,4 +1,4 @@
-import { EXPORT_FORMATS, exportScene, parseDocument, type ExportFormat } from '@flipbook3d/core';
+import { BVH_UP_AXES, EXPORT_FORMATS, exportScene, parseDocument, type ExportFormat } from '@flipbook3d/core';
 import { choiceOption, numberOption, oneInput, outputOption } from '../options.ts';
 import { readInput } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
@@ -55,7 +55,7 @@ export const exportVerb: Verb = {
     const fps = numberOption(values, 'fps', 1e-3, 1000);
     const naming = choiceOption(values, 'names', ['skeleton', 'mixamo'] as const);
     const unitScale = numberOption(values, 'unit-scale', 1e-9, 1e9);
-    const upAxis = choiceOption(values, 'up', ['Y', 'Z'] as const);
+    const upAxis = choiceOption(values, 'up', BVH_UP_AXES);
     if (format !== 'bvh' && (unitScale !== undefined || upAxis !== undefined)) throw new CliError('--unit-scale and --up apply to BVH only (glTF is in metres, +Y up)');
 
     const where = input === '-' ? 'standard input' : input;

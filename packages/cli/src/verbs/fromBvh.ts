@@ -1,4 +1,4 @@
-import { bvhToScene, serializeDocument } from '@flipbook3d/core';
+import { BVH_UP_AXES, bvhToScene, serializeDocument } from '@flipbook3d/core';
 import { choiceOption, numberOption, oneInput, outputOption } from '../options.ts';
 import { progressReporter } from '../progress.ts';
 import { readInput } from '../readInput.ts';
@@ -26,7 +26,10 @@ Options:
   --first N, --last N     capture frames to use, inclusive (default the whole clip)
   --view front|side       where the fitted drawing camera looks from (default front)
   --seed N                seed of the hand-drawn wobble (default 19910501)
-  --metres-per-unit N     the file's unit in metres (default: guessed from the figure's size)
+  --metres-per-unit N     the file's unit in metres (default: guessed from the figure's
+                          size); export --unit-scale 100 (centimetres) is --metres-per-unit 0.01
+  --up Y|Z                the file's up axis, as export --up writes it (default Y); a Z-up
+                          file is turned to the scene's Y up
   -h, --help              show this help
 
 Progress goes to standard error.
@@ -52,6 +55,7 @@ export const fromBvhVerb: Verb = {
     view: { type: 'string' },
     seed: { type: 'string' },
     'metres-per-unit': { type: 'string' },
+    up: { type: 'string' },
   },
   async run({ positionals, values }) {
     const input = oneInput(positionals, 'from-bvh', 'BVH file');
@@ -68,6 +72,7 @@ export const fromBvhVerb: Verb = {
       lastFrame: numberOption(values, 'last', 0, 1e9, true),
       view: choiceOption(values, 'view', ['front', 'side'] as const),
       metresPerUnit: numberOption(values, 'metres-per-unit', 1e-9, 1e9),
+      upAxis: choiceOption(values, 'up', BVH_UP_AXES),
       flipbook: { ...(hold !== undefined ? { hold } : {}), ...(seed !== undefined ? { seed } : {}) },
       name: input === '-' ? 'Motion capture' : input.replace(/^.*[\\/]/, '').replace(/\.bvh$/i, ''),
       onProgress: progressReporter('from-bvh'),

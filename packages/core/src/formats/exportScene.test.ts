@@ -29,9 +29,10 @@ function triangle(): ProjectDocument {
 }
 
 describe('exportScene', () => {
-  it('refuses an unknown format, a bad unit scale and a scene with nothing to export', () => {
+  it('refuses an unknown format, a bad unit scale or up axis and a scene with nothing to export', () => {
     expect(exportScene(triangle(), { format: 'fbx' as never })).toEqual({ ok: false, error: 'format: expected glb, gltf, bvh, got "fbx"' });
     expect(exportScene(triangle(), { unitScale: -1 })).toEqual({ ok: false, error: 'unitScale: expected a positive number, got -1' });
+    expect(exportScene(triangle(), { format: 'bvh', upAxis: 'X' as 'Y' })).toEqual({ ok: false, error: 'upAxis: expected Y or Z, got "X"' });
     expect(exportScene(newDocument('x'))).toEqual({ ok: false, error: 'the scene has no skeleton to export (build or import one first)' });
   });
 

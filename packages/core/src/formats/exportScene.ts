@@ -1,5 +1,6 @@
 import { sceneMotion, type SceneMotion } from '../document/sceneMotion.ts';
 import type { ProjectDocument } from '../document/schema.ts';
+import { BVH_UP_AXES, type BvhUpAxis } from './bvh/bvhUpAxis.ts';
 import { BVH_WRITE_DEFAULTS, writeBvh } from './bvh/writeBvh.ts';
 import { sceneGltfObjects, type GltfPainter } from './gltf/sceneGltfObjects.ts';
 import { writeGlb, writeGltf } from './gltf/writeGltf.ts';
@@ -20,7 +21,7 @@ export interface ExportSceneOptions {
   /** BVH only: file units per metre (100 writes centimetres). */
   unitScale: number;
   /** BVH only: the file's up axis. */
-  upAxis: 'Y' | 'Z';
+  upAxis: BvhUpAxis;
   /** glTF only: draws text and cel layers as pictures (the app passes one; without it they are left out and noted). */
   painter: GltfPainter | null;
 }
@@ -65,6 +66,7 @@ export function exportScene(doc: ProjectDocument, options: Partial<ExportSceneOp
   const o = { ...EXPORT_SCENE_DEFAULTS, ...given };
   if (!EXPORT_FORMATS.includes(o.format)) return { ok: false, error: `format: expected ${EXPORT_FORMATS.join(', ')}, got ${JSON.stringify(o.format)}` };
   if (!(Number.isFinite(o.unitScale) && o.unitScale > 0)) return { ok: false, error: `unitScale: expected a positive number, got ${o.unitScale}` };
+  if (!BVH_UP_AXES.includes(o.upAxis)) return { ok: false, error: `upAxis: expected ${BVH_UP_AXES.join(' or ')}, got ${JSON.stringify(o.upAxis)}` };
   const made = sceneMotion(doc, { fps: o.fps });
   if (!made.ok) return made;
   const motion = made.value;

@@ -47,6 +47,7 @@ describe('bvhToScene', () => {
       ok: false,
       error: 'the clip would make 4 drawings, more than the limit of 3; take every Nth frame with a larger step',
     });
+    expect(bvhToScene(ARM, { upAxis: 'X' as 'Y' })).toEqual({ ok: false, error: 'upAxis: expected Y or Z, got "X"' });
     expect(bvhToScene(ARM, { skeleton: 'major-limbs' })).toMatchObject({ ok: false, error: expect.stringMatching(/^no biped naming preset matches this rig/) });
   });
 

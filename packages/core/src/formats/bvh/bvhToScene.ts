@@ -7,6 +7,7 @@ import type { WorldPoint } from '../../math/vec3.ts';
 import { flipOf } from '../../solve/convertLine.ts';
 import { figureHeight } from '../checkMotion.ts';
 import { bvhSkeletonPositions, bvhToSkeleton } from './bvhToSkeleton.ts';
+import { BVH_UP_AXES, type BvhUpAxis } from './bvhUpAxis.ts';
 import { parseBvh, type BvhParseOptions } from './parseBvh.ts';
 
 /** Options of {@link bvhToScene}; defaults in {@link BVH_SCENE_DEFAULTS}. */
@@ -22,6 +23,8 @@ export interface BvhSceneOptions {
   endSites: boolean;
   /** Metres per file unit, or `'guess'` from the figure's size. */
   metresPerUnit: number | 'guess';
+  /** The file's up axis (as {@link exportScene}'s `upAxis` writes it); the scene is +Y up. */
+  upAxis: BvhUpAxis;
   /** The real capture rate, frames per second; default from the file's Frame Time (wrong in some files). */
   captureFps: number | undefined;
   /** Capture frames per drawing; default so the flipbook plays in real time at about 24 drawings per second. */
@@ -55,6 +58,7 @@ export const BVH_SCENE_DEFAULTS: BvhSceneOptions = {
   names: 'biped',
   endSites: true,
   metresPerUnit: 'guess',
+  upAxis: 'Y',
   captureFps: undefined,
   step: undefined,
   firstFrame: 0,
@@ -125,10 +129,11 @@ export function bvhToScene(text: string, options: Partial<BvhSceneOptions> = {})
   if (captureFrames.length > o.maxDrawings) {
     return { ok: false, error: `the clip would make ${captureFrames.length} drawings, more than the limit of ${o.maxDrawings}; take every Nth frame with a larger step` };
   }
+  if (!BVH_UP_AXES.includes(o.upAxis)) return { ok: false, error: `upAxis: expected ${BVH_UP_AXES.join(' or ')}, got ${JSON.stringify(o.upAxis)}` };
   if (o.camera && cameraProblem(o.camera)) return { ok: false, error: `camera: ${cameraProblem(o.camera)}` };
 
   let majorLimbs = o.skeleton !== 'full';
-  const skeletonOptions = { names: o.names, endSites: o.endSites, metresPerUnit: o.metresPerUnit, restFrame: o.firstFrame };
+  const skeletonOptions = { names: o.names, endSites: o.endSites, metresPerUnit: o.metresPerUnit, upAxis: o.upAxis, restFrame: o.firstFrame };
   let made = bvhToSkeleton(clip, { ...skeletonOptions, majorLimbs });
   if (!made.ok && o.skeleton === 'auto') {
     majorLimbs = false;

@@ -275,6 +275,7 @@ describe('bvhToSkeleton rest pose and per-frame positions', () => {
   it('refuses options that are programmer errors', () => {
     expect(() => bvhToSkeleton(clip, { restFrame: clip.frameCount })).toThrow(`bvhToSkeleton: restFrame ${clip.frameCount} is outside 0..${clip.frameCount - 1}`);
     expect(() => bvhToSkeleton(clip, { metresPerUnit: 0 })).toThrow("bvhToSkeleton: metresPerUnit must be a positive number or 'guess', got 0");
+    expect(() => bvhToSkeleton(clip, { upAxis: 'X' as 'Y' })).toThrow('bvhToSkeleton: upAxis must be Y or Z, got "X"');
   });
 });
 
@@ -298,6 +299,43 @@ describe('bvhToSkeleton of Flipbook3D\'s own export', () => {
     const child = { ...biped, joints: biped.joints.map((j) => ({ ...j, rest: j.rest.map((v) => 0.7 * v) as WorldPoint })) };
     const small = writeBvh(child, { frames: [child.joints.map((j) => j.rest)], fps: 24 });
     expect(made(bvhToSkeleton(parseOrThrow(small.text), { names: 'biped' })).mapping.metresPerUnit).toBe(1);
+  });
+});
+
+describe('bvhToSkeleton of a Z-up file', () => {
+  // A captured jump, 40 frames of it, as the biped: a motion that turns every joint.
+  const source = clipOf(first('cgspeed-motionbuilder'));
+  const { skeleton, mapping } = made(bvhToSkeleton(source, { majorLimbs: true, names: 'biped' }));
+  const frames = Array.from({ length: 40 }, (_, k) => bvhSkeletonPositions(source, mapping, 100 + 5 * k));
+  const height = mapping.figureHeight;
+  // Twelve decimals (of a centimetre), so what is measured is the turn and not the printing.
+  const { text } = writeBvh(skeleton, { frames, fps: 24 }, { upAxis: 'Z', unitScale: 100, decimals: 12 });
+  const clip = parseOrThrow(text);
+  const worst = (back: Extract<BvhSkeletonResult, { ok: true }>) => {
+    const order = skeleton.joints.map((j) => back.skeleton.joints.findIndex((k) => k.name === j.name));
+    let w = 0;
+    frames.forEach((pos, f) => {
+      const got = bvhSkeletonPositions(clip, back.mapping, f);
+      pos.forEach((p, j) => (w = Math.max(w, distance(p, got[order[j]]))));
+    });
+    return w;
+  };
+
+  it('gives back the positions written, to 1e-9 of the figure\'s height, with upAxis Z', () => {
+    const back = made(bvhToSkeleton(clip, { names: 'biped', upAxis: 'Z' }));
+    expect(back.mapping.metresPerUnit).toBe(0.01);
+    expect(worst(back)).toBeLessThan(1e-9 * height);
+    // The rest pose (frame 0's) stands upright too: the head above the ankles along +Y.
+    const rest = (name: string) => back.skeleton.joints.find((j) => j.name === name)!.rest;
+    expect(rest('head')[1] - rest('leftAnkle')[1]).toBeGreaterThan(0.7 * height);
+  });
+
+  it('lies on its back when read as Y up', () => {
+    const back = made(bvhToSkeleton(clip, { names: 'biped' }));
+    expect(worst(back)).toBeGreaterThan(0.5 * height);
+    const rest = (name: string) => back.skeleton.joints.find((j) => j.name === name)!.rest;
+    // The file's up, +Z, is read as the world's depth.
+    expect(rest('head')[2] - rest('leftAnkle')[2]).toBeGreaterThan(0.7 * height);
   });
 });
 

@@ -3,6 +3,7 @@ import { rigidGroupsFromPoses, type RigidGroup } from '../../skeleton/rigidGroup
 import { makeSkeleton, type JointId, type Skeleton } from '../../skeleton/skeleton.ts';
 import { BIPED_JOINTS, BIPED_SEGMENTS, type BipedJoint } from './bipedJoints.ts';
 import { BVH_BIPED_PRESETS, FLIPBOOK3D_FAMILY } from './bvhBipedPresets.ts';
+import { BVH_UP_AXES, fromBvhAxes, type BvhUpAxis } from './bvhUpAxis.ts';
 import { bvhFramePositions, bvhOffsetPositions, bvhPosePositions } from './bvhForwardKinematics.ts';
 import type { BvhClip } from './parseBvh.ts';
 
@@ -14,6 +15,8 @@ export interface BvhSkeletonOptions {
   endSites: boolean;
   /** Metres per file unit, or `'guess'`: scale so the figure is {@link targetHeight} tall. */
   metresPerUnit: number | 'guess';
+  /** The file's up axis: a Z-up file's points are turned to the world's +Y up ({@link fromBvhAxes}). */
+  upAxis: BvhUpAxis;
   /** Standing height, metres, that a `'guess'` scales the figure to. */
   targetHeight: number;
   /** Frame whose pose becomes the skeleton's rest pose (and segment lengths), or the OFFSET-only pose. */
@@ -32,6 +35,7 @@ export const BVH_SKELETON_DEFAULTS: BvhSkeletonOptions = {
   majorLimbs: false,
   endSites: true,
   metresPerUnit: 'guess',
+  upAxis: 'Y',
   targetHeight: 1.7,
   restFrame: 0,
   zeroLength: 1e-3,
@@ -55,6 +59,8 @@ export interface BvhSkeletonMapping {
   family: string | undefined;
   /** Scale applied to every position. */
   metresPerUnit: number;
+  /** The file's up axis, turned to +Y in every position. */
+  upAxis: BvhUpAxis;
   /** Estimated standing height in metres after scaling (see {@link bvhFigureHeight}). */
   figureHeight: number;
   /**
@@ -91,6 +97,7 @@ export function bvhToSkeleton(clip: BvhClip, options: Partial<BvhSkeletonOptions
   if (o.metresPerUnit !== 'guess' && !(o.metresPerUnit > 0 && Number.isFinite(o.metresPerUnit))) {
     throw new Error(`bvhToSkeleton: metresPerUnit must be a positive number or 'guess', got ${o.metresPerUnit}`);
   }
+  if (!BVH_UP_AXES.includes(o.upAxis)) throw new Error(`bvhToSkeleton: upAxis must be ${BVH_UP_AXES.join(' or ')}, got ${JSON.stringify(o.upAxis)}`);
   const joints = clip.joints;
   const representative = zeroLengthRepresentatives(clip, o.zeroLength);
   const match = matchBipedPreset(clip, representative);
@@ -130,6 +137,7 @@ export function bvhToSkeleton(clip: BvhClip, options: Partial<BvhSkeletonOptions
 
   const unitHeight = bvhFigureHeight(clip, match?.joints);
   const metresPerUnit = o.metresPerUnit === 'guess' ? guessMetresPerUnit(unitHeight, match?.family, o.targetHeight) : o.metresPerUnit;
+  const toWorld = worldPoint(metresPerUnit, o.upAxis);
   const rest = o.restFrame === 'offsets' || clip.frameCount === 0 ? bvhOffsetPositions(clip) : bvhFramePositions(clip, o.restFrame);
   const names = pointNames(clip, kept, biped, o.names);
 
@@ -145,12 +153,12 @@ export function bvhToSkeleton(clip: BvhClip, options: Partial<BvhSkeletonOptions
     });
   }
   const skeleton = makeSkeleton({
-    joints: kept.map((b, k) => ({ name: names[k], rest: point(rest, b, metresPerUnit) })),
+    joints: kept.map((b, k) => ({ name: names[k], rest: toWorld(rest, b) })),
     segments,
   });
   // One pass of forward kinematics over the capture measures both.
   const segmentLengthRange = skeleton.segments.map((seg): [number, number] => [seg.length, seg.length]);
-  const rigidGroups = rigidGroupsFromPoses(skeleton, widenLengthRanges(skeleton, capturedPoses(clip, kept, metresPerUnit), segmentLengthRange));
+  const rigidGroups = rigidGroupsFromPoses(skeleton, widenLengthRanges(skeleton, capturedPoses(clip, kept, toWorld), segmentLengthRange));
   const mapping: BvhSkeletonMapping = {
     sourceJoint: kept,
     jointOf,
@@ -158,6 +166,7 @@ export function bvhToSkeleton(clip: BvhClip, options: Partial<BvhSkeletonOptions
     bipedJoint,
     family: match?.family,
     metresPerUnit,
+    upAxis: o.upAxis,
     figureHeight: unitHeight * metresPerUnit,
     segmentLengthRange,
     rigidGroups,
@@ -168,7 +177,8 @@ export function bvhToSkeleton(clip: BvhClip, options: Partial<BvhSkeletonOptions
 /** Positions (metres) of every skeleton joint in frame `frame`, by skeleton joint id. */
 export function bvhSkeletonPositions(clip: BvhClip, mapping: BvhSkeletonMapping, frame: number): WorldPoint[] {
   const all = bvhFramePositions(clip, frame);
-  return mapping.sourceJoint.map((b) => point(all, b, mapping.metresPerUnit));
+  const toWorld = worldPoint(mapping.metresPerUnit, mapping.upAxis);
+  return mapping.sourceJoint.map((b) => toWorld(all, b));
 }
 
 /**
@@ -302,11 +312,16 @@ function point(positions: Float64Array, joint: number, s: number): WorldPoint {
   return [positions[joint * 3] * s, positions[joint * 3 + 1] * s, positions[joint * 3 + 2] * s];
 }
 
-function* capturedPoses(clip: BvhClip, sourceJoint: number[], metresPerUnit: number): Generator<WorldPoint[]> {
+/** Joint `joint` of a forward-kinematics result (file units and axes) as a world point: metres, +Y up. */
+function worldPoint(metresPerUnit: number, up: BvhUpAxis): (positions: Float64Array, joint: number) => WorldPoint {
+  return (positions, joint) => fromBvhAxes(point(positions, joint, metresPerUnit), up);
+}
+
+function* capturedPoses(clip: BvhClip, sourceJoint: number[], toWorld: (positions: Float64Array, joint: number) => WorldPoint): Generator<WorldPoint[]> {
   const out = new Float64Array(clip.joints.length * 3);
   for (let f = 0; f < clip.frameCount; f++) {
     bvhPosePositions(clip, clip.values, f * clip.channelCount, out);
-    yield sourceJoint.map((b) => point(out, b, metresPerUnit));
+    yield sourceJoint.map((b) => toWorld(out, b));
   }
 }
 

@@ -4,6 +4,7 @@ import { segmentFrames } from '../../skeleton/segmentFrames.ts';
 import type { JointId, Skeleton } from '../../skeleton/skeleton.ts';
 import { spanningTree } from '../../skeleton/spanningTree.ts';
 import { checkMotion, figureHeight, type JointMotion } from '../checkMotion.ts';
+import { BVH_UP_AXES, toBvhAxes, type BvhUpAxis } from './bvhUpAxis.ts';
 import { exportJointNames, exportRoot, uniqueToken, type JointNaming } from '../jointNames.ts';
 
 /** Options for {@link writeBvh}; every field has a default in {@link BVH_WRITE_DEFAULTS}. */
@@ -14,8 +15,8 @@ export interface BvhWriteOptions {
   naming: JointNaming;
   /** File units per scene unit: 100 writes centimetres from metres. */
   unitScale: number;
-  /** The file's up axis. `'Z'` maps scene (x, y, z) to file (x, -z, y), a right-handed turn. */
-  upAxis: 'Y' | 'Z';
+  /** The file's up axis. `'Z'` maps scene (x, y, z) to file (x, -z, y), a right-handed turn ({@link toBvhAxes}). */
+  upAxis: BvhUpAxis;
   /** Digits after the decimal point for offsets, positions and angles. */
   decimals: number;
   /**
@@ -103,11 +104,11 @@ export function writeBvh(skeleton: Skeleton, motion: JointMotion, options: Parti
   if (!(Number.isFinite(opts.unitScale) && opts.unitScale > 0)) {
     throw new Error(`writeBvh: unitScale must be a positive number, got ${opts.unitScale}`);
   }
+  if (!BVH_UP_AXES.includes(opts.upAxis)) throw new Error(`writeBvh: upAxis must be ${BVH_UP_AXES.join(' or ')}, got ${JSON.stringify(opts.upAxis)}`);
   if (!(Number.isInteger(opts.decimals) && opts.decimals >= 0 && opts.decimals <= 15)) {
     throw new Error(`writeBvh: decimals must be an integer 0..15, got ${opts.decimals}`);
   }
-  const toFile = (p: WorldPoint): WorldPoint =>
-    scale(opts.upAxis === 'Z' ? [p[0], -p[2], p[1]] : p, opts.unitScale);
+  const toFile = (p: WorldPoint): WorldPoint => scale(toBvhAxes(p, opts.upAxis), opts.unitScale);
   const fileSkeleton: Skeleton = {
     joints: skeleton.joints.map((j) => ({ name: j.name, rest: toFile(j.rest) })),
     segments: skeleton.segments,
