@@ -239,9 +239,36 @@ describe.concurrent('flipbook3d lift on bad input', () => {
     ['both --refine-sequence and --no-refine-sequence', ['lift', 'x.json', '--refine-sequence', '--no-refine-sequence'], '--refine-sequence and --no-refine-sequence: give one or the other'],
     ['two input files', ['lift', 'a.json', 'b.json'], 'expected one input file, got 2 (see flipbook3d lift --help)'],
     ['a missing input file', ['lift', 'no-such-file.json'], 'cannot read no-such-file.json: no such file or directory'],
+    ['a frame limit of zero', ['lift', 'x.json', '--max-frames', '0'], '--max-frames: expected a whole number from 1 to 1000000000, got "0"'],
   ];
   it.each(usage)('exits 2 on %s', async (_, args, message) => {
     expect(await run(args)).toEqual({ code: 2, stdout: '', stderr: `flipbook3d lift: ${message}\n` });
+  });
+
+  it('refuses more frames than --max-frames, naming the count, the limit and the option, and takes exactly as many', async () => {
+    const input = file(syntheticLiftText(12, 3));
+    const out = outPath();
+    expect(await run(['lift', input, '-o', out, '--max-frames', '11'])).toEqual({
+      code: 2,
+      stdout: '',
+      stderr: `flipbook3d lift: ${input}: frames: 12 frames, more than the limit of 11; --max-frames 12 lifts them all\n`,
+    });
+    expect(() => statSync(out)).toThrow();
+    expect(leftoversOf(out)).toEqual([]);
+    expect(await run(['lift', input, '-o', out, '--max-frames', '12'])).toMatchObject({ code: 0, stdout: '' });
+    expect(JSON.parse(readFileSync(out, 'utf8')).frames).toHaveLength(12);
+  });
+
+  it('refuses one frame past the default limit of 1000000 at once, before checking any frame', async () => {
+    // 1,000,001 empty frames, the first malformed: 13 MB, refused for its count alone.
+    const doc = JSON.parse(spec) as { frames: unknown[] };
+    const frames = `[{"points":5}${',{"points":{}}'.repeat(1_000_000)}]`;
+    const input = file(JSON.stringify({ ...doc, frames: [] }).replace('"frames":[]', `"frames":${frames}`));
+    expect(await run(['lift', input, '-o', outPath()])).toEqual({
+      code: 2,
+      stdout: '',
+      stderr: `flipbook3d lift: ${input}: frames: 1000001 frames, more than the limit of 1000000; --max-frames 1000001 lifts them all\n`,
+    });
   });
 
   it('exits 2 on an unknown option, naming it', async () => {

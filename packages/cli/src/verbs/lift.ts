@@ -1,10 +1,11 @@
-import { LIFT_MODES, plural, readLiftInput, solveLift, serializeDocument, type DepthKeptNotice, type LiftFlipToCheck, type LiftMode } from '@flipbook3d/core';
+import { LIFT_MODES, MAX_MOTION_FRAMES, plural, readLiftInput, solveLift, serializeDocument, type DepthKeptNotice, type LiftFlipToCheck, type LiftMode } from '@flipbook3d/core';
+import { numberOption } from '../options.ts';
 import { progressReporter } from '../progress.ts';
 import { readInput } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
 import { writeOutputs, type Output } from '../writeOutput.ts';
 
-const HELP = `Usage: flipbook3d lift IN.json [-o OUT.json] [--mode greedy|refine|auto] [--no-refine-sequence] [--drawing-scale] [--flips-to-check CHECK.json] [--project OUT.flipbook3d]
+const HELP = `Usage: flipbook3d lift IN.json [-o OUT.json] [--mode greedy|refine|auto] [--no-refine-sequence] [--drawing-scale] [--flips-to-check CHECK.json] [--project OUT.flipbook3d] [--max-frames N]
 
 Reads a flipbook3d.lift/1 file (a skeleton, a camera and the 2D drawing of every frame) and
 writes the 3D pose of every frame as flipbook3d.pose3d/1 (see shared/spec/lift-format.md).
@@ -45,6 +46,10 @@ Options:
                          a frame "flips": {"a>b": "toward" | "away"} and lift again. A
                          held drawing's choice is listed once, at the hold's first frame,
                          with "heldThrough": its last (flip each of them to keep the hold).
+  --max-frames N         refuse an input of more than N frames (of a project: drawings) at
+                         once, before checking or solving any (default ${MAX_MOTION_FRAMES}: over
+                         nine hours at 30 fps, as many as import-keypoints reads and export
+                         writes)
   -h, --help             show this help
 
 Warnings, progress and, in auto, a one-line count of the flips to check with the three
@@ -66,6 +71,7 @@ export const liftVerb: Verb = {
     'drawing-scale': { type: 'boolean' },
     'flips-to-check': { type: 'string' },
     project: { type: 'string' },
+    'max-frames': { type: 'string' },
   },
   async run({ positionals, values }) {
     if (positionals.length !== 1) {
@@ -91,10 +97,12 @@ export const liftVerb: Verb = {
     const projectFile = values.project as string | undefined;
     if (projectFile === '') throw new CliError('--project: expected a file name');
 
+    const maxFrames = numberOption(values, 'max-frames', 1, 1e9, true);
+
     const text = await readInput(input);
-    const read = readLiftInput(text);
+    const read = readLiftInput(text, { maxFrames });
     const source = input === '-' ? 'standard input' : input;
-    if (!read.ok) throw new CliError(`${source}: ${read.error}`);
+    if (!read.ok) throw new CliError(`${source}: ${read.error}${'frameCount' in read ? `; --max-frames ${read.frameCount} lifts them all` : ''}`);
     // Checked before solving, which can take minutes. The file's own options.mode decides where
     // --mode does not: the auto-only flags need auto.
     const usedMode = (mode as LiftMode | undefined) ?? read.value.mode;

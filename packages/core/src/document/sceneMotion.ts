@@ -28,7 +28,10 @@ export interface SceneMotion {
   filled: number[];
 }
 
-/** Most frames an exported motion may have: over eleven hours at 24 fps, far past any shot. */
+/**
+ * Most frames a motion may have — an export's, a keypoint import's, and a lift's unless it is
+ * given another limit: over nine hours at 30 fps, far past any shot or footage.
+ */
 export const MAX_MOTION_FRAMES = 1_000_000;
 
 /** The motion, or why there is none to export (a sentence). */

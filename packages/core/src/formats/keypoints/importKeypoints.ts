@@ -1,3 +1,4 @@
+import { MAX_MOTION_FRAMES } from '../../document/sceneMotion.ts';
 import type { PixelPoint } from '../../math/vec3.ts';
 import { parseJson } from '../lift/parseJson.ts';
 import { BIPED_KEYPOINT_MAPPINGS, KEYPOINT_NAMES, type KeypointLayout, type KeypointMapping } from './keypointLayouts.ts';
@@ -39,7 +40,7 @@ export const KEYPOINT_IMPORT_DEFAULTS: KeypointImportOptions = {
   imageSize: undefined,
   maxFileLength: 64 * 1024 * 1024,
   maxFiles: 100_000,
-  maxFrames: 1_000_000,
+  maxFrames: MAX_MOTION_FRAMES,
 };
 
 /** Imported 2D points, ready to become a scene's frames. */

@@ -6,7 +6,9 @@ import { mocapLiftText } from '../../../test-support/mocapLift.ts';
 import { cameraFrame, projectPoint, type Camera } from '../../camera/camera.ts';
 import { distance, type PixelPoint } from '../../math/vec3.ts';
 import type { LiftMode } from '../../sequence/solveSequence.ts';
-import { liftToPose3d } from './liftToPose3d.ts';
+import { readFileSync } from 'node:fs';
+import { MAX_MOTION_FRAMES } from '../../document/sceneMotion.ts';
+import { liftToPose3d, readLiftInput } from './liftToPose3d.ts';
 import { parseLift } from './parseLift.ts';
 import { parsePose3d, pose3dFrames, type Pose3dFrame } from './parsePose3d.ts';
 
@@ -162,5 +164,29 @@ describe('liftToPose3d', () => {
       const r = liftToPose3d(JSON.stringify(doc), { mode });
       expect(r.ok && r.value.depthKept).toEqual([{ joint: 'b', frames: 3, firstFrame: 1 }]);
     }
+  });
+});
+
+describe('readLiftInput frame limit', () => {
+  const withFrames = (frames: unknown[]) => JSON.stringify({ ...JSON.parse(spec), frames });
+  const blank = { points: {} };
+
+  it('takes maxFrames frames and refuses one more, naming the count and the limit', () => {
+    expect(readLiftInput(withFrames([blank, blank, blank]), { maxFrames: 3 })).toMatchObject({ ok: true });
+    expect(readLiftInput(withFrames([blank, blank, blank, blank]), { maxFrames: 3 })).toEqual({ ok: false, error: 'frames: 4 frames, more than the limit of 3', frameCount: 4 });
+    expect(liftToPose3d(spec, { maxFrames: 1 })).toEqual({ ok: false, error: 'frames: 2 frames, more than the limit of 1' });
+  });
+
+  it('refuses one frame past MAX_MOTION_FRAMES by default, counting before it checks any frame', () => {
+    // The first frame is malformed: what is refused is the count, before any frame is read.
+    const text = withFrames([{ points: 5 }, ...Array.from({ length: MAX_MOTION_FRAMES }, () => blank)]);
+    expect(readLiftInput(text)).toEqual({ ok: false, error: `frames: ${MAX_MOTION_FRAMES + 1} frames, more than the limit of ${MAX_MOTION_FRAMES}`, frameCount: MAX_MOTION_FRAMES + 1 });
+  });
+
+  it("counts a project's drawings", () => {
+    const project = readFileSync(new URL('../../../../../examples/jump.flipbook3d', import.meta.url), 'utf8');
+    const drawings = (JSON.parse(project) as { frames: unknown[] }).frames.length;
+    expect(readLiftInput(project, { maxFrames: drawings })).toMatchObject({ ok: true });
+    expect(readLiftInput(project, { maxFrames: drawings - 1 })).toEqual({ ok: false, error: `frames: ${drawings} drawings, more than the limit of ${drawings - 1}`, frameCount: drawings });
   });
 });

@@ -1,3 +1,4 @@
+import { MAX_MOTION_FRAMES } from '../../document/sceneMotion.ts';
 import { withSequencePoses } from '../../document/documentSequence.ts';
 import type { ProjectDocument } from '../../document/schema.ts';
 import { segmentKey } from '../../skeleton/skeleton.ts';
@@ -20,7 +21,21 @@ export interface LiftOptions {
   refineSequence?: boolean;
   /** `auto` only: the drawing-scale stage on or off (default: `auto`'s default). */
   drawingScale?: boolean;
+  /** See {@link LiftReadOptions}. */
+  maxFrames?: number;
 }
+
+/** Options for {@link readLiftInput}. */
+export interface LiftReadOptions {
+  /**
+   * Most frames accepted (of a project: drawings); default {@link MAX_MOTION_FRAMES}. Counted
+   * before the rest of the input is checked, so a huge one is refused at once.
+   */
+  maxFrames?: number;
+}
+
+/** What {@link readLiftInput} read; a refusal for too many frames also gives their count, so the caller can say what limit would take them. */
+export type LiftReadResult = ParseResult<LiftInput> | { ok: false; error: string; frameCount: number };
 
 /**
  * A part of the skeleton that had no anchor in some frames (no lock, pin or unmoved point), so
@@ -75,15 +90,25 @@ export interface LiftOutput {
  * naming the field (see {@link parseLift}).
  */
 export function liftToPose3d(text: string, options: LiftOptions = {}): ParseResult<LiftOutput> {
-  const input = readLiftInput(text);
-  return input.ok ? { ok: true, value: solveLift(input.value, options) } : input;
+  const input = readLiftInput(text, { maxFrames: options.maxFrames });
+  return input.ok ? { ok: true, value: solveLift(input.value, options) } : { ok: false, error: input.error };
 }
 
-/** The first half of {@link liftToPose3d}: a lift file or a project read, not yet solved, so a caller can check what it asks for first. */
-export function readLiftInput(text: string): ParseResult<LiftInput> {
+/**
+ * The first half of {@link liftToPose3d}: a lift file or a project read, not yet solved, so a
+ * caller can check what it asks for first. An input of more than `maxFrames` frames is refused
+ * (`frames: 1200 frames, more than the limit of 1000`, with `frameCount`) before the rest is read.
+ */
+export function readLiftInput(text: string, options: LiftReadOptions = {}): LiftReadResult {
   const json = parseJson(text);
   if (!json.ok) return json;
-  return isProjectJson(json.value) ? liftFromProject(json.value) : liftFromJson(json.value);
+  const project = isProjectJson(json.value);
+  const maxFrames = options.maxFrames ?? MAX_MOTION_FRAMES;
+  const listed = typeof json.value === 'object' && json.value !== null ? (json.value as { frames?: unknown }).frames : undefined;
+  if (Array.isArray(listed) && listed.length > maxFrames) {
+    return { ok: false, error: `frames: ${listed.length} ${project ? 'drawings' : 'frames'}, more than the limit of ${maxFrames}`, frameCount: listed.length };
+  }
+  return project ? liftFromProject(json.value) : liftFromJson(json.value);
 }
 
 /** The second half of {@link liftToPose3d}: solves what {@link readLiftInput} read. */
