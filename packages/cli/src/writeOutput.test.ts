@@ -5,7 +5,7 @@ import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { afterAll, describe, expect, it } from 'vitest';
 import { CliError } from './verb.ts';
-import { writeOutputs } from './writeOutput.ts';
+import { checkOutputs, writeOutputs } from './writeOutput.ts';
 
 const dir = mkdtempSync(join(tmpdir(), 'flipbook3d-write-'));
 afterAll(() => rmSync(dir, { recursive: true, force: true }));
@@ -46,6 +46,34 @@ describe('writeOutputs', () => {
     expect(failure).toMatchObject({ exitCode: 1 });
     expect(readFileSync(poses, 'utf8')).toBe('old poses');
     expect(entries().filter((n) => n.endsWith('.tmp'))).toEqual([]);
+  });
+
+  it('leaves every output as it was when a later one is a directory, whose rename alone would fail', async () => {
+    // It used to: the poses were renamed into place, then the directory's rename failed.
+    const poses = join(dir, 'poses2.json');
+    writeFileSync(poses, 'old poses');
+    const folder = join(dir, 'check-folder');
+    mkdirSync(folder);
+    const failure = await writeOutputs([{ path: poses, chunks: ['new poses'] }, { path: folder, chunks: ['[]'] }], []).catch((e: unknown) => e);
+    expect(failure).toBeInstanceOf(CliError);
+    expect(failure).toMatchObject({ message: `cannot write ${folder}: is a directory`, exitCode: 1 });
+    expect(readFileSync(poses, 'utf8')).toBe('old poses');
+    expect(readdirSync(folder)).toEqual([]);
+    expect(entries().filter((n) => n.endsWith('.tmp'))).toEqual([]);
+  });
+
+  it('checks outputs without writing them: a directory, a missing folder and a file taken for a folder, each named', async () => {
+    const file = join(dir, 'plain.txt');
+    writeFileSync(file, 'plain');
+    for (const [path, reason] of [
+      [dir, 'is a directory'],
+      [join(dir, 'nowhere', 'out.json'), 'no such file or directory'],
+      [join(file, 'out.json'), 'a parent is not a directory'],
+    ] as const) {
+      expect(await checkOutputs(['-', path], []).catch((e: unknown) => e)).toMatchObject({ message: `cannot write ${path}: ${reason}`, exitCode: 1 });
+    }
+    expect(await checkOutputs(['-', join(dir, 'new.json'), '/dev/null'], [])).toEqual(['stdout', 'file', 'special']);
+    expect(entries()).not.toContain('new.json');
   });
 
   it('refuses, before writing anything, an output that is an input (by any name) or two outputs to one file', async () => {

@@ -1,6 +1,6 @@
 import { randomBytes } from 'node:crypto';
 import { once } from 'node:events';
-import { rmSync } from 'node:fs';
+import { rmSync, Stats } from 'node:fs';
 import { open, rename, stat } from 'node:fs/promises';
 import { basename, dirname, join, resolve } from 'node:path';
 import { systemReason } from './readInput.ts';
@@ -17,14 +17,11 @@ export interface Output {
  * temporary file beside it; every output is written and flushed before any is renamed into place,
  * so a failure anywhere, including Ctrl-C, removes the temporary files and leaves every output as
  * it was. `-` is standard output. A device, FIFO or socket (`/dev/null`, a named pipe) is written
- * straight into: renaming over it would replace it with a file. Refused with exit status 2 before
- * anything is written: an output that is one of the `inputs` (it would destroy it), or two outputs
- * to one file.
+ * straight into: renaming over it would replace it with a file. Refused before anything is
+ * written, as {@link checkOutputs} refuses them.
  */
 export async function writeOutputs(outputs: Output[], inputs: string[]): Promise<void> {
-  const targets = await Promise.all(outputs.map((o) => targetOf(o.path)));
-  refuseClashes(outputs, targets, await Promise.all(inputs.filter((p) => p !== '-').map(targetOf)));
-  const kinds = targets.map((t) => t.kind);
+  const kinds = await checkOutputs(outputs.map((o) => o.path), inputs);
   const temps: { temp: string; path: string }[] = [];
   const removeTemps = () => {
     for (const { temp } of temps) rmSync(temp, { force: true });
@@ -62,20 +59,45 @@ export async function writeOutputs(outputs: Output[], inputs: string[]): Promise
 }
 
 /**
- * What `path` names now: standard output (`-`), a regular file or nothing yet ('file'), or a
- * device, FIFO or socket ('special'); and what identifies it, so two names of one file (a link, a
- * `..`) compare equal: its device and inode where it exists, else its absolute path.
+ * Refuses outputs {@link writeOutputs} cannot write whole: with exit status 2 an output that is
+ * one of the `inputs` (it would destroy it) or two outputs to one file; with exit status 1 a
+ * directory (its rename fails, and only after the outputs renamed before it are in place) or a
+ * file whose folder is missing. A verb whose work takes a while calls it first as well, so a
+ * mistyped `-o` costs no solve; the writing checks again. Returns each output's kind.
  */
-async function targetOf(path: string): Promise<{ kind: 'stdout' | 'file' | 'special'; id: string }> {
+export async function checkOutputs(paths: string[], inputs: string[]): Promise<Kind[]> {
+  const targets = await Promise.all(paths.map(targetOf));
+  refuseClashes(paths, targets, await Promise.all(inputs.filter((p) => p !== '-').map(targetOf)));
+  for (const [i, path] of paths.entries()) {
+    if (targets[i].kind === 'directory') throw new CliError(`cannot write ${path}: is a directory`, EXIT_FAILURE);
+    if (targets[i].kind !== 'file') continue;
+    const folder = await stat(dirname(path)).catch((e: unknown) => e);
+    if (!(folder instanceof Stats)) throw new CliError(`cannot write ${path}: ${systemReason(folder)}`, EXIT_FAILURE);
+    if (!folder.isDirectory()) throw new CliError(`cannot write ${path}: a parent is not a directory`, EXIT_FAILURE);
+  }
+  return targets.map((t) => t.kind);
+}
+
+/** Where an output goes: standard output, a regular file (or none yet), a directory, or a device, FIFO or socket. */
+type Kind = 'stdout' | 'file' | 'directory' | 'special';
+
+/**
+ * What `path` names now: standard output (`-`), a regular file or nothing yet ('file'), a
+ * directory, or a device, FIFO or socket ('special'); and what identifies it, so two names of
+ * one file (a link, a `..`) compare equal: its device and inode where it exists, else its
+ * absolute path.
+ */
+async function targetOf(path: string): Promise<{ kind: Kind; id: string }> {
   if (path === '-') return { kind: 'stdout', id: '-' };
   const st = await stat(path).catch(() => null);
-  return { kind: st && !st.isFile() && !st.isDirectory() ? 'special' : 'file', id: st ? `${st.dev}:${st.ino}` : resolve(path) };
+  const kind = !st || st.isFile() ? 'file' : st.isDirectory() ? 'directory' : 'special';
+  return { kind, id: st ? `${st.dev}:${st.ino}` : resolve(path) };
 }
 
 /** Refuses an output that is one of the inputs, or two outputs to one file (exit status 2); standard output twice is a clash too. */
-function refuseClashes(outputs: Output[], targets: { id: string }[], inputs: { id: string }[]): void {
+function refuseClashes(paths: string[], targets: { id: string }[], inputs: { id: string }[]): void {
   const seen = new Map<string, string>();
-  outputs.forEach(({ path }, i) => {
+  paths.forEach((path, i) => {
     const { id } = targets[i];
     if (inputs.some((input) => input.id === id)) throw new CliError(`${path}: that is the input file; writing it would destroy it (choose another output)`);
     const twice = seen.get(id);

@@ -86,6 +86,14 @@ describe.concurrent('flipbook3d from-bvh', () => {
     expectNoOutput(out);
   });
 
+  it('refuses a directory or a missing folder as the output before reading the clip', async () => {
+    // No "N drawings at …" line: the clip is not converted.
+    const missing = join(dir, 'no-such-folder', 'scene.flipbook3d');
+    expect(await run(['from-bvh', jump.path, '-o', dir])).toEqual({ code: 1, stdout: '', stderr: `flipbook3d from-bvh: cannot write ${dir}: is a directory\n` });
+    expect(await run(['from-bvh', jump.path, '-o', missing])).toEqual({ code: 1, stdout: '', stderr: `flipbook3d from-bvh: cannot write ${missing}: no such file or directory\n` });
+    expect(await run(['from-bvh', jump.path, '-o', jump.path])).toEqual({ code: 2, stdout: '', stderr: `flipbook3d from-bvh: ${jump.path}: that is the input file; writing it would destroy it (choose another output)\n` });
+  });
+
   it.each([
     [['--step', '0'], '--step: expected a whole number from 1 to 1000000000, got "0"'],
     [['--view', 'top'], '--view: expected front, side, got "top"'],

@@ -277,6 +277,21 @@ describe.concurrent('flipbook3d lift on bad input', () => {
     expect(r.stderr).toMatch(/^flipbook3d lift: Unknown option '--frobnicate'.*\(see flipbook3d lift --help\)\n$/);
   });
 
+  it('refuses a directory or a missing folder as any output before solving, writing none of them', async () => {
+    // In auto mode a solve ends with a note on the flips to check: here none is printed, as none runs.
+    const input = file(syntheticLiftText(40, 7, 'auto'));
+    const poses = outPath();
+    for (const [args, bad] of [
+      [['-o', poses, '--flips-to-check', dir], dir],
+      [['-o', poses, '--flips-to-check', join(dir, 'no-such-folder', 'check.json')], join(dir, 'no-such-folder', 'check.json')],
+      [['-o', dir], dir],
+    ] as const) {
+      expect(await run(['lift', input, ...args])).toEqual({ code: 1, stdout: '', stderr: `flipbook3d lift: cannot write ${bad}: ${bad === dir ? 'is a directory' : 'no such file or directory'}\n` });
+      expect(existsSync(poses)).toBe(false);
+      expect(leftoversOf(poses)).toEqual([]);
+    }
+  });
+
   it('exits 1 when the output cannot be written, leaving nothing behind', async () => {
     const out = join(dir, 'no-such-folder', 'out.json');
     expect(await run(['lift', specFile, '-o', out])).toEqual({ code: 1, stdout: '', stderr: `flipbook3d lift: cannot write ${out}: no such file or directory\n` });

@@ -3,7 +3,7 @@ import { choiceOption, numberOption, oneInput, outputOption } from '../options.t
 import { progressReporter } from '../progress.ts';
 import { readInput } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
-import { writeOutputs } from '../writeOutput.ts';
+import { checkOutputs, writeOutputs } from '../writeOutput.ts';
 
 const HELP = `Usage: flipbook3d from-bvh FILE.bvh -o SCENE.flipbook3d [options]
 
@@ -34,7 +34,8 @@ Options:
 
 Progress goes to standard error.
 Exit status: 0 done; 2 bad input or usage (no output is written); 1 the output could not be
-written, or an internal error.
+written (a directory or a missing folder is found before the clip is read), or an internal
+error.
 `;
 
 /** `flipbook3d from-bvh`: parse arguments, call {@link bvhToScene}, write the scene. */
@@ -80,6 +81,7 @@ export const fromBvhVerb: Verb = {
     // Absent options take bvhToScene's defaults.
     const given = Object.fromEntries(Object.entries(options).filter(([, v]) => v !== undefined));
     const where = input === '-' ? 'standard input' : input;
+    await checkOutputs([output], [input]);
     const result = bvhToScene(await readInput(input), given);
     if (!result.ok) throw new CliError(`${where}: ${result.error}`);
     const { document, majorLimbs, family, captureFrames } = result.value;

@@ -3,7 +3,7 @@ import { numberOption } from '../options.ts';
 import { progressReporter } from '../progress.ts';
 import { readInput } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
-import { writeOutputs, type Output } from '../writeOutput.ts';
+import { checkOutputs, writeOutputs, type Output } from '../writeOutput.ts';
 
 const HELP = `Usage: flipbook3d lift IN.json [-o OUT.json] [--mode greedy|refine|auto] [--no-refine-sequence] [--drawing-scale] [--flips-to-check CHECK.json] [--project OUT.flipbook3d] [--max-frames N]
 
@@ -55,7 +55,8 @@ Options:
 Warnings, progress and, in auto, a one-line count of the flips to check with the three
 riskiest go to standard error.
 Exit status: 0 done; 2 bad input or usage, with a message naming the field (no output is
-written); 1 the output could not be written, or an internal error.
+written); 1 an output could not be written (a directory or a missing folder is found before
+solving, and then none is written), or an internal error.
 `;
 
 /** `flipbook3d lift`: parse arguments, read the input, check the flags against it, solve, write the chunks. */
@@ -98,6 +99,8 @@ export const liftVerb: Verb = {
     if (projectFile === '') throw new CliError('--project: expected a file name');
 
     const maxFrames = numberOption(values, 'max-frames', 1, 1e9, true);
+    // Before the solve, which can take minutes.
+    await checkOutputs([output ?? '-', ...(checkFile !== undefined ? [checkFile] : []), ...(projectFile !== undefined ? [projectFile] : [])], [input]);
 
     const text = await readInput(input);
     const read = readLiftInput(text, { maxFrames });
