@@ -63,6 +63,8 @@ export function jsonSyntaxError(text: string): { offset: number; message: string
     }
   };
   const number = /-?(?:0|[1-9]\d*)(?:\.\d+)?(?:[eE][+-]?\d+)?/y;
+  // The words JavaScript and Python print for non-finite numbers, which JSON lacks.
+  const nonFinite = /^(?:NaN|-?Infinity)/;
 
   for (;;) {
     // Expecting a value.
@@ -87,6 +89,8 @@ export function jsonSyntaxError(text: string): { offset: number; message: string
     } else if (c === '"') {
       const bad = scanString();
       if (bad) return fail(bad);
+    } else if (nonFinite.test(text.slice(i, i + 9))) {
+      return fail(`expected a value, got ${nonFinite.exec(text.slice(i, i + 9))![0]}: JSON has no NaN or Infinity (Python's json.dump writes them unless given allow_nan=False)`);
     } else if (c === '-' || (c >= '0' && c <= '9')) {
       number.lastIndex = i;
       const m = number.exec(text);
@@ -96,7 +100,7 @@ export function jsonSyntaxError(text: string): { offset: number; message: string
     } else if (text.startsWith('true', i)) i += 4;
     else if (text.startsWith('false', i)) i += 5;
     else if (text.startsWith('null', i)) i += 4;
-    else return fail(c === undefined ? 'expected a value' : `expected a value, got ${JSON.stringify(c)}`);
+    else return fail(c === undefined ? 'expected a value' : `expected a value, got ${shownCharacter(c)}`);
 
     // After a value: close containers or move to the next element.
     for (;;) {
@@ -123,4 +127,13 @@ export function jsonSyntaxError(text: string): { offset: number; message: string
       break;
     }
   }
+}
+
+/**
+ * A character for a message: quoted, or as its code point where quoting would show nothing
+ * (a control character, DEL: the first byte of a binary file, often).
+ */
+function shownCharacter(c: string): string {
+  const code = c.codePointAt(0)!;
+  return code < 0x20 || (code >= 0x7f && code <= 0x9f) ? `U+${code.toString(16).toUpperCase().padStart(4, '0')}` : JSON.stringify(c);
 }
