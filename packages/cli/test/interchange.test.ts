@@ -86,6 +86,14 @@ describe.concurrent('flipbook3d from-bvh', () => {
     expectNoOutput(out);
   });
 
+  it('refuses a UTF-16 clip, naming the encoding', async () => {
+    const input = path('bvh');
+    writeFileSync(input, Buffer.concat([Buffer.from([0xff, 0xfe]), Buffer.from(readFileSync(jump.path, 'utf8'), 'utf16le')]));
+    const out = path('flipbook3d');
+    expect(await run(['from-bvh', input, '-o', out])).toEqual({ code: 2, stdout: '', stderr: `flipbook3d from-bvh: ${input}: the text is UTF-16 (it starts with a UTF-16 byte-order mark); save it as UTF-8\n` });
+    expectNoOutput(out);
+  });
+
   it('refuses a directory or a missing folder as the output before reading the clip', async () => {
     // No "N drawings at …" line: the clip is not converted.
     const missing = join(dir, 'no-such-folder', 'scene.flipbook3d');

@@ -224,6 +224,18 @@ describe.concurrent('flipbook3d lift on bad input', () => {
     expect(statSync(out).mtimeMs).toBe(before);
   });
 
+  it('refuses UTF-16 text, as Windows PowerShell writes it, naming the encoding', async () => {
+    const utf16 = Buffer.concat([Buffer.from([0xff, 0xfe]), Buffer.from(spec, 'utf16le')]);
+    const input = join(dir, `utf16-${fileCount++}.json`);
+    writeFileSync(input, utf16);
+    const out = outPath();
+    const why = 'the text is UTF-16 (it starts with a UTF-16 byte-order mark); save it as UTF-8';
+    expect(await run(['lift', input, '-o', out])).toEqual({ code: 2, stdout: '', stderr: `flipbook3d lift: ${input}: ${why}\n` });
+    expect(existsSync(out)).toBe(false);
+    // It used to read as UTF-8 and say: not valid JSON: line 1, column 1: expected a value, got "\ufffd".
+    expect(await run(['lift', '-'], { stdin: utf16 })).toEqual({ code: 2, stdout: '', stderr: `flipbook3d lift: standard input: ${why}\n` });
+  });
+
   it('refuses bad input read from standard input, naming it', async () => {
     expect(await run(['lift', '-'], { stdin: '{' })).toEqual({
       code: 2,

@@ -12,7 +12,7 @@ export interface Run {
 }
 
 /** Runs the real CLI as a user would: a separate node process on the bin shim. */
-export function run(args: string[], options: { stdin?: string; command?: string[] } = {}): Promise<Run> {
+export function run(args: string[], options: { stdin?: string | Uint8Array; command?: string[] } = {}): Promise<Run> {
   const [cmd, ...pre] = options.command ?? [process.execPath, BIN];
   const child = spawn(cmd, [...pre, ...args], { cwd: REPO, stdio: ['pipe', 'pipe', 'pipe'] });
   const out: Buffer[] = [];
