@@ -65,6 +65,11 @@ describe.concurrent('flipbook3d from-bvh', () => {
     expect(made.value.document.frames.every((f) => f.hold === 2)).toBe(true);
   });
 
+  it('counts one drawing as one', async () => {
+    const r = await run(['from-bvh', jump.path, '-o', path('flipbook3d'), '--first', '5', '--last', '5']);
+    expect(r).toEqual({ code: 0, stdout: '', stderr: '1 drawing at 24 fps from capture frames 5-5; 19-point biped (cgspeed-motionbuilder rig)\n' });
+  });
+
   it('keeps every joint with --skeleton full and takes the true capture rate from --capture-fps', async () => {
     const out = path('flipbook3d');
     const r = await run(['from-bvh', kata.path, '-o', out, '--skeleton', 'full', '--names', 'bvh', '--capture-fps', String(kata.trueFps), '--step', '40']);

@@ -1,4 +1,4 @@
-import { BVH_UP_AXES, bvhToScene, serializeDocument } from '@flipbook3d/core';
+import { BVH_UP_AXES, bvhToScene, plural, serializeDocument } from '@flipbook3d/core';
 import { choiceOption, numberOption, oneInput, outputOption } from '../options.ts';
 import { progressReporter } from '../progress.ts';
 import { readInput } from '../readInput.ts';
@@ -86,7 +86,7 @@ export const fromBvhVerb: Verb = {
     if (!result.ok) throw new CliError(`${where}: ${result.error}`);
     const { document, majorLimbs, family, captureFrames } = result.value;
     process.stderr.write(
-      `${document.frames.length} drawings at ${+document.scene.fps.toFixed(3)} fps from capture frames ${captureFrames[0]}-${captureFrames[captureFrames.length - 1]}; ` +
+      `${plural(document.frames.length, 'drawing')} at ${+document.scene.fps.toFixed(3)} fps from capture frames ${captureFrames[0]}-${captureFrames[captureFrames.length - 1]}; ` +
         `${document.scene.skeleton.points.length}-point ${majorLimbs ? 'biped' : 'skeleton'}${family ? ` (${family} rig)` : ''}\n`,
     );
     await writeOutputs([{ path: output, chunks: [serializeDocument(document)] }], [input]);
