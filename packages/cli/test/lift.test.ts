@@ -205,6 +205,7 @@ describe.concurrent('flipbook3d lift on bad input', () => {
     ['a vanishing field of view', spec.replace('"fovY": 35', '"fovY": 1e-300'), 'camera.fovY: expected at least 0.01 degrees, got 1e-300'],
     ['an image too large to hold', spec.replace('"width": 1920', '"width": 1e300'), 'camera.width: expected at most 1e9 pixels, got 1e+300'],
     ['a point that is not [u, v]', spec.replace('"knee": [975, 700]', '"knee": [975, 700, 1]'), 'frames[0].points.knee: expected [u, v], got an array of 3'],
+    ['a segment without length', spec.replace('"rest": [0, 0.1, 0]', '"rest": [0, 0.55, 0.05]'), 'skeleton.segments[1]: joins "knee" and "ankle", whose rest positions are 0 apart (at least 0.000001 needed)'],
     ['a NaN, as Python writes one', spec.replace('"knee": [975, 700]', '"knee": [NaN, 700]'), "not valid JSON: line 18, column 48: expected a value, got NaN: JSON has no NaN or Infinity (Python's json.dump writes them unless given allow_nan=False)"],
   ];
 

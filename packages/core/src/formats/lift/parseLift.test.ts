@@ -143,6 +143,7 @@ describe('parseLift refuses bad input with a message naming the field', () => {
     ['a segment to an unknown joint', edited((d) => (d.skeleton.segments[1] = ['knee', 'ankel'])), 'skeleton.segments[1][1]: unknown joint "ankel"'],
     ['a segment joining a joint to itself', edited((d) => (d.skeleton.segments[1] = ['knee', 'knee'])), 'skeleton.segments[1]: joins "knee" to itself'],
     ['a segment repeated backwards', edited((d) => d.skeleton.segments.push(['knee', 'hips'])), 'skeleton.segments[2]: joins "knee" and "hips" again (as skeleton.segments[0] does)'],
+    ['a segment without length', edited((d) => (d.skeleton.joints[2].rest = [...d.skeleton.joints[1].rest])), 'skeleton.segments[1]: joins "knee" and "ankle", whose rest positions are 0 apart (at least 0.000001 needed)'],
     ['a segment of three joints', edited((d) => (d.skeleton.segments[1] = ['knee', 'ankle', 'hips'])), 'skeleton.segments[1]: expected ["a", "b"] (two joint names), got an array of 3'],
     ['a zero lock normal', edited((d) => (d.skeleton.joints[0].lock.normal = [0, 0, 0])), 'skeleton.joints[0].lock.normal: is the zero vector, which defines no plane'],
     // Camera.

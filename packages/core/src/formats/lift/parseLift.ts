@@ -1,11 +1,12 @@
 import { cameraProblem, type Camera } from '../../camera/camera.ts';
-import type { PixelPoint, Vec3, WorldPoint } from '../../math/vec3.ts';
+import { distance, type PixelPoint, type Vec3, type WorldPoint } from '../../math/vec3.ts';
 import type { Flip } from '../../skeleton/pose.ts';
 import type { RigidGroup } from '../../skeleton/rigidGroups.ts';
 import { makeSkeleton, type Joint, type JointId, type SegmentId, type Skeleton } from '../../skeleton/skeleton.ts';
 import type { FrameInput } from '../../solve/problem.ts';
 import type { SkeletonView } from '../../document/documentSkeleton.ts';
 import type { ProjectDocument } from '../../document/schema.ts';
+import { MIN_SEGMENT_LENGTH } from '../../document/sceneProblems.ts';
 import type { LiftMode } from '../../sequence/solveSequence.ts';
 import { fieldError, formatPath, issueMessage } from './issueMessage.ts';
 import { liftSchema, type LiftFile } from './liftSchema.ts';
@@ -117,6 +118,11 @@ function skeletonOf(spec: LiftFile['skeleton']): Skeleton {
       throw new LiftFieldError(['skeleton', 'segments', s], `joins ${JSON.stringify(a)} and ${JSON.stringify(b)} again (as skeleton.segments[${earlier}] does)`);
     }
     seen.set(pair, s);
+    // As a project's skeleton (see skeletonProblems): a segment without length has no direction to solve.
+    const length = distance(joints[byName.get(a)!].rest, joints[byName.get(b)!].rest);
+    if (!(length >= MIN_SEGMENT_LENGTH)) {
+      throw new LiftFieldError(['skeleton', 'segments', s], `joins ${JSON.stringify(a)} and ${JSON.stringify(b)}, whose rest positions are ${length} apart (at least ${MIN_SEGMENT_LENGTH} needed)`);
+    }
   });
   return makeSkeleton({ joints, segments: spec.segments });
 }
