@@ -1,26 +1,44 @@
-import { readFile } from 'node:fs/promises';
+import { constants } from 'node:buffer';
+import { readFile, stat } from 'node:fs/promises';
 import { CliError } from './verb.ts';
+
+const { MAX_STRING_LENGTH } = constants;
 
 /**
  * Reads a UTF-8 input file, or all of standard input for `-`; an unreadable path is the user's
- * error, and so is UTF-16 text, which Windows PowerShell's `>` writes: read as UTF-8 it would be
- * reported as a character nobody typed.
+ * error, and so are an input longer than the longest string JavaScript holds (it was an internal
+ * error with a stack) and UTF-16 text, which Windows PowerShell's `>` writes: read as UTF-8 it
+ * would be reported as a character nobody typed.
  */
 export async function readInput(path: string): Promise<string> {
+  const where = path === '-' ? 'standard input' : path;
+  // The longest string JavaScript can hold: a longer input cannot be parsed at all.
+  const tooLong = (bytes: number) => new CliError(`${where}: ${bytes} bytes, more than the ${MAX_STRING_LENGTH} a text input can hold`);
   let bytes: Buffer;
   if (path === '-') {
     const parts: Buffer[] = [];
-    for await (const part of process.stdin) parts.push(part as Buffer);
+    let total = 0;
+    for await (const part of process.stdin) {
+      total += (part as Buffer).length;
+      if (total > MAX_STRING_LENGTH) throw tooLong(total);
+      parts.push(part as Buffer);
+    }
     bytes = Buffer.concat(parts);
   } else {
     try {
+      // Checked before reading: a file past the limit would be read whole first.
+      const size = (await stat(path)).size;
+      if (size > MAX_STRING_LENGTH) throw tooLong(size);
       bytes = await readFile(path);
     } catch (e) {
+      if (e instanceof CliError) throw e;
       throw new CliError(`cannot read ${path}: ${systemReason(e)}`);
     }
+    // A named pipe's size says nothing.
+    if (bytes.length > MAX_STRING_LENGTH) throw tooLong(bytes.length);
   }
   if ((bytes[0] === 0xff && bytes[1] === 0xfe) || (bytes[0] === 0xfe && bytes[1] === 0xff)) {
-    throw new CliError(`${path === '-' ? 'standard input' : path}: the text is UTF-16 (it starts with a UTF-16 byte-order mark); save it as UTF-8`);
+    throw new CliError(`${where}: the text is UTF-16 (it starts with a UTF-16 byte-order mark); save it as UTF-8`);
   }
   return bytes.toString('utf8');
 }

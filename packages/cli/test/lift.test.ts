@@ -1,5 +1,6 @@
+import { constants } from 'node:buffer';
 import { spawn } from 'node:child_process';
-import { existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, statSync, truncateSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { basename, dirname, join } from 'node:path';
 import { liftToPose3d, parseLift, parsePose3d, pose3dFrames, type LiftMode } from '@flipbook3d/core';
@@ -235,6 +236,14 @@ describe.concurrent('flipbook3d lift on bad input', () => {
     expect(existsSync(out)).toBe(false);
     // It used to read as UTF-8 and say: not valid JSON: line 1, column 1: expected a value, got "\ufffd".
     expect(await run(['lift', '-'], { stdin: utf16 })).toEqual({ code: 2, stdout: '', stderr: `flipbook3d lift: standard input: ${why}\n` });
+  });
+
+  it('refuses an input longer than a JavaScript string without reading it (it was an internal error)', async () => {
+    const huge = join(dir, `huge-${fileCount++}.json`);
+    writeFileSync(huge, '');
+    const limit = constants.MAX_STRING_LENGTH;
+    truncateSync(huge, limit + 1); // sparse: no disk space used
+    expect(await run(['lift', huge, '-o', outPath()])).toEqual({ code: 2, stdout: '', stderr: `flipbook3d lift: ${huge}: ${limit + 1} bytes, more than the ${limit} a text input can hold\n` });
   });
 
   it('refuses bad input read from standard input, naming it', async () => {
