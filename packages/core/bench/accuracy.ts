@@ -1,7 +1,7 @@
 /**
  * `bench:accuracy`: the thesis' algorithm against `auto` on every shared clip, four cameras, three
  * noise models from the sequence issue plus our own hand-drawing model. Prints medians.
- * Usage: tsx bench/accuracy.ts [--quick] [--every N] [--frames N] [--fps N] [--noise a,b] [--no-greedy] [--variants a,b] [--presses] [--range-presses] [--biped] [--free-root]
+ * Usage: tsx bench/accuracy.ts [--quick] [--every N] [--frames N] [--fps N] [--noise a,b] [--no-greedy] [--variants a,b] [--presses] [--range-presses] [--biped] [--free-root] [--no-exemplars]
  * --quick: every third clip, 150 frames. --every N: every Nth clip. --frames N: at most N frames per
  * clip (default 400). --fps N: the drawings' frame rate (default 30, the issue's; a flipbook drawn
  * on twos at 24 fps has 12 drawings a second). --noise: only the noise models whose name contains one of the words.
@@ -16,6 +16,8 @@
  * full rigs, whose fingers, twist bones and rigid hands give the solver far more to read.
  * --free-root: nothing pinned (the issue's runs pin the root to its true position), so the root's
  * depth is the solver's to find from the drawing, as for a pose estimator's keypoints.
+ * --no-exemplars: auto without whole-pose exemplars (by default it has those of every other
+ * performer's clips: test-support/mocapExemplars.ts).
  */
 import { listMocapClips } from '../test-support/mocapClips.ts';
 import { benchmarkCameras, loadMocapTruth, type NoiseModel } from '../test-support/mocapDrawings.ts';
@@ -44,6 +46,7 @@ const plan: RunPlan = {
   presses: argv.includes('--presses'),
   rangePresses: argv.includes('--range-presses'),
   freeRoot: argv.includes('--free-root'),
+  exemplars: !argv.includes('--no-exemplars'),
   variants: (flag('--variants')?.split(',') ?? ['default']).map((v) => {
     const variant = VARIANTS[v];
     if (!variant) throw new Error(`--variants: unknown variant "${v}" (known: ${Object.keys(VARIANTS).join(', ')})`);

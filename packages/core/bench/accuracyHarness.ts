@@ -12,6 +12,7 @@ import { greedyFrame } from '../src/solve/greedyFrame.ts';
 import { makeProblem, type FrameInput, type PreviousFrame } from '../src/solve/problem.ts';
 import { restFrame } from '../src/solve/solveSequence.ts';
 import { drawMocap, mpjpe, pressGap, trueFlips, type MocapTruth, type NoiseModel } from '../test-support/mocapDrawings.ts';
+import { heldOutExemplars } from '../test-support/mocapExemplars.ts';
 import { pressUntilRight, type PressReach } from '../test-support/perfectUser.ts';
 
 export interface RunScores {
@@ -56,10 +57,16 @@ export interface RunPlan {
   rangePresses: boolean;
   /** The root left unpinned, as in a drawing with nothing pinned (its depth is then the solver's to find). */
   freeRoot: boolean;
+  /**
+   * `auto` compares rough drawings with whole-pose exemplars, as the app and `lift` do with the
+   * shipped table, here from the clips of every other performer ({@link heldOutExemplars}): the
+   * shipped table holds the clip itself.
+   */
+  exemplars: boolean;
 }
 
 /** The bench's default plan: the two greedy rows and `auto` as it is by default. */
-export const DEFAULT_PLAN: RunPlan = { greedy: true, variants: [{ label: 'auto, no presses', options: {} }], presses: false, rangePresses: false, freeRoot: false };
+export const DEFAULT_PLAN: RunPlan = { greedy: true, variants: [{ label: 'auto, no presses', options: {} }], presses: false, rangePresses: false, freeRoot: false, exemplars: true };
 
 function lengthError(truth: MocapTruth, solved: WorldPoint[][]): number {
   let worst = 0;
@@ -117,7 +124,8 @@ export function runAccuracy(truth: MocapTruth, camera: Camera, noise: NoiseModel
   };
 
   const priors = bipedPriors(truth.skeleton, truth.mapping.bipedJoint);
-  const autoOptions = (options: Partial<AutoOptions>): Partial<AutoOptions> => ({ fps: truth.fps, priors, rigidGroups: truth.mapping.rigidGroups, ...options });
+  const exemplars = plan.exemplars ? { exemplars: heldOutExemplars(truth.clip), joints: truth.mapping.bipedJoint } : null;
+  const autoOptions = (options: Partial<AutoOptions>): Partial<AutoOptions> => ({ fps: truth.fps, priors, rigidGroups: truth.mapping.rigidGroups, exemplars, ...options });
   /** Scores of an `auto` result: with `presses` made, or (null) counting its wrong runs. */
   const autoScores = (auto: AutoResult, pressesMade: number | null, us: number): RunScores => {
     const solved = auto.frames.map((s) => s.pose.positions);

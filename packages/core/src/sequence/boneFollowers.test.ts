@@ -70,6 +70,7 @@ const twistTrack = (h: number, half: number, allowed = 0): SegmentTrack => ({
   priors: [],
   hingesBelow: [],
   bodyFrame: null,
+  exemplarAway: null,
 });
 
 describe('followSigns', () => {

@@ -95,6 +95,16 @@ const BODY_FRAME_WEIGHT = 0.5;
  */
 const MIN_ROUGH_BODY = 3;
 
+/**
+ * Cost of a rough drawing's limb taking the side that none of the drawing's matched exemplars
+ * give it (in proportion to their share on the other side): four plausibility priors broken
+ * completely. 5% / 2 px, every third clip, 40 runs, median / mean 55.3 / 62.6 mm without: 2 →
+ * 48.9 / 52.6, 4 → 47.1 / 52.4, 8 → 46.5 / 52.1, 16 → 44.9 / 51.8, 32 → 46.0 / 52.6. On exact
+ * drawings any weight costs: 0.25 took the median from 0.2 to 2.2 mm, presses 0.3 → 1.5 per 100
+ * frames (exemplars are other people's poses; an exact drawing is this one's).
+ */
+const EXEMPLAR_WEIGHT = 16;
+
 /** Most limbs a rigid body's joint choice enumerates (2^n combinations per frame). */
 export const MAX_RIGID_TRACKS = 8;
 
@@ -228,6 +238,8 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
     const child = track.hingesBelow.length || (ctx.carried && track.residual === 0) ? at(k, j, sign > 0 ? 0 : 1 << j) : null;
     if (child && ctx.carried && track.residual === 0) cost += carriedTooLong(problem, child, ctx.carried[j], ctx.targets[t]);
     if (child && track.hingesBelow.length) cost += HINGE_LOOKAHEAD_WEIGHT * hingesBelowCost(problem, track, child, ctx.positions[t], ctx.targets[t]);
+    const away = track.exemplarAway?.[t];
+    if (away !== undefined && !Number.isNaN(away) && track.residual > NEAR_EXACT_NOISE * track.length) cost += EXEMPLAR_WEIGHT * (sign > 0 ? 1 - away : away);
     if (k === 0) {
       const restDepth = dot(sub(ctx.rest[track.child], ctx.rest[track.parent]), vecAt(track.d, t));
       cost += ((sign * track.half[t] - restDepth) / (0.5 * track.length)) ** 2;

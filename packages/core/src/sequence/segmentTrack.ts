@@ -39,6 +39,8 @@ export interface SegmentTrack {
    * body's joint and a second point of it, which with the parent span the body's frame.
    */
   bodyFrame: [JointId, JointId] | null;
+  /** Per frame, the share of matched whole-pose exemplars that have this limb away (NaN: none). */
+  exemplarAway: Float64Array | null;
 }
 
 /**
@@ -192,6 +194,7 @@ export function trackSegment(
     priors: [],
     hingesBelow: [],
     bodyFrame: null,
+    exemplarAway: null,
     factor,
     tooLong,
   };

@@ -13,6 +13,8 @@ import { farthestFit, fitFreeRoots, freeRootDepths, freeRootStart, placeFreeRoot
 import { appendageFrame, rigidUnits, solveTree, subtreesBelow, type RigidUnit } from './solveTree.ts';
 import { boneFollowers, followerOrder, followSigns, withFollowers } from './boneFollowers.ts';
 import { carriedLimbs, chooseSigns } from './chooseSigns.ts';
+import { exemplarAwayShares, matchExemplars, type ExemplarMatch, type ExemplarPrior } from './poseExemplars.ts';
+import type { BipedJoint } from '../formats/bvh/bipedJoints.ts';
 import { estimateDrawingScale, rescaleDrawing, type DrawingScaleEstimate } from './drawingScale.ts';
 import { hingesBelow, priorJoints, priorSegment, type PosePrior } from './posePriors.ts';
 import { refineSequence, SEQUENCE_REFINE_DEFAULTS, type SequenceRefineOptions } from './refineSequence.ts';
@@ -66,6 +68,8 @@ export interface AutoOptions {
    * the data show it drifting beyond the per-limb noise, solve again with it divided out.
    */
   drawingScale: boolean;
+  /** Whole poses to compare each drawing with (the biped's; see {@link matchExemplars}). */
+  exemplars: ExemplarPrior | null;
 }
 
 /** Defaults for {@link AutoOptions}. */
@@ -79,6 +83,7 @@ export const AUTO_DEFAULTS: AutoOptions = {
   onProgress: null,
   refineSequence: true,
   drawingScale: false,
+  exemplars: null,
 };
 
 /** How a segment's toward/away state was decided in one frame. */
@@ -154,12 +159,13 @@ function solveDrawings(problem: SolveProblem, frames: FrameInput[], opts: AutoOp
   const refining = opts.refineSequence ? refineUnits(frames.length) : 0;
   let walking = 0;
   const onWalk = report && ((done: number, total: number) => report(done, (walking = total) + refining));
-  const { result, tree, units, affected } = walkSequence(problem, frames, { ...opts, onProgress: onWalk });
+  const { result, tree, units, affected, match } = walkSequence(problem, frames, { ...opts, onProgress: onWalk });
   const candidates = mirrorCandidates(opts.priors)
     .map((segment) => ({ segment, below: subtreesBelow(tree, problem.skeleton, [segment], units) }))
     // A re-solve checks again only the limbs whose load it changed.
     .filter(({ below }) => !affected || below.some((flag, j) => flag && affected[j]));
-  const walked = preferPlausibleMirrors(problem, frames, result, tree, opts.priors, candidates, (flipped, reuse) => walkSequence(problem, flipped, { ...opts, reuse, onProgress: null }).result);
+  // A mirror's re-solve keeps every root where it was, so the drawing's exemplars are the same.
+  const walked = preferPlausibleMirrors(problem, frames, result, tree, opts.priors, candidates, (flipped, reuse) => walkSequence(problem, flipped, { ...opts, reuse, onProgress: null }, match).result);
   if (!opts.refineSequence) return walked;
   const onRefine = stageProgress(report, walking, refining, walking + refining);
   const refined = refineSequence(problem, frames, walked.frames, { ...refineOptions(opts), onProgress: onRefine }).frames;
@@ -188,7 +194,12 @@ function heldPoses(result: AutoResult, { keys, keyOf }: Holds): AutoResult {
  * The tree walk of {@link solveAuto} (steps 1-4 and the finishing refine), with the tree, the
  * rigid units and, for a `reuse`, the joints it solved again.
  */
-function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOptions): { result: AutoResult; tree: SpanningTree; units: Map<JointId, RigidUnit>; affected: Uint8Array | null } {
+function walkSequence(
+  problem: SolveProblem,
+  frames: FrameInput[],
+  opts: AutoOptions,
+  match: ExemplarMatch | null = null,
+): { result: AutoResult; tree: SpanningTree; units: Map<JointId, RigidUnit>; affected: Uint8Array | null; match: ExemplarMatch | null } {
   const { skeleton, camera } = problem;
   const T = frames.length;
   const walk = solveTree(problem, frames);
@@ -224,6 +235,12 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
   const priorsBySegment = new Map<SegmentId, PosePrior[]>();
   for (const prior of opts.priors) priorsBySegment.set(priorSegment(prior), [...(priorsBySegment.get(priorSegment(prior)) ?? []), prior]);
   const targets = frames.map((f) => f.targets);
+  // Whole-pose exemplars settle what a rough drawing leaves open (see chooseSigns); an exact one
+  // is its own better judge, and is not matched.
+  const hips = opts.exemplars?.joints.hips;
+  match ??= opts.exemplars && hips !== undefined && !drawingExact ? matchExemplars(camera, opts.exemplars, rest, positions.map((p) => p[hips]), targets, opts.fps) : null;
+  const bipedName = new Map<JointId, BipedJoint>();
+  for (const [name, j] of Object.entries(opts.exemplars?.joints ?? {})) if (j !== undefined) bipedName.set(j, name as BipedJoint);
   const placed = new Uint8Array(skeleton.joints.length);
   for (const r of walk.tree.roots) placed[r] = 1;
   const progress = progressCounter(opts.onProgress, T * ((reuse ? 0 : 1) + skeleton.joints.length - walk.tree.roots.length + 1));
@@ -273,6 +290,8 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
       track.priors = (priorsBySegment.get(s) ?? []).filter((prior) => priorJoints(skeleton, prior, p).every((j) => placed[j]));
       track.hingesBelow = hingesBelow(skeleton, opts.priors, s, m, placed);
       track.bodyFrame = appendageFrame(walk.tree, skeleton, units, rest, p, m);
+      const from = bipedName.get(p), to = bipedName.get(m);
+      if (match && from && to) track.exemplarAway = exemplarAwayShares(camera, match, from, to);
       tracks.push(track);
     }
     if (!tracks.length) continue;
@@ -323,7 +342,7 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: AutoOpt
     return solution;
   });
   progress.finish();
-  return { result: { frames: solutions, diagnostics, proportionErrors }, tree: walk.tree, units, affected };
+  return { result: { frames: solutions, diagnostics, proportionErrors }, tree: walk.tree, units, affected, match };
 }
 
 /**

@@ -1,0 +1,269 @@
+import { viewDirectionAt, type CameraFrame } from '../camera/camera.ts';
+import { dot, type PixelPoint, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { BIPED_JOINTS, BIPED_SEGMENTS, type BipedJoint } from '../formats/bvh/bipedJoints.ts';
+import type { JointId } from '../skeleton/skeleton.ts';
+
+/**
+ * Whole poses of the canonical biped ({@link BIPED_JOINTS}), each relative to its hips and turned
+ * about +y so that its hips' line runs along +x: what real bodies do, for the sign choice to
+ * compare a drawing with. `points` holds `count` poses of BIPED_JOINTS.length points (x, y, z,
+ * metres); NaN marks a point a pose lacks.
+ */
+export interface PoseExemplars {
+  count: number;
+  points: Float32Array;
+}
+
+/** A skeleton's joints under the biped's names, and the exemplars to compare its drawings with. */
+export interface ExemplarPrior {
+  exemplars: PoseExemplars;
+  joints: Partial<Record<BipedJoint, JointId>>;
+}
+
+/** The exemplars that best match each matched frame's drawing, set in the world. */
+export interface ExemplarMatch {
+  /** Frame t's i-th best exemplar's biped point k at `((t * EXEMPLAR_VOTERS + i) * NB + k) * 3`. */
+  placed: Float64Array;
+  /** 1 where the frame was matched. */
+  matched: Uint8Array;
+}
+
+const NB = BIPED_JOINTS.length;
+const HIPS = BIPED_JOINTS.indexOf('hips');
+const LEFT_HIP = BIPED_JOINTS.indexOf('leftHip');
+const RIGHT_HIP = BIPED_JOINTS.indexOf('rightHip');
+/** Each biped point's left-right counterpart (itself on the midline). */
+const MIRROR = BIPED_JOINTS.map((name) => BIPED_JOINTS.indexOf(name.replace(/^left|^right/, (side) => (side === 'left' ? 'right' : 'left')) as BipedJoint));
+
+/** Headings tried per exemplar, evenly round the vertical (10° apart). */
+const HEADINGS = 36;
+/**
+ * Exemplars that vote per frame. 5% / 2 px, every third clip, 40 runs (median / mean): 10 → 46.2
+ * / 53.2 mm, 20 → 44.9 / 51.8, 40 → 45.9 / 51.8.
+ */
+export const EXEMPLAR_VOTERS = 20;
+/**
+ * Frames matched per second of drawings (the others take their shares between): at 30 fps, 5% /
+ * 2 px, every third clip, 10 a second cost 0.7 mm of mean error against every frame, 5 a second 1.0.
+ */
+const MATCHES_PER_SECOND = 10;
+/** Fewest biped points a frame must draw to be matched. */
+const MIN_DRAWN = 4;
+
+const COS = Float64Array.from({ length: HEADINGS }, (_, h) => Math.cos((2 * Math.PI * h) / HEADINGS));
+const SIN = Float64Array.from({ length: HEADINGS }, (_, h) => Math.sin((2 * Math.PI * h) / HEADINGS));
+
+/**
+ * Exemplars from whole poses given by biped point (in {@link BIPED_JOINTS} order; undefined where
+ * a pose lacks one): each moved to its hips and turned about +y so its hips' line runs along +x.
+ * Poses without the hips or either hip joint are left out.
+ */
+export function exemplarsFromPoses(poses: (WorldPoint | undefined)[][]): PoseExemplars {
+  const kept = poses.filter((p) => p[HIPS] && p[LEFT_HIP] && p[RIGHT_HIP]);
+  const points = new Float32Array(kept.length * NB * 3);
+  kept.forEach((pose, m) => {
+    const root = pose[HIPS]!;
+    const heading = Math.atan2(pose[RIGHT_HIP]![2] - pose[LEFT_HIP]![2], pose[RIGHT_HIP]![0] - pose[LEFT_HIP]![0]);
+    const c = Math.cos(heading), s = Math.sin(heading);
+    for (let k = 0; k < NB; k++) {
+      const o = (m * NB + k) * 3;
+      const p = pose[k];
+      if (!p) {
+        points.fill(NaN, o, o + 3);
+        continue;
+      }
+      const x = p[0] - root[0], y = p[1] - root[1], z = p[2] - root[2];
+      points[o] = c * x + s * z;
+      points[o + 1] = y;
+      points[o + 2] = -s * x + c * z;
+    }
+  });
+  return { count: kept.length, points };
+}
+
+/**
+ * The {@link EXEMPLAR_VOTERS} exemplars whose projections best match each frame's drawing, on
+ * {@link MATCHES_PER_SECOND} frames a second (and the last): every exemplar and its left-right
+ * mirror image is set on the frame's root (`roots[t]`, the hips), scaled to the skeleton's size
+ * (its rest pose), at the best of {@link HEADINGS} headings. A drawing is the whole pose seen
+ * at once, so it tells a body that faces the camera from one that faces away, and which leg of a
+ * stride is forward, where each limb's own motion cannot. Ranked under weak perspective (every
+ * point at the root's depth), whose error is a quadratic in the heading's cosine and sine: the
+ * sums over the points are worked out once per exemplar and frame, not once per heading. A
+ * frame drawing fewer than {@link MIN_DRAWN} biped points is not matched.
+ */
+export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: WorldPoint[], roots: WorldPoint[], targets: (PixelPoint | undefined)[][], fps: number): ExemplarMatch {
+  const { camera, right: r, up: u, forward } = frame;
+  const ids = BIPED_JOINTS.map((name) => prior.joints[name]);
+  const scale = sizeRatio(prior, rest);
+  const M = prior.exemplars.count * 2;
+  // Per exemplar (even: as captured, odd: mirrored) and point, the point offset and its picture
+  // coordinates' parts in the heading's cosine, its sine and neither, in world units.
+  const offset = new Float64Array(M * NB * 3);
+  const coef = new Float64Array(M * NB * 6);
+  for (let m = 0; m < M; m++) {
+    const mirrored = m & 1;
+    for (let k = 0; k < NB; k++) {
+      const from = ((m >> 1) * NB + (mirrored ? MIRROR[k] : k)) * 3;
+      const qx = (mirrored ? -scale : scale) * prior.exemplars.points[from];
+      const qy = scale * prior.exemplars.points[from + 1];
+      const qz = scale * prior.exemplars.points[from + 2];
+      const o = (m * NB + k) * 3;
+      offset[o] = qx;
+      offset[o + 1] = qy;
+      offset[o + 2] = qz;
+      const c = (m * NB + k) * 6;
+      coef[c] = qx * r[0] + qz * r[2];
+      coef[c + 1] = qz * r[0] - qx * r[2];
+      coef[c + 2] = qy * r[1];
+      coef[c + 3] = -(qx * u[0] + qz * u[2]);
+      coef[c + 4] = -(qz * u[0] - qx * u[2]);
+      coef[c + 5] = -qy * u[1];
+    }
+  }
+  const T = targets.length;
+  const K = Math.min(EXEMPLAR_VOTERS, M);
+  const placed = new Float64Array(T * EXEMPLAR_VOTERS * NB * 3);
+  const matched = new Uint8Array(T);
+  const stride = Math.max(1, Math.round(fps / MATCHES_PER_SECOND));
+  const error = new Float64Array(M);
+  const heading = new Int32Array(M);
+  const wx = new Float64Array(NB);
+  const wy = new Float64Array(NB);
+  const drawnPoints: number[] = [];
+  for (let t = 0; t < T; t++) {
+    if (t % stride !== 0 && t !== T - 1) continue;
+    const R = roots[t];
+    const rel: Vec3 = [R[0] - camera.position[0], R[1] - camera.position[1], R[2] - camera.position[2]];
+    const depth = dot(rel, forward);
+    if (camera.projection === 'perspective' && !(depth > 0)) continue;
+    const sigma = camera.projection === 'orthographic' ? frame.pixelScale : frame.pixelScale / depth;
+    const ox = camera.width / 2 + sigma * dot(rel, r);
+    const oy = camera.height / 2 - sigma * dot(rel, u);
+    drawnPoints.length = 0;
+    for (let k = 0; k < NB; k++) {
+      const id = ids[k];
+      const target = id === undefined ? undefined : targets[t][id];
+      if (!target) continue;
+      drawnPoints.push(k);
+      wx[k] = ox - target[0];
+      wy[k] = oy - target[1];
+    }
+    if (drawnPoints.length < MIN_DRAWN) continue;
+    matched[t] = 1;
+    for (let m = 0; m < M; m++) {
+      // Squared picture error at heading θ: Σ |A cos θ + B sin θ + D|² over the drawn points.
+      let aa = 0, bb = 0, ab = 0, ad = 0, bd = 0, dd = 0;
+      for (const k of drawnPoints) {
+        const c = (m * NB + k) * 6;
+        const a0 = sigma * coef[c], b0 = sigma * coef[c + 1], d0 = sigma * coef[c + 2] + wx[k];
+        const a1 = sigma * coef[c + 3], b1 = sigma * coef[c + 4], d1 = sigma * coef[c + 5] + wy[k];
+        aa += a0 * a0 + a1 * a1;
+        bb += b0 * b0 + b1 * b1;
+        ab += a0 * b0 + a1 * b1;
+        ad += a0 * d0 + a1 * d1;
+        bd += b0 * d0 + b1 * d1;
+        dd += d0 * d0 + d1 * d1;
+      }
+      let low = Infinity;
+      let at = 0;
+      for (let h = 0; h < HEADINGS; h++) {
+        const c = COS[h], s = SIN[h];
+        const e = c * (c * aa + 2 * (s * ab + ad)) + s * (s * bb + 2 * bd) + dd;
+        if (e < low) {
+          low = e;
+          at = h;
+        }
+      }
+      // An exemplar without one of the drawn points cannot be compared (NaN): it is never chosen.
+      error[m] = Number.isNaN(low) ? Infinity : low;
+      heading[m] = at;
+    }
+    bestOf(error, K).forEach((m, i) => {
+      const c = COS[heading[m]], s = SIN[heading[m]];
+      for (let k = 0; k < NB; k++) {
+        const q = (m * NB + k) * 3;
+        const o = ((t * EXEMPLAR_VOTERS + i) * NB + k) * 3;
+        placed[o] = R[0] + c * offset[q] + s * offset[q + 2];
+        placed[o + 1] = R[1] + offset[q + 1];
+        placed[o + 2] = R[2] - s * offset[q] + c * offset[q + 2];
+      }
+    });
+    if (K < EXEMPLAR_VOTERS) placed.fill(NaN, (t * EXEMPLAR_VOTERS + K) * NB * 3, (t + 1) * EXEMPLAR_VOTERS * NB * 3);
+  }
+  return { placed, matched };
+}
+
+/**
+ * Per frame, the share of the matched exemplars ({@link matchExemplars}) whose limb from biped
+ * point `from` to `to` points away from the viewer, linearly between matched frames; NaN before
+ * the first and after the last, and where no exemplar has the limb.
+ */
+export function exemplarAwayShares(frame: CameraFrame, match: ExemplarMatch, from: BipedJoint, to: BipedJoint): Float64Array {
+  const ka = BIPED_JOINTS.indexOf(from), kb = BIPED_JOINTS.indexOf(to);
+  const T = match.matched.length;
+  const out = new Float64Array(T).fill(NaN);
+  for (let t = 0; t < T; t++) {
+    if (!match.matched[t]) continue;
+    let away = 0;
+    let voters = 0;
+    for (let i = 0; i < EXEMPLAR_VOTERS; i++) {
+      const a = ((t * EXEMPLAR_VOTERS + i) * NB + ka) * 3;
+      const b = ((t * EXEMPLAR_VOTERS + i) * NB + kb) * 3;
+      const end: WorldPoint = [match.placed[b], match.placed[b + 1], match.placed[b + 2]];
+      const depth = dot([end[0] - match.placed[a], end[1] - match.placed[a + 1], end[2] - match.placed[a + 2]], viewDirectionAt(frame, end));
+      if (Number.isNaN(depth)) continue;
+      voters++;
+      if (depth > 0) away++;
+    }
+    if (voters) out[t] = away / voters;
+  }
+  let last = -1;
+  for (let t = 0; t < T; t++) {
+    if (Number.isNaN(out[t])) continue;
+    for (let v = last + 1; last >= 0 && v < t; v++) out[v] = out[last] + ((out[t] - out[last]) * (v - last)) / (t - last);
+    last = t;
+  }
+  return out;
+}
+
+/** Indices of the `k` smallest finite values, smallest first. */
+function bestOf(values: Float64Array, k: number): number[] {
+  const best: number[] = [];
+  for (let m = 0; m < values.length; m++) {
+    const v = values[m];
+    if (!(v < Infinity) || (best.length === k && v >= values[best[k - 1]])) continue;
+    let i = best.length === k ? k - 1 : best.length;
+    while (i > 0 && values[best[i - 1]] > v) {
+      best[i] = best[i - 1];
+      i--;
+    }
+    best[i] = m;
+  }
+  return best;
+}
+
+/** The skeleton's size over the exemplars': summed rest lengths of the biped limbs both have. */
+function sizeRatio(prior: ExemplarPrior, rest: WorldPoint[]): number {
+  const { points, count } = prior.exemplars;
+  let mine = 0;
+  let theirs = 0;
+  for (const [a, b] of BIPED_SEGMENTS) {
+    const ja = prior.joints[a], jb = prior.joints[b];
+    if (ja === undefined || jb === undefined) continue;
+    const ka = BIPED_JOINTS.indexOf(a), kb = BIPED_JOINTS.indexOf(b);
+    let sum = 0;
+    let n = 0;
+    for (let m = 0; m < count; m++) {
+      const pa = (m * NB + ka) * 3, pb = (m * NB + kb) * 3;
+      const l = Math.hypot(points[pb] - points[pa], points[pb + 1] - points[pa + 1], points[pb + 2] - points[pa + 2]);
+      if (Number.isNaN(l)) continue;
+      sum += l;
+      n++;
+    }
+    if (!n) continue;
+    mine += Math.hypot(rest[jb][0] - rest[ja][0], rest[jb][1] - rest[ja][1], rest[jb][2] - rest[ja][2]);
+    theirs += sum / n;
+  }
+  return theirs > 0 ? mine / theirs : 1;
+}
