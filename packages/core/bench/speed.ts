@@ -2,7 +2,7 @@
  * `npm run bench` (speed): one frame's conversion in greedy and refine for a 25-point stick figure
  * from a mocap clip, a capture rig with fingers and twist bones (86 points) and a 200-point
  * synthetic skeleton, `auto` on 1,000 frames of the clip (with
- * the biped priors and the capture's rigid groups) and its re-solve after a flip, and whole-run
+ * the biped priors and exemplars and the capture's rigid groups) and its re-solve after a flip, and whole-run
  * times of lift on them. Prints
  * median and 95th percentile per frame.
  */
@@ -14,6 +14,7 @@ import { greedyFrame } from '../src/solve/greedyFrame.ts';
 import { makeProblem, type FrameInput, type PreviousFrame } from '../src/solve/problem.ts';
 import { refineFrame } from '../src/solve/refineFrame.ts';
 import { solveFrames } from '../src/solve/solveSequence.ts';
+import { bipedExemplars } from '../src/sequence/bipedExemplars.ts';
 import { bipedPriors } from '../src/sequence/posePriors.ts';
 import { solveAuto } from '../src/sequence/solveAuto.ts';
 import { listMocapClips } from '../test-support/mocapClips.ts';
@@ -108,16 +109,17 @@ const stages = [
   { label: ' --no-refine-sequence', options: { refineSequence: false } },
   { label: ' + drawing-scale', options: { drawingScale: true } },
 ];
-// With the biped's priors and the capture's rigid groups, as the app and `lift` solve a project
-// made from a capture (they also bring the mirror checks of thighs and upper arms).
+// With the biped's priors and exemplars and the capture's rigid groups, as the app and `lift`
+// solve a project made from a capture (they also bring the mirror checks of thighs and upper arms).
 const priors = bipedPriors(longClip.skeleton, longClip.mapping.bipedJoint);
+const exemplars = { exemplars: bipedExemplars(), joints: longClip.mapping.bipedJoint };
 const rigidGroups = longClip.mapping.rigidGroups;
 for (const { label, options } of stages) {
   // The first call is timed on its own (the JIT compiles as it goes); the median and fastest are
   // of the 7 calls after it, as an animator's repeated solves in one session run.
   const timed = () => {
     const t0 = performance.now();
-    solveAuto(problem, long, { fps: 120, priors, rigidGroups, ...options });
+    solveAuto(problem, long, { fps: 120, priors, exemplars, rigidGroups, ...options });
     return performance.now() - t0;
   };
   const first = timed();
@@ -126,7 +128,7 @@ for (const { label, options } of stages) {
 }
 // What an animator's flip costs after a solve: the flipped limb (and what hangs off it) solved
 // again reusing the last result (`reuse`, as the app does), against a whole solve of the same.
-const solved = solveAuto(problem, long, { fps: 120, priors, rigidGroups });
+const solved = solveAuto(problem, long, { fps: 120, priors, exemplars, rigidGroups });
 const J = longClip.mapping.bipedJoint;
 for (const [a, b] of [['leftElbow', 'leftWrist'], ['leftHip', 'leftKnee']] as const) {
   const segment = segmentBetween(longClip.skeleton, J[a]!, J[b]!);
@@ -134,7 +136,7 @@ for (const [a, b] of [['leftElbow', 'leftWrist'], ['leftHip', 'leftKnee']] as co
   const flipped = long.map((f, t) => (t === 500 ? { ...f, flips: Object.assign([], { [segment]: state }) } : f));
   const time = (reuse: boolean) => () => {
     const t0 = performance.now();
-    solveAuto(problem, flipped, { fps: 120, priors, rigidGroups, reuse: reuse ? { result: solved, segments: [segment] } : null });
+    solveAuto(problem, flipped, { fps: 120, priors, exemplars, rigidGroups, reuse: reuse ? { result: solved, segments: [segment] } : null });
     return performance.now() - t0;
   };
   const again = Array.from({ length: 7 }, time(true));

@@ -15,6 +15,8 @@ export * from './sequence/flipsToCheck.ts';
 export * from './sequence/refineSequence.ts';
 export * from './sequence/drawingScale.ts';
 export * from './sequence/posePriors.ts';
+export * from './sequence/poseExemplars.ts';
+export * from './sequence/bipedExemplars.ts';
 export * from './sequence/viterbiSigns.ts';
 export * from './math/whittakerSmooth.ts';
 export * from './formats/lift/liftSchema.ts';

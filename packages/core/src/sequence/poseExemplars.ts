@@ -89,7 +89,8 @@ export function exemplarsFromPoses(poses: (WorldPoint | undefined)[][]): PoseExe
  * at once, so it tells a body that faces the camera from one that faces away, and which leg of a
  * stride is forward, where each limb's own motion cannot. Ranked under weak perspective (every
  * point at the root's depth), whose error is a quadratic in the heading's cosine and sine: the
- * sums over the points are worked out once per exemplar and frame, not once per heading. A
+ * sums over the points are worked out once per exemplar and frame (most of them once per
+ * exemplar), not once per heading. A
  * frame drawing fewer than {@link MIN_DRAWN} biped points is not matched.
  */
 export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: WorldPoint[], roots: WorldPoint[], targets: (PixelPoint | undefined)[][], fps: number): ExemplarMatch {
@@ -121,6 +122,20 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
       coef[c + 5] = -qy * u[1];
     }
   }
+  // The sums over every point the skeleton has, for frames that draw them all (most).
+  const mapped = ids.flatMap((id, k) => (id === undefined ? [] : [k]));
+  const sums = new Float64Array(M * 6);
+  for (let m = 0; m < M; m++) {
+    for (const k of mapped) {
+      const c = (m * NB + k) * 6;
+      sums[6 * m] += coef[c] * coef[c] + coef[c + 3] * coef[c + 3];
+      sums[6 * m + 1] += coef[c + 1] * coef[c + 1] + coef[c + 4] * coef[c + 4];
+      sums[6 * m + 2] += coef[c] * coef[c + 1] + coef[c + 3] * coef[c + 4];
+      sums[6 * m + 3] += coef[c] * coef[c + 2] + coef[c + 3] * coef[c + 5];
+      sums[6 * m + 4] += coef[c + 1] * coef[c + 2] + coef[c + 4] * coef[c + 5];
+      sums[6 * m + 5] += coef[c + 2] * coef[c + 2] + coef[c + 5] * coef[c + 5];
+    }
+  }
   const T = targets.length;
   const K = Math.min(EXEMPLAR_VOTERS, M);
   const placed = new Float64Array(T * EXEMPLAR_VOTERS * NB * 3);
@@ -141,29 +156,50 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
     const ox = camera.width / 2 + sigma * dot(rel, r);
     const oy = camera.height / 2 - sigma * dot(rel, u);
     drawnPoints.length = 0;
-    for (let k = 0; k < NB; k++) {
-      const id = ids[k];
-      const target = id === undefined ? undefined : targets[t][id];
+    let ww = 0;
+    for (const k of mapped) {
+      const target = targets[t][ids[k]!];
       if (!target) continue;
       drawnPoints.push(k);
       wx[k] = ox - target[0];
       wy[k] = oy - target[1];
+      ww += wx[k] * wx[k] + wy[k] * wy[k];
     }
     if (drawnPoints.length < MIN_DRAWN) continue;
     matched[t] = 1;
+    const all = drawnPoints.length === mapped.length;
+    const s2 = sigma * sigma;
     for (let m = 0; m < M; m++) {
-      // Squared picture error at heading θ: Σ |A cos θ + B sin θ + D|² over the drawn points.
-      let aa = 0, bb = 0, ab = 0, ad = 0, bd = 0, dd = 0;
-      for (const k of drawnPoints) {
-        const c = (m * NB + k) * 6;
-        const a0 = sigma * coef[c], b0 = sigma * coef[c + 1], d0 = sigma * coef[c + 2] + wx[k];
-        const a1 = sigma * coef[c + 3], b1 = sigma * coef[c + 4], d1 = sigma * coef[c + 5] + wy[k];
-        aa += a0 * a0 + a1 * a1;
-        bb += b0 * b0 + b1 * b1;
-        ab += a0 * b0 + a1 * b1;
-        ad += a0 * d0 + a1 * d1;
-        bd += b0 * d0 + b1 * d1;
-        dd += d0 * d0 + d1 * d1;
+      // Squared picture error at heading θ: Σ |A cos θ + B sin θ + D|² over the drawn points,
+      // with A, B and D the point's parts scaled by σ and D offset by the drawing.
+      let aa, bb, ab, ad, bd, dd;
+      if (all) {
+        let aw = 0, bw = 0, cw = 0;
+        for (const k of drawnPoints) {
+          const c = (m * NB + k) * 6;
+          aw += coef[c] * wx[k] + coef[c + 3] * wy[k];
+          bw += coef[c + 1] * wx[k] + coef[c + 4] * wy[k];
+          cw += coef[c + 2] * wx[k] + coef[c + 5] * wy[k];
+        }
+        aa = s2 * sums[6 * m];
+        bb = s2 * sums[6 * m + 1];
+        ab = s2 * sums[6 * m + 2];
+        ad = s2 * sums[6 * m + 3] + sigma * aw;
+        bd = s2 * sums[6 * m + 4] + sigma * bw;
+        dd = s2 * sums[6 * m + 5] + 2 * sigma * cw + ww;
+      } else {
+        aa = bb = ab = ad = bd = dd = 0;
+        for (const k of drawnPoints) {
+          const c = (m * NB + k) * 6;
+          const a0 = sigma * coef[c], b0 = sigma * coef[c + 1], d0 = sigma * coef[c + 2] + wx[k];
+          const a1 = sigma * coef[c + 3], b1 = sigma * coef[c + 4], d1 = sigma * coef[c + 5] + wy[k];
+          aa += a0 * a0 + a1 * a1;
+          bb += b0 * b0 + b1 * b1;
+          ab += a0 * b0 + a1 * b1;
+          ad += a0 * d0 + a1 * d1;
+          bd += b0 * d0 + b1 * d1;
+          dd += d0 * d0 + d1 * d1;
+        }
       }
       let low = Infinity;
       let at = 0;
