@@ -290,8 +290,8 @@ function walkSequence(
       track.priors = (priorsBySegment.get(s) ?? []).filter((prior) => priorJoints(skeleton, prior, p).every((j) => placed[j]));
       track.hingesBelow = hingesBelow(skeleton, opts.priors, s, m, placed);
       track.bodyFrame = appendageFrame(walk.tree, skeleton, units, rest, p, m);
-      const from = bipedName.get(p), to = bipedName.get(m);
-      if (match && from && to) track.exemplarAway = exemplarAwayShares(camera, match, from, to);
+      const span = match && bipedSpan(walk.tree, bipedName, p, m);
+      if (match && span) track.exemplarAway = exemplarAwayShares(camera, match, span[0], span[1]);
       tracks.push(track);
     }
     if (!tracks.length) continue;
@@ -343,6 +343,27 @@ function walkSequence(
   });
   progress.finish();
   return { result: { frames: solutions, diagnostics, proportionErrors }, tree: walk.tree, units, affected, match };
+}
+
+/**
+ * The biped limb a segment from `parent` to `child` lies along, for its exemplars' votes: from the
+ * nearest biped point at or above the parent to the nearest at or below the child — a rig's
+ * lower back, between the hips and the spine, or its collar bone, leading to the shoulder, votes
+ * as the biped's limb through it. Null where the nearest below are several (a chest bone below
+ * the neck and both shoulders) or the two are one. Rough drawings, every third clip, means: 5%
+ * 52.5 → 51.4 mm, 10% 69.8 → 67.7, the hand model 74.5 → 72.2, against the segments between
+ * two biped points alone.
+ */
+function bipedSpan(tree: SpanningTree, bipedName: Map<JointId, BipedJoint>, parent: JointId, child: JointId): [BipedJoint, BipedJoint] | null {
+  let from: BipedJoint | undefined;
+  for (let j = parent; !from && j >= 0; j = tree.parent[j]) from = bipedName.get(j);
+  let to: BipedJoint | undefined;
+  for (let level = [child]; !to && level.length; level = level.flatMap((j) => tree.children[j])) {
+    const named = level.filter((j) => bipedName.has(j));
+    if (named.length > 1) return null;
+    if (named.length) to = bipedName.get(named[0]);
+  }
+  return from && to && from !== to ? [from, to] : null;
 }
 
 /**

@@ -112,14 +112,15 @@ describe('liftToPose3d', () => {
   });
 
   it('lists the automatic choices worth a look in auto mode, frame by frame and riskiest first, and none in the frame modes', () => {
-    // A jog drawn with 5% limb noise: the solve is unsure of several limbs that matter.
+    // A jog drawn with 5% limb noise: the solve is unsure of several limbs that matter (6; 11 or
+    // more before lift compared drawings with the shipped exemplars, which hold this very clip).
     const truth = loadMocapTruth(listMocapClips().find((c) => c.file.endsWith('cmu_02_03_run_jog_makehuman.bvh'))!, 30, 400, { biped: true });
     const { camera } = benchmarkCameras(truth).find((c) => c.name === 'orthographic')!;
     const text = mocapLiftText(truth, drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 1), camera);
     const auto = liftToPose3d(text, { mode: 'auto' });
     if (!auto.ok) throw new Error(auto.error);
     const checks = auto.value.flipsToCheck;
-    expect(checks.length).toBeGreaterThan(10);
+    expect(checks.length).toBeGreaterThan(3);
     const keys = new Set(truth.skeleton.segments.map((sg) => `${truth.skeleton.joints[sg.a].name}>${truth.skeleton.joints[sg.b].name}`));
     checks.forEach((c, i) => {
       expect(keys.has(c.segment)).toBe(true);
