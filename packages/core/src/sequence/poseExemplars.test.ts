@@ -102,7 +102,7 @@ describe('exemplarAwayShares', () => {
       placed.set([knee[0] + s * v[0], knee[1] - 0.3 + s * v[1], knee[2] + s * v[2]], o + 3 * k('leftAnkle'));
     }
   }
-  const match: ExemplarMatch = { placed, matched: Uint8Array.from([1, 0, 0, 1]) };
+  const match: ExemplarMatch = { placed, matched: Uint8Array.from([1, 0, 0, 1]), shares: new Map() };
 
   it('is the share of voters with the limb away, linear between matched frames', () => {
     const shares = exemplarAwayShares(frame, match, 'leftKnee', 'leftAnkle');
@@ -113,7 +113,7 @@ describe('exemplarAwayShares', () => {
   });
 
   it('is NaN where no frame was matched', () => {
-    expect(Array.from(exemplarAwayShares(frame, { placed, matched: new Uint8Array(T) }, 'leftKnee', 'leftAnkle')).every(Number.isNaN)).toBe(true);
+    expect(Array.from(exemplarAwayShares(frame, { placed, matched: new Uint8Array(T), shares: new Map() }, 'leftKnee', 'leftAnkle')).every(Number.isNaN)).toBe(true);
   });
 });
 

@@ -1,4 +1,4 @@
-import { viewDirectionAt, type CameraFrame } from '../camera/camera.ts';
+import type { CameraFrame } from '../camera/camera.ts';
 import { dot, type PixelPoint, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import { BIPED_JOINTS, BIPED_SEGMENTS, type BipedJoint } from '../formats/bvh/bipedJoints.ts';
 import type { JointId } from '../skeleton/skeleton.ts';
@@ -26,6 +26,8 @@ export interface ExemplarMatch {
   placed: Float64Array;
   /** 1 where the frame was matched. */
   matched: Uint8Array;
+  /** {@link exemplarAwayShares} by limb, worked out once: the mirror checks' re-solves ask again. */
+  shares: Map<string, Float64Array>;
 }
 
 const NB = BIPED_JOINTS.length;
@@ -113,6 +115,8 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
       offset[o] = qx;
       offset[o + 1] = qy;
       offset[o + 2] = qz;
+      // A point the skeleton lacks counts nowhere: 0, not the NaN of a pose that lacks it too.
+      if (ids[k] === undefined) continue;
       const c = (m * NB + k) * 6;
       coef[c] = qx * r[0] + qz * r[2];
       coef[c + 1] = qz * r[0] - qx * r[2];
@@ -141,7 +145,7 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
   const placed = new Float64Array(T * EXEMPLAR_VOTERS * NB * 3);
   const matched = new Uint8Array(T);
   const stride = Math.max(1, Math.round(fps / MATCHES_PER_SECOND));
-  const error = new Float64Array(M);
+  const best = smallest(K);
   const heading = new Int32Array(M);
   const wx = new Float64Array(NB);
   const wy = new Float64Array(NB);
@@ -156,6 +160,8 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
     const ox = camera.width / 2 + sigma * dot(rel, r);
     const oy = camera.height / 2 - sigma * dot(rel, u);
     drawnPoints.length = 0;
+    wx.fill(0);
+    wy.fill(0);
     let ww = 0;
     for (const k of mapped) {
       const target = targets[t][ids[k]!];
@@ -169,17 +175,19 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
     matched[t] = 1;
     const all = drawnPoints.length === mapped.length;
     const s2 = sigma * sigma;
+    best.clear();
     for (let m = 0; m < M; m++) {
       // Squared picture error at heading θ: Σ |A cos θ + B sin θ + D|² over the drawn points,
       // with A, B and D the point's parts scaled by σ and D offset by the drawing.
       let aa, bb, ab, ad, bd, dd;
       if (all) {
         let aw = 0, bw = 0, cw = 0;
-        for (const k of drawnPoints) {
-          const c = (m * NB + k) * 6;
-          aw += coef[c] * wx[k] + coef[c + 3] * wy[k];
-          bw += coef[c + 1] * wx[k] + coef[c + 4] * wy[k];
-          cw += coef[c + 2] * wx[k] + coef[c + 5] * wy[k];
+        // wx, wy are 0 at the points the skeleton lacks.
+        for (let k = 0, c = m * NB * 6; k < NB; k++, c += 6) {
+          const x = wx[k], y = wy[k];
+          aw += coef[c] * x + coef[c + 3] * y;
+          bw += coef[c + 1] * x + coef[c + 4] * y;
+          cw += coef[c + 2] * x + coef[c + 5] * y;
         }
         aa = s2 * sums[6 * m];
         bb = s2 * sums[6 * m + 1];
@@ -201,6 +209,12 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
           dd += d0 * d0 + d1 * d1;
         }
       }
+      // Written as p + q cos 2θ + r sin 2θ + v cos θ + w sin θ, the error is at least p less both
+      // amplitudes: an exemplar that cannot beat the K-th best so far at any heading is passed
+      // over without trying them (most are).
+      const p = (aa + bb) / 2 + dd;
+      const q = (aa - bb) / 2;
+      if (!(p - Math.sqrt(q * q + ab * ab) - 2 * Math.sqrt(ad * ad + bd * bd) < best.worst())) continue;
       let low = Infinity;
       let at = 0;
       for (let h = 0; h < HEADINGS; h++) {
@@ -211,11 +225,11 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
           at = h;
         }
       }
-      // An exemplar without one of the drawn points cannot be compared (NaN): it is never chosen.
-      error[m] = Number.isNaN(low) ? Infinity : low;
       heading[m] = at;
+      best.offer(m, low);
     }
-    bestOf(error, K).forEach((m, i) => {
+    const kept = best.order();
+    kept.forEach((m, i) => {
       const c = COS[heading[m]], s = SIN[heading[m]];
       for (let k = 0; k < NB; k++) {
         const q = (m * NB + k) * 3;
@@ -225,9 +239,9 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
         placed[o + 2] = R[2] - s * offset[q] + c * offset[q + 2];
       }
     });
-    if (K < EXEMPLAR_VOTERS) placed.fill(NaN, (t * EXEMPLAR_VOTERS + K) * NB * 3, (t + 1) * EXEMPLAR_VOTERS * NB * 3);
+    placed.fill(NaN, (t * EXEMPLAR_VOTERS + kept.length) * NB * 3, (t + 1) * EXEMPLAR_VOTERS * NB * 3);
   }
-  return { placed, matched };
+  return { placed, matched, shares: new Map() };
 }
 
 /**
@@ -236,9 +250,14 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
  * the first and after the last, and where no exemplar has the limb.
  */
 export function exemplarAwayShares(frame: CameraFrame, match: ExemplarMatch, from: BipedJoint, to: BipedJoint): Float64Array {
+  const key = `${from}>${to}`;
+  const known = match.shares.get(key);
+  if (known) return known;
   const ka = BIPED_JOINTS.indexOf(from), kb = BIPED_JOINTS.indexOf(to);
   const T = match.matched.length;
   const out = new Float64Array(T).fill(NaN);
+  const eye = frame.camera.position;
+  const perspective = frame.camera.projection === 'perspective';
   for (let t = 0; t < T; t++) {
     if (!match.matched[t]) continue;
     let away = 0;
@@ -246,8 +265,10 @@ export function exemplarAwayShares(frame: CameraFrame, match: ExemplarMatch, fro
     for (let i = 0; i < EXEMPLAR_VOTERS; i++) {
       const a = ((t * EXEMPLAR_VOTERS + i) * NB + ka) * 3;
       const b = ((t * EXEMPLAR_VOTERS + i) * NB + kb) * 3;
-      const end: WorldPoint = [match.placed[b], match.placed[b + 1], match.placed[b + 2]];
-      const depth = dot([end[0] - match.placed[a], end[1] - match.placed[a + 1], end[2] - match.placed[a + 2]], viewDirectionAt(frame, end));
+      const p = match.placed;
+      // Depth grows along the view direction at the limb's end (viewDirectionAt, unnormalised).
+      const v = perspective ? [p[b] - eye[0], p[b + 1] - eye[1], p[b + 2] - eye[2]] : frame.forward;
+      const depth = (p[b] - p[a]) * v[0] + (p[b + 1] - p[a + 1]) * v[1] + (p[b + 2] - p[a + 2]) * v[2];
       if (Number.isNaN(depth)) continue;
       voters++;
       if (depth > 0) away++;
@@ -260,23 +281,34 @@ export function exemplarAwayShares(frame: CameraFrame, match: ExemplarMatch, fro
     for (let v = last + 1; last >= 0 && v < t; v++) out[v] = out[last] + ((out[t] - out[last]) * (v - last)) / (t - last);
     last = t;
   }
+  match.shares.set(key, out);
   return out;
 }
 
-/** Indices of the `k` smallest finite values, smallest first. */
-function bestOf(values: Float64Array, k: number): number[] {
-  const best: number[] = [];
-  for (let m = 0; m < values.length; m++) {
-    const v = values[m];
-    if (!(v < Infinity) || (best.length === k && v >= values[best[k - 1]])) continue;
-    let i = best.length === k ? k - 1 : best.length;
-    while (i > 0 && values[best[i - 1]] > v) {
-      best[i] = best[i - 1];
-      i--;
-    }
-    best[i] = m;
-  }
-  return best;
+/**
+ * The `k` items of least value offered since the last `clear` (NaN and infinite values are never
+ * kept: an exemplar lacking a drawn point errs by NaN), smallest first.
+ */
+function smallest(k: number) {
+  const items = new Int32Array(k);
+  const values = new Float64Array(k);
+  let n = 0;
+  return {
+    clear: () => void (n = 0),
+    /** The value an offer must be under to be kept. */
+    worst: () => (n < k ? Infinity : values[k - 1]),
+    offer(item: number, value: number): void {
+      if (!(value < (n < k ? Infinity : values[k - 1]))) return;
+      let i = n < k ? n++ : k - 1;
+      for (; i > 0 && values[i - 1] > value; i--) {
+        items[i] = items[i - 1];
+        values[i] = values[i - 1];
+      }
+      items[i] = item;
+      values[i] = value;
+    },
+    order: () => Array.from(items.subarray(0, n)),
+  };
 }
 
 /** The skeleton's size over the exemplars': summed rest lengths of the biped limbs both have. */
