@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { cameraFrame, projectPoint, viewDirectionAt, type Camera } from '../camera/camera.ts';
-import { dot, sub, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
-import { BIPED_JOINTS } from '../formats/bvh/bipedJoints.ts';
+import { dot, sub, type WorldPoint } from '../math/vec3.ts';
+import { BIPED_JOINTS, BIPED_SEGMENTS } from '../formats/bvh/bipedJoints.ts';
 import { makeSkeleton } from '../skeleton/skeleton.ts';
 import { listMocapClips } from '../../test-support/mocapClips.ts';
 import { benchmarkCameras, loadMocapTruth } from '../../test-support/mocapDrawings.ts';
@@ -26,17 +26,11 @@ const walk = loadMocapTruth(listMocapClips().find((c) => c.file.includes('cmu_02
 const ids = BIPED_JOINTS.map((name) => walk.mapping.bipedJoint[name]!);
 const table = exemplarsFromPoses(walk.frames.map((pts) => ids.map((id) => pts[id])));
 const biped = walk.skeleton;
-const prior = bipedExemplarsByName(biped)!;
 const camera: Camera = { projection: 'perspective', position: [0.5, 1.2, 5], target: [0, 1, 0], up: [0, 1, 0], fovY: 40, width: 1920, height: 1080 };
 const frame = cameraFrame(camera);
 const root: WorldPoint = [0.2, 0.95, -0.3];
 const drawn = (pose: WorldPoint[], heading: number) => pose.map((q) => sub(turn(q, heading), [-root[0], -root[1], -root[2]]));
-/** A biped pose's picture, by the skeleton's joint ids. */
-const pictureOf = (pose: WorldPoint[]) => {
-  const out = new Array<PixelPoint | undefined>(biped.joints.length);
-  ids.forEach((id, i) => (out[id] = projectPoint(frame, pose[i])!));
-  return out;
-};
+
 
 describe('exemplarsFromPoses', () => {
   it('moves each pose to its hips and turns its hips line onto +x', () => {
@@ -58,33 +52,53 @@ describe('exemplarsFromPoses', () => {
 });
 
 describe('matchExemplars', () => {
-  const rest = biped.joints.map((j) => j.rest);
-  const withTable = { ...prior, exemplars: table };
-  // Placed to 0.3 mm: the table is scaled by its mean limb lengths against the rest pose's, which
-  // differ by 1.4e-4 (biped points skip joints of the capture's rig, so their distances vary a
-  // little with the pose).
+  /** A biped whose rest pose is `pose`, and the exemplars of the table for it. */
+  const figureOf = (pose: WorldPoint[]) => {
+    const figure = makeSkeleton({ joints: BIPED_JOINTS.map((name, i) => ({ name, rest: pose[i] })), segments: BIPED_SEGMENTS.map(([a, b]) => [a, b] as [string, string]) });
+    return { rest: pose, prior: { ...bipedExemplarsByName(figure)!, exemplars: table } };
+  };
+  /** A biped pose's picture, by biped point (the figures' joint ids). */
+  const pictureOf = (pose: WorldPoint[]) => pose.map((p) => projectPoint(frame, p)!);
+  const placedPoint = (match: ExemplarMatch, i: number) => Array.from(match.placed.subarray(3 * i, 3 * i + 3));
 
   it('finds the pose drawn, at the heading it was drawn at, set on the root', () => {
+    const { rest, prior } = figureOf(poseOf(table, 1));
     const world = drawn(poseOf(table, 1), (70 * Math.PI) / 180);
-    const targets = [pictureOf(world)];
-    const match = matchExemplars(frame, withTable, rest, [root], targets, 30);
+    const match = matchExemplars(frame, prior, rest, [root], [pictureOf(world)], 30);
     expect(match.matched[0]).toBe(1);
-    for (let i = 0; i < NB; i++) expectVecClose(Array.from(match.placed.subarray(3 * i, 3 * i + 3)), world[i], 3e-4, BIPED_JOINTS[i]);
+    for (let i = 0; i < NB; i++) expectVecClose(placedPoint(match, i), world[i], 1e-6, BIPED_JOINTS[i]);
   });
 
   it('finds a pose drawn left for right as the mirror image of the exemplar', () => {
+    const { rest, prior } = figureOf(poseOf(table, 2, true));
     const world = drawn(poseOf(table, 2, true), (200 * Math.PI) / 180);
-    const match = matchExemplars(frame, withTable, rest, [root], [pictureOf(world)], 30);
-    for (let i = 0; i < NB; i++) expectVecClose(Array.from(match.placed.subarray(3 * i, 3 * i + 3)), world[i], 3e-4, BIPED_JOINTS[i]);
+    const match = matchExemplars(frame, prior, rest, [root], [pictureOf(world)], 30);
+    for (let i = 0; i < NB; i++) expectVecClose(placedPoint(match, i), world[i], 1e-6, BIPED_JOINTS[i]);
+  });
+
+  it("gives each exemplar the figure's limb lengths, keeping its directions", () => {
+    // A figure with shins 10% longer than the capture's: the best match is still the pose drawn,
+    // its shins as long as the figure's.
+    const pose = poseOf(table, 0);
+    const longer = pose.map((p): WorldPoint => [p[0], p[1], p[2]]);
+    for (const side of ['left', 'right'] as const) {
+      const knee = pose[k(`${side}Knee`)], ankle = pose[k(`${side}Ankle`)];
+      const shin = sub(ankle, knee);
+      for (const j of [k(`${side}Ankle`), k(`${side}Toe`)]) longer[j] = [pose[j][0] + 0.1 * shin[0], pose[j][1] + 0.1 * shin[1], pose[j][2] + 0.1 * shin[2]];
+    }
+    const { rest, prior } = figureOf(longer);
+    const world = drawn(longer, 0);
+    const match = matchExemplars(frame, prior, rest, [root], [pictureOf(world)], 30);
+    for (let i = 0; i < NB; i++) expectVecClose(placedPoint(match, i), world[i], 1e-6, BIPED_JOINTS[i]);
   });
 
   it('matches ten frames a second and leaves frames drawing under four biped points out', () => {
-    const world = drawn(poseOf(table, 0), 0);
-    const full = pictureOf(world);
-    const few = full.map((p, j) => (ids.indexOf(j) < 3 ? p : undefined));
+    const { rest, prior } = figureOf(poseOf(table, 0));
+    const full = pictureOf(drawn(poseOf(table, 0), 0));
+    const few = full.map((p, j) => (j < 3 ? p : undefined));
     const targets = [full, full, full, few, full, full, full, full];
-    expect(Array.from(matchExemplars(frame, withTable, rest, targets.map(() => root), targets, 30).matched)).toEqual([1, 0, 0, 0, 0, 0, 1, 1]);
-    expect(Array.from(matchExemplars(frame, withTable, rest, targets.map(() => root), targets.map(() => few), 30).matched)).toEqual([0, 0, 0, 0, 0, 0, 0, 0]);
+    expect(Array.from(matchExemplars(frame, prior, rest, targets.map(() => root), targets, 30).matched)).toEqual([1, 0, 0, 0, 0, 0, 1, 1]);
+    expect(Array.from(matchExemplars(frame, prior, rest, targets.map(() => root), targets.map(() => few), 30).matched)).toEqual([0, 0, 0, 0, 0, 0, 0, 0]);
   });
 });
 

@@ -86,14 +86,14 @@ export function exemplarsFromPoses(poses: (WorldPoint | undefined)[][]): PoseExe
 /**
  * The {@link EXEMPLAR_VOTERS} exemplars whose projections best match each frame's drawing, on
  * {@link MATCHES_PER_SECOND} frames a second (and the last): every exemplar and its left-right
- * mirror image is set on the frame's root (`roots[t]`, the hips), scaled to the skeleton's size
- * (its rest pose), at the best of {@link HEADINGS} headings. A drawing is the whole pose seen
- * at once, so it tells a body that faces the camera from one that faces away, and which leg of a
- * stride is forward, where each limb's own motion cannot. Ranked under weak perspective (every
- * point at the root's depth), whose error is a quadratic in the heading's cosine and sine: the
- * sums over the points are worked out once per exemplar and frame (most of them once per
- * exemplar), not once per heading. A
- * frame drawing fewer than {@link MIN_DRAWN} biped points is not matched.
+ * mirror image is given the skeleton's limb lengths (its rest pose: {@link takeLengths}) and set
+ * on the frame's root (`roots[t]`, the hips) at the best of {@link HEADINGS} headings. A drawing
+ * is the whole pose seen at once, so it tells a body that faces the camera from one that faces
+ * away, and which leg of a stride is forward, where each limb's own motion cannot. Ranked under
+ * weak perspective (every point at the root's depth), whose error is a quadratic in the heading's
+ * cosine and sine: the sums over the points are worked out once per exemplar and frame (most of
+ * them once per exemplar), not once per heading. A frame drawing fewer than {@link MIN_DRAWN}
+ * biped points is not matched.
  */
 export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: WorldPoint[], roots: WorldPoint[], targets: (PixelPoint | undefined)[][], fps: number): ExemplarMatch {
   const { camera, right: r, up: u, forward } = frame;
@@ -104,17 +104,20 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
   // coordinates' parts in the heading's cosine, its sine and neither, in world units.
   const offset = new Float64Array(M * NB * 3);
   const coef = new Float64Array(M * NB * 6);
+  const lengths = bipedLengths(ids, rest);
   for (let m = 0; m < M; m++) {
     const mirrored = m & 1;
     for (let k = 0; k < NB; k++) {
       const from = ((m >> 1) * NB + (mirrored ? MIRROR[k] : k)) * 3;
-      const qx = (mirrored ? -scale : scale) * prior.exemplars.points[from];
-      const qy = scale * prior.exemplars.points[from + 1];
-      const qz = scale * prior.exemplars.points[from + 2];
       const o = (m * NB + k) * 3;
-      offset[o] = qx;
-      offset[o + 1] = qy;
-      offset[o + 2] = qz;
+      offset[o] = (mirrored ? -scale : scale) * prior.exemplars.points[from];
+      offset[o + 1] = scale * prior.exemplars.points[from + 1];
+      offset[o + 2] = scale * prior.exemplars.points[from + 2];
+    }
+    takeLengths(offset.subarray(m * NB * 3, (m + 1) * NB * 3), lengths);
+    for (let k = 0; k < NB; k++) {
+      const o = (m * NB + k) * 3;
+      const qx = offset[o], qy = offset[o + 1], qz = offset[o + 2];
       // A point the skeleton lacks counts nowhere: 0, not the NaN of a pose that lacks it too.
       if (ids[k] === undefined) continue;
       const c = (m * NB + k) * 6;
@@ -309,6 +312,34 @@ function smallest(k: number) {
     },
     order: () => Array.from(items.subarray(0, n)),
   };
+}
+
+/** The rest distance between each of {@link BIPED_SEGMENTS}' two points, NaN where the skeleton lacks one. */
+function bipedLengths(ids: (JointId | undefined)[], rest: WorldPoint[]): Float64Array {
+  return Float64Array.from(BIPED_SEGMENTS, ([a, b]) => {
+    const ja = ids[BIPED_JOINTS.indexOf(a)], jb = ids[BIPED_JOINTS.indexOf(b)];
+    return ja === undefined || jb === undefined ? NaN : Math.hypot(rest[jb][0] - rest[ja][0], rest[jb][1] - rest[ja][1], rest[jb][2] - rest[ja][2]);
+  });
+}
+
+/**
+ * A pose (biped points, from its hips) given the skeleton's limb lengths, each limb keeping its
+ * direction, in place: another performer's pose as this figure would take it. Limbs of unknown
+ * length (NaN) keep theirs. 5% / 2 px, all 116 runs: 47.7 → 46.6 mm median (mean 51.4 → 50.5;
+ * 42 runs better by over 1 mm, 31 worse) against the whole pose scaled by {@link sizeRatio} alone.
+ */
+function takeLengths(pose: Float64Array, lengths: Float64Array): void {
+  // BIPED_SEGMENTS lists a limb after the one it hangs from: each start is final when reached.
+  const own = pose.slice();
+  BIPED_SEGMENTS.forEach(([a, b], s) => {
+    const ka = 3 * BIPED_JOINTS.indexOf(a), kb = 3 * BIPED_JOINTS.indexOf(b);
+    const dx = own[kb] - own[ka], dy = own[kb + 1] - own[ka + 1], dz = own[kb + 2] - own[ka + 2];
+    const length = Math.sqrt(dx * dx + dy * dy + dz * dz);
+    const f = Number.isNaN(lengths[s]) || !(length > 0) ? 1 : lengths[s] / length;
+    pose[kb] = pose[ka] + f * dx;
+    pose[kb + 1] = pose[ka + 1] + f * dy;
+    pose[kb + 2] = pose[ka + 2] + f * dz;
+  });
 }
 
 /** The skeleton's size over the exemplars': summed rest lengths of the biped limbs both have. */
