@@ -98,7 +98,8 @@ const MIN_ROUGH_BODY = 3;
 /**
  * Cost of a rough drawing's limb taking the side that none of the drawing's matched exemplars
  * give it (in proportion to their share on the other side): four plausibility priors broken
- * completely. 5% / 2 px, every third clip, 40 runs, median / mean 55.3 / 62.6 mm without: 2 →
+ * completely. 5% / 2 px, every third clip, 40 runs, median / mean 55.3 / 62.6 mm without (before
+ * spans, `bipedSpan` in solveAuto.ts, and `takeLengths` in poseExemplars.ts): 2 →
  * 48.9 / 52.6, 4 → 47.1 / 52.4, 8 → 46.5 / 52.1, 16 → 44.9 / 51.8, 32 → 46.0 / 52.6. On exact
  * drawings any weight costs: 0.25 took the median from 0.2 to 2.2 mm, presses 0.3 → 1.5 per 100
  * frames (exemplars are other people's poses; an exact drawing is this one's).

@@ -192,7 +192,8 @@ function heldPoses(result: AutoResult, { keys, keyOf }: Holds): AutoResult {
 
 /**
  * The tree walk of {@link solveAuto} (steps 1-4 and the finishing refine), with the tree, the
- * rigid units and, for a `reuse`, the joints it solved again.
+ * rigid units, for a `reuse` the joints it solved again, and the drawing's exemplar match (made
+ * here unless given: see {@link matchExemplars}).
  */
 function walkSequence(
   problem: SolveProblem,
