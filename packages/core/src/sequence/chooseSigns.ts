@@ -105,6 +105,15 @@ const MIN_ROUGH_BODY = 3;
  * frames (exemplars are other people's poses; an exact drawing is this one's).
  */
 const EXEMPLAR_WEIGHT = 16;
+/**
+ * The same on a near-exact drawing, where it only breaks what are ties for the drawing and the
+ * smoothness (a limb that stops in the picture plane and turns back, a clip that starts or ends
+ * with one there). All 116 exact runs, presses per 100 frames (median) 0.68 without, weights
+ * 0.0005 / 0.001 / 0.002 / 0.005 → 0.53 / 0.56 / 0.56 / 0.56, runs without any 49 → 51 / 51 / 52 /
+ * 51, the median error 0.4 mm throughout (mean 2.9, 3.2 at 0.005); every third clip at 0.02
+ * (against 0.2 mm and 0.33 presses): 2.1 mm and 0.67.
+ */
+const EXEMPLAR_TIE_WEIGHT = 0.002;
 
 /** Most limbs a rigid body's joint choice enumerates (2^n combinations per frame). */
 export const MAX_RIGID_TRACKS = 8;
@@ -240,7 +249,7 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
     if (child && ctx.carried && track.residual === 0) cost += carriedTooLong(problem, child, ctx.carried[j], ctx.targets[t]);
     if (child && track.hingesBelow.length) cost += HINGE_LOOKAHEAD_WEIGHT * hingesBelowCost(problem, track, child, ctx.positions[t], ctx.targets[t]);
     const away = track.exemplarAway?.[t];
-    if (away !== undefined && !Number.isNaN(away) && track.residual > NEAR_EXACT_NOISE * track.length) cost += EXEMPLAR_WEIGHT * (sign > 0 ? 1 - away : away);
+    if (away !== undefined && !Number.isNaN(away)) cost += (track.residual > NEAR_EXACT_NOISE * track.length ? EXEMPLAR_WEIGHT : EXEMPLAR_TIE_WEIGHT) * (sign > 0 ? 1 - away : away);
     if (k === 0) {
       const restDepth = dot(sub(ctx.rest[track.child], ctx.rest[track.parent]), vecAt(track.d, t));
       cost += ((sign * track.half[t] - restDepth) / (0.5 * track.length)) ** 2;

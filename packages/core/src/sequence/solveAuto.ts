@@ -236,10 +236,10 @@ function walkSequence(
   const priorsBySegment = new Map<SegmentId, PosePrior[]>();
   for (const prior of opts.priors) priorsBySegment.set(priorSegment(prior), [...(priorsBySegment.get(priorSegment(prior)) ?? []), prior]);
   const targets = frames.map((f) => f.targets);
-  // Whole-pose exemplars settle what a rough drawing leaves open (see chooseSigns); an exact one
-  // is its own better judge, and is not matched.
+  // Whole-pose exemplars settle what a rough drawing leaves open; an exact one is its own better
+  // judge, and they only break its ties (see chooseSigns).
   const hips = opts.exemplars?.joints.hips;
-  match ??= opts.exemplars && hips !== undefined && !drawingExact ? matchExemplars(camera, opts.exemplars, rest, positions.map((p) => p[hips]), targets, opts.fps) : null;
+  match ??= opts.exemplars && hips !== undefined ? matchExemplars(camera, opts.exemplars, rest, positions.map((p) => p[hips]), targets, opts.fps) : null;
   const bipedName = new Map<JointId, BipedJoint>();
   for (const [name, j] of Object.entries(opts.exemplars?.joints ?? {})) if (j !== undefined) bipedName.set(j, name as BipedJoint);
   const placed = new Uint8Array(skeleton.joints.length);
