@@ -2,6 +2,7 @@ import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import {
+  bipedExemplarsByName,
   bipedPriorsByName,
   bvhToScene,
   bvhToSkeleton,
@@ -55,7 +56,7 @@ describe('flipbook3d lift of a project made from motion capture', () => {
     expect(documentSkeleton(doc.scene.skeleton).rigidGroups).toEqual(made.mapping.rigidGroups);
   });
 
-  it('--mode auto gives exactly the poses of solveAuto called with those rigid groups and the project\'s frame rate', async () => {
+  it('--mode auto gives exactly the poses of solveAuto called with those rigid groups, the biped\'s priors and exemplars and the project\'s frame rate', async () => {
     expect((await converted).code).toBe(0);
     const out = join(dir, 'kata.pose3d.json');
     const r = await run(['lift', project, '--mode', 'auto', '-o', out]);
@@ -66,6 +67,7 @@ describe('flipbook3d lift of a project made from motion capture', () => {
     const solved = solveAuto(makeProblem(view.skeleton, doc.scene.camera), frames, {
       fps,
       priors: bipedPriorsByName(view.skeleton),
+      exemplars: bipedExemplarsByName(view.skeleton),
       rigidGroups: made.mapping.rigidGroups,
     });
     const text = readFileSync(out, 'utf8');

@@ -92,6 +92,16 @@ describe('matchExemplars', () => {
     for (let i = 0; i < NB; i++) expectVecClose(placedPoint(match, i), world[i], 1e-6, BIPED_JOINTS[i]);
   });
 
+  it('leaves out a figure that fits no exemplar: one drawn lying down', () => {
+    const { rest, prior } = figureOf(poseOf(table, 1));
+    const lying = drawn(poseOf(table, 1), 0).map((p): WorldPoint => [p[0], root[1] - (p[2] - root[2]), root[2] + (p[1] - root[1])]);
+    const match = matchExemplars(frame, prior, rest, [root], [pictureOf(lying)], 30);
+    expect(match.matched[0]).toBe(0);
+    expect(match.misfit[0]).toBeGreaterThan(0.45);
+    // Standing, the same pose fits but for weak perspective (its points' depths about the root's).
+    expect(matchExemplars(frame, prior, rest, [root], [pictureOf(drawn(poseOf(table, 1), 0))], 30).misfit[0]).toBeLessThan(0.05);
+  });
+
   it('matches ten frames a second and leaves frames drawing under four biped points out', () => {
     const { rest, prior } = figureOf(poseOf(table, 0));
     const full = pictureOf(drawn(poseOf(table, 0), 0));
@@ -116,7 +126,7 @@ describe('exemplarAwayShares', () => {
       placed.set([knee[0] + s * v[0], knee[1] - 0.3 + s * v[1], knee[2] + s * v[2]], o + 3 * k('leftAnkle'));
     }
   }
-  const match: ExemplarMatch = { placed, matched: Uint8Array.from([1, 0, 0, 1]), shares: new Map() };
+  const match: ExemplarMatch = { placed, matched: Uint8Array.from([1, 0, 0, 1]), misfit: new Float64Array(T), stride: 3, shares: new Map() };
 
   it('is the share of voters with the limb away, linear between matched frames', () => {
     const shares = exemplarAwayShares(frame, match, 'leftKnee', 'leftAnkle');
@@ -126,8 +136,14 @@ describe('exemplarAwayShares', () => {
     expect(dot(sub([placed[o], placed[o + 1], placed[o + 2]], knee), v)).toBeGreaterThan(0);
   });
 
+  it('leaves frames between matched ones farther apart than the stride without votes', () => {
+    const far = exemplarAwayShares(frame, { ...match, stride: 2, shares: new Map() }, 'leftKnee', 'leftAnkle');
+    expect([far[0], far[3]]).toEqual([0.75, 0.25]);
+    expect(Number.isNaN(far[1]) && Number.isNaN(far[2])).toBe(true);
+  });
+
   it('is NaN where no frame was matched', () => {
-    expect(Array.from(exemplarAwayShares(frame, { placed, matched: new Uint8Array(T), shares: new Map() }, 'leftKnee', 'leftAnkle')).every(Number.isNaN)).toBe(true);
+    expect(Array.from(exemplarAwayShares(frame, { ...match, matched: new Uint8Array(T), shares: new Map() }, 'leftKnee', 'leftAnkle')).every(Number.isNaN)).toBe(true);
   });
 });
 

@@ -24,8 +24,16 @@ export interface ExemplarPrior {
 export interface ExemplarMatch {
   /** Frame t's i-th best exemplar's biped point k at `((t * EXEMPLAR_VOTERS + i) * NB + k) * 3`. */
   placed: Float64Array;
-  /** 1 where the frame was matched. */
+  /** 1 where the frame was matched and its best exemplar fits ({@link MAX_MISFIT}). */
   matched: Uint8Array;
+  /**
+   * Per matched frame, how far off the drawing its best exemplar is: the root-mean-square
+   * distance of its points from their drawn places over the figure's size in the picture (NaN
+   * where not matched).
+   */
+  misfit: Float64Array;
+  /** Frames between matched ones (see {@link MATCHES_PER_SECOND}). */
+  stride: number;
   /** {@link exemplarAwayShares} by limb, worked out once: the mirror checks' re-solves ask again. */
   shares: Map<string, Float64Array>;
 }
@@ -49,6 +57,19 @@ export const EXEMPLAR_VOTERS = 20;
  * 2 px, every third clip, 10 a second cost 0.7 mm of mean error against every frame, 5 a second 1.0.
  */
 const MATCHES_PER_SECOND = 10;
+/**
+ * The most a frame's best exemplar may be off its drawing ({@link ExemplarMatch} `misfit`) for the
+ * frame to count as matched. The exemplars are people upright on a +Y floor: a figure drawn lying
+ * down or upside down, a world with +Z up or a quadruped given biped names fits none of them, and
+ * their votes made it worse (a QA pass: a figure lying on its back 22 → 539 mm). The shared
+ * clips, every third, 200 frames, four cameras, exemplars of other performers: upright, median
+ * 0.15, 99th percentile 0.41, most 0.6 (exact to 10% drawings alike); turned to lie down, least
+ * 0.32, median 0.79; upside down, least 0.71. Five of those clips lying down, two views each, 5%:
+ * 37–337 mm without the exemplars, with them at no limit 52–388 mm (9 of 10 worse), at 0.45 as
+ * without. Upright, every third clip, 5% and 10%: 0.45 changes 2 of 80 runs by over 1 mm, 0.35
+ * 6 (mean 49.1 → 49.5 at 5%).
+ */
+const MAX_MISFIT = 0.45;
 /** Fewest biped points a frame must draw to be matched. */
 const MIN_DRAWN = 4;
 
@@ -147,6 +168,8 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
   const K = Math.min(EXEMPLAR_VOTERS, M);
   const placed = new Float64Array(T * EXEMPLAR_VOTERS * NB * 3);
   const matched = new Uint8Array(T);
+  const misfit = new Float64Array(T).fill(NaN);
+  const size = restSize(ids, rest);
   const stride = Math.max(1, Math.round(fps / MATCHES_PER_SECOND));
   const best = smallest(K);
   const heading = new Int32Array(M);
@@ -175,7 +198,6 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
       ww += wx[k] * wx[k] + wy[k] * wy[k];
     }
     if (drawnPoints.length < MIN_DRAWN) continue;
-    matched[t] = 1;
     const all = drawnPoints.length === mapped.length;
     const s2 = sigma * sigma;
     best.clear();
@@ -232,6 +254,10 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
       best.offer(m, low);
     }
     const kept = best.order();
+    if (!kept.length) continue;
+    misfit[t] = Math.sqrt(best.least() / drawnPoints.length) / (sigma * size);
+    if (!(misfit[t] <= MAX_MISFIT)) continue;
+    matched[t] = 1;
     kept.forEach((m, i) => {
       const c = COS[heading[m]], s = SIN[heading[m]];
       for (let k = 0; k < NB; k++) {
@@ -244,7 +270,7 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
     });
     placed.fill(NaN, (t * EXEMPLAR_VOTERS + kept.length) * NB * 3, (t + 1) * EXEMPLAR_VOTERS * NB * 3);
   }
-  return { placed, matched, shares: new Map() };
+  return { placed, matched, misfit, stride, shares: new Map() };
 }
 
 /**
@@ -281,7 +307,9 @@ export function exemplarAwayShares(frame: CameraFrame, match: ExemplarMatch, fro
   let last = -1;
   for (let t = 0; t < T; t++) {
     if (Number.isNaN(out[t])) continue;
-    for (let v = last + 1; last >= 0 && v < t; v++) out[v] = out[last] + ((out[t] - out[last]) * (v - last)) / (t - last);
+    // Only across the gap to the next matched frame: frames between two that fit no exemplar
+    // stay without votes.
+    for (let v = last + 1; last >= 0 && t - last <= match.stride && v < t; v++) out[v] = out[last] + ((out[t] - out[last]) * (v - last)) / (t - last);
     last = t;
   }
   match.shares.set(key, out);
@@ -300,6 +328,8 @@ function smallest(k: number) {
     clear: () => void (n = 0),
     /** The value an offer must be under to be kept. */
     worst: () => (n < k ? Infinity : values[k - 1]),
+    /** The least value kept (Infinity if none). */
+    least: () => (n ? values[0] : Infinity),
     offer(item: number, value: number): void {
       if (!(value < (n < k ? Infinity : values[k - 1]))) return;
       let i = n < k ? n++ : k - 1;
@@ -312,6 +342,19 @@ function smallest(k: number) {
     },
     order: () => Array.from(items.subarray(0, n)),
   };
+}
+
+/** The root-mean-square distance of the skeleton's biped points from its hips at rest. */
+function restSize(ids: (JointId | undefined)[], rest: WorldPoint[]): number {
+  const hips = ids[HIPS]!;
+  let sum = 0;
+  let n = 0;
+  for (const id of ids) {
+    if (id === undefined) continue;
+    sum += (rest[id][0] - rest[hips][0]) ** 2 + (rest[id][1] - rest[hips][1]) ** 2 + (rest[id][2] - rest[hips][2]) ** 2;
+    n++;
+  }
+  return Math.sqrt(sum / n);
 }
 
 /** The rest distance between each of {@link BIPED_SEGMENTS}' two points, NaN where the skeleton lacks one. */
