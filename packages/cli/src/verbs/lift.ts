@@ -20,10 +20,11 @@ depth off how large the part is drawn under a perspective camera (a figure drawn
 stands twice as far; frames where the root is pinned are met); greedy, and every mode under an
 orthographic camera, keep it from the frame before.
 
-A skeleton whose points carry the biped's names (hips, leftKnee, ..., as the app's template and
-from-bvh have them) gets auto's biped priors (knees bend one way, ...) and, where the drawing is
-rough, a comparison of each drawing with 857 captured whole poses, which settles which way the
-body faces and which leg is forward (README: How the solver works).
+A skeleton whose points carry the biped's names in any letter case (hips, leftKnee, ..., as the
+app's template and from-bvh have them) gets auto's biped priors (knees bend one way, ...) and,
+where the drawing is rough, a comparison of each drawing with 857 captured whole poses of
+people standing on a +Y floor, which settles which way the body faces and which leg is forward
+(README: How the solver works).
 
 Options:
   -o, --output OUT.json  write the poses to OUT.json (atomically: it is complete or untouched;

@@ -1,6 +1,6 @@
 import { base64Decode } from '../formats/gltf/glbContainer.ts';
-import { BIPED_JOINTS, type BipedJoint } from '../formats/bvh/bipedJoints.ts';
-import type { JointId, Skeleton } from '../skeleton/skeleton.ts';
+import { BIPED_JOINTS, bipedJointsByName } from '../formats/bvh/bipedJoints.ts';
+import type { Skeleton } from '../skeleton/skeleton.ts';
 import { BIPED_EXEMPLAR_DATA } from './bipedExemplarData.ts';
 import type { ExemplarPrior, PoseExemplars } from './poseExemplars.ts';
 
@@ -40,15 +40,12 @@ export function encodeExemplars(exemplars: PoseExemplars): Uint8Array {
 }
 
 /**
- * The shipped exemplars for a skeleton whose joints carry the canonical biped names (the
- * template's, `from-bvh --skeleton major-limbs`'s), or null where it lacks the hips and both hip
- * joints, which every match is set on.
+ * The shipped exemplars for a skeleton whose joints carry the canonical biped names in any
+ * letter case (the template's, `from-bvh`'s by default), or null where it lacks the hips or
+ * either hip joint, which every match is set on.
  */
 export function bipedExemplarsByName(skeleton: Skeleton): ExemplarPrior | null {
-  const joints: Partial<Record<BipedJoint, JointId>> = {};
-  skeleton.joints.forEach((j, i) => {
-    if ((BIPED_JOINTS as readonly string[]).includes(j.name)) joints[j.name as BipedJoint] = i;
-  });
+  const joints = bipedJointsByName(skeleton.joints);
   if (joints.hips === undefined || joints.leftHip === undefined || joints.rightHip === undefined) return null;
   return { exemplars: bipedExemplars(), joints };
 }

@@ -9,6 +9,7 @@ import { heldOutExemplars, mocapExemplars } from '../../test-support/mocapExempl
 import { expectVecClose } from '../../test-support/closeTo.ts';
 import { runAccuracy } from '../../bench/accuracyHarness.ts';
 import { bipedExemplars, bipedExemplarsByName } from './bipedExemplars.ts';
+import { bipedPriorsByName } from './posePriors.ts';
 import { EXEMPLAR_VOTERS, exemplarAwayShares, exemplarsFromPoses, matchExemplars, type ExemplarMatch, type PoseExemplars } from './poseExemplars.ts';
 
 const NB = BIPED_JOINTS.length;
@@ -160,8 +161,12 @@ describe('the shipped table', () => {
     expect(worst).toBeLessThanOrEqual(0.0005 + 1e-7);
   });
 
-  it('is offered only to a skeleton with the biped hips', () => {
+  it('is offered to a skeleton with the biped names in any case, and only with the hips', () => {
     expect(bipedExemplarsByName(biped)?.joints.leftKnee).toBe(walk.mapping.bipedJoint.leftKnee);
+    // Names in another letter case are the biped's too, for the priors as well.
+    const shouting = makeSkeleton({ joints: biped.joints.map((j) => ({ ...j, name: j.name.toUpperCase() })), segments: biped.segments.map((sg) => [biped.joints[sg.a].name.toUpperCase(), biped.joints[sg.b].name.toUpperCase()] as [string, string]) });
+    expect(bipedExemplarsByName(shouting)?.joints).toEqual(bipedExemplarsByName(biped)?.joints);
+    expect(bipedPriorsByName(shouting)).toEqual(bipedPriorsByName(biped));
     const arm = makeSkeleton({ joints: [{ name: 'shoulder', rest: [0, 1, 0] }, { name: 'elbow', rest: [0.3, 1, 0] }], segments: [['shoulder', 'elbow']] });
     expect(bipedExemplarsByName(arm)).toBeNull();
   });

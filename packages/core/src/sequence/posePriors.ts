@@ -1,6 +1,7 @@
 import { cross, dot, normalize, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import { segmentBetween, type JointId, type SegmentId, type Skeleton } from '../skeleton/skeleton.ts';
 import { spanningTree } from '../skeleton/spanningTree.ts';
+import { bipedJointsByName } from '../formats/bvh/bipedJoints.ts';
 
 /**
  * What a body can plausibly do, for the sequence solve to choose between a pose and its mirror
@@ -160,9 +161,7 @@ export function bipedPriors(skeleton: Skeleton, joints: Partial<Record<PriorJoin
   return out;
 }
 
-/** {@link bipedPriors} for a skeleton whose joints carry the canonical biped names. */
+/** {@link bipedPriors} for a skeleton whose joints carry the canonical biped names (any case). */
 export function bipedPriorsByName(skeleton: Skeleton): PosePrior[] {
-  const byName: Record<string, JointId> = {};
-  skeleton.joints.forEach((j, i) => (byName[j.name] = i));
-  return bipedPriors(skeleton, byName);
+  return bipedPriors(skeleton, bipedJointsByName(skeleton.joints));
 }
