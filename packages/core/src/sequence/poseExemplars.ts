@@ -27,9 +27,10 @@ export interface ExemplarMatch {
   /** 1 where the frame was matched and its best exemplar fits ({@link MAX_MISFIT}). */
   matched: Uint8Array;
   /**
-   * Per matched frame, how far off the drawing its best exemplar is: the root-mean-square
+   * Per frame compared, how far off the drawing its best exemplar is: the root-mean-square
    * distance of its points from their drawn places over the figure's size in the picture (NaN
-   * where not matched).
+   * where not compared: between matched frames, with fewer than four biped points drawn, or the
+   * root behind the camera).
    */
   misfit: Float64Array;
   /** Frames between matched ones (see {@link MATCHES_PER_SECOND}). */
@@ -48,8 +49,8 @@ const MIRROR = BIPED_JOINTS.map((name) => BIPED_JOINTS.indexOf(name.replace(/^le
 /** Headings tried per exemplar, evenly round the vertical (10° apart). */
 const HEADINGS = 36;
 /**
- * Exemplars that vote per frame. 5% / 2 px, every third clip, 40 runs (median / mean): 10 → 46.2
- * / 53.2 mm, 20 → 44.9 / 51.8, 40 → 45.9 / 51.8.
+ * Exemplars that vote per frame. 5% / 2 px, every third clip, 40 runs (median / mean, measured
+ * before spans and lengths): 10 → 46.2 / 53.2 mm, 20 → 44.9 / 51.8, 40 → 45.9 / 51.8.
  */
 export const EXEMPLAR_VOTERS = 20;
 /**
@@ -119,13 +120,13 @@ export function exemplarsFromPoses(poses: (WorldPoint | undefined)[][]): PoseExe
 export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: WorldPoint[], roots: WorldPoint[], targets: (PixelPoint | undefined)[][], fps: number): ExemplarMatch {
   const { camera, right: r, up: u, forward } = frame;
   const ids = BIPED_JOINTS.map((name) => prior.joints[name]);
-  const scale = sizeRatio(prior, rest);
+  const lengths = bipedLengths(ids, rest);
+  const scale = sizeRatio(prior.exemplars, lengths);
   const M = prior.exemplars.count * 2;
   // Per exemplar (even: as captured, odd: mirrored) and point, the point offset and its picture
   // coordinates' parts in the heading's cosine, its sine and neither, in world units.
   const offset = new Float64Array(M * NB * 3);
   const coef = new Float64Array(M * NB * 6);
-  const lengths = bipedLengths(ids, rest);
   for (let m = 0; m < M; m++) {
     const mirrored = m & 1;
     for (let k = 0; k < NB; k++) {
@@ -307,8 +308,8 @@ export function exemplarAwayShares(frame: CameraFrame, match: ExemplarMatch, fro
   let last = -1;
   for (let t = 0; t < T; t++) {
     if (Number.isNaN(out[t])) continue;
-    // Only across the gap to the next matched frame: frames between two that fit no exemplar
-    // stay without votes.
+    // Only across a gap of at most the stride: a stretch of frames that fit no exemplar stays
+    // without votes.
     for (let v = last + 1; last >= 0 && t - last <= match.stride && v < t; v++) out[v] = out[last] + ((out[t] - out[last]) * (v - last)) / (t - last);
     last = t;
   }
@@ -357,7 +358,7 @@ function restSize(ids: (JointId | undefined)[], rest: WorldPoint[]): number {
   return Math.sqrt(sum / n);
 }
 
-/** The rest distance between each of {@link BIPED_SEGMENTS}' two points, NaN where the skeleton lacks one. */
+/** The rest distance between each of {@link BIPED_SEGMENTS}' two points, NaN where one is missing. */
 function bipedLengths(ids: (JointId | undefined)[], rest: WorldPoint[]): Float64Array {
   return Float64Array.from(BIPED_SEGMENTS, ([a, b]) => {
     const ja = ids[BIPED_JOINTS.indexOf(a)], jb = ids[BIPED_JOINTS.indexOf(b)];
@@ -385,14 +386,16 @@ function takeLengths(pose: Float64Array, lengths: Float64Array): void {
   });
 }
 
-/** The skeleton's size over the exemplars': summed rest lengths of the biped limbs both have. */
-function sizeRatio(prior: ExemplarPrior, rest: WorldPoint[]): number {
-  const { points, count } = prior.exemplars;
+/**
+ * The skeleton's size over the exemplars': the summed rest lengths (`lengths`, NaN where the
+ * skeleton lacks one) of the biped limbs both have.
+ */
+function sizeRatio(exemplars: PoseExemplars, lengths: Float64Array): number {
+  const { points, count } = exemplars;
   let mine = 0;
   let theirs = 0;
-  for (const [a, b] of BIPED_SEGMENTS) {
-    const ja = prior.joints[a], jb = prior.joints[b];
-    if (ja === undefined || jb === undefined) continue;
+  BIPED_SEGMENTS.forEach(([a, b], s) => {
+    if (Number.isNaN(lengths[s])) return;
     const ka = BIPED_JOINTS.indexOf(a), kb = BIPED_JOINTS.indexOf(b);
     let sum = 0;
     let n = 0;
@@ -403,9 +406,9 @@ function sizeRatio(prior: ExemplarPrior, rest: WorldPoint[]): number {
       sum += l;
       n++;
     }
-    if (!n) continue;
-    mine += Math.hypot(rest[jb][0] - rest[ja][0], rest[jb][1] - rest[ja][1], rest[jb][2] - rest[ja][2]);
+    if (!n) return;
+    mine += lengths[s];
     theirs += sum / n;
-  }
+  });
   return theirs > 0 ? mine / theirs : 1;
 }
