@@ -132,6 +132,13 @@ describe.concurrent('flipbook3d export', () => {
   const { frames, skeleton } = motion.value;
   const tol = 1e-4 * 1.7;
 
+  it('refuses a directory as the output before reading the scene', async () => {
+    // A broken scene is not reported: the output is checked first.
+    const broken = path('flipbook3d');
+    writeFileSync(broken, '{');
+    expect(await run(['export', broken, '--format', 'glb', '-o', dir])).toEqual({ code: 1, stdout: '', stderr: `flipbook3d export: cannot write ${dir}: is a directory\n` });
+  });
+
   it('writes a GLB the Khronos validator passes and three.js plays back at every point', async () => {
     const out = path('glb');
     expect(await run(['export', scene, '--format', 'glb', '-o', out])).toEqual({ code: 0, stdout: '', stderr: '' });
@@ -270,6 +277,15 @@ describe.concurrent('flipbook3d import-keypoints', () => {
     const doc = load(out);
     expect([doc.scene.camera.width, doc.scene.camera.height]).toEqual([640, 480]);
     expect(Object.keys(doc.scene.poses[doc.frames[0].id].targets).length).toBeGreaterThan(5);
+  });
+
+  it('refuses a directory or a missing folder as the output before reading the keypoints', async () => {
+    // A broken keypoint file is not reported: the output is checked first.
+    const broken = path('json');
+    writeFileSync(broken, '{');
+    const missing = join(dir, 'no-such-folder', 'scene.flipbook3d');
+    expect(await run(['import-keypoints', broken, '--format', 'openpose', '-o', dir])).toEqual({ code: 1, stdout: '', stderr: `flipbook3d import-keypoints: cannot write ${dir}: is a directory\n` });
+    expect(await run(['import-keypoints', broken, '--format', 'openpose', '-o', missing])).toEqual({ code: 1, stdout: '', stderr: `flipbook3d import-keypoints: cannot write ${missing}: no such file or directory\n` });
   });
 
   it('fits the biped\'s limb lengths to footage long enough to read them, and keeps them with --proportions keep', async () => {

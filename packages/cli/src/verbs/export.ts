@@ -2,7 +2,7 @@ import { BVH_UP_AXES, EXPORT_FORMATS, exportScene, parseDocument, type ExportFor
 import { choiceOption, numberOption, oneInput, outputOption } from '../options.ts';
 import { readInput } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
-import { writeOutputs } from '../writeOutput.ts';
+import { checkOutputs, writeOutputs } from '../writeOutput.ts';
 
 const HELP = `Usage: flipbook3d export SCENE.flipbook3d -o FILE [--format glb|gltf|bvh] [--fps N] [--names mixamo]
 
@@ -58,6 +58,7 @@ export const exportVerb: Verb = {
     const upAxis = choiceOption(values, 'up', BVH_UP_AXES);
     if (format !== 'bvh' && (unitScale !== undefined || upAxis !== undefined)) throw new CliError('--unit-scale and --up apply to BVH only (glTF is in metres, +Y up)');
 
+    await checkOutputs([output], [input]);
     const where = input === '-' ? 'standard input' : input;
     const loaded = parseDocument(await readInput(input));
     if (!loaded.ok) throw new CliError(`${where}: ${loaded.error.message}`);

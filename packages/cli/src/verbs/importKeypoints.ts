@@ -5,7 +5,7 @@ import { choiceOption, numberOption, oneInput, outputOption } from '../options.t
 import { progressReporter } from '../progress.ts';
 import { readInput, systemReason } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
-import { writeOutputs } from '../writeOutput.ts';
+import { checkOutputs, writeOutputs } from '../writeOutput.ts';
 
 const HELP = `Usage: flipbook3d import-keypoints DIR_OR_FILE --format openpose|coco|mediapipe -o SCENE.flipbook3d [options]
 
@@ -138,6 +138,8 @@ export const importKeypointsVerb: Verb = {
     const fps = numberOption(values, 'fps', 1, 120);
     const proportions = choiceOption(values, 'proportions', ['fit', 'keep']);
     if (format === 'mediapipe' && !size) throw new CliError('--image-size: MediaPipe landmarks are fractions of the image size; give it in pixels, e.g. --image-size 1920x1080');
+    // Before the reading and the following of people, which take long on a big folder.
+    await checkOutputs([output], [input]);
     const files = await readKeypointFiles(input);
     const result = keypointFilesToScene(files, format, {
       read: { ...(threshold !== undefined ? { threshold } : {}), ...(size ? { imageSize: size } : {}), ...(mapping ? { mapping } : {}) },
