@@ -5,6 +5,7 @@ import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium, type BrowserContext, type CDPSession, type Page } from 'playwright-core';
 import { createServer, type ViteDevServer } from 'vite';
+import { afterAll, beforeAll } from 'vitest';
 
 /** Debian's Chromium, as installed by .ci/run; playwright's own browsers are never downloaded. */
 export const CHROMIUM = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
@@ -91,6 +92,24 @@ export async function startApp(options: { args?: string[] } = {}): Promise<AppHa
       rmSync(profile, { recursive: true, force: true });
     },
   };
+}
+
+/**
+ * The app for one test file: started and opened before its tests (`prepare` runs on it first,
+ * e.g. to listen to the page) and closed after them. The harness returned is filled in by the
+ * time the tests, or `beforeAll` hooks registered after this call, run.
+ */
+export function useApp(prepare?: (app: AppHarness) => void): AppHarness {
+  const app = {} as AppHarness;
+  beforeAll(async () => {
+    Object.assign(app, await startApp());
+    prepare?.(app);
+    await openApp(app);
+  });
+  afterAll(async () => {
+    if (app.close) await app.close();
+  });
+  return app;
 }
 
 /** Opens the app and waits until it has mounted and exposed its test hook. */

@@ -2,21 +2,13 @@
 /// <reference path="../../core/src/formats/gltf/gltf-validator.d.ts" />
 import { readFileSync } from 'node:fs';
 import type { Mesh, MeshBasicMaterial } from 'three';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { describe, expect, it } from 'vitest';
 import { newDocument, serializeDocument, type ProjectDocument, type Stroke } from '@flipbook3d/core';
 import { expectGltfValid, loadGltfThree } from '../../core/test-support/exportReaders.ts';
-import { openApp, settle, startApp, type AppHarness } from './browser.ts';
+import { settle, useApp } from './browser.ts';
 import { documentOf } from './sheet.ts';
 
-let app: AppHarness;
-
-beforeAll(async () => {
-  app = await startApp();
-  await openApp(app);
-});
-afterAll(async () => {
-  await app?.close();
-});
+const app = useApp();
 
 const bar = (id: string, from: [number, number], to: [number, number]): Stroke => ({
   id,

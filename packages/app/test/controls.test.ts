@@ -1,16 +1,8 @@
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { line, openApp, penStroke, startApp, type AppHarness } from './browser.ts';
+import { describe, expect, it } from 'vitest';
+import { line, penStroke, useApp } from './browser.ts';
 import { documentOf, placement, sessionOf, toastTexts, toClient } from './sheet.ts';
 
-let app: AppHarness;
-
-beforeAll(async () => {
-  app = await startApp();
-  await openApp(app);
-});
-afterAll(async () => {
-  await app?.close();
-});
+const app = useApp();
 
 const toasts = () => toastTexts(app.page);
 const posing = () => app.page.evaluate(() => window.__flipbook3d!.app.pose.state.enabled);

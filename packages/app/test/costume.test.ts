@@ -1,22 +1,14 @@
 /// <reference types="node" />
 import { crc32, deflateSync } from 'node:zlib';
 import { unzipSync } from 'fflate';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { describe, expect, it } from 'vitest';
 import { screenLength, type ProjectDocument, type WorldPoint } from '@flipbook3d/core';
 import { webmInfo } from '../src/render/webmInfo.ts';
-import { openApp, screenshotPixels, settle, startApp, type AppHarness } from './browser.ts';
+import { screenshotPixels, settle, useApp } from './browser.ts';
 import { documentOf } from './sheet.ts';
 import { rendered, viewPixel } from './viewport.ts';
 
-let app: AppHarness;
-
-beforeAll(async () => {
-  app = await startApp();
-  await openApp(app);
-});
-afterAll(async () => {
-  await app?.close();
-});
+const app = useApp();
 
 const DRAWING = 1;
 

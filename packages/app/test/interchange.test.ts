@@ -3,12 +3,12 @@
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { parseDocument, sceneMotion, type ProjectDocument } from '@flipbook3d/core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { describe, expect, it } from 'vitest';
 import { expectGltfValid, gltfJointPositions, loadGltfThree, worstError } from '../../core/test-support/exportReaders.ts';
-import { openApp, settle, startApp, type AppHarness } from './browser.ts';
+import { settle, useApp } from './browser.ts';
 import { documentOf, toastTexts } from './sheet.ts';
 
-let app: AppHarness;
+const app = useApp();
 const demoText = readFileSync(new URL('../../../examples/jump.flipbook3d', import.meta.url), 'utf8');
 const jumpBvh = readFileSync(new URL('../../../../shared/data/mocap/facebookresearch__fairmotion/cmu_01_01_playground_forward_jumps.bvh', import.meta.url));
 const kataBvh = readFileSync(new URL('../../../../shared/data/mocap/papagina__Auto_Conditioned_RNN_motion/martial_03_kata.bvh', import.meta.url));
@@ -18,14 +18,6 @@ const demo = (() => {
   if (!r.ok) throw new Error(r.error.message);
   return r.document;
 })();
-
-beforeAll(async () => {
-  app = await startApp();
-  await openApp(app);
-});
-afterAll(async () => {
-  await app?.close();
-});
 
 /** Chooses files in one of the interchange dialog's file inputs, as a user picking them would. */
 async function choose(kind: string, files: { name: string; buffer: Buffer }[]): Promise<void> {

@@ -1,18 +1,13 @@
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { beforeAll, describe, expect, it } from 'vitest';
 import { strokeWidth } from '../src/drawing/strokeOutline.ts';
-import { bluish, countInRect, dark, darkRun, line, openApp, penStroke, reddish, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
+import { bluish, countInRect, dark, darkRun, line, penStroke, reddish, screenshotPixels, settle, useApp, type Pixels } from './browser.ts';
 import { documentOf, placement, sessionOf, setSession, toClient, useLightTable } from './sheet.ts';
 import { clipDrawings, recordClip } from './videoClip.ts';
 
-let app: AppHarness;
+const app = useApp();
 
 beforeAll(async () => {
-  app = await startApp();
-  await openApp(app);
   await useLightTable(app.page);
-});
-afterAll(async () => {
-  await app?.close();
 });
 
 /** Pixels inside the sheet's on-screen rectangle that match `test`. */

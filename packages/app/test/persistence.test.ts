@@ -1,21 +1,16 @@
 /// <reference types="node" />
 import { readFileSync } from 'node:fs';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { beforeAll, describe, expect, it } from 'vitest';
 import { CURRENT_VERSION, parseDocument } from '@flipbook3d/core';
-import { line, openApp, penStroke, screenshotPixels, settle, startApp, type AppHarness } from './browser.ts';
+import { line, penStroke, screenshotPixels, settle, useApp } from './browser.ts';
 import { documentOf, placement, sessionOf, toClient, useLightTable } from './sheet.ts';
 
-let app: AppHarness;
+const app = useApp();
 const demo = readFileSync(new URL('../../../examples/jump.flipbook3d', import.meta.url), 'utf8');
 const v1Fixture = readFileSync(new URL('../../core/src/document/fixtures/v1.flipbook3d', import.meta.url), 'utf8');
 
 beforeAll(async () => {
-  app = await startApp();
-  await openApp(app);
   await useLightTable(app.page);
-});
-afterAll(async () => {
-  await app?.close();
 });
 
 /** Chooses a file in the app's Open dialog, exactly as a user picking it would. */

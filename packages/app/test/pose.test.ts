@@ -1,4 +1,4 @@
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { beforeAll, describe, expect, it } from 'vitest';
 import {
   bipedExemplarsByName,
   bipedPriorsByName,
@@ -22,21 +22,15 @@ import {
   type WorldPoint,
 } from '@flipbook3d/core';
 import { dragSolve, framePose, poseKeys, poseRig } from '../src/pose/posing.ts';
-import { countInRect, line, meanColour, openApp, penStroke, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
+import { countInRect, line, meanColour, openApp, penStroke, screenshotPixels, settle, useApp, type Pixels } from './browser.ts';
 import { documentOf, placement, sessionOf, toClient } from './sheet.ts';
 import { rendered, viewPixel } from './viewport.ts';
 
-let app: AppHarness;
+const app = useApp((h) => h.page.on('pageerror', (e) => console.error('page error:', e.message)));
 let demo: ProjectDocument;
 
 beforeAll(async () => {
-  app = await startApp();
-  app.page.on('pageerror', (e) => console.error('page error:', e.message));
-  await openApp(app);
   demo = await documentOf(app.page);
-});
-afterAll(async () => {
-  await app?.close();
 });
 
 interface Shown {

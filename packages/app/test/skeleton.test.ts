@@ -1,18 +1,10 @@
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { describe, expect, it } from 'vitest';
 import { BIPED_JOINTS, BIPED_SEGMENTS, cameraFrame, gridFrame, planeDistance, projectPoint, worldToGrid, type ProjectDocument, type WorldPoint } from '@flipbook3d/core';
-import { openApp, screenshotPixels, settle, startApp, type AppHarness, type Pixels } from './browser.ts';
+import { screenshotPixels, settle, useApp, type Pixels } from './browser.ts';
 import { documentOf, placement, setSession, toastTexts, toClient } from './sheet.ts';
 import { mouseClick, mouseDrag, rendered, touchGesture, viewPixel } from './viewport.ts';
 
-let app: AppHarness;
-
-beforeAll(async () => {
-  app = await startApp();
-  await openApp(app);
-});
-afterAll(async () => {
-  await app?.close();
-});
+const app = useApp();
 
 const DRAWING = 1;
 const PERSPECTIVE = 0;
