@@ -1,7 +1,6 @@
 import { beforeAll, describe, expect, it } from 'vitest';
 import {
-  bipedExemplarsByName,
-  bipedPriorsByName,
+  bipedKnowledge,
   cameraFrame,
   distance,
   documentSequence,
@@ -668,7 +667,7 @@ describe('pose mode', () => {
   function expectWholeSolve(doc: ProjectDocument) {
     const view = documentSkeleton(doc.scene.skeleton);
     const seq = documentSequence(doc, view);
-    const full = solveAuto(makeProblem(view.skeleton, doc.scene.camera), seq.frames, { fps: seq.fps, priors: bipedPriorsByName(view.skeleton), exemplars: bipedExemplarsByName(view.skeleton), rigidGroups: view.rigidGroups });
+    const full = solveAuto(makeProblem(view.skeleton, doc.scene.camera), seq.frames, { fps: seq.fps, ...bipedKnowledge(view.skeleton), rigidGroups: view.rigidGroups });
     seq.indices.forEach((i, k) => {
       const p = positionsOf(doc, doc.scene.poses[doc.frames[i].id]);
       full.frames[k].pose.positions.forEach((q, j) => expect(distance(q, p[j])).toBeLessThan(1e-9));

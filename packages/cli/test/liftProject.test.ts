@@ -2,8 +2,7 @@ import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import {
-  bipedExemplarsByName,
-  bipedPriorsByName,
+  bipedKnowledge,
   bvhToScene,
   bvhToSkeleton,
   documentSequence,
@@ -66,8 +65,7 @@ describe('flipbook3d lift of a project made from motion capture', () => {
     const { frames, fps } = documentSequence(doc, view);
     const solved = solveAuto(makeProblem(view.skeleton, doc.scene.camera), frames, {
       fps,
-      priors: bipedPriorsByName(view.skeleton),
-      exemplars: bipedExemplarsByName(view.skeleton),
+      ...bipedKnowledge(view.skeleton),
       rigidGroups: made.mapping.rigidGroups,
     });
     const text = readFileSync(out, 'utf8');

@@ -1,5 +1,5 @@
 /// <reference lib="webworker" />
-import { bipedExemplarsByName, bipedPriorsByName, flipsToCheck, makeProblem, solveAuto, type AutoResult, type Camera, type FrameInput, type RigidGroup, type SegmentId, type Skeleton } from '@flipbook3d/core';
+import { bipedKnowledge, flipsToCheck, makeProblem, solveAuto, type AutoResult, type Camera, type FrameInput, type RigidGroup, type SegmentId, type Skeleton } from '@flipbook3d/core';
 
 /** What the app asks the worker to solve: one sequence of posed drawings. */
 export interface SolveRequest {
@@ -51,7 +51,7 @@ self.onmessage = (e: MessageEvent<SolveRequest>) => {
       last = now;
       postMessage({ progress: { done, total } } satisfies SolveProgress);
     };
-    const r = solveAuto(problem, frames, { fps, priors: bipedPriorsByName(skeleton), exemplars: bipedExemplarsByName(skeleton), rigidGroups, onProgress, reuse });
+    const r = solveAuto(problem, frames, { fps, ...bipedKnowledge(skeleton), rigidGroups, onProgress, reuse });
     const reply: SolveReply = {
       ok: true,
       result: r,

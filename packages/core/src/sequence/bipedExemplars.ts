@@ -3,6 +3,8 @@ import { BIPED_JOINTS, bipedJointsByName } from '../formats/bvh/bipedJoints.ts';
 import type { Skeleton } from '../skeleton/skeleton.ts';
 import { BIPED_EXEMPLAR_DATA } from './bipedExemplarData.ts';
 import type { ExemplarPrior, PoseExemplars } from './poseExemplars.ts';
+import { bipedPriorsByName } from './posePriors.ts';
+import type { AutoOptions } from './solveAuto.ts';
 
 /**
  * Poses a second the shipped table samples the shared clips at. 5% / 2 px, every third clip,
@@ -48,4 +50,13 @@ export function bipedExemplarsByName(skeleton: Skeleton): ExemplarPrior | null {
   const joints = bipedJointsByName(skeleton.joints);
   if (joints.hips === undefined || joints.leftHip === undefined || joints.rightHip === undefined) return null;
   return { exemplars: bipedExemplars(), joints };
+}
+
+/**
+ * What `auto` knows of a skeleton by its point names: the biped's priors and exemplars, or none
+ * for another figure. The app's Solve sequence and `lift` solve with these, so a script or test
+ * that means to match them passes these too.
+ */
+export function bipedKnowledge(skeleton: Skeleton): Pick<AutoOptions, 'priors' | 'exemplars'> {
+  return { priors: bipedPriorsByName(skeleton), exemplars: bipedExemplarsByName(skeleton) };
 }

@@ -2,8 +2,7 @@ import type { RigidGroup } from '../skeleton/rigidGroups.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { solveFrames, type FrameMode } from '../solve/solveSequence.ts';
 import { freeRootStart } from './freeRoot.ts';
-import { bipedExemplarsByName } from './bipedExemplars.ts';
-import { bipedPriorsByName } from './posePriors.ts';
+import { bipedKnowledge } from './bipedExemplars.ts';
 import { solveTree } from './solveTree.ts';
 import { solveAuto, type AutoFrameDiagnostics, type AutoOptions } from './solveAuto.ts';
 
@@ -46,7 +45,7 @@ export function solveSequence(problem: SolveProblem, frames: FrameInput[], optio
       ...(options.rigidGroups === undefined ? {} : { rigidGroups: options.rigidGroups }),
       ...(options.fps === undefined ? {} : { fps: options.fps }),
     };
-    const { frames: solved, diagnostics } = solveAuto(problem, frames, { priors: bipedPriorsByName(problem.skeleton), exemplars: bipedExemplarsByName(problem.skeleton), onProgress, ...stages });
+    const { frames: solved, diagnostics } = solveAuto(problem, frames, { ...bipedKnowledge(problem.skeleton), onProgress, ...stages });
     return { frames: solved, diagnostics };
   }
   const out: FrameSolution[] = [];
