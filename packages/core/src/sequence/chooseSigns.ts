@@ -240,16 +240,16 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
     const track = tracks[j];
     const t = informative[k];
     let cost = 0;
+    const rough = track.residual > NEAR_EXACT_NOISE * track.length;
     if (track.priors.length) {
       const dir = normalize(addScaled(scale(vecAt(track.e, t), track.h[t]), vecAt(track.d, t), sign * track.half[t]));
-      const rough = track.residual > NEAR_EXACT_NOISE * track.length;
       for (const prior of track.priors) if (rough || !prior.rough) cost += priorCost(problem.skeleton, prior, track.parent, ctx.positions[t], dir);
     }
     const child = track.hingesBelow.length || (ctx.carried && track.residual === 0) ? at(k, j, sign > 0 ? 0 : 1 << j) : null;
     if (child && ctx.carried && track.residual === 0) cost += carriedTooLong(problem, child, ctx.carried[j], ctx.targets[t]);
     if (child && track.hingesBelow.length) cost += HINGE_LOOKAHEAD_WEIGHT * hingesBelowCost(problem, track, child, ctx.positions[t], ctx.targets[t]);
     const away = track.exemplarAway?.[t];
-    if (away !== undefined && !Number.isNaN(away)) cost += (track.residual > NEAR_EXACT_NOISE * track.length ? EXEMPLAR_WEIGHT : EXEMPLAR_TIE_WEIGHT) * (sign > 0 ? 1 - away : away);
+    if (away !== undefined && !Number.isNaN(away)) cost += (rough ? EXEMPLAR_WEIGHT : EXEMPLAR_TIE_WEIGHT) * (sign > 0 ? 1 - away : away);
     if (k === 0) {
       const restDepth = dot(sub(ctx.rest[track.child], ctx.rest[track.parent]), vecAt(track.d, t));
       cost += ((sign * track.half[t] - restDepth) / (0.5 * track.length)) ** 2;
