@@ -115,6 +115,23 @@ const EXEMPLAR_WEIGHT = 16;
  */
 const EXEMPLAR_TIE_WEIGHT = 0.002;
 
+/**
+ * How far, in limb lengths, the first frame's depth may stray from the rest pose's for one unit of
+ * cost: a rest pose in another pose than the first drawing (a T-pose) says little about its sides.
+ */
+const REST_LEAN = 0.5;
+/**
+ * The same where the rest limb's picture lies on the first drawing's, within
+ * {@link BUILT_ON_DRAWING} of its length: the skeleton was built over that drawing (the thesis'
+ * way of starting), so its side is the animator's. It settles exact drawings' first frames where
+ * the smoothness alone would bounce a limb that starts near the picture plane: all 116 exact runs,
+ * at 0.05, presses per 100 frames (median) 0.56 → 0.53, runs without any 52 → 54, the median
+ * error 0.4 → 0.3 mm (mean 2.9 → 2.6); rough drawings rarely lie that close (5% / 2 px, every third clip: no run changed by
+ * over 1 mm; with 0.1 of the length the tolerance, 2 runs worse).
+ */
+const BUILT_LEAN = 0.05;
+const BUILT_ON_DRAWING = 0.02;
+
 /** Most limbs a rigid body's joint choice enumerates (2^n combinations per frame). */
 export const MAX_RIGID_TRACKS = 8;
 
@@ -250,10 +267,7 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
     if (child && track.hingesBelow.length) cost += HINGE_LOOKAHEAD_WEIGHT * hingesBelowCost(problem, track, child, ctx.positions[t], ctx.targets[t]);
     const away = track.exemplarAway?.[t];
     if (away !== undefined && !Number.isNaN(away)) cost += (rough ? EXEMPLAR_WEIGHT : EXEMPLAR_TIE_WEIGHT) * (sign > 0 ? 1 - away : away);
-    if (k === 0) {
-      const restDepth = dot(sub(ctx.rest[track.child], ctx.rest[track.parent]), vecAt(track.d, t));
-      cost += ((sign * track.half[t] - restDepth) / (0.5 * track.length)) ** 2;
-    }
+    if (k === 0) cost += restLean(track, ctx.rest, t, sign);
     return cost;
   };
   const allows = (k: number, combo: number) => {
@@ -379,6 +393,20 @@ function inBodyFrame(track: SegmentTrack, [joint, second]: [JointId, JointId], d
     for (let i = 1; i < 4; i++) noise[4 * k + i] = BODY_FRAME_WEIGHT * depthNoise[k];
   }
   return { candidates, noise };
+}
+
+/**
+ * What the first informative frame t pays for taking `sign` (the thesis: it inherits the rest
+ * pose's side): the distance of its depth from the rest limb's, in units of {@link REST_LEAN}
+ * times the length, or of {@link BUILT_LEAN} where the rest limb lies on the drawn one.
+ */
+function restLean(track: SegmentTrack, rest: WorldPoint[], t: number, sign: 1 | -1): number {
+  const limb = sub(rest[track.child], rest[track.parent]);
+  const d = vecAt(track.d, t);
+  const restDepth = dot(limb, d);
+  const offDrawing = distance(addScaled(limb, d, -restDepth), scale(vecAt(track.e, t), track.h[t]));
+  const sigma = offDrawing <= BUILT_ON_DRAWING * track.length ? BUILT_LEAN : REST_LEAN;
+  return ((sign * track.half[t] - restDepth) / (sigma * track.length)) ** 2;
 }
 
 /** The sign combination (bit j: track j) in which the tracks `points` take the bits of `pattern` (bit m: points[m]), the others plus. */

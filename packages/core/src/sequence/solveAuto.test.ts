@@ -260,6 +260,12 @@ describe('solveAuto (the sequence solve)', () => {
     expect(right).toBe(far);
   });
 
+  it('starts a real walk drawn exactly on the sides of the skeleton built over its first drawing: no toe comes out mirrored there', () => {
+    // Both toes start near the picture plane and lift off with a jolt; smoothness alone bounced
+    // the left one off the plane in frame 0 (with its share bone: 2 of these 4).
+    expect(mirroredExactly('cmu_07_04_slow_walk_cc.bvh', 'front', /ToeBase/)).toEqual({ segments: 4, wrong: [] });
+  });
+
   it('keeps a finger on its side of the hand: a real walk drawn exactly in front view takes no finger bone for its mirror image', () => {
     // A finger bone alone moves as smoothly as its mirror image; in the hand's own frame it
     // hardly moves, and the mirror swings as the hand turns. Without that, 5 of its bones here.
