@@ -132,6 +132,15 @@ const REST_LEAN = 0.5;
 const BUILT_LEAN = 0.05;
 const BUILT_ON_DRAWING = 0.02;
 
+/**
+ * What a prior for rough drawings (`rough`, see {@link PosePrior}) counts for on a near-exact one:
+ * a hundredth, so it only settles what are ties there (a neck that leans forward or back, seen
+ * straight from the side). All 116 exact runs: two changed, a bend to scoop seen orthographically
+ * (the neck's twist bones mirrored over its last 100 frames: 2.0 → 0.01 mm) and a dance seen
+ * from the front (0.54 → 0.42 mm); presses per 100 frames, median 0.53 → 0.50.
+ */
+const ROUGH_PRIOR_TIE_WEIGHT = 0.01;
+
 /** Most limbs a rigid body's joint choice enumerates (2^n combinations per frame). */
 export const MAX_RIGID_TRACKS = 8;
 
@@ -260,7 +269,7 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
     const rough = track.residual > NEAR_EXACT_NOISE * track.length;
     if (track.priors.length) {
       const dir = normalize(addScaled(scale(vecAt(track.e, t), track.h[t]), vecAt(track.d, t), sign * track.half[t]));
-      for (const prior of track.priors) if (rough || !prior.rough) cost += priorCost(problem.skeleton, prior, track.parent, ctx.positions[t], dir);
+      for (const prior of track.priors) cost += (rough || !prior.rough ? 1 : ROUGH_PRIOR_TIE_WEIGHT) * priorCost(problem.skeleton, prior, track.parent, ctx.positions[t], dir);
     }
     const child = track.hingesBelow.length || (ctx.carried && track.residual === 0) ? at(k, j, sign > 0 ? 0 : 1 << j) : null;
     if (child && ctx.carried && track.residual === 0) cost += carriedTooLong(problem, child, ctx.carried[j], ctx.targets[t]);

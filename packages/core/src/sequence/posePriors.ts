@@ -16,9 +16,10 @@ import { bipedJointsByName } from '../formats/bvh/bipedJoints.ts';
  *   lateral[0]`, the body's sideways axis pointing to the segment's own side: feet turn out, not in;
  *   upper arms do not point into the chest.
  *
- * A `rough` prior counts only where the drawing is rough (the sequence solve's tracks measure
- * its noise): one that true poses break now and then can still settle what a rough drawing
- * leaves open, while on a near-exact drawing the drawing itself is the better judge.
+ * A `rough` prior counts in full only where the drawing is rough (the sequence solve's tracks
+ * measure its noise): one that true poses break now and then can still settle what a rough
+ * drawing leaves open, while on a near-exact drawing the drawing itself is the better judge, and
+ * the prior only breaks its ties.
  */
 export type PosePrior = (
   | { kind: 'hinge'; upper: SegmentId; lower: SegmentId; axis: [JointId, JointId]; aligned?: boolean }

@@ -15,6 +15,7 @@ import { listMocapClips, readMocapClip } from '../../test-support/mocapClips.ts'
 import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe, pressGap, seededNormal, trueFlips } from '../../test-support/mocapDrawings.ts';
 import { expectVecClose } from '../../test-support/closeTo.ts';
 import { FRONT_ORTHO as ortho } from '../../test-support/cameraFixtures.ts';
+import { heldOutExemplars } from '../../test-support/mocapExemplars.ts';
 import { bipedPriors, bipedPriorsByName, priorCost } from './posePriors.ts';
 import { solveAuto } from './solveAuto.ts';
 
@@ -49,14 +50,16 @@ function drawings(truth: WorldPoint[][], camera: Camera): FrameInput[] {
 
 /**
  * A shared clip drawn exactly through one benchmark camera and solved with the biped priors and
- * its rigid groups: how many segments have a far end whose name matches `end`, and where those
+ * its rigid groups (and `withExemplars`, the exemplars of the other performers, as the accuracy
+ * bench solves): how many segments have a far end whose name matches `end`, and where those
  * come out on the wrong side (as `name@frame`), counted as the accuracy bench counts presses —
  * only where the two solutions are more than 3.4 cm apart on a 1.7 m figure.
  */
-function mirroredExactly(clipFile: string, cameraName: string, end: RegExp): { segments: number; wrong: string[] } {
+function mirroredExactly(clipFile: string, cameraName: string, end: RegExp, withExemplars = false): { segments: number; wrong: string[] } {
   const truth = loadMocapTruth(listMocapClips().find((c) => c.file.endsWith(clipFile))!, 30, 400);
   const { camera } = benchmarkCameras(truth).find((c) => c.name === cameraName)!;
-  const auto = solveAuto(makeProblem(truth.skeleton, camera), drawMocap(truth, camera, { kind: 'exact' }), { fps: truth.fps, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups });
+  const exemplars = withExemplars ? { exemplars: heldOutExemplars(truth.clip), joints: truth.mapping.bipedJoint } : null;
+  const auto = solveAuto(makeProblem(truth.skeleton, camera), drawMocap(truth, camera, { kind: 'exact' }), { fps: truth.fps, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups, exemplars });
   const flips = trueFlips(truth, camera);
   const name = (s: number) => truth.skeleton.joints[truth.skeleton.segments[s].b].name;
   const picked = truth.skeleton.segments.flatMap((_, s) => (end.test(name(s)) ? [s] : []));
@@ -272,7 +275,7 @@ describe('solveAuto (the sequence solve)', () => {
     expect(mirroredExactly('cmu_02_01_walk_cc.bvh', 'front', /(Index|Mid|Ring|Pinky|Thumb)[23]$/)).toEqual({ segments: 20, wrong: [] });
   });
 
-  it('reads the priors for rough drawings on rough drawings only: the neck leans back at most 30°', () => {
+  it('reads the priors for rough drawings in full on rough drawings only: the neck leans back at most 30°', () => {
     const clip = listMocapClips().find((c) => c.file.endsWith('cmu_131_02_start_walk_stop.bvh'))!;
     const truth = loadMocapTruth(clip, 30, 90);
     const { camera } = benchmarkCameras(truth).find((c) => c.name === 'front')!;
@@ -293,9 +296,16 @@ describe('solveAuto (the sequence solve)', () => {
     const without = priors.filter((p) => !p.rough);
     const solve = (frames: FrameInput[], ps: typeof priors) => solveAuto(problem, frames, { fps: truth.fps, priors: ps, rigidGroups: truth.mapping.rigidGroups });
     const exact = drawMocap(truth, camera, { kind: 'exact' });
-    expect(solve(exact, priors)).toEqual(solve(exact, without));
+    const flips = (r: ReturnType<typeof solve>) => r.frames.map((f) => f.pose.flips);
+    expect(flips(solve(exact, priors))).toEqual(flips(solve(exact, without)));
     const rough = drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.1, jitterPx: 4 }, 5);
     expect(solve(rough, priors)).not.toEqual(solve(rough, without));
+  });
+
+  it('breaks an exact drawing\'s ties with the priors for rough drawings: a real bend to scoop, seen orthographically, keeps its neck leaning forward', () => {
+    // From frame 77 on, the neck's twist bones lean forward or back equally well for the drawing
+    // and the smoothness, and the exemplars' tie-break leaned them back.
+    expect(mirroredExactly('cmu_02_06_bend_over_scoop_up_cc.bvh', 'orthographic', /Neck/, true)).toEqual({ segments: 2, wrong: [] });
   });
 
   it('reads a drawing that is exact as a whole as exact in every limb: a real jog drawn exactly in side view comes within 10 mm', () => {
