@@ -1,4 +1,4 @@
-import type { CameraFrame } from '../camera/camera.ts';
+import { projectPoint, type CameraFrame } from '../camera/camera.ts';
 import { dot, type PixelPoint, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import { BIPED_JOINTS, BIPED_SEGMENTS, type BipedJoint } from '../formats/bvh/bipedJoints.ts';
 import type { JointId } from '../skeleton/skeleton.ts';
@@ -71,6 +71,12 @@ const MATCHES_PER_SECOND = 10;
  * 6 (mean 49.1 → 49.5 at 5%).
  */
 const MAX_MISFIT = 0.45;
+/**
+ * Exemplars ranked again through a perspective camera, from the best under weak perspective. 5% /
+ * 2 px, every third clip (40 runs, 30 in perspective): median / mean 44.0 / 49.2 → 43.5 / 49.2 mm, 10 runs
+ * better by over 1 mm and 3 worse; 10% / 4 px 61.9 / 67.0 → 61.9 / 66.3, 11 and 6.
+ */
+const PERSPECTIVE_CANDIDATES = 60;
 /** Fewest biped points a frame must draw to be matched. */
 const MIN_DRAWN = 4;
 
@@ -114,8 +120,9 @@ export function exemplarsFromPoses(poses: (WorldPoint | undefined)[][]): PoseExe
  * away, and which leg of a stride is forward, where each limb's own motion cannot. Ranked under
  * weak perspective (every point at the root's depth), whose error is a quadratic in the heading's
  * cosine and sine: the sums over the points are worked out once per exemplar and frame (most of
- * them once per exemplar), not once per heading. A frame drawing fewer than {@link MIN_DRAWN}
- * biped points is not matched.
+ * them once per exemplar), not once per heading. Through a perspective camera the best
+ * {@link PERSPECTIVE_CANDIDATES} of those are ranked again as the camera draws them. A frame
+ * drawing fewer than {@link MIN_DRAWN} biped points is not matched.
  */
 export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: WorldPoint[], roots: WorldPoint[], targets: (PixelPoint | undefined)[][], fps: number): ExemplarMatch {
   const { camera, right: r, up: u, forward } = frame;
@@ -172,7 +179,8 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
   const misfit = new Float64Array(T).fill(NaN);
   const size = restSize(ids, rest);
   const stride = Math.max(1, Math.round(fps / MATCHES_PER_SECOND));
-  const best = smallest(K);
+  const inPerspective = camera.projection === 'perspective';
+  const best = smallest(inPerspective ? Math.min(M, PERSPECTIVE_CANDIDATES) : K);
   const heading = new Int32Array(M);
   const wx = new Float64Array(NB);
   const wy = new Float64Array(NB);
@@ -254,24 +262,45 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
       heading[m] = at;
       best.offer(m, low);
     }
-    const kept = best.order();
+    const kept = inPerspective ? closestInPerspective(frame, best.order(), K, (m, k) => placedAt(offset, m, k, COS[heading[m]], SIN[heading[m]], R), drawnPoints, ids, targets[t]) : best.order();
     if (!kept.length) continue;
     misfit[t] = Math.sqrt(best.least() / drawnPoints.length) / (sigma * size);
     if (!(misfit[t] <= MAX_MISFIT)) continue;
     matched[t] = 1;
     kept.forEach((m, i) => {
-      const c = COS[heading[m]], s = SIN[heading[m]];
-      for (let k = 0; k < NB; k++) {
-        const q = (m * NB + k) * 3;
-        const o = ((t * EXEMPLAR_VOTERS + i) * NB + k) * 3;
-        placed[o] = R[0] + c * offset[q] + s * offset[q + 2];
-        placed[o + 1] = R[1] + offset[q + 1];
-        placed[o + 2] = R[2] - s * offset[q] + c * offset[q + 2];
-      }
+      for (let k = 0; k < NB; k++) placed.set(placedAt(offset, m, k, COS[heading[m]], SIN[heading[m]], R), ((t * EXEMPLAR_VOTERS + i) * NB + k) * 3);
     });
     placed.fill(NaN, (t * EXEMPLAR_VOTERS + kept.length) * NB * 3, (t + 1) * EXEMPLAR_VOTERS * NB * 3);
   }
   return { placed, matched, misfit, stride, shares: new Map() };
+}
+
+/** Exemplar m's biped point k set on the root R at the heading of cosine c and sine s. */
+function placedAt(offset: Float64Array, m: number, k: number, c: number, s: number, R: WorldPoint): WorldPoint {
+  const q = (m * NB + k) * 3;
+  return [R[0] + c * offset[q] + s * offset[q + 2], R[1] + offset[q + 1], R[2] - s * offset[q] + c * offset[q + 2]];
+}
+
+/**
+ * The `k` of `candidates` whose drawn points (`drawnPoints`, by biped index) the camera projects
+ * closest to the drawing, best first: weak perspective draws every point at the root's depth,
+ * where the camera draws a limb towards it larger and one going away smaller.
+ */
+function closestInPerspective(frame: CameraFrame, candidates: number[], k: number, pointOf: (m: number, point: number) => WorldPoint, drawnPoints: number[], ids: (JointId | undefined)[], targets: (PixelPoint | undefined)[]): number[] {
+  const error = candidates.map((m) => {
+    let sum = 0;
+    for (const point of drawnPoints) {
+      const p = projectPoint(frame, pointOf(m, point));
+      const target = targets[ids[point]!]!;
+      sum += p ? (p[0] - target[0]) ** 2 + (p[1] - target[1]) ** 2 : Infinity;
+    }
+    return sum;
+  });
+  return candidates
+    .map((m, i) => ({ m, e: error[i] }))
+    .sort((a, b) => a.e - b.e)
+    .slice(0, k)
+    .map((c) => c.m);
 }
 
 /**
