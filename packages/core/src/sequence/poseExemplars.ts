@@ -1,4 +1,4 @@
-import { projectPoint, type CameraFrame } from '../camera/camera.ts';
+import type { CameraFrame } from '../camera/camera.ts';
 import { dot, type PixelPoint, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import { BIPED_JOINTS, BIPED_SEGMENTS, type BipedJoint } from '../formats/bvh/bipedJoints.ts';
 import type { JointId } from '../skeleton/skeleton.ts';
@@ -262,45 +262,54 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
       heading[m] = at;
       best.offer(m, low);
     }
-    const kept = inPerspective ? closestInPerspective(frame, best.order(), K, (m, k) => placedAt(offset, m, k, COS[heading[m]], SIN[heading[m]], R), drawnPoints, ids, targets[t]) : best.order();
+    const kept = inPerspective ? closestInPerspective(frame, best.order(), K, offset, heading, R, drawnPoints, ids, targets[t]) : best.order();
     if (!kept.length) continue;
     misfit[t] = Math.sqrt(best.least() / drawnPoints.length) / (sigma * size);
     if (!(misfit[t] <= MAX_MISFIT)) continue;
     matched[t] = 1;
     kept.forEach((m, i) => {
-      for (let k = 0; k < NB; k++) placed.set(placedAt(offset, m, k, COS[heading[m]], SIN[heading[m]], R), ((t * EXEMPLAR_VOTERS + i) * NB + k) * 3);
+      const c = COS[heading[m]], s = SIN[heading[m]];
+      for (let k = 0; k < NB; k++) {
+        const q = (m * NB + k) * 3;
+        const o = ((t * EXEMPLAR_VOTERS + i) * NB + k) * 3;
+        placed[o] = R[0] + c * offset[q] + s * offset[q + 2];
+        placed[o + 1] = R[1] + offset[q + 1];
+        placed[o + 2] = R[2] - s * offset[q] + c * offset[q + 2];
+      }
     });
     placed.fill(NaN, (t * EXEMPLAR_VOTERS + kept.length) * NB * 3, (t + 1) * EXEMPLAR_VOTERS * NB * 3);
   }
   return { placed, matched, misfit, stride, shares: new Map() };
 }
 
-/** Exemplar m's biped point k set on the root R at the heading of cosine c and sine s. */
-function placedAt(offset: Float64Array, m: number, k: number, c: number, s: number, R: WorldPoint): WorldPoint {
-  const q = (m * NB + k) * 3;
-  return [R[0] + c * offset[q] + s * offset[q + 2], R[1] + offset[q + 1], R[2] - s * offset[q] + c * offset[q + 2]];
-}
-
 /**
- * The `k` of `candidates` whose drawn points (`drawnPoints`, by biped index) the camera projects
- * closest to the drawing, best first: weak perspective draws every point at the root's depth,
- * where the camera draws a limb towards it larger and one going away smaller.
+ * The `k` of `candidates` (exemplars at `heading`, set on the root R) whose drawn points
+ * (`drawnPoints`, by biped index) a perspective camera projects closest to the drawing, best
+ * first: weak perspective draws every point at the root's depth, where the camera draws a limb
+ * towards it larger and one going away smaller. Without allocating per point: it runs on every
+ * matched frame.
  */
-function closestInPerspective(frame: CameraFrame, candidates: number[], k: number, pointOf: (m: number, point: number) => WorldPoint, drawnPoints: number[], ids: (JointId | undefined)[], targets: (PixelPoint | undefined)[]): number[] {
-  const error = candidates.map((m) => {
+function closestInPerspective(frame: CameraFrame, candidates: number[], k: number, offset: Float64Array, heading: Int32Array, R: WorldPoint, drawnPoints: number[], ids: (JointId | undefined)[], targets: (PixelPoint | undefined)[]): number[] {
+  const { camera, right, up, forward, pixelScale } = frame;
+  const error = new Float64Array(candidates.length);
+  candidates.forEach((m, i) => {
+    const c = COS[heading[m]], s = SIN[heading[m]];
     let sum = 0;
     for (const point of drawnPoints) {
-      const p = projectPoint(frame, pointOf(m, point));
+      const q = (m * NB + point) * 3;
+      const x = R[0] + c * offset[q] + s * offset[q + 2] - camera.position[0];
+      const y = R[1] + offset[q + 1] - camera.position[1];
+      const z = R[2] - s * offset[q] + c * offset[q + 2] - camera.position[2];
+      const depth = x * forward[0] + y * forward[1] + z * forward[2];
       const target = targets[ids[point]!]!;
-      sum += p ? (p[0] - target[0]) ** 2 + (p[1] - target[1]) ** 2 : Infinity;
+      const px = camera.width / 2 + (pixelScale * (x * right[0] + y * right[1] + z * right[2])) / depth - target[0];
+      const py = camera.height / 2 - (pixelScale * (x * up[0] + y * up[1] + z * up[2])) / depth - target[1];
+      sum += depth > 0 ? px * px + py * py : Infinity;
     }
-    return sum;
+    error[i] = sum;
   });
-  return candidates
-    .map((m, i) => ({ m, e: error[i] }))
-    .sort((a, b) => a.e - b.e)
-    .slice(0, k)
-    .map((c) => c.m);
+  const order = candidates.map((_, i) => i).sort((a, b) => error[a] - error[b]);
+  return order.slice(0, k).map((i) => candidates[i]);
 }
 
 /**
