@@ -37,6 +37,11 @@ export async function readInput(path: string): Promise<string> {
     // A named pipe's size says nothing.
     if (bytes.length > MAX_STRING_LENGTH) throw tooLong(bytes.length);
   }
+  return utf8Text(bytes, where);
+}
+
+/** A file's bytes as UTF-8 text, refusing UTF-16 (see {@link readInput}) by `where` it came from. */
+export function utf8Text(bytes: Buffer, where: string): string {
   if ((bytes[0] === 0xff && bytes[1] === 0xfe) || (bytes[0] === 0xfe && bytes[1] === 0xff)) {
     throw new CliError(`${where}: the text is UTF-16 (it starts with a UTF-16 byte-order mark); save it as UTF-8`);
   }

@@ -310,6 +310,15 @@ describe.concurrent('flipbook3d import-keypoints', () => {
     expect(await run(['import-keypoints', broken, '--format', 'coco', '-o', path('flipbook3d')])).toEqual({ code: 2, stdout: '', stderr: `flipbook3d import-keypoints: ${broken}: [0].keypoints: has 2 numbers, expected 51 (17 keypoints × x, y, v)\n` });
   });
 
+  it('refuses a UTF-16 keypoint file in a folder, naming it and the encoding', async () => {
+    const folder = join(dir, `utf16-${count++}`);
+    mkdirSync(folder);
+    writeFileSync(join(folder, 'f_0_keypoints.json'), JSON.stringify({ people: [] }));
+    const utf16 = join(folder, 'f_1_keypoints.json');
+    writeFileSync(utf16, Buffer.concat([Buffer.from([0xff, 0xfe]), Buffer.from(JSON.stringify({ people: [] }), 'utf16le')]));
+    expect(await run(['import-keypoints', folder, '--format', 'openpose', '-o', path('flipbook3d'), '--image-size', '640x480'])).toEqual({ code: 2, stdout: '', stderr: `flipbook3d import-keypoints: ${utf16}: the text is UTF-16 (it starts with a UTF-16 byte-order mark); save it as UTF-8\n` });
+  });
+
   it('says in how many frames it followed one of several people', async () => {
     const crowd = join(dir, `crowd${count++}`);
     mkdirSync(crowd);
