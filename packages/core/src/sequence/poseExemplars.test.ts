@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { cameraFrame, projectPoint, viewDirectionAt, type Camera } from '../camera/camera.ts';
-import { addScaled, dot, sub, type WorldPoint } from '../math/vec3.ts';
+import { dot, sub, type WorldPoint } from '../math/vec3.ts';
 import { BIPED_JOINTS, BIPED_SEGMENTS } from '../formats/bvh/bipedJoints.ts';
 import { makeSkeleton } from '../skeleton/skeleton.ts';
 import { listMocapClips } from '../../test-support/mocapClips.ts';
@@ -91,21 +91,6 @@ describe('matchExemplars', () => {
     const world = drawn(longer, 0);
     const match = matchExemplars(frame, prior, rest, [root], [pictureOf(world)], 30);
     for (let i = 0; i < NB; i++) expectVecClose(placedPoint(match, i), world[i], 1e-6, BIPED_JOINTS[i]);
-  });
-
-  it('tells a forearm reaching towards a perspective camera from its mirror image, reaching away, which weak perspective draws alike', () => {
-    const heading = (30 * Math.PI) / 180;
-    const base = drawn(poseOf(table, 1), heading);
-    const elbow = base[k('leftElbow')];
-    const length = Math.hypot(...sub(base[k('leftWrist')], elbow));
-    const reaching = (towards: 1 | -1) => base.map((p, i) => (i === k('leftWrist') ? addScaled(addScaled(elbow, frame.forward, -0.6 * towards * length), frame.up, -0.8 * length) : p));
-    const canonical = (pose: WorldPoint[]) => pose.map((p) => turn(sub(p, root), -heading));
-    const world = reaching(1);
-    const { rest, prior } = figureOf(canonical(world));
-    // The mirror image first in the table: under weak perspective the two tie.
-    const both = { ...prior, exemplars: exemplarsFromPoses([canonical(reaching(-1)), canonical(world)]) };
-    const match = matchExemplars(frame, both, rest, [root], [pictureOf(world)], 30);
-    expectVecClose(placedPoint(match, k('leftWrist')), world[k('leftWrist')], 1e-6, "the best exemplar's wrist");
   });
 
   it('leaves out a figure that fits no exemplar: one drawn lying down', () => {

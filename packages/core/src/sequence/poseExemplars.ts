@@ -71,12 +71,6 @@ const MATCHES_PER_SECOND = 10;
  * 6 (mean 49.1 → 49.5 at 5%).
  */
 const MAX_MISFIT = 0.45;
-/**
- * Exemplars ranked again through a perspective camera, from the best under weak perspective. 5% /
- * 2 px, every third clip (40 runs, 30 in perspective): median / mean 44.0 / 49.2 → 43.5 / 49.2 mm, 10 runs
- * better by over 1 mm and 3 worse; 10% / 4 px 61.9 / 67.0 → 61.9 / 66.3, 11 and 6.
- */
-const PERSPECTIVE_CANDIDATES = 60;
 /** Fewest biped points a frame must draw to be matched. */
 const MIN_DRAWN = 4;
 
@@ -120,9 +114,8 @@ export function exemplarsFromPoses(poses: (WorldPoint | undefined)[][]): PoseExe
  * away, and which leg of a stride is forward, where each limb's own motion cannot. Ranked under
  * weak perspective (every point at the root's depth), whose error is a quadratic in the heading's
  * cosine and sine: the sums over the points are worked out once per exemplar and frame (most of
- * them once per exemplar), not once per heading. Through a perspective camera the best
- * {@link PERSPECTIVE_CANDIDATES} of those are ranked again as the camera draws them. A frame
- * drawing fewer than {@link MIN_DRAWN} biped points is not matched.
+ * them once per exemplar), not once per heading. A frame drawing fewer than {@link MIN_DRAWN}
+ * biped points is not matched.
  */
 export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: WorldPoint[], roots: WorldPoint[], targets: (PixelPoint | undefined)[][], fps: number): ExemplarMatch {
   const { camera, right: r, up: u, forward } = frame;
@@ -179,8 +172,7 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
   const misfit = new Float64Array(T).fill(NaN);
   const size = restSize(ids, rest);
   const stride = Math.max(1, Math.round(fps / MATCHES_PER_SECOND));
-  const inPerspective = camera.projection === 'perspective';
-  const best = smallest(inPerspective ? Math.min(M, PERSPECTIVE_CANDIDATES) : K);
+  const best = smallest(K);
   const heading = new Int32Array(M);
   const wx = new Float64Array(NB);
   const wy = new Float64Array(NB);
@@ -262,7 +254,7 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
       heading[m] = at;
       best.offer(m, low);
     }
-    const kept = inPerspective ? closestInPerspective(frame, best.order(), K, offset, heading, R, drawnPoints, ids, targets[t]) : best.order();
+    const kept = best.order();
     if (!kept.length) continue;
     misfit[t] = Math.sqrt(best.least() / drawnPoints.length) / (sigma * size);
     if (!(misfit[t] <= MAX_MISFIT)) continue;
@@ -280,36 +272,6 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
     placed.fill(NaN, (t * EXEMPLAR_VOTERS + kept.length) * NB * 3, (t + 1) * EXEMPLAR_VOTERS * NB * 3);
   }
   return { placed, matched, misfit, stride, shares: new Map() };
-}
-
-/**
- * The `k` of `candidates` (exemplars at `heading`, set on the root R) whose drawn points
- * (`drawnPoints`, by biped index) a perspective camera projects closest to the drawing, best
- * first: weak perspective draws every point at the root's depth, where the camera draws a limb
- * towards it larger and one going away smaller. Without allocating per point: it runs on every
- * matched frame.
- */
-function closestInPerspective(frame: CameraFrame, candidates: number[], k: number, offset: Float64Array, heading: Int32Array, R: WorldPoint, drawnPoints: number[], ids: (JointId | undefined)[], targets: (PixelPoint | undefined)[]): number[] {
-  const { camera, right, up, forward, pixelScale } = frame;
-  const error = new Float64Array(candidates.length);
-  candidates.forEach((m, i) => {
-    const c = COS[heading[m]], s = SIN[heading[m]];
-    let sum = 0;
-    for (const point of drawnPoints) {
-      const q = (m * NB + point) * 3;
-      const x = R[0] + c * offset[q] + s * offset[q + 2] - camera.position[0];
-      const y = R[1] + offset[q + 1] - camera.position[1];
-      const z = R[2] - s * offset[q] + c * offset[q + 2] - camera.position[2];
-      const depth = x * forward[0] + y * forward[1] + z * forward[2];
-      const target = targets[ids[point]!]!;
-      const px = camera.width / 2 + (pixelScale * (x * right[0] + y * right[1] + z * right[2])) / depth - target[0];
-      const py = camera.height / 2 - (pixelScale * (x * up[0] + y * up[1] + z * up[2])) / depth - target[1];
-      sum += depth > 0 ? px * px + py * py : Infinity;
-    }
-    error[i] = sum;
-  });
-  const order = candidates.map((_, i) => i).sort((a, b) => error[a] - error[b]);
-  return order.slice(0, k).map((i) => candidates[i]);
 }
 
 /**
