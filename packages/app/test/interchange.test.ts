@@ -159,6 +159,41 @@ describe('import and export in Chromium', () => {
     await page.evaluate(() => document.querySelectorAll<HTMLButtonElement>('.toast.error .toast-close').forEach((b) => b.click()));
   });
 
+  it('reads a Z-up BVH, as Blender writes it, standing up when told the file\'s axis: as the skeleton and as a flipbook', async () => {
+    const { page } = app;
+    const before = await documentOf(page);
+    const height = (d: ProjectDocument) => {
+      const ys = d.scene.skeleton.points.map((p) => p.rest[1]);
+      return Math.max(...ys) - Math.min(...ys);
+    };
+    await openDialog();
+    await page.selectOption('.interchange select[name=format]', 'bvh');
+    await page.selectOption('.interchange select[name=naming]', 'skeleton');
+    await page.selectOption('.interchange select[name=up]', 'Z');
+    const [file] = await Promise.all([page.waitForEvent('download'), page.click('.interchange button.primary')]);
+    await page.selectOption('.interchange select[name=up]', 'Y');
+    const zUp = { name: 'z-up.bvh', buffer: readFileSync(await file.path()) };
+    // Read as Y up, the figure lies along the floor.
+    await choose('bvh-skeleton', [zUp]);
+    await page.waitForFunction(() => window.__flipbook3d!.app.store.undoLabel === 'Import skeleton z-up.bvh');
+    expect(height(await documentOf(page))).toBeLessThan(0.5 * height(before));
+    await page.evaluate(() => window.__flipbook3d!.app.store.undo());
+    await page.selectOption('.interchange select[name=importUp]', 'Z');
+    await choose('bvh-skeleton', [zUp]);
+    await page.waitForFunction(() => window.__flipbook3d!.app.store.undoLabel === 'Import skeleton z-up.bvh');
+    expect(height(await documentOf(page))).toBeCloseTo(height(before), 3);
+    await page.evaluate(() => window.__flipbook3d!.app.store.undo());
+    await choose('bvh-flipbook', [zUp]);
+    await page.waitForFunction(() => window.__flipbook3d!.app.store.undoLabel === 'Make a flipbook from z-up.bvh');
+    const made = await documentOf(page);
+    expect(height(made)).toBeCloseTo(height(before), 3);
+    await page.evaluate(() => window.__flipbook3d!.app.store.undo());
+    expect(await documentOf(page)).toEqual(before);
+    await page.selectOption('.interchange select[name=importUp]', 'Y');
+    await page.click('.interchange button:text("Remove")');
+    await page.click('.interchange button:text("Close")');
+  });
+
   it('shows a BVH as a reference motion: a ghost in the 3D views and on the sheet, then makes a flipbook from it', async () => {
     const { page } = app;
     await choose('bvh-reference', [{ name: 'jump.bvh', buffer: jumpBvh }]);

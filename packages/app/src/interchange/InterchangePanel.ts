@@ -12,6 +12,7 @@ import {
   replaceSkeleton,
   skeletonToDocument,
   standAt,
+  type BvhUpAxis,
   type ExportFormat,
   type KeypointFormat,
   type KeypointMapping,
@@ -107,6 +108,7 @@ export class InterchangePanel {
     f.units = select([['1', 'metres'], ['100', 'centimetres']], '1', 'units');
     f.up = select([['Y', 'Y up'], ['Z', 'Z up']], 'Y', 'up');
     f.majorLimbs = h('input', { type: 'checkbox', name: 'majorLimbs', checked: true });
+    f.importUp = select([['Y', 'Y up'], ['Z', 'Z up (Blender, 3ds Max)']], 'Y', 'importUp');
     f.keypointFormat = select([['openpose', 'OpenPose (BODY_25, COCO-18)'], ['coco', 'COCO results (17)'], ['mediapipe', 'MediaPipe Pose (33)']], 'openpose', 'keypointFormat');
     f.imageWidth = h('input', { type: 'number', name: 'imageWidth', min: '1', step: '1', placeholder: 'auto' });
     f.imageHeight = h('input', { type: 'number', name: 'imageHeight', min: '1', step: '1', placeholder: 'auto' });
@@ -135,7 +137,7 @@ export class InterchangePanel {
       h('div', { class: 'row' }, label('BVH units', f.units), label('BVH axis', f.up)),
       h('div', { class: 'row' }, action('Export…', () => this.exportNow(), true)),
       h('h3', {}, 'Import motion capture (BVH)'),
-      h('div', { class: 'row' }, label('Major limbs only (biped, when the rig is known)', f.majorLimbs)),
+      h('div', { class: 'row' }, label('Major limbs only (biped, when the rig is known)', f.majorLimbs), label('File axis', f.importUp)),
       h(
         'div',
         { class: 'row' },
@@ -209,7 +211,7 @@ export class InterchangePanel {
       fps,
       naming: f.naming.value as 'skeleton' | 'mixamo',
       unitScale: format === 'bvh' ? Number(f.units.value) : 1,
-      upAxis: format === 'bvh' ? (f.up.value as 'Y' | 'Z') : 'Y',
+      upAxis: format === 'bvh' ? (f.up.value as BvhUpAxis) : 'Y',
       painter: canvasPainter(),
     });
     if (!r.ok) {
@@ -239,8 +241,9 @@ export class InterchangePanel {
       const parsed = parseBvh(text);
       if (!parsed.ok) return parsed.error;
       const majorLimbs = (this.fields.majorLimbs as HTMLInputElement).checked;
-      let made = bvhToSkeleton(parsed.clip, { majorLimbs, names: 'biped' });
-      if (!made.ok && majorLimbs) made = bvhToSkeleton(parsed.clip, { majorLimbs: false, names: 'biped' });
+      const upAxis = this.importUpAxis();
+      let made = bvhToSkeleton(parsed.clip, { majorLimbs, names: 'biped', upAxis });
+      if (!made.ok && majorLimbs) made = bvhToSkeleton(parsed.clip, { majorLimbs: false, names: 'biped', upAxis });
       if (!made.ok) return made.error;
       if (made.skeleton.joints.length === 0) return 'the file has no joints';
       const rest = made.skeleton.joints.map((j) => j.rest);
@@ -258,12 +261,17 @@ export class InterchangePanel {
     });
   }
 
+  /** The up axis the BVH imports read their files with (Blender and 3ds Max write Z up). */
+  private importUpAxis(): BvhUpAxis {
+    return this.fields.importUp.value as BvhUpAxis;
+  }
+
   /** Shows a BVH clip as a ghost in the 3D views and on the sheet (not saved in the project). */
   async importReference(file: File): Promise<boolean> {
     return this.guard(`import "${file.name}" as a reference motion`, async () => {
       const [{ text }] = await readTextFiles([file]);
       const camera = this.host.store.document.scene.camera;
-      const problem = this.reference.load(file.name, text, [camera.target[0], 0, camera.target[2]]);
+      const problem = this.reference.load(file.name, text, [camera.target[0], 0, camera.target[2]], this.importUpAxis());
       if (problem) return problem;
       this.reference.visible = true;
       (this.fields.ghost as HTMLInputElement).checked = true;
@@ -295,6 +303,7 @@ export class InterchangePanel {
     const r = bvhToScene(m.text, {
       camera: doc.scene.camera,
       offset: m.offset,
+      upAxis: m.mapping.upAxis,
       captureFps: m.captureFps,
       fps: doc.scene.fps,
       step,

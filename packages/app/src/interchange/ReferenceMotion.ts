@@ -10,6 +10,7 @@ import {
   strokeChains,
   type BvhClip,
   type BvhSkeletonMapping,
+  type BvhUpAxis,
   type DocumentCamera,
   type JointId,
   type ProjectDocument,
@@ -60,15 +61,15 @@ export class ReferenceMotion {
   }
 
   /**
-   * Parses a clip and makes it the reference motion, standing at `spot` (the drawing camera's
-   * target on the floor). Returns an error sentence and leaves the current one on bad input.
+   * Parses a clip whose figure stands along `upAxis` and makes it the reference motion, standing
+   * at `spot` (the drawing camera's target on the floor). Returns an error sentence and leaves the current one on bad input.
    */
-  load(name: string, text: string, spot: WorldPoint): string | null {
+  load(name: string, text: string, spot: WorldPoint, upAxis: BvhUpAxis): string | null {
     const parsed = parseBvh(text);
     if (!parsed.ok) return parsed.error;
     if (parsed.clip.frameCount === 0) return 'the file has no motion frames';
-    let made = bvhToSkeleton(parsed.clip, { majorLimbs: true, names: 'biped' });
-    if (!made.ok) made = bvhToSkeleton(parsed.clip, { majorLimbs: false, names: 'bvh' });
+    let made = bvhToSkeleton(parsed.clip, { majorLimbs: true, names: 'biped', upAxis });
+    if (!made.ok) made = bvhToSkeleton(parsed.clip, { majorLimbs: false, names: 'bvh', upAxis });
     if (!made.ok) return made.error;
     if (made.skeleton.joints.length === 0) return 'the file has no joints';
     const first = bvhSkeletonPositions(parsed.clip, made.mapping, 0);
