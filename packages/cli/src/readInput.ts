@@ -40,12 +40,17 @@ export async function readInput(path: string): Promise<string> {
   return utf8Text(bytes, where);
 }
 
-/** A file's bytes as UTF-8 text, refusing UTF-16 (see {@link readInput}) by `where` it came from. */
+/**
+ * A file's bytes as UTF-8 text, refusing UTF-16 (see {@link readInput}) by `where` it came from.
+ * A UTF-8 byte-order mark (Windows Notepad's "UTF-8 with BOM") is dropped, as a browser's decoder
+ * drops it: JSON after one read as corrupt.
+ */
 export function utf8Text(bytes: Buffer, where: string): string {
   if ((bytes[0] === 0xff && bytes[1] === 0xfe) || (bytes[0] === 0xfe && bytes[1] === 0xff)) {
     throw new CliError(`${where}: the text is UTF-16 (it starts with a UTF-16 byte-order mark); save it as UTF-8`);
   }
-  return bytes.toString('utf8');
+  const bom = bytes[0] === 0xef && bytes[1] === 0xbb && bytes[2] === 0xbf;
+  return bytes.toString('utf8', bom ? 3 : 0);
 }
 
 /** A short reason for a failed file operation: `no such file or directory`, not a stack trace. */

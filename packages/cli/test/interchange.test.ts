@@ -139,6 +139,16 @@ describe.concurrent('flipbook3d export', () => {
     expect(await run(['export', broken, '--format', 'glb', '-o', dir])).toEqual({ code: 1, stdout: '', stderr: `flipbook3d export: cannot write ${dir}: is a directory\n` });
   });
 
+  it('reads a project saved as UTF-8 with a byte-order mark, as Windows Notepad saves it, as the same project without', async () => {
+    const marked = path('flipbook3d');
+    writeFileSync(marked, Buffer.concat([Buffer.from([0xef, 0xbb, 0xbf]), readFileSync(scene)]));
+    const [withMark, without] = [path('bvh'), path('bvh')];
+    // It was refused as corrupt: "not valid JSON (Unexpected token '\ufeff')".
+    expect(await run(['export', marked, '--format', 'bvh', '-o', withMark])).toEqual({ code: 0, stdout: '', stderr: '' });
+    expect(await run(['export', scene, '--format', 'bvh', '-o', without])).toEqual({ code: 0, stdout: '', stderr: '' });
+    expect(readFileSync(withMark, 'utf8')).toBe(readFileSync(without, 'utf8'));
+  });
+
   it('writes a GLB the Khronos validator passes and three.js plays back at every point', async () => {
     const out = path('glb');
     expect(await run(['export', scene, '--format', 'glb', '-o', out])).toEqual({ code: 0, stdout: '', stderr: '' });
