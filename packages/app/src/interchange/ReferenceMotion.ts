@@ -62,7 +62,8 @@ export class ReferenceMotion {
 
   /**
    * Parses a clip whose figure stands along `upAxis` and makes it the reference motion, standing
-   * at `spot` (the drawing camera's target on the floor). Returns an error sentence and leaves the current one on bad input.
+   * at `spot` (the drawing camera's target on the floor). Returns an error sentence and leaves
+   * the current one on bad input.
    */
   load(name: string, text: string, spot: WorldPoint, upAxis: BvhUpAxis): string | null {
     const parsed = parseBvh(text);

@@ -126,8 +126,9 @@ const REST_LEAN = 0.5;
  * way of starting), so its side is the animator's. It settles exact drawings' first frames where
  * the smoothness alone would bounce a limb that starts near the picture plane: all 116 exact runs,
  * at 0.05, presses per 100 frames (median) 0.56 → 0.53, runs without any 52 → 54, the median
- * error 0.4 → 0.3 mm (mean 2.9 → 2.6); rough drawings rarely lie that close (5% / 2 px, every third clip: no run changed by
- * over 1 mm; with 0.1 of the length the tolerance, 2 runs worse).
+ * error 0.4 → 0.3 mm (mean 2.9 → 2.6). Rough drawings rarely lie that close: 5% / 2 px and 10% /
+ * 4 px, every third clip, no run changed by over 1 mm; with 0.1 of the length the tolerance, two
+ * 5% runs came out worse.
  */
 const BUILT_LEAN = 0.05;
 const BUILT_ON_DRAWING = 0.02;
