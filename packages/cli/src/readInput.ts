@@ -41,7 +41,8 @@ export async function readInput(path: string): Promise<string> {
 }
 
 /**
- * A file's bytes as UTF-8 text, refusing UTF-16 (see {@link readInput}) by `where` it came from.
+ * A file's bytes as UTF-8 text, refusing UTF-16 (see {@link readInput}), with or without its
+ * byte-order mark, by `where` it came from.
  * A UTF-8 byte-order mark (Windows Notepad's "UTF-8 with BOM") is dropped, as a browser's decoder
  * drops it: JSON after one read as corrupt.
  */
@@ -49,6 +50,8 @@ export function utf8Text(bytes: Buffer, where: string): string {
   if ((bytes[0] === 0xff && bytes[1] === 0xfe) || (bytes[0] === 0xfe && bytes[1] === 0xff)) {
     throw new CliError(`${where}: the text is UTF-16 (it starts with a UTF-16 byte-order mark); save it as UTF-8`);
   }
+  // No text input holds a zero byte; UTF-16 without a mark has one beside every ASCII character.
+  if (bytes.includes(0)) throw new CliError(`${where}: the text has zero bytes in it (UTF-16 without a byte-order mark, or not text at all); save it as UTF-8`);
   const bom = bytes[0] === 0xef && bytes[1] === 0xbb && bytes[2] === 0xbf;
   return bytes.toString('utf8', bom ? 3 : 0);
 }

@@ -149,6 +149,17 @@ describe.concurrent('flipbook3d export', () => {
     expect(readFileSync(withMark, 'utf8')).toBe(readFileSync(without, 'utf8'));
   });
 
+  it('refuses a project saved as UTF-16 without a byte-order mark, saying so rather than calling it corrupt', async () => {
+    const out = path('glb');
+    for (const bigEndian of [false, true]) {
+      const le = Buffer.from(readFileSync(scene, 'utf8'), 'utf16le');
+      const input = path('flipbook3d');
+      writeFileSync(input, bigEndian ? le.swap16() : le);
+      expect(await run(['export', input, '-o', out])).toEqual({ code: 2, stdout: '', stderr: `flipbook3d export: ${input}: the text has zero bytes in it (UTF-16 without a byte-order mark, or not text at all); save it as UTF-8\n` });
+    }
+    expectNoOutput(out);
+  });
+
   it('writes a GLB the Khronos validator passes and three.js plays back at every point', async () => {
     const out = path('glb');
     expect(await run(['export', scene, '--format', 'glb', '-o', out])).toEqual({ code: 0, stdout: '', stderr: '' });
