@@ -189,7 +189,11 @@ describe('import and export in Chromium', () => {
     expect(height(made)).toBeCloseTo(height(before), 3);
     await page.evaluate(() => window.__flipbook3d!.app.store.undo());
     expect(await documentOf(page)).toEqual(before);
+    // The reference motion it made the flipbook from is read again when the axis changes.
+    const axis = () => page.evaluate(() => window.__flipbook3d!.app.interchange.reference.motion?.mapping.upAxis);
+    expect(await axis()).toBe('Z');
     await page.selectOption('.interchange select[name=importUp]', 'Y');
+    expect(await axis()).toBe('Y');
     await page.click('.interchange button:text("Remove")');
     await page.click('.interchange button:text("Close")');
   });

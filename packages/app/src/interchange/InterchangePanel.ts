@@ -109,6 +109,7 @@ export class InterchangePanel {
     f.up = select([['Y', 'Y up'], ['Z', 'Z up']], 'Y', 'up');
     f.majorLimbs = h('input', { type: 'checkbox', name: 'majorLimbs', checked: true });
     f.importUp = select([['Y', 'Y up'], ['Z', 'Z up (Blender, 3ds Max)']], 'Y', 'importUp');
+    f.importUp.addEventListener('change', () => this.rereadReference());
     f.keypointFormat = select([['openpose', 'OpenPose (BODY_25, COCO-18)'], ['coco', 'COCO results (17)'], ['mediapipe', 'MediaPipe Pose (33)']], 'openpose', 'keypointFormat');
     f.imageWidth = h('input', { type: 'number', name: 'imageWidth', min: '1', step: '1', placeholder: 'auto' });
     f.imageHeight = h('input', { type: 'number', name: 'imageHeight', min: '1', step: '1', placeholder: 'auto' });
@@ -270,8 +271,7 @@ export class InterchangePanel {
   async importReference(file: File): Promise<boolean> {
     return this.guard(`import "${file.name}" as a reference motion`, async () => {
       const [{ text }] = await readTextFiles([file]);
-      const camera = this.host.store.document.scene.camera;
-      const problem = this.reference.load(file.name, text, [camera.target[0], 0, camera.target[2]], this.importUpAxis());
+      const problem = this.reference.load(file.name, text, this.referenceSpot(), this.importUpAxis());
       if (problem) return problem;
       this.reference.visible = true;
       (this.fields.ghost as HTMLInputElement).checked = true;
@@ -372,6 +372,21 @@ export class InterchangePanel {
       this.mappingInfo.textContent = `Mapping: ${file.name} (${Object.keys(value).length} points)`;
       return null;
     });
+  }
+
+  /** Where a reference motion stands: on the floor under the drawing camera's target. */
+  private referenceSpot(): WorldPoint {
+    const { target } = this.host.store.document.scene.camera;
+    return [target[0], 0, target[2]];
+  }
+
+  /** A loaded reference motion read again with the File axis just chosen: it lay on the floor. */
+  private rereadReference(): void {
+    const m = this.reference.motion;
+    if (!m) return;
+    const problem = this.reference.load(m.name, m.text, this.referenceSpot(), this.importUpAxis());
+    if (problem) this.fail(`read "${m.name}" again`, problem);
+    this.refreshReference();
   }
 
   private removeReference(): void {
