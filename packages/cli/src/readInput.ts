@@ -11,7 +11,7 @@ const { MAX_STRING_LENGTH } = constants;
  * would be reported as a character nobody typed.
  */
 export async function readInput(path: string): Promise<string> {
-  const where = path === '-' ? 'standard input' : path;
+  const where = inputName(path);
   // The longest string JavaScript can hold: a longer input cannot be parsed at all.
   const tooLong = (bytes: number) => new CliError(`${where}: ${bytes} bytes, more than the ${MAX_STRING_LENGTH} a text input can hold`);
   let bytes: Buffer;
@@ -54,6 +54,11 @@ export function utf8Text(bytes: Buffer, where: string): string {
   if (bytes.includes(0)) throw new CliError(`${where}: the text has zero bytes in it (UTF-16 without a byte-order mark, or not text at all); save it as UTF-8`);
   const bom = bytes[0] === 0xef && bytes[1] === 0xbb && bytes[2] === 0xbf;
   return bytes.toString('utf8', bom ? 3 : 0);
+}
+
+/** How messages name an input path: `-` is standard input. */
+export function inputName(path: string): string {
+  return path === '-' ? 'standard input' : path;
 }
 
 /** A short reason for a failed file operation: `no such file or directory`, not a stack trace. */

@@ -1,6 +1,6 @@
 import { BVH_UP_AXES, EXPORT_FORMATS, exportScene, parseDocument, type ExportFormat } from '@flipbook3d/core';
 import { choiceOption, numberOption, oneInput, outputOption } from '../options.ts';
-import { readInput } from '../readInput.ts';
+import { inputName, readInput } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
 import { checkOutputs, writeOutputs } from '../writeOutput.ts';
 
@@ -59,7 +59,7 @@ export const exportVerb: Verb = {
     if (format !== 'bvh' && (unitScale !== undefined || upAxis !== undefined)) throw new CliError('--unit-scale and --up apply to BVH only (glTF is in metres, +Y up)');
 
     await checkOutputs([output], [input]);
-    const where = input === '-' ? 'standard input' : input;
+    const where = inputName(input);
     const loaded = parseDocument(await readInput(input));
     if (!loaded.ok) throw new CliError(`${where}: ${loaded.error.message}`);
     const result = exportScene(loaded.document, { format, fps, naming, unitScale, upAxis });

@@ -1,7 +1,7 @@
 import { BVH_UP_AXES, bvhToScene, plural, serializeDocument } from '@flipbook3d/core';
 import { choiceOption, numberOption, oneInput, outputOption } from '../options.ts';
 import { progressReporter } from '../progress.ts';
-import { readInput } from '../readInput.ts';
+import { inputName, readInput } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
 import { checkOutputs, writeOutputs } from '../writeOutput.ts';
 
@@ -80,7 +80,7 @@ export const fromBvhVerb: Verb = {
     };
     // Absent options take bvhToScene's defaults.
     const given = Object.fromEntries(Object.entries(options).filter(([, v]) => v !== undefined));
-    const where = input === '-' ? 'standard input' : input;
+    const where = inputName(input);
     await checkOutputs([output], [input]);
     const result = bvhToScene(await readInput(input), given);
     if (!result.ok) throw new CliError(`${where}: ${result.error}`);

@@ -1,7 +1,7 @@
 import { LIFT_MODES, MAX_MOTION_FRAMES, plural, readLiftInput, solveLift, serializeDocument, type DepthKeptNotice, type LiftFlipToCheck, type LiftMode } from '@flipbook3d/core';
 import { numberOption } from '../options.ts';
 import { progressReporter } from '../progress.ts';
-import { readInput } from '../readInput.ts';
+import { inputName, readInput } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
 import { checkOutputs, writeOutputs, type Output } from '../writeOutput.ts';
 
@@ -110,7 +110,7 @@ export const liftVerb: Verb = {
 
     const text = await readInput(input);
     const read = readLiftInput(text, { maxFrames });
-    const source = input === '-' ? 'standard input' : input;
+    const source = inputName(input);
     if (!read.ok) throw new CliError(`${source}: ${read.error}${'frameCount' in read ? `; --max-frames ${read.frameCount} lifts them all` : ''}`);
     // Checked before solving, which can take minutes. The file's own options.mode decides where
     // --mode does not: the auto-only flags need auto.
