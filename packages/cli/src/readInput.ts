@@ -4,23 +4,31 @@ import { CliError } from './verb.ts';
 
 const { MAX_STRING_LENGTH } = constants;
 
+/** The most bytes an input may have, and how a refusal says what that is ("the limit of ..."). */
+export interface InputLimit {
+  bytes: number;
+  says: string;
+}
+
+/** The longest string JavaScript can hold: a longer input cannot be parsed at all. */
+const STRING_LIMIT: InputLimit = { bytes: MAX_STRING_LENGTH, says: `the ${MAX_STRING_LENGTH} a text input can hold` };
+
 /**
  * Reads a UTF-8 input file, or all of standard input for `-`; an unreadable path is the user's
- * error, and so are an input longer than the longest string JavaScript holds (it was an internal
- * error with a stack) and UTF-16 text, which Windows PowerShell's `>` writes: read as UTF-8 it
- * would be reported as a character nobody typed.
+ * error, and so are an input longer than `limit` (by default the longest string JavaScript holds:
+ * past it, it was an internal error with a stack) and UTF-16 text, which Windows PowerShell's `>`
+ * writes: read as UTF-8 it would be reported as a character nobody typed.
  */
-export async function readInput(path: string): Promise<string> {
+export async function readInput(path: string, limit: InputLimit = STRING_LIMIT): Promise<string> {
   const where = inputName(path);
-  // The longest string JavaScript can hold: a longer input cannot be parsed at all.
-  const tooLong = (bytes: number) => new CliError(`${where}: ${bytes} bytes, more than the ${MAX_STRING_LENGTH} a text input can hold`);
+  const tooLong = (bytes: number) => new CliError(`${where}: ${bytes} bytes, more than ${limit.says}`);
   let bytes: Buffer;
   if (path === '-') {
     const parts: Buffer[] = [];
     let total = 0;
     for await (const part of process.stdin) {
       total += (part as Buffer).length;
-      if (total > MAX_STRING_LENGTH) throw tooLong(total);
+      if (total > limit.bytes) throw tooLong(total);
       parts.push(part as Buffer);
     }
     bytes = Buffer.concat(parts);
@@ -28,14 +36,14 @@ export async function readInput(path: string): Promise<string> {
     try {
       // Checked before reading: a file past the limit would be read whole first.
       const size = (await stat(path)).size;
-      if (size > MAX_STRING_LENGTH) throw tooLong(size);
+      if (size > limit.bytes) throw tooLong(size);
       bytes = await readFile(path);
     } catch (e) {
       if (e instanceof CliError) throw e;
       throw new CliError(`cannot read ${path}: ${systemReason(e)}`);
     }
     // A named pipe's size says nothing.
-    if (bytes.length > MAX_STRING_LENGTH) throw tooLong(bytes.length);
+    if (bytes.length > limit.bytes) throw tooLong(bytes.length);
   }
   return utf8Text(bytes, where);
 }
@@ -46,7 +54,7 @@ export async function readInput(path: string): Promise<string> {
  * A UTF-8 byte-order mark (Windows Notepad's "UTF-8 with BOM") is dropped, as a browser's decoder
  * drops it: JSON after one read as corrupt.
  */
-export function utf8Text(bytes: Buffer, where: string): string {
+function utf8Text(bytes: Buffer, where: string): string {
   if ((bytes[0] === 0xff && bytes[1] === 0xfe) || (bytes[0] === 0xfe && bytes[1] === 0xff)) {
     throw new CliError(`${where}: the text is UTF-16 (it starts with a UTF-16 byte-order mark); save it as UTF-8`);
   }

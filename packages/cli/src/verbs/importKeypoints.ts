@@ -1,9 +1,9 @@
-import { readdir, readFile, stat } from 'node:fs/promises';
+import { readdir, stat } from 'node:fs/promises';
 import { join } from 'node:path';
 import { documentSkeleton, KEYPOINT_IMPORT_DEFAULTS, keypointFilesToScene, parseDocument, parseJson, plural, serializeDocument, type KeypointFile, type KeypointFormat, type KeypointMapping, type RigidGroup, type Skeleton } from '@flipbook3d/core';
 import { choiceOption, numberOption, oneInput, outputOption } from '../options.ts';
 import { progressReporter } from '../progress.ts';
-import { readInput, systemReason, utf8Text } from '../readInput.ts';
+import { readInput, systemReason } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
 import { checkOutputs, writeOutputs } from '../writeOutput.ts';
 
@@ -65,16 +65,10 @@ async function readKeypointFiles(path: string): Promise<KeypointFile[]> {
   }
   const progress = progressReporter('import-keypoints: reading');
   const files: KeypointFile[] = [];
+  // Bytes bound characters from above for UTF-8, so this refuses before reading a huge file.
+  const limit = { bytes: MAX_BYTES * 3, says: `the limit of ${MAX_BYTES} characters` };
   for (const [i, f] of paths.entries()) {
-    try {
-      const size = (await stat(f.path)).size;
-      // Bytes bound characters from above for UTF-8, so this refuses before reading a huge file.
-      if (size > MAX_BYTES * 3) throw new CliError(`${f.path}: ${size} bytes, more than the limit of ${MAX_BYTES} characters`);
-      files.push({ name: f.name, text: utf8Text(await readFile(f.path), f.path) });
-    } catch (e) {
-      if (e instanceof CliError) throw e;
-      throw new CliError(`cannot read ${f.path}: ${systemReason(e)}`);
-    }
+    files.push({ name: f.name, text: await readInput(f.path, limit) });
     progress(i + 1, paths.length);
   }
   return files;
