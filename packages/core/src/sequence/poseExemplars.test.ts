@@ -127,7 +127,7 @@ describe('exemplarAwayShares', () => {
       placed.set([knee[0] + s * v[0], knee[1] - 0.3 + s * v[1], knee[2] + s * v[2]], o + 3 * k('leftAnkle'));
     }
   }
-  const match: ExemplarMatch = { placed, matched: Uint8Array.from([1, 0, 0, 1]), misfit: new Float64Array(T), stride: 3, shares: new Map() };
+  const match: ExemplarMatch = { placed, matched: Uint8Array.from([1, 0, 0, 1]), misfit: new Float64Array(T), stride: 3, shares: new Map(), roots: new Float64Array(3 * T) };
 
   it('is the share of voters with the limb away, linear between matched frames', () => {
     const shares = exemplarAwayShares(frame, match, 'leftKnee', 'leftAnkle');

@@ -37,6 +37,17 @@ export interface ExemplarMatch {
   stride: number;
   /** {@link exemplarAwayShares} by limb, worked out once: the mirror checks' re-solves ask again. */
   shares: Map<string, Float64Array>;
+  /** The roots it was matched at, x y z per frame ({@link matchedAt}). */
+  roots: Float64Array;
+}
+
+/**
+ * Whether `match` was made with the roots at `roots`: a re-solve of the same drawings after a flip
+ * leaves them there, and can take the match as it is instead of matching again (the speed bench's
+ * re-solves after a flip in 1,000 frames: 170-197 ms median matching again, 82-125 ms without).
+ */
+export function matchedAt(match: ExemplarMatch, roots: WorldPoint[]): boolean {
+  return match.roots.length === roots.length * 3 && roots.every((p, t) => p[0] === match.roots[3 * t] && p[1] === match.roots[3 * t + 1] && p[2] === match.roots[3 * t + 2]);
 }
 
 const NB = BIPED_JOINTS.length;
@@ -271,7 +282,7 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
     });
     placed.fill(NaN, (t * EXEMPLAR_VOTERS + kept.length) * NB * 3, (t + 1) * EXEMPLAR_VOTERS * NB * 3);
   }
-  return { placed, matched, misfit, stride, shares: new Map() };
+  return { placed, matched, misfit, stride, shares: new Map(), roots: Float64Array.from(roots.flat()) };
 }
 
 /**

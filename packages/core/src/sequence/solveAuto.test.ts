@@ -616,6 +616,29 @@ describe('solveAuto (the sequence solve)', () => {
     expect(partial.frames.map((f) => f.pose.positions)).toEqual(full.frames.map((f) => f.pose.positions));
   });
 
+  it("re-solves a flip with the last solve's exemplar match where the roots stayed, ending where a full solve does", () => {
+    const clip = listMocapClips().find((c) => c.file.includes('fairmotion'))!;
+    const truth = loadMocapTruth(clip, 30, 60);
+    const { camera } = benchmarkCameras(truth)[1];
+    const problem = makeProblem(truth.skeleton, camera);
+    const frames = drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 5);
+    const options = { fps: 30, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), exemplars: { exemplars: heldOutExemplars(truth.clip), joints: truth.mapping.bipedJoint } };
+    const auto = solveAuto(problem, frames, options);
+    const thigh = truth.skeleton.segments.findIndex((s) => s.b === truth.mapping.bipedJoint.leftKnee);
+    const flipped = frames.map((f, t) => (t === 40 ? { ...f, flips: Object.assign([], { [thigh]: auto.frames[40].pose.flips[thigh] === 'toward' ? 'away' : 'toward' }) } : f));
+    const full = solveAuto(problem, flipped, options);
+    const partial = solveAuto(problem, flipped, { ...options, reuse: { result: auto, segments: [thigh] } });
+    expect(partial.exemplarMatch).toBe(auto.exemplarMatch);
+    expect(partial.frames.map((f) => f.pose.positions)).toEqual(full.frames.map((f) => f.pose.positions));
+    // A match made with the roots elsewhere (here: one whose every vote is turned inside out) is
+    // matched again, or it would lead the re-solve astray.
+    const earlier = auto.exemplarMatch!;
+    const elsewhere = { ...earlier, placed: earlier.placed.map((v) => -v), shares: new Map(), roots: earlier.roots.map((v) => v + 0.1) };
+    const again = solveAuto(problem, flipped, { ...options, reuse: { result: { ...auto, exemplarMatch: elsewhere }, segments: [thigh] } });
+    expect(again.exemplarMatch).not.toBe(elsewhere);
+    expect(again.frames.map((f) => f.pose.positions)).toEqual(full.frames.map((f) => f.pose.positions));
+  });
+
   it('closes cycles and keeps plane locks through the refine pass', () => {
     const looped = makeSkeleton({
       joints: [

@@ -13,7 +13,7 @@ import { farthestFit, fitFreeRoots, freeRootDepths, freeRootStart, placeFreeRoot
 import { appendageFrame, rigidUnits, solveTree, subtreesBelow, type RigidUnit } from './solveTree.ts';
 import { boneFollowers, followerOrder, followSigns, withFollowers } from './boneFollowers.ts';
 import { carriedLimbs, chooseSigns } from './chooseSigns.ts';
-import { exemplarAwayShares, matchExemplars, type ExemplarMatch, type ExemplarPrior } from './poseExemplars.ts';
+import { exemplarAwayShares, matchedAt, matchExemplars, type ExemplarMatch, type ExemplarPrior } from './poseExemplars.ts';
 import type { BipedJoint } from '../formats/bvh/bipedJoints.ts';
 import { estimateDrawingScale, rescaleDrawing, type DrawingScaleEstimate } from './drawingScale.ts';
 import { hingesBelow, priorJoints, priorSegment, type PosePrior } from './posePriors.ts';
@@ -124,6 +124,8 @@ export interface AutoResult {
    * starts from these, so a re-solve after a flip ends exactly where a full solve would.
    */
   unrefined?: FrameSolution[];
+  /** With `exemplars`: the drawing's match, which a `reuse` of this result takes as it is. */
+  exemplarMatch?: ExemplarMatch;
 }
 
 /**
@@ -239,7 +241,11 @@ function walkSequence(
   // Whole-pose exemplars settle what a rough drawing leaves open; an exact one is its own better
   // judge, and they only break its ties (see chooseSigns).
   const hips = opts.exemplars?.joints.hips;
-  match ??= opts.exemplars && hips !== undefined ? matchExemplars(camera, opts.exemplars, rest, positions.map((p) => p[hips]), targets, opts.fps) : null;
+  if (!match && opts.exemplars && hips !== undefined) {
+    const roots = positions.map((p) => p[hips]);
+    const earlier = reuse?.result.exemplarMatch;
+    match = earlier && matchedAt(earlier, roots) ? earlier : matchExemplars(camera, opts.exemplars, rest, roots, targets, opts.fps);
+  }
   const bipedName = new Map<JointId, BipedJoint>();
   for (const [name, j] of Object.entries(opts.exemplars?.joints ?? {})) if (j !== undefined) bipedName.set(j, name as BipedJoint);
   const placed = new Uint8Array(skeleton.joints.length);
@@ -343,7 +349,9 @@ function walkSequence(
     return solution;
   });
   progress.finish();
-  return { result: { frames: solutions, diagnostics, proportionErrors }, tree: walk.tree, units, affected, match };
+  const result: AutoResult = { frames: solutions, diagnostics, proportionErrors };
+  if (match) result.exemplarMatch = match;
+  return { result, tree: walk.tree, units, affected, match };
 }
 
 /**
