@@ -19,12 +19,16 @@ export function numberOption(values: Values, name: string, min: number, max: num
   return n;
 }
 
-/** `--name` as one of `choices`, or undefined when absent. */
+/**
+ * `--name` as one of `choices` in any case (`--up z` is `--up Z`: a shell user should not have to
+ * remember which options are capitals), or undefined when absent.
+ */
 export function choiceOption<T extends string>(values: Values, name: string, choices: readonly T[]): T | undefined {
   const raw = text(values, name);
   if (raw === undefined) return undefined;
-  if (!choices.includes(raw as T)) throw new CliError(`--${name}: expected ${choices.join(', ')}, got ${JSON.stringify(raw)}`);
-  return raw as T;
+  const choice = choices.find((c) => c.toLowerCase() === raw.toLowerCase());
+  if (choice === undefined) throw new CliError(`--${name}: expected ${choices.join(', ')}, got ${JSON.stringify(raw)}`);
+  return choice;
 }
 
 /** The required `-o/--output` file name. */

@@ -227,7 +227,8 @@ describe.concurrent('flipbook3d export', () => {
       if (!m.ok) throw new Error(m.error);
       return new Map(m.value.skeleton.joints.map((j, k) => [j.name, m.value.frames.map((pos) => pos[k])]));
     };
-    const [upright, lying, viaY] = await Promise.all([read(zUp, '--up', 'Z'), read(zUp), read(yUp, '--up', 'Y')]);
+    // The axis in either case: `--up z` is `--up Z`.
+    const [upright, lying, viaY] = await Promise.all([read(zUp, '--up', 'z'), read(zUp), read(yUp, '--up', 'Y')]);
     const names = skeleton.joints.map((j) => j.name);
     // The file holds six decimals of a metre (offsets and angles), which chains of joints add up
     // to 1.8 µm at worst here; from-bvh then keeps 0.1 µm. The turn itself is exact: a Z-up file
