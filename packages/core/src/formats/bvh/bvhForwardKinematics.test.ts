@@ -160,6 +160,9 @@ describe('bvhPosePositions agrees with three.js BVHLoader', () => {
 });
 
 describe('bvhPosePositions agrees with three.js BVHLoader on odd channel layouts', () => {
+  // These files add (three.js's reading) unless both b and c sat on their OFFSETs (bvhRestatesOffsets):
+  // b's Yposition within 0.2 of -2 (chance 0.4/800 = 5e-4 a frame), c's (X, Z) within 0.1 of (0, 1)
+  // (0.0314/800² = 5e-8), so below 3e-11 a frame, 1e-8 over the 60 runs; and the seed is fixed.
   it('with position channels on a child joint, mixed in among rotations, in every rotation order', () => {
     const orders = ['Xrotation Yrotation Zrotation', 'Xrotation Zrotation Yrotation', 'Yrotation Xrotation Zrotation', 'Yrotation Zrotation Xrotation', 'Zrotation Xrotation Yrotation', 'Zrotation Yrotation Xrotation'];
     const value = fc.double({ min: -400, max: 400, noNaN: true });

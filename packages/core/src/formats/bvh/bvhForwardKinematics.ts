@@ -5,16 +5,19 @@ import type { BvhClip } from './parseBvh.ts';
  * Forward kinematics for a parsed BVH clip.
  *
  * Convention (one, used everywhere in Flipbook3D): a joint's local transform is
- * `translate(OFFSET + position channels) · R1 · R2 · R3`, where R1..R3 are its rotation channels
- * in the order the CHANNELS line lists them (so intrinsic rotations about the joint's own,
- * successively rotated axes), angles in degrees. World transform = parent world · local.
+ * `translate(T) · R1 · R2 · R3`, where R1..R3 are its rotation channels in the order the
+ * CHANNELS line lists them (so intrinsic rotations about the joint's own, successively rotated
+ * axes), angles in degrees. World transform = parent world · local.
  *
- * Position channels ADD to the OFFSET (as three.js's BVHLoader does) rather than replace it
- * (as Blender and bvhio do). The two agree whenever the OFFSET is zero — true of every root in
- * the shared clips except the iClone CC_Base_Hip files, whose ROOT OFFSET is (0 105.2 0) while
- * their Yposition channel hovers near 0-10: adding puts the hips ~1 m above the floor with the
- * feet on it, replacing would sink the figure a metre into the ground. Adding is also what the
- * reference implementation our tests compare against does.
+ * T is the OFFSET with the position channels ADDED to it (as three.js's BVHLoader does), except
+ * in a file that restates its OFFSETs ({@link BvhClip.restatesOffsets}: Blender's default export,
+ * whose channels hold OFFSET + pose translation), where each position channel REPLACES the OFFSET
+ * coordinate it names, the root's included (as Blender's importer does). Adding is the default
+ * because the two readings differ only where an OFFSET is non-zero, and there the shared clips
+ * mean a delta: the iClone CC_Base_Hip files' ROOT OFFSET is (0 105.2 0) while their Yposition
+ * channel hovers near 0-10; adding puts the hips ~1 m above the floor with the feet on it,
+ * replacing would sink the figure a metre into the ground. Adding is also what the reference
+ * implementation our tests compare against does.
  */
 
 /** Every joint's world position in every frame of a clip, in the file's units. */
@@ -38,6 +41,11 @@ export function bvhPosePositions(
   start = 0,
   out: Float64Array = new Float64Array(clip.joints.length * 3),
 ): Float64Array {
+  return posePositions(clip, values, start, out, clip.restatesOffsets);
+}
+
+/** {@link bvhPosePositions}, with position channels replacing (`restate`) or adding to the OFFSET. */
+function posePositions(clip: BvhClip, values: ArrayLike<number>, start: number, out: Float64Array, restate: boolean): Float64Array {
   const joints = clip.joints;
   const rot = new Float64Array(joints.length * 9);
   for (let j = 0; j < joints.length; j++) {
@@ -51,9 +59,9 @@ export function bvhPosePositions(
     for (let c = 0; c < channels.length; c++) {
       const v = values[start + joint.channelStart + c];
       const channel = channels[c];
-      if (channel === 'Xposition') tx += v;
-      else if (channel === 'Yposition') ty += v;
-      else if (channel === 'Zposition') tz += v;
+      if (channel === 'Xposition') tx = restate ? v : tx + v;
+      else if (channel === 'Yposition') ty = restate ? v : ty + v;
+      else if (channel === 'Zposition') tz = restate ? v : tz + v;
       else {
         const a = v * DEG;
         const cs = Math.cos(a);
@@ -119,9 +127,12 @@ export function bvhFramePositions(clip: BvhClip, frame: number, out?: Float64Arr
   return bvhPosePositions(clip, clip.values, frame * clip.channelCount, out);
 }
 
-/** The OFFSET-only pose (every channel zero); for some rigs (iClone) not a natural stance. */
+/**
+ * The OFFSET-only pose: every joint at its OFFSET, no rotation (every channel zero, read by
+ * adding, whichever convention the file uses). For some rigs (iClone) not a natural stance.
+ */
 export function bvhOffsetPositions(clip: BvhClip): Float64Array {
-  return bvhPosePositions(clip, new Float64Array(clip.channelCount));
+  return posePositions(clip, new Float64Array(clip.channelCount), 0, new Float64Array(clip.joints.length * 3), false);
 }
 
 /** World positions of every joint in every frame. */

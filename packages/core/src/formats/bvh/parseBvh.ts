@@ -1,4 +1,5 @@
 import type { Vec3 } from '../../math/vec3.ts';
+import { bvhRestatesOffsets } from './bvhRestatesOffsets.ts';
 import { BvhTokenizer, MAX_MAGNITUDE, quote } from './bvhTokenizer.ts';
 
 /** One motion channel of a joint, as named in the file's CHANNELS line. */
@@ -32,6 +33,11 @@ export interface BvhClip {
   channelCount: number;
   /** Frame-major: value `c` of frame `f` is `values[f * channelCount + c]`. Degrees and file units. */
   values: Float64Array;
+  /**
+   * Position channels replace the OFFSET coordinates they name (Blender's convention, recognised
+   * by {@link bvhRestatesOffsets}) rather than add to them (three.js's, the usual one).
+   */
+  restatesOffsets: boolean;
 }
 
 /** `{ ok: true, clip }`, or `{ ok: false, error }` with an error naming the line. */
@@ -249,7 +255,8 @@ class BvhReader {
     }
     tok.skipWhitespace();
     if (!tok.atEnd) this.fail(`unexpected ${this.found(tok.peekWord())} after the last of ${frameCount} frames`);
-    return { joints: this.joints, frameCount, frameTime, channelCount: width, values };
+    const restatesOffsets = bvhRestatesOffsets(this.joints, values, frameCount, width);
+    return { joints: this.joints, frameCount, frameTime, channelCount: width, values, restatesOffsets };
   }
 
   private channelLabel(c: number): string {

@@ -156,6 +156,10 @@ describe('writeBvh', () => {
     const names = ['hip', 'knee', 'ankle'];
     expect(worstError(names, frames, readBackOurs(out.text))).toBeLessThan(1e-6);
     expect(worstError(names, frames, readBackThree(out.text))).toBeLessThan(1e-6);
+    // Where position channels are, the OFFSET is 0: adding and replacing readers agree (bvhRestatesOffsets).
+    const moving = parseOrThrow(out.text).joints.filter((j) => j.channels.includes('Xposition'));
+    expect(moving.map((j) => j.name)).toEqual(['knee', 'ankle']);
+    expect(moving.map((j) => j.offset)).toEqual([[0, 0, 0], [0, 0, 0]]);
     expect(writeBvh(skeleton, { frames: [frames[0]], fps: 24 }).stretchedJoints).toEqual([]);
   });
 
