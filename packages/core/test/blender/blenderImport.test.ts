@@ -7,13 +7,15 @@ import { fileURLToPath } from 'node:url';
 import { afterAll, describe, expect, it } from 'vitest';
 import { listMocapClips, readMocapClip } from '../../test-support/mocapClips.ts';
 import { closedQuad } from '../../test-support/skeletonFixtures.ts';
+import { bvhFramePositions } from '../../src/formats/bvh/bvhForwardKinematics.ts';
 import { bvhSkeletonPositions, bvhToSkeleton } from '../../src/formats/bvh/bvhToSkeleton.ts';
+import { fromBvhAxes } from '../../src/formats/bvh/bvhUpAxis.ts';
 import { parseBvh } from '../../src/formats/bvh/parseBvh.ts';
 import { writeBvh } from '../../src/formats/bvh/writeBvh.ts';
 import { figureHeight } from '../../src/formats/checkMotion.ts';
 import type { JointNaming } from '../../src/formats/jointNames.ts';
 import { writeGlb } from '../../src/formats/gltf/writeGltf.ts';
-import type { WorldPoint } from '../../src/math/vec3.ts';
+import { length, type WorldPoint } from '../../src/math/vec3.ts';
 import type { Skeleton } from '../../src/skeleton/skeleton.ts';
 
 /**
@@ -24,6 +26,7 @@ const hasBlender = spawnSync('blender', ['-b', '--factory-startup', '--version']
 if (!hasBlender) console.warn('blenderImport.test.ts: SKIPPED — no `blender` on PATH (apt-get install -y blender python3-numpy)');
 
 const script = join(dirname(fileURLToPath(import.meta.url)), 'blenderImport.py');
+const exportScript = join(dirname(fileURLToPath(import.meta.url)), 'blenderExport.py');
 const work = mkdtempSync(join(tmpdir(), 'flipbook3d-blender-'));
 afterAll(() => rmSync(work, { recursive: true, force: true }));
 
@@ -96,5 +99,47 @@ describe.skipIf(!hasBlender)('Blender 3.4 imports our BVH and glTF with the same
     const { read } = runBlender('quad', s, frames, 24);
     expect(worstError(['a', 'b', 'c', 'd'], frames, read.bvh)).toBeLessThan(1e-4);
     expect(worstError(['a', 'b', 'c', 'd'], frames, read.gltf)).toBeLessThan(1e-4);
+  });
+});
+
+describe.skipIf(!hasBlender)('Flipbook3D reads Blender 3.4’s default BVH export as the clip it came from', () => {
+  it('on a real walk clip: every joint in every frame to 1e-5 of the figure’s size, so every bone its length', () => {
+    const info = listMocapClips().find((c) => c.file === 'TMoCo__InverseKinematics/cmu_02_01_walk.bvh')!;
+    const original = parseBvh(readMocapClip(info));
+    if (!original.ok) throw new Error(original.error);
+    const out = join(work, 'walk-default-export.bvh');
+    execFileSync('blender', ['-b', '--factory-startup', '--python-exit-code', '2', '--python', exportScript, '--', info.path, out], { stdio: 'pipe', timeout: 120_000 });
+    const exported = parseBvh(readFileSync(out, 'utf8'));
+    if (!exported.ok) throw new Error(exported.error);
+    // Blender's default: position channels on every bone not connected to its parent, restating the OFFSET.
+    expect(exported.clip.restatesOffsets).toBe(true);
+    expect(exported.clip.joints.filter((j) => j.parent >= 0 && j.channels.includes('Xposition')).length).toBeGreaterThan(10);
+    expect(exported.clip.joints.map((j) => j.name)).toEqual(original.clip.joints.map((j) => j.name));
+    // Blender writes its own Z-up space, and one frame more than the clip's (the last again).
+    expect(exported.clip.frameCount).toBeGreaterThanOrEqual(original.clip.frameCount);
+    let worst = 0;
+    let size = 0;
+    for (let f = 0; f < original.clip.frameCount; f++) {
+      const ours = bvhFramePositions(exported.clip, f);
+      const theirs = bvhFramePositions(original.clip, f);
+      original.clip.joints.forEach((joint, j) => {
+        // Blender gives an End Site of OFFSET 0 0 0 a length of its own (0.1 here): not the clip's.
+        if (joint.endSite && length(joint.offset) === 0) return;
+        const p = fromBvhAxes([ours[j * 3], ours[j * 3 + 1], ours[j * 3 + 2]], 'Z');
+        size = Math.max(size, Math.hypot(theirs[j * 3], theirs[j * 3 + 1], theirs[j * 3 + 2]));
+        worst = Math.max(worst, Math.hypot(p[0] - theirs[j * 3], p[1] - theirs[j * 3 + 1], p[2] - theirs[j * 3 + 2]));
+      });
+    }
+    expect(worst / size).toBeLessThan(1e-5);
+    // The skeleton from-bvh makes, in file units: the same height and bone lengths.
+    const lengths = (clip: typeof original.clip, upAxis: 'Y' | 'Z') => {
+      const made = bvhToSkeleton(clip, { majorLimbs: true, metresPerUnit: 1, upAxis });
+      if (!made.ok) throw new Error(made.error);
+      return { height: made.mapping.figureHeight, segments: made.skeleton.segments.map((s) => s.length) };
+    };
+    const a = lengths(exported.clip, 'Z');
+    const b = lengths(original.clip, 'Y');
+    expect(a.height).toBeCloseTo(b.height, 4);
+    a.segments.forEach((l, i) => expect(l).toBeCloseTo(b.segments[i], 4));
   });
 });
