@@ -12,7 +12,8 @@ import type { BvhChannel, BvhJoint } from './parseBvh.ts';
  * tenth of the OFFSET's length (on those coordinates) of it. A file that adds holds deltas there,
  * about 0 for a limb animated by rotations alone, so a distance of about the whole OFFSET. A
  * tenth is far above Blender's 6-decimal rounding (5e-7 per value) and a stretch of a few percent
- * in a bone, and far below the OFFSET-sized gap of an adding file. Majorities over frames and over
+ * in a bone, and far below the OFFSET-sized gap of an adding file (Blender's export of CMU 01_01
+ * strays 7e-6 of an OFFSET at most, in 1201 frames). Majorities over frames and over
  * joints keep one odd frame or one translated bone from deciding. The root takes no part: a root's
  * channels are where the figure walks to, not a sign of either convention. A file with no such
  * joint (position channels on the root alone, or OFFSETs of 0 where they are, as in Flipbook3D's
@@ -21,6 +22,7 @@ import type { BvhChannel, BvhJoint } from './parseBvh.ts';
  * `values` is frame-major, `channelCount` values a frame, as in `BvhClip.values`.
  */
 export function bvhRestatesOffsets(joints: readonly BvhJoint[], values: ArrayLike<number>, frameCount: number, channelCount: number): boolean {
+  if (frameCount === 0) return false;
   let voters = 0;
   let sitting = 0;
   for (const joint of joints) {
@@ -32,7 +34,7 @@ export function bvhRestatesOffsets(joints: readonly BvhJoint[], values: ArrayLik
       if (axis !== undefined) at.push([joint.channelStart + i, joint.offset[axis]]);
     });
     const offsetLength = Math.hypot(...at.map(([, o]) => o));
-    if (!(offsetLength > 0) || frameCount === 0) continue;
+    if (!(offsetLength > 0)) continue;
     const tolerance = 0.1 * offsetLength;
     let frames = 0;
     for (let f = 0; f < frameCount; f++) {
