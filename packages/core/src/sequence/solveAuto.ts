@@ -41,7 +41,8 @@ export interface AutoOptions {
   /**
    * An earlier result for the same drawings and the segments whose constraints changed since (an
    * animator's flip or pin): only those segments and what hangs off them are solved again, the
-   * rest is taken from `result` — what makes a flip in the app re-solve at once. Ignored where a
+   * rest is taken from `result` (and its exemplar match, where the roots stayed) — what makes a
+   * flip in the app re-solve at once. Ignored where a
    * part's root is free (neither pinned nor plane-locked in every frame) on an exact drawing: its
    * start fits each frame with the animator's flips, so everything is solved again.
    */
