@@ -9,6 +9,8 @@ import { listMocapClips, readMocapClip } from '../../test-support/mocapClips.ts'
 import { closedQuad } from '../../test-support/skeletonFixtures.ts';
 import { bvhFramePositions } from '../../src/formats/bvh/bvhForwardKinematics.ts';
 import { bvhSkeletonPositions, bvhToSkeleton } from '../../src/formats/bvh/bvhToSkeleton.ts';
+import { bvhToScene } from '../../src/formats/bvh/bvhToScene.ts';
+import { sceneMotion } from '../../src/document/sceneMotion.ts';
 import { fromBvhAxes } from '../../src/formats/bvh/bvhUpAxis.ts';
 import { parseBvh } from '../../src/formats/bvh/parseBvh.ts';
 import { writeBvh } from '../../src/formats/bvh/writeBvh.ts';
@@ -27,6 +29,7 @@ if (!hasBlender) console.warn('blenderImport.test.ts: SKIPPED — no `blender` o
 
 const script = join(dirname(fileURLToPath(import.meta.url)), 'blenderImport.py');
 const exportScript = join(dirname(fileURLToPath(import.meta.url)), 'blenderExport.py');
+const rigsScript = join(dirname(fileURLToPath(import.meta.url)), 'blenderRigs.py');
 const work = mkdtempSync(join(tmpdir(), 'flipbook3d-blender-'));
 afterAll(() => rmSync(work, { recursive: true, force: true }));
 
@@ -141,5 +144,48 @@ describe.skipIf(!hasBlender)('Flipbook3D reads Blender 3.4’s default BVH expor
     const b = lengths(original.clip, 'Y');
     expect(a.height).toBeCloseTo(b.height, 4);
     a.segments.forEach((l, i) => expect(l).toBeCloseTo(b.segments[i], 4));
+  });
+});
+
+describe.skipIf(!hasBlender)('Flipbook3D reads Blender 3.4’s default BVH export of rigs unlike the CMU clips as Blender poses them', () => {
+  // Made once: blenderRigs.py says what each rig is.
+  let made = false;
+  const rig = (name: string) => {
+    if (!made) execFileSync('blender', ['-b', '--factory-startup', '--python-exit-code', '2', '--python', rigsScript, '--', work], { stdio: 'pipe', timeout: 120_000 });
+    made = true;
+    const posed = JSON.parse(readFileSync(join(work, `${name}.json`), 'utf8')) as { frames: Record<string, { head: WorldPoint; tail: WorldPoint }>[] };
+    return { text: readFileSync(join(work, `${name}.bvh`), 'utf8'), posed };
+  };
+
+  it.each([
+    // Only the root has position channels: read by adding, the figure floated its rest height (1 m).
+    ['connected'],
+    // The hips' channels walk 2 m over a root bone on the floor: read by adding, the hips stood 2 m up.
+    ['root-walks-hips'],
+    // A bone whose head sits on the hips' head gets channels holding 0: from-bvh refused the file.
+    ['twist-bone'],
+  ])('%s: every point of every frame to 1e-5 m, through from-bvh’s scene', (name) => {
+    const { text, posed } = rig(name);
+    const made = bvhToScene(text, { upAxis: 'Z', names: 'bvh', metresPerUnit: 1, step: 1, skeleton: 'full' });
+    if (!made.ok) throw new Error(made.error);
+    const motion = sceneMotion(made.value.document);
+    if (!motion.ok) throw new Error(motion.error);
+    const { skeleton, frames } = motion.value;
+    expect(frames.length).toBe(posed.frames.length);
+    let worst = 0;
+    let compared = 0;
+    frames.forEach((points, f) => {
+      skeleton.joints.forEach((joint, j) => {
+        // An End Site is named after its bone and stands at the bone's tail.
+        const end = joint.name.endsWith('_End');
+        const bone = posed.frames[f][end ? joint.name.slice(0, -'_End'.length) : joint.name];
+        if (!bone) return;
+        const want = fromBvhAxes(end ? bone.tail : bone.head, 'Z');
+        worst = Math.max(worst, Math.hypot(points[j][0] - want[0], points[j][1] - want[1], points[j][2] - want[2]));
+        compared++;
+      });
+    });
+    expect(compared).toBeGreaterThan(10 * frames.length);
+    expect(worst).toBeLessThan(1e-5);
   });
 });

@@ -160,9 +160,9 @@ describe('bvhPosePositions agrees with three.js BVHLoader', () => {
 });
 
 describe('bvhPosePositions agrees with three.js BVHLoader on odd channel layouts', () => {
-  // These files add (three.js's reading) unless both b and c sat on their OFFSETs (bvhRestatesOffsets):
-  // b's Yposition within 0.2 of -2 (chance 0.4/800 = 5e-4 a frame), c's (X, Z) within 0.1 of (0, 1)
-  // (0.0314/800² = 5e-8), so below 3e-11 a frame, 1e-8 over the 60 runs; and the seed is fixed.
+  // three.js adds; so do we, but for a file that restates its OFFSETs (bvhRestatesOffsets), which
+  // random values make now and then (the root's Yposition within a tenth of its 105.2, 2.6% of
+  // draws): those are left out here, and tested in bvhRestatesOffsets.test.ts.
   it('with position channels on a child joint, mixed in among rotations, in every rotation order', () => {
     const orders = ['Xrotation Yrotation Zrotation', 'Xrotation Zrotation Yrotation', 'Yrotation Xrotation Zrotation', 'Yrotation Zrotation Xrotation', 'Zrotation Xrotation Yrotation', 'Zrotation Yrotation Xrotation'];
     const value = fc.double({ min: -400, max: 400, noNaN: true });
@@ -195,6 +195,7 @@ Frame Time: 0.1
 ${frames.map((f) => f.join(' ')).join('\n')}
 `;
         const clip = parse(text);
+        fc.pre(!clip.restatesOffsets);
         const reference = threePositions(text, frames.map((_, i) => i));
         frames.forEach((_, f) => {
           const ours = bvhFramePositions(clip, f);

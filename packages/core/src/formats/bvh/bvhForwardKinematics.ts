@@ -10,7 +10,7 @@ import type { BvhClip } from './parseBvh.ts';
  * axes), angles in degrees. World transform = parent world · local.
  *
  * T is the OFFSET with the position channels ADDED to it (as three.js's BVHLoader does), except
- * in a file that restates its OFFSETs ({@link BvhClip.restatesOffsets}: Blender's default export,
+ * in a file that restates its OFFSETs ({@link BvhClip.restatesOffsets}: Blender's exports,
  * whose channels hold OFFSET + pose translation), where each position channel REPLACES the OFFSET
  * coordinate it names, the root's included (as Blender's importer does). Adding is the default
  * because the two readings differ only where an OFFSET is non-zero, and there the shared clips

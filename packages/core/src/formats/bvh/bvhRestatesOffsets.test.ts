@@ -62,8 +62,11 @@ Frame Time: 0.1
 ${frame}
 `;
 
-  it('adds when no joint but the root has position channels, even with the root on its OFFSET', () => {
-    expect(parse(text('Yposition', 'Zrotation', '0 2 0', '1 0')).restatesOffsets).toBe(false);
+  it('reads the root alone: on its OFFSET it restates (Blender with every bone connected), near 0 it adds (iClone)', () => {
+    expect(parse(text('Yposition', 'Zrotation', '0 2 0', '1.05 0')).restatesOffsets).toBe(true);
+    expect(parse(text('Yposition', 'Zrotation', '0 2 0', '0.08 0')).restatesOffsets).toBe(false);
+    // Travelling half way between the two says nothing: it adds, the usual reading.
+    expect(parse(text('Yposition', 'Zrotation', '0 2 0', '0.5 0')).restatesOffsets).toBe(false);
   });
 
   it('adds when the joint with position channels has an OFFSET of 0 on their coordinates', () => {
@@ -83,8 +86,27 @@ ${frame}
     expect(Array.from(bvhOffsetPositions(clip))).toEqual([0, 1, 0, 3, 3, 0, 3, 4, 0]);
   });
 
-  it('adds when the channel is just over a tenth of the OFFSET away', () => {
-    expect(parse(text('Yposition', 'Yposition', '3 2 0', '1 2.21')).restatesOffsets).toBe(false);
+  it('counts a channel as on its OFFSET coordinate within a tenth of it, and as no vote just beyond', () => {
+    expect(parse(text('', 'Yposition', '3 2 0', '2.19')).restatesOffsets).toBe(true);
+    expect(parse(text('', 'Yposition', '3 2 0', '2.21')).restatesOffsets).toBe(false);
+    // A coordinate under a tenth of the OFFSET's length does not vote: here y is 0.1 of 3.
+    expect(parse(text('', 'Yposition', '30 2 0', '2')).restatesOffsets).toBe(false);
+  });
+
+  it('weighs the channels, so that a bone moved off its OFFSET does not outvote the still ones', () => {
+    // b sits on its OFFSET in x and z, moves 0.5 in y (no vote); the root's y sits near 0 (a vote to add).
+    const moved = `HIERARCHY
+ROOT a { OFFSET 0 1 0 CHANNELS 1 Yposition
+  JOINT b { OFFSET 2 1 -2 CHANNELS 3 Xposition Yposition Zposition
+    End Site { OFFSET 0 1 0 } } }
+MOTION
+Frames: 3
+Frame Time: 0.1
+0.02 2 1.5 -2
+0.03 2.01 1.6 -2
+0.01 1.99 1.5 -1.98
+`;
+    expect(parse(moved).restatesOffsets).toBe(true);
   });
 });
 

@@ -1,51 +1,47 @@
+import { selectKth } from '../../math/selectKth.ts';
 import type { BvhChannel, BvhJoint } from './parseBvh.ts';
 
 /**
  * Whether a clip's position channels restate its OFFSETs (Blender's convention: a channel holds
  * the joint's whole local coordinate, OFFSET included) rather than move the joint from its OFFSET
- * (three.js's convention, and most capture software's). Blender 3.4's exporter, by default, gives
- * every bone not connected to its parent position channels and writes OFFSET + pose translation
- * in them; read by adding, such a file's limbs come out twice their length.
+ * (three.js's convention, and most capture software's). Blender 3.4's exporter writes OFFSET +
+ * pose translation in every position channel it writes: the root's always, and by default those
+ * of every bone not connected to its parent. Read by adding, such a file's root stands on its
+ * rest height again (a figure whose hips rest 1 m up floats 1 m) and its unconnected limbs come
+ * out twice their length.
  *
- * The file restates when most non-root joints that have position channels and a non-zero OFFSET
- * on those channels' coordinates sit on that OFFSET: in most frames, the channels are within a
- * tenth of the OFFSET's length (on those coordinates) of it. A file that adds holds deltas there,
- * about 0 for a limb animated by rotations alone, so a distance of about the whole OFFSET. A
- * tenth is far above Blender's 6-decimal rounding (5e-7 per value) and a stretch of a few percent
- * in a bone, and far below the OFFSET-sized gap of an adding file (Blender's export of CMU 01_01
- * strays 7e-6 of an OFFSET at most, in 1201 frames). Majorities over frames and over
- * joints keep one odd frame or one translated bone from deciding. The root takes no part: a root's
- * channels are where the figure walks to, not a sign of either convention. A file with no such
- * joint (position channels on the root alone, or OFFSETs of 0 where they are, as in Flipbook3D's
- * own export) adds.
+ * Decided by votes, one per position channel whose OFFSET coordinate O is non-zero, of every joint
+ * the root included. With m the channel's median over the frames: a channel within a tenth of |O|
+ * of O restates, one within a tenth of |O| of 0 adds, any other (a coordinate that travels, as a
+ * walk's does) does not vote. The file restates when restating votes outnumber adding ones. A
+ * coordinate whose |O| is under a tenth of its joint's OFFSET length does not vote: rounding there
+ * (Blender writes 6 decimals) would look like either. The median holds a bone that moves now and
+ * then on its OFFSET; a tenth of |O| is far above rounding, and far below the |O| that
+ * separates the two readings. Votes per coordinate, not per joint, so that a hips bone that walks
+ * over the floor still votes with its height. The iClone CC_Base_Hip roots (OFFSET 0 105.2 0, a
+ * Yposition near 0–10) vote to add; no shared clip restates. A file with no vote adds.
  *
  * `values` is frame-major, `channelCount` values a frame, as in `BvhClip.values`.
  */
 export function bvhRestatesOffsets(joints: readonly BvhJoint[], values: ArrayLike<number>, frameCount: number, channelCount: number): boolean {
-  if (frameCount === 0) return false;
-  let voters = 0;
-  let sitting = 0;
+  let restating = 0;
+  let adding = 0;
+  const series = new Float64Array(frameCount);
   for (const joint of joints) {
-    if (joint.parent < 0) continue;
-    // Index within a frame and OFFSET coordinate of each position channel.
-    const at: [number, number][] = [];
-    joint.channels.forEach((c, i) => {
-      const axis = POSITION_AXIS[c];
-      if (axis !== undefined) at.push([joint.channelStart + i, joint.offset[axis]]);
+    const size = Math.hypot(...joint.offset);
+    joint.channels.forEach((channel, i) => {
+      const axis = POSITION_AXIS[channel];
+      if (axis === undefined || frameCount === 0) return;
+      const o = joint.offset[axis];
+      if (o === 0 || Math.abs(o) < 0.1 * size) return;
+      for (let f = 0; f < frameCount; f++) series[f] = values[f * channelCount + joint.channelStart + i];
+      const m = selectKth(series, frameCount >> 1);
+      const tolerance = 0.1 * Math.abs(o);
+      if (Math.abs(m - o) <= tolerance) restating++;
+      else if (Math.abs(m) <= tolerance) adding++;
     });
-    const offsetLength = Math.hypot(...at.map(([, o]) => o));
-    if (!(offsetLength > 0)) continue;
-    const tolerance = 0.1 * offsetLength;
-    let frames = 0;
-    for (let f = 0; f < frameCount; f++) {
-      let squared = 0;
-      for (const [c, o] of at) squared += (values[f * channelCount + c] - o) ** 2;
-      if (squared < tolerance * tolerance) frames++;
-    }
-    voters++;
-    if (2 * frames > frameCount) sitting++;
   }
-  return 2 * sitting > voters;
+  return restating > adding;
 }
 
 const POSITION_AXIS: Partial<Record<BvhChannel, 0 | 1 | 2>> = { Xposition: 0, Yposition: 1, Zposition: 2 };

@@ -4,7 +4,7 @@ import { makeSkeleton, type JointId, type Skeleton } from '../../skeleton/skelet
 import { BIPED_JOINTS, BIPED_SEGMENTS, type BipedJoint } from './bipedJoints.ts';
 import { BVH_BIPED_PRESETS, FLIPBOOK3D_FAMILY } from './bvhBipedPresets.ts';
 import { BVH_UP_AXES, fromBvhAxes, type BvhUpAxis } from './bvhUpAxis.ts';
-import { bvhFramePositions, bvhOffsetPositions, bvhPosePositions } from './bvhForwardKinematics.ts';
+import { bvhClipPositions, bvhFramePositions, bvhOffsetPositions, bvhPosePositions, bvhPositionAt, type BvhPositions } from './bvhForwardKinematics.ts';
 import type { BvhClip } from './parseBvh.ts';
 
 /** Options for {@link bvhToSkeleton}; every field has a default in {@link BVH_SKELETON_DEFAULTS}. */
@@ -235,7 +235,9 @@ function chainLength(clip: BvhClip, a: number, b: number, offsets: Float64Array)
 
 /**
  * For each BVH joint, the joint whose point it shares: its own index, or (for a child at zero
- * distance from its parent, without position channels that could move it) the parent's.
+ * distance from its parent, in every frame where position channels could move it) the parent's.
+ * Blender's default export gives every bone not connected to its parent position channels, one
+ * whose head sits on its parent's (a twist bone) too: they hold 0 throughout.
  */
 function zeroLengthRepresentatives(clip: BvhClip, zeroLength: number): number[] {
   const joints = clip.joints;
@@ -247,10 +249,16 @@ function zeroLengthRepresentatives(clip: BvhClip, zeroLength: number): number[] 
     size = Math.max(size, reach[i]);
   });
   const eps = zeroLength * size;
+  let positions: BvhPositions | undefined;
+  const staysOnParent = (i: number, parent: number): boolean => {
+    positions ??= bvhClipPositions(clip);
+    for (let f = 0; f < clip.frameCount; f++) if (distance(bvhPositionAt(positions, f, i), bvhPositionAt(positions, f, parent)) > eps) return false;
+    return true;
+  };
   const rep: number[] = [];
   joints.forEach((j, i) => {
     const moves = j.channels.some((c) => c.endsWith('position'));
-    rep.push(j.parent >= 0 && !moves && length(j.offset) <= eps ? rep[j.parent] : i);
+    rep.push(j.parent >= 0 && length(j.offset) <= eps && (!moves || staysOnParent(i, j.parent)) ? rep[j.parent] : i);
   });
   return rep;
 }
