@@ -107,7 +107,27 @@ describe.concurrent('flipbook3d from-bvh', () => {
     expect(await run(['from-bvh', jump.path, '-o', jump.path])).toEqual({ code: 2, stdout: '', stderr: `flipbook3d from-bvh: ${jump.path}: that is the input file; writing it would destroy it (choose another output)\n` });
   });
 
+  it("reads Blender's export as Blender writes it and says so; --positions add reads it the other way", async () => {
+    // Blender 3.4's default export of this very clip (3 frames; core's fixtures/README.md).
+    const blender = fileURLToPath(new URL('../../core/src/formats/bvh/fixtures/blender-3.4-default-export.bvh', import.meta.url));
+    const read = async (...args: string[]) => {
+      const out = path('flipbook3d');
+      const r = await run(['from-bvh', blender, '-o', out, '--up', 'Z', '--step', '1', '--metres-per-unit', '1', ...args]);
+      expect(r.code).toBe(0);
+      const m = sceneMotion(load(out));
+      if (!m.ok) throw new Error(m.error);
+      return { stderr: r.stderr, limbs: m.value.skeleton.segments.reduce((sum, seg) => sum + seg.length, 0) };
+    };
+    const [auto, added, replaced] = await Promise.all([read(), read('--positions', 'add'), read('--positions', 'replace')]);
+    expect(auto.stderr).toContain('; position channels replace the OFFSETs, as Blender writes them (--positions add reads them the other way)\n');
+    expect(added.stderr).not.toContain('position channels');
+    expect(replaced).toEqual(auto);
+    // Added, the limbs of every bone Blender did not connect to its parent come out twice as long.
+    expect(added.limbs / auto.limbs).toBeGreaterThan(1.3);
+  });
+
   it.each([
+    [['--positions', 'both'], '--positions: expected auto, add, replace, got "both"'],
     [['--step', '0'], '--step: expected a whole number from 1 to 1000000000, got "0"'],
     [['--view', 'top'], '--view: expected front, side, got "top"'],
     [['--up', 'X'], '--up: expected Y, Z, got "X"'],

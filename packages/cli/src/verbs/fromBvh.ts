@@ -1,4 +1,4 @@
-import { BVH_UP_AXES, bvhToScene, plural, serializeDocument } from '@flipbook3d/core';
+import { BVH_UP_AXES, bvhToScene, plural, POSITION_READINGS, serializeDocument } from '@flipbook3d/core';
 import { choiceOption, numberOption, oneInput, outputOption } from '../options.ts';
 import { progressReporter } from '../progress.ts';
 import { inputName, readInput } from '../readInput.ts';
@@ -30,6 +30,9 @@ Options:
                           size); export --unit-scale 100 (centimetres) is --metres-per-unit 0.01
   --up Y|Z                the file's up axis, as export --up writes it (default Y); a Z-up
                           file is turned to the scene's Y up
+  --positions auto|add|replace
+                          position channels added to the OFFSET (three.js) or replacing it
+                          (Blender); default auto: replace where most sit on their OFFSET
   -h, --help              show this help
 
 Progress goes to standard error.
@@ -57,6 +60,7 @@ export const fromBvhVerb: Verb = {
     seed: { type: 'string' },
     'metres-per-unit': { type: 'string' },
     up: { type: 'string' },
+    positions: { type: 'string' },
   },
   async run({ positionals, values }) {
     const input = oneInput(positionals, 'from-bvh', 'BVH file');
@@ -74,6 +78,7 @@ export const fromBvhVerb: Verb = {
       view: choiceOption(values, 'view', ['front', 'side'] as const),
       metresPerUnit: numberOption(values, 'metres-per-unit', 1e-9, 1e9),
       upAxis: choiceOption(values, 'up', BVH_UP_AXES),
+      positionChannels: choiceOption(values, 'positions', POSITION_READINGS),
       flipbook: { ...(hold !== undefined ? { hold } : {}), ...(seed !== undefined ? { seed } : {}) },
       name: input === '-' ? 'Motion capture' : input.replace(/^.*[\\/]/, '').replace(/\.bvh$/i, ''),
       onProgress: progressReporter('from-bvh'),
@@ -84,10 +89,11 @@ export const fromBvhVerb: Verb = {
     await checkOutputs([output], [input]);
     const result = bvhToScene(await readInput(input), given);
     if (!result.ok) throw new CliError(`${where}: ${result.error}`);
-    const { document, majorLimbs, family, captureFrames } = result.value;
+    const { document, majorLimbs, family, captureFrames, positionsReplace } = result.value;
     process.stderr.write(
       `${plural(document.frames.length, 'drawing')} at ${+document.scene.fps.toFixed(3)} fps from capture frames ${captureFrames[0]}-${captureFrames[captureFrames.length - 1]}; ` +
-        `${document.scene.skeleton.points.length}-point ${majorLimbs ? 'biped' : 'skeleton'}${family ? ` (${family} rig)` : ''}\n`,
+        `${document.scene.skeleton.points.length}-point ${majorLimbs ? 'biped' : 'skeleton'}${family ? ` (${family} rig)` : ''}` +
+        `${positionsReplace ? "; position channels replace the OFFSETs, as Blender writes them (--positions add reads them the other way)" : ''}\n`,
     );
     await writeOutputs([{ path: output, chunks: [serializeDocument(document)] }], [input]);
   },

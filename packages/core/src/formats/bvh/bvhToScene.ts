@@ -25,6 +25,11 @@ export interface BvhSceneOptions {
   metresPerUnit: number | 'guess';
   /** The file's up axis (as {@link exportScene}'s `upAxis` writes it); the scene is +Y up. */
   upAxis: BvhUpAxis;
+  /**
+   * How position channels are read: added to the OFFSET (three.js), replacing it (Blender), or
+   * `'auto'`, as the file looks ({@link bvhRestatesOffsets}).
+   */
+  positionChannels: 'auto' | 'add' | 'replace';
   /** The real capture rate, frames per second; default from the file's Frame Time (wrong in some files). */
   captureFps: number | undefined;
   /** Capture frames per drawing; default so the flipbook plays in real time at about 24 drawings per second. */
@@ -59,6 +64,7 @@ export const BVH_SCENE_DEFAULTS: BvhSceneOptions = {
   endSites: true,
   metresPerUnit: 'guess',
   upAxis: 'Y',
+  positionChannels: 'auto',
   captureFps: undefined,
   step: undefined,
   firstFrame: 0,
@@ -84,6 +90,8 @@ export interface BvhScene {
   /** Capture frame of each drawing. */
   captureFrames: number[];
   captureFps: number;
+  /** Whether position channels replaced the OFFSETs (Blender's reading) rather than adding to them. */
+  positionsReplace: boolean;
 }
 
 /** The scene, or why the clip could not become one (a sentence naming the field or line). */
@@ -101,7 +109,8 @@ export function bvhToScene(text: string, options: Partial<BvhSceneOptions> = {})
   const o = { ...BVH_SCENE_DEFAULTS, ...options };
   const parsed = parseBvh(text, o.parse);
   if (!parsed.ok) return parsed;
-  const clip = parsed.clip;
+  if (!POSITION_READINGS.includes(o.positionChannels)) return { ok: false, error: `positionChannels: expected ${POSITION_READINGS.join(', ')}, got ${JSON.stringify(o.positionChannels)}` };
+  const clip = o.positionChannels === 'auto' ? parsed.clip : { ...parsed.clip, restatesOffsets: o.positionChannels === 'replace' };
   if (clip.frameCount === 0) return { ok: false, error: 'the file has no motion frames' };
   // Frame Time is usually written rounded (0.008333 for 120 fps): a rate within 0.01 of a whole number is that number.
   const headerFps = 1 / clip.frameTime;
@@ -174,8 +183,11 @@ export function bvhToScene(text: string, options: Partial<BvhSceneOptions> = {})
   });
   const built = builtDocument({ name: o.name, fps, camera, grid, skeleton: docSkeleton, poses, frames });
   if (!built.ok) return built;
-  return { ok: true, value: { document: built.document, family: mapping.family, majorLimbs, captureFrames, captureFps } };
+  return { ok: true, value: { document: built.document, family: mapping.family, majorLimbs, captureFrames, captureFps, positionsReplace: clip.restatesOffsets } };
 }
+
+/** The readings of {@link BvhSceneOptions.positionChannels}. */
+export const POSITION_READINGS = ['auto', 'add', 'replace'] as const;
 
 /** Bounding box of every point of every frame. */
 function bounds(frames: readonly WorldPoint[][]): { lo: WorldPoint; hi: WorldPoint } {
