@@ -1,5 +1,5 @@
 import { z } from 'zod';
-import { damagedMessage, loadDocument } from './loadDocument.ts';
+import { loadDocument } from './loadDocument.ts';
 import { rigidGroupSchema, type DocumentCamera, type DocumentPose, type DocumentSkeleton, type Frame, type Grid, type ProjectDocument } from './schema.ts';
 
 /** The pose fields an importer fills; later versions' extra pose fields take their defaults. */
@@ -15,6 +15,9 @@ export interface BuiltScene {
   poses: Record<string, BuiltPose>;
   frames: Frame[];
 }
+
+/** Why an importer's scene was refused: the input, not a saved project, is what the user has. */
+const invalidScene = (path: string, detail: string): string => `the scene made from it would be invalid: ${path}: ${detail}`;
 
 /**
  * A current-version document from an importer's scene. The scene is written as a version-3
@@ -33,13 +36,13 @@ export function builtDocument(scene: BuiltScene): { ok: true; document: ProjectD
     reference: null,
     frames: scene.frames,
   });
-  if (!loaded.ok) return { ok: false, error: loaded.error.message };
+  if (!loaded.ok) return { ok: false, error: loaded.error.path !== undefined && loaded.error.detail !== undefined ? invalidScene(loaded.error.path, loaded.error.detail) : loaded.error.message };
   const groups = scene.skeleton.rigidGroups;
   if (!groups?.length) return { ok: true, document: loaded.document };
   const checked = z.array(rigidGroupSchema).safeParse(groups);
   if (!checked.success) {
     const issue = checked.error.issues[0];
-    return { ok: false, error: damagedMessage(['scene', 'skeleton', 'rigidGroups', ...issue.path].join('.'), issue.message) };
+    return { ok: false, error: invalidScene(['scene', 'skeleton', 'rigidGroups', ...issue.path].join('.'), issue.message) };
   }
   const doc = loaded.document;
   return { ok: true, document: { ...doc, scene: { ...doc.scene, skeleton: { ...doc.scene.skeleton, rigidGroups: checked.data } } } };

@@ -8,6 +8,8 @@ export interface DocumentError {
   message: string;
   /** For `invalid`: the dotted path of the first problem, e.g. `frames.3.layers.rough.strokes.0.points`. */
   path?: string;
+  /** For `invalid`: what is wrong there, without the path. */
+  detail?: string;
 }
 
 /** The outcome of loading: a current-version document (with the migrations applied), or why not. */
@@ -76,7 +78,7 @@ export function loadDocument(value: unknown, migrations: readonly Migration[] = 
 export const damagedMessage = (path: string, detail: string): string => `The project is damaged: ${path}: ${detail}.`;
 
 function invalid(path: string, detail: string): LoadResult {
-  return { ok: false, error: { kind: 'invalid', path, message: damagedMessage(path, detail) } };
+  return { ok: false, error: { kind: 'invalid', path, detail, message: damagedMessage(path, detail) } };
 }
 
 function fromIssues(issues: z.core.$ZodIssue[], version: number): LoadResult {

@@ -136,6 +136,25 @@ describe('bvhToScene', () => {
     expect(standAt([], [5, 5, 5])).toEqual([0, 0, 0]);
   });
 
+  it('names the joint that starts on its parent and moves off it, and takes a first frame where it is off', () => {
+    const text = `HIERARCHY
+ROOT a { OFFSET 0 0 0 CHANNELS 3 Zrotation Xrotation Yrotation
+  JOINT b { OFFSET 0 0 0 CHANNELS 4 Xposition Yposition Zposition Zrotation
+    JOINT c { OFFSET 0 2 0 CHANNELS 3 Zrotation Xrotation Yrotation
+      End Site { OFFSET 0 1 0 } } } }
+MOTION
+Frames: 2
+Frame Time: 0.1
+0 0 0 0 0 0 10 0 0 0
+0 0 0 0.5 0 0 20 0 0 0
+`;
+    expect(bvhToScene(text, { metresPerUnit: 1 })).toEqual({
+      ok: false,
+      error: 'joint "b" starts where "a" is (capture frame 0) and moves off it later: a segment needs its length in the first frame used (choose another with firstFrame)',
+    });
+    expect(bvhToScene(text, { metresPerUnit: 1, firstFrame: 1 }).ok).toBe(true);
+  });
+
   it('never throws on damaged files: truncated anywhere or with garbage spliced in, it makes a valid scene or says why (seeded)', () => {
     // The jump's rig with its first 30 frames: a real hierarchy, quick to convert.
     const [head, motion] = jumpText.split(/^MOTION\s*$/m);

@@ -2,8 +2,9 @@ import { cameraFrame, cameraProblem, projectPoint } from '../../camera/camera.ts
 import { skeletonToDocument } from '../../document/documentSkeleton.ts';
 import { FLIPBOOK_DEFAULTS, flipbookFromMotion, type FlipbookOptions } from '../../document/flipbookFromMotion.ts';
 import { builtDocument, type BuiltPose } from '../../document/builtDocument.ts';
+import { MIN_SEGMENT_LENGTH } from '../../document/sceneProblems.ts';
 import type { DocumentCamera, DocumentPose, Grid, ProjectDocument } from '../../document/schema.ts';
-import type { WorldPoint } from '../../math/vec3.ts';
+import { distance, type WorldPoint } from '../../math/vec3.ts';
 import { flipOf } from '../../solve/convertLine.ts';
 import { figureHeight } from '../checkMotion.ts';
 import { bvhSkeletonPositions, bvhToSkeleton } from './bvhToSkeleton.ts';
@@ -157,6 +158,12 @@ export function bvhToScene(text: string, options: Partial<BvhSceneOptions> = {})
   const [ox, oy, oz] = o.offset;
   if (![ox, oy, oz].every(Number.isFinite)) return { ok: false, error: `offset: expected three finite numbers, got ${JSON.stringify(o.offset)}` };
   const world = captureFrames.map((f) => bvhSkeletonPositions(clip, mapping, f).map((p): WorldPoint => [round(p[0] + ox), round(p[1] + oy), round(p[2] + oz)]));
+  // A joint that position channels move off the point it starts on has no length to keep.
+  const collapsed = skeleton.segments.find((seg) => !(distance(world[0][seg.a], world[0][seg.b]) >= MIN_SEGMENT_LENGTH));
+  if (collapsed) {
+    const [a, b] = [skeleton.joints[collapsed.a].name, skeleton.joints[collapsed.b].name];
+    return { ok: false, error: `joint "${b}" starts where "${a}" is (capture frame ${captureFrames[0]}) and moves off it later: a segment needs its length in the first frame used (choose another with firstFrame)` };
+  }
   const camera = o.camera ?? fitCamera(world, o.view);
   const grid = fitGrid(world, o.view);
   const frames = flipbookFromMotion(skeleton, world, camera, { ...o.flipbook, hold });
