@@ -170,4 +170,32 @@ describe('the editor\'s controls in Chromium, as an animator meets them in the f
     const doc = await documentOf(page);
     expect([doc.name, doc.frames.length]).toEqual(['Jump (demo)', 19]);
   });
+
+  it('sets the exposure of the drawing it was typed on when the frame changes before it is committed, then shows the new drawing\'s', async () => {
+    const { page } = app;
+    await page.evaluate(() => window.__flipbook3d!.app.session.set({ frame: 0 }));
+    const field = page.locator('.side-panel label.field', { hasText: 'Exposure' }).locator('input');
+    const holds = async () => (await documentOf(page)).frames.slice(0, 4).map((f) => f.hold);
+    const [h0, h1, h2, h3] = await holds();
+    // The strip takes the frame on the press, before the field is let go and commits: the
+    // exposure typed for drawing 1 used to go to drawing 3.
+    await field.fill(String(h0 + 1));
+    await page.locator('.strip-cell').nth(2).click();
+    expect(await holds()).toEqual([h0 + 1, h1, h2, h3]);
+    expect(await field.inputValue()).toBe(String(h2));
+    // Committed with Enter, which keeps the focus, then typed again after a flip to the next
+    // drawing (as the → key does when no field has the focus): each drawing gets its own.
+    await field.fill(String(h2 + 2));
+    await field.press('Enter');
+    await page.evaluate(() => {
+      const { player } = window.__flipbook3d!.app;
+      player.startScan(1);
+      player.stopScan();
+    });
+    expect(await field.evaluate((el) => el === document.activeElement)).toBe(true);
+    expect(await field.inputValue()).toBe(String(h3));
+    await field.fill(String(h3 + 3));
+    await field.press('Enter');
+    expect(await holds()).toEqual([h0 + 1, h1, h2 + 2, h3 + 3]);
+  });
 });

@@ -2,7 +2,7 @@
 import { crc32, deflateSync } from 'node:zlib';
 import { unzipSync } from 'fflate';
 import { describe, expect, it } from 'vitest';
-import { screenLength, type ProjectDocument, type WorldPoint } from '@flipbook3d/core';
+import { drawingStart, screenLength, type ProjectDocument, type WorldPoint } from '@flipbook3d/core';
 import { webmInfo } from '../src/render/webmInfo.ts';
 import { screenshotPixels, settle, useApp } from './browser.ts';
 import { documentOf } from './sheet.ts';
@@ -146,6 +146,52 @@ describe('costume', () => {
     const track = (await documentOf(page)).scene.objects.find((o) => o.id === id)!.tracks.position;
     expect(track.map((k) => k.value[1])).toEqual([expect.any(Number), 2]);
     expect(await page.locator('input[data-field="position.1"]').evaluate((el) => el === document.activeElement)).toBe(true);
+  });
+
+  it('commits a field typed in before a frame change to the frame it was typed on, then shows and edits the frame on screen', async () => {
+    const { page } = app;
+    const id = await keyedSphere();
+    const doc = await documentOf(page);
+    const start = (i: number) => drawingStart(doc, i);
+    const ys = async () => (await documentOf(page)).scene.objects.find((o) => o.id === id)!.tracks.position.map((k) => [k.time, k.value[1]]);
+    const y = page.locator('input[data-field="position.1"]');
+    const focused = () => y.evaluate((el) => el === document.activeElement);
+    const label = page.locator('.costume-editor .small-print');
+
+    // Typed on drawing 1, not yet committed, then drawing 3 clicked on the strip: the strip takes
+    // the frame on the press, before the field is let go. The editor used to stay on drawing 1,
+    // so its key button then deleted drawing 1's key instead of keying drawing 3.
+    await y.fill('1');
+    await page.locator('.strip-cell').nth(2).click();
+    expect(await ys()).toEqual([[start(0), 1]]);
+    expect(await label.textContent()).toBe(`Keys at screen frame ${start(2)}:`);
+    await page.locator('[data-key=position]').click();
+    expect(await ys()).toEqual([[start(0), 1], [start(2), 1]]);
+
+    // Committed with Enter (the field keeps the focus), then the flip to the next drawing, as the
+    // → key does when no field has the focus (the key itself is the field's while it has it):
+    // what is typed next keys the drawing on screen, not the one before.
+    await enter('position.1', '3');
+    const flip = () => page.evaluate(() => {
+      const { player } = window.__flipbook3d!.app;
+      player.startScan(1);
+      player.stopScan();
+    });
+    await flip();
+    expect(await page.evaluate(() => window.__flipbook3d!.app.session.state.frame)).toBe(3);
+    expect(await focused()).toBe(true);
+    expect(await label.textContent()).toBe(`Keys at screen frame ${start(3)}:`);
+    expect(await y.inputValue()).toBe('3');
+    await enter('position.1', '5');
+    expect(await ys()).toEqual([[start(0), 1], [start(2), 3], [start(3), 5]]);
+
+    // Typed and not committed when the frame changes: committed to its drawing, not lost.
+    await y.fill('7');
+    await flip();
+    expect(await ys()).toEqual([[start(0), 1], [start(2), 3], [start(3), 7]]);
+    expect(await focused()).toBe(true);
+    expect(await label.textContent()).toBe(`Keys at screen frame ${start(4)}:`);
+    expect(await y.inputValue()).toBe('7');
   });
 
   it('drags a key on the curves: it stays under the pointer even as the highest value, and never past the shot\'s end', async () => {

@@ -19,6 +19,7 @@ import {
 import type { DocumentStore } from '../state/DocumentStore.ts';
 import type { Session } from '../state/Session.ts';
 import { h } from '../ui/dom.ts';
+import { showFrameUnderFocus } from '../ui/showFrameUnderFocus.ts';
 import type { CostumeSession, CostumeSessionState } from './CostumeSession.ts';
 import { editChannel } from './channelEdits.ts';
 import { NEW_OBJECT_KINDS, type NewObjectKind } from './newObjects.ts';
@@ -99,7 +100,9 @@ export class CostumePanel {
       this.body,
     );
     store.subscribe(() => this.refresh());
-    session.subscribe((_, changed) => changed.has('frame') && this.refresh());
+    // The editor's controls write to the frame it was built on: it is rebuilt on every frame
+    // change, a field being typed in committed first.
+    session.subscribe((_, changed) => changed.has('frame') && showFrameUnderFocus(this.body, () => this.refresh()));
     costume.subscribe(() => this.refresh());
     // A field committed with Enter keeps the focus, and refresh leaves a focused field alone, so
     // the editor went on showing the object as it was (a key button ◇ over a key just made).

@@ -2,6 +2,7 @@ import { setFps, setHold, setLayerSettings, setReference, type CelLayerId } from
 import type { DocumentStore } from '../state/DocumentStore.ts';
 import type { Session } from '../state/Session.ts';
 import { h, icon, ICONS } from './dom.ts';
+import { showFrameUnderFocus } from './showFrameUnderFocus.ts';
 
 /** Toggle button with an icon whose pressed state mirrors a boolean. */
 function toggle(label: string, d: string, onclick: () => void): HTMLButtonElement {
@@ -83,8 +84,11 @@ export class SidePanel {
     const beforeColor = colour('beforeColor');
     const afterColor = colour('afterColor');
 
+    // The drawing whose exposure the field shows, which is the one its edit sets: a click on the
+    // frame strip changes the frame before the field is let go and commits.
+    let holdFrame = session.state.frame;
     const hold = numberField('Exposure', { min: '1', max: '99', step: '1', title: 'Frames of screen time this drawing is held' }, (v) => {
-      if (Number.isInteger(v) && v >= 1) store.apply('Set exposure', (d) => setHold(d, session.state.frame, v));
+      if (Number.isInteger(v) && v >= 1) store.apply('Set exposure', (d) => setHold(d, holdFrame, v));
       else actions.notify('Exposure is a whole number of frames, at least 1.');
     });
     const fps = numberField('Frame rate', { min: '1', max: '120', step: '1' }, (v) => {
@@ -111,8 +115,11 @@ export class SidePanel {
     // A field being typed in keeps what is typed, until it is committed: then it shows the value in
     // force (a refused entry, 0 fps, used to stay in the field over the one in use).
     let committed: EventTarget | null = null;
-    const setValue = (input: HTMLInputElement, v: string) => {
-      if ((document.activeElement !== input || input === committed) && input.value !== v) input.value = v;
+    /** Shows `v` in `input` unless it is being typed in; whether it shows the state now. */
+    const setValue = (input: HTMLInputElement, v: string): boolean => {
+      const shows = document.activeElement !== input || input === committed;
+      if (shows && input.value !== v) input.value = v;
+      return shows;
     };
     this.update = () => {
       const d = store.document;
@@ -138,12 +145,12 @@ export class SidePanel {
       setValue(opacity, String(s.onion.opacity));
       setValue(beforeColor, s.onion.beforeColor);
       setValue(afterColor, s.onion.afterColor);
-      setValue(hold.input, String(d.frames[s.frame]?.hold ?? 1));
+      if (setValue(hold.input, String(d.frames[s.frame]?.hold ?? 1))) holdFrame = s.frame;
       setValue(fps.input, String(d.scene.fps));
       loop.checked = s.loop;
     };
     store.subscribe(() => this.update());
-    session.subscribe(() => this.update());
+    session.subscribe((_, changed) => (changed.has('frame') ? showFrameUnderFocus(hold.row, this.update) : this.update()));
     // After the field's own handler, which has made (or refused) the edit.
     this.element.addEventListener('change', (e) => {
       committed = e.target;
