@@ -195,6 +195,10 @@ export class App {
       if (e.target instanceof HTMLSelectElement && e.target === pressed) e.target.blur();
       pressed = null;
     });
+    // Typing in a field stops playback, on the frame on screen at the first keystroke: a frame
+    // change commits a field to the frame it was typed on, so playback moving on under the typing
+    // would key that frame with the value part-typed and take the rest on to the next.
+    this.root.addEventListener('input', (e) => isTyping(e) && this.player.stop());
   }
 
   /** Mounts the UI into `parent` and restores reference footage named by the document. */

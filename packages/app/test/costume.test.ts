@@ -155,7 +155,8 @@ describe('costume', () => {
     const start = (i: number) => drawingStart(doc, i);
     const ys = async () => (await documentOf(page)).scene.objects.find((o) => o.id === id)!.tracks.position.map((k) => [k.time, k.value[1]]);
     const y = page.locator('input[data-field="position.1"]');
-    const focused = () => y.evaluate((el) => el === document.activeElement);
+    // Asked of the page in one go: the editor may be rebuilt between finding a locator's element and evaluating on it.
+    const focused = () => page.evaluate(() => (document.activeElement as HTMLElement | null)?.dataset.field === 'position.1');
     const label = page.locator('.costume-editor .small-print');
 
     // Typed on drawing 1, not yet committed, then drawing 3 clicked on the strip: the strip takes
@@ -192,6 +193,18 @@ describe('costume', () => {
     expect(await focused()).toBe(true);
     expect(await label.textContent()).toBe(`Keys at screen frame ${start(4)}:`);
     expect(await y.inputValue()).toBe('7');
+
+    // Typed while the shot plays: playback stops at the first keystroke, and all of what is typed
+    // keys the drawing on screen then (playback going on under it would key the part typed before
+    // each flip on that drawing, and type the rest over the next one's value).
+    const keyed = new Map((await ys()).map(([t, v]) => [t, v]));
+    await page.evaluate(() => window.__flipbook3d!.app.player.play());
+    await y.pressSequentially('0.25', { delay: 150 });
+    const { frame, playing } = await page.evaluate(() => window.__flipbook3d!.app.session.state);
+    expect(playing).toBe(false);
+    await y.press('Enter');
+    keyed.set(start(frame), 0.25);
+    expect(await ys()).toEqual([...keyed].sort((a, b) => a[0] - b[0]));
   });
 
   it('drags a key on the curves: it stays under the pointer even as the highest value, and never past the shot\'s end', async () => {

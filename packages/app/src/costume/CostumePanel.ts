@@ -67,6 +67,8 @@ export function channelValue(o: SceneObject, channel: Channel, time: number): nu
 export class CostumePanel {
   readonly element: HTMLElement;
   private body: HTMLElement;
+  /** The project as the list and editor were last built from. */
+  private shown: ProjectDocument | null = null;
 
   constructor(
     private store: DocumentStore,
@@ -110,7 +112,9 @@ export class CostumePanel {
     // rebuilt and the focus put back where it is — if it is on a field (Enter keeps it, Tab moves
     // it on): not under a press on a button, which the rebuild would take away before its click.
     // (Caught before the field's own handler, to see whether that edits; a field that only holds
-    // a value for a button, such as the snap radius, keeps what was typed.)
+    // a value for a button, such as the snap radius, keeps what was typed. One let go by a frame
+    // change has been rebuilt already, its text selected for the new frame, which a rebuild now
+    // would take away.)
     this.body.addEventListener(
       'change',
       (e) => {
@@ -118,7 +122,7 @@ export class CostumePanel {
         const before = this.store.document;
         setTimeout(() => {
           const now = document.activeElement;
-          if (this.store.document === before || !(now instanceof HTMLInputElement) || !this.body.contains(now) || !now.dataset.field) return;
+          if (this.store.document === before || this.shown === this.store.document || !(now instanceof HTMLInputElement) || !this.body.contains(now) || !now.dataset.field) return;
           const field = now.dataset.field;
           this.refresh(true);
           this.body.querySelector<HTMLElement>(`[data-field="${field}"]`)?.focus();
@@ -145,6 +149,7 @@ export class CostumePanel {
     const focused = document.activeElement;
     if (!force && focused instanceof HTMLInputElement && this.body.contains(focused) && (focused.type === 'text' || focused.type === 'number')) return;
     const doc = this.store.document;
+    this.shown = doc;
     const sel = doc.scene.objects.find((o) => o.id === this.costume.state.selected) ?? null;
     const list = h(
       'div',

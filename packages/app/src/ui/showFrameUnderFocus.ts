@@ -10,7 +10,7 @@
  * the field shows, not the frame current when it commits, which is already the new one — then
  * `show` puts the new frame's values in, and the focus goes back to the same field (the same
  * element, or one with the same `data-field` in a rebuilt panel; none if the new frame has no
- * such field), to type on for the new frame.
+ * such field), its text selected, to type on for the new frame.
  */
 export function showFrameUnderFocus(root: HTMLElement, show: () => void): void {
   const focused = document.activeElement;
@@ -23,4 +23,7 @@ export function showFrameUnderFocus(root: HTMLElement, show: () => void): void {
   show();
   const again = focused.isConnected ? focused : field ? root.querySelector<HTMLElement>(`[data-field="${field}"]`) : null;
   again?.focus();
+  // Selected, as Tab leaves a field: what is typed next replaces the new frame's value rather than
+  // running on from it.
+  if (again instanceof HTMLInputElement) again.select();
 }

@@ -602,8 +602,8 @@ function pointerSamples(e: PointerEvent): PointerEvent[] {
   return samples.length ? samples : [e];
 }
 
-/** Whether a key event is aimed at a text field (so shortcuts must not fire). */
-export function isTyping(e: KeyboardEvent): boolean {
+/** Whether an event (a key, an input) is aimed at a text field: shortcuts must not fire, and typing stops playback. */
+export function isTyping(e: Event): boolean {
   const t = e.target as HTMLElement | null;
   return !!t && (t.tagName === 'INPUT' || t.tagName === 'TEXTAREA' || t.tagName === 'SELECT' || t.isContentEditable) && (t as HTMLInputElement).type !== 'range' && (t as HTMLInputElement).type !== 'checkbox';
 }
