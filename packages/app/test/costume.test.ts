@@ -684,7 +684,8 @@ describe('the shot\'s look in the editor\'s 3D views', () => {
     const red = (r: number, g: number, b: number) => r > 120 && r > g + 70 && r > b + 70;
     const plain = await countIn(0, red);
     await page.keyboard.press('Shift+I');
-    expect(await page.evaluate((list) => list.map((id) => window.__flipbook3d!.app.costume.layer.intersecting.has(id)), ids)).toEqual([true, true]);
+    // The overlay is worked out when the views next draw: under load, not yet when the key returns.
+    await expect.poll(() => page.evaluate((list) => list.map((id) => window.__flipbook3d!.app.costume.layer.intersecting.has(id)), ids), { timeout: 5000 }).toEqual([true, true]);
     await expect.poll(async () => (await countIn(0, red, 'test-output/costume-intersections.png')) - plain, { timeout: 5000 }).toBeGreaterThan(150);
     await page.keyboard.press('Shift+I');
     // Off again, no piece is tinted in the scene the views draw. (This was a pixel count; in two of
