@@ -131,6 +131,18 @@ describe('costume', () => {
   /** Lets go of the focused field, as a click elsewhere would. */
   const letGo = () => app.page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
 
+  it('gives an emptied number field its value back instead of committing 0', async () => {
+    const { page } = app;
+    const id = await keyedSphere();
+    await enter('position.1', '1.25');
+    const y = () => documentOf(page).then((d) => d.scene.objects.find((o) => o.id === id)!.tracks.position[0].value[1]);
+    await expect.poll(y).toBe(1.25);
+    await enter('position.1', '');
+    await letGo();
+    expect(await y()).toBe(1.25);
+    expect(await page.locator('input[data-field="position.1"]').inputValue()).toBe('1.25');
+  });
+
   it('keeps each key field committed with Enter: ease in, ease out and tension one after another, and keys what was typed', async () => {
     const { page } = app;
     const id = await keyedSphere();

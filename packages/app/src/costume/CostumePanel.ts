@@ -184,7 +184,14 @@ export class CostumePanel {
       return input;
     };
     const num = (field: string, value: number, onchange: (v: number) => void, step = '0.01') => {
-      const input = h('input', { type: 'number', step, value: fmt(value), dataset: { field }, onchange: () => Number.isFinite(Number(input.value)) && onchange(Number(input.value)) });
+      // An emptied field (or one holding "-", which a number input reports as empty) is no number:
+      // it gets its value back rather than committing the 0 that Number('') is.
+      const commit = () => {
+        const v = input.value.trim() === '' ? NaN : Number(input.value);
+        if (Number.isFinite(v)) onchange(v);
+        else input.value = fmt(value);
+      };
+      const input = h('input', { type: 'number', step, value: fmt(value), dataset: { field }, onchange: commit });
       return input;
     };
     const row = (label: string, ...inputs: Node[]) => h('div', { class: 'field costume-field' }, h('span', {}, label), ...inputs);
