@@ -5,7 +5,7 @@ import { BIPED_JOINTS, BIPED_SEGMENTS, type BipedJoint } from './bipedJoints.ts'
 import { bvhFramePositions } from './bvhForwardKinematics.ts';
 import { bvhSkeletonPositions, bvhToSkeleton, type BvhSkeletonOptions, type BvhSkeletonResult } from './bvhToSkeleton.ts';
 import { parseBvh, type BvhClip } from './parseBvh.ts';
-import { bipedTemplate } from '../../skeleton/templates.ts';
+import { bipedTemplate, quadrupedTemplate } from '../../skeleton/templates.ts';
 import { writeBvh } from './writeBvh.ts';
 
 const clips = listMocapClips();
@@ -319,6 +319,18 @@ describe('bvhToSkeleton of Flipbook3D\'s own export', () => {
     const child = { ...biped, joints: biped.joints.map((j) => ({ ...j, rest: j.rest.map((v) => 0.7 * v) as WorldPoint })) };
     const small = writeBvh(child, { frames: [child.joints.map((j) => j.rest)], fps: 24 });
     expect(made(bvhToSkeleton(parseOrThrow(small.text), { names: 'biped' })).mapping.metresPerUnit).toBe(1);
+  });
+});
+
+describe('bvhToSkeleton of Flipbook3D\'s own export of a skeleton of its own', () => {
+  it('gives back its points and no more: the End Sites written past its leaves are not points of it', () => {
+    const dog = quadrupedTemplate();
+    const { text } = writeBvh(dog, { frames: [dog.joints.map((j) => j.rest)], fps: 24 });
+    const back = made(bvhToSkeleton(parseOrThrow(text), { names: 'bvh', metresPerUnit: 1 }));
+    expect(back.skeleton.joints.length).toBe(dog.joints.length);
+    // A captured rig's End Sites stay points (the daz clips' 14).
+    const daz = clipOf(first('daz'));
+    expect(made(bvhToSkeleton(daz)).skeleton.joints.length - made(bvhToSkeleton(daz, { endSites: false })).skeleton.joints.length).toBe(14);
   });
 });
 

@@ -113,7 +113,7 @@ export function bvhToSkeleton(clip: BvhClip, options: Partial<BvhSkeletonOptions
   } else {
     // Flipbook3D's own export gives each leaf an End Site a quarter of its segment beyond it, for
     // viewers to draw the leaf's bone: no point of the skeleton it was written from.
-    const endSites = o.endSites && match?.family !== FLIPBOOK3D_FAMILY;
+    const endSites = o.endSites && match?.family !== FLIPBOOK3D_FAMILY && !quarterEndSites(clip);
     joints.forEach((j, i) => representative[i] === i && (endSites || !j.endSite) && kept.push(i));
   }
   const pointOf = new Map(kept.map((b, k) => [b, k]));
@@ -261,6 +261,23 @@ function zeroLengthRepresentatives(clip: BvhClip, zeroLength: number): number[] 
     rep.push(j.parent >= 0 && length(j.offset) <= eps && (!moves || staysOnParent(i, j.parent)) ? rep[j.parent] : i);
   });
   return rep;
+}
+
+/**
+ * Whether every End Site lies a quarter of its joint's OFFSET beyond it (to the file's printing):
+ * how Flipbook3D's export ends each leaf, whatever the skeleton's names, and what a Blender round
+ * trip keeps (it writes an End Site at its bone's tail, which its import put there). Captured rigs
+ * end their bones at measured places.
+ */
+function quarterEndSites(clip: BvhClip): boolean {
+  const ends = clip.joints.filter((j) => j.endSite && j.parent >= 0);
+  return (
+    ends.length > 0 &&
+    ends.every((end) => {
+      const leaf = clip.joints[end.parent].offset;
+      return length(leaf) > 0 && end.offset.every((v, k) => Math.abs(v - leaf[k] / 4) <= 1e-6 + 1e-5 * length(leaf));
+    })
+  );
 }
 
 /** The first preset whose 19 names all exist and land on 19 distinct points; joints are representatives. */
