@@ -310,7 +310,8 @@ describe.concurrent('flipbook3d import-keypoints', () => {
 
   it('makes the scene keypointFilesToScene makes from a folder of OpenPose frames', async () => {
     const out = path('flipbook3d');
-    const r = await run(['import-keypoints', folder, '--format', 'openpose', '--skeleton', 'biped', '-o', out, '--image-size', '640x480']);
+    // The keyword in any case, as every name an option takes.
+    const r = await run(['import-keypoints', folder, '--format', 'OpenPose', '--skeleton', 'Biped', '-o', out, '--image-size', '640x480']);
     expect(r.code).toBe(0);
     expect(r.stderr).toBe('3 frames of openpose-coco18 keypoints on a 640x480 sheet; 1 with nobody detected; limb lengths kept (fitting them takes 10 frames or more)\n');
     const want = keypointFilesToScene(folderFiles, 'openpose', { read: { imageSize: { width: 640, height: 480 } }, scene: { name: 'openpose_coco18' } });

@@ -108,7 +108,8 @@ describe.concurrent('flipbook3d lift on good input', () => {
 
   it('passes --refine-sequence and --drawing-scale to auto: the file is what the core writes with them', async () => {
     const out = outPath();
-    expect(await run(['lift', specFile, '--mode', 'auto', '--refine-sequence', '--drawing-scale', '-o', out])).toMatchObject({ code: 0 });
+    // The mode in any case: `--mode AUTO` is `--mode auto`.
+    expect(await run(['lift', specFile, '--mode', 'AUTO', '--refine-sequence', '--drawing-scale', '-o', out])).toMatchObject({ code: 0 });
     const r = liftToPose3d(spec, { mode: 'auto', refineSequence: true, drawingScale: true });
     if (!r.ok) throw new Error(r.error);
     expect(readFileSync(out, 'utf8')).toBe([...r.value.chunks].join(''));

@@ -76,7 +76,7 @@ async function readKeypointFiles(path: string): Promise<KeypointFile[]> {
 
 /** `--skeleton`: undefined for the biped, else the skeleton of the named scene file, with its rigid groups. */
 async function skeletonOption(raw: string | boolean | undefined): Promise<{ skeleton: Skeleton; rigidGroups: RigidGroup[] } | undefined> {
-  if (raw === undefined || raw === 'biped') return undefined;
+  if (raw === undefined || (typeof raw === 'string' && raw.toLowerCase() === 'biped')) return undefined;
   if (typeof raw !== 'string' || raw === '') throw new CliError('--skeleton: expected biped or a .flipbook3d scene file');
   const loaded = parseDocument(await readInput(raw));
   if (!loaded.ok) throw new CliError(`--skeleton: ${raw}: ${loaded.error.message}`);

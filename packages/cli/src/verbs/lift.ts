@@ -1,5 +1,5 @@
 import { LIFT_MODES, MAX_MOTION_FRAMES, plural, readLiftInput, solveLift, serializeDocument, type DepthKeptNotice, type LiftFlipToCheck, type LiftMode } from '@flipbook3d/core';
-import { numberOption } from '../options.ts';
+import { choiceOption, numberOption } from '../options.ts';
 import { progressReporter } from '../progress.ts';
 import { inputName, readInput } from '../readInput.ts';
 import { CliError, type Verb } from '../verb.ts';
@@ -85,10 +85,7 @@ export const liftVerb: Verb = {
       throw new CliError(`expected one input file, got ${positionals.length} (see flipbook3d lift --help)`);
     }
     const [input] = positionals;
-    const mode = values.mode as string | undefined;
-    if (mode !== undefined && !LIFT_MODES.includes(mode as LiftMode)) {
-      throw new CliError(`--mode: expected ${LIFT_MODES.join(', ')}, got ${JSON.stringify(mode)}`);
-    }
+    const mode = choiceOption(values, 'mode', LIFT_MODES);
     const refineOn = values['refine-sequence'] === true;
     const refineOff = values['no-refine-sequence'] === true;
     if (refineOn && refineOff) throw new CliError('--refine-sequence and --no-refine-sequence: give one or the other');
@@ -114,7 +111,7 @@ export const liftVerb: Verb = {
     if (!read.ok) throw new CliError(`${source}: ${read.error}${'frameCount' in read ? `; --max-frames ${read.frameCount} lifts them all` : ''}`);
     // Checked before solving, which can take minutes. The file's own options.mode decides where
     // --mode does not: the auto-only flags need auto.
-    const usedMode = (mode as LiftMode | undefined) ?? read.value.mode;
+    const usedMode = mode ?? read.value.mode;
     if (usedMode !== 'auto') {
       const given = [['--flips-to-check', checkFile !== undefined], ['--refine-sequence', refineOn], ['--no-refine-sequence', refineOff], ['--drawing-scale', stages.drawingScale]] as const;
       const flag = given.find(([, on]) => on)?.[0];
@@ -126,7 +123,7 @@ export const liftVerb: Verb = {
     const { frames } = read.value;
     if (!frames.length) process.stderr.write(`warning: ${source} has no frames; the output has none\n`);
     else if (frames.every((f) => f.targets.every((p) => !p))) process.stderr.write(`warning: ${source} draws no point in any frame; every output frame is the rest pose\n`);
-    const lifted = solveLift(read.value, { mode: mode as LiftMode | undefined, onProgress: progressReporter('lift'), ...stages });
+    const lifted = solveLift(read.value, { mode, onProgress: progressReporter('lift'), ...stages });
     for (const notice of lifted.depthKept) process.stderr.write(`${depthKeptWarning(notice, lifted.mode)}\n`);
     if (stages.drawingScale && lifted.depthKept.length) process.stderr.write('note: --drawing-scale: where nothing anchors a part, its drawn size is read as its depth, so no drawing scale is divided out there\n');
     const checks = lifted.flipsToCheck;

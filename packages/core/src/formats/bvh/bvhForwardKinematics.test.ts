@@ -34,7 +34,8 @@ function expectPoints(actual: Float64Array, expected: Vec3[]): void {
 
 describe('bvhPosePositions on hand-checked poses', () => {
   it('adds position channels to the OFFSET', () => {
-    const clip = chain('Xposition Yposition Zposition', '', '0 2 0', '0 3 0', '1 2 3');
+    // Read by adding (this floating toy would be read Blender's way: bvhRestatesOffsets).
+    const clip = { ...chain('Xposition Yposition Zposition', '', '0 2 0', '0 3 0', '1 2 3'), restatesOffsets: false };
     expectPoints(bvhFramePositions(clip, 0), [[1, 3, 3], [1, 5, 3], [1, 8, 3]]);
   });
 
@@ -211,6 +212,7 @@ describe('the add-to-OFFSET convention on real files', () => {
   it('puts the iClone figures (ROOT OFFSET 0 105.2 0) on the floor rather than a metre under it', () => {
     for (const c of listMocapClips().filter((m) => m.root === 'CC_Base_Hip')) {
       const clip = parse(readMocapClip(c));
+      expect(clip.restatesOffsets, c.file).toBe(false);
       const ankles = clip.joints.flatMap((j, i) => (/^CC_Base_[LR]_Foot$/.test(j.name) ? [i] : []));
       const all = bvhClipPositions(clip);
       let lowest = Infinity;

@@ -62,11 +62,15 @@ Frame Time: 0.1
 ${frame}
 `;
 
-  it('reads the root alone: on its OFFSET it restates (Blender with every bone connected), near 0 it adds (iClone)', () => {
-    expect(parse(text('Yposition', 'Zrotation', '0 2 0', '1.05 0')).restatesOffsets).toBe(true);
-    expect(parse(text('Yposition', 'Zrotation', '0 2 0', '0.08 0')).restatesOffsets).toBe(false);
-    // Travelling half way between the two says nothing: it adds, the usual reading.
-    expect(parse(text('Yposition', 'Zrotation', '0 2 0', '0.5 0')).restatesOffsets).toBe(false);
+  it('reads a root alone by where the figure stands: added, floating by its OFFSET, it restates (Blender with every bone connected)', () => {
+    // The root rests 1 up, b hangs 0.9 below it. The root's channels do not vote: a Blender root
+    // lying on the floor holds a height near 0, as an iClone root's move from its OFFSET does.
+    const feet = (y: string) => parse(text('Yposition', 'Zrotation', '0 -0.9 0', `${y} 0`)).restatesOffsets;
+    expect(feet('1.05')).toBe(true);
+    expect(feet('0.08')).toBe(false);
+    // Added, b at 0.6; replaced, at −0.4: the nearer the floor wins.
+    expect(feet('0.5')).toBe(true);
+    expect(feet('0.3')).toBe(false);
   });
 
   it('adds when the joint with position channels has an OFFSET of 0 on their coordinates', () => {
@@ -91,6 +95,25 @@ ${frame}
     expect(parse(text('', 'Yposition', '3 2 0', '2.21')).restatesOffsets).toBe(false);
     // A coordinate under a tenth of the OFFSET's length does not vote: here y is 0.1 of 3.
     expect(parse(text('', 'Yposition', '30 2 0', '2')).restatesOffsets).toBe(false);
+  });
+
+  it('without a vote, replaces where adding would float the figure by its root OFFSET (a Blender root crouching)', () => {
+    // The hips rest 1 up; crouched at 0.55 (no vote either way), the feet 0.95 below them.
+    const crouch = (heights: number[], offset = '0 1 0') => `HIERARCHY
+ROOT hips { OFFSET ${offset} CHANNELS 3 Xposition Yposition Zposition
+  JOINT foot { OFFSET 0 -0.95 0 CHANNELS 1 Xrotation
+    End Site { OFFSET 0 0 0.2 } } }
+MOTION
+Frames: ${heights.length}
+Frame Time: 0.1
+${heights.map((y, t) => `${0.1 * t} ${y} 0 0`).join('\n')}
+`;
+    const clip = parse(crouch([1, 0.6, 0.55, 0.55, 0.5, 0.55, 0.7]));
+    expect(clip.restatesOffsets).toBe(true);
+    expect(Math.min(...[1, 2].map((j) => bvhFramePositions(clip, 4)[3 * j + 1]))).toBeCloseTo(-0.45, 12);
+    // The same channels meant as a move from the OFFSET (a capture that rises half a unit and
+    // back, its feet on the floor at first): the feet come within half the OFFSET of the floor.
+    expect(parse(crouch([0, 0.45, 0.5, 0.55, 0.5, 0.4, 0])).restatesOffsets).toBe(false);
   });
 
   it('weighs the channels, so that a bone moved off its OFFSET does not outvote the still ones', () => {

@@ -150,7 +150,7 @@ Frame Time: 0.1
 `;
     expect(bvhToScene(text, { metresPerUnit: 1 })).toEqual({
       ok: false,
-      error: 'joint "b" starts where "a" is (capture frame 0) and moves off it later: a segment needs its length in the first frame used (choose another with firstFrame)',
+      error: 'joint "b" starts where "a" is (capture frame 0) and moves off it later: a segment needs its length in the first frame used (start at a frame where it is off)',
     });
     expect(bvhToScene(text, { metresPerUnit: 1, firstFrame: 1 }).ok).toBe(true);
   });

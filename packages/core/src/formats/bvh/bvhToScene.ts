@@ -162,7 +162,7 @@ export function bvhToScene(text: string, options: Partial<BvhSceneOptions> = {})
   const collapsed = skeleton.segments.find((seg) => !(distance(world[0][seg.a], world[0][seg.b]) >= MIN_SEGMENT_LENGTH));
   if (collapsed) {
     const [a, b] = [skeleton.joints[collapsed.a].name, skeleton.joints[collapsed.b].name];
-    return { ok: false, error: `joint "${b}" starts where "${a}" is (capture frame ${captureFrames[0]}) and moves off it later: a segment needs its length in the first frame used (choose another with firstFrame)` };
+    return { ok: false, error: `joint "${b}" starts where "${a}" is (capture frame ${captureFrames[0]}) and moves off it later: a segment needs its length in the first frame used (start at a frame where it is off)` };
   }
   const camera = o.camera ?? fitCamera(world, o.view);
   const grid = fitGrid(world, o.view);

@@ -5,7 +5,7 @@ import { BIPED_JOINTS, BIPED_SEGMENTS, type BipedJoint } from './bipedJoints.ts'
 import { bvhFramePositions } from './bvhForwardKinematics.ts';
 import { bvhSkeletonPositions, bvhToSkeleton, type BvhSkeletonOptions, type BvhSkeletonResult } from './bvhToSkeleton.ts';
 import { parseBvh, type BvhClip } from './parseBvh.ts';
-import { bipedTemplate, quadrupedTemplate } from '../../skeleton/templates.ts';
+import { bipedTemplate, lampTemplate, quadrupedTemplate } from '../../skeleton/templates.ts';
 import { writeBvh } from './writeBvh.ts';
 
 const clips = listMocapClips();
@@ -324,10 +324,12 @@ describe('bvhToSkeleton of Flipbook3D\'s own export', () => {
 
 describe('bvhToSkeleton of Flipbook3D\'s own export of a skeleton of its own', () => {
   it('gives back its points and no more: the End Sites written past its leaves are not points of it', () => {
-    const dog = quadrupedTemplate();
-    const { text } = writeBvh(dog, { frames: [dog.joints.map((j) => j.rest)], fps: 24 });
-    const back = made(bvhToSkeleton(parseOrThrow(text), { names: 'bvh', metresPerUnit: 1 }));
-    expect(back.skeleton.joints.length).toBe(dog.joints.length);
+    // The lamp's front foot is stretched (OFFSET 0 and position channels): its End Site says nothing.
+    for (const skeleton of [quadrupedTemplate(), lampTemplate()]) {
+      const { text } = writeBvh(skeleton, { frames: [skeleton.joints.map((j) => j.rest)], fps: 24 });
+      const back = made(bvhToSkeleton(parseOrThrow(text), { names: 'bvh', metresPerUnit: 1 }));
+      expect(back.skeleton.joints.map((j) => j.name).sort()).toEqual(skeleton.joints.map((j) => j.name).sort());
+    }
     // A captured rig's End Sites stay points (the daz clips' 14).
     const daz = clipOf(first('daz'));
     expect(made(bvhToSkeleton(daz)).skeleton.joints.length - made(bvhToSkeleton(daz, { endSites: false })).skeleton.joints.length).toBe(14);

@@ -235,9 +235,9 @@ function chainLength(clip: BvhClip, a: number, b: number, offsets: Float64Array)
 
 /**
  * For each BVH joint, the joint whose point it shares: its own index, or (for a child at zero
- * distance from its parent, in every frame where position channels could move it) the parent's.
- * Blender's default export gives every bone not connected to its parent position channels, one
- * whose head sits on its parent's (a twist bone) too: they hold 0 throughout.
+ * distance from its parent: its OFFSET, or where position channels could move it, in every frame)
+ * the parent's. Blender's default export gives every bone not connected to its parent position
+ * channels, one whose head sits on its parent's (a twist bone) too: they hold 0 throughout.
  */
 function zeroLengthRepresentatives(clip: BvhClip, zeroLength: number): number[] {
   const joints = clip.joints;
@@ -258,7 +258,7 @@ function zeroLengthRepresentatives(clip: BvhClip, zeroLength: number): number[] 
   const rep: number[] = [];
   joints.forEach((j, i) => {
     const moves = j.channels.some((c) => c.endsWith('position'));
-    rep.push(j.parent >= 0 && length(j.offset) <= eps && (!moves || staysOnParent(i, j.parent)) ? rep[j.parent] : i);
+    rep.push(j.parent >= 0 && (moves ? staysOnParent(i, j.parent) : length(j.offset) <= eps) ? rep[j.parent] : i);
   });
   return rep;
 }
@@ -270,12 +270,13 @@ function zeroLengthRepresentatives(clip: BvhClip, zeroLength: number): number[] 
  * end their bones at measured places.
  */
 function quarterEndSites(clip: BvhClip): boolean {
-  const ends = clip.joints.filter((j) => j.endSite && j.parent >= 0);
+  // A stretched leaf (OFFSET 0, moved by position channels) has no OFFSET to measure by: it says nothing.
+  const ends = clip.joints.filter((j) => j.endSite && j.parent >= 0 && length(clip.joints[j.parent].offset) > 0);
   return (
     ends.length > 0 &&
     ends.every((end) => {
       const leaf = clip.joints[end.parent].offset;
-      return length(leaf) > 0 && end.offset.every((v, k) => Math.abs(v - leaf[k] / 4) <= 1e-6 + 1e-5 * length(leaf));
+      return end.offset.every((v, k) => Math.abs(v - leaf[k] / 4) <= 1e-6 + 1e-5 * length(leaf));
     })
   );
 }

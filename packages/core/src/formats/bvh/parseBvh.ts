@@ -255,8 +255,8 @@ class BvhReader {
     }
     tok.skipWhitespace();
     if (!tok.atEnd) this.fail(`unexpected ${this.found(tok.peekWord())} after the last of ${frameCount} frames`);
-    const restatesOffsets = bvhRestatesOffsets(this.joints, values, frameCount, width);
-    return { joints: this.joints, frameCount, frameTime, channelCount: width, values, restatesOffsets };
+    const read = { joints: this.joints, frameCount, frameTime, channelCount: width, values };
+    return { ...read, restatesOffsets: bvhRestatesOffsets(read) };
   }
 
   private channelLabel(c: number): string {
