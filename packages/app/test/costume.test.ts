@@ -131,6 +131,25 @@ describe('costume', () => {
   /** Lets go of the focused field, as a click elsewhere would. */
   const letGo = () => app.page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
 
+  it('keeps what is typed in the next field when the editor is rebuilt late after the last commit', async () => {
+    const { page } = app;
+    await keyedSphere();
+    // One task: x committed, then y focused and typed in before the rebuild's timer can run (as
+    // on a page too busy to run it at once).
+    const kept = await page.evaluate(async () => {
+      const field = (k: number) => document.querySelector<HTMLInputElement>(`input[data-field="position.${k}"]`)!;
+      field(0).focus();
+      field(0).value = '0.5';
+      field(0).dispatchEvent(new Event('change', { bubbles: true }));
+      field(1).focus();
+      field(1).value = '1.75';
+      field(1).dispatchEvent(new Event('input', { bubbles: true }));
+      await new Promise((done) => setTimeout(done, 50));
+      return [field(1).value, document.activeElement === field(1)];
+    });
+    expect(kept).toEqual(['1.75', true]);
+  });
+
   it('gives an emptied number field its value back instead of committing 0', async () => {
     const { page } = app;
     const id = await keyedSphere();
@@ -692,6 +711,9 @@ describe('the shot\'s look in the editor\'s 3D views', () => {
         await page.locator(`input[data-field="position.${k}"]`).blur();
       }
     }
+    // Both placed as typed (a rebuild run late after a commit once took a field's typing with it).
+    const placed = () => documentOf(page).then((d) => ids.map((id) => d.scene.objects.find((o) => o.id === id)!.transform.position));
+    await expect.poll(placed).toEqual([[0.75, 1.2, 0.8], [0.85, 1.2, 0.8]]);
     await page.evaluate(() => window.__flipbook3d!.app.costume.session.set({ selected: null }));
     const red = (r: number, g: number, b: number) => r > 120 && r > g + 70 && r > b + 70;
     const plain = await countIn(0, red);

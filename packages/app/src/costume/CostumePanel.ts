@@ -69,6 +69,8 @@ export class CostumePanel {
   private body: HTMLElement;
   /** The project as the list and editor were last built from. */
   private shown: ProjectDocument | null = null;
+  /** The field last typed in: what it holds outlives a rebuild under it. */
+  private typedIn: EventTarget | null = null;
 
   constructor(
     private store: DocumentStore,
@@ -115,6 +117,9 @@ export class CostumePanel {
     // a value for a button, such as the snap radius, keeps what was typed. One let go by a frame
     // change has been rebuilt already, its text selected for the new frame, which a rebuild now
     // would take away.)
+    // The rebuild may come after the focus has moved on to another field and been typed in (a
+    // busy page runs the timer late): that field's text is carried into the rebuilt one.
+    this.body.addEventListener('input', (e) => (this.typedIn = e.target));
     this.body.addEventListener(
       'change',
       (e) => {
@@ -124,8 +129,14 @@ export class CostumePanel {
           const now = document.activeElement;
           if (this.store.document === before || this.shown === this.store.document || !(now instanceof HTMLInputElement) || !this.body.contains(now) || !now.dataset.field) return;
           const field = now.dataset.field;
+          const typed = now !== e.target && now === this.typedIn ? now.value : null;
           this.refresh(true);
-          this.body.querySelector<HTMLElement>(`[data-field="${field}"]`)?.focus();
+          const again = this.body.querySelector<HTMLInputElement>(`input[data-field="${field}"]`);
+          again?.focus();
+          if (again && typed !== null) {
+            again.value = typed;
+            this.typedIn = again;
+          }
         });
       },
       true,
