@@ -8,6 +8,7 @@ import { flipOf } from '../../solve/convertLine.ts';
 import { bvhSkeletonPositions, bvhToSkeleton } from './bvhToSkeleton.ts';
 import { bvhToScene, standAt } from './bvhToScene.ts';
 import { parseBvh } from './parseBvh.ts';
+import { jointOnParentBvh } from '../../../test-support/bvhFixtures.ts';
 
 /** A three-joint arm no rig preset knows, 4 frames at 30 fps, swinging about Z. */
 const ARM = `HIERARCHY
@@ -137,17 +138,7 @@ describe('bvhToScene', () => {
   });
 
   it('names the joint that starts on its parent and moves off it, and takes a first frame where it is off', () => {
-    const text = `HIERARCHY
-ROOT a { OFFSET 0 0 0 CHANNELS 3 Zrotation Xrotation Yrotation
-  JOINT b { OFFSET 0 0 0 CHANNELS 4 Xposition Yposition Zposition Zrotation
-    JOINT c { OFFSET 0 2 0 CHANNELS 3 Zrotation Xrotation Yrotation
-      End Site { OFFSET 0 1 0 } } } }
-MOTION
-Frames: 2
-Frame Time: 0.1
-0 0 0 0 0 0 10 0 0 0
-0 0 0 0.5 0 0 20 0 0 0
-`;
+    const text = jointOnParentBvh(0.5);
     expect(bvhToScene(text, { metresPerUnit: 1 })).toEqual({
       ok: false,
       error: 'joint "b" starts where "a" is (capture frame 0) and moves off it later: a segment needs its length in the first frame used (start at a frame where it is off)',

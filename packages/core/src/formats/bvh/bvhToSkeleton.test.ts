@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { listMocapClips, readMocapClip, type MocapClip, type MocapFamily } from '../../../test-support/mocapClips.ts';
+import { jointOnParentBvh } from '../../../test-support/bvhFixtures.ts';
 import { distance, sub, dot, type WorldPoint } from '../../math/vec3.ts';
 import { BIPED_JOINTS, BIPED_SEGMENTS, type BipedJoint } from './bipedJoints.ts';
 import { bvhFramePositions } from './bvhForwardKinematics.ts';
@@ -237,22 +238,10 @@ describe('bvhToSkeleton on the whole rig', () => {
   });
 
   it('merges a joint on its parent whose position channels keep it there, and keeps one they move off it', () => {
-    // b has OFFSET 0 and position channels (Blender gives a twist bone on its parent's head 6):
-    // holding 0 in every frame, b is a's point; moved in one frame, it is its own.
-    const text = (bx: string) => `HIERARCHY
-ROOT a { OFFSET 0 0 0 CHANNELS 3 Zrotation Xrotation Yrotation
-  JOINT b { OFFSET 0 0 0 CHANNELS 4 Xposition Yposition Zposition Zrotation
-    JOINT c { OFFSET 0 2 0 CHANNELS 3 Zrotation Xrotation Yrotation
-      End Site { OFFSET 0 1 0 } } } }
-MOTION
-Frames: 2
-Frame Time: 0.1
-0 0 0 0 0 0 10 0 0 0
-0 0 0 ${bx} 0 0 20 0 0 0
-`;
-    const still = made(bvhToSkeleton(parseOrThrow(text('0')), { metresPerUnit: 1 }));
+    // Holding 0 in every frame, b is a's point; moved in one frame, it is its own.
+    const still = made(bvhToSkeleton(parseOrThrow(jointOnParentBvh(0)), { metresPerUnit: 1 }));
     expect(still.skeleton.joints.map((j) => j.name)).toEqual(['a', 'c', 'c_End']);
-    const moved = made(bvhToSkeleton(parseOrThrow(text('0.5')), { metresPerUnit: 1, restFrame: 1 }));
+    const moved = made(bvhToSkeleton(parseOrThrow(jointOnParentBvh(0.5)), { metresPerUnit: 1, restFrame: 1 }));
     expect(moved.skeleton.joints.map((j) => j.name)).toEqual(['a', 'b', 'c', 'c_End']);
   });
 
