@@ -161,9 +161,10 @@ describe('bvhPosePositions agrees with three.js BVHLoader', () => {
 });
 
 describe('bvhPosePositions agrees with three.js BVHLoader on odd channel layouts', () => {
-  // three.js adds; so do we, but for a file that restates its OFFSETs (bvhRestatesOffsets), which
-  // random values make now and then (the root's Yposition within a tenth of its 105.2, 2.6% of
-  // draws): those are left out here, and tested in bvhRestatesOffsets.test.ts.
+  // three.js adds; so do we, but for a file read Blender's way (bvhRestatesOffsets), which random
+  // values make now and then (b's or c's channel on its OFFSET, or no vote and, added, the whole
+  // figure more than half the root's OFFSET above the floor): those are left out here, and tested
+  // in bvhRestatesOffsets.test.ts.
   it('with position channels on a child joint, mixed in among rotations, in every rotation order', () => {
     const orders = ['Xrotation Yrotation Zrotation', 'Xrotation Zrotation Yrotation', 'Yrotation Xrotation Zrotation', 'Yrotation Zrotation Xrotation', 'Zrotation Xrotation Yrotation', 'Zrotation Yrotation Xrotation'];
     const value = fc.double({ min: -400, max: 400, noNaN: true });
