@@ -17,7 +17,7 @@ import { expectVecClose } from '../../test-support/closeTo.ts';
 import { FRONT_ORTHO as ortho } from '../../test-support/cameraFixtures.ts';
 import { heldOutExemplars } from '../../test-support/mocapExemplars.ts';
 import { bipedPriors, bipedPriorsByName, priorCost } from './posePriors.ts';
-import { solveAuto } from './solveAuto.ts';
+import { solveAuto, type AutoOptions } from './solveAuto.ts';
 
 
 // A two-segment arm turning about the vertical axis through its shoulder: both limbs swing
@@ -71,17 +71,18 @@ function mirroredExactly(clipFile: string, cameraName: string, end: RegExp, with
 }
 
 /**
- * The animator flips `segment` at frame 20 of `frames`, from the state a first solve gave it: the
- * state flipped to, a full solve, and a re-solve reusing the first (`reuse`), which must agree.
+ * The animator flips `segment` at frame `at` of `frames`, from the state a first solve (`first`,
+ * made here unless given) gave it: the state flipped to, the drawings with the flip, a full solve
+ * of them, and a re-solve reusing the first (`reuse`), which must agree.
  */
-function flipAtFrame20(problem: ReturnType<typeof makeProblem>, frames: FrameInput[], rigidGroups: RigidGroup[], segment: number) {
-  const first = solveAuto(problem, frames, { fps: 30, rigidGroups });
-  const state = first.frames[20].pose.flips[segment] === 'toward' ? 'away' : 'toward';
-  const flipped = frames.map((f, t) => (t === 20 ? { ...f, flips: Object.assign([], { [segment]: state }) } : f));
+function flipAndResolve(problem: ReturnType<typeof makeProblem>, frames: FrameInput[], options: Partial<AutoOptions>, segment: number, at = 20, first = solveAuto(problem, frames, options)) {
+  const state = first.frames[at].pose.flips[segment] === 'toward' ? 'away' : 'toward';
+  const flipped = frames.map((f, t) => (t === at ? { ...f, flips: Object.assign([], { [segment]: state }) } : f));
   return {
     state,
-    full: solveAuto(problem, flipped, { fps: 30, rigidGroups }),
-    partial: solveAuto(problem, flipped, { fps: 30, rigidGroups, reuse: { result: first, segments: [segment] } }),
+    flipped,
+    full: solveAuto(problem, flipped, options),
+    partial: solveAuto(problem, flipped, { ...options, reuse: { result: first, segments: [segment] } }),
   };
 }
 
@@ -523,7 +524,7 @@ describe('solveAuto (the sequence solve)', () => {
     const { rigidGroups } = truth.mapping;
     const bone = truth.skeleton.segments.findIndex((seg) => truth.skeleton.joints[seg.a].name === 'CC_Base_L_Upperarm' && truth.skeleton.joints[seg.b].name === 'CC_Base_L_Forearm');
     const twist = truth.skeleton.segments.findIndex((seg) => truth.skeleton.joints[seg.b].name === 'CC_Base_L_UpperarmTwist02');
-    const { state, full, partial } = flipAtFrame20(problem, drawMocap(truth, camera, { kind: 'exact' }), rigidGroups, bone);
+    const { state, full, partial } = flipAndResolve(problem, drawMocap(truth, camera, { kind: 'exact' }), { fps: 30, rigidGroups }, bone);
     expect(full.frames[20].pose.flips[twist]).toBe(state);
     expect(partial.frames.map((f) => f.pose.positions)).toEqual(full.frames.map((f) => f.pose.positions));
     expect(partial.diagnostics).toEqual(full.diagnostics);
@@ -551,7 +552,7 @@ describe('solveAuto (the sequence solve)', () => {
     const rigidGroups = truth.mapping.rigidGroups;
     const hand = rigidGroups.find((g) => truth.skeleton.joints[g.joint].name === 'rHand')!;
     const ring = hand.segments[3];
-    const { state, full, partial } = flipAtFrame20(problem, drawMocap(truth, camera, { kind: 'exact' }), rigidGroups, ring);
+    const { state, full, partial } = flipAndResolve(problem, drawMocap(truth, camera, { kind: 'exact' }), { fps: 30, rigidGroups }, ring);
     expect(full.frames[20].pose.flips[ring]).toBe(state);
     expect(partial.frames.map((f) => f.pose.positions)).toEqual(full.frames.map((f) => f.pose.positions));
     expect(partial.diagnostics).toEqual(full.diagnostics);
@@ -610,9 +611,7 @@ describe('solveAuto (the sequence solve)', () => {
     expect(worst).toBeLessThan(1e-3);
     // A flip re-solved from the last result ends where a full solve does.
     const thigh = truth.skeleton.segments.findIndex((s) => s.b === truth.mapping.bipedJoint.leftKnee);
-    const flipped = frames.map((f, t) => (t === 40 ? { ...f, flips: truth.skeleton.segments.map((_, s) => (s === thigh ? (auto.frames[40].pose.flips[s] === 'toward' ? ('away' as const) : ('toward' as const)) : undefined)) } : f));
-    const full = solveAuto(problem, flipped, options);
-    const partial = solveAuto(problem, flipped, { ...options, reuse: { result: auto, segments: [thigh] } });
+    const { full, partial } = flipAndResolve(problem, frames, options, thigh, 40, auto);
     expect(partial.frames.map((f) => f.pose.positions)).toEqual(full.frames.map((f) => f.pose.positions));
   });
 
@@ -625,9 +624,7 @@ describe('solveAuto (the sequence solve)', () => {
     const options = { fps: 30, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), exemplars: { exemplars: heldOutExemplars(truth.clip), joints: truth.mapping.bipedJoint } };
     const auto = solveAuto(problem, frames, options);
     const thigh = truth.skeleton.segments.findIndex((s) => s.b === truth.mapping.bipedJoint.leftKnee);
-    const flipped = frames.map((f, t) => (t === 40 ? { ...f, flips: Object.assign([], { [thigh]: auto.frames[40].pose.flips[thigh] === 'toward' ? 'away' : 'toward' }) } : f));
-    const full = solveAuto(problem, flipped, options);
-    const partial = solveAuto(problem, flipped, { ...options, reuse: { result: auto, segments: [thigh] } });
+    const { flipped, full, partial } = flipAndResolve(problem, frames, options, thigh, 40, auto);
     expect(partial.exemplarMatch).toBe(auto.exemplarMatch);
     expect(partial.frames.map((f) => f.pose.positions)).toEqual(full.frames.map((f) => f.pose.positions));
     // A match made with the roots elsewhere (here: one whose every vote is turned inside out) is
