@@ -149,10 +149,10 @@ describe.skipIf(!hasBlender)('Flipbook3D reads Blender 3.4’s default BVH expor
 
 describe.skipIf(!hasBlender)('Flipbook3D reads Blender 3.4’s default BVH export of rigs unlike the CMU clips as Blender poses them', () => {
   // Made once: blenderRigs.py says what each rig is.
-  let made = false;
+  let rigsMade = false;
   const rig = (name: string) => {
-    if (!made) execFileSync('blender', ['-b', '--factory-startup', '--python-exit-code', '2', '--python', rigsScript, '--', work], { stdio: 'pipe', timeout: 120_000 });
-    made = true;
+    if (!rigsMade) execFileSync('blender', ['-b', '--factory-startup', '--python-exit-code', '2', '--python', rigsScript, '--', work], { stdio: 'pipe', timeout: 120_000 });
+    rigsMade = true;
     const posed = JSON.parse(readFileSync(join(work, `${name}.json`), 'utf8')) as { frames: Record<string, { head: WorldPoint; tail: WorldPoint }>[] };
     return { text: readFileSync(join(work, `${name}.bvh`), 'utf8'), posed };
   };
