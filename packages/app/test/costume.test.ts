@@ -148,6 +148,17 @@ describe('costume', () => {
       return [field(1).value, document.activeElement === field(1)];
     });
     expect(kept).toEqual(['1.75', true]);
+    // z reached but not yet typed in when the rebuild comes (a fill had selected its text): the
+    // keys typed next replace its value, not run on in front of it.
+    await page.evaluate(async () => {
+      const field = (k: number) => document.querySelector<HTMLInputElement>(`input[data-field="position.${k}"]`)!;
+      field(1).dispatchEvent(new Event('change', { bubbles: true }));
+      field(2).focus();
+      field(2).select();
+      await new Promise((done) => setTimeout(done, 50));
+    });
+    await page.keyboard.type('0.25');
+    expect(await page.locator('input[data-field="position.2"]').inputValue()).toBe('0.25');
   });
 
   it('gives an emptied number field its value back instead of committing 0', async () => {

@@ -117,8 +117,10 @@ export class CostumePanel {
     // a value for a button, such as the snap radius, keeps what was typed. One let go by a frame
     // change has been rebuilt already, its text selected for the new frame, which a rebuild now
     // would take away.)
-    // The rebuild may come after the focus has moved on to another field and been typed in (a
-    // busy page runs the timer late): that field's text is carried into the rebuilt one.
+    // The rebuild may come after the focus has moved on to another field (a busy page runs the
+    // timer late): text typed there since is carried into the rebuilt field, and one not typed in
+    // yet has its text selected, as Tab leaves it (a caret put back at the start would have the
+    // next keys typed in front of the old value).
     this.body.addEventListener('input', (e) => (this.typedIn = e.target));
     this.body.addEventListener(
       'change',
@@ -136,7 +138,7 @@ export class CostumePanel {
           if (again && typed !== null) {
             again.value = typed;
             this.typedIn = again;
-          }
+          } else if (again && now !== e.target) again.select();
         });
       },
       true,
