@@ -33,6 +33,7 @@ export * from './formats/bvh/bipedJoints.ts';
 export * from './formats/bvh/bvhBipedPresets.ts';
 export * from './formats/bvh/bvhToSkeleton.ts';
 export * from './formats/bvh/bvhUpAxis.ts';
+export * from './formats/bvh/bvhWithPositionReading.ts';
 export * from './math/quat.ts';
 export * from './skeleton/spanningTree.ts';
 export * from './skeleton/rigidGroups.ts';

@@ -9,6 +9,7 @@ import { flipOf } from '../../solve/convertLine.ts';
 import { figureHeight } from '../checkMotion.ts';
 import { bvhSkeletonPositions, bvhToSkeleton } from './bvhToSkeleton.ts';
 import { BVH_UP_AXES, type BvhUpAxis } from './bvhUpAxis.ts';
+import { bvhWithPositionReading, POSITION_READINGS, type BvhPositionReading } from './bvhWithPositionReading.ts';
 import { parseBvh, type BvhParseOptions } from './parseBvh.ts';
 
 /** Options of {@link bvhToScene}; defaults in {@link BVH_SCENE_DEFAULTS}. */
@@ -26,11 +27,8 @@ export interface BvhSceneOptions {
   metresPerUnit: number | 'guess';
   /** The file's up axis (as {@link exportScene}'s `upAxis` writes it); the scene is +Y up. */
   upAxis: BvhUpAxis;
-  /**
-   * How position channels are read: added to the OFFSET (three.js), replacing it (Blender), or
-   * `'auto'`, as the file looks ({@link bvhRestatesOffsets}).
-   */
-  positionChannels: 'auto' | 'add' | 'replace';
+  /** How position channels are read: see {@link BvhPositionReading}. */
+  positionChannels: BvhPositionReading;
   /** The real capture rate, frames per second; default from the file's Frame Time (wrong in some files). */
   captureFps: number | undefined;
   /** Capture frames per drawing; default so the flipbook plays in real time at about 24 drawings per second. */
@@ -111,7 +109,7 @@ export function bvhToScene(text: string, options: Partial<BvhSceneOptions> = {})
   const parsed = parseBvh(text, o.parse);
   if (!parsed.ok) return parsed;
   if (!POSITION_READINGS.includes(o.positionChannels)) return { ok: false, error: `positionChannels: expected ${POSITION_READINGS.join(', ')}, got ${JSON.stringify(o.positionChannels)}` };
-  const clip = o.positionChannels === 'auto' ? parsed.clip : { ...parsed.clip, restatesOffsets: o.positionChannels === 'replace' };
+  const clip = bvhWithPositionReading(parsed.clip, o.positionChannels);
   if (clip.frameCount === 0) return { ok: false, error: 'the file has no motion frames' };
   // Frame Time is usually written rounded (0.008333 for 120 fps): a rate within 0.01 of a whole number is that number.
   const headerFps = 1 / clip.frameTime;
@@ -192,9 +190,6 @@ export function bvhToScene(text: string, options: Partial<BvhSceneOptions> = {})
   if (!built.ok) return built;
   return { ok: true, value: { document: built.document, family: mapping.family, majorLimbs, captureFrames, captureFps, positionsReplace: clip.restatesOffsets } };
 }
-
-/** The readings of {@link BvhSceneOptions.positionChannels}. */
-export const POSITION_READINGS = ['auto', 'add', 'replace'] as const;
 
 /** Bounding box of every point of every frame. */
 function bounds(frames: readonly WorldPoint[][]): { lo: WorldPoint; hi: WorldPoint } {
