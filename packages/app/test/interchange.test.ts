@@ -198,6 +198,66 @@ describe('import and export in Chromium', () => {
     await page.click('.interchange button:text("Close")');
   });
 
+  it("reads Blender's export as Blender writes it and says so, and Position channels: Add to OFFSET reads it doubled: as the skeleton, a reference and a flipbook", async () => {
+    const { page } = app;
+    const before = await documentOf(page);
+    const blender = { name: 'blender.bvh', buffer: readFileSync(new URL('../../core/src/formats/bvh/fixtures/blender-3.4-default-export.bvh', import.meta.url)) };
+    const measure = (points: readonly { name: string; rest: readonly number[] }[]) => {
+      const at = (name: string) => points.find((p) => p.name === name)!.rest;
+      const ys = points.map((p) => p.rest[1]);
+      const [hip, knee] = [at('leftHip'), at('leftKnee')];
+      return { height: Math.max(...ys) - Math.min(...ys), thigh: Math.hypot(knee[0] - hip[0], knee[1] - hip[1], knee[2] - hip[2]) };
+    };
+    const lastNotice = () => page.evaluate(() => [...document.querySelectorAll('.toast.info .toast-text')].at(-1)?.textContent);
+    const said = "Its position channels were read as replacing the OFFSETs, as Blender writes them (Position channels: Add to OFFSET reads them the other way).";
+    const imported = async (kind: string, label: string) => {
+      await choose(kind, [blender]);
+      await page.waitForFunction((l) => window.__flipbook3d!.app.store.undoLabel === l, label);
+      return measure((await documentOf(page)).scene.skeleton.points);
+    };
+    await openDialog();
+    await page.selectOption('.interchange select[name=importUp]', 'Z');
+    // Guessed: Blender's way, the CMU figure's 1.499 m (its thigh the LeftLeg OFFSET, 7.158 file units at 0.0622 m).
+    const guessed = await imported('bvh-skeleton', 'Import skeleton blender.bvh');
+    expect(guessed.height).toBeCloseTo(1.4989, 3);
+    expect(guessed.thigh).toBeCloseTo(0.4451, 3);
+    expect(await lastNotice()).toContain(`(cgspeed-motionbuilder rig). ${said}`);
+    await page.evaluate(() => window.__flipbook3d!.app.store.undo());
+    // Added, every bone with position channels comes out twice its length.
+    await page.selectOption('.interchange select[name=importPositions]', 'add');
+    const added = await imported('bvh-skeleton', 'Import skeleton blender.bvh');
+    expect(added.thigh).toBeCloseTo(2 * guessed.thigh, 6);
+    expect(added.height).toBeCloseTo(2.6624, 3);
+    expect(await lastNotice()).not.toContain('position channels');
+    await page.evaluate(() => window.__flipbook3d!.app.store.undo());
+
+    // As a flipbook: the reference it is made from is read by adding too, and so are the drawings.
+    const reference = () => page.evaluate(() => {
+      const m = window.__flipbook3d!.app.interchange.reference.motion!;
+      return { replaced: m.clip.restatesOffsets, points: m.skeleton.joints.map((j) => ({ name: j.name, rest: j.rest })) };
+    });
+    expect((await imported('bvh-flipbook', 'Make a flipbook from blender.bvh')).thigh).toBeCloseTo(added.thigh, 6);
+    expect(await reference()).toMatchObject({ replaced: false });
+    expect(measure((await reference()).points).thigh).toBeCloseTo(added.thigh, 6);
+    expect(await lastNotice()).toMatch(/^Made \d+ drawings? from blender\.bvh\. Undo brings/);
+    // Choosing the guess again reads the loaded reference again, and its flipbook follows.
+    await page.selectOption('.interchange select[name=importPositions]', 'auto');
+    expect(await reference()).toMatchObject({ replaced: true });
+    expect(measure((await reference()).points).thigh).toBeCloseTo(guessed.thigh, 6);
+    expect(await page.textContent('.interchange .muted')).toContain("19 points, its position channels replacing the OFFSETs (Blender).");
+    await page.click('.interchange button:text("Make a flipbook from it")');
+    await page.waitForFunction((s) => !!document.querySelector('.toast.info:last-child .toast-text')?.textContent?.includes(s), said);
+    const remade = measure((await documentOf(page)).scene.skeleton.points);
+    expect(remade.thigh).toBeCloseTo(guessed.thigh, 6);
+    expect(await lastNotice()).toMatch(/^Made \d+ drawings? from blender\.bvh\. Its position channels were read as replacing the OFFSETs, as Blender writes them \(Position channels: Add to OFFSET reads them the other way\)\. Undo brings back the previous drawings\.$/);
+    await page.evaluate(() => window.__flipbook3d!.app.store.undo());
+    await page.evaluate(() => window.__flipbook3d!.app.store.undo());
+    expect(await documentOf(page)).toEqual(before);
+    await page.selectOption('.interchange select[name=importUp]', 'Y');
+    await page.click('.interchange button:text("Remove")');
+    await page.click('.interchange button:text("Close")');
+  });
+
   it('shows a BVH as a reference motion: a ghost in the 3D views and on the sheet, then makes a flipbook from it', async () => {
     const { page } = app;
     await choose('bvh-reference', [{ name: 'jump.bvh', buffer: jumpBvh }]);

@@ -2,6 +2,7 @@ import {
   BVH_SCENE_DEFAULTS,
   bvhToScene,
   bvhToSkeleton,
+  bvhWithPositionReading,
   documentSkeleton,
   EXPORT_FORMATS,
   exportScene,
@@ -12,6 +13,7 @@ import {
   replaceSkeleton,
   skeletonToDocument,
   standAt,
+  type BvhPositionReading,
   type BvhUpAxis,
   type ExportFormat,
   type KeypointFormat,
@@ -55,6 +57,14 @@ export interface ExportRecord {
 
 const select = (options: readonly (readonly [string, string])[], value: string, name: string) =>
   h('select', { name }, ...options.map(([v, label]) => h('option', { value: v, selected: v === value }, label)));
+
+/**
+ * The notice's sentence when a BVH was read Blender's way (position channels replacing the
+ * OFFSETs), naming the choice that reads it the other way: a figure read wrongly stands doubled
+ * or floats. Empty when it was read by adding.
+ */
+const blenderReading = (replaced: boolean): string =>
+  replaced ? ' Its position channels were read as replacing the OFFSETs, as Blender writes them (Position channels: Add to OFFSET reads them the other way).' : '';
 
 /**
  * Import and export: a dialog with the Export form (glb / gltf / bvh, frame rate, joint names),
@@ -110,6 +120,8 @@ export class InterchangePanel {
     f.majorLimbs = h('input', { type: 'checkbox', name: 'majorLimbs', checked: true });
     f.importUp = select([['Y', 'Y up'], ['Z', 'Z up (Blender, 3ds Max)']], 'Y', 'importUp');
     f.importUp.addEventListener('change', () => this.rereadReference());
+    f.importPositions = select([['auto', 'Guess'], ['add', 'Add to OFFSET (three.js, most capture software)'], ['replace', 'Replace OFFSET (Blender)']], 'auto', 'importPositions');
+    f.importPositions.addEventListener('change', () => this.rereadReference());
     f.keypointFormat = select([['openpose', 'OpenPose (BODY_25, COCO-18)'], ['coco', 'COCO results (17)'], ['mediapipe', 'MediaPipe Pose (33)']], 'openpose', 'keypointFormat');
     f.imageWidth = h('input', { type: 'number', name: 'imageWidth', min: '1', step: '1', placeholder: 'auto' });
     f.imageHeight = h('input', { type: 'number', name: 'imageHeight', min: '1', step: '1', placeholder: 'auto' });
@@ -138,7 +150,7 @@ export class InterchangePanel {
       h('div', { class: 'row' }, label('BVH units', f.units), label('BVH axis', f.up)),
       h('div', { class: 'row' }, action('Export…', () => this.exportNow(), true)),
       h('h3', {}, 'Import motion capture (BVH)'),
-      h('div', { class: 'row' }, label('Major limbs only (biped, when the rig is known)', f.majorLimbs), label('File axis', f.importUp)),
+      h('div', { class: 'row' }, label('Major limbs only (biped, when the rig is known)', f.majorLimbs), label('File axis', f.importUp), label('Position channels', f.importPositions)),
       h(
         'div',
         { class: 'row' },
@@ -241,10 +253,11 @@ export class InterchangePanel {
       const [{ text }] = await readTextFiles([file]);
       const parsed = parseBvh(text);
       if (!parsed.ok) return parsed.error;
+      const clip = bvhWithPositionReading(parsed.clip, this.importPositions());
       const majorLimbs = (this.fields.majorLimbs as HTMLInputElement).checked;
       const upAxis = this.importUpAxis();
-      let made = bvhToSkeleton(parsed.clip, { majorLimbs, names: 'biped', upAxis });
-      if (!made.ok && majorLimbs) made = bvhToSkeleton(parsed.clip, { majorLimbs: false, names: 'biped', upAxis });
+      let made = bvhToSkeleton(clip, { majorLimbs, names: 'biped', upAxis });
+      if (!made.ok && majorLimbs) made = bvhToSkeleton(clip, { majorLimbs: false, names: 'biped', upAxis });
       if (!made.ok) return made.error;
       if (made.skeleton.joints.length === 0) return 'the file has no joints';
       const rest = made.skeleton.joints.map((j) => j.rest);
@@ -257,7 +270,7 @@ export class InterchangePanel {
       // The poses belong to the old skeleton's points; saying nothing of them looked like a loss.
       const dropped = posedBefore - Object.keys(this.host.store.document.scene.poses).length;
       const poses = dropped > 0 ? ` The ${plural(dropped, 'posed drawing')} lost ${dropped === 1 ? 'its pose' : 'their poses'} with it.` : '';
-      this.host.notify(`Imported the ${placed.joints.length}-point skeleton of ${file.name}${made.mapping.family ? ` (${made.mapping.family} rig)` : ''}.${poses} Undo brings back the previous skeleton${dropped > 0 ? ' and poses' : ''}.`);
+      this.host.notify(`Imported the ${placed.joints.length}-point skeleton of ${file.name}${made.mapping.family ? ` (${made.mapping.family} rig)` : ''}.${blenderReading(clip.restatesOffsets)}${poses} Undo brings back the previous skeleton${dropped > 0 ? ' and poses' : ''}.`);
       return null;
     });
   }
@@ -267,16 +280,21 @@ export class InterchangePanel {
     return this.fields.importUp.value as BvhUpAxis;
   }
 
+  /** How the BVH imports read position channels: the core's guess, or as the user says. */
+  private importPositions(): BvhPositionReading {
+    return this.fields.importPositions.value as BvhPositionReading;
+  }
+
   /** Shows a BVH clip as a ghost in the 3D views and on the sheet (not saved in the project). */
   async importReference(file: File): Promise<boolean> {
     return this.guard(`import "${file.name}" as a reference motion`, async () => {
       const [{ text }] = await readTextFiles([file]);
-      const problem = this.reference.load(file.name, text, this.referenceSpot(), this.importUpAxis());
+      const problem = this.reference.load(file.name, text, this.referenceSpot(), this.importUpAxis(), this.importPositions());
       if (problem) return problem;
       this.reference.visible = true;
       (this.fields.ghost as HTMLInputElement).checked = true;
       this.refreshReference();
-      this.host.notify(`Showing ${file.name} as a reference motion: a ghost in the 3D views and on the sheet.`);
+      this.host.notify(`Showing ${file.name} as a reference motion: a ghost in the 3D views and on the sheet.${blenderReading(this.reference.motion!.clip.restatesOffsets)}`);
       return null;
     });
   }
@@ -304,6 +322,8 @@ export class InterchangePanel {
       camera: doc.scene.camera,
       offset: m.offset,
       upAxis: m.mapping.upAxis,
+      // As the ghost was read, so the drawings are the figure the user saw.
+      positionChannels: m.clip.restatesOffsets ? 'replace' : 'add',
       captureFps: m.captureFps,
       fps: doc.scene.fps,
       step,
@@ -316,7 +336,7 @@ export class InterchangePanel {
     this.host.store.apply(`Make a flipbook from ${m.name}`, (d) => ({ ...made, name: d.name, scene: { ...made.scene, grid: d.scene.grid } }));
     this.host.session.set({ frame: 0 });
     this.lastError = null;
-    this.host.notify(`Made ${made.frames.length} drawings from ${m.name}. Undo brings back the previous drawings.`);
+    this.host.notify(`Made ${made.frames.length} drawings from ${m.name}.${blenderReading(r.value.positionsReplace)} Undo brings back the previous drawings.`);
     return true;
   }
 
@@ -380,11 +400,11 @@ export class InterchangePanel {
     return [target[0], 0, target[2]];
   }
 
-  /** A loaded reference motion read again with the File axis just chosen: it lay on the floor. */
+  /** A loaded reference motion read again with the File axis or Position channels just chosen: it lay on the floor, or stood doubled. */
   private rereadReference(): void {
     const m = this.reference.motion;
     if (!m) return;
-    const problem = this.reference.load(m.name, m.text, this.referenceSpot(), this.importUpAxis());
+    const problem = this.reference.load(m.name, m.text, this.referenceSpot(), this.importUpAxis(), this.importPositions());
     if (problem) this.fail(`read "${m.name}" again`, problem);
     this.refreshReference();
   }
@@ -413,7 +433,7 @@ export class InterchangePanel {
 
   private refreshReference(): void {
     const m = this.reference.motion;
-    this.referenceInfo.textContent = m ? `Reference motion: ${m.name} — ${m.clip.frameCount} frames at ${+m.captureFps.toFixed(2)} fps, ${m.skeleton.joints.length} points.` : '';
+    this.referenceInfo.textContent = m ? `Reference motion: ${m.name} — ${m.clip.frameCount} frames at ${+m.captureFps.toFixed(2)} fps, ${m.skeleton.joints.length} points${m.clip.restatesOffsets ? ', its position channels replacing the OFFSETs (Blender)' : ''}.` : '';
     this.referenceControls.hidden = !m;
     if (m && document.activeElement !== this.fields.ghostFps) this.fields.ghostFps.value = String(+m.captureFps.toFixed(3));
     this.reference.sync3d(this.host.store.document, this.host.session.state.frame);

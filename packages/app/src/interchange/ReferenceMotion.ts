@@ -2,6 +2,7 @@ import * as THREE from 'three';
 import {
   bvhSkeletonPositions,
   bvhToSkeleton,
+  bvhWithPositionReading,
   cameraFrame,
   drawingStart,
   parseBvh,
@@ -9,6 +10,7 @@ import {
   standAt,
   strokeChains,
   type BvhClip,
+  type BvhPositionReading,
   type BvhSkeletonMapping,
   type BvhUpAxis,
   type DocumentCamera,
@@ -26,6 +28,7 @@ export interface LoadedMotion {
   name: string;
   /** The BVH text, kept to make a flipbook from it. */
   text: string;
+  /** As read on import: its `restatesOffsets` is the position reading the ghost shows. */
   clip: BvhClip;
   skeleton: Skeleton;
   mapping: BvhSkeletonMapping;
@@ -61,24 +64,25 @@ export class ReferenceMotion {
   }
 
   /**
-   * Parses a clip whose figure stands along `upAxis` and makes it the reference motion, standing
-   * at `spot` (the drawing camera's target on the floor). Returns an error sentence and leaves
-   * the current one on bad input.
+   * Parses a clip whose figure stands along `upAxis`, its position channels read as `positions`
+   * says, and makes it the reference motion, standing at `spot` (the drawing camera's target on
+   * the floor). Returns an error sentence and leaves the current one on bad input.
    */
-  load(name: string, text: string, spot: WorldPoint, upAxis: BvhUpAxis): string | null {
+  load(name: string, text: string, spot: WorldPoint, upAxis: BvhUpAxis, positions: BvhPositionReading): string | null {
     const parsed = parseBvh(text);
     if (!parsed.ok) return parsed.error;
-    if (parsed.clip.frameCount === 0) return 'the file has no motion frames';
-    let made = bvhToSkeleton(parsed.clip, { majorLimbs: true, names: 'biped', upAxis });
-    if (!made.ok) made = bvhToSkeleton(parsed.clip, { majorLimbs: false, names: 'bvh', upAxis });
+    const clip = bvhWithPositionReading(parsed.clip, positions);
+    if (clip.frameCount === 0) return 'the file has no motion frames';
+    let made = bvhToSkeleton(clip, { majorLimbs: true, names: 'biped', upAxis });
+    if (!made.ok) made = bvhToSkeleton(clip, { majorLimbs: false, names: 'bvh', upAxis });
     if (!made.ok) return made.error;
     if (made.skeleton.joints.length === 0) return 'the file has no joints';
-    const first = bvhSkeletonPositions(parsed.clip, made.mapping, 0);
-    const fps = 1 / parsed.clip.frameTime;
+    const first = bvhSkeletonPositions(clip, made.mapping, 0);
+    const fps = 1 / clip.frameTime;
     this.motion = {
       name,
       text,
-      clip: parsed.clip,
+      clip,
       skeleton: made.skeleton,
       mapping: made.mapping,
       captureFps: Math.abs(fps - Math.round(fps)) < 0.01 ? Math.round(fps) : fps,
