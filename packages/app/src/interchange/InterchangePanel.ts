@@ -336,7 +336,7 @@ export class InterchangePanel {
     this.host.store.apply(`Make a flipbook from ${m.name}`, (d) => ({ ...made, name: d.name, scene: { ...made.scene, grid: d.scene.grid } }));
     this.host.session.set({ frame: 0 });
     this.lastError = null;
-    this.host.notify(`Made ${made.frames.length} drawings from ${m.name}.${blenderReading(r.value.positionsReplace)} Undo brings back the previous drawings.`);
+    this.host.notify(`Made ${plural(made.frames.length, 'drawing')} from ${m.name}.${blenderReading(r.value.positionsReplace)} Undo brings back the previous drawings.`);
     return true;
   }
 
