@@ -309,6 +309,8 @@ export function farthestFit(problem: SolveProblem, roots: readonly JointId[], so
   const eye = problem.camera.camera.position;
   const previous: PreviousFrame = { pose: solution.pose, targets: [] };
   let best = solution;
+  // The animator's flips over the solution's: a limb it left in the picture plane reads either way.
+  const flipsOf = (pose: FrameSolution['pose']) => pose.flips.map((f, s) => frame.flips?.[s] ?? f);
   for (const r of roots) {
     if (!frame.targets[r] || frame.pins?.[r] || problem.skeleton.joints[r].lock) continue;
     const from = best.pose.positions;
@@ -317,7 +319,7 @@ export function farthestFit(problem: SolveProblem, roots: readonly JointId[], so
     const place = (s: number) => {
       const p = from[r];
       pins[r] = [eye[0] + s * (p[0] - eye[0]), eye[1] + s * (p[1] - eye[1]), eye[2] + s * (p[2] - eye[2])];
-      const trial = greedyFrame(problem, previous, { ...frame, pins, flips: best.pose.flips });
+      const trial = greedyFrame(problem, previous, { ...frame, pins, flips: flipsOf(best.pose) });
       return trial.residualPx <= fitPx + FIT_SLACK_PX && trial.strained.length <= strained ? trial : null;
     };
     let fits = place(1);

@@ -201,14 +201,14 @@ describe('refineSequence (global refinement over the sequence)', () => {
     }
   });
 
-  it('never moves a limb through the picture plane: every toward/away state stays the start’s', () => {
+  it('never moves a limb through the picture plane: every toward/away state stays the start’s, or the animator’s where they gave one', () => {
     fc.assert(
-      fc.property(fc.integer({ min: 1, max: 1e6 }), fc.double({ min: 2, max: 12, noNaN: true }), fc.boolean(), (seed, jitter, perspective) => {
+      fc.property(fc.integer({ min: 1, max: 1e6 }), fc.double({ min: 2, max: 12, noNaN: true }), fc.boolean(), fc.boolean(), (seed, jitter, perspective, given) => {
         const problem = makeProblem(arm, perspective ? persp : ortho);
-        const frames = draw(problem, truth, jitter, seed);
+        const frames = draw(problem, truth, jitter, seed).map((f) => (given ? f : { ...f, flips: undefined }));
         const start = solveAuto(problem, frames, { fps: 30, refineSequence: false }).frames;
         const refined = refineSequence(problem, frames, start, { fps: 30 });
-        refined.frames.forEach((f, t) => expect(f.pose.flips).toEqual(start[t].pose.flips));
+        refined.frames.forEach((f, t) => expect(f.pose.flips).toEqual(start[t].pose.flips.map((flip, s) => frames[t].flips?.[s] ?? flip)));
       }),
       { seed: 20261214, numRuns: 40 },
     );

@@ -3,8 +3,7 @@ import { differenceNoise } from '../math/differenceNoise.ts';
 import { selectKth } from '../math/selectKth.ts';
 import type { WorldPoint } from '../math/vec3.ts';
 import { spanningTree, type SpanningTree } from '../skeleton/spanningTree.ts';
-import { flipOf } from '../solve/convertLine.ts';
-import { flipTolerance, lengthFloor, residualPx, strainedSegments } from '../solve/frameDiagnostics.ts';
+import { lengthFloor, poseFlips, residualPx, strainedSegments } from '../solve/frameDiagnostics.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { refineFrame } from '../solve/refineFrame.ts';
 
@@ -215,7 +214,11 @@ export function refineSequence(
     if (gain <= opts.tolerance * Math.max(total, 1e-300)) break;
     if (sweep + 1 < opts.sweeps) report(T * (opts.segmentSweeps + sweep + 1));
   }
-  const tol = flipTolerance(problem);
+  for (let t = 0; t < T; t++) {
+    if (!tree.solvable[t] || !frames[t].flips?.some(Boolean) || !restoreFixedSides(motion, tree.tree, frames[t], t)) continue;
+    moved[t] = 1;
+    reprojection[t] = frameReprojection(motion, t, x, t * n * 3);
+  }
   const floor = lengthFloor(problem);
   const { skeleton, camera } = problem;
   for (let t = 0; t < T; t++) {
@@ -223,7 +226,7 @@ export function refineSequence(
     const pts: WorldPoint[] = [];
     for (let j = 0; j < n; j++) pts.push([x[(t * n + j) * 3], x[(t * n + j) * 3 + 1], x[(t * n + j) * 3 + 2]]);
     solutions[t] = {
-      pose: { positions: pts, flips: skeleton.segments.map((seg, s) => flipOf(camera, pts[seg.a], pts[seg.b], tol) ?? start[t].pose.flips[s]) },
+      pose: { positions: pts, flips: poseFlips(problem, pts, frames[t].flips, start[t].pose.flips) },
       residualPx: residualPx(camera, pts, frames[t].targets),
       strained: strainedSegments(skeleton, pts, floor),
       depthKeptAt: start[t].depthKeptAt,
@@ -349,9 +352,10 @@ function packMotion(problem: SolveProblem, frames: FrameInput[], start: FrameSol
       if (drawn[i]) weight[i] = (weights?.[j] ?? 1) * pixelWeight[j];
       const seg = tree.parentSegment[j];
       if (seg < 0) continue;
-      // A segment's flip is about its own direction a → b: 'away' means b is the farther end.
+      // A segment's flip is about its own direction a → b: 'away' means b is the farther end. The
+      // animator's flip holds even where the start left the limb across the plane.
       const sense = problem.skeleton.segments[seg].b === j ? 1 : -1;
-      side[i] = (flips[seg] === 'away' ? 1 : -1) * sense;
+      side[i] = ((frames[t].flips?.[seg] ?? flips[seg]) === 'away' ? 1 : -1) * sense;
     }
   }
   const atChild = Uint8Array.from(tree.parentSegment, (seg, j) => (seg >= 0 && problem.skeleton.segments[seg].b === j ? 1 : 0));
@@ -971,6 +975,41 @@ function keepSide(side: number, now: number, u: Float64Array, w: Float64Array, l
   u[1] = c * w[1] + t1;
   u[2] = c * w[2] + t2;
   return true;
+}
+
+/**
+ * Frame t's limbs the animator fixed put back on their side where the passes left them across
+ * the picture plane (each step keeps the side of the limb it moves, but a later step that moves a
+ * parent turns the view of its children): each such limb turned onto the plane, what hangs off it
+ * moved with it. The animator's flips are hard constraints; the drawing gives way. True if any moved.
+ */
+function restoreFixedSides(motion: Motion, tree: FrameTree, frame: FrameInput, t: number): boolean {
+  const { n, x, side, atChild, camera } = motion;
+  const shift = new Float64Array(3 * n);
+  let any = false;
+  for (const j of tree.order) {
+    const p = tree.parent[j];
+    if (p < 0) continue;
+    const o = 3 * (t * n + j), q = 3 * (t * n + p);
+    for (let k = 0; k < 3; k++) {
+      x[o + k] += shift[3 * p + k];
+      shift[3 * j + k] = shift[3 * p + k];
+    }
+    const L = tree.length[j];
+    if (!frame.flips?.[tree.parentSegment[j]] || side[t * n + j] === 0 || !(L > 0)) continue;
+    viewAt(camera, x, q, VIEW);
+    const lift = atChild[j] ? L / VIEW[3] : 0;
+    for (let k = 0; k < 3; k++) UNIT[k] = (x[o + k] - x[q + k]) / L;
+    const now = UNIT[0] * VIEW[0] + UNIT[1] * VIEW[1] + UNIT[2] * VIEW[2] + lift;
+    if (!keepSide(side[t * n + j], now, UNIT, VIEW, lift)) continue;
+    for (let k = 0; k < 3; k++) {
+      const placed = x[q + k] + L * UNIT[k];
+      shift[3 * j + k] += placed - x[o + k];
+      x[o + k] = placed;
+    }
+    any = true;
+  }
+  return any;
 }
 
 /** Scratch: a view direction and its point's distance (see {@link viewAt}), a unit direction, a parent's position. */

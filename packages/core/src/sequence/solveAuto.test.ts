@@ -109,6 +109,28 @@ describe('solveAuto (the sequence solve)', () => {
     expect(auto.diagnostics[29].flips.find((d) => d.segment === 0)?.automatic).toBe(true);
   });
 
+  it('keeps every flip of a rough drawing given the true flips in every frame: none reads or lies on the other side', () => {
+    // A limb drawn at or beyond its full length is placed in the picture plane, where its own
+    // depth is rounding's; the refinement used to take that side and move the limb out on it.
+    const truth = loadMocapTruth(listMocapClips().find((c) => c.file.endsWith('cmu_02_01_walk.bvh'))!, 30, 60, { biped: true });
+    const { camera } = benchmarkCameras(truth).find((c) => c.name === 'front')!;
+    const problem = makeProblem(truth.skeleton, camera);
+    const flips = trueFlips(truth, camera);
+    const frames = drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 7).map((f, t) => ({ ...f, flips: flips[t] }));
+    const auto = solveAuto(problem, frames, { fps: truth.fps, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint) });
+    let across = 0;
+    let misread = 0;
+    auto.frames.forEach((f, t) => {
+      truth.skeleton.segments.forEach((seg, s) => {
+        const p = f.pose.positions;
+        const depth = dot(sub(p[seg.b], p[seg.a]), viewDirectionAt(problem.camera, p[seg.b])) / seg.length;
+        if ((flips[t][s] === 'away' ? depth : -depth) < -1e-9) across++;
+        if (f.pose.flips[s] !== flips[t][s]) misread++;
+      });
+    });
+    expect({ across, misread }).toEqual({ across: 0, misread: 0 });
+  });
+
   it('re-solves only what hangs off a flipped segment, with the same result as a full solve', () => {
     const problem = makeProblem(arm, ortho);
     const frames = drawings(swing, ortho);

@@ -1,8 +1,7 @@
 import type { WorldPoint } from '../math/vec3.ts';
 import type { RigidGroup } from '../skeleton/rigidGroups.ts';
 import type { JointId, SegmentId } from '../skeleton/skeleton.ts';
-import { flipOf } from '../solve/convertLine.ts';
-import { flipTolerance, lengthFloor, residualPx, strainedSegments } from '../solve/frameDiagnostics.ts';
+import { lengthFloor, poseFlips, residualPx, strainedSegments } from '../solve/frameDiagnostics.ts';
 import { findHolds, heldCopy, type Holds } from '../solve/holds.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { refineFrame } from '../solve/refineFrame.ts';
@@ -326,11 +325,10 @@ function walkSequence(
     });
   }
 
-  const tol = flipTolerance(problem);
   const floor = lengthFloor(problem);
   const solutions = frames.map((frame, t): FrameSolution => {
     const pts = positions[t];
-    const flips = skeleton.segments.map((seg, s) => flipOf(camera, pts[seg.a], pts[seg.b], tol) ?? baseline[t].pose.flips[s]);
+    const flips = poseFlips(problem, pts, frame.flips, baseline[t].pose.flips);
     let solution: FrameSolution = {
       pose: { positions: pts, flips },
       residualPx: residualPx(camera, pts, frame.targets),

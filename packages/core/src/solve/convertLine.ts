@@ -64,8 +64,12 @@ export function convertLine(fixed: WorldPoint, ray: Ray, length: number, flip: F
  * where the state is a matter of choice, not of geometry.
  */
 export function flipOf(frame: CameraFrame, a: WorldPoint, b: WorldPoint, tolerance: number): Flip | null {
-  const v = viewDirectionAt(frame, b);
-  const depth = dot([b[0] - a[0], b[1] - a[1], b[2] - a[2]], v);
+  const depth = segmentDepth(frame, a, b);
   if (Math.abs(depth) <= tolerance) return null;
   return depth < 0 ? 'toward' : 'away';
+}
+
+/** How far b lies beyond the point of its viewing ray nearest to a: (b − a) · view(b), scene units. */
+export function segmentDepth(frame: CameraFrame, a: WorldPoint, b: WorldPoint): number {
+  return dot([b[0] - a[0], b[1] - a[1], b[2] - a[2]], viewDirectionAt(frame, b));
 }

@@ -1,6 +1,8 @@
 import { pixelRay, projectPoint, type CameraFrame } from '../camera/camera.ts';
 import { distance, dot, sub, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
+import type { Flip } from '../skeleton/pose.ts';
 import type { SegmentId, Skeleton } from '../skeleton/skeleton.ts';
+import { flipOf, segmentDepth, TANGENT_RELATIVE } from './convertLine.ts';
 import type { SolveProblem, StrainedSegment } from './problem.ts';
 
 /** Relative length error above which a segment counts as strained. */
@@ -92,4 +94,19 @@ export function lengthFloor(problem: SolveProblem): number {
 /** Depth (scene units) below which a segment counts as lying in the screen plane, its flip unchanged. */
 export function flipTolerance(problem: SolveProblem): number {
   return 1e-12 * sceneScale(problem);
+}
+
+/**
+ * Every segment's toward/away state in a solved pose: what its geometry says ({@link flipOf}),
+ * but where the animator fixed it (`fixed`) and the segment lies in the picture plane to within
+ * rounding ({@link TANGENT_RELATIVE} of its length: a limb drawn at or beyond its full length is
+ * placed there), the state they fixed, which no depth contradicts. Where neither says, `fallback`'s.
+ */
+export function poseFlips(problem: SolveProblem, positions: WorldPoint[], fixed: readonly (Flip | undefined)[] | undefined, fallback: readonly Flip[]): Flip[] {
+  const tol = flipTolerance(problem);
+  return problem.skeleton.segments.map((seg, s) => {
+    const chosen = fixed?.[s];
+    if (chosen && Math.abs(segmentDepth(problem.camera, positions[seg.a], positions[seg.b])) <= TANGENT_RELATIVE * seg.length) return chosen;
+    return flipOf(problem.camera, positions[seg.a], positions[seg.b], tol) ?? chosen ?? fallback[s];
+  });
 }

@@ -4,7 +4,7 @@ import { oppositeFlip, type Flip } from '../skeleton/pose.ts';
 import { projectOntoPlane, rayPlane } from '../skeleton/mirror.ts';
 import { otherEnd, type JointId, type Plane } from '../skeleton/skeleton.ts';
 import { convertLine, flipOf, type ConvertKind } from './convertLine.ts';
-import { flipTolerance, lengthFloor, residualPx, strainedSegments } from './frameDiagnostics.ts';
+import { flipTolerance, lengthFloor, poseFlips, residualPx, strainedSegments } from './frameDiagnostics.ts';
 import type { FrameInput, FrameSolution, PreviousFrame, SolveProblem } from './problem.ts';
 
 /** Drawn points closer than this (pixels) to the previous frame's count as unmoved. */
@@ -86,11 +86,8 @@ export function greedyFrame(problem: SolveProblem, previous: PreviousFrame, fram
     }
   }
 
-  skeleton.segments.forEach((seg, s) => {
-    flips[s] = flipOf(camera, positions[seg.a], positions[seg.b], tol) ?? flips[s];
-  });
   return {
-    pose: { positions, flips },
+    pose: { positions, flips: poseFlips(problem, positions, frame.flips, flips) },
     residualPx: residualPx(camera, positions, frame.targets),
     strained: strainedSegments(skeleton, positions, lengthFloor(problem)),
     depthKeptAt,

@@ -1,6 +1,5 @@
 import type { WorldPoint } from '../math/vec3.ts';
-import { flipTolerance, lengthFloor, residualPx, sceneScale, strainedSegments, STRAIN_TOLERANCE } from './frameDiagnostics.ts';
-import { flipOf } from './convertLine.ts';
+import { lengthFloor, poseFlips, residualPx, sceneScale, strainedSegments, STRAIN_TOLERANCE } from './frameDiagnostics.ts';
 import { planElimination, solvePlanned, type EliminationPlan } from '../math/sparseCholesky.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from './problem.ts';
 
@@ -69,11 +68,7 @@ export function refineFrame(problem: SolveProblem, frame: FrameInput, start: Fra
   const res = residualPx(problem.camera, positions, frame.targets);
   const startUnstrained = start.strained.length === 0;
   if (opts.neverWorse && startUnstrained && (strained.length > 0 || res > start.residualPx)) return start;
-  const tol = flipTolerance(problem);
-  const flips = problem.skeleton.segments.map(
-    (seg, s) => flipOf(problem.camera, positions[seg.a], positions[seg.b], tol) ?? start.pose.flips[s],
-  );
-  return { pose: { positions, flips }, residualPx: res, strained, depthKeptAt: start.depthKeptAt };
+  return { pose: { positions, flips: poseFlips(problem, positions, frame.flips, start.pose.flips) }, residualPx: res, strained, depthKeptAt: start.depthKeptAt };
 }
 
 /** Options for {@link refineFrame}. */
