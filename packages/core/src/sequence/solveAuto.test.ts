@@ -131,6 +131,27 @@ describe('solveAuto (the sequence solve)', () => {
     expect({ across, misread }).toEqual({ across: 0, misread: 0 });
   });
 
+  it('keeps a plane-locked root on its plane in frames that do not draw it, as refine does', () => {
+    // Nothing pinned: the locked shoulder is the walk's root. Where it is undrawn the per-frame
+    // start carried it along with the arm, off its plane, and the walk kept it there.
+    const locked = makeSkeleton({
+      joints: arm.joints.map((j, i) => (i === 0 ? { ...j, lock: { point: [0, 1, 0] as WorldPoint, normal: [0, 1, 0] as WorldPoint } } : j)),
+      segments: [
+        ['shoulder', 'elbow'],
+        ['elbow', 'wrist'],
+      ],
+    });
+    const camera: Camera = { projection: 'perspective', position: [0.4, 1.3, 3], target: [0, 1, 0], up: [0, 1, 0], fovY: 40, width: 1280, height: 720 };
+    const problem = makeProblem(locked, camera);
+    const moved = swing.map((pts, t) => pts.map((p): WorldPoint => [p[0] + 0.01 * t, p[1], p[2] - 0.005 * t]));
+    const frames = moved.map((pts, t) => ({ targets: pts.map((p, j) => (j === 0 && t % 3 === 1 ? undefined : projectPoint(problem.camera, p)!)) }));
+    const offPlane = (solved: { pose: { positions: WorldPoint[] } }[]) => Math.max(...solved.map((f) => Math.abs(f.pose.positions[0][1] - 1)));
+    expect(offPlane(solveAuto(problem, frames, { fps: 30 }).frames)).toBeLessThan(1e-9);
+    const refined: { pose: { positions: WorldPoint[] } }[] = [];
+    solveFrames(problem, frames, 'refine', (s) => refined.push(s));
+    expect(offPlane(refined)).toBeLessThan(1e-9);
+  });
+
   it('re-solves only what hangs off a flipped segment, with the same result as a full solve', () => {
     const problem = makeProblem(arm, ortho);
     const frames = drawings(swing, ortho);

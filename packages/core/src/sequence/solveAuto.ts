@@ -1,7 +1,7 @@
 import type { WorldPoint } from '../math/vec3.ts';
 import type { RigidGroup } from '../skeleton/rigidGroups.ts';
 import type { JointId, SegmentId } from '../skeleton/skeleton.ts';
-import { lengthFloor, poseFlips, residualPx, strainedSegments } from '../solve/frameDiagnostics.ts';
+import { lengthFloor, locksBroken, poseFlips, residualPx, strainedSegments } from '../solve/frameDiagnostics.ts';
 import { findHolds, heldCopy, type Holds } from '../solve/holds.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { refineFrame } from '../solve/refineFrame.ts';
@@ -341,7 +341,7 @@ function walkSequence(
     // walk), and is then fitted again from where the walk put it.
     if (fitRoot) solution = farthestFit(problem, roots, solution, frame, Math.min(solution.residualPx, baseline[t].residualPx));
     const offDrawing = fitRoot && solution.residualPx > REFIT_PX;
-    if (solution.strained.length || walk.needsRefine(frame) || offDrawing) {
+    if (solution.strained.length || walk.needsRefine(frame) || offDrawing || locksBroken(problem, pts)) {
       solution = refineFrame(problem, frame, solution, { proximal: offDrawing ? REFIT_PROXIMAL : 1e-2, neverWorse: false });
     }
     progress.add(1, t % PROGRESS_FRAMES !== PROGRESS_FRAMES - 1 && t !== T - 1);

@@ -1,6 +1,7 @@
 import { pixelRay, projectPoint, type CameraFrame } from '../camera/camera.ts';
 import { distance, dot, sub, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
 import type { Flip } from '../skeleton/pose.ts';
+import { planeDistance } from '../skeleton/mirror.ts';
 import type { SegmentId, Skeleton } from '../skeleton/skeleton.ts';
 import { flipOf, segmentDepth, TANGENT_RELATIVE } from './convertLine.ts';
 import type { SolveProblem, StrainedSegment } from './problem.ts';
@@ -84,6 +85,16 @@ export function drawnTooLong(problem: SolveProblem, positions: WorldPoint[], tar
 export function sceneScale(problem: SolveProblem): number {
   const c = problem.camera.camera;
   return Math.max(Math.hypot(c.target[0] - c.position[0], c.target[1] - c.position[1], c.target[2] - c.position[2]), 1e-9);
+}
+
+/**
+ * Whether a plane-locked joint lies off its plane by more than {@link STRAIN_TOLERANCE} of the
+ * scene's scale: a start that does (an undrawn locked joint carried along with its neighbours)
+ * is not one a solve may fall back to.
+ */
+export function locksBroken(problem: SolveProblem, positions: WorldPoint[]): boolean {
+  const tol = STRAIN_TOLERANCE * sceneScale(problem);
+  return problem.skeleton.joints.some((j, i) => j.lock && Math.abs(planeDistance(j.lock, positions[i])) > tol);
 }
 
 /** Lengths (scene units) below this are zero for the solver: far below any drawable limb. */

@@ -1,5 +1,5 @@
 import type { WorldPoint } from '../math/vec3.ts';
-import { lengthFloor, poseFlips, residualPx, sceneScale, strainedSegments, STRAIN_TOLERANCE } from './frameDiagnostics.ts';
+import { lengthFloor, locksBroken, poseFlips, residualPx, sceneScale, strainedSegments, STRAIN_TOLERANCE } from './frameDiagnostics.ts';
 import { planElimination, solvePlanned, type EliminationPlan } from '../math/sparseCholesky.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from './problem.ts';
 
@@ -66,7 +66,7 @@ export function refineFrame(problem: SolveProblem, frame: FrameInput, start: Fra
   if (!positions.every((p) => p.every(Number.isFinite))) return start;
   const strained = strainedSegments(problem.skeleton, positions, lengthFloor(problem));
   const res = residualPx(problem.camera, positions, frame.targets);
-  const startUnstrained = start.strained.length === 0;
+  const startUnstrained = start.strained.length === 0 && !locksBroken(problem, start.pose.positions);
   if (opts.neverWorse && startUnstrained && (strained.length > 0 || res > start.residualPx)) return start;
   return { pose: { positions, flips: poseFlips(problem, positions, frame.flips, start.pose.flips) }, residualPx: res, strained, depthKeptAt: start.depthKeptAt };
 }
