@@ -152,6 +152,23 @@ describe.concurrent('flipbook3d lift on good input', () => {
     expect(e.stderr.split('\n')[0]).toBe(`warning: ${empty} draws no point in any frame; every output frame is the rest pose`);
   });
 
+  it('warns of an explicit flip the result cannot keep: a pin puts the limb on the other side', async () => {
+    // c is pinned behind b (farther from the camera at +z), and its flip asks for it in front.
+    const doc = {
+      format: 'flipbook3d.lift/1',
+      camera: { projection: 'orthographic', position: [0, 0, 10], target: [0, 0, 0], up: [0, 1, 0], viewHeight: 2, width: 200, height: 200 },
+      skeleton: { joints: [{ name: 'a', rest: [0, 0, 0] }, { name: 'b', rest: [0.5, 0, 0] }, { name: 'c', rest: [1, 0, 0] }], segments: [['a', 'b'], ['b', 'c']] },
+      frames: [0, 1].map(() => ({ points: { a: [100, 100], b: [150, 100], c: [190, 100] }, pins: { a: [0, 0, 0], c: [0.9, 0, -0.3] }, flips: { 'b>c': 'toward' } })),
+    };
+    const out = outPath();
+    for (const mode of ['auto', 'refine', 'greedy']) {
+      const r = await run(['lift', file(JSON.stringify(doc)), '--mode', mode, '-o', out]);
+      expect(r.code).toBe(0);
+      expect(r.stderr.split('\n')[0]).toBe('warning: 2 explicit flips not kept (a pin, a lock or the lengths put the limb on the other side, or it is not drawn there): frames[0] "b>c" (asked toward), frames[1] "b>c" (asked toward)');
+      expect(JSON.parse(readFileSync(out, 'utf8')).frames.map((f: { flips: Record<string, string> }) => f.flips['b>c'])).toEqual(['away', 'away']);
+    }
+  });
+
   it('writes the flips to check with --flips-to-check, as the core lists them, and refuses it in the frame modes', async () => {
     const doc = {
       format: 'flipbook3d.lift/1',

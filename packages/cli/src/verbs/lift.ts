@@ -1,4 +1,4 @@
-import { LIFT_MODES, MAX_MOTION_FRAMES, plural, readLiftInput, solveLift, serializeDocument, type DepthKeptNotice, type LiftFlipToCheck, type LiftMode } from '@flipbook3d/core';
+import { LIFT_MODES, MAX_MOTION_FRAMES, plural, readLiftInput, solveLift, serializeDocument, type DepthKeptNotice, type LiftFlipToCheck, type LiftMode, type LiftOutput } from '@flipbook3d/core';
 import { choiceOption, numberOption } from '../options.ts';
 import { progressReporter } from '../progress.ts';
 import { inputName, readInput } from '../readInput.ts';
@@ -126,6 +126,7 @@ export const liftVerb: Verb = {
     const lifted = solveLift(read.value, { mode, onProgress: progressReporter('lift'), ...stages });
     for (const notice of lifted.depthKept) process.stderr.write(`${depthKeptWarning(notice, lifted.mode)}\n`);
     if (stages.drawingScale && lifted.depthKept.length) process.stderr.write('note: --drawing-scale: where nothing anchors a part, its drawn size is read as its depth, so no drawing scale is divided out there\n');
+    if (lifted.unmetFlips.length) process.stderr.write(`${unmetFlipsWarning(lifted.unmetFlips)}\n`);
     const checks = lifted.flipsToCheck;
     if (checks.length) process.stderr.write(`${flipsToCheckNote(checks)}\n`);
     const outputs: Output[] = [{ path: output ?? '-', chunks: lifted.chunks }];
@@ -135,6 +136,12 @@ export const liftVerb: Verb = {
     await writeOutputs(outputs, [input]);
   },
 };
+
+/** The count of the explicit flips the result does not keep and the first three, in one line. */
+export function unmetFlipsWarning(unmet: LiftOutput['unmetFlips']): string {
+  const named = unmet.slice(0, 3).map((u) => `frames[${u.frame}] ${JSON.stringify(u.segment)} (asked ${u.asked})`).join(', ');
+  return `warning: ${plural(unmet.length, 'explicit flip')} not kept (a pin, a lock or the lengths put the limb on the other side, or it is not drawn there): ${named}${unmet.length > 3 ? ', …' : ''}`;
+}
 
 /** The count of the flips to check and the three riskiest, in one line. */
 export function flipsToCheckNote(checks: readonly LiftFlipToCheck[]): string {

@@ -1,6 +1,7 @@
 import { MAX_MOTION_FRAMES } from '../../document/sceneMotion.ts';
 import { withSequencePoses } from '../../document/documentSequence.ts';
 import type { ProjectDocument } from '../../document/schema.ts';
+import type { Flip } from '../../skeleton/pose.ts';
 import { segmentKey } from '../../skeleton/skeleton.ts';
 import { findHolds } from '../../solve/holds.ts';
 import { makeProblem } from '../../solve/problem.ts';
@@ -76,6 +77,11 @@ export interface LiftOutput {
   /** `auto`: the choices worth a look, frame by frame, riskiest first in each; empty in the other modes. */
   flipsToCheck: LiftFlipToCheck[];
   /**
+   * The input's explicit flips the result does not keep, in frame order: a pin, a lock or the
+   * segment lengths put the limb on the other side (or the limb was not drawn in that frame).
+   */
+  unmetFlips: { frame: number; segment: string; asked: Flip }[];
+  /**
    * For a project input: the project with each lifted drawing's pose written in (as the app's
    * Solve sequence writes it), ready to open or export; null for a lift file.
    */
@@ -143,5 +149,6 @@ export function solveLift(input: LiftInput, options: LiftOptions = {}): LiftOutp
       })
     : [];
   const withPoses = project && (() => withSequencePoses(project.doc, project.view, project.indices, solutions.map((s) => s.pose.positions)));
-  return { mode, frameCount: frames.length, depthKept, chunks: pose3dChunks(skeleton, solutions), flipsToCheck: checks, project: withPoses ?? null };
+  const unmetFlips = frames.flatMap((f, t) => (f.flips ?? []).flatMap((asked, s) => (asked && solutions[t].pose.flips[s] !== asked ? [{ frame: t, segment: segmentKey(skeleton, s), asked }] : [])));
+  return { mode, frameCount: frames.length, depthKept, chunks: pose3dChunks(skeleton, solutions), flipsToCheck: checks, unmetFlips, project: withPoses ?? null };
 }
