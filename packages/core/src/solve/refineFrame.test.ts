@@ -7,7 +7,7 @@ import { closedQuad } from '../../test-support/skeletonFixtures.ts';
 import { flipOf } from './convertLine.ts';
 import { greedyFrame } from './greedyFrame.ts';
 import { makeProblem, type FrameInput, type SolveProblem } from './problem.ts';
-import { refineFrame } from './refineFrame.ts';
+import { refineFrame, restoreConstraints } from './refineFrame.ts';
 import { restFrame } from './solveSequence.ts';
 
 const persp: Camera = {
@@ -117,5 +117,25 @@ describe('refineFrame (the global solve of one frame)', () => {
     const refined = refineFrame(problem, frame, greedyFrame(problem, restFrame(problem), frame));
     expect(refined.strained.map((s) => s.segment)).toEqual([0]);
     expect(refined.strained[0].length).toBeCloseTo(1, 12);
+  });
+});
+
+describe('restoreConstraints (the final projection, without a camera)', () => {
+  it('closes a bent quad back to its lengths, a pinned corner staying put, each corner moving a little', () => {
+    const quad = closedQuad();
+    const bent: WorldPoint[] = [[0, 0, 0], [1.02, 0.01, 0], [1.03, 0.98, 0.02], [-0.01, 1.01, 0]];
+    const out = restoreConstraints(quad, bent, [[0, 0, 0]]);
+    expect(lengthsKept(quad, out)).toBe(true);
+    expect(out[0]).toEqual([0, 0, 0]);
+    out.forEach((p, j) => expect(distance(p, bent[j])).toBeLessThan(0.05));
+  });
+
+  it('puts a locked joint back on its plane and leaves an exact pose alone', () => {
+    const rest = leg.joints.map((j) => j.rest);
+    expect(restoreConstraints(leg, rest)).toEqual(rest);
+    const off: WorldPoint[] = rest.map((p, j): WorldPoint => (j === 0 ? [p[0], p[1], p[2] + 0.03] : p));
+    const out = restoreConstraints(leg, off);
+    expect(Math.abs(out[0][2])).toBeLessThan(1e-12);
+    expect(lengthsKept(leg, out)).toBe(true);
   });
 });

@@ -2,6 +2,7 @@ import type { WorldPoint } from '../math/vec3.ts';
 import { lengthFloor, locksBroken, poseFlips, residualPx, sceneScale, strainedSegments, STRAIN_TOLERANCE } from './frameDiagnostics.ts';
 import { planElimination, solvePlanned, type EliminationPlan } from '../math/sparseCholesky.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from './problem.ts';
+import type { Skeleton } from '../skeleton/skeleton.ts';
 
 /** Iteration caps: explicit, so a pathological frame costs a bounded time. */
 const MAX_ITERATIONS = 30;
@@ -37,7 +38,7 @@ export function refineFrame(problem: SolveProblem, frame: FrameInput, start: Fra
   let damping = 1e-3 * sys.curvature;
   let rho = 0;
   for (let it = 0; it < MAX_ITERATIONS; it++) {
-    const step = sqpStep(sys, x, rows, { objective: true, damping });
+    const step = sqpStep(sys, x, rows, { system: sys, damping });
     if (!step) break;
     rho = Math.max(rho, 2 * step.maxLambda + 1e-9 * sys.curvature);
     const xt = axpy(x, step.dx, 1);
@@ -95,18 +96,30 @@ export interface RefineOptions {
 /** Defaults for {@link RefineOptions}. */
 export const REFINE_DEFAULTS: RefineOptions = { proximal: 1e-6, neverWorse: true, anchor: null };
 
-/** The fixed data of one frame's solve: which joints are free, their targets, weights and prox term. */
-interface System {
-  problem: SolveProblem;
+/** What the constraints need: the skeleton, which joints are free, and the pinned joints' places. */
+interface Constraints {
+  skeleton: Skeleton;
   /** Free-variable index per joint, -1 for a pinned joint. */
   varOf: Int32Array;
   /** Joint id per free variable. */
   jointOf: Int32Array;
+  /** Fixed coordinates of pinned joints (3 per joint, only pinned entries used). */
+  fixed: Float64Array;
+  /** A length scale for tolerances (scene units). */
+  scale: number;
+  /** Lengths at or below this are zero: such a segment keeps its ends together instead. */
+  floor: number;
+  toPositions(x: Float64Array): WorldPoint[];
+  /** The sparse Schur complement's plan, made at the first step that needs one. */
+  schur?: SchurPlan;
+}
+
+/** The fixed data of one frame's solve: the constraints, the free joints' targets, weights and prox term. */
+interface System extends Constraints {
+  problem: SolveProblem;
   /** Starting (and proximal anchor) coordinates, 3 per free variable. */
   x: Float64Array;
   x0: Float64Array;
-  /** Fixed coordinates of pinned joints (3 per joint, only pinned entries used). */
-  fixed: Float64Array;
   targets: Float64Array;
   hasTarget: Uint8Array;
   weight: Float64Array;
@@ -114,19 +127,29 @@ interface System {
   mu: Float64Array;
   /** Pixel-term curvature (px² per scene unit²): the unit for damping and the proximal weight. */
   curvature: number;
-  scale: number;
-  toPositions(x: Float64Array): WorldPoint[];
-  /** The sparse Schur complement's plan, made at the first step that needs one. */
-  schur?: SchurPlan;
 }
 
-function buildSystem(problem: SolveProblem, frame: FrameInput, start: WorldPoint[], options: RefineOptions): System {
-  const n = problem.skeleton.joints.length;
+/**
+ * Puts `positions` back on every segment length and plane lock of `skeleton` (the joints in `pins`
+ * fixed there) by the minimum-norm Newton projection that ends {@link refineFrame}: each joint moves
+ * as little as the linearised constraints allow, to rounding error from a start near them, within
+ * a fixed number of steps (from far off it stops at the cap, as close as it got). For poses that
+ * only drifted off the constraints — a spline between exact keys, say — with no camera involved.
+ */
+export function restoreConstraints(skeleton: Skeleton, positions: WorldPoint[], pins: (WorldPoint | undefined)[] = []): WorldPoint[] {
+  // Tolerances are relative to the figure's size; a zero-length segment (and only one) keeps its ends together.
+  const scale = Math.max(skeleton.segments.reduce((sum, s) => sum + s.length, 0), Number.MIN_VALUE);
+  const sys = constraints(skeleton, pins, scale, 0);
+  return sys.toPositions(projectOntoConstraints(sys, startVector(sys, positions)));
+}
+
+function constraints(skeleton: Skeleton, pins: (WorldPoint | undefined)[], scale: number, floor: number): Constraints {
+  const n = skeleton.joints.length;
   const varOf = new Int32Array(n).fill(-1);
   const jointList: number[] = [];
   const fixed = new Float64Array(3 * n);
   for (let j = 0; j < n; j++) {
-    const pin = frame.pins?.[j];
+    const pin = pins[j];
     if (pin) {
       fixed.set(pin, 3 * j);
     } else {
@@ -134,13 +157,40 @@ function buildSystem(problem: SolveProblem, frame: FrameInput, start: WorldPoint
       jointList.push(j);
     }
   }
+  return {
+    skeleton,
+    varOf,
+    jointOf: Int32Array.from(jointList),
+    fixed,
+    scale,
+    floor,
+    toPositions(xs) {
+      const out: WorldPoint[] = new Array(n);
+      for (let j = 0; j < n; j++) {
+        const v = varOf[j];
+        out[j] = v < 0 ? [fixed[3 * j], fixed[3 * j + 1], fixed[3 * j + 2]] : [xs[3 * v], xs[3 * v + 1], xs[3 * v + 2]];
+      }
+      return out;
+    },
+  };
+}
+
+/** The free joints' coordinates in `positions`, 3 per free variable. */
+function startVector(sys: Constraints, positions: WorldPoint[]): Float64Array {
+  const x = new Float64Array(3 * sys.jointOf.length);
+  sys.jointOf.forEach((j, v) => x.set(positions[j], 3 * v));
+  return x;
+}
+
+function buildSystem(problem: SolveProblem, frame: FrameInput, start: WorldPoint[], options: RefineOptions): System {
+  const c = constraints(problem.skeleton, frame.pins ?? [], sceneScale(problem), lengthFloor(problem));
+  const jointList = Array.from(c.jointOf);
   const k = jointList.length;
-  const x = new Float64Array(3 * k);
+  const x = startVector(c, start);
   const targets = new Float64Array(2 * k);
   const hasTarget = new Uint8Array(k);
   const weight = new Float64Array(k);
   jointList.forEach((j, v) => {
-    x.set(start[j], 3 * v);
     const t = frame.targets[j];
     if (t) {
       targets[2 * v] = t[0];
@@ -150,7 +200,7 @@ function buildSystem(problem: SolveProblem, frame: FrameInput, start: WorldPoint
     }
   });
   const cam = problem.camera;
-  const scale = sceneScale(problem);
+  const scale = c.scale;
   // Pixels per scene unit at the target distance, squared: the curvature of the pixel term.
   const pxPerUnit = cam.camera.projection === 'perspective' ? cam.pixelScale / scale : cam.pixelScale;
   const curvature = pxPerUnit * pxPerUnit;
@@ -161,28 +211,7 @@ function buildSystem(problem: SolveProblem, frame: FrameInput, start: WorldPoint
     mu[v] = anchor ? anchor.weights[j] : options.proximal * curvature;
     if (anchor) x0.set(anchor.positions[j], 3 * v);
   });
-  return {
-    problem,
-    varOf,
-    jointOf: Int32Array.from(jointList),
-    x,
-    x0,
-    fixed,
-    targets,
-    hasTarget,
-    weight,
-    mu,
-    curvature,
-    scale,
-    toPositions(xs) {
-      const out: WorldPoint[] = new Array(n);
-      for (let j = 0; j < n; j++) {
-        const v = varOf[j];
-        out[j] = v < 0 ? [fixed[3 * j], fixed[3 * j + 1], fixed[3 * j + 2]] : [xs[3 * v], xs[3 * v + 1], xs[3 * v + 2]];
-      }
-      return out;
-    },
-  };
+  return { ...c, problem, x, x0, targets, hasTarget, weight, mu, curvature };
 }
 
 /**
@@ -202,8 +231,8 @@ interface Rows {
   absSum: number;
 }
 
-function constraintRows(sys: System, x: Float64Array): Rows {
-  const { skeleton } = sys.problem;
+function constraintRows(sys: Constraints, x: Float64Array): Rows {
+  const { skeleton } = sys;
   const cap = skeleton.segments.length * 3 + skeleton.joints.length;
   const rows: Rows = {
     count: 0,
@@ -238,14 +267,13 @@ function constraintRows(sys: System, x: Float64Array): Rows {
     rows.ref[r] = ref;
     rows.absSum += Math.abs(value);
   };
-  const tinyLength = lengthFloor(sys.problem);
   for (const seg of skeleton.segments) {
     coord(seg.a, pa);
     coord(seg.b, pb);
     const va = sys.varOf[seg.a];
     const vb = sys.varOf[seg.b];
     const d = [pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]];
-    if (seg.length <= tinyLength) {
+    if (seg.length <= sys.floor) {
       for (let i = 0; i < 3; i++) {
         const e = [0, 0, 0];
         e[i] = 1;
@@ -339,29 +367,29 @@ interface Step {
 /**
  * Solves the SQP subproblem min ½ dxᵀH dx + gᵀdx s.t. J dx = -c through the Schur complement
  * S λ = c - J H⁻¹ g, dx = -H⁻¹ (g + Jᵀ λ), with H the Gauss–Newton model plus `damping` · I.
- * Without `objective` it is the minimum-norm Newton step onto the linearised constraints (H = I).
+ * Without a `model` it is the minimum-norm Newton step onto the linearised constraints (H = I).
  */
-function sqpStep(sys: System, x: Float64Array, rows: Rows, mode: { objective: boolean; damping: number }): Step | null {
-  const withObjective = mode.objective;
+function sqpStep(sys: Constraints, x: Float64Array, rows: Rows, model: { system: System; damping: number } | null): Step | null {
   const k = sys.jointOf.length;
   const hinv = new Float64Array(9 * k);
   const g = new Float64Array(3 * k);
+  const obj = model?.system;
   for (let v = 0; v < k; v++) {
     const o = 3 * v;
-    const mu = sys.mu[v];
-    const d0 = withObjective ? mu + mode.damping : 1;
+    const mu = obj ? obj.mu[v] : 0;
+    const d0 = model ? mu + model.damping : 1;
     let h00 = d0, h01 = 0, h02 = 0, h11 = d0, h12 = 0, h22 = d0;
-    if (withObjective) {
-      g[o] = mu * (x[o] - sys.x0[o]);
-      g[o + 1] = mu * (x[o + 1] - sys.x0[o + 1]);
-      g[o + 2] = mu * (x[o + 2] - sys.x0[o + 2]);
+    if (obj) {
+      g[o] = mu * (x[o] - obj.x0[o]);
+      g[o + 1] = mu * (x[o + 1] - obj.x0[o + 1]);
+      g[o + 2] = mu * (x[o + 2] - obj.x0[o + 2]);
     }
-    if (withObjective && sys.hasTarget[v]) {
-      const q = projectXYZ(sys, x[o], x[o + 1], x[o + 2], true);
+    if (obj?.hasTarget[v]) {
+      const q = projectXYZ(obj, x[o], x[o + 1], x[o + 2], true);
       if (q) {
-        const w = sys.weight[v];
-        const eu = q[0] - sys.targets[2 * v];
-        const ev = q[1] - sys.targets[2 * v + 1];
+        const w = obj.weight[v];
+        const eu = q[0] - obj.targets[2 * v];
+        const ev = q[1] - obj.targets[2 * v + 1];
         const a0 = jac[0], a1 = jac[1], a2 = jac[2], b0 = jac[3], b1 = jac[4], b2 = jac[5];
         h00 += w * (a0 * a0 + b0 * b0);
         h01 += w * (a0 * a1 + b0 * b1);
@@ -430,7 +458,7 @@ interface SchurPlan {
   terms: Int32Array;
 }
 
-function schurPlan(sys: System, rows: Rows): SchurPlan {
+function schurPlan(sys: Constraints, rows: Rows): SchurPlan {
   const touching: number[][] = Array.from({ length: sys.jointOf.length }, () => []);
   for (let r = 0; r < rows.count; r++) {
     if (rows.va[r] >= 0) touching[rows.va[r]].push(r);
@@ -461,14 +489,14 @@ function sparseSchur(schur: SchurPlan, rows: Rows, ya: Float64Array, yb: Float64
  * Minimum-norm Newton projection onto the constraints, until every row is exact to rounding (or the
  * cap). It starts next to the constraint surface, where Newton converges quadratically.
  */
-function projectOntoConstraints(sys: System, x: Float64Array): Float64Array {
+function projectOntoConstraints(sys: Constraints, x: Float64Array): Float64Array {
   let xs = x;
   for (let it = 0; it < MAX_PROJECTIONS; it++) {
     const rows = constraintRows(sys, xs);
     let worst = 0;
     for (let r = 0; r < rows.count; r++) worst = Math.max(worst, Math.abs(rows.value[r]) / rows.ref[r]);
     if (worst < STRAIN_TOLERANCE * 1e-4) break;
-    const step = sqpStep(sys, xs, rows, { objective: false, damping: 0 });
+    const step = sqpStep(sys, xs, rows, null);
     if (!step) break;
     xs = axpy(xs, step.dx, 1);
   }
