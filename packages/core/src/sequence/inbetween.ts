@@ -1,5 +1,7 @@
 import { hermite } from '../math/hermite.ts';
-import { normalize, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { sphereBezier, sphereExp, sphereLog } from '../math/sphere.ts';
+import { anyPerpendicular, length, normalize, scale, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { restoreConstraints } from '../solve/refineFrame.ts';
 import type { JointId, Skeleton } from '../skeleton/skeleton.ts';
 import { spanningTree, type SpanningTree } from '../skeleton/spanningTree.ts';
 import { keySpan } from './keySpan.ts';
@@ -22,26 +24,39 @@ export interface PoseKey {
 export interface InbetweenRig {
   skeleton: Skeleton;
   tree: SpanningTree;
+  /** Whether the spanning tree alone cannot keep the skeleton: it has a cycle or a plane lock. */
+  constrained: boolean;
 }
 
 /** Prepares a skeleton for inbetweening, walked from `root` (default: the most central joint). */
 export function inbetweenRig(skeleton: Skeleton, root?: JointId): InbetweenRig {
-  return { skeleton, tree: spanningTree(skeleton, root) };
+  const tree = spanningTree(skeleton, root);
+  return { skeleton, tree, constrained: tree.brokenSegmentIds.length > 0 || skeleton.joints.some((j) => j.lock) };
 }
 
 /**
  * The pose at `time` between posed keys (the thesis' splines through the joint nodes), with every
- * segment length exact: each part's root follows a Catmull–Rom spline through its key positions,
- * and every segment's direction a Catmull–Rom spline through its key directions, renormalised and
- * hung from its parent at its rest length. Time between two keys is warped by their eases (a cubic
- * Bézier timing curve); a `hold` key keeps its pose until the next. Before the first key and after
- * the last, the nearest key's pose.
+ * segment length exact: each part's root follows a cubic Hermite spline through its key positions,
+ * and every segment's direction a spherical cubic through its key directions (Shoemake's spherical
+ * Bézier, so a limb turns at an even pace even by 180° and never shrinks), hung from its parent at
+ * its rest length. Both splines take Catmull–Rom tangents from the neighbouring keys, scaled for
+ * uneven key spacing and no longer than three times the slower side's speed (Fritsch and Carlson's
+ * 1980 bound), so two equal keys make a pause that holds still and a quick move next to a slow one
+ * does not carry its speed past the slow one's keys. A limb exactly reversed between two keys turns in the plane of its motion
+ * into the first key (away from the key before), else of its motion out of the second (towards the
+ * key after), else about {@link anyPerpendicular}. Segments a spanning tree cannot keep (those
+ * closing a cycle) and plane locks are then restored by the solver's constraint projection
+ * ({@link restoreConstraints}). Time between two keys is warped by their eases (a cubic Bézier
+ * timing curve); a `hold` key keeps its pose until the next. Before the first key and after the
+ * last, the nearest key's pose.
  *
- * Assumes `keys` sorted by time, each with a position for every joint, and the key poses keeping
- * the skeleton's lengths (they come from the solver).
+ * Throws if there are no keys or `time` is not a finite number. Assumes `keys` sorted by time,
+ * each with a position for every joint, and the key poses keeping the skeleton's lengths and locks
+ * (they come from the solver).
  */
 export function sampleInbetween(rig: InbetweenRig, keys: PoseKey[], time: number): WorldPoint[] {
   if (keys.length === 0) throw new Error('sampleInbetween: no keys');
+  if (!Number.isFinite(time)) throw new Error(`sampleInbetween: time must be a finite number of frames, got ${time}`);
   const copy = (k: PoseKey) => k.positions.map((p): WorldPoint => [p[0], p[1], p[2]]);
   const span = keySpan(keys, time);
   if ('at' in span) return copy(keys[span.at]);
@@ -50,44 +65,78 @@ export function sampleInbetween(rig: InbetweenRig, keys: PoseKey[], time: number
   const b = keys[i + 1];
   if (a.hold) return copy(a);
   const u = easeTiming(span.fraction, a.easeOut ?? 0, b.easeIn ?? 0);
-  const k0 = keys[Math.max(0, i - 1)];
-  const k3 = keys[Math.min(keys.length - 1, i + 2)];
+  const key = (k: number) => keys[Math.max(0, Math.min(keys.length - 1, k))];
   const { tree, skeleton } = rig;
   const out: WorldPoint[] = new Array(skeleton.joints.length);
   for (const j of tree.order) {
     const p = tree.parent[j];
     if (p < 0) {
-      out[j] = catmullRom(k0, a, b, k3, (k) => k.positions[j], u);
+      out[j] = rootSpline(key, i, (k) => k.positions[j], u);
       continue;
     }
-    const dir = (k: PoseKey): Vec3 => normalize([k.positions[j][0] - k.positions[p][0], k.positions[j][1] - k.positions[p][1], k.positions[j][2] - k.positions[p][2]]);
-    const d = normalize(catmullRom(k0, a, b, k3, dir, u));
+    const dir = (k: PoseKey): Vec3 => normalize(sub(k.positions[j], k.positions[p]));
+    const d = directionSpline(key, i, dir, u);
     const L = skeleton.segments[tree.parentSegment[j]].length;
     out[j] = [out[p][0] + L * d[0], out[p][1] + L * d[1], out[p][2] + L * d[2]];
   }
-  return out;
+  return rig.constrained ? restoreConstraints(skeleton, out) : out;
+}
+
+type KeyAt = (k: number) => PoseKey;
+
+/** The root's cubic Hermite between keys i and i + 1 at local parameter u. */
+function rootSpline(key: KeyAt, i: number, value: (k: PoseKey) => Vec3, u: number): Vec3 {
+  const at = (k: number) => value(key(k));
+  const span = key(i + 1).time - key(i).time;
+  const m = (k: number) => limitedTangent(key, k, sub(at(k - 1), at(k)), sub(at(k + 1), at(k)), span);
+  return hermite(u, at(i), m(i), at(i + 1), m(i + 1)) as Vec3;
 }
 
 /**
- * Catmull–Rom interpolation between keys `a` and `b` at local parameter u, with tangents from the
- * neighbouring keys scaled for non-uniform key spacing (finite differences in time), so a key
- * twice as far away does not make the motion overshoot.
+ * A segment's direction between keys i and i + 1 at local parameter u: the spherical Bézier whose
+ * inner controls step a third of each key's tangent along the sphere, the tangents taken in the
+ * tangent plane at the key from the logarithms towards its neighbours (the spherical counterpart of
+ * {@link rootSpline}'s differences).
  */
-function catmullRom(k0: PoseKey, a: PoseKey, b: PoseKey, k3: PoseKey, value: (k: PoseKey) => Vec3, u: number): Vec3 {
-  const p0 = value(k0);
-  const p1 = value(a);
-  const p2 = value(b);
-  const p3 = value(k3);
-  const span = b.time - a.time;
-  // Tangents in units of "per span": (p2 - p0) / (t2 - t0) * span, one-sided at the ends.
-  const m1 = tangent(p0, p2, k0.time, b.time, span);
-  const m2 = tangent(p1, p3, a.time, k3.time, span);
-  return hermite(u, p1, m1, p2, m2) as Vec3;
+function directionSpline(key: KeyAt, i: number, value: (k: PoseKey) => Vec3, u: number): Vec3 {
+  const at = (k: number) => value(key(k));
+  // The turn from key k towards key k ± 1, when exactly reversed, in the plane the span's
+  // neighbouring keys give: away from the key before it, else towards the key after it, else about
+  // a perpendicular of the span's first direction. The same plane serves the span from either end,
+  // so both ends' tangents agree on it.
+  const plane = (lo: number) => [scale(at(lo - 1), -1), scale(at(lo + 2), -1), anyPerpendicular(at(lo))];
+  const towards = (k: number, to: number) => sphereLog(at(k), at(to), plane(Math.min(k, to)));
+  const span = key(i + 1).time - key(i).time;
+  const m = (k: number) => limitedTangent(key, k, towards(k, k - 1), towards(k, k + 1), span);
+  const m0 = m(i);
+  const m1 = m(i + 1);
+  const q1 = sphereExp(at(i), scale(m0, 1 / 3));
+  const q2 = sphereExp(at(i + 1), scale(m1, -1 / 3));
+  return sphereBezier(at(i), q1, q2, at(i + 1), u, plane(i));
 }
 
-function tangent(from: Vec3, to: Vec3, t0: number, t1: number, span: number): Vec3 {
-  const dt = t1 - t0;
-  return dt > 0 ? [((to[0] - from[0]) / dt) * span, ((to[1] - from[1]) / dt) * span, ((to[2] - from[2]) / dt) * span] : [0, 0, 0];
+/**
+ * The tangent at key k in units of "per span" (value change over the span being sampled): the
+ * Catmull–Rom difference (ahead − back) / (t[k+1] − t[k−1]), one-sided at the ends, no longer
+ * than three times the slower side's own speed: Fritsch and Carlson's (1980) bound on the size of a
+ * monotone cubic's tangents, taken on the vector's length so it does not depend on the axes. It
+ * makes the tangent vanish next to an equal key (a pause holds still) and keeps a quick span's
+ * speed out of a slow one. Unlike their full scheme it does not flatten every key where a
+ * coordinate turns back, so a swing through a key stays smooth there (and may pass it slightly, as
+ * any Catmull–Rom does). `back` and `ahead` are the offsets to keys k − 1 and k + 1 (zero past the ends).
+ */
+function limitedTangent(key: KeyAt, k: number, back: Vec3, ahead: Vec3, span: number): Vec3 {
+  const t = key(k).time;
+  const hBack = t - key(k - 1).time;
+  const hAhead = key(k + 1).time - t;
+  const h = hBack + hAhead;
+  if (!(h > 0)) return [0, 0, 0];
+  const m = scale(sub(ahead, back), span / h);
+  let cap = Infinity;
+  if (hBack > 0) cap = Math.min(cap, (3 * length(back) * span) / hBack);
+  if (hAhead > 0) cap = Math.min(cap, (3 * length(ahead) * span) / hAhead);
+  const lm = length(m);
+  return lm > cap ? scale(m, cap / lm) : m;
 }
 
 /**
