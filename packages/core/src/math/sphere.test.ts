@@ -1,7 +1,7 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { expectVecClose } from '../../test-support/closeTo.ts';
-import { slerp, sphereBezier, sphereExp, sphereLog } from './sphere.ts';
+import { areOpposite, slerp, sphereBezier, sphereExp, sphereLog } from './sphere.ts';
 import { dot, length, normalize, type Vec3 } from './vec3.ts';
 
 const unit = fc
@@ -20,6 +20,13 @@ describe('the unit sphere’s log and exp maps', () => {
     const v = sphereLog([0, 1, 0], [0, -1, 0]);
     expect(length(v)).toBeCloseTo(Math.PI, 15);
     expect(dot(v, [0, 1, 0])).toBe(0);
+  });
+
+  it('calls vectors opposite only when exactly so, to rounding', () => {
+    expect(areOpposite([0, 1, 0], [0, -1, 0])).toBe(true);
+    expect(areOpposite([1, 0, 0], [-1, 1e-16, 0])).toBe(true);
+    expect(areOpposite([1, 0, 0], [-1, 1e-9, 0])).toBe(false);
+    expect(areOpposite([1, 0, 0], [1, 0, 0])).toBe(false);
   });
 
   it('walks back to the other vector: exp(base, log(base, to)) = to', () => {

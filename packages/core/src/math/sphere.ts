@@ -16,12 +16,17 @@ export function sphereLog(base: Vec3, to: Vec3, hints: readonly Vec3[] = []): Ve
   // |base × to| is the sine without the cancellation of |to − c·base| near ±1.
   const s = length(cross(base, to));
   const angle = Math.atan2(s, c);
-  if (s > OPPOSITE || c >= 0) {
+  if (!areOpposite(base, to)) {
     const lv = length(v);
     return lv > 0 ? [(v[0] * angle) / lv, (v[1] * angle) / lv, (v[2] * angle) / lv] : [0, 0, 0];
   }
   const dir = perpendicularTowards(base, hints);
   return [dir[0] * angle, dir[1] * angle, dir[2] * angle];
+}
+
+/** Whether unit vectors `a` and `b` are exactly opposite, to rounding: no one great circle joins them. */
+export function areOpposite(a: Vec3, b: Vec3): boolean {
+  return dot(a, b) < 0 && length(cross(a, b)) <= OPPOSITE;
 }
 
 /** The exponential map of the unit sphere: walk from unit `base` along tangent `v` by |v| radians (renormalised against rounding). */

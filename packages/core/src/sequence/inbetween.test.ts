@@ -148,6 +148,19 @@ describe('sampleInbetween: cycles and plane locks', () => {
     for (let t = 0.35; t < 24; t += 0.7) expect(lengthError(fourBar, sampleInbetween(r, keys, t))).toBeLessThan(1e-9);
   });
 
+  it('turns a rigid triangle turned right round about one axis, rigid all the way', () => {
+    const tri = makeSkeleton({ joints: [{ name: 'a', rest: [0, 0, 0] }, { name: 'b', rest: [1, 0, 0] }, { name: 'c', rest: [0.5, 0.8, 0] }], segments: [['a', 'b'], ['b', 'c'], ['c', 'a']] });
+    const r = inbetweenRig(tri, 0);
+    const turned = (th: number): WorldPoint[] => tri.joints.map((j) => [j.rest[0] * Math.cos(th) - j.rest[1] * Math.sin(th), j.rest[0] * Math.sin(th) + j.rest[1] * Math.cos(th), 0]);
+    // Both limbs from a reverse exactly: each on its own would turn about its own perpendicular.
+    const keys: PoseKey[] = [{ time: 0, positions: turned(0) }, { time: 10, positions: turned(Math.PI) }];
+    for (let t = 0.5; t < 10; t += 0.5) {
+      const p = sampleInbetween(r, keys, t);
+      expect(lengthError(tri, p)).toBeLessThan(1e-9);
+      p.forEach((q, j) => expectVecClose(q, turned((Math.PI * t) / 10)[j], 1e-12, `t=${t} joint ${j}`));
+    }
+  });
+
   it('keeps a plane-locked joint on its plane between keys, at exact lengths', () => {
     const locked = makeSkeleton({
       joints: [{ name: 'a', rest: [0, 1, 0] }, { name: 'b', rest: [0, 0, 0], lock: { point: [0, 0, 0], normal: [0, 2, 0] } }, { name: 'c', rest: [0, 2, 0] }],

@@ -1,6 +1,6 @@
 import { hermite } from '../math/hermite.ts';
-import { sphereBezier, sphereExp, sphereLog } from '../math/sphere.ts';
-import { anyPerpendicular, length, normalize, scale, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { areOpposite, sphereBezier, sphereExp, sphereLog } from '../math/sphere.ts';
+import { anyPerpendicular, cross, length, normalize, scale, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import { restoreConstraints } from '../solve/refineFrame.ts';
 import type { JointId, Skeleton } from '../skeleton/skeleton.ts';
 import { spanningTree, type SpanningTree } from '../skeleton/spanningTree.ts';
@@ -44,7 +44,8 @@ export function inbetweenRig(skeleton: Skeleton, root?: JointId): InbetweenRig {
  * 1980 bound), so two equal keys make a pause that holds still and a quick move next to a slow one
  * does not carry its speed past the slow one's keys. A limb exactly reversed between two keys turns in the plane of its motion
  * into the first key (away from the key before), else of its motion out of the second (towards the
- * key after), else about {@link anyPerpendicular}. Segments a spanning tree cannot keep (those
+ * key after), else about one axis shared by every limb reversed in that span (see
+ * {@link reversalAxis}), else about {@link anyPerpendicular}. Segments a spanning tree cannot keep (those
  * closing a cycle) and plane locks are then restored by the solver's constraint projection
  * ({@link restoreConstraints}). Time between two keys is warped by their eases (a cubic Bézier
  * timing curve); a `hold` key keeps its pose until the next. Before the first key and after the
@@ -67,6 +68,13 @@ export function sampleInbetween(rig: InbetweenRig, keys: PoseKey[], time: number
   const u = easeTiming(span.fraction, a.easeOut ?? 0, b.easeIn ?? 0);
   const key = (k: number) => keys[Math.max(0, Math.min(keys.length - 1, k))];
   const { tree, skeleton } = rig;
+  const direction = (k: PoseKey, j: JointId): Vec3 => normalize(sub(k.positions[j], k.positions[tree.parent[j]]));
+  // By the span's first key index (i − 1 .. i + 1; past the ends a span from a key to itself).
+  const axes = new Map<number, Vec3 | null>();
+  const axis = (lo: number) => {
+    if (!axes.has(lo)) axes.set(lo, reversalAxis(tree, direction, key(lo), key(lo + 1)));
+    return axes.get(lo) ?? null;
+  };
   const out: WorldPoint[] = new Array(skeleton.joints.length);
   for (const j of tree.order) {
     const p = tree.parent[j];
@@ -74,8 +82,7 @@ export function sampleInbetween(rig: InbetweenRig, keys: PoseKey[], time: number
       out[j] = rootSpline(key, i, (k) => k.positions[j], u);
       continue;
     }
-    const dir = (k: PoseKey): Vec3 => normalize(sub(k.positions[j], k.positions[p]));
-    const d = directionSpline(key, i, dir, u);
+    const d = directionSpline(key, i, (k) => direction(k, j), axis, u);
     const L = skeleton.segments[tree.parentSegment[j]].length;
     out[j] = [out[p][0] + L * d[0], out[p][1] + L * d[1], out[p][2] + L * d[2]];
   }
@@ -98,13 +105,16 @@ function rootSpline(key: KeyAt, i: number, value: (k: PoseKey) => Vec3, u: numbe
  * tangent plane at the key from the logarithms towards its neighbours (the spherical counterpart of
  * {@link rootSpline}'s differences).
  */
-function directionSpline(key: KeyAt, i: number, value: (k: PoseKey) => Vec3, u: number): Vec3 {
+function directionSpline(key: KeyAt, i: number, value: (k: PoseKey) => Vec3, axis: (lo: number) => Vec3 | null, u: number): Vec3 {
   const at = (k: number) => value(key(k));
   // The turn from key k towards key k ± 1, when exactly reversed, in the plane the span's
   // neighbouring keys give: away from the key before it, else towards the key after it, else about
-  // a perpendicular of the span's first direction. The same plane serves the span from either end,
-  // so both ends' tangents agree on it.
-  const plane = (lo: number) => [scale(at(lo - 1), -1), scale(at(lo + 2), -1), anyPerpendicular(at(lo))];
+  // the span's {@link reversalAxis}, else about a perpendicular of the span's first direction. The
+  // same plane serves the span from either end, so both ends' tangents agree on it.
+  const plane = (lo: number) => {
+    const n = axis(lo);
+    return [scale(at(lo - 1), -1), scale(at(lo + 2), -1), ...(n ? [cross(n, at(lo))] : []), anyPerpendicular(at(lo))];
+  };
   const towards = (k: number, to: number) => sphereLog(at(k), at(to), plane(Math.min(k, to)));
   const span = key(i + 1).time - key(i).time;
   const m = (k: number) => limitedTangent(key, k, towards(k, k - 1), towards(k, k + 1), span);
@@ -113,6 +123,27 @@ function directionSpline(key: KeyAt, i: number, value: (k: PoseKey) => Vec3, u: 
   const q1 = sphereExp(at(i), scale(m0, 1 / 3));
   const q2 = sphereExp(at(i + 1), scale(m1, -1 / 3));
   return sphereBezier(at(i), q1, q2, at(i + 1), u, plane(i));
+}
+
+/**
+ * One axis for every limb exactly reversed from key `a` to key `b`: the normal of the first two
+ * such limbs that are not parallel, or null if there are no two. A rigid part turned right round
+ * (a figure turning its back) then turns about this one axis, limb for limb the same way, instead
+ * of each limb about a perpendicular of its own, which would tear the part apart.
+ */
+function reversalAxis(tree: SpanningTree, direction: (k: PoseKey, j: JointId) => Vec3, a: PoseKey, b: PoseKey): Vec3 | null {
+  let first: Vec3 | null = null;
+  for (const j of tree.order) {
+    if (tree.parent[j] < 0) continue;
+    const d = direction(a, j);
+    if (!areOpposite(d, direction(b, j))) continue;
+    if (!first) first = d;
+    else {
+      const n = cross(first, d);
+      if (length(n) > 1e-6) return normalize(n);
+    }
+  }
+  return null;
 }
 
 /**
