@@ -1,6 +1,7 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { cross, distance, dot, length, normalize, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { quatFromAxisAngle, quatRotate } from '../math/quat.ts';
 import { makeSkeleton, type Skeleton } from '../skeleton/skeleton.ts';
 import { expectVecClose } from '../../test-support/closeTo.ts';
 import { arbSkeleton } from '../../test-support/randomScenes.ts';
@@ -245,6 +246,21 @@ describe('sampleInbetween: lengths over random skeletons', () => {
         }
       }),
       { seed: 16, numRuns: 300 },
+    );
+  });
+
+  it('keeps every length exact at random times in skeletons with cycles, each key the rest pose turned rigidly', () => {
+    const axisAngle = fc.tuple(v3, fc.double({ min: -3.1, max: 3.1, noNaN: true }));
+    fc.assert(
+      fc.property(arbSkeleton({ cycles: true, maxJoints: 10 }), fc.array(axisAngle, { minLength: 2, maxLength: 4 }), fc.double({ min: 0, max: 1, noNaN: true }), (skeleton, turns, f) => {
+        const keys: PoseKey[] = turns.map(([axis, a], i) => {
+          const q = quatFromAxisAngle(normalize(axis), a);
+          return { time: i * 5, positions: skeleton.joints.map((j) => quatRotate(q, j.rest)), easeIn: (i % 2) / 2 };
+        });
+        const pts = sampleInbetween(inbetweenRig(skeleton), keys, f * keys[keys.length - 1].time);
+        for (const s of skeleton.segments) expect(Math.abs(distance(pts[s.a], pts[s.b]) - s.length)).toBeLessThanOrEqual(1e-9 * s.length + 1e-12);
+      }),
+      { seed: 17, numRuns: 300 },
     );
   });
 });
