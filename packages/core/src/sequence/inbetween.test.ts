@@ -249,16 +249,35 @@ describe('sampleInbetween: lengths over random skeletons', () => {
     );
   });
 
+  /** A random tree of 3..8 joints with one to three more segments, each closing a cycle. */
+  const arbCyclic = fc
+    .integer({ min: 3, max: 8 })
+    .chain((n) =>
+      fc.record({
+        rest: fc.array(v3, { minLength: n, maxLength: n }),
+        parents: fc.array(fc.double({ min: 0, max: 0.999, noNaN: true }), { minLength: n - 1, maxLength: n - 1 }),
+        extra: fc.array(fc.tuple(fc.integer({ min: 0, max: n - 1 }), fc.integer({ min: 0, max: n - 1 })), { minLength: 1, maxLength: 3 }),
+      }),
+    )
+    .map(({ rest, parents, extra }) => {
+      const pairs = parents.map((x, i): [number, number] => [Math.floor(x * (i + 1)), i + 1]);
+      const has = (a: number, b: number) => a === b || pairs.some(([p, q]) => (p === a && q === b) || (p === b && q === a));
+      for (const [a, b] of extra) if (!has(a, b)) pairs.push([a, b]);
+      return makeSkeleton({ joints: rest.map((p, i) => ({ name: `j${i}`, rest: p })), segments: pairs.map(([a, b]): [string, string] => [`j${a}`, `j${b}`]) });
+    })
+    // No limb so short that rounding alone is a sizeable share of it.
+    .filter((sk) => sk.segments.length >= sk.joints.length && sk.segments.every((seg) => seg.length > 0.05));
+
   it('keeps every length exact at random times in skeletons with cycles, each key the rest pose turned rigidly', () => {
     const axisAngle = fc.tuple(v3, fc.double({ min: -3.1, max: 3.1, noNaN: true }));
     fc.assert(
-      fc.property(arbSkeleton({ cycles: true, maxJoints: 10 }), fc.array(axisAngle, { minLength: 2, maxLength: 4 }), fc.double({ min: 0, max: 1, noNaN: true }), (skeleton, turns, f) => {
+      fc.property(arbCyclic, fc.array(axisAngle, { minLength: 2, maxLength: 4 }), fc.double({ min: 0, max: 1, noNaN: true }), (skeleton, turns, f) => {
         const keys: PoseKey[] = turns.map(([axis, a], i) => {
           const q = quatFromAxisAngle(normalize(axis), a);
           return { time: i * 5, positions: skeleton.joints.map((j) => quatRotate(q, j.rest)), easeIn: (i % 2) / 2 };
         });
         const pts = sampleInbetween(inbetweenRig(skeleton), keys, f * keys[keys.length - 1].time);
-        for (const s of skeleton.segments) expect(Math.abs(distance(pts[s.a], pts[s.b]) - s.length)).toBeLessThanOrEqual(1e-9 * s.length + 1e-12);
+        for (const s of skeleton.segments) expect(Math.abs(distance(pts[s.a], pts[s.b]) - s.length)).toBeLessThanOrEqual(1e-9 * s.length);
       }),
       { seed: 17, numRuns: 300 },
     );
