@@ -41,15 +41,22 @@ export function inbetweenRig(skeleton: Skeleton, root?: JointId): InbetweenRig {
  * Bézier, so a limb turns at an even pace even by 180° and never shrinks), hung from its parent at
  * its rest length. Both splines take Catmull–Rom tangents from the neighbouring keys, scaled for
  * uneven key spacing and no longer than three times the slower side's speed (Fritsch and Carlson's
- * 1980 bound), so two equal keys make a pause that holds still and a quick move next to a slow one
- * does not carry its speed past the slow one's keys. A limb exactly reversed between two keys turns in the plane of its motion
- * into the first key (away from the key before), else of its motion out of the second (towards the
- * key after), else about one axis shared by every limb reversed in that span (see
- * {@link reversalAxis}), else about {@link anyPerpendicular}. Segments a spanning tree cannot keep (those
- * closing a cycle) and plane locks are then restored by the solver's constraint projection
- * ({@link restoreConstraints}). Time between two keys is warped by their eases (a cubic Bézier
- * timing curve); a `hold` key keeps its pose until the next. Before the first key and after the
- * last, the nearest key's pose.
+ * 1980 bound), so two equal keys make a pause that holds still and a quick move next to a slow
+ * one does not carry its speed past the slow one's keys.
+ *
+ * A limb exactly reversed between two keys has no one great circle to turn on. It turns in the
+ * plane of its motion into the first key (away from the key before), else of its motion out of
+ * the second (towards the key after), else about one axis shared by every limb reversed in that
+ * span (the normal of the first two that are not parallel, so a rigid part turned right round
+ * stays rigid), else about {@link anyPerpendicular}. Directions are world directions: between two
+ * keys a figure turned far round about its own axis swings each slanted limb along that limb's
+ * shortest arc, not round with the body; a key in between steers it.
+ *
+ * Segments a spanning tree cannot keep (those closing a cycle) and plane locks are then restored
+ * by the solver's constraint projection ({@link restoreConstraints}), to rounding error from the
+ * near-exact spline pose. Time between two keys is warped by their eases (a cubic Bézier timing
+ * curve); a `hold` key keeps its pose until the next. Before the first key and after the last,
+ * the nearest key's pose.
  *
  * Throws if there are no keys or `time` is not a finite number. Assumes `keys` sorted by time,
  * each with a position for every joint, and the key poses keeping the skeleton's lengths and locks
