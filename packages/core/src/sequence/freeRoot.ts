@@ -108,7 +108,7 @@ function limbSizes(problem: SolveProblem, targets: readonly (PixelPoint | undefi
  * third clip with the root free, medians: 5% 134 → 125 mm, 10% 173 → 167 (with the trend alone,
  * each frame reading its own long limbs: 149 and 180).
  */
-function limbsToRead(problem: SolveProblem, frames: FrameInput[]): boolean[] {
+export function limbsToRead(problem: SolveProblem, frames: FrameInput[]): boolean[] {
   const least = leastReadPx(problem, frames.map((f) => f.targets));
   return problem.skeleton.segments.map((s) => {
     let drawn = 0, long = 0;
@@ -132,7 +132,7 @@ function drawnSize(problem: SolveProblem, targets: readonly (PixelPoint | undefi
 }
 
 /** Frames either side, in seconds, over which the limbs' drawn sizes are pooled for a free root's depth. */
-const SIZE_WINDOW_S = 0.5;
+export const SIZE_WINDOW_S = 0.5;
 /**
  * The share of the pooled sizes below the one read as the part's size: the limbs drawn largest
  * are the least foreshortened, but the very largest are the noisiest. Every third clip with the
@@ -236,7 +236,7 @@ function pinnedAt(problem: SolveProblem, frames: FrameInput[], r: JointId, depth
  * after than in those before, and at the sequence's ends, where only one side is there, that
  * would bias it.
  */
-function pooledLogSizes(logSizes: number[][], w: number, trend: Float64Array | null, out: Float64Array, present: Uint8Array): void {
+export function pooledLogSizes(logSizes: number[][], w: number, trend: Float64Array | null, out: Float64Array, present: Uint8Array): void {
   const T = logSizes.length;
   for (let t = 0; t < T; t++) {
     const from = Math.max(0, t - w), to = Math.min(T - 1, t + w);

@@ -10,6 +10,7 @@ import type { SpanningTree } from '../skeleton/spanningTree.ts';
 import { mirrorCandidates, preferPlausibleMirrors } from './plausibleMirrors.ts';
 import { farthestFit, fitFreeRoots, freeRootDepths, freeRootStart, placeFreeRoots } from './freeRoot.ts';
 import { appendageFrame, rigidUnits, solveTree, subtreesBelow, type RigidUnit } from './solveTree.ts';
+import { longLimbs, shortenLimbs } from './longLimbs.ts';
 import { boneFollowers, followerOrder, followSigns, withFollowers } from './boneFollowers.ts';
 import { carriedLimbs, chooseSigns } from './chooseSigns.ts';
 import { exemplarAwayShares, matchedAt, matchExemplars, type ExemplarMatch, type ExemplarPrior } from './poseExemplars.ts';
@@ -161,17 +162,55 @@ function solveDrawings(problem: SolveProblem, frames: FrameInput[], opts: AutoOp
   const refining = opts.refineSequence ? refineUnits(frames.length) : 0;
   let walking = 0;
   const onWalk = report && ((done: number, total: number) => report(done, (walking = total) + refining));
-  const { result, tree, units, affected, match } = walkSequence(problem, frames, { ...opts, onProgress: onWalk });
+  const long = shortenedLongLimbs(problem, frames, opts.fps);
+  const drawings = long?.frames ?? frames;
+  const { result, tree, units, affected, match } = walkSequence(problem, drawings, { ...opts, onProgress: onWalk });
   const candidates = mirrorCandidates(opts.priors)
     .map((segment) => ({ segment, below: subtreesBelow(tree, problem.skeleton, [segment], units) }))
     // A re-solve checks again only the limbs whose load it changed.
     .filter(({ below }) => !affected || below.some((flag, j) => flag && affected[j]));
   // A mirror's re-solve keeps every root where it was, so the drawing's exemplars are the same.
-  const walked = preferPlausibleMirrors(problem, frames, result, tree, opts.priors, candidates, (flipped, reuse) => walkSequence(problem, flipped, { ...opts, reuse, onProgress: null }, match).result);
-  if (!opts.refineSequence) return walked;
-  const onRefine = stageProgress(report, walking, refining, walking + refining);
-  const refined = refineSequence(problem, frames, walked.frames, { ...refineOptions(opts), onProgress: onRefine }).frames;
-  return { ...walked, frames: refined, unrefined: walked.frames };
+  const walked = preferPlausibleMirrors(problem, drawings, result, tree, opts.priors, candidates, (flipped, reuse) => walkSequence(problem, flipped, { ...opts, reuse, onProgress: null }, match).result);
+  let solved = walked;
+  if (opts.refineSequence) {
+    const onRefine = stageProgress(report, walking, refining, walking + refining);
+    const refined = refineSequence(problem, drawings, walked.frames, { ...refineOptions(opts), onProgress: onRefine }).frames;
+    solved = { ...walked, frames: refined, unrefined: walked.frames };
+  }
+  return long ? asDrawn(problem, frames, solved, long.errors) : solved;
+}
+
+/**
+ * Where a part's root is free (neither pinned nor plane-locked in some frame) on an exact drawing:
+ * the drawing with its limbs drawn too long for their figure ({@link longLimbs}) shortened, and
+ * those proportion errors. Null where there are none. Only there: a rough drawing's free root
+ * reads its depth off a quantile of its limbs' sizes, which one long limb hardly moves, and its
+ * proportion errors are found limb by limb ({@link trackSegment}); nor under an orthographic camera.
+ */
+function shortenedLongLimbs(problem: SolveProblem, frames: FrameInput[], fps: number): { frames: FrameInput[]; errors: ProportionError[] } | null {
+  const { skeleton, topology } = problem;
+  const { tree } = solveTree(problem, frames);
+  const free = new Uint8Array(topology.partCount);
+  for (const r of tree.roots) free[topology.part[r]] = frames.every((f) => f.pins?.[r] || skeleton.joints[r].lock) ? 0 : 1;
+  // An orthographic camera shows no depth for a long limb to set.
+  if (problem.camera.camera.projection === 'orthographic' || !free.some((f) => f) || !drawnExactly(problem, frames, fps)) return null;
+  const errors = longLimbs(problem, frames, fps).filter(({ segment }) => free[topology.part[skeleton.segments[segment].a]]);
+  return errors.length ? { frames: shortenLimbs(tree, skeleton, frames, errors), errors } : null;
+}
+
+/**
+ * `result`, solved from the drawing with `errors`' limbs shortened, reported against `frames` as
+ * drawn: residuals against them, and each such limb's proportion error with the one the walk
+ * found on top of it (if any).
+ */
+function asDrawn(problem: SolveProblem, frames: FrameInput[], result: AutoResult, errors: ProportionError[]): AutoResult {
+  const walked = new Map(result.proportionErrors.map((e) => [e.segment, e.factor]));
+  const proportionErrors = [
+    ...errors.map(({ segment, factor }) => ({ segment, factor: factor * (walked.get(segment) ?? 1) })),
+    ...result.proportionErrors.filter((e) => !errors.some((err) => err.segment === e.segment)),
+  ];
+  const frameSolutions = result.frames.map((s, t) => ({ ...s, residualPx: residualPx(problem.camera, s.pose.positions, frames[t].targets) }));
+  return { ...result, frames: frameSolutions, proportionErrors };
 }
 
 /**

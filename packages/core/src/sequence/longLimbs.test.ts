@@ -1,0 +1,78 @@
+import { describe, expect, it } from 'vitest';
+import { toCameraSpace } from '../camera/camera.ts';
+import type { PixelPoint, WorldPoint } from '../math/vec3.ts';
+import { spanningTree } from '../skeleton/spanningTree.ts';
+import { makeProblem, type FrameInput } from '../solve/problem.ts';
+import { listMocapClips } from '../../test-support/mocapClips.ts';
+import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe } from '../../test-support/mocapDrawings.ts';
+import { bipedPriors } from './posePriors.ts';
+import { longLimbs, shortenLimbs } from './longLimbs.ts';
+import { solveAuto } from './solveAuto.ts';
+
+const truth = loadMocapTruth(listMocapClips().find((c) => c.file.endsWith('cmu_02_01_walk_cc.bvh'))!, 30, 150);
+const { hips, leftKnee, leftAnkle } = truth.mapping.bipedJoint as Record<string, number>;
+const shin = truth.skeleton.segments.findIndex((s) => (s.a === leftKnee && s.b === leftAnkle) || (s.a === leftAnkle && s.b === leftKnee));
+const tree = spanningTree(truth.skeleton, hips);
+
+/** The shared walk drawn exactly from the named benchmark camera, nothing pinned. */
+function walk(cameraName: string) {
+  const { camera } = benchmarkCameras(truth).find((c) => c.name === cameraName)!;
+  const problem = makeProblem(truth.skeleton, camera);
+  return { problem, frames: drawMocap(truth, camera, { kind: 'exact' }, 1).map((f): FrameInput => ({ targets: f.targets })) };
+}
+
+/** `frames` with the left shin drawn `factor` times its length: the ankle and everything below it moved out along it. */
+const longShin = (frames: FrameInput[], factor: number) => shortenLimbs(tree, truth.skeleton, frames, [{ segment: shin, factor: 1 / factor }]);
+
+describe('longLimbs (limbs drawn too long for their figure)', () => {
+  it('finds none in an exact drawing, from any benchmark camera', () => {
+    for (const name of ['side', 'three-quarter', 'front']) {
+      const { problem, frames } = walk(name);
+      expect(longLimbs(problem, frames, 30)).toEqual([]);
+    }
+  });
+
+  it('finds a shin drawn 21% or 4x too long, and that one alone, its factor a little more than it is drawn', () => {
+    const { problem, frames } = walk('side');
+    for (const factor of [1.21, 4]) {
+      const found = longLimbs(problem, longShin(frames, factor), 30);
+      expect(found.map((e) => e.segment)).toEqual([shin]);
+      expect(found[0].factor / factor).toBeGreaterThan(1.1);
+      expect(found[0].factor / factor).toBeLessThan(1.25);
+    }
+  });
+
+  it('shortens a limb by moving its far end and what hangs below it, so the limbs below keep their drawn lengths', () => {
+    const { frames } = walk('side');
+    const [before] = frames;
+    const [after] = longShin([before], 2);
+    const knee = before.targets[leftKnee]!, ankle = before.targets[leftAnkle]!;
+    expect(after.targets[leftAnkle]).toEqual([knee[0] + 2 * (ankle[0] - knee[0]), knee[1] + 2 * (ankle[1] - knee[1])]);
+    const by = (j: number): PixelPoint => [after.targets[j]![0] - before.targets[j]![0], after.targets[j]![1] - before.targets[j]![1]];
+    for (const j of tree.children[leftAnkle]) {
+      expect(by(j)[0]).toBeCloseTo(by(leftAnkle)[0], 9);
+      expect(by(j)[1]).toBeCloseTo(by(leftAnkle)[1], 9);
+    }
+    expect(after.targets[leftKnee]).toEqual(knee);
+  });
+});
+
+describe('solveAuto with a free root and a limb drawn too long', () => {
+  it('keeps the figure at its depth and reports the limb as a proportion error: the walk drawn exactly, its left shin 21% or 4x too long', () => {
+    // The farthest depth at which every limb reaches its drawing was the long shin's: the figure
+    // came nearer the camera to let it reach, every other limb tipped out of the picture. Before,
+    // the hips up to 0.71 m off (21%) and 0.31 m (4x), MPJPE 0.43 and 0.20 m. Measured 0.068 m
+    // both, as drawn right (0.067), MPJPE 0.111 m both (0.028 drawn right: the shin's end is off).
+    const { problem, frames } = walk('side');
+    const depth = (pts: readonly WorldPoint[]) => toCameraSpace(problem.camera, pts[hips])[2];
+    for (const factor of [1.21, 4]) {
+      const solved = solveAuto(problem, longShin(frames, factor), { fps: 30, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups });
+      const poses = solved.frames.map((f) => f.pose.positions);
+      expect(Math.max(...poses.map((pts, t) => Math.abs(depth(pts) - depth(truth.frames[t]))))).toBeLessThan(0.075);
+      expect((mpjpe(truth, poses) * 1.7) / truth.mapping.figureHeight).toBeLessThan(0.12);
+      expect(solved.proportionErrors.find((e) => e.segment === shin)?.factor).toBeGreaterThan(factor);
+      // And the rest is no proportion error (the walk's fit reads some limbs 4% long drawn right too).
+      expect(Math.max(...solved.proportionErrors.filter((e) => e.segment !== shin).map((e) => e.factor))).toBeLessThan(1.05);
+    }
+  });
+});

@@ -1,0 +1,95 @@
+import type { PixelPoint } from '../math/vec3.ts';
+import type { Skeleton } from '../skeleton/skeleton.ts';
+import type { SpanningTree } from '../skeleton/spanningTree.ts';
+import type { FrameInput, SolveProblem } from '../solve/problem.ts';
+import { limbsToRead, pooledLogSizes, SIZE_WINDOW_S } from './freeRoot.ts';
+import type { ProportionError } from './solveAuto.ts';
+
+/**
+ * How much larger than the median of its figure's limbs (a ratio of their {@link longLimbs}
+ * bounds) a limb must be drawn to be taken as drawn too long. An exact drawing's limbs differ by
+ * their distance from the camera and by how near the picture plane they come: all 40 runs of
+ * every third shared clip drawn exactly, at most 1.12; a shin drawn 21% too long, 1.21.
+ */
+const LONG_RATIO = 1.15;
+
+/**
+ * The limbs of an exact drawing drawn consistently longer than the rest of their figure, as
+ * proportion errors. Each limb's bound is the most drawn pixels per unit of its length over the
+ * frames, each frame's against its figure's size there (the quantile of its limbs' sizes pooled
+ * over the frames around that a free root's depth reads, {@link pooledLogSizes}): a limb that
+ * crosses the picture plane reaches the figure's size, one drawn too long exceeds it. A bound
+ * over {@link LONG_RATIO} times the median of the part's bounds is drawn too long, and its factor
+ * is that ratio times {@link LONG_RATIO} again: shortened to a little below the figure's size, it
+ * reaches its drawing at any depth within the figure (shortened to the size, a shin drawn at one
+ * length while its knee moved away put the figure 0.37 m nearer). Where a part's root is free the
+ * figure's depth is the farthest at which every limb reaches its drawing ({@link farthestFit}),
+ * and such a limb set it alone: a shin drawn 4x too long brought the whole figure from 5 m to
+ * 1.8 m, every other limb tipped out of the picture. Only limbs read for the size
+ * ({@link limbsToRead}) are judged, `fps` sets the pooling window.
+ */
+export function longLimbs(problem: SolveProblem, frames: FrameInput[], fps: number): ProportionError[] {
+  const { skeleton, topology } = problem;
+  const read = limbsToRead(problem, frames);
+  const T = frames.length;
+  const w = Math.max(1, Math.round(SIZE_WINDOW_S * fps));
+  const logSize = (f: FrameInput, s: number) => {
+    const { a, b, length } = skeleton.segments[s];
+    const p = f.targets[a], q = f.targets[b];
+    return p && q ? Math.log(Math.hypot(q[0] - p[0], q[1] - p[1]) / length) : NaN;
+  };
+  const out: ProportionError[] = [];
+  for (let part = 0; part < topology.partCount; part++) {
+    const limbs = skeleton.segments.flatMap((s, i) => (read[i] && topology.part[s.a] === part ? [i] : []));
+    const size = new Float64Array(T);
+    const present = new Uint8Array(T);
+    pooledLogSizes(frames.map((f) => limbs.map((s) => logSize(f, s)).filter(Number.isFinite)), w, null, size, present);
+    const bounds = limbs.map((s) => {
+      let most = -Infinity;
+      frames.forEach((f, t) => {
+        const v = logSize(f, s);
+        if (present[t] && Number.isFinite(v)) most = Math.max(most, v - size[t]);
+      });
+      return most;
+    });
+    const known = bounds.filter(Number.isFinite).sort((x, y) => x - y);
+    if (known.length < 3) continue;
+    const median = known[known.length >> 1];
+    limbs.forEach((segment, i) => {
+      const ratio = Math.exp(bounds[i] - median);
+      if (ratio > LONG_RATIO) out.push({ segment, factor: ratio * LONG_RATIO });
+    });
+  }
+  return out;
+}
+
+/**
+ * `frames` with each limb of `errors` drawn `factor` times shorter: its far end (from `tree`'s
+ * root) moved towards the near one, and the drawn joints beyond it with it, so the limbs further
+ * out keep their drawn lengths and directions.
+ */
+export function shortenLimbs(tree: SpanningTree, skeleton: Skeleton, frames: FrameInput[], errors: readonly ProportionError[]): FrameInput[] {
+  return frames.map((f) => {
+    const targets = [...f.targets];
+    for (const { segment, factor } of errors) {
+      const { a, b } = skeleton.segments[segment];
+      // A segment closing a cycle has no far end to move the rest with.
+      const far = tree.parentSegment[b] === segment ? b : tree.parentSegment[a] === segment ? a : -1;
+      const p = targets[far === b ? a : b], q = targets[far];
+      if (far < 0 || !p || !q) continue;
+      const by: PixelPoint = [(q[0] - p[0]) * (1 / factor - 1), (q[1] - p[1]) * (1 / factor - 1)];
+      for (const j of below(tree, far)) {
+        const t = targets[j];
+        if (t) targets[j] = [t[0] + by[0], t[1] + by[1]];
+      }
+    }
+    return { ...f, targets };
+  });
+}
+
+/** `j` and every joint below it in `tree`. */
+function below(tree: SpanningTree, j: number): number[] {
+  const out = [j];
+  for (let i = 0; i < out.length; i++) out.push(...tree.children[out[i]]);
+  return out;
+}
