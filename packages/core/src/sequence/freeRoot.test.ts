@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { toCameraSpace } from '../camera/camera.ts';
-import type { PixelPoint } from '../math/vec3.ts';
+import type { PixelPoint, WorldPoint } from '../math/vec3.ts';
 import { makeProblem } from '../solve/problem.ts';
 import { listMocapClips } from '../../test-support/mocapClips.ts';
 import { benchmarkCameras, drawMocap, loadMocapTruth } from '../../test-support/mocapDrawings.ts';
@@ -81,5 +81,22 @@ describe('freeRootDepths (a free root\'s depth from the drawing\'s size)', () =>
     const found = Float64Array.from(fit, (f) => toCameraSpace(problem.camera, f.pose.positions[hips])[2]);
     expect(worstRatio(found, depth)).toBeLessThan(0.004);
     expect(Math.max(...fit.map((f) => f.residualPx))).toBeLessThan(0.01);
+  });
+
+  it('puts a part built behind the camera in front, at the depth its drawn size says: the walk drawn by a camera turned to look away from its rest pose', () => {
+    // The same drawing through the same camera turned half round (about its up axis) is a
+    // picture of the walk turned half round about the camera, at the same depths. The rest pose
+    // stood behind it and stayed there: every frame the image's diagonal off. Measured: the first
+    // frame's hips 0.8% from their depth; the first 30 frames fitted within 0.28 px (the rest
+    // pose, moved in front, faces the other way, which the fit has to turn).
+    const { problem: seen, frames, true: depth } = depths('side', { kind: 'exact' });
+    const { position, target } = seen.camera.camera;
+    const away = { ...seen.camera.camera, target: [2 * position[0] - target[0], 2 * position[1] - target[1], 2 * position[2] - target[2]] as WorldPoint };
+    const problem = makeProblem(truth.skeleton, away);
+    expect(toCameraSpace(problem.camera, truth.skeleton.joints[hips].rest)[2]).toBeLessThan(0);
+    const start = freeRootStart(problem, frames[0], [hips]);
+    expect(Math.abs(Math.log(toCameraSpace(problem.camera, start.pose.positions[hips])[2] / depth[0]))).toBeLessThan(0.015);
+    const fit = fitFreeRoots(problem, frames.slice(0, 30), [hips], start, 30);
+    expect(Math.max(...fit.map((f) => f.residualPx))).toBeLessThan(0.5);
   });
 });

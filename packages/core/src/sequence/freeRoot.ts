@@ -43,7 +43,9 @@ function leastReadPx(problem: SolveProblem, drawings: readonly (readonly (PixelP
  * per unit of length over limbs drawn at least {@link leastReadPx} long, against the rest pose's
  * own projection. A part already within
  * {@link SIZE_TOLERANCE} of it stays where it was built (the app builds the skeleton over the
- * first drawing); so does every part under an orthographic camera, which shows no depth.
+ * first drawing); so does every part under an orthographic camera, which shows no depth. A part
+ * built behind the camera is put in front, at the depth where its size is drawn at the focal
+ * length (its limbs' foreshortening aside).
  */
 export function freeRootStart(problem: SolveProblem, frame: FrameInput, roots: readonly JointId[]): PreviousFrame {
   const rest = restFrame(problem);
@@ -55,9 +57,19 @@ export function freeRootStart(problem: SolveProblem, frame: FrameInput, roots: r
     // An undrawn root moves along its own ray.
     const drawnRoot = frame.targets[r] ?? rest.targets[r];
     if (!drawnRoot || frame.pins?.[r] || skeleton.joints[r].lock) continue;
-    const ratio = drawnSize(problem, frame.targets, topology.part[r]) / drawnSize(problem, rest.targets, topology.part[r]);
+    const size = drawnSize(problem, frame.targets, topology.part[r]);
+    const depth = toCameraSpace(camera, positions[r])[2];
+    if (!(depth > 0)) {
+      // A part built behind the camera (its rest pose, say, where the camera looks away from it)
+      // shows no size to compare with: it is put where a limb of its length is drawn its size at
+      // the focal length, in front. Left there, every frame came out the image's diagonal off.
+      if (size > 0) movePartTo(problem, positions, r, drawnRoot, camera.pixelScale / size);
+      moved ||= size > 0;
+      continue;
+    }
+    const ratio = size / drawnSize(problem, rest.targets, topology.part[r]);
     if (!(ratio > 0) || Math.abs(Math.log(ratio)) < Math.log(SIZE_TOLERANCE)) continue;
-    movePartTo(problem, positions, r, drawnRoot, toCameraSpace(camera, positions[r])[2] / ratio);
+    movePartTo(problem, positions, r, drawnRoot, depth / ratio);
     moved = true;
   }
   if (!moved) return rest;
