@@ -4,7 +4,7 @@ import { solveFrames, type FrameMode } from '../solve/solveSequence.ts';
 import { freeRootStart } from './freeRoot.ts';
 import { bipedKnowledge } from './bipedExemplars.ts';
 import { solveTree } from './solveTree.ts';
-import { solveAuto, type AutoFrameDiagnostics, type AutoOptions } from './solveAuto.ts';
+import { solveAuto, type AutoFrameDiagnostics, type AutoOptions, type ProportionError } from './solveAuto.ts';
 
 /** The lift modes: `auto` is the sequence-level solve (automatic flips, stabilising). */
 export type LiftMode = FrameMode | 'auto';
@@ -27,6 +27,8 @@ export interface SolveSequenceOptions {
 export interface SequenceSolve {
   frames: FrameSolution[];
   diagnostics: AutoFrameDiagnostics[] | null;
+  /** `auto`: the limbs drawn long throughout and divided out (see `AutoResult`); empty in the other modes. */
+  proportionErrors: ProportionError[];
 }
 
 /**
@@ -45,8 +47,8 @@ export function solveSequence(problem: SolveProblem, frames: FrameInput[], optio
       ...(options.rigidGroups === undefined ? {} : { rigidGroups: options.rigidGroups }),
       ...(options.fps === undefined ? {} : { fps: options.fps }),
     };
-    const { frames: solved, diagnostics } = solveAuto(problem, frames, { ...bipedKnowledge(problem.skeleton), onProgress, ...stages });
-    return { frames: solved, diagnostics };
+    const { frames: solved, diagnostics, proportionErrors } = solveAuto(problem, frames, { ...bipedKnowledge(problem.skeleton), onProgress, ...stages });
+    return { frames: solved, diagnostics, proportionErrors };
   }
   const out: FrameSolution[] = [];
   const mode = options.mode;
@@ -57,5 +59,5 @@ export function solveSequence(problem: SolveProblem, frames: FrameInput[], optio
     out.push(s);
     if (options.onProgress && (i % 256 === 255 || i === frames.length - 1)) options.onProgress(i + 1, frames.length);
   }, start);
-  return { frames: out, diagnostics: null };
+  return { frames: out, diagnostics: null, proportionErrors: [] };
 }

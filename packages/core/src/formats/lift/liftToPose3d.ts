@@ -4,7 +4,8 @@ import type { ProjectDocument } from '../../document/schema.ts';
 import type { Flip } from '../../skeleton/pose.ts';
 import { segmentKey } from '../../skeleton/skeleton.ts';
 import { findHolds } from '../../solve/holds.ts';
-import { makeProblem } from '../../solve/problem.ts';
+import { makeProblem, type FrameInput, type FrameSolution, type SolveProblem } from '../../solve/problem.ts';
+import { toCameraSpace } from '../../camera/camera.ts';
 import { flipsToCheck } from '../../sequence/flipsToCheck.ts';
 import { solveSequence, type LiftMode } from '../../sequence/solveSequence.ts';
 import { isProjectJson, liftFromProject } from './liftFromProject.ts';
@@ -50,6 +51,27 @@ export interface DepthKeptNotice {
   firstFrame: number;
 }
 
+/**
+ * A joint that came out behind a perspective camera, where nothing can be seen: `why` says what
+ * put it there — its pin (`pinned`), its lock plane (`plane-locked`, a plane that does not reach
+ * in front of the camera there) — or null for the solve's own doing.
+ */
+export interface BehindCameraNotice {
+  joint: string;
+  /** How many frames this happened in. */
+  frames: number;
+  /** Index of the first such frame. */
+  firstFrame: number;
+  why: 'pinned' | 'plane-locked' | null;
+}
+
+/** A limb drawn longer than it is throughout (`auto`): a proportion error, its drawing divided by `factor`. */
+export interface LiftDrawnLong {
+  /** Its key, `"a>b"`. */
+  segment: string;
+  factor: number;
+}
+
 /** An automatic toward/away choice worth a look (see {@link flipsToCheck}), by frame index and segment key (`"a>b"`). */
 export interface LiftFlipToCheck {
   frame: number;
@@ -76,6 +98,10 @@ export interface LiftOutput {
   chunks: Iterable<string>;
   /** `auto`: the choices worth a look, frame by frame, riskiest first in each; empty in the other modes. */
   flipsToCheck: LiftFlipToCheck[];
+  /** `auto`: the limbs drawn long throughout, in skeleton order; empty in the other modes. */
+  drawnLong: LiftDrawnLong[];
+  /** The joints that came out behind a perspective camera, one notice per joint and reason, in skeleton order. */
+  behindCamera: BehindCameraNotice[];
   /**
    * The input's explicit flips the result does not keep, in frame order: a pin, a lock or the
    * segment lengths put the limb on the other side (or the limb was not drawn in that frame).
@@ -121,7 +147,8 @@ export function readLiftInput(text: string, options: LiftReadOptions = {}): Lift
 export function solveLift(input: LiftInput, options: LiftOptions = {}): LiftOutput {
   const { skeleton, camera, frames, fps, rigidGroups, project } = input;
   const mode = options.mode ?? input.mode;
-  const { frames: solutions, diagnostics } = solveSequence(makeProblem(skeleton, camera), frames, {
+  const problem = makeProblem(skeleton, camera);
+  const { frames: solutions, diagnostics, proportionErrors } = solveSequence(problem, frames, {
     mode,
     onProgress: options.onProgress,
     refineSequence: options.refineSequence,
@@ -150,5 +177,30 @@ export function solveLift(input: LiftInput, options: LiftOptions = {}): LiftOutp
     : [];
   const withPoses = project && (() => withSequencePoses(project.doc, project.view, project.indices, solutions.map((s) => s.pose.positions)));
   const unmetFlips = frames.flatMap((f, t) => (f.flips ?? []).flatMap((asked, s) => (asked && solutions[t].pose.flips[s] !== asked ? [{ frame: t, segment: segmentKey(skeleton, s), asked }] : [])));
-  return { mode, frameCount: frames.length, depthKept, chunks: pose3dChunks(skeleton, solutions), flipsToCheck: checks, unmetFlips, project: withPoses ?? null };
+  const drawnLong = [...proportionErrors].sort((a, b) => a.segment - b.segment).map((e) => ({ segment: segmentKey(skeleton, e.segment), factor: e.factor }));
+  return { mode, frameCount: frames.length, depthKept, chunks: pose3dChunks(skeleton, solutions), flipsToCheck: checks, unmetFlips, drawnLong, behindCamera: behindCamera(problem, frames, solutions), project: withPoses ?? null };
+}
+
+/**
+ * The joints behind a perspective camera (camera-space depth ≤ 0) in some frame, one notice each,
+ * with why: a pin there or a lock plane the solve had to keep them on. A pin or lock behind the
+ * camera is the animator's, and the solve keeps it, every frame then the image's diagonal off,
+ * exit 0 and not a word.
+ */
+function behindCamera(problem: SolveProblem, frames: FrameInput[], solutions: FrameSolution[]): BehindCameraNotice[] {
+  if (problem.camera.camera.projection !== 'perspective') return [];
+  const { joints } = problem.skeleton;
+  // By joint and reason: a joint pinned behind in one frame and carried there in the next has a notice of each.
+  const found = new Map<string, { j: number; notice: BehindCameraNotice }>();
+  solutions.forEach((s, t) => {
+    s.pose.positions.forEach((p, j) => {
+      if (toCameraSpace(problem.camera, p)[2] > 0) return;
+      const why = frames[t].pins?.[j] ? 'pinned' : joints[j].lock ? 'plane-locked' : null;
+      const key = `${j} ${why}`;
+      const known = found.get(key);
+      if (known) known.notice.frames++;
+      else found.set(key, { j, notice: { joint: joints[j].name, frames: 1, firstFrame: t, why } });
+    });
+  });
+  return [...found.values()].sort((a, b) => a.j - b.j).map((n) => n.notice);
 }
