@@ -3,7 +3,8 @@ import { spawn } from 'node:child_process';
 import { existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, statSync, truncateSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { basename, dirname, join } from 'node:path';
-import { liftToPose3d, parseLift, parsePose3d, pose3dFrames, type LiftMode } from '@flipbook3d/core';
+import { fileURLToPath } from 'node:url';
+import { cameraFrame, liftToPose3d, parseLift, parsePose3d, pose3dFrames, toCameraSpace, type LiftMode } from '@flipbook3d/core';
 import { afterAll, describe, expect, it } from 'vitest';
 import { liftSpecInputText } from '../../core/test-support/liftSpecExample.ts';
 import { seededNormal } from '../../core/test-support/mocapDrawings.ts';
@@ -167,6 +168,59 @@ describe.concurrent('flipbook3d lift on good input', () => {
       expect(r.stderr.split('\n')[0]).toBe('warning: 2 explicit flips not kept (a pin, a lock or the lengths put the limb on the other side, or it is not drawn there): frames[0] "b>c" (asked toward), frames[1] "b>c" (asked toward)');
       expect(JSON.parse(readFileSync(out, 'utf8')).frames.map((f: { flips: Record<string, string> }) => f.flips['b>c'])).toEqual(['away', 'away']);
     }
+  });
+
+  it('warns naming a joint pinned or plane-locked behind the camera, and every joint that ends there, in every mode', async () => {
+    // The pin and the lock are the animator's, so the solve keeps them: every frame the image's
+    // diagonal off, exit 0 and not a word.
+    const base = {
+      format: 'flipbook3d.lift/1',
+      camera: { projection: 'perspective', position: [0, 0, 5], target: [0, 0, 0], up: [0, 1, 0], fovY: 40, width: 200, height: 200 },
+      skeleton: { joints: [{ name: 'a', rest: [0, 0, 0] }, { name: 'b', rest: [0.5, 0, 0] }, { name: 'c', rest: [0.5, 0.5, 0] }], segments: [['a', 'b'], ['b', 'c']] },
+      frames: [0, 1].map(() => ({ points: { a: [100, 100], b: [130, 100], c: [130, 70] } })),
+    };
+    const pinned = { ...base, frames: [{ ...base.frames[0], pins: { a: [0, 0, 8] } }, base.frames[1]] };
+    const locked = { ...base, skeleton: { ...base.skeleton, joints: base.skeleton.joints.map((j) => (j.name === 'b' ? { ...j, lock: { point: [0, 0, 9], normal: [0, 0, 1] } } : j)) } };
+    for (const mode of ['auto', 'refine', 'greedy']) {
+      const pin = await run(['lift', file(JSON.stringify(pinned)), '--mode', mode, '-o', outPath()]);
+      expect(pin.code).toBe(0);
+      expect(pin.stderr.split('\n').slice(0, 2)).toEqual([
+        'warning: "a" is pinned behind the camera in frames[0], where nothing can be seen; check its pin and the camera',
+        'warning: 3 joints behind the camera in some frame (first frames[0]), where nothing can be seen: "a", "b", "c"',
+      ]);
+      const lock = await run(['lift', file(JSON.stringify(locked)), '--mode', mode, '-o', outPath()]);
+      expect(lock.code).toBe(0);
+      expect(lock.stderr.split('\n')[0]).toBe('warning: "b" is kept on its lock plane behind the camera in 2 frames (first frames[0]), where nothing can be seen; check its lock and the camera');
+    }
+  });
+
+  it('solves a rest pose behind the camera in front of it, onto its drawing, without a warning (QA15 section 5)', async () => {
+    // The QA's biped drawn exactly by a camera looking the other way from its rest pose, 5 m
+    // behind it: every frame came out the image's diagonal (2203 px) off, exit 0, nothing said.
+    const input = fileURLToPath(new URL('./fixtures/rest-behind-camera.lift.json', import.meta.url));
+    const out = outPath();
+    const r = await run(['lift', input, '-o', out]);
+    expect(r.code).toBe(0);
+    expect(r.stderr).not.toContain('behind the camera');
+    const poses = parsePose3d(readFileSync(out, 'utf8'));
+    if (!poses.ok) throw new Error(poses.error);
+    expect(Math.max(...poses.value.frames.map((f) => f.residualPx))).toBeLessThan(0.01);
+  });
+
+  it('notes a limb drawn too long throughout, solved as a proportion error at the figure\'s depth (QA15 section 3)', async () => {
+    // The QA's biped drawn exactly, its left shin 21% too long in every frame, nothing pinned:
+    // the figure came up to 0.5 m nearer the camera to let the shin reach, and nothing was said.
+    // Measured: the hips within 3 cm of their depth (5.03 m) in every frame.
+    const input = fileURLToPath(new URL('./fixtures/shin-drawn-long.lift.json', import.meta.url));
+    const out = outPath();
+    const r = await run(['lift', input, '-o', out]);
+    expect(r.code).toBe(0);
+    expect(r.stderr).toContain('\nnote: 1 limb drawn longer than it is throughout, its drawing divided by the factor (a proportion error): "leftKnee>leftAnkle" ×1.40\n');
+    const poses = parsePose3d(readFileSync(out, 'utf8'));
+    if (!poses.ok) throw new Error(poses.error);
+    const lift = JSON.parse(readFileSync(input, 'utf8'));
+    const view = cameraFrame(lift.camera);
+    for (const f of poses.value.frames) expect(Math.abs(toCameraSpace(view, f.joints.hips)[2] - 5.03)).toBeLessThan(0.05);
   });
 
   it('writes the flips to check with --flips-to-check, as the core lists them, and refuses it in the frame modes', async () => {

@@ -1,4 +1,4 @@
-import { LIFT_MODES, MAX_MOTION_FRAMES, plural, readLiftInput, solveLift, serializeDocument, type DepthKeptNotice, type LiftFlipToCheck, type LiftMode, type LiftOutput } from '@flipbook3d/core';
+import { LIFT_MODES, MAX_MOTION_FRAMES, plural, readLiftInput, solveLift, serializeDocument, type BehindCameraNotice, type DepthKeptNotice, type LiftDrawnLong, type LiftFlipToCheck, type LiftMode, type LiftOutput } from '@flipbook3d/core';
 import { choiceOption, numberOption } from '../options.ts';
 import { progressReporter } from '../progress.ts';
 import { inputName, readInput } from '../readInput.ts';
@@ -58,8 +58,9 @@ Options:
                          writes)
   -h, --help             show this help
 
-Warnings, progress and, in auto, a one-line count of the flips to check with the three
-riskiest go to standard error.
+Warnings (a part with no anchor, joints that end behind the camera), progress and, in auto, the
+limbs drawn too long throughout (proportion errors) and a one-line count of the flips to check
+with the three riskiest go to standard error.
 Exit status: 0 done; 2 bad input or usage, with a message naming the field (no output is
 written); 1 an output could not be written (a directory or a missing folder is found before
 solving, and then none is written), or an internal error.
@@ -127,6 +128,8 @@ export const liftVerb: Verb = {
     for (const notice of lifted.depthKept) process.stderr.write(`${depthKeptWarning(notice, lifted.mode)}\n`);
     if (stages.drawingScale && lifted.depthKept.length) process.stderr.write('note: --drawing-scale: where nothing anchors a part, its drawn size is read as its depth, so no drawing scale is divided out there\n');
     if (lifted.unmetFlips.length) process.stderr.write(`${unmetFlipsWarning(lifted.unmetFlips)}\n`);
+    for (const line of behindCameraWarnings(lifted.behindCamera)) process.stderr.write(`${line}\n`);
+    if (lifted.drawnLong.length) process.stderr.write(`${drawnLongNote(lifted.drawnLong)}\n`);
     const checks = lifted.flipsToCheck;
     if (checks.length) process.stderr.write(`${flipsToCheckNote(checks)}\n`);
     const outputs: Output[] = [{ path: output ?? '-', chunks: lifted.chunks }];
@@ -141,6 +144,32 @@ export const liftVerb: Verb = {
 export function unmetFlipsWarning(unmet: LiftOutput['unmetFlips']): string {
   const named = unmet.slice(0, 3).map((u) => `frames[${u.frame}] ${JSON.stringify(u.segment)} (asked ${u.asked})`).join(', ');
   return `warning: ${plural(unmet.length, 'explicit flip')} not kept (a pin, a lock or the lengths put the limb on the other side, or it is not drawn there): ${named}${unmet.length > 3 ? ', …' : ''}`;
+}
+
+/**
+ * One line per joint pinned or plane-locked behind the camera, then one for the joints the solve
+ * left there otherwise (up to five named): a pin or lock there is the animator's, so it is kept.
+ */
+export function behindCameraWarnings(notices: readonly BehindCameraNotice[]): string[] {
+  const where = (n: BehindCameraNotice) => (n.frames === 1 ? `frames[${n.firstFrame}]` : `${n.frames} frames (first frames[${n.firstFrame}])`);
+  const lines = notices.flatMap((n) => {
+    if (n.why === 'pinned') return [`warning: ${JSON.stringify(n.joint)} is pinned behind the camera in ${where(n)}, where nothing can be seen; check its pin and the camera`];
+    if (n.why === 'plane-locked') return [`warning: ${JSON.stringify(n.joint)} is kept on its lock plane behind the camera in ${where(n)}, where nothing can be seen; check its lock and the camera`];
+    return [];
+  });
+  const others = notices.filter((n) => n.why === null);
+  if (others.length) {
+    const first = Math.min(...others.map((n) => n.firstFrame));
+    const named = others.slice(0, 5).map((n) => JSON.stringify(n.joint)).join(', ');
+    lines.push(`warning: ${plural(others.length, 'joint')} behind the camera in some frame (first frames[${first}]), where nothing can be seen: ${named}${others.length > 5 ? ', ...' : ''}`);
+  }
+  return lines;
+}
+
+/** The limbs drawn long throughout and the factor each was divided by, in one line. */
+export function drawnLongNote(limbs: readonly LiftDrawnLong[]): string {
+  const each = limbs.length === 1 ? 'it is throughout, its drawing divided by the factor (a proportion error)' : 'they are throughout, each drawing divided by its factor (proportion errors)';
+  return `note: ${plural(limbs.length, 'limb')} drawn longer than ${each}: ${limbs.map((l) => `${JSON.stringify(l.segment)} ×${l.factor.toFixed(2)}`).join(', ')}`;
 }
 
 /** The count of the flips to check and the three riskiest, in one line. */
