@@ -30,12 +30,18 @@ const vec3 = z.tuple([coordinate, coordinate, coordinate], shaped('[x, y, z]'));
 const direction = z.tuple([finite, finite, finite], shaped('[x, y, z]'));
 const flip = z.enum(['toward', 'away']);
 
+// An image under a pixel a side is a unit mistake, not a picture: at 1e-30 the projection's
+// scale overflowed and the solve came back NaN. Zero and negative sizes are the camera check's.
+const pixels = finite
+  .refine((x) => x <= COORDINATE_LIMIT, { error: (issue) => `expected at most 1e9 pixels, got ${issue.input}` })
+  .refine((x) => !(x > 0 && x < 1), { error: (issue) => `expected at least 1 pixel, got ${issue.input}` });
+
 const cameraBase = {
   position: vec3,
   target: vec3,
   up: direction,
-  width: finite.refine((x) => x <= COORDINATE_LIMIT, { error: (issue) => `expected at most 1e9 pixels, got ${issue.input}` }),
-  height: finite.refine((x) => x <= COORDINATE_LIMIT, { error: (issue) => `expected at most 1e9 pixels, got ${issue.input}` }),
+  width: pixels,
+  height: pixels,
 };
 
 /** `camera`: a look-at perspective or orthographic camera. */

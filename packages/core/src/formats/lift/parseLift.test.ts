@@ -155,6 +155,7 @@ describe('parseLift refuses bad input with a message naming the field', () => {
     ['a 180° field of view', edited((d) => (d.camera.fovY = 180)), 'camera.fovY: expected degrees strictly between 0 and 180, got 180'],
     ['a zero image width', edited((d) => (d.camera.width = 0)), 'camera.width: expected a positive number of pixels, got 0'],
     ['a negative image height', edited((d) => (d.camera.height = -1)), 'camera.height: expected a positive number of pixels, got -1'],
+    ['an image under a pixel wide (the solve overflowed to NaN)', edited((d) => (d.camera.width = 1e-30)), 'camera.width: expected at least 1 pixel, got 1e-30'],
     ['a camera at its target', edited((d) => (d.camera.position = [0, 1, 0])), 'camera.target: equals camera.position, so the camera looks nowhere'],
     ['an up vector along the view', edited((d) => (d.camera.up = [0, 0, -3])), 'camera.up: is zero or parallel to the viewing direction (target - position)'],
     [
