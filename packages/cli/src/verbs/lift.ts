@@ -151,10 +151,9 @@ export function unmetFlipsWarning(unmet: LiftOutput['unmetFlips']): string {
  * left there otherwise (up to five named): a pin or lock there is the animator's, so it is kept.
  */
 export function behindCameraWarnings(notices: readonly BehindCameraNotice[]): string[] {
-  const where = (n: BehindCameraNotice) => (n.frames === 1 ? `frames[${n.firstFrame}]` : `${n.frames} frames (first frames[${n.firstFrame}])`);
   const lines = notices.flatMap((n) => {
-    if (n.why === 'pinned') return [`warning: ${JSON.stringify(n.joint)} is pinned behind the camera in ${where(n)}, where nothing can be seen; check its pin and the camera`];
-    if (n.why === 'plane-locked') return [`warning: ${JSON.stringify(n.joint)} is kept on its lock plane behind the camera in ${where(n)}, where nothing can be seen; check its lock and the camera`];
+    if (n.why === 'pinned') return [`warning: ${JSON.stringify(n.joint)} is pinned behind the camera in ${framesNamed(n)}, where nothing can be seen; check its pin and the camera`];
+    if (n.why === 'plane-locked') return [`warning: ${JSON.stringify(n.joint)} is kept on its lock plane behind the camera in ${framesNamed(n)}, where nothing can be seen; check its lock and the camera`];
     return [];
   });
   const others = notices.filter((n) => n.why === null);
@@ -186,7 +185,12 @@ export function flipsToCheckNote(checks: readonly LiftFlipToCheck[]): string {
  * nothing does.
  */
 export function depthKeptWarning(n: DepthKeptNotice, mode: LiftMode): string {
-  const frames = n.frames === 1 ? `frames[${n.firstFrame}]` : `${n.frames} frames (first frames[${n.firstFrame}])`;
+  const frames = framesNamed(n);
   const depth = mode === 'greedy' ? 'kept its depth from the previous frame' : 'its depth follows the drawn size alone (kept where the size hardly changes, and under an orthographic camera)';
   return `warning: no anchor for the part containing ${JSON.stringify(n.joint)} in ${frames}; ${depth}`;
+}
+
+/** A notice's frames as the warnings name them: `frames[3]`, or `12 frames (first frames[3])`. */
+function framesNamed(n: { frames: number; firstFrame: number }): string {
+  return n.frames === 1 ? `frames[${n.firstFrame}]` : `${n.frames} frames (first frames[${n.firstFrame}])`;
 }

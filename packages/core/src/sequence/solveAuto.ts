@@ -190,12 +190,22 @@ function solveDrawings(problem: SolveProblem, frames: FrameInput[], opts: AutoOp
 function shortenedLongLimbs(problem: SolveProblem, frames: FrameInput[], fps: number): { frames: FrameInput[]; errors: ProportionError[] } | null {
   const { skeleton, topology } = problem;
   const { tree } = solveTree(problem, frames);
-  const free = new Uint8Array(topology.partCount);
-  for (const r of tree.roots) free[topology.part[r]] = frames.every((f) => f.pins?.[r] || skeleton.joints[r].lock) ? 0 : 1;
+  const free = scaleKnownParts(problem, tree.roots, frames).map((known) => 1 - known);
   // An orthographic camera shows no depth for a long limb to set.
   if (problem.camera.camera.projection === 'orthographic' || !free.some((f) => f) || !drawnExactly(problem, frames, fps)) return null;
   const errors = longLimbs(problem, frames, fps).filter(({ segment }) => free[topology.part[skeleton.segments[segment].a]]);
   return errors.length ? { frames: shortenLimbs(tree, skeleton, frames, errors), errors } : null;
+}
+
+/**
+ * Per part, 1 where its root (of `roots`) is pinned or plane-locked in every frame: its depth, and
+ * with it the drawing's scale under perspective, is known. A free root's depth is read off the
+ * drawing's size, a few per cent off at best.
+ */
+function scaleKnownParts(problem: SolveProblem, roots: readonly JointId[], frames: FrameInput[]): Uint8Array {
+  const known = new Uint8Array(problem.topology.partCount);
+  for (const r of roots) known[problem.topology.part[r]] = frames.every((f) => f.pins?.[r] || problem.skeleton.joints[r].lock) ? 1 : 0;
+  return known;
 }
 
 /**
@@ -255,11 +265,7 @@ function walkSequence(
   // free, medians: 211 mm against 134 with the size's depth alone). That fit reads the animator's
   // flips, so a re-solve after a flip cannot keep the last one.
   const roots = walk.tree.roots;
-  // Where a part's root is pinned or plane-locked in every frame its depth, and with it the
-  // drawing's scale under perspective, is known; a free root's depth is read off the drawing's
-  // size, a few per cent off at best.
-  const scaleKnown = new Uint8Array(problem.topology.partCount);
-  for (const r of roots) scaleKnown[problem.topology.part[r]] = frames.every((f) => f.pins?.[r] || skeleton.joints[r].lock) ? 1 : 0;
+  const scaleKnown = scaleKnownParts(problem, roots, frames);
   const freeRoot = roots.some((r) => !scaleKnown[problem.topology.part[r]]);
   const fitRoot = freeRoot && drawingExact;
   const reuse = opts.reuse && opts.reuse.result.frames.length === T && !fitRoot ? opts.reuse : null;
