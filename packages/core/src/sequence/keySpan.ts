@@ -6,17 +6,23 @@ export type KeySpan = { at: number } | { from: number; fraction: number };
 
 /**
  * The first step of sampling any keyed curve (key tracks, posed keys): which two keys surround
- * `time` and how far between them it lies; the caller then blends. At or before the first key, or
- * with a single key, it is `{ at: 0 }`; at or after the last, `{ at: last }`. Keys sharing a time
- * hand over at that time: the span starts at the later of them. A binary search, O(log n).
+ * `time` and how far between them it lies; the caller then blends. Before the first key, or with a
+ * single key, it is `{ at: 0 }`; on the first key's time `{ at: 0 }` too, unless later keys share
+ * that time; at or after the last, `{ at: last }`. Keys sharing a time hand over at that time: the
+ * span starts at the later of them, wherever they are in the list (`[0, 0, 5]` at 0 is
+ * `{ from: 1, fraction: 0 }`, as `[0, 5, 5, 10]` at 5 is `{ from: 2, fraction: 0 }`). A binary
+ * search, O(log n).
  *
- * Assumes a non-empty list sorted by time (validated tracks and solver keys are).
+ * Throws on an empty list: there is no key to be at, and each caller means something of its own
+ * by no keys (an empty track samples to null, a pose with no keys is refused), so it decides that
+ * first. Assumes the keys sorted by time (validated tracks and solver keys are).
  *
  * @example keySpan([{ time: 0 }, { time: 8 }, { time: 12 }], 10) // { from: 1, fraction: 0.5 }
  */
 export function keySpan(keys: readonly { time: number }[], time: number): KeySpan {
+  if (keys.length === 0) throw new Error('keySpan: no keys to find a time among (an empty list is the caller\'s to handle)');
   const last = keys.length - 1;
-  if (time <= keys[0].time || last === 0) return { at: 0 };
+  if (time < keys[0].time || last === 0) return { at: 0 };
   if (time >= keys[last].time) return { at: last };
   // Invariant: keys[lo].time <= time < keys[hi].time.
   let lo = 0;
@@ -26,5 +32,6 @@ export function keySpan(keys: readonly { time: number }[], time: number): KeySpa
     if (keys[mid].time <= time) lo = mid;
     else hi = mid;
   }
+  if (lo === 0 && time === keys[0].time) return { at: 0 };
   return { from: lo, fraction: (time - keys[lo].time) / (keys[lo + 1].time - keys[lo].time) };
 }
