@@ -109,6 +109,15 @@ describe('solveAuto (the sequence solve)', () => {
     expect(auto.diagnostics[29].flips.find((d) => d.segment === 0)?.automatic).toBe(true);
   });
 
+  it('refuses a number it cannot use, naming the option: an fps or angular acceleration not positive and finite, a proportion tolerance below 0 or NaN', () => {
+    const problem = makeProblem(arm, ortho);
+    const frames = drawings(swing.slice(0, 5), ortho);
+    for (const fps of [NaN, 0, -24, Infinity]) expect(() => solveAuto(problem, frames, { fps })).toThrow(`solveAuto: fps must be a positive finite number (frames a second), got ${fps}`);
+    for (const angularAcceleration of [NaN, 0, -60]) expect(() => solveAuto(problem, frames, { angularAcceleration })).toThrow(`solveAuto: angularAcceleration must be a positive finite number (rad/s²), got ${angularAcceleration}`);
+    for (const proportionTolerance of [NaN, -0.03]) expect(() => solveAuto(problem, frames, { proportionTolerance })).toThrow(`solveAuto: proportionTolerance must be a number of at least 0 (Infinity corrects no limb), got ${proportionTolerance}`);
+    for (const options of [{ fps: 0.5 }, { angularAcceleration: 1e-3 }, { proportionTolerance: 0 }, { proportionTolerance: Infinity }]) expect(solveAuto(problem, frames, options).frames).toHaveLength(5);
+  });
+
   it('keeps every flip of a rough drawing given the true flips in every frame: none reads or lies on the other side', () => {
     // A limb drawn at or beyond its full length is placed in the picture plane, where its own
     // depth is rounding's; the refinement used to take that side and move the limb out on it.

@@ -152,7 +152,22 @@ export interface AutoResult {
  */
 export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: Partial<AutoOptions> = {}): AutoResult {
   const opts = { ...AUTO_DEFAULTS, ...options };
+  checkNumbers(opts);
   return heldPoses(opts.drawingScale ? solveWithDrawingScale(problem, frames, opts) : solveDrawings(problem, frames, opts), findHolds(frames));
+}
+
+/**
+ * Throws, naming the option, for a number the solve cannot use: a NaN fps or acceleration makes
+ * every confidence NaN (and so no flip is listed to check), zero or negative ones are no motion
+ * prior at all, and a NaN tolerance silently turns proportion correction off.
+ */
+function checkNumbers(opts: AutoOptions): void {
+  const positive = (name: 'fps' | 'angularAcceleration', unit: string) => {
+    if (!(Number.isFinite(opts[name]) && opts[name] > 0)) throw new Error(`solveAuto: ${name} must be a positive finite number (${unit}), got ${opts[name]}`);
+  };
+  positive('fps', 'frames a second');
+  positive('angularAcceleration', 'rad/s²');
+  if (!(opts.proportionTolerance >= 0)) throw new Error(`solveAuto: proportionTolerance must be a number of at least 0 (Infinity corrects no limb), got ${opts.proportionTolerance}`);
 }
 
 /** {@link solveAuto} but for its holds. */
