@@ -47,7 +47,7 @@ export async function runCli(argv: string[], verbs: readonly Verb[] = VERBS): Pr
   try {
     let parsed;
     try {
-      parsed = parseArgs({ args: rest, options: { ...verb.options, help: { type: 'boolean', short: 'h' } }, allowPositionals: true, strict: true });
+      parsed = parseArgs({ args: negativeNumbersAsValues(rest, verb.options), options: { ...verb.options, help: { type: 'boolean', short: 'h' } }, allowPositionals: true, strict: true });
     } catch (e) {
       throw new CliError(`${e instanceof Error ? e.message : String(e)} (see flipbook3d ${verb.name} --help)`);
     }
@@ -65,4 +65,25 @@ export async function runCli(argv: string[], verbs: readonly Verb[] = VERBS): Pr
     process.stderr.write(`flipbook3d ${verb.name}: internal error: ${e instanceof Error ? (e.stack ?? e.message) : String(e)}\n`);
     return EXIT_FAILURE;
   }
+}
+
+/**
+ * `--name -5` as `--name=-5` for an option that takes a value: parseArgs refuses a value that
+ * starts with a dash as ambiguous (it could be a forgotten argument followed by a flag), but no
+ * flag looks like a number, so the verb's own check can say what the option expects.
+ */
+function negativeNumbersAsValues(args: readonly string[], options: Verb['options']): string[] {
+  const out: string[] = [];
+  for (let i = 0; i < args.length; i++) {
+    const arg = args[i];
+    out.push(arg);
+    if (arg === '--') return [...out, ...args.slice(i + 1)];
+    const name = arg.startsWith('--') ? arg.slice(2) : Object.keys(options).find((n) => arg === `-${options[n].short}`);
+    if (name === undefined || options[name]?.type !== 'string' || i + 1 === args.length) continue;
+    const value = args[++i];
+    const negative = value.length > 1 && value.startsWith('-') && !Number.isNaN(Number(value));
+    if (negative) out[out.length - 1] = `--${name}=${value}`;
+    else out.push(value);
+  }
+  return out;
 }

@@ -289,6 +289,7 @@ describe.concurrent('flipbook3d export', () => {
   it.each([
     [['--format', 'fbx'], '--format: expected glb, gltf, bvh, got "fbx"'],
     [['--fps', 'fast'], '--fps: expected a number from 0.001 to 1000, got "fast"'],
+    [['--fps', '-24'], '--fps: expected a number from 0.001 to 1000, got "-24"'],
     [['--names', 'unreal'], '--names: expected skeleton, mixamo, got "unreal"'],
   ])('exits 2 on %j naming the option', async (args, message) => {
     const out = path('glb');

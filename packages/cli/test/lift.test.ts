@@ -335,6 +335,9 @@ describe.concurrent('flipbook3d lift on bad input', () => {
     ['two input files', ['lift', 'a.json', 'b.json'], 'expected one input file, got 2 (see flipbook3d lift --help)'],
     ['a missing input file', ['lift', 'no-such-file.json'], 'cannot read no-such-file.json: no such file or directory'],
     ['a frame limit of zero', ['lift', 'x.json', '--max-frames', '0'], '--max-frames: expected a whole number from 1 to 1000000000, got "0"'],
+    ['a negative frame limit (not "ambiguous")', ['lift', 'x.json', '--max-frames', '-5'], '--max-frames: expected a whole number from 1 to 1000000000, got "-5"'],
+    ['a fractional frame limit', ['lift', 'x.json', '--max-frames', '2.5'], '--max-frames: expected a whole number from 1 to 1000000000, got "2.5"'],
+    ['a negative fractional frame limit after -o', ['lift', 'x.json', '-o', 'y.json', '--max-frames', '-1e-3'], '--max-frames: expected a whole number from 1 to 1000000000, got "-1e-3"'],
   ];
   it.each(usage)('exits 2 on %s', async (_, args, message) => {
     expect(await run(args)).toEqual({ code: 2, stdout: '', stderr: `flipbook3d lift: ${message}\n` });
