@@ -1,5 +1,5 @@
 import { execFileSync, spawn, spawnSync } from 'node:child_process';
-import { mkdirSync, mkdtempSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, readdirSync, readFileSync, rmSync, statSync, symlinkSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -94,6 +94,14 @@ describe('writeOutputs', () => {
     }
     expect(readFileSync(input, 'utf8')).toBe('the project');
     expect(readFileSync(other, 'utf8')).toBe('other');
+  });
+
+  it('takes one character device for several outputs, /dev/null by any name, as it takes two discarded outputs', async () => {
+    const link = join(dir, 'null-link');
+    symlinkSync('/dev/null', link);
+    await writeOutputs([{ path: '/dev/null', chunks: ['poses'] }, { path: link, chunks: ['flips to check'] }, { path: '/dev/null', chunks: ['project'] }], []);
+    expect(statSync('/dev/null').isCharacterDevice()).toBe(true);
+    expect(await checkOutputs(['/dev/null', '/dev/null'], [])).toEqual(['special', 'special']);
   });
 
   it('writes into a device or a named pipe rather than replacing it with a file', async () => {

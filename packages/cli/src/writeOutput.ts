@@ -60,7 +60,8 @@ export async function writeOutputs(outputs: Output[], inputs: string[]): Promise
 
 /**
  * Refuses outputs {@link writeOutputs} cannot write whole: with exit status 2 an output that is
- * one of the `inputs` (it would destroy it) or two outputs to one file; with exit status 1 a
+ * one of the `inputs` (it would destroy it) or two outputs to one file (a character device such
+ * as `/dev/null` may take several: each is written into in turn, and nothing is replaced); with exit status 1 a
  * directory (its rename fails, and only after the outputs renamed before it are in place) or a
  * file whose folder is missing. A verb whose work takes a while calls it first as well, so a
  * mistyped `-o` costs no solve; the writing checks again. Returns each output's kind.
@@ -83,23 +84,29 @@ type Kind = 'stdout' | 'file' | 'directory' | 'special';
 
 /**
  * What `path` names now: standard output (`-`), a regular file or nothing yet ('file'), a
- * directory, or a device, FIFO or socket ('special'); and what identifies it, so two names of
- * one file (a link, a `..`) compare equal: its device and inode where it exists, else its
- * absolute path.
+ * directory, or a device, FIFO or socket ('special'; `characterDevice` for one like `/dev/null`);
+ * and what identifies it, so two names of one file (a link, a `..`) compare equal: its device and
+ * inode where it exists, else its absolute path.
  */
-async function targetOf(path: string): Promise<{ kind: Kind; id: string }> {
-  if (path === '-') return { kind: 'stdout', id: '-' };
+async function targetOf(path: string): Promise<{ kind: Kind; id: string; characterDevice: boolean }> {
+  if (path === '-') return { kind: 'stdout', id: '-', characterDevice: false };
   const st = await stat(path).catch(() => null);
   const kind = !st || st.isFile() ? 'file' : st.isDirectory() ? 'directory' : 'special';
-  return { kind, id: st ? `${st.dev}:${st.ino}` : resolve(path) };
+  return { kind, id: st ? `${st.dev}:${st.ino}` : resolve(path), characterDevice: st?.isCharacterDevice() ?? false };
 }
 
-/** Refuses an output that is one of the inputs, or two outputs to one file (exit status 2); standard output twice is a clash too. */
-function refuseClashes(paths: string[], targets: { id: string }[], inputs: { id: string }[]): void {
+/**
+ * Refuses an output that is one of the inputs, or two outputs to one file (exit status 2);
+ * standard output twice is a clash too. A character device twice is not: `-o /dev/null
+ * --flips-to-check /dev/null` discards both. A FIFO twice still is, as its reader would take
+ * the first writer's close for the end.
+ */
+function refuseClashes(paths: string[], targets: { id: string; characterDevice: boolean }[], inputs: { id: string }[]): void {
   const seen = new Map<string, string>();
   paths.forEach((path, i) => {
-    const { id } = targets[i];
+    const { id, characterDevice } = targets[i];
     if (inputs.some((input) => input.id === id)) throw new CliError(`${path}: that is the input file; writing it would destroy it (choose another output)`);
+    if (characterDevice) return;
     const twice = seen.get(id);
     if (twice !== undefined) throw new CliError(`${path}: ${twice === path ? 'given' : `the same file as ${twice}`} for two outputs`);
     seen.set(id, path);

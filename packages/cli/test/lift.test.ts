@@ -259,6 +259,7 @@ describe.concurrent('flipbook3d lift on good input', () => {
     expect(r.code).toBe(1);
     expect(readFileSync(poses, 'utf8')).toBe('SENTINEL');
     expect(await run(['lift', specFile, '-o', poses, '--flips-to-check', poses])).toMatchObject({ code: 2, stderr: `flipbook3d lift: ${poses}: given for two outputs\n` });
+    expect(await run(['lift', specFile, '-o', '/dev/null', '--flips-to-check', '/dev/null'])).toMatchObject({ code: 0, stdout: '' });
     expect(await run(['lift', specFile, '-o', specFile])).toMatchObject({ code: 2, stderr: `flipbook3d lift: ${specFile}: that is the input file; writing it would destroy it (choose another output)\n` });
     expect(readFileSync(specFile, 'utf8')).toBe(spec);
     const piped = await run(['lift', specFile, '-o', '-']);

@@ -28,7 +28,8 @@ people standing on a +Y floor, which settles which way the body faces and which 
 
 Options:
   -o, --output OUT.json  write the poses to OUT.json (atomically: it is complete or untouched;
-                         never the input file) instead of standard output
+                         never the input file, nor the file of another output; a device
+                         such as /dev/null may take several) instead of standard output
   --mode MODE            overrides the file's options.mode (default auto):
                            greedy  the thesis' InstantConversion exactly, flips inherited
                            refine  greedy plus a global solve of each frame
