@@ -41,8 +41,19 @@ function factorBands(bands: Float64Array, w: number, n: number): boolean {
   return true;
 }
 
-/** Solves L Lᵀ z = b in place of `b`, L as {@link factorBands} left it. */
+/**
+ * Solves L Lᵀ z = b in place of `b`, L as {@link factorBands} left it: forward, then back. Each
+ * sweep is a function of its own for the same reason as {@link factorBands}: as one function,
+ * the code compiled on the stack in the first sweep bailed out at the second on every call, and
+ * ran the rest unoptimised (81 bail-outs in 8 solves of the speed bench's 1,000 frames).
+ */
 function substituteBands(bands: Float64Array, w: number, b: Float64Array): void {
+  forwardSubstitute(bands, w, b);
+  backSubstitute(bands, w, b);
+}
+
+/** Solves L y = b in place of `b`. */
+function forwardSubstitute(bands: Float64Array, w: number, b: Float64Array): void {
   const n = b.length;
   const row = w + 1;
   for (let i = 0; i < n; i++) {
@@ -51,6 +62,12 @@ function substituteBands(bands: Float64Array, w: number, b: Float64Array): void 
     for (let m = i > w ? i - w : 0; m < i; m++) sum -= bands[ri - m] * b[m];
     b[i] = sum / bands[i * row];
   }
+}
+
+/** Solves Lᵀ z = y in place of `b`. */
+function backSubstitute(bands: Float64Array, w: number, b: Float64Array): void {
+  const n = b.length;
+  const row = w + 1;
   for (let i = n - 1; i >= 0; i--) {
     let sum = b[i];
     const last = i + w < n - 1 ? i + w : n - 1;

@@ -131,11 +131,76 @@ export function exemplarsFromPoses(poses: (WorldPoint | undefined)[][]): PoseExe
 export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: WorldPoint[], roots: WorldPoint[], targets: (PixelPoint | undefined)[][], fps: number): ExemplarMatch {
   const { camera, right: r, up: u, forward } = frame;
   const ids = BIPED_JOINTS.map((name) => prior.joints[name]);
-  const lengths = bipedLengths(ids, rest);
-  const scale = sizeRatio(prior.exemplars, lengths);
-  const M = prior.exemplars.count * 2;
-  // Per exemplar (even: as captured, odd: mirrored) and point, the point offset and its picture
-  // coordinates' parts in the heading's cosine, its sine and neither, in world units.
+  // The table, the ranking and the placing are functions of their own: called once per solve, one
+  // long function ran mostly unoptimised (the code compiled on the stack in one loop bailed out at
+  // the next), and its boxed arithmetic was two fifths of what a warm solve allocated.
+  const table = exemplarTable(prior.exemplars, ids, bipedLengths(ids, rest), r, u);
+  const { M, mapped } = table;
+  const T = targets.length;
+  const K = Math.min(EXEMPLAR_VOTERS, M);
+  const placed = new Float64Array(T * EXEMPLAR_VOTERS * NB * 3);
+  const matched = new Uint8Array(T);
+  const misfit = new Float64Array(T).fill(NaN);
+  const size = restSize(ids, rest);
+  const stride = Math.max(1, Math.round(fps / MATCHES_PER_SECOND));
+  const best = smallest(K);
+  const heading = new Int32Array(M);
+  const drawing: FrameDrawing = { wx: new Float64Array(NB), wy: new Float64Array(NB), ww: 0, drawn: [], sigma: 0 };
+  for (let t = 0; t < T; t++) {
+    if (t % stride !== 0 && t !== T - 1) continue;
+    const R = roots[t];
+    const rel: Vec3 = [R[0] - camera.position[0], R[1] - camera.position[1], R[2] - camera.position[2]];
+    const depth = dot(rel, forward);
+    if (camera.projection === 'perspective' && !(depth > 0)) continue;
+    const sigma = camera.projection === 'orthographic' ? frame.pixelScale : frame.pixelScale / depth;
+    const ox = camera.width / 2 + sigma * dot(rel, r);
+    const oy = camera.height / 2 - sigma * dot(rel, u);
+    const { wx, wy, drawn } = drawing;
+    drawn.length = 0;
+    wx.fill(0);
+    wy.fill(0);
+    let ww = 0;
+    for (const k of mapped) {
+      const target = targets[t][ids[k]!];
+      if (!target) continue;
+      drawn.push(k);
+      wx[k] = ox - target[0];
+      wy[k] = oy - target[1];
+      ww += wx[k] * wx[k] + wy[k] * wy[k];
+    }
+    if (drawn.length < MIN_DRAWN) continue;
+    drawing.ww = ww;
+    drawing.sigma = sigma;
+    rankExemplars(table, drawing, best, heading);
+    const kept = best.order();
+    if (!kept.length) continue;
+    misfit[t] = Math.sqrt(best.least() / drawn.length) / (sigma * size);
+    if (!(misfit[t] <= MAX_MISFIT)) continue;
+    matched[t] = 1;
+    placeExemplars(table.offset, kept, heading, R, placed, t);
+  }
+  return { placed, matched, misfit, stride, shares: new Map(), roots: Float64Array.from(roots.flat()) };
+}
+
+/**
+ * The exemplars as {@link matchExemplars} ranks them: per exemplar (even: as captured, odd:
+ * mirrored) and point, the point's offset from the hips with the skeleton's lengths (`offset`, 3
+ * a point), its picture coordinates' parts in the heading's cosine, its sine and neither in world
+ * units (`coef`, 6 a point), and those parts' products summed over every point the skeleton has
+ * (`sums`, 6 an exemplar), for frames that draw them all (most).
+ */
+interface ExemplarTable {
+  M: number;
+  offset: Float64Array;
+  coef: Float64Array;
+  sums: Float64Array;
+  /** The biped points the skeleton has. */
+  mapped: number[];
+}
+
+function exemplarTable(exemplars: PoseExemplars, ids: (JointId | undefined)[], lengths: Float64Array, r: Vec3, u: Vec3): ExemplarTable {
+  const scale = sizeRatio(exemplars, lengths);
+  const M = exemplars.count * 2;
   const offset = new Float64Array(M * NB * 3);
   const coef = new Float64Array(M * NB * 6);
   for (let m = 0; m < M; m++) {
@@ -143,9 +208,9 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
     for (let k = 0; k < NB; k++) {
       const from = ((m >> 1) * NB + (mirrored ? MIRROR[k] : k)) * 3;
       const o = (m * NB + k) * 3;
-      offset[o] = (mirrored ? -scale : scale) * prior.exemplars.points[from];
-      offset[o + 1] = scale * prior.exemplars.points[from + 1];
-      offset[o + 2] = scale * prior.exemplars.points[from + 2];
+      offset[o] = (mirrored ? -scale : scale) * exemplars.points[from];
+      offset[o + 1] = scale * exemplars.points[from + 1];
+      offset[o + 2] = scale * exemplars.points[from + 2];
     }
     takeLengths(offset.subarray(m * NB * 3, (m + 1) * NB * 3), lengths);
     for (let k = 0; k < NB; k++) {
@@ -162,7 +227,6 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
       coef[c + 5] = -qy * u[1];
     }
   }
-  // The sums over every point the skeleton has, for frames that draw them all (most).
   const mapped = ids.flatMap((id, k) => (id === undefined ? [] : [k]));
   const sums = new Float64Array(M * 6);
   for (let m = 0; m < M; m++) {
@@ -176,113 +240,96 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
       sums[6 * m + 5] += coef[c + 2] * coef[c + 2] + coef[c + 5] * coef[c + 5];
     }
   }
-  const T = targets.length;
-  const K = Math.min(EXEMPLAR_VOTERS, M);
-  const placed = new Float64Array(T * EXEMPLAR_VOTERS * NB * 3);
-  const matched = new Uint8Array(T);
-  const misfit = new Float64Array(T).fill(NaN);
-  const size = restSize(ids, rest);
-  const stride = Math.max(1, Math.round(fps / MATCHES_PER_SECOND));
-  const best = smallest(K);
-  const heading = new Int32Array(M);
-  const wx = new Float64Array(NB);
-  const wy = new Float64Array(NB);
-  const drawnPoints: number[] = [];
-  for (let t = 0; t < T; t++) {
-    if (t % stride !== 0 && t !== T - 1) continue;
-    const R = roots[t];
-    const rel: Vec3 = [R[0] - camera.position[0], R[1] - camera.position[1], R[2] - camera.position[2]];
-    const depth = dot(rel, forward);
-    if (camera.projection === 'perspective' && !(depth > 0)) continue;
-    const sigma = camera.projection === 'orthographic' ? frame.pixelScale : frame.pixelScale / depth;
-    const ox = camera.width / 2 + sigma * dot(rel, r);
-    const oy = camera.height / 2 - sigma * dot(rel, u);
-    drawnPoints.length = 0;
-    wx.fill(0);
-    wy.fill(0);
-    let ww = 0;
-    for (const k of mapped) {
-      const target = targets[t][ids[k]!];
-      if (!target) continue;
-      drawnPoints.push(k);
-      wx[k] = ox - target[0];
-      wy[k] = oy - target[1];
-      ww += wx[k] * wx[k] + wy[k] * wy[k];
+  return { M, offset, coef, sums, mapped };
+}
+
+/**
+ * One frame's drawing against the root's picture: per biped point the root's drawn place less
+ * the point's (`wx`, `wy`; 0 where undrawn), their summed squares `ww`, the drawn points, and the
+ * pixels per world unit at the root's depth.
+ */
+interface FrameDrawing {
+  wx: Float64Array;
+  wy: Float64Array;
+  ww: number;
+  drawn: number[];
+  sigma: number;
+}
+
+/** Offers every exemplar to `best` at its best heading (kept in `heading`), for one frame's drawing. */
+function rankExemplars(table: ExemplarTable, drawing: FrameDrawing, best: ReturnType<typeof smallest>, heading: Int32Array): void {
+  const { M, coef, sums, mapped } = table;
+  const { wx, wy, ww, drawn, sigma } = drawing;
+  const all = drawn.length === mapped.length;
+  const s2 = sigma * sigma;
+  best.clear();
+  for (let m = 0; m < M; m++) {
+    // Squared picture error at heading θ: Σ |A cos θ + B sin θ + D|² over the drawn points,
+    // with A, B and D the point's parts scaled by σ and D offset by the drawing.
+    let aa, bb, ab, ad, bd, dd;
+    if (all) {
+      let aw = 0, bw = 0, cw = 0;
+      // wx, wy are 0 at the points the skeleton lacks.
+      for (let k = 0, c = m * NB * 6; k < NB; k++, c += 6) {
+        const x = wx[k], y = wy[k];
+        aw += coef[c] * x + coef[c + 3] * y;
+        bw += coef[c + 1] * x + coef[c + 4] * y;
+        cw += coef[c + 2] * x + coef[c + 5] * y;
+      }
+      aa = s2 * sums[6 * m];
+      bb = s2 * sums[6 * m + 1];
+      ab = s2 * sums[6 * m + 2];
+      ad = s2 * sums[6 * m + 3] + sigma * aw;
+      bd = s2 * sums[6 * m + 4] + sigma * bw;
+      dd = s2 * sums[6 * m + 5] + 2 * sigma * cw + ww;
+    } else {
+      aa = bb = ab = ad = bd = dd = 0;
+      for (const k of drawn) {
+        const c = (m * NB + k) * 6;
+        const a0 = sigma * coef[c], b0 = sigma * coef[c + 1], d0 = sigma * coef[c + 2] + wx[k];
+        const a1 = sigma * coef[c + 3], b1 = sigma * coef[c + 4], d1 = sigma * coef[c + 5] + wy[k];
+        aa += a0 * a0 + a1 * a1;
+        bb += b0 * b0 + b1 * b1;
+        ab += a0 * b0 + a1 * b1;
+        ad += a0 * d0 + a1 * d1;
+        bd += b0 * d0 + b1 * d1;
+        dd += d0 * d0 + d1 * d1;
+      }
     }
-    if (drawnPoints.length < MIN_DRAWN) continue;
-    const all = drawnPoints.length === mapped.length;
-    const s2 = sigma * sigma;
-    best.clear();
-    for (let m = 0; m < M; m++) {
-      // Squared picture error at heading θ: Σ |A cos θ + B sin θ + D|² over the drawn points,
-      // with A, B and D the point's parts scaled by σ and D offset by the drawing.
-      let aa, bb, ab, ad, bd, dd;
-      if (all) {
-        let aw = 0, bw = 0, cw = 0;
-        // wx, wy are 0 at the points the skeleton lacks.
-        for (let k = 0, c = m * NB * 6; k < NB; k++, c += 6) {
-          const x = wx[k], y = wy[k];
-          aw += coef[c] * x + coef[c + 3] * y;
-          bw += coef[c + 1] * x + coef[c + 4] * y;
-          cw += coef[c + 2] * x + coef[c + 5] * y;
-        }
-        aa = s2 * sums[6 * m];
-        bb = s2 * sums[6 * m + 1];
-        ab = s2 * sums[6 * m + 2];
-        ad = s2 * sums[6 * m + 3] + sigma * aw;
-        bd = s2 * sums[6 * m + 4] + sigma * bw;
-        dd = s2 * sums[6 * m + 5] + 2 * sigma * cw + ww;
-      } else {
-        aa = bb = ab = ad = bd = dd = 0;
-        for (const k of drawnPoints) {
-          const c = (m * NB + k) * 6;
-          const a0 = sigma * coef[c], b0 = sigma * coef[c + 1], d0 = sigma * coef[c + 2] + wx[k];
-          const a1 = sigma * coef[c + 3], b1 = sigma * coef[c + 4], d1 = sigma * coef[c + 5] + wy[k];
-          aa += a0 * a0 + a1 * a1;
-          bb += b0 * b0 + b1 * b1;
-          ab += a0 * b0 + a1 * b1;
-          ad += a0 * d0 + a1 * d1;
-          bd += b0 * d0 + b1 * d1;
-          dd += d0 * d0 + d1 * d1;
-        }
+    // Written as p + q cos 2θ + r sin 2θ + v cos θ + w sin θ, the error is at least p less both
+    // amplitudes: an exemplar that cannot beat the K-th best so far at any heading is passed
+    // over without trying them (most are).
+    const p = (aa + bb) / 2 + dd;
+    const q = (aa - bb) / 2;
+    if (!(p - Math.sqrt(q * q + ab * ab) - 2 * Math.sqrt(ad * ad + bd * bd) < best.worst())) continue;
+    let low = Infinity;
+    let at = 0;
+    for (let h = 0; h < HEADINGS; h++) {
+      const c = COS[h], s = SIN[h];
+      const e = c * (c * aa + 2 * (s * ab + ad)) + s * (s * bb + 2 * bd) + dd;
+      if (e < low) {
+        low = e;
+        at = h;
       }
-      // Written as p + q cos 2θ + r sin 2θ + v cos θ + w sin θ, the error is at least p less both
-      // amplitudes: an exemplar that cannot beat the K-th best so far at any heading is passed
-      // over without trying them (most are).
-      const p = (aa + bb) / 2 + dd;
-      const q = (aa - bb) / 2;
-      if (!(p - Math.sqrt(q * q + ab * ab) - 2 * Math.sqrt(ad * ad + bd * bd) < best.worst())) continue;
-      let low = Infinity;
-      let at = 0;
-      for (let h = 0; h < HEADINGS; h++) {
-        const c = COS[h], s = SIN[h];
-        const e = c * (c * aa + 2 * (s * ab + ad)) + s * (s * bb + 2 * bd) + dd;
-        if (e < low) {
-          low = e;
-          at = h;
-        }
-      }
-      heading[m] = at;
-      best.offer(m, low);
     }
-    const kept = best.order();
-    if (!kept.length) continue;
-    misfit[t] = Math.sqrt(best.least() / drawnPoints.length) / (sigma * size);
-    if (!(misfit[t] <= MAX_MISFIT)) continue;
-    matched[t] = 1;
-    kept.forEach((m, i) => {
-      const c = COS[heading[m]], s = SIN[heading[m]];
-      for (let k = 0; k < NB; k++) {
-        const q = (m * NB + k) * 3;
-        const o = ((t * EXEMPLAR_VOTERS + i) * NB + k) * 3;
-        placed[o] = R[0] + c * offset[q] + s * offset[q + 2];
-        placed[o + 1] = R[1] + offset[q + 1];
-        placed[o + 2] = R[2] - s * offset[q] + c * offset[q + 2];
-      }
-    });
-    placed.fill(NaN, (t * EXEMPLAR_VOTERS + kept.length) * NB * 3, (t + 1) * EXEMPLAR_VOTERS * NB * 3);
+    heading[m] = at;
+    best.offer(m, low);
   }
-  return { placed, matched, misfit, stride, shares: new Map(), roots: Float64Array.from(roots.flat()) };
+}
+
+/** Frame t's kept exemplars set on its root `R` at their headings, into `placed` (NaN past the last kept). */
+function placeExemplars(offset: Float64Array, kept: number[], heading: Int32Array, R: WorldPoint, placed: Float64Array, t: number): void {
+  kept.forEach((m, i) => {
+    const c = COS[heading[m]], s = SIN[heading[m]];
+    for (let k = 0; k < NB; k++) {
+      const q = (m * NB + k) * 3;
+      const o = ((t * EXEMPLAR_VOTERS + i) * NB + k) * 3;
+      placed[o] = R[0] + c * offset[q] + s * offset[q + 2];
+      placed[o + 1] = R[1] + offset[q + 1];
+      placed[o + 2] = R[2] - s * offset[q] + c * offset[q + 2];
+    }
+  });
+  placed.fill(NaN, (t * EXEMPLAR_VOTERS + kept.length) * NB * 3, (t + 1) * EXEMPLAR_VOTERS * NB * 3);
 }
 
 /**
