@@ -46,6 +46,16 @@ describe('viterbiSigns', () => {
     expect([...fixed.signs]).toEqual(crossing.map((x) => -Math.sign(x)));
   });
 
+  it('is as sure of a sequence too short for a difference as its frames\' own costs say', () => {
+    const unary = Float64Array.of(0, 3, 1, 1, 2, 0.5);
+    const short = viterbiSigns(mirrored([1, 1, 1]), 1, { unary });
+    expect([...short.signs]).toEqual([1, 1, -1]);
+    expect([...short.margin]).toEqual([3, 0, 1.5]);
+    const fixed = viterbiSigns(mirrored([1, 1, 1]), 1, { unary, allowed: Int8Array.of(0, -1, 0) });
+    expect([...fixed.signs]).toEqual([1, -1, -1]);
+    expect(fixed.margin[1]).toBe(MAX_MARGIN);
+  });
+
   it('scores candidate vectors on all their dimensions: a flat one changes nothing, a second crossing one agrees', () => {
     const one = viterbiSigns(mirrored(crossing.map(Math.abs)), 1, { unary: lean(T, -1) });
     const withFlat = Float64Array.from(crossing.flatMap((x) => [0, Math.abs(x), 0, -Math.abs(x)]));

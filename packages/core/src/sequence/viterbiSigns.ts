@@ -76,7 +76,13 @@ export function viterbiSigns(candidates: Float64Array, dims: number, options: Pa
   const signs = new Int8Array(T).fill(1);
   const margin = new Float64Array(T);
   if (T <= order) {
-    for (let t = 0; t < T; t++) signs[t] = isAllowed(allowed, t, 0) && (!isAllowed(allowed, t, 1) || unary[2 * t] <= unary[2 * t + 1]) ? 1 : -1;
+    // No difference spans these frames: each is chosen, and is as sure, as its own costs say.
+    for (let t = 0; t < T; t++) {
+      const plus = isAllowed(allowed, t, 0) ? unary[2 * t] : Infinity;
+      const minus = isAllowed(allowed, t, 1) ? unary[2 * t + 1] : Infinity;
+      signs[t] = plus <= minus ? 1 : -1;
+      margin[t] = Math.min(Math.abs(plus - minus), MAX_MARGIN);
+    }
     return { signs, margin };
   }
   const k = order;
