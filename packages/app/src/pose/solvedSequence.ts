@@ -55,7 +55,7 @@ export function changesSince(last: SolvedSequence, doc: ProjectDocument, indices
 /**
  * What a solve after `changes` can reuse of `last` (`AutoOptions.reuse`): where only flips changed,
  * the last result with those limbs to solve again. A pin can change the tree the solve walks (it
- * roots at the joint pinned most), so after one the whole sequence is solved again.
+ * roots at a joint pinned in every frame), so after one the whole sequence is solved again.
  */
 export function reuseOf(last: SolvedSequence, changes: SequenceChanges | null): { result: AutoResult; segments: SegmentId[] } | null {
   return changes && !changes.pins ? { result: last.result, segments: changes.segments } : null;

@@ -280,7 +280,8 @@ export function placeFreeRoots(problem: SolveProblem, roots: readonly JointId[],
  * the drawing fits and the root's depth with it: the first from `start`, each later one from the
  * frame before with the roots moved to the depths the drawing's size says ({@link
  * freeRootDepths}, read against the first frame as solved), then moved out to the farthest depth
- * that still fits ({@link farthestFit}). Started from the frame before alone, the fit drifted as
+ * that still fits ({@link farthestFit}); pins but the roots' are left to the walk
+ * ({@link withRootPinsOnly}). Started from the frame before alone, the fit drifted as
  * the figure moved (every third clip drawn exactly with the root free: 233 mm against 128,
  * median); the farthest fit then took all 116 runs from 135 mm to 89.
  */
@@ -288,7 +289,8 @@ export function fitFreeRoots(problem: SolveProblem, frames: FrameInput[], roots:
   const out: FrameSolution[] = [];
   let depths: (Float64Array | null)[] = [];
   let previous = start;
-  frames.forEach((frame, t) => {
+  frames.forEach((drawn, t) => {
+    const frame = withRootPinsOnly(drawn, roots);
     const positions = previous.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]);
     if (t > 0) placeFreeRoots(problem, roots, depths, positions, frame, t);
     const solution = farthestFit(problem, roots, solveFrame(problem, { ...previous, pose: { ...previous.pose, positions } }, frame, 'refine'), frame);
@@ -297,6 +299,17 @@ export function fitFreeRoots(problem: SolveProblem, frames: FrameInput[], roots:
     previous = { pose: solution.pose, targets: frame.targets };
   });
   return out;
+}
+
+/**
+ * `frame` without its pins but those of `roots`: a free root's fit (and the greedy start of a
+ * rough drawing's walk) places the figure from its root and the drawing; a pin further out,
+ * placed first, turned the limbs between to whichever side its inherited flips gave and left the
+ * frames after at that depth (the biped's left ankle pinned every third frame: frames 24-29 9-14
+ * px off). The walk's finishing refine meets those pins.
+ */
+export function withRootPinsOnly(frame: FrameInput, roots: readonly JointId[]): FrameInput {
+  return frame.pins ? { ...frame, pins: frame.pins.map((p, j) => (roots.includes(j) ? p : undefined)) } : frame;
 }
 
 /** Bisection steps of {@link farthestFit}: the depth to a part in 30,000 (0.2 mm at 5 m). */

@@ -140,6 +140,26 @@ describe('solveAuto (the sequence solve)', () => {
     expect({ across, misread }).toEqual({ across: 0, misread: 0 });
   });
 
+  it('takes a left ankle pinned at its true place every third frame, the root free, as help: a walk drawn exactly or roughly comes out no further off', () => {
+    // The ankle, pinned most, used to be the walk's root, its depth read off the drawing's size as
+    // if it were the figure's: drawn exactly, the three-quarter view came out 9.0 px and 314 mm off
+    // (32.7 mm without the pins); drawn roughly, the front view 359 mm (205 without). Measured
+    // 0.31 px and 36.4 mm, 185 mm.
+    const truth = loadMocapTruth(listMocapClips().find((c) => c.file.endsWith('cmu_02_01_walk.bvh'))!, 30, 60, { biped: true });
+    const ankle = truth.mapping.bipedJoint.leftAnkle!;
+    const solve = (cameraName: string, noise: Parameters<typeof drawMocap>[2], every: number) => {
+      const { camera } = benchmarkCameras(truth).find((c) => c.name === cameraName)!;
+      const frames = drawMocap(truth, camera, noise, 3).map((f, t): FrameInput => ({ targets: f.targets, ...(every && t % every === 0 ? { pins: Object.assign([], { [ankle]: truth.frames[t][ankle] }) } : {}) }));
+      const auto = solveAuto(makeProblem(truth.skeleton, camera), frames, { fps: truth.fps, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint) });
+      return { worstPx: Math.max(...auto.frames.map((f) => f.residualPx)), error: mpjpe(truth, auto.frames.map((f) => f.pose.positions)) };
+    };
+    const exact = solve('three-quarter', { kind: 'exact' }, 3);
+    expect(exact.worstPx).toBeLessThan(0.5);
+    expect(exact.error).toBeLessThan(1.15 * solve('three-quarter', { kind: 'exact' }, 0).error);
+    const rough = { kind: 'white', lengthSigma: 0.05, jitterPx: 2 } as const;
+    expect(solve('front', rough, 3).error).toBeLessThan(solve('front', rough, 0).error);
+  });
+
   it('keeps a plane-locked root on its plane in frames that do not draw it, as refine does', () => {
     // Nothing pinned: the locked shoulder is the walk's root. Where it is undrawn the per-frame
     // start carried it along with the arm, off its plane, and the walk kept it there.

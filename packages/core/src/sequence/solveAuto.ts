@@ -8,7 +8,8 @@ import { refineFrame } from '../solve/refineFrame.ts';
 import { restFrame, solveFrames } from '../solve/solveSequence.ts';
 import type { SpanningTree } from '../skeleton/spanningTree.ts';
 import { mirrorCandidates, preferPlausibleMirrors } from './plausibleMirrors.ts';
-import { farthestFit, fitFreeRoots, freeRootDepths, freeRootStart, placeFreeRoots } from './freeRoot.ts';
+import { pinnedSides } from './pinnedSides.ts';
+import { farthestFit, fitFreeRoots, freeRootDepths, freeRootStart, placeFreeRoots, withRootPinsOnly } from './freeRoot.ts';
 import { appendageFrame, rigidUnits, solveTree, subtreesBelow, type RigidUnit } from './solveTree.ts';
 import { longLimbs, shortenLimbs } from './longLimbs.ts';
 import { boneFollowers, followerOrder, followSigns, withFollowers } from './boneFollowers.ts';
@@ -286,7 +287,7 @@ function walkSequence(
   const reuse = opts.reuse && opts.reuse.result.frames.length === T && !fitRoot ? opts.reuse : null;
   const start = freeRoot && T ? freeRootStart(problem, frames[0], roots) : undefined;
   const baseline: FrameSolution[] = reuse ? (reuse.result.unrefined ?? reuse.result.frames) : fitRoot ? fitFreeRoots(problem, frames, roots, start!, opts.fps) : [];
-  if (!reuse && !fitRoot) solveFrames(problem, frames, 'greedy', (s) => baseline.push(s), start);
+  if (!reuse && !fitRoot) solveFrames(problem, start ? frames.map((f) => withRootPinsOnly(f, roots)) : frames, 'greedy', (s) => baseline.push(s), start);
   const positions = baseline.map((s) => s.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]));
   if (start && !fitRoot) {
     const depths = freeRootDepths(problem, frames, roots, start.pose.positions, opts.fps);
@@ -388,7 +389,8 @@ function walkSequence(
 
   const floor = lengthFloor(problem);
   const solutions = frames.map((frame, t): FrameSolution => {
-    const pts = positions[t];
+    const walked = positions[t];
+    const pts = frame.pins ? pinnedSides(problem, walk.tree, { positions: walked, flips: poseFlips(problem, walked, frame.flips, baseline[t].pose.flips) }, frame) : walked;
     const flips = poseFlips(problem, pts, frame.flips, baseline[t].pose.flips);
     let solution: FrameSolution = {
       pose: { positions: pts, flips },
@@ -399,9 +401,11 @@ function walkSequence(
     // An exact drawing's frame fitted with a free root fits at the farthest depth its fit's flips
     // allow; with the walk's own signs it may fit farther still (moved out there: all 116 exact
     // runs with the root free, median 89 → 81 mm), or not at all (a limb out of reach: 5 px on a
-    // walk), and is then fitted again from where the walk put it.
+    // walk), and is then fitted again from where the walk put it. A frame pinned beyond its root
+    // is fitted again too, its limbs first turned towards the pins (pinnedSides): the pins and the
+    // drawing are both exact, and a refine held near the walk's pose stayed up to 4.6 px off.
     if (fitRoot) solution = farthestFit(problem, roots, solution, frame, Math.min(solution.residualPx, baseline[t].residualPx));
-    const offDrawing = fitRoot && solution.residualPx > REFIT_PX;
+    const offDrawing = fitRoot && (solution.residualPx > REFIT_PX || !!frame.pins?.some((p, j) => p && !roots.includes(j)));
     if (solution.strained.length || walk.needsRefine(frame) || offDrawing || locksBroken(problem, pts)) {
       solution = refineFrame(problem, frame, solution, { proximal: offDrawing ? REFIT_PROXIMAL : 1e-2, neverWorse: false });
     }

@@ -6,8 +6,12 @@ import type { FrameInput, SolveProblem } from '../solve/problem.ts';
 import { MAX_RIGID_TRACKS } from './chooseSigns.ts';
 
 /**
- * The spanning tree the solve walks: per part, rooted at the joint pinned in most frames (else a
- * plane-locked joint, else the part's central joint). Segments left out close cycles.
+ * The spanning tree the solve walks: per part, rooted at a joint pinned in every frame (else a
+ * plane-locked joint, else the part's central joint). Segments left out close cycles. A joint
+ * pinned in some frames only is no root: a free root's depth is read off the figure's drawn size
+ * and its farthest fit (see freeRoot.ts), which say where the figure is, not where a swinging
+ * ankle is (an exact biped, its left ankle pinned every third frame and so the root: 13 px and
+ * 0.25 m off); its pins are met where they are given (see pinnedSides.ts).
  */
 export function solveTree(problem: SolveProblem, frames: FrameInput[]) {
   const { skeleton, topology } = problem;
@@ -18,7 +22,7 @@ export function solveTree(problem: SolveProblem, frames: FrameInput[]) {
     let best = center;
     let bestScore = 0;
     for (let j = 0; j < n; j++) {
-      const score = topology.part[j] === part ? pinCount[j] * 2 + (skeleton.joints[j].lock ? 1 : 0) : 0;
+      const score = topology.part[j] === part ? (pinCount[j] === frames.length ? 2 : 0) + (skeleton.joints[j].lock ? 1 : 0) : 0;
       if (score > bestScore) {
         best = j;
         bestScore = score;
