@@ -184,9 +184,13 @@ describe.concurrent('flipbook3d lift on good input', () => {
     for (const mode of ['auto', 'refine', 'greedy']) {
       const pin = await run(['lift', file(JSON.stringify(pinned)), '--mode', mode, '-o', outPath()]);
       expect(pin.code).toBe(0);
+      // Frame by frame, frames[1] starts where the pin put frames[0]; auto places frames[1] from
+      // its drawing ("a", pinned in one frame of two, is not its root), so "a" is behind only there.
       expect(pin.stderr.split('\n').slice(0, 2)).toEqual([
         'warning: "a" is pinned behind the camera in frames[0], where nothing can be seen; check its pin and the camera',
-        'warning: 3 joints behind the camera in some frame (first frames[0]), where nothing can be seen: "a", "b", "c"',
+        mode === 'auto'
+          ? 'warning: 2 joints behind the camera in some frame (first frames[0]), where nothing can be seen: "b", "c"'
+          : 'warning: 3 joints behind the camera in some frame (first frames[0]), where nothing can be seen: "a", "b", "c"',
       ]);
       const lock = await run(['lift', file(JSON.stringify(locked)), '--mode', mode, '-o', outPath()]);
       expect(lock.code).toBe(0);
