@@ -4,8 +4,9 @@ import { addScaled, cross, distance, dot, normalize, scale, sub, type PixelPoint
 import type { RigidGroup } from '../skeleton/rigidGroups.ts';
 import { makeSkeleton, otherEnd } from '../skeleton/skeleton.ts';
 import { spanningTree } from '../skeleton/spanningTree.ts';
-import { makeProblem, type FrameInput } from '../solve/problem.ts';
+import { makeProblem, type FrameInput, type FrameSolution } from '../solve/problem.ts';
 import { solveFrames } from '../solve/solveSequence.ts';
+import { flipsBroken } from '../solve/frameDiagnostics.ts';
 import { bvhSkeletonPositions, bvhToSkeleton } from '../formats/bvh/bvhToSkeleton.ts';
 import { parseBvh } from '../formats/bvh/parseBvh.ts';
 import { bvhToScene } from '../formats/bvh/bvhToScene.ts';
@@ -107,6 +108,23 @@ describe('solveAuto (the sequence solve)', () => {
     expect(auto.frames[30].pose.positions[1][2]).toBeLessThan(0);
     expect(auto.diagnostics[30].flips.find((d) => d.segment === 0)?.automatic).toBe(false);
     expect(auto.diagnostics[29].flips.find((d) => d.segment === 0)?.automatic).toBe(true);
+  });
+
+  it('keeps flips the drawing contradicts, in refine and auto: a real dance drawn exactly in side view, every limb of one frame given "away", root free, breaks none of them', () => {
+    // Before, refine left limbs up to 30% of their length across, auto 36%.
+    const clip = listMocapClips().find((c) => c.file.includes('indian_dance_04'))!;
+    const truth = loadMocapTruth(clip, 30, 30);
+    const { camera } = benchmarkCameras(truth)[0];
+    const problem = makeProblem(truth.skeleton, camera);
+    const frames = drawMocap(truth, camera, { kind: 'exact' }, 1).map((f, t) => ({ targets: f.targets, ...(t === 2 ? { flips: truth.skeleton.segments.map(() => 'away' as const) } : {}) }));
+    const options = { fps: 30, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint) };
+    const refined: FrameSolution[] = [];
+    solveFrames(problem, frames, 'refine', (f) => refined.push(f));
+    expect(flipsBroken(problem, frames[2], refined[2].pose.positions)).toEqual([]);
+    const auto = solveAuto(problem, frames, options);
+    expect(flipsBroken(problem, frames[2], auto.frames[2].pose.positions)).toEqual([]);
+    expect(auto.frames[2].pose.flips.every((f) => f === 'away')).toBe(true);
+    for (const f of [refined[2], auto.frames[2]]) expect(f.strained).toEqual([]);
   });
 
   it('refuses a number it cannot use, naming the option: an fps or angular acceleration not positive and finite, a proportion tolerance below 0 or NaN', () => {

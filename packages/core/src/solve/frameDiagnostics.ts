@@ -4,7 +4,7 @@ import type { Flip } from '../skeleton/pose.ts';
 import { planeDistance } from '../skeleton/mirror.ts';
 import type { SegmentId, Skeleton } from '../skeleton/skeleton.ts';
 import { flipOf, segmentDepth, TANGENT_RELATIVE } from './convertLine.ts';
-import type { SolveProblem, StrainedSegment } from './problem.ts';
+import type { FrameInput, SolveProblem, StrainedSegment } from './problem.ts';
 
 /** Relative length error above which a segment counts as strained. */
 export const STRAIN_TOLERANCE = 1e-9;
@@ -95,6 +95,21 @@ export function sceneScale(problem: SolveProblem): number {
 export function locksBroken(problem: SolveProblem, positions: WorldPoint[]): boolean {
   const tol = STRAIN_TOLERANCE * sceneScale(problem);
   return problem.skeleton.joints.some((j, i) => j.lock && Math.abs(planeDistance(j.lock, positions[i])) > tol);
+}
+
+/**
+ * The segments whose flip the animator fixed in `frame` and the pose contradicts by more than
+ * rounding ({@link TANGENT_RELATIVE} of a length: in the picture plane a limb is on either side).
+ */
+export function flipsBroken(problem: SolveProblem, frame: FrameInput, positions: WorldPoint[]): SegmentId[] {
+  const out: SegmentId[] = [];
+  problem.skeleton.segments.forEach((seg, s) => {
+    const fixed = frame.flips?.[s];
+    if (!fixed || !(seg.length > 0)) return;
+    const state = flipOf(problem.camera, positions[seg.a], positions[seg.b], TANGENT_RELATIVE * seg.length);
+    if (state && state !== fixed) out.push(s);
+  });
+  return out;
 }
 
 /** Lengths (scene units) below this are zero for the solver: far below any drawable limb. */

@@ -1,8 +1,10 @@
+import { viewDirectionAt, type CameraFrame } from '../camera/camera.ts';
 import type { WorldPoint } from '../math/vec3.ts';
-import { lengthFloor, locksBroken, poseFlips, residualPx, sceneScale, strainedSegments, STRAIN_TOLERANCE } from './frameDiagnostics.ts';
+import { segmentDepth } from './convertLine.ts';
+import { flipsBroken, lengthFloor, locksBroken, poseFlips, residualPx, sceneScale, strainedSegments, STRAIN_TOLERANCE } from './frameDiagnostics.ts';
 import { planElimination, solvePlanned, type EliminationPlan } from '../math/sparseCholesky.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from './problem.ts';
-import type { Skeleton } from '../skeleton/skeleton.ts';
+import type { SegmentId, Skeleton } from '../skeleton/skeleton.ts';
 
 /** Iteration caps: explicit, so a pathological frame costs a bounded time. */
 const MAX_ITERATIONS = 30;
@@ -25,12 +27,44 @@ const CONVERGED = 1e-3;
  * the camera cannot see (depth of an unanchored orthographic figure, undrawn joints). A final
  * Newton projection puts every length back to rounding error.
  *
- * Never returns a larger residual than an unstrained `start`: if it cannot improve, `start` comes back.
+ * The animator's flips are hard constraints: a limb they fix that the solve takes across the
+ * picture plane is held in the plane (its depth a constraint too) and the frame solved again, the
+ * drawing giving way.
+ *
+ * Never returns a larger residual than a `start` that keeps every constraint (lengths, locks, the
+ * animator's flips): if it cannot improve, `start` comes back.
  */
 export function refineFrame(problem: SolveProblem, frame: FrameInput, start: FrameSolution, options: Partial<RefineOptions> = {}): FrameSolution {
   const opts = { ...REFINE_DEFAULTS, ...options };
-  const sys = buildSystem(problem, frame, start.pose.positions, opts);
-  let x = sys.x;
+  let sys = buildSystem(problem, frame, start.pose.positions, opts);
+  let x = descend(sys, sys.x);
+  // Each round holds at least one more limb, which stays held: at most one round per limb. Holding
+  // a limb can take the limbs it carries across in turn (every limb of a frame of a real dance
+  // given "away" needed more than three rounds).
+  for (let round = 0; round < problem.skeleton.segments.length; round++) {
+    const crossed = flipsBroken(problem, frame, sys.toPositions(x)).filter((s) => !sys.inPlane.includes(s));
+    if (!crossed.length) break;
+    const held: System = { ...sys, inPlane: [...sys.inPlane, ...crossed], schur: undefined };
+    const next = descend(held, x);
+    // Flips the drawing, pins and locks cannot meet together leave the held system without a
+    // solution: the last one that had one stands.
+    if (!next.every(Number.isFinite)) break;
+    sys = held;
+    x = next;
+  }
+
+  const positions = sys.toPositions(x);
+  if (!positions.every((p) => p.every(Number.isFinite))) return start;
+  const strained = strainedSegments(problem.skeleton, positions, lengthFloor(problem));
+  const res = residualPx(problem.camera, positions, frame.targets);
+  const startUnstrained = start.strained.length === 0 && !locksBroken(problem, start.pose.positions) && !flipsBroken(problem, frame, start.pose.positions).length;
+  if (opts.neverWorse && startUnstrained && (strained.length > 0 || res > start.residualPx)) return start;
+  return { pose: { positions, flips: poseFlips(problem, positions, frame.flips, start.pose.flips) }, residualPx: res, strained, depthKeptAt: start.depthKeptAt };
+}
+
+/** The SQP descent from `x`, then the projection onto the constraints. */
+function descend(sys: System, from: Float64Array): Float64Array {
+  let x = from;
   let rows = constraintRows(sys, x);
   let f = objective(sys, x);
   // Levenberg–Marquardt damping on the Gauss–Newton model: large while far from a solution or when
@@ -61,15 +95,7 @@ export function refineFrame(problem: SolveProblem, frame: FrameInput, start: Fra
       if (damping > 1e12 * sys.curvature) break;
     }
   }
-  x = projectOntoConstraints(sys, x);
-
-  const positions = sys.toPositions(x);
-  if (!positions.every((p) => p.every(Number.isFinite))) return start;
-  const strained = strainedSegments(problem.skeleton, positions, lengthFloor(problem));
-  const res = residualPx(problem.camera, positions, frame.targets);
-  const startUnstrained = start.strained.length === 0 && !locksBroken(problem, start.pose.positions);
-  if (opts.neverWorse && startUnstrained && (strained.length > 0 || res > start.residualPx)) return start;
-  return { pose: { positions, flips: poseFlips(problem, positions, frame.flips, start.pose.flips) }, residualPx: res, strained, depthKeptAt: start.depthKeptAt };
+  return projectOntoConstraints(sys, x);
 }
 
 /** Options for {@link refineFrame}. */
@@ -110,6 +136,9 @@ interface Constraints {
   /** Lengths at or below this are zero: such a segment keeps its ends together instead. */
   floor: number;
   toPositions(x: Float64Array): WorldPoint[];
+  /** Segments held in the picture plane (their depth, {@link segmentDepth}, zero), seen by `camera`. */
+  inPlane: SegmentId[];
+  camera: CameraFrame | null;
   /** The sparse Schur complement's plan, made at the first step that needs one. */
   schur?: SchurPlan;
 }
@@ -139,11 +168,11 @@ interface System extends Constraints {
 export function restoreConstraints(skeleton: Skeleton, positions: WorldPoint[], pins: (WorldPoint | undefined)[] = []): WorldPoint[] {
   // Tolerances are relative to the figure's size; a zero-length segment (and only one) keeps its ends together.
   const scale = Math.max(skeleton.segments.reduce((sum, s) => sum + s.length, 0), Number.MIN_VALUE);
-  const sys = constraints(skeleton, pins, scale, 0);
+  const sys = constraints(skeleton, pins, scale, 0, null);
   return sys.toPositions(projectOntoConstraints(sys, startVector(sys, positions)));
 }
 
-function constraints(skeleton: Skeleton, pins: (WorldPoint | undefined)[], scale: number, floor: number): Constraints {
+function constraints(skeleton: Skeleton, pins: (WorldPoint | undefined)[], scale: number, floor: number, camera: CameraFrame | null): Constraints {
   const n = skeleton.joints.length;
   const varOf = new Int32Array(n).fill(-1);
   const jointList: number[] = [];
@@ -164,6 +193,8 @@ function constraints(skeleton: Skeleton, pins: (WorldPoint | undefined)[], scale
     fixed,
     scale,
     floor,
+    inPlane: [],
+    camera,
     toPositions(xs) {
       const out: WorldPoint[] = new Array(n);
       for (let j = 0; j < n; j++) {
@@ -183,7 +214,7 @@ function startVector(sys: Constraints, positions: WorldPoint[]): Float64Array {
 }
 
 function buildSystem(problem: SolveProblem, frame: FrameInput, start: WorldPoint[], options: RefineOptions): System {
-  const c = constraints(problem.skeleton, frame.pins ?? [], sceneScale(problem), lengthFloor(problem));
+  const c = constraints(problem.skeleton, frame.pins ?? [], sceneScale(problem), lengthFloor(problem), problem.camera);
   const jointList = Array.from(c.jointOf);
   const k = jointList.length;
   const x = startVector(c, start);
@@ -233,7 +264,7 @@ interface Rows {
 
 function constraintRows(sys: Constraints, x: Float64Array): Rows {
   const { skeleton } = sys;
-  const cap = skeleton.segments.length * 3 + skeleton.joints.length;
+  const cap = skeleton.segments.length * 3 + skeleton.joints.length + sys.inPlane.length;
   const rows: Rows = {
     count: 0,
     va: new Int32Array(cap),
@@ -295,6 +326,15 @@ function constraintRows(sys: Constraints, x: Float64Array): Rows {
     const p = joint.lock.point;
     push(v, -1, u, u[0] * (pa[0] - p[0]) + u[1] * (pa[1] - p[1]) + u[2] * (pa[2] - p[2]), sys.scale);
   });
+  // The depth (b − a)·w, w the view direction at b, taken as fixed for the row's gradient: it
+  // turns by only L / (b's distance) over the limb, and the Newton projection iterates.
+  for (const s of sys.inPlane) {
+    const seg = skeleton.segments[s];
+    coord(seg.a, pa);
+    coord(seg.b, pb);
+    const w = viewDirectionAt(sys.camera!, [pb[0], pb[1], pb[2]]);
+    push(sys.varOf[seg.a], sys.varOf[seg.b], [-w[0], -w[1], -w[2]], segmentDepth(sys.camera!, [pa[0], pa[1], pa[2]], [pb[0], pb[1], pb[2]]), seg.length);
+  }
   return rows;
 }
 
