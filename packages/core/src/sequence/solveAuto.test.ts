@@ -127,6 +127,28 @@ describe('solveAuto (the sequence solve)', () => {
     for (const f of [refined[2], auto.frames[2]]) expect(f.strained).toEqual([]);
   });
 
+  it('keeps a flip on a limb whose end is not drawn in that frame, in refine and auto', () => {
+    const clip = listMocapClips().find((c) => c.file.includes('indian_dance_04'))!;
+    const truth = loadMocapTruth(clip, 30, 30);
+    const { camera } = benchmarkCameras(truth)[1];
+    const problem = makeProblem(truth.skeleton, camera);
+    const knee = truth.mapping.bipedJoint.leftKnee!;
+    const thigh = truth.skeleton.segments.findIndex((s) => s.b === knee);
+    const flips = trueFlips(truth, camera);
+    // Every other frame from 10 on draws no knee and says the thigh is on the side it is not.
+    const undrawn = (t: number) => t >= 10 && t % 2 === 0;
+    const frames = drawMocap(truth, camera, { kind: 'exact' }, 1).map((f, t) =>
+      undrawn(t) ? { targets: f.targets.map((p, j) => (j === knee ? undefined : p)), pins: f.pins, flips: Object.assign([], { [thigh]: flips[t][thigh] === 'away' ? 'toward' : 'away' }) } : f,
+    );
+    const refined: FrameSolution[] = [];
+    solveFrames(problem, frames, 'refine', (f) => refined.push(f));
+    const auto = solveAuto(problem, frames, { fps: 30, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint) }).frames;
+    for (let t = 10; t < 30; t += 2) {
+      expect(flipsBroken(problem, frames[t], refined[t].pose.positions), `refine, frame ${t}`).toEqual([]);
+      expect(flipsBroken(problem, frames[t], auto[t].pose.positions), `auto, frame ${t}`).toEqual([]);
+    }
+  });
+
   it('refuses a number it cannot use, naming the option: an fps or angular acceleration not positive and finite, a proportion tolerance below 0 or NaN', () => {
     const problem = makeProblem(arm, ortho);
     const frames = drawings(swing.slice(0, 5), ortho);
