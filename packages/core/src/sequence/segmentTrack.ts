@@ -1,7 +1,7 @@
 import { pixelRay, projectPoint, viewDirectionAt, type CameraFrame, type Ray } from '../camera/camera.ts';
 import { differenceNoise } from '../math/differenceNoise.ts';
 import { selectKth } from '../math/selectKth.ts';
-import { anyPerpendicular, sub, type PixelPoint, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { addScaled, anyPerpendicular, dot, sub, type PixelPoint, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import { smoothToNoise } from '../math/whittakerSmooth.ts';
 import type { JointId, SegmentId } from '../skeleton/skeleton.ts';
 import { flipOf } from '../solve/convertLine.ts';
@@ -147,7 +147,7 @@ export function trackSegment(
   // made the young-generation collections copy them again and again.
   const e = new Float64Array(3 * T);
   const d = new Float64Array(3 * T);
-  observeSegment(problem, frames, baseline, positions, p, c, L, { h, drawn, e, d });
+  observeSegment(problem, frames, baseline, positions, s, p, c, L, { h, drawn, e, d });
 
   // Too short a sequence to tell counts as nearly exact; the floor keeps later divisions finite.
   const noise = Math.max(differenceNoise(h, drawn) ?? 1e-6 * L, 1e-9 * L);
@@ -217,16 +217,18 @@ export function placeTrack(track: SegmentTrack, signs: Int8Array, positions: Wor
 }
 
 /**
- * Measures segment parent→child in every frame against its drawing. Each limb is observed as
+ * Measures segment s, parent→child, in every frame against its drawing. Each limb is observed as
  * drawn — the vector from its parent's drawn point — hung from where the parent was placed, so a
  * limb drawn out of proportion does not bend the ones below it. An undrawn child is carried
- * rigidly with its parent (the per-frame greedy pose's offset).
+ * rigidly with its parent (the per-frame greedy pose's offset), mirrored in the picture plane
+ * where that contradicts the animator's flip for the limb there.
  */
 function observeSegment(
   problem: SolveProblem,
   frames: FrameInput[],
   baseline: FrameSolution[],
   positions: WorldPoint[][],
+  s: SegmentId,
   p: JointId,
   c: JointId,
   L: number,
@@ -247,7 +249,14 @@ function observeSegment(
       if (lastE >= 0) e.copyWithin(3 * t, 3 * lastE, 3 * lastE + 3);
       else e.set(anyPerpendicular(view), 3 * t);
       h[t] = 0;
-      positions[t][c] = [P[0] + off[0], P[1] + off[1], P[2] + off[2]];
+      let child: WorldPoint = [P[0] + off[0], P[1] + off[1], P[2] + off[2]];
+      const fixed = frames[t].flips?.[s];
+      const seg = problem.skeleton.segments[s];
+      if (fixed && fixed !== (seg.a === p ? flipOf(camera, P, child, 0) : flipOf(camera, child, P, 0))) {
+        const depth = dot(off, viewDirectionAt(camera, child));
+        child = addScaled(child, viewDirectionAt(camera, child), -2 * depth);
+      }
+      positions[t][c] = child;
       continue;
     }
     const ray = limbRay(camera, P, frames[t].targets[p], target);

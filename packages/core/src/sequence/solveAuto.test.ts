@@ -7,6 +7,7 @@ import { spanningTree } from '../skeleton/spanningTree.ts';
 import { makeProblem, type FrameInput, type FrameSolution } from '../solve/problem.ts';
 import { solveFrames } from '../solve/solveSequence.ts';
 import { flipsBroken } from '../solve/frameDiagnostics.ts';
+import { segmentDepth } from '../solve/convertLine.ts';
 import { bvhSkeletonPositions, bvhToSkeleton } from '../formats/bvh/bvhToSkeleton.ts';
 import { parseBvh } from '../formats/bvh/parseBvh.ts';
 import { bvhToScene } from '../formats/bvh/bvhToScene.ts';
@@ -147,6 +148,10 @@ describe('solveAuto (the sequence solve)', () => {
       expect(flipsBroken(problem, frames[t], refined[t].pose.positions), `refine, frame ${t}`).toEqual([]);
       expect(flipsBroken(problem, frames[t], auto[t].pose.positions), `auto, frame ${t}`).toEqual([]);
     }
+    // auto carries the undrawn knee mirrored to the asked side, not onto the picture plane: in
+    // frames 10-18 the thigh lies 15-32% of its length out of the plane.
+    const { a, b, length } = truth.skeleton.segments[thigh];
+    for (let t = 10; t < 20; t += 2) expect(Math.abs(segmentDepth(problem.camera, auto[t].pose.positions[a], auto[t].pose.positions[b])), `frame ${t}`).toBeGreaterThan(0.1 * length);
   });
 
   it('refuses a number it cannot use, naming the option: an fps or angular acceleration not positive and finite, a proportion tolerance below 0 or NaN', () => {
