@@ -9,18 +9,27 @@ import { flipTolerance } from '../solve/frameDiagnostics.ts';
 import type { FrameInput, FrameSolution, PreviousFrame, SolveProblem } from '../solve/problem.ts';
 import { greedyFrame } from '../solve/greedyFrame.ts';
 import { restFrame, solveFrame } from '../solve/solveSequence.ts';
+import { drawnExtentsPx } from './drawnExtent.ts';
 
 /** How far (a ratio) the first drawing's size may be from the rest pose's before a free part is moved to match it. */
 const SIZE_TOLERANCE = 1.3;
-/** Shortest drawn length (pixels) of a limb read for the size, in a figure drawn large enough (see {@link leastReadPx}). */
-const MIN_DRAWN_PX = 40;
+/**
+ * Shortest drawn length of a limb read for the size, in a figure drawn large enough (see {@link
+ * leastReadPx}), as a share of the image's diagonal: 40 px on a 1920x1080 picture. Of the image,
+ * not the figure: what it keeps out is a hand's jitter, which is the same on a figure drawn small
+ * in the picture as on one drawn large; the same picture at four times the resolution has four
+ * times its pixels of it (in pixels, the shared walk seen from the front, its figure drawn small,
+ * came out up to 0.25 m apart from itself drawn exactly at 1920x1080 and at 5760x3240).
+ */
+const MIN_DRAWN_SHARE = 40 / Math.hypot(1920, 1080);
 /** In a figure drawn small, limbs this share of the longest drawn are read instead. */
 const SMALL_FIGURE_SHARE = 0.5;
 
 /**
- * The shortest limb (drawn pixels) read for the size in these drawings: {@link MIN_DRAWN_PX}, or
- * {@link SMALL_FIGURE_SHARE} of the longest limb drawn where that is less. A figure drawn far off,
- * its longest limb under 40 px, read nothing and kept its first depth (1.9 m off, 15 m back).
+ * The shortest limb (drawn pixels) read for the size in these drawings: {@link MIN_DRAWN_SHARE}
+ * of the image's diagonal, or {@link SMALL_FIGURE_SHARE} of the longest limb drawn where that is
+ * less. A figure drawn far off, its longest limb under 40 px, read nothing and kept its first
+ * depth (1.9 m off, 15 m back).
  */
 function leastReadPx(problem: SolveProblem, drawings: readonly (readonly (PixelPoint | undefined)[])[]): number {
   let longest = 0;
@@ -30,7 +39,8 @@ function leastReadPx(problem: SolveProblem, drawings: readonly (readonly (PixelP
       if (p && q) longest = Math.max(longest, Math.hypot(q[0] - p[0], q[1] - p[1]));
     }
   }
-  return Math.min(MIN_DRAWN_PX, SMALL_FIGURE_SHARE * longest);
+  const { width, height } = problem.camera.camera;
+  return Math.min(MIN_DRAWN_SHARE * Math.hypot(width, height), SMALL_FIGURE_SHARE * longest);
 }
 
 /**
@@ -316,16 +326,24 @@ export function withRootPinsOnly(frame: FrameInput, roots: readonly JointId[]): 
 const FARTHEST_STEPS = 14;
 /** How much farther than fitted {@link farthestFit} looks, at most. */
 const FARTHEST_RATIO = 1.5;
-/** Residual (RMS pixels) above the fit's own at which a farther placement no longer fits. */
-const FIT_SLACK_PX = 1e-3;
+/**
+ * Residual (RMS pixels) above the fit's own, as a share of its part's drawn size ({@link
+ * drawnExtentsPx}), at which a farther placement no longer fits: about 1e-3 px on the accuracy
+ * bench's figures (270 px across, median), as it was in pixels. The trial starts at the fit's own
+ * depth and may miss a little more than the refine did where that converged only to a thousandth
+ * of its cost, so the slack decides which frames move out at all, and the flips chosen from them.
+ * In pixels, QA's exact walk with its root free came out 19 mm off at 480x270, 57 at 1920x1080
+ * and 155 at 7680x4320 (now 32 at each).
+ */
+const FIT_SLACK = 4e-6;
 
 /**
  * `solution` (a frame of an exact drawing) with each free root's part moved out along the viewing
  * rays to the farthest depth at which the drawing still fits, to within `fitPx` (RMS pixels, by
- * default its own residual). A figure drawn exactly fits at every depth nearer than its own, its
- * limbs tilted further out of the picture, and at none farther, where the limb drawn least
- * foreshortened no longer reaches: so the farthest fit is the figure's depth, to the
- * foreshortening of that limb, while a fit started nearer stays nearer. Each trial places the
+ * default its own residual) and {@link FIT_SLACK}. A figure drawn exactly fits at every depth
+ * nearer than its own, its limbs tilted further out of the picture, and at none farther, where
+ * the limb drawn least foreshortened no longer reaches: so the farthest fit is the figure's
+ * depth, to the foreshortening of that limb, while a fit started nearer stays nearer. Each trial places the
  * frame with the thesis' conversion (greedy) from the root, with the frame's flips; a frame that
  * does not fit so where it is stays as it is.
  */
@@ -336,8 +354,10 @@ export function farthestFit(problem: SolveProblem, roots: readonly JointId[], so
   let best = solution;
   // The animator's flips over the solution's: a limb it left in the picture plane reads either way.
   const flipsOf = (pose: FrameSolution['pose']) => pose.flips.map((f, s) => frame.flips?.[s] ?? f);
+  const extents = drawnExtentsPx(problem, frame.targets);
   for (const r of roots) {
     if (!frame.targets[r] || frame.pins?.[r] || problem.skeleton.joints[r].lock) continue;
+    const limit = fitPx + FIT_SLACK * extents[problem.topology.part[r]];
     const from = best.pose.positions;
     const pins = from.map((p, j): WorldPoint | undefined => frame.pins?.[j] ?? (roots.includes(j) ? p : undefined));
     const strained = best.strained.length;
@@ -345,7 +365,7 @@ export function farthestFit(problem: SolveProblem, roots: readonly JointId[], so
       const p = from[r];
       pins[r] = [eye[0] + s * (p[0] - eye[0]), eye[1] + s * (p[1] - eye[1]), eye[2] + s * (p[2] - eye[2])];
       const trial = greedyFrame(problem, previous, { ...frame, pins, flips: flipsOf(best.pose) });
-      return trial.residualPx <= fitPx + FIT_SLACK_PX && trial.strained.length <= strained ? trial : null;
+      return trial.residualPx <= limit && trial.strained.length <= strained ? trial : null;
     };
     let fits = place(1);
     if (!fits) continue;

@@ -61,15 +61,16 @@ describe('solveAuto with a free root and a limb drawn too long', () => {
   it('keeps the figure at its depth and reports the limb as a proportion error: the walk drawn exactly, its left shin 21% or 4x too long', () => {
     // The farthest depth at which every limb reaches its drawing was the long shin's: the figure
     // came nearer the camera to let it reach, every other limb tipped out of the picture. Before,
-    // the hips up to 0.71 m off (21%) and 0.31 m (4x), MPJPE 0.43 and 0.20 m. Measured 0.068 m
-    // both, as drawn right (0.067), MPJPE 0.111 m both (0.028 drawn right: the shin's end is off).
+    // the hips up to 0.71 m off (21%) and 0.31 m (4x), MPJPE 0.43 and 0.20 m. Measured 0.077 m
+    // both (drawn right 0.053), MPJPE 0.045 m both (0.090 drawn right); 0.068 and 0.110 with the
+    // farthest fit's slack in pixels rather than a share of the figure's size.
     const { problem, frames } = walk('side');
     const depth = (pts: readonly WorldPoint[]) => toCameraSpace(problem.camera, pts[hips])[2];
     for (const factor of [1.21, 4]) {
       const solved = solveAuto(problem, longShin(frames, factor), { fps: 30, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups });
       const poses = solved.frames.map((f) => f.pose.positions);
-      expect(Math.max(...poses.map((pts, t) => Math.abs(depth(pts) - depth(truth.frames[t]))))).toBeLessThan(0.075);
-      expect((mpjpe(truth, poses) * 1.7) / truth.mapping.figureHeight).toBeLessThan(0.12);
+      expect(Math.max(...poses.map((pts, t) => Math.abs(depth(pts) - depth(truth.frames[t]))))).toBeLessThan(0.08);
+      expect((mpjpe(truth, poses) * 1.7) / truth.mapping.figureHeight).toBeLessThan(0.06);
       expect(solved.proportionErrors.find((e) => e.segment === shin)?.factor).toBeGreaterThan(factor);
       // And the rest is no proportion error (the walk's fit reads some limbs 4% long drawn right too).
       expect(Math.max(...solved.proportionErrors.filter((e) => e.segment !== shin).map((e) => e.factor))).toBeLessThan(1.05);

@@ -506,6 +506,30 @@ describe('solveAuto (the sequence solve)', () => {
     expect(Math.max(1, ...solved.proportionErrors.map((e) => e.factor))).toBeLessThan(1.06);
   });
 
+  it('finds the same 3D in an exact drawing with its root free at any resolution: a walk drawn at 1920x1080 and at 5760x3240 comes out within a micrometre of itself, seen from the side or the front', () => {
+    // The same picture at three times the resolution: the image and every drawn point scaled by 3.
+    // With the fitting tolerances in pixels the two came out 0.67 m apart from the side (the
+    // farthest fit's slack) and 0.38 m from the front (also the shortest limb read for the size,
+    // 40 px: the figure is drawn small there). Measured 5e-13 and 1.4e-9 m.
+    const truth = loadMocapTruth(listMocapClips().find((c) => c.file.endsWith('cmu_02_01_walk_cc.bvh'))!, 30, 90, { biped: true });
+    const options = { fps: truth.fps, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups };
+    const metres = 1.7 / truth.mapping.figureHeight;
+    for (const name of ['side', 'front']) {
+      const { camera } = benchmarkCameras(truth).find((c) => c.name === name)!;
+      const drawn = drawMocap(truth, camera, { kind: 'exact' });
+      const solveAt = (k: number) =>
+        solveAuto(
+          makeProblem(truth.skeleton, { ...camera, width: k * camera.width, height: k * camera.height }),
+          drawn.map((f) => ({ targets: f.targets.map((p): PixelPoint | undefined => p && [k * p[0], k * p[1]]) })),
+          options,
+        ).frames;
+      const hd = solveAt(1);
+      const large = solveAt(3);
+      const apart = Math.max(...hd.flatMap((f, t) => f.pose.positions.map((p, j) => distance(p, large[t].pose.positions[j]))));
+      expect(apart * metres, name).toBeLessThan(1e-6);
+    }
+  });
+
   it('moves a free root that is not drawn with the drawn size: a walk towards the camera with only its left arm drawn (2 px) follows within 35 cm', () => {
     // Only a drawn root used to be moved to the size's depth: undrawn, the figure kept its first
     // depth (7.2 m) while the walk came to 3.3 m, the arm 2.1 m off and up to 116 px from its

@@ -20,6 +20,7 @@ import { estimateDrawingScale, rescaleDrawing, type DrawingScaleEstimate } from 
 import { hingesBelow, priorJoints, priorSegment, type PosePrior } from './posePriors.ts';
 import { refineSequence, SEQUENCE_REFINE_DEFAULTS, type SequenceRefineOptions } from './refineSequence.ts';
 import { drawnExactly, placeTrack, trackSegment, type SegmentTrack } from './segmentTrack.ts';
+import { drawnExtentsPx } from './drawnExtent.ts';
 
 /** Options for {@link solveAuto}; every field has a default in {@link AUTO_DEFAULTS}. */
 export interface AutoOptions {
@@ -405,7 +406,7 @@ function walkSequence(
     // is fitted again too, its limbs first turned towards the pins (pinnedSides): the pins and the
     // drawing are both exact, and a refine held near the walk's pose stayed up to 4.6 px off.
     if (fitRoot) solution = farthestFit(problem, roots, solution, frame, Math.min(solution.residualPx, baseline[t].residualPx));
-    const offDrawing = fitRoot && (solution.residualPx > REFIT_PX || !!frame.pins?.some((p, j) => p && !roots.includes(j)));
+    const offDrawing = fitRoot && (solution.residualPx > REFIT_SHARE * smallestDrawn(problem, frame) || !!frame.pins?.some((p, j) => p && !roots.includes(j)));
     if (solution.strained.length || walk.needsRefine(frame) || offDrawing || locksBroken(problem, pts) || flipsBroken(problem, frame, solution.pose.positions).length) {
       solution = refineFrame(problem, frame, solution, { proximal: offDrawing ? REFIT_PROXIMAL : 1e-2, neverWorse: false });
     }
@@ -461,8 +462,19 @@ function stageProgress(onProgress: ((done: number, total: number) => void) | nul
   return onProgress && ((done: number, total: number) => onProgress(from + (total > 0 ? Math.round((span * done) / total) : span), whole));
 }
 
-/** Pixels (RMS) by which a frame of an exact drawing with a free root may miss the drawing before it is refined. */
-const REFIT_PX = 0.1;
+/**
+ * How far (RMS pixels, as a share of the smallest figure's drawn size: {@link drawnExtentsPx}) a
+ * frame of an exact drawing with a free root may miss the drawing before it is refined: 0.1 px on
+ * the accuracy bench's figures (270 px across, median), as it was in pixels.
+ */
+const REFIT_SHARE = 4e-4;
+
+/** The drawn size (pixels) of the smallest part drawn in `frame`, 0 where none is ({@link drawnExtentsPx}). */
+function smallestDrawn(problem: SolveProblem, frame: FrameInput): number {
+  const drawn = drawnExtentsPx(problem, frame.targets).filter((e) => e > 0);
+  return drawn.length ? Math.min(...drawn) : 0;
+}
+
 /**
  * The refine's pull towards where the walk put such a frame: weak, since the drawing is exact and
  * the fit should land on it. At 1e-2, as for the other frames refined, frames stayed up to 3 px
