@@ -227,6 +227,26 @@ describe.concurrent('flipbook3d lift on good input', () => {
     for (const f of poses.value.frames) expect(Math.abs(toCameraSpace(view, f.joints.hips)[2] - 5.03)).toBeLessThan(0.05);
   });
 
+  it('fits an exact drawing whose plane-locked root is undrawn in some frames, as refine does or closer, and reads no limb as drawn too long (QA15 section 13)', async () => {
+    // The QA's random tree: auto came out 6-14 px off in every frame (refine 1.07 px at worst),
+    // with 4 limbs noted as drawn up to 1.74x too long and "no anchor for the part containing j2"
+    // in the 6 frames that leave the locked j0 undrawn. Measured 0.07 px at worst.
+    const input = fileURLToPath(new URL('./fixtures/random-tree-locked-root.lift.json', import.meta.url));
+    const worst = async (mode: string) => {
+      const out = outPath();
+      const r = await run(['lift', input, '--mode', mode, '-o', out]);
+      expect(r.code).toBe(0);
+      expect(r.stderr).not.toContain('no anchor');
+      const poses = parsePose3d(readFileSync(out, 'utf8'));
+      if (!poses.ok) throw new Error(poses.error);
+      return { px: Math.max(...poses.value.frames.map((f) => f.residualPx)), stderr: r.stderr };
+    };
+    const auto = await worst('auto');
+    expect(auto.stderr).not.toContain('drawn longer');
+    expect(auto.px).toBeLessThan(0.1);
+    expect(auto.px).toBeLessThan((await worst('refine')).px);
+  });
+
   it('writes the flips to check with --flips-to-check, as the core lists them, and refuses it in the frame modes', async () => {
     const doc = {
       format: 'flipbook3d.lift/1',

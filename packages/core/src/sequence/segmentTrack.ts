@@ -159,8 +159,12 @@ export function trackSegment(
   // EXACT_OVERSHOOT), the limb is taken as exact: smoothing it could only blur true motion.
   const exact = drawingExact || noise <= noiseFloor(opts.fps) * L || neverOvershoots(h, drawn, L);
   const hSmooth = exact ? Float64Array.from(h) : smoothToNoise(h, drawn, noise);
-  // Proportion errors are judged on the denoised lengths, or noise alone would look like one.
-  const factor = proportionFactor(hSmooth, drawn, L, opts.proportionTolerance, exact ? 1 : 0.95);
+  // Proportion errors are judged on the denoised lengths, or noise alone would look like one, and
+  // only where the parent is drawn too: an undrawn parent is carried rigidly, and what the limb
+  // reaches from there is no drawn length (a random tree drawn exactly, a few joints undrawn in
+  // each frame, read one limb 1.31x too long).
+  const seen = drawn.map((v, t) => (v && frames[t].targets[p] ? 1 : 0));
+  const factor = proportionFactor(hSmooth, seen, L, opts.proportionTolerance, exact ? 1 : 0.95);
   // Roughly what smoothing leaves of the noise, and the depth acceleration a limb may have.
   const residual = exact ? 0 : noise / 3;
   const dt = 1 / opts.fps;

@@ -226,6 +226,43 @@ describe('solveAuto (the sequence solve)', () => {
     expect(offPlane(refined)).toBeLessThan(1e-9);
   });
 
+  it('fits an exact drawing of a chain whose plane-locked end or centre is undrawn in some frames, as refine does or closer', () => {
+    // QA15's lockend.mts: a five-joint chain, one joint locked to its true plane z = 0, a fifth of
+    // the points undrawn. Where the locked root was undrawn the walk's start kept another joint's
+    // depth, and the limbs hung from there read as drawn too long, every frame's drawing divided
+    // by it: 4.3 px (end) and 6.4 px (centre) off at worst, refine 0.04 and 2.2. Each frame is now
+    // fitted first, as for a free root, and a frame the walk still misses keeps its fit. Measured
+    // 0.00 and 0.08 px.
+    const camera: Camera = { projection: 'perspective', position: [0.3, 1.2, 5], target: [0, 1, 0], up: [0, 1, 0], fovY: 40, width: 1280, height: 720 };
+    for (const locked of [0, 2]) {
+      const poses = Array.from({ length: 40 }, (_, t) => {
+        const dirs = [0, 1, 2, 3].map((k): WorldPoint => {
+          const a = 0.8 * Math.sin(t / (4 + k) + k), b = 0.9 * Math.cos(t / (5 + k) + 2 * k);
+          return scale([Math.cos(b) * Math.sin(a), Math.cos(b) * Math.cos(a), Math.sin(b)], 0.35);
+        });
+        const P: WorldPoint[] = [];
+        P[locked] = [0.3 * Math.sin(t / 9), 1 + 0.1 * Math.sin(t / 7), 0];
+        for (let j = locked + 1; j < 5; j++) P[j] = addScaled(P[j - 1], dirs[j - 1], 1);
+        for (let j = locked - 1; j >= 0; j--) P[j] = addScaled(P[j + 1], dirs[j], -1);
+        return P;
+      });
+      const chain = makeSkeleton({
+        joints: poses[0].map((rest, j) => ({ name: `j${j}`, rest, ...(j === locked ? { lock: { point: [0, 0, 0] as WorldPoint, normal: [0, 0, 1] as WorldPoint } } : {}) })),
+        segments: [0, 1, 2, 3].map((k): [string, string] => [`j${k}`, `j${k + 1}`]),
+      });
+      const problem = makeProblem(chain, camera);
+      let seed = 5;
+      const undrawn = () => (seed = (seed * 16807) % 2147483647) / 2147483647 <= 0.2;
+      const frames = poses.map((P) => ({ targets: P.map((p) => (undrawn() ? undefined : projectPoint(problem.camera, p)!)) }));
+      const worst = (solved: { residualPx: number }[]) => Math.max(...solved.map((f) => f.residualPx));
+      const refined: { residualPx: number }[] = [];
+      solveFrames(problem, frames, 'refine', (s) => refined.push(s));
+      const auto = solveAuto(problem, frames, { fps: 24 });
+      expect(worst(auto.frames)).toBeLessThan(0.1);
+      expect(worst(auto.frames)).toBeLessThanOrEqual(worst(refined));
+    }
+  });
+
   it('re-solves only what hangs off a flipped segment, with the same result as a full solve', () => {
     const problem = makeProblem(arm, ortho);
     const frames = drawings(swing, ortho);

@@ -45,8 +45,9 @@ export interface AutoOptions {
    * animator's flip or pin): only those segments and what hangs off them are solved again, the
    * rest is taken from `result` (and its exemplar match, where the roots stayed) — what makes a
    * flip in the app re-solve at once. Ignored where a
-   * part's root is free (neither pinned nor plane-locked in every frame) on an exact drawing: its
-   * start fits each frame with the animator's flips, so everything is solved again.
+   * part's root is free (neither pinned nor plane-locked in every frame), or plane-locked but
+   * undrawn in some frame, on an exact drawing: its start fits each frame with the animator's
+   * flips, so everything is solved again.
    */
   reuse: { result: AutoResult; segments: SegmentId[] } | null;
   /**
@@ -226,6 +227,22 @@ function scaleKnownParts(problem: SolveProblem, roots: readonly JointId[], frame
 }
 
 /**
+ * Whether some root of `roots` is placed by nothing in some frame: neither pinned nor plane-locked
+ * (free), or plane-locked but undrawn there — on its plane, but where on it only the rest of the
+ * drawing says, and the greedy start keeps another joint's depth instead (a random tree drawn
+ * exactly, its locked root undrawn in 6 frames of 36: every frame 6-14 px off, a limb read 1.74x
+ * too long from those frames and every frame's drawing divided by it).
+ */
+function rootUnplaced(problem: SolveProblem, roots: readonly JointId[], frames: FrameInput[]): boolean {
+  return roots.some((r) => frames.some((f) => !f.pins?.[r] && !(problem.skeleton.joints[r].lock && f.targets[r])));
+}
+
+/** Whether `fit` keeps `frame`'s pins beyond `roots` (a free root's fit leaves them out) and its explicit flips. */
+function keepsConstraints(fit: FrameSolution, frame: FrameInput, roots: readonly JointId[]): boolean {
+  return !frame.pins?.some((p, j) => p && !roots.includes(j)) && !frame.flips?.some((f, s) => f && fit.pose.flips[s] !== f);
+}
+
+/**
  * `result`, solved from the drawing with `errors`' limbs shortened, reported against `frames` as
  * drawn: residuals against them, and each such limb's proportion error with the one the walk
  * found on top of it (if any).
@@ -277,17 +294,19 @@ function walkSequence(
   // root pinned or plane-locked throughout is placed by that. A free one starts at the depth the
   // first drawing's size says, not the rest pose's, and in the other frames moves with the
   // drawing's size, or it would keep the first frame's depth while the figure walks towards the
-  // camera (see freeRoot.ts). On an exact drawing each frame then fits it (refine). A rough
+  // camera (see freeRoot.ts). On an exact drawing each frame then fits it (refine), as it fits a
+  // plane-locked root in the frames where that is undrawn (rootUnplaced). A rough
   // drawing's frames cannot: their fitted depth wanders off (every third clip at 5%, the root
   // free, medians: 211 mm against 134 with the size's depth alone). That fit reads the animator's
   // flips, so a re-solve after a flip cannot keep the last one.
   const roots = walk.tree.roots;
   const scaleKnown = scaleKnownParts(problem, roots, frames);
   const freeRoot = roots.some((r) => !scaleKnown[problem.topology.part[r]]);
-  const fitRoot = freeRoot && drawingExact;
+  const fitRoot = drawingExact && rootUnplaced(problem, roots, frames);
+  const lockedFit = fitRoot && roots.every((r) => skeleton.joints[r].lock);
   const reuse = opts.reuse && opts.reuse.result.frames.length === T && !fitRoot ? opts.reuse : null;
   const start = freeRoot && T ? freeRootStart(problem, frames[0], roots) : undefined;
-  const baseline: FrameSolution[] = reuse ? (reuse.result.unrefined ?? reuse.result.frames) : fitRoot ? fitFreeRoots(problem, frames, roots, start!, opts.fps) : [];
+  const baseline: FrameSolution[] = reuse ? (reuse.result.unrefined ?? reuse.result.frames) : fitRoot ? fitFreeRoots(problem, frames, roots, start ?? restFrame(problem), opts.fps) : [];
   if (!reuse && !fitRoot) solveFrames(problem, start ? frames.map((f) => withRootPinsOnly(f, roots)) : frames, 'greedy', (s) => baseline.push(s), start);
   const positions = baseline.map((s) => s.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]));
   if (start && !fitRoot) {
@@ -410,6 +429,13 @@ function walkSequence(
     if (solution.strained.length || walk.needsRefine(frame) || offDrawing || locksBroken(problem, pts) || flipsBroken(problem, frame, solution.pose.positions).length) {
       solution = refineFrame(problem, frame, solution, { proximal: offDrawing ? REFIT_PROXIMAL : 1e-2, neverWorse: false });
     }
+    // Where every root is plane-locked, the frame fitted alone meets the drawing; a walk that,
+    // refitted, still misses it by more took a limb's wrong side, one that leaves a limb it carries
+    // out of reach (a chain whose locked centre is undrawn in some frames: 2.0 px off where refine's
+    // fit was not), and the frame keeps the fit, where that has no pins beyond the roots or explicit
+    // flips to miss (it keeps neither). Not for a free root, whose frames the farthest fit places:
+    // the fit's sides there cost the exact runs with the root free 22.8 → 23.5 presses per 100 frames.
+    if (lockedFit && solution.residualPx > baseline[t].residualPx + REFIT_SHARE * smallestDrawn(problem, frame) && keepsConstraints(baseline[t], frame, roots)) solution = baseline[t];
     progress.add(1, t % PROGRESS_FRAMES !== PROGRESS_FRAMES - 1 && t !== T - 1);
     return solution;
   });

@@ -59,7 +59,7 @@ export function refineFrame(problem: SolveProblem, frame: FrameInput, start: Fra
   const res = residualPx(problem.camera, positions, frame.targets);
   const startUnstrained = start.strained.length === 0 && !locksBroken(problem, start.pose.positions) && !flipsBroken(problem, frame, start.pose.positions).length;
   if (opts.neverWorse && startUnstrained && (strained.length > 0 || res > start.residualPx)) return start;
-  return { pose: { positions, flips: poseFlips(problem, positions, frame.flips, start.pose.flips) }, residualPx: res, strained, depthKeptAt: start.depthKeptAt };
+  return { pose: { positions, flips: poseFlips(problem, positions, frame.flips, start.pose.flips) }, residualPx: res, strained, depthKeptAt: depthUnheld(problem, start.depthKeptAt) };
 }
 
 /** The SQP descent from `x`, then the projection onto the constraints. */
@@ -96,6 +96,16 @@ function descend(sys: System, from: Float64Array): Float64Array {
     }
   }
   return projectOntoConstraints(sys, x);
+}
+
+/**
+ * Of the joints whose part had no anchor at the start (`depthKeptAt`), those of parts with no
+ * plane-locked joint: the solve keeps a lock as a constraint, drawn or not, and its plane holds
+ * the part's depth (assumed not seen edge-on). The start, greedy, anchors only a drawn one.
+ */
+function depthUnheld(problem: SolveProblem, depthKeptAt: readonly number[]): number[] {
+  const { skeleton, topology } = problem;
+  return depthKeptAt.filter((c) => !skeleton.joints.some((joint, j) => joint.lock && topology.part[j] === topology.part[c]));
 }
 
 /** Options for {@link refineFrame}. */
