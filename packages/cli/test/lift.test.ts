@@ -247,6 +247,35 @@ describe.concurrent('flipbook3d lift on good input', () => {
     expect(auto.px).toBeLessThan((await worst('refine')).px);
   });
 
+  it('keeps every length where pins or a cycle leave no room for the flips given, and warns that those flips are not kept', async () => {
+    // QA16's files: the biped with both ankles pinned at their true places and the left leg given
+    // its wrong sides (16 segments strained, nothing said); a triangle whose three flips no pose
+    // can meet (sides 7-11 m long for 0.36 m).
+    for (const name of ['ankles-pinned-leg-flipped', 'triangle-all-toward']) {
+      const input = fileURLToPath(new URL(`./fixtures/${name}.lift.json`, import.meta.url));
+      for (const mode of ['refine', 'auto']) {
+        const out = outPath();
+        const r = await run(['lift', input, '--mode', mode, '-o', out]);
+        expect(r.code).toBe(0);
+        expect(r.stderr, `${name}, ${mode}`).toMatch(/explicit flips? not kept/);
+        const poses = parsePose3d(readFileSync(out, 'utf8'));
+        if (!poses.ok) throw new Error(poses.error);
+        for (const f of poses.value.frames) expect(f.strained, `${name}, ${mode}`).toEqual([]);
+      }
+    }
+  });
+
+  it('meets two pins in one frame together: both wrists pinned at their true places', async () => {
+    // QA16's exact biped, root free, both wrists pinned in frame 6: the second pin's side choice
+    // undid the first's, 15.8 px off there (either pin alone: 0.01-0.2 px). Measured 1.35 px.
+    const input = fileURLToPath(new URL('./fixtures/both-wrists-pinned.lift.json', import.meta.url));
+    const out = outPath();
+    expect((await run(['lift', input, '-o', out])).code).toBe(0);
+    const poses = parsePose3d(readFileSync(out, 'utf8'));
+    if (!poses.ok) throw new Error(poses.error);
+    expect(Math.max(...poses.value.frames.map((f) => f.residualPx))).toBeLessThan(2);
+  });
+
   it('writes the flips to check with --flips-to-check, as the core lists them, and refuses it in the frame modes', async () => {
     const doc = {
       format: 'flipbook3d.lift/1',

@@ -8,6 +8,19 @@ import { flagSubtrees } from './solveTree.ts';
 
 /** Most limbs between a root and a pinned joint whose sides are tried together (2^k placements). */
 const MAX_PATH = 8;
+/**
+ * Most placements tried in one frame, fewest limbs turned first: each is a whole greedy frame, and
+ * a 400-joint tree with 40 pins a frame took 79 s for 200 frames trying every combination (4.8 s
+ * without). A single pin's path of three limbs (hips to ankle) needs 7.
+ */
+const MAX_TRIALS = 64;
+/** The masks of `k` bits but 0, fewest bits set first. */
+const masksByCount = (k: number) => Array.from({ length: (1 << k) - 1 }, (_, i) => i + 1).sort((a, b) => bitCount(a) - bitCount(b) || a - b);
+const bitCount = (m: number) => {
+  let n = 0;
+  for (; m; m &= m - 1) n++;
+  return n;
+};
 
 /**
  * The positions of `pose` (a frame placed from its parts' roots, as the walk does) with the limbs between the
@@ -21,6 +34,10 @@ const MAX_PATH = 8;
  */
 export function pinnedSides(problem: SolveProblem, tree: SpanningTree, pose: Pose, frame: FrameInput): WorldPoint[] {
   let positions = pose.positions;
+  // Each pin starts from the sides the pins before it chose: two pins on one branch (both wrists
+  // below the spine) share limbs, and starting again from the walk's undid the first (15.8 px).
+  let flips = pose.flips;
+  let trials = MAX_TRIALS;
   frame.pins?.forEach((pin, j) => {
     if (!pin || tree.parent[j] < 0) return;
     const path: SegmentId[] = [];
@@ -34,19 +51,21 @@ export function pinnedSides(problem: SolveProblem, tree: SpanningTree, pose: Pos
     // Placed from the roots alone, so the path is placed from one end.
     const pins = positions.map((p, i): WorldPoint | undefined => (tree.parent[i] < 0 ? p : undefined));
     let nearest = distance(positions[j], pin);
-    let found: WorldPoint[] | null = null;
-    for (let mask = 1; mask < 1 << path.length; mask++) {
-      const sides = [...pose.flips];
+    let found: { positions: WorldPoint[]; flips: Pose['flips'] } | null = null;
+    for (const mask of masksByCount(path.length)) {
+      if (trials-- <= 0) break;
+      const sides = [...flips];
       path.forEach((s, i) => {
         if (mask & (1 << i)) sides[s] = oppositeFlip(sides[s]);
       });
-      const trial = greedyFrame(problem, { pose: { positions, flips: pose.flips }, targets: [] }, { ...frame, pins, flips: sides }).pose.positions;
+      const trial = greedyFrame(problem, { pose: { positions, flips }, targets: [] }, { ...frame, pins, flips: sides }).pose.positions;
       const d = distance(trial[j], pin);
-      if (d < nearest) (nearest = d), (found = trial);
+      if (d < nearest) (nearest = d), (found = { positions: trial, flips: sides });
     }
     if (!found) return;
+    flips = found.flips;
     const below = flagSubtrees(tree, [top], new Uint8Array(positions.length));
-    positions = positions.map((p, i) => (below[i] ? found![i] : p));
+    positions = positions.map((p, i) => (below[i] ? found!.positions[i] : p));
   });
   return positions;
 }

@@ -46,9 +46,11 @@ export function refineFrame(problem: SolveProblem, frame: FrameInput, start: Fra
     if (!crossed.length) break;
     const held: System = { ...sys, inPlane: [...sys.inPlane, ...crossed], schur: undefined };
     const next = descend(held, x);
-    // Flips the drawing, pins and locks cannot meet together leave the held system without a
-    // solution: the last one that had one stands.
-    if (!next.every(Number.isFinite)) break;
+    // Flips that the pins, locks and lengths (a cycle, two pinned ends) leave no room for make the
+    // held system unsolvable: its least-squares compromise bent every length (ankles pinned, the
+    // leg between given the wrong sides: 16 segments strained). The lengths win; the last
+    // solution that kept them stands, its flips not kept.
+    if (!keepsLengths(problem, held.toPositions(next))) break;
     sys = held;
     x = next;
   }
@@ -60,6 +62,11 @@ export function refineFrame(problem: SolveProblem, frame: FrameInput, start: Fra
   const startUnstrained = start.strained.length === 0 && !locksBroken(problem, start.pose.positions) && !flipsBroken(problem, frame, start.pose.positions).length;
   if (opts.neverWorse && startUnstrained && (strained.length > 0 || res > start.residualPx)) return start;
   return { pose: { positions, flips: poseFlips(problem, positions, frame.flips, start.pose.flips) }, residualPx: res, strained, depthKeptAt: depthUnheld(problem, start.depthKeptAt) };
+}
+
+/** Whether `positions` are finite, with every length and plane lock kept. */
+function keepsLengths(problem: SolveProblem, positions: WorldPoint[]): boolean {
+  return positions.every((p) => p.every(Number.isFinite)) && !strainedSegments(problem.skeleton, positions, lengthFloor(problem)).length && !locksBroken(problem, positions);
 }
 
 /** The SQP descent from `x`, then the projection onto the constraints. */
