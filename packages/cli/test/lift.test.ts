@@ -265,6 +265,31 @@ describe.concurrent('flipbook3d lift on good input', () => {
     }
   });
 
+  it('keeps every length in auto with a pin metres from where the drawing puts the figure, as refine does', async () => {
+    // QA16's exact biped, root free, the right wrist pinned 3 m to the side in frame 1: the refit
+    // from the walk's pose did not travel that far and came back with all 18 lengths bent.
+    const input = fileURLToPath(new URL('./fixtures/wrist-pinned-far.lift.json', import.meta.url));
+    const out = outPath();
+    expect((await run(['lift', input, '-o', out])).code).toBe(0);
+    const poses = parsePose3d(readFileSync(out, 'utf8'));
+    if (!poses.ok) throw new Error(poses.error);
+    for (const f of poses.value.frames) expect(f.strained).toEqual([]);
+  });
+
+  it('meets a pin and the flips given on its path on an exact drawing, the limbs on the asked sides, not held in the picture plane', async () => {
+    // QA16's exact biped, root free, the left wrist pinned at its true place in frames 3 and 9 and
+    // the arm above it given the sides it is not on: the refit from the walk's side could only hold
+    // the arm in the picture plane, 14.0 and 11.9 px off there, where refine fits both exactly.
+    const input = fileURLToPath(new URL('./fixtures/wrist-pinned-wrong-flips.lift.json', import.meta.url));
+    const out = outPath();
+    const r = await run(['lift', input, '-o', out]);
+    expect(r.code).toBe(0);
+    expect(r.stderr).not.toContain('not kept');
+    const poses = parsePose3d(readFileSync(out, 'utf8'));
+    if (!poses.ok) throw new Error(poses.error);
+    expect(Math.max(...poses.value.frames.map((f) => f.residualPx))).toBeLessThan(0.5);
+  });
+
   it('meets two pins in one frame together: both wrists pinned at their true places', async () => {
     // QA16's exact biped, root free, both wrists pinned in frame 6: the second pin's side choice
     // undid the first's, 15.8 px off there (either pin alone: 0.01-0.2 px). Measured 1.35 px.

@@ -4,6 +4,7 @@ import type { JointId, SegmentId } from '../skeleton/skeleton.ts';
 import { flipsBroken, lengthFloor, locksBroken, poseFlips, residualPx, strainedSegments } from '../solve/frameDiagnostics.ts';
 import { findHolds, heldCopy, holdWeights, type Holds } from '../solve/holds.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
+import { greedyFrame } from '../solve/greedyFrame.ts';
 import { refineFrame } from '../solve/refineFrame.ts';
 import { restFrame, solveFrames } from '../solve/solveSequence.ts';
 import type { SpanningTree } from '../skeleton/spanningTree.ts';
@@ -428,6 +429,21 @@ function walkSequence(
     const offDrawing = fitRoot && (solution.residualPx > REFIT_SHARE * smallestDrawn(problem, frame) || !!frame.pins?.some((p, j) => p && !roots.includes(j)));
     if (solution.strained.length || walk.needsRefine(frame) || offDrawing || locksBroken(problem, pts) || flipsBroken(problem, frame, solution.pose.positions).length) {
       solution = refineFrame(problem, frame, solution, { proximal: offDrawing ? REFIT_PROXIMAL : 1e-2, neverWorse: false });
+      // A pin far from where the walk put the figure (metres off, or behind the camera) is more
+      // than the refit travels: it came back with every length bent. And on an exact drawing a
+      // refit that starts with a limb across from its flip (the walk's side, then a pin's pull)
+      // can only hold it in the picture plane, 14 px off where the asked side fits exactly. Refit
+      // from the frame's start and from a placement that starts at its pins and flips (as refine
+      // does), and keep the closer one that keeps the lengths.
+      // Not for pins alone: there the refits fit the drawing closer but the 3D worse (a walk, its
+      // ankle pinned every third frame: 16.1 mm, against 12.6 without the pins).
+      const misses = drawingExact && frame.flips && solution.residualPx > REFIT_SHARE * smallestDrawn(problem, frame);
+      if (solution.strained.length || misses) {
+        for (const start of [baseline[t], greedyFrame(problem, { pose: baseline[t].pose, targets: [] }, frame)]) {
+          const again = refineFrame(problem, frame, start);
+          if (!again.strained.length && (solution.strained.length || again.residualPx < solution.residualPx)) solution = again;
+        }
+      }
     }
     // Where every root is plane-locked, the frame fitted alone meets the drawing; a walk that,
     // refitted, still misses it by more took a limb's wrong side, one that leaves a limb it carries
