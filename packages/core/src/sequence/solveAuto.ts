@@ -439,8 +439,11 @@ function walkSequence(
       // ankle pinned every third frame: 16.1 mm, against 12.6 without the pins).
       const misses = drawingExact && frame.flips && solution.residualPx > REFIT_SHARE * smallestDrawn(problem, frame);
       if (solution.strained.length || misses) {
-        for (const start of [baseline[t], greedyFrame(problem, { pose: baseline[t].pose, targets: [] }, frame)]) {
-          const again = refineFrame(problem, frame, start);
+        // The first start need not meet the pins, so it may not come back as it is (neverWorse);
+        // the second does (greedy places every pinned joint on its pin).
+        const starts: [FrameSolution, boolean][] = [[baseline[t], false], [greedyFrame(problem, { pose: baseline[t].pose, targets: [] }, frame), true]];
+        for (const [start, neverWorse] of starts) {
+          const again = refineFrame(problem, frame, start, { neverWorse });
           if (!again.strained.length && (solution.strained.length || again.residualPx < solution.residualPx)) solution = again;
         }
       }
