@@ -194,7 +194,7 @@ describe.concurrent('flipbook3d lift on good input', () => {
       ]);
       const lock = await run(['lift', file(JSON.stringify(locked)), '--mode', mode, '-o', outPath()]);
       expect(lock.code).toBe(0);
-      expect(lock.stderr.split('\n')[0]).toBe('warning: "b" is kept on its lock plane behind the camera in 2 frames (first frames[0]), where nothing can be seen; check its lock and the camera');
+      expect(lock.stderr.split('\n')).toContain('warning: "b" is kept on its lock plane behind the camera in 2 frames (first frames[0]), where nothing can be seen; check its lock and the camera');
     }
   });
 
@@ -262,6 +262,23 @@ describe.concurrent('flipbook3d lift on good input', () => {
         if (!poses.ok) throw new Error(poses.error);
         for (const f of poses.value.frames) expect(f.strained, `${name}, ${mode}`).toEqual([]);
       }
+    }
+  });
+
+  it('warns of segments it could not keep at their length, naming the first', async () => {
+    // Two pins a metre apart on a half-metre segment: every mode strains it, and said nothing.
+    const doc = {
+      format: 'flipbook3d.lift/1',
+      camera: { projection: 'orthographic', position: [0, 0, 10], target: [0, 0, 0], up: [0, 1, 0], viewHeight: 2, width: 200, height: 200 },
+      skeleton: { joints: [{ name: 'a', rest: [0, 0, 0] }, { name: 'b', rest: [0.5, 0, 0] }], segments: [['a', 'b']] },
+      frames: [0, 1, 2].map((f) => ({ points: { a: [100, 100], b: [150, 100] }, ...(f === 1 ? { pins: { a: [0, 0, 0], b: [1, 0, 0] } } : {}) })),
+    };
+    const input = file(JSON.stringify(doc));
+    for (const mode of ['greedy', 'refine', 'auto']) {
+      const r = await run(['lift', input, '--mode', mode, '-o', outPath()]);
+      expect(r.code).toBe(0);
+      expect(r.stderr, mode).toContain('warning: segments not kept at their length in ');
+      expect(r.stderr, mode).toContain('"a>b" is 1.000 for 0.5000');
     }
   });
 

@@ -128,6 +128,7 @@ export const liftVerb: Verb = {
     const lifted = solveLift(read.value, { mode, onProgress: progressReporter('lift'), ...stages });
     for (const notice of lifted.depthKept) process.stderr.write(`${depthKeptWarning(notice, lifted.mode)}\n`);
     if (stages.drawingScale && lifted.depthKept.length) process.stderr.write('note: --drawing-scale: where nothing anchors a part, its drawn size is read as its depth, so no drawing scale is divided out there\n');
+    if (lifted.strained) process.stderr.write(`${strainedWarning(lifted.strained)}\n`);
     if (lifted.unmetFlips.length) process.stderr.write(`${unmetFlipsWarning(lifted.unmetFlips)}\n`);
     for (const line of behindCameraWarnings(lifted.behindCamera)) process.stderr.write(`${line}\n`);
     if (lifted.drawnLong.length) process.stderr.write(`${drawnLongNote(lifted.drawnLong)}\n`);
@@ -140,6 +141,11 @@ export const liftVerb: Verb = {
     await writeOutputs(outputs, [input]);
   },
 };
+
+/** The frames with a segment off its length, the first of them named, in one line. */
+export function strainedWarning(n: NonNullable<LiftOutput['strained']>): string {
+  return `warning: segments not kept at their length in ${framesNamed(n)} (pins, locks or a cycle the lengths cannot meet; each frame's "strained" lists them): ${JSON.stringify(n.segment)} is ${n.length.toPrecision(4)} for ${n.rest.toPrecision(4)}`;
+}
 
 /** The count of the explicit flips the result does not keep and the first three, in one line. */
 export function unmetFlipsWarning(unmet: LiftOutput['unmetFlips']): string {

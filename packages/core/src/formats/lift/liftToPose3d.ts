@@ -108,6 +108,12 @@ export interface LiftOutput {
    */
   unmetFlips: { frame: number; segment: string; asked: Flip }[];
   /**
+   * The frames with a segment the solve could not keep at its length (contradictory pins, locks
+   * or cycles; each frame's `strained` says which): how many, the first, and its first strained
+   * segment with the length it ended at. Null where every length is kept.
+   */
+  strained: { frames: number; firstFrame: number; segment: string; length: number; rest: number } | null;
+  /**
    * For a project input: the project with each lifted drawing's pose written in (as the app's
    * Solve sequence writes it), ready to open or export; null for a lift file.
    */
@@ -178,7 +184,10 @@ export function solveLift(input: LiftInput, options: LiftOptions = {}): LiftOutp
   const withPoses = project && (() => withSequencePoses(project.doc, project.view, project.indices, solutions.map((s) => s.pose.positions)));
   const unmetFlips = frames.flatMap((f, t) => (f.flips ?? []).flatMap((asked, s) => (asked && solutions[t].pose.flips[s] !== asked ? [{ frame: t, segment: segmentKey(skeleton, s), asked }] : [])));
   const drawnLong = [...proportionErrors].sort((a, b) => a.segment - b.segment).map((e) => ({ segment: segmentKey(skeleton, e.segment), factor: e.factor }));
-  return { mode, frameCount: frames.length, depthKept, chunks: pose3dChunks(skeleton, solutions), flipsToCheck: checks, unmetFlips, drawnLong, behindCamera: behindCamera(problem, frames, solutions), project: withPoses ?? null };
+  const strainedFrames = solutions.flatMap((f, t) => (f.strained.length ? [t] : []));
+  const first = strainedFrames.length ? solutions[strainedFrames[0]].strained[0] : null;
+  const strained = first && { frames: strainedFrames.length, firstFrame: strainedFrames[0], segment: segmentKey(skeleton, first.segment), length: first.length, rest: skeleton.segments[first.segment].length };
+  return { mode, frameCount: frames.length, depthKept, chunks: pose3dChunks(skeleton, solutions), flipsToCheck: checks, unmetFlips, strained, drawnLong, behindCamera: behindCamera(problem, frames, solutions), project: withPoses ?? null };
 }
 
 /**
