@@ -32,8 +32,9 @@ export interface SignContext {
   targets: (PixelPoint | undefined)[][];
   /**
    * Per frame, what its own costs (priors, exemplars, rigid distances) count for: one over the
-   * length of the held run it is in ({@link holdWeights}), so that a drawing held for thirty
-   * frames says no more than one drawn once. Null: 1 everywhere.
+   * length of the held run it is in ({@link holdWeights}), so that holding a drawing longer does
+   * not make the choice surer (thirty copies had read up to 100% sure where ten read 97%). Null: 1
+   * everywhere.
    */
   weights: Float64Array | null;
 }

@@ -257,8 +257,8 @@ function observeSegment(
       const fixed = frames[t].flips?.[s];
       const seg = problem.skeleton.segments[s];
       if (fixed && fixed !== (seg.a === p ? flipOf(camera, P, child, 0) : flipOf(camera, child, P, 0))) {
-        const depth = dot(off, viewDirectionAt(camera, child));
-        child = addScaled(child, viewDirectionAt(camera, child), -2 * depth);
+        const w = viewDirectionAt(camera, child);
+        child = addScaled(child, w, -2 * dot(off, w));
       }
       positions[t][c] = child;
       continue;

@@ -426,27 +426,15 @@ function walkSequence(
     // is fitted again too, its limbs first turned towards the pins (pinnedSides): the pins and the
     // drawing are both exact, and a refine held near the walk's pose stayed up to 4.6 px off.
     if (fitRoot) solution = farthestFit(problem, roots, solution, frame, Math.min(solution.residualPx, baseline[t].residualPx));
-    const offDrawing = fitRoot && (solution.residualPx > REFIT_SHARE * smallestDrawn(problem, frame) || !!frame.pins?.some((p, j) => p && !roots.includes(j)));
+    const refitPx = REFIT_SHARE * smallestDrawn(problem, frame);
+    const offDrawing = fitRoot && (solution.residualPx > refitPx || !!frame.pins?.some((p, j) => p && !roots.includes(j)));
     if (solution.strained.length || walk.needsRefine(frame) || offDrawing || locksBroken(problem, pts) || flipsBroken(problem, frame, solution.pose.positions).length) {
       solution = refineFrame(problem, frame, solution, { proximal: offDrawing ? REFIT_PROXIMAL : 1e-2, neverWorse: false });
-      // A pin far from where the walk put the figure (metres off, or behind the camera) is more
-      // than the refit travels: it came back with every length bent. And on an exact drawing a
-      // refit that starts with a limb across from its flip (the walk's side, then a pin's pull)
-      // can only hold it in the picture plane, 14 px off where the asked side fits exactly. Refit
-      // from the frame's start and from a placement that starts at its pins and flips (as refine
-      // does), and keep the closer one that keeps the lengths.
-      // Not for pins alone: there the refits fit the drawing closer but the 3D worse (a walk, its
-      // ankle pinned every third frame: 16.1 mm, against 12.6 without the pins).
-      const misses = drawingExact && frame.flips && solution.residualPx > REFIT_SHARE * smallestDrawn(problem, frame);
-      if (solution.strained.length || misses) {
-        // The first start need not meet the pins, so it may not come back as it is (neverWorse);
-        // the second does (greedy places every pinned joint on its pin).
-        const starts: [FrameSolution, boolean][] = [[baseline[t], false], [greedyFrame(problem, { pose: baseline[t].pose, targets: [] }, frame), true]];
-        for (const [start, neverWorse] of starts) {
-          const again = refineFrame(problem, frame, start, { neverWorse });
-          if (!again.strained.length && (solution.strained.length || again.residualPx < solution.residualPx)) solution = again;
-        }
-      }
+      // On an exact drawing a refit that starts with a limb across from its flip (the walk's side,
+      // then a pin's pull) can only hold it in the picture plane: 14 px off where the asked side
+      // fits exactly. Not for pins alone: there the frame's own fits meet the drawing closer but
+      // the 3D worse (a walk, its ankle pinned every third frame: 16.1 mm, 12.6 without the pins).
+      if (solution.strained.length || (drawingExact && frame.flips && solution.residualPx > refitPx)) solution = fitAgain(problem, frame, baseline[t], solution);
     }
     // Where every root is plane-locked, the frame fitted alone meets the drawing; a walk that,
     // refitted, still misses it by more took a limb's wrong side, one that leaves a limb it carries
@@ -454,7 +442,7 @@ function walkSequence(
     // fit was not), and the frame keeps the fit, where that has no pins beyond the roots or explicit
     // flips to miss (it keeps neither). Not for a free root, whose frames the farthest fit places:
     // the fit's sides there cost the exact runs with the root free 22.8 → 23.5 presses per 100 frames.
-    if (lockedFit && solution.residualPx > baseline[t].residualPx + REFIT_SHARE * smallestDrawn(problem, frame) && keepsConstraints(baseline[t], frame, roots)) solution = baseline[t];
+    if (lockedFit && solution.residualPx > baseline[t].residualPx + refitPx && keepsConstraints(baseline[t], frame, roots)) solution = baseline[t];
     progress.add(1, t % PROGRESS_FRAMES !== PROGRESS_FRAMES - 1 && t !== T - 1);
     return solution;
   });
@@ -505,6 +493,24 @@ const refineUnits = (T: number) => T * (SEQUENCE_REFINE_DEFAULTS.segmentSweeps +
  */
 function stageProgress(onProgress: ((done: number, total: number) => void) | null, from: number, span: number, whole: number) {
   return onProgress && ((done: number, total: number) => onProgress(from + (total > 0 ? Math.round((span * done) / total) : span), whole));
+}
+
+/**
+ * `solution` (a frame refitted from the walk's pose) or, closer to the drawing and keeping every
+ * length, the frame fitted from its own start or from a greedy placement at its pins and flips
+ * (as refine starts it). A pin far from where the walk put the figure (metres off, or behind the
+ * camera) is more than a refit from the walk travels: it came back with every length bent.
+ */
+function fitAgain(problem: SolveProblem, frame: FrameInput, start: FrameSolution, solution: FrameSolution): FrameSolution {
+  // The first start need not meet the pins, so it may not come back as it is (neverWorse); the
+  // second does: greedy places every pinned joint on its pin.
+  const starts: [FrameSolution, boolean][] = [[start, false], [greedyFrame(problem, { pose: start.pose, targets: [] }, frame), true]];
+  let best = solution;
+  for (const [from, neverWorse] of starts) {
+    const again = refineFrame(problem, frame, from, { neverWorse });
+    if (!again.strained.length && (best.strained.length || again.residualPx < best.residualPx)) best = again;
+  }
+  return best;
 }
 
 /**
