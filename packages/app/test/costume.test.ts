@@ -272,8 +272,9 @@ describe('costume', () => {
     await page.mouse.down();
     await page.mouse.move(start.x, start.y - 20, { steps: 5 });
     // The highest value: the scale used to follow it, and the key ran off (2 → 6.3 for 20 px).
+    // The moves are drawn on the next frames: on a loaded machine the last may not be in yet.
+    await expect.poll(async () => (await handle(1)).value).toBeGreaterThan(3);
     const held = await handle(1);
-    expect(held.value).toBeGreaterThan(3);
     expect(Math.abs(held.y - (start.y - 20))).toBeLessThan(1.5);
     // Far to the right: the last key stops at the shot's last frame.
     await page.mouse.move(start.x + 2000, start.y - 20, { steps: 5 });
