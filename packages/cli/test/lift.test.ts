@@ -433,6 +433,7 @@ describe.concurrent('flipbook3d lift on bad input', () => {
     ['a frame limit of zero', ['lift', 'x.json', '--max-frames', '0'], '--max-frames: expected a whole number from 1 to 1000000000, got "0"'],
     ['a negative frame limit (not "ambiguous")', ['lift', 'x.json', '--max-frames', '-5'], '--max-frames: expected a whole number from 1 to 1000000000, got "-5"'],
     ['a fractional frame limit', ['lift', 'x.json', '--max-frames', '2.5'], '--max-frames: expected a whole number from 1 to 1000000000, got "2.5"'],
+    ['a frame limit in hexadecimal', ['lift', 'x.json', '--max-frames', '0x10'], '--max-frames: expected a whole number from 1 to 1000000000, got "0x10"'],
     ['a negative fractional frame limit after -o', ['lift', 'x.json', '-o', 'y.json', '--max-frames', '-1e-3'], '--max-frames: expected a whole number from 1 to 1000000000, got "-1e-3"'],
   ];
   it.each(usage)('exits 2 on %s', async (_, args, message) => {
