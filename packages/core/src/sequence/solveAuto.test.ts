@@ -160,6 +160,9 @@ describe('solveAuto (the sequence solve)', () => {
     for (const fps of [NaN, 0, -24, Infinity]) expect(() => solveAuto(problem, frames, { fps })).toThrow(`solveAuto: fps must be a positive finite number (frames a second), got ${fps}`);
     for (const angularAcceleration of [NaN, 0, -60]) expect(() => solveAuto(problem, frames, { angularAcceleration })).toThrow(`solveAuto: angularAcceleration must be a positive finite number (rad/s²), got ${angularAcceleration}`);
     for (const proportionTolerance of [NaN, -0.03]) expect(() => solveAuto(problem, frames, { proportionTolerance })).toThrow(`solveAuto: proportionTolerance must be a number of at least 0 (Infinity corrects no limb), got ${proportionTolerance}`);
+    // A script's string is said to be one.
+    expect(() => solveAuto(problem, frames, { fps: '24' as unknown as number })).toThrow('solveAuto: fps must be a positive finite number (frames a second), got a string, "24"');
+    expect(() => solveAuto(problem, frames, { proportionTolerance: '0.03' as unknown as number })).toThrow('got a string, "0.03"');
     for (const options of [{ fps: 0.5 }, { angularAcceleration: 1e-3 }, { proportionTolerance: 0 }, { proportionTolerance: Infinity }]) expect(solveAuto(problem, frames, options).frames).toHaveLength(5);
   });
 

@@ -166,12 +166,14 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
  * prior at all, and a NaN tolerance silently turns proportion correction off.
  */
 function checkNumbers(opts: AutoOptions): void {
+  // A script's "24" is no number: say it is a string, or the message reads as if 24 were refused.
+  const shown = (v: unknown) => (typeof v === 'number' ? String(v) : `a ${typeof v}, ${JSON.stringify(v)}`);
   const positive = (name: 'fps' | 'angularAcceleration', unit: string) => {
-    if (!(Number.isFinite(opts[name]) && opts[name] > 0)) throw new Error(`solveAuto: ${name} must be a positive finite number (${unit}), got ${opts[name]}`);
+    if (!(Number.isFinite(opts[name]) && opts[name] > 0)) throw new Error(`solveAuto: ${name} must be a positive finite number (${unit}), got ${shown(opts[name])}`);
   };
   positive('fps', 'frames a second');
   positive('angularAcceleration', 'rad/s²');
-  if (!(opts.proportionTolerance >= 0)) throw new Error(`solveAuto: proportionTolerance must be a number of at least 0 (Infinity corrects no limb), got ${opts.proportionTolerance}`);
+  if (!(typeof opts.proportionTolerance === 'number' && opts.proportionTolerance >= 0)) throw new Error(`solveAuto: proportionTolerance must be a number of at least 0 (Infinity corrects no limb), got ${shown(opts.proportionTolerance)}`);
 }
 
 /** {@link solveAuto} but for its holds. */
