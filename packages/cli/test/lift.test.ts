@@ -297,14 +297,17 @@ describe.concurrent('flipbook3d lift on good input', () => {
     // QA16's exact biped, root free, the left wrist pinned at its true place in frames 3 and 9 and
     // the arm above it given the sides it is not on: the refit from the walk's side could only hold
     // the arm in the picture plane, 14.0 and 11.9 px off there, where refine fits both exactly.
-    const input = fileURLToPath(new URL('./fixtures/wrist-pinned-wrong-flips.lift.json', import.meta.url));
-    const out = outPath();
-    const r = await run(['lift', input, '-o', out]);
-    expect(r.code).toBe(0);
-    expect(r.stderr).not.toContain('not kept');
-    const poses = parsePose3d(readFileSync(out, 'utf8'));
-    if (!poses.ok) throw new Error(poses.error);
-    expect(Math.max(...poses.value.frames.map((f) => f.residualPx))).toBeLessThan(0.5);
+    // The same in two frames, too few to read the drawing as exact: 12 px off. Measured 0.00.
+    for (const name of ['wrist-pinned-wrong-flips', 'wrist-pinned-wrong-flips-two-frames']) {
+      const input = fileURLToPath(new URL(`./fixtures/${name}.lift.json`, import.meta.url));
+      const out = outPath();
+      const r = await run(['lift', input, '-o', out]);
+      expect(r.code).toBe(0);
+      expect(r.stderr).not.toContain('not kept');
+      const poses = parsePose3d(readFileSync(out, 'utf8'));
+      if (!poses.ok) throw new Error(poses.error);
+      expect(Math.max(...poses.value.frames.map((f) => f.residualPx)), name).toBeLessThan(0.5);
+    }
   });
 
   it('meets two pins in one frame together: both wrists pinned at their true places', async () => {

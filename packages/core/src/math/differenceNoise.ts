@@ -1,16 +1,19 @@
 import { selectKth } from './selectKth.ts';
 
+/** Fewest third differences {@link differenceNoise} reads a noise level from. */
+export const MIN_DIFFERENCES = 5;
+
 /**
  * White-noise level of a sampled series, robustly, from its third differences: smooth motion
  * nearly vanishes in them at animation frame rates while white noise of standard deviation σ
  * grows to σ·sqrt(20). The median absolute third difference (×1.4826, the normal consistency
  * factor) ignores the few frames where the motion itself jerks. Only runs of four present samples
- * count; `null` when fewer than five such runs exist (too short to tell).
+ * count; `null` when fewer than {@link MIN_DIFFERENCES} such runs exist (too short to tell).
  */
 export function differenceNoise(series: ArrayLike<number>, present: ArrayLike<number>): number | null {
   const diffs = new Float64Array(Math.max(series.length - 3, 0));
   const count = thirdDifferences(series, present, diffs);
-  if (count < 5) return null;
+  if (count < MIN_DIFFERENCES) return null;
   // Selected, not sorted: the sort was most of the cost on long series.
   return (1.4826 * selectKth(diffs.subarray(0, count), count >> 1)) / Math.sqrt(20);
 }

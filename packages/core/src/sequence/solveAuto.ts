@@ -22,6 +22,7 @@ import { hingesBelow, priorJoints, priorSegment, type PosePrior } from './posePr
 import { refineSequence, SEQUENCE_REFINE_DEFAULTS, type SequenceRefineOptions } from './refineSequence.ts';
 import { drawnExactly, placeTrack, trackSegment, type SegmentTrack } from './segmentTrack.ts';
 import { drawnExtentsPx } from './drawnExtent.ts';
+import { MIN_DIFFERENCES } from '../math/differenceNoise.ts';
 
 /** Options for {@link solveAuto}; every field has a default in {@link AUTO_DEFAULTS}. */
 export interface AutoOptions {
@@ -411,6 +412,8 @@ function walkSequence(
   }
 
   const floor = lengthFloor(problem);
+  // Too few frames for a third difference's noise reading: the drawing's noise cannot be told.
+  const tooShortToTell = T < MIN_DIFFERENCES + 3;
   const solutions = frames.map((frame, t): FrameSolution => {
     const walked = positions[t];
     const pts = frame.pins ? pinnedSides(problem, walk.tree, { positions: walked, flips: poseFlips(problem, walked, frame.flips, baseline[t].pose.flips) }, frame) : walked;
@@ -432,11 +435,12 @@ function walkSequence(
     const offDrawing = fitRoot && (solution.residualPx > refitPx || !!frame.pins?.some((p, j) => p && !roots.includes(j)));
     if (solution.strained.length || walk.needsRefine(frame) || offDrawing || locksBroken(problem, pts) || flipsBroken(problem, frame, solution.pose.positions).length) {
       solution = refineFrame(problem, frame, solution, { proximal: offDrawing ? REFIT_PROXIMAL : 1e-2, neverWorse: false });
-      // On an exact drawing a refit that starts with a limb across from its flip (the walk's side,
-      // then a pin's pull) can only hold it in the picture plane: 14 px off where the asked side
-      // fits exactly. Not for pins alone: there the frame's own fits meet the drawing closer but
-      // the 3D worse (a walk, its ankle pinned every third frame: 16.1 mm, 12.6 without the pins).
-      if (solution.strained.length || (drawingExact && frame.flips && solution.residualPx > refitPx)) solution = fitAgain(problem, frame, baseline[t], solution);
+      // On an exact drawing, or one too short to tell, a refit that starts with a limb across from
+      // its flip (the walk's side, then a pin's pull) can only hold it in the picture plane: 14 px
+      // off where the asked side fits exactly (12 px in a two-frame drawing). Not for pins alone:
+      // there the frame's own fits meet the drawing closer but the 3D worse (a walk, its ankle
+      // pinned every third frame: 16.1 mm, 12.6 without the pins).
+      if (solution.strained.length || ((drawingExact || tooShortToTell) && frame.flips && solution.residualPx > refitPx)) solution = fitAgain(problem, frame, baseline[t], solution);
     }
     // Where every root is plane-locked, the frame fitted alone meets the drawing; a walk that,
     // refitted, still misses it by more took a limb's wrong side, one that leaves a limb it carries
