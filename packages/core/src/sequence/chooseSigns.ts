@@ -30,13 +30,6 @@ export interface SignContext {
   carried: CarriedLimb[][] | null;
   /** The drawing's targets by frame and joint. */
   targets: (PixelPoint | undefined)[][];
-  /**
-   * Per frame, what its own costs (priors, exemplars, rigid distances) count for: one over the
-   * length of the held run it is in ({@link holdWeights}), so that holding a drawing longer does
-   * not make the choice surer (thirty copies had read up to 100% sure where ten read 97%). Null: 1
-   * everywhere.
-   */
-  weights: Float64Array | null;
 }
 
 /** A limb below a track's child, with those it carries in turn ({@link carriedLimbs}). */
@@ -269,7 +262,7 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
     for (let q = 0; q < triples.length; q++) cost += tripleCosts[(k * triples.length + q) * 8 + comboPattern(triplePoints[q], combo)];
     return cost;
   };
-  /** Priors and exemplars for track j taking `sign` at frame k. */
+  /** Priors and (first frame) the rest pose's side, for track j taking `sign` at frame k. */
   const limbCost = (k: number, j: number, sign: 1 | -1) => {
     const track = tracks[j];
     const t = informative[k];
@@ -284,12 +277,9 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
     if (child && track.hingesBelow.length) cost += HINGE_LOOKAHEAD_WEIGHT * hingesBelowCost(problem, track, child, ctx.positions[t], ctx.targets[t]);
     const away = track.exemplarAway?.[t];
     if (away !== undefined && !Number.isNaN(away)) cost += (rough ? EXEMPLAR_WEIGHT : EXEMPLAR_TIE_WEIGHT) * (sign > 0 ? 1 - away : away);
+    if (k === 0) cost += restLean(track, ctx.rest, t, sign);
     return cost;
   };
-  /** What frame k's own costs count for (see {@link SignContext} `weights`). */
-  const weight = (k: number) => ctx.weights?.[informative[k]] ?? 1;
-  /** The first frame's inheritance from the rest pose, for track j taking `sign` at frame k: the thesis' start, not repeated by a hold. */
-  const lean = (k: number, j: number, sign: 1 | -1) => (k === 0 ? restLean(tracks[j], ctx.rest, informative[k], sign) : 0);
   const allows = (k: number, combo: number) => {
     const t = informative[k];
     for (let j = 0; j < n; j++) {
@@ -326,12 +316,12 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
     for (let bit = 0; bit < 2; bit++) {
       const combo = bit === 0 || mirror < 0 ? best : mirror;
       pick[2 * k + bit] = combo;
-      unary[2 * k + bit] = weight(k) * comboCost[combo];
+      unary[2 * k + bit] = comboCost[combo];
       for (let j = 0; j < n; j++) {
         const track = tracks[j];
         const sign = (combo >> j) & 1 ? -1 : 1;
         candidates[(2 * k + bit) * n + j] = (sign * track.half[informative[k]]) / track.accScale;
-        unary[2 * k + bit] += weight(k) * limbCost(k, j, sign) + lean(k, j, sign);
+        unary[2 * k + bit] += limbCost(k, j, sign);
       }
     }
   }
@@ -354,8 +344,8 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
         own[2 * k] = track.half[t] / track.accScale;
         own[2 * k + 1] = -own[2 * k];
         ownAllowed[k] = track.allowed[t];
-        ownUnary[2 * k] = weight(k) * (rigidCost(k, combos[k] & ~(1 << j)) + limbCost(k, j, 1)) + lean(k, j, 1);
-        ownUnary[2 * k + 1] = weight(k) * (rigidCost(k, combos[k] | (1 << j)) + limbCost(k, j, -1)) + lean(k, j, -1);
+        ownUnary[2 * k] = rigidCost(k, combos[k] & ~(1 << j)) + limbCost(k, j, 1);
+        ownUnary[2 * k + 1] = rigidCost(k, combos[k] | (1 << j)) + limbCost(k, j, -1);
       }
       const limb = viterbiSigns(own, 1, { allowed: ownAllowed, unary: ownUnary, times: informative, noise: depthNoise.filter((_, i) => i % n === j) });
       for (let k = 0; k < K; k++) {

@@ -796,24 +796,6 @@ describe('solveAuto (the sequence solve)', () => {
     expect(partial.frames.map((f) => f.pose.positions)).toEqual(full.frames.map((f) => f.pose.positions));
   });
 
-  it('is no surer of a drawing held for thirty frames than of the same drawing held for ten', () => {
-    const clip = listMocapClips().find((c) => c.file.includes('fairmotion'))!;
-    const truth = loadMocapTruth(clip, 30, 30);
-    const { camera } = benchmarkCameras(truth)[1];
-    const problem = makeProblem(truth.skeleton, camera);
-    const drawing = drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 3)[20];
-    const options = { fps: 30, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), exemplars: { exemplars: heldOutExemplars(truth.clip), joints: truth.mapping.bipedJoint } };
-    const sure = (frames: FrameInput[]) => new Map(solveAuto(problem, frames, options).diagnostics[0].flips.map((f) => [f.segment, f.confidence]));
-    const held = (frames: number) => sure(Array.from({ length: frames }, () => drawing));
-    const ten = held(10);
-    // One drawing's priors and exemplars make it sure of some limbs (a knee bends one way); the
-    // twenty more copies say nothing more.
-    expect([...ten.values()].filter((c) => c > 0.9).length).toBeGreaterThan(3);
-    for (const [segment, confidence] of held(30)) expect(confidence).toBeLessThanOrEqual(ten.get(segment)! + 1e-9);
-    // Nor one drawing alone: with no frames to difference, its own costs say how sure it is.
-    expect([...sure([drawing]).values()].filter((c) => c > 0.9).length).toBeGreaterThan(3);
-  });
-
   it("re-solves a flip with the last solve's exemplar match where the roots stayed, ending where a full solve does", () => {
     const clip = listMocapClips().find((c) => c.file.includes('fairmotion'))!;
     const truth = loadMocapTruth(clip, 30, 60);

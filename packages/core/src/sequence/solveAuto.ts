@@ -2,7 +2,7 @@ import type { WorldPoint } from '../math/vec3.ts';
 import type { RigidGroup } from '../skeleton/rigidGroups.ts';
 import type { JointId, SegmentId } from '../skeleton/skeleton.ts';
 import { flipsBroken, lengthFloor, locksBroken, poseFlips, residualPx, strainedSegments } from '../solve/frameDiagnostics.ts';
-import { findHolds, heldCopy, holdWeights, type Holds } from '../solve/holds.ts';
+import { findHolds, heldCopy, type Holds } from '../solve/holds.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { greedyFrame } from '../solve/greedyFrame.ts';
 import { refineFrame } from '../solve/refineFrame.ts';
@@ -323,7 +323,6 @@ function walkSequence(
   const priorsBySegment = new Map<SegmentId, PosePrior[]>();
   for (const prior of opts.priors) priorsBySegment.set(priorSegment(prior), [...(priorsBySegment.get(priorSegment(prior)) ?? []), prior]);
   const targets = frames.map((f) => f.targets);
-  const weights = holdWeights(findHolds(frames));
   // Whole-pose exemplars settle what a rough drawing leaves open; an exact one is its own better
   // judge, and they only break its ties (see chooseSigns).
   const hips = opts.exemplars?.joints.hips;
@@ -395,7 +394,7 @@ function walkSequence(
     const rigid = unit ? { anchors: unit.anchors, atRoot: walk.tree.parent[tracks[0].parent] < 0 } : null;
     const leader = followers.get(c);
     const { signs, margins } =
-      leader !== undefined ? followSigns(tracks[0], leader, positions) : chooseSigns(problem, tracks, { rest, positions, rigid, carried, targets, weights });
+      leader !== undefined ? followSigns(tracks[0], leader, positions) : chooseSigns(problem, tracks, { rest, positions, rigid, carried, targets });
     tracks.forEach((track, j) => {
       placeTrack(track, signs[j], positions);
       for (let t = 0; t < T; t++) {

@@ -52,13 +52,3 @@ export function findHolds(frames: FrameInput[]): Holds {
 export function heldCopy(solution: FrameSolution): FrameSolution {
   return { ...solution, pose: { ...solution.pose, positions: solution.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]) } };
 }
-
-/**
- * Per frame, one over the length of the held run it is in: what its own evidence counts for, a
- * drawing held for n frames being one drawing. Null where no drawing is held.
- */
-export function holdWeights({ keys, keyOf }: Holds): Float64Array | null {
-  const T = keyOf.length;
-  if (keys.length === T) return null;
-  return Float64Array.from(keyOf, (run) => 1 / ((run + 1 < keys.length ? keys[run + 1] : T) - keys[run]));
-}
