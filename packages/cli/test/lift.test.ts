@@ -31,6 +31,16 @@ const coreText = (text: string, mode?: LiftMode) => {
   if (!r.ok) throw new Error(r.error);
   return [...r.value.chunks].join('');
 };
+/** Lifts `fixtures/<name>.lift.json` with `args`, expecting exit 0: its path, standard error and the output's frames. */
+const liftFixture = async (name: string, args: string[] = []) => {
+  const input = fileURLToPath(new URL(`./fixtures/${name}.lift.json`, import.meta.url));
+  const out = outPath();
+  const r = await run(['lift', input, ...args, '-o', out]);
+  expect(r.code, `${name} ${args.join(' ')}`).toBe(0);
+  const poses = parsePose3d(readFileSync(out, 'utf8'));
+  if (!poses.ok) throw new Error(poses.error);
+  return { input, stderr: r.stderr, frames: poses.value.frames };
+};
 
 const spec = liftSpecInputText();
 const specFile = file(spec, 'spec.lift.json');
@@ -201,45 +211,30 @@ describe.concurrent('flipbook3d lift on good input', () => {
   it('solves a rest pose behind the camera in front of it, onto its drawing, without a warning (QA15 section 5)', async () => {
     // The QA's biped drawn exactly by a camera looking the other way from its rest pose, 5 m
     // behind it: every frame came out the image's diagonal (2203 px) off, exit 0, nothing said.
-    const input = fileURLToPath(new URL('./fixtures/rest-behind-camera.lift.json', import.meta.url));
-    const out = outPath();
-    const r = await run(['lift', input, '-o', out]);
-    expect(r.code).toBe(0);
-    expect(r.stderr).not.toContain('behind the camera');
-    const poses = parsePose3d(readFileSync(out, 'utf8'));
-    if (!poses.ok) throw new Error(poses.error);
-    expect(Math.max(...poses.value.frames.map((f) => f.residualPx))).toBeLessThan(0.01);
+    const { stderr, frames } = await liftFixture('rest-behind-camera');
+    expect(stderr).not.toContain('behind the camera');
+    expect(Math.max(...frames.map((f) => f.residualPx))).toBeLessThan(0.01);
   });
 
   it('notes a limb drawn too long throughout, solved as a proportion error at the figure\'s depth (QA15 section 3)', async () => {
     // The QA's biped drawn exactly, its left shin 21% too long in every frame, nothing pinned:
     // the figure came up to 0.5 m nearer the camera to let the shin reach, and nothing was said.
     // Measured: the hips within 3 cm of their depth (5.03 m) in every frame.
-    const input = fileURLToPath(new URL('./fixtures/shin-drawn-long.lift.json', import.meta.url));
-    const out = outPath();
-    const r = await run(['lift', input, '-o', out]);
-    expect(r.code).toBe(0);
-    expect(r.stderr).toContain('\nnote: 1 limb drawn longer than it is throughout, its drawing divided by the factor (a proportion error): "leftKnee>leftAnkle" ×1.40\n');
-    const poses = parsePose3d(readFileSync(out, 'utf8'));
-    if (!poses.ok) throw new Error(poses.error);
+    const { input, stderr, frames } = await liftFixture('shin-drawn-long');
+    expect(stderr).toContain('\nnote: 1 limb drawn longer than it is throughout, its drawing divided by the factor (a proportion error): "leftKnee>leftAnkle" ×1.40\n');
     const lift = JSON.parse(readFileSync(input, 'utf8'));
     const view = cameraFrame(lift.camera);
-    for (const f of poses.value.frames) expect(Math.abs(toCameraSpace(view, f.joints.hips)[2] - 5.03)).toBeLessThan(0.05);
+    for (const f of frames) expect(Math.abs(toCameraSpace(view, f.joints.hips)[2] - 5.03)).toBeLessThan(0.05);
   });
 
   it('fits an exact drawing whose plane-locked root is undrawn in some frames, as refine does or closer, and reads no limb as drawn too long (QA15 section 13)', async () => {
     // The QA's random tree: auto came out 6-14 px off in every frame (refine 1.07 px at worst),
     // with 4 limbs noted as drawn up to 1.74x too long and "no anchor for the part containing j2"
     // in the 6 frames that leave the locked j0 undrawn. Measured 0.07 px at worst.
-    const input = fileURLToPath(new URL('./fixtures/random-tree-locked-root.lift.json', import.meta.url));
     const worst = async (mode: string) => {
-      const out = outPath();
-      const r = await run(['lift', input, '--mode', mode, '-o', out]);
-      expect(r.code).toBe(0);
-      expect(r.stderr).not.toContain('no anchor');
-      const poses = parsePose3d(readFileSync(out, 'utf8'));
-      if (!poses.ok) throw new Error(poses.error);
-      return { px: Math.max(...poses.value.frames.map((f) => f.residualPx)), stderr: r.stderr };
+      const { stderr, frames } = await liftFixture('random-tree-locked-root', ['--mode', mode]);
+      expect(stderr).not.toContain('no anchor');
+      return { px: Math.max(...frames.map((f) => f.residualPx)), stderr };
     };
     const auto = await worst('auto');
     expect(auto.stderr).not.toContain('drawn longer');
@@ -252,15 +247,10 @@ describe.concurrent('flipbook3d lift on good input', () => {
     // its wrong sides (16 segments strained, nothing said); a triangle whose three flips no pose
     // can meet (sides 7-11 m long for 0.36 m).
     for (const name of ['ankles-pinned-leg-flipped', 'triangle-all-toward']) {
-      const input = fileURLToPath(new URL(`./fixtures/${name}.lift.json`, import.meta.url));
       for (const mode of ['refine', 'auto']) {
-        const out = outPath();
-        const r = await run(['lift', input, '--mode', mode, '-o', out]);
-        expect(r.code).toBe(0);
-        expect(r.stderr, `${name}, ${mode}`).toMatch(/explicit flips? not kept/);
-        const poses = parsePose3d(readFileSync(out, 'utf8'));
-        if (!poses.ok) throw new Error(poses.error);
-        for (const f of poses.value.frames) expect(f.strained, `${name}, ${mode}`).toEqual([]);
+        const { stderr, frames } = await liftFixture(name, ['--mode', mode]);
+        expect(stderr, `${name}, ${mode}`).toMatch(/explicit flips? not kept/);
+        for (const f of frames) expect(f.strained, `${name}, ${mode}`).toEqual([]);
       }
     }
   });
@@ -285,12 +275,8 @@ describe.concurrent('flipbook3d lift on good input', () => {
   it('keeps every length in auto with a pin metres from where the drawing puts the figure, as refine does', async () => {
     // QA16's exact biped, root free, the right wrist pinned 3 m to the side in frame 1: the refit
     // from the walk's pose did not travel that far and came back with all 18 lengths bent.
-    const input = fileURLToPath(new URL('./fixtures/wrist-pinned-far.lift.json', import.meta.url));
-    const out = outPath();
-    expect((await run(['lift', input, '-o', out])).code).toBe(0);
-    const poses = parsePose3d(readFileSync(out, 'utf8'));
-    if (!poses.ok) throw new Error(poses.error);
-    for (const f of poses.value.frames) expect(f.strained).toEqual([]);
+    const { frames } = await liftFixture('wrist-pinned-far');
+    for (const f of frames) expect(f.strained).toEqual([]);
   });
 
   it('meets a pin and the flips given on its path on an exact drawing, the limbs on the asked sides, not held in the picture plane', async () => {
@@ -299,26 +285,17 @@ describe.concurrent('flipbook3d lift on good input', () => {
     // the arm in the picture plane, 14.0 and 11.9 px off there, where refine fits both exactly.
     // The same in two frames, too few to read the drawing as exact: 12 px off. Measured 0.00.
     for (const name of ['wrist-pinned-wrong-flips', 'wrist-pinned-wrong-flips-two-frames']) {
-      const input = fileURLToPath(new URL(`./fixtures/${name}.lift.json`, import.meta.url));
-      const out = outPath();
-      const r = await run(['lift', input, '-o', out]);
-      expect(r.code).toBe(0);
-      expect(r.stderr).not.toContain('not kept');
-      const poses = parsePose3d(readFileSync(out, 'utf8'));
-      if (!poses.ok) throw new Error(poses.error);
-      expect(Math.max(...poses.value.frames.map((f) => f.residualPx)), name).toBeLessThan(0.5);
+      const { stderr, frames } = await liftFixture(name);
+      expect(stderr).not.toContain('not kept');
+      expect(Math.max(...frames.map((f) => f.residualPx)), name).toBeLessThan(0.5);
     }
   });
 
   it('meets two pins in one frame together: both wrists pinned at their true places', async () => {
     // QA16's exact biped, root free, both wrists pinned in frame 6: the second pin's side choice
     // undid the first's, 15.8 px off there (either pin alone: 0.01-0.2 px). Measured 1.35 px.
-    const input = fileURLToPath(new URL('./fixtures/both-wrists-pinned.lift.json', import.meta.url));
-    const out = outPath();
-    expect((await run(['lift', input, '-o', out])).code).toBe(0);
-    const poses = parsePose3d(readFileSync(out, 'utf8'));
-    if (!poses.ok) throw new Error(poses.error);
-    expect(Math.max(...poses.value.frames.map((f) => f.residualPx))).toBeLessThan(2);
+    const { frames } = await liftFixture('both-wrists-pinned');
+    expect(Math.max(...frames.map((f) => f.residualPx))).toBeLessThan(2);
   });
 
   it('writes the flips to check with --flips-to-check, as the core lists them, and refuses it in the frame modes', async () => {
