@@ -1,4 +1,5 @@
 import type { WorldPoint } from '../math/vec3.ts';
+import { drawingRate } from '../solve/holds.ts';
 import type { FrameInput } from '../solve/problem.ts';
 import type { SkeletonView } from './documentSkeleton.ts';
 import type { ProjectDocument } from './schema.ts';
@@ -49,8 +50,7 @@ export function documentSequence(doc: ProjectDocument, view: SkeletonView, from 
   // Screen frame each drawing starts at.
   const start: number[] = [];
   for (let i = 0, at = 0; i < doc.frames.length; at += doc.frames[i].hold, i++) start.push(at);
-  const span = indices.length > 1 ? start[indices[indices.length - 1]] - start[indices[0]] : 0;
-  return { indices, frames, fps: span > 0 ? (doc.scene.fps * (indices.length - 1)) / span : doc.scene.fps };
+  return { indices, frames, fps: drawingRate(doc.scene.fps, indices.map((i) => start[i])) };
 }
 
 /**

@@ -772,7 +772,22 @@ describe('solveAuto (the sequence solve)', () => {
     for (const d of auto.diagnostics) for (const f of d.flips) expect(f.confidence).toBeGreaterThanOrEqual(0), expect(f.confidence).toBeLessThanOrEqual(1);
   });
 
-  it('holds a held drawing: a real clip\'s noisy drawing repeated for six frames comes out as one pose, and the frames around it as if it were drawn six times', () => {
+  it('solves a drawing on twos as its drawings at half the rate: an exact one fits every frame', () => {
+    const clip = listMocapClips().find((c) => c.file.includes('fairmotion'))!;
+    const moving = loadMocapTruth(clip, 30, 60);
+    const { camera } = benchmarkCameras(moving)[2];
+    const problem = makeProblem(moving.skeleton, camera);
+    const drawn = drawMocap(moving, camera, { kind: 'exact' }, 11);
+    const frames = drawn.map((_, t) => drawn[t - (t % 2)]);
+    const truth = { ...moving, frames: moving.frames.map((_, t) => moving.frames[t - (t % 2)]) };
+    const auto = solveAuto(problem, frames, { fps: 30, priors: bipedPriors(moving.skeleton, moving.mapping.bipedJoint) });
+    expect(auto.drawings).toEqual(frames.flatMap((_, t) => (t % 2 ? [] : [t])));
+    // Solved frame by frame as shown, the hold's staircase read as noise: 30.6 mm and 3.8 px off.
+    expect(mpjpe(truth, auto.frames.map((f) => f.pose.positions))).toBeLessThan(1e-3);
+    for (const f of auto.frames) expect(f.residualPx).toBeLessThan(0.01);
+  });
+
+  it('gives every frame of a held drawing its pose, and a re-solve after a flip ends where a full solve does', () => {
     const clip = listMocapClips().find((c) => c.file.includes('fairmotion'))!;
     const truth = loadMocapTruth(clip, 30, 60);
     const { camera } = benchmarkCameras(truth)[2];
@@ -783,17 +798,13 @@ describe('solveAuto (the sequence solve)', () => {
     const auto = solveAuto(problem, frames, options);
     for (let t = 21; t < 26; t++) expect(auto.frames[t].pose.positions).toEqual(auto.frames[20].pose.positions);
     expect(auto.diagnostics[25]).toEqual(auto.diagnostics[20]);
-    // The copies drawn a thousandth of a pixel apart are no hold: the frames outside it come out
-    // the same (solving the hold once, as one drawing, had squeezed the time around it).
-    const apart = frames.map((f, t) => (t > 20 && t < 26 ? { ...f, targets: f.targets.map((p) => p && ([p[0] + 1e-3 * (t - 20), p[1]] as PixelPoint)) } : f));
-    const unheld = solveAuto(problem, apart, options);
-    let worst = 0;
-    auto.frames.forEach((f, t) => (t < 20 || t >= 26) && f.pose.positions.forEach((p, j) => (worst = Math.max(worst, distance(p, unheld.frames[t].pose.positions[j])))));
-    expect(worst).toBeLessThan(1e-3);
-    // A flip re-solved from the last result ends where a full solve does.
     const thigh = truth.skeleton.segments.findIndex((s) => s.b === truth.mapping.bipedJoint.leftKnee);
     const { full, partial } = flipAndResolve(problem, frames, options, thigh, 40, auto);
     expect(partial.frames.map((f) => f.pose.positions)).toEqual(full.frames.map((f) => f.pose.positions));
+    // A flip in the hold ends it there: other drawings, so the earlier result is not reused.
+    const split = flipAndResolve(problem, frames, options, thigh, 23, auto);
+    expect(split.full.drawings).not.toEqual(auto.drawings);
+    expect(split.partial.frames.map((f) => f.pose.positions)).toEqual(split.full.frames.map((f) => f.pose.positions));
   });
 
   it("re-solves a flip with the last solve's exemplar match where the roots stayed, ending where a full solve does", () => {

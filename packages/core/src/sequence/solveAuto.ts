@@ -2,7 +2,7 @@ import type { WorldPoint } from '../math/vec3.ts';
 import type { RigidGroup } from '../skeleton/rigidGroups.ts';
 import type { JointId, SegmentId } from '../skeleton/skeleton.ts';
 import { flipsBroken, lengthFloor, locksBroken, poseFlips, residualPx, strainedSegments } from '../solve/frameDiagnostics.ts';
-import { findHolds, heldCopy, type Holds } from '../solve/holds.ts';
+import { drawingRate, findHolds, heldCopy, type Holds } from '../solve/holds.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { greedyFrame } from '../solve/greedyFrame.ts';
 import { refineFrame } from '../solve/refineFrame.ts';
@@ -26,7 +26,11 @@ import { MIN_DIFFERENCES } from '../math/differenceNoise.ts';
 
 /** Options for {@link solveAuto}; every field has a default in {@link AUTO_DEFAULTS}. */
 export interface AutoOptions {
-  /** Frames per second of the drawings: sets how fast a limb may plausibly swing between frames. */
+  /**
+   * Frames per second of the frames given: sets how fast a limb may plausibly swing between
+   * them. A drawing held over several frames is solved once, at the rate the drawings come (see
+   * `drawingRate`; a flipbook on twos at 24 fps is 12 drawings a second).
+   */
   fps: number;
   /**
    * Plausible angular acceleration of a limb, rad/s². Together with `fps` it is the smoothness
@@ -46,7 +50,8 @@ export interface AutoOptions {
    * An earlier result for the same drawings and the segments whose constraints changed since (an
    * animator's flip or pin): only those segments and what hangs off them are solved again, the
    * rest is taken from `result` (and its exemplar match, where the roots stayed) — what makes a
-   * flip in the app re-solve at once. Ignored where a
+   * flip in the app re-solve at once. Ignored where the holds differ (a flip given to one frame of
+   * a hold ends the hold there: other drawings to solve), and where a
    * part's root is free (neither pinned nor plane-locked in every frame), or plane-locked but
    * undrawn in some frame, on an exact drawing: its start fits each frame with the animator's
    * flips, so everything is solved again.
@@ -132,6 +137,11 @@ export interface AutoResult {
   unrefined?: FrameSolution[];
   /** With `exemplars`: the drawing's match, which a `reuse` of this result takes as it is. */
   exemplarMatch?: ExemplarMatch;
+  /**
+   * The frames solved, one per held run ({@link findHolds}: its first); every other frame has its
+   * run's pose. A `reuse` of this result needs the same, or everything is solved again.
+   */
+  drawings?: number[];
 }
 
 /**
@@ -153,12 +163,18 @@ export interface AutoResult {
  * Frames with cycles, locks or extra pins are then finished by a refine that starts from the
  * result and keeps close to it. The limbs a hinge hangs from are then checked against their mirror
  * image over the whole sequence ({@link preferPlausibleMirrors}), and the result refined over the
- * sequence ({@link refineSequence}) unless that is turned off.
+ * sequence ({@link refineSequence}) unless that is turned off. A drawing held over several frames
+ * is one drawing ({@link heldPoses}).
  */
 export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: Partial<AutoOptions> = {}): AutoResult {
   const opts = { ...AUTO_DEFAULTS, ...options };
   checkNumbers(opts);
-  return heldPoses(opts.drawingScale ? solveWithDrawingScale(problem, frames, opts) : solveDrawings(problem, frames, opts), findHolds(frames));
+  const holds = findHolds(frames);
+  const drawings = holds.keys.map((t) => frames[t]);
+  const earlier = opts.reuse?.result.drawings;
+  const reuse = earlier?.length === holds.keys.length && holds.keys.every((t, k) => earlier[k] === t) ? { ...opts.reuse!, result: atDrawings(opts.reuse!.result) } : null;
+  const keyed = { ...opts, fps: drawingRate(opts.fps, holds.keys), reuse };
+  return heldPoses(keyed.drawingScale ? solveWithDrawingScale(problem, drawings, keyed) : solveDrawings(problem, drawings, keyed), holds);
 }
 
 /**
@@ -262,21 +278,29 @@ function asDrawn(problem: SolveProblem, frames: FrameInput[], result: AutoResult
 }
 
 /**
- * `result` with every frame of a held run ({@link findHolds}) given the pose and diagnostics of
- * the run's first frame: a drawing held is a pose held. The run is solved as drawn, frame by
- * frame in time, and the smoothing across it pulled each copy its own way (the sign choice could
- * even flip a limb within it). Solving each run once, as one drawing, squeezed the time around it
- * instead and cost the frames that are not held: a walk with four held runs in 69 frames came out
- * 0.22 m off there against 0.09. `unrefined` stays as solved, so a re-solve reusing the result
- * ends where a whole solve does.
+ * `result`, solved for the drawings of `holds` (one per held run, see {@link findHolds}), for
+ * every frame: each frame of a run gets the pose and diagnostics of the run's drawing. A drawing
+ * held is a pose held, and the drawings are solved at the rate they come (a flipbook on twos at 24
+ * fps is 12 drawings a second), as the app solves a project's. Solving the sequence as shown, frame
+ * by frame, read a hold's staircase as jerky motion or noise: mocap clips drawn on twos came out
+ * 65 mm off at 5% noise (median) against 47 solved so, and exact ones 12.4 mm against 1.7.
  */
 function heldPoses(result: AutoResult, { keys, keyOf }: Holds): AutoResult {
-  if (keys.length === result.frames.length) return result;
+  if (keys.length === keyOf.length) return { ...result, drawings: keys };
+  const spread = <T>(perDrawing: T[], copy: (x: T) => T) => Array.from(keyOf, (k) => copy(perDrawing[k]));
   return {
     ...result,
-    frames: Array.from(keyOf, (k) => heldCopy(result.frames[keys[k]])),
-    diagnostics: Array.from(keyOf, (k) => result.diagnostics[keys[k]]),
+    frames: spread(result.frames, heldCopy),
+    diagnostics: spread(result.diagnostics, (d) => d),
+    ...(result.unrefined ? { unrefined: spread(result.unrefined, heldCopy) } : {}),
+    drawings: keys,
   };
+}
+
+/** A {@link heldPoses} result back at its drawings, as their solve gave it (for a `reuse`). */
+function atDrawings(result: AutoResult): AutoResult {
+  const at = <T>(perFrame: T[]) => result.drawings!.map((t) => perFrame[t]);
+  return { ...result, frames: at(result.frames), diagnostics: at(result.diagnostics), ...(result.unrefined ? { unrefined: at(result.unrefined) } : {}) };
 }
 
 /**

@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { listMocapClips } from '../../test-support/mocapClips.ts';
 import { benchmarkCameras, drawMocap, loadMocapTruth } from '../../test-support/mocapDrawings.ts';
-import { findHolds, repeatsFrame } from './holds.ts';
+import { drawingRate, findHolds, repeatsFrame } from './holds.ts';
 import { makeProblem, type FrameInput } from './problem.ts';
 import { solveFrames } from './solveSequence.ts';
 
@@ -37,5 +37,13 @@ describe('held drawings', () => {
       solveFrames(makeProblem(truth.skeleton, camera), frames, mode, (s) => poses.push(s.pose.positions));
       for (let t = 2; t < frames.length; t++) expect(poses[t]).toEqual(poses[1]);
     }
+  });
+
+  it('times drawings at the rate they come: twos at 24 fps are 12 a second, ones keep the rate to the last digit', () => {
+    expect(drawingRate(24, [0, 2, 4, 6])).toBe(12);
+    expect(drawingRate(24, [0, 1, 3, 4])).toBe(18);
+    expect(drawingRate(29.97, Array.from({ length: 399 }, (_, t) => t))).toBe(29.97);
+    expect(drawingRate(24, [5])).toBe(24);
+    expect(drawingRate(24, [])).toBe(24);
   });
 });

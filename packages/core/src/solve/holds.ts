@@ -48,6 +48,17 @@ export function findHolds(frames: FrameInput[]): Holds {
   return { keys, keyOf };
 }
 
+/**
+ * Drawings per second of drawings that start at the frames `starts` (in order) of a sequence shown
+ * at `fps`: the rate over the mean number of frames from one to the next. A flipbook on twos at
+ * 24 fps has 12. With fewer than two drawings, `fps`.
+ */
+export function drawingRate(fps: number, starts: readonly number[]): number {
+  const span = starts.length > 1 ? starts[starts.length - 1] - starts[0] : 0;
+  // Divided by the mean run, so that drawings on ones keep `fps` to the last digit.
+  return span > 0 ? fps / (span / (starts.length - 1)) : fps;
+}
+
 /** A copy of a solved frame for another frame of its hold, its own positions to change. */
 export function heldCopy(solution: FrameSolution): FrameSolution {
   return { ...solution, pose: { ...solution.pose, positions: solution.pose.positions.map((p): WorldPoint => [p[0], p[1], p[2]]) } };

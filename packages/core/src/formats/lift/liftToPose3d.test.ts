@@ -133,15 +133,15 @@ describe('liftToPose3d', () => {
       const r = liftToPose3d(text, { mode });
       expect(r.ok && r.value.flipsToCheck).toEqual([]);
     }
-    // The same drawings with frames 10–29 held at frame 10's: the hold's choices are listed once,
-    // at its first frame, with its last (each was listed in all 20 frames).
+    // The same drawings with frames 5–14 held at frame 5's: the hold's choices are listed once, at
+    // its first frame, with its last (each was listed in all 10 frames).
     const drawn = drawMocap(truth, camera, { kind: 'white', lengthSigma: 0.05, jitterPx: 2 }, 1);
-    const held = liftToPose3d(mocapLiftText(truth, drawn.map((f, t) => (t > 10 && t < 30 ? drawn[10] : f)), camera), { mode: 'auto' });
+    const held = liftToPose3d(mocapLiftText(truth, drawn.map((f, t) => (t > 5 && t < 15 ? drawn[5] : f)), camera), { mode: 'auto' });
     if (!held.ok) throw new Error(held.error);
-    const inHold = held.value.flipsToCheck.filter((c) => c.frame >= 10 && c.frame < 30);
+    const inHold = held.value.flipsToCheck.filter((c) => c.frame >= 5 && c.frame < 15);
     expect(inHold.length).toBeGreaterThan(0);
-    expect(inHold.every((c) => c.frame === 10 && c.heldThrough === 29)).toBe(true);
-    expect(held.value.flipsToCheck.filter((c) => c.frame < 10 || c.frame >= 30).every((c) => c.heldThrough === undefined)).toBe(true);
+    expect(inHold.every((c) => c.frame === 5 && c.heldThrough === 14)).toBe(true);
+    expect(held.value.flipsToCheck.filter((c) => c.frame < 5 || c.frame >= 15).every((c) => c.heldThrough === undefined)).toBe(true);
   });
 
   it('summarises, per joint, the frames where a part had no anchor', () => {
