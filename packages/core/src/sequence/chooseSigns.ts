@@ -30,6 +30,12 @@ export interface SignContext {
   carried: CarriedLimb[][] | null;
   /** The drawing's targets by frame and joint. */
   targets: (PixelPoint | undefined)[][];
+  /**
+   * When each frame comes, in frames at the solve's rate (0, 1, 2, ... for evenly spaced ones): a
+   * drawing held longer than the others leaves a longer time to the next, which the sign choice's
+   * differences span (see {@link viterbiSigns}).
+   */
+  times: Float64Array;
 }
 
 /** A limb below a track's child, with those it carries in turn ({@link carriedLimbs}). */
@@ -327,7 +333,8 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
   }
   // Like a rigid body, the body's frame is only read off drawings close to exact.
   const inFrame = n === 1 && tracks[0].bodyFrame && tracks[0].residual <= NEAR_EXACT_NOISE * tracks[0].length ? inBodyFrame(tracks[0], tracks[0].bodyFrame, candidates, depthNoise, informative, ctx.positions) : null;
-  const body = inFrame ? viterbiSigns(inFrame.candidates, 4, { allowed: allowedK, unary, times: informative, noise: inFrame.noise }) : viterbiSigns(candidates, n, { allowed: allowedK, unary, times: informative, noise: depthNoise });
+  const times = Float64Array.from(informative, (t) => ctx.times[t]);
+  const body = inFrame ? viterbiSigns(inFrame.candidates, 4, { allowed: allowedK, unary, times, noise: inFrame.noise }) : viterbiSigns(candidates, n, { allowed: allowedK, unary, times, noise: depthNoise });
   const combos = new Int32Array(K);
   for (let k = 0; k < K; k++) combos[k] = pick[2 * k + (body.signs[k] > 0 ? 0 : 1)];
   const margins = tracks.map(() => new Float64Array(T));
@@ -347,7 +354,7 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
         ownUnary[2 * k] = rigidCost(k, combos[k] & ~(1 << j)) + limbCost(k, j, 1);
         ownUnary[2 * k + 1] = rigidCost(k, combos[k] | (1 << j)) + limbCost(k, j, -1);
       }
-      const limb = viterbiSigns(own, 1, { allowed: ownAllowed, unary: ownUnary, times: informative, noise: depthNoise.filter((_, i) => i % n === j) });
+      const limb = viterbiSigns(own, 1, { allowed: ownAllowed, unary: ownUnary, times, noise: depthNoise.filter((_, i) => i % n === j) });
       for (let k = 0; k < K; k++) {
         combos[k] = limb.signs[k] > 0 ? combos[k] & ~(1 << j) : combos[k] | (1 << j);
         margins[j][informative[k]] = limb.margin[k];

@@ -787,6 +787,21 @@ describe('solveAuto (the sequence solve)', () => {
     for (const f of auto.frames) expect(f.residualPx).toBeLessThan(0.01);
   });
 
+  it('times each drawing: a jump drawn exactly on ones with four 8-frame holds comes out within 5 mm', () => {
+    const clip = listMocapClips().find((c) => c.file.includes('cmu_01_01_playground_forward_jumps.bvh'))!;
+    const moving = loadMocapTruth(clip, 24, 240);
+    const { camera } = benchmarkCameras(moving).find((c) => c.name === 'front')!;
+    const problem = makeProblem(moving.skeleton, camera);
+    const held = (t: number) => [40, 100, 160, 210].find((h) => t >= h && t < h + 8) ?? t;
+    const drawn = drawMocap(moving, camera, { kind: 'exact' }, 1);
+    const frames = drawn.map((_, t) => drawn[held(t)]);
+    const truth = { ...moving, frames: moving.frames.map((_, t) => moving.frames[held(t)]) };
+    const exemplars = { exemplars: heldOutExemplars(moving.clip), joints: moving.mapping.bipedJoint };
+    const auto = solveAuto(problem, frames, { fps: 24, priors: bipedPriors(moving.skeleton, moving.mapping.bipedJoint), rigidGroups: moving.mapping.rigidGroups, exemplars });
+    // Taken as evenly spaced drawings, the time around each hold was squeezed: 29 mm.
+    expect(mpjpe(truth, auto.frames.map((f) => f.pose.positions))).toBeLessThan(5e-3 * moving.mapping.figureHeight / 1.7);
+  });
+
   it('gives every frame of a held drawing its pose, and a re-solve after a flip ends where a full solve does', () => {
     const clip = listMocapClips().find((c) => c.file.includes('fairmotion'))!;
     const truth = loadMocapTruth(clip, 30, 60);

@@ -83,6 +83,14 @@ export interface AutoOptions {
   exemplars: ExemplarPrior | null;
 }
 
+/**
+ * {@link AutoOptions} as the solve of the drawings reads them, with when each drawing comes: its
+ * frame over the mean run ({@link drawingRate}), so evenly spaced drawings are 0, 1, 2, ...
+ */
+interface DrawingOptions extends AutoOptions {
+  times: Float64Array;
+}
+
 /** Defaults for {@link AutoOptions}. */
 export const AUTO_DEFAULTS: AutoOptions = {
   fps: 24,
@@ -173,7 +181,8 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
   const drawings = holds.keys.map((t) => frames[t]);
   const earlier = opts.reuse?.result.drawings;
   const reuse = earlier?.length === holds.keys.length && holds.keys.every((t, k) => earlier[k] === t) ? { ...opts.reuse!, result: atDrawings(opts.reuse!.result) } : null;
-  const keyed = { ...opts, fps: drawingRate(opts.fps, holds.keys), reuse };
+  const fps = drawingRate(opts.fps, holds.keys);
+  const keyed = { ...opts, fps, reuse, times: Float64Array.from(holds.keys, (t) => (t * fps) / opts.fps) };
   return heldPoses(keyed.drawingScale ? solveWithDrawingScale(problem, drawings, keyed) : solveDrawings(problem, drawings, keyed), holds);
 }
 
@@ -194,7 +203,7 @@ function checkNumbers(opts: AutoOptions): void {
 }
 
 /** {@link solveAuto} but for its holds. */
-function solveDrawings(problem: SolveProblem, frames: FrameInput[], opts: AutoOptions): AutoResult {
+function solveDrawings(problem: SolveProblem, frames: FrameInput[], opts: DrawingOptions): AutoResult {
   // The walk reports against the whole solve, whose last part is the refinement's.
   const report = opts.onProgress;
   const refining = opts.refineSequence ? refineUnits(frames.length) : 0;
@@ -311,7 +320,7 @@ function atDrawings(result: AutoResult): AutoResult {
 function walkSequence(
   problem: SolveProblem,
   frames: FrameInput[],
-  opts: AutoOptions,
+  opts: DrawingOptions,
   match: ExemplarMatch | null = null,
 ): { result: AutoResult; tree: SpanningTree; units: Map<JointId, RigidUnit>; affected: Uint8Array | null; match: ExemplarMatch | null } {
   const { skeleton, camera } = problem;
@@ -418,7 +427,7 @@ function walkSequence(
     const rigid = unit ? { anchors: unit.anchors, atRoot: walk.tree.parent[tracks[0].parent] < 0 } : null;
     const leader = followers.get(c);
     const { signs, margins } =
-      leader !== undefined ? followSigns(tracks[0], leader, positions) : chooseSigns(problem, tracks, { rest, positions, rigid, carried, targets });
+      leader !== undefined ? followSigns(tracks[0], leader, positions) : chooseSigns(problem, tracks, { rest, positions, rigid, carried, targets, times: opts.times });
     tracks.forEach((track, j) => {
       placeTrack(track, signs[j], positions);
       for (let t = 0; t < T; t++) {
@@ -591,7 +600,7 @@ function progressCounter(onProgress: ((done: number, total: number) => void) | n
  * pixels to lengths) and, where the estimate is applied, a second solve of the drawings with each
  * frame's scale divided out. Residuals are reported against the drawings as drawn.
  */
-function solveWithDrawingScale(problem: SolveProblem, frames: FrameInput[], opts: AutoOptions): AutoResult {
+function solveWithDrawingScale(problem: SolveProblem, frames: FrameInput[], opts: DrawingOptions): AutoResult {
   // The first solve only lends its depths, so it skips the refinement; a drawing found unscaled
   // gets it afterwards, exactly as without this stage.
   // Progress: the first solve (its walk, W units), then a second solve or the refinement, given
