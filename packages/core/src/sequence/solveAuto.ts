@@ -91,6 +91,12 @@ interface DrawingOptions extends AutoOptions {
   times: Float64Array;
 }
 
+/** What the solve of the drawings reads off them before the walk: its tree, and whether the drawing is exact ({@link drawnExactly}). */
+interface DrawingReading {
+  walk: ReturnType<typeof solveTree>;
+  exact: boolean;
+}
+
 /** Defaults for {@link AutoOptions}. */
 export const AUTO_DEFAULTS: AutoOptions = {
   fps: 24,
@@ -209,15 +215,18 @@ function solveDrawings(problem: SolveProblem, frames: FrameInput[], opts: Drawin
   const refining = opts.refineSequence ? refineUnits(frames.length) : 0;
   let walking = 0;
   const onWalk = report && ((done: number, total: number) => report(done, (walking = total) + refining));
-  const long = shortenedLongLimbs(problem, frames, opts.fps);
+  // Read once for the walk and its mirror checks: those change flips only, and shortening a limb
+  // changes neither the pins nor a limb's noise against its size.
+  const reading = { walk: solveTree(problem, frames), exact: drawnExactly(problem, frames, opts.fps) };
+  const long = shortenedLongLimbs(problem, frames, opts.fps, reading);
   const drawings = long?.frames ?? frames;
-  const { result, tree, units, affected, match } = walkSequence(problem, drawings, { ...opts, onProgress: onWalk });
+  const { result, tree, units, affected, match } = walkSequence(problem, drawings, { ...opts, onProgress: onWalk }, reading);
   const candidates = mirrorCandidates(opts.priors)
     .map((segment) => ({ segment, below: subtreesBelow(tree, problem.skeleton, [segment], units) }))
     // A re-solve checks again only the limbs whose load it changed.
     .filter(({ below }) => !affected || below.some((flag, j) => flag && affected[j]));
   // A mirror's re-solve keeps every root where it was, so the drawing's exemplars are the same.
-  const walked = preferPlausibleMirrors(problem, drawings, result, tree, opts.priors, candidates, (flipped, reuse) => walkSequence(problem, flipped, { ...opts, reuse, onProgress: null }, match).result);
+  const walked = preferPlausibleMirrors(problem, drawings, result, tree, opts.priors, candidates, (flipped, reuse) => walkSequence(problem, flipped, { ...opts, reuse, onProgress: null }, reading, match).result);
   let solved = walked;
   if (opts.refineSequence) {
     const onRefine = stageProgress(report, walking, refining, walking + refining);
@@ -234,12 +243,11 @@ function solveDrawings(problem: SolveProblem, frames: FrameInput[], opts: Drawin
  * reads its depth off a quantile of its limbs' sizes, which one long limb hardly moves, and its
  * proportion errors are found limb by limb ({@link trackSegment}); nor under an orthographic camera.
  */
-function shortenedLongLimbs(problem: SolveProblem, frames: FrameInput[], fps: number): { frames: FrameInput[]; errors: ProportionError[] } | null {
+function shortenedLongLimbs(problem: SolveProblem, frames: FrameInput[], fps: number, { walk: { tree }, exact }: DrawingReading): { frames: FrameInput[]; errors: ProportionError[] } | null {
   const { skeleton, topology } = problem;
-  const { tree } = solveTree(problem, frames);
   const free = scaleKnownParts(problem, tree.roots, frames).map((known) => 1 - known);
   // An orthographic camera shows no depth for a long limb to set.
-  if (problem.camera.camera.projection === 'orthographic' || !free.some((f) => f) || !drawnExactly(problem, frames, fps)) return null;
+  if (problem.camera.camera.projection === 'orthographic' || !free.some((f) => f) || !exact) return null;
   const errors = longLimbs(problem, frames, fps).filter(({ segment }) => free[topology.part[skeleton.segments[segment].a]]);
   return errors.length ? { frames: shortenLimbs(tree, skeleton, frames, errors), errors } : null;
 }
@@ -321,12 +329,11 @@ function walkSequence(
   problem: SolveProblem,
   frames: FrameInput[],
   opts: DrawingOptions,
+  { walk, exact: drawingExact }: DrawingReading,
   match: ExemplarMatch | null = null,
 ): { result: AutoResult; tree: SpanningTree; units: Map<JointId, RigidUnit>; affected: Uint8Array | null; match: ExemplarMatch | null } {
   const { skeleton, camera } = problem;
   const T = frames.length;
-  const walk = solveTree(problem, frames);
-  const drawingExact = drawnExactly(problem, frames, opts.fps);
   // The walk places every joint but the parts' roots, which stay where the start has them. A
   // root pinned or plane-locked throughout is placed by that. A free one starts at the depth the
   // first drawing's size says, not the rest pose's, and in the other frames moves with the
