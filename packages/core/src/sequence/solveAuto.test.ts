@@ -785,6 +785,10 @@ describe('solveAuto (the sequence solve)', () => {
     // Solved frame by frame as shown, the hold's staircase read as noise: 30.6 mm and 3.8 px off.
     expect(mpjpe(truth, auto.frames.map((f) => f.pose.positions))).toBeLessThan(1e-3);
     for (const f of auto.frames) expect(f.residualPx).toBeLessThan(0.01);
+    // The drawing-scale estimate is per frame too, each held frame its drawing's.
+    const scaled = solveAuto(problem, frames, { fps: 30, drawingScale: true });
+    expect(scaled.drawingScale!.scale.length).toBe(frames.length);
+    for (let t = 1; t < frames.length; t += 2) expect(scaled.drawingScale!.scale[t]).toBe(scaled.drawingScale!.scale[t - 1]);
   });
 
   it('times each drawing: a jump drawn exactly on ones with four 8-frame holds comes out within 5 mm', () => {

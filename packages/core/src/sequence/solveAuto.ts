@@ -310,6 +310,7 @@ function heldPoses(result: AutoResult, { keys, keyOf }: Holds): AutoResult {
     frames: spread(result.frames, heldCopy),
     diagnostics: spread(result.diagnostics, (d) => d),
     ...(result.unrefined ? { unrefined: spread(result.unrefined, heldCopy) } : {}),
+    ...(result.drawingScale ? { drawingScale: { ...result.drawingScale, scale: Float64Array.from(keyOf, (k) => result.drawingScale!.scale[k]) } } : {}),
     drawings: keys,
   };
 }
