@@ -293,9 +293,22 @@ describe.concurrent('flipbook3d lift on good input', () => {
 
   it('meets two pins in one frame together: both wrists pinned at their true places', async () => {
     // QA16's exact biped, root free, both wrists pinned in frame 6: the second pin's side choice
-    // undid the first's, 15.8 px off there (either pin alone: 0.01-0.2 px). Measured 1.35 px.
+    // undid the first's, 15.8 px off there (either pin alone: 0.01-0.2 px), then 1.35 px, the
+    // refit stuck near the walk's pose. Measured 0.0008 px there, 0.07 at worst elsewhere.
     const { frames } = await liftFixture('both-wrists-pinned');
-    expect(Math.max(...frames.map((f) => f.residualPx))).toBeLessThan(2);
+    expect(frames[6].residualPx).toBeLessThan(0.01);
+    expect(Math.max(...frames.map((f) => f.residualPx))).toBeLessThan(0.1);
+  });
+
+  it('meets one true pin on an exact drawing as refine does, where the walk put the figure far from it (QA16 section 5)', async () => {
+    // QA16's random trees drawn exactly, root free, one joint pinned at its true place in one
+    // frame: the walk put the root 0.2 m deeper than the pin says, and the refit from there stuck
+    // 12.94 and 6.88 px off (refine, and auto without the pin: 0.00). Measured 0 px; every other
+    // frame as it was.
+    for (const [name, pinned] of [['three-joints-pinned-once', 8], ['five-joints-pinned-first-frame', 0]] as const) {
+      const { frames } = await liftFixture(name);
+      expect(frames[pinned].residualPx, name).toBeLessThan(0.001);
+    }
   });
 
   it('writes the flips to check with --flips-to-check, as the core lists them, and refuses it in the frame modes', async () => {

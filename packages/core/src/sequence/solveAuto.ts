@@ -1,5 +1,6 @@
 import type { WorldPoint } from '../math/vec3.ts';
 import type { RigidGroup } from '../skeleton/rigidGroups.ts';
+import type { Pose } from '../skeleton/pose.ts';
 import type { JointId, SegmentId } from '../skeleton/skeleton.ts';
 import { flipsBroken, lengthFloor, locksBroken, poseFlips, residualPx, strainedSegments } from '../solve/frameDiagnostics.ts';
 import { drawingRate, findHolds, heldCopy, type Holds } from '../solve/holds.ts';
@@ -474,6 +475,7 @@ function walkSequence(
     const refitPx = REFIT_SHARE * smallestDrawn(problem, frame);
     const offDrawing = fitRoot && (solution.residualPx > refitPx || !!frame.pins?.some((p, j) => p && !roots.includes(j)));
     if (solution.strained.length || walk.needsRefine(frame) || offDrawing || locksBroken(problem, pts) || flipsBroken(problem, frame, solution.pose.positions).length) {
+      const sided = solution;
       solution = refineFrame(problem, frame, solution, { proximal: offDrawing ? REFIT_PROXIMAL : 1e-2, neverWorse: false });
       // On an exact drawing, or one too short to tell, a refit that starts with a limb across from
       // its flip (the walk's side, then a pin's pull) can only hold it in the picture plane: 14 px
@@ -481,6 +483,20 @@ function walkSequence(
       // there the frame's own fits meet the drawing closer but the 3D worse (a walk, its ankle
       // pinned every third frame: 16.1 mm, 12.6 without the pins).
       if (solution.strained.length || ((drawingExact || tooShortToTell) && frame.flips && solution.residualPx > refitPx)) solution = fitAgain(problem, frame, baseline[t], solution);
+      // A refit that misses the drawing by more than the walk's pose did was dragged off it by a
+      // pin the walk's figure is far from (its root 0.2 m deeper than the pin says, the depth read
+      // off the drawn size, or fitted where the drawing alone leaves it open), into a local minimum
+      // no pull towards the walk changes (12.9 px off at proximal 1e-2 and at 1e-8); pinnedSides,
+      // keeping the root where the walk put it, cannot bring the pin nearer. Such a frame is fitted
+      // again from a placement at its pins, as refine starts, on each of three sides, as each wins
+      // somewhere: those pinnedSides turned, the walk's own, the frame's own fit's (QA16's 60
+      // random trees, exact, true pins: a pinned frame over 1 px further off than refine's in 10
+      // runs, 3 now, 4-5 with one of them alone). Only there, unlike fitAgain: where the refit
+      // meets the drawing as the walk did, a fit of its own may meet it closer but the 3D worse.
+      if (solution.residualPx > sided.residualPx + refitPx && frame.pins?.some((p, j) => p && !roots.includes(j))) {
+        const walkedPose = { positions: walked, flips: poseFlips(problem, walked, frame.flips, baseline[t].pose.flips) };
+        solution = refitFromPins(problem, frame, [sided.pose, walkedPose, baseline[t].pose], solution);
+      }
     }
     // Where every root is plane-locked, the frame fitted alone meets the drawing; a walk that,
     // refitted, still misses it by more took a limb's wrong side, one that leaves a limb it carries
@@ -548,16 +564,29 @@ function stageProgress(onProgress: ((done: number, total: number) => void) | nul
  * camera) is more than a refit from the walk travels: it came back with every length bent.
  */
 function fitAgain(problem: SolveProblem, frame: FrameInput, start: FrameSolution, solution: FrameSolution): FrameSolution {
-  // The first start need not meet the pins, so it may not come back as it is (neverWorse); the
-  // second does: greedy places every pinned joint on its pin.
-  const starts: [FrameSolution, boolean][] = [[start, false], [greedyFrame(problem, { pose: start.pose, targets: [] }, frame), true]];
+  // The start need not meet the pins, so it may not come back as it is (neverWorse).
+  const again = refineFrame(problem, frame, start, { neverWorse: false });
+  return refitFromPins(problem, frame, [start.pose], fitsBetter(again, solution) ? again : solution);
+}
+
+/**
+ * `solution` or, closer to the drawing and keeping every length, `frame` fitted from a greedy
+ * placement at its pins and flips with the other limbs on the sides of one of `sides` (as refine
+ * starts it: every pinned joint on its pin, so the fit may come back as it is).
+ */
+function refitFromPins(problem: SolveProblem, frame: FrameInput, sides: Pose[], solution: FrameSolution): FrameSolution {
   let best = solution;
-  for (const [from, neverWorse] of starts) {
-    const again = refineFrame(problem, frame, from, { neverWorse });
-    if (!again.strained.length && (best.strained.length || again.residualPx < best.residualPx)) best = again;
-  }
+  sides.forEach((pose, i) => {
+    // The same sides place every drawn joint the same.
+    if (sides.slice(0, i).some((earlier) => earlier.flips.every((f, s) => f === pose.flips[s]))) return;
+    const again = refineFrame(problem, frame, greedyFrame(problem, { pose, targets: [] }, frame));
+    if (fitsBetter(again, best)) best = again;
+  });
   return best;
 }
+
+/** Whether `again` keeps every length and, where `best` does too, misses the drawing by less. */
+const fitsBetter = (again: FrameSolution, best: FrameSolution) => !again.strained.length && (best.strained.length > 0 || again.residualPx < best.residualPx);
 
 /**
  * How far (RMS pixels, as a share of the smallest figure's drawn size: {@link drawnExtentsPx}) a
