@@ -1,6 +1,6 @@
 import type { WorldPoint } from '../math/vec3.ts';
 import type { RigidGroup } from '../skeleton/rigidGroups.ts';
-import type { Pose } from '../skeleton/pose.ts';
+import type { Flip, Pose } from '../skeleton/pose.ts';
 import type { JointId, SegmentId } from '../skeleton/skeleton.ts';
 import { flipsBroken, lengthFloor, locksBroken, poseFlips, residualPx, strainedSegments } from '../solve/frameDiagnostics.ts';
 import { drawingRate, findHolds, heldCopy, type Holds } from '../solve/holds.ts';
@@ -483,19 +483,25 @@ function walkSequence(
       // there the frame's own fits meet the drawing closer but the 3D worse (a walk, its ankle
       // pinned every third frame: 16.1 mm, 12.6 without the pins).
       if (solution.strained.length || ((drawingExact || tooShortToTell) && frame.flips && solution.residualPx > refitPx)) solution = fitAgain(problem, frame, baseline[t], solution);
-      // A refit that misses the drawing by more than the walk's pose did was dragged off it by a
-      // pin the walk's figure is far from (its root 0.2 m deeper than the pin says, the depth read
-      // off the drawn size, or fitted where the drawing alone leaves it open), into a local minimum
-      // no pull towards the walk changes (12.9 px off at proximal 1e-2 and at 1e-8); pinnedSides,
-      // keeping the root where the walk put it, cannot bring the pin nearer. Such a frame is fitted
-      // again from a placement at its pins, as refine starts, on each of three sides, as each wins
-      // somewhere: those pinnedSides turned, the walk's own, the frame's own fit's (QA16's 60
-      // random trees, exact, true pins: a pinned frame over 1 px further off than refine's in 10
-      // runs, 3 now, 4-5 with one of them alone). Only there, unlike fitAgain: where the refit
-      // meets the drawing as the walk did, a fit of its own may meet it closer but the 3D worse.
+      // A refit that misses the drawing by more than the walk's pose did may have been dragged off
+      // it by a pin the walk's figure is far from (its root 0.2 m deeper than the pin says, the
+      // depth read off the drawn size, or fitted where the drawing alone leaves it open), into a
+      // local minimum no pull towards the walk changes (12.9 px off at proximal 1e-2 and at 1e-8);
+      // pinnedSides, keeping the root where the walk put it, cannot bring the pin nearer. Such a
+      // frame is fitted again from a placement at its pins, as refine starts, on each of three
+      // sides, as each wins somewhere: those pinnedSides turned, the walk's own, the frame's own
+      // fit's (QA16's 60 random trees, exact, true pins: a pinned frame over 1 px further off than
+      // refine's in 10 runs, 3 now, 4-5 with one of them alone). The fit is kept where it meets
+      // the drawing at least twice as close: a rough drawing's walk lies on every drawn ray, so
+      // any refit meeting a true pin misses it by the noise, and a closer fit merely fits the
+      // noise (random 8-joint trees, 2 px noise, true pins: with any closer fit kept 5 runs of 60
+      // came out over 10% further off, 23.6 → 111.6 mm at worst; none so). Each start has the
+      // limbs off the pins' paths on the walk's sides, which the pins say nothing of (an exact
+      // 8-joint tree: 1.8 → 17.8 mm from the frame's own sides below the pin, 0.24 px closer).
       if (solution.residualPx > sided.residualPx + refitPx && frame.pins?.some((p, j) => p && !roots.includes(j))) {
         const walkedPose = { positions: walked, flips: poseFlips(problem, walked, frame.flips, baseline[t].pose.flips) };
-        solution = refitFromPins(problem, frame, [sided.pose, walkedPose, baseline[t].pose], solution);
+        const again = refitFromPins(problem, frame, [sided.pose, walkedPose, baseline[t].pose], solution, offPinPaths(walk.tree, frame, sided.pose.flips));
+        if (again.residualPx < solution.residualPx / 2) solution = again;
       }
     }
     // Where every root is plane-locked, the frame fitted alone meets the drawing; a walk that,
@@ -571,18 +577,31 @@ function fitAgain(problem: SolveProblem, frame: FrameInput, start: FrameSolution
 
 /**
  * `solution` or, closer to the drawing and keeping every length, `frame` fitted from a greedy
- * placement at its pins and flips with the other limbs on the sides of one of `sides` (as refine
- * starts it: every pinned joint on its pin, so the fit may come back as it is).
+ * placement at its pins and flips with the other limbs on the sides of one of `starts` (as refine
+ * starts it: every pinned joint on its pin, so the fit may come back as it is), or of `kept`
+ * where that gives one.
  */
-function refitFromPins(problem: SolveProblem, frame: FrameInput, sides: Pose[], solution: FrameSolution): FrameSolution {
+function refitFromPins(problem: SolveProblem, frame: FrameInput, starts: Pose[], solution: FrameSolution, kept: readonly (Flip | undefined)[] = []): FrameSolution {
   let best = solution;
-  sides.forEach((pose, i) => {
+  const tried: Flip[][] = [];
+  for (const pose of starts) {
+    const flips = pose.flips.map((f, s) => kept[s] ?? f);
     // The same sides place every drawn joint the same.
-    if (sides.slice(0, i).some((earlier) => earlier.flips.every((f, s) => f === pose.flips[s]))) return;
-    const again = refineFrame(problem, frame, greedyFrame(problem, { pose, targets: [] }, frame));
+    if (tried.some((earlier) => earlier.every((f, s) => f === flips[s]))) continue;
+    tried.push(flips);
+    const again = refineFrame(problem, frame, greedyFrame(problem, { pose: { positions: pose.positions, flips }, targets: [] }, frame));
     if (fitsBetter(again, best)) best = again;
-  });
+  }
   return best;
+}
+
+/** `sides`, but for the limbs on `tree`'s paths from the roots to `frame`'s pins, which those decide (undefined). */
+function offPinPaths(tree: SpanningTree, frame: FrameInput, sides: readonly Flip[]): (Flip | undefined)[] {
+  const kept: (Flip | undefined)[] = [...sides];
+  frame.pins?.forEach((pin, j) => {
+    for (let k = j; pin && tree.parent[k] >= 0; k = tree.parent[k]) kept[tree.parentSegment[k]] = undefined;
+  });
+  return kept;
 }
 
 /** Whether `again` keeps every length and, where `best` does too, misses the drawing by less. */
