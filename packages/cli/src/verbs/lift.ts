@@ -59,9 +59,9 @@ Options:
                          writes)
   -h, --help             show this help
 
-Warnings (a part with no anchor, joints that end behind the camera), progress and, in auto, the
-limbs drawn too long throughout (proportion errors) and a one-line count of the flips to check
-with the three riskiest go to standard error.
+Warnings (a part with no anchor, joints that end behind the camera), progress, in auto and
+refine the limbs drawn too long throughout (proportion errors), and in auto a one-line count of
+the flips to check with the three riskiest go to standard error.
 Exit status: 0 done; 2 bad input or usage, with a message naming the field (no output is
 written); 1 an output could not be written (a directory or a missing folder is found before
 solving, and then none is written), or an internal error.

@@ -8,6 +8,7 @@ import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe } from '../../test-s
 import { bipedPriors } from './posePriors.ts';
 import { longLimbs, shortenLimbs } from './longLimbs.ts';
 import { solveAuto } from './solveAuto.ts';
+import { solveSequence } from './solveSequence.ts';
 
 const truth = loadMocapTruth(listMocapClips().find((c) => c.file.endsWith('cmu_02_01_walk_cc.bvh'))!, 30, 150);
 const { hips, leftKnee, leftAnkle } = truth.mapping.bipedJoint as Record<string, number>;
@@ -75,5 +76,26 @@ describe('solveAuto with a free root and a limb drawn too long', () => {
       // And the rest is no proportion error (the walk's fit reads some limbs 4% long drawn right too).
       expect(Math.max(...solved.proportionErrors.filter((e) => e.segment !== shin).map((e) => e.factor))).toBeLessThan(1.05);
     }
+  });
+});
+
+describe('refine with a free root and a limb drawn too long', () => {
+  it('keeps the figure at its depth, in front of the camera, and reports the limb: the walk drawn exactly, its left shin 4x too long and given toward / away in turn', () => {
+    // Each frame's fit came nearer the lens to let the long shin reach, and holding its flips
+    // sped that up: over 30 frames the hips came 3.19 m nearer than they are (MPJPE 1.11 m; QA's
+    // biped, on the lens with its toe behind the camera). Measured: the hips 0.059 m off, MPJPE
+    // 0.043 m, the nearest joint 5.61 m in front, 68.9 px off at most (the shin's excess).
+    const { problem, frames } = walk('side');
+    const T = 30;
+    const drawn = longShin(frames.slice(0, T), 4).map((f, t): FrameInput => ({ ...f, flips: Object.assign([], { [shin]: t % 2 ? 'toward' : 'away' }) }));
+    const solved = solveSequence(problem, drawn, { mode: 'refine', fps: 30 });
+    const poses = solved.frames.map((f) => f.pose.positions);
+    const depth = (pts: readonly WorldPoint[], j: number) => toCameraSpace(problem.camera, pts[j])[2];
+    expect(Math.min(...poses.flatMap((pts) => pts.map((_, j) => depth(pts, j))))).toBeGreaterThan(5);
+    expect(Math.max(...poses.map((pts, t) => Math.abs(depth(pts, hips) - depth(truth.frames[t], hips))))).toBeLessThan(0.07);
+    expect(mpjpe({ ...truth, frames: truth.frames.slice(0, T) }, poses)).toBeLessThan(0.05);
+    expect(Math.max(...solved.frames.map((f) => f.residualPx))).toBeLessThan(70);
+    expect(solved.proportionErrors.map((e) => e.segment)).toEqual([shin]);
+    expect(solved.proportionErrors[0].factor).toBeGreaterThan(4);
   });
 });

@@ -98,6 +98,8 @@ interface DrawingReading {
   exact: boolean;
 }
 
+const readDrawing = (problem: SolveProblem, frames: FrameInput[], fps: number): DrawingReading => ({ walk: solveTree(problem, frames), exact: drawnExactly(problem, frames, fps) });
+
 /** Defaults for {@link AutoOptions}. */
 export const AUTO_DEFAULTS: AutoOptions = {
   fps: 24,
@@ -218,7 +220,7 @@ function solveDrawings(problem: SolveProblem, frames: FrameInput[], opts: Drawin
   const onWalk = report && ((done: number, total: number) => report(done, (walking = total) + refining));
   // Read once for the walk and its mirror checks: those change flips only, and shortening a limb
   // changes neither the pins nor a limb's noise against its size.
-  const reading = { walk: solveTree(problem, frames), exact: drawnExactly(problem, frames, opts.fps) };
+  const reading = readDrawing(problem, frames, opts.fps);
   const long = shortenedLongLimbs(problem, frames, opts.fps, reading);
   const drawings = long?.frames ?? frames;
   const { result, tree, units, affected, match } = walkSequence(problem, drawings, { ...opts, onProgress: onWalk }, reading);
@@ -243,8 +245,9 @@ function solveDrawings(problem: SolveProblem, frames: FrameInput[], opts: Drawin
  * those proportion errors. Null where there are none. Only there: a rough drawing's free root
  * reads its depth off a quantile of its limbs' sizes, which one long limb hardly moves, and its
  * proportion errors are found limb by limb ({@link trackSegment}); nor under an orthographic camera.
+ * The refine mode solves from it too (`solveSequence` in sequence/solveSequence.ts).
  */
-function shortenedLongLimbs(problem: SolveProblem, frames: FrameInput[], fps: number, { walk: { tree }, exact }: DrawingReading): { frames: FrameInput[]; errors: ProportionError[] } | null {
+export function shortenedLongLimbs(problem: SolveProblem, frames: FrameInput[], fps: number, { walk: { tree }, exact }: DrawingReading = readDrawing(problem, frames, fps)): { frames: FrameInput[]; errors: ProportionError[] } | null {
   const { skeleton, topology } = problem;
   const free = scaleKnownParts(problem, tree.roots, frames).map((known) => 1 - known);
   // An orthographic camera shows no depth for a long limb to set.

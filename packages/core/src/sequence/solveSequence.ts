@@ -1,10 +1,11 @@
 import type { RigidGroup } from '../skeleton/rigidGroups.ts';
+import { residualPx } from '../solve/frameDiagnostics.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { solveFrames, type FrameMode } from '../solve/solveSequence.ts';
 import { freeRootStart } from './freeRoot.ts';
 import { bipedKnowledge } from './bipedExemplars.ts';
 import { solveTree } from './solveTree.ts';
-import { solveAuto, type AutoFrameDiagnostics, type AutoOptions, type ProportionError } from './solveAuto.ts';
+import { AUTO_DEFAULTS, shortenedLongLimbs, solveAuto, type AutoFrameDiagnostics, type AutoOptions, type ProportionError } from './solveAuto.ts';
 
 /** The lift modes: `auto` is the sequence-level solve (automatic flips, stabilising). */
 export type LiftMode = FrameMode | 'auto';
@@ -19,7 +20,7 @@ export interface SolveSequenceOptions {
   drawingScale?: boolean;
   /** `auto` only: segments that move as one rigid body (see {@link AutoOptions}); a project from a capture stores them. */
   rigidGroups?: RigidGroup[];
-  /** `auto` only: the drawings' frame rate (see {@link AutoOptions}); a project knows it. */
+  /** `auto`, and `refine`'s check for limbs drawn too long: the drawings' frame rate (see {@link AutoOptions}); a project knows it. */
   fps?: number;
 }
 
@@ -27,7 +28,7 @@ export interface SolveSequenceOptions {
 export interface SequenceSolve {
   frames: FrameSolution[];
   diagnostics: AutoFrameDiagnostics[] | null;
-  /** `auto`: the limbs drawn long throughout and divided out (see `AutoResult`); empty in the other modes. */
+  /** `auto` and `refine`: the limbs drawn long throughout and divided out (see `AutoResult`); empty in `greedy`. */
   proportionErrors: ProportionError[];
 }
 
@@ -52,12 +53,19 @@ export function solveSequence(problem: SolveProblem, frames: FrameInput[], optio
   }
   const out: FrameSolution[] = [];
   const mode = options.mode;
+  // A limb drawn too long throughout, with the part's root free, set the depth of the whole figure
+  // in refine as it did in auto: each frame's fit came nearer the lens to let it reach, every other
+  // limb tipped out of the picture (QA's biped 5 m off, the shin drawn 4x, its flips alternating:
+  // the hips from 1.2 m to the lens in 30 frames, the toe behind the camera in five). Refine takes
+  // it as the proportion error auto does: solved shortened, reported against the drawing as drawn.
+  const long = mode === 'refine' && frames.length ? shortenedLongLimbs(problem, frames, options.fps ?? AUTO_DEFAULTS.fps) : null;
+  const drawings = long?.frames ?? frames;
   // Greedy is the thesis' conversion exactly, from the rest pose; refine starts a free part where
   // the first drawing's size puts it, as auto does.
-  const start = mode === 'refine' && frames.length ? freeRootStart(problem, frames[0], solveTree(problem, frames).tree.roots) : undefined;
-  solveFrames(problem, frames, mode, (s, i) => {
-    out.push(s);
+  const start = mode === 'refine' && frames.length ? freeRootStart(problem, drawings[0], solveTree(problem, drawings).tree.roots) : undefined;
+  solveFrames(problem, drawings, mode, (s, i) => {
+    out.push(long ? { ...s, residualPx: residualPx(problem.camera, s.pose.positions, frames[i].targets) } : s);
     if (options.onProgress && (i % 256 === 255 || i === frames.length - 1)) options.onProgress(i + 1, frames.length);
   }, start);
-  return { frames: out, diagnostics: null, proportionErrors: [] };
+  return { frames: out, diagnostics: null, proportionErrors: long?.errors ?? [] };
 }
