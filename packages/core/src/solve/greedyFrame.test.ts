@@ -137,4 +137,23 @@ describe('greedyFrame (the thesis InstantConversion)', () => {
       expect(Math.abs(l - seg.length), `segment ${s}`).toBeLessThan(1e-12);
     }
   });
+
+  it('never places a drawn joint behind a perspective camera where the other root is in front, in greedy or refine', () => {
+    // A limb reaching from 5 cm in front of the eye: its sphere holds the eye, so the near
+    // ("toward") root of its end's ray lies behind it. Before, that root was taken: the end the
+    // image's diagonal off, 1000 px RMS, in greedy and in refine, whose cost is flat behind the eye.
+    const stick = makeSkeleton({ joints: [{ name: 'a', rest: [0, 0, 0] }, { name: 'b', rest: [0, 0, -0.2] }], segments: [['a', 'b']] });
+    const lens: Camera = { projection: 'perspective', position: [0, 0, 0], target: [0, 0, -1], up: [0, 1, 0], fovY: 60, width: 1000, height: 1000 };
+    const problem = makeProblem(stick, lens);
+    const truth: WorldPoint[] = [[0, 0, -0.05], [0.1, 0, -0.05 - Math.sqrt(0.03)]];
+    const frame: FrameInput = { targets: project(problem, truth), pins: [truth[0], undefined], flips: ['toward'] };
+    const greedy = greedyFrame(problem, restFrame(problem), frame);
+    const refined = refineFrame(problem, frame, greedy);
+    for (const sol of [greedy, refined]) {
+      expectVecClose(sol.pose.positions[1], truth[1], 1e-12, 'b');
+      expect(sol.residualPx).toBeLessThan(1e-9);
+      // The flip asked cannot be kept in front of the eye: the pose says where the limb is.
+      expect(sol.pose.flips).toEqual(['away']);
+    }
+  });
 });

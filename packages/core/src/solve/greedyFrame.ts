@@ -1,4 +1,4 @@
-import { pixelRay, toCameraSpace, type Ray } from '../camera/camera.ts';
+import { pixelRay, projectPoint, toCameraSpace, type Ray } from '../camera/camera.ts';
 import { add, addScaled, dot, sub, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
 import { oppositeFlip, type Flip } from '../skeleton/pose.ts';
 import { projectOntoPlane, rayPlane } from '../skeleton/mirror.ts';
@@ -24,7 +24,8 @@ export interface GreedyDetail {
  *    plane; drawn joints that did not move in 2D keep their 3D position. A part with no anchor keeps
  *    the depth of its central joint from the previous frame (reported in `depthKeptAt`).
  * 2. Breadth-first from the anchors, each segment with one placed end places the other with
- *    {@link convertLine}, choosing the root by the frame's explicit flip or the inherited one.
+ *    {@link convertLine}, choosing the root by the frame's explicit flip or the inherited one
+ *    (the other root where that one is behind a perspective camera's eye and the other is not).
  *    An undrawn end is carried rigidly (its previous offset from the placed end).
  * 3. Segments whose ends were both placed independently keep what they got and are reported as strained.
  */
@@ -79,7 +80,15 @@ export function greedyFrame(problem: SolveProblem, previous: PreviousFrame, fram
         placedBy[s] = 'rigid';
         continue;
       }
-      const end = seg.a === j ? convertLine(positions[j], ray, seg.length, flips[s]) : reverseConvert(problem, positions[j], ray, seg.length, flips[s], tol);
+      const convert = (flip: Flip) => (seg.a === j ? convertLine(positions[j], ray, seg.length, flip) : reverseConvert(problem, positions[j], ray, seg.length, flip, tol));
+      let end = convert(flips[s]);
+      // A perspective ray is a half-line from the eye: a root behind the eye is no place the
+      // drawing shows, so where the other root is in front that one is taken, the flip not kept
+      // (a figure that a long shin pulled to the lens, its toe placed behind the camera: 505 px).
+      if (!projectPoint(camera, end.point)) {
+        const other = convert(oppositeFlip(flips[s]));
+        if (projectPoint(camera, other.point)) end = other;
+      }
       place(o, end.point);
       placedBy[s] = end.kind;
       rootGap[s] = end.rootGap;
