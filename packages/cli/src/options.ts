@@ -11,12 +11,16 @@ function text(values: Values, name: string): string | undefined {
 /** A number as a person writes one: digits, a point, an exponent. */
 const DECIMAL = /^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i;
 
-/** `--name` as a finite number in [min, max], or undefined when absent; anything else is a usage error naming the option. */
+/**
+ * `--name` as a finite number in [min, max], or undefined when absent; anything else is a usage
+ * error naming the option. Declare the option `number: true` (see `VerbOption`) so a negative
+ * value reaches this check.
+ */
 export function numberOption(values: Values, name: string, min: number, max: number, whole = false): number | undefined {
   const raw = text(values, name);
   if (raw === undefined) return undefined;
-  // Decimal only: Number() also reads "0x10", "0b1" and "Infinity", which no one means here.
-  const n = DECIMAL.test(raw.trim()) ? Number(raw) : NaN;
+  // Decimal only: Number() also reads "0x10", "0b1", "Infinity" and " 5", which no one means here.
+  const n = DECIMAL.test(raw) ? Number(raw) : NaN;
   if (!(Number.isFinite(n) && n >= min && n <= max && (!whole || Number.isInteger(n)))) {
     throw new CliError(`--${name}: expected ${whole ? 'a whole number' : 'a number'} from ${min} to ${max}, got ${JSON.stringify(raw)}`);
   }

@@ -68,9 +68,10 @@ export async function runCli(argv: string[], verbs: readonly Verb[] = VERBS): Pr
 }
 
 /**
- * `--name -5` as `--name=-5` for an option that takes a value: parseArgs refuses a value that
+ * `--name -5` as `--name=-5` for an option that takes a number: parseArgs refuses a value that
  * starts with a dash as ambiguous (it could be a forgotten argument followed by a flag), but no
- * flag looks like a number, so the verb's own check can say what the option expects.
+ * flag looks like a number, so the verb's own check can say what range the option expects. Only
+ * there: after `-o` a forgotten file name is likelier than a file named "-5".
  */
 function negativeNumbersAsValues(args: readonly string[], options: Verb['options']): string[] {
   const out: string[] = [];
@@ -79,7 +80,7 @@ function negativeNumbersAsValues(args: readonly string[], options: Verb['options
     out.push(arg);
     if (arg === '--') return [...out, ...args.slice(i + 1)];
     const name = arg.startsWith('--') ? arg.slice(2) : Object.keys(options).find((n) => arg === `-${options[n].short}`);
-    if (name === undefined || options[name]?.type !== 'string' || i + 1 === args.length) continue;
+    if (name === undefined || !options[name]?.number || i + 1 === args.length) continue;
     const value = args[++i];
     const negative = value.length > 1 && value.startsWith('-') && !Number.isNaN(Number(value));
     if (negative) out[out.length - 1] = `--${name}=${value}`;

@@ -7,6 +7,13 @@ export interface VerbArgs {
 }
 
 /**
+ * One option in `parseArgs` form. `number: true` marks one whose value is a number (read with
+ * `numberOption`): after it, `-5` is its value, where after any other a dash starts the next
+ * option (`-o -5` is a forgotten file name, not a file named "-5").
+ */
+export type VerbOption = NonNullable<ParseArgsConfig['options']>[string] & { number?: true };
+
+/**
  * One CLI verb: it parses its arguments, calls one core function and writes the result. The
  * dispatcher handles `--help`, unknown options and exit codes.
  */
@@ -16,8 +23,8 @@ export interface Verb {
   summary: string;
   /** The verb's full help text. */
   help: string;
-  /** Options besides `-h/--help`, in `parseArgs` form. */
-  options: NonNullable<ParseArgsConfig['options']>;
+  /** Options besides `-h/--help`, in `parseArgs` form, those that take a number marked so. */
+  options: Record<string, VerbOption>;
   run(args: VerbArgs): Promise<void>;
 }
 

@@ -428,9 +428,24 @@ describe.concurrent('flipbook3d lift on bad input', () => {
     ['a fractional frame limit', ['lift', 'x.json', '--max-frames', '2.5'], '--max-frames: expected a whole number from 1 to 1000000000, got "2.5"'],
     ['a frame limit in hexadecimal', ['lift', 'x.json', '--max-frames', '0x10'], '--max-frames: expected a whole number from 1 to 1000000000, got "0x10"'],
     ['a negative fractional frame limit after -o', ['lift', 'x.json', '-o', 'y.json', '--max-frames', '-1e-3'], '--max-frames: expected a whole number from 1 to 1000000000, got "-1e-3"'],
+    ['a frame limit with a space before it', ['lift', 'x.json', '--max-frames', ' 5'], '--max-frames: expected a whole number from 1 to 1000000000, got " 5"'],
   ];
   it.each(usage)('exits 2 on %s', async (_, args, message) => {
     expect(await run(args)).toEqual({ code: 2, stdout: '', stderr: `flipbook3d lift: ${message}\n` });
+  });
+
+  it('refuses a negative number after -o as a forgotten file name, writing no file named by it', async () => {
+    // Only the options that take a number read "-5" as their value: this wrote a file "-5".
+    const r = await run(['lift', specFile, '-o', '-5']);
+    const written = join(REPO, '-5');
+    const wrote = existsSync(written);
+    rmSync(written, { force: true });
+    expect(wrote).toBe(false);
+    expect(r).toEqual({
+      code: 2,
+      stdout: '',
+      stderr: "flipbook3d lift: Option '-o' argument is ambiguous.\nDid you forget to specify the option argument for '-o'?\nTo specify an option argument starting with a dash use '--output=-XYZ' or '-o-XYZ'. (see flipbook3d lift --help)\n",
+    });
   });
 
   it('refuses more frames than --max-frames, naming the count, the limit and the option, and takes exactly as many', async () => {

@@ -38,9 +38,9 @@ export const exportVerb: Verb = {
   options: {
     output: { type: 'string', short: 'o' },
     format: { type: 'string' },
-    fps: { type: 'string' },
+    fps: { type: 'string', number: true },
     names: { type: 'string' },
-    'unit-scale': { type: 'string' },
+    'unit-scale': { type: 'string', number: true },
     up: { type: 'string' },
   },
   async run({ positionals, values }) {

@@ -80,7 +80,7 @@ export const liftVerb: Verb = {
     'drawing-scale': { type: 'boolean' },
     'flips-to-check': { type: 'string' },
     project: { type: 'string' },
-    'max-frames': { type: 'string' },
+    'max-frames': { type: 'string', number: true },
   },
   async run({ positionals, values }) {
     if (positionals.length !== 1) {
