@@ -10,6 +10,11 @@ describe('sampleTrack', () => {
     expect(sampleTrack([makeKey(5, [1, 2, 3])], -10)).toEqual([1, 2, 3]);
   });
 
+  it('refuses a time that is not a finite number (NaN blended to [NaN])', () => {
+    expect(() => sampleTrack([makeKey(0, [1]), makeKey(5, [2])], NaN)).toThrow('keySpan: time must be a finite number, got NaN');
+    expect(sampleTrack([], NaN)).toBeNull();
+  });
+
   it('holds the first key before it and the last key after it', () => {
     const track = [makeKey(2, [1]), makeKey(4, [9])];
     expect(one(track, 0)).toBe(1);

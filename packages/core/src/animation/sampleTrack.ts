@@ -20,8 +20,9 @@ export function makeKey(time: number, value: number[], patch: Partial<Omit<Key, 
  * neighbour at the ends counts as the mirror image of the other, so two smooth keys alone give
  * a straight line.
  *
- * Assumes keys in strictly increasing time, all holding the same count of numbers (a validated
- * document's tracks are).
+ * Throws if `time` is not a finite number and the track has keys ({@link keySpan}). Assumes keys
+ * in strictly increasing time, all holding the same count of numbers (a validated document's
+ * tracks are).
  */
 export function sampleTrack(track: Track, time: number): number[] | null {
   if (track.length === 0) return null;

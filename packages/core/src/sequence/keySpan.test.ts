@@ -26,6 +26,12 @@ describe('keySpan (which keys surround a time)', () => {
     expect(() => keySpan([], 0)).toThrow("keySpan: no keys to find a time among (an empty list is the caller's to handle)");
   });
 
+  it('refuses a time that is not a finite number, naming it, with one key or many', () => {
+    for (const t of [NaN, Infinity, -Infinity]) {
+      for (const list of [keys(0, 5), keys(4)]) expect(() => keySpan(list, t)).toThrow(`keySpan: time must be a finite number, got ${t}`);
+    }
+  });
+
   it('hands over to the later of two keys sharing a time', () => {
     expect(keySpan(keys(0, 5, 5, 10), 5)).toEqual({ from: 2, fraction: 0 });
     expect(keySpan(keys(0, 5, 5, 10), 4)).toEqual({ from: 0, fraction: 0.8 });

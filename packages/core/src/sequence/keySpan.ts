@@ -15,12 +15,15 @@ export type KeySpan = { at: number } | { from: number; fraction: number };
  *
  * Throws on an empty list: there is no key to be at, and each caller means something of its own
  * by no keys (an empty track samples to null, a pose with no keys is refused), so it decides that
- * first. Assumes the keys sorted by time (validated tracks and solver keys are).
+ * first. Throws on a time that is not a finite number: NaN fell between the first two keys with
+ * a NaN fraction, which blended every value to NaN. Assumes the keys sorted by time (validated
+ * tracks and solver keys are).
  *
  * @example keySpan([{ time: 0 }, { time: 8 }, { time: 12 }], 10) // { from: 1, fraction: 0.5 }
  */
 export function keySpan(keys: readonly { time: number }[], time: number): KeySpan {
   if (keys.length === 0) throw new Error('keySpan: no keys to find a time among (an empty list is the caller\'s to handle)');
+  if (!Number.isFinite(time)) throw new Error(`keySpan: time must be a finite number, got ${time}`);
   const last = keys.length - 1;
   if (time < keys[0].time || last === 0) return { at: 0 };
   if (time >= keys[last].time) return { at: last };
