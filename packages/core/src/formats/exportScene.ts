@@ -5,6 +5,7 @@ import { BVH_WRITE_DEFAULTS, writeBvh } from './bvh/writeBvh.ts';
 import { sceneGltfObjects, type GltfPainter } from './gltf/sceneGltfObjects.ts';
 import { writeGlb, writeGltf } from './gltf/writeGltf.ts';
 import type { JointNaming } from './jointNames.ts';
+import { withDefaults } from '../options/withDefaults.ts';
 
 /** The file formats a scene exports to. */
 export const EXPORT_FORMATS = ['glb', 'gltf', 'bvh'] as const;
@@ -61,9 +62,7 @@ const MIME: Record<ExportFormat, string> = { glb: 'model/gltf-binary', gltf: 'mo
  * Fails with a sentence when the scene has nothing to export or an option is out of range.
  */
 export function exportScene(doc: ProjectDocument, options: Partial<ExportSceneOptions> = {}): SceneExportResult {
-  // An option given as undefined (a form field left empty) takes its default.
-  const given = Object.fromEntries(Object.entries(options).filter(([, v]) => v !== undefined)) as Partial<ExportSceneOptions>;
-  const o = { ...EXPORT_SCENE_DEFAULTS, ...given };
+  const o = withDefaults(EXPORT_SCENE_DEFAULTS, options);
   if (!EXPORT_FORMATS.includes(o.format)) return { ok: false, error: `format: expected ${EXPORT_FORMATS.join(', ')}, got ${JSON.stringify(o.format)}` };
   if (!(Number.isFinite(o.unitScale) && o.unitScale > 0)) return { ok: false, error: `unitScale: expected a positive number, got ${o.unitScale}` };
   if (!BVH_UP_AXES.includes(o.upAxis)) return { ok: false, error: `upAxis: expected ${BVH_UP_AXES.join(' or ')}, got ${JSON.stringify(o.upAxis)}` };

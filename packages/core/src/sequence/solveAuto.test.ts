@@ -154,7 +154,7 @@ describe('solveAuto (the sequence solve)', () => {
     for (let t = 10; t < 20; t += 2) expect(Math.abs(segmentDepth(problem.camera, auto[t].pose.positions[a], auto[t].pose.positions[b])), `frame ${t}`).toBeGreaterThan(0.1 * length);
   });
 
-  it('refuses a number it cannot use, naming the option: an fps or angular acceleration not positive and finite, a proportion tolerance below 0 or NaN', () => {
+  it('refuses a number it cannot use, naming the option: an fps or angular acceleration not positive and finite, a proportion tolerance below 0 or NaN, a string or null; undefined is the default', () => {
     const problem = makeProblem(arm, ortho);
     const frames = drawings(swing.slice(0, 5), ortho);
     for (const fps of [NaN, 0, -24, Infinity]) expect(() => solveAuto(problem, frames, { fps })).toThrow(`solveAuto: fps must be a positive finite number (frames a second), got ${fps}`);
@@ -163,6 +163,12 @@ describe('solveAuto (the sequence solve)', () => {
     // A script's string is said to be one.
     expect(() => solveAuto(problem, frames, { fps: '24' as unknown as number })).toThrow('solveAuto: fps must be a positive finite number (frames a second), got a string, "24"');
     expect(() => solveAuto(problem, frames, { proportionTolerance: '0.03' as unknown as number })).toThrow('got a string, "0.03"');
+    expect(() => solveAuto(problem, frames, { proportionTolerance: '0.1' as unknown as number })).toThrow('solveAuto: proportionTolerance must be a number of at least 0 (Infinity corrects no limb), got a string, "0.1"');
+    expect(() => solveAuto(problem, frames, { proportionTolerance: null as unknown as number })).toThrow('solveAuto: proportionTolerance must be a number of at least 0 (Infinity corrects no limb), got null');
+    expect(() => solveAuto(problem, frames, { fps: null as unknown as number })).toThrow('solveAuto: fps must be a positive finite number (frames a second), got null');
+    // An optional option passed through as undefined is not given: it takes the default.
+    const plain = solveAuto(problem, frames).frames;
+    expect(solveAuto(problem, frames, { fps: undefined, angularAcceleration: undefined, proportionTolerance: undefined, refineSequence: undefined, priors: undefined }).frames).toEqual(plain);
     for (const options of [{ fps: 0.5 }, { angularAcceleration: 1e-3 }, { proportionTolerance: 0 }, { proportionTolerance: Infinity }]) expect(solveAuto(problem, frames, options).frames).toHaveLength(5);
   });
 

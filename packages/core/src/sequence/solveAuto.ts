@@ -24,8 +24,9 @@ import { refineSequence, SEQUENCE_REFINE_DEFAULTS, type SequenceRefineOptions } 
 import { drawnExactly, placeTrack, trackSegment, type SegmentTrack } from './segmentTrack.ts';
 import { drawnExtentsPx } from './drawnExtent.ts';
 import { MIN_DIFFERENCES } from '../math/differenceNoise.ts';
+import { withDefaults } from '../options/withDefaults.ts';
 
-/** Options for {@link solveAuto}; every field has a default in {@link AUTO_DEFAULTS}. */
+/** Options for {@link solveAuto}; every field has a default in {@link AUTO_DEFAULTS}, which one given as undefined takes. */
 export interface AutoOptions {
   /**
    * Frames per second of the frames given: sets how fast a limb may plausibly swing between
@@ -184,7 +185,7 @@ export interface AutoResult {
  * is one drawing ({@link heldPoses}).
  */
 export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: Partial<AutoOptions> = {}): AutoResult {
-  const opts = { ...AUTO_DEFAULTS, ...options };
+  const opts = withDefaults(AUTO_DEFAULTS, options);
   checkNumbers(opts);
   const holds = findHolds(frames);
   const drawings = holds.keys.map((t) => frames[t]);
@@ -202,7 +203,7 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
  */
 function checkNumbers(opts: AutoOptions): void {
   // A script's "24" is no number: say it is a string, or the message reads as if 24 were refused.
-  const shown = (v: unknown) => (typeof v === 'number' ? String(v) : `a ${typeof v}, ${JSON.stringify(v)}`);
+  const shown = (v: unknown) => (typeof v === 'number' || v === null ? String(v) : `a ${typeof v}, ${JSON.stringify(v)}`);
   const positive = (name: 'fps' | 'angularAcceleration', unit: string) => {
     if (!(Number.isFinite(opts[name]) && opts[name] > 0)) throw new Error(`solveAuto: ${name} must be a positive finite number (${unit}), got ${shown(opts[name])}`);
   };

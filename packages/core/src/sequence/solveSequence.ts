@@ -42,13 +42,9 @@ export function solveSequence(problem: SolveProblem, frames: FrameInput[], optio
     const T = frames.length;
     // solveAuto counts passes over frames; scaled here to the frames this option promises.
     const onProgress = report ? (done: number, total: number) => report(total ? Math.floor((done * T) / total) : T, T) : null;
-    const stages = {
-      ...(options.refineSequence === undefined ? {} : { refineSequence: options.refineSequence }),
-      ...(options.drawingScale === undefined ? {} : { drawingScale: options.drawingScale }),
-      ...(options.rigidGroups === undefined ? {} : { rigidGroups: options.rigidGroups }),
-      ...(options.fps === undefined ? {} : { fps: options.fps }),
-    };
-    const { frames: solved, diagnostics, proportionErrors } = solveAuto(problem, frames, { ...bipedKnowledge(problem.skeleton), onProgress, ...stages });
+    // solveAuto takes its default for each of these left undefined.
+    const { refineSequence, drawingScale, rigidGroups, fps } = options;
+    const { frames: solved, diagnostics, proportionErrors } = solveAuto(problem, frames, { ...bipedKnowledge(problem.skeleton), onProgress, refineSequence, drawingScale, rigidGroups, fps });
     return { frames: solved, diagnostics, proportionErrors };
   }
   const out: FrameSolution[] = [];
