@@ -147,6 +147,22 @@ describe.concurrent('flipbook3d lift on good input', () => {
     expect(scaled.stderr).toContain('note: --drawing-scale: where nothing anchors a part, its drawn size is read as its depth, so no drawing scale is divided out there\n');
   });
 
+  it('does not count a frame where a pin on any joint of the part anchors it, in any mode', async () => {
+    // auto's walk starts from the root's pins alone, and warned of frames[2] too, whose pin on c
+    // holds the part there (QA16 13: a wrist pinned in every third frame, all 30 frames warned of).
+    const doc = {
+      format: 'flipbook3d.lift/1',
+      camera: { projection: 'orthographic', position: [0, 0, 10], target: [0, 0, 0], up: [0, 1, 0], viewHeight: 2, width: 200, height: 200 },
+      skeleton: { joints: [{ name: 'a', rest: [0, 0, 0] }, { name: 'b', rest: [0.5, 0, 0] }, { name: 'c', rest: [1, 0, 0] }], segments: [['a', 'b'], ['b', 'c']] },
+      frames: [0, 1, 2, 3].map((f) => ({ points: { a: [100 + f, 100], b: [140 + f, 100], c: [180 + f, 100] }, ...(f === 2 ? { pins: { c: [0.82, 0, 0] } } : {}) })),
+    };
+    const input = file(JSON.stringify(doc));
+    for (const mode of ['greedy', 'refine', 'auto']) {
+      const r = await run(['lift', input, '--mode', mode, '-o', outPath()]);
+      expect(r.stderr, mode).toContain('warning: no anchor for the part containing "b" in 2 frames (first frames[1]);');
+    }
+  });
+
   it('says so when the input has no frames, or draws no point in any: the output is written all the same', async () => {
     const doc = {
       format: 'flipbook3d.lift/1',

@@ -2,7 +2,7 @@ import type { WorldPoint } from '../math/vec3.ts';
 import type { RigidGroup } from '../skeleton/rigidGroups.ts';
 import type { Flip, Pose } from '../skeleton/pose.ts';
 import type { JointId, SegmentId } from '../skeleton/skeleton.ts';
-import { flipsBroken, lengthFloor, locksBroken, poseFlips, residualPx, strainedSegments } from '../solve/frameDiagnostics.ts';
+import { depthUnheld, flipsBroken, lengthFloor, locksBroken, poseFlips, residualPx, strainedSegments } from '../solve/frameDiagnostics.ts';
 import { drawingRate, findHolds, heldCopy, type Holds } from '../solve/holds.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { greedyFrame } from '../solve/greedyFrame.ts';
@@ -467,7 +467,7 @@ function walkSequence(
       pose: { positions: pts, flips },
       residualPx: residualPx(camera, pts, frame.targets),
       strained: strainedSegments(skeleton, pts, floor),
-      depthKeptAt: baseline[t].depthKeptAt,
+      depthKeptAt: depthUnheld(problem, frame, baseline[t].depthKeptAt),
     };
     // An exact drawing's frame fitted with a free root fits at the farthest depth its fit's flips
     // allow; with the walk's own signs it may fit farther still (moved out there: all 116 exact

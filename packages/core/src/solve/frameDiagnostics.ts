@@ -2,7 +2,7 @@ import { pixelRay, projectPoint, type CameraFrame } from '../camera/camera.ts';
 import { distance, dot, sub, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
 import type { Flip } from '../skeleton/pose.ts';
 import { planeDistance } from '../skeleton/mirror.ts';
-import type { SegmentId, Skeleton } from '../skeleton/skeleton.ts';
+import type { JointId, SegmentId, Skeleton } from '../skeleton/skeleton.ts';
 import { flipOf, segmentDepth, TANGENT_RELATIVE } from './convertLine.ts';
 import type { FrameInput, SolveProblem, StrainedSegment } from './problem.ts';
 
@@ -110,6 +110,19 @@ export function flipsBroken(problem: SolveProblem, frame: FrameInput, positions:
     if (state && state !== fixed) out.push(s);
   });
   return out;
+}
+
+/**
+ * Of the joints whose part had no anchor at the start (`depthKeptAt`), those of parts with neither
+ * a plane-locked joint nor a pin in `frame`: the solve keeps a lock as a constraint, drawn or not,
+ * and its plane holds the part's depth (assumed not seen edge-on); a pin on any joint holds it
+ * too. The starts anchor less: greedy only a drawn lock, and auto's walk starts from the root's
+ * pins alone, so a wrist pinned in every third frame of a free figure was warned of in all of them.
+ */
+export function depthUnheld(problem: SolveProblem, frame: FrameInput, depthKeptAt: readonly JointId[]): JointId[] {
+  const { skeleton, topology } = problem;
+  const holds = (j: JointId, part: number) => topology.part[j] === part && (!!skeleton.joints[j].lock || !!frame.pins?.[j]);
+  return depthKeptAt.filter((c) => !skeleton.joints.some((_, j) => holds(j, topology.part[c])));
 }
 
 /** Lengths (scene units) below this are zero for the solver: far below any drawable limb. */

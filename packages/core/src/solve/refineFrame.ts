@@ -1,7 +1,7 @@
 import { viewDirectionAt, type CameraFrame } from '../camera/camera.ts';
 import type { WorldPoint } from '../math/vec3.ts';
 import { segmentDepth } from './convertLine.ts';
-import { flipsBroken, lengthFloor, locksBroken, poseFlips, residualPx, sceneScale, strainedSegments, STRAIN_TOLERANCE } from './frameDiagnostics.ts';
+import { depthUnheld, flipsBroken, lengthFloor, locksBroken, poseFlips, residualPx, sceneScale, strainedSegments, STRAIN_TOLERANCE } from './frameDiagnostics.ts';
 import { planElimination, solvePlanned, type EliminationPlan } from '../math/sparseCholesky.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from './problem.ts';
 import type { SegmentId, Skeleton } from '../skeleton/skeleton.ts';
@@ -61,7 +61,7 @@ export function refineFrame(problem: SolveProblem, frame: FrameInput, start: Fra
   const res = residualPx(problem.camera, positions, frame.targets);
   const startUnstrained = start.strained.length === 0 && !locksBroken(problem, start.pose.positions) && !flipsBroken(problem, frame, start.pose.positions).length;
   if (opts.neverWorse && startUnstrained && (strained.length > 0 || res > start.residualPx)) return start;
-  return { pose: { positions, flips: poseFlips(problem, positions, frame.flips, start.pose.flips) }, residualPx: res, strained, depthKeptAt: depthUnheld(problem, start.depthKeptAt) };
+  return { pose: { positions, flips: poseFlips(problem, positions, frame.flips, start.pose.flips) }, residualPx: res, strained, depthKeptAt: depthUnheld(problem, frame, start.depthKeptAt) };
 }
 
 /** Whether `positions` are finite, with every length and plane lock kept. */
@@ -103,16 +103,6 @@ function descend(sys: System, from: Float64Array): Float64Array {
     }
   }
   return projectOntoConstraints(sys, x);
-}
-
-/**
- * Of the joints whose part had no anchor at the start (`depthKeptAt`), those of parts with no
- * plane-locked joint: the solve keeps a lock as a constraint, drawn or not, and its plane holds
- * the part's depth (assumed not seen edge-on). The start, greedy, anchors only a drawn one.
- */
-function depthUnheld(problem: SolveProblem, depthKeptAt: readonly number[]): number[] {
-  const { skeleton, topology } = problem;
-  return depthKeptAt.filter((c) => !skeleton.joints.some((joint, j) => joint.lock && topology.part[j] === topology.part[c]));
 }
 
 /** Options for {@link refineFrame}. */
