@@ -9,7 +9,7 @@ import { afterAll, describe, expect, it } from 'vitest';
 import { liftSpecInputText } from '../../core/test-support/liftSpecExample.ts';
 import { seededNormal } from '../../core/test-support/mocapDrawings.ts';
 import { toolHelp } from '../src/runCli.ts';
-import { flipsToCheckNote, liftVerb } from '../src/verbs/lift.ts';
+import { flipsToCheckNote, gaveWayWarning, liftVerb } from '../src/verbs/lift.ts';
 import { BIN, REPO, run } from './runBin.ts';
 import { syntheticLiftText } from './syntheticLift.ts';
 
@@ -288,6 +288,18 @@ describe.concurrent('flipbook3d lift on good input', () => {
     }
   });
 
+  it('warns where explicit flips held in the picture plane put the drawing over 1% of the drawn figure off, naming the worst frame', async () => {
+    // QA16: the drawing gave way by 160 px with no word. Both ankles pinned and the left leg given
+    // its wrong sides: the thigh is held in the plane, the frame 36.9 px off a 549 px figure.
+    const line = 'warning: the drawing gives way to explicit flips held in the picture plane in frames[0], 36.9 px off (6.7% of the figure\'s 549 px), "leftHip>leftKnee" held there; check those flips against the pins, locks and lengths\n';
+    for (const mode of ['refine', 'auto']) expect((await liftFixture('ankles-pinned-leg-flipped', ['--mode', mode])).stderr, mode).toContain(line);
+    // greedy holds no flip in the plane (flips that fit the drawing cost it nothing: see the next test).
+    expect((await liftFixture('ankles-pinned-leg-flipped', ['--mode', 'greedy'])).stderr).not.toContain('gives way');
+    expect(gaveWayWarning({ frames: 7, worstFrame: 8, residualPx: 12.63, sizePx: 565.2, segments: ['a>b', 'b>c', 'c>d', 'd>e'] })).toBe(
+      'warning: the drawing gives way to explicit flips held in the picture plane in 7 frames, over 1% of the figure\'s size off; worst frames[8], 12.6 px off (2.2% of the figure\'s 565 px), "a>b", "b>c", "c>d", … held there; check those flips against the pins, locks and lengths',
+    );
+  });
+
   it('keeps every length in auto with a pin metres from where the drawing puts the figure, as refine does', async () => {
     // QA16's exact biped, root free, the right wrist pinned 3 m to the side in frame 1: the refit
     // from the walk's pose did not travel that far and came back with all 18 lengths bent.
@@ -303,6 +315,7 @@ describe.concurrent('flipbook3d lift on good input', () => {
     for (const name of ['wrist-pinned-wrong-flips', 'wrist-pinned-wrong-flips-two-frames']) {
       const { stderr, frames } = await liftFixture(name);
       expect(stderr).not.toContain('not kept');
+      expect(stderr).not.toContain('gives way');
       expect(Math.max(...frames.map((f) => f.residualPx)), name).toBeLessThan(0.5);
     }
   });

@@ -1,4 +1,4 @@
-import { LIFT_MODES, MAX_MOTION_FRAMES, plural, readLiftInput, solveLift, serializeDocument, type BehindCameraNotice, type DepthKeptNotice, type LiftDrawnLong, type LiftFlipToCheck, type LiftMode, type LiftOutput } from '@flipbook3d/core';
+import { GIVE_WAY_SHARE, LIFT_MODES, MAX_MOTION_FRAMES, plural, readLiftInput, solveLift, serializeDocument, type BehindCameraNotice, type DepthKeptNotice, type LiftDrawnLong, type LiftFlipToCheck, type LiftMode, type LiftOutput } from '@flipbook3d/core';
 import { choiceOption, numberOption } from '../options.ts';
 import { progressReporter } from '../progress.ts';
 import { inputName, readInput } from '../readInput.ts';
@@ -59,9 +59,11 @@ Options:
                          writes)
   -h, --help             show this help
 
-Warnings (a part with no anchor, joints that end behind the camera), progress, in auto and
-refine the limbs drawn too long throughout (proportion errors), and in auto a one-line count of
-the flips to check with the three riskiest go to standard error.
+Warnings (a part with no anchor, joints that end behind the camera, segments not kept at their
+length, explicit flips not kept, or kept in the picture plane with the frame over 1% of the
+figure's drawn size off its drawing), progress, in auto and refine the limbs drawn too long
+throughout (proportion errors), and in auto a one-line count of the flips to check with the three
+riskiest go to standard error.
 Exit status: 0 done; 2 bad input or usage, with a message naming the field (no output is
 written); 1 an output could not be written (a directory or a missing folder is found before
 solving, and then none is written), or an internal error.
@@ -130,6 +132,7 @@ export const liftVerb: Verb = {
     if (stages.drawingScale && lifted.depthKept.length) process.stderr.write('note: --drawing-scale: where nothing anchors a part, its drawn size is read as its depth, so no drawing scale is divided out there\n');
     if (lifted.strained) process.stderr.write(`${strainedWarning(lifted.strained)}\n`);
     if (lifted.unmetFlips.length) process.stderr.write(`${unmetFlipsWarning(lifted.unmetFlips)}\n`);
+    if (lifted.gaveWay) process.stderr.write(`${gaveWayWarning(lifted.gaveWay)}\n`);
     for (const line of behindCameraWarnings(lifted.behindCamera)) process.stderr.write(`${line}\n`);
     if (lifted.drawnLong.length) process.stderr.write(`${drawnLongNote(lifted.drawnLong)}\n`);
     const checks = lifted.flipsToCheck;
@@ -151,6 +154,17 @@ export function strainedWarning(n: NonNullable<LiftOutput['strained']>): string 
 export function unmetFlipsWarning(unmet: LiftOutput['unmetFlips']): string {
   const named = unmet.slice(0, 3).map((u) => `frames[${u.frame}] ${JSON.stringify(u.segment)} (asked ${u.asked})`).join(', ');
   return `warning: ${plural(unmet.length, 'explicit flip')} not kept (a pin, a lock or the lengths put the limb on the other side, or it is not drawn there): ${named}${unmet.length > 3 ? ', …' : ''}`;
+}
+
+/**
+ * The frames the drawing gave way in to explicit flips held in the picture plane, the worst with
+ * its residual against the figure's drawn size and the limbs held there, in one line.
+ */
+export function gaveWayWarning(g: NonNullable<LiftOutput['gaveWay']>): string {
+  const named = g.segments.slice(0, 3).map((k) => JSON.stringify(k)).join(', ') + (g.segments.length > 3 ? ', …' : '');
+  const worst = `frames[${g.worstFrame}], ${g.residualPx.toFixed(1)} px off (${((100 * g.residualPx) / g.sizePx).toFixed(1)}% of the figure's ${Math.round(g.sizePx)} px), ${named} held there`;
+  const where = g.frames === 1 ? worst : `${g.frames} frames, over ${100 * GIVE_WAY_SHARE}% of the figure's size off; worst ${worst}`;
+  return `warning: the drawing gives way to explicit flips held in the picture plane in ${where}; check those flips against the pins, locks and lengths`;
 }
 
 /**

@@ -125,6 +125,19 @@ export function depthUnheld(problem: SolveProblem, frame: FrameInput, depthKeptA
   return depthKeptAt.filter((c) => !skeleton.joints.some((_, j) => holds(j, topology.part[c])));
 }
 
+/**
+ * The segments whose flip the animator fixed in `frame` and that lie in the picture plane to
+ * within rounding ({@link TANGENT_RELATIVE} of a length): where a solve holds a limb its flip
+ * would have it cross (see `refineFrame`), or where the limb is drawn at or beyond its length.
+ */
+export function flipsInPlane(problem: SolveProblem, frame: FrameInput, positions: WorldPoint[]): SegmentId[] {
+  const out: SegmentId[] = [];
+  problem.skeleton.segments.forEach((seg, s) => {
+    if (frame.flips?.[s] && Math.abs(segmentDepth(problem.camera, positions[seg.a], positions[seg.b])) <= TANGENT_RELATIVE * seg.length) out.push(s);
+  });
+  return out;
+}
+
 /** Lengths (scene units) below this are zero for the solver: far below any drawable limb. */
 export function lengthFloor(problem: SolveProblem): number {
   return 1e-12 * sceneScale(problem);

@@ -6,6 +6,8 @@ import { segmentKey } from '../../skeleton/skeleton.ts';
 import { findHolds } from '../../solve/holds.ts';
 import { makeProblem, type FrameInput, type FrameSolution, type SolveProblem } from '../../solve/problem.ts';
 import { toCameraSpace } from '../../camera/camera.ts';
+import { flipsInPlane } from '../../solve/frameDiagnostics.ts';
+import { drawnExtentsPx } from '../../sequence/drawnExtent.ts';
 import { flipsToCheck } from '../../sequence/flipsToCheck.ts';
 import { solveSequence, type LiftMode } from '../../sequence/solveSequence.ts';
 import { isProjectJson, liftFromProject } from './liftFromProject.ts';
@@ -114,6 +116,13 @@ export interface LiftOutput {
    */
   strained: { frames: number; firstFrame: number; segment: string; length: number; rest: number } | null;
   /**
+   * `refine` and `auto`: the frames held off their drawing by explicit flips, more than
+   * {@link GIVE_WAY_SHARE} of the figure's drawn size off (RMS) with a limb the animator flipped
+   * lying in the picture plane (where a solve holds a flip it would otherwise cross): how many,
+   * and the worst with its residual, that size and the limbs in the plane. Null where there is none.
+   */
+  gaveWay: { frames: number; worstFrame: number; residualPx: number; sizePx: number; segments: string[] } | null;
+  /**
    * For a project input: the project with each lifted drawing's pose written in (as the app's
    * Solve sequence writes it), ready to open or export; null for a lift file.
    */
@@ -187,7 +196,36 @@ export function solveLift(input: LiftInput, options: LiftOptions = {}): LiftOutp
   const strainedFrames = solutions.flatMap((f, t) => (f.strained.length ? [t] : []));
   const first = strainedFrames.length ? solutions[strainedFrames[0]].strained[0] : null;
   const strained = first && { frames: strainedFrames.length, firstFrame: strainedFrames[0], segment: segmentKey(skeleton, first.segment), length: first.length, rest: skeleton.segments[first.segment].length };
-  return { mode, frameCount: frames.length, depthKept, chunks: pose3dChunks(skeleton, solutions), flipsToCheck: checks, unmetFlips, strained, drawnLong, behindCamera: behindCamera(problem, frames, solutions), project: withPoses ?? null };
+  const gaveWay = mode === 'greedy' ? null : drawingGaveWay(problem, frames, solutions);
+  return { mode, frameCount: frames.length, depthKept, chunks: pose3dChunks(skeleton, solutions), flipsToCheck: checks, unmetFlips, strained, gaveWay, drawnLong, behindCamera: behindCamera(problem, frames, solutions), project: withPoses ?? null };
+}
+
+/**
+ * RMS residual, as a share of the figure's drawn size (its largest part's, {@link drawnExtentsPx}),
+ * above which a frame whose explicit flips lie in the picture plane is said to give way to them.
+ * Chosen from QA16's 96 files with explicit flips, pins and locks, in refine and auto: no frame
+ * with a flipped limb in the plane came out between 0.7% and 1.8% off. Below, the flips cost the
+ * drawing little (2 px of noise on its 550 px figure alone is 0.2-0.5%); above, pins, locks or a
+ * cycle left them no room (up to 6.7%; 29% before flips no pose meets were dropped).
+ */
+export const GIVE_WAY_SHARE = 0.01;
+
+/**
+ * The frames the drawing gave way in to explicit flips held in the picture plane (see
+ * `LiftOutput.gaveWay`). Read off the result, not the solve: a limb the animator flipped lying in
+ * the plane to rounding is where refine holds one it would take across. Not greedy, which holds
+ * none (it places a limb drawn too long in the plane, whatever its flip).
+ */
+function drawingGaveWay(problem: SolveProblem, frames: FrameInput[], solutions: FrameSolution[]): LiftOutput['gaveWay'] {
+  const off = solutions.flatMap((s, t) => {
+    const size = Math.max(0, ...drawnExtentsPx(problem, frames[t].targets));
+    if (!(s.residualPx > GIVE_WAY_SHARE * size)) return [];
+    const held = flipsInPlane(problem, frames[t], s.pose.positions);
+    return held.length ? [{ t, share: s.residualPx / size, residualPx: s.residualPx, sizePx: size, held }] : [];
+  });
+  if (!off.length) return null;
+  const worst = off.reduce((a, b) => (b.share > a.share ? b : a));
+  return { frames: off.length, worstFrame: worst.t, residualPx: worst.residualPx, sizePx: worst.sizePx, segments: worst.held.map((k) => segmentKey(problem.skeleton, k)) };
 }
 
 /**
