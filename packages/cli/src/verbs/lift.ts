@@ -15,10 +15,11 @@ they come (the frame rate over their holds) and with the rigid bodies its skelet
 project made from motion capture has them), one output frame per posed drawing.
 
 Frames whose drawing repeats the one before (every point, pin and flip the same) are a hold and
-come out as one pose; auto solves each hold once, at the rate the drawings come. Where nothing pins or plane-locks a part's root, refine and auto read its
-depth off how large the part is drawn under a perspective camera (a figure drawn half as large
-stands twice as far; frames where the root is pinned are met); greedy, and every mode under an
-orthographic camera, keep it from the frame before.
+come out as one pose; auto solves each hold once, at the rate the drawings come. Where nothing
+pins or plane-locks a part's root, refine and auto read its depth off how large the part is drawn
+under a perspective camera (a figure drawn half as large stands twice as far; frames where the
+root is pinned are met); greedy, and every mode under an orthographic camera, keep it from the
+frame before.
 
 A skeleton whose points carry the biped's names in any letter case (hips, leftKnee, ..., as the
 app's template and from-bvh have them) gets auto's biped priors (knees bend one way, ...) and,
