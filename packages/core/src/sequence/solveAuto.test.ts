@@ -826,10 +826,15 @@ describe('solveAuto (the sequence solve)', () => {
     const thigh = truth.skeleton.segments.findIndex((s) => s.b === truth.mapping.bipedJoint.leftKnee);
     const { full, partial } = flipAndResolve(problem, frames, options, thigh, 40, auto);
     expect(partial.frames.map((f) => f.pose.positions)).toEqual(full.frames.map((f) => f.pose.positions));
-    // A flip in the hold ends it there: other drawings, so the earlier result is not reused.
-    const split = flipAndResolve(problem, frames, options, thigh, 23, auto);
-    expect(split.full.drawings).not.toEqual(auto.drawings);
-    expect(split.partial.frames.map((f) => f.pose.positions)).toEqual(split.full.frames.map((f) => f.pose.positions));
+    // A flip on one frame of the hold fits that frame alone, from the drawing's pose: the drawing
+    // and every other frame stay as they were (as a drawing of its own it changed choices far
+    // away), and a re-solve reusing the last still ends where a full solve does.
+    const one = flipAndResolve(problem, frames, options, thigh, 23, auto);
+    expect(one.full.drawings).toEqual(auto.drawings);
+    expect(one.full.frames[23].pose.flips[thigh]).toBe(one.state);
+    expect(one.full.diagnostics[23].flips.find((f) => f.segment === thigh)?.automatic).toBe(false);
+    one.full.frames.forEach((f, t) => t !== 23 && expect(f.pose.positions).toEqual(auto.frames[t].pose.positions));
+    expect(one.partial.frames.map((f) => f.pose.positions)).toEqual(one.full.frames.map((f) => f.pose.positions));
   });
 
   it("re-solves a flip with the last solve's exemplar match where the roots stayed, ending where a full solve does", () => {

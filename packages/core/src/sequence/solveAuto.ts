@@ -3,7 +3,7 @@ import type { RigidGroup } from '../skeleton/rigidGroups.ts';
 import type { Flip, Pose } from '../skeleton/pose.ts';
 import type { JointId, SegmentId } from '../skeleton/skeleton.ts';
 import { depthUnheld, flipsBroken, lengthFloor, locksBroken, poseFlips, residualPx, strainedSegments } from '../solve/frameDiagnostics.ts';
-import { drawingRate, findHolds, heldCopy, type Holds } from '../solve/holds.ts';
+import { drawingRate, findHolds, heldCopy, repeatsFrame, sameDrawing, sharedDrawing, type Holds } from '../solve/holds.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { greedyFrame } from '../solve/greedyFrame.ts';
 import { refineFrame } from '../solve/refineFrame.ts';
@@ -52,8 +52,8 @@ export interface AutoOptions {
    * An earlier result for the same drawings and the segments whose constraints changed since (an
    * animator's flip or pin): only those segments and what hangs off them are solved again, the
    * rest is taken from `result` (and its exemplar match, where the roots stayed) — what makes a
-   * flip in the app re-solve at once. Ignored where the holds differ (a flip given to one frame of
-   * a hold ends the hold there: other drawings to solve), and where a
+   * flip in the app re-solve at once. Ignored where the drawings differ (see `AutoResult.drawings`),
+   * and where a
    * part's root is free (neither pinned nor plane-locked in every frame), or plane-locked but
    * undrawn in some frame, on an exact drawing: its start fits each frame with the animator's
    * flips, so everything is solved again.
@@ -156,8 +156,9 @@ export interface AutoResult {
   /** With `exemplars`: the drawing's match, which a `reuse` of this result takes as it is. */
   exemplarMatch?: ExemplarMatch;
   /**
-   * The frames solved, one per held run ({@link findHolds}: its first); every other frame has its
-   * run's pose. A `reuse` of this result needs the same, or everything is solved again.
+   * The frames solved, one per drawing (the first of a run of frames showing it, see
+   * {@link heldPoses}); every other frame has its drawing's pose, or one fitted from it to its own
+   * pins and flips. A `reuse` of this result needs the same, or everything is solved again.
    */
   drawings?: number[];
 }
@@ -187,13 +188,13 @@ export interface AutoResult {
 export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: Partial<AutoOptions> = {}): AutoResult {
   const opts = withDefaults(AUTO_DEFAULTS, options);
   checkNumbers(opts);
-  const holds = findHolds(frames);
-  const drawings = holds.keys.map((t) => frames[t]);
+  const holds = findHolds(frames, sameDrawing);
+  const drawings = holds.keys.map((t, k) => sharedDrawing(frames, t, holds.keys[k + 1] ?? frames.length));
   const earlier = opts.reuse?.result.drawings;
   const reuse = earlier?.length === holds.keys.length && holds.keys.every((t, k) => earlier[k] === t) ? { ...opts.reuse!, result: atDrawings(opts.reuse!.result) } : null;
   const fps = drawingRate(opts.fps, holds.keys);
   const keyed = { ...opts, fps, reuse, times: Float64Array.from(holds.keys, (t) => (t * fps) / opts.fps) };
-  return heldPoses(keyed.drawingScale ? solveWithDrawingScale(problem, drawings, keyed) : solveDrawings(problem, drawings, keyed), holds);
+  return heldPoses(problem, frames, drawings, keyed.drawingScale ? solveWithDrawingScale(problem, drawings, keyed) : solveDrawings(problem, drawings, keyed), holds);
 }
 
 /**
@@ -300,20 +301,34 @@ function asDrawn(problem: SolveProblem, frames: FrameInput[], result: AutoResult
 }
 
 /**
- * `result`, solved for the drawings of `holds` (one per held run, see {@link findHolds}), for
- * every frame: each frame of a run gets the pose and diagnostics of the run's drawing. A drawing
- * held is a pose held, and the drawings are solved at the rate they come (a flipbook on twos at 24
- * fps is 12 drawings a second), as the app solves a project's. Solving the sequence as shown, frame
- * by frame, read a hold's staircase as jerky motion or noise: mocap clips drawn on twos came out
- * 65 mm off at 5% noise (median) against 47 solved so, and exact ones 12.4 mm against 1.7.
+ * `result`, solved for the drawings of `holds` (one per run of frames showing the same drawing,
+ * see `sameDrawing`), for every frame: each frame of a run gets the pose and diagnostics of the
+ * run's drawing. A drawing held is a pose held, and the drawings are solved at the rate they come
+ * (a flipbook on twos at 24 fps is 12 drawings a second), as the app solves a project's. Solving
+ * the sequence as shown, frame by frame, read a hold's staircase as jerky motion or noise: mocap
+ * clips drawn on twos came out 65 mm off at 5% noise (median) against 47 solved so, and exact ones
+ * 12.4 mm against 1.7.
+ *
+ * A drawing is solved with the pins and flips all its frames give ({@link sharedDrawing}); a
+ * frame given more is fitted to them alone, from the drawing's pose. As a drawing of its own, a
+ * flip on one frame of a hold changed the choices of the whole sequence: QA's walk, its root free,
+ * moved 0.17-0.38 m far from the hold.
  */
-function heldPoses(result: AutoResult, { keys, keyOf }: Holds): AutoResult {
+function heldPoses(problem: SolveProblem, frames: FrameInput[], drawings: FrameInput[], result: AutoResult, { keys, keyOf }: Holds): AutoResult {
   if (keys.length === keyOf.length) return { ...result, drawings: keys };
   const spread = <T>(perDrawing: T[], copy: (x: T) => T) => Array.from(keyOf, (k) => copy(perDrawing[k]));
+  const solved = spread(result.frames, heldCopy);
+  const diagnostics = spread(result.diagnostics, (d) => d);
+  keyOf.forEach((k, t) => {
+    const frame = frames[t];
+    if (repeatsFrame(drawings[k], frame)) return;
+    solved[t] = refitFromPins(problem, frame, [solved[t].pose], refineFrame(problem, frame, solved[t], { neverWorse: false }));
+    diagnostics[t] = { ...diagnostics[t], flips: diagnostics[t].flips.map((f) => (frame.flips?.[f.segment] ? { ...f, automatic: false } : f)) };
+  });
   return {
     ...result,
-    frames: spread(result.frames, heldCopy),
-    diagnostics: spread(result.diagnostics, (d) => d),
+    frames: solved,
+    diagnostics,
     ...(result.unrefined ? { unrefined: spread(result.unrefined, heldCopy) } : {}),
     ...(result.drawingScale ? { drawingScale: { ...result.drawingScale, scale: Float64Array.from(keyOf, (k) => result.drawingScale!.scale[k]) } } : {}),
     drawings: keys,

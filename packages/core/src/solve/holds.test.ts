@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { listMocapClips } from '../../test-support/mocapClips.ts';
 import { benchmarkCameras, drawMocap, loadMocapTruth } from '../../test-support/mocapDrawings.ts';
-import { drawingRate, findHolds, repeatsFrame } from './holds.ts';
+import { drawingRate, findHolds, repeatsFrame, sameDrawing, sharedDrawing } from './holds.ts';
 import { makeProblem, type FrameInput } from './problem.ts';
 import { solveFrames } from './solveSequence.ts';
 
@@ -45,5 +45,18 @@ describe('held drawings', () => {
     expect(drawingRate(29.97, Array.from({ length: 399 }, (_, t) => t))).toBe(29.97);
     expect(drawingRate(24, [5])).toBe(24);
     expect(drawingRate(24, [])).toBe(24);
+  });
+
+  it('reads a drawing whatever its pins and flips, and gives it the constraints all its frames share', () => {
+    const frames = [frame(1, { pins: [[0, 1, 0]], flips: ['toward', 'away'] }), frame(1, { pins: [[0, 1, 0]], flips: ['toward'] }), frame(1, { flips: ['toward', 'toward'] }), frame(2)];
+    expect(sameDrawing(frames[0], frames[2])).toBe(true);
+    expect(repeatsFrame(frames[0], frames[2])).toBe(false);
+    expect(findHolds(frames, sameDrawing).keys).toEqual([0, 3]);
+    expect(findHolds(frames).keys).toEqual([0, 1, 2, 3]);
+    const shared = sharedDrawing(frames, 0, 3);
+    expect(shared.targets).toEqual(frames[0].targets);
+    expect(shared.pins).toEqual([undefined]);
+    expect(shared.flips).toEqual(['toward', undefined]);
+    expect(sharedDrawing(frames, 0, 2).pins).toEqual([[0, 1, 0]]);
   });
 });

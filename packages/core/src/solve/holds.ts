@@ -13,18 +13,26 @@ export interface Holds {
 }
 
 /**
- * Whether frame `b` repeats frame `a` for the solver: every joint drawn in one is drawn in the
- * other at the same pixel (to {@link unmoved}'s tolerance), and its pins, flips and point weights
- * are the same. Each such joint keeps its 3D position (the lift format's rule for an unmoved
- * point), so the whole pose does: a held drawing is a held pose.
+ * Whether frame `b` repeats frame `a` for the solver: it shows the same drawing
+ * ({@link sameDrawing}) with the same pins and flips. Each drawn joint keeps its 3D position (the
+ * lift format's rule for an unmoved point), so the whole pose does: a held drawing is a held pose.
  */
 export function repeatsFrame(a: FrameInput, b: FrameInput): boolean {
+  return sameDrawing(a, b) && sameList(a.pins, b.pins, samePin) && sameList(a.flips, b.flips, (f, g) => f === g);
+}
+
+/**
+ * Whether frame `b` shows the drawing of frame `a`, whatever its pins and flips: every joint drawn
+ * in one is drawn in the other at the same pixel (to {@link unmoved}'s tolerance), with the same
+ * point weights.
+ */
+export function sameDrawing(a: FrameInput, b: FrameInput): boolean {
   const n = Math.max(a.targets.length, b.targets.length);
   for (let j = 0; j < n; j++) {
     const p = a.targets[j], q = b.targets[j];
     if (p ? !q || !unmoved(q, p) : q) return false;
   }
-  return sameList(a.pins, b.pins, (p, q) => p[0] === q[0] && p[1] === q[1] && p[2] === q[2]) && sameList(a.flips, b.flips, (f, g) => f === g) && sameList(a.weights, b.weights, (v, w) => v === w);
+  return sameList(a.weights, b.weights, (v, w) => v === w);
 }
 
 /** Entry by entry, an absent list reading as all entries absent. */
@@ -37,12 +45,12 @@ function sameList<T>(a: readonly (T | undefined)[] | undefined, b: readonly (T |
   return true;
 }
 
-/** The held runs of `frames` (see {@link Holds}). */
-export function findHolds(frames: FrameInput[]): Holds {
+/** The held runs of `frames` (see {@link Holds}): frames that `repeats` the one before ({@link repeatsFrame}, or {@link sameDrawing}). */
+export function findHolds(frames: FrameInput[], repeats: (a: FrameInput, b: FrameInput) => boolean = repeatsFrame): Holds {
   const keys: number[] = [];
   const keyOf = new Int32Array(frames.length);
   for (let t = 0; t < frames.length; t++) {
-    if (t === 0 || !repeatsFrame(frames[t - 1], frames[t])) keys.push(t);
+    if (t === 0 || !repeats(frames[t - 1], frames[t])) keys.push(t);
     keyOf[t] = keys.length - 1;
   }
   return { keys, keyOf };
@@ -58,6 +66,22 @@ export function drawingRate(fps: number, starts: readonly number[]): number {
   // Divided by the mean run, so that drawings on ones keep `fps` to the last digit.
   return span > 0 ? fps / (span / (starts.length - 1)) : fps;
 }
+
+/**
+ * The drawing that `frames[from..to)` all show ({@link sameDrawing}) with the pins and flips they
+ * all give it: a constraint given to some of them only is theirs, not the drawing's.
+ */
+export function sharedDrawing(frames: FrameInput[], from: number, to: number): FrameInput {
+  const run = frames.slice(from, to);
+  const shared = <T>(list: (f: FrameInput) => readonly (T | undefined)[] | undefined, same: (x: T, y: T) => boolean): (T | undefined)[] | undefined => {
+    const first = list(run[0]);
+    if (!first) return undefined;
+    return first.map((x, i) => (x !== undefined && run.every((f) => { const y = list(f)?.[i]; return y !== undefined && same(x, y); }) ? x : undefined));
+  };
+  return { ...run[0], pins: shared((f) => f.pins, samePin), flips: shared((f) => f.flips, (f, g) => f === g) };
+}
+
+const samePin = (p: WorldPoint, q: WorldPoint) => p[0] === q[0] && p[1] === q[1] && p[2] === q[2];
 
 /** A copy of a solved frame for another frame of its hold, its own positions to change. */
 export function heldCopy(solution: FrameSolution): FrameSolution {
