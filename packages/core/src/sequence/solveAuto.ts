@@ -309,8 +309,8 @@ function asDrawn(problem: SolveProblem, frames: FrameInput[], result: AutoResult
  * clips drawn on twos came out 65 mm off at 5% noise (median) against 47 solved so, and exact ones
  * 12.4 mm against 1.7.
  *
- * A drawing is solved with the pins and flips all its frames give ({@link sharedDrawing}); a
- * frame given more is fitted to them alone, from the drawing's pose. As a drawing of its own, a
+ * A drawing is solved with the constraints all its frames give it ({@link sharedDrawing}); a
+ * frame given others is fitted to them alone, from the drawing's pose. As a drawing of its own, a
  * flip on one frame of a hold changed the choices of the whole sequence: QA's walk, its root free,
  * moved 0.17-0.38 m far from the hold.
  */

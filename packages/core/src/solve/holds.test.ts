@@ -48,15 +48,16 @@ describe('held drawings', () => {
   });
 
   it('reads a drawing whatever its pins and flips, and gives it the constraints all its frames share', () => {
-    const frames = [frame(1, { pins: [[0, 1, 0]], flips: ['toward', 'away'] }), frame(1, { pins: [[0, 1, 0]], flips: ['toward'] }), frame(1, { flips: ['toward', 'toward'] }), frame(2)];
+    const frames = [frame(1, { pins: [[0, 1, 0], [1, 1, 0]], flips: ['toward', 'away'] }), frame(1, { pins: [[0, 1, 0], [1, 1, 0]], flips: ['toward'] }), frame(1, { pins: [undefined, [1, 2, 0]], flips: ['toward', 'toward'] }), frame(2)];
     expect(sameDrawing(frames[0], frames[2])).toBe(true);
     expect(repeatsFrame(frames[0], frames[2])).toBe(false);
     expect(findHolds(frames, sameDrawing).keys).toEqual([0, 3]);
     expect(findHolds(frames).keys).toEqual([0, 1, 2, 3]);
     const shared = sharedDrawing(frames, 0, 3);
     expect(shared.targets).toEqual(frames[0].targets);
-    expect(shared.pins).toEqual([undefined]);
+    // Joint 1 is pinned in every frame, if not always at one place: the first frame's pin stays.
+    expect(shared.pins).toEqual([undefined, [1, 1, 0]]);
     expect(shared.flips).toEqual(['toward', undefined]);
-    expect(sharedDrawing(frames, 0, 2).pins).toEqual([[0, 1, 0]]);
+    expect(sharedDrawing(frames, 0, 2).pins).toEqual([[0, 1, 0], [1, 1, 0]]);
   });
 });

@@ -68,17 +68,16 @@ export function drawingRate(fps: number, starts: readonly number[]): number {
 }
 
 /**
- * The drawing that `frames[from..to)` all show ({@link sameDrawing}) with the pins and flips they
- * all give it: a constraint given to some of them only is theirs, not the drawing's.
+ * The drawing that `frames[from..to)` all show ({@link sameDrawing}) with the constraints they all
+ * give it: a flip given to some of them only is theirs, not the drawing's, and so is a pin, but a
+ * joint pinned in all of them keeps the first one's pin (a root pinned throughout stays the
+ * walk's root; the frames pinning it elsewhere are fitted to theirs).
  */
 export function sharedDrawing(frames: FrameInput[], from: number, to: number): FrameInput {
   const run = frames.slice(from, to);
-  const shared = <T>(list: (f: FrameInput) => readonly (T | undefined)[] | undefined, same: (x: T, y: T) => boolean): (T | undefined)[] | undefined => {
-    const first = list(run[0]);
-    if (!first) return undefined;
-    return first.map((x, i) => (x !== undefined && run.every((f) => { const y = list(f)?.[i]; return y !== undefined && same(x, y); }) ? x : undefined));
-  };
-  return { ...run[0], pins: shared((f) => f.pins, samePin), flips: shared((f) => f.flips, (f, g) => f === g) };
+  const inEvery = <T>(list: (f: FrameInput) => readonly (T | undefined)[] | undefined, same: (x: T, y: T) => boolean): (T | undefined)[] | undefined =>
+    list(run[0])?.map((x, i) => (x !== undefined && run.every((f) => { const y = list(f)?.[i]; return y !== undefined && same(x, y); }) ? x : undefined));
+  return { ...run[0], pins: inEvery((f) => f.pins, () => true), flips: inEvery((f) => f.flips, (f, g) => f === g) };
 }
 
 const samePin = (p: WorldPoint, q: WorldPoint) => p[0] === q[0] && p[1] === q[1] && p[2] === q[2];
