@@ -74,6 +74,8 @@ export function drawingRate(fps: number, starts: readonly number[]): number {
  * walk's root; the frames pinning it elsewhere are fitted to theirs).
  */
 export function sharedDrawing(frames: FrameInput[], from: number, to: number): FrameInput {
+  // A frame alone gives its drawing every constraint it has: no copy for a drawing on ones.
+  if (to - from === 1) return frames[from];
   const run = frames.slice(from, to);
   const inEvery = <T>(list: (f: FrameInput) => readonly (T | undefined)[] | undefined, same: (x: T, y: T) => boolean): (T | undefined)[] | undefined =>
     list(run[0])?.map((x, i) => (x !== undefined && run.every((f) => { const y = list(f)?.[i]; return y !== undefined && same(x, y); }) ? x : undefined));
