@@ -218,10 +218,11 @@ export const GIVE_WAY_SHARE = 0.01;
  */
 function drawingGaveWay(problem: SolveProblem, frames: FrameInput[], solutions: FrameSolution[]): LiftOutput['gaveWay'] {
   const off = solutions.flatMap((s, t) => {
-    const size = Math.max(0, ...drawnExtentsPx(problem, frames[t].targets));
-    if (!(s.residualPx > GIVE_WAY_SHARE * size)) return [];
+    // Most frames have no explicit flip: their drawn size is not needed.
     const held = flipsInPlane(problem, frames[t], s.pose.positions);
-    return held.length ? [{ t, share: s.residualPx / size, residualPx: s.residualPx, sizePx: size, held }] : [];
+    if (!held.length) return [];
+    const size = Math.max(0, ...drawnExtentsPx(problem, frames[t].targets));
+    return s.residualPx > GIVE_WAY_SHARE * size ? [{ t, share: s.residualPx / size, residualPx: s.residualPx, sizePx: size, held }] : [];
   });
   if (!off.length) return null;
   const worst = off.reduce((a, b) => (b.share > a.share ? b : a));
