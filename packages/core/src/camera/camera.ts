@@ -1,4 +1,4 @@
-import { cross, dot, normalize, sub, type PixelPoint, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { cross, direction, normalize, sub, type PixelPoint, type Vec3, type WorldPoint } from '../math/vec3.ts';
 
 /**
  * A look-at camera exactly as `flipbook3d.lift/1` defines it (shared/spec/lift-format.md):
@@ -76,7 +76,7 @@ export function cameraProblem(camera: Camera): CameraProblem | null {
 export function cameraFrame(camera: Camera): CameraFrame {
   const problem = cameraProblem(camera);
   if (problem) throw new Error(`cameraFrame: degenerate camera (${problem})`);
-  const forward = normalize(sub(camera.target, camera.position));
+  const forward = direction(camera.position, camera.target);
   const right = normalize(cross(forward, camera.up));
   const up = cross(right, forward);
   const pixelScale =
@@ -88,8 +88,17 @@ export function cameraFrame(camera: Camera): CameraFrame {
 
 /** Camera-space coordinates [x, y, z] of a world point: x right, y up, z forward (z > 0 in front). */
 export function toCameraSpace(frame: CameraFrame, p: WorldPoint): Vec3 {
-  const d = sub(p, frame.camera.position);
-  return [dot(d, frame.right), dot(d, frame.up), dot(d, frame.forward)];
+  return [cameraAxis(frame, p, frame.right), cameraAxis(frame, p, frame.up), cameraAxis(frame, p, frame.forward)];
+}
+
+/**
+ * A world point's camera-space coordinate along one of the camera's axes, `dot(sub(p, eye),
+ * axis)` without the difference's tuple: the solver projects every joint of every frame many
+ * times, and those tuples were a tenth of what a solve allocated.
+ */
+function cameraAxis(frame: CameraFrame, p: WorldPoint, axis: Vec3): number {
+  const e = frame.camera.position;
+  return (p[0] - e[0]) * axis[0] + (p[1] - e[1]) * axis[1] + (p[2] - e[2]) * axis[2];
 }
 
 /**
@@ -97,10 +106,12 @@ export function toCameraSpace(frame: CameraFrame, p: WorldPoint): Vec3 {
  * image: the result is `null` rather than a mirrored or infinite pixel.
  */
 export function projectPoint(frame: CameraFrame, p: WorldPoint): PixelPoint | null {
-  const [x, y, z] = toCameraSpace(frame, p);
+  const x = cameraAxis(frame, p, frame.right);
+  const y = cameraAxis(frame, p, frame.up);
   const { width, height } = frame.camera;
   const s = frame.pixelScale;
   if (frame.camera.projection === 'orthographic') return [width / 2 + s * x, height / 2 - s * y];
+  const z = cameraAxis(frame, p, frame.forward);
   if (!(z > 0)) return null;
   return [width / 2 + (s * x) / z, height / 2 - (s * y) / z];
 }
@@ -137,6 +148,6 @@ export function pixelRay(frame: CameraFrame, pixel: PixelPoint): Ray {
  */
 export function viewDirectionAt(frame: CameraFrame, p: WorldPoint): Vec3 {
   if (frame.camera.projection === 'orthographic') return frame.forward;
-  const d = normalize(sub(p, frame.camera.position));
+  const d = direction(frame.camera.position, p);
   return d[0] === 0 && d[1] === 0 && d[2] === 0 ? frame.forward : d;
 }

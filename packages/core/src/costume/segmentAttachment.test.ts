@@ -5,7 +5,7 @@ import { bvhSkeletonPositions, bvhToSkeleton } from '../formats/bvh/bvhToSkeleto
 import { parseBvh } from '../formats/bvh/parseBvh.ts';
 import { mat4TransformPoint, mat4TransformVector } from '../math/mat4.ts';
 import { quatFromTo, quatRotate } from '../math/quat.ts';
-import { add, anyPerpendicular, cross, dot, length, normalize, scale, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { add, anyPerpendicular, cross, direction, dot, length, scale, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import { makeSkeleton } from '../skeleton/skeleton.ts';
 import { spanningTree } from '../skeleton/spanningTree.ts';
 import { attachmentMatrix, segmentMotion } from './segmentAttachment.ts';
@@ -94,7 +94,7 @@ describe('segment hookup', () => {
         const off = length(sub(sub(p, rest[a]), scale(axis, along)));
         frames.forEach((pos, f) => {
           const q = mat4TransformPoint(attachmentMatrix(m, f, s), p);
-          const cur = normalize(sub(pos[b], pos[a]));
+          const cur = direction(pos[a], pos[b]);
           const rel = sub(q, pos[a]);
           const nowAlong = dot(rel, cur);
           const nowOff = length(sub(rel, scale(cur, nowAlong)));

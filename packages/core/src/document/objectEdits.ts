@@ -1,6 +1,6 @@
 import { eulerXYZFromQuat } from '../math/mat4.ts';
 import { quatFromTo } from '../math/quat.ts';
-import { anyPerpendicular, distance, length, normalize, scale, add, sub, type Vec3 } from '../math/vec3.ts';
+import { add, anyPerpendicular, direction, distance, length, scale, sub, type Vec3 } from '../math/vec3.ts';
 import { CHANNELS, emptyTracks, type Channel, type Key, type SceneObject, type Shape } from './objectSchema.ts';
 import { objectProblems } from './objectProblems.ts';
 import type { ProjectDocument } from './schema.ts';
@@ -93,7 +93,7 @@ export function snapToSegment(doc: ProjectDocument, id: string, segmentId: strin
   const a = rest.get(seg.a)!;
   const b = rest.get(seg.b)!;
   const len = distance(a, b);
-  const dir = normalize(sub(b, a));
+  const dir = direction(a, b);
   const rotation = eulerXYZFromQuat(quatFromTo([0, 1, 0], dir, anyPerpendicular([0, 1, 0]))).map(round) as Vec3;
   const position = scale(add(a, b), 0.5).map(round) as Vec3;
   let shape = o.shape;

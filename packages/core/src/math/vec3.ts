@@ -41,6 +41,14 @@ export const normalize = (a: Vec3): Vec3 => {
   const l = length(a);
   return l > 0 ? [a[0] / l, a[1] / l, a[2] / l] : [0, 0, 0];
 };
+/** Unit vector from `from` to `to`, zero where they coincide: normalize(sub(to, from)) without the difference's tuple. */
+export const direction = (from: Vec3, to: Vec3): Vec3 => {
+  const x = to[0] - from[0];
+  const y = to[1] - from[1];
+  const z = to[2] - from[2];
+  const l = Math.sqrt(x * x + y * y + z * z);
+  return l > 0 ? [x / l, y / l, z / l] : [0, 0, 0];
+};
 export const isFiniteVec = (a: readonly number[]): boolean => a.every(Number.isFinite);
 /** Linear interpolation a + (b - a) * t. */
 export const lerp = (a: Vec3, b: Vec3, t: number): Vec3 => [

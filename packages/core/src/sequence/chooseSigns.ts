@@ -1,11 +1,11 @@
-import { pixelRay } from '../camera/camera.ts';
-import { addScaled, cross, distance, dot, normalize, scale, sub, type PixelPoint, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { pixelRay, type Ray } from '../camera/camera.ts';
+import { addScaled, cross, direction, distance, dot, normalize, scale, sub, type PixelPoint, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import type { Flip } from '../skeleton/pose.ts';
 import type { JointId, Skeleton } from '../skeleton/skeleton.ts';
 import type { SpanningTree } from '../skeleton/spanningTree.ts';
 import { convertLine } from '../solve/convertLine.ts';
 import type { SolveProblem } from '../solve/problem.ts';
-import { priorCost } from './posePriors.ts';
+import { priorCost, type PosePrior } from './posePriors.ts';
 import { limbRay, vecAt, type SegmentTrack } from './segmentTrack.ts';
 import { viterbiSigns } from './viterbiSigns.ts';
 
@@ -390,7 +390,7 @@ function inBodyFrame(track: SegmentTrack, [joint, second]: [JointId, JointId], d
   for (let k = 0; k < K; k++) {
     const t = informative[k];
     const P = positions[t];
-    const a = normalize(sub(P[track.parent], P[joint]));
+    const a = direction(P[joint], P[track.parent]);
     const toSecond = sub(P[second], P[joint]);
     const b = normalize(addScaled(toSecond, a, -dot(toSecond, a)));
     const c = cross(a, b);
@@ -496,10 +496,15 @@ function hingesBelowCost(problem: SolveProblem, track: SegmentTrack, at: WorldPo
     if (!target) continue;
     const ray = limbRay(problem.camera, at, drawnAt, target);
     // Drawn too long, both flips give the one end pointing at the drawn one.
-    const bent = (flip: Flip) => priorCost(problem.skeleton, prior, track.child, pts, normalize(sub(convertLine(at, ray, length, flip).point, at)));
-    cost += Math.min(bent('toward'), bent('away'));
+    cost += Math.min(bendCost(problem, prior, track.child, pts, ray, length, 'toward'), bendCost(problem, prior, track.child, pts, ray, length, 'away'));
   }
   return cost;
+}
+
+/** A hinge prior's cost for the lower limb hung from `pts[joint]` along `ray` at `flip` (a function, not a closure per call: see greedyFrame's `placeEnd`). */
+function bendCost(problem: SolveProblem, prior: PosePrior, joint: JointId, pts: WorldPoint[], ray: Ray, length: number, flip: Flip): number {
+  const at = pts[joint];
+  return priorCost(problem.skeleton, prior, joint, pts, direction(at, convertLine(at, ray, length, flip).point));
 }
 
 /** A distance a rigid body keeps: between two tracks' children, or a child and an anchor (j = -1). */

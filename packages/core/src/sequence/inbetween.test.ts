@@ -1,6 +1,6 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { cross, distance, dot, length, normalize, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { cross, direction, distance, dot, length, normalize, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import { quatFromAxisAngle, quatRotate } from '../math/quat.ts';
 import { makeSkeleton, type Skeleton } from '../skeleton/skeleton.ts';
 import { expectVecClose } from '../../test-support/closeTo.ts';
@@ -239,7 +239,7 @@ describe('sampleInbetween: lengths over random skeletons', () => {
         for (const j of r.tree.order) {
           const p = r.tree.parent[j];
           if (p < 0 || skeleton.segments[r.tree.parentSegment[j]].length < 1e-9) continue;
-          const d = normalize(sub(pts[j], pts[p]));
+          const d = direction(pts[p], pts[j]);
           const total = angle(first[j], second[j]);
           expect(angle(first[j], d)).toBeCloseTo(f * total, 9);
           expect(angle(d, second[j])).toBeCloseTo((1 - f) * total, 9);

@@ -1,6 +1,6 @@
 import { hermite } from '../math/hermite.ts';
 import { areOpposite, sphereBezier, sphereExp, sphereLog } from '../math/sphere.ts';
-import { anyPerpendicular, cross, length, normalize, scale, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { anyPerpendicular, cross, direction, length, normalize, scale, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import { restoreConstraints } from '../solve/refineFrame.ts';
 import type { JointId, Skeleton } from '../skeleton/skeleton.ts';
 import { spanningTree, type SpanningTree } from '../skeleton/spanningTree.ts';
@@ -75,11 +75,11 @@ export function sampleInbetween(rig: InbetweenRig, keys: PoseKey[], time: number
   const u = easeTiming(span.fraction, a.easeOut ?? 0, b.easeIn ?? 0);
   const key = (k: number) => keys[Math.max(0, Math.min(keys.length - 1, k))];
   const { tree, skeleton } = rig;
-  const direction = (k: PoseKey, j: JointId): Vec3 => normalize(sub(k.positions[j], k.positions[tree.parent[j]]));
+  const segmentDirection = (k: PoseKey, j: JointId): Vec3 => direction(k.positions[tree.parent[j]], k.positions[j]);
   // By the span's first key index (i − 1 .. i + 1; past the ends a span from a key to itself).
   const axes = new Map<number, Vec3 | null>();
   const axis = (lo: number) => {
-    if (!axes.has(lo)) axes.set(lo, reversalAxis(tree, direction, key(lo), key(lo + 1)));
+    if (!axes.has(lo)) axes.set(lo, reversalAxis(tree, segmentDirection, key(lo), key(lo + 1)));
     return axes.get(lo) ?? null;
   };
   const out: WorldPoint[] = new Array(skeleton.joints.length);
@@ -89,7 +89,7 @@ export function sampleInbetween(rig: InbetweenRig, keys: PoseKey[], time: number
       out[j] = rootSpline(key, i, (k) => k.positions[j], u);
       continue;
     }
-    const d = directionSpline(key, i, (k) => direction(k, j), axis, u);
+    const d = directionSpline(key, i, (k) => segmentDirection(k, j), axis, u);
     const L = skeleton.segments[tree.parentSegment[j]].length;
     out[j] = [out[p][0] + L * d[0], out[p][1] + L * d[1], out[p][2] + L * d[2]];
   }

@@ -6,7 +6,7 @@ import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe, trueFlips } from '.
 import { mirrorCandidates } from './plausibleMirrors.ts';
 import { bipedPriors, priorCost, priorSegment } from './posePriors.ts';
 import { solveAuto } from './solveAuto.ts';
-import { normalize, sub } from '../math/vec3.ts';
+import { direction } from '../math/vec3.ts';
 
 const clip = listMocapClips().find((c) => c.file.endsWith('cmu_02_01_walk_cc.bvh'))!;
 const truth = loadMocapTruth(clip, 30, 400);
@@ -24,7 +24,7 @@ function armCost(result: ReturnType<typeof solveAuto>): number {
   let cost = 0;
   for (const prior of priors.filter((p) => p.kind === 'hinge' && p.upper === upperArm)) {
     const { a, b } = truth.skeleton.segments[priorSegment(prior)];
-    for (const f of result.frames) cost += priorCost(truth.skeleton, prior, a, f.pose.positions, normalize(sub(f.pose.positions[b], f.pose.positions[a])));
+    for (const f of result.frames) cost += priorCost(truth.skeleton, prior, a, f.pose.positions, direction(f.pose.positions[a], f.pose.positions[b]));
   }
   return cost;
 }

@@ -1,5 +1,5 @@
 import { viewDirectionAt } from '../camera/camera.ts';
-import { add, dot, normalize, scale, sub, type WorldPoint } from '../math/vec3.ts';
+import { add, direction, dot, scale, sub, type WorldPoint } from '../math/vec3.ts';
 import { oppositeFlip } from '../skeleton/pose.ts';
 import type { SegmentId } from '../skeleton/skeleton.ts';
 import type { SpanningTree } from '../skeleton/spanningTree.ts';
@@ -110,7 +110,7 @@ function subtreeCost(problem: SolveProblem, tree: SpanningTree, priors: PosePrio
   for (const prior of priors) {
     const child = childOf(problem, tree, priorSegment(prior));
     const parent = tree.parent[child];
-    for (const pts of positions) cost += priorCost(problem.skeleton, prior, parent, pts, normalize(sub(pts[child], pts[parent])));
+    for (const pts of positions) cost += priorCost(problem.skeleton, prior, parent, pts, direction(pts[parent], pts[child]));
   }
   return cost;
 }

@@ -1,4 +1,4 @@
-import { cross, dot, normalize, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
+import { cross, direction, dot, normalize, sub, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import { segmentBetween, type JointId, type SegmentId, type Skeleton } from '../skeleton/skeleton.ts';
 import { spanningTree } from '../skeleton/spanningTree.ts';
 import { bipedJointsByName } from '../formats/bvh/bipedJoints.ts';
@@ -45,16 +45,16 @@ export function priorJoints(skeleton: Skeleton, prior: PosePrior, parent: JointI
 }
 
 /**
- * Cost of the constrained segment pointing along unit `direction` from its placed `parent`:
+ * Cost of the constrained segment pointing along unit `limb` from its placed `parent`:
  * zero where the prior holds, growing with the square of how far it is broken.
  */
-export function priorCost(skeleton: Skeleton, prior: PosePrior, parent: JointId, pts: WorldPoint[], direction: Vec3): number {
+export function priorCost(skeleton: Skeleton, prior: PosePrior, parent: JointId, pts: WorldPoint[], limb: Vec3): number {
   if (prior.kind === 'hinge') {
     const up = skeleton.segments[prior.upper];
     const upperFrom = up.a === parent ? up.b : up.a;
-    const u = normalize(sub(pts[parent], pts[upperFrom]));
-    const axis = normalize(sub(pts[prior.axis[1]], pts[prior.axis[0]]));
-    const c = cross(u, direction);
+    const u = direction(pts[upperFrom], pts[parent]);
+    const axis = direction(pts[prior.axis[0]], pts[prior.axis[1]]);
+    const c = cross(u, limb);
     const bend = dot(c, axis);
     let cost = bend < 0 ? PRIOR_WEIGHT * bend * bend : 0;
     if (prior.aligned) {
@@ -66,9 +66,9 @@ export function priorCost(skeleton: Skeleton, prior: PosePrior, parent: JointId,
     return cost;
   }
   const lateral = sub(pts[prior.lateral[1]], pts[prior.lateral[0]]);
-  if (prior.kind === 'outward') return belowCost(dot(direction, normalize(lateral)), prior.minOut);
+  if (prior.kind === 'outward') return belowCost(dot(limb, normalize(lateral)), prior.minOut);
   const upward = sub(pts[prior.up[1]], pts[prior.up[0]]);
-  return belowCost(dot(direction, normalize(cross(lateral, upward))), prior.minForward);
+  return belowCost(dot(limb, normalize(cross(lateral, upward))), prior.minForward);
 }
 
 /** A hinge at a limb's far end: its prior, the lower limb's far end and that limb's length. */

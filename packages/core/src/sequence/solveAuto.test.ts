@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { projectPoint, viewDirectionAt, type Camera } from '../camera/camera.ts';
-import { addScaled, cross, distance, dot, normalize, scale, sub, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
+import { addScaled, cross, direction, distance, dot, normalize, scale, sub, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
 import type { RigidGroup } from '../skeleton/rigidGroups.ts';
 import { makeSkeleton, otherEnd } from '../skeleton/skeleton.ts';
 import { spanningTree } from '../skeleton/spanningTree.ts';
@@ -451,8 +451,8 @@ describe('solveAuto (the sequence solve)', () => {
     // In the body's own axes at frame 0: leaning 20° back is plausible; 45° back breaks the
     // prior by (cos 135° + 0.5) / (1 - 0.5), squared, at the prior weight.
     const pose = truth.frames[0];
-    const lateral = normalize(sub(pose[J.leftHip!], pose[J.rightHip!]));
-    const up = normalize(sub(pose[J.spine!], pose[J.hips!]));
+    const lateral = direction(pose[J.rightHip!], pose[J.leftHip!]);
+    const up = direction(pose[J.hips!], pose[J.spine!]);
     const forward = normalize(cross(lateral, up));
     const leaning = (deg: number) => normalize(addScaled(scale(up, Math.cos((deg * Math.PI) / 180)), forward, -Math.sin((deg * Math.PI) / 180)));
     expect(priorCost(truth.skeleton, neck[0], J.chest!, pose, leaning(20))).toBe(0);

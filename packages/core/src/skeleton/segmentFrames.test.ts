@@ -6,7 +6,7 @@ import { straightArm } from '../../test-support/skeletonFixtures.ts';
 import { bvhSkeletonPositions, bvhToSkeleton } from '../formats/bvh/bvhToSkeleton.ts';
 import { parseBvh } from '../formats/bvh/parseBvh.ts';
 import { quatDot, quatFromAxisAngle, quatRotate, type Quat } from '../math/quat.ts';
-import { cross, dot, length, normalize, sub, type WorldPoint } from '../math/vec3.ts';
+import { cross, direction, dot, length, normalize, sub, type WorldPoint } from '../math/vec3.ts';
 import { segmentFrames } from './segmentFrames.ts';
 import { makeSkeleton, type Skeleton } from './skeleton.ts';
 import { spanningTree } from './spanningTree.ts';
@@ -128,7 +128,7 @@ describe('segmentFrames', () => {
           for (const j of tree.order) {
             const p = tree.parent[j];
             if (p < 0) continue;
-            const swingStep = Math.acos(Math.max(-1, Math.min(1, dot(normalize(sub(frames[f - 1][j], frames[f - 1][p])), normalize(sub(frames[f][j], frames[f][p]))))));
+            const swingStep = Math.acos(Math.max(-1, Math.min(1, dot(direction(frames[f - 1][p], frames[f - 1][j]), direction(frames[f][p], frames[f][j])))));
             const excess = deg(angleBetween(q[f][j], q[f - 1][j])) - deg(angleBetween(q[f][p], q[f - 1][p])) - deg(swingStep);
             if (excess > 15 + 1e-6) throw new Error(`${info.file}: ${made.skeleton.joints[j].name} turned ${excess.toFixed(1)}° too far at frame ${f}`);
           }

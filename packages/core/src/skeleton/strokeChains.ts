@@ -1,4 +1,4 @@
-import { dot, normalize, sub, type WorldPoint } from '../math/vec3.ts';
+import { direction, dot, type WorldPoint } from '../math/vec3.ts';
 import { otherEnd, type JointId, type SegmentId, type Skeleton } from './skeleton.ts';
 
 /** Turn limits for {@link strokeChains}, in degrees between one segment's direction and the next. */
@@ -36,7 +36,7 @@ export function strokeChains(skeleton: Skeleton, pose: readonly WorldPoint[] = s
   const cosine = (deg: number) => Math.cos((deg * Math.PI) / 180);
   /** Cosine of the turn from coming in along s1 into j to leaving along s2. */
   const turn = (j: JointId, s1: SegmentId, s2: SegmentId) =>
-    dot(normalize(sub(pose[j], pose[otherEnd(segs[s1], j)])), normalize(sub(pose[otherEnd(segs[s2], j)], pose[j])));
+    dot(direction(pose[otherEnd(segs[s1], j)], pose[j]), direction(pose[j], pose[otherEnd(segs[s2], j)]));
   at.forEach((list, j) => {
     const limit = cosine(list.length === 2 ? o.bend : o.straight);
     const pairs: [number, SegmentId, SegmentId][] = [];

@@ -1,6 +1,6 @@
 import type { CameraFrame, Ray } from '../camera/camera.ts';
 import { viewDirectionAt } from '../camera/camera.ts';
-import { dot, type WorldPoint } from '../math/vec3.ts';
+import type { WorldPoint } from '../math/vec3.ts';
 import type { Flip } from '../skeleton/pose.ts';
 
 /** How a free end was placed: on one of two roots, on the single tangent root, or as close as the length allows. */
@@ -71,5 +71,6 @@ export function flipOf(frame: CameraFrame, a: WorldPoint, b: WorldPoint, toleran
 
 /** How far b lies beyond the point of its viewing ray nearest to a: (b − a) · view(b), scene units. */
 export function segmentDepth(frame: CameraFrame, a: WorldPoint, b: WorldPoint): number {
-  return dot([b[0] - a[0], b[1] - a[1], b[2] - a[2]], viewDirectionAt(frame, b));
+  const v = viewDirectionAt(frame, b);
+  return (b[0] - a[0]) * v[0] + (b[1] - a[1]) * v[1] + (b[2] - a[2]) * v[2];
 }

@@ -2,7 +2,7 @@ import { pixelRay, projectPoint, toCameraSpace, type Ray } from '../camera/camer
 import { add, addScaled, dot, sub, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
 import { oppositeFlip, type Flip } from '../skeleton/pose.ts';
 import { projectOntoPlane, rayPlane } from '../skeleton/mirror.ts';
-import { otherEnd, type JointId, type Plane } from '../skeleton/skeleton.ts';
+import { otherEnd, type JointId, type Plane, type Segment } from '../skeleton/skeleton.ts';
 import { convertLine, flipOf, type ConvertKind } from './convertLine.ts';
 import { flipTolerance, lengthFloor, poseFlips, residualPx, strainedSegments } from './frameDiagnostics.ts';
 import type { FrameInput, FrameSolution, PreviousFrame, SolveProblem } from './problem.ts';
@@ -80,13 +80,12 @@ export function greedyFrame(problem: SolveProblem, previous: PreviousFrame, fram
         placedBy[s] = 'rigid';
         continue;
       }
-      const convert = (flip: Flip) => (seg.a === j ? convertLine(positions[j], ray, seg.length, flip) : reverseConvert(problem, positions[j], ray, seg.length, flip, tol));
-      let end = convert(flips[s]);
+      let end = placeEnd(problem, seg, j, positions[j], ray, flips[s], tol);
       // A perspective ray is a half-line from the eye: a root behind the eye is no place the
       // drawing shows, so where the other root is in front that one is taken, the flip not kept
       // (a figure that a long shin pulled to the lens, its toe placed behind the camera: 505 px).
       if (!projectPoint(camera, end.point)) {
-        const other = convert(oppositeFlip(flips[s]));
+        const other = placeEnd(problem, seg, j, positions[j], ray, oppositeFlip(flips[s]), tol);
         if (projectPoint(camera, other.point)) end = other;
       }
       place(o, end.point);
@@ -103,6 +102,15 @@ export function greedyFrame(problem: SolveProblem, previous: PreviousFrame, fram
     placedBy,
     rootGap,
   };
+}
+
+/**
+ * Where `seg`'s end other than `j` (placed at `from`) goes on `ray` at `flip`. A function, not a
+ * closure made per segment: tsx, which runs the CLI and the bench, names each closure as it is
+ * made, and that naming was 4% of an `auto` solve.
+ */
+function placeEnd(problem: SolveProblem, seg: Segment, j: JointId, from: WorldPoint, ray: Ray, flip: Flip, tol: number) {
+  return seg.a === j ? convertLine(from, ray, seg.length, flip) : reverseConvert(problem, from, ray, seg.length, flip, tol);
 }
 
 /**

@@ -1,4 +1,4 @@
-import { add, anyPerpendicular, cross, dot, length, normalize, scale, sub, type Vec3, type WorldPoint } from '../../math/vec3.ts';
+import { add, anyPerpendicular, cross, direction, dot, length, scale, sub, type Vec3, type WorldPoint } from '../../math/vec3.ts';
 import type { JointId, Skeleton } from '../../skeleton/skeleton.ts';
 import type { SpanningTree } from '../../skeleton/spanningTree.ts';
 
@@ -41,7 +41,7 @@ export function stickFigure(skeleton: Skeleton, tree: SpanningTree, width: numbe
 
 /** A box of square section `width` from `a` to `b`: 24 vertices (flat-shaded faces), 12 triangles. */
 function box(name: string, joint: JointId, a: WorldPoint, b: WorldPoint, width: number): RigidMesh {
-  const u = normalize(sub(b, a));
+  const u = direction(a, b);
   const v = anyPerpendicular(u);
   const w = cross(u, v);
   const h = width / 2;
