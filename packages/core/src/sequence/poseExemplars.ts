@@ -56,6 +56,8 @@ const LEFT_HIP = BIPED_JOINTS.indexOf('leftHip');
 const RIGHT_HIP = BIPED_JOINTS.indexOf('rightHip');
 /** Each biped point's left-right counterpart (itself on the midline). */
 const MIRROR = BIPED_JOINTS.map((name) => BIPED_JOINTS.indexOf(name.replace(/^left|^right/, (side) => (side === 'left' ? 'right' : 'left')) as BipedJoint));
+/** {@link BIPED_SEGMENTS} as pairs of biped point indices. */
+const SEGMENT_POINTS = BIPED_SEGMENTS.map(([a, b]) => [BIPED_JOINTS.indexOf(a), BIPED_JOINTS.indexOf(b)] as const);
 
 /** Headings tried per exemplar, evenly round the vertical (10° apart). */
 const HEADINGS = 36;
@@ -355,8 +357,10 @@ export function exemplarAwayShares(frame: CameraFrame, match: ExemplarMatch, fro
       const b = ((t * EXEMPLAR_VOTERS + i) * NB + kb) * 3;
       const p = match.placed;
       // Depth grows along the view direction at the limb's end (viewDirectionAt, unnormalised).
-      const v = perspective ? [p[b] - eye[0], p[b + 1] - eye[1], p[b + 2] - eye[2]] : frame.forward;
-      const depth = (p[b] - p[a]) * v[0] + (p[b + 1] - p[a + 1]) * v[1] + (p[b + 2] - p[a + 2]) * v[2];
+      const v0 = perspective ? p[b] - eye[0] : frame.forward[0];
+      const v1 = perspective ? p[b + 1] - eye[1] : frame.forward[1];
+      const v2 = perspective ? p[b + 2] - eye[2] : frame.forward[2];
+      const depth = (p[b] - p[a]) * v0 + (p[b + 1] - p[a + 1]) * v1 + (p[b + 2] - p[a + 2]) * v2;
       if (Number.isNaN(depth)) continue;
       voters++;
       if (depth > 0) away++;
@@ -418,8 +422,8 @@ function restSize(ids: (JointId | undefined)[], rest: WorldPoint[]): number {
 
 /** The rest distance between each of {@link BIPED_SEGMENTS}' two points, NaN where one is missing. */
 function bipedLengths(ids: (JointId | undefined)[], rest: WorldPoint[]): Float64Array {
-  return Float64Array.from(BIPED_SEGMENTS, ([a, b]) => {
-    const ja = ids[BIPED_JOINTS.indexOf(a)], jb = ids[BIPED_JOINTS.indexOf(b)];
+  return Float64Array.from(SEGMENT_POINTS, ([a, b]) => {
+    const ja = ids[a], jb = ids[b];
     return ja === undefined || jb === undefined ? NaN : Math.hypot(rest[jb][0] - rest[ja][0], rest[jb][1] - rest[ja][1], rest[jb][2] - rest[ja][2]);
   });
 }
@@ -433,8 +437,8 @@ function bipedLengths(ids: (JointId | undefined)[], rest: WorldPoint[]): Float64
 function takeLengths(pose: Float64Array, lengths: Float64Array): void {
   // BIPED_SEGMENTS lists a limb after the one it hangs from: each start is final when reached.
   const own = pose.slice();
-  BIPED_SEGMENTS.forEach(([a, b], s) => {
-    const ka = 3 * BIPED_JOINTS.indexOf(a), kb = 3 * BIPED_JOINTS.indexOf(b);
+  SEGMENT_POINTS.forEach(([a, b], s) => {
+    const ka = 3 * a, kb = 3 * b;
     const dx = own[kb] - own[ka], dy = own[kb + 1] - own[ka + 1], dz = own[kb + 2] - own[ka + 2];
     const length = Math.sqrt(dx * dx + dy * dy + dz * dz);
     const f = Number.isNaN(lengths[s]) || !(length > 0) ? 1 : lengths[s] / length;
@@ -452,9 +456,8 @@ function sizeRatio(exemplars: PoseExemplars, lengths: Float64Array): number {
   const { points, count } = exemplars;
   let mine = 0;
   let theirs = 0;
-  BIPED_SEGMENTS.forEach(([a, b], s) => {
+  SEGMENT_POINTS.forEach(([ka, kb], s) => {
     if (Number.isNaN(lengths[s])) return;
-    const ka = BIPED_JOINTS.indexOf(a), kb = BIPED_JOINTS.indexOf(b);
     let sum = 0;
     let n = 0;
     for (let m = 0; m < count; m++) {
