@@ -268,8 +268,16 @@ export function chooseSigns(problem: SolveProblem, tracks: SegmentTrack[], ctx: 
     for (let q = 0; q < triples.length; q++) cost += tripleCosts[(k * triples.length + q) * 8 + comboPattern(triplePoints[q], combo)];
     return cost;
   };
-  /** Priors and (first frame) the rest pose's side, for track j taking `sign` at frame k. */
+  // Each limb's own cost at each frame and sign, worked out when first asked: the body's pass
+  // and each limb's own pass below both ask for every one of them.
+  const limbCosts = new Float64Array(2 * K * n).fill(NaN);
   const limbCost = (k: number, j: number, sign: 1 | -1) => {
+    const i = 2 * (k * n + j) + (sign > 0 ? 0 : 1);
+    if (Number.isNaN(limbCosts[i])) limbCosts[i] = limbCostOf(k, j, sign);
+    return limbCosts[i];
+  };
+  /** Priors and (first frame) the rest pose's side, for track j taking `sign` at frame k. */
+  const limbCostOf = (k: number, j: number, sign: 1 | -1) => {
     const track = tracks[j];
     const t = informative[k];
     let cost = 0;
