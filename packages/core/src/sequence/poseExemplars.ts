@@ -56,8 +56,9 @@ const LEFT_HIP = BIPED_JOINTS.indexOf('leftHip');
 const RIGHT_HIP = BIPED_JOINTS.indexOf('rightHip');
 /** Each biped point's left-right counterpart (itself on the midline). */
 const MIRROR = BIPED_JOINTS.map((name) => BIPED_JOINTS.indexOf(name.replace(/^left|^right/, (side) => (side === 'left' ? 'right' : 'left')) as BipedJoint));
-/** {@link BIPED_SEGMENTS} as pairs of biped point indices. */
-const SEGMENT_POINTS = BIPED_SEGMENTS.map(([a, b]) => [BIPED_JOINTS.indexOf(a), BIPED_JOINTS.indexOf(b)] as const);
+/** {@link BIPED_SEGMENTS}' two biped points, by index: the table's loops read them per exemplar. */
+const SEGMENT_FROM = Int32Array.from(BIPED_SEGMENTS, ([a]) => BIPED_JOINTS.indexOf(a));
+const SEGMENT_TO = Int32Array.from(BIPED_SEGMENTS, ([, b]) => BIPED_JOINTS.indexOf(b));
 
 /** Headings tried per exemplar, evenly round the vertical (10° apart). */
 const HEADINGS = 36;
@@ -205,6 +206,7 @@ function exemplarTable(exemplars: PoseExemplars, ids: (JointId | undefined)[], l
   const M = exemplars.count * 2;
   const offset = new Float64Array(M * NB * 3);
   const coef = new Float64Array(M * NB * 6);
+  const own = new Float64Array(NB * 3);
   for (let m = 0; m < M; m++) {
     const mirrored = m & 1;
     for (let k = 0; k < NB; k++) {
@@ -214,7 +216,7 @@ function exemplarTable(exemplars: PoseExemplars, ids: (JointId | undefined)[], l
       offset[o + 1] = scale * exemplars.points[from + 1];
       offset[o + 2] = scale * exemplars.points[from + 2];
     }
-    takeLengths(offset.subarray(m * NB * 3, (m + 1) * NB * 3), lengths);
+    takeLengths(offset, m * NB * 3, lengths, own);
     for (let k = 0; k < NB; k++) {
       const o = (m * NB + k) * 3;
       const qx = offset[o], qy = offset[o + 1], qz = offset[o + 2];
@@ -422,42 +424,63 @@ function restSize(ids: (JointId | undefined)[], rest: WorldPoint[]): number {
 
 /** The rest distance between each of {@link BIPED_SEGMENTS}' two points, NaN where one is missing. */
 function bipedLengths(ids: (JointId | undefined)[], rest: WorldPoint[]): Float64Array {
-  return Float64Array.from(SEGMENT_POINTS, ([a, b]) => {
-    const ja = ids[a], jb = ids[b];
+  return Float64Array.from(BIPED_SEGMENTS, (_, s) => {
+    const ja = ids[SEGMENT_FROM[s]], jb = ids[SEGMENT_TO[s]];
     return ja === undefined || jb === undefined ? NaN : Math.hypot(rest[jb][0] - rest[ja][0], rest[jb][1] - rest[ja][1], rest[jb][2] - rest[ja][2]);
   });
 }
 
 /**
- * A pose (biped points, from its hips) given the skeleton's limb lengths, each limb keeping its
- * direction, in place: another performer's pose as this figure would take it. Limbs of unknown
+ * The pose at `at` in `table` (biped points, from its hips) given the skeleton's limb lengths, each
+ * limb keeping its direction, in place (`own`: scratch for one pose): another performer's pose as
+ * this figure would take it. Limbs of unknown
  * length (NaN) keep theirs. 5% / 2 px, all 116 runs: 47.7 → 46.6 mm median (mean 51.4 → 50.5;
  * 42 runs better by over 1 mm, 31 worse) against the whole pose scaled by {@link sizeRatio} alone.
  */
-function takeLengths(pose: Float64Array, lengths: Float64Array): void {
+function takeLengths(table: Float64Array, at: number, lengths: Float64Array, own: Float64Array): void {
   // BIPED_SEGMENTS lists a limb after the one it hangs from: each start is final when reached.
-  const own = pose.slice();
-  SEGMENT_POINTS.forEach(([a, b], s) => {
-    const ka = 3 * a, kb = 3 * b;
+  for (let i = 0; i < own.length; i++) own[i] = table[at + i];
+  for (let s = 0; s < SEGMENT_FROM.length; s++) {
+    const ka = 3 * SEGMENT_FROM[s], kb = 3 * SEGMENT_TO[s];
     const dx = own[kb] - own[ka], dy = own[kb + 1] - own[ka + 1], dz = own[kb + 2] - own[ka + 2];
     const length = Math.sqrt(dx * dx + dy * dy + dz * dz);
     const f = Number.isNaN(lengths[s]) || !(length > 0) ? 1 : lengths[s] / length;
-    pose[kb] = pose[ka] + f * dx;
-    pose[kb + 1] = pose[ka + 1] + f * dy;
-    pose[kb + 2] = pose[ka + 2] + f * dz;
-  });
+    table[at + kb] = table[at + ka] + f * dx;
+    table[at + kb + 1] = table[at + ka + 1] + f * dy;
+    table[at + kb + 2] = table[at + ka + 2] + f * dz;
+  }
 }
 
 /**
  * The skeleton's size over the exemplars': the summed rest lengths (`lengths`, NaN where the
- * skeleton lacks one) of the biped limbs both have.
+ * skeleton lacks one) of the biped limbs both have, over those limbs' summed mean lengths in the
+ * exemplars.
  */
 function sizeRatio(exemplars: PoseExemplars, lengths: Float64Array): number {
-  const { points, count } = exemplars;
+  const theirs = meanLengths(exemplars);
   let mine = 0;
-  let theirs = 0;
-  SEGMENT_POINTS.forEach(([ka, kb], s) => {
-    if (Number.isNaN(lengths[s])) return;
+  let sum = 0;
+  for (let s = 0; s < theirs.length; s++) {
+    if (Number.isNaN(lengths[s]) || Number.isNaN(theirs[s])) continue;
+    mine += lengths[s];
+    sum += theirs[s];
+  }
+  return sum > 0 ? mine / sum : 1;
+}
+
+const meanLengthsOf = new WeakMap<PoseExemplars, Float64Array>();
+
+/**
+ * Each of {@link BIPED_SEGMENTS}' mean length over the exemplars that have it (NaN where none
+ * does), worked out once per table (exemplars are not changed once made): every solve's match
+ * reads it, and it took 3 ms of the speed bench's 1,000 frames.
+ */
+function meanLengths(exemplars: PoseExemplars): Float64Array {
+  const known = meanLengthsOf.get(exemplars);
+  if (known) return known;
+  const { points, count } = exemplars;
+  const means = Float64Array.from(BIPED_SEGMENTS, (_, s) => {
+    const ka = SEGMENT_FROM[s], kb = SEGMENT_TO[s];
     let sum = 0;
     let n = 0;
     for (let m = 0; m < count; m++) {
@@ -467,9 +490,8 @@ function sizeRatio(exemplars: PoseExemplars, lengths: Float64Array): number {
       sum += l;
       n++;
     }
-    if (!n) return;
-    mine += lengths[s];
-    theirs += sum / n;
+    return n ? sum / n : NaN;
   });
-  return theirs > 0 ? mine / theirs : 1;
+  meanLengthsOf.set(exemplars, means);
+  return means;
 }
