@@ -476,8 +476,9 @@ function walkSequence(
   const tooShortToTell = T < MIN_DIFFERENCES + 3;
   const solutions = frames.map((frame, t): FrameSolution => {
     const walked = positions[t];
-    const pts = frame.pins ? pinnedSides(problem, walk.tree, { positions: walked, flips: poseFlips(problem, walked, frame.flips, baseline[t].pose.flips) }, frame) : walked;
-    const flips = poseFlips(problem, pts, frame.flips, baseline[t].pose.flips);
+    const walkedFlips = poseFlips(problem, walked, frame.flips, baseline[t].pose.flips);
+    const pts = frame.pins ? pinnedSides(problem, walk.tree, { positions: walked, flips: walkedFlips }, frame) : walked;
+    const flips = pts === walked ? walkedFlips : poseFlips(problem, pts, frame.flips, baseline[t].pose.flips);
     let solution: FrameSolution = {
       pose: { positions: pts, flips },
       residualPx: residualPx(camera, pts, frame.targets),
