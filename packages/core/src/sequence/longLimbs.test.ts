@@ -79,6 +79,19 @@ describe('solveAuto with a free root and a limb drawn too long', () => {
   });
 });
 
+describe('solveAuto with a free root and every limb drawn its length', () => {
+  it('finds no proportion error: the walk drawn exactly, seen from three-quarter and from the front', () => {
+    // Each limb read its length hung from a parent placed at a depth read off the drawn size, and
+    // so read that depth's error: 6 and 21 limbs 3-7% long, the drawing divided by them (MPJPE
+    // 60.2 and 93.6 mm; measured now 58.9 and 79.7).
+    for (const name of ['three-quarter', 'front']) {
+      const { problem, frames } = walk(name);
+      const solved = solveAuto(problem, frames, { fps: 30, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups });
+      expect(solved.proportionErrors).toEqual([]);
+    }
+  });
+});
+
 describe('refine with a free root and a limb drawn too long', () => {
   it('keeps the figure at its depth, in front of the camera, and reports the limb: the walk drawn exactly, its left shin 4x too long and given toward / away in turn', () => {
     // Each frame's fit came nearer the lens to let the long shin reach, and holding its flips

@@ -124,7 +124,9 @@ export function drawnExactly(problem: SolveProblem, frames: FrameInput[], fps: n
  * (see {@link observeSegment}), its drawn length denoised and any proportion error divided out,
  * the depth magnitudes, the animator's fixed signs; `tooLong` lists the frames where it is drawn
  * longer than it can be. With `drawingExact` (the whole drawing is: {@link drawnExactly}) the limb
- * is taken as exact too.
+ * is taken as exact too. Without `scaleKnown` (its part's root free under perspective) an exact
+ * limb finds no proportion error: its parent was placed at a depth read off the drawing's size,
+ * so what it reads over its length is that depth's error.
  */
 export function trackSegment(
   problem: SolveProblem,
@@ -136,6 +138,7 @@ export function trackSegment(
   c: JointId,
   opts: TrackOptions,
   drawingExact: boolean,
+  scaleKnown: boolean,
 ): SegmentTrack & { factor: number; tooLong: number[] } {
   const T = frames.length;
   const seg = problem.skeleton.segments[s];
@@ -164,7 +167,14 @@ export function trackSegment(
   // reaches from there is no drawn length (a random tree drawn exactly, a few joints undrawn in
   // each frame, read one limb 1.31x too long).
   const seen = drawn.map((v, t) => (v && frames[t].targets[p] ? 1 : 0));
-  const factor = proportionFactor(hSmooth, seen, L, opts.proportionTolerance, exact ? 1 : 0.95);
+  // An exact limb's longest drawn length is read to the last pixel, so over its length it is drawn
+  // long, unless its parent is placed off: where the depth is read off the drawing's size (a free
+  // root), a frame's depth a few per cent off read as a limb drawn that much long, and the drawing
+  // was divided by it (QA16's exact walk, its root free: both shins ×1.08 and ×1.05, from 14
+  // frames whose figure stood 0.2 m too near; all 116 exact runs of the accuracy bench with the
+  // root free: 26 of 40 runs with limbs read 3-28% long). There a limb drawn long for its figure
+  // is longLimbs' to find.
+  const factor = exact && !scaleKnown ? 1 : proportionFactor(hSmooth, seen, L, opts.proportionTolerance, exact ? 1 : 0.95);
   // Roughly what smoothing leaves of the noise, and the depth acceleration a limb may have.
   const residual = exact ? 0 : noise / 3;
   const dt = 1 / opts.fps;

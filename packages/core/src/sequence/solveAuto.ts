@@ -437,7 +437,9 @@ function walkSequence(
         done(m);
         continue;
       }
-      const track = trackSegment(problem, frames, baseline, positions, s, p, m, opts, drawingExact);
+      // Under an orthographic camera a free root's depth changes no drawn length.
+      const scaleShown = camera.camera.projection === 'orthographic' || scaleKnown[problem.topology.part[m]] === 1;
+      const track = trackSegment(problem, frames, baseline, positions, s, p, m, opts, drawingExact, scaleShown);
       if (track.factor !== 1) proportionErrors.push({ segment: s, factor: track.factor });
       for (const t of track.tooLong) diagnostics[t].drawnTooLong.push(s);
       track.priors = (priorsBySegment.get(s) ?? []).filter((prior) => priorJoints(skeleton, prior, p).every((j) => placed[j]));
