@@ -1,6 +1,7 @@
 import { describe, expect, it } from 'vitest';
-import { toCameraSpace } from '../camera/camera.ts';
 import type { PixelPoint, WorldPoint } from '../math/vec3.ts';
+import { projectPoint, toCameraSpace, type Camera } from '../camera/camera.ts';
+import { makeSkeleton } from '../skeleton/skeleton.ts';
 import { spanningTree } from '../skeleton/spanningTree.ts';
 import { makeProblem, type FrameInput } from '../solve/problem.ts';
 import { listMocapClips } from '../../test-support/mocapClips.ts';
@@ -88,6 +89,31 @@ describe('solveAuto with a free root and every limb drawn its length', () => {
       const { problem, frames } = walk(name);
       const solved = solveAuto(problem, frames, { fps: 30, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups });
       expect(solved.proportionErrors).toEqual([]);
+    }
+  });
+});
+
+describe('solveAuto and refine with a free root and a limb nearer the camera than its figure', () => {
+  it('find no proportion error where the limb reaches its drawing: a star of four limbs in the picture plane and one a metre nearer, drawn exactly as it turns', () => {
+    // Drawn 1.7x larger than its figure's size for its length, the near limb was read as drawn
+    // ×1.83 too long and its drawing divided by that: every frame 51.7 px off in both modes.
+    // From the fit of the drawing with it shortened, it reaches 1.00 of its length.
+    const rest: Record<string, WorldPoint> = { hub: [0, 1, 0], left: [0.5, 1, 0], right: [-0.5, 1, 0], up: [0, 1.5, 0], down: [0, 0.5, 0], near: [0, 1, 1], tip: [0.5, 1, 1] };
+    const names = Object.keys(rest);
+    const skeleton = makeSkeleton({
+      joints: names.map((name) => ({ name, rest: rest[name] })),
+      segments: [['hub', 'left'], ['hub', 'right'], ['hub', 'up'], ['hub', 'down'], ['hub', 'near'], ['near', 'tip']],
+    });
+    const camera: Camera = { projection: 'perspective', position: [0.8, 1.4, 2.5], target: [0, 1, 0], up: [0, 1, 0], fovY: 40, width: 1280, height: 720 };
+    const problem = makeProblem(skeleton, camera);
+    const frames = Array.from({ length: 30 }, (_, t): FrameInput => {
+      const a = 0.3 * Math.sin(t / 6);
+      return { targets: names.map((n) => projectPoint(problem.camera, [rest[n][0] * Math.cos(a) + rest[n][2] * Math.sin(a), rest[n][1], rest[n][2] * Math.cos(a) - rest[n][0] * Math.sin(a)])!) };
+    });
+    expect(longLimbs(problem, frames, 24).map((e) => e.segment)).toEqual([5]);
+    for (const solved of [solveAuto(problem, frames), solveSequence(problem, frames, { mode: 'refine' })]) {
+      expect(solved.proportionErrors).toEqual([]);
+      expect(Math.max(...solved.frames.map((f) => f.residualPx))).toBeLessThan(0.01);
     }
   });
 });

@@ -1,8 +1,9 @@
-import type { PixelPoint } from '../math/vec3.ts';
+import { addScaled, dot, length, sub, type PixelPoint } from '../math/vec3.ts';
 import type { Skeleton } from '../skeleton/skeleton.ts';
 import type { SpanningTree } from '../skeleton/spanningTree.ts';
-import type { FrameInput, SolveProblem } from '../solve/problem.ts';
+import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { limbsToRead, pooledLogSizes, SIZE_WINDOW_S } from './freeRoot.ts';
+import { limbRay } from './segmentTrack.ts';
 import type { ProportionError } from './solveAuto.ts';
 
 /**
@@ -61,6 +62,33 @@ export function longLimbs(problem: SolveProblem, frames: FrameInput[], fps: numb
     });
   }
   return out;
+}
+
+/**
+ * Of `errors` (limbs drawn long for their figure, {@link longLimbs}), those drawn longer than they
+ * can reach, by more than `tolerance` of their length in some frame, from where `fit` places their
+ * near ends (from `tree`'s root): `fit` is the drawing with `errors` shortened ({@link
+ * shortenLimbs}), each frame fitted on its own and moved out to its farthest fit, so the figure
+ * stands where the other limbs put it. The figure's size is a guess at each limb's: a limb
+ * nearer the camera than most of its figure is drawn larger, and a figure deep for its distance
+ * read limbs drawn exactly as long (QA16's random tree of 60 joints: three ×1.33-1.41, each
+ * reaching 1.004 of its length from the fit; the shared walk's shin drawn 21% long reaches 1.20-1.29).
+ */
+export function beyondReach(problem: SolveProblem, tree: SpanningTree, frames: FrameInput[], fit: readonly FrameSolution[], errors: readonly ProportionError[], tolerance: number): ProportionError[] {
+  return errors.filter(({ segment }) => {
+    const { a, b, length: L } = problem.skeleton.segments[segment];
+    const near = tree.parentSegment[b] === segment ? a : b;
+    const far = near === a ? b : a;
+    return frames.some((f, t) => {
+      const p = f.targets[near], q = f.targets[far];
+      if (!p || !q) return false;
+      // The limb as drawn, hung from its near end where the fit put it (as a track observes it).
+      const P = fit[t].pose.positions[near];
+      const ray = limbRay(problem.camera, P, p, q);
+      const off = sub(P, ray.origin);
+      return length(addScaled(off, ray.direction, -dot(off, ray.direction))) > (1 + tolerance) * L;
+    });
+  });
 }
 
 /**

@@ -13,7 +13,7 @@ import { mirrorCandidates, preferPlausibleMirrors } from './plausibleMirrors.ts'
 import { pinnedSides } from './pinnedSides.ts';
 import { farthestFit, fitFreeRoots, freeRootDepths, freeRootStart, placeFreeRoots, withRootPinsOnly } from './freeRoot.ts';
 import { appendageFrame, rigidUnits, solveTree, subtreesBelow, type RigidUnit } from './solveTree.ts';
-import { longLimbs, shortenLimbs } from './longLimbs.ts';
+import { beyondReach, longLimbs, shortenLimbs } from './longLimbs.ts';
 import { boneFollowers, followerOrder, followSigns, withFollowers } from './boneFollowers.ts';
 import { carriedLimbs, chooseSigns } from './chooseSigns.ts';
 import { exemplarAwayShares, matchedAt, matchExemplars, type ExemplarMatch, type ExemplarPrior } from './poseExemplars.ts';
@@ -39,7 +39,11 @@ export interface AutoOptions {
    * prior: depth changes faster than this between frames are treated as drawing noise.
    */
   angularAcceleration: number;
-  /** A limb whose 95th-percentile drawn/true length ratio exceeds 1 + this is a proportion error. */
+  /**
+   * A limb whose 95th-percentile drawn/true length ratio exceeds 1 + this is a proportion error; so
+   * is, in an exact drawing whose root is free, a limb drawn long for its figure that reaches beyond
+   * its length by more than this ({@link shortenedLongLimbs}).
+   */
   proportionTolerance: number;
   /** Plausibility priors (knees bend one way...): see {@link PosePrior} and {@link bipedPriors}. */
   priors: PosePrior[];
@@ -223,7 +227,7 @@ function solveDrawings(problem: SolveProblem, frames: FrameInput[], opts: Drawin
   // Read once for the walk and its mirror checks: those change flips only, and shortening a limb
   // changes neither the pins nor a limb's noise against its size.
   const reading = readDrawing(problem, frames, opts.fps);
-  const long = shortenedLongLimbs(problem, frames, opts.fps, reading);
+  const long = shortenedLongLimbs(problem, frames, opts.fps, opts.proportionTolerance, reading);
   const drawings = long?.frames ?? frames;
   const { result, tree, units, affected, match } = walkSequence(problem, drawings, { ...opts, onProgress: onWalk }, reading);
   const candidates = mirrorCandidates(opts.priors)
@@ -247,15 +251,22 @@ function solveDrawings(problem: SolveProblem, frames: FrameInput[], opts: Drawin
  * those proportion errors. Null where there are none. Only there: a rough drawing's free root
  * reads its depth off a quantile of its limbs' sizes, which one long limb hardly moves, and its
  * proportion errors are found limb by limb ({@link trackSegment}); nor under an orthographic camera.
- * The refine mode solves from it too (`solveSequence` in sequence/solveSequence.ts).
+ * A limb found so is kept only where, the drawing fitted with it shortened, it is drawn beyond its
+ * reach by more than `tolerance` ({@link beyondReach}). The refine mode solves from it too
+ * (`solveSequence` in sequence/solveSequence.ts).
  */
-export function shortenedLongLimbs(problem: SolveProblem, frames: FrameInput[], fps: number, { walk: { tree }, exact }: DrawingReading = readDrawing(problem, frames, fps)): { frames: FrameInput[]; errors: ProportionError[] } | null {
+export function shortenedLongLimbs(problem: SolveProblem, frames: FrameInput[], fps: number, tolerance: number, { walk: { tree }, exact }: DrawingReading = readDrawing(problem, frames, fps)): { frames: FrameInput[]; errors: ProportionError[] } | null {
   const { skeleton, topology } = problem;
   const free = scaleKnownParts(problem, tree.roots, frames).map((known) => 1 - known);
   // An orthographic camera shows no depth for a long limb to set.
   if (problem.camera.camera.projection === 'orthographic' || !free.some((f) => f) || !exact) return null;
-  const errors = longLimbs(problem, frames, fps).filter(({ segment }) => free[topology.part[skeleton.segments[segment].a]]);
-  return errors.length ? { frames: shortenLimbs(tree, skeleton, frames, errors), errors } : null;
+  const found = longLimbs(problem, frames, fps).filter(({ segment }) => free[topology.part[skeleton.segments[segment].a]]);
+  if (!found.length) return null;
+  const shortened = shortenLimbs(tree, skeleton, frames, found);
+  const fit = fitFreeRoots(problem, shortened, tree.roots, freeRootStart(problem, shortened[0], tree.roots), fps);
+  const errors = beyondReach(problem, tree, frames, fit, found, tolerance);
+  if (!errors.length) return null;
+  return { frames: errors.length === found.length ? shortened : shortenLimbs(tree, skeleton, frames, errors), errors };
 }
 
 /**

@@ -54,7 +54,7 @@ export function solveSequence(problem: SolveProblem, frames: FrameInput[], optio
   // limb tipped out of the picture (QA's biped 5 m off, the shin drawn 4x, its flips alternating:
   // the hips from 1.2 m to the lens in 30 frames, the toe behind the camera in five). Refine takes
   // it as the proportion error auto does: solved shortened, reported against the drawing as drawn.
-  const long = mode === 'refine' && frames.length ? shortenedLongLimbs(problem, frames, options.fps ?? AUTO_DEFAULTS.fps) : null;
+  const long = mode === 'refine' && frames.length ? shortenedLongLimbs(problem, frames, options.fps ?? AUTO_DEFAULTS.fps, AUTO_DEFAULTS.proportionTolerance) : null;
   const drawings = long?.frames ?? frames;
   // Greedy is the thesis' conversion exactly, from the rest pose; refine starts a free part where
   // the first drawing's size puts it, as auto does.
