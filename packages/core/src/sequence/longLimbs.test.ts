@@ -8,7 +8,7 @@ import { listMocapClips } from '../../test-support/mocapClips.ts';
 import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe } from '../../test-support/mocapDrawings.ts';
 import { bipedPriors } from './posePriors.ts';
 import { longLimbs, shortenLimbs } from './longLimbs.ts';
-import { solveAuto } from './solveAuto.ts';
+import { shortenedLongLimbs, solveAuto } from './solveAuto.ts';
 import { solveSequence } from './solveSequence.ts';
 
 const truth = loadMocapTruth(listMocapClips().find((c) => c.file.endsWith('cmu_02_01_walk_cc.bvh'))!, 30, 150);
@@ -93,28 +93,68 @@ describe('solveAuto with a free root and every limb drawn its length', () => {
   });
 });
 
+/**
+ * A rigid star turning about its vertical axis, drawn exactly under perspective, nothing pinned:
+ * four limbs of 0.5 m in the picture plane around `hub`, and `near>tip` a metre nearer the camera
+ * (off `hub>near`, pointing at it), plus `extra` segments between its points.
+ */
+function turningStar(extra: [string, string][] = []) {
+  const rest: Record<string, WorldPoint> = { hub: [0, 1, 0], left: [0.5, 1, 0], right: [-0.5, 1, 0], up: [0, 1.5, 0], down: [0, 0.5, 0], near: [0, 1, 1], tip: [0.5, 1, 1] };
+  const names = Object.keys(rest);
+  const skeleton = makeSkeleton({
+    joints: names.map((name) => ({ name, rest: rest[name] })),
+    segments: [['hub', 'left'], ['hub', 'right'], ['hub', 'up'], ['hub', 'down'], ['hub', 'near'], ['near', 'tip'], ...extra],
+  });
+  const camera: Camera = { projection: 'perspective', position: [0.8, 1.4, 2.5], target: [0, 1, 0], up: [0, 1, 0], fovY: 40, width: 1280, height: 720 };
+  const problem = makeProblem(skeleton, camera);
+  const frames = Array.from({ length: 30 }, (_, t): FrameInput => {
+    const a = 0.3 * Math.sin(t / 6);
+    return { targets: names.map((n) => projectPoint(problem.camera, [rest[n][0] * Math.cos(a) + rest[n][2] * Math.sin(a), rest[n][1], rest[n][2] * Math.cos(a) - rest[n][0] * Math.sin(a)])!) };
+  });
+  return { problem, frames, joint: (name: string) => names.indexOf(name) };
+}
+
 describe('solveAuto and refine with a free root and a limb nearer the camera than its figure', () => {
-  it('find no proportion error where the limb reaches its drawing: a star of four limbs in the picture plane and one a metre nearer, drawn exactly as it turns', () => {
-    // Drawn 1.7x larger than its figure's size for its length, the near limb was read as drawn
-    // ×1.83 too long and its drawing divided by that: every frame 51.7 px off in both modes.
-    // From the fit of the drawing with it shortened, it reaches 1.00 of its length.
-    const rest: Record<string, WorldPoint> = { hub: [0, 1, 0], left: [0.5, 1, 0], right: [-0.5, 1, 0], up: [0, 1.5, 0], down: [0, 0.5, 0], near: [0, 1, 1], tip: [0.5, 1, 1] };
-    const names = Object.keys(rest);
-    const skeleton = makeSkeleton({
-      joints: names.map((name) => ({ name, rest: rest[name] })),
-      segments: [['hub', 'left'], ['hub', 'right'], ['hub', 'up'], ['hub', 'down'], ['hub', 'near'], ['near', 'tip']],
-    });
-    const camera: Camera = { projection: 'perspective', position: [0.8, 1.4, 2.5], target: [0, 1, 0], up: [0, 1, 0], fovY: 40, width: 1280, height: 720 };
-    const problem = makeProblem(skeleton, camera);
-    const frames = Array.from({ length: 30 }, (_, t): FrameInput => {
-      const a = 0.3 * Math.sin(t / 6);
-      return { targets: names.map((n) => projectPoint(problem.camera, [rest[n][0] * Math.cos(a) + rest[n][2] * Math.sin(a), rest[n][1], rest[n][2] * Math.cos(a) - rest[n][0] * Math.sin(a)])!) };
-    });
+  it('find no proportion error where the limb reaches its drawing: the turning star, its near limb drawn 1.7x larger for its length than the rest', () => {
+    // The near limb was read as drawn ×1.83 too long and its drawing divided by that: every frame
+    // 51.7 px off in both modes. From the fit of the drawing with it shortened, it reaches 1.00 of
+    // its length.
+    const { problem, frames } = turningStar();
     expect(longLimbs(problem, frames, 24).map((e) => e.segment)).toEqual([5]);
     for (const solved of [solveAuto(problem, frames), solveSequence(problem, frames, { mode: 'refine' })]) {
       expect(solved.proportionErrors).toEqual([]);
       expect(Math.max(...solved.frames.map((f) => f.residualPx))).toBeLessThan(0.01);
     }
+  });
+});
+
+describe('limbs drawn too long on a cycle', () => {
+  it('are left as drawn: shortened with what lies beyond them, the segment closing the cycle would be drawn shorter instead', () => {
+    // The turning star with `left>up` closing the cycle hub, left, up; `hub>right` is on none.
+    const { problem, frames, joint } = turningStar([['left', 'up']]);
+    const { skeleton } = problem;
+    const tree = spanningTree(skeleton, joint('hub'));
+    const onCycle = skeleton.segments.findIndex((s) => s.a === joint('hub') && s.b === joint('left'));
+    const offCycle = skeleton.segments.findIndex((s) => s.a === joint('hub') && s.b === joint('right'));
+    expect(shortenLimbs(tree, skeleton, frames, [{ segment: onCycle, factor: 2 }])).toEqual(frames);
+    const [after] = shortenLimbs(tree, skeleton, frames.slice(0, 1), [{ segment: offCycle, factor: 2 }]);
+    const hub = frames[0].targets[joint('hub')]!, right = frames[0].targets[joint('right')]!;
+    expect(after.targets[joint('right')]).toEqual([hub[0] + (right[0] - hub[0]) / 2, hub[1] + (right[1] - hub[1]) / 2]);
+  });
+
+  it('are no proportion error the drawing is divided by, in auto and refine: the turning star, the limb `hub>left` of the cycle hub, left, up drawn 1.5x long', () => {
+    // `hub>left` was shortened with `left`, so `left>up` was drawn shorter than it is, and both
+    // were reported (×1.65 and ×1.44) though `left>up`, closing the cycle, was not divided out.
+    const { problem, frames, joint } = turningStar([['left', 'up']]);
+    const hub = joint('hub'), left = joint('left');
+    const long = frames.map((f): FrameInput => {
+      const targets = [...f.targets];
+      const h = targets[hub]!, l = targets[left]!;
+      targets[left] = [h[0] + 1.5 * (l[0] - h[0]), h[1] + 1.5 * (l[1] - h[1])];
+      return { targets };
+    });
+    expect(shortenedLongLimbs(problem, long, 24, 0.03)).toBeNull();
+    for (const solved of [solveAuto(problem, long), solveSequence(problem, long, { mode: 'refine' })]) expect(solved.proportionErrors).toEqual([]);
   });
 });
 

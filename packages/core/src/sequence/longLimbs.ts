@@ -1,5 +1,5 @@
 import { addScaled, dot, length, sub, type PixelPoint } from '../math/vec3.ts';
-import type { Skeleton } from '../skeleton/skeleton.ts';
+import type { JointId, SegmentId, Skeleton } from '../skeleton/skeleton.ts';
 import type { SpanningTree } from '../skeleton/spanningTree.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { limbsToRead, pooledLogSizes, SIZE_WINDOW_S } from './freeRoot.ts';
@@ -77,9 +77,9 @@ export function longLimbs(problem: SolveProblem, frames: FrameInput[], fps: numb
 export function beyondReach(problem: SolveProblem, tree: SpanningTree, frames: FrameInput[], fit: readonly FrameSolution[], errors: readonly ProportionError[], tolerance: number): ProportionError[] {
   return errors.filter(({ segment }) => {
     const { a, b, length: L } = problem.skeleton.segments[segment];
-    const near = tree.parentSegment[b] === segment ? a : b;
-    const far = near === a ? b : a;
-    return frames.some((f, t) => {
+    const far = farEnd(tree, problem.skeleton, segment);
+    const near = far === b ? a : b;
+    return far >= 0 && frames.some((f, t) => {
       const p = f.targets[near], q = f.targets[far];
       if (!p || !q) return false;
       // The limb as drawn, hung from its near end where the fit put it (as a track observes it).
@@ -94,25 +94,40 @@ export function beyondReach(problem: SolveProblem, tree: SpanningTree, frames: F
 /**
  * `frames` with each limb of `errors` drawn `factor` times shorter: its far end (from `tree`'s
  * root) moved towards the near one, and the drawn joints beyond it with it, so the limbs further
- * out keep their drawn lengths and directions.
+ * out keep their drawn lengths and directions. A limb on a cycle ({@link farEnd}) is left as drawn.
  */
 export function shortenLimbs(tree: SpanningTree, skeleton: Skeleton, frames: FrameInput[], errors: readonly ProportionError[]): FrameInput[] {
+  const ends = errors.map(({ segment }) => farEnd(tree, skeleton, segment));
   return frames.map((f) => {
     const targets = [...f.targets];
-    for (const { segment, factor } of errors) {
+    errors.forEach(({ segment, factor }, i) => {
+      const far = ends[i];
       const { a, b } = skeleton.segments[segment];
-      // A segment closing a cycle has no far end to move the rest with.
-      const far = tree.parentSegment[b] === segment ? b : tree.parentSegment[a] === segment ? a : -1;
       const p = targets[far === b ? a : b], q = targets[far];
-      if (far < 0 || !p || !q) continue;
+      if (far < 0 || !p || !q) return;
       const by: PixelPoint = [(q[0] - p[0]) * (1 / factor - 1), (q[1] - p[1]) * (1 / factor - 1)];
       for (const j of below(tree, far)) {
         const t = targets[j];
         if (t) targets[j] = [t[0] + by[0], t[1] + by[1]];
       }
-    }
+    });
     return { ...f, targets };
   });
+}
+
+/**
+ * The end of `segment` away from `tree`'s root, where the segment alone joins what lies beyond it
+ * to the rest; -1 for a segment on a cycle, whether the one closing it (no far end to move the
+ * rest with) or one of the tree's (moved with the joints beyond it, the segment closing the cycle
+ * would be drawn shorter or longer in their stead).
+ */
+export function farEnd(tree: SpanningTree, skeleton: Skeleton, segment: SegmentId): JointId | -1 {
+  const { a, b } = skeleton.segments[segment];
+  const far = tree.parentSegment[b] === segment ? b : tree.parentSegment[a] === segment ? a : -1;
+  if (far < 0) return -1;
+  const beyond = new Uint8Array(skeleton.joints.length);
+  for (const j of below(tree, far)) beyond[j] = 1;
+  return skeleton.segments.some((s, i) => i !== segment && beyond[s.a] !== beyond[s.b]) ? -1 : far;
 }
 
 /** `j` and every joint below it in `tree`. */

@@ -13,7 +13,7 @@ import { mirrorCandidates, preferPlausibleMirrors } from './plausibleMirrors.ts'
 import { pinnedSides } from './pinnedSides.ts';
 import { farthestFit, fitFreeRoots, freeRootDepths, freeRootStart, placeFreeRoots, withRootPinsOnly } from './freeRoot.ts';
 import { appendageFrame, rigidUnits, solveTree, subtreesBelow, type RigidUnit } from './solveTree.ts';
-import { beyondReach, longLimbs, shortenLimbs } from './longLimbs.ts';
+import { beyondReach, farEnd, longLimbs, shortenLimbs } from './longLimbs.ts';
 import { boneFollowers, followerOrder, followSigns, withFollowers } from './boneFollowers.ts';
 import { carriedLimbs, chooseSigns } from './chooseSigns.ts';
 import { exemplarAwayShares, matchedAt, matchExemplars, type ExemplarMatch, type ExemplarPrior } from './poseExemplars.ts';
@@ -260,7 +260,8 @@ export function shortenedLongLimbs(problem: SolveProblem, frames: FrameInput[], 
   const free = scaleKnownParts(problem, tree.roots, frames).map((known) => 1 - known);
   // An orthographic camera shows no depth for a long limb to set.
   if (problem.camera.camera.projection === 'orthographic' || !free.some((f) => f) || !exact) return null;
-  const found = longLimbs(problem, frames, fps).filter(({ segment }) => free[topology.part[skeleton.segments[segment].a]]);
+  // A limb on a cycle cannot be shortened alone: it is left to the walk, as drawn.
+  const found = longLimbs(problem, frames, fps).filter(({ segment }) => free[topology.part[skeleton.segments[segment].a]] && farEnd(tree, skeleton, segment) >= 0);
   if (!found.length) return null;
   const shortened = shortenLimbs(tree, skeleton, frames, found);
   const fit = fitFreeRoots(problem, shortened, tree.roots, freeRootStart(problem, shortened[0], tree.roots), fps);
