@@ -170,10 +170,11 @@ export function trackSegment(
   // An exact limb's longest drawn length is read to the last pixel, so over its length it is drawn
   // long, unless its parent is placed off: where the depth is read off the drawing's size (a free
   // root), a frame's depth a few per cent off read as a limb drawn that much long, and the drawing
-  // was divided by it (QA16's exact walk, its root free: both shins ×1.08 and ×1.05, from 14
-  // frames whose figure stood 0.2 m too near; all 116 exact runs of the accuracy bench with the
-  // root free: 26 of 40 runs with limbs read 3-28% long). There a limb drawn long for its figure
-  // is longLimbs' to find.
+  // was divided by it (QA16's exact walk, its root free: both shins ×1.08 and ×1.05, read mostly
+  // in frames whose figure stood up to 0.21 m too near; every third shared clip drawn exactly with
+  // the root free: 26 runs of 40 with limbs read 3-28% long; all 116 such runs, median 74.2 → 66.9
+  // mm, wrong runs 30.3 → 17.0 per 100 frames). There a limb drawn long for its figure is
+  // longLimbs' to find.
   const factor = exact && !scaleKnown ? 1 : proportionFactor(hSmooth, seen, L, opts.proportionTolerance, exact ? 1 : 0.95);
   // Roughly what smoothing leaves of the noise, and the depth acceleration a limb may have.
   const residual = exact ? 0 : noise / 3;
