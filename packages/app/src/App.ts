@@ -370,7 +370,7 @@ export class App {
     this.sheet.fit();
     void this.restoreReference(result.document);
     const note = result.migrated.length ? ` (upgraded from an older version: ${result.migrated.join(', ')})` : '';
-    this.toast.show(`Opened ${fileName}${note}`);
+    this.toast.show(`Opened ${fileName}${note}. Undo brings the previous project back.`);
     return result;
   }
 
@@ -399,7 +399,7 @@ export class App {
   /** Starts a blank project as an edit, so Undo brings the one before back (it was gone at one click). */
   private newProject(): void {
     this.player.stop();
-    this.store.apply('New project', () => newDocument(newId()));
+    this.store.replace(newDocument(newId()), 'New project');
     this.sheet.fit();
     this.toast.show('New project. Undo brings the previous one back.');
   }

@@ -22,6 +22,19 @@ async function openFile(name: string, content: string | Buffer): Promise<void> {
   });
 }
 
+/** The demo with its drawing camera's fields changed. */
+function withCamera(fields: object): string {
+  const doc = JSON.parse(demo);
+  return JSON.stringify({ ...doc, scene: { ...doc.scene, camera: { ...doc.scene.camera, ...fields } } });
+}
+
+/** The demo with its first skeleton point's rest position at `rest`. */
+function withFirstPointAt(rest: number[]): string {
+  const doc = JSON.parse(demo);
+  doc.scene.skeleton.points[0].rest = rest;
+  return JSON.stringify(doc);
+}
+
 async function drawMark(y: number): Promise<void> {
   const pl = await placement(app.page);
   const a = toClient(pl, 300, y);
@@ -120,6 +133,11 @@ describe('documents and data safety in Chromium', () => {
     ['a file that is not a project', 'picture.flipbook3d', Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0, 0, 0, 13]), 'not valid JSON'],
     ['JSON that is not a project', 'data.json', '{"type": "FeatureCollection", "features": []}', 'not a Flipbook3D project'],
     ['a damaged project', 'bad.flipbook3d', demo.replace('"hold": 2', '"hold": 0'), 'frames.0.hold'],
+    // Both were opened, and then every render threw: nothing on screen changed, and the autosave
+    // kept the file, so the app never started again.
+    ['a drawing camera that looks nowhere', 'nowhere.flipbook3d', withCamera({ target: JSON.parse(demo).scene.camera.position }), 'scene.camera.target: equals camera.position, so the camera looks nowhere'],
+    ['a drawing camera with a field of view of 200°', 'fov.flipbook3d', withCamera({ fovY: 200 }), 'scene.camera.fovY: expected degrees strictly between 0 and 180, got 200'],
+    ['a skeleton point beyond the coordinates the solver takes', 'far.flipbook3d', withFirstPointAt([1e308, 0, 0]), 'scene.skeleton.points.0.rest.0: expected a coordinate of at most 1e9 in size, got 1e+308'],
   ] as const) {
     it(`refuses ${what} with a clear message and keeps the work`, async () => {
       const { page } = app;
@@ -160,14 +178,20 @@ describe('documents and data safety in Chromium', () => {
     expect(back.ok && back.document).toEqual(before);
   });
 
-  it('opens an older-version file, upgrading it, with undo history cleared', async () => {
+  it('opens an older-version file, upgrading it, as an edit that Undo takes back', async () => {
     const { page } = app;
+    const before = await documentOf(page);
     await openFile('old.flipbook3d', v1Fixture);
     await expect.poll(async () => (await documentOf(page)).name).toBe('Two frames, version 1');
     const doc = await documentOf(page);
     expect(doc.version).toBe(CURRENT_VERSION);
     expect(doc.frames[0].layers.rough.strokes[0].points).toEqual([[10, 20, 0.5, 0], [30, 40, 0.75, 16]]);
-    expect(await page.evaluate(() => window.__flipbook3d!.app.store.canUndo)).toBe(false);
+    await expect.poll(() => page.locator('.toast').last().textContent()).toContain('Undo brings the previous project back.');
+    // Opening over unsaved work (or dropping a file on the window by accident) lost it for good.
+    await page.keyboard.press('Control+z');
+    await expect.poll(() => documentOf(page)).toEqual(before);
+    await page.keyboard.press('Control+y');
+    await expect.poll(async () => (await documentOf(page)).name).toBe('Two frames, version 1');
   });
 
   it('says so when a project names reference footage this browser does not have', async () => {

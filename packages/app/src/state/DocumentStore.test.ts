@@ -76,11 +76,20 @@ describe('DocumentStore', () => {
     expect(store.canUndo).toBe(false);
   });
 
-  it('clears history when the project is replaced', () => {
+  it('replaces the project as one edit: Undo brings the one before back, with its own history', () => {
     const store = new DocumentStore(newDocument('f'));
     store.apply('a', (d) => addStroke(d, 0, 'rough', stroke('a')));
-    store.replace(newDocument('g'), 'open');
+    const drawn = store.document;
+    store.replace(newDocument('g'), 'Open g.flipbook3d');
+    expect(store.document.frames[0].id).toBe('g');
+    expect(store.undoLabel).toBe('Open g.flipbook3d');
+    store.undo();
+    expect(store.document).toBe(drawn);
+    store.undo();
+    expect(store.document.frames[0].layers.rough.strokes).toEqual([]);
     expect(store.canUndo).toBe(false);
+    store.redo();
+    store.redo();
     expect(store.document.frames[0].id).toBe('g');
   });
 });

@@ -138,10 +138,13 @@ export class DocumentStore {
     this.emit('redo', entry.label);
   }
 
-  /** Replaces the whole project (open, new, restore) and clears history. */
+  /**
+   * Replaces the whole project (open, new) as one edit that Undo takes back: opening a file, or
+   * dropping one on the window by accident, must not lose work the autosave alone holds.
+   */
   replace(document: ProjectDocument, label: string): void {
-    this.gestureBase = null;
-    this.undoStack = [];
+    this.endGestureIfAny();
+    this.undoStack.push({ document: this.current, label });
     this.redoStack = [];
     this.lastCoalesce = null;
     this.current = document;

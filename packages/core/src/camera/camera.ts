@@ -70,6 +70,31 @@ export function cameraProblem(camera: Camera): CameraProblem | null {
 }
 
 /**
+ * What is wrong with a degenerate camera, as a file reader reports it: the field at fault (none
+ * for a non-finite number, which schemas refuse field by field before this) and why.
+ */
+export function cameraFieldProblem(camera: Camera): { field: 'width' | 'height' | 'target' | 'up' | 'fovY' | 'viewHeight' | null; detail: string } | null {
+  switch (cameraProblem(camera)) {
+    case null:
+      return null;
+    case 'bad-image-size': {
+      const field = camera.width > 0 ? 'height' : 'width';
+      return { field, detail: `expected a positive number of pixels, got ${camera[field]}` };
+    }
+    case 'position-equals-target':
+      return { field: 'target', detail: 'equals camera.position, so the camera looks nowhere' };
+    case 'up-parallel-to-view':
+      return { field: 'up', detail: 'is zero or parallel to the viewing direction (target - position)' };
+    case 'bad-fov':
+      return { field: 'fovY', detail: `expected degrees strictly between 0 and 180, got ${(camera as { fovY: number }).fovY}` };
+    case 'bad-view-height':
+      return { field: 'viewHeight', detail: `expected a positive number, got ${(camera as { viewHeight: number }).viewHeight}` };
+    case 'non-finite':
+      return { field: null, detail: 'has a non-finite number' };
+  }
+}
+
+/**
  * Precomputes a camera's frame. Throws on a degenerate camera: callers at a file boundary
  * check {@link cameraProblem} first and report it as a user error.
  */

@@ -1,4 +1,6 @@
 import { z } from 'zod';
+import { cameraFieldProblem } from '../camera/camera.ts';
+import { COORDINATE_LIMIT, coordinateTooLarge } from '../math/vec3.ts';
 import { meshSchema, sceneObjectSchema } from './objectSchema.ts';
 import { objectProblems } from './objectProblems.ts';
 import { sceneProblems } from './sceneProblems.ts';
@@ -18,6 +20,10 @@ export const CURRENT_VERSION = 6;
 
 const finite = z.number().refine(Number.isFinite, { message: 'expected a finite number' });
 const vec3 = z.tuple([finite, finite, finite]);
+// Where the scene is built from: beyond this the solver's and the exporters' distances overflow
+// (a skeleton point at 1e308 opened, then lift stopped on a NaN and export wrote an invalid glTF).
+const coordinate = finite.refine((x) => Math.abs(x) <= COORDINATE_LIMIT, { error: (issue) => coordinateTooLarge(issue.input) });
+const point = z.tuple([coordinate, coordinate, coordinate]);
 const positive = finite.refine((v) => v > 0, { message: 'expected a positive number' });
 const positiveInt = z.number().int().positive();
 
@@ -74,17 +80,26 @@ export const referenceSchema = z.object({
 });
 
 const cameraBase = {
-  position: vec3,
-  target: vec3,
+  position: point,
+  target: point,
   up: vec3,
   width: positiveInt,
   height: positiveInt,
 };
-/** Same shape as core's {@link Camera} (the lift spec's camera). */
-export const cameraSchema = z.discriminatedUnion('projection', [
-  z.object({ projection: z.literal('perspective'), ...cameraBase, fovY: positive }),
-  z.object({ projection: z.literal('orthographic'), ...cameraBase, viewHeight: positive }),
-]);
+/**
+ * Same shape as core's {@link Camera} (the lift spec's camera), and not degenerate: a camera
+ * looking nowhere opened, and then every render threw (the autosave kept it, so the app never
+ * started again).
+ */
+export const cameraSchema = z
+  .discriminatedUnion('projection', [
+    z.object({ projection: z.literal('perspective'), ...cameraBase, fovY: positive }),
+    z.object({ projection: z.literal('orthographic'), ...cameraBase, viewHeight: positive }),
+  ])
+  .superRefine((camera, ctx) => {
+    const problem = cameraFieldProblem(camera);
+    if (problem) ctx.addIssue({ code: 'custom', path: problem.field ? [problem.field] : [], message: problem.detail });
+  });
 
 const id = z.string().min(1, { message: 'expected a non-empty id' });
 const pixel = z.tuple([finite, finite]);
@@ -92,7 +107,7 @@ const unitInterval = finite.refine((v) => v >= 0 && v <= 1, { message: 'expected
 
 /** A plane a point is confined to (the thesis' plane-lock): through `point`, with a non-zero `normal`. */
 export const planeSchema = z.object({
-  point: vec3,
+  point,
   normal: vec3.refine((n) => n[0] !== 0 || n[1] !== 0 || n[2] !== 0, { message: 'expected a non-zero normal' }),
 });
 
@@ -104,7 +119,7 @@ export const planeSchema = z.object({
 export const skeletonPointSchema = z.object({
   id,
   name: z.string().trim().min(1, { message: 'expected a non-empty name' }),
-  rest: vec3,
+  rest: point,
   lock: planeSchema.nullable(),
 });
 

@@ -66,3 +66,5 @@ export const anyPerpendicular = (a: Vec3): Vec3 =>
  * distances do on the way.
  */
 export const COORDINATE_LIMIT = 1e9;
+/** What a file reader says of a coordinate beyond {@link COORDINATE_LIMIT}. */
+export const coordinateTooLarge = (value: unknown): string => `expected a coordinate of at most 1e9 in size, got ${value}`;

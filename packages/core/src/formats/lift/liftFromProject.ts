@@ -1,4 +1,3 @@
-import { cameraProblem } from '../../camera/camera.ts';
 import { documentSequence } from '../../document/documentSequence.ts';
 import { documentSkeleton } from '../../document/documentSkeleton.ts';
 import { loadDocument } from '../../document/loadDocument.ts';
@@ -17,14 +16,13 @@ export function isProjectJson(value: unknown): boolean {
  * explicit flips of every posed drawing, in order — exactly what the app's "Solve sequence"
  * solves over the whole project.
  * Drawings without drawn targets are left out. Never throws on bad input: a file that does not
- * load, a degenerate camera or a project with nothing posed comes back as a sentence.
+ * load (a degenerate camera among the reasons) or a project with nothing posed comes back as a
+ * sentence.
  */
 export function liftFromProject(value: unknown): ParseResult<LiftInput> {
   const loaded = loadDocument(value);
   if (!loaded.ok) return { ok: false, error: loaded.error.message };
   const doc = loaded.document;
-  const problem = cameraProblem(doc.scene.camera);
-  if (problem) return { ok: false, error: `scene.camera: the drawing camera is degenerate (${problem})` };
   const view = documentSkeleton(doc.scene.skeleton);
   const { indices, frames, fps } = documentSequence(doc, view);
   if (!frames.length) return { ok: false, error: 'scene.poses: no drawing has drawn targets, so there is nothing to lift' };

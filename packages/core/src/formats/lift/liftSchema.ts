@@ -1,5 +1,5 @@
 import { z } from 'zod';
-import { COORDINATE_LIMIT } from '../../math/vec3.ts';
+import { COORDINATE_LIMIT, coordinateTooLarge } from '../../math/vec3.ts';
 import type { LiftMode } from '../../sequence/solveSequence.ts';
 
 /**
@@ -22,7 +22,7 @@ export const LIFT_MODES: readonly LiftMode[] = ['greedy', 'refine', 'auto'];
 // zod v4's number() refuses ±Infinity, which is what JSON.parse makes of an overflowing
 // literal such as 1e999, so one schema covers "a number" and "finite".
 const finite = z.number();
-const coordinate = finite.refine((x) => Math.abs(x) <= COORDINATE_LIMIT, { error: (issue) => `expected a coordinate of at most 1e9 in size, got ${issue.input}` });
+const coordinate = finite.refine((x) => Math.abs(x) <= COORDINATE_LIMIT, { error: (issue) => coordinateTooLarge(issue.input) });
 const shaped = (shape: string) => ({ error: (issue: { input?: unknown }) => expectation(shape, issue.input) });
 const pixel = z.tuple([coordinate, coordinate], shaped('[u, v]'));
 const vec3 = z.tuple([coordinate, coordinate, coordinate], shaped('[x, y, z]'));

@@ -1,4 +1,4 @@
-import { cameraProblem, type Camera } from '../../camera/camera.ts';
+import { cameraFieldProblem, type Camera } from '../../camera/camera.ts';
 import { distance, type PixelPoint, type Vec3, type WorldPoint } from '../../math/vec3.ts';
 import type { Flip } from '../../skeleton/pose.ts';
 import type { RigidGroup } from '../../skeleton/rigidGroups.ts';
@@ -73,25 +73,8 @@ class LiftFieldError extends Error {
 }
 
 function checkCamera(camera: Camera): void {
-  switch (cameraProblem(camera)) {
-    case null:
-      return;
-    case 'bad-image-size': {
-      const field = camera.width > 0 ? 'height' : 'width';
-      throw new LiftFieldError(['camera', field], `expected a positive number of pixels, got ${camera[field]}`);
-    }
-    case 'position-equals-target':
-      throw new LiftFieldError(['camera', 'target'], 'equals camera.position, so the camera looks nowhere');
-    case 'up-parallel-to-view':
-      throw new LiftFieldError(['camera', 'up'], 'is zero or parallel to the viewing direction (target - position)');
-    case 'bad-fov':
-      throw new LiftFieldError(['camera', 'fovY'], `expected degrees strictly between 0 and 180, got ${(camera as { fovY: number }).fovY}`);
-    case 'bad-view-height':
-      throw new LiftFieldError(['camera', 'viewHeight'], `expected a positive number, got ${(camera as { viewHeight: number }).viewHeight}`);
-    case 'non-finite':
-      // Unreachable after the schema, which refuses non-finite numbers field by field.
-      throw new LiftFieldError(['camera'], 'has a non-finite number');
-  }
+  const problem = cameraFieldProblem(camera);
+  if (problem) throw new LiftFieldError(problem.field ? ['camera', problem.field] : ['camera'], problem.detail);
 }
 
 function skeletonOf(spec: LiftFile['skeleton']): Skeleton {
