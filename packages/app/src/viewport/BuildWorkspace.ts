@@ -297,13 +297,18 @@ export class BuildWorkspace {
   /** Applies a scene or skeleton edit as one undo step, or shows why it was refused; true when applied. */
   edit(label: string, fn: (doc: ProjectDocument) => SkeletonEditResult | SceneEditResult): boolean {
     let message: string | null = null;
+    let note: string | null = null;
     this.store.apply(label, (d) => {
       const r = fn(d);
-      if (r.ok) return r.document;
+      if (r.ok) {
+        note = 'note' in r && r.note ? r.note : null;
+        return r.document;
+      }
       message = r.message;
       return d;
     });
     if (message) this.notify(message);
+    if (note) this.notify(note);
     return message === null;
   }
 

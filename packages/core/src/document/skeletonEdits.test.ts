@@ -4,6 +4,7 @@ import { documentSkeleton } from './documentSkeleton.ts';
 import { expectVecClose } from '../../test-support/closeTo.ts';
 import { distance, type WorldPoint } from '../math/vec3.ts';
 import { newDocument } from './newDocument.ts';
+import { makeObject } from './objectEdits.ts';
 import { documentSchema, poseSchema, type ProjectDocument } from './schema.ts';
 import {
   addPoint,
@@ -36,6 +37,14 @@ function leg(): ProjectDocument {
   // Parsed, so fields later versions add get their defaults.
   const pose = poseSchema.parse({ targets: { hip: [1, 2], foot: [3, 4] }, pins: { foot: [0, 0, 0] }, flips: { s1: 'toward', s2: 'away' }, key: true, positions: { hip: [0, 1, 0], knee: [0, 0.5, 0.1], foot: [0, 0, 0] } });
   return { ...doc, scene: { ...doc.scene, poses: { f: pose } } };
+}
+
+/** The leg with a shin guard hung from segment s2 and a hat in the world. */
+function costumedLeg(): ProjectDocument {
+  const doc = leg();
+  const guard = { ...makeObject('guard', 'shin guard', { kind: 'sphere', radius: 0.1 }), parent: { kind: 'segment' as const, id: 's2' }, transform: { position: [0, 0.3, 0.05] as WorldPoint, rotation: [0, 0, 0] as WorldPoint, scale: [1, 1, 1] as WorldPoint } };
+  const hat = makeObject('hat', 'hat', { kind: 'sphere', radius: 0.1 });
+  return { ...doc, scene: { ...doc.scene, objects: [guard, hat] } };
 }
 
 describe('skeleton edits', () => {
@@ -192,6 +201,29 @@ describe('skeleton edits', () => {
     expect(documentSchema.safeParse(three).success).toBe(true);
   });
 
+  it('let go of a costume piece whose segment they remove: it stands in the world where it was at rest, and the project still loads', () => {
+    // Left on a segment that was gone, the project could not be opened again (a deleted forearm
+    // took the autosave with it).
+    const edits: [string, (doc: ProjectDocument) => SkeletonEditResult][] = [
+      ['delete the foot', (doc) => deletePoints(doc, new Set(['foot']))],
+      ['delete the shin', (doc) => deleteSegments(doc, new Set(['s2']))],
+      ['replace the skeleton', (doc) => replaceSkeleton(doc, { points: [{ id: 'a', name: 'a', rest: [0, 0, 0], lock: null }], segments: [] })],
+    ];
+    for (const [what, edit] of edits) {
+      const before = costumedLeg();
+      const r = edit(before);
+      if (!r.ok) throw new Error(`${what} refused: ${r.message}`);
+      expect(r.note, what).toBe('The costume piece "shin guard" was on a segment that is gone and now stands in the world where it was at rest (Undo puts it back).');
+      const [guard, hat] = r.document.scene.objects;
+      expect(guard, what).toEqual({ ...before.scene.objects[0], parent: null });
+      expect(hat, what).toBe(before.scene.objects[1]);
+      expect(documentSchema.safeParse(r.document).success, what).toBe(true);
+    }
+    const kept = deleteSegments(costumedLeg(), new Set(['s1']));
+    expect(kept.ok && kept.note).toBeUndefined();
+    expect(kept.ok && kept.document.scene.objects[0].parent).toEqual({ kind: 'segment', id: 's2' });
+  });
+
   it('replace the whole skeleton, dropping poses, and refuse an invalid one', () => {
     const doc = ok(replaceSkeleton(leg(), { points: [{ id: 'a', name: 'a', rest: [0, 0, 0], lock: null }], segments: [] }));
     expect(doc.scene.poses).toEqual({});
@@ -212,6 +244,7 @@ describe('skeleton edits', () => {
       fc.record({ kind: fc.constant('rename' as const), point: fc.nat(20), name: fc.constantFrom('a', 'b', 'leftA', ' ') }),
       fc.record({ kind: fc.constant('body' as const), segments: fc.array(fc.nat(20), { minLength: 1, maxLength: 4 }) }),
       fc.record({ kind: fc.constant('unbody' as const), index: fc.nat(3) }),
+      fc.record({ kind: fc.constant('hang' as const), segment: fc.nat(20) }),
     );
     fc.assert(
       fc.property(fc.array(op, { maxLength: 25 }), (ops) => {
@@ -231,6 +264,13 @@ describe('skeleton edits', () => {
           else if (o.kind === 'mirror') r = mirrorPoints(doc, new Set([pt(o.point)]), { point: [0, 0, 0], normal: [1, 0, 0] }, id);
           else if (o.kind === 'body') r = makeRigidGroup(doc, new Set(o.segments.map((k) => segments[k % Math.max(1, segments.length)]?.id ?? 'none')));
           else if (o.kind === 'unbody') r = removeRigidGroup(doc, o.index);
+          else if (o.kind === 'hang') {
+            // A costume piece on a segment, so that removing segments is tried with pieces on them.
+            const seg = segments[o.segment % Math.max(1, segments.length)];
+            if (!seg) continue;
+            const piece = { ...makeObject(id(), 'piece', { kind: 'sphere', radius: 0.05 }), parent: { kind: 'segment' as const, id: seg.id } };
+            r = { ok: true, document: { ...doc, scene: { ...doc.scene, objects: [...doc.scene.objects, piece] } } };
+          }
           else r = renamePoint(doc, pt(o.point), o.name);
           if (!r.ok) {
             expect(r.message.length).toBeGreaterThan(0);

@@ -12,9 +12,12 @@ import type { DocumentPose, DocumentRigidGroup, DocumentSkeleton, ProjectDocumen
 /** Why an edit was refused: a skeleton problem it would cause, or a bad request. */
 export type SkeletonEditReason = SkeletonProblemReason | 'empty name' | 'non-finite position' | 'nothing to mirror' | 'not a rigid body';
 
-/** An edit's outcome. `message` is a sentence fit for a toast. */
+/**
+ * An edit's outcome. `message` is a sentence fit for a toast; so is `note`, what an accepted edit
+ * did beyond the skeleton (costume pieces it let go of).
+ */
 export type SkeletonEditResult =
-  | { ok: true; document: ProjectDocument }
+  | { ok: true; document: ProjectDocument; note?: string }
   | { ok: false; reason: SkeletonEditReason; message: string };
 
 /** One end of a segment being drawn: an existing point, or a new point at a position. */
@@ -51,7 +54,27 @@ function commit(doc: ProjectDocument, skeleton: DocumentSkeleton, poses = doc.sc
     };
     return refuse(problem.reason, messages[problem.reason] ?? `The skeleton would be invalid: ${problem.path.join('.')}: ${problem.message}.`);
   }
-  return { ok: true, document: { ...doc, scene: { ...doc.scene, skeleton, poses } } };
+  const { objects, note } = letGoOfRemovedSegments(doc.scene.objects, skeleton);
+  return { ok: true, document: { ...doc, scene: { ...doc.scene, skeleton, poses, objects } }, ...(note ? { note } : {}) };
+}
+
+/**
+ * `objects` with those hung from a segment `skeleton` no longer has hung from the world instead,
+ * where they stand at rest (a segment hookup's transform is in the rest pose's world space, so it
+ * is kept as it is). Left hanging, the project could not be opened again: a deleted forearm took
+ * the autosave with it.
+ */
+function letGoOfRemovedSegments(objects: ProjectDocument['scene']['objects'], skeleton: DocumentSkeleton): { objects: ProjectDocument['scene']['objects']; note: string | null } {
+  const segments = new Set(skeleton.segments.map((seg) => seg.id));
+  const orphans = objects.filter((o) => o.parent?.kind === 'segment' && !segments.has(o.parent.id));
+  if (!orphans.length) return { objects, note: null };
+  const names = orphans.map((o) => `"${o.name}"`);
+  const listed = names.length > 3 ? `${names.slice(0, 3).join(', ')} and ${names.length - 3} more` : names.join(', ');
+  const one = orphans.length === 1;
+  return {
+    objects: objects.map((o) => (orphans.includes(o) ? { ...o, parent: null } : o)),
+    note: `${one ? 'The costume piece' : `${orphans.length} costume pieces`} ${listed} ${one ? 'was' : 'were'} on a segment that is gone and now ${one ? 'stands' : 'stand'} in the world where ${one ? 'it was' : 'they were'} at rest (Undo puts ${one ? 'it' : 'them'} back).`,
+  };
 }
 
 /** The first unused name of the form `point 1`, `point 2`, ... */
