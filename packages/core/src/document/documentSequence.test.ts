@@ -31,14 +31,24 @@ describe('documentSequence (the posed drawings as the sequence solve sees them)'
     expect(posedDrawings({ ...doc, scene: { ...doc.scene, poses } })).toEqual(seq.indices);
     expect(posedDrawings({ ...doc, scene: { ...doc.scene, poses } }, 2, 4)).toEqual([2, 4]);
     expect(seq.frames).toHaveLength(n - 1);
-    // n - 2 steps over 6 + 2 (n - 2) screen frames.
-    expect(seq.fps).toBeCloseTo((24 * (n - 2)) / (6 + 2 * (n - 2)), 12);
+    // n - 1 drawings over 6 + 2 (n - 1) screen frames, the last one's hold among them.
+    expect(seq.fps).toBeCloseTo((24 * (n - 1)) / (6 + 2 * (n - 1)), 12);
   });
 
-  it('gives a lone posed drawing the scene rate', () => {
+  it('gives a lone posed drawing the rate of its hold, and a range with none the scene rate', () => {
     const doc = demo();
     const seq = documentSequence(doc, documentSkeleton(doc.scene.skeleton), 5, 5);
     expect(seq.indices).toEqual([5]);
-    expect(seq.fps).toBe(24);
+    expect(seq.fps).toBe(12);
+    const unposed = { ...doc, scene: { ...doc.scene, poses: {} } };
+    expect(documentSequence(unposed, documentSkeleton(doc.scene.skeleton)).fps).toBe(24);
+  });
+
+  it('counts the last drawing\'s hold like the others: held longer at the end or at the start, the rate is the same', () => {
+    const doc = demo();
+    const n = doc.frames.length;
+    const at = (i: number) => documentSequence({ ...doc, frames: doc.frames.map((f, k) => (k === i ? { ...f, hold: 12 } : f)) }, documentSkeleton(doc.scene.skeleton)).fps;
+    expect(at(0)).toBe((24 * n) / (12 + 2 * (n - 1)));
+    expect(at(n - 1)).toBe(at(0));
   });
 });

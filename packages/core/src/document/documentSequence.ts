@@ -12,8 +12,9 @@ export interface DocumentSequence {
   frames: FrameInput[];
   /**
    * Solved drawings per second: the scene's frame rate over the mean number of screen frames
-   * from one solved drawing to the next (each drawing shows for its `hold`). A flipbook on twos
-   * at 24 fps has 12; the solve's motion priors are per second of motion.
+   * from one solved drawing to the next, the last one's own `hold` counted too (each drawing
+   * shows for its `hold`; `drawingRate`). A flipbook on twos at 24 fps has 12; the solve's motion
+   * priors are per second of motion.
    */
   fps: number;
 }
@@ -47,10 +48,12 @@ export function documentSequence(doc: ProjectDocument, view: SkeletonView, from 
       flips: view.segmentIds.map((id) => e.flips[id]),
     };
   });
-  // Screen frame each drawing starts at.
+  // Screen frame each drawing starts at, and where the last one solved stops showing.
   const start: number[] = [];
   for (let i = 0, at = 0; i < doc.frames.length; at += doc.frames[i].hold, i++) start.push(at);
-  return { indices, frames, fps: drawingRate(doc.scene.fps, indices.map((i) => start[i])) };
+  const last = indices[indices.length - 1];
+  const end = last === undefined ? 0 : start[last] + doc.frames[last].hold;
+  return { indices, frames, fps: drawingRate(doc.scene.fps, indices.map((i) => start[i]), end) };
 }
 
 /**

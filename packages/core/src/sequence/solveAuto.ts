@@ -196,7 +196,7 @@ export function solveAuto(problem: SolveProblem, frames: FrameInput[], options: 
   const drawings = holds.keys.map((t, k) => sharedDrawing(frames, t, holds.keys[k + 1] ?? frames.length));
   const earlier = opts.reuse?.result.drawings;
   const reuse = earlier?.length === holds.keys.length && holds.keys.every((t, k) => earlier[k] === t) ? { ...opts.reuse!, result: atDrawings(opts.reuse!.result) } : null;
-  const fps = drawingRate(opts.fps, holds.keys);
+  const fps = drawingRate(opts.fps, holds.keys, frames.length);
   const keyed = { ...opts, fps, reuse, times: Float64Array.from(holds.keys, (t) => (t * fps) / opts.fps) };
   return heldPoses(problem, frames, drawings, keyed.drawingScale ? solveWithDrawingScale(problem, drawings, keyed) : solveDrawings(problem, drawings, keyed), holds);
 }

@@ -40,11 +40,18 @@ describe('held drawings', () => {
   });
 
   it('times drawings at the rate they come: twos at 24 fps are 12 a second, ones keep the rate to the last digit', () => {
-    expect(drawingRate(24, [0, 2, 4, 6])).toBe(12);
-    expect(drawingRate(24, [0, 1, 3, 4])).toBe(18);
-    expect(drawingRate(29.97, Array.from({ length: 399 }, (_, t) => t))).toBe(29.97);
-    expect(drawingRate(24, [5])).toBe(24);
-    expect(drawingRate(24, [])).toBe(24);
+    expect(drawingRate(24, [0, 2, 4, 6], 8)).toBe(12);
+    expect(drawingRate(24, [0, 1, 3, 4], 6)).toBe(16);
+    expect(drawingRate(29.97, Array.from({ length: 399 }, (_, t) => t), 399)).toBe(29.97);
+    expect(drawingRate(24, [5], 7)).toBe(12);
+    expect(drawingRate(24, [], 0)).toBe(24);
+  });
+
+  it('counts the last run like the others: a hold at the end of a clip re-times it as the same hold at its start does', () => {
+    const ones = Array.from({ length: 24 }, (_, t) => t);
+    // 24 frames of one drawing, then 24 drawings on ones; and the other way round (QA17 item 5).
+    expect(drawingRate(24, [0, ...ones.map((t) => t + 24)], 48)).toBe(12.5);
+    expect(drawingRate(24, [...ones, 24], 48)).toBe(12.5);
   });
 
   it('reads a drawing whatever its pins and flips, and gives it the constraints all its frames share', () => {

@@ -58,13 +58,16 @@ export function findHolds(frames: FrameInput[], repeats: (a: FrameInput, b: Fram
 
 /**
  * Drawings per second of drawings that start at the frames `starts` (in order) of a sequence shown
- * at `fps`: the rate over the mean number of frames from one to the next. A flipbook on twos at
- * 24 fps has 12. With fewer than two drawings, `fps`.
+ * at `fps`, the last one shown until frame `end` (exclusive): the rate over the mean run, the
+ * last run counted like the others. A flipbook on twos at 24 fps has 12. Counted from one start to
+ * the next alone, a hold at the end of a clip left the rate as it was and the same hold at its
+ * start re-timed every drawing (QA17: 24 frames held before 24 drawings on ones solved them at
+ * 12.26 a second, after them at 24); now both are 12.5. With no drawing, or none shown, `fps`.
  */
-export function drawingRate(fps: number, starts: readonly number[]): number {
-  const span = starts.length > 1 ? starts[starts.length - 1] - starts[0] : 0;
+export function drawingRate(fps: number, starts: readonly number[], end: number): number {
+  const span = starts.length ? end - starts[0] : 0;
   // Divided by the mean run, so that drawings on ones keep `fps` to the last digit.
-  return span > 0 ? fps / (span / (starts.length - 1)) : fps;
+  return span > 0 ? fps / (span / starts.length) : fps;
 }
 
 /**
