@@ -62,7 +62,7 @@ const NOISE_FLOOR = 0.008;
  * power exact went to 6.8 mm, to the 2nd 5.7 but 5% drawings from 71.0 to 77.9 mm (some then read
  * as exact).
  */
-const NOISE_FLOOR_FPS = 30;
+export const NOISE_FLOOR_FPS = 30;
 
 /**
  * A limb never drawn longer than itself by more than this share of its length, though it comes

@@ -20,6 +20,9 @@ import { FRONT_ORTHO as ortho } from '../../test-support/cameraFixtures.ts';
 import { heldOutExemplars } from '../../test-support/mocapExemplars.ts';
 import { bipedPriors, bipedPriorsByName, priorCost } from './posePriors.ts';
 import { solveAuto, type AutoOptions } from './solveAuto.ts';
+import { bipedKnowledge } from './bipedExemplars.ts';
+import { bipedTemplate } from '../skeleton/templates.ts';
+import { BIPED_WALK_CAMERA, bipedWalk } from '../../test-support/bipedWalk.ts';
 
 
 // A two-segment arm turning about the vertical axis through its shoulder: both limbs swing
@@ -810,6 +813,32 @@ describe('solveAuto (the sequence solve)', () => {
     const auto = solveAuto(problem, frames, { fps: 24, priors: bipedPriors(moving.skeleton, moving.mapping.bipedJoint), rigidGroups: moving.mapping.rigidGroups, exemplars });
     // Taken as evenly spaced drawings, the time around each hold was squeezed: 29 mm.
     expect(mpjpe(truth, auto.frames.map((f) => f.pose.positions))).toBeLessThan(5e-3 * moving.mapping.figureHeight / 1.7);
+  });
+
+  it('reads an exact drawing on fours as exact: QA\'s biped walk, hips pinned, 12 drawings in 48 frames, fits every frame; drawn 2 px off, it is refined as rough', () => {
+    const skeleton = bipedTemplate();
+    const problem = makeProblem(skeleton, BIPED_WALK_CAMERA);
+    const hips = skeleton.joints.findIndex((j) => j.name === 'hips');
+    const walk = bipedWalk(48);
+    const truth = walk.map((_, t) => walk[t - (t % 4)]);
+    const noise = seededNormal(4);
+    const drawn = (px: number) => {
+      const drawings = walk.map((pts): FrameInput => ({
+        targets: pts.map((p) => projectPoint(problem.camera, p)!.map((x) => x + px * noise()) as PixelPoint),
+        pins: pts.map((p, j) => (j === hips ? p : undefined)),
+      }));
+      return drawings.map((_, t) => drawings[t - (t % 4)]);
+    };
+    const exact = solveAuto(problem, drawn(0), { fps: 24, ...bipedKnowledge(skeleton) });
+    // 6 drawings a second: the walk's true third differences read as noise, and it was smoothed as
+    // a rough drawing's: 5.5 px off, 116 mm from the truth.
+    for (const f of exact.frames) expect(f.residualPx).toBeLessThan(1e-6);
+    expect(exact.frames.map((f) => f.pose.positions)).toEqual(exact.unrefined!.map((f) => f.pose.positions));
+    const error = (frames: FrameSolution[]) => frames.reduce((sum, f, t) => sum + f.pose.positions.reduce((s, p, j) => s + distance(p, truth[t][j]), 0), 0) / (48 * skeleton.joints.length);
+    expect(error(exact.frames)).toBeCloseTo(0.0283, 4);
+    const rough = solveAuto(problem, drawn(2), { fps: 24, ...bipedKnowledge(skeleton) });
+    expect(rough.frames.map((f) => f.pose.positions)).not.toEqual(rough.unrefined!.map((f) => f.pose.positions));
+    expect(Math.max(...rough.frames.map((f) => f.residualPx))).toBeGreaterThan(1);
   });
 
   it('gives every frame of a held drawing its pose, and a re-solve after a flip ends where a full solve does', () => {

@@ -21,7 +21,7 @@ import type { BipedJoint } from '../formats/bvh/bipedJoints.ts';
 import { estimateDrawingScale, rescaleDrawing, type DrawingScaleEstimate } from './drawingScale.ts';
 import { hingesBelow, priorJoints, priorSegment, type PosePrior } from './posePriors.ts';
 import { refineSequence, SEQUENCE_REFINE_DEFAULTS, type SequenceRefineOptions } from './refineSequence.ts';
-import { drawnExactly, placeTrack, trackSegment, type SegmentTrack } from './segmentTrack.ts';
+import { drawnExactly, NOISE_FLOOR_FPS, placeTrack, trackSegment, type SegmentTrack } from './segmentTrack.ts';
 import { drawnExtentsPx } from './drawnExtent.ts';
 import { MIN_DIFFERENCES } from '../math/differenceNoise.ts';
 import { withDefaults } from '../options/withDefaults.ts';
@@ -97,10 +97,25 @@ interface DrawingOptions extends AutoOptions {
   times: Float64Array;
 }
 
-/** What the solve of the drawings reads off them before the walk: its tree, and whether the drawing is exact ({@link drawnExactly}). */
+/** What the solve of the drawings reads off them before the walk: its tree, and whether the drawing is exact ({@link drawnExactly}, or found so by {@link fittedExactly}). */
 interface DrawingReading {
   walk: ReturnType<typeof solveTree>;
   exact: boolean;
+}
+
+/** A {@link walkSequence}: the result, the tree, the rigid units, for a `reuse` the joints solved again, and the drawing's exemplar match. */
+interface Walk {
+  result: AutoResult;
+  tree: SpanningTree;
+  units: Map<JointId, RigidUnit>;
+  affected: Uint8Array | null;
+  match: ExemplarMatch | null;
+}
+
+/** A walk on trial ({@link fittedExactly}) that gave up, with the exemplar match it made: the walk after it places the roots the same. */
+interface GaveUp {
+  gaveUp: true;
+  match: ExemplarMatch | null;
 }
 
 const readDrawing = (problem: SolveProblem, frames: FrameInput[], fps: number): DrawingReading => ({ walk: solveTree(problem, frames), exact: drawnExactly(problem, frames, fps) });
@@ -223,13 +238,19 @@ function solveDrawings(problem: SolveProblem, frames: FrameInput[], opts: Drawin
   const report = opts.onProgress;
   const refining = opts.refineSequence ? refineUnits(frames.length) : 0;
   let walking = 0;
-  const onWalk = report && ((done: number, total: number) => report(done, (walking = total) + refining));
+  // Monotone over a walk tried as exact and given up, and the walk that follows it.
+  let shown = 0;
+  const onWalk = report && ((done: number, total: number) => report((shown = Math.max(shown, done)), (walking = total) + refining));
   // Read once for the walk and its mirror checks: those change flips only, and shortening a limb
   // changes neither the pins nor a limb's noise against its size.
-  const reading = readDrawing(problem, frames, opts.fps);
-  const long = shortenedLongLimbs(problem, frames, opts.fps, opts.proportionTolerance, reading);
+  const read = readDrawing(problem, frames, opts.fps);
+  const long = shortenedLongLimbs(problem, frames, opts.fps, opts.proportionTolerance, read);
   const drawings = long?.frames ?? frames;
-  const { result, tree, units, affected, match } = walkSequence(problem, drawings, { ...opts, onProgress: onWalk }, reading);
+  const walkOpts = { ...opts, onProgress: onWalk };
+  const trial = read.exact ? null : fittedExactly(problem, drawings, walkOpts, read);
+  const fitted = trial && 'result' in trial ? trial : null;
+  const reading = fitted ? { ...read, exact: true } : read;
+  const { result, tree, units, affected, match } = fitted ?? walkSequence(problem, drawings, walkOpts, reading, trial?.match ?? null);
   const candidates = mirrorCandidates(opts.priors)
     .map((segment) => ({ segment, below: subtreesBelow(tree, problem.skeleton, [segment], units) }))
     // A re-solve checks again only the limbs whose load it changed.
@@ -239,10 +260,34 @@ function solveDrawings(problem: SolveProblem, frames: FrameInput[], opts: Drawin
   let solved = walked;
   if (opts.refineSequence) {
     const onRefine = stageProgress(report, walking, refining, walking + refining);
-    const refined = refineSequence(problem, drawings, walked.frames, { ...refineOptions(opts), onProgress: onRefine }).frames;
+    // A drawing found exact by its fit is one, whatever its third differences say (see fittedExactly).
+    const refined = refineSequence(problem, drawings, walked.frames, { ...refineOptions(opts), ...(fitted ? { exactBelow: Infinity } : {}), onProgress: onRefine }).frames;
     solved = { ...walked, frames: refined, unrefined: walked.frames };
   }
   return long ? asDrawn(problem, frames, solved, long.errors) : solved;
+}
+
+/**
+ * A drawing the third differences call rough ({@link drawnExactly}) walked as exact: the walk where
+ * that is what the drawing is, else where it gave up (with its exemplar match, for the walk after
+ * it); null where not tried. Below {@link NOISE_FLOOR_FPS} drawings a second a fast limb's true
+ * third differences grow like the interval cubed while the floor grows like the interval, and an
+ * exact drawing on threes or fours measures as rough (QA's biped walk, hips pinned: 5.5 px off,
+ * 116 mm). Where every root is placed in every frame (pinned, or plane-locked and drawn), the
+ * drawing's scale is known and an exact drawing is consistent frame by frame with the skeleton: no
+ * limb drawn longer than itself, none out of proportion (which would hide one that is), and the
+ * walk meets every drawn point. A rough one overshoots some limb near the picture plane, and the
+ * walk gives up at the first such limb: shared clips at 6, 8 and 12 drawings a second, every sixth,
+ * 1% / 0.5 px, 5% / 2 px and the hand model, none kept. With a free root the depth read off the
+ * drawn size leaves an exact drawing's limbs out of reach too; walked to the end instead, no rough
+ * drawing met every point (the closest 2.3 times the allowance) but neither did most exact ones, and
+ * every rough drawing cost a second walk.
+ */
+function fittedExactly(problem: SolveProblem, frames: FrameInput[], opts: DrawingOptions, reading: DrawingReading): Walk | GaveUp | null {
+  if (opts.fps >= NOISE_FLOOR_FPS || rootUnplaced(problem, reading.walk.tree.roots, frames)) return null;
+  const walked = walkOrGiveUp(problem, frames, opts, { ...reading, exact: true }, null, true);
+  if ('gaveUp' in walked || walked.result.frames.every((s, t) => s.residualPx <= REFIT_SHARE * smallestDrawn(problem, frames[t]))) return walked;
+  return { gaveUp: true, match: walked.match };
 }
 
 /**
@@ -358,13 +403,24 @@ function atDrawings(result: AutoResult): AutoResult {
  * rigid units, for a `reuse` the joints it solved again, and the drawing's exemplar match (made
  * here unless given: see {@link matchExemplars}).
  */
-function walkSequence(
+function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: DrawingOptions, reading: DrawingReading, match: ExemplarMatch | null = null): Walk {
+  const walked = walkOrGiveUp(problem, frames, opts, reading, match, false);
+  if ('gaveUp' in walked) throw new Error('walkSequence: a walk not on trial gave up');
+  return walked;
+}
+
+/**
+ * {@link walkSequence}, which `onTrial` (the reading taken as exact to be tried: {@link fittedExactly})
+ * gives up at the first limb drawn too long or out of proportion for an exact drawing.
+ */
+function walkOrGiveUp(
   problem: SolveProblem,
   frames: FrameInput[],
   opts: DrawingOptions,
   { walk, exact: drawingExact }: DrawingReading,
-  match: ExemplarMatch | null = null,
-): { result: AutoResult; tree: SpanningTree; units: Map<JointId, RigidUnit>; affected: Uint8Array | null; match: ExemplarMatch | null } {
+  match: ExemplarMatch | null,
+  onTrial: boolean,
+): Walk | GaveUp {
   const { skeleton, camera } = problem;
   const T = frames.length;
   // The walk places every joint but the parts' roots, which stay where the start has them. A
@@ -452,6 +508,7 @@ function walkSequence(
       // Under an orthographic camera a free root's depth changes no drawn length.
       const scaleShown = camera.camera.projection === 'orthographic' || scaleKnown[problem.topology.part[m]] === 1;
       const track = trackSegment(problem, frames, baseline, positions, s, p, m, opts, drawingExact, scaleShown);
+      if (onTrial && (track.factor !== 1 || track.tooLong.length)) return { gaveUp: true, match };
       if (track.factor !== 1) proportionErrors.push({ segment: s, factor: track.factor });
       for (const t of track.tooLong) diagnostics[t].drawnTooLong.push(s);
       track.priors = (priorsBySegment.get(s) ?? []).filter((prior) => priorJoints(skeleton, prior, p).every((j) => placed[j]));
