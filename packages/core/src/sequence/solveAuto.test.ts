@@ -836,9 +836,16 @@ describe('solveAuto (the sequence solve)', () => {
     expect(exact.frames.map((f) => f.pose.positions)).toEqual(exact.unrefined!.map((f) => f.pose.positions));
     const error = (frames: FrameSolution[]) => frames.reduce((sum, f, t) => sum + f.pose.positions.reduce((s, p, j) => s + distance(p, truth[t][j]), 0), 0) / (48 * skeleton.joints.length);
     expect(error(exact.frames)).toBeCloseTo(0.0283, 4);
-    const rough = solveAuto(problem, drawn(2), { fps: 24, ...bipedKnowledge(skeleton) });
+    const calls: [number, number][] = [];
+    const rough = solveAuto(problem, drawn(2), { fps: 24, ...bipedKnowledge(skeleton), onProgress: (done, total) => calls.push([done, total]) });
     expect(rough.frames.map((f) => f.pose.positions)).not.toEqual(rough.unrefined!.map((f) => f.pose.positions));
     expect(Math.max(...rough.frames.map((f) => f.residualPx))).toBeGreaterThan(1);
+    // Walked as exact first and given up, then as rough: the progress still rises once to the end.
+    calls.forEach(([done, total], i) => {
+      expect(total).toBe(calls[0][1]);
+      expect(done).toBeGreaterThan(i ? calls[i - 1][0] : 0);
+    });
+    expect(calls[calls.length - 1][0]).toBe(calls[0][1]);
   });
 
   it('gives every frame of a held drawing its pose, and a re-solve after a flip ends where a full solve does', () => {

@@ -238,9 +238,14 @@ function solveDrawings(problem: SolveProblem, frames: FrameInput[], opts: Drawin
   const report = opts.onProgress;
   const refining = opts.refineSequence ? refineUnits(frames.length) : 0;
   let walking = 0;
-  // Monotone over a walk tried as exact and given up, and the walk that follows it.
+  // Rising over a walk tried as exact and given up, and the walk after it, which starts again.
   let shown = 0;
-  const onWalk = report && ((done: number, total: number) => report((shown = Math.max(shown, done)), (walking = total) + refining));
+  const onWalk =
+    report &&
+    ((done: number, total: number) => {
+      walking = total;
+      if (done > shown) report((shown = done), total + refining);
+    });
   // Read once for the walk and its mirror checks: those change flips only, and shortening a limb
   // changes neither the pins nor a limb's noise against its size.
   const read = readDrawing(problem, frames, opts.fps);
