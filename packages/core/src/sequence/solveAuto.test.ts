@@ -627,6 +627,17 @@ describe('solveAuto (the sequence solve)', () => {
     expect(mpjpe(truth, auto.frames.map((f) => f.pose.positions)) * (1.7 / truth.mapping.figureHeight)).toBeLessThan(0.006);
   });
 
+  it('reads a real jog drawn exactly at 12 drawings a second, front view, as exact though its walk shows a limb too long in a few frames: within 8 mm', () => {
+    // Its third differences read as noise; walked as exact it shows a limb drawn too long in a few
+    // frames. Smoothed as a rough drawing: 60.1 mm.
+    const clip = listMocapClips().find((c) => c.file.endsWith('cmu_02_03_run_jog_cc.bvh'))!;
+    const truth = loadMocapTruth(clip, 12, 160);
+    const { camera } = benchmarkCameras(truth).find((c) => c.name === 'front')!;
+    const exemplars = { exemplars: heldOutExemplars(truth.clip), joints: truth.mapping.bipedJoint };
+    const auto = solveAuto(makeProblem(truth.skeleton, camera), drawMocap(truth, camera, { kind: 'exact' }), { fps: truth.fps, priors: bipedPriors(truth.skeleton, truth.mapping.bipedJoint), rigidGroups: truth.mapping.rigidGroups, exemplars });
+    expect(mpjpe(truth, auto.frames.map((f) => f.pose.positions)) * (1.7 / truth.mapping.figureHeight)).toBeLessThan(0.008);
+  });
+
   it('keeps a rigid body right-handed: turned half round from its rest pose, it is not taken for its mirror image', () => {
     const rest: WorldPoint[] = [[0, 1, 0], [0.1, 1, 0.05], [0, 1.1, -0.05], [-0.08, 0.95, 0.1]];
     const hand = makeSkeleton({

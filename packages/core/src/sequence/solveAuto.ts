@@ -280,10 +280,11 @@ function solveDrawings(problem: SolveProblem, frames: FrameInput[], opts: Drawin
  * exact drawing on threes or fours measures as rough (QA's biped walk, hips pinned: 5.5 px off,
  * 116 mm). Where every root is placed in every frame (pinned, or plane-locked and drawn), the
  * drawing's scale is known and an exact drawing is consistent frame by frame with the skeleton: no
- * limb drawn longer than itself, none out of proportion (which would hide one that is), and the
- * walk meets every drawn point. A rough one overshoots some limb near the picture plane, and the
- * walk gives up at the first such limb: shared clips at 6, 8 and 12 drawings a second, every sixth,
- * 1% / 0.5 px, 5% / 2 px and the hand model, none kept. With a free root the depth read off the
+ * limb out of proportion (which would hide one drawn too long), and but for a few frames
+ * ({@link TRIAL_MISSES}) none drawn longer than itself and every drawn point met. A rough one
+ * overshoots some limb near the picture plane, and the walk gives up at the first such limb: shared
+ * clips at 6, 8 and 12 drawings a second, every sixth, 1% / 0.5 px, 5% / 2 px and the hand model,
+ * none kept. With a free root the depth read off the
  * drawn size leaves an exact drawing's limbs out of reach too; walked to the end instead, no rough
  * drawing met every point (the closest 2.3 times the allowance) but neither did most exact ones, and
  * every rough drawing cost a second walk.
@@ -291,9 +292,20 @@ function solveDrawings(problem: SolveProblem, frames: FrameInput[], opts: Drawin
 function fittedExactly(problem: SolveProblem, frames: FrameInput[], opts: DrawingOptions, reading: DrawingReading): Walk | GaveUp | null {
   if (opts.fps >= NOISE_FLOOR_FPS || rootUnplaced(problem, reading.walk.tree.roots, frames)) return null;
   const walked = walkOrGiveUp(problem, frames, opts, { ...reading, exact: true }, null, true);
-  if ('gaveUp' in walked || walked.result.frames.every((s, t) => s.residualPx <= REFIT_SHARE * smallestDrawn(problem, frames[t]))) return walked;
-  return { gaveUp: true, match: walked.match };
+  if ('gaveUp' in walked) return walked;
+  const missed = walked.result.frames.filter((s, t) => s.residualPx > REFIT_SHARE * smallestDrawn(problem, frames[t])).length;
+  return missed <= TRIAL_MISSES * frames.length ? walked : { gaveUp: true, match: walked.match };
 }
+
+/**
+ * The share of frames in which a drawing walked as exact ({@link fittedExactly}) may show a limb
+ * drawn too long, or miss a drawn point, and still count as exact. Exact drawings walked so do, in a
+ * few frames: the shared clips at 8 drawings a second that gave up on the first such frame showed
+ * 1-5 of 12-54 (all 116 runs; the mean error 14.2 → 13.0 mm, the median 9.5 → 9.4, with this
+ * share; at 12 a second 8.4 → 7.8 mm, the median the same). Every rough drawing tried (1%, 5%, the
+ * hand model, at 6-12 a second) gave up on a limb out of proportion, whatever this share.
+ */
+const TRIAL_MISSES = 0.1;
 
 /**
  * Where a part's root is free (neither pinned nor plane-locked in some frame) on an exact drawing:
@@ -416,7 +428,8 @@ function walkSequence(problem: SolveProblem, frames: FrameInput[], opts: Drawing
 
 /**
  * {@link walkSequence}, which `onTrial` (the reading taken as exact to be tried: {@link fittedExactly})
- * gives up at the first limb drawn too long or out of proportion for an exact drawing.
+ * gives up at the first limb out of proportion or drawn too long in more frames than an exact
+ * drawing shows ({@link TRIAL_MISSES}).
  */
 function walkOrGiveUp(
   problem: SolveProblem,
@@ -513,7 +526,7 @@ function walkOrGiveUp(
       // Under an orthographic camera a free root's depth changes no drawn length.
       const scaleShown = camera.camera.projection === 'orthographic' || scaleKnown[problem.topology.part[m]] === 1;
       const track = trackSegment(problem, frames, baseline, positions, s, p, m, opts, drawingExact, scaleShown);
-      if (onTrial && (track.factor !== 1 || track.tooLong.length)) return { gaveUp: true, match };
+      if (onTrial && (track.factor !== 1 || track.tooLong.length > TRIAL_MISSES * T)) return { gaveUp: true, match };
       if (track.factor !== 1) proportionErrors.push({ segment: s, factor: track.factor });
       for (const t of track.tooLong) diagnostics[t].drawnTooLong.push(s);
       track.priors = (priorsBySegment.get(s) ?? []).filter((prior) => priorJoints(skeleton, prior, p).every((j) => placed[j]));
