@@ -98,7 +98,7 @@ interface DrawingOptions extends AutoOptions {
 }
 
 /** What the solve of the drawings reads off them before the walk: its tree, and whether the drawing is exact ({@link drawnExactly}, or found so by {@link fittedExactly}). */
-interface DrawingReading {
+export interface DrawingReading {
   walk: ReturnType<typeof solveTree>;
   exact: boolean;
 }
@@ -118,7 +118,7 @@ interface GaveUp {
   match: ExemplarMatch | null;
 }
 
-const readDrawing = (problem: SolveProblem, frames: FrameInput[], fps: number): DrawingReading => ({ walk: solveTree(problem, frames), exact: drawnExactly(problem, frames, fps) });
+export const readDrawing = (problem: SolveProblem, frames: FrameInput[], fps: number): DrawingReading => ({ walk: solveTree(problem, frames), exact: drawnExactly(problem, frames, fps) });
 
 /** Defaults for {@link AutoOptions}. */
 export const AUTO_DEFAULTS: AutoOptions = {

@@ -4,8 +4,7 @@ import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.t
 import { solveFrames, type FrameMode } from '../solve/solveSequence.ts';
 import { freeRootStart } from './freeRoot.ts';
 import { bipedKnowledge } from './bipedExemplars.ts';
-import { solveTree } from './solveTree.ts';
-import { AUTO_DEFAULTS, shortenedLongLimbs, solveAuto, type AutoFrameDiagnostics, type AutoOptions, type ProportionError } from './solveAuto.ts';
+import { AUTO_DEFAULTS, readDrawing, shortenedLongLimbs, solveAuto, type AutoFrameDiagnostics, type AutoOptions, type ProportionError } from './solveAuto.ts';
 
 /** The lift modes: `auto` is the sequence-level solve (automatic flips, stabilising). */
 export type LiftMode = FrameMode | 'auto';
@@ -54,11 +53,15 @@ export function solveSequence(problem: SolveProblem, frames: FrameInput[], optio
   // limb tipped out of the picture (QA's biped 5 m off, the shin drawn 4x, its flips alternating:
   // the hips from 1.2 m to the lens in 30 frames, the toe behind the camera in five). Refine takes
   // it as the proportion error auto does: solved shortened, reported against the drawing as drawn.
-  const long = mode === 'refine' && frames.length ? shortenedLongLimbs(problem, frames, options.fps ?? AUTO_DEFAULTS.fps, AUTO_DEFAULTS.proportionTolerance) : null;
+  const fps = options.fps ?? AUTO_DEFAULTS.fps;
+  // Shortening a limb moves drawn points but no pin: the tree read off the drawing as drawn is the
+  // shortened drawing's too.
+  const read = mode === 'refine' && frames.length ? readDrawing(problem, frames, fps) : null;
+  const long = read && shortenedLongLimbs(problem, frames, fps, AUTO_DEFAULTS.proportionTolerance, read);
   const drawings = long?.frames ?? frames;
   // Greedy is the thesis' conversion exactly, from the rest pose; refine starts a free part where
   // the first drawing's size puts it, as auto does.
-  const start = mode === 'refine' && frames.length ? freeRootStart(problem, drawings[0], solveTree(problem, drawings).tree.roots) : undefined;
+  const start = read ? freeRootStart(problem, drawings[0], read.walk.tree.roots) : undefined;
   solveFrames(problem, drawings, mode, (s, i) => {
     out.push(long ? { ...s, residualPx: residualPx(problem.camera, s.pose.positions, frames[i].targets) } : s);
     if (options.onProgress && (i % 256 === 255 || i === frames.length - 1)) options.onProgress(i + 1, frames.length);
