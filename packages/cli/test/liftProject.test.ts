@@ -19,6 +19,7 @@ import {
   type ProjectDocument,
 } from '@flipbook3d/core';
 import { afterAll, describe, expect, it } from 'vitest';
+import { liftSpecInputText } from '../../core/test-support/liftSpecExample.ts';
 import { listMocapClips, readMocapClip } from '../../core/test-support/mocapClips.ts';
 import { benchmarkCameras, loadMocapTruth } from '../../core/test-support/mocapDrawings.ts';
 import { run } from './runBin.ts';
@@ -104,7 +105,7 @@ describe('flipbook3d lift of a project made from motion capture', () => {
     expect(await run(['export', back, '-o', join(dir, 'kata-back.glb')])).toMatchObject({ code: 0 });
     // A lift file has no project to write.
     const liftFile = join(dir, 'kata.lift.json');
-    writeFileSync(liftFile, readFileSync(new URL('../../../../shared/spec/lift-format.md', import.meta.url), 'utf8').split('```json')[1].split('```')[0]);
+    writeFileSync(liftFile, liftSpecInputText());
     expect(await run(['lift', liftFile, '--project', join(dir, 'nothing.flipbook3d')])).toEqual({
       code: 2,
       stdout: '',

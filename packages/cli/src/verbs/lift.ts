@@ -8,7 +8,7 @@ import { checkOutputs, writeOutputs, type Output } from '../writeOutput.ts';
 const HELP = `Usage: flipbook3d lift IN.json [-o OUT.json] [--mode greedy|refine|auto] [--no-refine-sequence] [--drawing-scale] [--flips-to-check CHECK.json] [--project OUT.flipbook3d] [--max-frames N]
 
 Reads a flipbook3d.lift/1 file (a skeleton, a camera and the 2D drawing of every frame) and
-writes the 3D pose of every frame as flipbook3d.pose3d/1 (see shared/spec/lift-format.md).
+writes the 3D pose of every frame as flipbook3d.pose3d/1 (see docs/lift-format.md).
 IN.json may be - for standard input. IN may also be a .flipbook3d project: its posed drawings
 (those with drawn targets, in order) are lifted as the app's Solve sequence does, at the rate
 they come (the frame rate over their holds) and with the rigid bodies its skeleton stores (a

@@ -1,8 +1,9 @@
 import { cross, direction, normalize, sub, type PixelPoint, type Vec3, type WorldPoint } from '../math/vec3.ts';
 
 /**
- * A look-at camera exactly as `flipbook3d.lift/1` defines it (shared/spec/lift-format.md):
- * forward f = normalize(target - position), right r = normalize(f x up), true up u = r x f.
+ * A look-at camera exactly as `flipbook3d.lift/1` defines it (docs/lift-format.md, a copy of
+ * shared/spec/lift-format.md): forward f = normalize(target - position), right r = normalize(f x
+ * up), true up u = r x f.
  */
 export type Camera = PerspectiveCamera | OrthographicCamera;
 

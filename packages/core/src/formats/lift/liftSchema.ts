@@ -3,9 +3,10 @@ import { COORDINATE_LIMIT, coordinateTooLarge } from '../../math/vec3.ts';
 import type { LiftMode } from '../../sequence/solveSequence.ts';
 
 /**
- * Zod schemas for the lift interchange format (shared/spec/lift-format.md): `flipbook3d.lift/1`
- * in, `flipbook3d.pose3d/1` out. They check shape only; what JSON shape cannot express (joint
- * names that must exist, cameras that must not be degenerate) is checked by {@link parseLift}.
+ * Zod schemas for the lift interchange format (docs/lift-format.md, a copy of
+ * shared/spec/lift-format.md): `flipbook3d.lift/1` in, `flipbook3d.pose3d/1` out. They check shape
+ * only; what JSON shape cannot express (joint names that must exist, cameras that must not be
+ * degenerate) is checked by {@link parseLift}.
  *
  * Objects are strict: a misspelt optional field (`"pin"` for `"pins"`) would otherwise be
  * silently ignored and change the result.

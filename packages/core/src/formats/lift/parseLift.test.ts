@@ -1,6 +1,7 @@
+import { readFileSync } from 'node:fs';
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { liftSpecInputText } from '../../../test-support/liftSpecExample.ts';
+import { LIFT_SPEC_PATH, liftSpecInputText, SHARED_LIFT_SPEC_PATH } from '../../../test-support/liftSpecExample.ts';
 import { parseLift } from './parseLift.ts';
 
 const spec = liftSpecInputText();
@@ -15,6 +16,13 @@ const errorOf = (text: string): string => {
   if (r.ok) throw new Error('expected the input to be refused');
   return r.error;
 };
+
+describe('the lift format spec', () => {
+  it('ships in the repository as the shared original, word for word', () => {
+    // `lift --help` and the README point a TD at docs/lift-format.md; the tests read that copy.
+    expect(readFileSync(LIFT_SPEC_PATH, 'utf8')).toBe(readFileSync(SHARED_LIFT_SPEC_PATH, 'utf8'));
+  });
+});
 
 describe('parseLift on the spec example', () => {
   const r = parseLift(spec);
