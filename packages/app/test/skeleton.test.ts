@@ -1,5 +1,7 @@
+/// <reference types="node" />
+import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { BIPED_JOINTS, BIPED_SEGMENTS, cameraFrame, gridFrame, planeDistance, projectPoint, worldToGrid, type ProjectDocument, type WorldPoint } from '@flipbook3d/core';
+import { BIPED_JOINTS, BIPED_SEGMENTS, cameraFrame, gridFrame, parseDocument, planeDistance, projectPoint, serializeDocument, worldToGrid, type ProjectDocument, type WorldPoint } from '@flipbook3d/core';
 import { screenshotPixels, settle, useApp, type Pixels } from './browser.ts';
 import { documentOf, placement, setSession, toastTexts, toClient } from './sheet.ts';
 import { mouseClick, mouseDrag, rendered, touchGesture, viewPixel } from './viewport.ts';
@@ -518,5 +520,28 @@ describe('the grid gizmo, the drawing camera, mirroring and templates', () => {
     await page.mouse.move(c.x, c.y);
     await page.keyboard.press('Escape');
     expect(await page.evaluate(() => window.__flipbook3d!.app.build.skel.state.points.size)).toBe(0);
+  });
+
+  it('lets go of the costume on a deleted point\'s segments, saying so, and the project still opens', async () => {
+    // Left on the removed segments, the pieces made the project one that could not be opened
+    // again: the autosave was refused at the next reload, and the next edit overwrote it.
+    const { page } = app;
+    await page.evaluate((text) => window.__flipbook3d!.app.openText(text, 'jump.flipbook3d'), readFileSync(new URL('../../../examples/jump.flipbook3d', import.meta.url), 'utf8'));
+    const beforeDoc = await documentOf(page);
+    const wrist = beforeDoc.scene.skeleton.points.find((p) => p.name === 'rightWrist')!;
+    const gone = beforeDoc.scene.skeleton.segments.filter((seg) => seg.a === wrist.id || seg.b === wrist.id).map((seg) => seg.id);
+    const pieces = beforeDoc.scene.objects.filter((o) => o.parent?.kind === 'segment' && gone.includes(o.parent.id));
+    expect(pieces.length).toBeGreaterThan(1);
+    await page.locator(`li[data-point="${wrist.id}"]`).click();
+    const rect = await page.evaluate(() => window.__flipbook3d!.app.build.viewports[0].canvas.getBoundingClientRect().toJSON());
+    await page.mouse.move(rect.left + rect.width - 20, rect.top + rect.height - 20);
+    await page.keyboard.press('Delete');
+    await expect.poll(toastText).toContain(`${pieces.length} costume pieces ${pieces.map((o) => `"${o.name}"`).slice(0, 3).join(', ')}`);
+    expect(await toastText()).toContain('were on a segment that is gone and now stand in the world where they were at rest');
+    const after = await documentOf(page);
+    expect(after.scene.objects.filter((o) => pieces.some((p) => p.id === o.id)).map((o) => o.parent)).toEqual(pieces.map(() => null));
+    expect(parseDocument(serializeDocument(after)).ok).toBe(true);
+    await page.keyboard.press('Control+z');
+    expect(await documentOf(page)).toEqual(beforeDoc);
   });
 });
