@@ -69,6 +69,27 @@ describe('import and export in Chromium', () => {
     await page.click('.interchange button:text("Close")');
   });
 
+  it('refuses an export rate that leaves the jump one frame, as the CLI does, and downloads nothing', async () => {
+    const { page } = app;
+    await openDialog();
+    await page.selectOption('.interchange select[name=format]', 'glb');
+    await page.fill('.interchange input[name=fps]', '0.5');
+    const downloads: string[] = [];
+    const onDownload = (d: { suggestedFilename(): string }) => downloads.push(d.suggestedFilename());
+    page.on('download', onDownload);
+    await page.click('.interchange button.primary');
+    expect(await lastError()).toBe('Could not export: fps: at 0.5 fps the 1.58 s animation would be 1 frame, a still of its first drawing; give at least 0.948 fps (2 frames). Your current work is unchanged.');
+    await page.fill('.interchange input[name=fps]', '0.948');
+    const [file] = await Promise.all([page.waitForEvent('download'), page.click('.interchange button.primary')]);
+    page.off('download', onDownload);
+    expect(downloads).toEqual(['Jump_demo.glb']);
+    const bytes = new Uint8Array(readFileSync(await file.path()));
+    await expectGltfValid(bytes);
+    expect(await infoToasts()).toContain('Exported Jump_demo.glb: 2 frames at 0.948 fps;');
+    await page.fill('.interchange input[name=fps]', '');
+    await page.click('.interchange button:text("Close")');
+  });
+
   it('imports a BVH rig as the skeleton in one undoable step', async () => {
     const { page } = app;
     const before = await documentOf(page);

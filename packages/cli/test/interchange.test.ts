@@ -212,6 +212,30 @@ describe.concurrent('flipbook3d export', () => {
     expect(worstError(got, frames.filter((_, k) => k % 2 === 0))).toBeLessThan(1e-6);
   });
 
+  it('refuses an --fps that leaves the demo jump one frame, naming the lowest rate for two, and writes two at that rate', async () => {
+    const demo = fileURLToPath(new URL('../../../examples/jump.flipbook3d', import.meta.url));
+    const out = path('glb');
+    expect(await run(['export', demo, '-o', out, '--fps', '0.5'])).toEqual({
+      code: 2,
+      stdout: '',
+      stderr: `flipbook3d export: ${demo}: fps: at 0.5 fps the 1.58 s animation would be 1 frame, a still of its first drawing; give at least 0.948 fps (2 frames)\n`,
+    });
+    expectNoOutput(out);
+    expect(await run(['export', demo, '-o', out, '--fps', '0.948'])).toMatchObject({ code: 0 });
+    const bytes = new Uint8Array(readFileSync(out));
+    await expectGltfValid(bytes);
+    const doc = load(demo);
+    const got = gltfJointPositions(await loadGltfThree(bytes), doc.scene.skeleton.points.length);
+    const want = sceneMotion(doc, { fps: 0.948 });
+    if (!want.ok) throw new Error(want.error);
+    // 0 s and 1.05 s: the first drawing and the one on screen at screen frame 25.
+    expect(want.value.drawing).toEqual([0, 12]);
+    expect(worstError(got, want.value.frames)).toBeLessThan(1e-6);
+    const bvh = path('bvh');
+    expect(await run(['export', demo, '-o', bvh, '--fps', '0.948'])).toMatchObject({ code: 0 });
+    expect([...readBvhThree(readFileSync(bvh, 'utf8')).values()][0]).toHaveLength(2);
+  });
+
   it('writes a BVH with Mixamo names that our reader and three.js read back to the same positions', async () => {
     const out = path('bvh');
     const r = await run(['export', scene, '--format', 'bvh', '-o', out, '--names', 'mixamo']);

@@ -15,7 +15,8 @@ Options:
   -o, --output FILE   the file to write, - for standard output (atomically: it is
                       complete or untouched; never the input file)
   --fps N             frame rate of the animation (default the scene's; above 0, at
-                      most 1000)
+                      most 1000); frame k shows what is on screen at k / N seconds, and
+                      a rate leaving several drawings fewer than 2 frames is refused
   --names NAMING      skeleton: the points' own names (default); mixamo: Mixamo names
                       (mixamorig:Hips...) for the biped's points, rooted at the hips
   --unit-scale N      BVH only: file units per metre (default 1; 100 writes centimetres)

@@ -70,6 +70,20 @@ describe('sceneMotion', () => {
     expect(sceneMotion(doc)).toEqual({ ok: false, error: 'scene.poses["d1"].positions["p1"]: lies beyond 1000000000 m of the origin, too far to export (0, 1e+308, 0)' });
   });
 
+  it('refuses a rate that leaves several drawings a single frame, naming the lowest rate that keeps two; one drawing is a still at any rate', () => {
+    // 24 fps, 37 screen frames (the demo jump's 1.54 s): 0.5 fps rounds to 1 frame, 0.973 to 2.
+    const doc = scene([...Array(18).fill(2), 1], Array(19).fill(true));
+    expect(sceneMotion(doc, { fps: 0.5 })).toEqual({ ok: false, error: 'fps: at 0.5 fps the 1.54 s animation would be 1 frame, a still of its first drawing; give at least 0.973 fps (2 frames)' });
+    expect(sceneMotion(doc, { fps: 0.01 })).toMatchObject({ ok: false, error: expect.stringMatching(/^fps: at 0.01 fps the 1.54 s animation would be 0 frames, a still/) });
+    const lowest = sceneMotion(doc, { fps: 0.973 });
+    if (!lowest.ok) throw new Error(lowest.error);
+    expect(lowest.value.drawing).toEqual([0, 12]);
+    expect(sceneMotion(doc, { fps: 0.972 }).ok).toBe(false);
+    const still = sceneMotion(scene([5], [true]), { fps: 0.5 });
+    if (!still.ok) throw new Error(still.error);
+    expect(xs(still.value.frames)).toEqual([0]);
+  });
+
   it('resamples to another frame rate by showing what is on screen at each time', () => {
     // 24 fps, drawings on twos: 8 screen frames = 1/3 s.
     const doc = scene([2, 2, 2, 2], [true, true, true, true]);

@@ -40,7 +40,8 @@ export type SceneMotionResult = { ok: true; value: SceneMotion } | { ok: false; 
 /**
  * A scene's motion in screen time: each drawing's pose (`scene.poses[frame.id].positions`)
  * held for `frame.hold` screen frames at `scene.fps`, optionally resampled to another rate.
- * Fails with a sentence when there is nothing to export: no skeleton, or no drawing posed.
+ * Fails with a sentence when there is nothing to export: no skeleton, or no drawing posed; or when
+ * the rate would leave fewer than 2 frames of several drawings.
  */
 export function sceneMotion(doc: ProjectDocument, options: Partial<SceneMotionOptions> = {}): SceneMotionResult {
   const fps = options.fps ?? doc.scene.fps;
@@ -72,6 +73,13 @@ export function sceneMotion(doc: ProjectDocument, options: Partial<SceneMotionOp
   if (outputFrames > MAX_MOTION_FRAMES) {
     const longest = doc.frames.reduce((best, f, i) => (f.hold > doc.frames[best].hold ? i : best), 0);
     return { ok: false, error: `the animation would run ${outputFrames} frames, more than the ${MAX_MOTION_FRAMES} an export can hold (the longest hold: frames[${longest}].hold, ${doc.frames[longest].hold})` };
+  }
+  // A rate that leaves one frame exports a still of the first drawing: the motion was gone
+  // without a word (the 1.54 s demo jump at 0.5 fps). Round(x) reaches 2 from x = 1.5.
+  if (outputFrames < 2 && doc.frames.length > 1) {
+    const seconds = screenFrames / doc.scene.fps;
+    const lowest = Math.ceil(((1.5 * doc.scene.fps) / screenFrames) * 1000) / 1000;
+    return { ok: false, error: `fps: at ${fps} fps the ${+seconds.toFixed(2)} s animation would be ${outputFrames} frame${outputFrames === 1 ? '' : 's'}, a still of its first drawing; give at least ${lowest} fps (2 frames)` };
   }
   // Screen frame → drawing, then output frame k at time k / fps shows the screen frame on at that time.
   const screen: number[] = [];
