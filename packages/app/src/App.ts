@@ -3,6 +3,7 @@ import {
   duplicateFrame,
   emptyFrame,
   insertFrame,
+  longestHold,
   moveFrame,
   newDocument,
   parseDocument,
@@ -277,7 +278,9 @@ export class App {
 
   private changeHold(delta: number): void {
     const i = this.session.state.frame;
-    const hold = Math.max(1, this.store.document.frames[i].hold + delta);
+    // Never past the longest hold an export can take, as the Exposure field refuses.
+    const hold = Math.max(1, Math.min(longestHold(this.store.document, i), this.store.document.frames[i].hold + delta));
+    if (hold === this.store.document.frames[i].hold) return;
     this.store.apply('Set exposure', (d) => setHold(d, i, hold));
   }
 

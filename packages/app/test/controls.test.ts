@@ -75,6 +75,28 @@ describe('the editor\'s controls in Chromium, as an animator meets them in the f
     expect(await field.inputValue()).toBe(String((await documentOf(page)).scene.fps));
   });
 
+  it('refuses an exposure the project could then not export, saying how long it may be, and takes that one', async () => {
+    const { page } = app;
+    await page.evaluate(() => window.__flipbook3d!.app.session.set({ frame: 0 }));
+    const field = page.locator('.side-panel label.field', { hasText: 'Exposure' }).locator('input');
+    const before = await documentOf(page);
+    const others = before.frames.slice(1).reduce((n, f) => n + f.hold, 0);
+    await field.fill('1000000000');
+    await field.press('Enter');
+    expect(await toasts()).toContain(`Exposure: at most ${1_000_000 - others} frames here; longer, the animation would run past the 1000000 frames an export can hold.`);
+    expect((await documentOf(page)).frames[0].hold).toBe(before.frames[0].hold);
+    expect(await field.inputValue()).toBe(String(before.frames[0].hold));
+    await field.fill(String(1_000_000 - others));
+    await field.press('Enter');
+    expect((await documentOf(page)).frames[0].hold).toBe(1_000_000 - others);
+    await field.blur();
+    // H holds it a frame longer, but not past that either.
+    await page.keyboard.press('h');
+    expect((await documentOf(page)).frames[0].hold).toBe(1_000_000 - others);
+    await page.keyboard.press('Control+z');
+    expect((await documentOf(page)).frames[0].hold).toBe(before.frames[0].hold);
+  });
+
   it('shows the construction grid in force after refusing a size for it', async () => {
     const { page } = app;
     const field = page.locator('input[data-grid="divisions"]');

@@ -1,4 +1,4 @@
-import { setFps, setHold, setLayerSettings, setReference, type CelLayerId } from '@flipbook3d/core';
+import { longestHold, MAX_MOTION_FRAMES, setFps, setHold, setLayerSettings, setReference, type CelLayerId } from '@flipbook3d/core';
 import type { DocumentStore } from '../state/DocumentStore.ts';
 import type { Session } from '../state/Session.ts';
 import { h, icon, ICONS } from './dom.ts';
@@ -88,7 +88,10 @@ export class SidePanel {
     // frame strip changes the frame before the field is let go and commits.
     let holdFrame = session.state.frame;
     const hold = numberField('Exposure', { min: '1', max: '99', step: '1', title: 'Frames of screen time this drawing is held' }, (v) => {
-      if (Number.isInteger(v) && v >= 1) store.apply('Set exposure', (d) => setHold(d, holdFrame, v));
+      // Checked here, not at export: a hold past it was taken and the project could then never be exported.
+      const most = longestHold(store.document, holdFrame);
+      if (Number.isInteger(v) && v >= 1 && v <= most) store.apply('Set exposure', (d) => setHold(d, holdFrame, v));
+      else if (Number.isInteger(v) && v > most) actions.notify(`Exposure: at most ${most} frames here; longer, the animation would run past the ${MAX_MOTION_FRAMES} frames an export can hold.`);
       else actions.notify('Exposure is a whole number of frames, at least 1.');
     });
     const fps = numberField('Frame rate', { min: '1', max: '120', step: '1' }, (v) => {

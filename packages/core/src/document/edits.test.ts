@@ -5,7 +5,8 @@ import { parseDocument } from './loadDocument.ts';
 import { emptyFrame, newDocument } from './newDocument.ts';
 import { serializeDocument } from './serializeDocument.ts';
 import type { ProjectDocument, Stroke } from './schema.ts';
-import { drawingAtTime, drawingStart, screenLength } from './timeline.ts';
+import { MAX_MOTION_FRAMES } from './sceneMotion.ts';
+import { drawingAtTime, drawingStart, longestHold, screenLength } from './timeline.ts';
 
 const stroke = (id: string): Stroke => ({ id, color: '#000000', size: 4, points: [[0, 0, 0.5, 0]] });
 
@@ -96,6 +97,12 @@ describe('timeline with exposure', () => {
     expect(screenLength(doc)).toBe(6);
     expect([0, 1, 2, 3, 4, 5, 6, -1].map((t) => drawingAtTime(doc, t))).toEqual([0, 0, 1, 2, 2, 2, 2, 0]);
     expect([0, 1, 2].map((i) => drawingStart(doc, i))).toEqual([0, 2, 3]);
+  });
+
+  it('gives a drawing the longest hold that keeps the project within what an export can hold, and no more', () => {
+    const doc = setHold(setHold(threeFrames(), 0, 2), 2, 3);
+    expect(longestHold(doc, 2)).toBe(MAX_MOTION_FRAMES - 3);
+    expect(screenLength(setHold(doc, 2, longestHold(doc, 2)))).toBe(1_000_000);
   });
 
   it('shows drawing i at its own start time, for any holds', () => {

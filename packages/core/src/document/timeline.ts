@@ -1,3 +1,4 @@
+import { MAX_MOTION_FRAMES } from './sceneMotion.ts';
 import type { ProjectDocument } from './schema.ts';
 
 /*
@@ -10,6 +11,14 @@ export function screenLength(doc: ProjectDocument): number {
   let n = 0;
   for (const f of doc.frames) n += f.hold;
   return n;
+}
+
+/**
+ * The longest exposure drawing `index` may be given with the project still exportable at its own
+ * frame rate: the whole running time stays within {@link MAX_MOTION_FRAMES} screen frames.
+ */
+export function longestHold(doc: ProjectDocument, index: number): number {
+  return MAX_MOTION_FRAMES - (screenLength(doc) - doc.frames[index].hold);
 }
 
 /** The screen frame on which drawing `index` first appears. */
