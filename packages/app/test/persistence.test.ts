@@ -198,7 +198,7 @@ describe('documents and data safety in Chromium', () => {
     const { page } = app;
     const withRef = JSON.parse(demo);
     withRef.name = 'Rotoscope';
-    withRef.reference = { kind: 'video', name: 'missing-take.webm', offset: 0, opacity: 0.5, visible: true };
+    withRef.reference = { kind: 'video', name: 'missing-take.webm', offset: 0, opacity: 0.5, visible: true, fit: 'contain' };
     await openFile('roto.flipbook3d', JSON.stringify(withRef));
     await expect.poll(() => page.locator('.toast').last().textContent()).toContain('"missing-take.webm" is not in this browser');
     expect((await documentOf(page)).reference?.name).toBe('missing-take.webm');

@@ -1,4 +1,4 @@
-import { drawingStart, type ProjectDocument, type Reference } from '@flipbook3d/core';
+import { drawingStart, type PixelSize, type ProjectDocument, type Reference } from '@flipbook3d/core';
 import { requestResult, transactionDone } from '../persist/idb.ts';
 
 /** What is kept in the database for the reference layer. */
@@ -62,12 +62,21 @@ export class ReferenceMedia {
       stamps.sort((a, b) => b[1] - a[1]).slice(KEPT_MEDIA).forEach(([k]) => store.delete(k));
     }
     await transactionDone(tx);
-    return { kind: media.kind, name: media.name, offset: 0, opacity: 0.5, visible: true };
+    // Shown whole at its own shape: stretched, a figure traced over it took the stretch for foreshortening.
+    return { kind: media.kind, name: media.name, offset: 0, opacity: 0.5, visible: true, fit: 'contain' };
   }
 
   /** The name of the footage loaded, if any. */
   get loaded(): string | null {
     return this.name;
+  }
+
+  /** The picture size (an image sequence's first image's) of the footage `reference` names, if it is the one loaded. */
+  sizeFor(reference: Reference | null): PixelSize | null {
+    if (!reference || reference.name !== this.name) return null;
+    if (this.video) return { width: this.video.videoWidth, height: this.video.videoHeight };
+    const first = this.images[0];
+    return first ? { width: first.width, height: first.height } : null;
   }
 
   /** Loads the stored footage if it is the one the document names. */
@@ -126,7 +135,7 @@ export class ReferenceMedia {
    * Outside the footage there is nothing to show. A video answers with its last decoded frame
    * and calls `onUpdate` when the seek lands.
    */
-  image(doc: ProjectDocument, frame: number): CanvasImageSource | null {
+  image(doc: ProjectDocument, frame: number): ImageBitmap | HTMLCanvasElement | null {
     const ref = doc.reference;
     if (!ref || ref.name !== this.name) return null;
     const index = drawingStart(doc, frame) + ref.offset;

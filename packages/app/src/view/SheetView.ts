@@ -1,5 +1,6 @@
 import {
   addStroke,
+  footageRect,
   updateStrokes,
   type ProjectDocument,
   type Stroke,
@@ -14,8 +15,8 @@ import { fillStrokes, livePath } from './strokePaths.ts';
 
 /** Pictures drawn under the drawings, supplied by the reference and 3D-scene services. */
 export interface Underlays {
-  /** The reference footage for drawing `frame`, or null. */
-  reference(doc: ProjectDocument, frame: number): CanvasImageSource | null;
+  /** The reference footage for drawing `frame` (its own size, placed by `reference.fit`), or null. */
+  reference(doc: ProjectDocument, frame: number): ImageBitmap | HTMLCanvasElement | null;
   /** The 3D scene rendered through the drawing camera at sheet size, or null. */
   scene(doc: ProjectDocument): CanvasImageSource | null;
   /** A reference motion (a ghost stick figure) for drawing `frame` at sheet size, or null. */
@@ -193,7 +194,9 @@ export class SheetView {
     const ref = doc.reference?.visible ? this.underlays.reference(doc, frameIndex) : null;
     if (ref && doc.reference) {
       ctx.globalAlpha = doc.reference.opacity;
-      ctx.drawImage(ref, 0, 0, width, height);
+      // Each picture placed by its own size: an image sequence's images may differ.
+      const r = footageRect(ref, { width, height }, doc.reference.fit);
+      ctx.drawImage(ref, r.x, r.y, r.width, r.height);
       ctx.globalAlpha = 1;
     }
     const scene = s.showScene ? this.underlays.scene(doc) : null;

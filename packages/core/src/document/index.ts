@@ -14,3 +14,4 @@ export * from './sceneEdits.ts';
 export * from './objectSchema.ts';
 export * from './objectProblems.ts';
 export * from './objectEdits.ts';
+export * from './referenceFit.ts';

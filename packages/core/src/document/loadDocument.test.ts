@@ -33,7 +33,7 @@ describe('migrations', () => {
 
   it('cel-layers-and-scene turns a version 1 file into exactly this version 2 document', () => {
     const r = mustLoad(fixture('v1.flipbook3d'));
-    expect(r.migrated).toEqual(['cel-layers-and-scene', 'skeleton-and-poses', 'costume-and-animation', 'cel-layer-objects', 'rigid-groups']);
+    expect(r.migrated).toEqual(['cel-layers-and-scene', 'skeleton-and-poses', 'costume-and-animation', 'cel-layer-objects', 'rigid-groups', 'reference-fit']);
     const [celLayers] = MIGRATIONS;
     expect(celLayers.migrate(celLayers.schema.parse(JSON.parse(fixture('v1.flipbook3d'))) as never)).toEqual({
       format: 'flipbook3d',
@@ -61,7 +61,7 @@ describe('migrations', () => {
 
   it('skeleton-and-poses turns the version 2 fixture into exactly this version 3 document', () => {
     const r = mustLoad(fixture('v2.flipbook3d'));
-    expect(r.migrated).toEqual(['skeleton-and-poses', 'costume-and-animation', 'cel-layer-objects', 'rigid-groups']);
+    expect(r.migrated).toEqual(['skeleton-and-poses', 'costume-and-animation', 'cel-layer-objects', 'rigid-groups', 'reference-fit']);
     const skeletonAndPoses = MIGRATIONS[1];
     expect(skeletonAndPoses.migrate(skeletonAndPoses.schema.parse(JSON.parse(fixture('v2.flipbook3d'))) as never)).toEqual({
       format: 'flipbook3d',
@@ -92,7 +92,7 @@ describe('migrations', () => {
 
   it('costume-and-animation turns the version 3 fixture into exactly this version 4 document', () => {
     const r = mustLoad(fixture('v3.flipbook3d'));
-    expect(r.migrated).toEqual(['costume-and-animation', 'cel-layer-objects', 'rigid-groups']);
+    expect(r.migrated).toEqual(['costume-and-animation', 'cel-layer-objects', 'rigid-groups', 'reference-fit']);
     const v3 = JSON.parse(fixture('v3.flipbook3d'));
     const costumeAndAnimation = MIGRATIONS[2];
     expect(costumeAndAnimation.migrate(costumeAndAnimation.schema.parse(v3) as never)).toEqual({
@@ -110,8 +110,8 @@ describe('migrations', () => {
 
   it('cel-layer-objects turns the version 4 fixture into exactly the same document at version 5', () => {
     const r = mustLoad(fixture('v4.flipbook3d'));
-    expect(r.migrated).toEqual(['cel-layer-objects', 'rigid-groups']);
-    expect(r.document).toEqual({ ...JSON.parse(fixture('v4.flipbook3d')), version: 6 });
+    expect(r.migrated).toEqual(['cel-layer-objects', 'rigid-groups', 'reference-fit']);
+    expect(r.document).toEqual({ ...JSON.parse(fixture('v4.flipbook3d')), version: 7 });
   });
 
   it('cel-layer-objects keeps every drawing, pose and object of the real version 4 demo file', () => {
@@ -119,16 +119,26 @@ describe('migrations', () => {
     expect(v4.version).toBe(4);
     const r = loadDocument(v4);
     if (!r.ok) throw new Error(r.error.message);
-    expect(r.migrated).toEqual(['cel-layer-objects', 'rigid-groups']);
-    expect(r.document).toEqual({ ...v4, version: 6 });
+    expect(r.migrated).toEqual(['cel-layer-objects', 'rigid-groups', 'reference-fit']);
+    expect(r.document).toEqual({ ...v4, version: 7 });
     expect(r.document.scene.objects.length).toBeGreaterThan(0);
   });
 
   it('rigid-groups turns the version 5 fixture into exactly the same document at version 6, with no rigid groups', () => {
     const r = mustLoad(fixture('v5.flipbook3d'));
-    expect(r.migrated).toEqual(['rigid-groups']);
-    expect(r.document).toEqual({ ...JSON.parse(fixture('v5.flipbook3d')), version: 6 });
+    expect(r.migrated).toEqual(['rigid-groups', 'reference-fit']);
+    expect(r.document).toEqual({ ...JSON.parse(fixture('v5.flipbook3d')), version: 7 });
     expect(r.document.scene.skeleton.rigidGroups).toBeUndefined();
+  });
+
+  it('reference-fit turns the version 6 fixture into the same document at version 7, a reference still stretched to the sheet as it was drawn over', () => {
+    const v6 = JSON.parse(fixture('v6.flipbook3d'));
+    expect(v6.reference).toBeNull();
+    expect(mustLoad(fixture('v6.flipbook3d'))).toMatchObject({ migrated: ['reference-fit'], document: { ...v6, version: 7 } });
+    v6.reference = { kind: 'images', name: 'ref_001.png (+9)', offset: -2, opacity: 0.4, visible: false };
+    const r = loadDocument(v6);
+    if (!r.ok) throw new Error(r.error.message);
+    expect(r.document).toEqual({ ...v6, version: 7, reference: { kind: 'images', name: 'ref_001.png (+9)', offset: -2, opacity: 0.4, visible: false, fit: 'stretch' } });
   });
 
   it('drops rigid groups written into a version 5 file, which had no place for them, like any unknown field', () => {
@@ -155,28 +165,35 @@ describe('migrations', () => {
 });
 
 describe('loading a file of every version', () => {
-  it('reads the version 6 fixture without migrating, keeps its rigid groups and writes them back', () => {
-    const r = mustLoad(fixture('v6.flipbook3d'));
+  it('reads the version 7 fixture without migrating, keeps its rigid groups and reference fit and writes them back', () => {
+    const r = mustLoad(fixture('v7.flipbook3d'));
     expect(r.migrated).toEqual([]);
     expect(r.document.scene.skeleton.rigidGroups).toEqual([{ joint: 'c', segments: [['c', 'n'], ['c', 'l'], ['c', 'r']] }]);
+    expect(r.document.reference).toEqual({ kind: 'video', name: 'take1.webm', offset: 0, opacity: 0.5, visible: true, fit: 'contain' });
     const again = mustLoad(serializeDocument(r.document)).document;
     expect(again).toEqual(r.document);
     // Byte for byte, with each group's segments on one line.
-    expect(serializeDocument(again)).toBe(fixture('v6.flipbook3d'));
-    expect(fixture('v6.flipbook3d')).toContain('"segments": [["c","n"],["c","l"],["c","r"]]');
+    expect(serializeDocument(again)).toBe(fixture('v7.flipbook3d'));
+    expect(fixture('v7.flipbook3d')).toContain('"segments": [["c","n"],["c","l"],["c","r"]]');
+  });
+
+  it('names the fit of a reference that is neither contain nor stretch', () => {
+    const v7 = JSON.parse(fixture('v7.flipbook3d'));
+    v7.reference.fit = 'cover';
+    expect(mustFail(v7).path).toBe('reference.fit');
   });
 
   it('names the path of a rigid group segment that is not a pair of point ids', () => {
-    const v6 = JSON.parse(fixture('v6.flipbook3d'));
-    v6.scene.skeleton.rigidGroups[0].segments[1] = ['c'];
-    expect(mustFail(v6).path).toBe('scene.skeleton.rigidGroups.0.segments.1');
-    v6.scene.skeleton.rigidGroups[0].segments[1] = ['c', ''];
-    expect(mustFail(v6).path).toBe('scene.skeleton.rigidGroups.0.segments.1.1');
+    const v7 = JSON.parse(fixture('v7.flipbook3d'));
+    v7.scene.skeleton.rigidGroups[0].segments[1] = ['c'];
+    expect(mustFail(v7).path).toBe('scene.skeleton.rigidGroups.0.segments.1');
+    v7.scene.skeleton.rigidGroups[0].segments[1] = ['c', ''];
+    expect(mustFail(v7).path).toBe('scene.skeleton.rigidGroups.0.segments.1.1');
   });
 
   it('reads the version 5 fixture and keeps its cel layer', () => {
     const r = mustLoad(fixture('v5.flipbook3d'));
-    expect(r.migrated).toEqual(['rigid-groups']);
+    expect(r.migrated).toEqual(['rigid-groups', 'reference-fit']);
     const cel = r.document.scene.objects.find((o) => o.id === 'cel')!;
     expect(cel.shape).toEqual({ kind: 'cel', layer: 'clean', width: 1.6, offset: 1, overlay: false });
     expect(cel.tracks.color.map((k) => k.value)).toEqual([[1, 1, 1], [1, 0, 0]]);
@@ -195,7 +212,7 @@ describe('loading a file of every version', () => {
 
   it('reads the version 4 fixture and keeps its objects, meshes and render camera', () => {
     const r = mustLoad(fixture('v4.flipbook3d'));
-    expect(r.migrated).toEqual(['cel-layer-objects', 'rigid-groups']);
+    expect(r.migrated).toEqual(['cel-layer-objects', 'rigid-groups', 'reference-fit']);
     const { objects, meshes, renderCamera } = r.document.scene;
     expect(objects.map((o) => `${o.id}:${o.shape.kind}`)).toEqual(['thigh:cylinder', 'eye:sphere', 'shotcam:camera', 'sun:light', 'rock:mesh', 'title:text']);
     expect(objects[0].parent).toEqual({ kind: 'segment', id: 's1' });
@@ -226,7 +243,7 @@ describe('loading a file of every version', () => {
     const r = mustLoad(fixture('v2.flipbook3d'));
     expect(r.document.frames.map((f) => f.hold)).toEqual([2, 1]);
     expect(r.document.layerSettings.clean).toEqual({ visible: false, locked: true });
-    expect(r.document.reference).toEqual({ kind: 'video', name: 'jump.webm', offset: 2, opacity: 0.5, visible: true });
+    expect(r.document.reference).toEqual({ kind: 'video', name: 'jump.webm', offset: 2, opacity: 0.5, visible: true, fit: 'stretch' });
     expect(r.document.frames[0].layers.clean.strokes[0].points).toEqual([[12, 22, 1, 0]]);
   });
 

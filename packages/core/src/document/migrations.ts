@@ -3,6 +3,7 @@ import { v2Schema, type V2Document } from './frozen/v2Schema.ts';
 import { v3Schema, type V3Document } from './frozen/v3Schema.ts';
 import { v4Schema, type V4Document } from './frozen/v4Schema.ts';
 import { v5Schema, type V5Document } from './frozen/v5Schema.ts';
+import { v6Schema, type V6Document } from './frozen/v6Schema.ts';
 import { CURRENT_VERSION } from './schema.ts';
 
 /**
@@ -148,8 +149,20 @@ const rigidGroups: Migration = {
   migrate: (doc: V5Document) => ({ ...doc, version: 6 }),
 };
 
+/**
+ * Version 6 -> 7: the reference layer says how its footage fits the sheet (`reference.fit`):
+ * `contain`, whole at its own aspect ratio, or `stretch`, filling the sheet. Version 6 apps
+ * stretched every footage, so a reference keeps `stretch`: the drawings traced over it stay on it.
+ */
+const referenceFit: Migration = {
+  name: 'reference-fit',
+  from: 6,
+  schema: v6Schema,
+  migrate: (doc: V6Document) => ({ ...doc, version: 7, reference: doc.reference && { ...doc.reference, fit: 'stretch' } }),
+};
+
 /** Every migration, oldest first: `MIGRATIONS[i]` upgrades version `i + 1`. */
-export const MIGRATIONS: readonly Migration[] = [celLayersAndScene, skeletonAndPoses, costumeAndAnimation, celLayerObjects, rigidGroups];
+export const MIGRATIONS: readonly Migration[] = [celLayersAndScene, skeletonAndPoses, costumeAndAnimation, celLayerObjects, rigidGroups, referenceFit];
 
 /**
  * Checks that migrations form one unbroken chain from version 1 up to `current`. A broken chain

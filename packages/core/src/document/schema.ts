@@ -16,7 +16,7 @@ import { sceneProblems } from './sceneProblems.ts';
  */
 export const DOCUMENT_FORMAT = 'flipbook3d';
 /** The version this code writes. Files with a higher version are refused, never mangled. */
-export const CURRENT_VERSION = 6;
+export const CURRENT_VERSION = 7;
 
 const finite = z.number().refine(Number.isFinite, { message: 'expected a finite number' });
 const vec3 = z.tuple([finite, finite, finite]);
@@ -77,6 +77,12 @@ export const referenceSchema = z.object({
   offset: z.number().int(),
   opacity: finite.refine((o) => o >= 0 && o <= 1, { message: 'expected an opacity between 0 and 1' }),
   visible: z.boolean(),
+  /**
+   * How the footage meets the sheet (since version 7): `contain` shows it whole at its own aspect
+   * ratio, centred, with bars where the sheet's differs; `stretch` fills the sheet, distorting
+   * footage of another shape (what every reference did before, kept for those).
+   */
+  fit: z.enum(['contain', 'stretch']),
 });
 
 const cameraBase = {
