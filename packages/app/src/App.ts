@@ -10,6 +10,7 @@ import {
   removeStrokes,
   serializeDocument,
   setHold,
+  sizeSheetToFootage,
   type LoadResult,
   type ProjectDocument,
 } from '@flipbook3d/core';
@@ -27,6 +28,7 @@ import { h, icon, ICONS } from './ui/dom.ts';
 import { FrameStrip } from './ui/FrameStrip.ts';
 import { SidePanel } from './ui/SidePanel.ts';
 import { Toast } from './ui/Toast.ts';
+import { footageNote } from './view/footageNote.ts';
 import { ReferenceMedia } from './view/ReferenceMedia.ts';
 import { SceneBackdrop } from './view/SceneBackdrop.ts';
 import { isTyping, SheetView } from './view/SheetView.ts';
@@ -45,6 +47,7 @@ export class App {
   readonly strip: FrameStrip;
   readonly autosave: Autosave;
   readonly reference: ReferenceMedia;
+  private side: SidePanel;
   readonly backdrop = new SceneBackdrop();
   readonly toast = new Toast();
   /** The skeleton workspace: 3D viewports, skeleton tool and panel. */
@@ -142,7 +145,10 @@ export class App {
     const side = new SidePanel(this.store, this.session, {
       importReference: () => this.refInput.click(),
       notify: (m) => this.toast.show(m),
+      footageSize: () => this.reference.sizeFor(this.store.document.reference),
+      sizeSheetToFootage: () => this.sizeSheetToFootage(),
     });
+    this.side = side;
     side.element.append(this.build.panel.element, this.pose.panel, this.costume.panel.element);
     this.root = h(
       'div',
@@ -217,7 +223,8 @@ export class App {
     if (!doc.reference) return;
     this.referenceSought = doc.reference.name;
     try {
-      if (await this.reference.restore(doc.reference)) return;
+      // The panel's note on the footage's shape needs its size, known once it has loaded.
+      if (await this.reference.restore(doc.reference)) return this.side.refresh();
     } catch {
       // Unreadable storage or an unplayable file: same remedy as missing footage.
     }
@@ -390,13 +397,32 @@ export class App {
   private async importChosenReference(): Promise<void> {
     const files = [...(this.refInput.files ?? [])];
     this.refInput.value = '';
-    if (!files.length) return;
+    if (files.length) await this.importReference(files);
+  }
+
+  /** Imports footage as the reference layer (one undo step), saying so when it has another shape than the sheet. */
+  private async importReference(files: File[]): Promise<void> {
     try {
       const ref = await this.reference.importFiles(files);
       this.store.apply('Import reference', (d) => ({ ...d, reference: ref }));
+      const size = this.reference.sizeFor(ref);
+      const note = size && footageNote(size, this.store.document.scene.camera, ref.fit);
+      if (note) this.toast.show(note);
     } catch (e) {
       this.error(e instanceof Error ? e.message : String(e));
     }
+  }
+
+  /** Makes the sheet the loaded footage's size, drawings and poses moving with it (see sizeSheetToFootage). */
+  private sizeSheetToFootage(): void {
+    const size = this.reference.sizeFor(this.store.document.reference);
+    if (!size) return;
+    const r = sizeSheetToFootage(this.store.document, size);
+    if (!r.ok) return this.error(r.message);
+    this.store.apply('Size sheet to footage', () => r.document);
+    this.sheet.fit();
+    const off = r.offSheet ? `; ${r.offSheet} stroke${r.offSheet === 1 ? '' : 's'} drawn beside the footage now lie${r.offSheet === 1 ? 's' : ''} off the sheet` : '';
+    this.toast.show(`The sheet is now ${size.width}×${size.height}, the footage’s size, and the drawings and poses moved with it${off}. Undo brings the old sheet back.`);
   }
 
   /** Starts a blank project as an edit, so Undo brings the one before back (it was gone at one click). */
@@ -425,10 +451,7 @@ export class App {
       e.preventDefault();
       const media = files.filter((f) => f.type.startsWith('image/') || f.type.startsWith('video/'));
       if (media.length === files.length) {
-        this.reference
-          .importFiles(media)
-          .then((ref) => this.store.apply('Import reference', (d) => ({ ...d, reference: ref })))
-          .catch((err: unknown) => this.error(err instanceof Error ? err.message : String(err)));
+        void this.importReference(media);
       } else void this.openFile(files[0]);
     });
   }

@@ -1,8 +1,9 @@
-import { longestHold, MAX_MOTION_FRAMES, setFps, setHold, setLayerSettings, setReference, type CelLayerId } from '@flipbook3d/core';
+import { longestHold, MAX_MOTION_FRAMES, setFps, setHold, setLayerSettings, setReference, type CelLayerId, type PixelSize, type Reference } from '@flipbook3d/core';
 import type { DocumentStore } from '../state/DocumentStore.ts';
 import type { Session } from '../state/Session.ts';
 import { h, icon, ICONS } from './dom.ts';
 import { showFrameUnderFocus } from './showFrameUnderFocus.ts';
+import { footageNote } from '../view/footageNote.ts';
 
 /** Toggle button with an icon whose pressed state mirrors a boolean. */
 function toggle(label: string, d: string, onclick: () => void): HTMLButtonElement {
@@ -29,7 +30,13 @@ export class SidePanel {
   constructor(
     store: DocumentStore,
     session: Session,
-    actions: { importReference: () => void; notify: (m: string) => void },
+    actions: {
+      importReference: () => void;
+      notify: (m: string) => void;
+      /** The loaded footage's size, or null when none is loaded. */
+      footageSize: () => PixelSize | null;
+      sizeSheetToFootage: () => void;
+    },
   ) {
     const layerRow = (id: CelLayerId, title: string) => {
       const eye = toggle(`Show ${title}`, ICONS.eye, () =>
@@ -59,7 +66,28 @@ export class SidePanel {
       store.apply('Reference offset', (d) => (d.reference && Number.isInteger(v) ? setReference(d, { ...d.reference, offset: v }) : d)),
     );
     const refClear = h('button', { class: 'small', onclick: () => store.apply('Remove reference', (d) => setReference(d, null)) }, 'Remove');
-    const refControls = h('div', { class: 'ref-controls' }, refFile, h('label', { class: 'field' }, h('span', {}, 'Opacity'), refOpacity), refOffset.row, refClear);
+    const refFit = h(
+      'select',
+      {
+        name: 'referenceFit',
+        title: 'How the footage meets the sheet',
+        onchange: () => store.apply('Reference fit', (d) => (d.reference ? setReference(d, { ...d.reference, fit: refFit.value as Reference['fit'] }) : d)),
+      },
+      h('option', { value: 'contain' }, 'Whole (its own shape)'),
+      h('option', { value: 'stretch' }, 'Stretched to the sheet'),
+    );
+    const refNote = h('div', { class: 'ref-note muted' });
+    const refToSheet = h('button', { class: 'small', title: 'Make the sheet (the drawing camera’s image) the footage’s size; drawings and poses move with it', onclick: actions.sizeSheetToFootage }, 'Sheet to footage');
+    const refControls = h(
+      'div',
+      { class: 'ref-controls' },
+      refFile,
+      h('label', { class: 'field' }, h('span', {}, 'Opacity'), refOpacity),
+      refOffset.row,
+      h('label', { class: 'field' }, h('span', {}, 'Fit'), refFit),
+      refNote,
+      h('div', { class: 'ref-actions' }, refToSheet, refClear),
+    );
     const refRow = h('div', { class: 'layer-row' }, refEye, h('span', { class: 'icon-spacer' }), refName, refImport);
 
     const sceneEye = toggle('Show 3D scene', ICONS.eye, () => session.set({ showScene: !session.state.showScene }));
@@ -140,7 +168,12 @@ export class SidePanel {
       if (d.reference) {
         setValue(refOpacity, String(d.reference.opacity));
         setValue(refOffset.input, String(d.reference.offset));
+        refFit.value = d.reference.fit;
       }
+      const footage = d.reference && actions.footageSize();
+      const note = footage && d.reference ? footageNote(footage, d.scene.camera, d.reference.fit) : null;
+      refNote.textContent = note ?? '';
+      refNote.hidden = refToSheet.hidden = !note;
       sceneEye.classList.toggle('off', !s.showScene);
       onionOn.checked = s.onion.enabled;
       setValue(before.input, String(s.onion.before));
@@ -160,6 +193,11 @@ export class SidePanel {
       this.update();
       committed = null;
     });
+    this.update();
+  }
+
+  /** Shows state kept outside the document and session again (reference footage that has loaded). */
+  refresh(): void {
     this.update();
   }
 }
