@@ -333,13 +333,13 @@ describe('refusing bad files', () => {
   it('refuses a drawing camera that every render would stop on, naming the field', () => {
     // Such a file was opened, and every render then threw; the autosave kept it, so the app
     // never started again.
-    const v6 = () => JSON.parse(fixture('v6.flipbook3d'));
+    const current = () => JSON.parse(fixture('v7.flipbook3d'));
     const withCamera = (fields: object) => {
-      const doc = v6();
+      const doc = current();
       doc.scene.camera = { ...doc.scene.camera, ...fields };
       return doc;
     };
-    expect(mustFail(withCamera({ target: v6().scene.camera.position })).message).toBe('The project is damaged: scene.camera.target: equals camera.position, so the camera looks nowhere.');
+    expect(mustFail(withCamera({ target: current().scene.camera.position })).message).toBe('The project is damaged: scene.camera.target: equals camera.position, so the camera looks nowhere.');
     expect(mustFail(withCamera({ fovY: 200 })).message).toBe('The project is damaged: scene.camera.fovY: expected degrees strictly between 0 and 180, got 200.');
     expect(mustFail(withCamera({ up: [0, 0, 0] })).path).toBe('scene.camera.up');
     expect(mustFail(withCamera({ position: [2e9, 0, 0] })).message).toBe('The project is damaged: scene.camera.position.0: expected a coordinate of at most 1e9 in size, got 2000000000.');
@@ -347,10 +347,10 @@ describe('refusing bad files', () => {
 
   it('refuses skeleton points and lock planes beyond the coordinates the solver takes', () => {
     // A point at 1e308 opened; lift then stopped on a NaN and export wrote an invalid glTF.
-    const far = JSON.parse(fixture('v6.flipbook3d'));
+    const far = JSON.parse(fixture('v7.flipbook3d'));
     far.scene.skeleton.points[0].rest = [1e308, 0, 0];
     expect(mustFail(far).message).toBe('The project is damaged: scene.skeleton.points.0.rest.0: expected a coordinate of at most 1e9 in size, got 1e+308.');
-    const locked = JSON.parse(fixture('v6.flipbook3d'));
+    const locked = JSON.parse(fixture('v7.flipbook3d'));
     locked.scene.skeleton.points[0].lock = { point: [0, -3e9, 0], normal: [0, 1, 0] };
     expect(mustFail(locked).path).toBe('scene.skeleton.points.0.lock.point.1');
   });
