@@ -789,7 +789,9 @@ describe('pose mode', () => {
       return done;
     });
     expect(message).toBe('Sequence solve cancelled; nothing changed.');
-    expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.canUndo)).toBe(false);
+    // The last edit is still the project's loading, not a solve.
+    expect(await app.page.evaluate(() => window.__flipbook3d!.app.store.undoLabel)).toBe('test');
+    expect(await documentOf(app.page)).toEqual(demo);
   });
 
   it('keeps a drawing redrawn while the solve runs as the animator left it, and solves the rest', async () => {
