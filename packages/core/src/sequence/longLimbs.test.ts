@@ -1,7 +1,9 @@
+import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import type { PixelPoint, WorldPoint } from '../math/vec3.ts';
+import { distance, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
 import { projectPoint, toCameraSpace, type Camera } from '../camera/camera.ts';
-import { makeSkeleton } from '../skeleton/skeleton.ts';
+import { liftFromProject } from '../formats/lift/liftFromProject.ts';
+import { makeSkeleton, segmentKey } from '../skeleton/skeleton.ts';
 import { spanningTree } from '../skeleton/spanningTree.ts';
 import { makeProblem, type FrameInput } from '../solve/problem.ts';
 import { listMocapClips } from '../../test-support/mocapClips.ts';
@@ -177,4 +179,54 @@ describe('refine with a free root and a limb drawn too long', () => {
     expect(solved.proportionErrors.map((e) => e.segment)).toEqual([shin]);
     expect(solved.proportionErrors[0].factor).toBeGreaterThan(4);
   });
+});
+
+/**
+ * The demo project (19 drawings, drawn exactly) as `lift` reads it, its left wrist dragged in
+ * drawing `jump04` (the fifth) from 877.99,578.83 to 937.99,488.83, about 110 px: the forearm
+ * drawn 1.67x its length there alone. With `pinHips`, its hips pinned in every drawing where the
+ * demo as drawn solves them, so the drawing's scale is known.
+ */
+function demoOneWristDragged(pinHips: boolean) {
+  const doc = JSON.parse(readFileSync(new URL('../../../../examples/jump.flipbook3d', import.meta.url), 'utf8'));
+  const asLifted = (value: unknown) => {
+    const read = liftFromProject(value);
+    if (!read.ok) throw new Error(read.error);
+    const { skeleton, camera, frames, fps, rigidGroups } = read.value;
+    return { problem: makeProblem(skeleton, camera), frames, options: { fps, rigidGroups } };
+  };
+  const asDrawn = asLifted(doc);
+  const solved = solveAuto(asDrawn.problem, asDrawn.frames, asDrawn.options);
+  const joint = (name: string) => asDrawn.problem.skeleton.joints.findIndex((j) => j.name === name);
+  const hipsAt = joint('hips');
+  if (pinHips) doc.frames.forEach((f: { id: string }, t: number) => (doc.scene.poses[f.id].pins = { p0: solved.frames[t].pose.positions[hipsAt] }));
+  const dragged = asLifted(pinHips ? doc : structuredClone(doc));
+  dragged.frames[4].targets[joint('leftWrist')] = [937.99, 488.83];
+  const rePinned = pinHips ? asLifted(doc) : asDrawn;
+  return { ...dragged, exact: pinHips ? solveAuto(rePinned.problem, rePinned.frames, rePinned.options) : solved };
+}
+
+describe('a limb drawn too long in one drawing alone', () => {
+  // The forearm was read as drawn too long throughout and every drawing divided by it: with the
+  // root free ×1.78 (its largest reading of the figure's size), the wrist 0.18-0.29 m off in every
+  // frame and all 18 drawings left as they were 7.8-8.8 px off; with the hips pinned ×1.67 (its
+  // largest drawn length), 0.10-0.29 m and 13 of them 7.6-8.3 px off. Measured: the others within
+  // 0.1 px of their drawings and the wrist within 2 cm of where the demo as drawn puts it; the
+  // dragged drawing the forearm's excess off (9.6 and 13.5 px), the forearm drawn too long there.
+  const check = (pinHips: boolean) => {
+    const { problem, frames, options, exact } = demoOneWristDragged(pinHips);
+    const forearm = problem.skeleton.segments.findIndex((_, s) => segmentKey(problem.skeleton, s) === 'leftElbow>leftWrist');
+    const wrist = problem.skeleton.joints.findIndex((j) => j.name === 'leftWrist');
+    const solved = solveAuto(problem, frames, options);
+    expect(solved.proportionErrors).toEqual([]);
+    const others = solved.frames.filter((_, t) => t !== 4);
+    expect(Math.max(...others.map((f) => f.residualPx))).toBeLessThan(0.2);
+    expect(Math.max(...solved.frames.map((f, t) => (t === 4 ? 0 : distance(f.pose.positions[wrist], exact.frames[t].pose.positions[wrist]))))).toBeLessThan(0.03);
+    expect(solved.frames[4].residualPx).toBeGreaterThan(5);
+    expect(solved.diagnostics[4].drawnTooLong).toContain(forearm);
+  };
+
+  it('is no proportion error, but too long there: the demo, its left wrist dragged 110 px in one drawing of 19, its root free', () => check(false));
+
+  it('is no proportion error, but too long there: the demo, its left wrist dragged 110 px in one drawing of 19, its hips pinned', () => check(true));
 });

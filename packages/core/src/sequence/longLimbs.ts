@@ -4,6 +4,7 @@ import type { SpanningTree } from '../skeleton/spanningTree.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import { limbsToRead, pooledLogSizes, SIZE_WINDOW_S } from './freeRoot.ts';
 import { limbRay } from './segmentTrack.ts';
+import { largestWithin, ONE_OFF_RATIO, proportionFrames, proportionQuantile } from './proportionShare.ts';
 import type { ProportionError } from './solveAuto.ts';
 
 /**
@@ -16,12 +17,15 @@ const LONG_RATIO = 1.15;
 
 /**
  * The limbs of an exact drawing drawn consistently longer than the rest of their figure, as
- * proportion errors. Each limb's bound is the most drawn pixels per unit of its length over the
- * frames, each frame's against its figure's size there (the quantile of its limbs' sizes pooled
- * over the frames around that a free root's depth reads, {@link pooledLogSizes}): a limb that
- * crosses the picture plane reaches the figure's size, one drawn too long exceeds it. A bound
- * over {@link LONG_RATIO} times the median of the part's bounds is drawn too long, and its factor
- * is that ratio times {@link LONG_RATIO} again: shortened to a little below the figure's size, it
+ * proportion errors. Each limb's readings are its drawn pixels per unit of its length in each
+ * frame against its figure's size there (the quantile of its limbs' sizes pooled over the frames
+ * around that a free root's depth reads, {@link pooledLogSizes}): a limb that crosses the picture
+ * plane reaches the figure's size, one drawn too long exceeds it. Its bound is the largest reading
+ * within {@link ONE_OFF_RATIO} of what it reaches in a share of the frames ({@link
+ * proportionQuantile}). Where that share's reading is over {@link LONG_RATIO} times the median of
+ * the part's bounds the limb is drawn too long (one frame drawn long is no proportion error, it is
+ * too long in that frame), and its factor is its bound's ratio to the median times {@link
+ * LONG_RATIO} again: shortened to a little below the figure's size, it
  * reaches its drawing at any depth within the figure (shortened to the size, a shin drawn at one
  * length while its knee moved away put the figure 0.37 m nearer). Where a part's root is free the
  * figure's depth is the farthest at which every limb reaches its drawing ({@link farthestFit}),
@@ -46,19 +50,21 @@ export function longLimbs(problem: SolveProblem, frames: FrameInput[], fps: numb
     const present = new Uint8Array(T);
     pooledLogSizes(frames.map((f) => limbs.map((s) => logSize(f, s)).filter(Number.isFinite)), w, null, size, present);
     const bounds = limbs.map((s) => {
-      let most = -Infinity;
+      const readings = new Float64Array(T);
+      let count = 0;
       frames.forEach((f, t) => {
         const v = logSize(f, s);
-        if (present[t] && Number.isFinite(v)) most = Math.max(most, v - size[t]);
+        if (present[t] && Number.isFinite(v)) readings[count++] = v - size[t];
       });
-      return most;
+      if (!count) return { share: -Infinity, top: -Infinity };
+      const share = proportionQuantile(readings.subarray(0, count));
+      return { share, top: largestWithin(readings.subarray(0, count), share + Math.log(ONE_OFF_RATIO)) };
     });
-    const known = bounds.filter(Number.isFinite).sort((x, y) => x - y);
+    const known = bounds.map((b) => b.top).filter(Number.isFinite).sort((x, y) => x - y);
     if (known.length < 3) continue;
     const median = known[known.length >> 1];
     limbs.forEach((segment, i) => {
-      const ratio = Math.exp(bounds[i] - median);
-      if (ratio > LONG_RATIO) out.push({ segment, factor: ratio * LONG_RATIO });
+      if (Math.exp(bounds[i].share - median) > LONG_RATIO) out.push({ segment, factor: Math.exp(bounds[i].top - median) * LONG_RATIO });
     });
   }
   return out;
@@ -66,8 +72,9 @@ export function longLimbs(problem: SolveProblem, frames: FrameInput[], fps: numb
 
 /**
  * Of `errors` (limbs drawn long for their figure, {@link longLimbs}), those drawn longer than they
- * can reach, by more than `tolerance` of their length in some frame, from where `fit` places their
- * near ends (from `tree`'s root): `fit` is the drawing with `errors` shortened ({@link
+ * can reach, by more than `tolerance` of their length, in a share of the frames they are drawn in
+ * ({@link proportionFrames}: beyond reach in one frame, a limb is drawn too long there alone), from
+ * where `fit` places their near ends (from `tree`'s root): `fit` is the drawing with `errors` shortened ({@link
  * shortenLimbs}), each frame fitted on its own and moved out to its farthest fit, so the figure
  * stands where the other limbs put it. The figure's size is a guess at each limb's: a limb
  * nearer the camera than most of its figure is drawn larger, and a figure deep for its distance
@@ -79,7 +86,8 @@ export function beyondReach(problem: SolveProblem, tree: SpanningTree, frames: F
     const { a, b, length: L } = problem.skeleton.segments[segment];
     const far = farEnd(tree, problem.skeleton, segment);
     const near = far === b ? a : b;
-    return far >= 0 && frames.some((f, t) => {
+    const drawn = frames.filter((f) => f.targets[near] && f.targets[far]).length;
+    return far >= 0 && frames.filter((f, t) => {
       const p = f.targets[near], q = f.targets[far];
       if (!p || !q) return false;
       // The limb as drawn, hung from its near end where the fit put it (as a track observes it).
@@ -87,7 +95,7 @@ export function beyondReach(problem: SolveProblem, tree: SpanningTree, frames: F
       const ray = limbRay(problem.camera, P, p, q);
       const off = sub(P, ray.origin);
       return length(addScaled(off, ray.direction, -dot(off, ray.direction))) > (1 + tolerance) * L;
-    });
+    }).length >= proportionFrames(drawn);
   });
 }
 

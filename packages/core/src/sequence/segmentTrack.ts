@@ -1,6 +1,5 @@
 import { pixelRay, projectPoint, viewDirectionAt, type CameraFrame, type Ray } from '../camera/camera.ts';
 import { differenceNoise } from '../math/differenceNoise.ts';
-import { selectKth } from '../math/selectKth.ts';
 import { addScaled, anyPerpendicular, dot, sub, type PixelPoint, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import { smoothToNoise } from '../math/whittakerSmooth.ts';
 import type { JointId, SegmentId } from '../skeleton/skeleton.ts';
@@ -8,6 +7,7 @@ import { flipOf } from '../solve/convertLine.ts';
 import { flipTolerance } from '../solve/frameDiagnostics.ts';
 import type { FrameInput, FrameSolution, SolveProblem } from '../solve/problem.ts';
 import type { HingeBelow, PosePrior } from './posePriors.ts';
+import { largestWithin, ONE_OFF_RATIO, proportionQuantile } from './proportionShare.ts';
 
 /** One segment over the whole sequence, measured and denoised, waiting for its depth signs. */
 export interface SegmentTrack {
@@ -175,7 +175,7 @@ export function trackSegment(
   // the root free: 26 runs of 40 with limbs read 3-28% long; all 116 such runs, median 74.2 → 66.9
   // mm, wrong runs 30.3 → 17.0 per 100 frames). There a limb drawn long for its figure is
   // longLimbs' to find.
-  const factor = exact && !scaleKnown ? 1 : proportionFactor(hSmooth, seen, L, opts.proportionTolerance, exact ? 1 : 0.95);
+  const factor = exact && !scaleKnown ? 1 : proportionFactor(hSmooth, seen, L, opts.proportionTolerance, exact);
   // Roughly what smoothing leaves of the noise, and the depth acceleration a limb may have.
   const residual = exact ? 0 : noise / 3;
   const dt = 1 / opts.fps;
@@ -317,18 +317,23 @@ function neverOvershoots(h: Float64Array, drawn: Uint8Array, L: number): boolean
 }
 
 /**
- * The proportion factor of a limb: a high quantile of its drawn-to-true length ratio (the maximum
- * for an exact drawing, the 95th percentile for a noisy one) when that exceeds 1 + tolerance — a
- * limb is never longer than itself, so a sequence that keeps drawing it longer has it out of
- * proportion — else 1.
+ * The proportion factor of a limb: the drawn-to-true length ratio it reaches in a share of its
+ * frames ({@link proportionQuantile}) when that exceeds 1 + tolerance — a limb is never longer
+ * than itself, so a sequence that keeps drawing it longer has it out of proportion — else 1. A
+ * noisy drawing's factor is that ratio (its largest are the noise's); an exact one's is the
+ * largest ratio within {@link ONE_OFF_RATIO} of it, read to the last pixel where the limb comes
+ * nearest the picture plane, while a frame drawn longer still is too long on its own (the demo's
+ * wrist dragged 110 px in one drawing of 19, its root pinned: its forearm ×1.67 in every frame,
+ * 7.6-8.3 px off in 13 of them).
  */
-function proportionFactor(h: Float64Array, drawn: Uint8Array, L: number, tolerance: number, quantile: number): number {
+function proportionFactor(h: Float64Array, drawn: Uint8Array, L: number, tolerance: number, exact: boolean): number {
   const ratios = new Float64Array(h.length);
   let count = 0;
   for (let t = 0; t < h.length; t++) if (drawn[t]) ratios[count++] = h[t] / L;
   if (count < 10) return 1;
-  const q = selectKth(ratios.subarray(0, count), Math.floor(quantile * (count - 1)));
-  return q > 1 + tolerance ? q : 1;
+  const q = proportionQuantile(ratios.subarray(0, count));
+  if (!(q > 1 + tolerance)) return 1;
+  return exact ? largestWithin(ratios.subarray(0, count), q * ONE_OFF_RATIO) : q;
 }
 
 
