@@ -23,9 +23,9 @@ const LONG_RATIO = 1.15;
  * plane reaches the figure's size, one drawn too long exceeds it. Its bound is the largest reading
  * within {@link ONE_OFF_RATIO} of what it reaches in a share of the frames ({@link
  * proportionQuantile}). Where that share's reading is over {@link LONG_RATIO} times the median of
- * the part's bounds the limb is drawn too long (one frame drawn long is no proportion error, it is
- * too long in that frame), and its factor is its bound's ratio to the median times {@link
- * LONG_RATIO} again: shortened to a little below the figure's size, it
+ * the part's limbs' the limb is drawn too long (one frame drawn long is no proportion error, it is
+ * too long in that frame), and its factor is its bound's ratio to the median of the part's bounds
+ * times {@link LONG_RATIO} again: shortened to a little below the figure's size, it
  * reaches its drawing at any depth within the figure (shortened to the size, a shin drawn at one
  * length while its knee moved away put the figure 0.37 m nearer). Where a part's root is free the
  * figure's depth is the farthest at which every limb reaches its drawing ({@link farthestFit}),
@@ -60,11 +60,14 @@ export function longLimbs(problem: SolveProblem, frames: FrameInput[], fps: numb
       const share = proportionQuantile(readings.subarray(0, count));
       return { share, top: largestWithin(readings.subarray(0, count), share + Math.log(ONE_OFF_RATIO)) };
     });
-    const known = bounds.map((b) => b.top).filter(Number.isFinite).sort((x, y) => x - y);
-    if (known.length < 3) continue;
-    const median = known[known.length >> 1];
+    // Each against the same reading of the rest of its figure.
+    const median = (key: 'share' | 'top') => {
+      const known = bounds.map((b) => b[key]).filter(Number.isFinite).sort((x, y) => x - y);
+      return known.length < 3 ? NaN : known[known.length >> 1];
+    };
+    const share = median('share'), top = median('top');
     limbs.forEach((segment, i) => {
-      if (Math.exp(bounds[i].share - median) > LONG_RATIO) out.push({ segment, factor: Math.exp(bounds[i].top - median) * LONG_RATIO });
+      if (Math.exp(bounds[i].share - share) > LONG_RATIO) out.push({ segment, factor: Math.exp(bounds[i].top - top) * LONG_RATIO });
     });
   }
   return out;

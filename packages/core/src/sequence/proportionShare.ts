@@ -2,15 +2,16 @@ import { selectKth } from '../math/selectKth.ts';
 
 /**
  * The share of its frames a limb must be drawn long in to be a proportion error, drawn long
- * throughout and divided out of every frame: fewer are sloppy frames, each too long where it is
- * drawn so. The demo's wrist dragged 110 px in one drawing of 19 read its forearm ×1.78 throughout
- * (its largest reading), and every frame came out 8.6 px off. A limb drawn long exceeds its length
- * (or its figure's size) only near the picture plane, so the share costs some limbs drawn long
- * throughout that seldom come near it: every third shared clip drawn exactly, root free, 30 runs,
- * four limbs in turn drawn 1.21x long (longLimbs, 120 cases): found 98 by the largest reading,
- * 96 at 2%, 93 at 5%, 88 at 10%; the forearm drawn 1.78x in a run of frames mid-clip found in
- * 10-11 runs of 30 by the largest for a run of 1, 2, 3 or 6 frames, at 5% in none for 1-3 and 6
- * for 6 (a fifth of a second); the largest false ratio 1.12 by the largest, 1.09 at 5%.
+ * throughout and divided out of every frame: in fewer, those are sloppy frames, each too long on
+ * its own. By its largest reading, the demo's wrist dragged 110 px in one drawing of 19 read its
+ * forearm ×1.78 throughout, and every frame came out 8.6 px off. A limb drawn long exceeds its
+ * length (or its figure's size) only near the picture plane, so the share costs some limbs drawn
+ * long throughout that seldom come near it. Every third shared clip drawn exactly, root free, 30
+ * runs ({@link longLimbs}), four limbs in turn drawn 1.21x long throughout: found 98 of 120 by
+ * the largest reading, 94 at 5% (a sketch of it at other shares: 96 at 2%, 88 at 10%, 81 at 20%);
+ * the forearm drawn 1.78x long in a run of 1, 2 or 3 frames mid-clip, found in 11 runs by the
+ * largest, in none at 5% (a run of 6 frames, a fifth of a second, in 12 and 3; of 12, in 12 and
+ * 8); no false find either way.
  */
 export const PROPORTION_SHARE = 0.05;
 
