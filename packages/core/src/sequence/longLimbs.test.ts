@@ -7,7 +7,7 @@ import { makeSkeleton, segmentKey } from '../skeleton/skeleton.ts';
 import { spanningTree } from '../skeleton/spanningTree.ts';
 import { makeProblem, type FrameInput } from '../solve/problem.ts';
 import { listMocapClips } from '../../test-support/mocapClips.ts';
-import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe } from '../../test-support/mocapDrawings.ts';
+import { benchmarkCameras, drawMocap, loadMocapTruth, mpjpe, seededNormal } from '../../test-support/mocapDrawings.ts';
 import { bipedPriors } from './posePriors.ts';
 import { longLimbs, shortenLimbs } from './longLimbs.ts';
 import { shortenedLongLimbs, solveAuto } from './solveAuto.ts';
@@ -229,4 +229,22 @@ describe('a limb drawn too long in one drawing alone', () => {
   it('is no proportion error, but too long there: the demo, its left wrist dragged 110 px in one drawing of 19, its root free', () => check(false));
 
   it('is no proportion error, but too long there: the demo, its left wrist dragged 110 px in one drawing of 19, its hips pinned', () => check(true));
+
+  it('is no proportion error in a rough drawing either: the demo with 2 px of noise, its left wrist dragged 110 px in one drawing of 19', () => {
+    // The smoothing of the forearm's drawn lengths spread the one drawing over the frames around
+    // (1.67 of its length there, 1.11 and 1.15 smoothed in the drawings either side), and the
+    // forearm was read too long throughout: ×1.06-1.17 for 7 of the noise seeds 1-8 (×1.14,
+    // 1.12, 1.17, 1.13 for these). The other limbs' proportion errors (the noise on short limbs,
+    // 3-8%) are those of the same noisy drawing undragged.
+    const { problem, frames, options } = demoOneWristDragged(false);
+    const wrist = problem.skeleton.joints.findIndex((j) => j.name === 'leftWrist');
+    for (const seed of [1, 2, 3, 4]) {
+      const normal = seededNormal(seed);
+      const noisy = frames.map((f) => ({ ...f, targets: f.targets.map((p): PixelPoint | undefined => p && [p[0] + 2 * normal(), p[1] + 2 * normal()]) }));
+      const undragged = noisy.map((f, t) => (t === 4 ? { ...f, targets: f.targets.map((p, j): PixelPoint | undefined => (j === wrist && p ? [p[0] - 60, p[1] + 90] : p)) } : f));
+      const found = solveAuto(problem, undragged, options).proportionErrors;
+      expect(found.length).toBeGreaterThan(0);
+      expect(solveAuto(problem, noisy, options).proportionErrors).toEqual(found);
+    }
+  });
 });

@@ -175,7 +175,7 @@ export function trackSegment(
   // the root free: 26 runs of 40 with limbs read 3-28% long; all 116 such runs, median 74.2 → 66.9
   // mm, wrong runs 30.3 → 17.0 per 100 frames). There a limb drawn long for its figure is
   // longLimbs' to find.
-  const factor = exact && !scaleKnown ? 1 : proportionFactor(hSmooth, seen, L, opts.proportionTolerance, exact);
+  const factor = exact && !scaleKnown ? 1 : exact ? proportionFactor(hSmooth, seen, L, opts.proportionTolerance, true) : roughFactor(h, hSmooth, seen, noise, L, opts.proportionTolerance);
   // Roughly what smoothing leaves of the noise, and the depth acceleration a limb may have.
   const residual = exact ? 0 : noise / 3;
   const dt = 1 / opts.fps;
@@ -336,6 +336,42 @@ function proportionFactor(h: Float64Array, drawn: Uint8Array, L: number, toleran
   return exact ? largestWithin(ratios.subarray(0, count), q * ONE_OFF_RATIO) : q;
 }
 
+
+/**
+ * How far (in noise levels) above the median of the five drawn lengths around it, and above the
+ * limb's length, a rough drawing's length must lie to be a frame drawn long on its own, a spike.
+ * The demo's forearm dragged 1.67x its length in one drawing, with 2 px of noise: 9 noise levels
+ * (read with the spike in). On the accuracy bench (every third clip) the hand model has none; at
+ * 5% and 10% only limbs 1-2 cm long whose jitter is about their length do (a finger read 4.29x
+ * long in one frame), and no run moves by more than 0.03 mm.
+ */
+const SPIKE = 6;
+
+/**
+ * {@link proportionFactor} of a rough drawing's limb, judged on `hSmooth` (its drawn lengths `h`
+ * smoothed to `noise`), or where some frames are spikes ({@link SPIKE}) on `h` smoothed without
+ * them: the smoothing spreads a spike over the frames around, which then read as a share drawn
+ * long (the demo with 2 px of noise, its wrist dragged 110 px in one drawing of 19: the forearm
+ * ×1.15 throughout).
+ */
+function roughFactor(h: Float64Array, hSmooth: Float64Array, seen: Uint8Array, noise: number, L: number, tolerance: number): number {
+  const kept = Uint8Array.from(seen);
+  let spiked = false;
+  const near: number[] = [];
+  for (let t = 0; t < h.length; t++) {
+    if (!seen[t]) continue;
+    near.length = 0;
+    for (let u = t - 1, n = 0; u >= 0 && n < 2; u--) if (seen[u]) (near.push(h[u]), n++);
+    for (let u = t + 1, n = 0; u < h.length && n < 2; u++) if (seen[u]) (near.push(h[u]), n++);
+    if (near.length < 4) continue;
+    near.push(h[t]);
+    near.sort((x, y) => x - y);
+    if (h[t] - Math.max(near[2], L) > SPIKE * noise) (kept[t] = 0), (spiked = true);
+  }
+  if (!spiked) return proportionFactor(hSmooth, seen, L, tolerance, false);
+  const calm = differenceNoise(h, kept) ?? noise;
+  return proportionFactor(smoothToNoise(h, kept, calm), kept, L, tolerance, false);
+}
 
 /** The depth sign (+1 away along the ray, -1 toward) that realises the animator's flip for this segment. */
 function signForFlip(
