@@ -209,9 +209,9 @@ function demoOneWristDragged(pinHips: boolean) {
 describe('a limb drawn too long in one drawing alone', () => {
   // The forearm was read as drawn too long throughout and every drawing divided by it: with the
   // root free ×1.78 (its largest reading of the figure's size), the wrist 0.18-0.29 m off in every
-  // frame and all 18 drawings left as they were 7.8-8.8 px off; with the hips pinned ×1.67 (its
-  // largest drawn length), 0.10-0.29 m and 13 of them 7.6-8.3 px off. Measured: the others within
-  // 0.1 px of their drawings and the wrist within 2 cm of where the demo as drawn puts it; the
+  // frame and all 18 drawings left as they were 7.8-8.8 px off; with the hips pinned ×1.68 (its
+  // largest drawn length), 0.12-0.21 m and 6.9-8.3 px. Measured: the others within 0.1 px of their
+  // drawings and the wrist within 2 cm of where the demo as drawn puts it (pinned, 0.00); the
   // dragged drawing the forearm's excess off (9.6 and 13.5 px), the forearm drawn too long there.
   const check = (pinHips: boolean) => {
     const { problem, frames, options, exact } = demoOneWristDragged(pinHips);

@@ -323,8 +323,8 @@ function neverOvershoots(h: Float64Array, drawn: Uint8Array, L: number): boolean
  * noisy drawing's factor is that ratio (its largest are the noise's); an exact one's is the
  * largest ratio within {@link ONE_OFF_RATIO} of it, read to the last pixel where the limb comes
  * nearest the picture plane, while a frame drawn longer still is too long on its own (the demo's
- * wrist dragged 110 px in one drawing of 19, its root pinned: its forearm ×1.67 in every frame,
- * 7.6-8.3 px off in 13 of them).
+ * wrist dragged 110 px in one drawing of 19, its hips pinned: by the largest ratio its forearm
+ * ×1.68 in every frame, the 18 others 6.9-8.3 px off; now 0.0).
  */
 function proportionFactor(h: Float64Array, drawn: Uint8Array, L: number, tolerance: number, exact: boolean): number {
   const ratios = new Float64Array(h.length);
