@@ -63,8 +63,9 @@ Options:
 Warnings (a part with no anchor, joints that end behind the camera, segments not kept at their
 length, explicit flips not kept, or kept in the picture plane with the frame over 1% of the
 figure's drawn size off its drawing), progress, in auto and refine the limbs drawn too long
-throughout (proportion errors), and in auto a one-line count of the flips to check with the three
-riskiest go to standard error.
+throughout (proportion errors: in 5% of their frames or more; a limb drawn too long in fewer
+stops at its full length there), and in auto a one-line count of the flips to check with the
+three riskiest go to standard error.
 Exit status: 0 done; 2 bad input or usage, with a message naming the field (no output is
 written); 1 an output could not be written (a directory or a missing folder is found before
 solving, and then none is written), or an internal error.
