@@ -14,19 +14,19 @@ const byName = (name: string) => template.joints.findIndex((j) => j.name === nam
 
 describe('fitProportions (limb lengths read off a drawn sequence)', () => {
   it('reads a real capture\'s proportions off its exact drawing, and the solve on them comes closer', () => {
-    // The shared jump as the 19-point biped, drawn exactly in three-quarter view, nothing pinned.
+    // The shared jump as the 19-point biped, drawn exactly from the front, nothing pinned.
     const truth = loadMocapTruth(listMocapClips().find((c) => c.file.endsWith('fairmotion/cmu_01_01_playground_forward_jumps.bvh'))!, 30, 400, { biped: true });
     const toTruth = template.joints.map((j) => truth.skeleton.joints.findIndex((q) => q.name === j.name));
-    const { camera } = benchmarkCameras(truth).find((c) => c.name === 'three-quarter')!;
+    const { camera } = benchmarkCameras(truth).find((c) => c.name === 'front')!;
     const frames = drawMocap(truth, camera, { kind: 'exact' }).map((f) => ({ targets: toTruth.map((i) => f.targets[i]) }));
     const fit = fitProportions(template, frames.map((f) => f.targets))!;
-    // Lengths as shares of the whole, against the capture's: measured 18.2% off on average for the template, 2.7% fitted.
+    // Lengths as shares of the whole, against the capture's: measured 18.2% off on average for the template, 2.8% fitted.
     const shares = (lengths: number[]) => lengths.map((L) => L / lengths.reduce((a, b) => a + b, 0));
     const truthShares = shares(template.segments.map((s) => truth.skeleton.segments.find((q) => (q.a === toTruth[s.a] && q.b === toTruth[s.b]) || (q.a === toTruth[s.b] && q.b === toTruth[s.a]))!.length));
     const off = (lengths: number[]) => shares(lengths).reduce((sum, v, s) => sum + Math.abs(v / truthShares[s] - 1), 0) / lengths.length;
     expect(off(template.segments.map((s) => s.length))).toBeGreaterThan(0.15);
     expect(off(fit.skeleton.segments.map((s) => s.length))).toBeLessThan(0.04);
-    // Bone directions solved on each, mean angle from the capture's: measured 31.7° → 24.2°.
+    // Bone directions solved on each, mean angle from the capture's: measured 24.6° → 10.2°.
     const angle = (skeleton: typeof template) => {
       const auto = solveAuto(makeProblem(skeleton, camera), frames, { fps: 30, priors: bipedPriorsByName(skeleton), rigidGroups: bipedRigidGroups(skeleton) });
       let sum = 0;
