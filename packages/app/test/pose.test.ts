@@ -780,6 +780,29 @@ describe('pose mode', () => {
     expect(expectWholeSolve(doc)[9].pose.positions[knee]).toEqual(at);
   });
 
+  it('counts as drawn too long only limbs the solved poses cannot reach: none on the demo, drawn exactly, whose solve meets every drawing', async () => {
+    // The count came from the walk, before the refinement that fits the drawing: the demo was said
+    // to have limbs drawn too long in frames its solve fits to a tenth of a pixel.
+    await load(structuredClone(demo), 0);
+    const n = await app.page.evaluate(() => window.__flipbook3d!.app.pose.solves);
+    const message = await app.page.evaluate(() => window.__flipbook3d!.app.pose.solveSequence());
+    await app.page.waitForFunction((k) => window.__flipbook3d!.app.pose.solves > k, n, { timeout: 60_000 });
+    const out = await documentOf(app.page);
+    for (const f of out.frames) {
+      const pose = out.scene.poses[f.id];
+      if (!pose) continue;
+      const p = positionsOf(out, pose);
+      for (const [j, pt] of out.scene.skeleton.points.entries()) {
+        const t = pose.targets[pt.id];
+        if (!t) continue;
+        const q = sheetOf(p[j]);
+        expect(Math.hypot(q[0] - t[0], q[1] - t[1])).toBeLessThan(0.1);
+      }
+    }
+    expect(message).toMatch(/^Solved \d+ frames\./);
+    expect(message).not.toContain('drawn too long');
+  });
+
   it('cancels a sequence solve, leaving the project as it was', async () => {
     await load(structuredClone(demo), 0);
     const message = await app.page.evaluate(async () => {

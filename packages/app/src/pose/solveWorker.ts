@@ -1,5 +1,5 @@
 /// <reference lib="webworker" />
-import { bipedKnowledge, flipsToCheck, makeProblem, solveAuto, type AutoResult, type Camera, type FrameInput, type RigidGroup, type SegmentId, type Skeleton } from '@flipbook3d/core';
+import { bipedKnowledge, drawnTooLong, flipsToCheck, makeProblem, solveAuto, type AutoResult, type Camera, type FrameInput, type RigidGroup, type SegmentId, type Skeleton } from '@flipbook3d/core';
 
 /** What the app asks the worker to solve: one sequence of posed drawings. */
 export interface SolveRequest {
@@ -16,7 +16,10 @@ export interface SolveRequest {
   reuse: { result: AutoResult; segments: SegmentId[] } | null;
 }
 
-/** Per frame: automatic flips worth a look, riskiest first (see `flipsToCheck`), and limbs drawn too long. */
+/**
+ * Per frame: automatic flips worth a look, riskiest first (see `flipsToCheck`), and the limbs the
+ * solved pose cannot reach the drawing with (`drawnTooLong`, as the pose panel reads a stored pose).
+ */
 export interface FrameNotes {
   uncertain: { segment: number; confidence: number }[];
   drawnTooLong: number[];
@@ -57,7 +60,10 @@ self.onmessage = (e: MessageEvent<SolveRequest>) => {
       result: r,
       notes: flipsToCheck(skeleton, r.diagnostics).map((check, t) => ({
         uncertain: check.map(({ segment, confidence }) => ({ segment, confidence })),
-        drawnTooLong: r.diagnostics[t].drawnTooLong,
+        // Read off the result, not the walk's tracks: those are taken before the refinement, and
+        // the exact demo solved with its root free was said to have 6 limbs drawn too long in 14
+        // frames where every frame fits to 0.01 px.
+        drawnTooLong: drawnTooLong(problem, r.frames[t].pose.positions, frames[t].targets),
       })),
     };
     postMessage(reply);

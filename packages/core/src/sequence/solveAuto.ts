@@ -151,7 +151,11 @@ export interface FlipDiagnostic {
 /** Per-frame diagnostics of the sequence solve, for the app to point the animator at problems. */
 export interface AutoFrameDiagnostics {
   flips: FlipDiagnostic[];
-  /** Segments drawn longer than possible in this frame (beyond their proportion correction). */
+  /**
+   * Segments drawn longer than possible in this frame (beyond their proportion correction), as the
+   * walk read them before the sequence refinement; what the result cannot reach is
+   * `drawnTooLong(problem, positions, targets)` of its pose (solve/frameDiagnostics.ts).
+   */
   drawnTooLong: SegmentId[];
 }
 
@@ -284,10 +288,9 @@ function solveDrawings(problem: SolveProblem, frames: FrameInput[], opts: Drawin
  * ({@link TRIAL_MISSES}) none drawn longer than itself and every drawn point met. A rough one
  * overshoots some limb near the picture plane, and the walk gives up at the first such limb: shared
  * clips at 6, 8 and 12 drawings a second, every sixth, 1% / 0.5 px, 5% / 2 px and the hand model,
- * none kept. With a free root the depth read off the
- * drawn size leaves an exact drawing's limbs out of reach too; walked to the end instead, no rough
- * drawing met every point (the closest 2.3 times the allowance) but neither did most exact ones, and
- * every rough drawing cost a second walk.
+ * none kept. With a free root the depth read off the drawn size leaves an exact drawing's limbs out
+ * of reach too; walked to the end instead, no rough drawing met every point (the closest 2.3 times
+ * the allowance) but neither did most exact ones, and every rough drawing cost a second walk.
  */
 function fittedExactly(problem: SolveProblem, frames: FrameInput[], opts: DrawingOptions, reading: DrawingReading): Walk | GaveUp | null {
   if (opts.fps >= NOISE_FLOOR_FPS || rootUnplaced(problem, reading.walk.tree.roots, frames)) return null;

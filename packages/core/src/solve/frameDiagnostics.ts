@@ -1,4 +1,4 @@
-import { pixelRay, projectPoint, type CameraFrame } from '../camera/camera.ts';
+import { pixelRay, projectPoint, toCameraSpace, type CameraFrame } from '../camera/camera.ts';
 import { distance, dot, sub, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
 import type { Flip } from '../skeleton/pose.ts';
 import { planeDistance } from '../skeleton/mirror.ts';
@@ -58,23 +58,35 @@ export function strainedSegments(skeleton: Skeleton, positions: WorldPoint[], fl
 
 /** How much (a share of its length) further than its length a segment's drawn end may pass from its other end before it counts as drawn too long. */
 const TOO_LONG_SLACK = 1e-3;
+/**
+ * ...and by how many pixels at the segment's depth, at least: the demo drawn exactly, solved,
+ * meets every drawn point within 0.06 px, yet its 11 cm neck passed its length by 0.13% in two
+ * frames, and the solve's message said a limb was drawn too long there.
+ */
+const TOO_LONG_PX = 0.5;
 
 /**
  * Segments drawn longer than they can be seen from where `positions` puts them: the viewing ray
  * through one end's drawn point passes the other end, as posed, farther off than the segment is
- * long, so no pose of that end reaches its drawing. What a stored pose says of its drawing, as the
- * conversion's `too-long` does while a node is dragged.
+ * long (by more than {@link TOO_LONG_SLACK} of it and {@link TOO_LONG_PX} pixels), so no pose of
+ * that end reaches its drawing. What a stored pose says of its drawing, as the conversion's
+ * `too-long` does while a node is dragged.
  */
 export function drawnTooLong(problem: SolveProblem, positions: WorldPoint[], targets: (PixelPoint | undefined)[]): SegmentId[] {
   const out: SegmentId[] = [];
+  const { camera } = problem;
   problem.skeleton.segments.forEach((seg, s) => {
     const reach = seg.length * (1 + TOO_LONG_SLACK);
     const misses = (from: WorldPoint, drawn: PixelPoint | undefined) => {
       if (!drawn) return false;
-      const ray = pixelRay(problem.camera, drawn);
+      const ray = pixelRay(camera, drawn);
       const v = sub(from, ray.origin);
       const along = dot(v, ray.direction);
-      return Math.sqrt(Math.max(0, dot(v, v) - along * along)) > reach;
+      const off = Math.sqrt(Math.max(0, dot(v, v) - along * along));
+      if (!(off > reach)) return false;
+      // Pixels per scene unit where the ray passes the placed end.
+      const perUnit = camera.camera.projection === 'orthographic' ? camera.pixelScale : camera.pixelScale / Math.max(toCameraSpace(camera, from)[2], 1e-12);
+      return (off - seg.length) * perUnit > TOO_LONG_PX;
     };
     if (misses(positions[seg.a], targets[seg.b]) || misses(positions[seg.b], targets[seg.a])) out.push(s);
   });

@@ -105,6 +105,14 @@ describe('greedyFrame (the thesis InstantConversion)', () => {
     // The stored pose says the same of its drawing later, without the conversion's record.
     expect(drawnTooLong(problem, sol.pose.positions, targets)).toEqual([2]);
     expect(drawnTooLong(problem, truth, project(problem, truth))).toEqual([]);
+    // A fraction of a pixel past the length is rounding in the drawing, not a limb drawn too long.
+    const past = (px: number) => {
+      const at = project(problem, truth);
+      at[3] = [at[3]![0] + px, at[3]![1]];
+      return drawnTooLong(problem, truth, at);
+    };
+    expect(past(0.3)).toEqual([]);
+    expect(past(1)).toEqual([2]);
   });
 
   it('carries an undrawn joint rigidly with its placed neighbour', () => {
