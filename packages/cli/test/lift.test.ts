@@ -14,6 +14,8 @@ import { BIN, REPO, run } from './runBin.ts';
 import { syntheticLiftText } from './syntheticLift.ts';
 
 const dir = mkdtempSync(join(tmpdir(), 'flipbook3d-cli-'));
+/** All `lift` says of the spec's example: its hand-made drawing is longer than its skeleton reaches (37-39 px off). */
+const SPEC_NOTE = 'note: 2 limbs are drawn longer than they reach in 2 frames (first frames[0]), left at full length pointing at the drawing: "hips>knee" first\n';
 afterAll(() => rmSync(dir, { recursive: true, force: true }));
 
 let fileCount = 0;
@@ -73,7 +75,7 @@ describe.concurrent('flipbook3d help', () => {
 describe.concurrent('flipbook3d lift on good input', () => {
   it('writes the pose3d/1 file given by -o, and nothing else', async () => {
     const out = outPath();
-    expect(await run(['lift', specFile, '-o', out])).toEqual({ code: 0, stdout: '', stderr: '' });
+    expect(await run(['lift', specFile, '-o', out])).toEqual({ code: 0, stdout: '', stderr: SPEC_NOTE });
     const text = readFileSync(out, 'utf8');
     expect(text).toBe(coreText(spec));
     const read = parsePose3d(text);
@@ -85,11 +87,11 @@ describe.concurrent('flipbook3d lift on good input', () => {
   });
 
   it('writes the same text to standard output when -o is absent', async () => {
-    expect(await run(['lift', specFile])).toEqual({ code: 0, stdout: coreText(spec), stderr: '' });
+    expect(await run(['lift', specFile])).toEqual({ code: 0, stdout: coreText(spec), stderr: SPEC_NOTE });
   });
 
   it('reads standard input for -', async () => {
-    expect(await run(['lift', '-'], { stdin: spec })).toEqual({ code: 0, stdout: coreText(spec), stderr: '' });
+    expect(await run(['lift', '-'], { stdin: spec })).toEqual({ code: 0, stdout: coreText(spec), stderr: SPEC_NOTE });
   });
 
   it('lets --mode override the file, and --output=FILE replace an existing file', async () => {
@@ -241,6 +243,22 @@ describe.concurrent('flipbook3d lift on good input', () => {
     const lift = JSON.parse(readFileSync(input, 'utf8'));
     const view = cameraFrame(lift.camera);
     for (const f of frames) expect(Math.abs(toCameraSpace(view, f.joints.hips)[2] - 5.03)).toBeLessThan(0.05);
+  });
+
+  it('notes a limb drawn longer than it reaches in one drawing, naming the frame, and nothing of the kind on the drawing as made', async () => {
+    // The demo with its left wrist dragged 110 px in its fifth drawing (QA18): nothing was said
+    // of that drawing, 9.6 px off, once the forearm was no longer read as drawn long throughout.
+    const demo = JSON.parse(readFileSync(join(REPO, 'examples/jump.flipbook3d'), 'utf8'));
+    const dragged = join(dir, 'dragged.flipbook3d');
+    demo.scene.poses.jump04.targets.p15 = [937.99, 488.83];
+    writeFileSync(dragged, JSON.stringify(demo));
+    const note = 'note: a limb is drawn longer than it reaches in frames[4], left at full length pointing at the drawing: "leftElbow>leftWrist"';
+    const drag = await run(['lift', dragged, '-o', join(dir, 'dragged.json')]);
+    expect(drag.code).toBe(0);
+    expect(drag.stderr.split('\n')).toContain(note);
+    const made = await run(['lift', join(REPO, 'examples/jump.flipbook3d'), '-o', join(dir, 'made.json')]);
+    expect(made.code).toBe(0);
+    expect(made.stderr).not.toContain('drawn longer than');
   });
 
   it('fits an exact drawing whose plane-locked root is undrawn in some frames, as refine does or closer, and reads no limb as drawn too long (QA15 section 13)', async () => {

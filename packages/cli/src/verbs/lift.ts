@@ -64,8 +64,9 @@ Warnings (a part with no anchor, joints that end behind the camera, segments not
 length, explicit flips not kept, or kept in the picture plane with the frame over 1% of the
 figure's drawn size off its drawing), progress, in auto and refine the limbs drawn too long
 throughout (proportion errors: in 5% of their frames or more; a limb drawn too long in fewer
-stops at its full length there), and in auto a one-line count of the flips to check with the
-three riskiest go to standard error.
+stops at its full length there), the frames whose result still leaves a limb short of its drawn
+end (the first named), and in auto a one-line count of the flips to check with the three riskiest
+go to standard error.
 Exit status: 0 done; 2 bad input or usage, with a message naming the field (no output is
 written); 1 an output could not be written (a directory or a missing folder is found before
 solving, and then none is written), or an internal error.
@@ -137,6 +138,7 @@ export const liftVerb: Verb = {
     if (lifted.gaveWay) process.stderr.write(`${gaveWayWarning(lifted.gaveWay)}\n`);
     for (const line of behindCameraWarnings(lifted.behindCamera)) process.stderr.write(`${line}\n`);
     if (lifted.drawnLong.length) process.stderr.write(`${drawnLongNote(lifted.drawnLong)}\n`);
+    if (lifted.outOfReach) process.stderr.write(`${outOfReachNote(lifted.outOfReach)}\n`);
     const checks = lifted.flipsToCheck;
     if (checks.length) process.stderr.write(`${flipsToCheckNote(checks)}\n`);
     const outputs: Output[] = [{ path: output ?? '-', chunks: lifted.chunks }];
@@ -192,6 +194,11 @@ export function behindCameraWarnings(notices: readonly BehindCameraNotice[]): st
 export function drawnLongNote(limbs: readonly LiftDrawnLong[]): string {
   const each = limbs.length === 1 ? 'it is throughout, its drawing divided by the factor (a proportion error)' : 'they are throughout, each drawing divided by its factor (proportion errors)';
   return `note: ${plural(limbs.length, 'limb')} drawn longer than ${each}: ${limbs.map((l) => `${JSON.stringify(l.segment)} ×${l.factor.toFixed(2)}`).join(', ')}`;
+}
+
+/** The frames with a limb drawn longer than the result can reach, the first named, in one line. */
+export function outOfReachNote(n: NonNullable<LiftOutput['outOfReach']>): string {
+  return `note: ${n.limbs === 1 ? 'a limb is' : `${n.limbs} limbs are`} drawn longer than ${n.limbs === 1 ? 'it reaches' : 'they reach'} in ${framesNamed(n)}, left at full length pointing at the drawing: ${JSON.stringify(n.segment)}${n.limbs > 1 ? ' first' : ''}`;
 }
 
 /** The count of the flips to check and the three riskiest, in one line. */

@@ -6,7 +6,7 @@ import { segmentKey } from '../../skeleton/skeleton.ts';
 import { findHolds } from '../../solve/holds.ts';
 import { makeProblem, type FrameInput, type FrameSolution, type SolveProblem } from '../../solve/problem.ts';
 import { toCameraSpace } from '../../camera/camera.ts';
-import { flipsInPlane } from '../../solve/frameDiagnostics.ts';
+import { drawnTooLong, flipsInPlane } from '../../solve/frameDiagnostics.ts';
 import { drawnExtentsPx } from '../../sequence/drawnExtent.ts';
 import { flipsToCheck } from '../../sequence/flipsToCheck.ts';
 import { solveSequence, type LiftMode } from '../../sequence/solveSequence.ts';
@@ -102,6 +102,12 @@ export interface LiftOutput {
   flipsToCheck: LiftFlipToCheck[];
   /** `auto`: the limbs drawn long throughout, in skeleton order; empty in the other modes. */
   drawnLong: LiftDrawnLong[];
+  /**
+   * The frames where the result cannot reach some limb's drawn end (`drawnTooLong` of the pose: a
+   * limb drawn longer than it is, left at its full length): how many, and the first with its first
+   * such limb and how many limbs in all. Null where every limb reaches.
+   */
+  outOfReach: { frames: number; firstFrame: number; segment: string; limbs: number } | null;
   /** The joints that came out behind a perspective camera, one notice per joint and reason, in skeleton order. */
   behindCamera: BehindCameraNotice[];
   /**
@@ -197,7 +203,18 @@ export function solveLift(input: LiftInput, options: LiftOptions = {}): LiftOutp
   const first = strainedFrames.length ? solutions[strainedFrames[0]].strained[0] : null;
   const strained = first && { frames: strainedFrames.length, firstFrame: strainedFrames[0], segment: segmentKey(skeleton, first.segment), length: first.length, rest: skeleton.segments[first.segment].length };
   const gaveWay = mode === 'greedy' ? null : drawingGaveWay(problem, frames, solutions);
-  return { mode, frameCount: frames.length, depthKept, chunks: pose3dChunks(skeleton, solutions), flipsToCheck: checks, unmetFlips, strained, gaveWay, drawnLong, behindCamera: behindCamera(problem, frames, solutions), project: withPoses ?? null };
+  return { mode, frameCount: frames.length, depthKept, chunks: pose3dChunks(skeleton, solutions), flipsToCheck: checks, unmetFlips, strained, gaveWay, drawnLong, outOfReach: outOfReach(problem, frames, solutions), behindCamera: behindCamera(problem, frames, solutions), project: withPoses ?? null };
+}
+
+/**
+ * {@link LiftOutput.outOfReach}: read off the result, so that a limb drawn too long in one frame
+ * is said (after a proportion error shortened a limb throughout, what still does not reach).
+ */
+function outOfReach(problem: SolveProblem, frames: FrameInput[], solutions: FrameSolution[]): LiftOutput['outOfReach'] {
+  const perFrame = solutions.map((s, t) => drawnTooLong(problem, s.pose.positions, frames[t].targets));
+  const first = perFrame.findIndex((limbs) => limbs.length);
+  if (first < 0) return null;
+  return { frames: perFrame.filter((limbs) => limbs.length).length, firstFrame: first, segment: segmentKey(problem.skeleton, perFrame[first][0]), limbs: new Set(perFrame.flat()).size };
 }
 
 /**
