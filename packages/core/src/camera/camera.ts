@@ -127,6 +127,11 @@ function cameraAxis(frame: CameraFrame, p: WorldPoint, axis: Vec3): number {
   return (p[0] - e[0]) * axis[0] + (p[1] - e[1]) * axis[1] + (p[2] - e[2]) * axis[2];
 }
 
+/** Pixels per scene unit at camera-space depth `z`: the image's scale there (every depth's, orthographic). */
+export function pixelsPerUnit(frame: CameraFrame, z: number): number {
+  return frame.camera.projection === 'orthographic' ? frame.pixelScale : frame.pixelScale / z;
+}
+
 /**
  * Projects a world point to pixels. A perspective point at or behind the camera plane has no
  * image: the result is `null` rather than a mirrored or infinite pixel.

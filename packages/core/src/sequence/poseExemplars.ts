@@ -1,4 +1,4 @@
-import type { CameraFrame } from '../camera/camera.ts';
+import { pixelsPerUnit, type CameraFrame } from '../camera/camera.ts';
 import { dot, type PixelPoint, type Vec3, type WorldPoint } from '../math/vec3.ts';
 import { BIPED_JOINTS, BIPED_SEGMENTS, type BipedJoint } from '../formats/bvh/bipedJoints.ts';
 import type { JointId } from '../skeleton/skeleton.ts';
@@ -155,7 +155,7 @@ export function matchExemplars(frame: CameraFrame, prior: ExemplarPrior, rest: W
     const rel: Vec3 = [R[0] - camera.position[0], R[1] - camera.position[1], R[2] - camera.position[2]];
     const depth = dot(rel, forward);
     if (camera.projection === 'perspective' && !(depth > 0)) continue;
-    const sigma = camera.projection === 'orthographic' ? frame.pixelScale : frame.pixelScale / depth;
+    const sigma = pixelsPerUnit(frame, depth);
     const ox = camera.width / 2 + sigma * dot(rel, r);
     const oy = camera.height / 2 - sigma * dot(rel, u);
     const { wx, wy, drawn } = drawing;

@@ -1,4 +1,4 @@
-import { pixelRay, projectPoint, toCameraSpace, type CameraFrame } from '../camera/camera.ts';
+import { pixelRay, pixelsPerUnit, projectPoint, toCameraSpace, type CameraFrame } from '../camera/camera.ts';
 import { distance, dot, sub, type PixelPoint, type WorldPoint } from '../math/vec3.ts';
 import type { Flip } from '../skeleton/pose.ts';
 import { planeDistance } from '../skeleton/mirror.ts';
@@ -85,7 +85,7 @@ export function drawnTooLong(problem: SolveProblem, positions: WorldPoint[], tar
       const off = Math.sqrt(Math.max(0, dot(v, v) - along * along));
       if (!(off > reach)) return false;
       // Pixels per scene unit where the ray passes the placed end.
-      const perUnit = camera.camera.projection === 'orthographic' ? camera.pixelScale : camera.pixelScale / Math.max(toCameraSpace(camera, from)[2], 1e-12);
+      const perUnit = pixelsPerUnit(camera, Math.max(toCameraSpace(camera, from)[2], 1e-12));
       return (off - seg.length) * perUnit > TOO_LONG_PX;
     };
     if (misses(positions[seg.a], targets[seg.b]) || misses(positions[seg.b], targets[seg.a])) out.push(s);

@@ -1,4 +1,4 @@
-import { viewDirectionAt, type CameraFrame } from '../camera/camera.ts';
+import { pixelsPerUnit, viewDirectionAt, type CameraFrame } from '../camera/camera.ts';
 import type { WorldPoint } from '../math/vec3.ts';
 import { segmentDepth } from './convertLine.ts';
 import { depthUnheld, flipsBroken, lengthFloor, locksBroken, poseFlips, residualPx, sceneScale, strainedSegments, STRAIN_TOLERANCE } from './frameDiagnostics.ts';
@@ -240,7 +240,7 @@ function buildSystem(problem: SolveProblem, frame: FrameInput, start: WorldPoint
   const cam = problem.camera;
   const scale = c.scale;
   // Pixels per scene unit at the target distance, squared: the curvature of the pixel term.
-  const pxPerUnit = cam.camera.projection === 'perspective' ? cam.pixelScale / scale : cam.pixelScale;
+  const pxPerUnit = pixelsPerUnit(cam, scale);
   const curvature = pxPerUnit * pxPerUnit;
   const mu = new Float64Array(k);
   const x0 = Float64Array.from(x);
