@@ -60,9 +60,8 @@ self.onmessage = (e: MessageEvent<SolveRequest>) => {
       result: r,
       notes: flipsToCheck(skeleton, r.diagnostics).map((check, t) => ({
         uncertain: check.map(({ segment, confidence }) => ({ segment, confidence })),
-        // Read off the result, not the walk's tracks: those are taken before the refinement, and
-        // the exact demo solved with its root free was said to have 6 limbs drawn too long in 14
-        // frames where every frame fits to 0.01 px.
+        // Read off the result, not the walk's tracks, which are taken before the refinement: the
+        // demo, drawn exactly and solved to within 0.06 px, was said to have limbs drawn too long.
         drawnTooLong: drawnTooLong(problem, r.frames[t].pose.positions, frames[t].targets),
       })),
     };
